@@ -1,0 +1,47 @@
+//! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
+//! struct (clap derive) and a `run` function; library errors become messages here.
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// grit: SUMO junction simulations and GRIT goal recognition.
+#[derive(Debug, Parser)]
+#[command(name = "grit", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// Log level filter (e.g. `info`, `debug`, `grit_sumo=trace`); also `RUST_LOG`.
+    #[arg(long, global = true)]
+    pub log: Option<String>,
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// All subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {}
+
+/// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    init_tracing(cli.log.as_deref());
+    let result: anyhow::Result<()> = match cli.command {};
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn init_tracing(filter: Option<&str>) {
+    use tracing_subscriber::EnvFilter;
+    let filter = filter
+        .map(EnvFilter::new)
+        .or_else(|| EnvFilter::try_from_default_env().ok())
+        .unwrap_or_else(|| EnvFilter::new("warn"));
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .try_init();
+}

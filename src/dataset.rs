@@ -1,0 +1,1 @@
+//! Datasets: samples × reachable goals with the nine features.

@@ -1,0 +1,1 @@
+//! Evaluation: metrics per fraction observed, tables and plots.

@@ -1,0 +1,1 @@
+//! Interpretation of trees and predictions.

@@ -1,0 +1,1 @@
+//! Possible goals of a vehicle and their goal types.

@@ -1,0 +1,43 @@
+//! # grit-sumo
+//!
+//! A harness that runs SUMO junction simulations in-process through libsumo and performs
+//! GRIT goal recognition ("Fast, Interpretable, and Verifiable Goal Recognition with Learned
+//! Decision Trees for Autonomous Driving", Brewitt et al., IROS 2021) on the vehicles in them,
+//! and on real inD/rounD drone recordings.
+//!
+//! The modules follow the pipeline:
+//!
+//! | stage | module |
+//! |---|---|
+//! | SUMO in-process (FFI, safe RAII API, worker processes) | [`sumo`] |
+//! | lane maps from `.net.xml` and Lanelet2 `.osm` | [`map`] |
+//! | scenario files (goals, goal types, splits, demand) | [`scenario`] |
+//! | trajectories: inD/rounD CSV in and out | [`data`] |
+//! | possible goals and goal types | [`goals`] |
+//! | the nine GRIT features | [`features`] |
+//! | datasets (samples × goals) | [`dataset`] |
+//! | CART decision trees, GRIT likelihoods, priors, models | [`tree`] |
+//! | the Bayesian posterior over goals | [`infer`] |
+//! | metrics, tables and plots | [`eval`] |
+//! | interpretation of trees and predictions | [`explain`] |
+//! | formal verification (SMT-LIB2 / Z3, native) | [`verify`] |
+//!
+//! The command-line front end (`grit`) lives in `src/cli/` and `src/main.rs`; it only parses
+//! arguments and turns the library's typed errors into messages.
+
+pub mod data;
+pub mod dataset;
+pub mod error;
+pub mod eval;
+pub mod explain;
+pub mod features;
+pub mod goals;
+pub mod infer;
+pub mod map;
+pub mod scenario;
+pub mod sumo;
+pub mod tree;
+pub mod util;
+pub mod verify;
+
+pub use error::{Error, Result};
