@@ -80,9 +80,11 @@ impl AgentClass {
     /// Parses a `tracksMeta.csv` class name.
     pub fn parse(s: &str) -> Option<Self> {
         use AgentClass::*;
-        [Car, TruckBus, Van, Truck, Bus, Trailer, Motorcycle, Bicycle, Pedestrian]
-            .into_iter()
-            .find(|c| c.as_str() == s)
+        [
+            Car, TruckBus, Van, Truck, Bus, Trailer, Motorcycle, Bicycle, Pedestrian,
+        ]
+        .into_iter()
+        .find(|c| c.as_str() == s)
     }
 }
 
@@ -140,7 +142,9 @@ impl Track {
 
     /// The state at a recording-global frame, if the track exists then.
     pub fn at(&self, frame: u32) -> Option<&AgentState> {
-        frame.checked_sub(self.initial_frame).and_then(|i| self.states.get(i as usize))
+        frame
+            .checked_sub(self.initial_frame)
+            .and_then(|i| self.states.get(i as usize))
     }
 
     /// GRIT's parked rule: first-to-last displacement below 1 m.

@@ -1,5 +1,6 @@
 //! Lane maps from SUMO networks and Lanelet2 maps, with the geometry and routing GRIT needs.
 
+mod build;
 pub mod model;
 
 pub use model::*;

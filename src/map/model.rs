@@ -76,6 +76,27 @@ pub struct Lane {
     pub yields: bool,
     /// Whether vehicles may use it (road-like subtype / SUMO permission for passenger cars).
     pub drivable: bool,
+    /// The marking of the left border.
+    pub left_marking: Marking,
+    /// The marking of the right border.
+    pub right_marking: Marking,
+}
+
+/// The kind of line a lane border is (decides lane-change permission and GRIT's crossing test).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Marking {
+    /// A solid painted line: no lane change.
+    Solid,
+    /// A dashed line: lane change allowed.
+    Dashed,
+    /// No paint (Lanelet2 `virtual`), e.g. inside junctions.
+    Virtual,
+    /// A kerb or road border.
+    Kerb,
+    /// Unknown or not given.
+    #[default]
+    Unknown,
 }
 
 impl Lane {
