@@ -1,11 +1,1004 @@
-//! SUMO scenarios in `sumo_nets/<name>/`: network, demand, simulation settings.
+//! SUMO scenarios in `sumo_nets/<name>/`: network, its plain-XML sources, the arms of the
+//! junction, demand generation and the SUMO options a recording needs.
+//!
+//! A scenario file (`scenario.toml`) with `[source] kind = "sumo"` deserialises its source
+//! table into [`SumoSource`]. The demand (a SUMO routes file with flows over every
+//! origin–destination pair of arms) is generated from the scenario's parameters by
+//! [`write_demand`], so that stress tests can vary density, driver imperfection, speed
+//! deviation, goal shares and the truck share ([`DemandParams`]). [`sumo_args`] lists the
+//! options of a recording run; [`RunReport`] reads SUMO's statistics, tripinfo and
+//! lane-change outputs back and reports teleports, collisions, gridlock and goals reached.
 
+use super::{Scenario, ScenarioError, Source};
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The SUMO version the committed nets were generated with and the demand is written for.
+pub const SUMO_VERSION: &str = "1.28.0";
 
 /// A SUMO scenario's sources, relative to its directory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SumoSource {
     /// The generated network (`*.net.xml`).
     pub net: PathBuf,
+    /// The plain-XML sources the network is generated from with netconvert.
+    #[serde(default)]
+    pub plain: Option<PlainSources>,
+    /// Extra netconvert options (besides the input and output files).
+    #[serde(default)]
+    pub netconvert_options: Vec<String>,
+    /// The arms of the junction: where traffic enters and leaves.
+    #[serde(default)]
+    pub arms: Vec<Arm>,
+    /// Weight of the arm a vehicle came from among its destinations, relative to that arm's
+    /// share (a U-turn; roundabouts). 0, the default, means no U-turns.
+    #[serde(default)]
+    pub u_turn_weight: f64,
+    /// The scenario's default demand parameters.
+    #[serde(default)]
+    pub demand: DemandParams,
+    /// The scenario's default simulation settings.
+    #[serde(default)]
+    pub sim: SimSettings,
+}
+
+/// Plain-XML network sources (SUMO's `.nod.xml`, `.edg.xml`, optional `.con.xml`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlainSources {
+    /// Nodes (`*.nod.xml`).
+    pub nodes: PathBuf,
+    /// Edges (`*.edg.xml`), including `<roundabout>` declarations.
+    pub edges: PathBuf,
+    /// Connections (`*.con.xml`), if any.
+    #[serde(default)]
+    pub connections: Option<PathBuf>,
+}
+
+/// One arm of the junction: its entry edge (where vehicles depart), its exit edge (where they
+/// arrive) and the goal on the exit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Arm {
+    /// Short name (`west`, `north`, ...), used as a key in [`DemandParams`].
+    pub name: String,
+    /// The edge vehicles depart on (absent for an exit-only arm).
+    #[serde(default)]
+    pub entry: Option<String>,
+    /// The edge vehicles leave by (absent for an entry-only arm).
+    #[serde(default)]
+    pub exit: Option<String>,
+    /// Index of the scenario goal that lies on the exit edge.
+    #[serde(default)]
+    pub goal: Option<usize>,
+    /// Traffic entering by this arm (vehicles per hour) at density scale 1.
+    #[serde(default)]
+    pub vehs_per_hour: f64,
+    /// Relative weight of this arm as a destination (goal share).
+    #[serde(default = "one")]
+    pub share: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// How vehicles are inserted by a flow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Arrivals {
+    /// Exponential headways (`period="exp(λ)"`).
+    Poisson,
+    /// One Bernoulli trial per second with the flow's probability (`probability="p"`).
+    Binomial,
+}
+
+/// SUMO's `departSpeed` for generated vehicles.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DepartSpeed {
+    /// The vehicle's desired speed on the lane (speed limit × its speed factor).
+    Desired,
+    /// The highest speed that is safe at insertion.
+    Max,
+}
+
+impl DepartSpeed {
+    fn as_sumo(self) -> &'static str {
+        match self {
+            DepartSpeed::Desired => "desired",
+            DepartSpeed::Max => "max",
+        }
+    }
+}
+
+/// Demand parameters. Every field has a default; a scenario's `[source.demand]` table gives
+/// the scenario's defaults and a stress run overrides some of them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DemandParams {
+    /// Multiplies every arm's vehicles per hour.
+    pub density_scale: f64,
+    /// Vehicles per hour per arm name, replacing [`Arm::vehs_per_hour`] for the arms listed.
+    pub per_arm: Option<BTreeMap<String, f64>>,
+    /// Krauss driver imperfection of cars and trucks (0 = perfect driving, SUMO default 0.5).
+    pub sigma: f64,
+    /// Standard deviation of the per-vehicle speed factor (SUMO default 0.1).
+    pub speed_dev: f64,
+    /// Destination weight per arm name, replacing [`Arm::share`] for the arms listed.
+    pub goal_shares: Option<BTreeMap<String, f64>>,
+    /// Fraction of trucks (vClass truck) among the vehicles.
+    pub truck_share: f64,
+    /// Junction impatience of drivers (0..1): willingness to force their way when waiting.
+    pub impatience: f64,
+    /// Poisson or binomial insertion.
+    pub arrivals: Arrivals,
+    /// Speed at insertion.
+    pub depart_speed: DepartSpeed,
+    /// Time at which the flows start (s).
+    pub begin: f64,
+    /// Time at which the flows end (s).
+    pub end: f64,
+}
+
+impl Default for DemandParams {
+    fn default() -> Self {
+        Self {
+            density_scale: 1.0,
+            per_arm: None,
+            sigma: 0.5,
+            speed_dev: 0.1,
+            goal_shares: None,
+            truck_share: 0.05,
+            impatience: 0.0,
+            arrivals: Arrivals::Poisson,
+            depart_speed: DepartSpeed::Desired,
+            begin: 0.0,
+            end: 3600.0,
+        }
+    }
+}
+
+/// Simulation settings of a scenario (`[source.sim]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimSettings {
+    /// Simulated seconds per recording (one recording per seed).
+    pub duration: f64,
+    /// Step length (s); 0.04 s is inD's 25 Hz.
+    pub step_length: f64,
+    /// Duration of a lane-change manoeuvre (s); 0 makes lane changes instantaneous jumps.
+    pub lanechange_duration: f64,
+    /// A vehicle standing still this long (s) counts as gridlocked.
+    pub gridlock_after: f64,
+}
+
+impl Default for SimSettings {
+    fn default() -> Self {
+        Self {
+            duration: 300.0,
+            step_length: 0.04,
+            lanechange_duration: 2.0,
+            gridlock_after: 120.0,
+        }
+    }
+}
+
+/// One origin–destination flow of the demand.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OdFlow {
+    /// Flow id (`<origin>_<destination>`).
+    pub id: String,
+    /// Origin arm name.
+    pub origin: String,
+    /// Destination arm name.
+    pub destination: String,
+    /// Entry edge.
+    pub from: String,
+    /// Exit edge.
+    pub to: String,
+    /// Vehicles per hour.
+    pub vehs_per_hour: f64,
+}
+
+/// The source of a SUMO scenario, or an error naming the scenario file.
+pub fn sumo_source(scenario: &Scenario) -> Result<&SumoSource, ScenarioError> {
+    match &scenario.source {
+        Source::Sumo(s) => Ok(s),
+        Source::Real(_) => Err(invalid(
+            scenario,
+            format!("scenario '{}' is not a SUMO scenario", scenario.name),
+        )),
+    }
+}
+
+fn scenario_file(scenario: &Scenario) -> PathBuf {
+    scenario.dir.join("scenario.toml")
+}
+
+fn invalid(scenario: &Scenario, message: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        path: scenario_file(scenario),
+        message,
+    }
+}
+
+fn check_finite_nonneg(scenario: &Scenario, what: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(invalid(
+            scenario,
+            format!("{what} must be a finite number ≥ 0, got {v}"),
+        ))
+    }
+}
+
+fn check_unit(scenario: &Scenario, what: &str, v: f64) -> Result<(), ScenarioError> {
+    if v.is_finite() && (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(invalid(scenario, format!("{what} must lie in [0, 1], got {v}")))
+    }
+}
+
+/// Checks the arms of a SUMO scenario against its goals: unique names, goal indices in range,
+/// each goal on at most one arm, and that every arm has an entry or an exit.
+pub fn validate_arms(scenario: &Scenario) -> Result<(), ScenarioError> {
+    let src = sumo_source(scenario)?;
+    check_finite_nonneg(scenario, "u_turn_weight", src.u_turn_weight)?;
+    let mut names = std::collections::BTreeSet::new();
+    let mut goals = std::collections::BTreeSet::new();
+    for arm in &src.arms {
+        if !names.insert(arm.name.as_str()) {
+            return Err(invalid(scenario, format!("arm '{}' is listed twice", arm.name)));
+        }
+        if arm.entry.is_none() && arm.exit.is_none() {
+            return Err(invalid(
+                scenario,
+                format!("arm '{}' has neither an entry nor an exit edge", arm.name),
+            ));
+        }
+        check_finite_nonneg(
+            scenario,
+            &format!("arm '{}' vehs_per_hour", arm.name),
+            arm.vehs_per_hour,
+        )?;
+        check_finite_nonneg(scenario, &format!("arm '{}' share", arm.name), arm.share)?;
+        if let Some(g) = arm.goal {
+            if g >= scenario.goals.len() {
+                return Err(invalid(
+                    scenario,
+                    format!(
+                        "arm '{}' refers to goal {g}, but the scenario has {} goals",
+                        arm.name,
+                        scenario.goals.len()
+                    ),
+                ));
+            }
+            if arm.exit.is_none() {
+                return Err(invalid(
+                    scenario,
+                    format!("arm '{}' has a goal but no exit edge", arm.name),
+                ));
+            }
+            if !goals.insert(g) {
+                return Err(invalid(scenario, format!("goal {g} is on more than one arm")));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks demand parameters against a scenario: finite, non-negative rates, σ, speed
+/// deviation, truck share and impatience in range, known arm names, binomial rates ≤ 3600/h.
+pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(), ScenarioError> {
+    let src = sumo_source(scenario)?;
+    check_finite_nonneg(scenario, "density_scale", params.density_scale)?;
+    check_unit(scenario, "sigma", params.sigma)?;
+    check_finite_nonneg(scenario, "speed_dev", params.speed_dev)?;
+    check_unit(scenario, "truck_share", params.truck_share)?;
+    check_unit(scenario, "impatience", params.impatience)?;
+    check_finite_nonneg(scenario, "begin", params.begin)?;
+    if !(params.end.is_finite() && params.end > params.begin) {
+        return Err(invalid(
+            scenario,
+            format!(
+                "demand end ({}) must be after begin ({})",
+                params.end, params.begin
+            ),
+        ));
+    }
+    for (label, map) in [("per_arm", &params.per_arm), ("goal_shares", &params.goal_shares)] {
+        if let Some(map) = map {
+            for (name, v) in map {
+                if !src.arms.iter().any(|a| &a.name == name) {
+                    let known: Vec<_> = src.arms.iter().map(|a| a.name.as_str()).collect();
+                    return Err(invalid(
+                        scenario,
+                        format!("{label}: unknown arm '{name}' (arms: {})", known.join(", ")),
+                    ));
+                }
+                check_finite_nonneg(scenario, &format!("{label}.{name}"), *v)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The origin–destination flows of a demand: from every arm with an entry to every other arm
+/// with an exit (the same arm too when the scenario's `u_turn_weight` is above 0), the
+/// origin's vehicles per hour split in proportion to the destinations' shares. Flows with zero rate are left out.
+/// The order is the arms' order in the scenario file.
+pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow>, ScenarioError> {
+    validate_arms(scenario)?;
+    validate_demand(scenario, params)?;
+    let src = sumo_source(scenario)?;
+    let share = |arm: &Arm| -> f64 {
+        params
+            .goal_shares
+            .as_ref()
+            .and_then(|m| m.get(&arm.name).copied())
+            .unwrap_or(arm.share)
+    };
+    let mut flows = Vec::new();
+    for origin in &src.arms {
+        let Some(from) = &origin.entry else { continue };
+        let rate = params
+            .per_arm
+            .as_ref()
+            .and_then(|m| m.get(&origin.name).copied())
+            .unwrap_or(origin.vehs_per_hour)
+            * params.density_scale;
+        let weight = |d: &Arm| -> f64 {
+            if d.name == origin.name {
+                share(d) * src.u_turn_weight
+            } else {
+                share(d)
+            }
+        };
+        let dests: Vec<&Arm> = src.arms.iter().filter(|d| d.exit.is_some()).collect();
+        let total: f64 = dests.iter().map(|d| weight(d)).sum();
+        if rate == 0.0 {
+            continue;
+        }
+        if total <= 0.0 {
+            return Err(invalid(
+                scenario,
+                format!(
+                    "arm '{}' sends {rate} veh/h but every destination has share 0",
+                    origin.name
+                ),
+            ));
+        }
+        for d in dests {
+            let v = rate * weight(d) / total;
+            if v <= 0.0 {
+                continue;
+            }
+            if params.arrivals == Arrivals::Binomial && v > 3600.0 {
+                return Err(invalid(
+                    scenario,
+                    format!(
+                        "flow {}→{}: {v} veh/h exceeds one vehicle per second, \
+                         the most a binomial flow can insert",
+                        origin.name, d.name
+                    ),
+                ));
+            }
+            flows.push(OdFlow {
+                id: format!("{}_{}", origin.name, d.name),
+                origin: origin.name.clone(),
+                destination: d.name.clone(),
+                from: from.clone(),
+                to: d.exit.clone().unwrap_or_default(),
+                vehs_per_hour: v,
+            });
+        }
+    }
+    Ok(flows)
+}
+
+/// Formats a number for SUMO files: fixed decimals, no trailing noise, deterministic.
+fn num(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s.is_empty() || s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Ids of the vehicle types in generated demand files.
+pub const CAR_TYPE: &str = "car";
+/// Id of the truck vehicle type in generated demand files.
+pub const TRUCK_TYPE: &str = "truck";
+/// Id of the vehicle-type distribution every flow draws from.
+pub const TYPE_DISTRIBUTION: &str = "mix";
+
+/// The routes file (SUMO XML) for a scenario and demand parameters: a `vTypeDistribution`
+/// of cars and trucks with the given imperfection and speed deviation, and one flow per
+/// origin–destination pair ([`od_flows`]) routed by SUMO from the entry to the exit edge,
+/// `departLane="best"`. Deterministic: the same inputs give the same bytes.
+pub fn demand_xml(scenario: &Scenario, params: &DemandParams) -> Result<String, ScenarioError> {
+    let flows = od_flows(scenario, params)?;
+    let mut x = String::new();
+    // Writing to a String cannot fail.
+    let _ = writeln!(x, r#"<?xml version="1.0" encoding="UTF-8"?>"#);
+    let _ = writeln!(
+        x,
+        "<!-- demand for scenario '{}', generated by grit-sumo for SUMO {SUMO_VERSION}: \
+         density_scale={} sigma={} speed_dev={} truck_share={} impatience={} arrivals={:?} -->",
+        scenario.name,
+        num(params.density_scale),
+        num(params.sigma),
+        num(params.speed_dev),
+        num(params.truck_share),
+        num(params.impatience),
+        params.arrivals
+    );
+    let _ = writeln!(
+        x,
+        r#"<routes xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/routes_file.xsd">"#
+    );
+    let car_p = 1.0 - params.truck_share;
+    let _ = writeln!(x, r#"    <vTypeDistribution id="{TYPE_DISTRIBUTION}">"#);
+    if car_p > 0.0 {
+        let _ = writeln!(
+            x,
+            r#"        <vType id="{CAR_TYPE}" vClass="passenger" probability="{}" length="4.6" width="1.8" minGap="2.5" accel="2.6" decel="4.5" emergencyDecel="9" tau="1.0" sigma="{}" speedFactor="normc(1,{},0.2,2)" impatience="{}" lcStrategic="1.0" lcCooperative="1.0" lcSpeedGain="1.0" lcKeepRight="1.0"/>"#,
+            num(car_p),
+            num(params.sigma),
+            num(params.speed_dev),
+            num(params.impatience)
+        );
+    }
+    if params.truck_share > 0.0 {
+        let _ = writeln!(
+            x,
+            r#"        <vType id="{TRUCK_TYPE}" vClass="truck" probability="{}" length="9.0" width="2.5" minGap="3.0" accel="1.3" decel="4.0" emergencyDecel="7" tau="1.2" sigma="{}" speedFactor="normc(0.9,{},0.2,2)" impatience="{}" lcStrategic="1.0" lcCooperative="1.0" lcSpeedGain="0.5" lcKeepRight="1.0"/>"#,
+            num(params.truck_share),
+            num(params.sigma),
+            num(params.speed_dev),
+            num(params.impatience)
+        );
+    }
+    let _ = writeln!(x, "    </vTypeDistribution>");
+    for f in &flows {
+        let rate = f.vehs_per_hour / 3600.0;
+        let insertion = match params.arrivals {
+            Arrivals::Poisson => format!(r#"period="exp({})""#, num(rate)),
+            Arrivals::Binomial => format!(r#"probability="{}""#, num(rate)),
+        };
+        let _ = writeln!(
+            x,
+            r#"    <flow id="{}" type="{TYPE_DISTRIBUTION}" begin="{}" end="{}" from="{}" to="{}" {insertion} departLane="best" departPos="base" departSpeed="{}"/>"#,
+            f.id,
+            num(params.begin),
+            num(params.end),
+            f.from,
+            f.to,
+            params.depart_speed.as_sumo()
+        );
+    }
+    let _ = writeln!(x, "</routes>");
+    Ok(x)
+}
+
+/// Writes the routes file of [`demand_xml`] to `out`, atomically.
+pub fn write_demand(scenario: &Scenario, params: &DemandParams, out: &Path) -> Result<(), crate::Error> {
+    let xml = demand_xml(scenario, params)?;
+    crate::util::write_bytes_atomic(out, xml.as_bytes())?;
+    Ok(())
+}
+
+/// SUMO output files to write during a run (all optional).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SumoOutputs {
+    /// `--statistic-output`: teleports, collisions, vehicle counts, insertion backlog.
+    pub statistics: Option<PathBuf>,
+    /// `--tripinfo-output` (with unfinished vehicles): arrival lanes, waiting times.
+    pub tripinfo: Option<PathBuf>,
+    /// `--summary-output`: per-step counts.
+    pub summary: Option<PathBuf>,
+    /// `--lanechange-output`: every lane change.
+    pub lanechange: Option<PathBuf>,
+    /// `--collision-output`: every collision.
+    pub collisions: Option<PathBuf>,
+    /// `--fcd-output`: every vehicle's state every step.
+    pub fcd: Option<PathBuf>,
+}
+
+/// Options of one simulation run of a scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    /// SUMO's random seed (`--seed`): the recording's identity in a split.
+    pub seed: u64,
+    /// Start time (s).
+    pub begin: f64,
+    /// End time (s).
+    pub end: f64,
+    /// Step length (s).
+    pub step_length: f64,
+    /// Lane-change duration (s).
+    pub lanechange_duration: f64,
+    /// Output files.
+    pub outputs: SumoOutputs,
+}
+
+impl SimOptions {
+    /// The scenario's default settings for a seed: `[0, duration]` at its step length.
+    pub fn for_scenario(src: &SumoSource, seed: u64) -> Self {
+        Self {
+            seed,
+            begin: 0.0,
+            end: src.sim.duration,
+            step_length: src.sim.step_length,
+            lanechange_duration: src.sim.lanechange_duration,
+            outputs: SumoOutputs::default(),
+        }
+    }
+}
+
+/// The path of a scenario's network, resolved against its directory.
+pub fn net_path(scenario: &Scenario) -> Result<PathBuf, ScenarioError> {
+    Ok(scenario.dir.join(&sumo_source(scenario)?.net))
+}
+
+/// The SUMO command-line options (without the program name) of a recording run: the
+/// scenario's network, the given routes file, the seed, begin/end and step length,
+/// teleporting **disabled** (`--time-to-teleport -1`: a stuck vehicle stays stuck, and
+/// gridlock is detected by [`RunReport`] or a [`StallDetector`] instead), collisions checked
+/// on junctions too and only reported (`--collision.action warn`), continuous lane changes
+/// (`--lanechange.duration`), no step log, and the requested outputs.
+pub fn sumo_args(
+    scenario: &Scenario,
+    routes: &Path,
+    opts: &SimOptions,
+) -> Result<Vec<String>, ScenarioError> {
+    if !(opts.step_length.is_finite() && opts.step_length > 0.0) {
+        return Err(invalid(
+            scenario,
+            format!("step length must be > 0, got {}", opts.step_length),
+        ));
+    }
+    if !(opts.begin.is_finite() && opts.end.is_finite() && opts.end > opts.begin) {
+        return Err(invalid(
+            scenario,
+            format!("end ({}) must be after begin ({})", opts.end, opts.begin),
+        ));
+    }
+    let net = net_path(scenario)?;
+    let s = |p: &Path| p.to_string_lossy().into_owned();
+    let mut a: Vec<String> = vec![
+        "--net-file".into(),
+        s(&net),
+        "--route-files".into(),
+        s(routes),
+        "--seed".into(),
+        opts.seed.to_string(),
+        "--begin".into(),
+        num(opts.begin),
+        "--end".into(),
+        num(opts.end),
+        "--step-length".into(),
+        num(opts.step_length),
+        "--time-to-teleport".into(),
+        "-1".into(),
+        "--collision.action".into(),
+        "warn".into(),
+        "--collision.check-junctions".into(),
+        "true".into(),
+        "--lanechange.duration".into(),
+        num(opts.lanechange_duration),
+        "--no-step-log".into(),
+        "true".into(),
+        "--duration-log.statistics".into(),
+        "true".into(),
+    ];
+    let o = &opts.outputs;
+    let mut push = |flag: &str, p: &Option<PathBuf>| {
+        if let Some(p) = p {
+            a.push(flag.into());
+            a.push(s(p));
+        }
+    };
+    push("--statistic-output", &o.statistics);
+    push("--tripinfo-output", &o.tripinfo);
+    push("--summary-output", &o.summary);
+    push("--lanechange-output", &o.lanechange);
+    push("--collision-output", &o.collisions);
+    push("--fcd-output", &o.fcd);
+    if o.tripinfo.is_some() {
+        a.push("--tripinfo-output.write-unfinished".into());
+        a.push("true".into());
+    }
+    Ok(a)
+}
+
+/// The netconvert options (without the program name) that regenerate a scenario's network
+/// from its plain-XML sources into `out`. Paths of the sources are given relative to the
+/// scenario directory, so run netconvert with that directory as working directory.
+pub fn netconvert_args(scenario: &Scenario, out: &Path) -> Result<Vec<String>, ScenarioError> {
+    let src = sumo_source(scenario)?;
+    let plain = src.plain.as_ref().ok_or_else(|| {
+        invalid(
+            scenario,
+            "the SUMO source has no [source.plain] sources to generate the net from".into(),
+        )
+    })?;
+    let s = |p: &Path| p.to_string_lossy().into_owned();
+    let mut a = vec![
+        "--node-files".to_string(),
+        s(&plain.nodes),
+        "--edge-files".to_string(),
+        s(&plain.edges),
+    ];
+    if let Some(c) = &plain.connections {
+        a.push("--connection-files".into());
+        a.push(s(c));
+    }
+    a.extend(src.netconvert_options.iter().cloned());
+    a.push("--output-file".into());
+    a.push(s(out));
+    Ok(a)
+}
+
+/// Where a SUMO program (`sumo`, `netconvert`) is: `$SUMO_HOME/bin/<name>` when `SUMO_HOME`
+/// is set, otherwise the pinned wheel in the project cache,
+/// `~/.cache/grit-sumo/eclipse-sumo-1.28.0/sumo/bin/<name>`. `None` when neither exists.
+pub fn find_sumo_program(name: &str) -> Option<PathBuf> {
+    let mut candidates = Vec::new();
+    if let Some(home) = std::env::var_os("SUMO_HOME") {
+        candidates.push(PathBuf::from(home).join("bin").join(name));
+    }
+    if let Some(home) = std::env::var_os("HOME") {
+        candidates.push(
+            PathBuf::from(home)
+                .join(".cache/grit-sumo")
+                .join(format!("eclipse-sumo-{SUMO_VERSION}"))
+                .join("sumo/bin")
+                .join(name),
+        );
+    }
+    candidates.into_iter().find(|p| p.is_file())
+}
+
+/// Removes the header comment netconvert writes (date, options, file names) so two nets can
+/// be compared for content.
+pub fn strip_net_header(net_xml: &str) -> &str {
+    match net_xml.find("<!--") {
+        Some(start) => match net_xml[start..].find("-->") {
+            Some(end) => net_xml[start + end + 3..].trim_start(),
+            None => net_xml,
+        },
+        None => net_xml,
+    }
+}
+
+/// Tracks how long each vehicle has stood still without interruption, for gridlock detection
+/// in a live simulation (teleporting is disabled, so a stuck vehicle never disappears).
+#[derive(Debug, Clone, Default)]
+pub struct StallDetector {
+    since: BTreeMap<String, f64>,
+    longest: f64,
+    longest_vehicle: Option<String>,
+}
+
+/// Speed (m/s) at or below which a vehicle counts as standing (SUMO's waiting threshold).
+pub const STANDING_SPEED: f64 = 0.1;
+
+impl StallDetector {
+    /// A detector with no vehicles.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Records a vehicle's speed at a time; standing periods are measured from the first
+    /// observation at or below [`STANDING_SPEED`].
+    pub fn observe(&mut self, time: f64, vehicle: &str, speed: f64) {
+        if speed <= STANDING_SPEED {
+            let start = *self.since.entry(vehicle.to_string()).or_insert(time);
+            let d = time - start;
+            if d > self.longest {
+                self.longest = d;
+                self.longest_vehicle = Some(vehicle.to_string());
+            }
+        } else {
+            self.since.remove(vehicle);
+        }
+    }
+
+    /// Forgets a vehicle (it arrived).
+    pub fn remove(&mut self, vehicle: &str) {
+        self.since.remove(vehicle);
+    }
+
+    /// The longest uninterrupted standstill seen so far (s) and the vehicle.
+    pub fn longest(&self) -> (f64, Option<&str>) {
+        (self.longest, self.longest_vehicle.as_deref())
+    }
+
+    /// Whether some vehicle has stood still for at least `threshold` seconds.
+    pub fn gridlocked(&self, threshold: f64) -> bool {
+        self.longest >= threshold
+    }
+}
+
+/// Waiting of a group of arrived vehicles (SUMO's tripinfo `waitingTime`: time spent at or
+/// below 0.1 m/s).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WaitStats {
+    /// Vehicles in the group.
+    pub vehicles: u64,
+    /// Vehicles that waited at all.
+    pub waited: u64,
+    /// Sum of their waiting times (s).
+    pub total_waiting: f64,
+}
+
+impl WaitStats {
+    /// Adds one vehicle with the given waiting time.
+    pub fn add(&mut self, waiting: f64) {
+        self.vehicles += 1;
+        if waiting > 0.0 {
+            self.waited += 1;
+        }
+        self.total_waiting += waiting;
+    }
+
+    /// Adds another group.
+    pub fn merge(&mut self, other: &WaitStats) {
+        self.vehicles += other.vehicles;
+        self.waited += other.waited;
+        self.total_waiting += other.total_waiting;
+    }
+
+    /// Fraction of the vehicles that waited (0 for an empty group).
+    pub fn waited_share(&self) -> f64 {
+        if self.vehicles == 0 {
+            0.0
+        } else {
+            self.waited as f64 / self.vehicles as f64
+        }
+    }
+
+    /// Mean waiting time per vehicle (s; 0 for an empty group).
+    pub fn mean(&self) -> f64 {
+        if self.vehicles == 0 {
+            0.0
+        } else {
+            self.total_waiting / self.vehicles as f64
+        }
+    }
+}
+
+/// What a finished SUMO run reports, read from its statistics, tripinfo and lane-change
+/// outputs.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RunReport {
+    /// Vehicles loaded (flows expanded).
+    pub loaded: u64,
+    /// Vehicles inserted into the net.
+    pub inserted: u64,
+    /// Vehicles still running at the end.
+    pub running: u64,
+    /// Insertion backlog at the end: vehicles due but not inserted (their entry was blocked).
+    pub backlog: u64,
+    /// Teleports (should be 0 with teleporting disabled).
+    pub teleports: u64,
+    /// Collisions.
+    pub collisions: u64,
+    /// Emergency stops.
+    pub emergency_stops: u64,
+    /// Arrived vehicles per goal index (arrival edge → arm → goal).
+    pub arrived_per_goal: BTreeMap<usize, u64>,
+    /// Arrived vehicles in total.
+    pub arrived: u64,
+    /// Arrived vehicles whose arrival edge is no goal's exit.
+    pub arrived_elsewhere: u64,
+    /// Waiting (speed ≤ 0.1 m/s) of arrived vehicles by origin arm name.
+    pub waiting_by_origin: BTreeMap<String, WaitStats>,
+    /// Waiting of arrived vehicles by origin–destination pair, keyed `origin>destination`.
+    pub waiting_by_od: BTreeMap<String, WaitStats>,
+    /// Largest accumulated waiting time of any vehicle, finished or not (s).
+    pub max_waiting: f64,
+    /// Lane changes (from the lane-change output).
+    pub lane_changes: u64,
+    /// Lane changes per target lane id.
+    pub lane_changes_to: BTreeMap<String, u64>,
+    /// Simulated seconds per wall-clock second, when SUMO reported its speed factor.
+    pub real_time_factor: Option<f64>,
+}
+
+impl RunReport {
+    /// Whether the run gridlocked: some vehicle waited `threshold` seconds or more in total
+    /// (with teleporting off it would otherwise sit forever), or the insertion backlog at the
+    /// end exceeds `max(5, 5 % of inserted)` (the entries are blocked).
+    pub fn gridlocked(&self, threshold: f64) -> bool {
+        let backlog_limit = 5u64.max(self.inserted / 20);
+        self.max_waiting >= threshold || self.backlog > backlog_limit
+    }
+
+    /// Reads the outputs of a run of `scenario`. `lanechange` may be absent.
+    pub fn read(
+        scenario: &Scenario,
+        statistics: &Path,
+        tripinfo: &Path,
+        lanechange: Option<&Path>,
+    ) -> Result<Self, ScenarioError> {
+        let src = sumo_source(scenario)?;
+        let mut r = RunReport::default();
+        let stat = read_xml(statistics)?;
+        let doc = parse_xml(statistics, &stat)?;
+        let root = doc.root_element();
+        let attr = |tag: &str, name: &str| -> Result<u64, ScenarioError> {
+            let node =
+                root.descendants()
+                    .find(|n| n.has_tag_name(tag))
+                    .ok_or_else(|| ScenarioError::Parse {
+                        path: statistics.to_path_buf(),
+                        message: format!("no <{tag}> element"),
+                    })?;
+            parse_attr(statistics, node, name).map(|v| v as u64)
+        };
+        r.loaded = attr("vehicles", "loaded")?;
+        r.inserted = attr("vehicles", "inserted")?;
+        r.running = attr("vehicles", "running")?;
+        r.backlog = attr("vehicles", "waiting")?;
+        r.teleports = attr("teleports", "total")?;
+        r.collisions = attr("safety", "collisions")?;
+        r.emergency_stops = attr("safety", "emergencyStops")?;
+        if let Some(perf) = root.descendants().find(|n| n.has_tag_name("performance")) {
+            if let Some(f) = perf.attribute("realTimeFactor") {
+                r.real_time_factor = f.parse().ok();
+            }
+        }
+
+        let exit_goal: BTreeMap<&str, usize> = src
+            .arms
+            .iter()
+            .filter_map(|a| Some((a.exit.as_deref()?, a.goal?)))
+            .collect();
+        let entry_arm: BTreeMap<&str, &str> = src
+            .arms
+            .iter()
+            .filter_map(|a| Some((a.entry.as_deref()?, a.name.as_str())))
+            .collect();
+        let trip = read_xml(tripinfo)?;
+        let doc = parse_xml(tripinfo, &trip)?;
+        let exit_arm: BTreeMap<&str, &str> = src
+            .arms
+            .iter()
+            .filter_map(|a| Some((a.exit.as_deref()?, a.name.as_str())))
+            .collect();
+        for t in doc.descendants().filter(|n| n.has_tag_name("tripinfo")) {
+            let id = t.attribute("id").unwrap_or("?");
+            let waiting = parse_attr(tripinfo, t, "waitingTime")?;
+            r.max_waiting = r.max_waiting.max(waiting);
+            let arrival = t.attribute("arrival").unwrap_or("-1");
+            let arrived = arrival.parse::<f64>().map(|v| v >= 0.0).unwrap_or(false);
+            if !arrived {
+                continue;
+            }
+            r.arrived += 1;
+            let lane = t.attribute("arrivalLane").ok_or_else(|| ScenarioError::Parse {
+                path: tripinfo.to_path_buf(),
+                message: format!("tripinfo '{id}' has no arrivalLane"),
+            })?;
+            let arrival_edge = lane_edge(lane);
+            match exit_goal.get(arrival_edge) {
+                Some(g) => *r.arrived_per_goal.entry(*g).or_insert(0) += 1,
+                None => r.arrived_elsewhere += 1,
+            }
+            let depart_lane = t.attribute("departLane").unwrap_or("");
+            let origin = entry_arm.get(lane_edge(depart_lane)).copied().unwrap_or("?");
+            let dest = exit_arm.get(arrival_edge).copied().unwrap_or("?");
+            r.waiting_by_origin
+                .entry(origin.to_string())
+                .or_default()
+                .add(waiting);
+            r.waiting_by_od
+                .entry(format!("{origin}>{dest}"))
+                .or_default()
+                .add(waiting);
+        }
+        if let Some(lc) = lanechange {
+            let text = read_xml(lc)?;
+            let doc = parse_xml(lc, &text)?;
+            for c in doc.descendants().filter(|n| n.has_tag_name("change")) {
+                r.lane_changes += 1;
+                let to = c.attribute("to").unwrap_or("?").to_string();
+                *r.lane_changes_to.entry(to).or_insert(0) += 1;
+            }
+        }
+        Ok(r)
+    }
+}
+
+/// The edge id of a lane id (`E2C_1` → `E2C`).
+pub fn lane_edge(lane: &str) -> &str {
+    match lane.rfind('_') {
+        Some(i) => &lane[..i],
+        None => lane,
+    }
+}
+
+fn read_xml(path: &Path) -> Result<String, ScenarioError> {
+    std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn parse_xml<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>, ScenarioError> {
+    roxmltree::Document::parse(text).map_err(|e| ScenarioError::Parse {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+fn parse_attr(path: &Path, node: roxmltree::Node, name: &str) -> Result<f64, ScenarioError> {
+    let pos = node.document().text_pos_at(node.range().start);
+    let v = node.attribute(name).ok_or_else(|| ScenarioError::Parse {
+        path: path.to_path_buf(),
+        message: format!(
+            "line {}: <{}> has no attribute '{name}'",
+            pos.row,
+            node.tag_name().name()
+        ),
+    })?;
+    v.parse::<f64>()
+        .ok()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| ScenarioError::Parse {
+            path: path.to_path_buf(),
+            message: format!(
+                "line {}: <{}> attribute '{name}' is not a number: '{v}'",
+                pos.row,
+                node.tag_name().name()
+            ),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn num_formats_without_noise() {
+        assert_eq!(num(0.5), "0.5");
+        assert_eq!(num(3600.0), "3600");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(1.0 / 3.0), "0.333333");
+    }
+
+    #[test]
+    fn strip_header_removes_first_comment_only() {
+        let a = "<?xml?>\n<!-- generated on A -->\n<net><!-- x --></net>";
+        assert_eq!(strip_net_header(a), "<net><!-- x --></net>");
+    }
+
+    #[test]
+    fn stall_detector_measures_uninterrupted_standstill() {
+        let mut d = StallDetector::new();
+        d.observe(0.0, "a", 0.0);
+        d.observe(10.0, "a", 0.05);
+        d.observe(11.0, "a", 3.0);
+        d.observe(12.0, "a", 0.0);
+        d.observe(15.0, "a", 0.0);
+        assert_eq!(d.longest(), (10.0, Some("a")));
+        assert!(d.gridlocked(10.0));
+        assert!(!d.gridlocked(10.5));
+    }
+
+    #[test]
+    fn lane_edge_strips_index() {
+        assert_eq!(lane_edge("E2C.-35_1"), "E2C.-35");
+        assert_eq!(lane_edge(":C_3_0"), ":C_3");
+    }
 }

@@ -1,0 +1,12 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- One lane each way on every arm, equal priority, 30 km/h. -->
+<edges xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/edges_file.xsd">
+    <edge id="W2C" from="W" to="C" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="C2W" from="C" to="W" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="E2C" from="E" to="C" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="C2E" from="C" to="E" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="S2C" from="S" to="C" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="C2S" from="C" to="S" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="N2C" from="N" to="C" numLanes="1" speed="8.33" priority="1"/>
+    <edge id="C2N" from="C" to="N" numLanes="1" speed="8.33" priority="1"/>
+</edges>
