@@ -7,7 +7,7 @@
 //! were taken with 900). Set `GRIT_TRAFFIC_SEEDS=1,2,3` to run other seeds (default 1).
 //! Skips with a message when no sumo binary is found.
 
-use grit_sumo::scenario::synthetic::{self, RunReport, SimOptions, SumoOutputs, WaitStats};
+use grit_sumo::scenario::synthetic::{self, DemandParams, RunReport, SimOptions, SumoOutputs, WaitStats};
 use grit_sumo::scenario::Scenario;
 use std::sync::Mutex;
 use std::time::Instant;
@@ -230,4 +230,74 @@ fn roundabout_traffic() {
             yielding: &["north", "east", "south", "west"],
         },
     );
+}
+
+/// Runs sumo once on a scenario with the given demand; returns the report and the tripinfo
+/// text without its header comment.
+fn run_once(name: &str, params: &DemandParams, seed: u64, seconds: f64) -> Option<(RunReport, String)> {
+    let sumo = synthetic::find_sumo_program("sumo")?;
+    let scenario = load(name);
+    let src = synthetic::sumo_source(&scenario).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let routes = tmp.path().join("demand.rou.xml");
+    synthetic::write_demand(&scenario, params, &routes).unwrap();
+    let mut opts = SimOptions::for_scenario(src, seed);
+    opts.end = seconds;
+    opts.outputs = SumoOutputs {
+        statistics: Some(tmp.path().join("stats.xml")),
+        tripinfo: Some(tmp.path().join("tripinfo.xml")),
+        ..Default::default()
+    };
+    let args = synthetic::sumo_args(&scenario, &routes, &opts).unwrap();
+    let _guard = SUMO.lock().unwrap_or_else(|e| e.into_inner());
+    let out = std::process::Command::new(&sumo)
+        .args(&args)
+        .args(["--no-warnings", "true"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let r = RunReport::read(
+        &scenario,
+        opts.outputs.statistics.as_deref().unwrap(),
+        opts.outputs.tripinfo.as_deref().unwrap(),
+        None,
+    )
+    .unwrap();
+    let trips = std::fs::read_to_string(opts.outputs.tripinfo.as_deref().unwrap()).unwrap();
+    Some((r, synthetic::strip_net_header(&trips).to_string()))
+}
+
+#[test]
+fn same_seed_same_trips_different_seed_different_trips() {
+    let s = load("t_junction");
+    let p = (*synthetic::sumo_source(&s).unwrap().demand).clone();
+    let Some((_, a)) = run_once("t_junction", &p, 3, 120.0) else {
+        eprintln!("SKIP: no sumo binary");
+        return;
+    };
+    let (_, b) = run_once("t_junction", &p, 3, 120.0).unwrap();
+    let (_, c) = run_once("t_junction", &p, 4, 120.0).unwrap();
+    assert!(a.contains("<tripinfo "), "no trips in 120 s");
+    assert_eq!(a, b, "same seed, different trips");
+    assert_ne!(a, c, "different seeds, same trips");
+}
+
+#[test]
+fn overload_is_reported_as_gridlock() {
+    // Eight times the default demand at the right-before-left crossroad jams the entries:
+    // the run report must say so (teleporting is off, so nothing hides the jam).
+    let s = load("crossroad_unmarked");
+    let src = synthetic::sumo_source(&s).unwrap();
+    let mut p = (*src.demand).clone();
+    p.density_scale = 8.0;
+    let Some((r, _)) = run_once("crossroad_unmarked", &p, 1, 300.0) else {
+        eprintln!("SKIP: no sumo binary");
+        return;
+    };
+    println!(
+        "overload: inserted {}, backlog {}, max waiting {:.1} s, teleports {}",
+        r.inserted, r.backlog, r.max_waiting, r.teleports
+    );
+    assert_eq!(r.teleports, 0);
+    assert!(r.gridlocked(src.sim.gridlock_after));
 }

@@ -26,7 +26,7 @@ pub struct SumoSource {
     pub net: PathBuf,
     /// The plain-XML sources the network is generated from with netconvert.
     #[serde(default)]
-    pub plain: Option<PlainSources>,
+    pub plain: Option<Box<PlainSources>>,
     /// Extra netconvert options (besides the input and output files).
     #[serde(default)]
     pub netconvert_options: Vec<String>,
@@ -37,9 +37,9 @@ pub struct SumoSource {
     /// share (a U-turn; roundabouts). 0, the default, means no U-turns.
     #[serde(default)]
     pub u_turn_weight: f64,
-    /// The scenario's default demand parameters.
+    /// The scenario's default demand parameters (boxed to keep [`super::Source`] small).
     #[serde(default)]
-    pub demand: DemandParams,
+    pub demand: Box<DemandParams>,
     /// The scenario's default simulation settings.
     #[serde(default)]
     pub sim: SimSettings,

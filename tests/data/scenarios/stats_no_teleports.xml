@@ -1,0 +1,5 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<statistics>
+    <vehicles loaded="9" inserted="6" running="2" waiting="3"/>
+    <safety collisions="0" emergencyStops="0" emergencyBraking="0"/>
+</statistics>

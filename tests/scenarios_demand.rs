@@ -1,0 +1,270 @@
+//! Demand generation from scenario parameters: deterministic bytes, flows over every
+//! origin–destination pair with the right rates, overrides, vehicle types, and typed errors
+//! for bad parameters. Also the SUMO options of a recording run.
+
+use grit_sumo::scenario::synthetic::{self, Arrivals, DemandParams, DepartSpeed, SimOptions, SumoOutputs};
+use grit_sumo::scenario::{Scenario, ScenarioError};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+fn load(name: &str) -> Scenario {
+    let dir = grit_sumo::util::repo_dir().join("sumo_nets").join(name);
+    let path = dir.join("scenario.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut s: Scenario = toml::from_str(&text).unwrap();
+    s.dir = dir;
+    s
+}
+
+fn defaults(s: &Scenario) -> DemandParams {
+    (*synthetic::sumo_source(s).unwrap().demand).clone()
+}
+
+/// (flow id, vehicles per hour) read back from a routes file, with its insertion attribute.
+fn flows_in(xml: &str) -> BTreeMap<String, (String, f64)> {
+    let doc = roxmltree::Document::parse(xml).unwrap();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("flow"))
+        .map(|f| {
+            let id = f.attribute("id").unwrap().to_string();
+            if let Some(p) = f.attribute("period") {
+                let rate: f64 = p
+                    .trim_start_matches("exp(")
+                    .trim_end_matches(')')
+                    .parse()
+                    .unwrap();
+                (id, ("poisson".to_string(), rate * 3600.0))
+            } else {
+                let p: f64 = f.attribute("probability").unwrap().parse().unwrap();
+                (id, ("binomial".to_string(), p * 3600.0))
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn demand_is_deterministic_and_written_atomically() {
+    let s = load("crossroad_marked");
+    let p = defaults(&s);
+    let a = synthetic::demand_xml(&s, &p).unwrap();
+    let b = synthetic::demand_xml(&s, &p).unwrap();
+    assert_eq!(a, b);
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("sub/demand.rou.xml");
+    synthetic::write_demand(&s, &p, &out).unwrap();
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), a);
+    // A different parameter gives different bytes.
+    let mut q = p.clone();
+    q.sigma = 0.2;
+    assert_ne!(synthetic::demand_xml(&s, &q).unwrap(), a);
+}
+
+#[test]
+fn flows_cover_every_od_pair_with_the_arm_rates() {
+    for (name, pairs) in [
+        ("t_junction", 6),
+        ("crossroad_marked", 12),
+        ("crossroad_unmarked", 12),
+        ("roundabout", 16),
+    ] {
+        let s = load(name);
+        let src = synthetic::sumo_source(&s).unwrap();
+        let xml = synthetic::demand_xml(&s, &defaults(&s)).unwrap();
+        let flows = flows_in(&xml);
+        assert_eq!(flows.len(), pairs, "{name}");
+        for arm in &src.arms {
+            let total: f64 = flows
+                .iter()
+                .filter(|(id, _)| id.starts_with(&format!("{}_", arm.name)))
+                .map(|(_, (_, v))| v)
+                .sum();
+            // Rates are printed with 6 decimals per second.
+            assert!(
+                (total - arm.vehs_per_hour).abs() < 0.02,
+                "{name}: arm {} sends {total} veh/h, expected {}",
+                arm.name,
+                arm.vehs_per_hour
+            );
+            let u_turn = format!("{0}_{0}", arm.name);
+            assert_eq!(
+                flows.contains_key(&u_turn),
+                src.u_turn_weight > 0.0,
+                "{name}: U-turn flow {u_turn}"
+            );
+        }
+        assert!(flows.values().all(|(k, _)| k == "poisson"));
+    }
+}
+
+#[test]
+fn shares_and_overrides_change_the_rates() {
+    let s = load("t_junction");
+    let mut p = defaults(&s);
+    let base = synthetic::od_flows(&s, &p).unwrap();
+    let rate =
+        |fl: &[synthetic::OdFlow], id: &str| fl.iter().find(|f| f.id == id).map(|f| f.vehs_per_hour).unwrap();
+    // west: 450 veh/h split east 1.0 : south 0.6.
+    assert!((rate(&base, "west_east") - 450.0 / 1.6).abs() < 1e-9);
+    assert!((rate(&base, "west_south") - 450.0 * 0.6 / 1.6).abs() < 1e-9);
+    assert_eq!(base.iter().find(|f| f.id == "west_west"), None);
+    assert_eq!(base.iter().find(|f| f.id == "west_east").unwrap().from, "W2C");
+    assert_eq!(base.iter().find(|f| f.id == "west_east").unwrap().to, "C2E");
+
+    p.density_scale = 2.0;
+    let doubled = synthetic::od_flows(&s, &p).unwrap();
+    assert!((rate(&doubled, "south_west") - 2.0 * rate(&base, "south_west")).abs() < 1e-9);
+
+    p.density_scale = 1.0;
+    p.per_arm = Some(BTreeMap::from([("south".to_string(), 0.0)]));
+    p.goal_shares = Some(BTreeMap::from([("south".to_string(), 1.0)]));
+    let f = synthetic::od_flows(&s, &p).unwrap();
+    assert!(
+        f.iter().all(|f| f.origin != "south"),
+        "an arm with 0 veh/h sends nothing"
+    );
+    assert!((rate(&f, "west_south") - 225.0).abs() < 1e-9);
+}
+
+#[test]
+fn vehicle_types_follow_the_parameters() {
+    let s = load("roundabout");
+    let mut p = defaults(&s);
+    p.sigma = 0.3;
+    p.speed_dev = 0.15;
+    p.truck_share = 0.1;
+    p.arrivals = Arrivals::Binomial;
+    p.depart_speed = DepartSpeed::Max;
+    let xml = synthetic::demand_xml(&s, &p).unwrap();
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let dist = doc
+        .descendants()
+        .find(|n| n.has_tag_name("vTypeDistribution"))
+        .unwrap();
+    let types: Vec<_> = dist.children().filter(|n| n.has_tag_name("vType")).collect();
+    assert_eq!(types.len(), 2);
+    let car = types.iter().find(|t| t.attribute("id") == Some("car")).unwrap();
+    let truck = types.iter().find(|t| t.attribute("id") == Some("truck")).unwrap();
+    assert_eq!(car.attribute("sigma"), Some("0.3"));
+    assert_eq!(car.attribute("probability"), Some("0.9"));
+    assert_eq!(car.attribute("speedFactor"), Some("normc(1,0.15,0.2,2)"));
+    assert_eq!(truck.attribute("vClass"), Some("truck"));
+    assert_eq!(truck.attribute("probability"), Some("0.1"));
+    for f in doc.descendants().filter(|n| n.has_tag_name("flow")) {
+        assert_eq!(f.attribute("departSpeed"), Some("max"));
+        assert_eq!(f.attribute("departLane"), Some("best"));
+        assert_eq!(f.attribute("type"), Some("mix"));
+        assert!(f.attribute("probability").is_some() && f.attribute("period").is_none());
+    }
+    p.truck_share = 0.0;
+    let xml = synthetic::demand_xml(&s, &p).unwrap();
+    assert!(!xml.contains(r#"vClass="truck""#));
+}
+
+#[test]
+fn bad_parameters_are_typed_errors() {
+    let s = load("t_junction");
+    let p = defaults(&s);
+    let cases: Vec<(DemandParams, &str)> = vec![
+        (
+            DemandParams {
+                sigma: 1.5,
+                ..p.clone()
+            },
+            "sigma",
+        ),
+        (
+            DemandParams {
+                density_scale: f64::NAN,
+                ..p.clone()
+            },
+            "density_scale",
+        ),
+        (
+            DemandParams {
+                truck_share: -0.1,
+                ..p.clone()
+            },
+            "truck_share",
+        ),
+        (
+            DemandParams {
+                end: 0.0,
+                ..p.clone()
+            },
+            "end",
+        ),
+        (
+            DemandParams {
+                per_arm: Some(BTreeMap::from([("nowhere".to_string(), 10.0)])),
+                ..p.clone()
+            },
+            "unknown arm 'nowhere'",
+        ),
+        (
+            DemandParams {
+                goal_shares: Some(BTreeMap::from([("east".to_string(), -1.0)])),
+                ..p.clone()
+            },
+            "goal_shares.east",
+        ),
+        (
+            DemandParams {
+                density_scale: 20.0,
+                arrivals: Arrivals::Binomial,
+                ..p.clone()
+            },
+            "binomial",
+        ),
+    ];
+    for (params, needle) in cases {
+        match synthetic::demand_xml(&s, &params) {
+            Err(ScenarioError::Invalid { path, message }) => {
+                assert!(message.contains(needle), "'{message}' should mention '{needle}'");
+                assert!(path.ends_with("t_junction/scenario.toml"));
+            }
+            other => panic!("expected an Invalid error mentioning {needle}, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn scenario_files_reject_unknown_source_fields() {
+    let text =
+        std::fs::read_to_string(grit_sumo::util::repo_dir().join("sumo_nets/t_junction/scenario.toml"))
+            .unwrap();
+    let bad = text.replace("[source.demand]\n", "[source.demand]\nsigmaa = 0.3\n");
+    let err = toml::from_str::<Scenario>(&bad).unwrap_err().to_string();
+    assert!(err.contains("sigmaa"), "{err}");
+}
+
+#[test]
+fn sumo_args_of_a_recording_run() {
+    let s = load("t_junction");
+    let src = synthetic::sumo_source(&s).unwrap();
+    let mut o = SimOptions::for_scenario(src, 7);
+    o.outputs = SumoOutputs {
+        statistics: Some("st.xml".into()),
+        tripinfo: Some("ti.xml".into()),
+        ..Default::default()
+    };
+    let a = synthetic::sumo_args(&s, Path::new("d.rou.xml"), &o).unwrap();
+    let after = |flag: &str| {
+        let i = a
+            .iter()
+            .position(|x| x == flag)
+            .unwrap_or_else(|| panic!("{flag} missing"));
+        a[i + 1].clone()
+    };
+    assert_eq!(after("--seed"), "7");
+    assert_eq!(after("--step-length"), "0.04");
+    assert_eq!(after("--end"), "300");
+    assert_eq!(after("--time-to-teleport"), "-1");
+    assert_eq!(after("--collision.action"), "warn");
+    assert_eq!(after("--route-files"), "d.rou.xml");
+    assert_eq!(after("--statistic-output"), "st.xml");
+    assert_eq!(after("--tripinfo-output.write-unfinished"), "true");
+    assert!(Path::new(&after("--net-file")).ends_with("sumo_nets/t_junction/t_junction.net.xml"));
+    assert!(!a.iter().any(|x| x == "--summary-output"));
+    o.step_length = 0.0;
+    assert!(synthetic::sumo_args(&s, Path::new("d.rou.xml"), &o).is_err());
+}
