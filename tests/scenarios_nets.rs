@@ -124,15 +124,20 @@ fn committed_nets_are_up_to_date() {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("net.xml");
         let args = synthetic::netconvert_args(&scenario, &out).unwrap();
+        // With SUMO_HOME set, netconvert validates the plain-XML sources against SUMO's schemas
+        // (an invalid node type is otherwise accepted silently).
+        let home = netconvert.parent().and_then(|b| b.parent()).unwrap();
         let res = std::process::Command::new(&netconvert)
+            .env("SUMO_HOME", home)
             .args(&args)
             .current_dir(&scenario.dir)
             .output()
             .unwrap();
+        let stderr = String::from_utf8_lossy(&res.stderr);
+        assert!(res.status.success(), "{name}: netconvert failed: {stderr}");
         assert!(
-            res.status.success(),
-            "{name}: netconvert failed: {}",
-            String::from_utf8_lossy(&res.stderr)
+            !stderr.contains("Warning") && !stderr.contains("Error"),
+            "{name}: netconvert complained: {stderr}"
         );
         let fresh = std::fs::read_to_string(&out).unwrap();
         let committed_path = synthetic::net_path(&scenario).unwrap();

@@ -30,6 +30,7 @@ fn report_from_fixtures() {
     .unwrap();
     assert_eq!((r.loaded, r.inserted, r.running, r.backlog), (9, 6, 2, 3));
     assert_eq!((r.teleports, r.collisions, r.emergency_stops), (1, 2, 1));
+    assert_eq!(r.emergency_braking, 4);
     assert_eq!(r.real_time_factor, Some(1500.0));
     assert_eq!(r.arrived, 4);
     assert_eq!(r.arrived_elsewhere, 0);

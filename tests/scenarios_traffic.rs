@@ -24,6 +24,12 @@ fn load(name: &str) -> Scenario {
     s
 }
 
+/// The SUMO installation of a binary (`<home>/bin/sumo`): passed to sumo as `SUMO_HOME` so
+/// that it validates the generated routes file against SUMO's XML schema.
+fn sumo_home(program: &std::path::Path) -> std::path::PathBuf {
+    program.parent().and_then(|b| b.parent()).unwrap().to_path_buf()
+}
+
 /// What a scenario must show besides the common checks.
 struct Expect {
     /// Lanes that lane changes must lead into (turn lanes), at least `min_turn_lane_changes`
@@ -71,6 +77,7 @@ fn run(name: &str, expect: Expect) {
         let args = synthetic::sumo_args(&scenario, &routes, &opts).unwrap();
         let t0 = Instant::now();
         let out = std::process::Command::new(&sumo)
+            .env("SUMO_HOME", sumo_home(&sumo))
             .args(&args)
             .arg("--no-warnings")
             .arg("true")
@@ -169,7 +176,7 @@ fn report(name: &str, seed: u64, seconds: f64, wall: f64, r: &RunReport, turn_la
         .sum();
     println!(
         "{name} seed {seed}: {seconds} s simulated in {wall:.2} s wall ({:.0}x real time; sumo: {}), \
-         inserted {}, arrived {}, running {}, backlog {}, teleports {}, collisions {}, emergency stops {}, \
+         inserted {}, arrived {}, running {}, backlog {}, teleports {}, collisions {}, emergency stops {}, emergency braking {}, \
          max waiting {:.1} s; goals: {}; waiting by OD (mean/share waited): {}; lane changes {} ({} into turn lanes)",
         seconds / wall,
         r.real_time_factor.map(|f| format!("{f:.0}x")).unwrap_or_else(|| "-".into()),
@@ -180,6 +187,7 @@ fn report(name: &str, seed: u64, seconds: f64, wall: f64, r: &RunReport, turn_la
         r.teleports,
         r.collisions,
         r.emergency_stops,
+        r.emergency_braking,
         r.max_waiting,
         per_goal.join(", "),
         waits.join(", "),
@@ -251,6 +259,7 @@ fn run_once(name: &str, params: &DemandParams, seed: u64, seconds: f64) -> Optio
     let args = synthetic::sumo_args(&scenario, &routes, &opts).unwrap();
     let _guard = SUMO.lock().unwrap_or_else(|e| e.into_inner());
     let out = std::process::Command::new(&sumo)
+        .env("SUMO_HOME", sumo_home(&sumo))
         .args(&args)
         .args(["--no-warnings", "true"])
         .output()

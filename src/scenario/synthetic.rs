@@ -795,6 +795,8 @@ pub struct RunReport {
     pub collisions: u64,
     /// Emergency stops.
     pub emergency_stops: u64,
+    /// Emergency braking events (deceleration beyond the vehicle's comfortable decel).
+    pub emergency_braking: u64,
     /// Arrived vehicles per goal index (arrival edge → arm → goal).
     pub arrived_per_goal: BTreeMap<usize, u64>,
     /// Arrived vehicles in total.
@@ -853,6 +855,7 @@ impl RunReport {
         r.teleports = attr("teleports", "total")?;
         r.collisions = attr("safety", "collisions")?;
         r.emergency_stops = attr("safety", "emergencyStops")?;
+        r.emergency_braking = attr("safety", "emergencyBraking")?;
         if let Some(perf) = root.descendants().find(|n| n.has_tag_name("performance")) {
             if let Some(f) = perf.attribute("realTimeFactor") {
                 r.real_time_factor = f.parse().ok();
