@@ -268,3 +268,35 @@ fn sumo_args_of_a_recording_run() {
     o.step_length = 0.0;
     assert!(synthetic::sumo_args(&s, Path::new("d.rou.xml"), &o).is_err());
 }
+
+#[test]
+fn committed_default_demand_is_up_to_date() {
+    let regen = std::env::var_os("GRIT_REGEN_NETS").is_some_and(|v| v == "1");
+    let mut stale = Vec::new();
+    for name in [
+        "t_junction",
+        "crossroad_marked",
+        "crossroad_unmarked",
+        "roundabout",
+    ] {
+        let s = load(name);
+        let path = synthetic::routes_path(&s)
+            .unwrap()
+            .expect("a committed routes file");
+        let fresh = synthetic::demand_xml(&s, &defaults(&s)).unwrap();
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        if committed != fresh {
+            if regen {
+                synthetic::write_demand(&s, &defaults(&s), &path).unwrap();
+                eprintln!("regenerated {}", path.display());
+            } else {
+                stale.push(path.display().to_string());
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "stale demand (run sumo_nets/regen.sh): {}",
+        stale.join(", ")
+    );
+}

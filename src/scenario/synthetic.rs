@@ -24,6 +24,11 @@ pub const SUMO_VERSION: &str = "1.28.0";
 pub struct SumoSource {
     /// The generated network (`*.net.xml`).
     pub net: PathBuf,
+    /// The scenario's default demand as a routes file: what [`write_demand`] makes of
+    /// `[source.demand]` (committed so that sumo can be run by hand; a test checks it is
+    /// up to date).
+    #[serde(default)]
+    pub routes: Option<PathBuf>,
     /// The plain-XML sources the network is generated from with netconvert.
     #[serde(default)]
     pub plain: Option<Box<PlainSources>>,
@@ -542,6 +547,14 @@ impl SimOptions {
             outputs: SumoOutputs::default(),
         }
     }
+}
+
+/// The path of a scenario's committed default routes file, resolved against its directory.
+pub fn routes_path(scenario: &Scenario) -> Result<Option<PathBuf>, ScenarioError> {
+    Ok(sumo_source(scenario)?
+        .routes
+        .as_ref()
+        .map(|r| scenario.dir.join(r)))
 }
 
 /// The path of a scenario's network, resolved against its directory.
