@@ -567,7 +567,9 @@ pub fn net_path(scenario: &Scenario) -> Result<PathBuf, ScenarioError> {
 /// teleporting **disabled** (`--time-to-teleport -1`: a stuck vehicle stays stuck, and
 /// gridlock is detected by [`RunReport`] or a [`StallDetector`] instead), collisions checked
 /// on junctions too and only reported (`--collision.action warn`), continuous lane changes
-/// (`--lanechange.duration`), no step log, and the requested outputs.
+/// (`--lanechange.duration`), no step log, and the requested outputs. Nothing else is written
+/// to stdout by these options (in-process libsumo shares the host's stdout); add
+/// `--no-warnings true` to silence SUMO's warnings on stderr.
 pub fn sumo_args(
     scenario: &Scenario,
     routes: &Path,
@@ -609,8 +611,6 @@ pub fn sumo_args(
         "--lanechange.duration".into(),
         num(opts.lanechange_duration),
         "--no-step-log".into(),
-        "true".into(),
-        "--duration-log.statistics".into(),
         "true".into(),
     ];
     let o = &opts.outputs;
