@@ -1,7 +1,11 @@
 //! Lane maps from SUMO networks and Lanelet2 maps, with the geometry and routing GRIT needs.
 
 mod build;
+pub mod lanelet2;
 pub mod model;
+pub mod utm;
+
+pub use lanelet2::{load_lanelet2, load_lanelet2_with, Lanelet2Options, Lanelet2Report};
 
 pub use model::*;
 

@@ -145,6 +145,26 @@ pub struct MapMeta {
     pub net_offset: [f64; 2],
     /// Lanelet2 projection origin (lat, lon) in degrees.
     pub origin: Option<[f64; 2]>,
+    /// Lanelet2 `right_of_way` regulatory elements, in file order (empty for SUMO networks).
+    #[serde(default)]
+    pub right_of_way: Vec<RightOfWay>,
+}
+
+/// A Lanelet2 `right_of_way` regulatory element, with its lanelets resolved to lanes (a
+/// two-way lanelet contributes both of its lanes).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct RightOfWay {
+    /// The relation id in the source file.
+    pub id: String,
+    /// Lanes with priority (members with role `right_of_way`).
+    pub priority: Vec<LaneIdx>,
+    /// Lanes that must yield to them (members with role `yield`).
+    pub yielding: Vec<LaneIdx>,
+    /// Stop / give-way lines (members with role `ref_line`), in the local frame.
+    pub ref_lines: Vec<Vec<Point>>,
+    /// Lanes whose lanelet lists this element among its regulatory elements (member role
+    /// `regulatory_element`, or the empty role some maps use).
+    pub referenced_by: Vec<LaneIdx>,
 }
 
 /// A lane map: lanes plus everything derived from them once per map.

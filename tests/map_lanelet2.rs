@@ -1,0 +1,769 @@
+//! Lanelet2 loader and UTM projection tests (issue 3, item 3).
+//!
+//! Fixtures: `tests/data/lanelet2/*.osm` (hand-written; sources with local-metre coordinates in
+//! `tests/data/lanelet2/src/`), `tests/data/lanelet2/bad/*.osm`, the pyproj reference values in
+//! `tests/data/lanelet2/utm/utm_pyproj.csv`, and the Lanelet2 example map in
+//! `../shared/fixtures/lanelet2/` when present.
+
+use std::path::{Path, PathBuf};
+
+use grit_sumo::map::lanelet2::{
+    lanelet_id, lanes_of_lanelet, parse_lanelet2, BorderNote, Side, INVERTED_SUFFIX,
+};
+use grit_sumo::map::utm::{self, UtmProjector};
+use grit_sumo::map::{
+    load_lanelet2, load_lanelet2_with, LaneIdx, LaneMap, Lanelet2Options, MapError, Marking, Point,
+};
+
+/// The origin all hand-written fixtures use.
+const ORIGIN: [f64; 2] = [49.0, 8.4];
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/lanelet2")
+        .join(name)
+}
+
+fn idx(map: &LaneMap, name: &str) -> LaneIdx {
+    map.lanes
+        .iter()
+        .position(|l| l.name == name)
+        .unwrap_or_else(|| panic!("no lane {name}")) as LaneIdx
+}
+
+fn names(map: &LaneMap, lanes: &[LaneIdx]) -> Vec<String> {
+    lanes
+        .iter()
+        .map(|&i| map.lanes[i as usize].name.clone())
+        .collect()
+}
+
+/// Signed area of the polygon left border → right border reversed (negative = clockwise).
+fn polygon_area(lane: &grit_sumo::map::Lane) -> f64 {
+    let mut poly = lane.left_border.clone();
+    poly.extend(lane.right_border.iter().rev().copied());
+    let n = poly.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+fn close(a: Point, b: (f64, f64), tol: f64) -> bool {
+    (a.x - b.0).abs() < tol && (a.y - b.1).abs() < tol
+}
+
+/// The hand-written sources were converted with pyproj to 11 decimals of a degree (< 1 mm).
+const GEO_TOL: f64 = 1e-3;
+
+// ---------------------------------------------------------------------------------------------
+// UTM
+
+struct Row {
+    kind: String,
+    name: String,
+    lat: f64,
+    lon: f64,
+    zone: u8,
+    north: bool,
+    x: f64,
+    y: f64,
+}
+
+fn utm_rows() -> Vec<Row> {
+    let text = std::fs::read_to_string(data("utm/utm_pyproj.csv")).unwrap();
+    let mut rows = Vec::new();
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        assert_eq!(f.len(), 8, "{line}");
+        rows.push(Row {
+            kind: f[0].into(),
+            name: f[1].into(),
+            lat: f[2].parse().unwrap(),
+            lon: f[3].parse().unwrap(),
+            zone: f[4].parse().unwrap(),
+            north: f[5] == "1",
+            x: f[6].parse().unwrap(),
+            y: f[7].parse().unwrap(),
+        });
+    }
+    rows
+}
+
+#[test]
+fn utm_matches_pyproj_to_a_millimetre() {
+    let rows = utm_rows();
+    assert!(rows.len() >= 50);
+    let zones: std::collections::BTreeSet<u8> = rows.iter().map(|r| r.zone).collect();
+    assert!(zones.len() >= 4, "zone 32 and others: {zones:?}");
+    assert!(rows.iter().any(|r| !r.north), "a southern-hemisphere row");
+    let mut worst: f64 = 0.0;
+    for r in &rows {
+        let (x, y) = utm::forward(r.lat, r.lon, r.zone, r.north).unwrap();
+        let err = (x - r.x).hypot(y - r.y);
+        worst = worst.max(err);
+        // The fixture prints 1 µm; the series is good to nanometres. 1 mm is far inside the
+        // 1 cm the issue asks for.
+        assert!(err < 1e-3, "{}: forward off by {err} m", r.name);
+        let (lat, lon) = utm::inverse(r.x, r.y, r.zone, r.north).unwrap();
+        // 1e-8 degrees is about 1 mm.
+        assert!(
+            (lat - r.lat).abs() < 1e-8 && (lon - r.lon).abs() < 1e-8,
+            "{}: inverse ({lat}, {lon}) vs ({}, {})",
+            r.name,
+            r.lat,
+            r.lon
+        );
+    }
+    println!("worst forward difference against pyproj: {worst:.2e} m");
+}
+
+#[test]
+fn grit_origins_forward_project_as_stated() {
+    // data-formats.md §2: bendplatz origin → UTM (293487.12, 5629711.59).
+    let (x, y) = utm::forward(50.78232949732791, 6.070376548435908, 32, true).unwrap();
+    assert!((x - 293487.12).abs() < 0.005, "{x}");
+    assert!((y - 5629711.59).abs() < 0.005, "{y}");
+    assert_eq!(utm::standard_zone(50.78232949732791, 6.070376548435908), Ok(32));
+    // Inverse of inD recording 00's UTM origin → (50.785638, 6.128974).
+    let (lat, lon) = utm::inverse(297631.31870, 5629917.34465, 32, true).unwrap();
+    assert!((lat - 50.785638).abs() < 5e-7 && (lon - 6.128974).abs() < 5e-7);
+}
+
+#[test]
+fn projector_is_utm_of_point_minus_utm_of_origin() {
+    let rows = utm_rows();
+    for centre in ["bendplatz", "frankenberg", "heckstrasse", "round", "karlsruhe"] {
+        let o = rows.iter().find(|r| r.name == centre).unwrap();
+        let proj = UtmProjector::new([o.lat, o.lon]).unwrap();
+        assert_eq!(proj.zone, 32);
+        let around: Vec<&Row> = rows
+            .iter()
+            .filter(|r| r.kind == "fwd" && r.name.starts_with(&format!("{centre}_")))
+            .collect();
+        assert_eq!(around.len(), 8);
+        for r in around {
+            let [x, y] = proj.forward(r.lat, r.lon).unwrap();
+            let (ex, ey) = (r.x - o.x, r.y - o.y);
+            assert!(
+                (x - ex).hypot(y - ey) < 1e-3,
+                "{}: ({x}, {y}) vs ({ex}, {ey})",
+                r.name
+            );
+            let [lat, lon] = proj.reverse(x, y).unwrap();
+            assert!((lat - r.lat).abs() < 1e-9 && (lon - r.lon).abs() < 1e-9);
+        }
+    }
+    // A point of zone 31 is projected in the origin's zone 32, as Lanelet2 does.
+    let r = rows.iter().find(|r| r.name == "zone31_pt_in_z32").unwrap();
+    assert_eq!(utm::standard_zone(r.lat, r.lon), Ok(31));
+    let o = rows.iter().find(|r| r.name == "bendplatz").unwrap();
+    let proj = UtmProjector::new([o.lat, o.lon]).unwrap();
+    let [x, y] = proj.forward(r.lat, r.lon).unwrap();
+    assert!((x - (r.x - o.x)).hypot(y - (r.y - o.y)) < 1e-3);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand-written maps
+
+#[test]
+fn multi_way_borders_are_chained_in_member_order() {
+    let path = data("multiway.osm");
+    let (map, report) = load_lanelet2_with(&path, ORIGIN, &Lanelet2Options::default()).unwrap();
+    assert_eq!(map.lanes.len(), 3);
+    let l100 = &map.lanes[idx(&map, "100") as usize];
+    let left = [(0.0, 3.5), (10.0, 3.5), (20.0, 3.5), (30.0, 3.5)];
+    let right = [(0.0, 0.0), (12.0, 0.0), (22.0, 0.0), (30.0, 0.0)];
+    assert_eq!(l100.left_border.len(), 4);
+    for (p, e) in l100.left_border.iter().zip(left) {
+        assert!(close(*p, e, GEO_TOL), "{p:?} vs {e:?}");
+    }
+    for (p, e) in l100.right_border.iter().zip(right) {
+        assert!(close(*p, e, GEO_TOL), "{p:?} vs {e:?}");
+    }
+    // Centreline as Lanelet2 builds it: midpoints of vertex pairs, advancing the border whose
+    // next vertex is nearer (worked out by hand for these vertices).
+    let c = &l100.centreline;
+    let expect = [0.0, 5.0, 11.0, 16.0, 21.0, 26.0, 30.0];
+    assert_eq!(c.points.len(), expect.len(), "{:?}", c.points);
+    for (p, x) in c.points.iter().zip(expect) {
+        assert!(close(*p, (x, 1.75), GEO_TOL), "{p:?}");
+    }
+    assert!((l100.length() - 30.0).abs() < GEO_TOL);
+    assert!((c.arc[2] - 11.0).abs() < GEO_TOL);
+    assert!((l100.width - 3.5).abs() < GEO_TOL);
+    assert_eq!(l100.left_marking, Marking::Kerb);
+    assert_eq!(l100.right_marking, Marking::Dashed);
+
+    // 101's right way is stored against the driving direction: align flips it, and only then
+    // does 101 follow 100.
+    let l101 = &map.lanes[idx(&map, "101") as usize];
+    assert!(close(l101.right_border[0], (30.0, 0.0), GEO_TOL));
+    assert!(close(*l101.right_border.last().unwrap(), (50.0, 0.0), GEO_TOL));
+    assert_eq!(names(&map, &l100.successors), ["101"]);
+    assert_eq!(names(&map, &l101.predecessors), ["100"]);
+    assert_eq!(l101.right_marking, Marking::Solid);
+
+    // 102 shares 100's (two-way, dashed) right border as its left border.
+    let l102 = &map.lanes[idx(&map, "102") as usize];
+    assert!(close(l102.right_border[0], (0.0, -3.5), GEO_TOL));
+    assert!(close(l102.right_border[1], (12.0, -3.5), GEO_TOL));
+    assert!(close(l102.right_border[2], (30.0, -3.5), GEO_TOL));
+    let nb = l102.left.expect("102 has 100 on its left");
+    assert_eq!(map.lanes[nb.lane as usize].name, "100");
+    assert!(nb.change_allowed);
+    let nb = l100.right.expect("100 has 102 on its right");
+    assert_eq!(map.lanes[nb.lane as usize].name, "102");
+    assert!(nb.change_allowed);
+    assert!(l100.left.is_none() && l102.right.is_none());
+
+    // The report.
+    let note = |l: &str, side, ways| BorderNote {
+        lanelet: l.into(),
+        side,
+        ways,
+    };
+    assert_eq!(
+        report.chained_borders,
+        vec![
+            note("100", Side::Left, 3),
+            note("100", Side::Right, 2),
+            note("102", Side::Left, 2),
+            note("102", Side::Right, 2)
+        ]
+    );
+    assert_eq!(report.reversed_ways, 2, "way 201 in 100, way 230 in 102");
+    assert_eq!(report.aligned_borders, vec![note("101", Side::Right, 1)]);
+    assert!(report.unreferenced_ways.is_empty());
+    assert!(report.problems.is_empty(), "{:?}", report.problems);
+    assert_eq!(map.meta.origin, Some(ORIGIN));
+    assert!(map.lanes.iter().all(|l| polygon_area(l) < 0.0));
+}
+
+#[test]
+fn lane_change_across_dashed_not_across_solid() {
+    let path = data("lane_change.osm");
+    let map = load_lanelet2(&path, ORIGIN).unwrap();
+    assert_eq!(map.lanes.len(), 6);
+    let lane = |n: &str| &map.lanes[idx(&map, n) as usize];
+    let nb = |n: &str, left: bool| {
+        let l = lane(n);
+        let nb = if left { l.left } else { l.right };
+        nb.map(|nb| (map.lanes[nb.lane as usize].name.as_str(), nb.change_allowed))
+    };
+    // Dashed between -1 and -2: both ways.
+    assert_eq!(nb("-1", true), Some(("-2", true)));
+    assert_eq!(nb("-2", false), Some(("-1", true)));
+    // Solid between -2 and -3: neighbours, no change.
+    assert_eq!(nb("-2", true), Some(("-3", false)));
+    assert_eq!(nb("-3", false), Some(("-2", false)));
+    // solid_dashed stored eastwards: dashed on its right (south), so -3 may go left, -4 may
+    // not go right.
+    assert_eq!(nb("-3", true), Some(("-4", true)));
+    assert_eq!(nb("-4", false), Some(("-3", false)));
+    // Virtual between -5 and -1: allowed by default.
+    assert_eq!(nb("-1", false), Some(("-5", true)));
+    assert_eq!(nb("-5", true), Some(("-1", true)));
+    // Kerbs: no neighbour.
+    assert_eq!(nb("-5", false), None);
+    assert_eq!(nb("-4", true), None);
+    // Markings.
+    assert_eq!(lane("-1").left_marking, Marking::Dashed);
+    assert_eq!(lane("-1").right_marking, Marking::Virtual);
+    assert_eq!(lane("-2").left_marking, Marking::Solid);
+    assert_eq!(lane("-3").left_marking, Marking::Dashed);
+    assert_eq!(lane("-4").right_marking, Marking::Solid);
+    assert_eq!(lane("-4").left_marking, Marking::Kerb);
+    assert_eq!(lane("-5").right_marking, Marking::Kerb);
+    // Successor by shared end points; unknown tags (`foo`, `mystery`, `color`) are harmless.
+    assert_eq!(names(&map, &lane("-1").successors), ["-6"]);
+    assert_eq!(names(&map, &lane("-6").predecessors), ["-1"]);
+    assert!(map
+        .lanes
+        .iter()
+        .filter(|l| l.name != "-1")
+        .all(|l| l.successors.is_empty()));
+    assert!(map.lanes.iter().all(|l| !l.in_junction && l.drivable));
+    // Speed limits: urban road 50 km/h, nonurban highway 130 km/h.
+    assert!((lane("-1").speed_limit.unwrap() - 50.0 / 3.6).abs() < 1e-9);
+    assert!((lane("-4").speed_limit.unwrap() - 130.0 / 3.6).abs() < 1e-9);
+
+    // Lanelet2's own vehicle rules: no lane change across a virtual line.
+    let strict = Lanelet2Options {
+        virtual_lane_change: false,
+        ..Default::default()
+    };
+    let (map2, _) = load_lanelet2_with(&path, ORIGIN, &strict).unwrap();
+    let l1 = &map2.lanes[idx(&map2, "-1") as usize];
+    assert_eq!(l1.right.map(|n| n.change_allowed), Some(false));
+    assert_eq!(l1.left.map(|n| n.change_allowed), Some(true));
+}
+
+#[test]
+fn solid_dashed_direction_follows_the_way() {
+    // The same map with the solid_dashed way stored westwards: now its dashed half faces north,
+    // so -4 may change right and -3 may not change left.
+    let path = data("lane_change.osm");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let from = "<nd ref='-1041'/><nd ref='-1042'/>";
+    assert!(text.contains(from));
+    let text = text.replace(from, "<nd ref='-1042'/><nd ref='-1041'/>");
+    let (map, report) = parse_lanelet2(&text, &path, ORIGIN, &Lanelet2Options::default()).unwrap();
+    let lane = |n: &str| &map.lanes[idx(&map, n) as usize];
+    assert_eq!(lane("-3").left.map(|n| n.change_allowed), Some(false));
+    assert_eq!(lane("-4").right.map(|n| n.change_allowed), Some(true));
+    assert_eq!(lane("-3").left_marking, Marking::Solid);
+    assert_eq!(lane("-4").right_marking, Marking::Dashed);
+    // Both lanelets had to flip that border into their driving direction.
+    assert_eq!(report.aligned_borders.len(), 2, "{:?}", report.aligned_borders);
+}
+
+#[test]
+fn junction_with_right_of_way_and_two_way_lanelet() {
+    let path = data("junction.osm");
+    let (map, report) = load_lanelet2_with(&path, ORIGIN, &Lanelet2Options::default()).unwrap();
+    let order: Vec<&str> = map.lanes.iter().map(|l| l.name.as_str()).collect();
+    assert_eq!(
+        order,
+        [
+            "-10", "-11", "-12", "-40", "-40:inv", "-20", "-21", "-22", "-30", "-31", "-32", "-50", "-51",
+            "-52"
+        ]
+    );
+    let lane = |n: &str| &map.lanes[idx(&map, n) as usize];
+    let succ = |n: &str| names(&map, &lane(n).successors);
+    let pred = |n: &str| names(&map, &lane(n).predecessors);
+    assert_eq!(succ("-10"), ["-11"]);
+    assert_eq!(succ("-11"), ["-12"]);
+    assert_eq!(succ("-12"), ["-40"]);
+    assert_eq!(succ("-20"), ["-21"]);
+    assert_eq!(succ("-21"), ["-22"], "westbound borders flipped by align");
+    assert_eq!(succ("-30"), ["-31", "-32"]);
+    assert_eq!(succ("-31"), ["-12"]);
+    assert_eq!(succ("-32"), ["-22"]);
+    assert_eq!(pred("-12"), ["-11", "-31"]);
+    assert_eq!(pred("-22"), ["-21", "-32"]);
+    assert!(succ("-40").is_empty() && succ("-40:inv").is_empty() && pred("-40:inv").is_empty());
+
+    // The inverted lane of the two-way lanelet runs west: start at x = 60, end at x = 40.
+    let inv = lane("-40:inv");
+    assert!(close(inv.centreline.points[0], (60.0, -1.75), GEO_TOL));
+    assert!(close(
+        *inv.centreline.points.last().unwrap(),
+        (40.0, -1.75),
+        GEO_TOL
+    ));
+    assert!(close(inv.left_border[0], (60.0, -3.5), GEO_TOL));
+    assert_eq!(inv.left_marking, Marking::Kerb);
+    assert_eq!(inv.right_marking, Marking::Dashed);
+    assert_eq!(lanelet_id("-40:inv"), "-40");
+    assert_eq!(format!("-40{INVERTED_SUFFIX}"), "-40:inv");
+    assert_eq!(lanes_of_lanelet(&map, "-40"), vec![3, 4]);
+
+    // Drivability: walkways, bus lanes and unknown subtypes are not for vehicles; the
+    // two-way walkway gets no inverted lane.
+    for n in ["-50", "-51", "-52"] {
+        let l = lane(n);
+        assert!(
+            !l.drivable && l.successors.is_empty() && l.predecessors.is_empty(),
+            "{n}"
+        );
+        assert!(l.left.is_none() && l.right.is_none() && !l.in_junction, "{n}");
+    }
+    assert!(map
+        .lanes
+        .iter()
+        .filter(|l| l.name != "-50" && l.name != "-51" && l.name != "-52")
+        .all(|l| l.drivable));
+
+    // Right of way: -31 and -32 yield to -11 and -21.
+    assert_eq!(map.meta.right_of_way.len(), 1);
+    let row = &map.meta.right_of_way[0];
+    assert_eq!(row.id, "-200");
+    assert_eq!(names(&map, &row.priority), ["-11", "-21"]);
+    assert_eq!(names(&map, &row.yielding), ["-31", "-32"]);
+    // -32 and -30 reference the element with an empty role, -11 and -31 with
+    // `regulatory_element`.
+    assert_eq!(names(&map, &row.referenced_by), ["-11", "-30", "-31", "-32"]);
+    assert_eq!(row.ref_lines.len(), 1);
+    assert!(close(row.ref_lines[0][0], (0.0, -10.0), GEO_TOL));
+    let yielding: Vec<&str> = map
+        .lanes
+        .iter()
+        .filter(|l| l.yields)
+        .map(|l| l.name.as_str())
+        .collect();
+    assert_eq!(yielding, ["-31", "-32"]);
+    let junction: Vec<&str> = map
+        .lanes
+        .iter()
+        .filter(|l| l.in_junction)
+        .map(|l| l.name.as_str())
+        .collect();
+    assert_eq!(junction, ["-11", "-21", "-31", "-32"]);
+
+    // Speed limits: sign de274-30 on -30; missing location = urban (50); location=city: none.
+    assert!((lane("-30").speed_limit.unwrap() - 30.0 / 3.6).abs() < 1e-9);
+    assert!((lane("-10").speed_limit.unwrap() - 50.0 / 3.6).abs() < 1e-9);
+    assert_eq!(lane("-20").speed_limit, None);
+
+    // The turn geometry: the right turn starts at the stop line and ends on the eastbound exit.
+    let rt = lane("-31");
+    assert!(close(rt.centreline.points[0], (1.75, -10.0), GEO_TOL));
+    assert!(close(
+        *rt.centreline.points.last().unwrap(),
+        (10.0, -1.75),
+        GEO_TOL
+    ));
+    // Centreline lengths of the turns as Lanelet2 1.2.3 computes them on this file.
+    assert!((rt.length() - 12.333).abs() < 1e-3, "{}", rt.length());
+    assert!(
+        (lane("-32").length() - 20.340).abs() < 1e-3,
+        "{}",
+        lane("-32").length()
+    );
+    assert_eq!(lane("-11").left_marking, Marking::Virtual);
+    assert_eq!(lane("-10").left_marking, Marking::Solid);
+
+    // What was tolerated.
+    assert_eq!(report.lanelets, 13);
+    assert_eq!(report.lanelets_by_subtype["road"], 10);
+    assert_eq!(report.lanelets_by_subtype["hover_lane"], 1);
+    assert_eq!(report.drivable_lanelets, 10);
+    assert_eq!(report.two_way_lanelets, 1);
+    assert_eq!(report.lanes, 14);
+    assert_eq!(report.unreferenced_ways, vec![-999]);
+    assert_eq!(report.deleted_elements, 1);
+    assert_eq!(report.empty_role_members, 3);
+    assert_eq!(report.regulatory_elements["right_of_way"], 1);
+    assert_eq!(report.regulatory_elements["speed_limit"], 1);
+    let aligned: Vec<(String, Side)> = report
+        .aligned_borders
+        .iter()
+        .map(|n| (n.lanelet.clone(), n.side))
+        .collect();
+    assert_eq!(
+        aligned,
+        [
+            ("-20".to_string(), Side::Left),
+            ("-21".to_string(), Side::Left),
+            ("-22".to_string(), Side::Left),
+            ("-22".to_string(), Side::Right)
+        ]
+    );
+    assert!(report.chained_borders.is_empty());
+    assert!(map.lanes.iter().all(|l| polygon_area(l) < 0.0));
+    let printed = report.to_string();
+    assert!(printed.contains("13 lanelets"), "{printed}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input
+
+fn load_err(name: &str) -> (PathBuf, MapError) {
+    let path = data(&format!("bad/{name}"));
+    let err = load_lanelet2(&path, ORIGIN).expect_err(name);
+    (path, err)
+}
+
+#[test]
+fn malformed_xml_names_file_line_and_column() {
+    let (path, err) = load_err("malformed.osm");
+    let msg = err.to_string();
+    assert!(matches!(err, MapError::Xml { .. }), "{err:?}");
+    assert!(msg.starts_with(&path.display().to_string()), "{msg}");
+    assert!(msg.contains("line 9"), "{msg}");
+}
+
+#[test]
+fn missing_way_names_the_lanelet_and_the_way() {
+    let (path, err) = load_err("missing_way.osm");
+    match &err {
+        MapError::Dangling {
+            path: p,
+            element,
+            id,
+            missing,
+        } => {
+            assert_eq!(p, &path);
+            assert_eq!(*element, "lanelet");
+            assert_eq!(id, "10");
+            assert!(missing.starts_with("way 6"), "{missing}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(err.to_string().contains("lanelet 10 refers to missing way 6"));
+}
+
+#[test]
+fn missing_node_names_the_way_and_the_node() {
+    let (path, err) = load_err("missing_node.osm");
+    match &err {
+        MapError::Dangling {
+            path: p,
+            element,
+            id,
+            missing,
+        } => {
+            assert_eq!(p, &path);
+            assert_eq!((*element, id.as_str()), ("way", "6"));
+            assert!(missing.starts_with("node 99"), "{missing}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn lanelet_without_a_border_is_refused() {
+    for (file, needle) in [
+        ("no_border.osm", "has no `right` member way"),
+        ("no_shape.osm", "right border has fewer than two distinct points"),
+        ("gap.osm", "left border: way 11 does not connect to way 5"),
+    ] {
+        let (path, err) = load_err(file);
+        match &err {
+            MapError::Invalid {
+                path: p,
+                element,
+                id,
+                message,
+            } => {
+                assert_eq!(p, &path);
+                assert_eq!((*element, id.as_str()), ("lanelet", "10"), "{file}");
+                assert!(message.contains(needle), "{file}: {message}");
+            }
+            other => panic!("{file}: {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn other_bad_references_and_values() {
+    let (_, err) = load_err("bad_coordinate.osm");
+    assert!(
+        matches!(&err, MapError::Invalid { element: "node", id, .. } if id == "2"),
+        "{err:?}"
+    );
+    let (_, err) = load_err("missing_lanelet.osm");
+    assert!(
+        matches!(&err, MapError::Dangling { element: "regulatory_element", id, missing, .. }
+            if id == "20" && missing.starts_with("lanelet 77")),
+        "{err:?}"
+    );
+    let err = load_lanelet2(&data("bad/does_not_exist.osm"), ORIGIN).unwrap_err();
+    assert!(matches!(err, MapError::Io { .. }), "{err:?}");
+    let err = load_lanelet2(&data("multiway.osm"), [91.0, 0.0]).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            MapError::Invalid {
+                element: "origin",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn tolerant_mode_reports_instead_of_failing() {
+    let opts = Lanelet2Options {
+        tolerant: true,
+        ..Default::default()
+    };
+    for file in [
+        "missing_way.osm",
+        "missing_node.osm",
+        "no_border.osm",
+        "no_shape.osm",
+        "bad_coordinate.osm",
+        "missing_lanelet.osm",
+    ] {
+        let (map, report) = load_lanelet2_with(&data(&format!("bad/{file}")), ORIGIN, &opts)
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(!report.problems.is_empty(), "{file}");
+        let dropped = report.lanelets - map.lanes.len();
+        match file {
+            "bad_coordinate.osm" | "missing_lanelet.osm" => assert_eq!(dropped, 0, "{file}"),
+            _ => assert_eq!(dropped, 1, "{file}: {:?}", report.problems),
+        }
+    }
+    let (_, report) = load_lanelet2_with(&data("bad/no_shape.osm"), ORIGIN, &opts).unwrap();
+    assert_eq!(report.empty_borders.len(), 1);
+    let (map, report) = load_lanelet2_with(&data("bad/gap.osm"), ORIGIN, &opts).unwrap();
+    assert_eq!(map.lanes.len(), 1, "joined anyway");
+    assert!(
+        report.problems[0].contains("does not connect"),
+        "{:?}",
+        report.problems
+    );
+    // Malformed XML stays an error.
+    assert!(load_lanelet2_with(&data("bad/malformed.osm"), ORIGIN, &opts).is_err());
+}
+
+// ---------------------------------------------------------------------------------------------
+// The Lanelet2 example map
+
+#[test]
+fn lanelet2_example_map() {
+    let Some(shared) = grit_sumo::util::shared_dir() else {
+        println!("SKIPPED: ../shared is not present (Lanelet2 example map)");
+        return;
+    };
+    let path = shared.join("fixtures/lanelet2/mapping_example.osm");
+    if !path.exists() {
+        println!("SKIPPED: {} is not present", path.display());
+        return;
+    }
+    // Lanelet2's examples project this map with Origin(49, 8.4).
+    let (map, report) = load_lanelet2_with(&path, ORIGIN, &Lanelet2Options::default()).unwrap();
+    print!("{report}");
+    // 371 = every relation with type=lanelet, all subtypes (road 337, bicycle_lane 14,
+    // crosswalk 8, highway 8, rail 2, walkway 2), counted independently with Python's
+    // ElementTree.
+    assert_eq!(report.lanelets, 371);
+    assert_eq!(report.lanelets_by_subtype["road"], 337);
+    assert_eq!(report.lanelets_by_subtype["highway"], 8);
+    assert_eq!(report.lanelets_by_subtype["bicycle_lane"], 14);
+    assert_eq!(report.nodes, 2258);
+    assert_eq!(report.deleted_elements, 1, "way 44218 has action='delete'");
+    // Drivable for Germany/vehicle: road lanelets without participant overrides (337 − 17 that
+    // allow only bicycles and pedestrians) + 8 highways (6 with participant:vehicle=yes) = 328.
+    assert_eq!(report.drivable_lanelets, 328);
+    // Two-way: the 77 road lanelets with one_way=no, minus the 17 not for vehicles.
+    assert_eq!(report.two_way_lanelets, 60);
+    assert_eq!(map.lanes.len(), 371 + 60);
+    // The one speed-limit element refers to a sign `de274_1`, which Lanelet2 cannot read
+    // either (it throws); no lanelet references it.
+    assert_eq!(report.problems.len(), 1, "{:?}", report.problems);
+    assert!(report.problems[0].starts_with("regulatory_element 45390: speed_limit"));
+    assert_eq!(report.chained_borders.len(), 0, "this map has one way per border");
+    for lane in &map.lanes {
+        // After align, the left border is on the left: the polygon left border → right border
+        // reversed runs clockwise (negative area).
+        assert!(
+            polygon_area(lane) < 0.0,
+            "{} area {}",
+            lane.name,
+            polygon_area(lane)
+        );
+        assert!(
+            lane.left_border.len() >= 2 && lane.right_border.len() >= 2,
+            "{}",
+            lane.name
+        );
+        assert!(lane.centreline.points.len() >= 2, "{}", lane.name);
+        assert!(lane.length() > 0.1, "{} has length {}", lane.name, lane.length());
+        assert!(lane.width.is_finite() && lane.width > 0.0, "{}", lane.name);
+        assert!(
+            lane.centreline
+                .points
+                .iter()
+                .all(|p| p.x.is_finite() && p.y.is_finite() && p.coords.norm() < 5000.0),
+            "{}",
+            lane.name
+        );
+        // The centreline starts and ends between the borders' ends.
+        let mid0 = nalgebra::center(&lane.left_border[0], &lane.right_border[0]);
+        assert!((lane.centreline.points[0] - mid0).norm() < 1e-9);
+    }
+    // Routing structure exists: most drivable lanes are connected.
+    let drivable = map.lanes.iter().filter(|l| l.drivable).count();
+    let connected = map
+        .lanes
+        .iter()
+        .filter(|l| l.drivable && (!l.successors.is_empty() || !l.predecessors.is_empty()))
+        .count();
+    assert!(connected * 10 >= drivable * 9, "{connected} of {drivable}");
+    assert!(map.lanes.iter().any(|l| l.left.is_some_and(|n| n.change_allowed)));
+    assert!(map
+        .lanes
+        .iter()
+        .any(|l| l.left.is_some_and(|n| !n.change_allowed)));
+    assert_eq!(map.meta.right_of_way.len(), 2);
+    assert!(map.lanes.iter().any(|l| l.yields));
+    assert!(map.lanes.iter().any(|l| l.in_junction));
+    let edges: usize = map.lanes.iter().map(|l| l.successors.len()).sum();
+    let count = |f: &dyn Fn(&grit_sumo::map::Lane) -> bool| map.lanes.iter().filter(|l| f(l)).count();
+    println!(
+        "{edges} successor edges; {} left neighbours ({} changeable); {} in junction; {} yield",
+        count(&|l| l.left.is_some()),
+        count(&|l| l.left.is_some_and(|n| n.change_allowed)),
+        count(&|l| l.in_junction),
+        count(&|l| l.yields)
+    );
+}
+
+/// Compares the loader with what Lanelet2 1.2.3 itself computes on its example map
+/// (`tests/data/lanelet2/example/example_reference.json`, written by the generator next to it
+/// with Lanelet2's Python bindings): the set of passable directed lanelets, projected bound
+/// points, centreline ends and length, routing-graph successors, neighbours with lane-change
+/// permission, yield lanelets.
+#[test]
+fn lanelet2_example_map_matches_lanelet2_itself() {
+    let Some(shared) = grit_sumo::util::shared_dir() else {
+        println!("SKIPPED: ../shared is not present (Lanelet2 example map)");
+        return;
+    };
+    let path = shared.join("fixtures/lanelet2/mapping_example.osm");
+    if !path.exists() {
+        println!("SKIPPED: {} is not present", path.display());
+        return;
+    }
+    let text = std::fs::read_to_string(data("example/example_reference.json")).unwrap();
+    let reference: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let lanes = reference["lanes"].as_object().unwrap();
+    // Lanelet2's own rules: no lane change across virtual lines.
+    let opts = Lanelet2Options {
+        virtual_lane_change: false,
+        ..Default::default()
+    };
+    let (map, _) = load_lanelet2_with(&path, ORIGIN, &opts).unwrap();
+    let ours: std::collections::BTreeSet<&str> = map
+        .lanes
+        .iter()
+        .filter(|l| l.drivable)
+        .map(|l| l.name.as_str())
+        .collect();
+    let theirs: std::collections::BTreeSet<&str> = lanes.keys().map(String::as_str).collect();
+    assert_eq!(ours, theirs, "passable directed lanelets");
+    let pt = |v: &serde_json::Value| (v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
+    let mut worst_len: f64 = 0.0;
+    for (name, r) in lanes {
+        let l = &map.lanes[idx(&map, name) as usize];
+        assert!(close(l.left_border[0], pt(&r["left0"]), 1e-3), "{name} left0");
+        assert!(close(l.right_border[0], pt(&r["right0"]), 1e-3), "{name} right0");
+        assert!(
+            close(l.centreline.points[0], pt(&r["centre0"]), 1e-3),
+            "{name} centre0"
+        );
+        let end = *l.centreline.points.last().unwrap();
+        assert!(close(end, pt(&r["centre1"]), 1e-3), "{name} centre1");
+        let len = r["length"].as_f64().unwrap();
+        let rel = (l.length() - len).abs() / len;
+        worst_len = worst_len.max(rel);
+        let mut following: Vec<String> = names(&map, &l.successors);
+        following.sort();
+        let expect: Vec<String> = r["following"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap().to_string())
+            .collect();
+        assert_eq!(following, expect, "{name} following");
+        for (side, nb) in [("left", l.left), ("right", l.right)] {
+            let ours = nb.map(|n| (map.lanes[n.lane as usize].name.clone(), n.change_allowed));
+            let theirs = r[side]
+                .as_array()
+                .map(|a| (a[0].as_str().unwrap().to_string(), a[1].as_bool().unwrap()));
+            assert_eq!(ours, theirs, "{name} {side}");
+        }
+        assert_eq!(l.yields, r["yield"].as_bool().unwrap(), "{name} yield");
+    }
+    println!("worst relative centreline length difference to Lanelet2: {worst_len:.2e}");
+    // Same algorithm; what is left is rounding (the reference prints 1 µm).
+    assert!(worst_len < 1e-6, "{worst_len}");
+}
