@@ -239,8 +239,27 @@ fn multi_way_borders_are_chained_in_member_order() {
     assert_eq!(report.aligned_borders, vec![note("101", Side::Right, 1)]);
     assert!(report.unreferenced_ways.is_empty());
     assert!(report.problems.is_empty(), "{:?}", report.problems);
+    assert_eq!(report.unusable_in_lanelet2, ["100", "102"]);
     assert_eq!(map.meta.origin, Some(ORIGIN));
+    assert!(map.lanes.iter().all(|l| l.drivable));
     assert!(map.lanes.iter().all(|l| polygon_area(l) < 0.0));
+}
+
+#[test]
+fn lanelet2_border_mode_makes_multi_way_lanelets_unusable() {
+    // Lanelet2 1.2.3 loads multiway.osm with "Lanelet has not exactly one left/right border"
+    // for 100 and 102 and leaves them without bounds.
+    let opts = Lanelet2Options {
+        lanelet2_borders: true,
+        ..Default::default()
+    };
+    let (map, report) = load_lanelet2_with(&data("multiway.osm"), ORIGIN, &opts).unwrap();
+    assert_eq!(report.unusable_in_lanelet2, ["100", "102"]);
+    let lane = |n: &str| &map.lanes[idx(&map, n) as usize];
+    assert!(!lane("100").drivable && !lane("102").drivable && lane("101").drivable);
+    assert!(lane("100").successors.is_empty() && lane("101").predecessors.is_empty());
+    assert!(lane("100").right.is_none() && lane("102").left.is_none());
+    assert!(lane("100").centreline.points.len() >= 2, "geometry is kept");
 }
 
 #[test]

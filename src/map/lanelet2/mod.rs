@@ -24,7 +24,9 @@
 //!    starts at the node where the previous one ended; a way that only ends there is taken
 //!    reversed; the first way is reversed when only its start touches the second). Joints match
 //!    by node id or within 1 cm. Then Lanelet2's `geometry::align(left, right)` flips a border
-//!    whose direction disagrees with the other (see `geom::align`).
+//!    whose direction disagrees with the other (see `geom::align`). Lanelet2's own loader
+//!    refuses borders of more than one way; [`Lanelet2Options::lanelet2_borders`] reproduces
+//!    that (such lanelets become undrivable).
 //! 6. **Centreline** from the aligned borders, built as Lanelet2's `calculateCenterline` does:
 //!    a walk along both borders appending midpoints of (left vertex, right vertex) pairs,
 //!    always taking the nearest admissible next vertex of either border (details in
@@ -97,6 +99,13 @@ pub struct Lanelet2Options {
     pub virtual_lane_change: bool,
     /// Drop broken elements (and report them) instead of failing (default false).
     pub tolerant: bool,
+    /// Treat lanelets with more than one way on a side as Lanelet2's own loader does (default
+    /// false): it logs "Lanelet has not exactly one left border" and gives them empty bounds,
+    /// so GRIT (through `loadRobust`) can neither locate vehicles on them nor route through
+    /// them. Here such lanelets keep their chained geometry but are not drivable (no
+    /// successors, neighbours or junction flag) and are listed in
+    /// [`Lanelet2Report::unusable_in_lanelet2`].
+    pub lanelet2_borders: bool,
 }
 
 impl Default for Lanelet2Options {
@@ -104,6 +113,7 @@ impl Default for Lanelet2Options {
         Self {
             virtual_lane_change: true,
             tolerant: false,
+            lanelet2_borders: false,
         }
     }
 }
@@ -178,6 +188,9 @@ pub struct Lanelet2Report {
     /// Borders with fewer than two distinct points (only in tolerant mode; the lanelet is
     /// dropped).
     pub empty_borders: Vec<BorderNote>,
+    /// Lanelets Lanelet2's loader would leave with empty bounds (more than one way on a side),
+    /// whether or not [`Lanelet2Options::lanelet2_borders`] made them undrivable here.
+    pub unusable_in_lanelet2: Vec<String>,
     /// Ways no relation refers to.
     pub unreferenced_ways: Vec<i64>,
     /// Relation members with an empty role (accepted as regulatory-element references in
@@ -238,7 +251,9 @@ impl fmt::Display for Lanelet2Report {
         )?;
         writeln!(
             f,
-            "  {} unreferenced ways, {} members with an empty role",
+            "  {} lanelets Lanelet2 itself leaves without bounds; {} unreferenced ways, {} \
+             members with an empty role",
+            self.unusable_in_lanelet2.len(),
             self.unreferenced_ways.len(),
             self.empty_role_members
         )?;
@@ -490,7 +505,10 @@ impl<'a> Builder<'a> {
                                         let err = self.dangling(
                                             "regulatory_element",
                                             rid,
-                                            format!("lanelet {} (line {})", m.id, rel.line),
+                                            format!(
+                                                "lanelet {} (regulatory element at line {})",
+                                                m.id, rel.line
+                                            ),
                                         );
                                         self.fail_or_note(err, "member ignored")?;
                                     }
@@ -504,7 +522,7 @@ impl<'a> Builder<'a> {
                                     let err = self.dangling(
                                         "regulatory_element",
                                         rid,
-                                        format!("way {} (line {})", m.id, rel.line),
+                                        format!("way {} (regulatory element at line {})", m.id, rel.line),
                                     );
                                     self.fail_or_note(err, "member ignored")?;
                                 }
@@ -707,7 +725,7 @@ impl<'a> Builder<'a> {
                         let err = self.dangling(
                             "lanelet",
                             rid,
-                            format!("regulatory element {} (line {})", m.id, rel.line),
+                            format!("regulatory element {} (lanelet at line {})", m.id, rel.line),
                         );
                         self.fail_or_note(err, "reference ignored")?;
                     }
@@ -751,7 +769,8 @@ impl<'a> Builder<'a> {
                     }
                     Some((way, _)) => ways.push((w, way.nodes.as_slice())),
                     None => {
-                        let err = self.dangling("lanelet", rid, format!("way {w} (line {})", rel.line));
+                        let err =
+                            self.dangling("lanelet", rid, format!("way {w} (lanelet at line {})", rel.line));
                         self.fail_or_note(err, "lanelet dropped")?;
                         return Ok(None);
                     }
@@ -792,6 +811,10 @@ impl<'a> Builder<'a> {
             self.report.reversed_ways += reversed_ways;
             bounds.push(bound);
         }
+        let multi_way = sides[0].len() > 1 || sides[1].len() > 1;
+        if multi_way {
+            self.report.unusable_in_lanelet2.push(rid.to_string());
+        }
         let mut right = bounds.pop().unwrap();
         let mut left = bounds.pop().unwrap();
         let (fl, fr) = geom::align(&mut left, &mut right);
@@ -813,7 +836,7 @@ impl<'a> Builder<'a> {
             left,
             right,
             regelems,
-            drivable: rules::can_pass(&rel.tags),
+            drivable: rules::can_pass(&rel.tags) && !(multi_way && self.options.lanelet2_borders),
         }))
     }
 

@@ -91,9 +91,13 @@ pub(crate) fn parse(
 ) -> Result<Osm, MapError> {
     let doc = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
+        let text = e.to_string();
+        let text = text
+            .strip_suffix(&format!(" at {}:{}", pos.row, pos.col))
+            .unwrap_or(&text);
         MapError::Xml {
             path: path.to_path_buf(),
-            message: format!("{e} (line {}, column {})", pos.row, pos.col),
+            message: format!("{text} (line {}, column {})", pos.row, pos.col),
         }
     })?;
     let root = doc.root_element();
