@@ -511,6 +511,7 @@ fn missing_way_names_the_lanelet_and_the_way() {
             assert_eq!(*element, "lanelet");
             assert_eq!(id, "10");
             assert!(missing.starts_with("way 6"), "{missing}");
+            assert!(missing.contains("line 8"), "the relation's line: {missing}");
         }
         other => panic!("{other:?}"),
     }

@@ -109,7 +109,14 @@ pub(crate) fn parse(
             message: format!("the root element is <{}>, expected <osm>", root.tag_name().name()),
         });
     }
-    let line_of = |n: roxmltree::Node<'_, '_>| doc.text_pos_at(n.range().start).row;
+    // Byte offsets where lines start, for 1-based line numbers in messages
+    // (`Document::text_pos_at` rescans the text on every call).
+    let line_starts: Vec<usize> = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let line_of = |n: roxmltree::Node<'_, '_>| -> u32 {
+        line_starts.partition_point(|&start| start <= n.range().start) as u32
+    };
     let mut osm = Osm::default();
     let mut raw_ways: Vec<(i64, Vec<i64>, Tags, u32)> = Vec::new();
     for el in root.children().filter(|c| c.is_element()) {
