@@ -787,3 +787,37 @@ fn lanelet2_example_map_matches_lanelet2_itself() {
     // Same algorithm; what is left is rounding (the reference prints 1 µm).
     assert!(worst_len < 1e-6, "{worst_len}");
 }
+
+/// Removing any single line of a fixture gives a map or a typed error, never a panic, in both
+/// strict and tolerant mode; strict errors name the file.
+#[test]
+fn every_one_line_deletion_is_handled() {
+    for file in ["junction.osm", "multiway.osm"] {
+        let path = data(file);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let mut errors = 0;
+        for i in 0..lines.len() {
+            let cut: String = lines
+                .iter()
+                .enumerate()
+                .filter(|&(k, _)| k != i)
+                .map(|(_, l)| format!("{l}\n"))
+                .collect();
+            for tolerant in [false, true] {
+                let opts = Lanelet2Options {
+                    tolerant,
+                    ..Default::default()
+                };
+                match parse_lanelet2(&cut, &path, ORIGIN, &opts) {
+                    Ok((map, _)) => assert!(map.lanes.iter().all(|l| l.centreline.points.len() >= 2)),
+                    Err(e) => {
+                        errors += 1;
+                        assert!(e.to_string().starts_with(&path.display().to_string()), "{e}");
+                    }
+                }
+            }
+        }
+        assert!(errors > 0, "{file}: some deletions must break the file");
+    }
+}
