@@ -1,6 +1,8 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
+mod map;
+
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -18,13 +20,18 @@ pub struct Cli {
 
 /// All subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
+    Map(map::MapArgs),
+}
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     init_tracing(cli.log.as_deref());
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Map(args) => map::run(args),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -5,7 +5,8 @@ use super::{Lane, LaneMap, MapError, MapMeta, MapSource};
 impl LaneMap {
     /// Builds a lane map from lanes produced by a loader: checks that every lane reference is in
     /// range and every centreline has at least two points, fills predecessors from successors
-    /// where missing, and computes everything that depends on the map alone (conflicts).
+    /// where missing, and computes everything that depends on the map alone (conflicts, see
+    /// [`super::conflicts`]).
     pub fn new(source: MapSource, meta: MapMeta, mut lanes: Vec<Lane>) -> Result<Self, MapError> {
         let n = lanes.len() as u32;
         for lane in &lanes {
@@ -15,6 +16,27 @@ impl LaneMap {
                     element: "lane",
                     id: lane.name.clone(),
                     message: "centreline has fewer than two points".into(),
+                });
+            }
+            if lane.centreline.arc.len() != lane.centreline.points.len() {
+                return Err(MapError::Invalid {
+                    path: meta.path.clone(),
+                    element: "lane",
+                    id: lane.name.clone(),
+                    message: "centreline arc lengths do not match its points".into(),
+                });
+            }
+            let finite = |p: &super::Point| p.x.is_finite() && p.y.is_finite();
+            if !(lane.centreline.points.iter().all(finite)
+                && lane.left_border.iter().all(finite)
+                && lane.right_border.iter().all(finite)
+                && lane.width.is_finite())
+            {
+                return Err(MapError::Invalid {
+                    path: meta.path.clone(),
+                    element: "lane",
+                    id: lane.name.clone(),
+                    message: "non-finite coordinate or width".into(),
                 });
             }
             let refs = lane
@@ -49,7 +71,7 @@ impl LaneMap {
             p.sort_unstable();
             lane.predecessors = p;
         }
-        let conflicts = vec![Vec::new(); lanes.len()];
+        let conflicts = super::conflicts::compute(&lanes);
         Ok(LaneMap {
             source,
             meta,

@@ -1,9 +1,15 @@
 //! Lane maps from SUMO networks and Lanelet2 maps, with the geometry and routing GRIT needs.
 
 mod build;
+pub mod check;
+pub mod conflicts;
 pub mod model;
+pub mod render;
+pub mod sumo_net;
 
+pub use check::{Problem, ProblemKind};
 pub use model::*;
+pub use sumo_net::{load_sumo_net, load_sumo_net_with, SumoNetOptions};
 
 use std::path::PathBuf;
 

@@ -1,0 +1,289 @@
+//! `grit map info` and `grit map render`.
+
+use anyhow::{bail, Context};
+use clap::{Args, Subcommand};
+use grit_sumo::map::render::GoalMark;
+use grit_sumo::map::{ConflictKind, LaneMap, MapError, Point};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Lane maps: print facts and problems, or draw them.
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: MapCommand,
+}
+
+/// `grit map` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum MapCommand {
+    /// Print counts (lanes, junction and roundabout lanes, links, conflicts) and problems.
+    Info(InfoArgs),
+    /// Draw the map (and optionally a scenario's goals) as SVG.
+    Render(RenderArgs),
+}
+
+/// `grit map info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// A SUMO `.net.xml` or a Lanelet2 `.osm` file.
+    pub file: PathBuf,
+    /// Projection origin for Lanelet2 maps, `LAT,LON` in degrees.
+    #[arg(long, value_parser = parse_origin)]
+    pub origin: Option<[f64; 2]>,
+    /// Also list every lane with its flags, successors, neighbours and conflicts.
+    #[arg(long)]
+    pub lanes: bool,
+}
+
+/// `grit map render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// A SUMO `.net.xml` or a Lanelet2 `.osm` file.
+    pub file: PathBuf,
+    /// The SVG to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// A scenario file (TOML or JSON) whose `goals` are drawn.
+    #[arg(long)]
+    pub goals: Option<PathBuf>,
+    /// Projection origin for Lanelet2 maps, `LAT,LON` in degrees.
+    #[arg(long, value_parser = parse_origin)]
+    pub origin: Option<[f64; 2]>,
+}
+
+/// Runs `grit map ...`.
+pub fn run(args: MapArgs) -> anyhow::Result<()> {
+    match args.command {
+        MapCommand::Info(a) => info(a),
+        MapCommand::Render(a) => render(a),
+    }
+}
+
+fn parse_origin(s: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(',').collect();
+    let bad = || format!("expected LAT,LON in degrees, got '{s}'");
+    if parts.len() != 2 {
+        return Err(bad());
+    }
+    let lat: f64 = parts[0].trim().parse().map_err(|_| bad())?;
+    let lon: f64 = parts[1].trim().parse().map_err(|_| bad())?;
+    if !(-90.0..=90.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
+        return Err(format!("origin {lat},{lon} is out of range"));
+    }
+    Ok([lat, lon])
+}
+
+/// Loads a map by file extension: `.net.xml` → SUMO, `.osm` → Lanelet2.
+pub fn load_map(path: &Path, origin: Option<[f64; 2]>) -> anyhow::Result<LaneMap> {
+    let name = path.to_string_lossy().to_ascii_lowercase();
+    if name.ends_with(".net.xml") {
+        Ok(grit_sumo::map::load_sumo_net(path)?)
+    } else if name.ends_with(".osm") {
+        Ok(load_lanelet2_map(path, origin)?)
+    } else {
+        bail!(
+            "{}: unknown map format (expected a SUMO .net.xml or a Lanelet2 .osm file)",
+            path.display()
+        )
+    }
+}
+
+/// Loads a Lanelet2 map (the lanelet2 loader is wired here).
+fn load_lanelet2_map(path: &Path, _origin: Option<[f64; 2]>) -> Result<LaneMap, MapError> {
+    Err(MapError::Query(format!(
+        "{}: Lanelet2 support not built in this branch",
+        path.display()
+    )))
+}
+
+fn info(a: InfoArgs) -> anyhow::Result<()> {
+    let map = load_map(&a.file, a.origin)?;
+    print!("{}", info_text(&map));
+    if a.lanes {
+        print!("{}", lanes_text(&map));
+    }
+    Ok(())
+}
+
+/// The text `grit map info` prints.
+fn info_text(map: &LaneMap) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let lanes = &map.lanes;
+    let count = |f: &dyn Fn(&grit_sumo::map::Lane) -> bool| lanes.iter().filter(|l| f(l)).count();
+    let _ = writeln!(s, "map:              {}", map.meta.path.display());
+    let _ = writeln!(s, "source:           {:?}", map.source);
+    let _ = writeln!(s, "lefthand:         {}", map.meta.lefthand);
+    if map.meta.net_offset != [0.0, 0.0] {
+        let _ = writeln!(
+            s,
+            "netOffset:        {:.2},{:.2}",
+            map.meta.net_offset[0], map.meta.net_offset[1]
+        );
+    }
+    if let Some([lat, lon]) = map.meta.origin {
+        let _ = writeln!(s, "origin:           {lat},{lon}");
+    }
+    let _ = writeln!(s, "lanes:            {}", lanes.len());
+    let _ = writeln!(s, "  drivable:       {}", count(&|l| l.drivable));
+    let _ = writeln!(s, "  in junctions:   {}", count(&|l| l.in_junction));
+    let _ = writeln!(s, "  roundabout:     {}", count(&|l| l.roundabout));
+    let _ = writeln!(s, "  yielding:       {}", count(&|l| l.yields));
+    let total: f64 = lanes.iter().map(|l| l.length()).sum();
+    let _ = writeln!(s, "  total length:   {total:.1} m");
+    let succ: usize = lanes.iter().map(|l| l.successors.len()).sum();
+    let _ = writeln!(s, "successor links:  {succ}");
+    let nb = lanes
+        .iter()
+        .flat_map(|l| [l.left, l.right])
+        .flatten()
+        .collect::<Vec<_>>();
+    let _ = writeln!(
+        s,
+        "neighbour links:  {} ({} with lane change allowed)",
+        nb.len(),
+        nb.iter().filter(|n| n.change_allowed).count()
+    );
+    let mut by_kind: BTreeMap<&str, usize> = BTreeMap::new();
+    for (i, cs) in map.conflicts.iter().enumerate() {
+        for c in cs.iter().filter(|c| c.other as usize > i) {
+            let k = match c.kind {
+                ConflictKind::Crossing => "crossing",
+                ConflictKind::Merge => "merge",
+                ConflictKind::Overlap => "overlap",
+            };
+            *by_kind.entry(k).or_default() += 1;
+        }
+    }
+    let total_conf: usize = by_kind.values().sum();
+    let detail: Vec<String> = by_kind.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let _ = writeln!(
+        s,
+        "conflicts:        {total_conf} ({})",
+        if detail.is_empty() {
+            "none".to_string()
+        } else {
+            detail.join(", ")
+        }
+    );
+    let problems = map.problems();
+    if problems.is_empty() {
+        let _ = writeln!(s, "problems:         none");
+    } else {
+        let _ = writeln!(s, "problems:         {}", problems.len());
+        for p in &problems {
+            let _ = writeln!(s, "  {p}");
+        }
+    }
+    s
+}
+
+/// One block per lane: flags, successors, neighbours, conflicts.
+fn lanes_text(map: &LaneMap) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    let name = |i: u32| map.lanes[i as usize].name.as_str();
+    for (i, l) in map.lanes.iter().enumerate() {
+        let mut flags = Vec::new();
+        for (on, f) in [
+            (l.in_junction, "junction"),
+            (l.roundabout, "roundabout"),
+            (l.yields, "yields"),
+            (!l.drivable, "not-drivable"),
+        ] {
+            if on {
+                flags.push(f);
+            }
+        }
+        let _ = writeln!(
+            s,
+            "lane {} (#{i}) length {:.2} m width {:.2} m{}{}",
+            l.name,
+            l.length(),
+            l.width,
+            if flags.is_empty() { "" } else { " " },
+            flags.join(" ")
+        );
+        let succ: Vec<&str> = l.successors.iter().map(|&j| name(j)).collect();
+        let _ = writeln!(s, "  successors: {}", succ.join(" "));
+        for (side, nb) in [("left", l.left), ("right", l.right)] {
+            if let Some(nb) = nb {
+                let _ = writeln!(
+                    s,
+                    "  {side}: {}{}",
+                    name(nb.lane),
+                    if nb.change_allowed {
+                        ""
+                    } else {
+                        " (no lane change)"
+                    }
+                );
+            }
+        }
+        for c in &map.conflicts[i] {
+            let _ = writeln!(
+                s,
+                "  {:?} with {} at ({:.2}, {:.2}), s {:.2} / {:.2}",
+                c.kind,
+                name(c.other),
+                c.point.x,
+                c.point.y,
+                c.s_self,
+                c.s_other
+            );
+        }
+    }
+    s
+}
+
+/// The parts of a scenario file that `render` needs.
+#[derive(Debug, serde::Deserialize)]
+struct GoalsFile {
+    #[serde(default)]
+    goal_radius: Option<f64>,
+    goals: Vec<grit_sumo::scenario::Goal>,
+}
+
+fn read_goals(path: &Path) -> anyhow::Result<Vec<GoalMark>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let file: GoalsFile = if is_json {
+        serde_json::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
+    } else {
+        toml::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
+    };
+    let default = file
+        .goal_radius
+        .unwrap_or(grit_sumo::scenario::DEFAULT_GOAL_RADIUS);
+    file.goals
+        .iter()
+        .map(|g| {
+            if !(g.x.is_finite() && g.y.is_finite()) {
+                bail!("{}: goal {} has a non-finite position", path.display(), g.name);
+            }
+            Ok(GoalMark {
+                name: g.name.clone(),
+                point: Point::new(g.x, g.y),
+                radius: g.radius_or(default),
+            })
+        })
+        .collect()
+}
+
+fn render(a: RenderArgs) -> anyhow::Result<()> {
+    let map = load_map(&a.file, a.origin)?;
+    let goals = match &a.goals {
+        Some(p) => read_goals(p)?,
+        None => Vec::new(),
+    };
+    grit_sumo::map::render::write_svg(&map, &goals, &a.out)?;
+    println!(
+        "wrote {} ({} lanes, {} goals)",
+        a.out.display(),
+        map.lanes.len(),
+        goals.len()
+    );
+    Ok(())
+}
