@@ -986,3 +986,89 @@ fn cli_map_info_and_render() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("s.toml"));
 }
+
+// ---------------------------------------------------------------- robustness
+
+#[test]
+fn via_chain_without_internal_connection_ends_at_the_target() {
+    // Drop the internal hops of the left turn from the east (`:C_1 -> :C_6`, `:C_6 -> C2S`):
+    // the chain still ends at the connection's target lane.
+    let text: String = t_text()
+        .lines()
+        .filter(|l| !l.contains(r#"<connection from=":C_6""#))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    assert_ne!(text, t_text());
+    let map = parse(&text).unwrap();
+    assert_eq!(names(&map, &lane(&map, ":C_6_0").successors), set(&["C2S_0"]));
+    assert!(map.problems().is_empty(), "{:?}", map.problems());
+}
+
+#[test]
+fn permissions_decide_what_is_drivable() {
+    // A bus-only lane stays in the map, not drivable, without conflicts and without lane
+    // changes onto it; a pedestrian-only lane is left out.
+    let text = t_text()
+        .replace(
+            r#"<lane id="E2C.-30_1" index="1" speed="13.89""#,
+            r#"<lane id="E2C.-30_1" index="1" allow="bus" speed="13.89""#,
+        )
+        .replace(
+            r#"<lane id="C2W_0" index="0" speed="13.89""#,
+            r#"<lane id="C2W_0" index="0" allow="pedestrian" speed="13.89""#,
+        );
+    assert_ne!(text, t_text());
+    let map = parse(&text).unwrap();
+    let bus = lane(&map, "E2C.-30_1");
+    assert!(!bus.drivable);
+    assert!(map.conflicts[idx(&map, "E2C.-30_1") as usize].is_empty());
+    assert_eq!(
+        lane(&map, "E2C.-30_0").left.map(|n| n.change_allowed),
+        Some(false)
+    );
+    assert!(!map.lanes.iter().any(|l| l.name == "C2W_0"));
+    // Connections into the sidewalk are ignored, not errors.
+    assert!(lane(&map, ":C_0_0").successors.is_empty());
+    // Disallowing passenger cars also makes a lane non-drivable.
+    let text = t_text().replace(
+        r#"<lane id="S2C_0" index="0" speed="11.11""#,
+        r#"<lane id="S2C_0" index="0" disallow="passenger private" speed="11.11""#,
+    );
+    assert_ne!(text, t_text());
+    let map = parse(&text).unwrap();
+    assert!(!lane(&map, "S2C_0").drivable);
+    assert!(lane(&map, "W2C_0").drivable);
+}
+
+#[test]
+fn nets_shipped_with_sumo_load_without_errors() {
+    // Any net netconvert produces, not only ours: the example nets of the SUMO wheel.
+    let Some(nc) = find_netconvert() else {
+        eprintln!("SKIP: SUMO not found");
+        return;
+    };
+    let games = nc.parent().unwrap().parent().unwrap().join("tools/game");
+    let Ok(dirs) = std::fs::read_dir(&games) else {
+        eprintln!("SKIP: {} not found", games.display());
+        return;
+    };
+    let mut nets: Vec<PathBuf> = dirs
+        .flatten()
+        .flat_map(|d| std::fs::read_dir(d.path()).into_iter().flatten().flatten())
+        .map(|e| e.path())
+        .filter(|p| p.to_string_lossy().ends_with(".net.xml"))
+        .collect();
+    nets.sort();
+    let mut loaded = 0;
+    for p in nets
+        .iter()
+        .filter(|p| std::fs::metadata(p).map(|m| m.len() < 2_000_000).unwrap_or(false))
+    {
+        let map = load_sumo_net(p).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!map.lanes.is_empty(), "{}", p.display());
+        let _ = map.problems();
+        loaded += 1;
+    }
+    eprintln!("loaded {loaded} SUMO example nets");
+    assert!(loaded > 0);
+}

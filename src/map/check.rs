@@ -22,10 +22,11 @@ pub enum ProblemKind {
     /// A lane with neither successors nor predecessors.
     Disconnected,
     /// A drivable lane that cannot be reached from any entry (a drivable lane without drivable
-    /// predecessors) by driving on or by allowed lane changes.
+    /// predecessors) by driving on or by allowed lane changes. Not reported for maps without
+    /// any entry (closed networks).
     Unreachable,
     /// A drivable lane from which no exit (a drivable lane without drivable successors) can be
-    /// reached.
+    /// reached. Not reported for maps without any exit.
     NoExit,
     /// A lane whose centreline is shorter than [`ZERO_LENGTH`].
     ZeroLength,
@@ -217,10 +218,13 @@ pub fn check_lanes(lanes: &[Lane]) -> Vec<Problem> {
     let exits: Vec<usize> = (0..n)
         .filter(|&i| drivable(i) && !has_drivable(&lanes[i].successors))
         .collect();
+    // A closed network (a ring or a grid without fringe) has no entries or no exits; then
+    // reachability from them means nothing and is not reported.
+    let (check_entries, check_exits) = (!entries.is_empty(), !exits.is_empty());
     let reached = bfs(entries, &forward);
     let to_exit = bfs(exits, &|i| backward[i].clone());
     for i in (0..n).filter(|&i| drivable(i) && !dangling[i]) {
-        if !reached[i] {
+        if check_entries && !reached[i] {
             out.push(Problem {
                 kind: ProblemKind::Unreachable,
                 lane: i as LaneIdx,
@@ -228,7 +232,7 @@ pub fn check_lanes(lanes: &[Lane]) -> Vec<Problem> {
                 message: "cannot be reached from any entry lane".into(),
             });
         }
-        if !to_exit[i] {
+        if check_exits && !to_exit[i] {
             out.push(Problem {
                 kind: ProblemKind::NoExit,
                 lane: i as LaneIdx,
