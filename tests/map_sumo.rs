@@ -1072,3 +1072,44 @@ fn nets_shipped_with_sumo_load_without_errors() {
     eprintln!("loaded {loaded} SUMO example nets");
     assert!(loaded > 0);
 }
+
+#[test]
+fn nets_without_internal_links_connect_lanes_directly() {
+    let Some(nc) = find_netconvert() else {
+        eprintln!("SKIP: netconvert not found (set GRIT_NETCONVERT or SUMO_HOME)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("noint.net.xml");
+    let res = std::process::Command::new(&nc)
+        .current_dir(fixture_dir("t_junction"))
+        .args([
+            "-n",
+            "t_junction.nod.xml",
+            "-e",
+            "t_junction.edg.xml",
+            "-x",
+            "t_junction.con.xml",
+            "--no-turnarounds",
+            "--no-internal-links",
+            "--no-warnings",
+            "-o",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(res.status.success());
+    let map = load_sumo_net(&out).unwrap();
+    assert_eq!(map.lanes.len(), 8);
+    assert!(map.lanes.iter().all(|l| !l.in_junction));
+    assert_eq!(names(&map, &lane(&map, "E2C.-30_1").successors), set(&["C2S_0"]));
+    assert_eq!(
+        names(&map, &lane(&map, "W2C_0").successors),
+        set(&["C2E_0", "C2S_0"])
+    );
+    assert_eq!(
+        conflicts_between(&map, "E2C.-30_1", "W2C_0", ConflictKind::Merge),
+        1
+    );
+    assert!(map.problems().is_empty());
+}

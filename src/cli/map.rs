@@ -79,6 +79,9 @@ fn parse_origin(s: &str) -> Result<[f64; 2], String> {
 pub fn load_map(path: &Path, origin: Option<[f64; 2]>) -> anyhow::Result<LaneMap> {
     let name = path.to_string_lossy().to_ascii_lowercase();
     if name.ends_with(".net.xml") {
+        if origin.is_some() {
+            eprintln!("note: --origin is ignored for SUMO networks (they carry their own netOffset)");
+        }
         Ok(grit_sumo::map::load_sumo_net(path)?)
     } else if name.ends_with(".osm") {
         Ok(load_lanelet2_map(path, origin)?)

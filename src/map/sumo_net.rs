@@ -4,6 +4,12 @@
 //! - `<net lefthand="true">`: left-hand traffic ([`MapMeta::lefthand`]).
 //! - `<location netOffset="x,y">`: the shift netconvert applied; original frame = local − offset
 //!   ([`MapMeta::net_offset`], [`LaneMap::to_original_frame`], [`SumoNetOptions::original_frame`]).
+//! - Neighbours: lanes of the same edge; index + 1 is the left neighbour in right-hand nets and
+//!   the right one in lefthand nets (index 0 is always the outermost lane). A change is allowed
+//!   when the lane's `changeLeft`/`changeRight` (if present) names `passenger` or `all`, both
+//!   lanes are drivable and the edge is not internal.
+//! - Lengths are the geometric lengths of the shapes; SUMO's `length` attribute agrees for
+//!   normal lanes but may differ for internal lanes.
 //! - `<edge>` with `function` normal (default), `internal` or `connector`, and their `<lane>`s:
 //!   `shape` (the centreline), `width` (default [`DEFAULT_LANE_WIDTH`]), `speed`, `allow`/`disallow`
 //!   (drivable = passenger cars allowed), `changeLeft`/`changeRight` (lane-change permission).
@@ -13,7 +19,13 @@
 //!   first internal lane of each connection (its `via`), an internal lane's successor is the next
 //!   internal lane of the chain or the target lane. Connections without `via` link the lanes
 //!   directly.
-//! - `<tlLogic>` phases: a traffic-light link yields if some phase gives it a minor green `g`.
+//! - Yielding ([`Lane::yields`]): a connection is minor when its `state` is `m`, `=`, `s`, `w`
+//!   or `o`, or, for a traffic-light link, when some `<tlLogic>` phase gives it a minor green
+//!   `g` (it must then give way, e.g. a permissive left turn). Every internal lane of a minor
+//!   connection yields, and a normal lane yields when all its connections are minor (a minor
+//!   approach, or a left-turn-only lane).
+//! - Internal lanes are [`Lane::in_junction`], including those of simple nodes such as the node
+//!   a `<split>` creates; lane changes are never allowed on them.
 //! - `<roundabout edges>`: ring edges; their lanes, and the internal lanes of connections from a
 //!   ring edge to a ring edge, are [`Lane::roundabout`].
 
