@@ -45,8 +45,15 @@ pub fn write_atomic(
         _ => PathBuf::from("."),
     };
     std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".tmp-")
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".tmp-");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        // Ordinary output files: readable by all (tempfile's default is owner-only).
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    let mut tmp = builder
         .tempfile_in(&dir)
         .map_err(|e| IoError::new(&dir, e))?;
     {

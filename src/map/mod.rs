@@ -1,13 +1,19 @@
 //! Lane maps from SUMO networks and Lanelet2 maps, with the geometry and routing GRIT needs.
 
 mod build;
+pub mod check;
+pub mod conflicts;
 pub mod lanelet2;
 pub mod model;
+pub mod render;
+pub mod sumo_net;
 pub mod utm;
 
 pub use lanelet2::{load_lanelet2, load_lanelet2_with, Lanelet2Options, Lanelet2Report};
 
+pub use check::{Problem, ProblemKind};
 pub use model::*;
+pub use sumo_net::{load_sumo_net, load_sumo_net_with, SumoNetOptions};
 
 use std::path::PathBuf;
 
