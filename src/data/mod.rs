@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+pub mod ind;
+
+pub use ind::{read_recording, write_recording};
+
 /// An error reading or writing trajectory data.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

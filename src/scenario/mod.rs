@@ -2,7 +2,7 @@
 //! and traffic come from (a SUMO scenario in `sumo_nets/`, or a real inD/rounD site).
 
 use serde::{Deserialize, Serialize};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// GRIT's goal types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -101,6 +101,14 @@ pub enum ScenarioError {
         /// What is wrong.
         message: String,
     },
+    /// The user's dataset copy lacks what a real site needs (recordings or map).
+    #[error("{path}: {message}")]
+    Dataset {
+        /// The dataset directory given (`--data DIR`).
+        path: PathBuf,
+        /// What is expected where.
+        message: String,
+    },
     /// A named scenario does not exist.
     #[error("unknown scenario '{name}' (known: {known})")]
     Unknown {
@@ -169,4 +177,280 @@ impl Goal {
     pub fn radius_or(&self, default: f64) -> f64 {
         self.radius.unwrap_or(default)
     }
+}
+
+/// Where [`Scenario::by_name`] looks, relative to a repository root: `sumo_nets/<name>/` holding
+/// this file (SUMO scenarios)...
+pub const SUMO_SCENARIO_FILE: &str = "scenario.toml";
+/// ... then `scenarios/<name>.toml` (real inD/rounD sites).
+pub const REAL_SCENARIO_DIR: &str = "scenarios";
+/// The directory of SUMO scenarios under the repository root.
+pub const SUMO_NETS_DIR: &str = "sumo_nets";
+
+impl Scenario {
+    /// Reads a scenario file (TOML; `.json` files as JSON) and sets [`Scenario::dir`] to its
+    /// directory. Does not validate (see [`Scenario::validate`]).
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+        let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let mut sc: Scenario = if is_json {
+            serde_json::from_str(&text).map_err(|e| ScenarioError::Parse {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?
+        } else {
+            toml::from_str(&text).map_err(|e| ScenarioError::Parse {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            })?
+        };
+        sc.dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        Ok(sc)
+    }
+
+    /// Reads and validates a scenario file; errors name the file.
+    pub fn load_validated(path: &Path) -> Result<Scenario, ScenarioError> {
+        let sc = Scenario::load(path)?;
+        sc.validate().map_err(|e| match e {
+            ScenarioError::Invalid { message, .. } => ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                message,
+            },
+            other => other,
+        })?;
+        Ok(sc)
+    }
+
+    /// Checks the scenario's consistency: a name; at least two goals with unique names, finite
+    /// points, a non-empty list of distinct goal types and a positive radius; a positive
+    /// default radius; a split with non-empty train and test parts and no recording in two
+    /// parts or twice in one; for real sites a known dataset (`ind`/`round`), distinct
+    /// recording ids that contain every split id, at least one relative map file name without
+    /// `..`, and an origin with a valid latitude/longitude; for SUMO scenarios a net file that
+    /// exists relative to [`Scenario::dir`]. Errors are [`ScenarioError::Invalid`] naming
+    /// [`Scenario::dir`] (use [`Scenario::load_validated`] for the file's name).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |message: String| ScenarioError::Invalid {
+            path: self.dir.clone(),
+            message: format!("scenario '{}': {message}", self.name),
+        };
+        if self.name.trim().is_empty() {
+            return Err(bad("empty name".into()));
+        }
+        if !(self.goal_radius.is_finite() && self.goal_radius > 0.0) {
+            return Err(bad(format!(
+                "goal_radius must be positive, got {}",
+                self.goal_radius
+            )));
+        }
+        if self.goals.len() < 2 {
+            return Err(bad(format!("needs at least two goals, has {}", self.goals.len())));
+        }
+        for (i, g) in self.goals.iter().enumerate() {
+            if g.name.trim().is_empty() {
+                return Err(bad(format!("goal {i} has an empty name")));
+            }
+            if let Some(j) = self.goals[..i].iter().position(|h| h.name == g.name) {
+                return Err(bad(format!("goals {j} and {i} share the name '{}'", g.name)));
+            }
+            if !(g.x.is_finite() && g.y.is_finite()) {
+                return Err(bad(format!("goal {} has a non-finite point", g.name)));
+            }
+            if g.types.is_empty() {
+                return Err(bad(format!("goal {} allows no goal type", g.name)));
+            }
+            for (k, t) in g.types.iter().enumerate() {
+                if g.types[..k].contains(t) {
+                    return Err(bad(format!("goal {} lists goal type {t} twice", g.name)));
+                }
+            }
+            if let Some(r) = g.radius {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(bad(format!("goal {} radius must be positive, got {r}", g.name)));
+                }
+            }
+        }
+        let sp = &self.split;
+        if sp.train.is_empty() {
+            return Err(bad("split.train is empty".into()));
+        }
+        if sp.test.is_empty() {
+            return Err(bad("split.test is empty".into()));
+        }
+        let parts = [("train", &sp.train), ("valid", &sp.valid), ("test", &sp.test)];
+        let mut seen: std::collections::BTreeMap<u32, &str> = Default::default();
+        for (part, ids) in parts {
+            for &id in ids.iter() {
+                if let Some(prev) = seen.insert(id, part) {
+                    return Err(bad(format!(
+                        "recording {id} is listed in split.{prev} and split.{part}"
+                    )));
+                }
+            }
+        }
+        match &self.source {
+            Source::Real(r) => {
+                if r.kind().is_none() {
+                    return Err(bad(format!(
+                        "source.dataset '{}' is not 'ind' or 'round'",
+                        r.dataset
+                    )));
+                }
+                if r.recordings.is_empty() {
+                    return Err(bad("source.recordings is empty".into()));
+                }
+                for (k, id) in r.recordings.iter().enumerate() {
+                    if r.recordings[..k].contains(id) {
+                        return Err(bad(format!("source.recordings lists {id} twice")));
+                    }
+                }
+                for (&id, part) in &seen {
+                    if !r.recordings.contains(&id) {
+                        return Err(bad(format!(
+                            "split.{part} recording {id} is not in source.recordings"
+                        )));
+                    }
+                }
+                if r.map_files.is_empty() {
+                    return Err(bad("source.map_files is empty".into()));
+                }
+                for m in &r.map_files {
+                    if m.as_os_str().is_empty()
+                        || m.is_absolute()
+                        || m.components()
+                            .any(|c| matches!(c, std::path::Component::ParentDir))
+                    {
+                        return Err(bad(format!(
+                            "source.map_files entry '{}' must be a relative path inside the dataset",
+                            m.display()
+                        )));
+                    }
+                }
+                let o = r.origin;
+                if !(o.lat.is_finite() && o.lon.is_finite()) || o.lat.abs() > 90.0 || o.lon.abs() > 180.0 {
+                    return Err(bad(format!(
+                        "source.origin ({}, {}) is not a valid latitude/longitude",
+                        o.lat, o.lon
+                    )));
+                }
+            }
+            Source::Sumo(s) => {
+                if s.net.as_os_str().is_empty() {
+                    return Err(bad("source.net is empty".into()));
+                }
+                let net = self.dir.join(&s.net);
+                if !net.is_file() {
+                    return Err(bad(format!("network file {} not found", net.display())));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// This goal's radius (the goal's own, else the scenario's `goal_radius`).
+    pub fn radius_of(&self, goal: usize) -> Option<f64> {
+        self.goals.get(goal).map(|g| g.radius_or(self.goal_radius))
+    }
+
+    /// The real-site source, if this is a real inD/rounD site.
+    pub fn real(&self) -> Option<&real::RealSource> {
+        match &self.source {
+            Source::Real(r) => Some(r),
+            Source::Sumo(_) => None,
+        }
+    }
+
+    /// Finds, loads and validates the scenario `name` of the repository ([`crate::util::repo_dir`]):
+    /// `sumo_nets/<name>/scenario.toml`, then `scenarios/<name>.toml`.
+    pub fn by_name(name: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::by_name_in(crate::util::repo_dir(), name)
+    }
+
+    /// [`Scenario::by_name`] under another repository root. The file's `name` must equal `name`.
+    pub fn by_name_in(root: &Path, name: &str) -> Result<Scenario, ScenarioError> {
+        let valid_name = !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let unknown = || -> ScenarioError {
+            ScenarioError::Unknown {
+                name: name.to_string(),
+                known: Scenario::list_in(root).map(|v| v.join(", ")).unwrap_or_default(),
+            }
+        };
+        if !valid_name {
+            return Err(unknown());
+        }
+        let candidates = [
+            root.join(SUMO_NETS_DIR).join(name).join(SUMO_SCENARIO_FILE),
+            root.join(REAL_SCENARIO_DIR).join(format!("{name}.toml")),
+        ];
+        let Some(path) = candidates.iter().find(|p| p.is_file()) else {
+            return Err(unknown());
+        };
+        let sc = Scenario::load_validated(path)?;
+        if sc.name != name {
+            return Err(ScenarioError::Invalid {
+                path: path.clone(),
+                message: format!("the file's name is '{}', expected '{name}'", sc.name),
+            });
+        }
+        Ok(sc)
+    }
+
+    /// The names of the repository's scenarios (SUMO and real), sorted, without duplicates.
+    pub fn list() -> Result<Vec<String>, ScenarioError> {
+        Scenario::list_in(crate::util::repo_dir())
+    }
+
+    /// [`Scenario::list`] under another repository root.
+    pub fn list_in(root: &Path) -> Result<Vec<String>, ScenarioError> {
+        let mut names = Vec::new();
+        let sumo = root.join(SUMO_NETS_DIR);
+        if sumo.is_dir() {
+            for e in read_dir_sorted(&sumo)? {
+                if e.join(SUMO_SCENARIO_FILE).is_file() {
+                    if let Some(n) = e.file_name() {
+                        names.push(n.to_string_lossy().into_owned());
+                    }
+                }
+            }
+        }
+        let real = root.join(REAL_SCENARIO_DIR);
+        if real.is_dir() {
+            for e in read_dir_sorted(&real)? {
+                if e.is_file() && e.extension().is_some_and(|x| x == "toml") {
+                    if let Some(n) = e.file_stem() {
+                        names.push(n.to_string_lossy().into_owned());
+                    }
+                }
+            }
+        }
+        names.sort();
+        names.dedup();
+        Ok(names)
+    }
+}
+
+fn read_dir_sorted(dir: &Path) -> Result<Vec<PathBuf>, ScenarioError> {
+    let rd = std::fs::read_dir(dir).map_err(|e| ScenarioError::Io {
+        path: dir.to_path_buf(),
+        source: e,
+    })?;
+    let mut v = Vec::new();
+    for e in rd {
+        let e = e.map_err(|err| ScenarioError::Io {
+            path: dir.to_path_buf(),
+            source: err,
+        })?;
+        v.push(e.path());
+    }
+    v.sort();
+    Ok(v)
 }
