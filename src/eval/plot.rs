@@ -1,0 +1,349 @@
+//! Plots like the paper's figures, as SVG and PNG (plotters; text with the bundled DejaVu Sans,
+//! `assets/fonts/`, registered with `ab_glyph` so no system font is needed).
+//!
+//! - [`plot_fraction_observed`]: accuracy and normalised entropy against the fraction of the
+//!   trajectory observed, one line per method with a shaded ±SEM band (paper Fig. "fraction
+//!   observed"). The entropy panel shows the *normalised* entropy (the reference plotted the raw
+//!   entropy under that title, §8.3).
+//! - [`plot_timing`]: mean inference time per vehicle on a log scale with SEM error bars (paper
+//!   Fig. "inference time"), plus the p99 as a marker.
+//!
+//! Both write `<stem>.svg` and `<stem>.png` atomically (a temporary file renamed into place).
+
+use super::{bin_fraction, EvalError, MethodEval, Metrics, Stat, TimingStats};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+/// The bundled font (DejaVu Sans), see `assets/fonts/README.md`.
+pub static FONT_TTF: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// The font family name plots use.
+pub const FONT: &str = "sans-serif";
+
+static REGISTER: Once = Once::new();
+
+/// Registers the bundled font with plotters under [`FONT`] (idempotent).
+pub fn register_font() {
+    REGISTER.call_once(|| {
+        // The bytes are a valid TrueType font committed with the crate; a failure would mean
+        // a corrupted asset, which the plot tests catch (text would be missing).
+        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_TTF);
+    });
+}
+
+/// Line colours per method, in order (colour-blind-safe Okabe–Ito palette).
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(213, 94, 0),
+];
+
+/// Size of the fraction-observed figure in pixels (SVG user units).
+pub const FRACTION_SIZE: (u32, u32) = (1400, 600);
+/// Size of the timing figure.
+pub const TIMING_SIZE: (u32, u32) = (900, 600);
+
+type DrawResult = Result<(), String>;
+
+fn e2s<E: std::fmt::Display>(e: E) -> String {
+    e.to_string()
+}
+
+fn draw_metric_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    evals: &[MethodEval],
+    name: &str,
+    metric: &dyn Fn(&Metrics) -> Stat,
+    legend_pos: SeriesLabelPosition,
+) -> DrawResult {
+    let mut chart = ChartBuilder::on(area)
+        .margin(20)
+        .caption(name, (FONT, 30))
+        .x_label_area_size(70)
+        .y_label_area_size(80)
+        .build_cartesian_2d(-0.02f64..1.02f64, 0f64..1.05f64)
+        .map_err(e2s)?;
+    chart
+        .configure_mesh()
+        .x_desc("Fraction of trajectory observed")
+        .y_desc(name)
+        .x_labels(11)
+        .y_labels(11)
+        .x_label_formatter(&|x| format!("{x:.1}"))
+        .y_label_formatter(&|y| format!("{y:.1}"))
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 24))
+        .max_light_lines(1)
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(e2s)?;
+    for (i, e) in evals.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let pts: Vec<(f64, Stat)> = e
+            .bins
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.n > 0)
+            .map(|(k, m)| (bin_fraction(k), metric(m)))
+            .filter(|(_, s)| s.mean.is_finite())
+            .collect();
+        let banded: Vec<&(f64, Stat)> = pts.iter().filter(|(_, s)| s.sem.is_finite()).collect();
+        if banded.len() >= 2 {
+            let mut poly: Vec<(f64, f64)> = banded
+                .iter()
+                .map(|(x, s)| (*x, (s.mean + s.sem).min(1.05)))
+                .collect();
+            poly.extend(banded.iter().rev().map(|(x, s)| (*x, (s.mean - s.sem).max(0.0))));
+            chart
+                .draw_series(std::iter::once(Polygon::new(poly, color.mix(0.22).filled())))
+                .map_err(e2s)?;
+        }
+        let line: Vec<(f64, f64)> = pts.iter().map(|(x, s)| (*x, s.mean)).collect();
+        chart
+            .draw_series(LineSeries::new(line.clone(), color.stroke_width(3)))
+            .map_err(e2s)?
+            .label(e.method.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(4)));
+        chart
+            .draw_series(line.iter().map(|&p| Circle::new(p, 5, color.filled())))
+            .map_err(e2s)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(legend_pos)
+        .margin(12)
+        .legend_area_size(40)
+        .label_font((FONT, 22))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(e2s)?;
+    Ok(())
+}
+
+fn draw_fraction<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    evals: &[MethodEval],
+) -> DrawResult {
+    root.fill(&WHITE).map_err(e2s)?;
+    let root = root.margin(12, 0, 0, 0).titled(title, (FONT, 34)).map_err(e2s)?;
+    let panels = root.split_evenly((1, 2));
+    draw_metric_panel(
+        &panels[0],
+        evals,
+        "Accuracy",
+        &|m| m.accuracy,
+        SeriesLabelPosition::LowerRight,
+    )?;
+    draw_metric_panel(
+        &panels[1],
+        evals,
+        "Normalised entropy",
+        &|m| m.norm_entropy,
+        SeriesLabelPosition::LowerLeft,
+    )?;
+    root.present().map_err(e2s)?;
+    Ok(())
+}
+
+/// Renders with an SVG and a PNG backend and writes `<stem>.svg` and `<stem>.png` atomically.
+fn render_both(
+    stem: &Path,
+    size: (u32, u32),
+    draw_svg: impl FnOnce(DrawingArea<SVGBackend, Shift>) -> DrawResult,
+    draw_png: impl FnOnce(DrawingArea<BitMapBackend, Shift>) -> DrawResult,
+) -> Result<[PathBuf; 2], EvalError> {
+    register_font();
+    let svg_path = stem.with_extension("svg");
+    let png_path = stem.with_extension("png");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        draw_svg(root).map_err(|message| EvalError::Plot {
+            path: svg_path.clone(),
+            message,
+        })?;
+    }
+    crate::util::write_bytes_atomic(&svg_path, svg.as_bytes())?;
+
+    // PNG: plotters encodes when the backend is presented; draw into a temporary file next to
+    // the target and rename it into place.
+    let dir = match png_path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = tempfile::Builder::new()
+        .prefix(".tmp-")
+        .suffix(".png")
+        .tempfile_in(&dir)
+        .map_err(|e| crate::util::IoError::new(&dir, e))?;
+    {
+        let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
+        draw_png(root).map_err(|message| EvalError::Plot {
+            path: png_path.clone(),
+            message,
+        })?;
+    }
+    tmp.persist(&png_path)
+        .map_err(|e| crate::util::IoError::new(&png_path, e.error))?;
+    Ok([svg_path, png_path])
+}
+
+/// Draws accuracy and normalised entropy against the fraction observed for several methods
+/// (GRIT, GRIT-no-DT, ...), with shaded ±SEM bands, to `<stem>.svg` and `<stem>.png`.
+/// Returns the two paths.
+pub fn plot_fraction_observed(
+    stem: &Path,
+    title: &str,
+    evals: &[MethodEval],
+) -> Result<[PathBuf; 2], EvalError> {
+    if evals.is_empty() {
+        return Err(EvalError::Empty("no methods to plot".into()));
+    }
+    render_both(
+        stem,
+        FRACTION_SIZE,
+        |r| draw_fraction(r, title, evals),
+        |r| draw_fraction(r, title, evals),
+    )
+}
+
+fn draw_timing<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    rows: &[(String, TimingStats)],
+) -> DrawResult {
+    root.fill(&WHITE).map_err(e2s)?;
+    let lo_val = rows
+        .iter()
+        .flat_map(|(_, t)| [t.mean - t.sem.max(0.0), t.p50, t.mean])
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .fold(f64::INFINITY, f64::min);
+    let hi_val = rows
+        .iter()
+        .flat_map(|(_, t)| [t.mean + t.sem.max(0.0), t.p99, t.max])
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max);
+    let (lo, hi) = if lo_val.is_finite() && hi_val > 0.0 {
+        (
+            10f64.powf((lo_val * 0.5).log10().floor()),
+            10f64.powf((hi_val * 1.5).log10().ceil()),
+        )
+    } else {
+        (1e-6, 1.0)
+    };
+    let n = rows.len() as u32;
+    let labels: Vec<String> = rows.iter().map(|(l, _)| l.clone()).collect();
+    let mut chart = ChartBuilder::on(&root)
+        .margin(20)
+        .caption(title, (FONT, 30))
+        .x_label_area_size(60)
+        .y_label_area_size(110)
+        // A segmented range a..b has one segment per value in a..=b.
+        .build_cartesian_2d((0u32..n - 1).into_segmented(), (lo..hi).log_scale())
+        .map_err(e2s)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(rows.len())
+        .x_label_formatter(&|v| match v {
+            SegmentValue::CenterOf(i) => labels.get(*i as usize).cloned().unwrap_or_default(),
+            _ => String::new(),
+        })
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .y_desc("Inference time per vehicle (s)")
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 22))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(210, 210, 210))
+        .draw()
+        .map_err(e2s)?;
+    for (i, (_, t)) in rows.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let i = i as u32;
+        if t.mean > 0.0 {
+            let mut bar = Rectangle::new(
+                [(SegmentValue::Exact(i), lo), (SegmentValue::Exact(i + 1), t.mean)],
+                color.mix(0.8).filled(),
+            );
+            bar.set_margin(0, 0, 30, 30);
+            chart.draw_series(std::iter::once(bar)).map_err(e2s)?;
+        }
+        if t.sem.is_finite() && t.mean > 0.0 {
+            let low = (t.mean - t.sem).max(lo);
+            let hi_v = t.mean + t.sem;
+            let x = SegmentValue::CenterOf(i);
+            let style = BLACK.stroke_width(2);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x.clone(), low), (x.clone(), hi_v)],
+                    style,
+                )))
+                .map_err(e2s)?;
+            chart
+                .draw_series([low, hi_v].into_iter().map(|y| {
+                    EmptyElement::at((x.clone(), y)) + PathElement::new(vec![(-12, 0), (12, 0)], style)
+                }))
+                .map_err(e2s)?;
+        }
+    }
+    let p99: Vec<(SegmentValue<u32>, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, t))| t.p99 > 0.0)
+        .map(|(i, (_, t))| (SegmentValue::CenterOf(i as u32), t.p99))
+        .collect();
+    chart
+        .draw_series(p99.into_iter().map(|p| TriangleMarker::new(p, 9, BLACK.filled())))
+        .map_err(e2s)?
+        .label("p99")
+        .legend(|(x, y)| TriangleMarker::new((x + 10, y), 9, BLACK.filled()));
+    let p50: Vec<(SegmentValue<u32>, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, t))| t.p50 > 0.0)
+        .map(|(i, (_, t))| (SegmentValue::CenterOf(i as u32), t.p50))
+        .collect();
+    chart
+        .draw_series(p50.into_iter().map(|p| Cross::new(p, 7, BLACK.stroke_width(2))))
+        .map_err(e2s)?
+        .label("median")
+        .legend(|(x, y)| Cross::new((x + 10, y), 7, BLACK.stroke_width(2)));
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .margin(12)
+        .label_font((FONT, 20))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(e2s)?;
+    root.present().map_err(e2s)?;
+    Ok(())
+}
+
+/// Draws the mean inference time per label (method and/or scenario) as bars on a log scale
+/// with SEM error bars, the median as a cross and the p99 as a triangle, to `<stem>.svg` and
+/// `<stem>.png`. Returns the two paths.
+pub fn plot_timing(
+    stem: &Path,
+    title: &str,
+    rows: &[(String, TimingStats)],
+) -> Result<[PathBuf; 2], EvalError> {
+    if rows.is_empty() {
+        return Err(EvalError::Empty("no timings to plot".into()));
+    }
+    render_both(
+        stem,
+        TIMING_SIZE,
+        |r| draw_timing(r, title, rows),
+        |r| draw_timing(r, title, rows),
+    )
+}

@@ -1,0 +1,350 @@
+//! Evaluation metrics with hand-computed values, tables and plots.
+
+use grit_sumo::eval::plot::{plot_fraction_observed, plot_timing};
+use grit_sumo::eval::{
+    evaluate, mean_sem, timing_stats, write_comparison_csv, write_metrics_csv, write_predictions_csv,
+    write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
+};
+use std::path::PathBuf;
+
+fn s(agent: u32, frac: f64, true_goal: usize, goals: &[usize], probs: &[f64]) -> SamplePosterior {
+    SamplePosterior {
+        episode: 30,
+        agent_id: agent,
+        frame_id: (frac * 100.0).round() as u32,
+        fraction_observed: frac,
+        true_goal,
+        goals: goals.to_vec(),
+        probs: probs.to_vec(),
+    }
+}
+
+/// A: right, B: wrong, C: a tie resolved to the lowest goal index (right), D: true goal not
+/// reachable, E: true goal reachable with probability 0.
+fn samples() -> Vec<SamplePosterior> {
+    vec![
+        s(1, 0.0, 0, &[0, 1], &[0.75, 0.25]),
+        s(2, 0.0, 2, &[0, 1, 2], &[0.2, 0.5, 0.3]),
+        s(3, 0.0, 1, &[2, 1], &[0.5, 0.5]),
+        s(4, 0.5, 3, &[0, 1], &[1.0, 0.0]),
+        s(5, 0.5, 0, &[0, 1], &[0.0, 1.0]),
+    ]
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
+}
+
+#[test]
+fn per_sample_values() {
+    let v = samples();
+    // Ties go to the lowest goal index, not the first listed.
+    assert_eq!(v[2].predicted(), Some(1));
+    assert_eq!(v[1].predicted(), Some(1));
+    // H(0.75, 0.25) = 0.75·ln(4/3) + 0.25·ln 4 = 0.5623351446188083; / ln 2 = 0.8112781244591328.
+    assert!(close(v[0].entropy(), 0.5623351446188083));
+    assert!(close(v[0].norm_entropy(), 0.8112781244591328));
+    // H(0.2, 0.5, 0.3) = 1.0296530140645737; / ln 3 = 0.9372305632161296.
+    assert!(close(v[1].entropy(), 1.0296530140645737));
+    assert!(close(v[1].norm_entropy(), 0.9372305632161296));
+    // A uniform posterior has normalised entropy 1; a certain one 0 (0 ln 0 = 0).
+    assert!(close(v[2].norm_entropy(), 1.0));
+    assert_eq!(v[3].entropy(), 0.0);
+    // True goal not reachable → p_true = 0; CE uses the floor: −ln 1e-6 = 13.815510557964274.
+    assert_eq!(v[3].true_prob(), 0.0);
+    assert!(close(v[3].cross_entropy(), 13.815510557964274));
+    assert!(close(v[4].cross_entropy(), -PROB_FLOOR.ln()));
+    // CE is −ln p(true goal), not −ln max p (the reference's bug): 1.2039728043259361.
+    assert!(close(v[1].cross_entropy(), -(0.3f64.ln())));
+    assert!(!close(v[1].cross_entropy(), -(0.5f64.ln())));
+}
+
+#[test]
+fn sem_uses_ddof_one() {
+    // [1, 0, 1]: mean 2/3, s = √(1/3), SEM = √(1/3)/√3 = 1/3.
+    let st = mean_sem(&[1.0, 0.0, 1.0]);
+    assert!(close(st.mean, 2.0 / 3.0));
+    assert!(close(st.sem, 1.0 / 3.0));
+    // [1, 2, 3, 4]: s = √(5/3) = 1.2909944487358056, SEM = 0.6454972243679028.
+    assert!(close(mean_sem(&[1.0, 2.0, 3.0, 4.0]).sem, 0.6454972243679028));
+    assert!(mean_sem(&[3.0]).sem.is_nan());
+    assert!(mean_sem(&[]).mean.is_nan());
+}
+
+#[test]
+fn bins_and_overall() {
+    let e = evaluate("GRIT", &samples()).unwrap();
+    assert_eq!(e.bins.len(), 11);
+    let b0 = &e.bins[0];
+    assert_eq!(b0.n, 3);
+    assert!(close(b0.accuracy.mean, 2.0 / 3.0));
+    assert!(close(b0.accuracy.sem, 1.0 / 3.0));
+    // p_true [0.75, 0.3, 0.5]: mean 0.5166666666666667; s² = 0.10166666666666667 / 2, SEM =
+    // √(0.050833333333333335 / 3) = 0.13017082793177758.
+    assert!(close(b0.true_goal_prob.mean, 1.55 / 3.0));
+    assert!(close(b0.true_goal_prob.sem, 0.13017082793177758));
+    // Normalised entropy [0.8112781244591328, 0.9372305632161296, 1]: mean 0.9161695625584208.
+    assert!(close(b0.norm_entropy.mean, 0.9161695625584208));
+    // CE [−ln .75, −ln .3, ln 2] = [0.2876820724517809, 1.2039728043259361, 0.6931471805599453].
+    assert!(close(b0.cross_entropy.mean, 0.7282673524458875));
+    assert_eq!(b0.n_true_prob_zero, 0);
+
+    let b5 = &e.bins[5];
+    assert_eq!(b5.n, 2);
+    assert_eq!(b5.accuracy.mean, 0.0);
+    assert_eq!(b5.accuracy.sem, 0.0);
+    assert_eq!(b5.n_true_prob_zero, 2);
+    assert!(close(b5.cross_entropy.mean, 13.815510557964274));
+    assert_eq!(b5.true_goal_prob.mean, 0.0);
+
+    for k in [1, 2, 3, 4, 6, 7, 8, 9, 10] {
+        assert_eq!(e.bins[k].n, 0);
+        assert!(e.bins[k].accuracy.mean.is_nan());
+    }
+    // Overall: accuracy [1, 0, 1, 0, 0]: 0.4, s = √0.3, SEM = √0.3/√5 = 0.2449489742783178.
+    assert_eq!(e.overall.n, 5);
+    assert!(close(e.overall.accuracy.mean, 0.4));
+    assert!(close(e.overall.accuracy.sem, 0.2449489742783178));
+    assert_eq!(e.overall.n_true_prob_zero, 2);
+    // Mean over non-empty bins: (2/3 + 0) / 2.
+    assert!(close(e.bin_average(|m| m.accuracy), 1.0 / 3.0));
+}
+
+#[test]
+fn results_do_not_depend_on_sample_order() {
+    let v = samples();
+    let mut r = v.clone();
+    r.reverse();
+    r.swap(0, 2);
+    // Debug text: NaN fields of empty bins compare unequal with ==.
+    assert_eq!(
+        format!("{:?}", evaluate("x", &v).unwrap()),
+        format!("{:?}", evaluate("x", &r).unwrap())
+    );
+}
+
+#[test]
+fn malformed_samples_are_errors() {
+    let check = |mutate: &dyn Fn(&mut SamplePosterior), needle: &str| {
+        let mut v = samples();
+        mutate(&mut v[1]);
+        let e = evaluate("GRIT", &v).unwrap_err();
+        let msg = e.to_string();
+        assert!(matches!(e, EvalError::Sample { .. }), "{msg}");
+        assert!(
+            msg.contains("agent 2") && msg.contains(needle),
+            "'{needle}' not in '{msg}'"
+        );
+    };
+    check(&|s| s.probs[0] = 0.1, "sum to");
+    check(&|s| s.probs = vec![-0.5, 1.0, 0.5], "not a finite non-negative");
+    check(&|s| s.probs[2] = f64::NAN, "not a finite non-negative");
+    check(
+        &|s| s.probs.pop().map(|_| ()).unwrap_or(()),
+        "3 goals but 2 probabilities",
+    );
+    check(&|s| s.goals[2] = 0, "goal 0 listed twice");
+    check(&|s| s.fraction_observed = 0.35, "fraction_observed 0.35");
+    check(
+        &|s| {
+            s.goals.clear();
+            s.probs.clear()
+        },
+        "no reachable goals",
+    );
+    let mut v = samples();
+    v[0].agent_id = 2;
+    v[0].frame_id = 0;
+    let e = evaluate("GRIT", &v).unwrap_err();
+    assert!(e.to_string().contains("listed twice"), "{e}");
+    assert!(matches!(evaluate("GRIT", &[]).unwrap_err(), EvalError::Empty(_)));
+}
+
+#[test]
+fn timing_statistics() {
+    let t = timing_stats(&[4.0, 1.0, 3.0, 2.0]).unwrap();
+    assert_eq!(t.n, 4);
+    assert_eq!(t.mean, 2.5);
+    assert!(close(t.sem, 0.6454972243679028));
+    assert_eq!(t.p50, 2.5);
+    // numpy.percentile([1, 2, 3, 4], 99) = 3.97.
+    assert!(close(t.p99, 3.97));
+    assert_eq!(t.max, 4.0);
+    assert!(timing_stats(&[]).is_none());
+    assert!(timing_stats(&[1.0, -1.0]).is_none());
+}
+
+/// A deterministic pseudo-random stream in [0, 1).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// Posteriors of a recogniser that sharpens with the fraction observed, and of a prior-only one.
+fn synthetic_methods() -> (Vec<SamplePosterior>, Vec<SamplePosterior>) {
+    let mut rng = Lcg(7);
+    let (mut grit, mut prior) = (Vec::new(), Vec::new());
+    for agent in 0..80u32 {
+        let n_goals = 2 + (agent % 3) as usize;
+        let true_goal = (agent as usize * 7) % n_goals;
+        for k in 0..=10usize {
+            let f = k as f64 / 10.0;
+            let goals: Vec<usize> = (0..n_goals).collect();
+            let mut w: Vec<f64> = (0..n_goals).map(|_| 0.2 + rng.next()).collect();
+            w[true_goal] += 3.0 * f * f + 0.4 * rng.next();
+            let sum: f64 = w.iter().sum();
+            let probs: Vec<f64> = w.iter().map(|x| x / sum).collect();
+            let base = SamplePosterior {
+                episode: 30,
+                agent_id: agent,
+                frame_id: 100 + 10 * k as u32,
+                fraction_observed: f,
+                true_goal,
+                goals: goals.clone(),
+                probs,
+            };
+            let mut p: Vec<f64> = (0..n_goals).map(|g| 1.0 + (g == 0) as u8 as f64).collect();
+            let ps: f64 = p.iter().sum();
+            p.iter_mut().for_each(|x| *x /= ps);
+            prior.push(SamplePosterior {
+                probs: p,
+                ..base.clone()
+            });
+            grit.push(base);
+        }
+    }
+    (grit, prior)
+}
+
+fn out_dir() -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("eval_metrics");
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn tables_are_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = evaluate("GRIT", &samples()).unwrap();
+    let mut nodt = samples();
+    for s in &mut nodt {
+        let n = s.goals.len() as f64;
+        s.probs = vec![1.0 / n; s.goals.len()];
+    }
+    let b = evaluate("GRIT-no-DT", &nodt).unwrap();
+    let p = tmp.path().join("metrics.csv");
+    write_metrics_csv(&p, &[a.clone(), b.clone()]).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 1 + 2 * 12);
+    assert_eq!(
+        lines[0],
+        "method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem,entropy,entropy_sem,true_goal_prob,true_goal_prob_sem,cross_entropy,cross_entropy_sem,n_true_prob_zero,prob_floor"
+    );
+    assert!(
+        lines[1].starts_with("GRIT,0,3,0.6666666666666666,0.3333333333333333"),
+        "{}",
+        lines[1]
+    );
+    // An empty bin: NaN written as empty fields.
+    assert_eq!(lines[2], "GRIT,0.1,0,,,,,,,,,,,0,0.000001");
+    assert!(lines[12].starts_with("GRIT,all,5,0.4,"), "{}", lines[12]);
+    // Uniform posteriors: normalised entropy exactly 1 in every sample.
+    assert!(lines[13].starts_with("GRIT-no-DT,0,3,"), "{}", lines[13]);
+    let f: Vec<&str> = lines[13].split(',').collect();
+    assert_eq!(f[5], "1");
+
+    let p = tmp.path().join("comparison.csv");
+    write_comparison_csv(&p, &[a.clone(), b]).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header[0], "fraction_observed");
+    assert_eq!(header[2], "GRIT_accuracy");
+    assert_eq!(header[11], "GRIT-no-DT_accuracy");
+    assert_eq!(text.lines().count(), 13);
+    assert!(text.lines().last().unwrap().starts_with("all,5,0.4,"));
+
+    let p = tmp.path().join("predictions.csv");
+    write_predictions_csv(&p, &samples()).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert_eq!(
+        text.lines().nth(3).unwrap(),
+        "30,3,0,0,1,1,0.5,0.5,0.5,0.6931471805599453,1,0.6931471805599453,2;1,0.5;0.5"
+    );
+
+    let p = tmp.path().join("timing.csv");
+    let t = timing_stats(&[1e-5, 2e-5, 3e-5]).unwrap();
+    write_timing_csv(&p, &[("GRIT".into(), t)]).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "label,n,mean_s,sem_s,p50_s,p99_s,max_s"
+    );
+    assert!(text.lines().nth(1).unwrap().starts_with("GRIT,3,"), "{text}");
+}
+
+#[test]
+fn plots_are_written_deterministically() {
+    let (grit, prior) = synthetic_methods();
+    let a = evaluate("GRIT", &grit).unwrap();
+    let b = evaluate("GRIT-no-DT", &prior).unwrap();
+    // The synthetic recogniser improves with the fraction observed; the prior does not.
+    assert!(a.bins[10].accuracy.mean > a.bins[0].accuracy.mean + 0.3);
+    assert!(a.bin_average(|m| m.accuracy) > b.bin_average(|m| m.accuracy));
+
+    let dir = out_dir();
+    let [svg, png] = plot_fraction_observed(
+        &dir.join("fraction"),
+        "synthetic test data",
+        &[a.clone(), b.clone()],
+    )
+    .unwrap();
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.starts_with("<svg"));
+    for needle in [
+        "Accuracy",
+        "Normalised entropy",
+        "GRIT-no-DT",
+        "Fraction of trajectory observed",
+        "<polygon",
+    ] {
+        assert!(svg_text.contains(needle), "{needle} missing from the SVG");
+    }
+    let png_bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&png_bytes[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(u32::from_be_bytes(png_bytes[16..20].try_into().unwrap()), 1400);
+    assert_eq!(u32::from_be_bytes(png_bytes[20..24].try_into().unwrap()), 600);
+
+    let tmp = tempfile::tempdir().unwrap();
+    let [svg2, png2] =
+        plot_fraction_observed(&tmp.path().join("fraction"), "synthetic test data", &[a, b]).unwrap();
+    assert_eq!(std::fs::read(&svg2).unwrap(), svg_text.as_bytes());
+    assert_eq!(std::fs::read(&png2).unwrap(), png_bytes);
+    // Only the two outputs, no temporary files.
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 2);
+
+    let rows = vec![
+        (
+            "GRIT".to_string(),
+            timing_stats(&[2e-5, 3e-5, 2.5e-5, 9e-5]).unwrap(),
+        ),
+        (
+            "GRIT-no-DT".to_string(),
+            timing_stats(&[1e-6, 1.2e-6, 0.9e-6, 3e-6]).unwrap(),
+        ),
+    ];
+    let [svg, png] = plot_timing(&dir.join("timing"), "Inference time per vehicle", &rows).unwrap();
+    let svg_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg_text.contains("GRIT-no-DT") && svg_text.contains("Inference time per vehicle"));
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    // A single bar works too.
+    plot_timing(&tmp.path().join("one"), "one", &rows[..1]).unwrap();
+    assert!(plot_timing(&tmp.path().join("none"), "none", &[]).is_err());
+    assert!(plot_fraction_observed(&tmp.path().join("none"), "none", &[]).is_err());
+}
