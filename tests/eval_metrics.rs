@@ -82,7 +82,7 @@ fn bins_and_overall() {
     // p_true [0.75, 0.3, 0.5]: mean 0.5166666666666667; s² = 0.10166666666666667 / 2, SEM =
     // √(0.050833333333333335 / 3) = 0.13017082793177758.
     assert!(close(b0.true_goal_prob.mean, 1.55 / 3.0));
-    assert!(close(b0.true_goal_prob.sem, 0.13017082793177758));
+    assert!(close(b0.true_goal_prob.sem, 0.130_170_827_931_777_6));
     // Normalised entropy [0.8112781244591328, 0.9372305632161296, 1]: mean 0.9161695625584208.
     assert!(close(b0.norm_entropy.mean, 0.9161695625584208));
     // CE [−ln .75, −ln .3, ln 2] = [0.2876820724517809, 1.2039728043259361, 0.6931471805599453].

@@ -172,7 +172,6 @@ impl CsvFile {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
-            .trim(csv::Trim::All)
             .from_reader(std::io::Cursor::new(bytes.clone()));
         let headers = reader
             .byte_headers()
@@ -643,12 +642,19 @@ pub fn list_recordings(dir: &Path) -> Result<Vec<u32>, DataError> {
 }
 
 fn f5(v: f64) -> String {
-    let s = format!("{v:.5}");
-    // Avoid "-0.00000" so that the output does not depend on the sign of a rounded zero.
-    if s.starts_with('-') && s[1..].bytes().all(|b| b == b'0' || b == b'.') {
-        s[1..].to_string()
-    } else {
-        s
+    let mut s = String::with_capacity(16);
+    push_f5(&mut s, v);
+    s
+}
+
+/// Appends `v` with 5 decimals, writing a rounded negative zero as `0.00000` so that the
+/// output does not depend on the sign of values that round to zero.
+fn push_f5(out: &mut String, v: f64) {
+    use std::fmt::Write as _;
+    let start = out.len();
+    let _ = write!(out, "{v:.5}");
+    if out[start..].starts_with('-') && out[start + 1..].bytes().all(|b| b == b'0' || b == b'.') {
+        out.remove(start);
     }
 }
 
@@ -720,27 +726,28 @@ pub fn write_recording(dir: &Path, rec: &Recording) -> Result<(), DataError> {
 
     write_atomic(&dir.join(&tracks_name), |w| {
         writeln!(w, "{}", TRACKS_COLUMNS.join(","))?;
+        let mut line = String::with_capacity(256);
         for t in &rec.tracks {
             let (width, length) = (f5(t.width), f5(t.length));
             for s in &t.states {
-                writeln!(
-                    w,
-                    "{id},{},{},{},{},{},{},{width},{length},{},{},{},{},{},{},{},{}",
-                    t.id,
-                    s.frame,
-                    s.frame - t.initial_frame,
-                    f5(s.x),
-                    f5(s.y),
-                    format_heading(s.heading),
-                    f5(s.vx),
-                    f5(s.vy),
-                    f5(s.ax),
-                    f5(s.ay),
-                    f5(s.v_lon),
-                    f5(s.v_lat),
-                    f5(s.a_lon),
-                    f5(s.a_lat),
-                )?;
+                use std::fmt::Write as _;
+                line.clear();
+                let _ = write!(line, "{id},{},{},{},", t.id, s.frame, s.frame - t.initial_frame);
+                push_f5(&mut line, s.x);
+                line.push(',');
+                push_f5(&mut line, s.y);
+                line.push(',');
+                line.push_str(&format_heading(s.heading));
+                line.push(',');
+                line.push_str(&width);
+                line.push(',');
+                line.push_str(&length);
+                for v in [s.vx, s.vy, s.ax, s.ay, s.v_lon, s.v_lat, s.a_lon, s.a_lat] {
+                    line.push(',');
+                    push_f5(&mut line, v);
+                }
+                line.push('\n');
+                w.write_all(line.as_bytes())?;
             }
         }
         Ok(())
