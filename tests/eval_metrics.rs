@@ -348,3 +348,50 @@ fn plots_are_written_deterministically() {
     assert!(plot_timing(&tmp.path().join("none"), "none", &[]).is_err());
     assert!(plot_fraction_observed(&tmp.path().join("none"), "none", &[]).is_err());
 }
+
+#[test]
+fn summary_table_and_report_directory() {
+    let a = evaluate("GRIT", &samples()).unwrap();
+    let t = grit_sumo::eval::summary_table(&[a.clone()]);
+    println!("{t}");
+    let lines: Vec<&str> = t.lines().collect();
+    assert_eq!(lines.len(), 2 + 12 + 1);
+    assert!(lines[0].contains("GRIT accuracy") && lines[0].contains("GRIT norm. entropy"));
+    assert!(
+        lines[2].starts_with("     0.0") && lines[2].contains("0.667 ± 0.333"),
+        "{t}"
+    );
+    // Empty bin shown as '-'.
+    assert!(lines[3].contains(" -  "), "{t}");
+    assert!(
+        lines[13].starts_with("     all") && lines[13].contains("0.400 ± 0.245"),
+        "{t}"
+    );
+    assert!(
+        lines[14].starts_with("bin mean") && lines[14].contains("0.333"),
+        "{t}"
+    );
+
+    let tmp = tempfile::tempdir().unwrap();
+    let timing = vec![("GRIT".to_string(), timing_stats(&[1e-5, 2e-5]).unwrap())];
+    let written =
+        grit_sumo::eval::write_evaluation(tmp.path(), "heckstrasse", &[a.clone()], &timing).unwrap();
+    let mut names: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    let mut expected: Vec<String> = grit_sumo::eval::REPORT_FILES
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    expected.sort();
+    assert_eq!(names, expected);
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 8);
+    let summary = std::fs::read_to_string(tmp.path().join("summary.txt")).unwrap();
+    assert!(summary.starts_with("heckstrasse\n\n"));
+    // Without timings no timing files.
+    let tmp = tempfile::tempdir().unwrap();
+    let written = grit_sumo::eval::write_evaluation(tmp.path(), "x", &[a], &[]).unwrap();
+    assert_eq!(written.len(), 5);
+}

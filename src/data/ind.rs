@@ -512,9 +512,25 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
     }
 
     let mut file = CsvFile::open(&tracks_path)?;
-    let cols = file.require(TRACKS_COLUMNS)?;
-    let [c_rec, c_track, c_frame, c_life, c_x, c_y, c_h, _c_w, _c_l, c_vx, c_vy, c_ax, c_ay, c_vlon, c_vlat, c_alon, c_alat] =
-        cols;
+    // Per-row `width`/`length` are not needed (tracksMeta has them) and not required.
+    let [c_rec, c_track, c_frame, c_life, c_x, c_y, c_h, c_vx, c_vy, c_ax, c_ay, c_vlon, c_vlat, c_alon, c_alat] =
+        file.require([
+            "recordingId",
+            "trackId",
+            "frame",
+            "trackLifetime",
+            "xCenter",
+            "yCenter",
+            "heading",
+            "xVelocity",
+            "yVelocity",
+            "xAcceleration",
+            "yAcceleration",
+            "lonVelocity",
+            "latVelocity",
+            "lonAcceleration",
+            "latAcceleration",
+        ])?;
     let mut states: BTreeMap<u32, Vec<AgentState>> = BTreeMap::new();
     let mut first_line: BTreeMap<u32, u64> = BTreeMap::new();
     // The track of the previous row and its states, kept out of the map for speed (rows are

@@ -613,3 +613,116 @@ mod tests {
         assert_eq!(percentile_sorted(&[5.0], 99.0), 5.0);
     }
 }
+
+/// A plain-text table for terminals and notes: one row per fraction observed plus `all`, per
+/// method `accuracy ± SEM` and `normalised entropy ± SEM` (3 decimals), then the bin-averaged
+/// accuracy. Methods in the given order.
+pub fn summary_table(evals: &[MethodEval]) -> String {
+    let cell = |s: Stat| {
+        if s.mean.is_nan() {
+            "-".to_string()
+        } else if s.sem.is_nan() {
+            format!("{:.3}", s.mean)
+        } else {
+            format!("{:.3} ± {:.3}", s.mean, s.sem)
+        }
+    };
+    let mut rows: Vec<Vec<String>> = Vec::new();
+    let mut header = vec!["fraction".to_string()];
+    for e in evals {
+        header.push(format!("{} accuracy", e.method));
+        header.push(format!("{} norm. entropy", e.method));
+    }
+    rows.push(header);
+    for k in 0..=NUM_BINS {
+        let mut r = vec![if k < NUM_BINS {
+            format!("{:.1}", bin_fraction(k))
+        } else {
+            "all".to_string()
+        }];
+        for e in evals {
+            let m = if k < NUM_BINS { &e.bins[k] } else { &e.overall };
+            r.push(cell(m.accuracy));
+            r.push(cell(m.norm_entropy));
+        }
+        rows.push(r);
+    }
+    let mut avg = vec!["bin mean".to_string()];
+    for e in evals {
+        avg.push(format!("{:.3}", e.bin_average(|m| m.accuracy)));
+        avg.push(format!("{:.3}", e.bin_average(|m| m.norm_entropy)));
+    }
+    rows.push(avg);
+    let ncol = rows[0].len();
+    let widths: Vec<usize> = (0..ncol)
+        .map(|c| rows.iter().map(|r| r[c].chars().count()).max().unwrap_or(0))
+        .collect();
+    let mut out = String::new();
+    for (i, r) in rows.iter().enumerate() {
+        let line: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .map(|(v, w)| format!("{v:>w$}", w = *w))
+            .collect();
+        out.push_str(line.join("  ").trim_end());
+        out.push('\n');
+        if i == 0 {
+            let total = widths.iter().sum::<usize>() + 2 * (ncol - 1);
+            out.push_str(&"-".repeat(total));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+/// The files [`write_evaluation`] writes into its directory.
+pub const REPORT_FILES: [&str; 8] = [
+    "metrics.csv",
+    "comparison.csv",
+    "fraction_observed.svg",
+    "fraction_observed.png",
+    "timing.csv",
+    "timing.svg",
+    "timing.png",
+    "summary.txt",
+];
+
+/// Writes a scenario's evaluation into `dir`: `metrics.csv` ([`write_metrics_csv`]),
+/// `comparison.csv` ([`write_comparison_csv`]), `fraction_observed.{svg,png}`
+/// ([`plot::plot_fraction_observed`]), `summary.txt` ([`summary_table`]) and, when `timings` is
+/// not empty, `timing.csv` and `timing.{svg,png}` ([`plot::plot_timing`]). Returns the paths
+/// written, in that order.
+pub fn write_evaluation(
+    dir: &Path,
+    title: &str,
+    evals: &[MethodEval],
+    timings: &[(String, TimingStats)],
+) -> Result<Vec<PathBuf>, EvalError> {
+    let mut out = Vec::new();
+    let p = dir.join("metrics.csv");
+    write_metrics_csv(&p, evals)?;
+    out.push(p);
+    let p = dir.join("comparison.csv");
+    write_comparison_csv(&p, evals)?;
+    out.push(p);
+    out.extend(plot::plot_fraction_observed(
+        &dir.join("fraction_observed"),
+        title,
+        evals,
+    )?);
+    if !timings.is_empty() {
+        let p = dir.join("timing.csv");
+        write_timing_csv(&p, timings)?;
+        out.push(p);
+        out.extend(plot::plot_timing(
+            &dir.join("timing"),
+            &format!("{title}: inference time per vehicle"),
+            timings,
+        )?);
+    }
+    let p = dir.join("summary.txt");
+    let text = format!("{title}\n\n{}", summary_table(evals));
+    crate::util::write_bytes_atomic(&p, text.as_bytes())?;
+    out.push(p);
+    Ok(out)
+}
