@@ -407,3 +407,53 @@ fn wrong_location_is_refused() {
         "{msg}"
     );
 }
+
+#[test]
+fn picks_the_dataset_of_the_right_location_when_both_are_present() {
+    // A folder with an inD copy that also has a recording 02 (location 4, as in inD) and a
+    // rounD copy with recording 02 (location 0): the round site must pick the rounD one even
+    // though "inD..." sorts first.
+    let tmp = tempfile::tempdir().unwrap();
+    let ind = tmp.path().join("inD-dataset-v1.0/data");
+    copy_recording(&fixtures().join("inD-dataset-v1.0/data"), 30, &ind);
+    // Recording 02 of inD: the heckstrasse fixture renumbered, at location 4.
+    for (n, m) in grit_sumo::data::ind::file_names(30)
+        .iter()
+        .zip(grit_sumo::data::ind::file_names(2))
+    {
+        let text = std::fs::read_to_string(ind.join(n)).unwrap();
+        let text: String = text
+            .split_inclusive('\n')
+            .enumerate()
+            .map(|(i, l)| {
+                if i == 0 {
+                    l.to_string()
+                } else {
+                    let l = l.replacen("30,", "2,", 1);
+                    if n.ends_with("recordingMeta.csv") {
+                        l.replacen("2,3,", "2,4,", 1)
+                    } else {
+                        l
+                    }
+                }
+            })
+            .collect();
+        std::fs::write(ind.join(m), text).unwrap();
+    }
+    assert_eq!(
+        grit_sumo::data::read_recording(&ind, 2).unwrap().meta.location_id,
+        4
+    );
+    copy_recording(
+        &fixtures().join("rounD-dataset/data"),
+        2,
+        &tmp.path().join("rounD-dataset/data"),
+    );
+    let sc = Scenario::by_name("round").unwrap();
+    assert_eq!(
+        real(&sc).recording_dir(tmp.path()).unwrap(),
+        tmp.path().join("rounD-dataset/data")
+    );
+    let h = Scenario::by_name("heckstrasse").unwrap();
+    assert_eq!(real(&h).recording_dir(tmp.path()).unwrap(), ind);
+}

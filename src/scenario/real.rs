@@ -111,9 +111,20 @@ impl RealSource {
             .any(|&id| dir.join(&data::ind::file_names(id)[0]).is_file())
     }
 
+    /// Whether the first of this site's recordings present in `dir` has this site's
+    /// `locationId` in its recordingMeta file.
+    fn location_matches(&self, dir: &Path) -> bool {
+        self.recordings
+            .iter()
+            .find(|&&id| dir.join(&data::ind::file_names(id)[0]).is_file())
+            .and_then(|&id| data::ind::read_recording_meta(&dir.join(&data::ind::file_names(id)[2])).ok())
+            .is_some_and(|(m, _)| m.location_id == self.location_id)
+    }
+
     /// Finds the directory holding this site's recordings inside the user's dataset copy
     /// `data_dir`: the first of `data_dir/data`, `data_dir`, `data_dir/*/data` that contains the
-    /// tracks file of at least one of [`RealSource::recordings`].
+    /// tracks file of at least one of [`RealSource::recordings`] whose recordingMeta has this
+    /// site's `locationId`; failing that, the first containing such a tracks file.
     pub fn recording_dir(&self, data_dir: &Path) -> Result<PathBuf, ScenarioError> {
         if !data_dir.is_dir() {
             return Err(ScenarioError::Dataset {
@@ -135,10 +146,18 @@ impl RealSource {
             subs.sort();
             candidates.extend(subs);
         }
-        for c in &candidates {
-            if c.is_dir() && self.has_any_recording(c) {
-                return Ok(c.clone());
-            }
+        // Prefer a directory whose recording is of this site's location (a folder holding both
+        // an inD and a rounD copy has e.g. `02_tracks.csv` in both); otherwise the first with
+        // any of the files (loading then reports the location mismatch).
+        let with_files: Vec<&PathBuf> = candidates
+            .iter()
+            .filter(|c| c.is_dir() && self.has_any_recording(c))
+            .collect();
+        if let Some(c) = with_files.iter().find(|c| self.location_matches(c)) {
+            return Ok((*c).clone());
+        }
+        if let Some(c) = with_files.first() {
+            return Ok((*c).clone());
         }
         let first = self.recordings.first().copied().unwrap_or(0);
         Err(ScenarioError::Dataset {
