@@ -80,6 +80,11 @@ fn reads_ind_fixture_crlf_fixed_decimals() {
     assert_eq!(rec.tracks[2].initial_frame, 1);
     assert!(rec.tracks[2].at(0).is_none());
     assert_eq!(rec.tracks[2].at(3).unwrap().y, -29.90384);
+    // 25 Hz × 0.2 s → frames 0..=5.
+    assert_eq!(rec.meta.num_frames(), 6);
+    assert_eq!(rec.track(3).unwrap().class, AgentClass::Bicycle);
+    assert!(rec.track(5).is_none());
+    assert_eq!(rec.last_frame(), Some(4));
 }
 
 #[test]

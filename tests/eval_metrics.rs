@@ -352,7 +352,7 @@ fn plots_are_written_deterministically() {
 #[test]
 fn summary_table_and_report_directory() {
     let a = evaluate("GRIT", &samples()).unwrap();
-    let t = grit_sumo::eval::summary_table(&[a.clone()]);
+    let t = grit_sumo::eval::summary_table(std::slice::from_ref(&a));
     println!("{t}");
     let lines: Vec<&str> = t.lines().collect();
     assert_eq!(lines.len(), 2 + 12 + 1);
@@ -375,7 +375,8 @@ fn summary_table_and_report_directory() {
     let tmp = tempfile::tempdir().unwrap();
     let timing = vec![("GRIT".to_string(), timing_stats(&[1e-5, 2e-5]).unwrap())];
     let written =
-        grit_sumo::eval::write_evaluation(tmp.path(), "heckstrasse", &[a.clone()], &timing).unwrap();
+        grit_sumo::eval::write_evaluation(tmp.path(), "heckstrasse", std::slice::from_ref(&a), &timing)
+            .unwrap();
     let mut names: Vec<String> = written
         .iter()
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())

@@ -197,3 +197,26 @@ pub struct Recording {
     /// All tracks, ordered by id.
     pub tracks: Vec<Track>,
 }
+
+impl RecordingMeta {
+    /// GRIT's frame count: `round(frameRate · duration) + 1` recording-global frames
+    /// (`core/data_processing.py`), i.e. frames `0 ..= round(frameRate · duration)`.
+    pub fn num_frames(&self) -> u32 {
+        (self.frame_rate * self.duration).round().max(0.0) as u32 + 1
+    }
+}
+
+impl Recording {
+    /// The track with this id (tracks are ordered by id).
+    pub fn track(&self, id: u32) -> Option<&Track> {
+        self.tracks
+            .binary_search_by_key(&id, |t| t.id)
+            .ok()
+            .map(|i| &self.tracks[i])
+    }
+
+    /// The last frame of any track (`None` without tracks).
+    pub fn last_frame(&self) -> Option<u32> {
+        self.tracks.iter().map(Track::final_frame).max()
+    }
+}

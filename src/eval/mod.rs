@@ -590,30 +590,6 @@ pub fn write_timing_csv(path: &Path, rows: &[(String, TimingStats)]) -> Result<(
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bins() {
-        assert_eq!(fraction_bin(0.0), Some(0));
-        assert_eq!(fraction_bin(0.30000000000000004), Some(3));
-        assert_eq!(fraction_bin(1.0), Some(10));
-        assert_eq!(fraction_bin(0.35), None);
-        assert_eq!(fraction_bin(1.1), None);
-        assert_eq!(fraction_bin(-0.1), None);
-        assert_eq!(fraction_bin(f64::NAN), None);
-    }
-
-    #[test]
-    fn percentiles_interpolate() {
-        let v = [1.0, 2.0, 3.0, 4.0];
-        assert_eq!(percentile_sorted(&v, 50.0), 2.5);
-        assert!((percentile_sorted(&v, 99.0) - 3.97).abs() < 1e-12);
-        assert_eq!(percentile_sorted(&[5.0], 99.0), 5.0);
-    }
-}
-
 /// A plain-text table for terminals and notes: one row per fraction observed plus `all`, per
 /// method `accuracy ± SEM` and `normalised entropy ± SEM` (3 decimals), then the bin-averaged
 /// accuracy. Methods in the given order.
@@ -725,4 +701,28 @@ pub fn write_evaluation(
     crate::util::write_bytes_atomic(&p, text.as_bytes())?;
     out.push(p);
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bins() {
+        assert_eq!(fraction_bin(0.0), Some(0));
+        assert_eq!(fraction_bin(0.30000000000000004), Some(3));
+        assert_eq!(fraction_bin(1.0), Some(10));
+        assert_eq!(fraction_bin(0.35), None);
+        assert_eq!(fraction_bin(1.1), None);
+        assert_eq!(fraction_bin(-0.1), None);
+        assert_eq!(fraction_bin(f64::NAN), None);
+    }
+
+    #[test]
+    fn percentiles_interpolate() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile_sorted(&v, 50.0), 2.5);
+        assert!((percentile_sorted(&v, 99.0) - 3.97).abs() < 1e-12);
+        assert_eq!(percentile_sorted(&[5.0], 99.0), 5.0);
+    }
 }
