@@ -566,3 +566,10 @@ fn reads_ind_fixture_with_lf_endings() {
     let b = read_recording(&ind_dir(), 30).unwrap();
     assert_eq!(a, b);
 }
+
+#[test]
+fn utf8_bom_before_the_header_is_accepted() {
+    let d = edited(|_, text| format!("\u{feff}{text}"));
+    let a = read_recording(d.path(), 30).unwrap();
+    assert_eq!(a, read_recording(&ind_dir(), 30).unwrap());
+}
