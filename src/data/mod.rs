@@ -2,6 +2,10 @@
 
 use std::path::PathBuf;
 
+pub mod ind;
+
+pub use ind::{read_recording, write_recording};
+
 /// An error reading or writing trajectory data.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
@@ -192,4 +196,27 @@ pub struct Recording {
     pub meta: RecordingMeta,
     /// All tracks, ordered by id.
     pub tracks: Vec<Track>,
+}
+
+impl RecordingMeta {
+    /// GRIT's frame count: `round(frameRate · duration) + 1` recording-global frames
+    /// (`core/data_processing.py`), i.e. frames `0 ..= round(frameRate · duration)`.
+    pub fn num_frames(&self) -> u32 {
+        (self.frame_rate * self.duration).round().max(0.0) as u32 + 1
+    }
+}
+
+impl Recording {
+    /// The track with this id (tracks are ordered by id).
+    pub fn track(&self, id: u32) -> Option<&Track> {
+        self.tracks
+            .binary_search_by_key(&id, |t| t.id)
+            .ok()
+            .map(|i| &self.tracks[i])
+    }
+
+    /// The last frame of any track (`None` without tracks).
+    pub fn last_frame(&self) -> Option<u32> {
+        self.tracks.iter().map(Track::final_frame).max()
+    }
 }
