@@ -1,6 +1,8 @@
 //! CART decision trees with GRIT's needs, GRIT node likelihoods, priors, and model files.
 
+pub mod cart;
 pub mod model;
+pub mod prune;
 
 pub use model::*;
 

@@ -1,0 +1,255 @@
+//! Oracle test: our CART against scikit-learn 1.9.1's `DecisionTreeClassifier` on the committed
+//! fixtures in `tests/data/sklearn/` (written by `tools/gen_sklearn_fixtures.py`).
+//!
+//! Nodes are compared in pre-order: feature and threshold exactly, `n_node_samples` exactly,
+//! weighted counts, impurity and class fractions to 1e-9 relative. Tie tolerance (only for
+//! fixtures marked `tie_tolerant`, and for the deterministic feature order): where the two
+//! trees split a node differently, both splits must have the same proxy improvement
+//! `−W_R·imp_R − W_L·imp_L` on that node's samples (1e-12 relative, computed naively here);
+//! the two subtrees below are then not compared. Likewise a pure node (a class fraction below
+//! 1e-12) that one tree splits and the other does not: its impurity is a rounding residue
+//! around `f64::EPSILON` whose value depends on the order in which weights were summed.
+
+use grit_sumo::tree::cart::{self, ClassWeight, Criterion, FeatureOrder, TreeParams};
+use serde::Deserialize;
+use std::path::PathBuf;
+
+#[derive(Deserialize)]
+struct SkTree {
+    node_count: usize,
+    feature: Vec<i64>,
+    threshold: Vec<f64>,
+    children_left: Vec<i64>,
+    children_right: Vec<i64>,
+    n_node_samples: Vec<usize>,
+    weighted_n_node_samples: Vec<f64>,
+    impurity: Vec<f64>,
+    value: Vec<Vec<f64>>,
+}
+
+#[derive(Deserialize)]
+struct Fixture {
+    name: String,
+    sklearn_version: String,
+    params: serde_json::Value,
+    splitter_seed: u32,
+    tie_tolerant: bool,
+    n_features: usize,
+    #[serde(rename = "X")]
+    x: Vec<Vec<f64>>,
+    y: Vec<u8>,
+    tree: SkTree,
+}
+
+fn fixtures() -> Vec<Fixture> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/sklearn");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .expect("tests/data/sklearn")
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 6, "expected the committed fixtures in {}", dir.display());
+    paths
+        .iter()
+        .map(|p| serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap())
+        .collect()
+}
+
+fn params(f: &Fixture, order: FeatureOrder) -> cart::ValidTreeParams {
+    let p = &f.params;
+    let criterion = match p["criterion"].as_str().unwrap_or("gini") {
+        "entropy" => Criterion::Entropy,
+        "gini" => Criterion::Gini,
+        c => panic!("criterion {c}"),
+    };
+    let cw = match p.get("class_weight").and_then(|v| v.as_str()) {
+        Some("balanced") => ClassWeight::Balanced,
+        None => ClassWeight::None,
+        Some(o) => panic!("class_weight {o}"),
+    };
+    TreeParams::new()
+        .criterion(criterion)
+        .class_weight(cw)
+        .max_depth(p.get("max_depth").and_then(|v| v.as_u64()).map(|d| d as usize))
+        .min_samples_leaf(p.get("min_samples_leaf").and_then(|v| v.as_u64()).unwrap_or(1) as usize)
+        .min_samples_split(p.get("min_samples_split").and_then(|v| v.as_u64()).unwrap_or(2) as usize)
+        .ccp_alpha(p.get("ccp_alpha").and_then(|v| v.as_f64()).unwrap_or(0.0))
+        .feature_order(order)
+        .check()
+        .unwrap()
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * a.abs().max(b.abs()) + 1e-15
+}
+
+struct Ctx<'a> {
+    f: &'a Fixture,
+    ours: &'a cart::CartTree,
+    weights: Vec<f64>,
+    criterion: Criterion,
+    ties: usize,
+    residue: usize,
+    compared: usize,
+}
+
+impl Ctx<'_> {
+    fn impurity(&self, s: [f64; 2]) -> f64 {
+        let w = s[0] + s[1];
+        match self.criterion {
+            Criterion::Entropy => s
+                .iter()
+                .filter(|&&c| c > 0.0)
+                .map(|&c| -(c / w) * (c / w).ln() / std::f64::consts::LN_2)
+                .sum(),
+            Criterion::Gini => 1.0 - (s[0] * s[0] + s[1] * s[1]) / (w * w),
+        }
+    }
+
+    /// Naive proxy improvement of splitting `samples` on (feature, threshold), sklearn routing.
+    fn proxy(&self, samples: &[usize], feature: usize, threshold: f64) -> f64 {
+        let (mut l, mut r) = ([0.0; 2], [0.0; 2]);
+        for &i in samples {
+            let side = if (self.f.x[i][feature] as f32) as f64 <= threshold { &mut l } else { &mut r };
+            side[self.f.y[i] as usize] += self.weights[i];
+        }
+        -(r[0] + r[1]) * self.impurity(r) - (l[0] + l[1]) * self.impurity(l)
+    }
+
+    fn walk(&mut self, o: usize, s: usize, samples: Vec<usize>, tolerant: bool) {
+        let t = &self.f.tree;
+        let on = &self.ours.nodes[o];
+        let name = &self.f.name;
+        self.compared += 1;
+        assert_eq!(on.n_node_samples, t.n_node_samples[s], "{name}: n_node_samples at sklearn node {s}");
+        assert_eq!(samples.len(), t.n_node_samples[s], "{name}: routed samples at node {s}");
+        assert!(
+            close(on.weighted_n_node_samples, t.weighted_n_node_samples[s], 1e-9),
+            "{name}: weighted_n_node_samples at node {s}: {} vs {}",
+            on.weighted_n_node_samples,
+            t.weighted_n_node_samples[s]
+        );
+        assert!(
+            close(on.impurity, t.impurity[s], 1e-9),
+            "{name}: impurity at node {s}: {} vs {}",
+            on.impurity,
+            t.impurity[s]
+        );
+        let v = self.ours.value(o);
+        for c in 0..2 {
+            assert!(close(v[c], t.value[s][c], 1e-9), "{name}: value at node {s}");
+        }
+        let sk_leaf = t.children_left[s] < 0;
+        match (on.split, sk_leaf) {
+            (None, true) => {}
+            (Some(sp), false) => {
+                let (sf, st) = (t.feature[s] as usize, t.threshold[s]);
+                if sp.feature == sf && sp.threshold == st {
+                    let (l, r): (Vec<usize>, Vec<usize>) =
+                        samples.iter().partition(|&&i| (self.f.x[i][sf] as f32) as f64 <= st);
+                    self.walk(sp.left, t.children_left[s] as usize, l, tolerant);
+                    self.walk(sp.right, t.children_right[s] as usize, r, tolerant);
+                } else {
+                    let p_ours = self.proxy(&samples, sp.feature, sp.threshold);
+                    let p_sk = self.proxy(&samples, sf, st);
+                    assert!(
+                        tolerant,
+                        "{name}: node {s}: ours splits feature {} at {}, sklearn feature {sf} at {st} \
+                         (proxies {p_ours} vs {p_sk}) in an exact fixture",
+                        sp.feature, sp.threshold
+                    );
+                    assert!(
+                        close(p_ours, p_sk, 1e-12),
+                        "{name}: node {s}: different splits with different proxies: ours f{} t{} {p_ours}, \
+                         sklearn f{sf} t{st} {p_sk}",
+                        sp.feature,
+                        sp.threshold
+                    );
+                    self.ties += 1;
+                }
+            }
+            // A pure node whose impurity is a rounding residue (sklearn splits such nodes when
+            // the residue exceeds f64::EPSILON, which depends on the summation order).
+            (_, _) if tolerant && v[0].min(v[1]) <= 1e-12 => self.residue += 1,
+            (o_split, _) => panic!(
+                "{name}: node {s}: ours is {}, sklearn's is {}",
+                if o_split.is_some() { "a split" } else { "a leaf" },
+                if sk_leaf { "a leaf" } else { "a split" }
+            ),
+        }
+    }
+}
+
+fn compare(f: &Fixture, order: FeatureOrder, tolerant: bool) -> (usize, usize, usize) {
+    let x: Vec<f64> = f.x.iter().flatten().copied().collect();
+    let y: Vec<bool> = f.y.iter().map(|&v| v == 1).collect();
+    let p = params(f, order);
+    let ours = cart::fit(&x, f.n_features, &y, None, &p).unwrap();
+    let weights = match p.class_weight() {
+        ClassWeight::Balanced => cart::balanced_weights(&y),
+        ClassWeight::None => vec![1.0; y.len()],
+    };
+    let mut ctx = Ctx {
+        f,
+        ours: &ours,
+        weights,
+        criterion: p.criterion(),
+        ties: 0,
+        residue: 0,
+        compared: 0,
+    };
+    ctx.walk(0, 0, (0..y.len()).collect(), tolerant);
+    if ctx.ties + ctx.residue == 0 {
+        assert_eq!(ours.nodes.len(), f.tree.node_count, "{}: node count", f.name);
+    }
+    (ctx.compared, ctx.ties, ctx.residue)
+}
+
+#[test]
+fn sklearn_compat_matches_sklearn_node_for_node() {
+    for f in fixtures() {
+        assert_eq!(f.sklearn_version, "1.9.1", "{}", f.name);
+        let (compared, ties, residue) =
+            compare(&f, FeatureOrder::SklearnCompat { seed: f.splitter_seed }, f.tie_tolerant);
+        println!(
+            "{}: {compared}/{} nodes compared, {ties} exact ties and {residue} pure-node residues tolerated",
+            f.name, f.tree.node_count
+        );
+        if !f.tie_tolerant {
+            assert_eq!((ties, residue), (0, 0));
+            assert_eq!(compared, f.tree.node_count);
+        }
+    }
+}
+
+#[test]
+fn deterministic_order_matches_sklearn_within_ties() {
+    for f in fixtures() {
+        let (compared, ties, residue) = compare(&f, FeatureOrder::Deterministic, true);
+        println!(
+            "{} (deterministic order): {compared}/{} nodes compared, {ties} ties, {residue} pure-node residues",
+            f.name, f.tree.node_count
+        );
+        // Every difference must be an exact tie (checked in `walk`); most of the tree agrees.
+        assert!(compared * 2 > f.tree.node_count, "{}: only {compared} nodes agree", f.name);
+    }
+}
+
+#[test]
+fn wrong_seed_changes_a_tied_tree() {
+    // The GRIT-shaped fixture has exact ties; replaying a different seed must not reproduce
+    // sklearn's tree exactly everywhere — evidence that the seed replay is what matches.
+    let fs = fixtures();
+    let f = fs.iter().find(|f| f.name == "grit_shaped_unpruned").unwrap();
+    let (_, ties_right, res_right) = compare(f, FeatureOrder::SklearnCompat { seed: f.splitter_seed }, true);
+    assert_eq!((ties_right, res_right), (0, 0));
+    let mut differs = false;
+    for seed in [1u32, 2, 3, 12345] {
+        let (_, t, r) = compare(f, FeatureOrder::SklearnCompat { seed }, true);
+        if t + r > 0 {
+            differs = true;
+        }
+    }
+    assert!(differs, "other seeds gave sklearn's tie-breaks everywhere");
+}
