@@ -25,6 +25,9 @@ pub enum Error {
     /// An error in decision-tree training or model files.
     #[error(transparent)]
     Tree(#[from] crate::tree::TreeError),
+    /// An error in inference input.
+    #[error(transparent)]
+    Infer(#[from] crate::infer::InferError),
     /// An error in verification.
     #[error(transparent)]
     Verify(#[from] crate::verify::VerifyError),

@@ -1,1 +1,360 @@
 //! The Bayesian posterior over goals (paper eq. 1) and GRIT-no-DT.
+//!
+//! For one sample (a vehicle at a time) with reachable goals `g`, each with the goal type `τ_g`
+//! computed for it and its feature vector `x_g`:
+//!
+//! ```text
+//! P(g | o) = π(g, τ_g) · L_g(x_g) / Σ_h π(h, τ_h) · L_h(x_h)
+//! ```
+//!
+//! - `L_g` is the likelihood of the leaf reached in the tree of `(g, τ_g)` (routing: true child
+//!   iff `x > t` in `f64`, see [`crate::tree::likelihood`]); a pair without a tree gets 0.5, as
+//!   the reference does.
+//! - `π(g, τ_g)` is the model's prior; a type not configured for the goal has prior 0, so the
+//!   goal gets probability 0 (reference quirk Q13, never NaN).
+//! - [`Method::NoDt`] (GRIT-no-DT, the reference's `PriorBaseline`) uses `L = 0.5` for all
+//!   goals: the priors renormalised over the reachable goals.
+//! - When every score is 0 (all priors 0), the posterior falls back to uniform over the
+//!   reachable goals and [`Posterior::uniform_fallback`] is set.
+//!
+//! The batch path ([`Recogniser::batch`]) groups dataset rows into samples by
+//! `(episode, agent_id, frame_id)`, in that sorted order.
+
+use crate::dataset::Row;
+use crate::features::{FEATURE_NAMES, NUM_FEATURES};
+use crate::scenario::GoalType;
+use crate::tree::{GritModel, Tree};
+use std::collections::BTreeMap;
+
+/// Which posterior to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// GRIT: priors × tree likelihoods.
+    Grit,
+    /// GRIT-no-DT: priors only, renormalised over the reachable goals.
+    NoDt,
+}
+
+/// One reachable goal of a sample: the goal, the goal type computed for it, and its features.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// Goal index.
+    pub goal: usize,
+    /// Goal type of this goal for the vehicle (from its first observed heading).
+    pub goal_type: GoalType,
+    /// The nine features along this goal's route.
+    pub features: [f64; NUM_FEATURES],
+}
+
+impl From<&Row> for Candidate {
+    fn from(r: &Row) -> Self {
+        Candidate {
+            goal: r.possible_goal,
+            goal_type: r.goal_type,
+            features: r.features,
+        }
+    }
+}
+
+/// An error in inference input.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum InferError {
+    /// A sample has no reachable goal.
+    #[error("{context}: no reachable goal")]
+    Empty {
+        /// Which sample.
+        context: String,
+    },
+    /// A goal appears twice in one sample.
+    #[error("{context}: goal {goal} appears twice")]
+    DuplicateGoal {
+        /// Which sample.
+        context: String,
+        /// The goal.
+        goal: usize,
+    },
+    /// A feature value is NaN or infinite.
+    #[error("{context}: goal {goal}: feature {feature} is {value}")]
+    NonFinite {
+        /// Which sample.
+        context: String,
+        /// The goal.
+        goal: usize,
+        /// The feature name.
+        feature: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+/// The posterior of one sample, aligned with its candidates.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Posterior {
+    /// Goal indices, in the order of the candidates given.
+    pub goals: Vec<usize>,
+    /// Goal types, same order.
+    pub goal_types: Vec<GoalType>,
+    /// Probabilities, same order; they sum to 1.
+    pub probs: Vec<f64>,
+    /// Likelihoods used (0.5 for a missing tree, and for every goal with [`Method::NoDt`]).
+    pub likelihoods: Vec<f64>,
+    /// Priors used (0 for an unconfigured pair).
+    pub priors: Vec<f64>,
+    /// True when all scores were 0 and the uniform distribution was used instead.
+    pub uniform_fallback: bool,
+}
+
+impl Posterior {
+    /// The most probable goal; ties go to the lowest goal index.
+    pub fn predicted(&self) -> usize {
+        let mut best = 0usize;
+        for i in 1..self.probs.len() {
+            if self.probs[i] > self.probs[best]
+                || (self.probs[i] == self.probs[best] && self.goals[i] < self.goals[best])
+            {
+                best = i;
+            }
+        }
+        self.goals[best]
+    }
+
+    /// The probability of `goal` (0 if it is not among the reachable goals).
+    pub fn prob_of(&self, goal: usize) -> f64 {
+        self.goals
+            .iter()
+            .position(|&g| g == goal)
+            .map_or(0.0, |i| self.probs[i])
+    }
+
+    /// Entropy in nats.
+    pub fn entropy(&self) -> f64 {
+        self.probs
+            .iter()
+            .filter(|&&p| p > 0.0)
+            .map(|&p| -p * p.ln())
+            .sum()
+    }
+}
+
+/// The posterior of one sample from a dataset batch.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SamplePosterior {
+    /// Recording.
+    pub episode: u32,
+    /// Vehicle.
+    pub agent_id: u32,
+    /// Frame.
+    pub frame_id: u32,
+    /// The vehicle's true goal.
+    pub true_goal: usize,
+    /// Its type.
+    pub true_goal_type: GoalType,
+    /// Fraction observed.
+    pub fraction_observed: f64,
+    /// The posterior over the sample's rows (sorted by goal index).
+    pub posterior: Posterior,
+}
+
+fn type_index(t: GoalType) -> usize {
+    match t {
+        GoalType::StraightOn => 0,
+        GoalType::TurnLeft => 1,
+        GoalType::TurnRight => 2,
+        GoalType::UTurn => 3,
+    }
+}
+
+/// A model indexed for fast lookups of (goal, type) → (tree, prior).
+#[derive(Debug, Clone)]
+pub struct Recogniser<'m> {
+    model: &'m GritModel,
+    /// `[goal * 4 + type]` → (tree index in `model.trees`, prior).
+    table: Vec<(Option<usize>, f64)>,
+}
+
+impl<'m> Recogniser<'m> {
+    /// Indexes `model`. Where a pair appears twice, the first tree/prior wins (as
+    /// [`GritModel::tree`] / [`GritModel::prior`]).
+    pub fn new(model: &'m GritModel) -> Self {
+        let n_goals = model
+            .trees
+            .iter()
+            .map(|t| t.goal + 1)
+            .chain(model.priors.iter().map(|p| p.goal + 1))
+            .max()
+            .unwrap_or(0);
+        let mut table = vec![(None, 0.0); n_goals * 4];
+        let mut prior_set = vec![false; n_goals * 4];
+        for (i, t) in model.trees.iter().enumerate() {
+            let k = t.goal * 4 + type_index(t.goal_type);
+            if table[k].0.is_none() {
+                table[k].0 = Some(i);
+            }
+        }
+        for p in &model.priors {
+            let k = p.goal * 4 + type_index(p.goal_type);
+            if !prior_set[k] {
+                table[k].1 = p.prior;
+                prior_set[k] = true;
+            }
+        }
+        Recogniser { model, table }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &GritModel {
+        self.model
+    }
+
+    fn lookup(&self, goal: usize, t: GoalType) -> (Option<&Tree>, f64) {
+        match self.table.get(goal * 4 + type_index(t)) {
+            Some(&(ti, p)) => (ti.map(|i| &self.model.trees[i].tree), p),
+            None => (None, 0.0),
+        }
+    }
+
+    /// The posterior over one sample's reachable goals.
+    pub fn posterior(&self, cands: &[Candidate], method: Method) -> Result<Posterior, InferError> {
+        self.posterior_ctx(cands, method, || "sample".to_string())
+    }
+
+    fn posterior_ctx(
+        &self,
+        cands: &[Candidate],
+        method: Method,
+        ctx: impl Fn() -> String,
+    ) -> Result<Posterior, InferError> {
+        if cands.is_empty() {
+            return Err(InferError::Empty { context: ctx() });
+        }
+        let n = cands.len();
+        let mut post = Posterior {
+            goals: Vec::with_capacity(n),
+            goal_types: Vec::with_capacity(n),
+            probs: Vec::with_capacity(n),
+            likelihoods: Vec::with_capacity(n),
+            priors: Vec::with_capacity(n),
+            uniform_fallback: false,
+        };
+        let mut total = 0.0;
+        for (i, c) in cands.iter().enumerate() {
+            if cands[..i].iter().any(|d| d.goal == c.goal) {
+                return Err(InferError::DuplicateGoal {
+                    context: ctx(),
+                    goal: c.goal,
+                });
+            }
+            if let Some(f) = c.features.iter().position(|v| !v.is_finite()) {
+                return Err(InferError::NonFinite {
+                    context: ctx(),
+                    goal: c.goal,
+                    feature: FEATURE_NAMES[f],
+                    value: c.features[f],
+                });
+            }
+            let (tree, prior) = self.lookup(c.goal, c.goal_type);
+            let l = match (method, tree) {
+                (Method::Grit, Some(t)) => t.likelihood(&c.features),
+                _ => 0.5,
+            };
+            let score = l * prior;
+            total += score;
+            post.goals.push(c.goal);
+            post.goal_types.push(c.goal_type);
+            post.likelihoods.push(l);
+            post.priors.push(prior);
+            post.probs.push(score);
+        }
+        if total > 0.0 {
+            for p in &mut post.probs {
+                *p /= total;
+            }
+        } else {
+            post.uniform_fallback = true;
+            let u = 1.0 / n as f64;
+            for p in &mut post.probs {
+                *p = u;
+            }
+        }
+        Ok(post)
+    }
+
+    /// Posteriors of every sample in `rows` (grouped by `(episode, agent_id, frame_id)`, in
+    /// that sorted order; each sample's goals sorted by index).
+    pub fn batch(&self, rows: &[Row], method: Method) -> Result<Vec<SamplePosterior>, InferError> {
+        let groups = group_samples(rows);
+        let mut out = Vec::with_capacity(groups.len());
+        let mut cands = Vec::new();
+        for g in &groups {
+            cands.clear();
+            cands.extend(g.iter().map(|&i| Candidate::from(&rows[i])));
+            let r0 = &rows[g[0]];
+            let post = self.posterior_ctx(&cands, method, || {
+                format!(
+                    "episode {} agent {} frame {}",
+                    r0.episode, r0.agent_id, r0.frame_id
+                )
+            })?;
+            out.push(SamplePosterior {
+                episode: r0.episode,
+                agent_id: r0.agent_id,
+                frame_id: r0.frame_id,
+                true_goal: r0.true_goal,
+                true_goal_type: r0.true_goal_type,
+                fraction_observed: r0.fraction_observed,
+                posterior: post,
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// Groups row indices into samples by `(episode, agent_id, frame_id)`, sorted by that key;
+/// within a sample, rows sorted by `possible_goal` (then by position).
+pub fn group_samples(rows: &[Row]) -> Vec<Vec<usize>> {
+    let mut map: BTreeMap<(u32, u32, u32), Vec<usize>> = BTreeMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        map.entry((r.episode, r.agent_id, r.frame_id))
+            .or_default()
+            .push(i);
+    }
+    map.into_values()
+        .map(|mut v| {
+            v.sort_by_key(|&i| (rows[i].possible_goal, i));
+            v
+        })
+        .collect()
+}
+
+/// The posterior of one sample with `model` (see [`Recogniser::posterior`]; index the model
+/// once with [`Recogniser::new`] when calling this often).
+pub fn posterior(model: &GritModel, cands: &[Candidate], method: Method) -> Result<Posterior, InferError> {
+    Recogniser::new(model).posterior(cands, method)
+}
+
+/// Validation metrics of a model on dataset rows: mean over samples of
+/// `[predicted == true_goal]` and of `P(true goal)`.
+pub fn accuracy_and_true_goal_prob(
+    model: &GritModel,
+    rows: &[Row],
+    method: Method,
+) -> Result<(f64, f64), InferError> {
+    let posts = Recogniser::new(model).batch(rows, method)?;
+    if posts.is_empty() {
+        return Ok((f64::NAN, f64::NAN));
+    }
+    let n = posts.len() as f64;
+    let acc = posts
+        .iter()
+        .filter(|s| s.posterior.predicted() == s.true_goal)
+        .count() as f64
+        / n;
+    let ptrue = posts
+        .iter()
+        .map(|s| s.posterior.prob_of(s.true_goal))
+        .sum::<f64>()
+        / n;
+    Ok((acc, ptrue))
+}

@@ -49,7 +49,11 @@ fn fixtures() -> Vec<Fixture> {
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
         .collect();
     paths.sort();
-    assert!(paths.len() >= 6, "expected the committed fixtures in {}", dir.display());
+    assert!(
+        paths.len() >= 6,
+        "expected the committed fixtures in {}",
+        dir.display()
+    );
     paths
         .iter()
         .map(|p| serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap())
@@ -111,7 +115,11 @@ impl Ctx<'_> {
     fn proxy(&self, samples: &[usize], feature: usize, threshold: f64) -> f64 {
         let (mut l, mut r) = ([0.0; 2], [0.0; 2]);
         for &i in samples {
-            let side = if (self.f.x[i][feature] as f32) as f64 <= threshold { &mut l } else { &mut r };
+            let side = if (self.f.x[i][feature] as f32) as f64 <= threshold {
+                &mut l
+            } else {
+                &mut r
+            };
             side[self.f.y[i] as usize] += self.weights[i];
         }
         -(r[0] + r[1]) * self.impurity(r) - (l[0] + l[1]) * self.impurity(l)
@@ -122,8 +130,15 @@ impl Ctx<'_> {
         let on = &self.ours.nodes[o];
         let name = &self.f.name;
         self.compared += 1;
-        assert_eq!(on.n_node_samples, t.n_node_samples[s], "{name}: n_node_samples at sklearn node {s}");
-        assert_eq!(samples.len(), t.n_node_samples[s], "{name}: routed samples at node {s}");
+        assert_eq!(
+            on.n_node_samples, t.n_node_samples[s],
+            "{name}: n_node_samples at sklearn node {s}"
+        );
+        assert_eq!(
+            samples.len(),
+            t.n_node_samples[s],
+            "{name}: routed samples at node {s}"
+        );
         assert!(
             close(on.weighted_n_node_samples, t.weighted_n_node_samples[s], 1e-9),
             "{name}: weighted_n_node_samples at node {s}: {} vs {}",
@@ -146,8 +161,9 @@ impl Ctx<'_> {
             (Some(sp), false) => {
                 let (sf, st) = (t.feature[s] as usize, t.threshold[s]);
                 if sp.feature == sf && sp.threshold == st {
-                    let (l, r): (Vec<usize>, Vec<usize>) =
-                        samples.iter().partition(|&&i| (self.f.x[i][sf] as f32) as f64 <= st);
+                    let (l, r): (Vec<usize>, Vec<usize>) = samples
+                        .iter()
+                        .partition(|&&i| (self.f.x[i][sf] as f32) as f64 <= st);
                     self.walk(sp.left, t.children_left[s] as usize, l, tolerant);
                     self.walk(sp.right, t.children_right[s] as usize, r, tolerant);
                 } else {
@@ -210,8 +226,13 @@ fn compare(f: &Fixture, order: FeatureOrder, tolerant: bool) -> (usize, usize, u
 fn sklearn_compat_matches_sklearn_node_for_node() {
     for f in fixtures() {
         assert_eq!(f.sklearn_version, "1.9.1", "{}", f.name);
-        let (compared, ties, residue) =
-            compare(&f, FeatureOrder::SklearnCompat { seed: f.splitter_seed }, f.tie_tolerant);
+        let (compared, ties, residue) = compare(
+            &f,
+            FeatureOrder::SklearnCompat {
+                seed: f.splitter_seed,
+            },
+            f.tie_tolerant,
+        );
         println!(
             "{}: {compared}/{} nodes compared, {ties} exact ties and {residue} pure-node residues tolerated",
             f.name, f.tree.node_count
@@ -232,7 +253,11 @@ fn deterministic_order_matches_sklearn_within_ties() {
             f.name, f.tree.node_count
         );
         // Every difference must be an exact tie (checked in `walk`); most of the tree agrees.
-        assert!(compared * 2 > f.tree.node_count, "{}: only {compared} nodes agree", f.name);
+        assert!(
+            compared * 2 > f.tree.node_count,
+            "{}: only {compared} nodes agree",
+            f.name
+        );
     }
 }
 
@@ -242,7 +267,13 @@ fn wrong_seed_changes_a_tied_tree() {
     // sklearn's tree exactly everywhere — evidence that the seed replay is what matches.
     let fs = fixtures();
     let f = fs.iter().find(|f| f.name == "grit_shaped_unpruned").unwrap();
-    let (_, ties_right, res_right) = compare(f, FeatureOrder::SklearnCompat { seed: f.splitter_seed }, true);
+    let (_, ties_right, res_right) = compare(
+        f,
+        FeatureOrder::SklearnCompat {
+            seed: f.splitter_seed,
+        },
+        true,
+    );
     assert_eq!((ties_right, res_right), (0, 0));
     let mut differs = false;
     for seed in [1u32, 2, 3, 12345] {

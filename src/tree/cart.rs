@@ -158,7 +158,9 @@ impl TreeParams {
             return Err(TreeError::Param("min_samples_split must be at least 2".into()));
         }
         if self.max_depth == Some(0) {
-            return Err(TreeError::Param("max_depth must be at least 1 (or unlimited)".into()));
+            return Err(TreeError::Param(
+                "max_depth must be at least 1 (or unlimited)".into(),
+            ));
         }
         if !(self.ccp_alpha.is_finite() && self.ccp_alpha >= 0.0) {
             return Err(TreeError::Param(format!(
@@ -250,7 +252,11 @@ impl CartTree {
     pub fn apply(&self, x: &[f64]) -> usize {
         let mut i = 0;
         while let Some(s) = self.nodes[i].split {
-            i = if (x[s.feature] as f32) as f64 <= s.threshold { s.left } else { s.right };
+            i = if (x[s.feature] as f32) as f64 <= s.threshold {
+                s.left
+            } else {
+                s.right
+            };
         }
         i
     }
@@ -576,7 +582,10 @@ impl Splitter<'_> {
         for p in start..end {
             self.feature_values[p] = self.xf[f * self.n + self.samples[p]];
         }
-        simultaneous_sort(&mut self.feature_values[start..end], &mut self.samples[start..end]);
+        simultaneous_sort(
+            &mut self.feature_values[start..end],
+            &mut self.samples[start..end],
+        );
     }
 
     /// Evaluates all split positions of the (sorted) feature `f`; updates `best`.
@@ -661,7 +670,8 @@ impl Splitter<'_> {
                     self.scan_feature(f, start, end, &mut best);
                 }
                 // Keep the known constants in their original order; record the new ones.
-                self.features[..n_known_constants].copy_from_slice(&self.constant_features[..n_known_constants]);
+                self.features[..n_known_constants]
+                    .copy_from_slice(&self.constant_features[..n_known_constants]);
                 let (k, t) = (n_known_constants, n_total_constants);
                 let newly: Vec<usize> = self.features[k..t].to_vec();
                 self.constant_features[k..t].copy_from_slice(&newly);
@@ -746,11 +756,17 @@ pub fn fit(
     };
     if let Some(sw) = sample_weight {
         if sw.len() != n {
-            return Err(TreeError::Data(format!("{} sample weights for {} samples", sw.len(), n)));
+            return Err(TreeError::Data(format!(
+                "{} sample weights for {} samples",
+                sw.len(),
+                n
+            )));
         }
         for (i, (wi, &s)) in w.iter_mut().zip(sw).enumerate() {
             if !(s.is_finite() && s >= 0.0) {
-                return Err(TreeError::Data(format!("sample {i}: weight {s} is negative or not finite")));
+                return Err(TreeError::Data(format!(
+                    "sample {i}: weight {s} is negative or not finite"
+                )));
             }
             *wi *= s;
         }

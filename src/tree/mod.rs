@@ -1,10 +1,28 @@
 //! CART decision trees with GRIT's needs, GRIT node likelihoods, priors, and model files.
+//!
+//! | module | what |
+//! |---|---|
+//! | [`cart`] | CART mirroring scikit-learn 1.9.1 (`TreeParams` builder, `fit`, `CartTree`) |
+//! | [`prune`] | minimal cost-complexity pruning with sklearn's `ccp_alpha` meaning |
+//! | [`likelihood`] | GRIT node likelihoods (Laplace α, class balancing) and priors |
+//! | [`train`] | one tree per (goal, type): `train_model`, `grid_search`, `data_hash` |
+//! | [`io`] | `GritModel::save` / `GritModel::load` with validation |
+//! | [`model`] | the plain-data types (`Tree`, `Node`, `GritModel`, ...) |
+//!
+//! Routing convention everywhere outside [`cart`]: true child iff `x > threshold` in `f64`
+//! (see [`likelihood`]).
 
 pub mod cart;
+pub mod io;
+pub mod likelihood;
 pub mod model;
 pub mod prune;
+pub mod synth;
+pub mod train;
 
+pub use cart::FeatureOrder;
 pub use model::*;
+pub use train::{data_hash, default_hyper, grid_search, train_model, GridPoint, GridResult};
 
 use std::path::PathBuf;
 

@@ -120,7 +120,11 @@ pub fn prune(tree: &CartTree, ccp_alpha: f64) -> CartTree {
                 }
             }
         }
-        let children = if leaf[orig] { None } else { nd.split.map(|s| (s.left, s.right)) };
+        let children = if leaf[orig] {
+            None
+        } else {
+            nd.split.map(|s| (s.left, s.right))
+        };
         if leaf[orig] {
             nd.split = None;
         }

@@ -1,0 +1,124 @@
+//! Model files: `models/<scenario>.json`, pretty JSON written atomically, loaded with
+//! validation.
+//!
+//! Floats are written by serde_json's shortest round-trip formatting and parsed with its
+//! `float_roundtrip` feature, so thresholds and likelihoods read back bit for bit.
+
+use super::{GritModel, TreeError, MODEL_SCHEMA_VERSION};
+use crate::features::{FEATURE_NAMES, NUM_FEATURES};
+use std::path::Path;
+
+impl GritModel {
+    /// Checks the model's consistency: schema version, feature names and order equal to
+    /// [`FEATURE_NAMES`], every tree a proper tree (child indices in range and after their
+    /// parent, each node but the root with exactly one parent), feature indices in range,
+    /// finite thresholds, likelihoods in (0, 1), priors in [0, 1], α > 0.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.schema_version != MODEL_SCHEMA_VERSION {
+            return Err(format!(
+                "schema version {} is not supported (expected {MODEL_SCHEMA_VERSION})",
+                self.schema_version
+            ));
+        }
+        if self.feature_names.len() != NUM_FEATURES
+            || self
+                .feature_names
+                .iter()
+                .zip(FEATURE_NAMES.iter())
+                .any(|(a, b)| a != b)
+        {
+            return Err(format!(
+                "feature names {:?} do not match this build's features {:?} (names and order must be equal)",
+                self.feature_names, FEATURE_NAMES
+            ));
+        }
+        if !(self.hyper.alpha.is_finite() && self.hyper.alpha > 0.0) {
+            return Err(format!("alpha {} is not positive", self.hyper.alpha));
+        }
+        for p in &self.priors {
+            if !(0.0..=1.0).contains(&p.prior) {
+                return Err(format!("prior of goal {} {} is {}", p.goal, p.goal_type, p.prior));
+            }
+        }
+        for (ti, gt) in self.trees.iter().enumerate() {
+            let what = |k: usize| format!("tree {ti} (goal {} {}) node {k}", gt.goal, gt.goal_type);
+            let nodes = &gt.tree.nodes;
+            if nodes.is_empty() {
+                return Err(format!(
+                    "tree {ti} (goal {} {}) has no nodes",
+                    gt.goal, gt.goal_type
+                ));
+            }
+            let mut parents = vec![0u32; nodes.len()];
+            for (k, nd) in nodes.iter().enumerate() {
+                if !(nd.likelihood > 0.0 && nd.likelihood < 1.0) {
+                    return Err(format!(
+                        "{}: likelihood {} is not in (0, 1)",
+                        what(k),
+                        nd.likelihood
+                    ));
+                }
+                if nd.n_goal > nd.n_samples {
+                    return Err(format!(
+                        "{}: n_goal {} > n_samples {}",
+                        what(k),
+                        nd.n_goal,
+                        nd.n_samples
+                    ));
+                }
+                if let Some(s) = nd.split {
+                    if s.feature >= NUM_FEATURES {
+                        return Err(format!("{}: feature index {} out of range", what(k), s.feature));
+                    }
+                    if !s.threshold.is_finite() {
+                        return Err(format!("{}: threshold {} is not finite", what(k), s.threshold));
+                    }
+                    for c in [s.true_child, s.false_child] {
+                        let c = c as usize;
+                        if c >= nodes.len() || c <= k {
+                            return Err(format!(
+                                "{}: child index {c} out of range (must be in {}..{})",
+                                what(k),
+                                k + 1,
+                                nodes.len()
+                            ));
+                        }
+                        parents[c] += 1;
+                    }
+                    if s.true_child == s.false_child {
+                        return Err(format!("{}: both children are node {}", what(k), s.true_child));
+                    }
+                }
+            }
+            if let Some(k) = (1..nodes.len()).find(|&k| parents[k] != 1) {
+                return Err(format!("{}: has {} parents (expected 1)", what(k), parents[k]));
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes the model as pretty JSON, atomically.
+    pub fn save(&self, path: &Path) -> Result<(), TreeError> {
+        let json = serde_json::to_string_pretty(self).map_err(|e| TreeError::Model {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        crate::util::write_bytes_atomic(path, format!("{json}\n").as_bytes()).map_err(|e| TreeError::Model {
+            path: path.to_path_buf(),
+            message: e.source.to_string(),
+        })
+    }
+
+    /// Reads and validates a model file ([`GritModel::validate`]); errors name the file.
+    pub fn load(path: &Path) -> Result<GritModel, TreeError> {
+        let err = |message: String| TreeError::Model {
+            path: path.to_path_buf(),
+            message,
+        };
+        let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        let model: GritModel =
+            serde_json::from_str(&text).map_err(|e| err(format!("not a GRIT model: {e}")))?;
+        model.validate().map_err(err)?;
+        Ok(model)
+    }
+}

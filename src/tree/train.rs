@@ -1,0 +1,343 @@
+//! Training a GRIT model (one tree per configured (goal, goal type)) and the grid search over
+//! α and ccp_alpha on the validation split.
+//!
+//! Per configured pair `(g, τ)` the training rows are those with `possible_goal == g` and
+//! `goal_type == τ`; the label is `possible_goal == true_goal`. CART settings: entropy,
+//! `class_weight='balanced'`, `max_depth` and `min_samples_leaf` from [`HyperParams`],
+//! then minimal cost-complexity pruning with `ccp_alpha` (reference `dt_goal_recogniser.py`).
+//! No rows, or rows of one class only → the constant 0.5 tree.
+
+use super::cart::{self, CartTree, ClassWeight, Criterion, FeatureOrder, TreeParams};
+use super::likelihood::{grit_tree, priors};
+use super::prune::prune;
+use super::{GoalTree, GritModel, HyperParams, Tree, TreeError, MODEL_SCHEMA_VERSION};
+use crate::dataset::Row;
+use crate::features::{FEATURE_NAMES, NUM_FEATURES};
+use crate::infer::{self, Method};
+use crate::scenario::{Goal, GoalType};
+use rayon::prelude::*;
+
+/// GRIT's defaults: α = 1, ccp_alpha = 0, max depth 7, min_samples_leaf 1.
+pub fn default_hyper() -> HyperParams {
+    HyperParams {
+        alpha: 1.0,
+        ccp_alpha: 0.0,
+        max_depth: 7,
+        min_samples_leaf: 1,
+    }
+}
+
+/// Checks hyper-parameters: α > 0 and finite (likelihoods must stay in (0, 1)), ccp_alpha ≥ 0
+/// and finite, max_depth ≥ 1, min_samples_leaf ≥ 1.
+pub fn check_hyper(h: &HyperParams) -> Result<(), TreeError> {
+    if !(h.alpha.is_finite() && h.alpha > 0.0) {
+        return Err(TreeError::Param(format!(
+            "alpha must be positive and finite, got {}",
+            h.alpha
+        )));
+    }
+    if !(h.ccp_alpha.is_finite() && h.ccp_alpha >= 0.0) {
+        return Err(TreeError::Param(format!(
+            "ccp_alpha must be non-negative and finite, got {}",
+            h.ccp_alpha
+        )));
+    }
+    if h.max_depth == 0 {
+        return Err(TreeError::Param("max_depth must be at least 1".into()));
+    }
+    if h.min_samples_leaf == 0 {
+        return Err(TreeError::Param("min_samples_leaf must be at least 1".into()));
+    }
+    Ok(())
+}
+
+/// SHA-256 (hex) of a canonical serialisation of the rows, in the order given (training is
+/// order-sensitive at exact ties): one line per row with the nine features as `f64` bit
+/// patterns in hex, then goal_type, agent_id, possible_goal, true_goal, true_goal_type,
+/// frame_id, initial_frame_id, the bits of fraction_observed and episode, `,`-separated.
+pub fn data_hash(rows: &[Row]) -> String {
+    use std::fmt::Write;
+    let mut s = String::with_capacity(rows.len() * 220);
+    for r in rows {
+        for v in &r.features {
+            let _ = write!(s, "{:016x},", v.to_bits());
+        }
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{},{},{},{:016x},{}",
+            r.goal_type,
+            r.agent_id,
+            r.possible_goal,
+            r.true_goal,
+            r.true_goal_type,
+            r.frame_id,
+            r.initial_frame_id,
+            r.fraction_observed.to_bits(),
+            r.episode
+        );
+    }
+    crate::util::sha256_hex(s.as_bytes())
+}
+
+fn check_rows(goals: &[Goal], rows: &[Row], what: &str) -> Result<(), TreeError> {
+    for r in rows {
+        let at = || {
+            format!(
+                "{what} row (episode {}, agent {}, frame {})",
+                r.episode, r.agent_id, r.frame_id
+            )
+        };
+        if r.possible_goal >= goals.len() || r.true_goal >= goals.len() {
+            return Err(TreeError::Data(format!(
+                "{}: goal index {} / true goal {} but the scenario has {} goals",
+                at(),
+                r.possible_goal,
+                r.true_goal,
+                goals.len()
+            )));
+        }
+        if let Some(f) = r.features.iter().position(|v| !v.is_finite()) {
+            return Err(TreeError::Data(format!(
+                "{}: feature {} is {}",
+                at(),
+                FEATURE_NAMES[f],
+                r.features[f]
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The unpruned CART tree of one configured pair, with its training matrix (`None` for the
+/// constant tree).
+#[derive(Debug, Clone)]
+pub struct PairFit {
+    /// Goal index.
+    pub goal: usize,
+    /// Goal type.
+    pub goal_type: GoalType,
+    /// Row-major features of the pair's rows.
+    pub x: Vec<f64>,
+    /// Labels.
+    pub y: Vec<bool>,
+    /// The unpruned CART tree, or `None` when the data is empty or one-sided.
+    pub cart: Option<CartTree>,
+}
+
+impl PairFit {
+    /// The GRIT tree after pruning with `ccp_alpha` and with likelihoods for `alpha`.
+    pub fn grit_tree(&self, ccp_alpha: f64, alpha: f64) -> Tree {
+        match &self.cart {
+            None => {
+                let pos = self.y.iter().filter(|&&b| b).count() as u32;
+                Tree::constant(0.5, self.y.len() as u32, pos)
+            }
+            Some(c) => {
+                let pruned;
+                let c = if ccp_alpha > 0.0 {
+                    pruned = prune(c, ccp_alpha);
+                    &pruned
+                } else {
+                    c
+                };
+                grit_tree(c, &self.x, &self.y, alpha)
+            }
+        }
+    }
+}
+
+/// Fits the unpruned trees of every configured pair (in goal, then configured-type order),
+/// in parallel.
+pub fn fit_pairs(
+    goals: &[Goal],
+    train: &[Row],
+    hyper: &HyperParams,
+    order: FeatureOrder,
+) -> Result<Vec<PairFit>, TreeError> {
+    check_hyper(hyper)?;
+    check_rows(goals, train, "training")?;
+    let params = TreeParams::new()
+        .criterion(Criterion::Entropy)
+        .class_weight(ClassWeight::Balanced)
+        .max_depth(Some(hyper.max_depth))
+        .min_samples_leaf(hyper.min_samples_leaf)
+        .feature_order(order)
+        .check()?;
+    let pairs: Vec<(usize, GoalType)> = goals
+        .iter()
+        .enumerate()
+        .flat_map(|(g, goal)| goal.types.iter().map(move |&t| (g, t)))
+        .collect();
+    pairs
+        .par_iter()
+        .map(|&(g, t)| {
+            let mut x = Vec::new();
+            let mut y = Vec::new();
+            for r in train.iter().filter(|r| r.possible_goal == g && r.goal_type == t) {
+                x.extend_from_slice(&r.features);
+                y.push(r.possible_goal == r.true_goal);
+            }
+            let pos = y.iter().filter(|&&b| b).count();
+            let cart = if y.is_empty() || pos == 0 || pos == y.len() {
+                None
+            } else {
+                Some(cart::fit(&x, NUM_FEATURES, &y, None, &params)?)
+            };
+            Ok(PairFit {
+                goal: g,
+                goal_type: t,
+                x,
+                y,
+                cart,
+            })
+        })
+        .collect()
+}
+
+fn assemble(
+    scenario: &str,
+    goals: &[Goal],
+    train: &[Row],
+    fits: &[PairFit],
+    hyper: HyperParams,
+    hash: String,
+) -> GritModel {
+    GritModel {
+        schema_version: MODEL_SCHEMA_VERSION,
+        scenario: scenario.to_string(),
+        feature_names: FEATURE_NAMES.iter().map(|s| s.to_string()).collect(),
+        hyper,
+        priors: priors(goals, train, hyper.alpha),
+        trees: fits
+            .iter()
+            .map(|f| GoalTree {
+                goal: f.goal,
+                goal_type: f.goal_type,
+                tree: f.grit_tree(hyper.ccp_alpha, hyper.alpha),
+            })
+            .collect(),
+        data_hash: hash,
+    }
+}
+
+/// Trains a GRIT model for `scenario_name` on the training rows: one tree per configured
+/// `(goal, type)` (trees in goal order, then the configured type order), priors per pair,
+/// and the hash of the training rows ([`data_hash`]).
+pub fn train_model(
+    scenario_name: &str,
+    goals: &[Goal],
+    train: &[Row],
+    hyper: HyperParams,
+    order: FeatureOrder,
+) -> Result<GritModel, TreeError> {
+    let fits = fit_pairs(goals, train, &hyper, order)?;
+    Ok(assemble(
+        scenario_name,
+        goals,
+        train,
+        &fits,
+        hyper,
+        data_hash(train),
+    ))
+}
+
+/// One grid point of [`grid_search`].
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct GridPoint {
+    /// Laplace α.
+    pub alpha: f64,
+    /// ccp_alpha.
+    pub ccp_alpha: f64,
+    /// Validation accuracy (mean over samples of argmax == true goal).
+    pub accuracy: f64,
+    /// Mean validation probability of the true goal.
+    pub true_goal_prob: f64,
+    /// Total number of nodes over all trees.
+    pub n_nodes: usize,
+}
+
+/// The result of [`grid_search`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridResult {
+    /// The chosen hyper-parameters.
+    pub best: HyperParams,
+    /// Every grid point, in (ccp_alpha, alpha) input order (ccp outer).
+    pub table: Vec<GridPoint>,
+    /// The model trained with `best` on the training rows.
+    pub model: GritModel,
+}
+
+/// Grid search over `alphas × ccp_alphas` (`max_depth` and `min_samples_leaf` from `base`):
+/// trains on `train`, scores on `valid` (GRIT posterior), and chooses the highest validation
+/// accuracy; ties → higher true-goal probability → fewer nodes → earlier grid point. The
+/// unpruned trees are fitted once (pruning and α do not change the CART fit); grid points
+/// are evaluated in parallel with rayon, deterministically.
+#[allow(clippy::too_many_arguments)]
+pub fn grid_search(
+    scenario_name: &str,
+    goals: &[Goal],
+    train: &[Row],
+    valid: &[Row],
+    alphas: &[f64],
+    ccp_alphas: &[f64],
+    base: HyperParams,
+    order: FeatureOrder,
+) -> Result<GridResult, TreeError> {
+    if alphas.is_empty() || ccp_alphas.is_empty() {
+        return Err(TreeError::Param(
+            "the grid needs at least one alpha and one ccp_alpha".into(),
+        ));
+    }
+    if valid.is_empty() {
+        return Err(TreeError::Data("no validation rows for the grid search".into()));
+    }
+    check_rows(goals, valid, "validation")?;
+    let points: Vec<HyperParams> = ccp_alphas
+        .iter()
+        .flat_map(|&c| {
+            alphas.iter().map(move |&a| HyperParams {
+                alpha: a,
+                ccp_alpha: c,
+                ..base
+            })
+        })
+        .collect();
+    for p in &points {
+        check_hyper(p)?;
+    }
+    let fits = fit_pairs(goals, train, &base, order)?;
+    let hash = data_hash(train);
+    let table: Vec<GridPoint> = points
+        .par_iter()
+        .map(|h| {
+            let model = assemble(scenario_name, goals, train, &fits, *h, hash.clone());
+            let (accuracy, true_goal_prob) = infer::accuracy_and_true_goal_prob(&model, valid, Method::Grit)
+                .map_err(|e| TreeError::Data(format!("validation: {e}")))?;
+            Ok(GridPoint {
+                alpha: h.alpha,
+                ccp_alpha: h.ccp_alpha,
+                accuracy,
+                true_goal_prob,
+                n_nodes: model.trees.iter().map(|t| t.tree.nodes.len()).sum(),
+            })
+        })
+        .collect::<Result<_, TreeError>>()?;
+    let mut best = 0usize;
+    for (i, p) in table.iter().enumerate().skip(1) {
+        let b = &table[best];
+        let better = p.accuracy > b.accuracy
+            || (p.accuracy == b.accuracy
+                && (p.true_goal_prob > b.true_goal_prob
+                    || (p.true_goal_prob == b.true_goal_prob && p.n_nodes < b.n_nodes)));
+        if better {
+            best = i;
+        }
+    }
+    let best_h = points[best];
+    let model = assemble(scenario_name, goals, train, &fits, best_h, hash);
+    Ok(GridResult {
+        best: best_h,
+        table,
+        model,
+    })
+}
