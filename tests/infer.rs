@@ -1,0 +1,245 @@
+//! The posterior of paper eq. (1) and GRIT-no-DT on hand-built models with known answers.
+
+use grit_sumo::dataset::Row;
+use grit_sumo::infer::{posterior, Candidate, InferError, Method, Recogniser};
+use grit_sumo::scenario::GoalType;
+use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
+use grit_sumo::tree::{
+    default_hyper, train_model, FeatureOrder, GoalTree, GritModel, Node, Prior, Split, Tree,
+    MODEL_SCHEMA_VERSION,
+};
+
+const ANGLE: usize = 4;
+
+fn leaf(l: f64) -> Node {
+    Node {
+        split: None,
+        n_samples: 1,
+        n_goal: 0,
+        weighted: [0.0, 0.0],
+        impurity: 0.0,
+        likelihood: l,
+    }
+}
+
+/// `angle_in_lane > 0.1` → `hi`, else `lo`.
+fn angle_tree(hi: f64, lo: f64) -> Tree {
+    let mut root = leaf(0.5);
+    root.split = Some(Split {
+        feature: ANGLE,
+        threshold: 0.1,
+        true_child: 1,
+        false_child: 2,
+    });
+    Tree {
+        nodes: vec![root, leaf(hi), leaf(lo)],
+    }
+}
+
+/// G0 straight_on: tree (0.2 / 0.8), prior 0.6; G1 turn_left: tree (0.9 / 0.3), prior 0.3;
+/// G2 turn_right: no tree, prior 0.1; G2 straight_on: tree but prior 0 (not configured).
+fn model() -> GritModel {
+    GritModel {
+        schema_version: MODEL_SCHEMA_VERSION,
+        scenario: "hand".into(),
+        feature_names: grit_sumo::features::FEATURE_NAMES
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
+        hyper: default_hyper(),
+        priors: vec![
+            Prior {
+                goal: 0,
+                goal_type: GoalType::StraightOn,
+                prior: 0.6,
+            },
+            Prior {
+                goal: 1,
+                goal_type: GoalType::TurnLeft,
+                prior: 0.3,
+            },
+            Prior {
+                goal: 2,
+                goal_type: GoalType::TurnRight,
+                prior: 0.1,
+            },
+        ],
+        trees: vec![
+            GoalTree {
+                goal: 0,
+                goal_type: GoalType::StraightOn,
+                tree: angle_tree(0.2, 0.8),
+            },
+            GoalTree {
+                goal: 1,
+                goal_type: GoalType::TurnLeft,
+                tree: angle_tree(0.9, 0.3),
+            },
+            GoalTree {
+                goal: 2,
+                goal_type: GoalType::StraightOn,
+                tree: angle_tree(0.9, 0.9),
+            },
+        ],
+        data_hash: String::new(),
+    }
+}
+
+fn cand(goal: usize, t: GoalType, angle: f64) -> Candidate {
+    let mut features = [0.0; 9];
+    features[ANGLE] = angle;
+    Candidate {
+        goal,
+        goal_type: t,
+        features,
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-12
+}
+
+#[test]
+fn posterior_is_prior_times_leaf_likelihood_normalised() {
+    let m = model();
+    // Angle 0: scores 0.6·0.8 = 0.48, 0.3·0.3 = 0.09 → 0.48/0.57, 0.09/0.57.
+    let c = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(1, GoalType::TurnLeft, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert!(
+        close(p.probs[0], 0.48 / 0.57) && close(p.probs[1], 0.09 / 0.57),
+        "{:?}",
+        p.probs
+    );
+    assert_eq!(p.predicted(), 0);
+    assert!(!p.uniform_fallback);
+    // Angle 0.2 (> 0.1, the true branch): 0.6·0.2 = 0.12, 0.3·0.9 = 0.27.
+    let c = [
+        cand(0, GoalType::StraightOn, 0.2),
+        cand(1, GoalType::TurnLeft, 0.2),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert!(close(p.probs[0], 0.12 / 0.39) && close(p.probs[1], 0.27 / 0.39));
+    assert_eq!(p.predicted(), 1);
+    // Exactly on the threshold goes to the false branch (x > t is false).
+    let c = [
+        cand(0, GoalType::StraightOn, 0.1),
+        cand(1, GoalType::TurnLeft, 0.1),
+    ];
+    assert!(close(
+        posterior(&m, &c, Method::Grit).unwrap().probs[0],
+        0.48 / 0.57
+    ));
+}
+
+#[test]
+fn missing_tree_is_half_and_unconfigured_type_is_zero() {
+    let m = model();
+    // G2 turn_right has a prior but no tree → L = 0.5: score 0.05.
+    let c = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(2, GoalType::TurnRight, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert_eq!(p.likelihoods[1], 0.5);
+    assert!(close(p.probs[1], 0.05 / 0.53));
+    // G2 straight_on has a tree but no prior → probability 0, never NaN.
+    let c = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(2, GoalType::StraightOn, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert_eq!(p.probs, vec![1.0, 0.0]);
+    // A goal the model has never heard of: prior 0.
+    let c = [cand(0, GoalType::StraightOn, 0.0), cand(7, GoalType::UTurn, 0.0)];
+    assert_eq!(posterior(&m, &c, Method::Grit).unwrap().probs, vec![1.0, 0.0]);
+}
+
+#[test]
+fn all_zero_scores_fall_back_to_uniform_and_flag_it() {
+    let m = model();
+    let c = [
+        cand(0, GoalType::UTurn, 0.0),
+        cand(2, GoalType::StraightOn, 0.0),
+        cand(5, GoalType::TurnLeft, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert!(p.uniform_fallback);
+    assert_eq!(p.probs, vec![1.0 / 3.0; 3]);
+    assert_eq!(p.predicted(), 0, "ties go to the lowest goal index");
+}
+
+#[test]
+fn no_dt_renormalises_priors_over_reachable_goals() {
+    let m = model();
+    let c = [
+        cand(1, GoalType::TurnLeft, 0.5),
+        cand(2, GoalType::TurnRight, -0.5),
+    ];
+    let p = posterior(&m, &c, Method::NoDt).unwrap();
+    assert!(
+        close(p.probs[0], 0.75) && close(p.probs[1], 0.25),
+        "{:?}",
+        p.probs
+    );
+    assert!(p.likelihoods.iter().all(|&l| l == 0.5));
+}
+
+#[test]
+fn bad_samples_are_typed_errors() {
+    let m = model();
+    let r = Recogniser::new(&m);
+    assert!(matches!(
+        r.posterior(&[], Method::Grit),
+        Err(InferError::Empty { .. })
+    ));
+    let dup = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(0, GoalType::TurnLeft, 0.0),
+    ];
+    assert!(matches!(
+        r.posterior(&dup, Method::Grit),
+        Err(InferError::DuplicateGoal { goal: 0, .. })
+    ));
+    let nan = [cand(0, GoalType::StraightOn, f64::NAN)];
+    let e = r.posterior(&nan, Method::Grit).unwrap_err();
+    assert!(e.to_string().contains("angle_in_lane"), "{e}");
+}
+
+#[test]
+fn batch_groups_rows_by_sample_and_matches_single_posteriors() {
+    let goals = goals_with_types(3, &[GoalType::TurnLeft, GoalType::StraightOn]);
+    let train = synthetic_rows(&goals, 80, 1, 11);
+    let m = train_model("s", &goals, &train, default_hyper(), FeatureOrder::Deterministic).unwrap();
+    let mut test = synthetic_rows(&goals, 20, 3, 12);
+    test.reverse(); // order of rows must not matter
+    let r = Recogniser::new(&m);
+    let batch = r.batch(&test, Method::Grit).unwrap();
+    let mut keys: Vec<(u32, u32, u32)> = test.iter().map(|r| (r.episode, r.agent_id, r.frame_id)).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    assert_eq!(batch.len(), keys.len());
+    for (s, k) in batch.iter().zip(&keys) {
+        assert_eq!((s.episode, s.agent_id, s.frame_id), *k);
+        let mut rows: Vec<&Row> = test
+            .iter()
+            .filter(|r| (r.episode, r.agent_id, r.frame_id) == *k)
+            .collect();
+        rows.sort_by_key(|r| r.possible_goal);
+        let cands: Vec<Candidate> = rows.iter().map(|&r| Candidate::from(r)).collect();
+        let single = r.posterior(&cands, Method::Grit).unwrap();
+        assert_eq!(s.posterior, single);
+        assert!(s.posterior.goals.windows(2).all(|w| w[0] < w[1]));
+        assert!((s.posterior.probs.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        assert_eq!(s.true_goal, rows[0].true_goal);
+    }
+    // Bad row in a batch names the sample.
+    test[0].features[0] = f64::INFINITY;
+    let e = r.batch(&test, Method::Grit).unwrap_err().to_string();
+    assert!(
+        e.contains(&format!("agent {}", test[0].agent_id)) && e.contains("path_to_goal_length"),
+        "{e}"
+    );
+}

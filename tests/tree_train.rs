@@ -1,0 +1,355 @@
+//! Training GRIT models, the grid search, and model files.
+
+use grit_sumo::dataset::Row;
+use grit_sumo::features::FEATURE_NAMES;
+use grit_sumo::infer::{accuracy_and_true_goal_prob, Method};
+use grit_sumo::scenario::{Goal, GoalType};
+use grit_sumo::tree::likelihood::node_likelihood;
+use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
+use grit_sumo::tree::train::{fit_pairs, PairFit};
+use grit_sumo::tree::{
+    data_hash, default_hyper, grid_search, train_model, FeatureOrder, GritModel, HyperParams, TreeError,
+};
+
+fn goals() -> Vec<Goal> {
+    let mut g = goals_with_types(3, &[GoalType::TurnLeft, GoalType::StraightOn]);
+    g[2].types = vec![GoalType::TurnRight];
+    g
+}
+
+fn train_rows() -> Vec<Row> {
+    synthetic_rows(&goals(), 150, 1, 7)
+}
+
+fn valid_rows() -> Vec<Row> {
+    synthetic_rows(&goals(), 60, 2, 8)
+}
+
+#[test]
+fn one_tree_per_configured_pair_with_grit_likelihoods() {
+    let goals = goals();
+    let train = train_rows();
+    let hyper = HyperParams {
+        ccp_alpha: 0.002,
+        ..default_hyper()
+    };
+    let m = train_model("synthetic", &goals, &train, hyper, FeatureOrder::Deterministic).unwrap();
+    let pairs: Vec<(usize, GoalType)> = m.trees.iter().map(|t| (t.goal, t.goal_type)).collect();
+    assert_eq!(
+        pairs,
+        vec![
+            (0, GoalType::TurnLeft),
+            (0, GoalType::StraightOn),
+            (1, GoalType::TurnLeft),
+            (1, GoalType::StraightOn),
+            (2, GoalType::TurnRight)
+        ]
+    );
+    assert_eq!(m.hyper, hyper);
+    assert_eq!(m.feature_names, FEATURE_NAMES.to_vec());
+    assert_eq!(m.data_hash, data_hash(&train));
+    for gt in &m.trees {
+        let rows: Vec<&Row> = train
+            .iter()
+            .filter(|r| r.possible_goal == gt.goal && r.goal_type == gt.goal_type)
+            .collect();
+        let n = rows.len() as u32;
+        let n_g = rows.iter().filter(|r| r.true_goal == r.possible_goal).count() as u32;
+        let root = &gt.tree.nodes[0];
+        assert_eq!((root.n_samples, root.n_goal), (n, n_g));
+        assert_eq!(root.likelihood, 0.5);
+        if n_g == 0 || n_g == n {
+            assert_eq!(gt.tree.nodes.len(), 1);
+            continue;
+        }
+        assert!(
+            gt.tree.nodes.len() > 1,
+            "tree of {} {} did not split",
+            gt.goal,
+            gt.goal_type
+        );
+        for (k, nd) in gt.tree.nodes.iter().enumerate().skip(1) {
+            assert_eq!(
+                nd.likelihood,
+                node_likelihood(nd.n_samples, nd.n_goal, n, n_g, 1.0),
+                "node {k}"
+            );
+        }
+        // Every training row reaches a leaf whose counts include it.
+        for r in rows {
+            let leaf = &gt.tree.nodes[gt.tree.leaf(&r.features)];
+            assert!(leaf.split.is_none() && leaf.n_samples > 0);
+        }
+    }
+    // Priors: (count + 1) / (N_vehicles + 5) over the configured pairs.
+    let vehicles: std::collections::BTreeSet<_> = train
+        .iter()
+        .map(|r| (r.episode, r.agent_id, r.true_goal, r.true_goal_type))
+        .collect();
+    for p in &m.priors {
+        let c = vehicles
+            .iter()
+            .filter(|v| v.2 == p.goal && v.3 == p.goal_type)
+            .count() as f64;
+        assert_eq!(p.prior, (c + 1.0) / (vehicles.len() as f64 + 5.0));
+    }
+}
+
+#[test]
+fn trees_beat_the_prior_baseline_on_validation() {
+    let m = train_model(
+        "s",
+        &goals(),
+        &train_rows(),
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    let valid = valid_rows();
+    let (acc, ptrue) = accuracy_and_true_goal_prob(&m, &valid, Method::Grit).unwrap();
+    let (acc0, ptrue0) = accuracy_and_true_goal_prob(&m, &valid, Method::NoDt).unwrap();
+    println!("GRIT accuracy {acc:.3} (P true {ptrue:.3}); GRIT-no-DT {acc0:.3} ({ptrue0:.3})");
+    assert!(acc > acc0 + 0.1, "GRIT {acc} vs no-DT {acc0}");
+    assert!(ptrue > ptrue0);
+}
+
+#[test]
+fn training_is_deterministic_and_hash_tracks_data() {
+    let goals = goals();
+    let train = train_rows();
+    for order in [
+        FeatureOrder::Deterministic,
+        FeatureOrder::SklearnCompat { seed: 209652396 },
+    ] {
+        let a = train_model("s", &goals, &train, default_hyper(), order).unwrap();
+        let b = train_model("s", &goals, &train, default_hyper(), order).unwrap();
+        assert_eq!(
+            serde_json::to_string(&a).unwrap(),
+            serde_json::to_string(&b).unwrap()
+        );
+    }
+    let mut changed = train.clone();
+    changed[3].features[2] += 1e-9;
+    assert_ne!(data_hash(&train), data_hash(&changed));
+    assert_eq!(data_hash(&train), data_hash(&train_rows()));
+}
+
+#[test]
+fn degenerate_pairs_get_the_constant_half_tree() {
+    let goals = goals_with_types(2, &[GoalType::StraightOn, GoalType::UTurn]);
+    let mut rows = synthetic_rows(&goals, 40, 1, 3);
+    // No row of type u_turn (empty pairs); every vehicle heads for goal 0, so the straight_on
+    // pairs are one-sided (goal 0 always positive, goal 1 never).
+    rows.retain(|r| r.goal_type != GoalType::UTurn);
+    for r in &mut rows {
+        r.true_goal = 0;
+    }
+    let fits: Vec<PairFit> = fit_pairs(&goals, &rows, &default_hyper(), FeatureOrder::Deterministic).unwrap();
+    let m = train_model("s", &goals, &rows, default_hyper(), FeatureOrder::Deterministic).unwrap();
+    assert_eq!(m.trees.len(), 4);
+    for (f, t) in fits.iter().zip(&m.trees) {
+        assert!(f.cart.is_none(), "{} {}", f.goal, f.goal_type);
+        assert_eq!(t.tree.nodes.len(), 1);
+        assert_eq!(t.tree.nodes[0].likelihood, 0.5);
+    }
+    let uturn = m.tree(0, GoalType::UTurn).unwrap();
+    assert_eq!(uturn.nodes[0].n_samples, 0);
+}
+
+#[test]
+fn bad_training_input_is_a_typed_error() {
+    let goals = goals();
+    let mut rows = train_rows();
+    rows[5].features[4] = f64::NAN;
+    let e = train_model("s", &goals, &rows, default_hyper(), FeatureOrder::Deterministic).unwrap_err();
+    assert!(matches!(e, TreeError::Data(_)));
+    let msg = e.to_string();
+    assert!(
+        msg.contains("angle_in_lane") && msg.contains(&format!("agent {}", rows[5].agent_id)),
+        "{msg}"
+    );
+
+    let mut rows = train_rows();
+    rows[0].possible_goal = 9;
+    let e = train_model("s", &goals, &rows, default_hyper(), FeatureOrder::Deterministic).unwrap_err();
+    assert!(e.to_string().contains("3 goals"), "{e}");
+
+    let bad = HyperParams {
+        alpha: 0.0,
+        ..default_hyper()
+    };
+    assert!(matches!(
+        train_model("s", &goals, &train_rows(), bad, FeatureOrder::Deterministic),
+        Err(TreeError::Param(_))
+    ));
+}
+
+#[test]
+fn grid_search_chooses_by_validation_accuracy() {
+    let goals = goals();
+    let (train, valid) = (train_rows(), valid_rows());
+    let alphas = [0.1, 1.0, 10.0];
+    let ccps = [0.0, 0.002, 0.01, 0.05];
+    let r = grid_search(
+        "s",
+        &goals,
+        &train,
+        &valid,
+        &alphas,
+        &ccps,
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    assert_eq!(r.table.len(), 12);
+    for row in &r.table {
+        println!(
+            "alpha {:5} ccp {:6}: accuracy {:.4} P(true) {:.4} nodes {}",
+            row.alpha, row.ccp_alpha, row.accuracy, row.true_goal_prob, row.n_nodes
+        );
+    }
+    let best_acc = r
+        .table
+        .iter()
+        .map(|p| p.accuracy)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let chosen = r
+        .table
+        .iter()
+        .find(|p| p.alpha == r.best.alpha && p.ccp_alpha == r.best.ccp_alpha)
+        .unwrap();
+    assert_eq!(chosen.accuracy, best_acc);
+    for p in r.table.iter().filter(|p| p.accuracy == best_acc) {
+        assert!(chosen.true_goal_prob >= p.true_goal_prob);
+    }
+    // The table's figures are what the model gives; the model carries the chosen values.
+    let (acc, ptrue) = accuracy_and_true_goal_prob(&r.model, &valid, Method::Grit).unwrap();
+    assert_eq!((acc, ptrue), (chosen.accuracy, chosen.true_goal_prob));
+    assert_eq!(r.model.hyper, r.best);
+    let direct = train_model("s", &goals, &train, r.best, FeatureOrder::Deterministic).unwrap();
+    assert_eq!(direct, r.model);
+    // More pruning never adds nodes.
+    for a in alphas {
+        let nodes: Vec<usize> = r
+            .table
+            .iter()
+            .filter(|p| p.alpha == a)
+            .map(|p| p.n_nodes)
+            .collect();
+        assert!(nodes.windows(2).all(|w| w[1] <= w[0]), "{nodes:?}");
+    }
+    let again = grid_search(
+        "s",
+        &goals,
+        &train,
+        &valid,
+        &alphas,
+        &ccps,
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    assert_eq!(again, r);
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[test]
+fn model_file_round_trips_bit_for_bit() {
+    let m = train_model(
+        "synthetic",
+        &goals(),
+        &train_rows(),
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    let d = tmp();
+    let p = d.path().join("models/synthetic.json");
+    m.save(&p).unwrap();
+    let back = GritModel::load(&p).unwrap();
+    assert_eq!(back, m);
+    for (a, b) in m.trees.iter().zip(&back.trees) {
+        for (na, nb) in a.tree.nodes.iter().zip(&b.tree.nodes) {
+            assert_eq!(na.likelihood.to_bits(), nb.likelihood.to_bits());
+            if let (Some(sa), Some(sb)) = (na.split, nb.split) {
+                assert_eq!(sa.threshold.to_bits(), sb.threshold.to_bits());
+            }
+        }
+    }
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(text.contains("\n  \"schema_version\": 1"), "pretty JSON");
+    m.save(&p).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&p).unwrap(),
+        text,
+        "same model, same bytes"
+    );
+}
+
+fn write_edited(
+    m: &GritModel,
+    edit: impl FnOnce(&mut serde_json::Value),
+) -> (tempfile::TempDir, std::path::PathBuf) {
+    let d = tmp();
+    let p = d.path().join("m.json");
+    let mut v = serde_json::to_value(m).unwrap();
+    edit(&mut v);
+    std::fs::write(&p, serde_json::to_string(&v).unwrap()).unwrap();
+    (d, p)
+}
+
+#[test]
+fn invalid_model_files_are_refused_with_the_file_named() {
+    let m = train_model(
+        "s",
+        &goals(),
+        &train_rows(),
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    let cases: Vec<(&str, Box<dyn FnOnce(&mut serde_json::Value)>)> = vec![
+        (
+            "feature names",
+            Box::new(|v| v["feature_names"].as_array_mut().unwrap().swap(2, 3)),
+        ),
+        (
+            "feature names",
+            Box::new(|v| {
+                v["feature_names"]
+                    .as_array_mut()
+                    .unwrap()
+                    .pop()
+                    .map(|_| ())
+                    .unwrap()
+            }),
+        ),
+        ("schema version", Box::new(|v| v["schema_version"] = 99.into())),
+        (
+            "child index",
+            Box::new(|v| v["trees"][0]["tree"]["nodes"][0]["split"]["true_child"] = 100000.into()),
+        ),
+        (
+            "not in (0, 1)",
+            Box::new(|v| v["trees"][0]["tree"]["nodes"][1]["likelihood"] = 1.0.into()),
+        ),
+        (
+            "feature index",
+            Box::new(|v| v["trees"][0]["tree"]["nodes"][0]["split"]["feature"] = 9.into()),
+        ),
+        ("not a GRIT model", Box::new(|v| v["trees"] = "nope".into())),
+    ];
+    for (expect, edit) in cases {
+        let (_d, p) = write_edited(&m, edit);
+        let e = GritModel::load(&p).unwrap_err();
+        let msg = e.to_string();
+        assert!(msg.contains(&p.display().to_string()), "{msg}");
+        assert!(msg.contains(expect), "expected '{expect}' in: {msg}");
+    }
+    let missing = tmp().path().join("absent.json");
+    let e = GritModel::load(&missing).unwrap_err();
+    assert!(e.to_string().contains("absent.json"));
+}
