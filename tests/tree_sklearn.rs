@@ -152,8 +152,8 @@ impl Ctx<'_> {
             t.impurity[s]
         );
         let v = self.ours.value(o);
-        for c in 0..2 {
-            assert!(close(v[c], t.value[s][c], 1e-9), "{name}: value at node {s}");
+        for (c, vc) in v.iter().enumerate() {
+            assert!(close(*vc, t.value[s][c], 1e-9), "{name}: value at node {s}");
         }
         let sk_leaf = t.children_left[s] < 0;
         match (on.split, sk_leaf) {

@@ -311,7 +311,8 @@ fn invalid_model_files_are_refused_with_the_file_named() {
         FeatureOrder::Deterministic,
     )
     .unwrap();
-    let cases: Vec<(&str, Box<dyn FnOnce(&mut serde_json::Value)>)> = vec![
+    type Edit = Box<dyn FnOnce(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "feature names",
             Box::new(|v| v["feature_names"].as_array_mut().unwrap().swap(2, 3)),

@@ -87,7 +87,7 @@ pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64
             let reachable: Vec<usize> = reach
                 .iter()
                 .copied()
-                .filter(|&g| g == true_goal || frac < 0.6 || (g + k as usize) % 3 != 0)
+                .filter(|&g| g == true_goal || frac < 0.6 || !(g + k as usize).is_multiple_of(3))
                 .collect();
             let speed = round(
                 (base_speed * (1.0 - 0.5 * frac * turning as u8 as f64)).max(0.0),
