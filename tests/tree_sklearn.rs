@@ -38,6 +38,8 @@ struct Fixture {
     #[serde(rename = "X")]
     x: Vec<Vec<f64>>,
     y: Vec<u8>,
+    sample_weight: Option<Vec<f64>>,
+    ccp_path: Vec<f64>,
     tree: SkTree,
 }
 
@@ -145,8 +147,10 @@ impl Ctx<'_> {
             on.weighted_n_node_samples,
             t.weighted_n_node_samples[s]
         );
+        // Tolerant mode: a pure node's impurity may be a rounding residue (~1e-15) in one tree.
         assert!(
-            close(on.impurity, t.impurity[s], 1e-9),
+            close(on.impurity, t.impurity[s], 1e-9)
+                || (tolerant && (on.impurity - t.impurity[s]).abs() < 1e-12),
             "{name}: impurity at node {s}: {} vs {}",
             on.impurity,
             t.impurity[s]
@@ -201,11 +205,15 @@ fn compare(f: &Fixture, order: FeatureOrder, tolerant: bool) -> (usize, usize, u
     let x: Vec<f64> = f.x.iter().flatten().copied().collect();
     let y: Vec<bool> = f.y.iter().map(|&v| v == 1).collect();
     let p = params(f, order);
-    let ours = cart::fit(&x, f.n_features, &y, None, &p).unwrap();
-    let weights = match p.class_weight() {
+    let sw = f.sample_weight.as_deref();
+    let ours = cart::fit(&x, f.n_features, &y, sw, &p).unwrap();
+    let mut weights = match p.class_weight() {
         ClassWeight::Balanced => cart::balanced_weights(&y),
         ClassWeight::None => vec![1.0; y.len()],
     };
+    if let Some(sw) = sw {
+        weights.iter_mut().zip(sw).for_each(|(w, s)| *w *= s);
+    }
     let mut ctx = Ctx {
         f,
         ours: &ours,
@@ -283,4 +291,36 @@ fn wrong_seed_changes_a_tied_tree() {
         }
     }
     assert!(differs, "other seeds gave sklearn's tie-breaks everywhere");
+}
+
+#[test]
+fn pruning_path_matches_sklearn() {
+    for f in fixtures() {
+        let x: Vec<f64> = f.x.iter().flatten().copied().collect();
+        let y: Vec<bool> = f.y.iter().map(|&v| v == 1).collect();
+        let p = params(
+            &f,
+            FeatureOrder::SklearnCompat {
+                seed: f.splitter_seed,
+            },
+        );
+        let full = cart::fit(
+            &x,
+            f.n_features,
+            &y,
+            f.sample_weight.as_deref(),
+            &p.unchecked().ccp_alpha(0.0).check().unwrap(),
+        )
+        .unwrap();
+        let ours = grit_sumo::tree::prune::pruning_path(&full);
+        assert_eq!(f.ccp_path[0], 0.0);
+        assert_eq!(ours.len(), f.ccp_path.len() - 1, "{}: path length", f.name);
+        for (a, b) in ours.iter().zip(&f.ccp_path[1..]) {
+            assert!(
+                close(*a, *b, 1e-12) || (a.abs() < 1e-15 && b.abs() < 1e-15),
+                "{}: {a} vs {b}",
+                f.name
+            );
+        }
+    }
 }

@@ -27,9 +27,12 @@ def splitter_seed(random_state):
     return int(np.random.RandomState(random_state).randint(0, RAND_R_MAX))
 
 
-def write(name, X, y, params, random_state, tie_tolerant, note):
+def write(name, X, y, params, random_state, tie_tolerant, note, sample_weight=None):
     clf = DecisionTreeClassifier(random_state=random_state, **params)
-    clf.fit(X, y)
+    clf.fit(X, y, sample_weight=sample_weight)
+    unpruned = {k: v for k, v in params.items() if k != "ccp_alpha"}
+    path = DecisionTreeClassifier(random_state=random_state, **unpruned).cost_complexity_pruning_path(
+        X, y, sample_weight=sample_weight)
     t = clf.tree_
     doc = {
         "name": name,
@@ -43,6 +46,8 @@ def write(name, X, y, params, random_state, tie_tolerant, note):
         "n_features": int(X.shape[1]),
         "X": [[float(v) for v in row] for row in X],
         "y": [int(v) for v in y],
+        "sample_weight": None if sample_weight is None else [float(v) for v in sample_weight],
+        "ccp_path": [float(v) for v in path.ccp_alphas],
         "tree": {
             "node_count": int(t.node_count),
             "feature": [int(v) for v in t.feature],
@@ -117,6 +122,15 @@ def main():
     write("binary_features", Xb, yb,
           {"criterion": "entropy", "max_depth": 7, "class_weight": "balanced", "ccp_alpha": 0.002}, 3, True,
           "800x8 with 3 binary columns, ccp 0.002: exact ties possible (tie-tolerant)")
+
+    # Few distinct values and random sample weights: the order in which weights are summed
+    # (sklearn's introsort of equal values, its in-place partition) shows in the last bits.
+    X = rng.integers(0, 12, size=(700, 4)).astype(float) / 4.0
+    y = ((X[:, 0] + X[:, 1] * X[:, 2] / 3.0 + rng.normal(scale=1.0, size=700)) > 2.5).astype(int)
+    sw = np.round(rng.uniform(0.1, 3.0, 700), 3)
+    write("weighted_discrete", X, y, {"criterion": "entropy", "max_depth": 8, "class_weight": "balanced"}, 5, False,
+          "700x4 with 12 levels per feature and random sample weights, entropy, depth 8, balanced",
+          sample_weight=sw)
 
     X, y = grit_shaped(rng, 1500)
     grit = {"criterion": "entropy", "max_depth": 7, "min_samples_leaf": 1, "class_weight": "balanced"}
