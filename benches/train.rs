@@ -101,3 +101,40 @@ fn grid_search_3x4(b: divan::Bencher) {
         .unwrap()
     });
 }
+
+#[divan::bench(sample_count = 50)]
+fn posterior_one_sample_4_goals(b: divan::Bencher) {
+    let (goals, train, valid) = data();
+    let m = train_model(
+        "bench",
+        &goals,
+        &train,
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    let rec = grit_sumo::infer::Recogniser::new(&m);
+    // The first sample with four reachable goals.
+    let groups = grit_sumo::infer::group_samples(&valid);
+    let g = groups.iter().find(|g| g.len() == 4).expect("a 4-goal sample");
+    let cands: Vec<grit_sumo::infer::Candidate> = g.iter().map(|&i| (&valid[i]).into()).collect();
+    b.bench(|| {
+        rec.posterior(divan::black_box(&cands), grit_sumo::infer::Method::Grit)
+            .unwrap()
+    });
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn batch_posterior_valid_split(b: divan::Bencher) {
+    let (goals, train, valid) = data();
+    let m = train_model(
+        "bench",
+        &goals,
+        &train,
+        default_hyper(),
+        FeatureOrder::Deterministic,
+    )
+    .unwrap();
+    let rec = grit_sumo::infer::Recogniser::new(&m);
+    b.bench(|| rec.batch(&valid, grit_sumo::infer::Method::Grit).unwrap());
+}

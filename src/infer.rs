@@ -170,36 +170,31 @@ fn type_index(t: GoalType) -> usize {
 #[derive(Debug, Clone)]
 pub struct Recogniser<'m> {
     model: &'m GritModel,
-    /// `[goal * 4 + type]` → (tree index in `model.trees`, prior).
-    table: Vec<(Option<usize>, f64)>,
+    /// Sorted by key `goal * 4 + type`: (key, tree index in `model.trees`, prior).
+    table: Vec<(usize, Option<usize>, f64)>,
 }
 
 impl<'m> Recogniser<'m> {
     /// Indexes `model`. Where a pair appears twice, the first tree/prior wins (as
     /// [`GritModel::tree`] / [`GritModel::prior`]).
     pub fn new(model: &'m GritModel) -> Self {
-        let n_goals = model
-            .trees
-            .iter()
-            .map(|t| t.goal + 1)
-            .chain(model.priors.iter().map(|p| p.goal + 1))
-            .max()
-            .unwrap_or(0);
-        let mut table = vec![(None, 0.0); n_goals * 4];
-        let mut prior_set = vec![false; n_goals * 4];
+        let mut map: BTreeMap<usize, (Option<usize>, Option<f64>)> = BTreeMap::new();
         for (i, t) in model.trees.iter().enumerate() {
-            let k = t.goal * 4 + type_index(t.goal_type);
-            if table[k].0.is_none() {
-                table[k].0 = Some(i);
-            }
+            let e = map
+                .entry(t.goal.saturating_mul(4).saturating_add(type_index(t.goal_type)))
+                .or_default();
+            e.0.get_or_insert(i);
         }
         for p in &model.priors {
-            let k = p.goal * 4 + type_index(p.goal_type);
-            if !prior_set[k] {
-                table[k].1 = p.prior;
-                prior_set[k] = true;
-            }
+            let e = map
+                .entry(p.goal.saturating_mul(4).saturating_add(type_index(p.goal_type)))
+                .or_default();
+            e.1.get_or_insert(p.prior);
         }
+        let table = map
+            .into_iter()
+            .map(|(k, (t, p))| (k, t, p.unwrap_or(0.0)))
+            .collect();
         Recogniser { model, table }
     }
 
@@ -209,9 +204,13 @@ impl<'m> Recogniser<'m> {
     }
 
     fn lookup(&self, goal: usize, t: GoalType) -> (Option<&Tree>, f64) {
-        match self.table.get(goal * 4 + type_index(t)) {
-            Some(&(ti, p)) => (ti.map(|i| &self.model.trees[i].tree), p),
-            None => (None, 0.0),
+        let key = goal.saturating_mul(4).saturating_add(type_index(t));
+        match self.table.binary_search_by_key(&key, |e| e.0) {
+            Ok(i) => {
+                let (_, ti, p) = self.table[i];
+                (ti.map(|i| &self.model.trees[i].tree), p)
+            }
+            Err(_) => (None, 0.0),
         }
     }
 

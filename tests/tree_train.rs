@@ -342,6 +342,17 @@ fn invalid_model_files_are_refused_with_the_file_named() {
             Box::new(|v| v["trees"][0]["tree"]["nodes"][0]["split"]["feature"] = 9.into()),
         ),
         ("not a GRIT model", Box::new(|v| v["trees"] = "nope".into())),
+        (
+            "duplicate tree",
+            Box::new(|v| {
+                let t = v["trees"][0].clone();
+                v["trees"].as_array_mut().unwrap().push(t)
+            }),
+        ),
+        (
+            "implausible",
+            Box::new(|v| v["priors"][0]["goal"] = 5000000.into()),
+        ),
     ];
     for (expect, edit) in cases {
         let (_d, p) = write_edited(&m, edit);

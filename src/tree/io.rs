@@ -8,11 +8,15 @@ use super::{GritModel, TreeError, MODEL_SCHEMA_VERSION};
 use crate::features::{FEATURE_NAMES, NUM_FEATURES};
 use std::path::Path;
 
+/// Goal indices in a model must be below this (a junction has a handful of goals).
+pub const MAX_GOALS: usize = 1000;
+
 impl GritModel {
     /// Checks the model's consistency: schema version, feature names and order equal to
     /// [`FEATURE_NAMES`], every tree a proper tree (child indices in range and after their
     /// parent, each node but the root with exactly one parent), feature indices in range,
-    /// finite thresholds, likelihoods in (0, 1), priors in [0, 1], α > 0.
+    /// finite thresholds, likelihoods in (0, 1), priors in [0, 1], α > 0, at most one tree and
+    /// one prior per (goal, type), goal indices below [`MAX_GOALS`].
     pub fn validate(&self) -> Result<(), String> {
         if self.schema_version != MODEL_SCHEMA_VERSION {
             return Err(format!(
@@ -35,9 +39,31 @@ impl GritModel {
         if !(self.hyper.alpha.is_finite() && self.hyper.alpha > 0.0) {
             return Err(format!("alpha {} is not positive", self.hyper.alpha));
         }
+        let mut seen = std::collections::BTreeSet::new();
         for p in &self.priors {
             if !(0.0..=1.0).contains(&p.prior) {
                 return Err(format!("prior of goal {} {} is {}", p.goal, p.goal_type, p.prior));
+            }
+            if p.goal >= MAX_GOALS {
+                return Err(format!(
+                    "prior goal index {} is implausible (at most {MAX_GOALS} goals)",
+                    p.goal
+                ));
+            }
+            if !seen.insert((p.goal, p.goal_type)) {
+                return Err(format!("duplicate prior for goal {} {}", p.goal, p.goal_type));
+            }
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        for t in &self.trees {
+            if t.goal >= MAX_GOALS {
+                return Err(format!(
+                    "tree goal index {} is implausible (at most {MAX_GOALS} goals)",
+                    t.goal
+                ));
+            }
+            if !seen.insert((t.goal, t.goal_type)) {
+                return Err(format!("duplicate tree for goal {} {}", t.goal, t.goal_type));
             }
         }
         for (ti, gt) in self.trees.iter().enumerate() {
