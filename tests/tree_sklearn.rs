@@ -324,3 +324,63 @@ fn pruning_path_matches_sklearn() {
         }
     }
 }
+
+#[test]
+fn grit_likelihoods_from_sklearn_arrays_match_ours() {
+    // GRIT's conversion of an sklearn tree (reference `Node.from_sklearn`): split `x > t`, true
+    // child = `children_right`; node values recomputed by routing the training rows in f64.
+    use grit_sumo::tree::likelihood::{grit_tree, node_likelihood};
+    for f in fixtures()
+        .into_iter()
+        .filter(|f| f.name.starts_with("grit_shaped"))
+    {
+        let t = &f.tree;
+        let mut n_n = vec![0u32; t.node_count];
+        let mut n_ng = vec![0u32; t.node_count];
+        for (row, &y) in f.x.iter().zip(&f.y) {
+            let mut k = 0usize;
+            loop {
+                n_n[k] += 1;
+                n_ng[k] += y as u32;
+                if t.children_left[k] < 0 {
+                    break;
+                }
+                k = if row[t.feature[k] as usize] > t.threshold[k] {
+                    t.children_right[k] as usize
+                } else {
+                    t.children_left[k] as usize
+                };
+            }
+        }
+        let x: Vec<f64> = f.x.iter().flatten().copied().collect();
+        let y: Vec<bool> = f.y.iter().map(|&v| v == 1).collect();
+        let p = params(
+            &f,
+            FeatureOrder::SklearnCompat {
+                seed: f.splitter_seed,
+            },
+        );
+        let ours = grit_tree(&cart::fit(&x, f.n_features, &y, None, &p).unwrap(), &x, &y, 1.0);
+        assert_eq!(ours.nodes.len(), t.node_count);
+        for (k, nd) in ours.nodes.iter().enumerate() {
+            assert_eq!(
+                (nd.n_samples, nd.n_goal),
+                (n_n[k], n_ng[k]),
+                "{} node {k}",
+                f.name
+            );
+            if let Some(s) = nd.split {
+                assert_eq!(s.true_child as i64, t.children_right[k]);
+                assert_eq!(s.false_child as i64, t.children_left[k]);
+                assert_eq!(s.threshold, t.threshold[k]);
+            }
+            let expect = if k == 0 {
+                0.5
+            } else {
+                node_likelihood(n_n[k], n_ng[k], n_n[0], n_ng[0], 1.0)
+            };
+            assert_eq!(nd.likelihood, expect);
+            assert!(nd.likelihood > 0.0 && nd.likelihood < 1.0);
+        }
+    }
+}
