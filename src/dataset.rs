@@ -1,4 +1,22 @@
-//! Datasets: samples × reachable goals with the nine features (one row per (sample, goal)).
+//! Datasets: samples × reachable goals with the nine features (one row per (sample, goal)),
+//! as the reference's `core/data_processing.py` (reference-grit.md §6), "fixed" mode.
+//!
+//! Per target track (classes [`DEFAULT_TARGETS`]):
+//! 1. **Label** ([`label_track`]): per goal, the first state within the goal's radius (the
+//!    scenario's `goal_radius` unless the goal has its own; reference: 1.5 m everywhere, Q6);
+//!    true goal = the goal reached last; tracks reaching none are dropped.
+//! 2. **Trim** to the states up to **and including** the frame the true goal is reached (Q5
+//!    fixed; the reference excludes the goal frame).
+//! 3. **Multi-goal prefix** ([`multi_goal_prefix`]): the leading states from which more than
+//!    one goal is reachable.
+//! 4. **Include** when `len(prefix) > 10` and the true goal is reachable from the first state.
+//!    The true goal type is the goal type at t = 0.
+//! 5. **Samples** ([`sample_indices`]): `idx = k · ((len(prefix) − 1) / 10)`, k = 0..10,
+//!    `fraction_observed = k / 10` (relative to the prefix, as the reference).
+//! 6. **Rows**: one per (sample, reachable goal at that sample), features from
+//!    [`crate::features`], goal types from the first state; `episode` = the recording id.
+//!
+//! Other road users (front/oncoming) are all tracks but pedestrians and parked tracks.
 
 use crate::features::NUM_FEATURES;
 use crate::scenario::GoalType;
@@ -29,4 +47,372 @@ pub struct Row {
     pub fraction_observed: f64,
     /// Recording (episode) id.
     pub episode: u32,
+}
+
+use crate::data::{AgentClass, AgentState, Recording, Track};
+use crate::features::{FeatureExtractor, FrameView, FEATURE_NAMES, IN_CORRECT_LANE};
+use crate::goals;
+use crate::map::PreparedMap;
+use crate::scenario::Scenario;
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Number of samples per trajectory (fraction observed 0, 0.1, ..., 1).
+pub const SAMPLES_PER_TRAJECTORY: usize = 11;
+/// Minimum multi-goal prefix length: trajectories need `len(prefix) > MIN_PREFIX`.
+pub const MIN_PREFIX: usize = 10;
+
+/// Classes whose tracks become dataset rows by default: inD's `car`, `truck_bus` and rounD's
+/// `van`, `truck`, `bus` (reference Q14 fixed: the reference keeps `car` and `truck_bus` only,
+/// which on rounD keeps only cars).
+pub const DEFAULT_TARGETS: [AgentClass; 5] = [
+    AgentClass::Car,
+    AgentClass::TruckBus,
+    AgentClass::Van,
+    AgentClass::Truck,
+    AgentClass::Bus,
+];
+
+/// The CSV header, in the reference's column order.
+pub const CSV_COLUMNS: [&str; 18] = [
+    "path_to_goal_length",
+    "in_correct_lane",
+    "speed",
+    "acceleration",
+    "angle_in_lane",
+    "vehicle_in_front_dist",
+    "vehicle_in_front_speed",
+    "oncoming_vehicle_dist",
+    "oncoming_vehicle_speed",
+    "goal_type",
+    "agent_id",
+    "possible_goal",
+    "true_goal",
+    "true_goal_type",
+    "frame_id",
+    "initial_frame_id",
+    "fraction_observed",
+    "episode",
+];
+
+/// An error while building, writing or reading a dataset.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DatasetError {
+    /// The file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A CSV row or header is malformed.
+    #[error("{path}:{line}: {message}")]
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// The inputs are inconsistent (e.g. a non-finite state value in a recording).
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Options of [`build_dataset_with`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatasetOptions {
+    /// Classes that become rows (targets).
+    pub targets: Vec<AgentClass>,
+}
+
+impl Default for DatasetOptions {
+    fn default() -> Self {
+        DatasetOptions {
+            targets: DEFAULT_TARGETS.to_vec(),
+        }
+    }
+}
+
+/// The labelled trajectory of one vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Labelled {
+    /// The true goal (the last goal reached).
+    pub true_goal: usize,
+    /// Index (into the track's states) of the frame the true goal was first reached.
+    pub goal_index: usize,
+    /// Number of states kept after trimming: `goal_index + 1` (the goal frame is included, Q5
+    /// fixed; the reference excludes it).
+    pub trimmed_len: usize,
+}
+
+/// GRIT's goal detector: for each goal, the first state within its radius; the true goal is
+/// the goal reached last (ties at one frame: the higher goal index). `None` when no goal is
+/// reached.
+pub fn label_track(scenario: &Scenario, states: &[AgentState]) -> Option<Labelled> {
+    let mut best: Option<(usize, usize)> = None; // (state index, goal)
+    for (g, goal) in scenario.goals.iter().enumerate() {
+        let r = goal.radius_or(scenario.goal_radius);
+        let first = states
+            .iter()
+            .position(|s| ((s.x - goal.x).powi(2) + (s.y - goal.y).powi(2)).sqrt() <= r);
+        if let Some(i) = first {
+            if best.is_none_or(|(bi, _)| i >= bi) {
+                best = Some((i, g));
+            }
+        }
+    }
+    best.map(|(i, g)| Labelled {
+        true_goal: g,
+        goal_index: i,
+        trimmed_len: i + 1,
+    })
+}
+
+/// The multi-goal prefix length: the number of leading states from which more than one goal
+/// is reachable.
+pub fn multi_goal_prefix(pm: &PreparedMap, states: &[AgentState]) -> usize {
+    states
+        .iter()
+        .position(|s| goals::reachable_count(pm, s.x, s.y, s.heading) <= 1)
+        .unwrap_or(states.len())
+}
+
+/// The 11 sample indices `k · ((len − 1) / 10)` for a prefix of length `len`.
+pub fn sample_indices(len: usize) -> [usize; SAMPLES_PER_TRAJECTORY] {
+    let step = len.saturating_sub(1) / 10;
+    std::array::from_fn(|k| k * step)
+}
+
+/// Builds the dataset of a scenario from recordings with the default options.
+pub fn build_dataset(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    recordings: &[Recording],
+) -> Result<Vec<Row>, DatasetError> {
+    build_dataset_with(scenario, pm, recordings, &DatasetOptions::default())
+}
+
+/// Builds the dataset: for every target track, label, trim, take the multi-goal prefix, keep it
+/// when `len(prefix) > 10` and the true goal is reachable at t = 0, take 11 samples and write
+/// one [`Row`] per (sample, reachable goal). Parallel over trajectories; rows are in recording
+/// order, then track order, then sample, then goal.
+pub fn build_dataset_with(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    recordings: &[Recording],
+    opts: &DatasetOptions,
+) -> Result<Vec<Row>, DatasetError> {
+    if pm.num_goals() != scenario.goals.len() {
+        return Err(DatasetError::Invalid(format!(
+            "scenario {} has {} goals but the prepared map has {}",
+            scenario.name,
+            scenario.goals.len(),
+            pm.num_goals()
+        )));
+    }
+    for rec in recordings {
+        for t in &rec.tracks {
+            if let Some(s) = t.states.iter().find(|s| {
+                ![s.x, s.y, s.heading, s.v_lon, s.a_lon]
+                    .iter()
+                    .all(|v| v.is_finite())
+            }) {
+                return Err(DatasetError::Invalid(format!(
+                    "recording {} track {} frame {}: non-finite state value",
+                    rec.meta.id, t.id, s.frame
+                )));
+            }
+        }
+    }
+    let jobs: Vec<(usize, usize)> = recordings
+        .iter()
+        .enumerate()
+        .flat_map(|(ri, r)| {
+            r.tracks
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| opts.targets.contains(&t.class) && !t.states.is_empty())
+                .map(move |(ti, _)| (ri, ti))
+        })
+        .collect();
+    let per: Vec<Vec<Row>> = jobs
+        .par_iter()
+        .map(|&(ri, ti)| trajectory_rows(scenario, pm, &recordings[ri], &recordings[ri].tracks[ti]))
+        .collect();
+    Ok(per.into_iter().flatten().collect())
+}
+
+/// The rows of one trajectory (empty when it is not included).
+pub fn trajectory_rows(scenario: &Scenario, pm: &PreparedMap, rec: &Recording, track: &Track) -> Vec<Row> {
+    let Some(lab) = label_track(scenario, &track.states) else {
+        return Vec::new();
+    };
+    let traj = &track.states[..lab.trimmed_len];
+    let first = &traj[0];
+    let prefix = multi_goal_prefix(pm, traj);
+    if prefix <= MIN_PREFIX {
+        return Vec::new();
+    }
+    let goals0 = goals::reachable_goals(pm, first, first);
+    let Some(true0) = goals0.iter().find(|g| g.goal == lab.true_goal) else {
+        return Vec::new();
+    };
+    let true_goal_type = true0.goal_type;
+    let fx = FeatureExtractor::new(pm);
+    let mut rows = Vec::new();
+    for (k, idx) in sample_indices(prefix).into_iter().enumerate() {
+        let st = &traj[idx];
+        let frame = FrameView::from_recording(pm, rec, st.frame);
+        for gf in fx.features_all(track.id, st, first, &frame) {
+            rows.push(Row {
+                features: gf.features,
+                goal_type: gf.goal.goal_type,
+                agent_id: track.id,
+                possible_goal: gf.goal.goal,
+                true_goal: lab.true_goal,
+                true_goal_type,
+                frame_id: st.frame,
+                initial_frame_id: track.initial_frame,
+                fraction_observed: k as f64 / 10.0,
+                episode: rec.meta.id,
+            });
+        }
+    }
+    rows
+}
+
+/// Writes rows as CSV (header [`CSV_COLUMNS`]; `in_correct_lane` as `True`/`False` like the
+/// reference's pandas output; floats in Rust's shortest round-trip form), atomically.
+pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), DatasetError> {
+    crate::util::write_atomic(path, |w| write_csv_to(w, rows)).map_err(|e| DatasetError::Io {
+        path: e.path,
+        source: e.source,
+    })
+}
+
+/// Writes rows as CSV to a writer.
+pub fn write_csv_to(w: &mut dyn std::io::Write, rows: &[Row]) -> std::io::Result<()> {
+    writeln!(w, "{}", CSV_COLUMNS.join(","))?;
+    for r in rows {
+        for (i, v) in r.features.iter().enumerate() {
+            if i == IN_CORRECT_LANE {
+                write!(w, "{},", if *v > 0.5 { "True" } else { "False" })?;
+            } else {
+                write!(w, "{v},")?;
+            }
+        }
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{}",
+            r.goal_type,
+            r.agent_id,
+            r.possible_goal,
+            r.true_goal,
+            r.true_goal_type,
+            r.frame_id,
+            r.initial_frame_id,
+            r.fraction_observed,
+            r.episode
+        )?;
+    }
+    Ok(())
+}
+
+/// Reads a dataset CSV written by [`write_csv`] (or the reference, with the same columns;
+/// `in_correct_lane` may be `True`/`False`/`1`/`0`, goal types snake_case or hyphenated).
+pub fn read_csv(path: &Path) -> Result<Vec<Row>, DatasetError> {
+    let file = std::fs::File::open(path).map_err(|e| DatasetError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    read_csv_from(file, path)
+}
+
+/// Reads a dataset CSV from a reader; `path` names it in errors.
+pub fn read_csv_from(r: impl std::io::Read, path: &Path) -> Result<Vec<Row>, DatasetError> {
+    let err = |line: u64, message: String| DatasetError::Csv {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let mut rd = csv::ReaderBuilder::new().has_headers(true).from_reader(r);
+    let headers = rd.headers().map_err(|e| err(1, e.to_string()))?.clone();
+    let got: Vec<&str> = headers.iter().collect();
+    if got != CSV_COLUMNS {
+        return Err(err(
+            1,
+            format!("unexpected header {got:?}; expected {CSV_COLUMNS:?}"),
+        ));
+    }
+    let mut rows = Vec::new();
+    for rec in rd.records() {
+        let rec = rec.map_err(|e| {
+            let line = e.position().map(|p| p.line()).unwrap_or(0);
+            err(line, e.to_string())
+        })?;
+        let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        let field = |i: usize| rec.get(i).unwrap_or("");
+        let num = |i: usize| -> Result<f64, DatasetError> {
+            let s = field(i);
+            let v: f64 = s
+                .trim()
+                .parse()
+                .map_err(|_| err(line, format!("column {}: not a number: '{s}'", CSV_COLUMNS[i])))?;
+            if v.is_nan() {
+                return Err(err(line, format!("column {}: NaN", CSV_COLUMNS[i])));
+            }
+            Ok(v)
+        };
+        let int = |i: usize| -> Result<u64, DatasetError> {
+            let s = field(i);
+            s.trim()
+                .parse()
+                .map_err(|_| err(line, format!("column {}: not an integer: '{s}'", CSV_COLUMNS[i])))
+        };
+        let gt = |i: usize| -> Result<crate::scenario::GoalType, DatasetError> {
+            field(i)
+                .trim()
+                .parse()
+                .map_err(|e: String| err(line, format!("column {}: {e}", CSV_COLUMNS[i])))
+        };
+        let mut features = [0.0; crate::features::NUM_FEATURES];
+        for (i, f) in features.iter_mut().enumerate() {
+            *f = if i == IN_CORRECT_LANE {
+                match field(i).trim() {
+                    "True" | "true" | "1" | "1.0" => 1.0,
+                    "False" | "false" | "0" | "0.0" => 0.0,
+                    s => {
+                        return Err(err(
+                            line,
+                            format!("column {}: not a boolean: '{s}'", FEATURE_NAMES[i]),
+                        ))
+                    }
+                }
+            } else {
+                num(i)?
+            };
+        }
+        let u32_of = |i: usize| -> Result<u32, DatasetError> {
+            let v = int(i)?;
+            u32::try_from(v).map_err(|_| err(line, format!("column {}: out of range", CSV_COLUMNS[i])))
+        };
+        rows.push(Row {
+            features,
+            goal_type: gt(9)?,
+            agent_id: u32_of(10)?,
+            possible_goal: int(11)? as usize,
+            true_goal: int(12)? as usize,
+            true_goal_type: gt(13)?,
+            frame_id: u32_of(14)?,
+            initial_frame_id: u32_of(15)?,
+            fraction_observed: num(16)?,
+            episode: u32_of(17)?,
+        });
+    }
+    Ok(rows)
 }

@@ -25,6 +25,9 @@ pub enum Error {
     /// An error in decision-tree training or model files.
     #[error(transparent)]
     Tree(#[from] crate::tree::TreeError),
+    /// An error while building, reading or writing a dataset.
+    #[error(transparent)]
+    Dataset(#[from] crate::dataset::DatasetError),
     /// An error in verification.
     #[error(transparent)]
     Verify(#[from] crate::verify::VerifyError),

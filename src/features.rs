@@ -1,4 +1,43 @@
-//! The nine GRIT features, computed per (vehicle, time, goal) along that goal's route.
+//! The nine GRIT features, computed per (vehicle, time, goal) along that goal's route
+//! (reference-grit.md §2, "fixed" mode).
+//!
+//! | # | feature | definition here |
+//! |---|---|---|
+//! | 0 | `path_to_goal_length` | [`crate::map::GoalRoute::path_length`] at the arc length of the position on `path[0]` |
+//! | 1 | `in_correct_lane` | 1 when the route needs no lane change |
+//! | 2 | `speed` | signed longitudinal speed `v_lon` |
+//! | 3 | `acceleration` | signed longitudinal acceleration `a_lon` |
+//! | 4 | `angle_in_lane` | wrap(heading − lane heading of `path[0]` at the projection); > 0 = rotated left |
+//! | 5 | `vehicle_in_front_dist` | nearest other vehicle whose centre lies in a route lane, `d = dist_along(other) − dist_along(ego) > 1e-4`; 100 if none |
+//! | 6 | `vehicle_in_front_speed` | its `v_lon`; 20 if none |
+//! | 7 | `oncoming_vehicle_dist` | min over vehicles in the watched lanes ([`crate::map::GoalRoute::oncoming`]) with |angle in that lane| ≤ π/4 of `offset − arc(lane, vehicle)` when < 100; may be negative; 100 if none |
+//! | 8 | `oncoming_vehicle_speed` | its `v_lon`; 20 if none |
+//!
+//! "Other vehicles" are every road user of the frame except the ego, pedestrians and parked
+//! tracks (first-to-last displacement < 1 m); bicycles, trucks and buses count. Vehicles are
+//! indexed by the lanes containing them once per frame ([`FrameView`]).
+//!
+//! # Deviations from the reference implementation
+//! - **Q1** oncoming filter is `|angle| ≤ π/4` (the reference's `abs(angle <= π/4)` lets every
+//!   negative angle, opposite-facing vehicles included, pass).
+//! - **Q2** `path_to_goal_length` skips a route lane that is a lateral neighbour of the
+//!   *previous* route lane (the reference compares with `path[0]` only and double-counts
+//!   later lane changes).
+//! - **Q3** `following_lanelets` includes the deepest successors (the reference appends the
+//!   parent), so they are never lanes to cross.
+//! - **Q4** `dist_along_path` skips the lane changed from, so both lanes of a lane change have
+//!   the same offset (the reference adds every earlier lane, inflating front distances after a
+//!   lane change).
+//! - **Q16** the lanes to cross come from the map's precomputed conflicts, cached per (start
+//!   lane, goal), instead of a scan over all lanelets with polygon intersections; the
+//!   "crossed a line" test uses centreline crossings with lanes having a non-virtual border
+//!   instead of centreline/border intersections; crossing points are the conflict points
+//!   (centreline intersection, overlap centroid, merge point). See [`crate::map::query`].
+//! - Route lanes themselves are never lanes to cross; a lane reached through several crossed
+//!   lanes keeps its smallest offset (same minimum as the reference's recursion).
+//! - Arc lengths are measured along the nearest centreline segment, unclamped only before the
+//!   first and past the last vertex.
+//! - Two vehicles at exactly the same distance: the first in frame order wins.
 
 /// Number of features.
 pub const NUM_FEATURES: usize = 9;
@@ -28,3 +67,281 @@ pub fn is_binary(i: usize) -> bool {
 pub const DEFAULT_DIST: f64 = 100.0;
 /// Default speed when there is no vehicle in front / no oncoming vehicle (m/s).
 pub const DEFAULT_SPEED: f64 = 20.0;
+
+use crate::data::{AgentClass, AgentState, Recording};
+use crate::goals::{self, ReachableGoal};
+use crate::map::query::wrap_angle;
+use crate::map::{GoalRoute, LaneIdx, Point, PreparedMap};
+use crate::scenario::GoalType;
+use std::f64::consts::FRAC_PI_4;
+
+/// Minimum along-path gap for a vehicle to count as "in front" (metres).
+pub const FRONT_MIN_GAP: f64 = 1e-4;
+
+/// One road user in a frame, as the feature extractor sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameAgent {
+    /// Track / vehicle id (unique within the frame).
+    pub id: u32,
+    /// Road-user class.
+    pub class: AgentClass,
+    /// State in this frame.
+    pub state: AgentState,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LaneEntry {
+    agent: u32,
+    s: f64,
+    angle: f64,
+}
+
+/// All other road users of one frame, indexed by the lanes containing them (built once per
+/// frame, shared by every vehicle and goal). Pedestrians are dropped; parked vehicles must be
+/// left out by the caller ([`FrameView::from_recording`] does it with `Track::is_parked`).
+#[derive(Debug, Clone, Default)]
+pub struct FrameView {
+    agents: Vec<FrameAgent>,
+    lane_start: Vec<u32>,
+    entries: Vec<LaneEntry>,
+    scratch: Vec<(LaneIdx, LaneEntry)>,
+}
+
+impl FrameView {
+    /// Builds the view of a frame.
+    pub fn new(pm: &PreparedMap, agents: impl IntoIterator<Item = FrameAgent>) -> Self {
+        let mut v = FrameView::default();
+        v.rebuild(pm, agents);
+        v
+    }
+
+    /// Rebuilds the view in place, reusing its buffers (online use: once per simulation step).
+    pub fn rebuild(&mut self, pm: &PreparedMap, agents: impl IntoIterator<Item = FrameAgent>) {
+        self.agents.clear();
+        self.agents.extend(
+            agents.into_iter().filter(|a| {
+                a.class != AgentClass::Pedestrian && a.state.x.is_finite() && a.state.y.is_finite()
+            }),
+        );
+        self.scratch.clear();
+        for (ai, a) in self.agents.iter().enumerate() {
+            let p = Point::new(a.state.x, a.state.y);
+            for &lane in pm.index.lanes_near(&p) {
+                if !pm.map.lanes[lane as usize].drivable {
+                    continue;
+                }
+                let proj = pm.project(lane, &p);
+                if pm.contains_projected(lane, &p, &proj) {
+                    self.scratch.push((
+                        lane,
+                        LaneEntry {
+                            agent: ai as u32,
+                            s: proj.s,
+                            angle: wrap_angle(a.state.heading - proj.heading),
+                        },
+                    ));
+                }
+            }
+        }
+        // Stable by lane, then agent order (scratch is already in agent order).
+        self.scratch.sort_by_key(|(l, e)| (*l, e.agent));
+        let nl = pm.map.lanes.len();
+        self.lane_start.clear();
+        self.lane_start.resize(nl + 1, 0);
+        for (l, _) in &self.scratch {
+            self.lane_start[*l as usize + 1] += 1;
+        }
+        for i in 0..nl {
+            self.lane_start[i + 1] += self.lane_start[i];
+        }
+        self.entries.clear();
+        self.entries.extend(self.scratch.iter().map(|(_, e)| *e));
+    }
+
+    /// The view of frame `frame` of a recording: every track present then that is neither a
+    /// pedestrian nor parked.
+    pub fn from_recording(pm: &PreparedMap, rec: &Recording, frame: u32) -> Self {
+        let agents = rec.tracks.iter().filter_map(|t| {
+            if t.class == AgentClass::Pedestrian || t.is_parked() {
+                return None;
+            }
+            t.at(frame).map(|s| FrameAgent {
+                id: t.id,
+                class: t.class,
+                state: *s,
+            })
+        });
+        FrameView::new(pm, agents)
+    }
+
+    /// The agents of the frame (pedestrians removed).
+    pub fn agents(&self) -> &[FrameAgent] {
+        &self.agents
+    }
+
+    fn in_lane(&self, lane: LaneIdx) -> &[LaneEntry] {
+        match (
+            self.lane_start.get(lane as usize),
+            self.lane_start.get(lane as usize + 1),
+        ) {
+            (Some(&a), Some(&b)) => &self.entries[a as usize..b as usize],
+            _ => &[],
+        }
+    }
+
+    /// Ids of the agents whose centre lies in `lane`, in frame order.
+    pub fn agents_in_lane(&self, lane: LaneIdx) -> impl Iterator<Item = u32> + '_ {
+        self.in_lane(lane)
+            .iter()
+            .map(|e| self.agents[e.agent as usize].id)
+    }
+}
+
+/// The features of one reachable goal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoalFeatures {
+    /// The goal, its start lane and goal type.
+    pub goal: ReachableGoal,
+    /// The nine features in [`FEATURE_NAMES`] order (`in_correct_lane` as 0/1).
+    pub features: [f64; NUM_FEATURES],
+}
+
+/// Computes GRIT's features on a [`PreparedMap`]. Cheap to create; holds no per-vehicle state,
+/// so the same extractor serves offline datasets and online (per-step) use.
+#[derive(Debug, Clone, Copy)]
+pub struct FeatureExtractor<'a> {
+    /// The prepared map.
+    pub pm: &'a PreparedMap,
+}
+
+impl<'a> FeatureExtractor<'a> {
+    /// A feature extractor on `pm`.
+    pub fn new(pm: &'a PreparedMap) -> Self {
+        FeatureExtractor { pm }
+    }
+
+    /// Features for every reachable goal of vehicle `ego` at `state` (goal types from `first`,
+    /// its first observed state), in goal order. `frame` holds the other road users (the ego
+    /// is skipped by id).
+    pub fn features_all(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        first: &AgentState,
+        frame: &FrameView,
+    ) -> Vec<GoalFeatures> {
+        let goals = goals::reachable_goals(self.pm, state, first);
+        goals
+            .into_iter()
+            .map(|g| GoalFeatures {
+                features: self.features_for(ego, state, frame, &g),
+                goal: g,
+            })
+            .collect()
+    }
+
+    /// Features for one goal: `None` when the goal is not reachable from `state`.
+    pub fn features(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        first: &AgentState,
+        frame: &FrameView,
+        goal: usize,
+    ) -> Option<([f64; NUM_FEATURES], GoalType)> {
+        let cands = self
+            .pm
+            .candidate_lanes(&Point::new(state.x, state.y), state.heading);
+        let c = cands.iter().find(|c| self.pm.route(c.lane, goal).is_some())?;
+        let gr = self.pm.route(c.lane, goal)?;
+        let (goal_type, type_configured) = goals::goal_type(self.pm, goal, first.heading, gr);
+        let rg = ReachableGoal {
+            goal,
+            start_lane: c.lane,
+            start: c.projection,
+            goal_type,
+            type_configured,
+        };
+        Some((self.features_for(ego, state, frame, &rg), goal_type))
+    }
+
+    /// Features along the route of an already chosen [`ReachableGoal`].
+    pub fn features_for(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        frame: &FrameView,
+        g: &ReachableGoal,
+    ) -> [f64; NUM_FEATURES] {
+        let gr = self
+            .pm
+            .route(g.start_lane, g.goal)
+            .expect("a ReachableGoal always has a cached route");
+        let p = Point::new(state.x, state.y);
+        let path_len = gr.path_length(g.start.s);
+        let angle = wrap_angle(state.heading - g.start.heading);
+        let (fd, fs) = self.vehicle_in_front(ego, &p, gr, frame);
+        let (od, os) = self.oncoming(ego, gr, frame);
+        [
+            path_len,
+            if gr.in_correct_lane { 1.0 } else { 0.0 },
+            state.v_lon,
+            state.a_lon,
+            angle,
+            fd,
+            fs,
+            od,
+            os,
+        ]
+    }
+
+    /// `(distance, speed)` of the vehicle in front along the route, or (100, 20).
+    pub fn vehicle_in_front(&self, ego: u32, p: &Point, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
+        let ego_d = self.pm.dist_along_route(gr, p);
+        let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
+        let mut best_d = f64::INFINITY;
+        let mut seen: [u32; 32] = [u32::MAX; 32];
+        let mut nseen = 0usize;
+        for &lane in &gr.route.lanes {
+            for e in frame.in_lane(lane) {
+                let a = &frame.agents[e.agent as usize];
+                if a.id == ego {
+                    continue;
+                }
+                if seen[..nseen].contains(&e.agent) {
+                    continue;
+                }
+                if nseen < seen.len() {
+                    seen[nseen] = e.agent;
+                    nseen += 1;
+                }
+                let q = Point::new(a.state.x, a.state.y);
+                let d = self.pm.dist_along_route(gr, &q) - ego_d;
+                if d > FRONT_MIN_GAP && d < best_d {
+                    best_d = d;
+                    best = (d, a.state.v_lon);
+                }
+            }
+        }
+        best
+    }
+
+    /// `(distance, speed)` of the closest oncoming vehicle (distance to the crossing point,
+    /// negative once past it), or (100, 20).
+    pub fn oncoming(&self, ego: u32, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
+        let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
+        for w in &gr.oncoming {
+            for e in frame.in_lane(w.lane) {
+                let a = &frame.agents[e.agent as usize];
+                if a.id == ego || e.angle.abs() > FRAC_PI_4 {
+                    continue;
+                }
+                let d = w.offset - e.s;
+                if d < best.0 {
+                    best = (d, a.state.v_lon);
+                }
+            }
+        }
+        best
+    }
+}

@@ -1,9 +1,15 @@
 //! Lane maps from SUMO networks and Lanelet2 maps, with the geometry and routing GRIT needs.
 
 mod build;
+pub mod index;
 pub mod model;
+pub mod query;
+pub mod route;
 
+pub use index::LaneIndex;
 pub use model::*;
+pub use query::{Candidate, GoalRoute, OncomingLane, PreparedMap, Projection};
+pub use route::{Route, Transition};
 
 use std::path::PathBuf;
 

@@ -1,0 +1,668 @@
+//! The per-vehicle queries GRIT needs, on a map prepared once: candidate lanes for a pose,
+//! projection onto a lane, routes and path lengths to goals, in-correct-lane, goal-lane
+//! headings, and the lanes to watch for oncoming vehicles.
+//!
+//! [`PreparedMap`] owns the [`LaneMap`], a [`LaneIndex`] and, **eagerly for every (drivable
+//! lane, goal) pair**, a [`GoalRoute`] with everything that does not depend on the vehicle.
+//! Construction is deterministic; queries allocate nothing except where they return a `Vec`.
+//!
+//! # Semantics (GRIT reference, `reference-grit.md` §2, §2.1, §4, §5; "fixed" mode)
+//! - **Projection** ([`project`]): nearest point of the centreline (first nearest segment
+//!   wins); arc length measured along the nearest segment, *unclamped* before the first and
+//!   past the last vertex (Lanelet2 `toArcCoordinates`); signed lateral offset, positive to the
+//!   left of the driving direction.
+//! - **Lane heading** at arc length `s` ([`heading_at`]): direction from `point(s)` to
+//!   `point(s + 1e-4)`, or from `point(s − 1e-4)` to `point(s)` at the lane end (`s` clamped to
+//!   the lane).
+//! - **Containment** ([`PreparedMap::contains`]): Lanelet2 lanes: inside the polygon of the two
+//!   borders (empty borders fall back to the SUMO rule); SUMO lanes: within `width/2` of the
+//!   centreline and not before its start or past its end.
+//! - **Distance to a lane** ([`PreparedMap::lane_distance`], Lanelet2 `distance(lanelet, p)`):
+//!   0 inside; otherwise distance to the polygon (Lanelet2) or centreline distance − width/2
+//!   (SUMO).
+//! - **Candidate lanes**: drivable, distance < 3 m, |angle in lane| < π/4, sorted by distance,
+//!   then |angle|, then lane index.
+//! - **Goal lanes**: drivable lanes containing the goal point. Route to a goal = for each goal
+//!   lane the Dijkstra route ([`super::route`]), keep the smallest `length2d` (first goal lane
+//!   in index order on ties).
+//! - **path_to_goal_length** = `remaining − arc(path[0], pos)` with `remaining =
+//!   arc(path[-1], goal) + Σ_{i<n−1} length(path[i])`, skipping `path[i]` (i ≥ 1) when it is a
+//!   lateral neighbour of `path[i−1]` (Q2 fixed: the reference compares with `path[0]` only).
+//!   Residual property of this rule (kept, documented): when the *last* transition of a route is
+//!   a lane change, the lane changed from is counted in full.
+//! - **dist_along_path** (front vehicle, Q4 fixed): `offset[k] + arc(path[k], p)` where `k` is
+//!   the path lane with the smallest |lateral offset| and `offset[k] = Σ_{j<k} length(path[j])`
+//!   skipping `path[j]` when `path[j+1]` is its lateral neighbour (the lane changed *from*), so
+//!   two parallel lanes of a lane change have the same offset. The reference adds every earlier
+//!   lane.
+//! - **in_correct_lane**: the route has no lane-change transition
+//!   (`len(path) == len(path.getRemainingLane(path[0]))`).
+//! - **Lanes to cross** (oncoming, §2.1 on the map's precomputed conflicts; see
+//!   [`GoalRoute::oncoming`]): walk the route with a flag `crossed`. At each path lane `L`:
+//!   if `crossed` and `L` has more than one predecessor (a merge), clear it; if not `crossed`
+//!   and `L` yields (`Lane::yields`: Lanelet2 `yieldLanelets()`, SUMO minor link) or "crosses a
+//!   line" (a [`ConflictKind::Crossing`] conflict with an admissible lane that has a painted or
+//!   kerb border, i.e. a marking other than `Virtual`/`Unknown`), set it; while set, every
+//!   admissible conflicting lane of `L` (Crossing, Overlap and Merge conflicts: the reference's
+//!   polygon overlap > 1 m² also covers converging lanes) is a lane to cross, with the conflict
+//!   point's arc length on it. Admissible = drivable, not a route lane, not in
+//!   `following(path[0])` (successors up to depth 10 **including the deepest level**: Q3
+//!   fixed) and not a split sibling of `L` (same non-empty predecessor set). From each lane to
+//!   cross with crossing arc `start`, the watched set recurses into drivable predecessors with
+//!   `start + length(pred)` while `start < 100`; each watched lane keeps its smallest offset.
+//!
+//! Deviations from the reference are listed in [`crate::features`].
+
+use super::index::{LaneIndex, DEFAULT_CELL};
+use super::route::{self, is_lateral_neighbour, Route};
+use super::{ConflictKind, LaneIdx, LaneMap, MapError, MapSource, Marking, Point, Polyline};
+use crate::scenario::Goal;
+use std::collections::BTreeMap;
+use std::f64::consts::{FRAC_PI_4, PI};
+
+/// Candidate lanes must be closer than this (metres).
+pub const CANDIDATE_RADIUS: f64 = 3.0;
+/// Candidate lanes must have |angle in lane| below this (radians).
+pub const CANDIDATE_MAX_ANGLE: f64 = FRAC_PI_4;
+/// Forward-difference step for lane headings (metres).
+pub const HEADING_EPS: f64 = 1e-4;
+/// Oncoming search depth (metres).
+pub const ONCOMING_MAX_DIST: f64 = 100.0;
+/// Depth of `following_lanelets` (successor hops).
+pub const FOLLOWING_DEPTH: usize = 10;
+
+/// Wraps an angle to (−π, π].
+pub fn wrap_angle(a: f64) -> f64 {
+    let r = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if r <= -PI {
+        r + 2.0 * PI
+    } else {
+        r
+    }
+}
+
+/// A point projected onto a lane's centreline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// Arc length of the projection (unclamped before the start / past the end).
+    pub s: f64,
+    /// Signed lateral offset, positive to the left of the driving direction.
+    pub lateral: f64,
+    /// Lane heading at the projection (radians, CCW from +x).
+    pub heading: f64,
+    /// Whether the point lies before the first vertex or past the last one.
+    pub beyond_ends: bool,
+}
+
+/// Projects `p` onto a polyline: `(s, signed lateral, beyond_ends)`.
+pub fn project_polyline(pl: &Polyline, p: &Point) -> (f64, f64, bool) {
+    let pts = &pl.points;
+    let nseg = pts.len().saturating_sub(1);
+    if nseg == 0 {
+        let d = pts.first().map(|q| (p - q).norm()).unwrap_or(f64::INFINITY);
+        return (0.0, d, true);
+    }
+    let mut best = f64::INFINITY;
+    let mut best_i = 0usize;
+    let mut best_t = 0.0;
+    for i in 0..nseg {
+        let a = pts[i];
+        let d = pts[i + 1] - a;
+        let l2 = d.norm_squared();
+        let t = if l2 > 0.0 {
+            ((p - a).dot(&d) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let q = a + d * t;
+        let dist2 = (p - q).norm_squared();
+        if dist2 < best {
+            best = dist2;
+            best_i = i;
+            best_t = t;
+        }
+    }
+    let a = pts[best_i];
+    let d = pts[best_i + 1] - a;
+    let l2 = d.norm_squared();
+    let seg_len = l2.sqrt();
+    let t_raw = if l2 > 0.0 { (p - a).dot(&d) / l2 } else { 0.0 };
+    let mut beyond = false;
+    let t = if best_i == 0 && t_raw < 0.0 {
+        beyond = true;
+        t_raw
+    } else if best_i == nseg - 1 && t_raw > 1.0 {
+        beyond = true;
+        t_raw
+    } else {
+        best_t
+    };
+    let s = pl.arc[best_i] + t * seg_len;
+    let cross = d.x * (p.y - a.y) - d.y * (p.x - a.x);
+    let dist = best.sqrt();
+    let lateral = if cross >= 0.0 { dist } else { -dist };
+    (s, lateral, beyond)
+}
+
+/// The point at arc length `s` (clamped to the polyline).
+pub fn point_at(pl: &Polyline, s: f64) -> Point {
+    let pts = &pl.points;
+    if pts.len() < 2 {
+        return pts.first().copied().unwrap_or(Point::origin());
+    }
+    let len = *pl.arc.last().unwrap_or(&0.0);
+    let s = s.clamp(0.0, len);
+    // First vertex index with arc > s, minus one.
+    let i = match pl.arc.partition_point(|&a| a <= s) {
+        0 => 0,
+        k => (k - 1).min(pts.len() - 2),
+    };
+    let seg = pl.arc[i + 1] - pl.arc[i];
+    let t = if seg > 0.0 { (s - pl.arc[i]) / seg } else { 0.0 };
+    pts[i] + (pts[i + 1] - pts[i]) * t
+}
+
+/// Lane heading at arc length `s`: forward difference over [`HEADING_EPS`], backward at the
+/// end (GRIT's `get_lanelet_heading`).
+pub fn heading_at(pl: &Polyline, s: f64) -> f64 {
+    let len = *pl.arc.last().unwrap_or(&0.0);
+    let s = s.clamp(0.0, len);
+    let (a, b) = if s + HEADING_EPS <= len {
+        (point_at(pl, s), point_at(pl, s + HEADING_EPS))
+    } else {
+        (point_at(pl, s - HEADING_EPS), point_at(pl, s))
+    };
+    (b.y - a.y).atan2(b.x - a.x)
+}
+
+/// Projects `p` onto a lane's centreline, with the lane heading there.
+pub fn project(pl: &Polyline, p: &Point) -> Projection {
+    let (s, lateral, beyond_ends) = project_polyline(pl, p);
+    Projection {
+        s,
+        lateral,
+        heading: heading_at(pl, s),
+        beyond_ends,
+    }
+}
+
+fn point_in_polygon(poly_a: &[Point], poly_b_rev: &[Point], p: &Point) -> bool {
+    // Polygon = poly_a followed by poly_b reversed (left border, then right border backwards).
+    let n = poly_a.len() + poly_b_rev.len();
+    if n < 3 {
+        return false;
+    }
+    let get = |i: usize| -> Point {
+        if i < poly_a.len() {
+            poly_a[i]
+        } else {
+            poly_b_rev[poly_b_rev.len() - 1 - (i - poly_a.len())]
+        }
+    };
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (pi, pj) = (get(i), get(j));
+        if (pi.y > p.y) != (pj.y > p.y) {
+            let x = pj.x + (p.y - pj.y) * (pi.x - pj.x) / (pi.y - pj.y);
+            if p.x < x {
+                inside = !inside;
+            }
+        }
+        j = i;
+    }
+    inside
+}
+
+fn seg_dist(a: &Point, b: &Point, p: &Point) -> f64 {
+    let d = b - a;
+    let l2 = d.norm_squared();
+    let t = if l2 > 0.0 {
+        ((p - a).dot(&d) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + d * t)).norm()
+}
+
+/// A candidate start lane for a pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Candidate {
+    /// The lane.
+    pub lane: LaneIdx,
+    /// Distance from the pose to the lane (0 inside).
+    pub distance: f64,
+    /// Angle in lane: wrap(vehicle heading − lane heading at the projection).
+    pub angle: f64,
+    /// The projection of the position onto the lane.
+    pub projection: Projection,
+}
+
+/// A watched lane for oncoming vehicles: vehicles on it at arc `s` are at distance
+/// `offset − s` from the crossing point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OncomingLane {
+    /// The watched lane.
+    pub lane: LaneIdx,
+    /// Distance along the lane network from the start of this lane to the crossing point.
+    pub offset: f64,
+}
+
+/// Everything about the route from one start lane to one goal that does not depend on the
+/// vehicle (computed once per map).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalRoute {
+    /// The route (`route.lanes[0]` is the start lane, the last lane contains the goal).
+    pub route: Route,
+    /// `arc(path[-1], goal)`.
+    pub goal_arc: f64,
+    /// Lane heading of `path[-1]` at the goal's projection (goal type).
+    pub goal_heading: f64,
+    /// `path_to_goal_length + arc(path[0], pos)` (Q2 fixed skip rule).
+    pub remaining: f64,
+    /// `dist_along_path` offset of each route lane (Q4 fixed).
+    pub lane_offsets: Vec<f64>,
+    /// No lane change needed.
+    pub in_correct_lane: bool,
+    /// Lanes to cross and their crossing arc lengths, before recursion (for inspection).
+    pub crossings: Vec<OncomingLane>,
+    /// Watched lanes (crossed lanes and their predecessors within 100 m), sorted by lane.
+    pub oncoming: Vec<OncomingLane>,
+}
+
+impl GoalRoute {
+    /// `path_to_goal_length` for a vehicle whose arc length on the start lane is `s0`.
+    pub fn path_length(&self, s0: f64) -> f64 {
+        self.remaining - s0
+    }
+}
+
+/// A lane map prepared for GRIT's queries: spatial index plus eager route caches for every
+/// (drivable lane, goal) pair.
+#[derive(Debug, Clone)]
+pub struct PreparedMap {
+    /// The map.
+    pub map: LaneMap,
+    /// Spatial index (padded by [`CANDIDATE_RADIUS`]).
+    pub index: LaneIndex,
+    /// The scenario's goals in index order.
+    pub goals: Vec<Goal>,
+    goal_points: Vec<Point>,
+    goal_lanes: Vec<Vec<LaneIdx>>,
+    routes: Vec<Option<GoalRoute>>,
+}
+
+impl PreparedMap {
+    /// Prepares `map` for the given goals. Fails when a goal lies on no drivable lane (it
+    /// could never be reached) or has a non-finite position.
+    pub fn new(map: LaneMap, goals: &[Goal]) -> Result<Self, MapError> {
+        let index = LaneIndex::new(&map, CANDIDATE_RADIUS, DEFAULT_CELL);
+        let mut pm = PreparedMap {
+            map,
+            index,
+            goals: goals.to_vec(),
+            goal_points: goals.iter().map(|g| Point::new(g.x, g.y)).collect(),
+            goal_lanes: Vec::new(),
+            routes: Vec::new(),
+        };
+        for (gi, g) in goals.iter().enumerate() {
+            if !g.x.is_finite() || !g.y.is_finite() {
+                return Err(MapError::Query(format!(
+                    "{}: goal {} ({gi}) has a non-finite position",
+                    pm.map.meta.path.display(),
+                    g.name
+                )));
+            }
+            let p = pm.goal_points[gi];
+            let lanes: Vec<LaneIdx> = pm
+                .index
+                .lanes_near(&p)
+                .iter()
+                .copied()
+                .filter(|&l| pm.map.lanes[l as usize].drivable && pm.contains(l, &p))
+                .collect();
+            if lanes.is_empty() {
+                return Err(MapError::Query(format!(
+                    "{}: goal {} at ({}, {}) lies on no drivable lane",
+                    pm.map.meta.path.display(),
+                    g.name,
+                    g.x,
+                    g.y
+                )));
+            }
+            pm.goal_lanes.push(lanes);
+        }
+        let ng = goals.len();
+        let nl = pm.map.lanes.len();
+        let mut routes = Vec::with_capacity(nl * ng);
+        for l in 0..nl as LaneIdx {
+            if !pm.map.lanes[l as usize].drivable {
+                routes.extend((0..ng).map(|_| None));
+                continue;
+            }
+            let sp = route::shortest_paths(&pm.map, l);
+            for gi in 0..ng {
+                routes.push(pm.build_goal_route(&sp, gi));
+            }
+        }
+        pm.routes = routes;
+        Ok(pm)
+    }
+
+    /// Number of goals.
+    pub fn num_goals(&self) -> usize {
+        self.goals.len()
+    }
+
+    /// The goal point of goal `g`.
+    pub fn goal_point(&self, g: usize) -> Point {
+        self.goal_points[g]
+    }
+
+    /// The drivable lanes containing goal `g`'s point.
+    pub fn goal_lanes(&self, g: usize) -> &[LaneIdx] {
+        &self.goal_lanes[g]
+    }
+
+    /// The cached route from `lane` to goal `g` (`None`: unreachable or unknown lane/goal).
+    pub fn route(&self, lane: LaneIdx, g: usize) -> Option<&GoalRoute> {
+        if g >= self.goals.len() {
+            return None;
+        }
+        self.routes
+            .get(lane as usize * self.goals.len() + g)
+            .and_then(|r| r.as_ref())
+    }
+
+    /// Projects `p` onto lane `lane`.
+    pub fn project(&self, lane: LaneIdx, p: &Point) -> Projection {
+        project(&self.map.lanes[lane as usize].centreline, p)
+    }
+
+    /// Whether lane `lane` contains `p` (see the module docs).
+    pub fn contains(&self, lane: LaneIdx, p: &Point) -> bool {
+        let l = &self.map.lanes[lane as usize];
+        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+            return point_in_polygon(&l.left_border, &l.right_border, p);
+        }
+        let (_, lat, beyond) = project_polyline(&l.centreline, p);
+        !beyond && lat.abs() <= 0.5 * l.width
+    }
+
+    /// Whether lane `lane` contains a point whose projection onto it is already known.
+    pub fn contains_projected(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> bool {
+        let l = &self.map.lanes[lane as usize];
+        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+            return point_in_polygon(&l.left_border, &l.right_border, p);
+        }
+        !proj.beyond_ends && proj.lateral.abs() <= 0.5 * l.width
+    }
+
+    /// Distance from `p` to lane `lane` (0 inside; see the module docs).
+    pub fn lane_distance(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> f64 {
+        let l = &self.map.lanes[lane as usize];
+        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+            if point_in_polygon(&l.left_border, &l.right_border, p) {
+                return 0.0;
+            }
+            let mut d = f64::INFINITY;
+            for b in [&l.left_border, &l.right_border] {
+                for w in b.windows(2) {
+                    d = d.min(seg_dist(&w[0], &w[1], p));
+                }
+            }
+            d = d.min(seg_dist(&l.left_border[0], &l.right_border[0], p));
+            d = d.min(seg_dist(
+                l.left_border.last().unwrap_or(&l.left_border[0]),
+                l.right_border.last().unwrap_or(&l.right_border[0]),
+                p,
+            ));
+            return d;
+        }
+        if !proj.beyond_ends && proj.lateral.abs() <= 0.5 * l.width {
+            0.0
+        } else {
+            // Distance to the lane rectangle: past an end, the overshoot along the end
+            // segment combined with the lateral excess over the half width.
+            let c = &l.centreline;
+            if proj.beyond_ends {
+                let n = c.points.len();
+                let (end, dir) = if proj.s < 0.0 {
+                    (c.points[0], c.points[1] - c.points[0])
+                } else {
+                    (c.points[n - 1], c.points[n - 1] - c.points[n - 2])
+                };
+                let dn = dir.norm();
+                let v = p - end;
+                let (along, perp) = if dn > 0.0 {
+                    ((v.dot(&dir) / dn).abs(), ((dir.x * v.y - dir.y * v.x) / dn).abs())
+                } else {
+                    (v.norm(), 0.0)
+                };
+                let e = (perp - 0.5 * l.width).max(0.0);
+                return (along * along + e * e).sqrt();
+            }
+            let dist = proj.lateral.abs();
+            (dist - 0.5 * l.width).max(0.0)
+        }
+    }
+
+    /// Candidate start lanes for a pose, best first (see the module docs).
+    pub fn candidate_lanes(&self, p: &Point, heading: f64) -> Vec<Candidate> {
+        let mut out = Vec::new();
+        self.candidate_lanes_into(p, heading, &mut out);
+        out
+    }
+
+    /// [`Self::candidate_lanes`] into a reusable buffer (cleared first).
+    pub fn candidate_lanes_into(&self, p: &Point, heading: f64, out: &mut Vec<Candidate>) {
+        out.clear();
+        if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
+            return;
+        }
+        for &lane in self.index.lanes_near(p) {
+            let l = &self.map.lanes[lane as usize];
+            if !l.drivable {
+                continue;
+            }
+            let proj = project(&l.centreline, p);
+            let distance = self.lane_distance(lane, p, &proj);
+            if distance >= CANDIDATE_RADIUS {
+                continue;
+            }
+            let angle = wrap_angle(heading - proj.heading);
+            if angle.abs() >= CANDIDATE_MAX_ANGLE {
+                continue;
+            }
+            out.push(Candidate {
+                lane,
+                distance,
+                angle,
+                projection: proj,
+            });
+        }
+        out.sort_by(|a, b| {
+            a.distance
+                .total_cmp(&b.distance)
+                .then(a.angle.abs().total_cmp(&b.angle.abs()))
+                .then(a.lane.cmp(&b.lane))
+        });
+    }
+
+    /// The drivable lanes containing `p`, in lane order.
+    pub fn lanes_containing(&self, p: &Point) -> Vec<LaneIdx> {
+        self.index
+            .lanes_near(p)
+            .iter()
+            .copied()
+            .filter(|&l| self.map.lanes[l as usize].drivable && self.contains(l, p))
+            .collect()
+    }
+
+    /// Path length from a pose on `lane` to goal `g` along the cached route.
+    pub fn path_length(&self, lane: LaneIdx, g: usize, p: &Point) -> Option<f64> {
+        let r = self.route(lane, g)?;
+        Some(r.path_length(self.project(lane, p).s))
+    }
+
+    /// `dist_along_path` of `p` along a route (Q4 fixed; see the module docs), with the
+    /// projection on every route lane computed here.
+    pub fn dist_along_route(&self, gr: &GoalRoute, p: &Point) -> f64 {
+        let mut best = f64::INFINITY;
+        let mut val = 0.0;
+        for (k, &l) in gr.route.lanes.iter().enumerate() {
+            let pr = self.project(l, p);
+            if pr.lateral.abs() < best {
+                best = pr.lateral.abs();
+                val = gr.lane_offsets[k] + pr.s;
+            }
+        }
+        val
+    }
+
+    fn build_goal_route(&self, sp: &route::ShortestPaths, gi: usize) -> Option<GoalRoute> {
+        let gp = self.goal_points[gi];
+        let mut best: Option<Route> = None;
+        for &gl in &self.goal_lanes[gi] {
+            if let Some(r) = sp.route_to(&self.map, gl) {
+                if best.as_ref().is_none_or(|b| r.length2d < b.length2d) {
+                    best = Some(r);
+                }
+            }
+        }
+        let route = best?;
+        let lanes = &route.lanes;
+        let n = lanes.len();
+        let last = &self.map.lanes[lanes[n - 1] as usize];
+        let gproj = project(&last.centreline, &gp);
+        let goal_arc = gproj.s;
+        let goal_heading = gproj.heading;
+        // Q2 fixed: skip path[i] (i ≥ 1) when it is a lateral neighbour of path[i − 1].
+        let mut remaining = goal_arc;
+        for i in 0..n - 1 {
+            if i >= 1 && is_lateral_neighbour(&self.map, lanes[i], lanes[i - 1]) {
+                continue;
+            }
+            remaining += self.map.lanes[lanes[i] as usize].length();
+        }
+        // Q4 fixed: offsets skip the lane changed from.
+        let mut lane_offsets = Vec::with_capacity(n);
+        let mut acc = 0.0;
+        for k in 0..n {
+            lane_offsets.push(acc);
+            if k + 1 < n && !is_lateral_neighbour(&self.map, lanes[k], lanes[k + 1]) {
+                acc += self.map.lanes[lanes[k] as usize].length();
+            }
+        }
+        let in_correct_lane = route.no_lane_change();
+        let (crossings, oncoming) = self.lanes_to_cross(lanes);
+        Some(GoalRoute {
+            route,
+            goal_arc,
+            goal_heading,
+            remaining,
+            lane_offsets,
+            in_correct_lane,
+            crossings,
+            oncoming,
+        })
+    }
+
+    /// Successors of `start` up to [`FOLLOWING_DEPTH`] hops, `start` included (Q3 fixed: the
+    /// deepest level is included too).
+    pub fn following(&self, start: LaneIdx) -> Vec<LaneIdx> {
+        let mut seen = vec![start];
+        let mut frontier = vec![start];
+        for _ in 0..FOLLOWING_DEPTH {
+            let mut next = Vec::new();
+            for &l in &frontier {
+                for &s in &self.map.lanes[l as usize].successors {
+                    if !seen.contains(&s) {
+                        seen.push(s);
+                        next.push(s);
+                    }
+                }
+            }
+            if next.is_empty() {
+                break;
+            }
+            frontier = next;
+        }
+        seen.sort_unstable();
+        seen
+    }
+
+    fn lanes_to_cross(&self, path: &[LaneIdx]) -> (Vec<OncomingLane>, Vec<OncomingLane>) {
+        let map = &self.map;
+        let following = self.following(path[0]);
+        let admissible = |l: LaneIdx, other: LaneIdx| -> bool {
+            let o = &map.lanes[other as usize];
+            if !o.drivable || path.contains(&other) || following.binary_search(&other).is_ok() {
+                return false;
+            }
+            let lp = &map.lanes[l as usize].predecessors;
+            !(!lp.is_empty() && *lp == o.predecessors)
+        };
+        let has_line = |other: LaneIdx| -> bool {
+            let o = &map.lanes[other as usize];
+            let line = |m: Marking| !matches!(m, Marking::Virtual | Marking::Unknown);
+            line(o.left_marking) || line(o.right_marking)
+        };
+        let mut crossed = false;
+        let mut crossings: BTreeMap<LaneIdx, f64> = BTreeMap::new();
+        for &l in path {
+            let lane = &map.lanes[l as usize];
+            let conflicts = map.conflicts.get(l as usize).map(|c| c.as_slice()).unwrap_or(&[]);
+            if crossed && lane.predecessors.len() > 1 {
+                crossed = false;
+            }
+            if !crossed {
+                let crosses_line = conflicts
+                    .iter()
+                    .any(|c| c.kind == ConflictKind::Crossing && admissible(l, c.other) && has_line(c.other));
+                if lane.yields || crosses_line {
+                    crossed = true;
+                }
+            }
+            if crossed {
+                for c in conflicts {
+                    if admissible(l, c.other) {
+                        let e = crossings.entry(c.other).or_insert(f64::INFINITY);
+                        if c.s_other < *e {
+                            *e = c.s_other;
+                        }
+                    }
+                }
+            }
+        }
+        let crossing_list: Vec<OncomingLane> = crossings
+            .iter()
+            .map(|(&lane, &offset)| OncomingLane { lane, offset })
+            .collect();
+        // Recurse into predecessors while the offset is below 100 m; keep the smallest offset.
+        let mut watched: BTreeMap<LaneIdx, f64> = BTreeMap::new();
+        let mut stack: Vec<(LaneIdx, f64)> = crossing_list.iter().map(|c| (c.lane, c.offset)).collect();
+        stack.reverse();
+        while let Some((lane, off)) = stack.pop() {
+            match watched.get(&lane) {
+                Some(&o) if o <= off => continue,
+                _ => {
+                    watched.insert(lane, off);
+                }
+            }
+            if off < ONCOMING_MAX_DIST {
+                for &p in map.lanes[lane as usize].predecessors.iter().rev() {
+                    let pl = &map.lanes[p as usize];
+                    if pl.drivable {
+                        stack.push((p, off + pl.length()));
+                    }
+                }
+            }
+        }
+        let oncoming = watched
+            .into_iter()
+            .map(|(lane, offset)| OncomingLane { lane, offset })
+            .collect();
+        (crossing_list, oncoming)
+    }
+}

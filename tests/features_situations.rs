@@ -1,0 +1,344 @@
+//! The nine features on hand-built situations with known answers.
+
+#[path = "support/handmaps.rs"]
+mod handmaps;
+
+use grit_sumo::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
+use grit_sumo::features::{FeatureExtractor, FrameAgent, FrameView, DEFAULT_DIST, DEFAULT_SPEED};
+use grit_sumo::map::query::wrap_angle;
+use grit_sumo::map::PreparedMap;
+use grit_sumo::scenario::GoalType;
+use handmaps::*;
+use std::f64::consts::PI;
+
+const PATH: usize = 0;
+const CORRECT: usize = 1;
+const SPEED: usize = 2;
+const ACC: usize = 3;
+const ANGLE: usize = 4;
+const FD: usize = 5;
+const FS: usize = 6;
+const OD: usize = 7;
+const OS: usize = 8;
+
+fn st(x: f64, y: f64, heading: f64, v: f64) -> AgentState {
+    AgentState {
+        frame: 0,
+        x,
+        y,
+        heading,
+        vx: v * heading.cos(),
+        vy: v * heading.sin(),
+        ax: 0.0,
+        ay: 0.0,
+        v_lon: v,
+        v_lat: 0.0,
+        a_lon: 0.0,
+        a_lat: 0.0,
+    }
+}
+
+fn agent(id: u32, class: AgentClass, s: AgentState) -> FrameAgent {
+    FrameAgent { id, class, state: s }
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+fn tj() -> PreparedMap {
+    let (map, goals) = t_junction();
+    PreparedMap::new(map, &goals).unwrap()
+}
+
+/// x of the crossing of J_ES (arc r 7.6 around (6, −6)) with y = −1.6.
+fn crossing_x() -> f64 {
+    6.0 - (7.6f64 * 7.6 - 4.4 * 4.4).sqrt()
+}
+
+#[test]
+fn car_in_the_turn_lane() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let mut ego = st(30.0, 1.6, wrap_angle(PI + 0.05), 8.0);
+    ego.a_lon = -0.5;
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego)]);
+    let all = fx.features_all(1, &ego, &ego, &frame);
+    let goals: Vec<usize> = all.iter().map(|g| g.goal.goal).collect();
+    assert_eq!(goals, vec![1, 2], "east goal needs a U-turn: unreachable");
+    let south = &all[0];
+    let west = &all[1];
+    assert_eq!(
+        south.features[CORRECT], 1.0,
+        "turn lane is correct for the left turn"
+    );
+    assert_eq!(west.features[CORRECT], 0.0, "straight on needs a lane change");
+    assert_eq!(south.goal.goal_type, GoalType::TurnLeft);
+    assert_eq!(west.goal.goal_type, GoalType::StraightOn);
+    let arc_es = pm.map.lanes[idx(&pm.map, "J_ES") as usize].length();
+    assert!(close(south.features[PATH], 24.0 + arc_es + 34.0, 1e-9));
+    // Q2 fixed: E_in1 full (44) − 20 + E_in0 skipped + J_EW 12 + 34.
+    assert!(close(west.features[PATH], 24.0 + 12.0 + 34.0, 1e-9));
+    for g in &all {
+        assert_eq!(g.features[SPEED], 8.0);
+        assert_eq!(g.features[ACC], -0.5);
+        assert!(close(g.features[ANGLE], 0.05, 1e-9), "{}", g.features[ANGLE]);
+        assert_eq!(g.features[FD], DEFAULT_DIST);
+        assert_eq!(g.features[FS], DEFAULT_SPEED);
+        assert_eq!(g.features[OD], DEFAULT_DIST);
+        assert_eq!(g.features[OS], DEFAULT_SPEED);
+    }
+    // The single-goal API agrees.
+    let (f, t) = fx.features(1, &ego, &ego, &frame, 1).unwrap();
+    assert_eq!(f, south.features);
+    assert_eq!(t, GoalType::TurnLeft);
+    assert!(fx.features(1, &ego, &ego, &frame, 0).is_none());
+}
+
+#[test]
+fn speed_and_acceleration_are_signed() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let mut ego = st(-30.0, -1.6, 0.0, -1.5);
+    ego.a_lon = -2.0;
+    let frame = FrameView::new(&pm, []);
+    let all = fx.features_all(1, &ego, &ego, &frame);
+    assert_eq!(all.len(), 2);
+    for g in all {
+        assert_eq!(g.features[SPEED], -1.5);
+        assert_eq!(g.features[ACC], -2.0);
+    }
+}
+
+#[test]
+fn car_behind_another() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(-30.0, -1.6, 0.0, 10.0);
+    let frame = FrameView::new(
+        &pm,
+        [
+            agent(1, AgentClass::Car, ego),
+            agent(2, AgentClass::Car, st(-10.0, -1.6, 0.0, 5.0)),
+            agent(3, AgentClass::Car, st(0.0, -1.6, 0.0, 7.0)),
+            agent(4, AgentClass::Car, st(-40.0, -1.6, 0.0, 9.0)),
+            // A pedestrian right ahead does not count.
+            agent(5, AgentClass::Pedestrian, st(-25.0, -1.6, 0.0, 1.0)),
+            // Oncoming traffic on the other side of the road is not in the path.
+            agent(6, AgentClass::Car, st(-20.0, 4.8, PI, 9.0)),
+        ],
+    );
+    let all = fx.features_all(1, &ego, &ego, &frame);
+    assert_eq!(all.len(), 2);
+    for g in &all {
+        assert!(close(g.features[FD], 20.0, 1e-9), "{:?}", g.features);
+        assert_eq!(g.features[FS], 5.0);
+    }
+    // Without car 2 the next one is on the junction lane of the straight route only.
+    let frame = FrameView::new(
+        &pm,
+        [
+            agent(1, AgentClass::Car, ego),
+            agent(3, AgentClass::Car, st(0.0, -1.6, 0.0, 7.0)),
+        ],
+    );
+    let all = fx.features_all(1, &ego, &ego, &frame);
+    let east = all.iter().find(|g| g.goal.goal == 0).unwrap();
+    assert!(close(east.features[FD], 24.0 + 6.0, 1e-9));
+    assert_eq!(east.features[FS], 7.0);
+    let south = all.iter().find(|g| g.goal.goal == 1).unwrap();
+    assert_eq!(
+        south.features[FD], DEFAULT_DIST,
+        "J_WE is not on the right-turn route"
+    );
+    assert_eq!(south.features[FS], DEFAULT_SPEED);
+}
+
+#[test]
+fn bicycles_count_as_vehicles_in_front() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(-30.0, -1.6, 0.0, 10.0);
+    let frame = FrameView::new(
+        &pm,
+        [
+            agent(1, AgentClass::Car, ego),
+            agent(7, AgentClass::Bicycle, st(-25.0, -1.0, 0.0, 4.0)),
+        ],
+    );
+    let g = &fx.features_all(1, &ego, &ego, &frame)[0];
+    assert!(close(g.features[FD], 5.0, 1e-9));
+    assert_eq!(g.features[FS], 4.0);
+}
+
+#[test]
+fn oncoming_car_before_and_after_the_crossing_point() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(20.0, 1.6, PI, 3.0);
+    let xc = crossing_x();
+    // Before: on W_in at x = −20 (arc 30), crossing point 44 + (xc + 6) along W_in.
+    let before = agent(2, AgentClass::Car, st(-20.0, -1.6, 0.0, 10.0));
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), before]);
+    let south = fx.features(1, &ego, &ego, &frame, 1).unwrap().0;
+    assert!(close(south[OD], 44.0 + xc + 6.0 - 30.0, 0.01), "{}", south[OD]);
+    assert!(south[OD] > 0.0);
+    assert_eq!(south[OS], 10.0);
+    // Straight on (west) crosses nothing: defaults.
+    let west = fx.features(1, &ego, &ego, &frame, 2).unwrap().0;
+    assert_eq!((west[OD], west[OS]), (DEFAULT_DIST, DEFAULT_SPEED));
+    // After: on J_WE at x = 3 (arc 9), past the crossing point: negative.
+    let after = agent(3, AgentClass::Car, st(3.0, -1.6, 0.0, 6.0));
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), after]);
+    let south = fx.features(1, &ego, &ego, &frame, 1).unwrap().0;
+    assert!(close(south[OD], xc + 6.0 - 9.0, 0.01), "{}", south[OD]);
+    assert!(south[OD] < 0.0);
+    assert_eq!(south[OS], 6.0);
+    // Both: the minimum (the one past the point).
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), before, after]);
+    let south = fx.features(1, &ego, &ego, &frame, 1).unwrap().0;
+    assert!(close(south[OD], xc + 6.0 - 9.0, 0.01));
+    assert_eq!(south[OS], 6.0);
+}
+
+#[test]
+fn oncoming_ignores_opposite_facing_and_far_vehicles() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(20.0, 1.6, PI, 3.0);
+    // Q1 fixed: a vehicle on W_in facing west (angle π) is not oncoming.
+    let backwards = agent(2, AgentClass::Car, st(-20.0, -1.6, PI - 0.2, 2.0));
+    // Slightly negative angle (−0.3) still counts.
+    let tilted = agent(3, AgentClass::Car, st(-30.0, -1.6, -0.3, 4.0));
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), backwards]);
+    let f = fx.features(1, &ego, &ego, &frame, 1).unwrap().0;
+    assert_eq!((f[OD], f[OS]), (DEFAULT_DIST, DEFAULT_SPEED));
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), backwards, tilted]);
+    let f = fx.features(1, &ego, &ego, &frame, 1).unwrap().0;
+    assert!(close(f[OD], 44.0 + crossing_x() + 6.0 - 20.0, 0.01));
+    assert_eq!(f[OS], 4.0);
+}
+
+#[test]
+fn no_vehicle_at_all_gives_defaults() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let frame = FrameView::new(&pm, []);
+    for ego in [
+        st(-30.0, -1.6, 0.0, 5.0),
+        st(20.0, 1.6, PI, 3.0),
+        st(1.6, -30.0, PI / 2.0, 4.0),
+    ] {
+        let all = fx.features_all(9, &ego, &ego, &frame);
+        assert_eq!(all.len(), 2);
+        for g in all {
+            assert_eq!(&g.features[FD..], &[100.0, 20.0, 100.0, 20.0]);
+        }
+    }
+}
+
+#[test]
+fn front_distance_after_a_lane_change_is_not_inflated() {
+    // Q4 fixed: on route A0 → B0 → B1 → C1, B0 and B1 share their offset.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(20.0, 0.0, 0.0, 10.0);
+    let other = st(110.0, 3.2, 0.0, 8.0);
+    let frame = FrameView::new(
+        &pm,
+        [agent(1, AgentClass::Car, ego), agent(2, AgentClass::Car, other)],
+    );
+    let (f, _) = fx.features(1, &ego, &ego, &frame, 0).unwrap();
+    assert!(close(f[FD], 90.0, 1e-9), "{}", f[FD]);
+    assert_eq!(f[FS], 8.0);
+    assert_eq!(f[CORRECT], 0.0);
+    // Goal G1 stays on the right lane: B1 is not on its route.
+    let (f, _) = fx.features(1, &ego, &ego, &frame, 1).unwrap();
+    assert_eq!(f[FD], DEFAULT_DIST);
+    assert_eq!(f[CORRECT], 1.0);
+}
+
+fn track(id: u32, class: AgentClass, states: Vec<AgentState>) -> Track {
+    Track {
+        id,
+        class,
+        width: 2.0,
+        length: 4.5,
+        initial_frame: states[0].frame,
+        states,
+    }
+}
+
+#[test]
+fn frame_view_from_recording_drops_parked_and_pedestrians() {
+    let pm = tj();
+    let mk = |x0: f64, dx: f64, n: u32| -> Vec<AgentState> {
+        (0..n)
+            .map(|k| {
+                let mut s = st(x0 + dx * k as f64, -1.6, 0.0, 5.0);
+                s.frame = k;
+                s
+            })
+            .collect()
+    };
+    let rec = Recording {
+        meta: RecordingMeta {
+            id: 1,
+            location_id: 0,
+            frame_rate: 25.0,
+            speed_limit: 13.9,
+            weekday: "monday".into(),
+            start_time: 8.0,
+            duration: 1.0,
+            lat_location: 0.0,
+            lon_location: 0.0,
+            x_utm_origin: 0.0,
+            y_utm_origin: 0.0,
+            ortho_px_to_meter: 0.1,
+        },
+        tracks: vec![
+            track(1, AgentClass::Car, mk(-40.0, 0.2, 20)),
+            track(2, AgentClass::Car, mk(-20.0, 0.01, 20)), // parked: moves 0.19 m
+            track(3, AgentClass::Pedestrian, mk(-25.0, 0.2, 20)),
+            track(4, AgentClass::TruckBus, mk(-15.0, 0.2, 20)),
+        ],
+    };
+    let frame = FrameView::from_recording(&pm, &rec, 5);
+    let ids: Vec<u32> = frame.agents().iter().map(|a| a.id).collect();
+    assert_eq!(ids, vec![1, 4]);
+    let fx = FeatureExtractor::new(&pm);
+    let ego = rec.tracks[0].states[5];
+    let g = &fx.features_all(1, &ego, &rec.tracks[0].states[0], &frame)[0];
+    assert!(close(g.features[FD], 25.0, 1e-9), "{}", g.features[FD]);
+    let w_in = idx(&pm.map, "W_in");
+    assert_eq!(frame.agents_in_lane(w_in).collect::<Vec<_>>(), vec![1, 4]);
+}
+
+#[test]
+fn goal_type_uses_the_first_observed_heading() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    let frame = FrameView::new(&pm, []);
+    // Now heading straight west on E_in0; first seen rotated 0.5 rad to the left of the lane.
+    let now = st(20.0, 4.8, PI, 5.0);
+    let first = st(40.0, 4.8, PI - 0.5, 5.0);
+    let west = |first: &AgentState| {
+        fx.features_all(1, &now, first, &frame)
+            .into_iter()
+            .find(|g| g.goal.goal == 2)
+            .unwrap()
+    };
+    // a = (π − 0.5) − π = −0.5 ≤ −π/8: turn left (configured for G2).
+    let g = west(&first);
+    assert_eq!(g.goal.goal_type, GoalType::TurnLeft);
+    assert!(g.goal.type_configured);
+    assert_eq!(west(&now).goal.goal_type, GoalType::StraightOn);
+    // The angle in lane is measured now, not at the first state.
+    assert!(g.features[ANGLE].abs() < 1e-9);
+    // First heading 0.5 to the right: turn right, which G2 does not configure.
+    let first_r = st(40.0, 4.8, wrap_angle(PI + 0.5), 5.0);
+    let g = west(&first_r);
+    assert_eq!(g.goal.goal_type, GoalType::TurnRight);
+    assert!(!g.goal.type_configured);
+}

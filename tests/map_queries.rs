@@ -1,0 +1,342 @@
+//! Map queries on hand-built maps: projection, lane heading, candidate lanes, routes (with
+//! Lanelet2 costs and lane changes), path lengths, in-correct-lane, goal types, and the lanes
+//! to cross for oncoming vehicles.
+
+#[path = "support/handmaps.rs"]
+mod handmaps;
+
+use grit_sumo::goals::{goal_type_from_angle, reachable_goals};
+use grit_sumo::map::query::{heading_at, point_at, project, wrap_angle};
+use grit_sumo::map::route::{shortest_route, LANE_CHANGE_COST};
+use grit_sumo::map::{MapSource, Point, PreparedMap, Transition};
+use grit_sumo::scenario::GoalType;
+use handmaps::*;
+use std::f64::consts::PI;
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol
+}
+
+fn state(x: f64, y: f64, heading: f64) -> grit_sumo::data::AgentState {
+    grit_sumo::data::AgentState {
+        frame: 0,
+        x,
+        y,
+        heading,
+        vx: 0.0,
+        vy: 0.0,
+        ax: 0.0,
+        ay: 0.0,
+        v_lon: 0.0,
+        v_lat: 0.0,
+        a_lon: 0.0,
+        a_lat: 0.0,
+    }
+}
+
+#[test]
+fn wrap_is_in_half_open_interval() {
+    assert!(close(wrap_angle(3.0 * PI), PI, 1e-12));
+    assert!(close(wrap_angle(-PI), PI, 1e-12));
+    assert!(close(wrap_angle(-3.0 * PI / 2.0), PI / 2.0, 1e-12));
+    assert!(close(wrap_angle(0.25), 0.25, 1e-15));
+}
+
+#[test]
+fn projection_signed_lateral_and_unclamped_ends() {
+    let (map, _) = two_lane_road();
+    let a0 = &map.lanes[idx(&map, "A0") as usize].centreline;
+    let p = project(a0, &Point::new(30.0, 1.0));
+    assert!(close(p.s, 30.0, 1e-12));
+    assert!(close(p.lateral, 1.0, 1e-12), "left of the lane is positive");
+    assert!(close(p.heading, 0.0, 1e-9));
+    assert!(!p.beyond_ends);
+    let p = project(a0, &Point::new(30.0, -0.5));
+    assert!(close(p.lateral, -0.5, 1e-12));
+    // Before the start: arc length negative, flagged.
+    let p = project(a0, &Point::new(-2.0, 0.0));
+    assert!(close(p.s, -2.0, 1e-12) && p.beyond_ends);
+    let p = project(a0, &Point::new(103.0, 0.0));
+    assert!(close(p.s, 103.0, 1e-12) && p.beyond_ends);
+}
+
+#[test]
+fn heading_forward_difference_and_backward_at_end() {
+    let (map, _) = t_junction();
+    // J_WS: clockwise quarter arc from heading east to heading south.
+    let c = &map.lanes[idx(&map, "J_WS") as usize].centreline;
+    let len = *c.arc.last().unwrap();
+    assert!(close(heading_at(c, 0.0), 0.0, 0.05));
+    assert!(close(heading_at(c, len), -PI / 2.0, 0.05));
+    // At the very end the backward difference is the last segment's direction.
+    let n = c.points.len();
+    let d = c.points[n - 1] - c.points[n - 2];
+    assert!(close(heading_at(c, len), d.y.atan2(d.x), 1e-6));
+    let q = point_at(c, len);
+    assert!(nalgebra_norm(q, c.points[n - 1]) < 1e-12);
+}
+
+#[test]
+fn candidate_lanes_ordered_by_distance_then_angle() {
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let a1 = idx(&pm.map, "A1");
+    // 1.0 m left of A0's centre: inside A0 (distance 0), 0.6 m from A1's edge.
+    let c = pm.candidate_lanes(&Point::new(50.0, 1.0), 0.1);
+    let lanes: Vec<_> = c.iter().map(|c| c.lane).collect();
+    assert_eq!(lanes, vec![a0, a1]);
+    assert!(close(c[0].distance, 0.0, 1e-12));
+    assert!(close(c[1].distance, 2.2 - 1.6, 1e-9));
+    assert!(close(c[0].angle, 0.1, 1e-9));
+    // Heading beyond π/4 from the lane: no candidate.
+    assert!(pm
+        .candidate_lanes(&Point::new(50.0, 1.0), PI / 4.0 + 0.01)
+        .is_empty());
+    // Opposite direction: no candidate.
+    assert!(pm.candidate_lanes(&Point::new(50.0, 0.0), PI).is_empty());
+    // Far away: none.
+    assert!(pm.candidate_lanes(&Point::new(50.0, 9.0), 0.0).is_empty());
+}
+
+#[test]
+fn candidate_ties_in_distance_broken_by_angle() {
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let we = idx(&pm.map, "J_WE");
+    let ws = idx(&pm.map, "J_WS");
+    // Just inside the junction, both J_WE and J_WS contain the point (distance 0).
+    let p = Point::new(-5.0, -1.7);
+    let c = pm.candidate_lanes(&p, 0.0);
+    assert!(c.len() >= 2);
+    assert_eq!(
+        c[0].lane, we,
+        "heading east: the straight lane has the smaller angle"
+    );
+    assert!(c.iter().any(|c| c.lane == ws));
+    // Heading towards the right turn: the turn lane comes first.
+    let c = pm.candidate_lanes(&p, -0.35);
+    let pos_ws = c.iter().position(|c| c.lane == ws).unwrap();
+    let pos_we = c.iter().position(|c| c.lane == we).unwrap();
+    assert!(pos_ws < pos_we);
+}
+
+#[test]
+fn routes_with_lane_change_cost_and_transitions() {
+    let (map, goals) = two_lane_road();
+    let a0 = idx(&map, "A0");
+    let b0 = idx(&map, "B0");
+    let b1 = idx(&map, "B1");
+    let c1 = idx(&map, "C1");
+    let r = shortest_route(&map, a0, c1).unwrap();
+    assert_eq!(r.lanes, vec![a0, b0, b1, c1]);
+    assert_eq!(
+        r.transitions,
+        vec![
+            Transition::Successor,
+            Transition::ChangeLeft,
+            Transition::Successor
+        ]
+    );
+    // Lanelet2 distance cost: (100+60)/2 + 10 + (60+100)/2.
+    assert!(close(r.cost, 80.0 + LANE_CHANGE_COST + 80.0, 1e-9));
+    assert!(close(r.length2d, 100.0 + 60.0 + 60.0 + 100.0, 1e-9));
+    assert!(!r.no_lane_change());
+    // No lane change across the solid line on A: A1 → A0 impossible directly, via B only.
+    let a1 = idx(&map, "A1");
+    let r = shortest_route(&map, a1, a0);
+    assert!(r.is_none(), "no way back to A0");
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(a0, 0).unwrap();
+    assert!(!gr.in_correct_lane);
+    // Q2 fixed: A0 (80 left) + B0 (60) + B1 skipped + 40 on C1 = 180.
+    assert!(close(
+        pm.path_length(a0, 0, &Point::new(20.0, 0.0)).unwrap(),
+        180.0,
+        1e-9
+    ));
+    // From the left lane: no lane change; 80 + 60 + 40.
+    let gr = pm.route(a1, 0).unwrap();
+    assert!(gr.in_correct_lane);
+    assert!(close(
+        pm.path_length(a1, 0, &Point::new(20.0, 3.2)).unwrap(),
+        180.0,
+        1e-9
+    ));
+    // Goal G1 on C0 from A0: straight, 80 + 60 + 80.
+    assert!(close(
+        pm.path_length(a0, 1, &Point::new(20.0, 0.0)).unwrap(),
+        220.0,
+        1e-9
+    ));
+    assert!(pm.route(a0, 1).unwrap().in_correct_lane);
+    // From A1 to G1 needs the lane change on B.
+    let gr = pm.route(a1, 1).unwrap();
+    assert!(!gr.in_correct_lane);
+    assert_eq!(gr.route.transitions[1], Transition::ChangeRight);
+    // dist_along offsets (Q4 fixed): B0 and B1 share their offset.
+    let gr = pm.route(a0, 0).unwrap();
+    assert_eq!(gr.lane_offsets, vec![0.0, 100.0, 100.0, 160.0]);
+}
+
+#[test]
+fn t_junction_routes_and_path_lengths() {
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let w_in = idx(&pm.map, "W_in");
+    let p = Point::new(-30.0, -1.6);
+    // Straight east: 24 + 12 + 34.
+    assert!(close(pm.path_length(w_in, 0, &p).unwrap(), 70.0, 1e-9));
+    // Right turn south: 24 + arc + 34.
+    let arc_len = pm.map.lanes[idx(&pm.map, "J_WS") as usize].length();
+    assert!(close(arc_len, 4.4 * PI / 2.0, 0.01));
+    assert!(close(
+        pm.path_length(w_in, 1, &p).unwrap(),
+        24.0 + arc_len + 34.0,
+        1e-9
+    ));
+    // No U-turn: west goal unreachable from the west arm.
+    assert!(pm.route(w_in, 2).is_none());
+    // East approach: turn lane E_in1 is the correct lane for the south goal, not for west.
+    let e1 = idx(&pm.map, "E_in1");
+    let e0 = idx(&pm.map, "E_in0");
+    assert!(pm.route(e1, 1).unwrap().in_correct_lane);
+    assert!(!pm.route(e1, 2).unwrap().in_correct_lane);
+    assert!(pm.route(e0, 2).unwrap().in_correct_lane);
+    assert!(!pm.route(e0, 1).unwrap().in_correct_lane);
+    assert_eq!(
+        pm.route(e0, 1).unwrap().route.transitions[0],
+        Transition::ChangeLeft
+    );
+    // E_in0 → west goal: 30 m left on E_in0 + 12 + 34.
+    let q = Point::new(36.0, 4.8);
+    assert!(close(
+        pm.path_length(e0, 2, &q).unwrap(),
+        30.0 + 12.0 + 34.0,
+        1e-9
+    ));
+    // E_in0 → south via the lane change (Q2 fixed: E_in1 skipped): 30 + arc + 34.
+    let arc_es = pm.map.lanes[idx(&pm.map, "J_ES") as usize].length();
+    assert!(close(
+        pm.path_length(e0, 1, &q).unwrap(),
+        30.0 + arc_es + 34.0,
+        1e-9
+    ));
+}
+
+#[test]
+fn goal_types_from_every_arm_of_a_crossroad() {
+    let (map, goals) = crossroad();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    for k in 0..4 {
+        // A vehicle on arm k's incoming lane at r = 30, heading inward.
+        let a = k as f64 * PI / 2.0;
+        let (x, y) = (30.0 * a.cos() - 1.6 * a.sin(), 30.0 * a.sin() + 1.6 * a.cos());
+        let s = state(x, y, wrap_angle(a + PI));
+        let goals = reachable_goals(&pm, &s, &s);
+        let got: Vec<(usize, GoalType)> = goals.iter().map(|g| (g.goal, g.goal_type)).collect();
+        let mut want = vec![
+            ((k + 2) % 4, GoalType::StraightOn),
+            // Driving inward on arm k, the next arm counter-clockwise is on the right.
+            ((k + 1) % 4, GoalType::TurnRight),
+            ((k + 3) % 4, GoalType::TurnLeft),
+        ];
+        want.sort();
+        assert_eq!(got, want, "arm {}", ARMS[k]);
+        assert!(goals.iter().all(|g| g.type_configured));
+    }
+}
+
+#[test]
+fn goal_type_thresholds_and_sign() {
+    use GoalType::*;
+    // a = start heading − goal-lane heading; positive = right turn.
+    assert_eq!(goal_type_from_angle(0.0), StraightOn);
+    assert_eq!(goal_type_from_angle(PI / 8.0 - 1e-9), StraightOn);
+    assert_eq!(goal_type_from_angle(PI / 8.0), TurnRight);
+    assert_eq!(goal_type_from_angle(-PI / 8.0), TurnLeft);
+    assert_eq!(goal_type_from_angle(PI / 2.0), TurnRight);
+    assert_eq!(goal_type_from_angle(-PI / 2.0), TurnLeft);
+    assert_eq!(goal_type_from_angle(3.0 * PI / 4.0 - 1e-9), TurnRight);
+    assert_eq!(goal_type_from_angle(3.0 * PI / 4.0), UTurn);
+    assert_eq!(goal_type_from_angle(-3.0 * PI / 4.0), UTurn);
+    assert_eq!(goal_type_from_angle(-3.0 * PI / 4.0 + 1e-9), TurnLeft);
+    assert_eq!(goal_type_from_angle(PI), UTurn);
+    // Wrapping: heading 170° vs goal lane −170°: a = 340° ≡ −20° → straight on.
+    assert_eq!(
+        goal_type_from_angle(170f64.to_radians() + 170f64.to_radians()),
+        StraightOn
+    );
+}
+
+#[test]
+fn single_configured_type_is_returned_as_is() {
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    // Heading 0.5 rad off (inside π/4), so the computed type would be a turn: configured wins.
+    let s = state(20.0, 0.0, 0.5);
+    let f = state(20.0, 0.0, 0.5);
+    let g = reachable_goals(&pm, &s, &f);
+    assert_eq!(g.len(), 2);
+    assert!(g
+        .iter()
+        .all(|g| g.goal_type == GoalType::StraightOn && g.type_configured));
+}
+
+#[test]
+fn lanes_to_cross_for_a_left_turn() {
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let e1 = idx(&pm.map, "E_in1");
+    let we = idx(&pm.map, "J_WE");
+    let w_in = idx(&pm.map, "W_in");
+    let gr = pm.route(e1, 1).unwrap();
+    // J_ES yields and crosses J_WE at x = 6 − sqrt(7.6² − 4.4²).
+    let x = 6.0 - (7.6f64 * 7.6 - 4.4 * 4.4).sqrt();
+    let c = gr.crossings.iter().find(|c| c.lane == we).expect("J_WE crossed");
+    assert!(close(c.offset, x + 6.0, 0.01), "{}", c.offset);
+    let w = gr.oncoming.iter().find(|c| c.lane == w_in).expect("W_in watched");
+    assert!(close(w.offset, x + 6.0 + 44.0, 0.01));
+    // The route's own lanes and the lanes following its start are never watched.
+    for l in &gr.route.lanes {
+        assert!(gr.oncoming.iter().all(|w| w.lane != *l));
+    }
+    // Straight on the priority road: nothing to cross.
+    let gr = pm.route(w_in, 0).unwrap();
+    assert!(gr.oncoming.is_empty());
+}
+
+#[test]
+fn goal_off_every_lane_is_an_error() {
+    let (map, mut goals) = two_lane_road();
+    goals[0].x = 500.0;
+    let e = PreparedMap::new(map, &goals).unwrap_err();
+    assert!(e.to_string().contains("G0"), "{e}");
+}
+
+#[test]
+fn lanelet2_containment_uses_the_polygon() {
+    // A lane whose borders widen to 8 m at the end: the polygon decides, not width/2.
+    let mut l = lane("L", straight((0.0, 0.0), (20.0, 0.0), 2), 3.0);
+    l.left_border = vec![Point::new(0.0, 1.5), Point::new(20.0, 4.0)];
+    l.right_border = vec![Point::new(0.0, -1.5), Point::new(20.0, -4.0)];
+    let map = finish(MapSource::Lanelet2, vec![l.clone()]);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 19.0,
+        y: 3.5,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    assert!(pm.contains(0, &Point::new(19.0, 3.5)));
+    assert!(!pm.contains(0, &Point::new(1.0, 3.5)));
+    // The same lane from a SUMO net: within width/2 only.
+    let map = finish(MapSource::SumoNet, vec![l]);
+    let e = PreparedMap::new(map, &goals);
+    assert!(e.is_err(), "goal at 3.5 m lateral is outside a 3 m SUMO lane");
+}
+
+fn nalgebra_norm(a: Point, b: Point) -> f64 {
+    (a - b).norm()
+}
