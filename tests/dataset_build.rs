@@ -1,0 +1,285 @@
+//! Dataset building on a synthetic recording: labelling, trimming, multi-goal prefix,
+//! inclusion, 11 sample indices, one row per (sample, reachable goal), CSV round trip.
+
+#[path = "support/handmaps.rs"]
+mod handmaps;
+
+use grit_sumo::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
+use grit_sumo::dataset::{
+    build_dataset, build_dataset_with, label_track, multi_goal_prefix, read_csv, read_csv_from,
+    sample_indices, write_csv, DatasetError, DatasetOptions, CSV_COLUMNS,
+};
+use grit_sumo::goals::reachable_count;
+use grit_sumo::map::PreparedMap;
+use grit_sumo::scenario::{synthetic::SumoSource, GoalType, Scenario, Source, Split};
+use handmaps::*;
+
+fn scenario() -> (Scenario, PreparedMap) {
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let sc = Scenario {
+        name: "hand_t".into(),
+        description: String::new(),
+        goal_radius: 1.5,
+        goals,
+        split: Split::default(),
+        source: Source::Sumo(SumoSource {
+            net: "none.net.xml".into(),
+        }),
+        dir: ".".into(),
+    };
+    (sc, pm)
+}
+
+/// States along y = −1.6 heading east from x0, dx per frame, starting at frame f0.
+fn east(f0: u32, x0: f64, dx: f64, n: u32, v: f64) -> Vec<AgentState> {
+    (0..n)
+        .map(|k| AgentState {
+            frame: f0 + k,
+            x: x0 + dx * k as f64,
+            y: -1.6,
+            heading: 0.0,
+            vx: v,
+            vy: 0.0,
+            ax: 0.0,
+            ay: 0.0,
+            v_lon: v,
+            v_lat: 0.0,
+            a_lon: 0.1,
+            a_lat: 0.0,
+        })
+        .collect()
+}
+
+fn track(id: u32, class: AgentClass, states: Vec<AgentState>) -> Track {
+    Track {
+        id,
+        class,
+        width: 1.8,
+        length: 4.5,
+        initial_frame: states[0].frame,
+        states,
+    }
+}
+
+fn recording(id: u32, tracks: Vec<Track>) -> Recording {
+    Recording {
+        meta: RecordingMeta {
+            id,
+            location_id: 0,
+            frame_rate: 25.0,
+            speed_limit: 13.9,
+            weekday: "monday".into(),
+            start_time: 8.0,
+            duration: 20.0,
+            lat_location: 0.0,
+            lon_location: 0.0,
+            x_utm_origin: 0.0,
+            y_utm_origin: 0.0,
+            ortho_px_to_meter: 0.1,
+        },
+        tracks,
+    }
+}
+
+fn main_recording() -> Recording {
+    recording(
+        7,
+        vec![
+            // The car of interest: x = −45 + 0.5 k from frame 100.
+            track(1, AgentClass::Car, east(100, -45.0, 0.5, 200, 12.5)),
+            // A bicycle 10 m ahead at the same pace: not a target, but a vehicle in front.
+            track(2, AgentClass::Bicycle, east(100, -35.0, 0.5, 200, 4.0)),
+            // Starts just before the junction: prefix too short.
+            track(3, AgentClass::Car, east(100, -5.5, 0.5, 120, 12.5)),
+            // Never reaches a goal (stops on W_in).
+            track(4, AgentClass::Car, east(0, -49.0, 0.1, 60, 2.5)),
+            // A pedestrian walking along: ignored everywhere.
+            track(5, AgentClass::Pedestrian, east(100, -40.0, 0.05, 200, 1.2)),
+        ],
+    )
+}
+
+#[test]
+fn labelling_takes_the_last_goal_reached() {
+    let (sc, _) = scenario();
+    let mut states = east(0, -45.0, 0.5, 200, 12.5);
+    // First reached at x = 38.5 (1.5 m before G0 at x = 40): index 167.
+    let lab = label_track(&sc, &states).unwrap();
+    assert_eq!((lab.true_goal, lab.goal_index, lab.trimmed_len), (0, 167, 168));
+    // Pass within 1.4 m of G1 (−1.6, −40) at index 20: G0 is still reached later, so G0.
+    states[20].x = -1.6 + 1.4;
+    states[20].y = -40.0;
+    let lab = label_track(&sc, &states).unwrap();
+    assert_eq!(lab.true_goal, 0);
+    // Each goal counts at its first reach: G1 (index 20) before G0 (167), so still G0.
+    states[180].x = -1.6;
+    states[180].y = -40.0;
+    let lab = label_track(&sc, &states).unwrap();
+    assert_eq!((lab.true_goal, lab.goal_index), (0, 167));
+    // Reaching G1 first after G0 makes G1 the true goal.
+    states[20] = east(20, -35.0, 0.0, 1, 12.5)[0];
+    let lab = label_track(&sc, &states).unwrap();
+    assert_eq!((lab.true_goal, lab.goal_index, lab.trimmed_len), (1, 180, 181));
+    // 1.6 m away is outside the radius.
+    let far: Vec<AgentState> = east(0, 38.4, 0.0, 5, 0.0)
+        .into_iter()
+        .map(|mut s| {
+            s.y = -1.6 + 1.6;
+            s.x = 40.0;
+            s
+        })
+        .collect();
+    assert!(label_track(&sc, &far).is_none());
+}
+
+#[test]
+fn sample_indices_are_evenly_spaced() {
+    assert_eq!(sample_indices(11), [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10]);
+    assert_eq!(sample_indices(30), [0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20]);
+    assert_eq!(sample_indices(31), [0, 3, 6, 9, 12, 15, 18, 21, 24, 27, 30]);
+}
+
+#[test]
+fn dataset_rows_for_the_synthetic_recording() {
+    let (sc, pm) = scenario();
+    let rec = main_recording();
+    let rows = build_dataset(&sc, &pm, std::slice::from_ref(&rec)).unwrap();
+    // Only track 1 is included.
+    assert!(
+        rows.iter().all(|r| r.agent_id == 1),
+        "{:?}",
+        rows.iter().map(|r| r.agent_id).collect::<Vec<_>>()
+    );
+    // Trimmed at the goal frame (index 167, included); prefix = leading states with > 1 goal.
+    let traj = &rec.tracks[0].states[..168];
+    let prefix = multi_goal_prefix(&pm, traj);
+    let oracle = traj
+        .iter()
+        .take_while(|s| reachable_count(&pm, s.x, s.y, s.heading) > 1)
+        .count();
+    assert_eq!(prefix, oracle);
+    // The right turn stops being a candidate around x = −1.6 (|angle| reaches π/4 there).
+    let x_end = traj[prefix].x;
+    assert!((-2.5..=-1.0).contains(&x_end), "prefix ends at x = {x_end}");
+    let step = (prefix - 1) / 10;
+    assert_eq!(rows.len(), 22, "11 samples × 2 reachable goals");
+    for (k, pair) in rows.chunks(2).enumerate() {
+        let frame = 100 + (k * step) as u32;
+        for (r, goal, ty) in [
+            (&pair[0], 0usize, GoalType::StraightOn),
+            (&pair[1], 1usize, GoalType::TurnRight),
+        ] {
+            assert_eq!(r.frame_id, frame);
+            assert_eq!(r.initial_frame_id, 100);
+            assert_eq!(r.possible_goal, goal);
+            assert_eq!(r.goal_type, ty);
+            assert_eq!(r.true_goal, 0);
+            assert_eq!(r.true_goal_type, GoalType::StraightOn);
+            assert_eq!(r.fraction_observed, k as f64 / 10.0);
+            assert_eq!(r.episode, 7);
+            assert_eq!(r.features[2], 12.5);
+            assert_eq!(r.features[3], 0.1);
+            assert_eq!(r.features[1], 1.0);
+        }
+        // The bicycle 10 m ahead while both are on W_in.
+        let x = -45.0 + 0.5 * (k * step) as f64;
+        if x + 10.0 < -6.0 {
+            assert!(
+                (pair[0].features[5] - 10.0).abs() < 1e-9,
+                "k={k} x={x} {:?}",
+                pair[0].features
+            );
+            assert_eq!(pair[0].features[6], 4.0);
+            assert!((pair[1].features[5] - 10.0).abs() < 1e-9);
+        }
+        // Path length to G0: 85 m from x = −45.
+        assert!((pair[0].features[0] - (85.0 - 0.5 * (k * step) as f64)).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn target_classes_and_determinism() {
+    let (sc, pm) = scenario();
+    let mut rec = main_recording();
+    rec.tracks[0].class = AgentClass::Van;
+    // Q14 fixed: vans are targets by default.
+    let rows = build_dataset(&sc, &pm, std::slice::from_ref(&rec)).unwrap();
+    assert_eq!(rows.len(), 22);
+    // The reference's class list (car, truck_bus) would drop it.
+    let opts = DatasetOptions {
+        targets: vec![AgentClass::Car, AgentClass::TruckBus],
+    };
+    assert!(build_dataset_with(&sc, &pm, std::slice::from_ref(&rec), &opts)
+        .unwrap()
+        .is_empty());
+    // Two recordings: rows in recording order, identical on a second run.
+    let rec2 = recording(8, main_recording().tracks);
+    let recs = vec![rec.clone(), rec2];
+    let a = build_dataset(&sc, &pm, &recs).unwrap();
+    let b = build_dataset(&sc, &pm, &recs).unwrap();
+    assert_eq!(a, b);
+    assert_eq!(a.len(), 44);
+    assert!(a[..22].iter().all(|r| r.episode == 7));
+    assert!(a[22..].iter().all(|r| r.episode == 8));
+}
+
+#[test]
+fn non_finite_states_are_an_error() {
+    let (sc, pm) = scenario();
+    let mut rec = main_recording();
+    rec.tracks[1].states[3].x = f64::NAN;
+    let e = build_dataset(&sc, &pm, &[rec]).unwrap_err();
+    assert!(matches!(e, DatasetError::Invalid(_)));
+    let msg = e.to_string();
+    assert!(msg.contains("track 2") && msg.contains("frame 103"), "{msg}");
+}
+
+#[test]
+fn csv_round_trip_and_bytes_stable() {
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("sub").join("d.csv");
+    write_csv(&p, &rows).unwrap();
+    let bytes1 = std::fs::read(&p).unwrap();
+    let text = String::from_utf8(bytes1.clone()).unwrap();
+    assert_eq!(text.lines().next().unwrap(), CSV_COLUMNS.join(","));
+    assert!(text.lines().nth(1).unwrap().contains(",True,"));
+    assert_eq!(read_csv(&p).unwrap(), rows);
+    write_csv(&p, &rows).unwrap();
+    assert_eq!(std::fs::read(&p).unwrap(), bytes1);
+    // No temporary files left behind.
+    let names: Vec<_> = std::fs::read_dir(p.parent().unwrap()).unwrap().collect();
+    assert_eq!(names.len(), 1);
+}
+
+#[test]
+fn bad_csv_names_file_and_line() {
+    let p = std::path::Path::new("bad.csv");
+    let e = read_csv_from("a,b\n1,2\n".as_bytes(), p).unwrap_err();
+    assert!(e.to_string().starts_with("bad.csv:1:"), "{e}");
+    let header = CSV_COLUMNS.join(",");
+    let good = "1.5,True,3,0.1,0.01,100,20,100,20,straight_on,4,0,0,straight_on,10,5,0,7";
+    let bad_num = "x,True,3,0.1,0.01,100,20,100,20,straight_on,4,0,0,straight_on,10,5,0,7";
+    let text = format!("{header}\n{good}\n{bad_num}\n");
+    let e = read_csv_from(text.as_bytes(), p).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.starts_with("bad.csv:3:") && msg.contains("path_to_goal_length"),
+        "{msg}"
+    );
+    let bad_bool = good.replace("True", "maybe");
+    let e = read_csv_from(format!("{header}\n{bad_bool}\n").as_bytes(), p).unwrap_err();
+    assert!(e.to_string().contains("in_correct_lane"), "{e}");
+    let bad_type = good.replacen("straight_on", "sideways", 1);
+    let e = read_csv_from(format!("{header}\n{bad_type}\n").as_bytes(), p).unwrap_err();
+    assert!(e.to_string().contains("goal_type"), "{e}");
+    // Reference spelling (hyphens) is accepted.
+    let hyph = good.replace("straight_on", "straight-on");
+    let rows = read_csv_from(format!("{header}\n{hyph}\n").as_bytes(), p).unwrap();
+    assert_eq!(rows[0].goal_type, GoalType::StraightOn);
+    assert_eq!(rows[0].features[1], 1.0);
+    let e = read_csv(std::path::Path::new("/nonexistent/x.csv")).unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/x.csv"));
+}
