@@ -342,3 +342,18 @@ fn goal_type_uses_the_first_observed_heading() {
     assert_eq!(g.goal.goal_type, GoalType::TurnRight);
     assert!(!g.goal.type_configured);
 }
+
+#[test]
+fn right_turn_merging_onto_the_priority_road_watches_traffic_from_the_left() {
+    let pm = tj();
+    let fx = FeatureExtractor::new(&pm);
+    // From the side road (S_in) turning right (east): J_SE yields and merges with J_WE.
+    let ego = st(1.6, -20.0, PI / 2.0, 4.0);
+    let from_left = agent(2, AgentClass::Car, st(-20.0, -1.6, 0.0, 11.0));
+    let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego), from_left]);
+    let (f, t) = fx.features(1, &ego, &ego, &frame, 0).unwrap();
+    assert_eq!(t, GoalType::TurnRight);
+    // Merge point = end of J_WE (arc 12); W_in offset 12 + 44; the car is at arc 30 on W_in.
+    assert!(close(f[OD], 12.0 + 44.0 - 30.0, 1e-9), "{}", f[OD]);
+    assert_eq!(f[OS], 11.0);
+}

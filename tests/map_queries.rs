@@ -225,6 +225,7 @@ fn t_junction_routes_and_path_lengths() {
 }
 
 #[test]
+#[allow(clippy::needless_range_loop)]
 fn goal_types_from_every_arm_of_a_crossroad() {
     let (map, goals) = crossroad();
     let pm = PreparedMap::new(map, &goals).unwrap();
@@ -339,4 +340,64 @@ fn lanelet2_containment_uses_the_polygon() {
 
 fn nalgebra_norm(a: Point, b: Point) -> f64 {
     (a - b).norm()
+}
+
+#[test]
+fn grid_index_never_misses_a_nearby_lane() {
+    // Brute force over a dense grid of points: every drivable lane closer than 3 m (or
+    // containing the point) must be listed by the index cell of the point.
+    let boxes = [
+        (-55.0, 55.0, -55.0, 10.0),
+        (-55.0, 55.0, -55.0, 55.0),
+        (-5.0, 265.0, -6.0, 9.0),
+    ];
+    for ((map, goals), (x0, x1, y0, y1)) in [t_junction(), crossroad(), two_lane_road()]
+        .into_iter()
+        .zip(boxes)
+    {
+        let pm = PreparedMap::new(map, &goals).unwrap();
+        let mut checked = 0;
+        let mut x = x0;
+        while x <= x1 {
+            let mut y = y0;
+            while y <= y1 {
+                let p = Point::new(x, y);
+                let near = pm.index.lanes_near(&p);
+                for l in 0..pm.map.lanes.len() as u32 {
+                    let pr = pm.project(l, &p);
+                    let d = pm.lane_distance(l, &p, &pr);
+                    if d < 3.0 || pm.contains(l, &p) {
+                        assert!(near.contains(&l), "lane {l} at {d} m from ({x}, {y}) missing");
+                        checked += 1;
+                    }
+                }
+                y += 1.7;
+            }
+            x += 1.7;
+        }
+        assert!(checked > 500, "{checked}");
+    }
+}
+
+#[test]
+fn prepared_routes_agree_with_direct_dijkstra() {
+    let (map, goals) = crossroad();
+    let pm = PreparedMap::new(map.clone(), &goals).unwrap();
+    for l in 0..map.lanes.len() as u32 {
+        for g in 0..goals.len() {
+            let cached = pm.route(l, g);
+            let direct = pm
+                .goal_lanes(g)
+                .iter()
+                .filter_map(|&gl| shortest_route(&map, l, gl))
+                .min_by(|a, b| a.length2d.total_cmp(&b.length2d));
+            assert_eq!(cached.map(|c| &c.route), direct.as_ref(), "lane {l} goal {g}");
+            if let Some(c) = cached {
+                assert_eq!(*c.route.lanes.last().unwrap(), pm.goal_lanes(g)[0]);
+            }
+        }
+    }
+    // Unknown lane or goal: no route, no panic.
+    assert!(pm.route(9999, 0).is_none());
+    assert!(pm.route(0, 99).is_none());
 }

@@ -18,8 +18,9 @@
 //!   borders (empty borders fall back to the SUMO rule); SUMO lanes: within `width/2` of the
 //!   centreline and not before its start or past its end.
 //! - **Distance to a lane** ([`PreparedMap::lane_distance`], Lanelet2 `distance(lanelet, p)`):
-//!   0 inside; otherwise distance to the polygon (Lanelet2) or centreline distance − width/2
-//!   (SUMO).
+//!   0 inside; otherwise distance to the polygon (Lanelet2) or, for SUMO lanes, |lateral| −
+//!   width/2 beside the lane and the distance to the end rectangle before its start / past its
+//!   end.
 //! - **Candidate lanes**: drivable, distance < 3 m, |angle in lane| < π/4, sorted by distance,
 //!   then |angle|, then lane index.
 //! - **Goal lanes**: drivable lanes containing the goal point. Route to a goal = for each goal
@@ -127,16 +128,8 @@ pub fn project_polyline(pl: &Polyline, p: &Point) -> (f64, f64, bool) {
     let l2 = d.norm_squared();
     let seg_len = l2.sqrt();
     let t_raw = if l2 > 0.0 { (p - a).dot(&d) / l2 } else { 0.0 };
-    let mut beyond = false;
-    let t = if best_i == 0 && t_raw < 0.0 {
-        beyond = true;
-        t_raw
-    } else if best_i == nseg - 1 && t_raw > 1.0 {
-        beyond = true;
-        t_raw
-    } else {
-        best_t
-    };
+    let beyond = (best_i == 0 && t_raw < 0.0) || (best_i == nseg - 1 && t_raw > 1.0);
+    let t = if beyond { t_raw } else { best_t };
     let s = pl.arc[best_i] + t * seg_len;
     let cross = d.x * (p.y - a.y) - d.y * (p.x - a.x);
     let dist = best.sqrt();
@@ -601,7 +594,7 @@ impl PreparedMap {
                 return false;
             }
             let lp = &map.lanes[l as usize].predecessors;
-            !(!lp.is_empty() && *lp == o.predecessors)
+            lp.is_empty() || *lp != o.predecessors
         };
         let has_line = |other: LaneIdx| -> bool {
             let o = &map.lanes[other as usize];

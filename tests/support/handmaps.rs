@@ -1,6 +1,6 @@
 //! Hand-built lane maps for tests and benchmarks: straight, arc and Bézier lanes with borders
 //! offset from the centreline, topology set by hand, conflicts computed from the geometry.
-#![allow(dead_code)]
+#![allow(dead_code, clippy::needless_range_loop)]
 
 use grit_sumo::map::{
     Conflict, ConflictKind, Lane, LaneIdx, LaneMap, MapMeta, MapSource, Marking, Neighbour, Point, Polyline,
