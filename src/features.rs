@@ -345,3 +345,65 @@ impl<'a> FeatureExtractor<'a> {
         best
     }
 }
+
+/// Online feature extraction for a live simulation: call [`OnlineFeatures::step`] once per
+/// step with every road user's state; it keeps each vehicle's first observed state (goal
+/// types are frozen from it, reference §5 / Q21), rebuilds the per-frame lane index in place,
+/// and returns the features of every reachable goal of every target vehicle. Nothing is
+/// recomputed over the history: per vehicle and step the cost is one candidate-lane query plus
+/// the per-goal lookups in the map's caches.
+///
+/// Parked vehicles cannot be recognised online before their track ends; every non-pedestrian
+/// road user passed in counts as a vehicle (filter the input to change that).
+#[derive(Debug, Clone)]
+pub struct OnlineFeatures<'a> {
+    fx: FeatureExtractor<'a>,
+    first: std::collections::BTreeMap<u32, AgentState>,
+    view: FrameView,
+}
+
+impl<'a> OnlineFeatures<'a> {
+    /// A fresh tracker on `pm`.
+    pub fn new(pm: &'a PreparedMap) -> Self {
+        OnlineFeatures {
+            fx: FeatureExtractor::new(pm),
+            first: Default::default(),
+            view: FrameView::default(),
+        }
+    }
+
+    /// Processes one step: `agents` are all road users now; `is_target` selects the vehicles
+    /// whose goals are wanted. Returns `(vehicle id, features per reachable goal)` in input
+    /// order, for targets with at least one reachable goal.
+    pub fn step(
+        &mut self,
+        agents: &[FrameAgent],
+        is_target: impl Fn(&FrameAgent) -> bool,
+    ) -> Vec<(u32, Vec<GoalFeatures>)> {
+        self.view.rebuild(self.fx.pm, agents.iter().copied());
+        let mut out = Vec::new();
+        for a in agents.iter().filter(|a| is_target(a)) {
+            let first = *self.first.entry(a.id).or_insert(a.state);
+            let gf = self.fx.features_all(a.id, &a.state, &first, &self.view);
+            if !gf.is_empty() {
+                out.push((a.id, gf));
+            }
+        }
+        out
+    }
+
+    /// The first observed state of a vehicle.
+    pub fn first_state(&self, id: u32) -> Option<&AgentState> {
+        self.first.get(&id)
+    }
+
+    /// Forgets a vehicle that has left (or reached its goal).
+    pub fn forget(&mut self, id: u32) {
+        self.first.remove(&id);
+    }
+
+    /// The frame view of the last step.
+    pub fn frame(&self) -> &FrameView {
+        &self.view
+    }
+}

@@ -283,3 +283,38 @@ fn bad_csv_names_file_and_line() {
     let e = read_csv(std::path::Path::new("/nonexistent/x.csv")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/x.csv"));
 }
+
+#[test]
+fn online_features_equal_offline_rows() {
+    use grit_sumo::features::{FrameAgent, OnlineFeatures};
+    let (sc, pm) = scenario();
+    let rec = main_recording();
+    let rows = build_dataset(&sc, &pm, std::slice::from_ref(&rec)).unwrap();
+    let mut online = OnlineFeatures::new(&pm);
+    let mut checked = 0;
+    for frame in 0..=300u32 {
+        let agents: Vec<FrameAgent> = rec
+            .tracks
+            .iter()
+            .filter_map(|t| {
+                t.at(frame).map(|s| FrameAgent {
+                    id: t.id,
+                    class: t.class,
+                    state: *s,
+                })
+            })
+            .collect();
+        let out = online.step(&agents, |a| a.id == 1);
+        for r in rows.iter().filter(|r| r.frame_id == frame) {
+            let (_, gf) = out.iter().find(|(id, _)| *id == 1).expect("vehicle 1 online");
+            let g = gf.iter().find(|g| g.goal.goal == r.possible_goal).unwrap();
+            assert_eq!(g.features, r.features, "frame {frame} goal {}", r.possible_goal);
+            assert_eq!(g.goal.goal_type, r.goal_type);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, rows.len());
+    assert_eq!(online.first_state(1).unwrap().frame, 100);
+    online.forget(1);
+    assert!(online.first_state(1).is_none());
+}
