@@ -233,9 +233,11 @@ impl<'a> FeatureExtractor<'a> {
         let goals = goals::reachable_goals(self.pm, state, first);
         goals
             .into_iter()
-            .map(|g| GoalFeatures {
-                features: self.features_for(ego, state, frame, &g),
-                goal: g,
+            .filter_map(|g| {
+                Some(GoalFeatures {
+                    features: self.features_for(ego, state, frame, &g)?,
+                    goal: g,
+                })
             })
             .collect()
     }
@@ -262,27 +264,25 @@ impl<'a> FeatureExtractor<'a> {
             goal_type,
             type_configured,
         };
-        Some((self.features_for(ego, state, frame, &rg), goal_type))
+        Some((self.features_for(ego, state, frame, &rg)?, goal_type))
     }
 
-    /// Features along the route of an already chosen [`ReachableGoal`].
+    /// Features along the route of an already chosen [`ReachableGoal`] (`None` when its start
+    /// lane has no route to its goal on this map).
     pub fn features_for(
         &self,
         ego: u32,
         state: &AgentState,
         frame: &FrameView,
         g: &ReachableGoal,
-    ) -> [f64; NUM_FEATURES] {
-        let gr = self
-            .pm
-            .route(g.start_lane, g.goal)
-            .expect("a ReachableGoal always has a cached route");
+    ) -> Option<[f64; NUM_FEATURES]> {
+        let gr = self.pm.route(g.start_lane, g.goal)?;
         let p = Point::new(state.x, state.y);
         let path_len = gr.path_length(g.start.s);
         let angle = wrap_angle(state.heading - g.start.heading);
         let (fd, fs) = self.vehicle_in_front(ego, &p, gr, frame);
         let (od, os) = self.oncoming(ego, gr, frame);
-        [
+        Some([
             path_len,
             if gr.in_correct_lane { 1.0 } else { 0.0 },
             state.v_lon,
@@ -292,7 +292,7 @@ impl<'a> FeatureExtractor<'a> {
             fs,
             od,
             os,
-        ]
+        ])
     }
 
     /// `(distance, speed)` of the vehicle in front along the route, or (100, 20).

@@ -368,11 +368,17 @@ impl PreparedMap {
     }
 
     /// Projects `p` onto lane `lane`.
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
     pub fn project(&self, lane: LaneIdx, p: &Point) -> Projection {
         project(&self.map.lanes[lane as usize].centreline, p)
     }
 
     /// Whether lane `lane` contains `p` (see the module docs).
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
     pub fn contains(&self, lane: LaneIdx, p: &Point) -> bool {
         let l = &self.map.lanes[lane as usize];
         if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
@@ -383,6 +389,9 @@ impl PreparedMap {
     }
 
     /// Whether lane `lane` contains a point whose projection onto it is already known.
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
     pub fn contains_projected(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> bool {
         let l = &self.map.lanes[lane as usize];
         if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
@@ -392,6 +401,9 @@ impl PreparedMap {
     }
 
     /// Distance from `p` to lane `lane` (0 inside; see the module docs).
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
     pub fn lane_distance(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> f64 {
         let l = &self.map.lanes[lane as usize];
         if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
