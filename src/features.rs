@@ -33,6 +33,12 @@
 //!   "crossed a line" test uses centreline crossings with lanes having a non-virtual border
 //!   instead of centreline/border intersections; crossing points are the conflict points
 //!   (centreline intersection, overlap centroid, merge point). See [`crate::map::query`].
+//! - A yield lane only sets the "crossed the line" flag when the route leaves it through its end;
+//!   the reference also sets it for a yield lane the route changes out of (e.g. from a left-turn
+//!   lane to the straight lane), which then collects the conflicts of a priority route.
+//! - On a roundabout whose ring is complete, the ring lanes upstream of an entry lie within 10
+//!   successor hops of the entry, so (as in the reference) they are `following` lanes and never
+//!   lanes to cross: roundabout entries get no oncoming vehicles.
 //! - Route lanes themselves are never lanes to cross; a lane reached through several crossed
 //!   lanes keeps its smallest offset (same minimum as the reference's recursion).
 //! - Arc lengths are measured along the nearest centreline segment, unclamped only before the

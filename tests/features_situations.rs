@@ -357,3 +357,19 @@ fn right_turn_merging_onto_the_priority_road_watches_traffic_from_the_left() {
     assert!(close(f[OD], 12.0 + 44.0 - 30.0, 1e-9), "{}", f[OD]);
     assert_eq!(f[OS], 11.0);
 }
+
+#[test]
+fn a_yield_lane_left_by_a_lane_change_does_not_trigger_oncoming() {
+    // E_in1 (the left-turn lane) yields at its end; a route that changes from it to E_in0 and
+    // goes straight has nothing to cross.
+    let (mut map, goals) = t_junction();
+    let e1 = idx(&map, "E_in1");
+    map.lanes[e1 as usize].yields = true;
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let west = pm.route(e1, 2).unwrap();
+    assert!(!west.in_correct_lane);
+    assert!(west.oncoming.is_empty(), "{:?}", west.oncoming);
+    // The left turn from it still watches the oncoming straight lane.
+    let south = pm.route(e1, 1).unwrap();
+    assert!(!south.oncoming.is_empty());
+}

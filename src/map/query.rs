@@ -41,8 +41,9 @@
 //! - **Lanes to cross** (oncoming, §2.1 on the map's precomputed conflicts; see
 //!   [`GoalRoute::oncoming`]): walk the route with a flag `crossed`. At each path lane `L`:
 //!   if `crossed` and `L` has more than one predecessor (a merge), clear it; if not `crossed`
-//!   and `L` yields (`Lane::yields`: Lanelet2 `yieldLanelets()`, SUMO minor link) or "crosses a
-//!   line" (a [`ConflictKind::Crossing`] conflict with an admissible lane that has a painted or
+//!   and `L` yields (`Lane::yields`: Lanelet2 `yieldLanelets()`, SUMO minor link) and the route
+//!   leaves `L` through its end (not by a lane change; deviation: the reference also counts a
+//!   yield lane the route changes out of), or `L` "crosses a line" (a [`ConflictKind::Crossing`] conflict with an admissible lane that has a painted or
 //!   kerb border, i.e. a marking other than `Virtual`/`Unknown`), set it; while set, every
 //!   admissible conflicting lane of `L` (Crossing, Overlap and Merge conflicts: the reference's
 //!   polygon overlap > 1 m² also covers converging lanes) is a lane to cross, with the conflict
@@ -615,8 +616,13 @@ impl PreparedMap {
         };
         let mut crossed = false;
         let mut crossings: BTreeMap<LaneIdx, f64> = BTreeMap::new();
-        for &l in path {
+        for (i, &l) in path.iter().enumerate() {
             let lane = &map.lanes[l as usize];
+            // A yield applies where the lane ends: only when the route leaves it through its
+            // end (not by a lane change) or ends on it.
+            let leaves_by_end = path
+                .get(i + 1)
+                .is_none_or(|&next| !is_lateral_neighbour(map, l, next));
             let conflicts = map.conflicts.get(l as usize).map(|c| c.as_slice()).unwrap_or(&[]);
             if crossed && lane.predecessors.len() > 1 {
                 crossed = false;
@@ -625,7 +631,7 @@ impl PreparedMap {
                 let crosses_line = conflicts
                     .iter()
                     .any(|c| c.kind == ConflictKind::Crossing && admissible(l, c.other) && has_line(c.other));
-                if lane.yields || crosses_line {
+                if (lane.yields && leaves_by_end) || crosses_line {
                     crossed = true;
                 }
             }
