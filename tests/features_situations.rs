@@ -373,3 +373,21 @@ fn a_yield_lane_left_by_a_lane_change_does_not_trigger_oncoming() {
     let south = pm.route(e1, 1).unwrap();
     assert!(!south.oncoming.is_empty());
 }
+
+#[test]
+fn crossing_a_painted_line_triggers_oncoming_without_a_yield() {
+    let (mut map, goals) = t_junction();
+    let es = idx(&map, "J_ES") as usize;
+    let we = idx(&map, "J_WE");
+    map.lanes[es].yields = false;
+    let e1 = idx(&map, "E_in1");
+    // J_WE has virtual borders: crossing it is not crossing a line; nothing yields.
+    let pm = PreparedMap::new(map.clone(), &goals).unwrap();
+    assert!(pm.route(e1, 1).unwrap().oncoming.is_empty());
+    // Paint J_WE's borders: the left turn now crosses a line and watches J_WE and W_in.
+    map.lanes[we as usize].left_marking = grit_sumo::map::Marking::Solid;
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(e1, 1).unwrap();
+    assert!(gr.crossings.iter().any(|c| c.lane == we));
+    assert!(gr.oncoming.iter().any(|c| c.lane == idx(&pm.map, "W_in")));
+}
