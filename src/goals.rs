@@ -59,17 +59,6 @@ pub fn goal_type(pm: &PreparedMap, g: usize, first_heading: f64, gr: &GoalRoute)
     (t, types.contains(&t))
 }
 
-/// For each goal, the best candidate with a route: `(goal, candidate index)` pairs in goal
-/// order, written into `out` (cleared first).
-pub fn best_candidates(pm: &PreparedMap, candidates: &[Candidate], out: &mut Vec<(usize, usize)>) {
-    out.clear();
-    for g in 0..pm.num_goals() {
-        if let Some(ci) = candidates.iter().position(|c| pm.route(c.lane, g).is_some()) {
-            out.push((g, ci));
-        }
-    }
-}
-
 /// The number of goals reachable from a pose (used for the multi-goal prefix).
 pub fn reachable_count(pm: &PreparedMap, x: f64, y: f64, heading: f64) -> usize {
     let cands = pm.candidate_lanes(&Point::new(x, y), heading);
