@@ -28,6 +28,9 @@ pub enum Error {
     /// An error in inference input.
     #[error(transparent)]
     Infer(#[from] crate::infer::InferError),
+    /// An error while building, reading or writing a dataset.
+    #[error(transparent)]
+    Dataset(#[from] crate::dataset::DatasetError),
     /// An error in verification.
     #[error(transparent)]
     Verify(#[from] crate::verify::VerifyError),

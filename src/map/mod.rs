@@ -3,16 +3,21 @@
 mod build;
 pub mod check;
 pub mod conflicts;
+pub mod index;
 pub mod lanelet2;
 pub mod model;
+pub mod query;
 pub mod render;
+pub mod route;
 pub mod sumo_net;
 pub mod utm;
 
-pub use lanelet2::{load_lanelet2, load_lanelet2_with, Lanelet2Options, Lanelet2Report};
-
 pub use check::{Problem, ProblemKind};
+pub use index::LaneIndex;
+pub use lanelet2::{load_lanelet2, load_lanelet2_with, Lanelet2Options, Lanelet2Report};
 pub use model::*;
+pub use query::{Candidate, GoalRoute, OncomingLane, PreparedMap, Projection};
+pub use route::{Route, Transition};
 pub use sumo_net::{load_sumo_net, load_sumo_net_with, SumoNetOptions};
 
 use std::path::PathBuf;
