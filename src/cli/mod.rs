@@ -1,8 +1,10 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
+
+mod sim;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -18,13 +20,28 @@ pub struct Cli {
 
 /// All subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// SUMO simulations (headless runs).
+    Sim(sim::SimArgs),
+    /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true)]
+    Worker(sim::WorkerArgs),
+}
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // `--version` shows the linked SUMO version too (known only at run time).
+    let version: &'static str = Box::leak(sim::version_string().into_boxed_str());
+    let matches = Cli::command().version(version).get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
     init_tracing(cli.log.as_deref());
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Sim(a) => sim::run(a),
+        Command::Worker(a) => sim::worker(a),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

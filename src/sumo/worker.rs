@@ -1,0 +1,264 @@
+//! Worker processes: run independent jobs (simulations, later batch jobs) in parallel child
+//! processes, one SUMO per process (libsumo is a per-process singleton, and a SUMO crash only
+//! takes its own child down).
+//!
+//! A job is a JSON value with a `kind` and `params`. The parent re-invokes the `grit` binary
+//! with the hidden subcommand (`grit worker`), writes the job as JSON to the child's stdin and
+//! reads one result line, `GRIT-WORKER-RESULT <json>`, from its stdout (anything else SUMO
+//! prints there is ignored). A child that fails, crashes or prints no result is reported with
+//! its error and the tail of its stderr, and the other jobs go on.
+//!
+//! The child side is [`serve`], given the handlers for the kinds it knows
+//! ([`builtin_handlers`] has `sim.run`; callers add their own).
+
+use super::run::{run_simulation, SimRun};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// The prefix of the result line a worker prints on stdout.
+pub const RESULT_PREFIX: &str = "GRIT-WORKER-RESULT ";
+
+/// How many lines of a failed child's stderr are kept.
+const STDERR_TAIL_LINES: usize = 20;
+
+/// One job for a worker process.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Job {
+    /// Which handler runs it (e.g. `sim.run`).
+    pub kind: String,
+    /// The handler's parameters.
+    pub params: Value,
+}
+
+impl Job {
+    /// A job of `kind` with serialisable parameters.
+    pub fn new(kind: impl Into<String>, params: impl Serialize) -> Result<Self, super::SumoError> {
+        Ok(Job {
+            kind: kind.into(),
+            params: serde_json::to_value(params).map_err(|e| super::SumoError::Worker(e.to_string()))?,
+        })
+    }
+
+    /// A `sim.run` job.
+    pub fn sim(run: &SimRun) -> Self {
+        Job {
+            kind: "sim.run".into(),
+            params: serde_json::to_value(run).expect("SimRun serialises"),
+        }
+    }
+}
+
+/// The reply a worker prints (after [`RESULT_PREFIX`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Reply {
+    /// The job's result.
+    Ok(Value),
+    /// The job's error message.
+    Err(String),
+}
+
+/// Why a job failed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobFailure {
+    /// The error: the job's own message, or how the child died.
+    pub error: String,
+    /// The child's exit code (`None` when killed by a signal or not started).
+    pub exit_code: Option<i32>,
+    /// The last lines of the child's stderr.
+    pub stderr_tail: String,
+}
+
+impl std::fmt::Display for JobFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.error)?;
+        if !self.stderr_tail.is_empty() {
+            write!(f, "\n  stderr:\n    {}", self.stderr_tail.replace('\n', "\n    "))?;
+        }
+        Ok(())
+    }
+}
+
+/// A job handler of the worker side: parameters in, result or error message out.
+pub type Handler = fn(&Value) -> Result<Value, String>;
+
+/// The handlers every `grit worker` knows: `sim.run` (a [`SimRun`] → [`super::SimSummary`]),
+/// and `debug.abort`, which aborts the process (to exercise crash reporting).
+pub fn builtin_handlers() -> Vec<(&'static str, Handler)> {
+    vec![("sim.run", handle_sim_run), ("debug.abort", handle_abort)]
+}
+
+fn handle_sim_run(params: &Value) -> Result<Value, String> {
+    let run: SimRun =
+        serde_json::from_value(params.clone()).map_err(|e| format!("sim.run parameters: {e}"))?;
+    let summary = run_simulation(&run, |_, _| {}).map_err(|e| e.to_string())?;
+    serde_json::to_value(summary).map_err(|e| e.to_string())
+}
+
+fn handle_abort(params: &Value) -> Result<Value, String> {
+    eprintln!("debug.abort: aborting as asked ({params})");
+    std::process::abort()
+}
+
+/// The worker side: reads one [`Job`] from stdin, runs its handler, prints the reply line on
+/// stdout. Returns the process exit code (0 on success, 1 on a failed job, 2 on a bad request).
+pub fn serve(handlers: &[(&str, Handler)]) -> i32 {
+    let mut input = String::new();
+    let reply = match std::io::stdin().read_to_string(&mut input) {
+        Err(e) => (2, Reply::Err(format!("reading the job from stdin: {e}"))),
+        Ok(_) => match serde_json::from_str::<Job>(&input) {
+            Err(e) => (2, Reply::Err(format!("malformed job JSON: {e}"))),
+            Ok(job) => match handlers.iter().find(|(k, _)| *k == job.kind) {
+                None => (
+                    2,
+                    Reply::Err(format!(
+                        "unknown job kind {:?} (known: {})",
+                        job.kind,
+                        handlers.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
+                    )),
+                ),
+                Some((_, h)) => match h(&job.params) {
+                    Ok(v) => (0, Reply::Ok(v)),
+                    Err(e) => (1, Reply::Err(e)),
+                },
+            },
+        },
+    };
+    let line = serde_json::to_string(&reply.1).unwrap_or_else(|e| format!("{{\"err\":\"{e}\"}}"));
+    let mut out = std::io::stdout().lock();
+    let _ = writeln!(out, "{RESULT_PREFIX}{line}");
+    let _ = out.flush();
+    reply.0
+}
+
+/// Runs jobs in child processes of `exe` (`exe <worker_args> ...`, e.g. `grit worker`).
+#[derive(Debug, Clone)]
+pub struct WorkerPool {
+    exe: PathBuf,
+    args: Vec<String>,
+    workers: usize,
+}
+
+impl WorkerPool {
+    /// A pool that starts `exe worker` children, at most `workers` (≥ 1) at once.
+    pub fn new(exe: impl Into<PathBuf>, workers: usize) -> Self {
+        WorkerPool {
+            exe: exe.into(),
+            args: vec!["worker".into()],
+            workers: workers.max(1),
+        }
+    }
+
+    /// A pool of the running executable (`std::env::current_exe()`), for use inside `grit`.
+    pub fn current_exe(workers: usize) -> Result<Self, super::SumoError> {
+        let exe =
+            std::env::current_exe().map_err(|e| super::SumoError::Worker(format!("current exe: {e}")))?;
+        Ok(Self::new(exe, workers))
+    }
+
+    /// Replaces the arguments that select the worker subcommand (default `["worker"]`).
+    pub fn worker_args(mut self, args: Vec<String>) -> Self {
+        self.args = args;
+        self
+    }
+
+    /// Runs every job; results in job order. Never fails as a whole: each job's outcome is its
+    /// own.
+    pub fn run(&self, jobs: &[Job]) -> Vec<Result<Value, JobFailure>> {
+        let next = AtomicUsize::new(0);
+        let results: Mutex<Vec<Option<Result<Value, JobFailure>>>> = Mutex::new(vec![None; jobs.len()]);
+        std::thread::scope(|s| {
+            for _ in 0..self.workers.min(jobs.len()) {
+                s.spawn(|| loop {
+                    let i = next.fetch_add(1, Ordering::SeqCst);
+                    if i >= jobs.len() {
+                        break;
+                    }
+                    let r = run_child(&self.exe, &self.args, &jobs[i]);
+                    results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
+                });
+            }
+        });
+        results
+            .into_inner()
+            .unwrap_or_else(|p| p.into_inner())
+            .into_iter()
+            .map(|r| {
+                r.unwrap_or_else(|| {
+                    Err(JobFailure {
+                        error: "job was not run".into(),
+                        exit_code: None,
+                        stderr_tail: String::new(),
+                    })
+                })
+            })
+            .collect()
+    }
+}
+
+fn tail_lines(text: &str, n: usize) -> String {
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    lines[lines.len().saturating_sub(n)..].join("\n")
+}
+
+fn run_child(exe: &Path, args: &[String], job: &Job) -> Result<Value, JobFailure> {
+    let fail = |error: String, code: Option<i32>, stderr: &str| JobFailure {
+        error,
+        exit_code: code,
+        stderr_tail: tail_lines(stderr, STDERR_TAIL_LINES),
+    };
+    let input = serde_json::to_vec(job).map_err(|e| fail(format!("serialising the job: {e}"), None, ""))?;
+    let mut child = Command::new(exe)
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| fail(format!("cannot start worker {}: {e}", exe.display()), None, ""))?;
+    if let Some(mut stdin) = child.stdin.take() {
+        // A child that dies before reading gives a broken pipe; its exit status tells why.
+        let _ = stdin.write_all(&input);
+    }
+    let out = child
+        .wait_with_output()
+        .map_err(|e| fail(format!("waiting for worker: {e}"), None, ""))?;
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let reply = stdout
+        .lines()
+        .rev()
+        .find_map(|l| l.strip_prefix(RESULT_PREFIX))
+        .map(serde_json::from_str::<Reply>);
+    let code = out.status.code();
+    match reply {
+        Some(Ok(Reply::Ok(v))) if out.status.success() => Ok(v),
+        Some(Ok(Reply::Err(e))) => Err(fail(e, code, &stderr)),
+        Some(Ok(Reply::Ok(_))) => Err(fail(
+            format!("worker reported success but exited with {}", out.status),
+            code,
+            &stderr,
+        )),
+        Some(Err(e)) => Err(fail(format!("malformed worker reply: {e}"), code, &stderr)),
+        None => Err(fail(
+            format!("worker died without a result ({})", describe_status(&out.status)),
+            code,
+            &stderr,
+        )),
+    }
+}
+
+fn describe_status(status: &std::process::ExitStatus) -> String {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(sig) = status.signal() {
+            return format!("killed by signal {sig}");
+        }
+    }
+    status.to_string()
+}

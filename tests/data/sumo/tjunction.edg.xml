@@ -1,0 +1,9 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<edges>
+    <edge id="W2C" from="W" to="C" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="C2W" from="C" to="W" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="E2C" from="E" to="C" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="C2E" from="C" to="E" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="S2C" from="S" to="C" numLanes="1" speed="13.89" priority="1"/>
+    <edge id="C2S" from="C" to="S" numLanes="1" speed="13.89" priority="1"/>
+</edges>
