@@ -8,6 +8,8 @@
 #include <libsumo/libsumo.h>
 
 #include <chrono>
+#include <cstdio>
+#include <unistd.h>
 #include <cmath>
 #include <exception>
 #include <string>
@@ -146,6 +148,71 @@ void do_step() {
     c.teleports += static_cast<uint64_t>(libsumo::Simulation::getStartingTeleportNumber());
 }
 
+/// Redirects fd 2 into a temporary file until finish(); then restores it and returns what was
+/// written (also echoing it to the real stderr when asked).
+class StderrCapture {
+   public:
+    StderrCapture() {
+        std::fflush(stderr);
+        file_ = std::tmpfile();
+        saved_ = dup(2);
+        if (file_ != nullptr && saved_ >= 0) {
+            active_ = dup2(fileno(file_), 2) >= 0;
+        }
+    }
+    ~StderrCapture() { finish(true); }
+    StderrCapture(const StderrCapture &) = delete;
+    StderrCapture &operator=(const StderrCapture &) = delete;
+
+    std::string finish(bool echo) {
+        std::string text;
+        if (active_) {
+            std::fflush(stderr);
+            dup2(saved_, 2);
+            active_ = false;
+            std::rewind(file_);
+            char buf[4096];
+            size_t n;
+            while ((n = std::fread(buf, 1, sizeof buf, file_)) > 0) {
+                text.append(buf, n);
+            }
+            if (echo && !text.empty()) {
+                std::fwrite(text.data(), 1, text.size(), stderr);
+                std::fflush(stderr);
+            }
+        }
+        if (saved_ >= 0) {
+            close(saved_);
+            saved_ = -1;
+        }
+        if (file_ != nullptr) {
+            std::fclose(file_);
+            file_ = nullptr;
+        }
+        // One line per message, without SUMO's "Quitting" trailer.
+        std::string out;
+        size_t start = 0;
+        while (start < text.size()) {
+            size_t end = text.find('\n', start);
+            if (end == std::string::npos) end = text.size();
+            std::string line = text.substr(start, end - start);
+            start = end + 1;
+            while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+            size_t first = line.find_first_not_of(' ');
+            if (first == std::string::npos || line.find("Quitting") != std::string::npos) continue;
+            line = line.substr(first);
+            if (!out.empty()) out += "; ";
+            out += line;
+        }
+        return out;
+    }
+
+   private:
+    std::FILE *file_ = nullptr;
+    int saved_ = -1;
+    bool active_ = false;
+};
+
 std::vector<std::string> id_list(GritIdList which) {
     switch (which) {
         case GRIT_IDS_DEPARTED:
@@ -194,7 +261,16 @@ int grit_start(const char *const *argv, size_t argc) {
             cmd.emplace_back(argv[i]);
         }
         g_state.reset();
-        libsumo::Simulation::start(cmd);
+        // libsumo reports the details of a failed start (XML errors, unknown ids) only on
+        // stderr; capture fd 2 meanwhile so that the error message carries them.
+        StderrCapture capture;
+        try {
+            libsumo::Simulation::start(cmd);
+        } catch (const std::exception &e) {
+            std::string details = capture.finish(false);
+            throw std::runtime_error(std::string(e.what()) + (details.empty() ? "" : ": " + details));
+        }
+        capture.finish(true);
         return int(GRIT_OK);
     });
 }

@@ -283,7 +283,9 @@ pub struct VehicleState {
 /// A reusable buffer for the state of every vehicle in one step.
 #[derive(Debug, Clone, Default)]
 pub struct Snapshot {
-    /// Simulation time (s) of the step.
+    /// Time (s) of this state as SUMO's own outputs (FCD, tripinfo departures) label it: the
+    /// start of the step just taken, i.e. [`Simulation::time`] − step length. The snapshot
+    /// after the first step is at the begin time.
     pub time: f64,
     /// All vehicles in the network, in SUMO's id order.
     pub vehicles: Vec<VehicleState>,
@@ -381,7 +383,7 @@ pub struct Simulation {
     lengths: HashMap<String, f64>,
     end: Option<f64>,
     step_length: f64,
-    error_log: Option<tempfile::TempPath>,
+    delta_t: f64,
     closed: bool,
     _not_sync: PhantomData<Cell<()>>,
 }
@@ -392,7 +394,12 @@ impl Simulation {
     /// with SUMO's own message (from its error log) when SUMO refuses the inputs.
     pub fn start(config: &SimConfig) -> Result<Self, SumoError> {
         config.validate()?;
-        Self::start_args(&config.to_args(), config.end, config.step_length)
+        Self::start_args(&config.to_args(), config.end, config.step_length).map_err(|e| match e {
+            SumoError::Sumo(m) => {
+                SumoError::Sumo(format!("starting with network {}: {m}", config.net.display()))
+            }
+            other => other,
+        })
     }
 
     /// Starts SUMO with a raw command line (`argv[0]` is ignored); `end` and `step_length` are
@@ -411,39 +418,24 @@ impl Simulation {
             lengths: HashMap::new(),
             end,
             step_length,
-            error_log: None,
+            delta_t: step_length,
             closed: true,
             _not_sync: PhantomData,
         };
-        let log = tempfile::Builder::new()
-            .prefix("grit-sumo-errors-")
-            .suffix(".log")
-            .tempfile()
-            .map_err(|e| SumoError::io(std::env::temp_dir(), e))?
-            .into_temp_path();
-        let mut argv: Vec<String> = args.to_vec();
-        argv.push("--error-log".into());
-        argv.push(log.display().to_string());
-        sim.error_log = Some(log);
-        let c_args = argv
+        let c_args = args
             .iter()
             .map(|a| cstring(a, "SUMO argument"))
             .collect::<Result<Vec<_>, _>>()?;
         let ptrs: Vec<*const std::os::raw::c_char> = c_args.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: ptrs holds argc valid NUL-terminated strings that outlive the call.
         let status = unsafe { ffi::grit_start(ptrs.as_ptr(), ptrs.len()) };
-        if let Err(SumoError::Sumo(msg)) = check(status) {
-            let detail = sim.error_log_text();
+        if let Err(e) = check(status) {
             // SAFETY: plain call; closes whatever half-loaded state SUMO kept.
             unsafe { ffi::grit_close() };
-            let msg = if detail.is_empty() {
-                msg
-            } else {
-                format!("{msg}: {detail}")
-            };
-            return Err(SumoError::Sumo(msg));
+            return Err(e);
         }
         sim.closed = false;
+        sim.delta_t = sim.delta_t()?;
         Ok(sim)
     }
 
@@ -452,37 +444,11 @@ impl Simulation {
         RUNNING.load(Ordering::SeqCst)
     }
 
-    fn error_log_text(&self) -> String {
-        let Some(path) = &self.error_log else {
-            return String::new();
-        };
-        let text = std::fs::read_to_string(path).unwrap_or_default();
-        text.lines()
-            .map(str::trim)
-            .filter(|l| !l.is_empty())
-            .collect::<Vec<_>>()
-            .join("; ")
-    }
-
-    fn sumo_err(&self, status: i32) -> Result<(), SumoError> {
-        check(status).map_err(|e| match e {
-            SumoError::Sumo(msg) => {
-                let detail = self.error_log_text();
-                if detail.is_empty() || msg.contains(&detail) {
-                    SumoError::Sumo(msg)
-                } else {
-                    SumoError::Sumo(format!("{msg} ({detail})"))
-                }
-            }
-            other => other,
-        })
-    }
-
     /// Advances one step.
     pub fn step(&mut self) -> Result<(), SumoError> {
         // SAFETY: plain call into the shim.
         let status = unsafe { ffi::grit_step() };
-        self.sumo_err(status)
+        check(status)
     }
 
     /// Current simulation time (s).
@@ -596,7 +562,8 @@ impl Simulation {
             break;
         }
         self.sync_strings()?;
-        snap.time = self.time()?;
+        // SUMO keeps time in whole milliseconds.
+        snap.time = ((self.time()? - self.delta_t) * 1000.0).round() / 1000.0;
         snap.vehicles.clear();
         snap.invalid = 0;
         for r in &snap.raw[..count] {
@@ -707,7 +674,7 @@ impl Simulation {
                 1,
             )
         };
-        self.sumo_err(status)
+        check(status)
     }
 
     /// Places vehicle `id` for the next step with its **centre** at (x, y) and the given
@@ -727,7 +694,7 @@ impl Simulation {
                 let mut l = 0.0;
                 // SAFETY: valid C string and output pointer.
                 let status = unsafe { ffi::grit_vehicle_length(cid.as_ptr(), &mut l) };
-                self.sumo_err(status)?;
+                check(status)?;
                 self.lengths.insert(id.to_string(), l);
                 l
             }
@@ -738,7 +705,7 @@ impl Simulation {
         let empty = c"";
         // SAFETY: valid C strings.
         let status = unsafe { ffi::grit_move_to_xy(cid.as_ptr(), empty.as_ptr(), -1, fx, fy, angle, 2) };
-        self.sumo_err(status)
+        check(status)
     }
 
     /// Runs the pure-C++ benchmark loop (see `grit_bench_cpp_loop` in the shim): `steps` steps
@@ -749,7 +716,7 @@ impl Simulation {
         let mut n = 0u64;
         // SAFETY: valid output pointers.
         let status = unsafe { ffi::grit_bench_cpp_loop(steps, &mut sum, &mut n) };
-        self.sumo_err(status)?;
+        check(status)?;
         Ok((sum, n))
     }
 
