@@ -87,10 +87,9 @@ impl std::fmt::Display for JobFailure {
 /// A job handler of the worker side: parameters in, result or error message out.
 pub type Handler = fn(&Value) -> Result<Value, String>;
 
-/// The handlers every `grit worker` knows: `sim.run` (a [`SimRun`] → [`super::SimSummary`]),
-/// and `debug.abort`, which aborts the process (to exercise crash reporting).
+/// The handlers every `grit worker` knows: `sim.run` (a [`SimRun`] → [`super::SimSummary`]).
 pub fn builtin_handlers() -> Vec<(&'static str, Handler)> {
-    vec![("sim.run", handle_sim_run), ("debug.abort", handle_abort)]
+    vec![("sim.run", handle_sim_run)]
 }
 
 fn handle_sim_run(params: &Value) -> Result<Value, String> {
@@ -98,11 +97,6 @@ fn handle_sim_run(params: &Value) -> Result<Value, String> {
         serde_json::from_value(params.clone()).map_err(|e| format!("sim.run parameters: {e}"))?;
     let summary = run_simulation(&run, |_, _| {}).map_err(|e| e.to_string())?;
     serde_json::to_value(summary).map_err(|e| e.to_string())
-}
-
-fn handle_abort(params: &Value) -> Result<Value, String> {
-    eprintln!("debug.abort: aborting as asked ({params})");
-    std::process::abort()
 }
 
 /// The worker side: reads one [`Job`] from stdin, runs its handler, prints the reply line on
@@ -122,7 +116,11 @@ pub fn serve(handlers: &[(&str, Handler)]) -> i32 {
                         handlers.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
                     )),
                 ),
-                Some((_, h)) => match h(&job.params) {
+                Some((kind, h)) => match {
+                    // Context for the parent's stderr tail should the job crash the process.
+                    eprintln!("grit worker: running {kind} {}", job.params);
+                    h(&job.params)
+                } {
                     Ok(v) => (0, Reply::Ok(v)),
                     Err(e) => (1, Reply::Err(e)),
                 },

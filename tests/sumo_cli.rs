@@ -1,0 +1,106 @@
+//! The `grit` binary: `--version`, `sim run` on the T-junction.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/sumo")
+        .join(name)
+}
+
+fn grit() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_grit"))
+}
+
+#[test]
+fn version_names_crate_and_sumo() {
+    let out = grit().arg("--version").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(env!("CARGO_PKG_VERSION")), "{text}");
+    assert!(text.contains("SUMO 1.28.0"), "{text}");
+}
+
+#[test]
+fn sim_run_600_seconds_on_the_tjunction() {
+    let dir = tempfile::tempdir().unwrap();
+    let traj = dir.path().join("out/traj.csv");
+    let out = grit()
+        .args(["sim", "run", "--net"])
+        .arg(data("tjunction.net.xml"))
+        .arg("--routes")
+        .arg(data("tjunction.rou.xml"))
+        .args(["--seed", "3", "--end", "600", "--trajectories"])
+        .arg(&traj)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let field = |name: &str| -> f64 {
+        let line = stdout
+            .lines()
+            .find(|l| l.trim_start().starts_with(name))
+            .unwrap_or_else(|| panic!("{stdout}"));
+        line.split(':')
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    assert!(field("vehicles inserted") > 50.0, "{stdout}");
+    assert!(field("vehicles arrived") > 50.0, "{stdout}");
+    assert_eq!(field("teleports"), 0.0, "{stdout}");
+    assert_eq!(field("simulated"), 600.0, "{stdout}");
+    let csv = std::fs::read_to_string(&traj).unwrap();
+    assert!(csv.starts_with("time,id,x,y,heading,"));
+    assert!(csv.lines().count() > 10_000);
+    // No temporary file left next to the output (atomic write renamed it).
+    let names: Vec<_> = std::fs::read_dir(traj.parent().unwrap())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names.len(), 1, "{names:?}");
+}
+
+#[test]
+fn sim_run_bad_net_is_a_clean_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.net.xml");
+    std::fs::write(&bad, "not xml at all").unwrap();
+    let out = grit()
+        .args(["sim", "run", "--net"])
+        .arg(&bad)
+        .arg("--routes")
+        .arg(data("tjunction.rou.xml"))
+        .args(["--end", "10"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("error:") && stderr.contains("bad.net.xml"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
+fn help_on_every_subcommand() {
+    for args in [
+        vec!["--help"],
+        vec!["sim", "--help"],
+        vec!["sim", "run", "--help"],
+    ] {
+        let out = grit().args(&args).output().unwrap();
+        assert!(out.status.success(), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{args:?}");
+    }
+}
