@@ -150,8 +150,11 @@ fn snapshot_matches_sumo_getters() {
     assert!(classes.contains(&("truck".into(), "truck".into())), "{classes:?}");
 }
 
-/// Per (time in ms, vehicle): centre x, y, heading, speed.
-type States = BTreeMap<(i64, String), (f64, f64, f64, f64)>;
+/// Centre x, y, heading, speed.
+type State = (f64, f64, f64, f64);
+
+/// Per (time in ms, vehicle).
+type States = BTreeMap<(i64, String), State>;
 
 #[test]
 fn snapshot_matches_fcd_output_and_motion() {
@@ -212,7 +215,7 @@ fn snapshot_matches_fcd_output_and_motion() {
 
     // Heading convention, independent of SUMO's angle: the heading points along the motion.
     let mut moving = 0;
-    let mut by_vehicle: BTreeMap<&str, Vec<(i64, (f64, f64, f64, f64))>> = BTreeMap::new();
+    let mut by_vehicle: BTreeMap<&str, Vec<(i64, State)>> = BTreeMap::new();
     for ((t, id), s) in &ours {
         by_vehicle.entry(id.as_str()).or_default().push((*t, *s));
     }

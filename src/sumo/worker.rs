@@ -116,14 +116,14 @@ pub fn serve(handlers: &[(&str, Handler)]) -> i32 {
                         handlers.iter().map(|(k, _)| *k).collect::<Vec<_>>().join(", ")
                     )),
                 ),
-                Some((kind, h)) => match {
+                Some((kind, h)) => {
                     // Context for the parent's stderr tail should the job crash the process.
                     eprintln!("grit worker: running {kind} {}", job.params);
-                    h(&job.params)
-                } {
-                    Ok(v) => (0, Reply::Ok(v)),
-                    Err(e) => (1, Reply::Err(e)),
-                },
+                    match h(&job.params) {
+                        Ok(v) => (0, Reply::Ok(v)),
+                        Err(e) => (1, Reply::Err(e)),
+                    }
+                }
             },
         },
     };
