@@ -61,7 +61,7 @@ fn main() {
                  the build can provision it into GRIT_CACHE_DIR (default ${{XDG_CACHE_HOME:-$HOME/.cache}}/grit-sumo); \
                  GRIT_SUMO_NO_DOWNLOAD=1 disables provisioning."
             );
-            panic!("SUMO {SUMO_VERSION} not found (see the messages above)");
+            std::process::exit(1);
         }
     };
     check_version(&found);
