@@ -117,6 +117,7 @@ fn snapshot_matches_sumo_getters() {
         sim.snapshot(&mut snap).unwrap();
         assert_eq!(snap.invalid, 0);
         assert_eq!(snap.vehicles.len(), sim.vehicle_ids().unwrap().len());
+        assert_eq!(snap.vehicles.len(), sim.vehicle_count().unwrap());
         for v in &snap.vehicles {
             let id = sim.name(v.id).to_string();
             let g = sim.getter_state(&id).unwrap();

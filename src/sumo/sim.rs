@@ -489,6 +489,14 @@ impl Simulation {
         Ok(n.max(0) as usize)
     }
 
+    /// Number of vehicles in the network now.
+    pub fn vehicle_count(&self) -> Result<usize, SumoError> {
+        let mut n = 0usize;
+        // SAFETY: valid output pointer.
+        check(unsafe { ffi::grit_vehicle_count(&mut n) })?;
+        Ok(n)
+    }
+
     /// Totals since the start (steps, inserted, arrived, teleports).
     pub fn counters(&self) -> Result<Counters, SumoError> {
         let mut c = ffi::GritCounters {
@@ -543,24 +551,22 @@ impl Simulation {
     /// Fills `snap` with the state of every vehicle now in the network (one FFI call for all
     /// vehicles), reusing its buffers.
     pub fn snapshot(&mut self, snap: &mut Snapshot) -> Result<(), SumoError> {
-        let mut count = 0usize;
-        // SAFETY: valid output pointer.
-        check(unsafe { ffi::grit_vehicle_count(&mut count) })?;
-        loop {
-            if snap.raw.len() < count {
-                snap.raw.resize(count, zero_raw());
-            }
+        // The buffer only grows; when SUMO has more vehicles than it holds, the shim says how
+        // many (GRIT_ERR_BUFFER, nothing filled) and the call is repeated once.
+        if snap.raw.is_empty() {
+            snap.raw.resize(64, zero_raw());
+        }
+        let count = loop {
             let mut n = 0usize;
             // SAFETY: snap.raw has snap.raw.len() writable elements.
             let status = unsafe { ffi::grit_snapshot(snap.raw.as_mut_ptr(), snap.raw.len(), &mut n) };
             if status == ffi::GRIT_ERR_BUFFER as i32 {
-                count = n;
+                snap.raw.resize(n.max(snap.raw.len()) * 2, zero_raw());
                 continue;
             }
             check(status)?;
-            count = n;
-            break;
-        }
+            break n;
+        };
         self.sync_strings()?;
         // SUMO keeps time in whole milliseconds.
         snap.time = ((self.time()? - self.delta_t) * 1000.0).round() / 1000.0;
