@@ -108,14 +108,19 @@ fn missing_and_malformed_net_are_errors() {
 #[test]
 fn snapshot_matches_sumo_getters() {
     let _g = test_lock();
-    let mut sim = Simulation::start(&tjunction()).unwrap();
+    let config = SimConfig::new(data("tjunction.net.xml"))
+        .route_file(data("tjunction_dense.rou.xml"))
+        .seed(42);
+    let mut sim = Simulation::start(&config).unwrap();
     let mut snap = Snapshot::default();
     let mut checked = 0;
+    let mut max_vehicles = 0;
     let mut classes = std::collections::BTreeSet::new();
     for _ in 0..3000 {
         sim.step().unwrap();
         sim.snapshot(&mut snap).unwrap();
         assert_eq!(snap.invalid, 0);
+        max_vehicles = max_vehicles.max(snap.vehicles.len());
         assert_eq!(snap.vehicles.len(), sim.vehicle_ids().unwrap().len());
         assert_eq!(snap.vehicles.len(), sim.vehicle_count().unwrap());
         for v in &snap.vehicles {
@@ -144,6 +149,10 @@ fn snapshot_matches_sumo_getters() {
         }
     }
     assert!(checked > 500, "checked {checked} vehicle states");
+    assert!(
+        max_vehicles > 16,
+        "the snapshot buffer grew past its initial 16: {max_vehicles}"
+    );
     assert!(
         classes.contains(&("car".into(), "passenger".into())),
         "{classes:?}"

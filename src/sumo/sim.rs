@@ -554,7 +554,7 @@ impl Simulation {
         // The buffer only grows; when SUMO has more vehicles than it holds, the shim says how
         // many (GRIT_ERR_BUFFER, nothing filled) and the call is repeated once.
         if snap.raw.is_empty() {
-            snap.raw.resize(64, zero_raw());
+            snap.raw.resize(16, zero_raw());
         }
         let count = loop {
             let mut n = 0usize;
