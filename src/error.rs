@@ -22,6 +22,9 @@ pub enum Error {
     /// An error while reading or writing trajectory data.
     #[error(transparent)]
     Data(#[from] crate::data::DataError),
+    /// An error in the parameters of a simulated recording.
+    #[error(transparent)]
+    Simulate(#[from] crate::simulate::SimulateError),
     /// An error in decision-tree training or model files.
     #[error(transparent)]
     Tree(#[from] crate::tree::TreeError),

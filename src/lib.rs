@@ -13,6 +13,7 @@
 //! | lane maps from `.net.xml` and Lanelet2 `.osm` | [`map`] |
 //! | scenario files (goals, goal types, splits, demand) | [`scenario`] |
 //! | trajectories: inD/rounD CSV in and out | [`data`] |
+//! | synthetic recordings from SUMO scenarios | [`simulate`] |
 //! | possible goals and goal types | [`goals`] |
 //! | the nine GRIT features | [`features`] |
 //! | datasets (samples × goals) | [`dataset`] |
@@ -35,6 +36,7 @@ pub mod goals;
 pub mod infer;
 pub mod map;
 pub mod scenario;
+pub mod simulate;
 pub mod sumo;
 pub mod tree;
 pub mod util;

@@ -7,6 +7,7 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod sim;
+mod simulate;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -27,6 +28,8 @@ pub enum Command {
     Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
+    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
+    Simulate(simulate::SimulateArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -45,6 +48,7 @@ pub fn main() -> ExitCode {
     let result: anyhow::Result<()> = match cli.command {
         Command::Map(args) => map::run(args),
         Command::Sim(a) => sim::run(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Worker(a) => sim::worker(a),
     };
     match result {

@@ -1,0 +1,135 @@
+//! `grit simulate`: one synthetic inD-format recording of a SUMO scenario.
+
+use anyhow::Context;
+use clap::Args;
+use grit_sumo::map::render::GoalMark;
+use grit_sumo::map::Point;
+use grit_sumo::scenario::{synthetic, Scenario};
+use grit_sumo::simulate::{simulate_scenario, SimulateParams};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+/// `grit simulate`: run a SUMO scenario headless at its step length (25 Hz) and write an
+/// inD-format recording (`<id>_tracks.csv`, `<id>_tracksMeta.csv`, `<id>_recordingMeta.csv`,
+/// id = seed), the lane map it used (`.net.xml` and `map.svg` with the goals) and
+/// `summary.json` into `--out`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Scenario name (`sumo_nets/<name>/scenario.toml`).
+    #[arg(long)]
+    pub scenario: String,
+    /// SUMO seed, also the recording id.
+    #[arg(long)]
+    pub seed: u64,
+    /// Simulated seconds (default: the scenario's `[source.sim] duration`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Output directory (created if needed).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Multiplies every arm's traffic density (vehicles per hour).
+    #[arg(long)]
+    pub density: Option<f64>,
+    /// Driver imperfection (Krauss sigma, 0..1).
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Standard deviation of the drivers' speed factor.
+    #[arg(long)]
+    pub speed_dev: Option<f64>,
+    /// Destination weights per goal, in goal order: `a,b,c` (one per goal).
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub goal_shares: Option<Vec<f64>>,
+    /// Vehicles per hour per arm: `ARM=VPH[,ARM=VPH...]` (replaces the scenario's values).
+    #[arg(long, value_delimiter = ',', value_parser = parse_arm_rate, num_args = 1..)]
+    pub per_arm: Option<Vec<(String, f64)>>,
+    /// Print the summary as JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_arm_rate(s: &str) -> Result<(String, f64), String> {
+    let (name, v) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected ARM=VEHICLES_PER_HOUR, got '{s}'"))?;
+    let v: f64 = v
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{v}' in '{s}' is not a number"))?;
+    if !(v.is_finite() && v >= 0.0) {
+        return Err(format!("vehicles per hour must be finite and ≥ 0, got {v}"));
+    }
+    Ok((name.trim().to_string(), v))
+}
+
+/// Runs `grit simulate`.
+pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    let scenario = Scenario::by_name(&a.scenario)?;
+    let mut params = SimulateParams::for_scenario(&scenario, a.seed)?;
+    if let Some(d) = a.duration {
+        params.duration = d;
+    }
+    if let Some(x) = a.density {
+        params.demand.density_scale = x;
+    }
+    if let Some(x) = a.sigma {
+        params.demand.sigma = x;
+    }
+    if let Some(x) = a.speed_dev {
+        params.demand.speed_dev = x;
+    }
+    if let Some(shares) = &a.goal_shares {
+        params.set_goal_shares(&scenario, shares)?;
+    }
+    if let Some(rates) = &a.per_arm {
+        let mut map: BTreeMap<String, f64> = params.demand.per_arm.clone().unwrap_or_default();
+        map.extend(rates.iter().cloned());
+        params.demand.per_arm = Some(map);
+    }
+    synthetic::validate_demand(&scenario, &params.demand)?;
+
+    let bar = ProgressBar::new(1000);
+    if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
+        bar.set_style(
+            ProgressStyle::with_template("simulating {msg} [{bar:40}] {percent}% ({elapsed}, eta {eta})")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    let (recording, summary) = simulate_scenario(&scenario, &params, |t, end| {
+        bar.set_position(((t / end).clamp(0.0, 1.0) * 1000.0) as u64);
+        bar.set_message(format!("{} {t:.0}/{end:.0} s", scenario.name));
+    })
+    .with_context(|| format!("simulating scenario '{}' with seed {}", scenario.name, a.seed))?;
+    bar.finish_and_clear();
+
+    grit_sumo::data::write_recording(&a.out, &recording)?;
+    let net = synthetic::net_path(&scenario)?;
+    let net_bytes = std::fs::read(&net).with_context(|| format!("reading {}", net.display()))?;
+    let net_name = net.file_name().context("the scenario's net has no file name")?;
+    grit_sumo::util::write_bytes_atomic(&a.out.join(net_name), &net_bytes)?;
+    let map = grit_sumo::map::load_sumo_net(&net)?;
+    let goals: Vec<GoalMark> = scenario
+        .goals
+        .iter()
+        .map(|g| GoalMark {
+            name: g.name.clone(),
+            point: Point::new(g.x, g.y),
+            radius: g.radius_or(scenario.goal_radius),
+        })
+        .collect();
+    grit_sumo::map::render::write_svg(&map, &goals, &a.out.join("map.svg"))?;
+    let json = serde_json::to_string_pretty(&summary)? + "\n";
+    grit_sumo::util::write_bytes_atomic(&a.out.join("summary.json"), json.as_bytes())?;
+
+    if a.json {
+        print!("{json}");
+    } else {
+        print!("{}", summary.to_text());
+        println!("wrote {}", a.out.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,649 @@
+//! Synthetic recordings: runs a SUMO scenario in-process (libsumo, 25 Hz) and records every
+//! vehicle every step as an inD-format [`Recording`], with a summary of the run.
+//!
+//! ```no_run
+//! use grit_sumo::scenario::Scenario;
+//! use grit_sumo::simulate::{simulate_scenario, SimulateParams};
+//! # fn main() -> Result<(), grit_sumo::Error> {
+//! let scenario = Scenario::by_name("t_junction")?;
+//! let mut params = SimulateParams::for_scenario(&scenario, 7)?;
+//! params.duration = 120.0;
+//! params.demand.density_scale = 1.5;
+//! let (recording, summary) = simulate_scenario(&scenario, &params, |_t, _end| {})?;
+//! grit_sumo::data::write_recording(std::path::Path::new("out"), &recording)?;
+//! println!("{} vehicles, gridlock {}", summary.inserted, summary.gridlock);
+//! # Ok(()) }
+//! ```
+//!
+//! # Conventions of a synthetic recording
+//! - **recordingId** = the SUMO seed; seeds above `u32::MAX` are refused (scenario splits list
+//!   recordings by seed, see [`crate::scenario::Split`]).
+//! - **locationId**: real inD/rounD sites use ids below 100; synthetic ones use
+//!   [`synthetic_location_id`]: 101 `t_junction`, 102 `crossroad_marked`, 103
+//!   `crossroad_unmarked`, 104 `roundabout` (the paper's Heckstrasse, Bendplatz, Frankenberg,
+//!   Neuweiler order), any other SUMO scenario `1000 + FNV-1a(name) mod 9000`.
+//! - **frames**: frame `k` is SUMO's state at `k · stepLength` (the snapshot after step `k + 1`),
+//!   for `k = 0 ..= round(duration · frameRate)`, the frame count GRIT derives from
+//!   `duration` ([`crate::data::RecordingMeta::num_frames`]). `frameRate` = 1 / step length (25).
+//! - **tracks**: one per vehicle, ids 0, 1, ... in order of first appearance (SUMO's id order
+//!   within a step). A vehicle missing from a step (teleporting: SUMO reports no valid
+//!   position) ends its track; if it reappears it gets a new track, so frames stay contiguous.
+//! - **states**: `xCenter/yCenter` the bounding-box centre (SUMO's front bumper minus half
+//!   the length along the heading), heading CCW from +x; `lonVelocity` = speed,
+//!   `latVelocity` = SUMO's lateral speed (left positive), `lonAcceleration` = SUMO's
+//!   acceleration, `latAcceleration` the backward difference of the lateral speed (the first
+//!   frame of a track takes its second frame's value); `x/yVelocity` and `x/yAcceleration` the
+//!   (lon, lat) vectors rotated by the heading.
+//! - **classes**: from the vClass: `passenger` (and the other car-like classes) → `car`;
+//!   `truck`, `trailer`, `bus`, `coach` → `truck_bus`; `motorcycle`/`moped` → `motorcycle`;
+//!   `bicycle` → `bicycle` and `pedestrian` → `pedestrian` with width and length 0 as in inD.
+//! - **recordingMeta**: `speedLimit` the highest speed limit of the net's non-junction lanes,
+//!   `weekday` `synthetic`, `startTime` 0, lat/lon, UTM origin and `orthoPxToMeter` 0 (the
+//!   positions are the SUMO net's own frame).
+
+use crate::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
+use crate::scenario::synthetic::{self, DemandParams, SimOptions, StallDetector};
+use crate::scenario::Scenario;
+use crate::sumo::{Simulation, Snapshot};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Speed limit written when the net gives none (50 km/h, m/s).
+pub const DEFAULT_SPEED_LIMIT: f64 = 50.0 / 3.6;
+
+/// An error in the inputs of a simulation run (the scenario's own file errors are
+/// [`crate::scenario::ScenarioError`], SUMO's are [`crate::sumo::SumoError`]).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimulateError {
+    /// A parameter is out of range or inconsistent with the scenario.
+    #[error("scenario '{scenario}': {message}")]
+    Param {
+        /// The scenario's name.
+        scenario: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// SUMO reported a vehicle class that has no inD counterpart.
+    #[error("vehicle '{vehicle}': vClass '{vclass}' has no inD class")]
+    UnknownClass {
+        /// The SUMO vehicle id.
+        vehicle: String,
+        /// Its vClass.
+        vclass: String,
+    },
+}
+
+/// Parameters of one simulated recording.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulateParams {
+    /// SUMO's random seed, also the recording id (must fit a `u32`).
+    pub seed: u64,
+    /// Simulated seconds (the recording's `duration`).
+    pub duration: f64,
+    /// The demand (density per arm or scale, imperfection, speed deviation, goal shares...);
+    /// start from the scenario's `[source.demand]` ([`SimulateParams::for_scenario`]).
+    pub demand: DemandParams,
+}
+
+impl SimulateParams {
+    /// The scenario's defaults for a seed: its `[source.demand]` and `[source.sim] duration`.
+    pub fn for_scenario(scenario: &Scenario, seed: u64) -> Result<Self, crate::Error> {
+        let src = synthetic::sumo_source(scenario)?;
+        Ok(Self {
+            seed,
+            duration: src.sim.duration,
+            demand: (*src.demand).clone(),
+        })
+    }
+
+    /// Sets the destination weight of each goal, in goal order (`G0, G1, ...`), onto the arm
+    /// whose exit holds that goal. Fails unless there is one finite share ≥ 0 per goal, some
+    /// share is positive, and every goal lies on an arm.
+    pub fn set_goal_shares(&mut self, scenario: &Scenario, shares: &[f64]) -> Result<(), crate::Error> {
+        let bad = |message: String| SimulateError::Param {
+            scenario: scenario.name.clone(),
+            message,
+        };
+        if shares.len() != scenario.goals.len() {
+            return Err(bad(format!(
+                "goal shares: got {} values, the scenario has {} goals ({})",
+                shares.len(),
+                scenario.goals.len(),
+                scenario
+                    .goals
+                    .iter()
+                    .map(|g| g.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .into());
+        }
+        if let Some(v) = shares.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return Err(bad(format!("goal shares must be finite numbers ≥ 0, got {v}")).into());
+        }
+        if shares.iter().all(|v| *v == 0.0) {
+            return Err(bad("goal shares are all 0: no vehicle would have a destination".into()).into());
+        }
+        let src = synthetic::sumo_source(scenario)?;
+        let mut map = self.demand.goal_shares.clone().unwrap_or_default();
+        for (i, share) in shares.iter().enumerate() {
+            let arm = src.arms.iter().find(|a| a.goal == Some(i)).ok_or_else(|| {
+                bad(format!(
+                    "goal {} ({}) is on no arm, so it has no share to set",
+                    i, scenario.goals[i].name
+                ))
+            })?;
+            map.insert(arm.name.clone(), *share);
+        }
+        self.demand.goal_shares = Some(map);
+        Ok(())
+    }
+}
+
+/// How many vehicles reached one goal.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GoalReached {
+    /// Goal index.
+    pub goal: usize,
+    /// Goal name.
+    pub name: String,
+    /// Tracks whose first goal reached is this one.
+    pub vehicles: u64,
+    /// `vehicles` / all tracks that reached some goal (0 when none did).
+    pub share: f64,
+}
+
+/// What happened in one simulated recording.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SimulateSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// SUMO seed.
+    pub seed: u64,
+    /// Recording id written.
+    pub recording_id: u32,
+    /// Simulated seconds.
+    pub duration: f64,
+    /// Frames recorded (`round(duration · frameRate) + 1`).
+    pub frames: u32,
+    /// SUMO steps taken.
+    pub steps: u64,
+    /// Vehicles inserted by SUMO.
+    pub inserted: u64,
+    /// Vehicles that arrived (left the network).
+    pub arrived: u64,
+    /// Teleports SUMO started (teleporting is disabled in recording runs, so a stuck vehicle
+    /// shows as gridlock instead; a non-zero count means SUMO teleported anyway).
+    pub teleports: u64,
+    /// Whether some vehicle stood still for at least `gridlock_after` seconds.
+    pub gridlock: bool,
+    /// The scenario's gridlock threshold (s).
+    pub gridlock_after: f64,
+    /// The longest uninterrupted standstill (s) ...
+    pub longest_standstill: f64,
+    /// ... and the vehicle.
+    pub longest_standstill_vehicle: Option<String>,
+    /// Tracks in the recording.
+    pub tracks: u64,
+    /// Vehicle states recorded (rows of the tracks file).
+    pub states: u64,
+    /// Per goal, the tracks whose centre came within the goal radius (first goal reached).
+    pub goals: Vec<GoalReached>,
+    /// Tracks that reached no goal (still on their way at the end, or left elsewhere).
+    pub no_goal: u64,
+    /// Wall-clock seconds of the run (SUMO and recording; not of writing the files).
+    pub wall_s: f64,
+    /// Simulated seconds per wall-clock second.
+    pub sim_per_wall: f64,
+}
+
+impl SimulateSummary {
+    /// The summary as text for people (what `grit simulate` prints).
+    pub fn to_text(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "scenario {} seed {} (recording {:02}): {:.1} s simulated, {} frames, {} tracks",
+            self.scenario, self.seed, self.recording_id, self.duration, self.frames, self.tracks
+        );
+        let _ = writeln!(s, "inserted   {}", self.inserted);
+        let _ = writeln!(s, "arrived    {}", self.arrived);
+        let _ = writeln!(s, "teleports  {}", self.teleports);
+        let _ = writeln!(
+            s,
+            "gridlock   {} (longest standstill {:.1} s{}, threshold {:.0} s)",
+            if self.gridlock { "yes" } else { "no" },
+            self.longest_standstill,
+            self.longest_standstill_vehicle
+                .as_deref()
+                .map(|v| format!(" by {v}"))
+                .unwrap_or_default(),
+            self.gridlock_after
+        );
+        let reached: u64 = self.goals.iter().map(|g| g.vehicles).sum();
+        let _ = writeln!(
+            s,
+            "goals      {reached} vehicles reached a goal, {} none",
+            self.no_goal
+        );
+        for g in &self.goals {
+            let _ = writeln!(
+                s,
+                "  {:<4} {:>6} vehicles  {:>5.1} %",
+                g.name,
+                g.vehicles,
+                100.0 * g.share
+            );
+        }
+        let _ = writeln!(
+            s,
+            "speed      {:.1} simulated s per wall s ({:.2} s wall)",
+            self.sim_per_wall, self.wall_s
+        );
+        s
+    }
+}
+
+/// The `locationId` of a synthetic scenario (see the module documentation).
+pub fn synthetic_location_id(name: &str) -> u32 {
+    match name {
+        "t_junction" => 101,
+        "crossroad_marked" => 102,
+        "crossroad_unmarked" => 103,
+        "roundabout" => 104,
+        other => {
+            // FNV-1a, 32 bit: stable across platforms and releases.
+            let mut h: u32 = 0x811c_9dc5;
+            for b in other.bytes() {
+                h ^= b as u32;
+                h = h.wrapping_mul(0x0100_0193);
+            }
+            1000 + h % 9000
+        }
+    }
+}
+
+/// The inD class of a SUMO vClass, `None` for classes without one (rail, ships, ...).
+pub fn class_of_vclass(vclass: &str) -> Option<AgentClass> {
+    Some(match vclass {
+        "passenger" | "private" | "taxi" | "evehicle" | "delivery" | "emergency" | "authority" | "army"
+        | "vip" | "custom1" | "custom2" | "ignoring" => AgentClass::Car,
+        "truck" | "trailer" | "bus" | "coach" => AgentClass::TruckBus,
+        "motorcycle" | "moped" => AgentClass::Motorcycle,
+        "bicycle" | "scooter" => AgentClass::Bicycle,
+        "pedestrian" => AgentClass::Pedestrian,
+        _ => return None,
+    })
+}
+
+/// A prepared run: demand written, SUMO's command line, the frame count.
+struct Prepared {
+    _tmp: tempfile::TempDir,
+    args: Vec<String>,
+    step_length: f64,
+    frames: u32,
+    net: PathBuf,
+    gridlock_after: f64,
+}
+
+fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Prepared, crate::Error> {
+    let src = synthetic::sumo_source(scenario)?;
+    let bad = |message: String| SimulateError::Param {
+        scenario: scenario.name.clone(),
+        message,
+    };
+    if u32::try_from(params.seed).is_err() {
+        return Err(bad(format!(
+            "seed {} does not fit a recording id (at most {})",
+            params.seed,
+            u32::MAX
+        ))
+        .into());
+    }
+    let step_length = src.sim.step_length;
+    if !(step_length.is_finite() && step_length > 0.0) {
+        return Err(bad(format!("step length must be > 0, got {step_length}")).into());
+    }
+    if !(params.duration.is_finite() && params.duration > 0.0) {
+        return Err(bad(format!("duration must be > 0 s, got {}", params.duration)).into());
+    }
+    let frame_rate = 1.0 / step_length;
+    let last = (params.duration * frame_rate).round();
+    if last > (u32::MAX - 1) as f64 {
+        return Err(bad(format!("duration {} s is too long", params.duration)).into());
+    }
+    let frames = last as u32 + 1;
+    // Flows run at least to the end of the recording.
+    let mut demand = params.demand.clone();
+    if demand.end < params.duration {
+        demand.end = params.duration;
+    }
+    let tmp = tempfile::Builder::new()
+        .prefix("grit-simulate-")
+        .tempdir()
+        .map_err(|e| crate::Error::Io {
+            path: std::env::temp_dir(),
+            source: e,
+        })?;
+    let routes = tmp.path().join(format!("{}.rou.xml", scenario.name));
+    synthetic::write_demand(scenario, &demand, &routes)?;
+    let mut opts = SimOptions::for_scenario(src, params.seed);
+    // One extra step so that the last frame (at `duration`) is inside SUMO's end time.
+    opts.end = frames as f64 * step_length;
+    let mut args = vec!["sumo".to_string()];
+    args.extend(synthetic::sumo_args(scenario, &routes, &opts)?);
+    // Keep SUMO silent (in-process, it shares our stdout and stderr).
+    args.extend(
+        [
+            "--no-warnings",
+            "true",
+            "--duration-log.disable",
+            "true",
+            "--verbose",
+            "false",
+        ]
+        .map(String::from),
+    );
+    Ok(Prepared {
+        _tmp: tmp,
+        args,
+        step_length,
+        frames,
+        net: synthetic::net_path(scenario)?,
+        gridlock_after: src.sim.gridlock_after,
+    })
+}
+
+fn speed_limit(net: &std::path::Path) -> Result<f64, crate::Error> {
+    let map = crate::map::load_sumo_net(net)?;
+    let max = map
+        .lanes
+        .iter()
+        .filter(|l| l.drivable && !l.in_junction)
+        .filter_map(|l| l.speed_limit)
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold(f64::NAN, f64::max);
+    Ok(if max.is_nan() { DEFAULT_SPEED_LIMIT } else { max })
+}
+
+/// A track being recorded.
+struct Building {
+    track: Track,
+    /// Frame of the last state, to detect gaps.
+    last_frame: u32,
+    open: bool,
+}
+
+fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
+    let (s, c) = heading.sin_cos();
+    (lon * c - lat * s, lon * s + lat * c)
+}
+
+/// Runs the scenario with `params` and returns the recording and its summary. `progress` is
+/// called about once per simulated second with (simulated time, duration). Deterministic:
+/// the same scenario and parameters give the same recording.
+pub fn simulate_scenario(
+    scenario: &Scenario,
+    params: &SimulateParams,
+    mut progress: impl FnMut(f64, f64),
+) -> Result<(Recording, SimulateSummary), crate::Error> {
+    let prep = prepare(scenario, params)?;
+    let speed_limit = speed_limit(&prep.net)?;
+    let dt = prep.step_length;
+    let t0 = Instant::now();
+    let mut sim = Simulation::start_args(&prep.args, Some(prep.frames as f64 * dt), dt)?;
+    let mut snap = Snapshot::default();
+    let mut building: Vec<Building> = Vec::new();
+    // Symbol of a vehicle id → index into `building` of its open track.
+    let mut open_of: Vec<Option<u32>> = Vec::new();
+    let mut open: Vec<u32> = Vec::new();
+    let mut stall = StallDetector::new();
+    let mut states = 0u64;
+    for frame in 0..prep.frames {
+        sim.step()?;
+        sim.snapshot(&mut snap)?;
+        let time = frame as f64 * dt;
+        for v in &snap.vehicles {
+            let sym = v.id.0 as usize;
+            if open_of.len() <= sym {
+                open_of.resize(sym + 1, None);
+            }
+            let idx = match open_of[sym] {
+                Some(i) => i,
+                None => {
+                    let name = sim.name(v.id);
+                    let vclass = sim.name(v.vclass);
+                    let class = class_of_vclass(vclass).ok_or_else(|| SimulateError::UnknownClass {
+                        vehicle: name.to_string(),
+                        vclass: vclass.to_string(),
+                    })?;
+                    let vru = matches!(class, AgentClass::Bicycle | AgentClass::Pedestrian);
+                    let i = building.len() as u32;
+                    building.push(Building {
+                        track: Track {
+                            id: i,
+                            class,
+                            width: if vru { 0.0 } else { v.width },
+                            length: if vru { 0.0 } else { v.length },
+                            initial_frame: frame,
+                            states: Vec::new(),
+                        },
+                        last_frame: frame,
+                        open: true,
+                    });
+                    open_of[sym] = Some(i);
+                    open.push(sym as u32);
+                    i
+                }
+            };
+            let b = &mut building[idx as usize];
+            let a_lat = match b.track.states.last() {
+                Some(prev) => (v.lat_speed - prev.v_lat) / dt,
+                None => 0.0,
+            };
+            let (vx, vy) = rotate(v.speed, v.lat_speed, v.heading);
+            let (ax, ay) = rotate(v.accel, a_lat, v.heading);
+            b.track.states.push(AgentState {
+                frame,
+                x: v.x,
+                y: v.y,
+                heading: v.heading,
+                vx,
+                vy,
+                ax,
+                ay,
+                v_lon: v.speed,
+                v_lat: v.lat_speed,
+                a_lon: v.accel,
+                a_lat,
+            });
+            if b.track.states.len() == 2 {
+                // The first state takes the second's lateral acceleration.
+                let s1 = b.track.states[1];
+                let s0 = &mut b.track.states[0];
+                s0.a_lat = s1.a_lat;
+                let (ax, ay) = rotate(s0.a_lon, s0.a_lat, s0.heading);
+                s0.ax = ax;
+                s0.ay = ay;
+            }
+            b.last_frame = frame;
+            states += 1;
+            stall.observe(time, sim.name(v.id), v.speed);
+        }
+        // Close the tracks of vehicles absent from this step (arrived or teleporting).
+        open.retain(|&sym| {
+            let i = open_of[sym as usize].expect("open vehicles have a track") as usize;
+            if building[i].last_frame == frame {
+                true
+            } else {
+                building[i].open = false;
+                open_of[sym as usize] = None;
+                stall.remove(sim.strings()[sym as usize].as_str());
+                false
+            }
+        });
+        if frame % 25 == 0 || frame + 1 == prep.frames {
+            progress(time, params.duration);
+        }
+    }
+    let counters = sim.counters()?;
+    sim.close()?;
+    let wall_s = t0.elapsed().as_secs_f64();
+    debug_assert!(building.iter().all(|b| b.open || !b.track.states.is_empty()));
+
+    let tracks: Vec<Track> = building.into_iter().map(|b| b.track).collect();
+    let recording = Recording {
+        meta: RecordingMeta {
+            id: params.seed as u32,
+            location_id: synthetic_location_id(&scenario.name),
+            frame_rate: 1.0 / dt,
+            speed_limit,
+            weekday: "synthetic".to_string(),
+            start_time: 0.0,
+            duration: params.duration,
+            lat_location: 0.0,
+            lon_location: 0.0,
+            x_utm_origin: 0.0,
+            y_utm_origin: 0.0,
+            ortho_px_to_meter: 0.0,
+        },
+        tracks,
+    };
+    let (goals, no_goal) = goal_counts(scenario, &recording);
+    let (longest, who) = stall.longest();
+    let summary = SimulateSummary {
+        scenario: scenario.name.clone(),
+        seed: params.seed,
+        recording_id: params.seed as u32,
+        duration: params.duration,
+        frames: prep.frames,
+        steps: counters.steps,
+        inserted: counters.departed,
+        arrived: counters.arrived,
+        teleports: counters.teleports,
+        gridlock: stall.gridlocked(prep.gridlock_after),
+        gridlock_after: prep.gridlock_after,
+        longest_standstill: longest,
+        longest_standstill_vehicle: who.map(str::to_string),
+        tracks: recording.tracks.len() as u64,
+        states,
+        goals,
+        no_goal,
+        wall_s,
+        sim_per_wall: params.duration / wall_s.max(1e-9),
+    };
+    Ok((recording, summary))
+}
+
+/// Runs the same simulation as [`simulate_scenario`] but only steps SUMO (no snapshots, no
+/// recording): the baseline of the recording-overhead benchmark. Returns the wall-clock
+/// seconds of the stepping loop.
+pub fn step_only(scenario: &Scenario, params: &SimulateParams) -> Result<f64, crate::Error> {
+    let prep = prepare(scenario, params)?;
+    let dt = prep.step_length;
+    let t0 = Instant::now();
+    let mut sim = Simulation::start_args(&prep.args, Some(prep.frames as f64 * dt), dt)?;
+    for _ in 0..prep.frames {
+        sim.step()?;
+    }
+    sim.close()?;
+    Ok(t0.elapsed().as_secs_f64())
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn segment_distance(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (cx, cy) = (a.0 + t * dx, a.1 + t * dy);
+    ((p.0 - cx).powi(2) + (p.1 - cy).powi(2)).sqrt()
+}
+
+/// The first goal (index) whose circle (the goal's radius, else the scenario's) the track's
+/// centre path enters, checking the segments between consecutive frames so that a fast
+/// vehicle cannot skip a circle.
+pub fn first_goal_reached(scenario: &Scenario, track: &Track) -> Option<usize> {
+    let goals: Vec<((f64, f64), f64)> = scenario
+        .goals
+        .iter()
+        .map(|g| ((g.x, g.y), g.radius_or(scenario.goal_radius)))
+        .collect();
+    let pts = track.states.iter().map(|s| (s.x, s.y));
+    let mut prev: Option<(f64, f64)> = None;
+    for p in pts {
+        let a = prev.unwrap_or(p);
+        if let Some(i) = goals.iter().position(|(g, r)| segment_distance(*g, a, p) <= *r) {
+            return Some(i);
+        }
+        prev = Some(p);
+    }
+    None
+}
+
+/// Per goal, the tracks of `rec` whose first goal reached it is ([`first_goal_reached`]), and the
+/// number of tracks that reached none.
+pub fn goal_counts(scenario: &Scenario, rec: &Recording) -> (Vec<GoalReached>, u64) {
+    let mut counts = vec![0u64; scenario.goals.len()];
+    let mut none = 0u64;
+    for t in &rec.tracks {
+        match first_goal_reached(scenario, t) {
+            Some(i) => counts[i] += 1,
+            None => none += 1,
+        }
+    }
+    let total: u64 = counts.iter().sum();
+    let goals = scenario
+        .goals
+        .iter()
+        .zip(&counts)
+        .enumerate()
+        .map(|(i, (g, &n))| GoalReached {
+            goal: i,
+            name: g.name.clone(),
+            vehicles: n,
+            share: if total > 0 { n as f64 / total as f64 } else { 0.0 },
+        })
+        .collect();
+    (goals, none)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn location_ids_are_stable_and_above_real_ones() {
+        assert_eq!(synthetic_location_id("t_junction"), 101);
+        assert_eq!(synthetic_location_id("roundabout"), 104);
+        let a = synthetic_location_id("my_junction");
+        assert_eq!(a, synthetic_location_id("my_junction"));
+        assert!((1000..10000).contains(&a));
+        assert_ne!(a, synthetic_location_id("my_junction2"));
+    }
+
+    #[test]
+    fn classes() {
+        assert_eq!(class_of_vclass("passenger"), Some(AgentClass::Car));
+        assert_eq!(class_of_vclass("truck"), Some(AgentClass::TruckBus));
+        assert_eq!(class_of_vclass("bus"), Some(AgentClass::TruckBus));
+        assert_eq!(class_of_vclass("bicycle"), Some(AgentClass::Bicycle));
+        assert_eq!(class_of_vclass("rail"), None);
+    }
+
+    #[test]
+    fn rotation_and_segments() {
+        let (x, y) = rotate(2.0, 1.0, std::f64::consts::FRAC_PI_2);
+        assert!((x + 1.0).abs() < 1e-12 && (y - 2.0).abs() < 1e-12);
+        // A segment passing 1 m from the point although both ends are 5 m away.
+        assert!((segment_distance((0.0, 1.0), (-5.0, 0.0), (5.0, 0.0)) - 1.0).abs() < 1e-12);
+        assert!((segment_distance((7.0, 0.0), (-5.0, 0.0), (5.0, 0.0)) - 2.0).abs() < 1e-12);
+        assert_eq!(segment_distance((1.0, 1.0), (1.0, 1.0), (1.0, 1.0)), 0.0);
+    }
+}
