@@ -35,6 +35,7 @@ pub mod features;
 pub mod goals;
 pub mod infer;
 pub mod map;
+pub mod pipeline;
 pub mod scenario;
 pub mod simulate;
 pub mod sumo;

@@ -6,8 +6,12 @@ mod map;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+mod dataset;
+mod demo;
+mod eval;
 mod sim;
 mod simulate;
+mod train;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -30,6 +34,14 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
+    Dataset(dataset::DatasetArgs),
+    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
+    Train(train::TrainArgs),
+    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
+    Eval(eval::EvalArgs),
+    /// The whole pipeline on the default SUMO scenario, with a report directory.
+    Demo(demo::DemoArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -49,6 +61,10 @@ pub fn main() -> ExitCode {
         Command::Map(args) => map::run(args),
         Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Dataset(a) => dataset::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Worker(a) => sim::worker(a),
     };
     match result {

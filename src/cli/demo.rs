@@ -1,0 +1,58 @@
+//! `grit demo`: the whole pipeline on the default SUMO scenario, with a report directory.
+
+use super::dataset::Bars;
+use clap::Args;
+use grit_sumo::pipeline::{self, DemoOptions};
+use std::path::PathBuf;
+
+/// `grit demo`: simulate the default scenario (a few train, valid and test seeds), build the
+/// datasets, train with the grid search, evaluate GRIT against GRIT-no-DT and write a report
+/// directory (`report.md`, datasets, model, grid, tables and plots). No arguments needed.
+#[derive(Debug, Args)]
+pub struct DemoArgs {
+    /// Report directory.
+    #[arg(long, default_value = "out/demo")]
+    pub out: PathBuf,
+    /// SUMO scenario.
+    #[arg(long, default_value = pipeline::DEMO_SCENARIO)]
+    pub scenario: String,
+    /// Simulated seconds per seed.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Training seeds.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub train_seeds: Option<Vec<u32>>,
+    /// Validation seeds.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub valid_seeds: Option<Vec<u32>>,
+    /// Test seeds.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub test_seeds: Option<Vec<u32>>,
+}
+
+/// Runs `grit demo`.
+pub fn run(a: DemoArgs) -> anyhow::Result<()> {
+    let mut opts = DemoOptions {
+        out: a.out,
+        scenario: a.scenario,
+        ..DemoOptions::default()
+    };
+    if let Some(d) = a.duration {
+        anyhow::ensure!(d.is_finite() && d > 0.0, "--duration must be > 0 s, got {d}");
+        opts.duration = d;
+    }
+    if let Some(v) = a.train_seeds {
+        opts.train_seeds = v;
+    }
+    if let Some(v) = a.valid_seeds {
+        opts.valid_seeds = v;
+    }
+    if let Some(v) = a.test_seeds {
+        opts.test_seeds = v;
+    }
+    let t0 = std::time::Instant::now();
+    let report = pipeline::run_demo(&opts, &[], &Bars::new())?;
+    print!("{}", report.summary);
+    println!("done in {:.1} s", t0.elapsed().as_secs_f64());
+    Ok(())
+}

@@ -1,0 +1,78 @@
+//! `grit eval`: GRIT and GRIT-no-DT on the test split: metrics per fraction observed, tables,
+//! plots, inference timing.
+
+use super::dataset::{Bars, SourceArgs};
+use clap::Args;
+use grit_sumo::pipeline::{self, Part, Progress};
+use std::path::PathBuf;
+
+/// `grit eval`: evaluate a model on the scenario's test recordings and write metrics.csv,
+/// comparison.csv, fraction_observed.{svg,png}, timing.{csv,svg,png}, predictions_*.csv and
+/// summary.txt into `--out`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// Where the recordings come from.
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// The model (default: models/<scenario>.json in the repository).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Which recordings to evaluate on (default: test).
+    #[arg(long, default_value = "test")]
+    pub split: Part,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Skip the inference-time measurement.
+    #[arg(long)]
+    pub no_timing: bool,
+}
+
+/// Runs `grit eval`.
+pub fn run(a: EvalArgs) -> anyhow::Result<()> {
+    let (scenario, inputs) = a.source.resolve()?;
+    let model_path = a
+        .model
+        .clone()
+        .unwrap_or_else(|| pipeline::default_model_path(&scenario));
+    let model = pipeline::load_model(&model_path, &scenario)?;
+    let bars = Bars::new();
+    let ids = a.split.ids(&scenario);
+    anyhow::ensure!(
+        !ids.is_empty(),
+        "scenario '{}' has no {} recordings",
+        scenario.name,
+        a.split
+    );
+    let recs = pipeline::load_recordings(&scenario, &inputs, &ids, &bars)?;
+    let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
+    bars.stage("dataset + evaluation", 1);
+    let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
+    let mut ev = pipeline::evaluate(&model, &rows)?;
+    if !a.no_timing {
+        ev.timings = pipeline::time_inference(&pm, &model, &recs, &rows)?;
+    }
+    bars.finish();
+    let title = format!(
+        "{} ({} recordings {})",
+        scenario.name,
+        a.split,
+        ids.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
+    );
+    let files = pipeline::write_eval_dir(&a.out, &title, &ev)?;
+    println!("{title}, model {}\n", model_path.display());
+    print!("{}", grit_sumo::eval::summary_table(&ev.evals));
+    println!();
+    print!("{}", pipeline::accuracy_table(&ev.evals));
+    for (l, t) in &ev.timings {
+        println!(
+            "{l}: n {} mean {:.2} µs, p50 {:.2} µs, p99 {:.2} µs",
+            t.n,
+            t.mean * 1e6,
+            t.p50 * 1e6,
+            t.p99 * 1e6
+        );
+    }
+    println!("wrote {} files into {}", files.len(), a.out.display());
+    Ok(())
+}

@@ -1,0 +1,83 @@
+//! `grit train`: datasets of the train and valid parts, grid search over α × ccp_alpha on the
+//! validation split, model file.
+
+use super::dataset::{Bars, SourceArgs};
+use clap::Args;
+use grit_sumo::pipeline::{self, Part, Progress, TrainOptions};
+use std::path::PathBuf;
+
+/// `grit train`: build the train and valid datasets, run the grid search (choosing by
+/// validation accuracy), print the grid and write the model (`models/<scenario>.json`).
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Where the recordings come from.
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// Output model file (default: models/<scenario>.json in the repository).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Laplace α values of the grid, e.g. `0.1,1,2`.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub alphas: Option<Vec<f64>>,
+    /// ccp_alpha values of the grid, e.g. `0,0.001,0.01`.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub ccp_alphas: Option<Vec<f64>>,
+    /// Also write the grid as CSV here.
+    #[arg(long)]
+    pub grid_csv: Option<PathBuf>,
+    /// Use a dataset CSV for training instead of building it (from `grit dataset`).
+    #[arg(long, requires = "valid_csv")]
+    pub train_csv: Option<PathBuf>,
+    /// Use a dataset CSV for validation instead of building it.
+    #[arg(long, requires = "train_csv")]
+    pub valid_csv: Option<PathBuf>,
+}
+
+/// Runs `grit train`.
+pub fn run(a: TrainArgs) -> anyhow::Result<()> {
+    let (scenario, inputs) = a.source.resolve()?;
+    let mut opts = TrainOptions::default();
+    if let Some(v) = a.alphas {
+        opts.alphas = v;
+    }
+    if let Some(v) = a.ccp_alphas {
+        opts.ccp_alphas = v;
+    }
+    let bars = Bars::new();
+    let (train, valid) = match (&a.train_csv, &a.valid_csv) {
+        (Some(t), Some(v)) => (grit_sumo::dataset::read_csv(t)?, grit_sumo::dataset::read_csv(v)?),
+        _ => {
+            let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
+            let t = pipeline::dataset_of_part(&scenario, &pm, &inputs, Part::Train, &bars)?;
+            let v = pipeline::dataset_of_part(&scenario, &pm, &inputs, Part::Valid, &bars)?;
+            (t, v)
+        }
+    };
+    bars.stage("grid search", 1);
+    let t0 = std::time::Instant::now();
+    let grid = pipeline::train(&scenario, &train, &valid, &opts)?;
+    let secs = t0.elapsed().as_secs_f64();
+    bars.finish();
+    let out = a.out.unwrap_or_else(|| pipeline::default_model_path(&scenario));
+    grid.model.save(&out)?;
+    if let Some(p) = &a.grid_csv {
+        pipeline::write_grid_csv(p, &grid)?;
+    }
+    println!(
+        "scenario {}: {} training rows, {} validation rows; grid of {} points in {secs:.2} s",
+        scenario.name,
+        train.len(),
+        valid.len(),
+        grid.table.len()
+    );
+    print!("{}", pipeline::grid_table(&grid));
+    println!(
+        "chosen alpha {} ccp_alpha {} ({} trees, {} nodes) -> {}",
+        grid.best.alpha,
+        grid.best.ccp_alpha,
+        grid.model.trees.len(),
+        grid.model.trees.iter().map(|t| t.tree.nodes.len()).sum::<usize>(),
+        out.display()
+    );
+    Ok(())
+}
