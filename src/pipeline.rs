@@ -713,14 +713,14 @@ pub struct DemoOptions {
     pub out: PathBuf,
     /// Scenario name ([`DEMO_SCENARIO`] by default).
     pub scenario: String,
-    /// Training seeds.
-    pub train_seeds: Vec<u32>,
-    /// Validation seeds.
-    pub valid_seeds: Vec<u32>,
-    /// Test seeds.
-    pub test_seeds: Vec<u32>,
-    /// Simulated seconds per seed.
-    pub duration: f64,
+    /// Training seeds (default: the scenario's `split.train`).
+    pub train_seeds: Option<Vec<u32>>,
+    /// Validation seeds (default: `split.valid`).
+    pub valid_seeds: Option<Vec<u32>>,
+    /// Test seeds (default: `split.test`).
+    pub test_seeds: Option<Vec<u32>>,
+    /// Simulated seconds per seed (default: the scenario's `[source.sim] duration`).
+    pub duration: Option<f64>,
     /// The grid search.
     pub train: TrainOptions,
 }
@@ -730,10 +730,10 @@ impl Default for DemoOptions {
         DemoOptions {
             out: PathBuf::from("out/demo"),
             scenario: DEMO_SCENARIO.to_string(),
-            train_seeds: vec![1, 2, 3, 4],
-            valid_seeds: vec![7],
-            test_seeds: vec![8, 9],
-            duration: 300.0,
+            train_seeds: None,
+            valid_seeds: None,
+            test_seeds: None,
+            duration: None,
             train: TrainOptions::default(),
         }
     }
@@ -828,14 +828,24 @@ pub fn run_demo(
             scenario.name
         )));
     }
-    scenario.split.train = opts.train_seeds.clone();
-    scenario.split.valid = opts.valid_seeds.clone();
-    scenario.split.test = opts.test_seeds.clone();
+    if let Some(v) = &opts.train_seeds {
+        scenario.split.train = v.clone();
+    }
+    if let Some(v) = &opts.valid_seeds {
+        scenario.split.valid = v.clone();
+    }
+    if let Some(v) = &opts.test_seeds {
+        scenario.split.test = v.clone();
+    }
+    let duration = match opts.duration {
+        Some(d) => d,
+        None => synthetic::sumo_source(&scenario)?.sim.duration,
+    };
     scenario.validate().map_err(|e| match e {
         ScenarioError::Invalid { message, .. } => Error::Other(format!("demo seeds: {message}")),
         other => other.into(),
     })?;
-    if opts.valid_seeds.is_empty() {
+    if scenario.split.valid.is_empty() {
         return Err(Error::Other("demo seeds: no validation seed".into()));
     }
     let out = &opts.out;
@@ -844,7 +854,7 @@ pub fn run_demo(
         data: None,
         recordings: Some(rec_dir.clone()),
         sim: SimOverrides {
-            duration: Some(opts.duration),
+            duration: Some(duration),
         },
     };
     let mut stages: Vec<(String, f64)> = Vec::new();
@@ -907,7 +917,11 @@ pub fn run_demo(
     let mut ev = evaluate(&grid.model, test_rows)?;
     ev.timings = time_inference(&pm, &grid.model, &test_recs, test_rows)?;
     let eval_dir = out.join("eval");
-    let title = format!("{} (test seeds {})", scenario.name, seeds_text(&opts.test_seeds));
+    let title = format!(
+        "{} (test seeds {})",
+        scenario.name,
+        seeds_text(&scenario.split.test)
+    );
     files.extend(write_eval_dir(&eval_dir, &title, &ev)?);
     progress.set(1);
     progress.finish();
@@ -968,7 +982,7 @@ pub fn run_demo(
     }
     let _ = writeln!(summary, "report: {}", out.join("report.md").display());
 
-    let md = report_markdown(&scenario, opts, &datasets, &grid, &ev, &stages, &step_reports);
+    let md = report_markdown(&scenario, duration, &datasets, &grid, &ev, &stages, &step_reports);
     let p = out.join("report.md");
     crate::util::write_bytes_atomic(&p, md.as_bytes())?;
     files.push(p);
@@ -991,7 +1005,7 @@ fn seeds_text(s: &[u32]) -> String {
 
 fn report_markdown(
     scenario: &Scenario,
-    opts: &DemoOptions,
+    duration: f64,
     datasets: &[(Part, usize, usize, usize)],
     grid: &GridResult,
     ev: &Evaluation,
@@ -1005,10 +1019,10 @@ fn report_markdown(
         s,
         "SUMO simulations of {:.0} s per seed: train seeds {}, validation seeds {}, test seeds {}. \
          Goals: {}.\n",
-        opts.duration,
-        seeds_text(&opts.train_seeds),
-        seeds_text(&opts.valid_seeds),
-        seeds_text(&opts.test_seeds),
+        duration,
+        seeds_text(&scenario.split.train),
+        seeds_text(&scenario.split.valid),
+        seeds_text(&scenario.split.test),
         scenario
             .goals
             .iter()

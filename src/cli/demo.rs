@@ -16,16 +16,16 @@ pub struct DemoArgs {
     /// SUMO scenario.
     #[arg(long, default_value = pipeline::DEMO_SCENARIO)]
     pub scenario: String,
-    /// Simulated seconds per seed.
+    /// Simulated seconds per seed (default: the scenario's duration).
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Training seeds.
+    /// Training seeds (default: the scenario's split.train).
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub train_seeds: Option<Vec<u32>>,
-    /// Validation seeds.
+    /// Validation seeds (default: the scenario's split.valid).
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub valid_seeds: Option<Vec<u32>>,
-    /// Test seeds.
+    /// Test seeds (default: the scenario's split.test).
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub test_seeds: Option<Vec<u32>>,
 }
@@ -39,16 +39,16 @@ pub fn run(a: DemoArgs) -> anyhow::Result<()> {
     };
     if let Some(d) = a.duration {
         anyhow::ensure!(d.is_finite() && d > 0.0, "--duration must be > 0 s, got {d}");
-        opts.duration = d;
+        opts.duration = Some(d);
     }
     if let Some(v) = a.train_seeds {
-        opts.train_seeds = v;
+        opts.train_seeds = Some(v);
     }
     if let Some(v) = a.valid_seeds {
-        opts.valid_seeds = v;
+        opts.valid_seeds = Some(v);
     }
     if let Some(v) = a.test_seeds {
-        opts.test_seeds = v;
+        opts.test_seeds = Some(v);
     }
     let t0 = std::time::Instant::now();
     let report = pipeline::run_demo(&opts, &[], &Bars::new())?;

@@ -1,0 +1,355 @@
+//! `grit dataset`, `grit train`, `grit eval`, `grit demo` end to end on short SUMO runs of the
+//! T-junction (each test simulates its own seeds into a temporary directory), the real-site
+//! error path, model refusal and determinism.
+
+use grit_sumo::dataset::{read_csv, CSV_COLUMNS};
+use grit_sumo::features::FEATURE_NAMES;
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn grit(dir: &Path, args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(args)
+        .current_dir(dir)
+        .env("CI", "1")
+        .output()
+        .expect("grit runs");
+    out
+}
+
+fn ok(dir: &Path, args: &[&str]) -> String {
+    let o = grit(dir, args);
+    assert!(
+        o.status.success(),
+        "grit {args:?} failed:\n{}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).unwrap()
+}
+
+fn fails(dir: &Path, args: &[&str]) -> String {
+    let o = grit(dir, args);
+    assert!(!o.status.success(), "grit {args:?} should fail");
+    String::from_utf8(o.stderr).unwrap()
+}
+
+#[test]
+fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let args = |rec: &'static str, out: &'static str| {
+        vec![
+            "dataset",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            rec,
+            "--duration",
+            "90",
+            "--ids",
+            "1",
+            "--out",
+            out,
+        ]
+    };
+    let stdout = ok(d, &args("rec_a", "a.csv"));
+    assert!(stdout.contains("trajectories"), "{stdout}");
+    // The recording was simulated into the given directory, with its stamp.
+    for f in [
+        "01_tracks.csv",
+        "01_tracksMeta.csv",
+        "01_recordingMeta.csv",
+        "01_simulation.json",
+    ] {
+        assert!(d.join("rec_a").join(f).is_file(), "{f} missing");
+    }
+    let text = std::fs::read_to_string(d.join("a.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    assert_eq!(header, CSV_COLUMNS);
+    assert_eq!(&header[..9], &FEATURE_NAMES);
+    let rows = read_csv(&d.join("a.csv")).unwrap();
+    assert!(rows.len() > 50, "only {} rows", rows.len());
+    assert!(rows.iter().all(|r| r.episode == 1));
+    // 11 samples per trajectory, fractions 0..1, every row's goal reachable and configured.
+    let mut per_traj = std::collections::BTreeMap::<u32, std::collections::BTreeSet<u32>>::new();
+    for r in &rows {
+        per_traj.entry(r.agent_id).or_default().insert(r.frame_id);
+        assert!(r.possible_goal < 3 && r.true_goal < 3);
+        assert!((0.0..=1.0).contains(&r.fraction_observed));
+    }
+    assert!(per_traj.values().all(|f| f.len() <= 11 && f.len() >= 2));
+    // A second run into another directory (fresh simulation) gives the same bytes, and a
+    // third one from the cache too.
+    ok(d, &args("rec_b", "b.csv"));
+    ok(d, &args("rec_a", "c.csv"));
+    let a = std::fs::read(d.join("a.csv")).unwrap();
+    assert_eq!(a, std::fs::read(d.join("b.csv")).unwrap());
+    assert_eq!(a, std::fs::read(d.join("c.csv")).unwrap());
+    // Another duration re-simulates the stale cached recording: a different dataset.
+    ok(
+        d,
+        &[
+            "dataset",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec_a",
+            "--duration",
+            "60",
+            "--ids",
+            "1",
+            "--out",
+            "e.csv",
+        ],
+    );
+    assert_ne!(a, std::fs::read(d.join("e.csv")).unwrap());
+}
+
+#[test]
+fn train_then_eval_end_to_end_deterministic_and_model_checks() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let train = |out: &'static str| {
+        vec![
+            "train",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec",
+            "--duration",
+            "100",
+            "--alphas",
+            "0.5,1",
+            "--ccp-alphas",
+            "0,0.01",
+            "--out",
+            out,
+            "--grid-csv",
+            "grid.csv",
+        ]
+    };
+    let stdout = ok(d, &train("m1.json"));
+    assert!(stdout.contains("true-goal prob"), "{stdout}");
+    assert!(stdout.contains('*'), "chosen grid point marked: {stdout}");
+    let grid = std::fs::read_to_string(d.join("grid.csv")).unwrap();
+    assert_eq!(grid.lines().count(), 1 + 4, "{grid}");
+    // Same inputs: same model bytes.
+    ok(d, &train("m2.json"));
+    let m1 = std::fs::read(d.join("m1.json")).unwrap();
+    assert_eq!(m1, std::fs::read(d.join("m2.json")).unwrap());
+    let model: serde_json::Value = serde_json::from_slice(&m1).unwrap();
+    assert_eq!(model["scenario"], "t_junction");
+    assert_eq!(
+        model["trees"].as_array().unwrap().len(),
+        6,
+        "one tree per configured (goal, type)"
+    );
+    assert_eq!(model["data_hash"].as_str().unwrap().len(), 64);
+
+    let stdout = ok(
+        d,
+        &[
+            "eval",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec",
+            "--duration",
+            "100",
+            "--model",
+            "m1.json",
+            "--out",
+            "ev",
+        ],
+    );
+    assert!(stdout.contains("GRIT-no-DT accuracy"), "{stdout}");
+    assert!(stdout.contains("features + posterior"), "{stdout}");
+    for f in [
+        "metrics.csv",
+        "comparison.csv",
+        "fraction_observed.svg",
+        "fraction_observed.png",
+        "timing.csv",
+        "timing.svg",
+        "summary.txt",
+        "predictions_grit.csv",
+        "predictions_grit_no_dt.csv",
+    ] {
+        assert!(d.join("ev").join(f).is_file(), "{f} missing");
+    }
+    let metrics = std::fs::read_to_string(d.join("ev/metrics.csv")).unwrap();
+    assert_eq!(
+        metrics.lines().filter(|l| l.starts_with("GRIT,")).count(),
+        12,
+        "{metrics}"
+    );
+    assert_eq!(
+        metrics.lines().filter(|l| l.starts_with("GRIT-no-DT,")).count(),
+        12
+    );
+
+    // A model whose feature names differ from this build's is refused.
+    let mut bad = model.clone();
+    bad["feature_names"][2] = serde_json::Value::String("velocity".into());
+    std::fs::write(d.join("bad.json"), serde_json::to_vec_pretty(&bad).unwrap()).unwrap();
+    let err = fails(
+        d,
+        &[
+            "eval",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec",
+            "--model",
+            "bad.json",
+            "--out",
+            "ev2",
+        ],
+    );
+    assert!(err.contains("bad.json") && err.contains("feature names"), "{err}");
+    // Features in another order are refused too.
+    let mut swapped = model.clone();
+    let names = swapped["feature_names"].as_array_mut().unwrap();
+    names.swap(0, 1);
+    std::fs::write(
+        d.join("swapped.json"),
+        serde_json::to_vec_pretty(&swapped).unwrap(),
+    )
+    .unwrap();
+    let err = fails(
+        d,
+        &[
+            "eval",
+            "--scenario",
+            "t_junction",
+            "--model",
+            "swapped.json",
+            "--out",
+            "ev2",
+        ],
+    );
+    assert!(err.contains("feature names"), "{err}");
+    // A model of another scenario is refused.
+    let err = fails(
+        d,
+        &[
+            "eval",
+            "--scenario",
+            "crossroad_marked",
+            "--model",
+            "m1.json",
+            "--out",
+            "ev3",
+        ],
+    );
+    assert!(err.contains("trained for scenario 't_junction'"), "{err}");
+    assert!(!d.join("ev2").exists() && !d.join("ev3").exists());
+}
+
+#[test]
+fn real_site_without_the_dataset_says_what_is_expected_where() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let err = fails(
+        d,
+        &[
+            "dataset",
+            "--scenario",
+            "heckstrasse",
+            "--data",
+            "no/such/dir",
+            "--split",
+            "train",
+            "--out",
+            "x.csv",
+        ],
+    );
+    assert!(err.contains("no/such/dir"), "{err}");
+    assert!(err.contains("dataset directory not found"), "{err}");
+    assert!(err.contains("inD") && err.contains("32"), "{err}");
+    assert!(err.contains("_tracks.csv"), "{err}");
+    // Without --data at all.
+    let err = fails(
+        d,
+        &[
+            "dataset",
+            "--scenario",
+            "heckstrasse",
+            "--split",
+            "test",
+            "--out",
+            "x.csv",
+        ],
+    );
+    assert!(
+        err.contains("--data DIR") && err.contains("real inD site"),
+        "{err}"
+    );
+    // An empty directory: no recording found, with the expected layout.
+    std::fs::create_dir(d.join("empty")).unwrap();
+    let err = fails(
+        d,
+        &[
+            "dataset",
+            "--scenario",
+            "heckstrasse",
+            "--data",
+            "empty",
+            "--out",
+            "x.csv",
+        ],
+    );
+    assert!(err.contains("no inD recording of this site found"), "{err}");
+    assert!(!d.join("x.csv").exists());
+}
+
+#[test]
+fn demo_writes_a_report() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let stdout = ok(
+        d,
+        &[
+            "demo",
+            "--out",
+            "rep",
+            "--duration",
+            "90",
+            "--train-seeds",
+            "1,2,3",
+            "--valid-seeds",
+            "4",
+            "--test-seeds",
+            "5",
+        ],
+    );
+    assert!(stdout.contains("test accuracy by fraction observed"), "{stdout}");
+    assert!(stdout.contains("GRIT-no-DT"), "{stdout}");
+    let rep = d.join("rep");
+    for f in [
+        "report.md",
+        "t_junction.json",
+        "grid.csv",
+        "dataset_train.csv",
+        "dataset_valid.csv",
+        "dataset_test.csv",
+        "eval/metrics.csv",
+        "eval/fraction_observed.svg",
+        "eval/timing.png",
+        "recordings/05_tracks.csv",
+    ] {
+        assert!(rep.join(f).is_file(), "{f} missing");
+    }
+    let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
+    for s in [
+        "# GRIT demo: t_junction",
+        "## Datasets",
+        "## Training",
+        "## Evaluation",
+        "## Inference time",
+    ] {
+        assert!(md.contains(s), "report lacks {s}");
+    }
+    grit_sumo::tree::GritModel::load(&rep.join("t_junction.json")).unwrap();
+}
