@@ -2,9 +2,9 @@
 //! 1. training all trees of a scenario with the default grid search (α × ccp_alpha, chosen by
 //!    validation accuracy) on its train/valid seeds (target: under 5 s per scenario), with a
 //!    single `train_model` at the chosen point as the baseline;
-//! 2. features + posterior per vehicle on a four-goal junction (`crossroad_marked`, test seed
-//!    8), for samples with four reachable goals (target: under 20 µs), against the posterior
-//!    alone as the baseline.
+//! 2. features + posterior per vehicle on the four-goal junctions (`crossroad_marked`: up to
+//!    three goals reachable per vehicle; `roundabout`: up to four, U-turns included), over
+//!    every test sample (target: under 20 µs), against the posterior alone as the baseline.
 //!
 //! Run: `cargo bench --bench pipeline`. Recordings are simulated into a temporary directory
 //! first (not timed). Prints the figures, then divan's statistics.
@@ -65,16 +65,64 @@ fn crossroad() -> &'static (Data, GritModel) {
     })
 }
 
-/// (episode, frame, agent) of the test samples with four reachable goals.
-fn four_goal_samples(d: &Data) -> Vec<(u32, u32, u32)> {
+/// (episode, frame, agent) of every test sample (vehicle at a frame).
+fn samples_of(d: &Data) -> Vec<(u32, u32, u32)> {
     group_samples(&d.test)
         .into_iter()
-        .filter(|g| g.len() == 4)
         .map(|g| {
             let r = &d.test[g[0]];
             (r.episode, r.frame_id, r.agent_id)
         })
         .collect()
+}
+
+/// Features + posterior per vehicle over the test samples, 5 passes; the posterior alone as the
+/// baseline.
+fn per_vehicle(d: &Data, model: &GritModel) {
+    let rec = Recogniser::new(model);
+    let fx = FeatureExtractor::new(&d.pm);
+    let samples = samples_of(d);
+    let mut full = Vec::new();
+    let mut post = Vec::new();
+    let mut goals = Vec::new();
+    let mut cands = Vec::new();
+    for _rep in 0..5 {
+        for &(ep, frame, agent) in &samples {
+            let r = d.test_recs.iter().find(|r| r.meta.id == ep).unwrap();
+            let view = FrameView::from_recording(&d.pm, r, frame);
+            let tr = r.track(agent).unwrap();
+            let (st, first) = (tr.at(frame).unwrap(), &tr.states[0]);
+            let t = Instant::now();
+            let f = fx.features_all(agent, st, first, &view);
+            cands.clear();
+            cands.extend(f.iter().map(|g| Candidate {
+                goal: g.goal.goal,
+                goal_type: g.goal.goal_type,
+                features: g.features,
+            }));
+            let p = rec.posterior(&cands, Method::Grit).unwrap();
+            full.push(t.elapsed().as_secs_f64());
+            std::hint::black_box(p);
+            goals.push(cands.len() as f64);
+            let t = Instant::now();
+            std::hint::black_box(rec.posterior(&cands, Method::Grit).unwrap());
+            post.push(t.elapsed().as_secs_f64());
+        }
+    }
+    let f = grit_sumo::eval::timing_stats(&full).unwrap();
+    let p = grit_sumo::eval::timing_stats(&post).unwrap();
+    println!(
+        "{} ({} goals) test seeds, {} vehicle samples x 5 ({:.2} reachable goals on average): features + posterior per vehicle mean {:.2} µs, p50 {:.2} µs, p99 {:.2} µs; posterior alone mean {:.2} µs (features + posterior = {:.0}x the posterior)",
+        d.scenario.name,
+        d.scenario.goals.len(),
+        samples.len(),
+        goals.iter().sum::<f64>() / goals.len() as f64,
+        f.mean * 1e6,
+        f.p50 * 1e6,
+        f.p99 * 1e6,
+        p.mean * 1e6,
+        f.mean / p.mean
+    );
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -120,45 +168,10 @@ fn main() {
     }
 
     let (d, model) = crossroad();
-    let rec = Recogniser::new(model);
-    let fx = FeatureExtractor::new(&d.pm);
-    let samples = four_goal_samples(d);
-    let mut full = Vec::new();
-    let mut post = Vec::new();
-    let mut cands = Vec::new();
-    for _rep in 0..5 {
-        for &(ep, frame, agent) in &samples {
-            let r = d.test_recs.iter().find(|r| r.meta.id == ep).unwrap();
-            let view = FrameView::from_recording(&d.pm, r, frame);
-            let tr = r.track(agent).unwrap();
-            let (st, first) = (tr.at(frame).unwrap(), &tr.states[0]);
-            let t = Instant::now();
-            let f = fx.features_all(agent, st, first, &view);
-            cands.clear();
-            cands.extend(f.iter().map(|g| Candidate {
-                goal: g.goal.goal,
-                goal_type: g.goal.goal_type,
-                features: g.features,
-            }));
-            let p = rec.posterior(&cands, Method::Grit).unwrap();
-            full.push(t.elapsed().as_secs_f64());
-            std::hint::black_box(p);
-            let t = Instant::now();
-            std::hint::black_box(rec.posterior(&cands, Method::Grit).unwrap());
-            post.push(t.elapsed().as_secs_f64());
-        }
-    }
-    let f = grit_sumo::eval::timing_stats(&full).unwrap();
-    let p = grit_sumo::eval::timing_stats(&post).unwrap();
-    println!(
-        "crossroad_marked test seeds, {} four-goal vehicle samples x 5: features + posterior per vehicle mean {:.2} µs, p50 {:.2} µs, p99 {:.2} µs; posterior alone mean {:.2} µs (features are {:.0}x the posterior)",
-        samples.len(),
-        f.mean * 1e6,
-        f.p50 * 1e6,
-        f.p99 * 1e6,
-        p.mean * 1e6,
-        f.mean / p.mean
-    );
+    per_vehicle(d, model);
+    let d = data("roundabout", tmp().path());
+    let g = pipeline::train(&d.scenario, &d.train, &d.valid, &TrainOptions::default()).unwrap();
+    per_vehicle(&d, &g.model);
     divan::main();
 }
 
@@ -170,12 +183,16 @@ fn grid_search_crossroad_marked(b: divan::Bencher) {
 }
 
 #[divan::bench(sample_count = 100)]
-fn features_and_posterior_four_goal_vehicle(b: divan::Bencher) {
+fn features_and_posterior_one_vehicle_crossroad(b: divan::Bencher) {
     let (d, model) = crossroad();
     let rec = Recogniser::new(model);
     let fx = FeatureExtractor::new(&d.pm);
-    let samples = four_goal_samples(d);
-    let (ep, frame, agent) = samples[samples.len() / 2];
+    // The middle one of the samples with the most reachable goals.
+    let groups = group_samples(&d.test);
+    let most = groups.iter().map(Vec::len).max().unwrap();
+    let g: Vec<&Vec<usize>> = groups.iter().filter(|g| g.len() == most).collect();
+    let r0 = &d.test[g[g.len() / 2][0]];
+    let (ep, frame, agent) = (r0.episode, r0.frame_id, r0.agent_id);
     let r = d.test_recs.iter().find(|r| r.meta.id == ep).unwrap();
     let view = FrameView::from_recording(&d.pm, r, frame);
     let tr = r.track(agent).unwrap();

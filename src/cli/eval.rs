@@ -20,6 +20,9 @@ pub struct EvalArgs {
     /// Which recordings to evaluate on (default: test).
     #[arg(long, default_value = "test")]
     pub split: Part,
+    /// Recording ids (seeds) to evaluate on instead of the split part's, e.g. `--ids 10,11`.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub ids: Option<Vec<u32>>,
     /// Output directory.
     #[arg(long)]
     pub out: PathBuf,
@@ -37,7 +40,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| pipeline::default_model_path(&scenario));
     let model = pipeline::load_model(&model_path, &scenario)?;
     let bars = Bars::new();
-    let ids = a.split.ids(&scenario);
+    let ids = a.ids.clone().unwrap_or_else(|| a.split.ids(&scenario));
     anyhow::ensure!(
         !ids.is_empty(),
         "scenario '{}' has no {} recordings",
@@ -56,7 +59,11 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
     let title = format!(
         "{} ({} recordings {})",
         scenario.name,
-        a.split,
+        if a.ids.is_some() {
+            "selected"
+        } else {
+            a.split.as_str()
+        },
         ids.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
     );
     let files = pipeline::write_eval_dir(&a.out, &title, &ev)?;

@@ -1,0 +1,93 @@
+//! The recordings cache of SUMO scenarios (`pipeline::load_recordings`): missing seeds are
+//! simulated and stamped, stale stamps re-simulate, recordings without a stamp (the user's own)
+//! are used as they are; split parts; model checks.
+
+use grit_sumo::pipeline::{self, Inputs, NoProgress, Part, SimOverrides};
+use grit_sumo::scenario::Scenario;
+use std::path::Path;
+
+fn inputs(dir: &Path, duration: f64) -> Inputs {
+    Inputs {
+        data: None,
+        recordings: Some(dir.to_path_buf()),
+        sim: SimOverrides {
+            duration: Some(duration),
+        },
+    }
+}
+
+#[test]
+fn cache_simulates_missing_and_stale_seeds_and_keeps_user_recordings() {
+    let sc = Scenario::by_name("t_junction").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a");
+    let recs = pipeline::load_recordings(&sc, &inputs(&a, 20.0), &[3], &NoProgress).unwrap();
+    assert_eq!(recs.len(), 1);
+    assert_eq!(recs[0].meta.id, 3);
+    assert_eq!(recs[0].meta.duration, 20.0);
+    let stamp = pipeline::stamp_path(&a, 3);
+    let st: pipeline::SimulationStamp =
+        serde_json::from_str(&std::fs::read_to_string(&stamp).unwrap()).unwrap();
+    assert_eq!(st.params.seed, 3);
+    assert_eq!(st.params.duration, 20.0);
+    assert_eq!(st.scenario, "t_junction");
+    let tracks = a.join("03_tracks.csv");
+    let before = std::fs::metadata(&tracks).unwrap().modified().unwrap();
+    // Same request: nothing is simulated again.
+    let again =
+        pipeline::ensure_simulated(&sc, &a, &[3], &SimOverrides { duration: Some(20.0) }, &NoProgress)
+            .unwrap();
+    assert!(again.is_empty());
+    assert_eq!(std::fs::metadata(&tracks).unwrap().modified().unwrap(), before);
+    // The user's copy without a stamp is used as it is, whatever duration is asked for.
+    let b = tmp.path().join("b");
+    std::fs::create_dir(&b).unwrap();
+    for f in ["03_tracks.csv", "03_tracksMeta.csv", "03_recordingMeta.csv"] {
+        std::fs::copy(a.join(f), b.join(f)).unwrap();
+    }
+    let user = pipeline::load_recordings(&sc, &inputs(&b, 40.0), &[3], &NoProgress).unwrap();
+    assert_eq!(user[0], recs[0]);
+    assert!(!pipeline::stamp_path(&b, 3).exists());
+    // Another duration re-simulates the stamped recording.
+    let longer = pipeline::load_recordings(&sc, &inputs(&a, 24.0), &[3], &NoProgress).unwrap();
+    assert_eq!(longer[0].meta.duration, 24.0);
+    // A damaged stamp re-simulates too.
+    std::fs::write(&stamp, "{").unwrap();
+    let done = pipeline::ensure_simulated(&sc, &a, &[3], &SimOverrides { duration: Some(24.0) }, &NoProgress)
+        .unwrap();
+    assert_eq!(done.len(), 1);
+    assert_eq!(
+        pipeline::load_recordings(&sc, &inputs(&a, 24.0), &[3], &NoProgress).unwrap(),
+        longer
+    );
+}
+
+#[test]
+fn split_parts_and_names() {
+    let sc = Scenario::by_name("t_junction").unwrap();
+    assert_eq!(Part::Train.ids(&sc), sc.split.train);
+    assert_eq!(Part::Test.ids(&sc), sc.split.test);
+    let all = Part::All.ids(&sc);
+    assert_eq!(
+        all.len(),
+        sc.split.train.len() + sc.split.valid.len() + sc.split.test.len()
+    );
+    for p in [Part::Train, Part::Valid, Part::Test, Part::All] {
+        assert_eq!(p.as_str().parse::<Part>().unwrap(), p);
+    }
+    assert!("training"
+        .parse::<Part>()
+        .unwrap_err()
+        .contains("train, valid, test or all"));
+}
+
+#[test]
+fn a_real_site_needs_its_dataset() {
+    let sc = Scenario::by_name("round").unwrap();
+    let e = pipeline::prepared_map(&sc, None).unwrap_err().to_string();
+    assert!(e.contains("--data DIR") && e.contains("rounD"), "{e}");
+    let e = pipeline::load_recordings(&sc, &Inputs::default(), &[2], &NoProgress)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("--data DIR"), "{e}");
+}
