@@ -1,4 +1,30 @@
 //! Formal verification of GRIT models: SMT-LIB2 for Z3, and a native exact verifier.
+//!
+//! A proposition Ψ ([`props`]) over the trees of a model becomes a [`Query`]; a [`Backend`]
+//! decides whether ¬Ψ is satisfiable: unsat means Ψ is **verified**, sat gives a
+//! counterexample, which [`counterexample`] replays through plain inference
+//! ([`crate::tree::Tree::likelihood`]) and tabulates like the paper's Table I. Backends:
+//! [`z3::Z3Backend`] (the `z3` binary over a pipe, [`smt`] encoding) and
+//! [`native::NativeBackend`] (exact enumeration of leaf boxes).
+
+pub mod exact;
+pub mod native;
+pub mod props;
+pub mod query;
+pub mod sexpr;
+pub mod smt;
+pub mod z3;
+
+pub use props::{all_families, family_queries, Family, FamilyOptions, Proposition};
+pub use query::{Assignment, Domain, Query};
+pub use smt::Encoding;
+
+use crate::features::{FEATURE_NAMES, IN_CORRECT_LANE, NUM_FEATURES};
+use crate::tree::GritModel;
+use query::{eval, nnf, physical_bounds, Inst, ProbValues};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
 
 /// An error in verification.
 #[derive(Debug, thiserror::Error)]
@@ -17,4 +43,332 @@ pub enum VerifyError {
         /// What is wrong.
         message: String,
     },
+    /// A model or query is unusable for verification (bad tree, missing goal, zero prior).
+    #[error("model: {0}")]
+    Model(String),
+    /// The two backends disagree (a bug in one of them).
+    #[error("backends disagree on {query}: {detail}")]
+    Disagreement {
+        /// The query name.
+        query: String,
+        /// Both verdicts.
+        detail: String,
+    },
+    /// An I/O error on a named file.
+    #[error(transparent)]
+    Io(#[from] crate::util::IoError),
+}
+
+/// A backend's answer for ¬Ψ.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// ¬Ψ is unsatisfiable: Ψ holds.
+    Verified,
+    /// ¬Ψ has a solution: Ψ is violated at these feature values.
+    Violated(Assignment),
+    /// The solver gave up (timeout, unknown).
+    Unknown(String),
+}
+
+/// A decision procedure for queries.
+pub trait Backend {
+    /// `z3` or `native`.
+    fn name(&self) -> &'static str;
+    /// Decides ¬Ψ of `q` (built from `model`).
+    fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError>;
+}
+
+/// One instance (goal at a time point) of a counterexample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CexColumn {
+    /// Time point.
+    pub scene: usize,
+    /// `G1 straight_on`.
+    pub goal: String,
+    /// The feature row.
+    pub features: [f64; NUM_FEATURES],
+    /// The tree's likelihood at that row (plain inference).
+    pub likelihood: f64,
+    /// The posterior within the time point.
+    pub probability: f64,
+}
+
+/// A counterexample, replayed through plain inference.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Counterexample {
+    /// One column per instance, ordered (time point, goal).
+    pub columns: Vec<CexColumn>,
+    /// Whether the replayed values satisfy ¬Ψ and the domain (must be true).
+    pub replay_ok: bool,
+}
+
+/// Replays an assignment: rows per instance, likelihoods with `Tree::likelihood`, posteriors,
+/// and whether ¬Ψ and the domain constraints hold there.
+pub fn counterexample(model: &GritModel, q: &Query, a: &Assignment) -> Counterexample {
+    let insts = q.instances();
+    let rows: Vec<[f64; NUM_FEATURES]> = insts.iter().map(|i| q.row(a, *i)).collect();
+    let l: Vec<f64> = insts
+        .iter()
+        .zip(&rows)
+        .map(|(i, x)| model.trees[q.slots[i.slot].tree].tree.likelihood(x))
+        .collect();
+    let pv = ProbValues::new(q, l.clone());
+    let mut ok = eval(&nnf(&q.psi, true), a, q, &pv);
+    if q.domain == Domain::Physical {
+        for (x, i) in rows.iter().zip(&insts) {
+            for (f, v) in x.iter().enumerate() {
+                if f == IN_CORRECT_LANE {
+                    ok &= *v == 0.0 || *v == 1.0;
+                } else {
+                    let (lo, hi) = physical_bounds(f);
+                    ok &= *v >= lo && *v <= hi;
+                }
+            }
+            let _ = i;
+        }
+        if q.slots.len() >= 2 {
+            for scene in 0..q.scenes {
+                ok &= (0..q.slots.len()).any(|s| a.value(q.var(scene, s, IN_CORRECT_LANE)) > 0.5);
+            }
+        }
+    }
+    let columns = insts
+        .iter()
+        .zip(rows)
+        .enumerate()
+        .map(|(k, (i, x))| CexColumn {
+            scene: i.scene,
+            goal: q.slots[i.slot].label(),
+            features: x,
+            likelihood: l[k],
+            probability: pv.p_f64(Inst {
+                scene: i.scene,
+                slot: i.slot,
+            }),
+        })
+        .collect();
+    Counterexample {
+        columns,
+        replay_ok: ok,
+    }
+}
+
+impl Counterexample {
+    /// A table like the paper's Table I (features per goal, likelihoods, probabilities).
+    pub fn table(&self, multi_scene: bool) -> String {
+        let mut head = vec!["feature".to_string()];
+        for c in &self.columns {
+            head.push(if multi_scene {
+                format!("{} @t{}", c.goal, c.scene)
+            } else {
+                c.goal.clone()
+            });
+        }
+        let mut rows: Vec<Vec<String>> = Vec::new();
+        for (f, name) in FEATURE_NAMES.iter().enumerate() {
+            let mut r = vec![name.to_string()];
+            for c in &self.columns {
+                r.push(if f == IN_CORRECT_LANE {
+                    if c.features[f] > 0.5 { "True" } else { "False" }.to_string()
+                } else {
+                    exact::short(c.features[f])
+                });
+            }
+            rows.push(r);
+        }
+        let mut lr = vec!["goal likelihood".to_string()];
+        let mut pr = vec!["goal probability".to_string()];
+        for c in &self.columns {
+            lr.push(format!("{:.4}", c.likelihood));
+            pr.push(format!("{:.4}", c.probability));
+        }
+        rows.push(lr);
+        rows.push(pr);
+        let widths: Vec<usize> = (0..head.len())
+            .map(|k| {
+                rows.iter()
+                    .map(|r| r[k].len())
+                    .chain([head[k].len()])
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let line = |r: &[String]| {
+            let cells: Vec<String> = r.iter().zip(&widths).map(|(c, w)| format!("{c:<w$}")).collect();
+            format!("| {} |\n", cells.join(" | "))
+        };
+        let mut s = line(&head);
+        s.push_str(&format!(
+            "|{}|\n",
+            widths
+                .iter()
+                .map(|w| "-".repeat(w + 2))
+                .collect::<Vec<_>>()
+                .join("|")
+        ));
+        for r in &rows {
+            s.push_str(&line(r));
+        }
+        s
+    }
+}
+
+/// Status of one proposition.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Status {
+    /// Ψ holds.
+    Verified,
+    /// Ψ fails; the counterexample.
+    Violated(Box<Counterexample>),
+    /// Undecided (solver timeout or unknown).
+    Unknown(String),
+}
+
+/// The verdict on one proposition instance.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// Group (family id or user proposition name).
+    pub group: String,
+    /// Query name.
+    pub name: String,
+    /// What Ψ says.
+    pub description: String,
+    /// Whether it has several time points (for table headings).
+    pub multi_scene: bool,
+    /// The status.
+    pub status: Status,
+    /// Wall time of the decision in microseconds.
+    pub micros: f64,
+}
+
+/// Decides every proposition with one backend.
+pub fn run(
+    model: &GritModel,
+    props: &[Proposition],
+    backend: &mut dyn Backend,
+) -> Result<Vec<Verdict>, VerifyError> {
+    let mut out = Vec::new();
+    for p in props {
+        let t = std::time::Instant::now();
+        let o = backend.check(model, &p.query)?;
+        let micros = t.elapsed().as_secs_f64() * 1e6;
+        let status = match o {
+            Outcome::Verified => Status::Verified,
+            Outcome::Unknown(w) => Status::Unknown(w),
+            Outcome::Violated(a) => Status::Violated(Box::new(counterexample(model, &p.query, &a))),
+        };
+        out.push(Verdict {
+            group: p.group.clone(),
+            name: p.query.name.clone(),
+            description: p.query.description.clone(),
+            multi_scene: p.query.scenes > 1,
+            status,
+            micros,
+        });
+    }
+    Ok(out)
+}
+
+/// Checks that two backends' verdicts agree (verified vs violated; unknowns are skipped).
+pub fn check_agreement(a: &[Verdict], b: &[Verdict]) -> Result<(), VerifyError> {
+    for (x, y) in a.iter().zip(b) {
+        let vx = matches!(x.status, Status::Verified);
+        let vy = matches!(y.status, Status::Verified);
+        let unk = matches!(x.status, Status::Unknown(_)) || matches!(y.status, Status::Unknown(_));
+        if !unk && vx != vy {
+            return Err(VerifyError::Disagreement {
+                query: x.name.clone(),
+                detail: format!("{:?} vs {:?}", kind(&x.status), kind(&y.status)),
+            });
+        }
+    }
+    Ok(())
+}
+
+fn kind(s: &Status) -> &'static str {
+    match s {
+        Status::Verified => "verified",
+        Status::Violated(_) => "violated",
+        Status::Unknown(_) => "unknown",
+    }
+}
+
+/// Counts per group: (group, verified, total), groups in first-seen order.
+pub fn counts(verdicts: &[Verdict]) -> Vec<(String, usize, usize)> {
+    let mut order: Vec<String> = Vec::new();
+    let mut m: BTreeMap<String, (usize, usize)> = BTreeMap::new();
+    for v in verdicts {
+        if !m.contains_key(&v.group) {
+            order.push(v.group.clone());
+        }
+        let e = m.entry(v.group.clone()).or_default();
+        e.1 += 1;
+        if matches!(v.status, Status::Verified) {
+            e.0 += 1;
+        }
+    }
+    order.into_iter().map(|g| (g.clone(), m[&g].0, m[&g].1)).collect()
+}
+
+/// A Markdown report: counts ("verified for 43 of 47"), a verdict per proposition, and a
+/// counterexample table per violation.
+pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verdict]) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Verification of {} ({} trees), backend {backend}, domain {domain:?}\n",
+        model.scenario,
+        model.trees.len()
+    );
+    for (g, v, n) in counts(verdicts) {
+        let _ = writeln!(s, "- {g}: verified for {v} of {n}");
+    }
+    s.push('\n');
+    for v in verdicts {
+        let st = match &v.status {
+            Status::Verified => "verified".to_string(),
+            Status::Violated(c) => format!("VIOLATED{}", if c.replay_ok { "" } else { " (replay FAILED)" }),
+            Status::Unknown(w) => format!("unknown ({w})"),
+        };
+        let _ = writeln!(s, "## {}: {st}\n\n{}\n", v.name, v.description);
+        if let Status::Violated(c) = &v.status {
+            s.push_str(&c.table(v.multi_scene));
+            s.push('\n');
+        }
+    }
+    s
+}
+
+/// Writes every query as a self-contained `.smt2` script `DIR/<name>.smt2` (atomically) and
+/// returns the paths.
+pub fn write_smt_files(
+    model: &GritModel,
+    props: &[Proposition],
+    enc: Encoding,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, VerifyError> {
+    let mut out = Vec::new();
+    for p in props {
+        let e = smt::encode(model, &p.query, enc);
+        let header = format!(
+            "grit verify: {} ({})\n{}\nunsat = verified, sat = violated (the model is a counterexample)",
+            p.query.name, model.scenario, p.query.description
+        );
+        let path = dir.join(format!("{}.smt2", sanitize(&p.query.name)));
+        crate::util::write_bytes_atomic(&path, e.script(&header).as_bytes())?;
+        out.push(path);
+    }
+    Ok(out)
+}
+
+fn sanitize(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
 }

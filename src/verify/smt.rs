@@ -1,0 +1,350 @@
+//! SMT-LIB2 encoding of a [`Query`].
+//!
+//! Per instance (scene, goal) a Real `L_t<s>_<goal>` and, for every leaf, the assertion
+//! `path condition ⇒ L = leaf value` (the conjunction of the decisions on the way: `x > t` on
+//! the true branch, `(not (> x t))` on the false one; `in_correct_lane` is a Bool). Feature
+//! variables are shared across goals or per goal as in [`Query::shared`]. Thresholds, leaf
+//! values, priors and constants are written as exact rationals ([`smt_real`]).
+//! `prob = L · π`, `S = Σ prob` per scene. The script asserts the domain constraints and
+//! `(not Ψ)`: unsat means Ψ is verified.
+//!
+//! Two encodings of the posterior `P = prob / S`, both exact:
+//! - [`Encoding::Linear`] (the default): every comparison of fractions `a/b ⋈ c/d` with
+//!   positive denominators is cross-multiplied, `a·d ⋈ c·b`. Two posteriors of the same
+//!   scene share their denominator, so `P_i ⋈ P_j` becomes `prob_i ⋈ prob_j`, and
+//!   `P_i ⋈ c` becomes `prob_i ⋈ c·S`: linear (QF_LRA), which Z3 decides with its simplex
+//!   core in well under a millisecond. Comparisons across scenes (`P_t1 ⋈ P_t0`) multiply two
+//!   sums and stay polynomial (QF_NRA, degree 2). Correct because S > 0: leaf likelihoods and
+//!   priors are validated positive whenever Ψ mentions a posterior.
+//! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
+
+use super::exact::smt_real;
+use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Term, SHARED};
+use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
+use crate::tree::GritModel;
+use std::fmt::Write;
+
+/// How posteriors are encoded (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Encoding {
+    /// Denominators multiplied out (linear within a scene).
+    #[default]
+    Linear,
+    /// `P = prob / S` with a real division (the reference's form).
+    Nonlinear,
+}
+
+impl std::str::FromStr for Encoding {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "linear" => Ok(Encoding::Linear),
+            "nonlinear" => Ok(Encoding::Nonlinear),
+            _ => Err(format!("unknown encoding '{s}' (expected linear or nonlinear)")),
+        }
+    }
+}
+
+/// What a `get-value` entry refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueRef {
+    /// A canonical feature variable.
+    Feature(FVar),
+    /// The likelihood of an instance.
+    Likelihood(Inst),
+}
+
+/// An encoded query.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmtQuery {
+    /// `QF_LRA` or `QF_NRA`.
+    pub logic: &'static str,
+    /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between
+    /// `(push 1)` and `(pop 1)`.
+    pub body: String,
+    /// Names to ask for with `get-value` on sat, and what each is.
+    pub values: Vec<(String, ValueRef)>,
+}
+
+impl SmtQuery {
+    /// A self-contained script: `z3 file.smt2` (or any SMT-LIB2 solver) prints `unsat` when
+    /// the proposition is verified and `sat` plus a model when it is violated.
+    pub fn script(&self, header: &str) -> String {
+        let mut s = String::new();
+        for line in header.lines() {
+            let _ = writeln!(s, "; {line}");
+        }
+        let _ = writeln!(s, "(set-option :produce-models true)");
+        let _ = writeln!(s, "(set-logic {})", self.logic);
+        s.push_str(&self.body);
+        s.push_str("(check-sat)\n");
+        s
+    }
+
+    /// The `(get-value (...))` command for the counterexample variables.
+    pub fn get_value_command(&self) -> String {
+        let names: Vec<&str> = self.values.iter().map(|(n, _)| n.as_str()).collect();
+        format!("(get-value ({}))\n", names.join(" "))
+    }
+}
+
+fn l_name(q: &Query, i: Inst) -> String {
+    format!("L_t{}_{}", i.scene, q.slots[i.slot].ident())
+}
+fn prob_name(q: &Query, i: Inst) -> String {
+    format!("prob_t{}_{}", i.scene, q.slots[i.slot].ident())
+}
+fn p_name(q: &Query, i: Inst) -> String {
+    format!("P_t{}_{}", i.scene, q.slots[i.slot].ident())
+}
+fn sum_name(scene: usize) -> String {
+    format!("S_t{scene}")
+}
+
+/// The condition text of a decision `x[feature] > threshold` for an instance (or its negation).
+fn decision(q: &Query, inst: Inst, feature: usize, threshold: f64, truth: bool) -> String {
+    let v = q.var(inst.scene, inst.slot, feature);
+    let name = q.var_name(v);
+    if feature == IN_CORRECT_LANE {
+        // x ∈ {0, 1}: x > t is b for 0 ≤ t < 1, always true for t < 0, never for t ≥ 1.
+        let c = if threshold < 0.0 {
+            "true".to_string()
+        } else if threshold >= 1.0 {
+            "false".to_string()
+        } else {
+            name
+        };
+        if truth {
+            c
+        } else {
+            format!("(not {c})")
+        }
+    } else {
+        let c = format!("(> {name} {})", smt_real(threshold));
+        if truth {
+            c
+        } else {
+            format!("(not {c})")
+        }
+    }
+}
+
+/// Encodes a query. The model must be the one the query was built from.
+pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
+    let mut body = String::new();
+    let mut nonlinear = enc == Encoding::Nonlinear;
+    let mut values = Vec::new();
+    // Features.
+    for v in q.variables() {
+        let name = q.var_name(v);
+        let sort = if v.feature == IN_CORRECT_LANE {
+            "Bool"
+        } else {
+            "Real"
+        };
+        let _ = writeln!(body, "(declare-fun {name} () {sort})");
+        values.push((name, ValueRef::Feature(v)));
+    }
+    // Trees.
+    for inst in q.instances() {
+        let slot = &q.slots[inst.slot];
+        let tree = &model.trees[slot.tree].tree;
+        let l = l_name(q, inst);
+        let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
+        let _ = writeln!(body, "(declare-fun {l} () Real)");
+        values.push((l.clone(), ValueRef::Likelihood(inst)));
+        // Depth-first over leaves with their path conditions.
+        let mut stack: Vec<(usize, Vec<String>)> = vec![(0, Vec::new())];
+        while let Some((ni, conds)) = stack.pop() {
+            let node = &tree.nodes[ni];
+            match node.split {
+                Some(sp) => {
+                    let mut f = conds.clone();
+                    f.push(decision(q, inst, sp.feature, sp.threshold, false));
+                    stack.push((sp.false_child as usize, f));
+                    let mut t = conds;
+                    t.push(decision(q, inst, sp.feature, sp.threshold, true));
+                    stack.push((sp.true_child as usize, t));
+                }
+                None => {
+                    let eq = format!("(= {l} {})", smt_real(node.likelihood));
+                    if conds.is_empty() {
+                        let _ = writeln!(body, "(assert {eq})");
+                    } else {
+                        let _ = writeln!(body, "(assert (=> (and {}) {eq}))", conds.join(" "));
+                    }
+                }
+            }
+        }
+    }
+    // Posterior terms.
+    let uses_prob = {
+        let mut u = false;
+        super::query::visit_atoms(&q.psi, &mut |a| {
+            if let Atom::Prob(x, _, y) = a {
+                if matches!(x, Term::P(_)) || matches!(y, Term::P(_)) {
+                    u = true;
+                }
+            }
+        });
+        u
+    };
+    if uses_prob {
+        for scene in 0..q.scenes {
+            let mut probs = Vec::new();
+            for slot in 0..q.slots.len() {
+                let i = Inst { scene, slot };
+                let pn = prob_name(q, i);
+                let _ = writeln!(body, "(declare-fun {pn} () Real)");
+                let _ = writeln!(
+                    body,
+                    "(assert (= {pn} (* {} {})))",
+                    l_name(q, i),
+                    smt_real(q.slots[slot].prior)
+                );
+                probs.push(pn);
+            }
+            let sn = sum_name(scene);
+            let _ = writeln!(body, "(declare-fun {sn} () Real)");
+            let sum = if probs.len() == 1 {
+                probs[0].clone()
+            } else {
+                format!("(+ {})", probs.join(" "))
+            };
+            let _ = writeln!(body, "(assert (= {sn} {sum}))");
+            if enc == Encoding::Nonlinear {
+                for slot in 0..q.slots.len() {
+                    let i = Inst { scene, slot };
+                    let p = p_name(q, i);
+                    let _ = writeln!(body, "(declare-fun {p} () Real)");
+                    let _ = writeln!(body, "(assert (= {p} (/ {} {sn})))", prob_name(q, i));
+                }
+            }
+        }
+    }
+    // Domain.
+    if q.domain == super::query::Domain::Physical {
+        let _ = writeln!(body, "; physical domain");
+        for v in q.variables() {
+            if v.feature == IN_CORRECT_LANE {
+                continue;
+            }
+            let (lo, hi) = super::query::physical_bounds(v.feature);
+            let name = q.var_name(v);
+            if lo.is_finite() {
+                let _ = writeln!(body, "(assert (>= {name} {}))", smt_real(lo));
+            }
+            if hi.is_finite() {
+                let _ = writeln!(body, "(assert (<= {name} {}))", smt_real(hi));
+            }
+        }
+        if q.slots.len() >= 2 && !q.shared[IN_CORRECT_LANE] {
+            for scene in 0..q.scenes {
+                let any: Vec<String> = (0..q.slots.len())
+                    .map(|s| q.var_name(q.var(scene, s, IN_CORRECT_LANE)))
+                    .collect();
+                let _ = writeln!(body, "(assert (or {}))", any.join(" "));
+            }
+        }
+    }
+    let psi = formula_text(q, &q.psi, enc, &mut nonlinear);
+    let _ = writeln!(
+        body,
+        "; negated proposition: {}",
+        q.description.replace('\n', " ")
+    );
+    let _ = writeln!(body, "(assert (not {psi}))");
+    let logic = if nonlinear { "QF_NRA" } else { "QF_LRA" };
+    let _ = NUM_FEATURES;
+    SmtQuery { logic, body, values }
+}
+
+fn formula_text(q: &Query, f: &Formula, enc: Encoding, nl: &mut bool) -> String {
+    match f {
+        Formula::True => "true".into(),
+        Formula::False => "false".into(),
+        Formula::Atom(a) => atom_text(q, a, enc, nl),
+        Formula::Not(x) => format!("(not {})", formula_text(q, x, enc, nl)),
+        Formula::And(v) if v.is_empty() => "true".into(),
+        Formula::Or(v) if v.is_empty() => "false".into(),
+        Formula::And(v) => format!(
+            "(and {})",
+            v.iter()
+                .map(|x| formula_text(q, x, enc, nl))
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+        Formula::Or(v) => format!(
+            "(or {})",
+            v.iter()
+                .map(|x| formula_text(q, x, enc, nl))
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+        Formula::Implies(a, b) => format!(
+            "(=> {} {})",
+            formula_text(q, a, enc, nl),
+            formula_text(q, b, enc, nl)
+        ),
+    }
+}
+
+fn cmp_text(op: Cmp, a: &str, b: &str) -> String {
+    match op {
+        Cmp::Ne => format!("(not (= {a} {b}))"),
+        _ => format!("({} {a} {b})", op.symbol()),
+    }
+}
+
+fn atom_text(q: &Query, a: &Atom, enc: Encoding, nl: &mut bool) -> String {
+    match a {
+        Atom::Icl(v) => q.var_name(*v),
+        Atom::FeatConst(v, op, c) => cmp_text(*op, &q.var_name(*v), &smt_real(*c)),
+        Atom::FeatFeat(x, op, y) => cmp_text(*op, &q.var_name(*x), &q.var_name(*y)),
+        Atom::Prob(x, op, y) => match enc {
+            Encoding::Nonlinear => {
+                let t = |t: &Term| match *t {
+                    Term::L(i) => l_name(q, i),
+                    Term::P(i) => p_name(q, i),
+                    Term::Const(c) => smt_real(c),
+                };
+                cmp_text(*op, &t(x), &t(y))
+            }
+            Encoding::Linear => {
+                // Same-scene posteriors: the common denominator cancels.
+                if let (Term::P(i), Term::P(j)) = (x, y) {
+                    if i.scene == j.scene {
+                        return cmp_text(*op, &prob_name(q, *i), &prob_name(q, *j));
+                    }
+                }
+                // (num, Some(den)) with den > 0.
+                let frac = |t: &Term| -> (String, Option<String>, bool) {
+                    match *t {
+                        Term::L(i) => (l_name(q, i), None, true),
+                        Term::P(i) => (prob_name(q, i), Some(sum_name(i.scene)), true),
+                        Term::Const(c) => (smt_real(c), None, false),
+                    }
+                };
+                let (an, ad, av) = frac(x);
+                let (bn, bd, bv) = frac(y);
+                let mul = |n: &str, d: &Option<String>, nvar: bool, nl: &mut bool| match d {
+                    None => n.to_string(),
+                    Some(d) => {
+                        if nvar {
+                            *nl = true;
+                        }
+                        format!("(* {n} {d})")
+                    }
+                };
+                let lhs = mul(&an, &bd, av, nl);
+                let rhs = mul(&bn, &ad, bv, nl);
+                cmp_text(*op, &lhs, &rhs)
+            }
+        },
+    }
+}
+
+/// Whether a variable is shared (for callers formatting tables).
+pub fn is_shared(v: FVar) -> bool {
+    v.slot == SHARED
+}

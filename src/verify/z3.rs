@@ -1,0 +1,331 @@
+//! Finding (or provisioning) a `z3` binary, and talking to it over a pipe.
+//!
+//! Search order ([`find_z3`]):
+//! 1. `GRIT_Z3`: path of a z3 binary (an error if set but not runnable);
+//! 2. `z3` on `PATH`;
+//! 3. the project cache `${GRIT_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/grit-sumo}/z3-solver-5.4.0.0`
+//!    (a `pip --target` layout of the pinned `z3-solver==5.4.0.0` wheel; the binary is `bin/z3`);
+//! 4. otherwise that directory is provisioned with
+//!    `python3 -m pip install --no-deps --target <dir> z3-solver==5.4.0.0` and searched again.
+//!
+//! [`Z3Process`] keeps one `z3 -in -smt2` child for many queries: each is sent as
+//! `(push 1)` … `(check-sat)` `(echo "<sentinel>")`, and on `sat` a `(get-value …)`, then
+//! `(pop 1)`. The sentinel delimits the answer; a query that takes longer than the timeout
+//! (plus a grace period) kills the child, reports unknown, and the next query restarts it.
+
+use super::query::{Assignment, Query};
+use super::sexpr::{parse, to_bool, to_rational, Sexp};
+use super::smt::{encode, Encoding, ValueRef};
+use super::{Backend, Outcome, VerifyError};
+use crate::features::IN_CORRECT_LANE;
+use crate::tree::GritModel;
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::time::Duration;
+
+/// The pinned wheel.
+pub const Z3_WHEEL: &str = "z3-solver==5.4.0.0";
+/// Its cache directory name.
+pub const Z3_CACHE_NAME: &str = "z3-solver-5.4.0.0";
+
+/// The project cache directory: `$GRIT_CACHE_DIR`, else `$XDG_CACHE_HOME/grit-sumo`, else
+/// `$HOME/.cache/grit-sumo`.
+pub fn cache_dir() -> Option<PathBuf> {
+    let nonempty = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
+    nonempty("GRIT_CACHE_DIR")
+        .or_else(|| nonempty("XDG_CACHE_HOME").map(|p| p.join("grit-sumo")))
+        .or_else(|| nonempty("HOME").map(|p| p.join(".cache").join("grit-sumo")))
+}
+
+fn runs(path: &Path) -> bool {
+    Command::new(path)
+        .arg("--version")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .output()
+        .map(|o| o.status.success() && String::from_utf8_lossy(&o.stdout).contains("Z3"))
+        .unwrap_or(false)
+}
+
+fn in_wheel_dir(dir: &Path) -> Option<PathBuf> {
+    ["bin/z3", "z3/bin/z3"]
+        .iter()
+        .map(|c| dir.join(c))
+        .find(|p| p.is_file() && runs(p))
+}
+
+/// Finds a runnable z3 binary (see the module docs), provisioning the pinned wheel into the
+/// project cache when there is none.
+pub fn find_z3() -> Result<PathBuf, VerifyError> {
+    if let Some(p) = std::env::var_os("GRIT_Z3").filter(|v| !v.is_empty()) {
+        let p = PathBuf::from(p);
+        return if runs(&p) {
+            Ok(p)
+        } else {
+            Err(VerifyError::Solver(format!(
+                "GRIT_Z3={} is not a runnable z3 binary",
+                p.display()
+            )))
+        };
+    }
+    if let Some(path) = std::env::var_os("PATH") {
+        for d in std::env::split_paths(&path) {
+            let p = d.join("z3");
+            if p.is_file() && runs(&p) {
+                return Ok(p);
+            }
+        }
+    }
+    let Some(cache) = cache_dir() else {
+        return Err(not_found(
+            "no cache directory (GRIT_CACHE_DIR, XDG_CACHE_HOME and HOME unset)",
+        ));
+    };
+    let dir = cache.join(Z3_CACHE_NAME);
+    if let Some(p) = in_wheel_dir(&dir) {
+        return Ok(p);
+    }
+    let mut why = String::new();
+    for py in ["python3", "python"] {
+        let st = Command::new(py)
+            .args(["-m", "pip", "install", "--quiet", "--no-deps", "--target"])
+            .arg(&dir)
+            .arg(Z3_WHEEL)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .output();
+        match st {
+            Ok(o) if o.status.success() => {
+                if let Some(p) = in_wheel_dir(&dir) {
+                    return Ok(p);
+                }
+                why = format!(
+                    "{py} -m pip installed {Z3_WHEEL} into {} but no runnable bin/z3 is there",
+                    dir.display()
+                );
+            }
+            Ok(o) => {
+                why = format!(
+                    "{py} -m pip install {Z3_WHEEL} failed: {}",
+                    String::from_utf8_lossy(&o.stderr).trim()
+                )
+            }
+            Err(e) => why = format!("{py}: {e}"),
+        }
+    }
+    Err(not_found(&format!(
+        "provisioning into {} failed: {why}",
+        dir.display()
+    )))
+}
+
+fn not_found(detail: &str) -> VerifyError {
+    VerifyError::Solver(format!(
+        "no z3 binary: set GRIT_Z3 to a z3 binary, put z3 on PATH, or let grit provision {Z3_WHEEL} with pip into \
+         $GRIT_CACHE_DIR (default $XDG_CACHE_HOME/grit-sumo or ~/.cache/grit-sumo)/{Z3_CACHE_NAME}; {detail}"
+    ))
+}
+
+const SENTINEL: &str = "@@grit-end@@";
+
+/// A running `z3 -in -smt2` child.
+pub struct Z3Process {
+    path: PathBuf,
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<String>,
+    timeout: Duration,
+}
+
+impl Z3Process {
+    /// Starts z3 from `path` with a per-query timeout.
+    pub fn start(path: &Path, timeout: Duration) -> Result<Self, VerifyError> {
+        let mut child = Command::new(path)
+            .args(["-in", "-smt2"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .map_err(|e| VerifyError::Solver(format!("cannot start {}: {e}", path.display())))?;
+        let stdin = child.stdin.take().expect("piped stdin");
+        let stdout = child.stdout.take().expect("piped stdout");
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                let Ok(line) = line else { break };
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        let mut p = Z3Process {
+            path: path.to_path_buf(),
+            child,
+            stdin,
+            lines: rx,
+            timeout,
+        };
+        let ms = timeout.as_millis().max(1);
+        p.send(&format!(
+            "(set-option :print-success false)\n(set-option :produce-models true)\n(set-option :timeout {ms})\n"
+        ))?;
+        Ok(p)
+    }
+
+    /// Finds z3 ([`find_z3`]) and starts it.
+    pub fn start_default(timeout: Duration) -> Result<Self, VerifyError> {
+        Self::start(&find_z3()?, timeout)
+    }
+
+    fn send(&mut self, text: &str) -> Result<(), VerifyError> {
+        self.stdin
+            .write_all(text.as_bytes())
+            .and_then(|_| self.stdin.flush())
+            .map_err(|e| VerifyError::Solver(format!("writing to z3: {e}")))
+    }
+
+    /// Sends `text` followed by the sentinel echo and returns the lines answered before it;
+    /// `None` on timeout (the child is then restarted).
+    fn round_trip(&mut self, text: &str) -> Result<Option<Vec<String>>, VerifyError> {
+        self.send(&format!("{text}(echo \"{SENTINEL}\")\n"))?;
+        let deadline = std::time::Instant::now() + self.timeout + Duration::from_secs(2);
+        let mut out = Vec::new();
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(l) if l.trim() == SENTINEL => return Ok(Some(out)),
+                Ok(l) => {
+                    if l.trim_start().starts_with("(error") {
+                        return Err(VerifyError::Solver(format!("z3: {}", l.trim())));
+                    }
+                    if !l.trim().is_empty() {
+                        out.push(l);
+                    }
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    self.restart()?;
+                    return Ok(None);
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(VerifyError::Solver("z3 exited unexpectedly".into()))
+                }
+            }
+        }
+    }
+
+    fn restart(&mut self) -> Result<(), VerifyError> {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        let path = self.path.clone();
+        *self = Z3Process::start(&path, self.timeout)?;
+        Ok(())
+    }
+
+    /// Checks an encoded query: `Ok(None)` for unsat, `Ok(Some(values))` for sat with the
+    /// `get-value` answer, `Err` for unknown/timeouts (as [`Outcome::Unknown`] by the backend).
+    pub fn check_text(
+        &mut self,
+        body: &str,
+        get_value: &str,
+    ) -> Result<Result<Option<Sexp>, String>, VerifyError> {
+        let Some(ans) = self.round_trip(&format!("(push 1)\n{body}(check-sat)\n"))? else {
+            return Ok(Err(format!("timeout after {:?}", self.timeout)));
+        };
+        let verdict = ans.first().map(|s| s.trim().to_string()).unwrap_or_default();
+        let res = match verdict.as_str() {
+            "unsat" => Ok(None),
+            "sat" => match self.round_trip(get_value)? {
+                Some(lines) => Ok(Some(parse(&lines.join("\n"))?)),
+                None => Err("timeout in get-value".to_string()),
+            },
+            "unknown" => {
+                let why = self
+                    .round_trip("(get-info :reason-unknown)\n")?
+                    .map(|l| l.join(" "))
+                    .unwrap_or_default();
+                Err(format!("unknown {why}"))
+            }
+            other => return Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}"))),
+        };
+        self.send("(pop 1)\n")?;
+        Ok(res)
+    }
+}
+
+impl Drop for Z3Process {
+    fn drop(&mut self) {
+        let _ = self.stdin.write_all(b"(exit)\n");
+        let _ = self.stdin.flush();
+        // Give z3 a moment to exit on its own, then make sure it is gone.
+        for _ in 0..20 {
+            if let Ok(Some(_)) = self.child.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// The Z3 backend: encodes each query ([`encode`]) and checks it in one long-lived child.
+pub struct Z3Backend {
+    proc: Z3Process,
+    /// The posterior encoding used.
+    pub encoding: Encoding,
+}
+
+impl Z3Backend {
+    /// Starts z3 (found with [`find_z3`]).
+    pub fn new(encoding: Encoding, timeout: Duration) -> Result<Self, VerifyError> {
+        Ok(Z3Backend {
+            proc: Z3Process::start_default(timeout)?,
+            encoding,
+        })
+    }
+}
+
+impl Backend for Z3Backend {
+    fn name(&self) -> &'static str {
+        "z3"
+    }
+
+    fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
+        let enc = encode(model, q, self.encoding);
+        match self.proc.check_text(&enc.body, &enc.get_value_command())? {
+            Err(why) => Ok(Outcome::Unknown(why)),
+            Ok(None) => Ok(Outcome::Verified),
+            Ok(Some(sexp)) => {
+                let Sexp::List(pairs) = sexp else {
+                    return Err(VerifyError::Solver("get-value answer is not a list".into()));
+                };
+                let mut a = Assignment::default();
+                for (pair, (name, what)) in pairs.iter().zip(&enc.values) {
+                    let Sexp::List(kv) = pair else {
+                        return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
+                    };
+                    if kv.len() != 2 || kv[0] != Sexp::Atom(name.clone()) {
+                        return Err(VerifyError::Solver(format!(
+                            "get-value entry {pair:?} is not for {name}"
+                        )));
+                    }
+                    if let ValueRef::Feature(v) = what {
+                        let x = if v.feature == IN_CORRECT_LANE {
+                            if to_bool(&kv[1])? {
+                                1.0
+                            } else {
+                                0.0
+                            }
+                        } else {
+                            super::exact::ratio_to_f64(&to_rational(&kv[1])?)
+                        };
+                        a.values.insert(*v, x);
+                    }
+                }
+                Ok(Outcome::Violated(a))
+            }
+        }
+    }
+}

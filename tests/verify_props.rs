@@ -1,0 +1,277 @@
+//! Verification on hand-built trees with known answers, with Z3 and the native verifier.
+
+#[path = "data/verify/support.rs"]
+mod support;
+
+use grit_sumo::scenario::GoalType::{StraightOn, TurnLeft, TurnRight};
+use grit_sumo::tree::GritModel;
+use grit_sumo::verify::native::NativeBackend;
+use grit_sumo::verify::z3::Z3Backend;
+use grit_sumo::verify::{
+    check_agreement, counts, family_queries, run, Backend, Domain, Encoding, Family, FamilyOptions,
+    Proposition, Status,
+};
+use std::time::Duration;
+use support::*;
+
+const ICL: usize = 1;
+const SPEED: usize = 2;
+const ANGLE: usize = 4;
+const ONC: usize = 7;
+
+fn z3() -> Z3Backend {
+    Z3Backend::new(Encoding::Linear, Duration::from_secs(20))
+        .expect("z3 available (provisioned into the cache)")
+}
+
+/// Runs both backends (and the nonlinear encoding), asserts agreement and that every
+/// counterexample replays; returns the native verdict statuses.
+fn decide_all(m: &GritModel, props: &[Proposition]) -> Vec<bool> {
+    let native = run(m, props, &mut NativeBackend).unwrap();
+    let zl = run(m, props, &mut z3()).unwrap();
+    let mut znl_b = Z3Backend::new(Encoding::Nonlinear, Duration::from_secs(20)).unwrap();
+    let znl = run(m, props, &mut znl_b).unwrap();
+    check_agreement(&native, &zl).unwrap();
+    check_agreement(&native, &znl).unwrap();
+    for v in native.iter().chain(&zl).chain(&znl) {
+        assert!(
+            !matches!(v.status, Status::Unknown(_)),
+            "{}: {:?}",
+            v.name,
+            v.status
+        );
+        if let Status::Violated(c) = &v.status {
+            assert!(
+                c.replay_ok,
+                "counterexample of {} does not replay:\n{}",
+                v.name,
+                c.table(v.multi_scene)
+            );
+        }
+    }
+    native
+        .iter()
+        .map(|v| matches!(v.status, Status::Verified))
+        .collect()
+}
+
+/// G0 straight_on and G1 turn_left: the lane decides, angle matters only a little.
+fn lane_model(strong: bool) -> GritModel {
+    let so = split(ICL, 0.5, split(ANGLE, 0.05, leaf(0.25), leaf(0.875)), leaf(0.1));
+    let tl = if strong {
+        split(ICL, 0.5, leaf(0.75), split(ANGLE, 0.05, leaf(0.4), leaf(0.05)))
+    } else {
+        split(ICL, 0.5, leaf(0.9), split(ANGLE, 0.05, leaf(0.95), leaf(0.05)))
+    };
+    model(&[(0, StraightOn, 0.5, so), (1, TurnLeft, 0.5, tl)])
+}
+
+#[test]
+fn family1_correct_lane_highest_known_answers() {
+    // In the straight lane (G0): L0 ∈ {0.25, 0.875}; not in G1's lane: L1 ∈ {0.4, 0.05} (strong)
+    // or {0.95, 0.05}. With equal priors, P(G0) > P(G1) ⇔ L0 > L1. Strong: 0.25 < 0.4 at an
+    // angle above 0.05 → violated; the other way round (G1 lane, not G0): 0.9 > 0.1 → verified.
+    let m = lane_model(true);
+    let props = family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()).unwrap();
+    assert_eq!(props.len(), 2);
+    let v = decide_all(&m, &props);
+    assert_eq!(
+        v,
+        vec![false, true],
+        "G0 vs G1 violated (angle), G1 vs G0 verified"
+    );
+    // The counterexample has the angle above 0.05 and the posterior ordering reversed.
+    let native = run(&m, &props[..1], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!()
+    };
+    assert!(c.columns[0].features[ANGLE] > 0.05);
+    assert!(c.columns[0].probability <= c.columns[1].probability);
+    assert_eq!(c.columns[0].features[ICL], 1.0);
+    assert_eq!(c.columns[1].features[ICL], 0.0);
+}
+
+#[test]
+fn family1_relaxed_bound() {
+    let m = lane_model(true);
+    // In G0's lane: worst case L0 = 0.25 vs L1 = 0.75 (G1's lane too in the reference domain):
+    // P0 = 0.25 exactly (dyadic values). Bound 0.25 holds, the next f64 above fails.
+    let above = f64::from_bits(0.25f64.to_bits() + 1);
+    for (bound, expect) in [(0.2, true), (0.25, true), (above, false), (0.3, false)] {
+        let opts = FamilyOptions {
+            bound,
+            pairs: Some(vec![(0, 1)]),
+            ..Default::default()
+        };
+        let props = family_queries(&m, Family::CorrectLaneBound, &opts).unwrap();
+        assert_eq!(decide_all(&m, &props), vec![expect], "bound {bound}");
+    }
+}
+
+#[test]
+fn family3_lane_likelihood_and_strictness() {
+    // L(in lane) = 0.7 ≥ L(not) unless speed ≤ 2, where not-in-lane gives 0.8.
+    let bad = split(ICL, 0.5, leaf(0.7), split(SPEED, 2.0, leaf(0.6), leaf(0.8)));
+    let good = split(ICL, 0.5, leaf(0.7), split(SPEED, 2.0, leaf(0.6), leaf(0.7)));
+    let m = model(&[(0, TurnLeft, 0.5, bad), (1, StraightOn, 0.5, good)]);
+    let props = family_queries(&m, Family::LaneLikelihood, &FamilyOptions::default()).unwrap();
+    assert_eq!(decide_all(&m, &props), vec![false, true]);
+    let native = run(&m, &props[..1], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!()
+    };
+    assert!(
+        c.columns[1].features[SPEED] <= 2.0,
+        "the violation needs speed ≤ 2"
+    );
+}
+
+#[test]
+fn family4_oncoming_and_domain() {
+    // Oncoming at 20 m gives a lower likelihood only when speed < −5: the reference domain
+    // (no constraints) finds that spurious counterexample, the physical domain verifies.
+    let t = split(ONC, 50.0, leaf(0.4), split(SPEED, -5.0, leaf(0.6), leaf(0.2)));
+    let t2 = split(ONC, 50.0, leaf(0.4), split(SPEED, 0.5, leaf(0.3), leaf(0.6)));
+    let m = model(&[(0, TurnLeft, 0.5, t), (1, TurnRight, 0.5, t2)]);
+    let reference = family_queries(&m, Family::Oncoming, &FamilyOptions::default()).unwrap();
+    // Tree 1: stopped (< 1) but above 0.5 → L = 0.3 < 0.4 violated.
+    assert_eq!(decide_all(&m, &reference), vec![false, false]);
+    let phys = FamilyOptions {
+        domain: Domain::Physical,
+        ..Default::default()
+    };
+    let physical = family_queries(&m, Family::Oncoming, &phys).unwrap();
+    assert_eq!(decide_all(&m, &physical), vec![true, false]);
+    let c = counts(&run(&m, &physical, &mut NativeBackend).unwrap());
+    assert_eq!(c, vec![("oncoming".to_string(), 1, 2)]);
+}
+
+#[test]
+fn family2_entropy_known_answers() {
+    // Path length matters for G0 only: a shorter path lowers L0 below 60 m. When G0 is the
+    // more probable goal at the far point, it loses probability closer in → violated.
+    let g0 = split(0, 60.0, leaf(0.9), leaf(0.3));
+    let g1 = leaf(0.5);
+    let m = model(&[(0, StraightOn, 0.5, g0), (1, TurnLeft, 0.5, g1)]);
+    let opts = FamilyOptions {
+        pairs: Some(vec![(0, 1)]),
+        ..Default::default()
+    };
+    let props = family_queries(&m, Family::Entropy, &opts).unwrap();
+    assert_eq!(decide_all(&m, &props), vec![false]);
+    let native = run(&m, &props, &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!()
+    };
+    // t0 column of G0 has a path above 60, t1 at most 60.
+    assert!(c.columns[0].features[0] > 60.0 && c.columns[2].features[0] <= 60.0);
+    // G0 always the more probable, and shorter paths only raise L0 → verified.
+    let g0 = split(0, 60.0, leaf(0.625), leaf(0.875));
+    let m2 = model(&[(0, StraightOn, 0.5, g0), (1, TurnLeft, 0.5, leaf(0.5))]);
+    let props2 = family_queries(&m2, Family::Entropy, &opts).unwrap();
+    assert_eq!(decide_all(&m2, &props2), vec![true]);
+}
+
+#[test]
+fn reference_unit_fixture_posterior() {
+    // reference test_verification.py: priors 0.75/0.25, posterior [0.923, 0.077] at angle 0
+    // and [0.75, 0.25] at angle π/8.
+    let t0 = split(ANGLE, 0.2, leaf(0.5), leaf(0.8));
+    let t1 = split(ANGLE, 0.2, leaf(0.5), leaf(0.2));
+    let m = model(&[(0, StraightOn, 0.75, t0), (1, TurnLeft, 0.25, t1)]);
+    let post = |angle: f64| {
+        let mut x = [0.0; 9];
+        x[ANGLE] = angle;
+        let l: Vec<f64> = m.trees.iter().map(|t| t.tree.likelihood(&x)).collect();
+        let s = l[0] * 0.75 + l[1] * 0.25;
+        [l[0] * 0.75 / s, l[1] * 0.25 / s]
+    };
+    let a = post(0.0);
+    assert!(
+        (a[0] - 0.923).abs() < 1e-3 && (a[1] - 0.077).abs() < 1e-3,
+        "{a:?}"
+    );
+    let b = post(std::f64::consts::PI / 8.0);
+    assert!(
+        (b[0] - 0.75).abs() < 1e-12 && (b[1] - 0.25).abs() < 1e-12,
+        "{b:?}"
+    );
+    // Verified: angle ≥ π/8 ⇒ P(G0) ≥ 0.75 and angle ≤ 0 ⇒ P(G0) > 0.92; violated: P(G0) > 0.93.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.props");
+    std::fs::write(
+        &f,
+        "# reference fixture\n\
+         wide: forall G0.straight_on, G1.turn_left: angle_in_lane >= 0.39269908169872414 => P[G0] >= 0.75\n\
+         narrow: forall G0.straight_on, G1.turn_left: angle_in_lane <= 0 => P[G0] > 0.92\n\
+         tight: forall G0.straight_on, G1.turn_left: angle_in_lane <= 0 => P[G0] > 0.93\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(&m, &f, u, Domain::Reference).unwrap());
+    }
+    assert_eq!(decide_all(&m, &props), vec![true, true, false]);
+}
+
+#[test]
+fn user_propositions_with_time_points_and_bare_bindings() {
+    let m = lane_model(true);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.props");
+    std::fs::write(
+        &f,
+        "lane: forall A, B: in_correct_lane[A] and not in_correct_lane[B] => P[A] > P[B]\n\
+         \n\
+         mono: forall A: unchanged(t0, t1, except angle_in_lane) and angle_in_lane@t1 > angle_in_lane@t0 => L[A@t1] <= L[A@t0]\n\
+         icl_eq: forall A = G0.straight_on: in_correct_lane[A@t0] = in_correct_lane[A@t1] and unchanged(t0, t1, except in_correct_lane) => L[A@t0] = L[A@t1]\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(&m, &f, u, Domain::Reference).unwrap());
+    }
+    // lane over (G0,G1), (G1,G0): same as family 1. mono: L decreases with the angle for G0
+    // (0.875 → 0.25) and for G1 out of lane (0.05 → 0.4 increases: violated). icl_eq: verified.
+    assert_eq!(props.len(), 2 + 2 + 1);
+    assert_eq!(decide_all(&m, &props), vec![false, true, true, false, true]);
+}
+
+#[test]
+fn proposition_file_errors_name_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("bad.props");
+    for (text, line, needle) in [
+        (
+            "ok: forall A: L[A] >= 0\nbad: forall A: speeed > 1\n",
+            2,
+            "unknown feature",
+        ),
+        ("x: forall A: P[B] > 0.5\n", 1, "unknown goal name 'B'"),
+        ("# c\n\ny: forall A: in_correct_lane[A] > 1\n", 3, "Boolean"),
+        ("z: forall G1.sideways: true\n", 1, "unknown goal type"),
+        ("w: forall A: (L[A] > 0\n", 1, "expected ')'"),
+        ("v: forall A: path_to_goal_length > 1\n", 1, "per goal"),
+        ("u: forall A: L[A] > 0 L[A]\n", 1, "unexpected"),
+    ] {
+        std::fs::write(&f, text).unwrap();
+        let e = grit_sumo::verify::props::load_props(&f).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}:{line}:", f.display())), "{e}");
+        assert!(e.contains(needle), "{e} should mention {needle}");
+    }
+    // A fixed binding to a tree the model lacks is an error at instantiation.
+    std::fs::write(&f, "\nq: forall G7.turn_left: L[G7] > 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&lane_model(true), &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains(":2:") && e.contains("no tree for G7"), "{e}");
+}
+
+#[test]
+fn backend_names() {
+    assert_eq!(NativeBackend.name(), "native");
+    assert_eq!(z3().name(), "z3");
+}
