@@ -1,1 +1,562 @@
 //! Interpretation of trees and predictions.
+//!
+//! - Tree figures like the paper's trained-tree figure ([`tree_dot`], [`tree_svg`]): each node
+//!   shows its likelihood and its decision rule, each edge the multiplicative weight
+//!   child likelihood / parent likelihood and whether it is the True (T) or False (F) branch.
+//!   The SVG uses its own tidy layout (leaves left to right in order, each parent centred over
+//!   its children), no Graphviz needed.
+//! - One prediction explained ([`explain_prediction`]): per goal the path through its tree
+//!   with the weight of each step and a sentence ("G1 straight_on has likelihood 0.291
+//!   because the vehicle is in the correct lane (×1.97) and its angle in the lane is above
+//!   0.05 rad (×0.30)"), then the posterior (paper eq. 1; a missing tree counts as 0.5).
+//! - Tree statistics ([`tree_stats`]): depth and leaves per tree, and the average depth.
+
+use crate::features::{FEATURE_NAMES, IN_CORRECT_LANE, NUM_FEATURES};
+use crate::scenario::GoalType;
+use crate::tree::{GoalTree, GritModel, Split, Tree};
+use std::fmt::Write;
+
+/// An error in explanation input.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExplainError {
+    /// A feature row is unusable (NaN, wrong length, duplicate goal).
+    #[error("feature row for G{goal} {goal_type}: {message}")]
+    Row {
+        /// Goal index.
+        goal: usize,
+        /// Goal type.
+        goal_type: GoalType,
+        /// What is wrong.
+        message: String,
+    },
+    /// No goals given, or all posteriors zero.
+    #[error("{0}")]
+    Input(String),
+}
+
+/// Depth and size of one tree.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TreeStats {
+    /// Goal index.
+    pub goal: usize,
+    /// Goal type.
+    pub goal_type: GoalType,
+    /// Decision levels on the longest root-to-leaf path (a single leaf has depth 0).
+    pub depth: usize,
+    /// Number of leaves.
+    pub leaves: usize,
+    /// Number of nodes.
+    pub nodes: usize,
+}
+
+/// The depth of a tree (edges on the longest root-to-leaf path).
+pub fn depth(tree: &Tree) -> usize {
+    let mut best = 0;
+    let mut stack = vec![(0usize, 0usize)];
+    while let Some((i, d)) = stack.pop() {
+        match tree.nodes.get(i).and_then(|n| n.split) {
+            Some(s) => {
+                stack.push((s.true_child as usize, d + 1));
+                stack.push((s.false_child as usize, d + 1));
+            }
+            None => best = best.max(d),
+        }
+    }
+    best
+}
+
+/// Statistics of every tree of a model, in model order.
+pub fn tree_stats(model: &GritModel) -> Vec<TreeStats> {
+    model
+        .trees
+        .iter()
+        .map(|t| TreeStats {
+            goal: t.goal,
+            goal_type: t.goal_type,
+            depth: depth(&t.tree),
+            leaves: t.tree.nodes.iter().filter(|n| n.split.is_none()).count(),
+            nodes: t.tree.nodes.len(),
+        })
+        .collect()
+}
+
+/// The mean depth over trees (the paper reports 6.19); 0 for no trees.
+pub fn average_depth(stats: &[TreeStats]) -> f64 {
+    if stats.is_empty() {
+        0.0
+    } else {
+        stats.iter().map(|s| s.depth as f64).sum::<f64>() / stats.len() as f64
+    }
+}
+
+/// A statistics table as text.
+pub fn stats_table(stats: &[TreeStats]) -> String {
+    let mut s = String::from("| tree | depth | leaves | nodes |\n|---|---|---|---|\n");
+    for t in stats {
+        let _ = writeln!(
+            s,
+            "| G{} {} | {} | {} | {} |",
+            t.goal, t.goal_type, t.depth, t.leaves, t.nodes
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\naverage depth {:.2} over {} trees",
+        average_depth(stats),
+        stats.len()
+    );
+    s
+}
+
+fn num(x: f64) -> String {
+    let s = format!("{x:.2}");
+    if s == "-0.00" {
+        "0.00".into()
+    } else {
+        s
+    }
+}
+
+/// The decision rule of a split as text: `speed > 5.53`, `in_correct_lane`.
+pub fn rule_text(s: &Split) -> String {
+    if s.feature == IN_CORRECT_LANE && (0.0..1.0).contains(&s.threshold) {
+        "in_correct_lane".to_string()
+    } else {
+        format!(
+            "{} > {}",
+            FEATURE_NAMES.get(s.feature).unwrap_or(&"?"),
+            num(s.threshold)
+        )
+    }
+}
+
+/// The phrase for taking one branch of a split ("its speed is above 5.53 m/s").
+pub fn step_phrase(s: &Split, went_true: bool) -> String {
+    let t = num(s.threshold);
+    let (yes, no) = match s.feature {
+        0 => (
+            format!("its path to the goal is longer than {t} m"),
+            format!("its path to the goal is at most {t} m"),
+        ),
+        1 => (
+            "the vehicle is in the correct lane".to_string(),
+            "the vehicle is not in the correct lane".to_string(),
+        ),
+        2 => (
+            format!("its speed is above {t} m/s"),
+            format!("its speed is at most {t} m/s"),
+        ),
+        3 => (
+            format!("its acceleration is above {t} m/s²"),
+            format!("its acceleration is at most {t} m/s²"),
+        ),
+        4 => (
+            format!("its angle in the lane is above {t} rad"),
+            format!("its angle in the lane is at most {t} rad"),
+        ),
+        5 => (
+            format!("the vehicle in front is more than {t} m away"),
+            format!("the vehicle in front is within {t} m"),
+        ),
+        6 => (
+            format!("the vehicle in front is faster than {t} m/s"),
+            format!("the vehicle in front is at most {t} m/s fast"),
+        ),
+        7 => (
+            format!("the oncoming vehicle is more than {t} m away"),
+            format!("the oncoming vehicle is within {t} m"),
+        ),
+        _ => (
+            format!("the oncoming vehicle is faster than {t} m/s"),
+            format!("the oncoming vehicle is at most {t} m/s fast"),
+        ),
+    };
+    let (yes, no) = if s.feature == IN_CORRECT_LANE && !(0.0..1.0).contains(&s.threshold) {
+        (
+            format!("in_correct_lane > {t}"),
+            format!("in_correct_lane <= {t}"),
+        )
+    } else {
+        (yes, no)
+    };
+    if went_true {
+        yes
+    } else {
+        no
+    }
+}
+
+/// The multiplicative weight child / parent of an edge (∞-safe: 1 when the parent is 0).
+pub fn edge_weight(tree: &Tree, parent: usize, child: usize) -> f64 {
+    let p = tree.nodes[parent].likelihood;
+    if p == 0.0 {
+        1.0
+    } else {
+        tree.nodes[child].likelihood / p
+    }
+}
+
+fn title_of(gt: &GoalTree) -> String {
+    format!("G{} {}", gt.goal, gt.goal_type)
+}
+
+/// The tree as Graphviz DOT (nodes: likelihood and rule; edges: T/F and weight).
+pub fn tree_dot(gt: &GoalTree) -> String {
+    let t = &gt.tree;
+    let mut s = String::new();
+    let _ = writeln!(s, "digraph \"{}\" {{", title_of(gt));
+    let _ = writeln!(s, "  label=\"Tree for {}\"; labelloc=t; node [shape=box, style=\"rounded,filled\", fontname=\"Helvetica\"];", title_of(gt));
+    for (i, n) in t.nodes.iter().enumerate() {
+        let (rule, fill) = match n.split {
+            Some(sp) => (rule_text(&sp), "#ffffff".to_string()),
+            None => ("leaf".to_string(), leaf_fill(n.likelihood)),
+        };
+        let _ = writeln!(
+            s,
+            "  n{i} [label=\"{:.3}\\n{rule}\", fillcolor=\"{fill}\"];",
+            n.likelihood
+        );
+    }
+    for (i, n) in t.nodes.iter().enumerate() {
+        if let Some(sp) = n.split {
+            for (c, tf, col) in [(sp.true_child, "T", "#1a7f37"), (sp.false_child, "F", "#b42318")] {
+                let w = edge_weight(t, i, c as usize);
+                let _ = writeln!(
+                    s,
+                    "  n{i} -> n{c} [label=\"{tf} ×{w:.2}\", color=\"{col}\", fontcolor=\"{col}\"];"
+                );
+            }
+        }
+    }
+    s.push_str("}\n");
+    s
+}
+
+fn leaf_fill(l: f64) -> String {
+    // White → green for high likelihoods, white → red for low ones.
+    let l = l.clamp(0.0, 1.0);
+    let (r, g, b) = if l >= 0.5 {
+        let k = (l - 0.5) * 2.0;
+        (255.0 - 120.0 * k, 255.0 - 40.0 * k, 255.0 - 120.0 * k)
+    } else {
+        let k = (0.5 - l) * 2.0;
+        (255.0 - 20.0 * k, 255.0 - 110.0 * k, 255.0 - 110.0 * k)
+    };
+    format!("#{:02x}{:02x}{:02x}", r as u8, g as u8, b as u8)
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Node positions of a tidy layout: leaves on consecutive columns in left-to-right (true
+/// branch first) order, each internal node centred over its two children; returns (column,
+/// level) per node.
+pub fn layout(tree: &Tree) -> Vec<(f64, usize)> {
+    let mut pos = vec![(0.0, 0usize); tree.nodes.len()];
+    let mut next = 0.0;
+    // Iterative post-order.
+    let mut stack = vec![(0usize, 0usize, false)];
+    while let Some((i, d, done)) = stack.pop() {
+        match tree.nodes[i].split {
+            None => {
+                pos[i] = (next, d);
+                next += 1.0;
+            }
+            Some(s) if done => {
+                pos[i] = (
+                    (pos[s.true_child as usize].0 + pos[s.false_child as usize].0) / 2.0,
+                    d,
+                );
+            }
+            Some(s) => {
+                stack.push((i, d, true));
+                stack.push((s.false_child as usize, d + 1, false));
+                stack.push((s.true_child as usize, d + 1, false));
+            }
+        }
+    }
+    pos
+}
+
+/// The tree as a standalone SVG figure.
+pub fn tree_svg(gt: &GoalTree) -> String {
+    let t = &gt.tree;
+    let pos = layout(t);
+    let col_w = 190.0;
+    let lvl_h = 110.0;
+    let box_h = 40.0;
+    let margin = 30.0;
+    let top = 60.0;
+    let cols = pos.iter().map(|p| p.0).fold(0.0, f64::max) + 1.0;
+    let levels = pos.iter().map(|p| p.1).max().unwrap_or(0) + 1;
+    let width = (cols * col_w + 2.0 * margin).max(420.0);
+    let height = top + (levels - 1) as f64 * lvl_h + box_h + margin;
+    let cx = |i: usize| margin + pos[i].0 * col_w + col_w / 2.0;
+    let cy = |i: usize| top + pos[i].1 as f64 * lvl_h + box_h / 2.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width:.0}\" height=\"{height:.0}\" viewBox=\"0 0 {width:.0} {height:.0}\" font-family=\"Helvetica, Arial, sans-serif\">"
+    );
+    let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>");
+    let _ = writeln!(
+        s,
+        "<text x=\"{margin}\" y=\"26\" font-size=\"18\" font-weight=\"bold\">Tree for {}</text>",
+        esc(&title_of(gt))
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{margin}\" y=\"44\" font-size=\"11\" fill=\"#475467\">node: likelihood L(x|g) and decision rule; edge: True (T) / False (F) and weight child/parent</text>"
+    );
+    // Edges first.
+    for (i, n) in t.nodes.iter().enumerate() {
+        if let Some(sp) = n.split {
+            for (c, tf, col) in [
+                (sp.true_child as usize, "T", "#1a7f37"),
+                (sp.false_child as usize, "F", "#b42318"),
+            ] {
+                let (x1, y1) = (cx(i), cy(i) + box_h / 2.0);
+                let (x2, y2) = (cx(c), cy(c) - box_h / 2.0);
+                let _ = writeln!(s, "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{col}\" stroke-width=\"1.6\"/>");
+                let (mx, my) = (x1 + (x2 - x1) * 0.55, y1 + (y2 - y1) * 0.55);
+                let w = edge_weight(t, i, c);
+                let label = format!("{tf} ×{w:.2}");
+                let lw = label.chars().count() as f64 * 7.0 + 6.0;
+                let _ = writeln!(
+                    s,
+                    "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{lw:.1}\" height=\"16\" rx=\"3\" fill=\"#ffffff\" fill-opacity=\"0.9\"/>",
+                    mx - lw / 2.0,
+                    my - 12.0
+                );
+                let _ = writeln!(
+                    s,
+                    "<text x=\"{mx:.1}\" y=\"{my:.1}\" font-size=\"12\" text-anchor=\"middle\" fill=\"{col}\" font-weight=\"bold\">{}</text>",
+                    esc(&label)
+                );
+            }
+        }
+    }
+    // Nodes.
+    for (i, n) in t.nodes.iter().enumerate() {
+        let (rule, fill) = match n.split {
+            Some(sp) => (rule_text(&sp), "#f5f7fa".to_string()),
+            None => ("leaf".to_string(), leaf_fill(n.likelihood)),
+        };
+        let text_w = rule.chars().count().max(8) as f64 * 6.6 + 14.0;
+        let bw = text_w.min(col_w - 8.0).max(70.0);
+        let (x, y) = (cx(i) - bw / 2.0, cy(i) - box_h / 2.0);
+        let _ = writeln!(
+            s,
+            "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{bw:.1}\" height=\"{box_h}\" rx=\"6\" fill=\"{fill}\" stroke=\"#344054\" stroke-width=\"1\"/>"
+        );
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"13\" text-anchor=\"middle\" font-weight=\"bold\">{:.3}</text>",
+            cx(i),
+            y + 16.0,
+            n.likelihood
+        );
+        let fs = if rule.chars().count() as f64 * 6.6 + 14.0 > col_w - 8.0 {
+            10
+        } else {
+            12
+        };
+        let _ = writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"{fs}\" text-anchor=\"middle\" fill=\"#344054\">{}</text>",
+            cx(i),
+            y + 32.0,
+            esc(&rule)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// One step along a path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The node deciding.
+    pub node: usize,
+    /// Its split.
+    pub split: Split,
+    /// Whether the true branch was taken.
+    pub went_true: bool,
+    /// Weight child / parent likelihood.
+    pub weight: f64,
+    /// The likelihood after the step.
+    pub likelihood: f64,
+    /// The phrase for the step.
+    pub phrase: String,
+}
+
+/// The explanation for one goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GoalExplanation {
+    /// Goal index.
+    pub goal: usize,
+    /// Goal type.
+    pub goal_type: GoalType,
+    /// The feature row.
+    pub features: [f64; NUM_FEATURES],
+    /// Whether the model has a tree for the pair (otherwise L = 0.5).
+    pub has_tree: bool,
+    /// The path.
+    pub steps: Vec<Step>,
+    /// L(x | goal, type).
+    pub likelihood: f64,
+    /// π(goal, type).
+    pub prior: f64,
+    /// P(goal | x) over the given goals.
+    pub posterior: f64,
+    /// The sentence.
+    pub sentence: String,
+}
+
+/// The path a row takes through a tree, with the weight of each step.
+pub fn path_steps(tree: &Tree, x: &[f64; NUM_FEATURES]) -> Vec<Step> {
+    let mut steps = Vec::new();
+    let mut i = 0usize;
+    while let Some(s) = tree.nodes[i].split {
+        let went_true = x[s.feature] > s.threshold;
+        let c = if went_true { s.true_child } else { s.false_child } as usize;
+        steps.push(Step {
+            node: i,
+            split: s,
+            went_true,
+            weight: edge_weight(tree, i, c),
+            likelihood: tree.nodes[c].likelihood,
+            phrase: step_phrase(&s, went_true),
+        });
+        i = c;
+    }
+    steps
+}
+
+/// The sentence for one goal: steps whose weight rounds to ×1.00 are left out.
+pub fn sentence(goal: usize, goal_type: GoalType, likelihood: f64, steps: &[Step], has_tree: bool) -> String {
+    let head = format!("G{goal} {goal_type} has likelihood {likelihood:.3}");
+    if !has_tree {
+        return format!("{head} (no tree for this goal type: the default 0.5)");
+    }
+    let parts: Vec<String> = steps
+        .iter()
+        .filter(|s| format!("{:.2}", s.weight) != "1.00")
+        .map(|s| format!("{} (×{:.2})", s.phrase, s.weight))
+        .collect();
+    match parts.len() {
+        0 if steps.is_empty() => format!("{head} (a single leaf: the tree has no decisions)"),
+        0 => format!("{head} (no decision on its path changes the likelihood)"),
+        1 => format!("{head} because {}", parts[0]),
+        n => format!(
+            "{head} because {} and {}",
+            parts[..n - 1].join(", "),
+            parts[n - 1]
+        ),
+    }
+}
+
+/// Explains one prediction from one feature row per possible goal: the path and sentence per
+/// goal and the posterior over the given goals (prior × likelihood, normalised; a pair with
+/// no tree has likelihood 0.5 as in the reference).
+pub fn explain_prediction(
+    model: &GritModel,
+    rows: &[(usize, GoalType, [f64; NUM_FEATURES])],
+) -> Result<Vec<GoalExplanation>, ExplainError> {
+    if rows.is_empty() {
+        return Err(ExplainError::Input("no goals to explain".into()));
+    }
+    let mut out = Vec::new();
+    for (k, (g, ty, x)) in rows.iter().enumerate() {
+        let bad = |m: String| ExplainError::Row {
+            goal: *g,
+            goal_type: *ty,
+            message: m,
+        };
+        if let Some(f) = x.iter().position(|v| !v.is_finite()) {
+            return Err(bad(format!("{} is {}", FEATURE_NAMES[f], x[f])));
+        }
+        if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
+            return Err(bad("given twice".into()));
+        }
+        let (has_tree, steps, l) = match model.tree(*g, *ty) {
+            Some(t) => (true, path_steps(t, x), t.likelihood(x)),
+            None => (false, vec![], 0.5),
+        };
+        let prior = model.prior(*g, *ty);
+        out.push(GoalExplanation {
+            goal: *g,
+            goal_type: *ty,
+            features: *x,
+            has_tree,
+            sentence: sentence(*g, *ty, l, &steps, has_tree),
+            steps,
+            likelihood: l,
+            prior,
+            posterior: 0.0,
+        });
+    }
+    let z: f64 = out.iter().map(|e| e.likelihood * e.prior).sum();
+    if z <= 0.0 || !z.is_finite() {
+        return Err(ExplainError::Input(format!(
+            "the posterior is undefined: Σ prior·likelihood = {z}"
+        )));
+    }
+    for e in &mut out {
+        e.posterior = e.likelihood * e.prior / z;
+    }
+    Ok(out)
+}
+
+/// The explanation as text: per goal the path, the sentence, and the posterior table.
+pub fn render_explanation(ex: &[GoalExplanation]) -> String {
+    let mut s = String::new();
+    for e in ex {
+        let _ = writeln!(s, "{}", e.sentence);
+        let mut l = 0.5;
+        if e.has_tree {
+            let _ = writeln!(s, "  start at the root: 0.500");
+        }
+        for st in &e.steps {
+            l *= st.weight;
+            let _ = writeln!(
+                s,
+                "  node {:>3}: {} → {} ({}): ×{:.2} = {:.3}",
+                st.node,
+                rule_text(&st.split),
+                if st.went_true { "T" } else { "F" },
+                st.phrase,
+                st.weight,
+                st.likelihood
+            );
+        }
+        let _ = l;
+    }
+    let _ = writeln!(
+        s,
+        "\n| goal | prior | likelihood | posterior |\n|---|---|---|---|"
+    );
+    for e in ex {
+        let _ = writeln!(
+            s,
+            "| G{} {} | {:.4} | {:.4} | {:.4} |",
+            e.goal, e.goal_type, e.prior, e.likelihood, e.posterior
+        );
+    }
+    if let Some(best) = ex
+        .iter()
+        .max_by(|a, b| a.posterior.total_cmp(&b.posterior).then(b.goal.cmp(&a.goal)))
+    {
+        let _ = writeln!(
+            s,
+            "\nmost probable: G{} {} ({:.3})",
+            best.goal, best.goal_type, best.posterior
+        );
+    }
+    s
+}

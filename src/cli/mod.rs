@@ -4,6 +4,9 @@
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod explain;
+mod verify;
+
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
 #[command(name = "grit", version, about, long_about = None, propagate_version = true)]
@@ -18,13 +21,21 @@ pub struct Cli {
 
 /// All subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
+    /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
+    Explain(explain::Args),
+}
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     init_tracing(cli.log.as_deref());
-    let result: anyhow::Result<()> = match cli.command {};
+    let result: anyhow::Result<()> = match cli.command {
+        Command::Verify(a) => verify::run(a),
+        Command::Explain(a) => explain::run(a),
+    };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

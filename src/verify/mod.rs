@@ -183,7 +183,11 @@ impl Counterexample {
             pr.push(format!("{:.4}", c.probability));
         }
         rows.push(lr);
-        rows.push(pr);
+        // A posterior over a single goal is always 1: only shown with two or more goals.
+        let per_scene = self.columns.iter().filter(|c| c.scene == 0).count();
+        if per_scene > 1 {
+            rows.push(pr);
+        }
         let widths: Vec<usize> = (0..head.len())
             .map(|k| {
                 rows.iter()

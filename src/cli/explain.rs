@@ -1,0 +1,110 @@
+//! `grit explain`: tree figures (DOT and SVG), tree statistics, and one explained prediction.
+
+use anyhow::{bail, Context, Result};
+use clap::Args as ClapArgs;
+use grit_sumo::explain;
+use grit_sumo::features::NUM_FEATURES;
+use grit_sumo::scenario::GoalType;
+use std::path::PathBuf;
+
+/// Arguments of `grit explain`.
+#[derive(Debug, ClapArgs)]
+pub struct Args {
+    /// The model file (`models/<scenario>.json`).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Write every tree as `tree-G<goal>-<type>.dot` and `.svg` into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// A feature row per possible goal: `G1:straight_on:f1,...,f9` (features in the model's
+    /// order; in_correct_lane as 0/1 or true/false). Repeat per goal.
+    #[arg(long = "features", value_name = "GOAL:TYPE:F1,...,F9")]
+    pub features: Vec<String>,
+    /// The same rows as a JSON file: `[{"goal": 1, "goal_type": "straight_on", "features": [9 numbers]}]`.
+    #[arg(long)]
+    pub features_json: Option<PathBuf>,
+}
+
+#[derive(serde::Deserialize)]
+struct Row {
+    goal: usize,
+    goal_type: GoalType,
+    features: Vec<f64>,
+}
+
+fn parse_row(s: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
+    let mut it = s.splitn(3, ':');
+    let (Some(g), Some(t), Some(f)) = (it.next(), it.next(), it.next()) else {
+        bail!("--features '{s}': expected GOAL:TYPE:F1,...,F9");
+    };
+    let goal: usize = g
+        .trim_start_matches('G')
+        .parse()
+        .with_context(|| format!("--features '{s}': bad goal '{g}'"))?;
+    let ty: GoalType = t
+        .parse()
+        .map_err(|e: String| anyhow::anyhow!("--features '{s}': {e}"))?;
+    let vals: Vec<f64> = f
+        .split(',')
+        .map(|v| match v.trim() {
+            "true" | "True" => Ok(1.0),
+            "false" | "False" => Ok(0.0),
+            x => x
+                .parse::<f64>()
+                .with_context(|| format!("--features '{s}': bad number '{x}'")),
+        })
+        .collect::<Result<_>>()?;
+    let x: [f64; NUM_FEATURES] = vals.try_into().map_err(|v: Vec<f64>| {
+        anyhow::anyhow!("--features '{s}': {} values, expected {NUM_FEATURES}", v.len())
+    })?;
+    Ok((goal, ty, x))
+}
+
+/// Runs `grit explain`.
+pub fn run(a: Args) -> Result<()> {
+    let m = super::verify::load_model(&a.model)?;
+    let stats = explain::tree_stats(&m);
+    println!("{}", explain::stats_table(&stats));
+    if let Some(dir) = &a.out {
+        for gt in &m.trees {
+            let base = format!("tree-G{}-{}", gt.goal, gt.goal_type);
+            grit_sumo::util::write_bytes_atomic(
+                &dir.join(format!("{base}.dot")),
+                explain::tree_dot(gt).as_bytes(),
+            )?;
+            grit_sumo::util::write_bytes_atomic(
+                &dir.join(format!("{base}.svg")),
+                explain::tree_svg(gt).as_bytes(),
+            )?;
+        }
+        println!(
+            "wrote {} trees as DOT and SVG into {}",
+            m.trees.len(),
+            dir.display()
+        );
+    }
+    let mut rows = Vec::new();
+    for f in &a.features {
+        rows.push(parse_row(f)?);
+    }
+    if let Some(p) = &a.features_json {
+        let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+        let js: Vec<Row> =
+            serde_json::from_str(&text).with_context(|| format!("{}: bad feature rows", p.display()))?;
+        for (i, r) in js.into_iter().enumerate() {
+            let x: [f64; NUM_FEATURES] = r.features.try_into().map_err(|v: Vec<f64>| {
+                anyhow::anyhow!(
+                    "{}: row {i}: {} features, expected {NUM_FEATURES}",
+                    p.display(),
+                    v.len()
+                )
+            })?;
+            rows.push((r.goal, r.goal_type, x));
+        }
+    }
+    if !rows.is_empty() {
+        let ex = explain::explain_prediction(&m, &rows)?;
+        println!("{}", explain::render_explanation(&ex));
+    }
+    Ok(())
+}

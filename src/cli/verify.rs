@@ -1,0 +1,220 @@
+//! `grit verify`: prove or refute propositions over a model's trees with Z3 and/or the
+//! native verifier.
+
+use anyhow::{bail, Context, Result};
+use clap::{Args as ClapArgs, ValueEnum};
+use grit_sumo::tree::GritModel;
+use grit_sumo::verify::native::NativeBackend;
+use grit_sumo::verify::z3::Z3Backend;
+use grit_sumo::verify::{self, props, Domain, Encoding, Family, FamilyOptions, Proposition, Status, Verdict};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// Which decision procedure to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BackendChoice {
+    /// The z3 binary over a pipe.
+    Z3,
+    /// The native exact verifier.
+    Native,
+    /// Both, checking that they agree.
+    Both,
+}
+
+/// Arguments of `grit verify`.
+#[derive(Debug, ClapArgs)]
+pub struct Args {
+    /// The model file (`models/<scenario>.json`).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// A proposition file (syntax: see `grit_sumo::verify::props`).
+    #[arg(long)]
+    pub props: Option<PathBuf>,
+    /// Proposition families to run: `all`, `none`, or a comma list of lane_highest,
+    /// lane_bound, entropy, lane_likelihood, oncoming.
+    #[arg(long, default_value = "all")]
+    pub families: String,
+    /// Backend.
+    #[arg(long, value_enum, default_value_t = BackendChoice::Both)]
+    pub backend: BackendChoice,
+    /// Domain constraints: `reference` (none, as the reference) or `physical`.
+    #[arg(long, default_value = "reference")]
+    pub domain: Domain,
+    /// Posterior encoding for Z3: `linear` (denominators multiplied out) or `nonlinear`.
+    #[arg(long, default_value = "linear")]
+    pub encoding: Encoding,
+    /// The bound of the relaxed correct-lane family.
+    #[arg(long, default_value_t = 0.2)]
+    pub bound: f64,
+    /// Two-goal situations: comma list of `G1.straight_on:G2.turn_left` (default: every pair
+    /// of trees with distinct goals).
+    #[arg(long)]
+    pub pairs: Option<String>,
+    /// Per-query solver timeout in milliseconds.
+    #[arg(long, default_value_t = 30000)]
+    pub timeout_ms: u64,
+    /// Output directory: `report.md` and every query as `smt/<name>.smt2`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Reads a model file (JSON) and checks its feature names.
+pub fn load_model(path: &Path) -> Result<GritModel> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
+    let m: GritModel =
+        serde_json::from_str(&text).with_context(|| format!("{}: not a GRIT model", path.display()))?;
+    let expect: Vec<String> = grit_sumo::features::FEATURE_NAMES
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if m.feature_names != expect {
+        bail!(
+            "{}: feature names {:?} differ from {:?}",
+            path.display(),
+            m.feature_names,
+            expect
+        );
+    }
+    Ok(m)
+}
+
+fn parse_pairs(m: &GritModel, s: &str) -> Result<Vec<(usize, usize)>> {
+    let find = |g: &str| -> Result<usize> {
+        let (goal, ty) = g
+            .split_once('.')
+            .with_context(|| format!("bad goal '{g}' (expected G1.turn_left)"))?;
+        let goal: usize = goal
+            .trim_start_matches('G')
+            .parse()
+            .with_context(|| format!("bad goal index in '{g}'"))?;
+        let ty: grit_sumo::scenario::GoalType = ty.parse().map_err(anyhow::Error::msg)?;
+        m.trees
+            .iter()
+            .position(|t| t.goal == goal && t.goal_type == ty)
+            .with_context(|| format!("the model has no tree for {g}"))
+    };
+    s.split(',')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let (a, b) = p
+                .trim()
+                .split_once(':')
+                .with_context(|| format!("bad pair '{p}' (expected A:B)"))?;
+            Ok((find(a)?, find(b)?))
+        })
+        .collect()
+}
+
+/// Builds the propositions selected by the arguments.
+fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
+    let opts = FamilyOptions {
+        domain: a.domain,
+        bound: a.bound,
+        pairs: a.pairs.as_deref().map(|s| parse_pairs(m, s)).transpose()?,
+    };
+    let fams: Vec<Family> = match a.families.as_str() {
+        "all" => Family::ALL.to_vec(),
+        "none" => vec![],
+        list => list
+            .split(',')
+            .map(|f| {
+                Family::ALL
+                    .into_iter()
+                    .find(|x| x.id() == f.trim())
+                    .with_context(|| format!("unknown family '{f}'"))
+            })
+            .collect::<Result<_>>()?,
+    };
+    let mut out = Vec::new();
+    for f in fams {
+        out.extend(verify::family_queries(m, f, &opts)?);
+    }
+    if let Some(p) = &a.props {
+        for up in props::load_props(p)? {
+            out.extend(props::instantiate(m, p, &up, a.domain)?);
+        }
+    }
+    Ok(out)
+}
+
+fn print_verdicts(label: &str, v: &[Verdict]) {
+    println!("== {label}");
+    for (g, ok, n) in verify::counts(v) {
+        println!("{g}: verified for {ok} of {n}");
+    }
+    let mut times: Vec<f64> = v.iter().map(|x| x.micros).collect();
+    times.sort_by(f64::total_cmp);
+    if !times.is_empty() {
+        println!("median time per proposition: {:.1} µs", times[times.len() / 2]);
+    }
+}
+
+/// Runs `grit verify`.
+pub fn run(a: Args) -> Result<()> {
+    let m = load_model(&a.model)?;
+    let props = propositions(&m, &a)?;
+    if props.is_empty() {
+        bail!("no propositions selected");
+    }
+    let timeout = Duration::from_millis(a.timeout_ms);
+    let native = matches!(a.backend, BackendChoice::Native | BackendChoice::Both)
+        .then(|| verify::run(&m, &props, &mut NativeBackend))
+        .transpose()?;
+    let z3 = if matches!(a.backend, BackendChoice::Z3 | BackendChoice::Both) {
+        let mut b = Z3Backend::new(a.encoding, timeout)?;
+        Some(verify::run(&m, &props, &mut b)?)
+    } else {
+        None
+    };
+    if let (Some(n), Some(z)) = (&native, &z3) {
+        verify::check_agreement(n, z)?;
+    }
+    let (name, main) = match (&z3, &native) {
+        (Some(z), Some(_)) => ("z3+native (agree)", z),
+        (Some(z), None) => ("z3", z),
+        (None, Some(n)) => ("native", n),
+        (None, None) => unreachable!("a backend is always selected"),
+    };
+    for v in main {
+        let st = match &v.status {
+            Status::Verified => "verified".to_string(),
+            Status::Violated(c) => format!("violated{}", if c.replay_ok { "" } else { " (replay FAILED)" }),
+            Status::Unknown(w) => format!("unknown ({w})"),
+        };
+        println!("{:<60} {st}", v.name);
+    }
+    for v in main {
+        if let Status::Violated(c) = &v.status {
+            println!(
+                "\ncounterexample to {}: {}\n{}",
+                v.name,
+                v.description,
+                c.table(v.multi_scene)
+            );
+        }
+    }
+    if let Some(n) = &native {
+        print_verdicts("native", n);
+    }
+    if let Some(z) = &z3 {
+        print_verdicts("z3", z);
+    }
+    if let Some(dir) = &a.out {
+        let files = verify::write_smt_files(&m, &props, a.encoding, &dir.join("smt"))?;
+        let rep = verify::report(&m, name, a.domain, main);
+        grit_sumo::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
+        println!(
+            "wrote {} and {} .smt2 files in {}",
+            dir.join("report.md").display(),
+            files.len(),
+            dir.join("smt").display()
+        );
+    }
+    if main
+        .iter()
+        .any(|v| matches!(&v.status, Status::Violated(c) if !c.replay_ok))
+    {
+        bail!("a counterexample did not replay through inference (a verifier bug)");
+    }
+    Ok(())
+}

@@ -1,0 +1,144 @@
+//! `grit explain`: sentences, weights, posterior, statistics, DOT and SVG figures.
+
+#[path = "data/verify/support.rs"]
+mod support;
+
+use grit_sumo::explain::*;
+use grit_sumo::scenario::GoalType::{StraightOn, TurnLeft, TurnRight};
+use grit_sumo::tree::GritModel;
+
+fn hand() -> GritModel {
+    let p = grit_sumo::util::repo_dir().join("tests/data/verify/heckstrasse-hand.json");
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+fn row(path: f64, icl: f64, speed: f64, angle: f64) -> [f64; 9] {
+    [path, icl, speed, -1.0, angle, 100.0, 20.0, 100.0, 20.0]
+}
+
+#[test]
+fn paper_sentence_and_posterior() {
+    let m = hand();
+    let ex = explain_prediction(
+        &m,
+        &[
+            (0, TurnRight, row(60.0, 0.0, 3.0, 0.1)),
+            (1, StraightOn, row(70.0, 1.0, 3.0, 0.1)),
+            (2, TurnLeft, row(50.0, 0.0, 3.0, 0.1)),
+        ],
+    )
+    .unwrap();
+    assert_eq!(
+        ex[1].sentence,
+        "G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (×0.30)"
+    );
+    // Weights multiply from the root's 0.5 to the leaf.
+    let prod: f64 = ex[1].steps.iter().map(|s| s.weight).product();
+    assert!((0.5 * prod - 0.291).abs() < 1e-12);
+    assert!(ex[1].steps[0].went_true && ex[1].steps[1].went_true);
+    // Posterior = prior · L normalised; equals the values computed by hand.
+    let z = 0.3 * 0.7 + 0.4 * 0.291 + 0.3 * 0.7;
+    assert!((ex[1].posterior - 0.4 * 0.291 / z).abs() < 1e-12);
+    assert!((ex.iter().map(|e| e.posterior).sum::<f64>() - 1.0).abs() < 1e-12);
+    let text = render_explanation(&ex);
+    assert!(text.contains("node   1: angle_in_lane > 0.05 → T"));
+    assert!(text.contains("most probable: G0 turn_right"));
+    // False branches are described as such.
+    assert!(
+        ex[2]
+            .sentence
+            .contains("the vehicle is not in the correct lane (×0.40)"),
+        "{}",
+        ex[2].sentence
+    );
+}
+
+#[test]
+fn bad_rows_and_missing_trees() {
+    let m = hand();
+    let e = explain_prediction(&m, &[(1, StraightOn, row(f64::NAN, 1.0, 0.0, 0.0))])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("G1 straight_on") && e.contains("path_to_goal_length is NaN"),
+        "{e}"
+    );
+    assert!(explain_prediction(&m, &[]).is_err());
+    let dup = explain_prediction(
+        &m,
+        &[
+            (1, StraightOn, row(1.0, 1.0, 0.0, 0.0)),
+            (1, StraightOn, row(1.0, 1.0, 0.0, 0.0)),
+        ],
+    );
+    assert!(dup.unwrap_err().to_string().contains("given twice"));
+    // No tree for G1 turn_left: likelihood 0.5, but its prior is 0 → only G2 counts.
+    let ex = explain_prediction(
+        &m,
+        &[
+            (1, TurnLeft, row(1.0, 1.0, 0.0, 0.0)),
+            (2, TurnLeft, row(1.0, 1.0, 0.0, 0.0)),
+        ],
+    )
+    .unwrap();
+    assert!(!ex[0].has_tree && ex[0].likelihood == 0.5 && ex[0].posterior == 0.0);
+    assert!(ex[0].sentence.contains("no tree"));
+}
+
+#[test]
+fn statistics() {
+    let m = hand();
+    let st = tree_stats(&m);
+    assert_eq!(
+        st.iter()
+            .map(|s| (s.depth, s.leaves, s.nodes))
+            .collect::<Vec<_>>(),
+        vec![(2, 3, 5), (2, 4, 7), (2, 4, 7)]
+    );
+    assert_eq!(average_depth(&st), 2.0);
+    let r = support::random_model(3, 5, 7, 0.0);
+    let st = tree_stats(&r);
+    assert!(st
+        .iter()
+        .all(|s| s.depth == 7 && s.leaves == 128 && s.nodes == 255));
+    let one = support::model(&[(0, StraightOn, 1.0, support::leaf(0.5))]);
+    assert_eq!(tree_stats(&one)[0].depth, 0);
+    assert!(stats_table(&tree_stats(&m)).contains("average depth 2.00 over 3 trees"));
+}
+
+#[test]
+fn dot_and_svg_figures() {
+    let m = hand();
+    let gt = &m.trees[1];
+    let dot = tree_dot(gt);
+    assert!(dot.starts_with("digraph"));
+    assert!(dot.contains("n0 [label=\"0.500\\nin_correct_lane\""));
+    assert!(dot.contains("n0 -> n1 [label=\"T ×1.97\""));
+    assert!(dot.contains("n1 -> n3 [label=\"F ×1.01\""));
+    assert_eq!(dot.matches("->").count(), 6);
+    let svg = tree_svg(gt);
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<line").count(), 6);
+    assert!(svg.contains(">T ×0.30<") && svg.contains(">angle_in_lane &gt; 0.05<"));
+    // Layout: leaves on distinct columns, parents centred over their children.
+    let big = support::random_model(11, 1, 7, 0.2);
+    let t = &big.trees[0].tree;
+    let pos = layout(t);
+    let mut leaf_cols: Vec<f64> = t
+        .nodes
+        .iter()
+        .zip(&pos)
+        .filter(|(n, _)| n.split.is_none())
+        .map(|(_, p)| p.0)
+        .collect();
+    let n = leaf_cols.len();
+    leaf_cols.dedup();
+    assert_eq!(leaf_cols.len(), n, "leaf columns distinct and increasing");
+    for (i, nd) in t.nodes.iter().enumerate() {
+        if let Some(s) = nd.split {
+            let (a, b) = (pos[s.true_child as usize], pos[s.false_child as usize]);
+            assert_eq!(pos[i].0, (a.0 + b.0) / 2.0);
+            assert!(a.0 < b.0 && a.1 == pos[i].1 + 1);
+        }
+    }
+}
