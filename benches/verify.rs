@@ -1,1 +1,121 @@
-fn main() {}
+//! Median time per proposition per tree (or goal pair) with Z3 (one piped process, push/pop per
+//! query) and with the native verifier, on a realistic hand-generated model: 12 random trees
+//! of depth up to 7. Prints a table (wall-clock medians; for Z3 also the solver's own CPU time
+//! per query, mean over the family, from /proc); then divan times single queries.
+//!
+//! Run: `cargo bench --bench verify`.
+
+#[path = "../tests/data/verify/support.rs"]
+mod support;
+
+use grit_sumo::tree::GritModel;
+use grit_sumo::verify::native::NativeBackend;
+use grit_sumo::verify::z3::Z3Backend;
+use grit_sumo::verify::{
+    all_families, family_queries, Backend, Domain, Encoding, Family, FamilyOptions, Proposition,
+};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+fn model() -> &'static GritModel {
+    static M: OnceLock<GritModel> = OnceLock::new();
+    M.get_or_init(|| support::random_model(2021, 12, 7, 0.12))
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median over queries of the per-query median over `reps` repetitions, in microseconds.
+fn per_query(m: &GritModel, props: &[Proposition], b: &mut dyn Backend, reps: usize) -> f64 {
+    let mut meds = Vec::new();
+    for p in props {
+        let mut ts = Vec::new();
+        for _ in 0..reps {
+            let t = Instant::now();
+            let o = b.check(m, &p.query).expect("query decided");
+            ts.push(t.elapsed().as_secs_f64() * 1e6);
+            std::hint::black_box(o);
+        }
+        meds.push(median(ts));
+    }
+    median(meds)
+}
+
+fn main() {
+    let m = model();
+    let st = grit_sumo::explain::tree_stats(m);
+    println!(
+        "model: {} trees, average depth {:.2}, {} leaves in total",
+        st.len(),
+        grit_sumo::explain::average_depth(&st),
+        st.iter().map(|s| s.leaves).sum::<usize>()
+    );
+    println!(
+        "{:<18} {:>8} {:>8} {:>14} {:>13} {:>14} {:>14} {:>9}",
+        "family", "domain", "queries", "z3 linear µs", "z3 CPU µs", "z3 nonlin µs", "native µs", "z3/native"
+    );
+    let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
+    let mut z3n = Z3Backend::new(Encoding::Nonlinear, Duration::from_secs(60)).expect("z3");
+    let mut all_z = Vec::new();
+    let mut all_n = Vec::new();
+    for domain in [Domain::Reference, Domain::Physical] {
+        let opts = FamilyOptions {
+            domain,
+            ..Default::default()
+        };
+        for fam in Family::ALL {
+            let props = family_queries(m, fam, &opts).unwrap();
+            let cpu0 = z3l.solver_cpu_seconds().unwrap_or(f64::NAN);
+            let zl = per_query(m, &props, &mut z3l, 3);
+            let cpu = (z3l.solver_cpu_seconds().unwrap_or(f64::NAN) - cpu0) * 1e6 / (3 * props.len()) as f64;
+            let zn = per_query(m, &props, &mut z3n, 1);
+            let nat = per_query(m, &props, &mut NativeBackend, 21);
+            all_z.push(zl);
+            all_n.push(nat);
+            println!(
+                "{:<18} {:>8} {:>8} {:>14.1} {:>13.0} {:>14.1} {:>14.2} {:>9.0}",
+                fam.id(),
+                format!("{domain:?}").to_lowercase(),
+                props.len(),
+                zl,
+                cpu,
+                zn,
+                nat,
+                zl / nat
+            );
+        }
+    }
+    println!(
+        "median per proposition per tree over the families: z3 {:.1} µs (target < 1000), native {:.2} µs (target < 10); paper: 65.2 ms",
+        median(all_z),
+        median(all_n)
+    );
+    divan::main();
+}
+
+fn queries(fam: Family) -> Vec<Proposition> {
+    family_queries(model(), fam, &FamilyOptions::default()).unwrap()
+}
+
+#[divan::bench(args = [Family::LaneLikelihood, Family::Oncoming, Family::CorrectLaneHighest, Family::Entropy])]
+fn native_one_query(b: divan::Bencher, fam: Family) {
+    let props = queries(fam);
+    let q = &props[0].query;
+    b.bench(|| NativeBackend.check(model(), q).unwrap());
+}
+
+#[divan::bench(args = [Family::LaneLikelihood, Family::CorrectLaneHighest], sample_count = 20)]
+fn z3_one_query(b: divan::Bencher, fam: Family) {
+    let props = queries(fam);
+    let q = &props[0].query;
+    let mut z = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).unwrap();
+    b.bench_local(|| z.check(model(), q).unwrap());
+}
+
+#[divan::bench(sample_count = 5)]
+fn native_all_families(b: divan::Bencher) {
+    let props = all_families(model(), &FamilyOptions::default()).unwrap();
+    b.bench(|| grit_sumo::verify::run(model(), &props, &mut NativeBackend).unwrap());
+}

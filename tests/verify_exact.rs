@@ -90,12 +90,13 @@ fn smt2_files_replay_with_z3() {
         for (f, v) in files.iter().zip(&native) {
             let text = std::fs::read_to_string(f).unwrap();
             assert!(text.contains("(set-logic QF_") && text.contains("(check-sat)"));
-            let b = text.as_bytes();
-            let exp_float = (1..b.len().saturating_sub(1)).any(|i| {
-                b[i - 1].is_ascii_digit()
-                    && (b[i] == b'e' || b[i] == b'E')
-                    && (b[i + 1] == b'-' || b[i + 1] == b'+' || b[i + 1].is_ascii_digit())
-            });
+            // Numerals only as digits with `.0` style decimals: no exponents, no rounding.
+            let exp_float = text
+                .lines()
+                .filter(|l| !l.starts_with(';'))
+                .flat_map(|l| l.split(|c: char| c.is_whitespace() || c == '(' || c == ')'))
+                .filter(|t| t.starts_with(|c: char| c.is_ascii_digit()))
+                .any(|t| !t.bytes().all(|c| c.is_ascii_digit() || c == b'.'));
             assert!(!exp_float, "no exponent float syntax in {}", f.display());
             let out = std::process::Command::new(&z3).arg(f).output().unwrap();
             let ans = String::from_utf8_lossy(&out.stdout).trim().to_string();

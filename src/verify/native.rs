@@ -224,10 +224,10 @@ impl<'a> Prepared<'a> {
         }
         let mut root_class = BTreeMap::new();
         let mut cls = vec![0; vars.len()];
-        for i in 0..vars.len() {
+        for (i, c) in cls.iter_mut().enumerate() {
             let r = find(&mut parent, i);
             let n = root_class.len();
-            cls[i] = *root_class.entry(r).or_insert(n);
+            *c = *root_class.entry(r).or_insert(n);
         }
         let nclasses = root_class.len();
         let mut init = vec![Iv::all(false); nclasses];
@@ -350,7 +350,7 @@ fn conv(f: &Formula, c: &dyn Fn(&FVar) -> usize) -> NF {
 /// Satisfiability of the pending formulas (a conjunction) given intervals and orderings.
 fn search(
     mut pending: Vec<&NF>,
-    ivs: &mut Vec<Iv>,
+    ivs: &mut [Iv],
     edges: &mut Vec<(usize, usize, bool)>,
     pv: &ProbValues,
     n: usize,
@@ -369,7 +369,7 @@ fn search(
                 for alt in v {
                     let mut p = pending.clone();
                     p.push(alt);
-                    let mut iv2 = ivs.clone();
+                    let mut iv2 = ivs.to_vec();
                     let mut e2 = edges.clone();
                     if let Some(w) = search(p, &mut iv2, &mut e2, pv, n) {
                         return Some(w);
@@ -382,7 +382,7 @@ fn search(
                     let alt = NF::Bound(*c, op, *x);
                     let mut p = pending.clone();
                     p.push(&alt);
-                    let mut iv2 = ivs.clone();
+                    let mut iv2 = ivs.to_vec();
                     let mut e2 = edges.clone();
                     if let Some(w) = search(p, &mut iv2, &mut e2, pv, n) {
                         return Some(w);
@@ -401,7 +401,7 @@ fn search(
                     let alt = NF::Edge(*a, op, *b);
                     let mut p = pending.clone();
                     p.push(&alt);
-                    let mut iv2 = ivs.clone();
+                    let mut iv2 = ivs.to_vec();
                     let mut e2 = edges.clone();
                     if let Some(w) = search(p, &mut iv2, &mut e2, pv, n) {
                         return Some(w);
@@ -500,10 +500,7 @@ fn solve(ivs: &[Iv], edges: &[(usize, usize, bool)], n: usize) -> Option<Vec<f64
     }
     let mut done = vec![false; m];
     for _ in 0..m {
-        let Some(i) = (0..m).find(|&i| !done[i] && (0..m).all(|p| done[p] || same(p, i) || r[p][i] == 0))
-        else {
-            return None;
-        };
+        let i = (0..m).find(|&i| !done[i] && (0..m).all(|p| done[p] || same(p, i) || r[p][i] == 0))?;
         let mut iv = ivs[nodes[i]];
         for p in 0..m {
             if done[p] && r[p][i] > 0 && !same(p, i) {

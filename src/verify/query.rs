@@ -156,6 +156,7 @@ impl Formula {
         Formula::Implies(Box::new(a), Box::new(b))
     }
     /// `¬a`.
+    #[allow(clippy::should_implement_trait)]
     pub fn not(a: Formula) -> Formula {
         Formula::Not(Box::new(a))
     }

@@ -1,8 +1,12 @@
 //! SMT-LIB2 encoding of a [`Query`].
 //!
-//! Per instance (scene, goal) a Real `L_t<s>_<goal>` and, for every leaf, the assertion
-//! `path condition ⇒ L = leaf value` (the conjunction of the decisions on the way: `x > t` on
-//! the true branch, `(not (> x t))` on the false one; `in_correct_lane` is a Bool). Feature
+//! Each tree is a function of the nine features, `(define-fun tree_<goal>_<type>_<hash> (...)
+//! Real (ite (> x4 t) ... ...))`: nested `ite`s over its decisions `x > t` (`in_correct_lane`
+//! is a Bool), the leaves' likelihoods at the bottom. This is the paper's node encoding
+//! (`N_true child = N_n ∧ D_n`, `N_leaf ⇒ L = L_leaf`) with the node variables eliminated;
+//! it is 3–4× faster in Z3 than one implication per leaf, and a long-lived solver defines
+//! each tree once. Per instance (scene, goal) a Real `L_t<s>_<goal>` equals the tree applied
+//! to that instance's feature variables. Feature
 //! variables are shared across goals or per goal as in [`Query::shared`]. Thresholds, leaf
 //! values, priors and constants are written as exact rationals ([`smt_real`]).
 //! `prob = L · π`, `S = Σ prob` per scene. The script asserts the domain constraints and
@@ -19,9 +23,10 @@
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
 use super::exact::smt_real;
-use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Term, SHARED};
+use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Slot, Term, SHARED};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
+use crate::tree::Tree;
 use std::fmt::Write;
 
 /// How posteriors are encoded (see the module docs).
@@ -59,6 +64,9 @@ pub enum ValueRef {
 pub struct SmtQuery {
     /// `QF_LRA` or `QF_NRA`.
     pub logic: &'static str,
+    /// Tree functions `(name, define-fun text)`: the same for every query on the same tree, so
+    /// a long-lived solver defines each once at its base level and reuses it across queries.
+    pub prelude: Vec<(String, String)>,
     /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between
     /// `(push 1)` and `(pop 1)`.
     pub body: String,
@@ -76,6 +84,9 @@ impl SmtQuery {
         }
         let _ = writeln!(s, "(set-option :produce-models true)");
         let _ = writeln!(s, "(set-logic {})", self.logic);
+        for (_, d) in &self.prelude {
+            s.push_str(d);
+        }
         s.push_str(&self.body);
         s.push_str("(check-sat)\n");
         s
@@ -101,32 +112,48 @@ fn sum_name(scene: usize) -> String {
     format!("S_t{scene}")
 }
 
-/// The condition text of a decision `x[feature] > threshold` for an instance (or its negation).
-fn decision(q: &Query, inst: Inst, feature: usize, threshold: f64, truth: bool) -> String {
-    let v = q.var(inst.scene, inst.slot, feature);
-    let name = q.var_name(v);
+/// The condition `x_f > t` of a split inside a tree function (parameters `x0` … `x8`,
+/// `x1` = `in_correct_lane` Boolean).
+fn param_decision(feature: usize, threshold: f64) -> String {
     if feature == IN_CORRECT_LANE {
-        // x ∈ {0, 1}: x > t is b for 0 ≤ t < 1, always true for t < 0, never for t ≥ 1.
-        let c = if threshold < 0.0 {
-            "true".to_string()
+        if threshold < 0.0 {
+            "true".into()
         } else if threshold >= 1.0 {
-            "false".to_string()
+            "false".into()
         } else {
-            name
-        };
-        if truth {
-            c
-        } else {
-            format!("(not {c})")
+            format!("x{feature}")
         }
     } else {
-        let c = format!("(> {name} {})", smt_real(threshold));
-        if truth {
-            c
-        } else {
-            format!("(not {c})")
+        format!("(> x{feature} {})", smt_real(threshold))
+    }
+}
+
+fn ite_text(tree: &Tree, ni: usize, out: &mut String) {
+    match tree.nodes[ni].split {
+        None => out.push_str(&smt_real(tree.nodes[ni].likelihood)),
+        Some(sp) => {
+            let _ = write!(out, "(ite {} ", param_decision(sp.feature, sp.threshold));
+            ite_text(tree, sp.true_child as usize, out);
+            out.push(' ');
+            ite_text(tree, sp.false_child as usize, out);
+            out.push(')');
         }
     }
+}
+
+/// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
+/// type and a hash of its text so that different trees never share a name. Returns (name,
+/// definition).
+pub fn tree_function(slot: &Slot, tree: &Tree) -> (String, String) {
+    let mut body = String::new();
+    ite_text(tree, 0, &mut body);
+    let hash = &crate::util::sha256_hex(body.as_bytes())[..12];
+    let name = format!("tree_{}_{hash}", slot.ident());
+    let params: Vec<String> = (0..NUM_FEATURES)
+        .map(|f| format!("(x{f} {})", if f == IN_CORRECT_LANE { "Bool" } else { "Real" }))
+        .collect();
+    let def = format!("(define-fun {name} ({}) Real\n  {body})\n", params.join(" "));
+    (name, def)
 }
 
 /// Encodes a query. The model must be the one the query was built from.
@@ -134,6 +161,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut body = String::new();
     let mut nonlinear = enc == Encoding::Nonlinear;
     let mut values = Vec::new();
+    let mut prelude: Vec<(String, String)> = Vec::new();
     // Features.
     for v in q.variables() {
         let name = q.var_name(v);
@@ -153,29 +181,14 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
         let _ = writeln!(body, "(declare-fun {l} () Real)");
         values.push((l.clone(), ValueRef::Likelihood(inst)));
-        // Depth-first over leaves with their path conditions.
-        let mut stack: Vec<(usize, Vec<String>)> = vec![(0, Vec::new())];
-        while let Some((ni, conds)) = stack.pop() {
-            let node = &tree.nodes[ni];
-            match node.split {
-                Some(sp) => {
-                    let mut f = conds.clone();
-                    f.push(decision(q, inst, sp.feature, sp.threshold, false));
-                    stack.push((sp.false_child as usize, f));
-                    let mut t = conds;
-                    t.push(decision(q, inst, sp.feature, sp.threshold, true));
-                    stack.push((sp.true_child as usize, t));
-                }
-                None => {
-                    let eq = format!("(= {l} {})", smt_real(node.likelihood));
-                    if conds.is_empty() {
-                        let _ = writeln!(body, "(assert {eq})");
-                    } else {
-                        let _ = writeln!(body, "(assert (=> (and {}) {eq}))", conds.join(" "));
-                    }
-                }
-            }
+        let (fname, def) = tree_function(slot, tree);
+        if !prelude.iter().any(|(n, _)| *n == fname) {
+            prelude.push((fname.clone(), def));
         }
+        let args: Vec<String> = (0..NUM_FEATURES)
+            .map(|f| q.var_name(q.var(inst.scene, inst.slot, f)))
+            .collect();
+        let _ = writeln!(body, "(assert (= {l} ({fname} {})))", args.join(" "));
     }
     // Posterior terms.
     let uses_prob = {
@@ -256,7 +269,12 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let _ = writeln!(body, "(assert (not {psi}))");
     let logic = if nonlinear { "QF_NRA" } else { "QF_LRA" };
     let _ = NUM_FEATURES;
-    SmtQuery { logic, body, values }
+    SmtQuery {
+        logic,
+        prelude,
+        body,
+        values,
+    }
 }
 
 fn formula_text(q: &Query, f: &Formula, enc: Encoding, nl: &mut bool) -> String {

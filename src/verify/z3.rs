@@ -137,6 +137,8 @@ pub struct Z3Process {
     stdin: ChildStdin,
     lines: Receiver<String>,
     timeout: Duration,
+    /// Names defined at the base level (tree functions), reused across queries.
+    defined: std::collections::BTreeSet<String>,
 }
 
 impl Z3Process {
@@ -166,6 +168,7 @@ impl Z3Process {
             stdin,
             lines: rx,
             timeout,
+            defined: Default::default(),
         };
         let ms = timeout.as_millis().max(1);
         p.send(&format!(
@@ -177,6 +180,18 @@ impl Z3Process {
     /// Finds z3 ([`find_z3`]) and starts it.
     pub fn start_default(timeout: Duration) -> Result<Self, VerifyError> {
         Self::start(&find_z3()?, timeout)
+    }
+
+    /// CPU time (user + system) the z3 child has used so far, from `/proc` (Linux); `None`
+    /// where unavailable. Assumes the usual 100 clock ticks per second.
+    pub fn cpu_seconds(&self) -> Option<f64> {
+        let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.child.id())).ok()?;
+        // Fields after the parenthesised command name; utime and stime are fields 14 and 15.
+        let rest = &stat[stat.rfind(')')? + 2..];
+        let f: Vec<&str> = rest.split_whitespace().collect();
+        let ut: f64 = f.get(11)?.parse().ok()?;
+        let st: f64 = f.get(12)?.parse().ok()?;
+        Some((ut + st) / 100.0)
     }
 
     fn send(&mut self, text: &str) -> Result<(), VerifyError> {
@@ -221,6 +236,28 @@ impl Z3Process {
         let path = self.path.clone();
         *self = Z3Process::start(&path, self.timeout)?;
         Ok(())
+    }
+
+    /// Defines `(name, text)` at the base level unless already defined in this process.
+    pub fn define(&mut self, defs: &[(String, String)]) -> Result<(), VerifyError> {
+        let mut text = String::new();
+        for (n, d) in defs {
+            if !self.defined.contains(n) {
+                text.push_str(d);
+            }
+        }
+        if text.is_empty() {
+            return Ok(());
+        }
+        match self.round_trip(&text)? {
+            Some(_) => {
+                self.defined.extend(defs.iter().map(|(n, _)| n.clone()));
+                Ok(())
+            }
+            None => Err(VerifyError::Solver(
+                "timeout while defining tree functions".into(),
+            )),
+        }
     }
 
     /// Checks an encoded query: `Ok(None)` for unsat, `Ok(Some(values))` for sat with the
@@ -287,6 +324,13 @@ impl Z3Backend {
     }
 }
 
+impl Z3Backend {
+    /// CPU seconds used by the z3 child so far (see [`Z3Process::cpu_seconds`]).
+    pub fn solver_cpu_seconds(&self) -> Option<f64> {
+        self.proc.cpu_seconds()
+    }
+}
+
 impl Backend for Z3Backend {
     fn name(&self) -> &'static str {
         "z3"
@@ -294,6 +338,7 @@ impl Backend for Z3Backend {
 
     fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
         let enc = encode(model, q, self.encoding);
+        self.proc.define(&enc.prelude)?;
         match self.proc.check_text(&enc.body, &enc.get_value_command())? {
             Err(why) => Ok(Outcome::Unknown(why)),
             Ok(None) => Ok(Outcome::Verified),
