@@ -275,3 +275,28 @@ fn backend_names() {
     assert_eq!(NativeBackend.name(), "native");
     assert_eq!(z3().name(), "z3");
 }
+
+#[test]
+fn orderings_between_variables_cycles_and_disequalities() {
+    let m = lane_model(true);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("o.props");
+    std::fs::write(
+        &f,
+        "strict_cycle: forall A = G0.straight_on: path_to_goal_length[A@t0] > path_to_goal_length[A@t1] and path_to_goal_length[A@t1] > path_to_goal_length[A@t0] => false\n\
+         weak_cycle_ne: forall A = G0.straight_on: path_to_goal_length[A@t0] >= path_to_goal_length[A@t1] and path_to_goal_length[A@t1] >= path_to_goal_length[A@t0] and path_to_goal_length[A@t0] != path_to_goal_length[A@t1] => false\n\
+         weak_cycle: forall A = G0.straight_on: path_to_goal_length[A@t0] >= path_to_goal_length[A@t1] and path_to_goal_length[A@t1] >= path_to_goal_length[A@t0] => false\n\
+         squeeze: forall A = G0.straight_on: angle_in_lane@t0 > 0.05 and angle_in_lane@t1 > angle_in_lane@t0 and angle_in_lane@t1 <= 0.05 => false\n\
+         between: forall A = G0.straight_on: angle_in_lane@t0 > 0.04 and angle_in_lane@t1 > angle_in_lane@t0 and angle_in_lane@t1 <= 0.05 => L[A@t1] != L[A@t0]\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(&m, &f, u, Domain::Reference).unwrap());
+    }
+    // strict cycle and a weak cycle with a disequality have no solution; a weak cycle does
+    // (equal values); no angle fits in (0.05, 0.05]; two angles in (0.04, 0.05] give the same
+    // leaf when in lane... but not in lane (L = 0.1 for G0 either way) also equal → violated.
+    assert_eq!(decide_all(&m, &props), vec![true, true, false, true, false]);
+}

@@ -47,8 +47,8 @@ pub fn decide(model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
     if ivs.iter().any(|iv| !iv.nonempty()) {
         return Ok(Outcome::Verified);
     }
-    let mut leaves = vec![0usize; prep.insts.len()];
-    match prep.dfs(0, 0, &mut ivs, &mut leaves) {
+    let mut pv = ProbValues::new(q, vec![0.0; prep.insts.len()]);
+    match prep.dfs(0, 0, &mut ivs, &mut pv) {
         None => Ok(Outcome::Verified),
         Some(vals) => {
             let mut a = Assignment::default();
@@ -184,7 +184,6 @@ enum NF {
 }
 
 struct Prepared<'a> {
-    q: &'a Query,
     vars: Vec<FVar>,
     /// Variable → class.
     cls: Vec<usize>,
@@ -192,6 +191,26 @@ struct Prepared<'a> {
     init: Vec<Iv>,
     insts: Vec<(&'a Tree, [usize; NUM_FEATURES])>,
     residual: NF,
+    /// Whether the residual has only `Prob` atoms (and constants).
+    prob_only: bool,
+}
+
+fn is_prob_only(f: &NF) -> bool {
+    match f {
+        NF::Const(_) | NF::Prob(..) => true,
+        NF::And(v) | NF::Or(v) => v.iter().all(is_prob_only),
+        NF::Bound(..) | NF::Edge(..) => false,
+    }
+}
+
+fn prob_eval(f: &NF, pv: &ProbValues) -> bool {
+    match f {
+        NF::Const(b) => *b,
+        NF::Prob(a, op, b) => pv.compare(a, *op, b),
+        NF::And(v) => v.iter().all(|x| prob_eval(x, pv)),
+        NF::Or(v) => v.iter().any(|x| prob_eval(x, pv)),
+        NF::Bound(..) | NF::Edge(..) => unreachable!("only called when prob_only"),
+    }
 }
 
 fn find(p: &mut [usize], mut x: usize) -> usize {
@@ -203,7 +222,7 @@ fn find(p: &mut [usize], mut x: usize) -> usize {
 }
 
 impl<'a> Prepared<'a> {
-    fn new(model: &'a GritModel, q: &'a Query) -> Self {
+    fn new(model: &'a GritModel, q: &Query) -> Self {
         let vars = q.variables();
         let index: BTreeMap<FVar, usize> = vars.iter().enumerate().map(|(i, v)| (*v, i)).collect();
         let vid = |v: &FVar| index[&q.canon(*v)];
@@ -268,35 +287,37 @@ impl<'a> Prepared<'a> {
                 (&model.trees[q.slots[i.slot].tree].tree, fc)
             })
             .collect();
+        let residual = NF::And(residual);
         Prepared {
-            q,
+            prob_only: is_prob_only(&residual),
             vars,
             cls,
             nclasses,
             init,
             insts,
-            residual: NF::And(residual),
+            residual,
         }
     }
 
     /// Depth-first search over node `node` of instance `k`.
-    fn dfs(&self, k: usize, node: usize, ivs: &mut Vec<Iv>, leaves: &mut Vec<usize>) -> Option<Vec<f64>> {
+    fn dfs(&self, k: usize, node: usize, ivs: &mut Vec<Iv>, pv: &mut ProbValues) -> Option<Vec<f64>> {
         if k == self.insts.len() {
-            let l: Vec<f64> = self
-                .insts
-                .iter()
-                .zip(leaves.iter())
-                .map(|((t, _), &n)| t.nodes[n].likelihood)
-                .collect();
-            let pv = ProbValues::new(self.q, l);
+            if self.prob_only {
+                // Only posterior/likelihood comparisons remain: decide them directly.
+                return if prob_eval(&self.residual, pv) {
+                    solve(ivs, &[], self.nclasses)
+                } else {
+                    None
+                };
+            }
             let mut edges = Vec::new();
-            return search(vec![&self.residual], ivs, &mut edges, &pv, self.nclasses);
+            return search(vec![&self.residual], ivs, &mut edges, pv, self.nclasses);
         }
         let (tree, fc) = &self.insts[k];
         match tree.nodes[node].split {
             None => {
-                leaves[k] = node;
-                self.dfs(k + 1, 0, ivs, leaves)
+                pv.l[k] = tree.nodes[node].likelihood;
+                self.dfs(k + 1, 0, ivs, pv)
             }
             Some(sp) => {
                 let c = fc[sp.feature];
@@ -308,7 +329,7 @@ impl<'a> Prepared<'a> {
                         ivs[c].lower(sp.threshold, false);
                     }
                     if ivs[c].nonempty() {
-                        if let Some(w) = self.dfs(k, child as usize, ivs, leaves) {
+                        if let Some(w) = self.dfs(k, child as usize, ivs, pv) {
                             return Some(w);
                         }
                     }
@@ -499,7 +520,7 @@ fn solve(ivs: &[Iv], edges: &[(usize, usize, bool)], n: usize) -> Option<Vec<f64
         }
     }
     let mut done = vec![false; m];
-    for _ in 0..m {
+    while done.iter().any(|d| !d) {
         let i = (0..m).find(|&i| !done[i] && (0..m).all(|p| done[p] || same(p, i) || r[p][i] == 0))?;
         let mut iv = ivs[nodes[i]];
         for p in 0..m {
