@@ -284,7 +284,10 @@ impl Z3Process {
                     .unwrap_or_default();
                 Err(format!("unknown {why}"))
             }
-            other => return Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}"))),
+            other => {
+                let _ = self.send("(pop 1)\n");
+                return Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}")));
+            }
         };
         self.send("(pop 1)\n")?;
         Ok(res)

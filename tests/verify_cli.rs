@@ -1,0 +1,112 @@
+//! `grit verify` and `grit explain` end to end on the hand-written Heckstrasse-like model.
+
+use std::process::Command;
+
+fn data(p: &str) -> std::path::PathBuf {
+    grit_sumo::util::repo_dir().join("tests/data/verify").join(p)
+}
+
+#[test]
+fn verify_writes_report_and_replayable_queries() {
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--props")
+        .arg(data("example.props"))
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // 3 trees: 6 ordered pairs for the pair families... (entropy: 3 unordered), 3 per tree.
+    for line in [
+        "lane_highest: verified for 1 of 6",
+        "lane_likelihood: verified for 1 of 3",
+        "oncoming: verified for 2 of 3",
+        "lane_g2: verified for 1 of 1",
+        "lane_g1: verified for 0 of 1",
+        "bound_g1: verified for 1 of 1",
+    ] {
+        assert!(stdout.contains(line), "missing '{line}' in\n{stdout}");
+    }
+    let rep = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(rep.contains("## lane_g1-G1_straight_on-G2_turn_left: VIOLATED"));
+    assert!(rep.contains("| goal probability"));
+    let n = std::fs::read_dir(out.path().join("smt")).unwrap().count();
+    assert_eq!(n, 6 + 6 + 3 + 3 + 3 + 1 + 1 + 1 + 2);
+    // Same inputs, same bytes.
+    let out2 = tempfile::tempdir().unwrap();
+    let o2 = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--backend", "native", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--props")
+        .arg(data("example.props"))
+        .arg("--out")
+        .arg(out2.path())
+        .output()
+        .unwrap();
+    assert!(o2.status.success());
+    let f = "smt/lane_g1-G1_straight_on-G2_turn_left.smt2";
+    assert_eq!(
+        std::fs::read(out.path().join(f)).unwrap(),
+        std::fs::read(out2.path().join(f)).unwrap()
+    );
+}
+
+#[test]
+fn verify_errors_are_clear() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.props");
+    std::fs::write(&bad, "\n\nx: forall G1.straight_on: speed >\n").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--backend", "native", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--props")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains(&format!("{}:3:", bad.display())), "{e}");
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--model", "/nonexistent/m.json"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("/nonexistent/m.json"));
+}
+
+#[test]
+fn explain_writes_figures_and_the_sentence() {
+    let out = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--out")
+        .arg(out.path())
+        .args(["--features", "G1:straight_on:70,true,3,-1,0.1,100,20,100,20"])
+        .args(["--features", "G2:turn_left:50,false,3,-1,0.1,100,20,100,20"])
+        .output()
+        .unwrap();
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{s}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(s.contains("G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (×0.30)"), "{s}");
+    assert!(s.contains("average depth 2.00 over 3 trees"));
+    for t in ["tree-G0-turn_right", "tree-G1-straight_on", "tree-G2-turn_left"] {
+        assert!(
+            out.path().join(format!("{t}.svg")).is_file() && out.path().join(format!("{t}.dot")).is_file()
+        );
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .args(["--features", "G1:straight_on:1,2,3"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("3 values, expected 9"));
+}
