@@ -4,9 +4,12 @@
 //! Real (ite (> x4 t) ... ...))`: nested `ite`s over its decisions `x > t` (`in_correct_lane`
 //! is a Bool), the leaves' likelihoods at the bottom. This is the paper's node encoding
 //! (`N_true child = N_n ∧ D_n`, `N_leaf ⇒ L = L_leaf`) with the node variables eliminated;
-//! it is 3–4× faster in Z3 than one implication per leaf, and a long-lived solver defines
-//! each tree once. Per instance (scene, goal) a Real `L_t<s>_<goal>` equals the tree applied
-//! to that instance's feature variables. Feature
+//! it is 3–4× faster in Z3 than one implication per leaf. Per instance (scene, goal) a Real
+//! `L_t<s>_<goal>` equals the tree function applied to the instance's feature variables. A
+//! long-lived solver defines the functions once at its base level. (Asserting tree copies
+//! with their own variables at the base level instead makes a repeated query 4× faster, but
+//! every later check-sat then searches all copies of all trees, and a sweep over a model's
+//! trees became slower; measured and rejected.) Feature
 //! variables are shared across goals or per goal as in [`Query::shared`]. Thresholds, leaf
 //! values, priors and constants are written as exact rationals ([`smt_real`]).
 //! `prob = L · π`, `S = Σ prob` per scene. The script asserts the domain constraints and
@@ -64,8 +67,8 @@ pub enum ValueRef {
 pub struct SmtQuery {
     /// `QF_LRA` or `QF_NRA`.
     pub logic: &'static str,
-    /// Tree functions `(name, define-fun text)`: the same for every query on the same tree, so
-    /// a long-lived solver defines each once at its base level and reuses it across queries.
+    /// Tree functions `(name, define-fun text)` ([`tree_function`]): the same for every query on
+    /// the same tree, so a long-lived solver defines each once at its base level.
     pub prelude: Vec<(String, String)>,
     /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between
     /// `(push 1)` and `(pop 1)`.
