@@ -564,6 +564,20 @@ impl ProbValues {
     /// than its rounding error, otherwise exact rational arithmetic (cross-multiplied by the
     /// positive denominators).
     pub fn compare(&self, a: &Term, op: Cmp, b: &Term) -> bool {
+        // Likelihoods and constants are the f64 values themselves: compared exactly as f64.
+        if !matches!(a, Term::P(_)) && !matches!(b, Term::P(_)) {
+            let (x, y) = (self.approx(a), self.approx(b));
+            return op.holds(x.partial_cmp(&y).unwrap_or(std::cmp::Ordering::Equal));
+        }
+        // The same goal's posterior in two scenes with identical likelihoods: equal.
+        if let (Term::P(i), Term::P(j)) = (a, b) {
+            let n = self.nslots;
+            if i.slot == j.slot
+                && self.l[i.scene * n..(i.scene + 1) * n] == self.l[j.scene * n..(j.scene + 1) * n]
+            {
+                return op.holds(std::cmp::Ordering::Equal);
+            }
+        }
         let (x, y) = (self.approx(a), self.approx(b));
         let scale = x.abs().max(y.abs());
         if x.is_finite() && y.is_finite() && (x - y).abs() > 1e-9 * scale && scale > 1e-200 {
