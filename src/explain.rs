@@ -518,12 +518,10 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
     let mut s = String::new();
     for e in ex {
         let _ = writeln!(s, "{}", e.sentence);
-        let mut l = 0.5;
         if e.has_tree {
             let _ = writeln!(s, "  start at the root: 0.500");
         }
         for st in &e.steps {
-            l *= st.weight;
             let _ = writeln!(
                 s,
                 "  node {:>3}: {} → {} ({}): ×{:.2} = {:.3}",
@@ -535,7 +533,6 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
                 st.likelihood
             );
         }
-        let _ = l;
     }
     let _ = writeln!(
         s,

@@ -6,7 +6,7 @@
 
 use num_bigint::BigInt;
 use num_rational::BigRational;
-use num_traits::{One, Signed, ToPrimitive, Zero};
+use num_traits::{One, Signed, ToPrimitive};
 
 /// The exact rational value of a finite `f64`; `None` for NaN and infinities.
 pub fn ratio_of(x: f64) -> Option<BigRational> {
@@ -114,9 +114,4 @@ pub fn short(x: f64) -> String {
     } else {
         s
     }
-}
-
-/// `0` as a rational.
-pub fn zero() -> BigRational {
-    BigRational::zero()
 }

@@ -115,7 +115,7 @@ pub fn counterexample(model: &GritModel, q: &Query, a: &Assignment) -> Counterex
     let pv = ProbValues::new(q, l.clone());
     let mut ok = eval(&nnf(&q.psi, true), a, q, &pv);
     if q.domain == Domain::Physical {
-        for (x, i) in rows.iter().zip(&insts) {
+        for x in &rows {
             for (f, v) in x.iter().enumerate() {
                 if f == IN_CORRECT_LANE {
                     ok &= *v == 0.0 || *v == 1.0;
@@ -124,7 +124,6 @@ pub fn counterexample(model: &GritModel, q: &Query, a: &Assignment) -> Counterex
                     ok &= *v >= lo && *v <= hi;
                 }
             }
-            let _ = i;
         }
         if q.slots.len() >= 2 {
             for scene in 0..q.scenes {

@@ -26,7 +26,7 @@
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
 use super::exact::smt_real;
-use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Slot, Term, SHARED};
+use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Slot, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
 use crate::tree::Tree;
@@ -271,7 +271,6 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     );
     let _ = writeln!(body, "(assert (not {psi}))");
     let logic = if nonlinear { "QF_NRA" } else { "QF_LRA" };
-    let _ = NUM_FEATURES;
     SmtQuery {
         logic,
         prelude,
@@ -363,9 +362,4 @@ fn atom_text(q: &Query, a: &Atom, enc: Encoding, nl: &mut bool) -> String {
             }
         },
     }
-}
-
-/// Whether a variable is shared (for callers formatting tables).
-pub fn is_shared(v: FVar) -> bool {
-    v.slot == SHARED
 }
