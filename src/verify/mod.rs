@@ -6,6 +6,14 @@
 //! ([`crate::tree::Tree::likelihood`]) and tabulates like the paper's Table I. Backends:
 //! [`z3::Z3Backend`] (the `z3` binary over a pipe, [`smt`] encoding) and
 //! [`native::NativeBackend`] (exact enumeration of leaf boxes).
+//!
+//! Semantics shared by both backends: features are real numbers (`in_correct_lane` a Boolean,
+//! 1.0/0.0 in rows); a decision is `x > t` with `t` the tree's `f64` threshold taken exactly,
+//! i.e. the `f64` semantics of [`crate::tree::Tree::leaf`] (inputs are not cast to `f32`);
+//! likelihoods are the leaves' `f64` values, priors the model's, both exact; the posterior is
+//! the paper's eq. (1) over the goals of the query. Domain constraints: [`Domain`] and
+//! [`query::physical_bounds`]. Proposition families and the proposition-file syntax:
+//! [`props`].
 
 pub mod exact;
 pub mod native;
