@@ -6,6 +6,9 @@ mod map;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+mod explain;
+mod verify;
+
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
 #[command(name = "grit", version, about, long_about = None, propagate_version = true)]
@@ -23,6 +26,10 @@ pub struct Cli {
 pub enum Command {
     /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
     Map(map::MapArgs),
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
+    /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
+    Explain(explain::Args),
 }
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
@@ -31,6 +38,8 @@ pub fn main() -> ExitCode {
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Map(args) => map::run(args),
+        Command::Verify(a) => verify::run(a),
+        Command::Explain(a) => explain::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
