@@ -1,12 +1,12 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
-mod map;
-
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod explain;
+mod map;
+mod sim;
 mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
@@ -30,16 +30,29 @@ pub enum Command {
     Verify(verify::Args),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),
+    /// SUMO simulations (headless runs).
+    Sim(sim::SimArgs),
+    /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true)]
+    Worker(sim::WorkerArgs),
 }
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // `--version` shows the linked SUMO version too (known only at run time).
+    let version: &'static str = Box::leak(sim::version_string().into_boxed_str());
+    let matches = Cli::command().version(version).get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Map(args) => map::run(args),
         Command::Verify(a) => verify::run(a),
         Command::Explain(a) => explain::run(a),
+        Command::Sim(a) => sim::run(a),
+        Command::Worker(a) => sim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
