@@ -53,9 +53,7 @@ pub fn write_atomic(
         // Ordinary output files: readable by all (tempfile's default is owner-only).
         builder.permissions(std::fs::Permissions::from_mode(0o644));
     }
-    let mut tmp = builder
-        .tempfile_in(&dir)
-        .map_err(|e| IoError::new(&dir, e))?;
+    let mut tmp = builder.tempfile_in(&dir).map_err(|e| IoError::new(&dir, e))?;
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         write(&mut buf).map_err(|e| IoError::new(path, e))?;

@@ -11,7 +11,8 @@ use grit_sumo::dataset::{
 };
 use grit_sumo::goals::reachable_count;
 use grit_sumo::map::PreparedMap;
-use grit_sumo::scenario::{synthetic::SumoSource, GoalType, Scenario, Source, Split};
+use grit_sumo::scenario::real::{Origin, RealSource};
+use grit_sumo::scenario::{GoalType, Scenario, Source, Split};
 use handmaps::*;
 
 fn scenario() -> (Scenario, PreparedMap) {
@@ -23,8 +24,12 @@ fn scenario() -> (Scenario, PreparedMap) {
         goal_radius: 1.5,
         goals,
         split: Split::default(),
-        source: Source::Sumo(SumoSource {
-            net: "none.net.xml".into(),
+        source: Source::Real(RealSource {
+            dataset: "ind".into(),
+            location_id: 0,
+            recordings: vec![],
+            map_files: vec![],
+            origin: Origin { lat: 0.0, lon: 0.0 },
         }),
         dir: ".".into(),
     };
