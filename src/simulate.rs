@@ -388,7 +388,18 @@ fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
 pub fn simulate_scenario(
     scenario: &Scenario,
     params: &SimulateParams,
+    progress: impl FnMut(f64, f64),
+) -> Result<(Recording, SimulateSummary), crate::Error> {
+    simulate_scenario_observed(scenario, params, progress, |_, _, _| Ok(()))
+}
+
+/// [`simulate_scenario`] with an observer called after each frame is recorded, with the frame
+/// index, the live simulation and its snapshot (for cross-checks against SUMO's own getters).
+pub fn simulate_scenario_observed(
+    scenario: &Scenario,
+    params: &SimulateParams,
     mut progress: impl FnMut(f64, f64),
+    mut observer: impl FnMut(u32, &mut Simulation, &Snapshot) -> Result<(), crate::sumo::SumoError>,
 ) -> Result<(Recording, SimulateSummary), crate::Error> {
     let prep = prepare(scenario, params)?;
     let speed_limit = speed_limit(&prep.net)?;
@@ -485,6 +496,7 @@ pub fn simulate_scenario(
                 false
             }
         });
+        observer(frame, &mut sim, &snap)?;
         if frame % 25 == 0 || frame + 1 == prep.frames {
             progress(time, params.duration);
         }
