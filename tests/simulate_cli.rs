@@ -134,6 +134,10 @@ fn short_run_per_scenario_no_teleports_every_goal_reached() {
         let inserted = sum["inserted"].as_u64().unwrap();
         assert!(inserted > 20, "{s}: only {inserted} vehicles in 120 s");
         let goals = sum["goals"].as_array().unwrap();
+        // Every vehicle that left the network passed a goal on its way out (goals sit on the
+        // exits, before the end of the exit edge).
+        let reached: u64 = goals.iter().map(|g| g["vehicles"].as_u64().unwrap()).sum();
+        assert!(reached >= sum["arrived"].as_u64().unwrap(), "{s}: {sum}");
         let scenario = grit_sumo::scenario::Scenario::by_name(s).unwrap();
         assert_eq!(goals.len(), scenario.goals.len());
         for g in goals {
