@@ -249,3 +249,34 @@ fn bad_parameters_are_refused() {
     let err = simulate_scenario(&sc, &q, |_, _| {}).unwrap_err().to_string();
     assert!(err.contains("duration"), "{err}");
 }
+
+#[test]
+fn sumo_errors_come_back_with_sumo_message() {
+    // A copy of the T-junction whose west arm departs from an edge the net does not have:
+    // SUMO refuses the demand, and the error says so.
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    let dir = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(&src).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), dir.path().join(e.file_name())).unwrap();
+    }
+    let file = dir.path().join("scenario.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("entry = \"W2C\""));
+    std::fs::write(&file, text.replace("entry = \"W2C\"", "entry = \"NO_SUCH_EDGE\"")).unwrap();
+    let sc = Scenario::load(&file).unwrap();
+    let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
+    p.duration = 5.0;
+    let _guard = grit_sumo::sumo::test_lock();
+    let err = simulate_scenario(&sc, &p, |_, _| {}).unwrap_err();
+    assert!(matches!(err, grit_sumo::Error::Sumo(_)), "{err:?}");
+    let msg = err.to_string();
+    assert!(msg.contains("NO_SUCH_EDGE"), "{msg}");
+    drop(_guard);
+    // SUMO is usable again afterwards.
+    let sc = scenario("t_junction");
+    let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
+    p.duration = 5.0;
+    let _guard = grit_sumo::sumo::test_lock();
+    simulate_scenario(&sc, &p, |_, _| {}).unwrap();
+}
