@@ -7,6 +7,7 @@ use std::process::ExitCode;
 mod explain;
 mod map;
 mod sim;
+mod simulate;
 mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
@@ -24,12 +25,14 @@ pub struct Cli {
 /// All subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
-    Map(map::MapArgs),
-    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
-    Verify(verify::Args),
+    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
+    Simulate(simulate::SimulateArgs),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
+    /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
+    Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
@@ -48,9 +51,10 @@ pub fn main() -> ExitCode {
     };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
-        Command::Map(args) => map::run(args),
-        Command::Verify(a) => verify::run(a),
+        Command::Simulate(a) => simulate::run(a),
         Command::Explain(a) => explain::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Map(a) => map::run(a),
         Command::Sim(a) => sim::run(a),
         Command::Worker(a) => sim::worker(a),
     };
