@@ -1,17 +1,18 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
-mod map;
-
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod dataset;
 mod demo;
 mod eval;
+mod explain;
+mod map;
 mod sim;
 mod simulate;
 mod train;
+mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -28,20 +29,24 @@ pub struct Cli {
 /// All subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
-    Map(map::MapArgs),
-    /// SUMO simulations (headless runs).
-    Sim(sim::SimArgs),
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// The whole pipeline on the default SUMO scenario, with a report directory.
+    Demo(demo::DemoArgs),
     /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
     Dataset(dataset::DatasetArgs),
     /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
     Train(train::TrainArgs),
     /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
     Eval(eval::EvalArgs),
-    /// The whole pipeline on the default SUMO scenario, with a report directory.
-    Demo(demo::DemoArgs),
+    /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
+    Explain(explain::Args),
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
+    /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
+    Map(map::MapArgs),
+    /// SUMO simulations (headless runs).
+    Sim(sim::SimArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -58,13 +63,15 @@ pub fn main() -> ExitCode {
     };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
-        Command::Map(args) => map::run(args),
-        Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Demo(a) => demo::run(a),
+        Command::Explain(a) => explain::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Map(a) => map::run(a),
+        Command::Sim(a) => sim::run(a),
         Command::Worker(a) => sim::worker(a),
     };
     match result {
