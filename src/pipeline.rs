@@ -24,7 +24,25 @@
 //!   [`crate::scenario::real`]); the map is the site's Lanelet2 file projected with the
 //!   scenario's origin.
 //!
-//! Every step is deterministic: the same inputs give byte-identical CSV, model and tables.
+//! Every step is deterministic: the same inputs give byte-identical CSV, model and tables
+//! (timings aside). `grit demo` with its defaults trains on the scenario's own split and so
+//! writes the same model bytes as the committed `models/t_junction.json`.
+//!
+//! # Commands
+//! ```text
+//! grit demo                                        # t_junction: simulate, datasets, train, eval, out/demo/report.md
+//! grit dataset --scenario t_junction --split train --out train.csv
+//! grit train   --scenario t_junction               # grid search, writes models/t_junction.json
+//! grit eval    --scenario t_junction --out out/eval/t_junction
+//! grit dataset --scenario heckstrasse --data ~/inD-dataset-v1.0 --split test --out heck_test.csv
+//! ```
+//!
+//! # Extending the demo
+//! [`run_demo`] takes extra [`DemoStep`]s, run after the evaluation with a [`DemoContext`]
+//! (scenario, map, trained model, test recordings and rows, evaluation, report directory);
+//! each returns a Markdown section for `report.md` and a line for the printed summary. This is
+//! where an online-scoring step (GRIT in a live SUMO run) and a verification step with one
+//! explained prediction plug in.
 
 use crate::data::{self, Recording};
 use crate::dataset::{self, Row};

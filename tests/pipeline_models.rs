@@ -64,3 +64,29 @@ fn a_model_with_a_renamed_feature_is_refused() {
     let e = check_model(&m, &other, &p).unwrap_err().to_string();
     assert!(e.contains("trained for scenario"), "{e}");
 }
+
+/// Retraining the T-junction model from its scenario's seeds reproduces the committed file
+/// byte for byte: the committed models are current with this build's simulation, features and
+/// training (if this fails after a deliberate change, retrain with
+/// `grit train --scenario <name>` for the four SUMO scenarios and commit the models).
+#[test]
+fn retraining_t_junction_reproduces_the_committed_model() {
+    use grit_sumo::pipeline::{self, Inputs, NoProgress, Part, TrainOptions};
+    let sc = Scenario::by_name("t_junction").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let inputs = Inputs {
+        recordings: Some(tmp.path().to_path_buf()),
+        ..Inputs::default()
+    };
+    let pm = pipeline::prepared_map(&sc, None).unwrap();
+    let train = pipeline::dataset_of_part(&sc, &pm, &inputs, Part::Train, &NoProgress).unwrap();
+    let valid = pipeline::dataset_of_part(&sc, &pm, &inputs, Part::Valid, &NoProgress).unwrap();
+    let g = pipeline::train(&sc, &train, &valid, &TrainOptions::default()).unwrap();
+    let out = tmp.path().join("t_junction.json");
+    g.model.save(&out).unwrap();
+    let committed = std::fs::read(default_model_path(&sc)).unwrap();
+    assert!(
+        std::fs::read(&out).unwrap() == committed,
+        "models/t_junction.json is stale: retrain with `grit train --scenario t_junction`"
+    );
+}
