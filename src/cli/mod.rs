@@ -31,14 +31,14 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
-    /// The whole pipeline on the default SUMO scenario, with a report directory.
-    Demo(demo::DemoArgs),
-    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
+    /// Build a GRIT dataset (samples × reachable goals with the nine features) as CSV.
     Dataset(dataset::DatasetArgs),
-    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
+    /// Train a GRIT model (trees per goal and goal type, priors) with a grid search.
     Train(train::TrainArgs),
-    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
+    /// Evaluate a model on the test split: GRIT vs GRIT-no-DT, tables and plots.
     Eval(eval::EvalArgs),
+    /// The main job: simulate, build datasets, train, evaluate, verify, and write a report.
+    Demo(demo::DemoArgs),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),
     /// Verify propositions over a model's trees (Z3 and/or the native verifier).
@@ -64,10 +64,10 @@ pub fn main() -> ExitCode {
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Simulate(a) => simulate::run(a),
-        Command::Demo(a) => demo::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Verify(a) => verify::run(a),
         Command::Map(a) => map::run(a),
