@@ -28,6 +28,7 @@
 
 pub mod data;
 pub mod dataset;
+pub mod demo;
 pub mod error;
 pub mod eval;
 pub mod explain;

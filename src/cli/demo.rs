@@ -51,7 +51,10 @@ pub fn run(a: DemoArgs) -> anyhow::Result<()> {
         opts.test_seeds = Some(v);
     }
     let t0 = std::time::Instant::now();
-    let report = pipeline::run_demo(&opts, &[], &Bars::new())?;
+    let verify_step = grit_sumo::demo::VerifyStep::default();
+    let explain_step = grit_sumo::demo::ExplainStep;
+    let steps: [&dyn pipeline::DemoStep; 2] = [&verify_step, &explain_step];
+    let report = pipeline::run_demo(&opts, &steps, &Bars::new())?;
     print!("{}", report.summary);
     println!("done in {:.1} s", t0.elapsed().as_secs_f64());
     Ok(())

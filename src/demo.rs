@@ -1,0 +1,139 @@
+//! The extra steps of `grit demo` that go beyond the offline evaluation: formal verification
+//! of the trained model and one explained prediction (the online-scoring step lives in
+//! [`crate::cosim`]). Each is a [`DemoStep`] that writes its own files into the report
+//! directory and returns a Markdown section.
+
+use crate::error::Error;
+use crate::explain;
+use crate::pipeline::{DemoContext, DemoStep, Progress, StepReport};
+use crate::verify::{self, native::NativeBackend, props, query::Domain, smt::Encoding, z3, Status};
+use std::fmt::Write as _;
+use std::time::Duration;
+
+/// Verifies the paper's four proposition families on the trained model with the native exact
+/// verifier and, when a z3 binary can be found or provisioned, with Z3 too (and checks that the
+/// two agree). Writes `verify/report.md` and every query as `verify/smt/*.smt2`.
+#[derive(Debug, Clone, Copy)]
+pub struct VerifyStep {
+    /// Domain constraints used (physical by default: the reference's spurious counterexamples,
+    /// negative speeds and the like, are excluded).
+    pub domain: Domain,
+}
+
+impl Default for VerifyStep {
+    fn default() -> Self {
+        VerifyStep { domain: Domain::Physical }
+    }
+}
+
+impl DemoStep for VerifyStep {
+    fn name(&self) -> &str {
+        "verification"
+    }
+
+    fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error> {
+        let opts = props::FamilyOptions { domain: self.domain, ..Default::default() };
+        let props = props::all_families(ctx.model, &opts)?;
+        progress.stage("verification", props.len() as u64);
+        let native = verify::run(ctx.model, &props, &mut NativeBackend)?;
+        // Z3 is optional here: the native verifier is exact; Z3 is a cross-check.
+        let z3_note = match z3::Z3Backend::new(Encoding::Linear, Duration::from_secs(20)) {
+            Ok(mut b) => {
+                let z = verify::run(ctx.model, &props, &mut b)?;
+                verify::check_agreement(&native, &z)?;
+                "Z3 and the native verifier agree on every proposition".to_string()
+            }
+            Err(e) => format!("Z3 not available ({e}); native verifier only"),
+        };
+        progress.finish();
+        let dir = ctx.out.join("verify");
+        let files = verify::write_smt_files(ctx.model, &props, Encoding::Linear, &dir.join("smt"))?;
+        let rep = verify::report(ctx.model, "native", self.domain, &native);
+        crate::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
+        let counts = verify::counts(&native);
+        let mut md = String::new();
+        let _ = writeln!(md, "Domain: {:?}. {z3_note}.\n", self.domain);
+        let _ = writeln!(md, "| proposition family | verified |\n|---|---|");
+        for (family, ok, n) in &counts {
+            let _ = writeln!(md, "| {family} | {ok} of {n} |");
+        }
+        if let Some(v) = native.iter().find(|v| matches!(v.status, Status::Violated(_))) {
+            if let Status::Violated(c) = &v.status {
+                let _ = writeln!(md, "\nA counterexample to `{}` ({}):\n", v.name, v.description);
+                let _ = writeln!(md, "```\n{}```", c.table(v.multi_scene));
+            }
+        }
+        let _ = writeln!(
+            md,
+            "\nEvery query is in `verify/smt/` ({} files, replayable with `z3 FILE`); details in `verify/report.md`.",
+            files.len()
+        );
+        let summary = format!(
+            "verification: {} ({})",
+            counts.iter().map(|(f, ok, n)| format!("{f} {ok}/{n}")).collect::<Vec<_>>().join(", "),
+            if z3_note.starts_with("Z3 and") { "z3 + native agree" } else { "native" }
+        );
+        Ok(StepReport { markdown: md, summary })
+    }
+}
+
+/// Explains one real prediction from the test split: the first test vehicle (in episode,
+/// vehicle, frame order) observed half-way (fraction 0.5) with at least two reachable goals.
+/// Writes the trees of its goals as SVG and DOT into `explain/`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ExplainStep;
+
+impl DemoStep for ExplainStep {
+    fn name(&self) -> &str {
+        "an explained prediction"
+    }
+
+    fn run(&self, ctx: &DemoContext<'_>, _progress: &dyn Progress) -> Result<StepReport, Error> {
+        let mut keys: Vec<(u32, u32, u32)> = ctx
+            .test_rows
+            .iter()
+            .filter(|r| (r.fraction_observed - 0.5).abs() < 1e-9)
+            .map(|r| (r.episode, r.agent_id, r.frame_id))
+            .collect();
+        keys.sort_unstable();
+        keys.dedup();
+        let pick = keys.into_iter().find(|k| {
+            ctx.test_rows.iter().filter(|r| (r.episode, r.agent_id, r.frame_id) == *k).count() >= 2
+        });
+        let Some(key) = pick else {
+            return Ok(StepReport {
+                markdown: "No test sample at fraction 0.5 with two or more goals.\n".into(),
+                summary: "explanation: no suitable test sample".into(),
+            });
+        };
+        let rows: Vec<_> = ctx.test_rows.iter().filter(|r| (r.episode, r.agent_id, r.frame_id) == key).collect();
+        let cands: Vec<_> = rows.iter().map(|r| (r.possible_goal, r.goal_type, r.features)).collect();
+        let ex = explain::explain_prediction(ctx.model, &cands).map_err(|e| Error::Other(e.to_string()))?;
+        let true_goal = rows[0].true_goal;
+        let dir = ctx.out.join("explain");
+        for e in &ex {
+            if let Some(t) = ctx.model.trees.iter().find(|t| t.goal == e.goal && t.goal_type == e.goal_type) {
+                let stem = format!("tree-G{}-{}", t.goal, t.goal_type);
+                crate::util::write_bytes_atomic(&dir.join(format!("{stem}.svg")), explain::tree_svg(t).as_bytes())?;
+                crate::util::write_bytes_atomic(&dir.join(format!("{stem}.dot")), explain::tree_dot(t).as_bytes())?;
+            }
+        }
+        let mut md = String::new();
+        let _ = writeln!(
+            md,
+            "Recording {}, vehicle {}, frame {} (half of its trajectory observed); true goal G{true_goal}.\n",
+            key.0, key.1, key.2
+        );
+        let _ = writeln!(md, "```\n{}```", explain::render_explanation(&ex));
+        let _ = writeln!(md, "\nThe trees of these goals are drawn in `explain/` (SVG and DOT).");
+        let best = ex
+            .iter()
+            .max_by(|a, b| a.posterior.total_cmp(&b.posterior).then(b.goal.cmp(&a.goal)))
+            .expect("at least two goals");
+        let summary = format!(
+            "explanation: vehicle {} predicted G{} (P = {:.2}, true G{true_goal}): {}",
+            key.1, best.goal, best.posterior, best.sentence
+        );
+        Ok(StepReport { markdown: md, summary })
+    }
+}
