@@ -37,6 +37,12 @@ pub enum Error {
     /// An error in verification.
     #[error(transparent)]
     Verify(#[from] crate::verify::VerifyError),
+    /// An error in co-simulation input (model, parameters, replay track).
+    #[error(transparent)]
+    Cosim(#[from] crate::cosim::CosimError),
+    /// An error in stress-test settings.
+    #[error(transparent)]
+    Stress(#[from] crate::stress::StressError),
     /// An I/O error on a named file.
     #[error("{path}: {source}")]
     Io {

@@ -20,12 +20,15 @@
 //! | CART decision trees, GRIT likelihoods, priors, models | [`tree`] |
 //! | the Bayesian posterior over goals | [`infer`] |
 //! | metrics, tables and plots | [`eval`] |
+//! | online recognition in a live simulation (co-simulation) | [`cosim`] |
+//! | stress tests over demand settings | [`stress`] |
 //! | interpretation of trees and predictions | [`explain`] |
 //! | formal verification (SMT-LIB2 / Z3, native) | [`verify`] |
 //!
 //! The command-line front end (`grit`) lives in `src/cli/` and `src/main.rs`; it only parses
 //! arguments and turns the library's typed errors into messages.
 
+pub mod cosim;
 pub mod data;
 pub mod dataset;
 pub mod error;
@@ -37,6 +40,7 @@ pub mod infer;
 pub mod map;
 pub mod scenario;
 pub mod simulate;
+pub mod stress;
 pub mod sumo;
 pub mod tree;
 pub mod util;

@@ -6,8 +6,10 @@ mod map;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cosim;
 mod sim;
 mod simulate;
+mod stress;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -30,6 +32,13 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// Online goal recognition in a live SUMO run, scored per fraction observed.
+    Cosim(cosim::CosimArgs),
+    /// Online accuracy and entropy over a grid of demand settings × seeds.
+    Stress(stress::StressArgs),
+    /// Worker side of `grit stress` (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true, name = "cosim-worker")]
+    CosimWorker(cosim::CosimWorkerArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -50,6 +59,9 @@ pub fn main() -> ExitCode {
         Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Worker(a) => sim::worker(a),
+        Command::Cosim(a) => cosim::run(a),
+        Command::Stress(a) => stress::run(a),
+        Command::CosimWorker(a) => cosim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,339 @@
+//! `grit cosim`: online goal recognition in a live SUMO run, scored like `grit eval`;
+//! `grit cosim-worker`: the worker side of `grit stress`.
+
+use anyhow::Context;
+use clap::Args;
+use grit_sumo::cosim::{self, CosimConfig, CosimRun, Overhead, ReplayTrack};
+use grit_sumo::eval;
+use grit_sumo::scenario::{synthetic, Scenario};
+use grit_sumo::tree::GritModel;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// `grit cosim`: run a scenario in SUMO and recognise every vehicle's goal online at every
+/// step (or every K steps); score the predictions per fraction observed (GRIT and
+/// GRIT-no-DT) and write a report directory.
+#[derive(Debug, Args)]
+pub struct CosimArgs {
+    /// Scenario name (`sumo_nets/<name>/scenario.toml`).
+    #[arg(long)]
+    pub scenario: String,
+    /// The model (default: `models/<scenario>.json` of the repository).
+    #[arg(long, conflicts_with = "train_seeds")]
+    pub model: Option<PathBuf>,
+    /// Instead of loading a model, train one (default hyper-parameters) on simulated
+    /// recordings of these seeds; it is saved as `<out>/model.json`.
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub train_seeds: Option<Vec<u64>>,
+    /// Compute posteriors every K steps.
+    #[arg(long, default_value_t = 1)]
+    pub every: u32,
+    /// Seeds, one run each (default: the scenario's test split).
+    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    pub seed: Option<Vec<u64>>,
+    /// Simulated seconds per run (default: the scenario's `[source.sim] duration`).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Multiplies every arm's traffic density.
+    #[arg(long)]
+    pub density: Option<f64>,
+    /// Driver imperfection (Krauss sigma, 0..1).
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Standard deviation of the drivers' speed factor.
+    #[arg(long)]
+    pub speed_dev: Option<f64>,
+    /// Report directory.
+    #[arg(long, default_value = "cosim-report")]
+    pub out: PathBuf,
+    /// Also simulate a recording of each run and evaluate it offline (dataset + batch
+    /// inference), side by side with the online scores (`online_vs_offline.csv`).
+    #[arg(long)]
+    pub offline: bool,
+    /// Inject a vehicle driven along a recorded track (inD `XX_tracks.csv` in the scenario's
+    /// frame, with its `XX_tracksMeta.csv` and `XX_recordingMeta.csv`).
+    #[arg(long)]
+    pub replay: Option<PathBuf>,
+    /// The track to replay (default: the first car track that reaches a goal).
+    #[arg(long, requires = "replay")]
+    pub track_id: Option<u32>,
+    /// Do not write the per-step predictions log.
+    #[arg(long)]
+    pub no_log: bool,
+}
+
+fn bar(len: u64) -> ProgressBar {
+    let bar = ProgressBar::new(len);
+    if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
+        bar.set_style(
+            ProgressStyle::with_template("cosim {msg} [{bar:40}] {percent}% ({elapsed}, eta {eta})")
+                .expect("valid template")
+                .progress_chars("=> "),
+        );
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar
+}
+
+/// The default model path of a scenario: `models/<name>.json` in the repository.
+pub fn default_model(scenario: &str) -> PathBuf {
+    grit_sumo::util::repo_dir()
+        .join("models")
+        .join(format!("{scenario}.json"))
+}
+
+/// Loads `--model` (or the default) and checks it fits the scenario.
+pub fn load_model(scenario: &Scenario, model: Option<&Path>) -> anyhow::Result<(GritModel, PathBuf)> {
+    let path = model
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| default_model(&scenario.name));
+    if !path.is_file() {
+        anyhow::bail!(
+            "model {} not found: train one with `grit train --scenario {}`, pass --model FILE, \
+             or use --train-seeds",
+            path.display(),
+            scenario.name
+        );
+    }
+    let m = GritModel::load(&path)?;
+    cosim::check_model(&m, scenario, &path)?;
+    Ok((m, path))
+}
+
+fn read_replay(
+    path: &Path,
+    track_id: Option<u32>,
+    scenario: &Scenario,
+    dt: f64,
+) -> anyhow::Result<ReplayTrack> {
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    let id: u32 = name
+        .strip_suffix("_tracks.csv")
+        .and_then(|p| p.parse().ok())
+        .with_context(|| {
+            format!(
+                "{}: expected an inD tracks file named XX_tracks.csv",
+                path.display()
+            )
+        })?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let rec = grit_sumo::data::read_recording(dir, id)?;
+    if (rec.meta.frame_rate * dt - 1.0).abs() > 1e-6 {
+        anyhow::bail!(
+            "{}: frame rate {} Hz, but scenario {} steps at {} Hz",
+            path.display(),
+            rec.meta.frame_rate,
+            scenario.name,
+            1.0 / dt
+        );
+    }
+    let track = match track_id {
+        Some(t) => rec
+            .tracks
+            .iter()
+            .find(|x| x.id == t)
+            .cloned()
+            .with_context(|| format!("{}: no track {t}", path.display()))?,
+        None => rec
+            .tracks
+            .iter()
+            .find(|t| {
+                t.class == grit_sumo::data::AgentClass::Car
+                    && grit_sumo::dataset::label_track(scenario, &t.states).is_some()
+            })
+            .cloned()
+            .with_context(|| {
+                format!(
+                    "{}: no car track reaches a goal of {}",
+                    path.display(),
+                    scenario.name
+                )
+            })?,
+    };
+    Ok(ReplayTrack {
+        source: path.to_path_buf(),
+        track,
+    })
+}
+
+fn overhead_text(o: &Overhead) -> String {
+    format!(
+        "steps {}\nvehicle states {}\nposteriors computed {}\nSUMO step s {:.3}\nsnapshot s {:.3}\nGRIT s {:.3}\n\
+         ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
+         ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
+         GRIT per vehicle-step {:.2} us\n",
+        o.steps,
+        o.vehicle_steps,
+        o.predictions,
+        o.sumo_step_s,
+        o.snapshot_s,
+        o.grit_s,
+        o.ratio(),
+        o.ratio_strict(),
+        1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
+    )
+}
+
+/// Runs `grit cosim`.
+pub fn run(a: CosimArgs) -> anyhow::Result<()> {
+    let scenario = Scenario::by_name(&a.scenario)?;
+    let src = synthetic::sumo_source(&scenario)?;
+    let pm = cosim::prepared_map(&scenario)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let duration = a.duration.unwrap_or(src.sim.duration);
+    let model = match &a.train_seeds {
+        Some(seeds) => {
+            eprintln!("training a model on seeds {seeds:?} ({duration} s each)");
+            let m = cosim::train_on_simulations(&scenario, &pm, seeds, duration)?;
+            m.save(&a.out.join("model.json"))?;
+            m
+        }
+        None => load_model(&scenario, a.model.as_deref())?.0,
+    };
+    let seeds: Vec<u64> = match &a.seed {
+        Some(s) => s.clone(),
+        None => scenario.split.test.iter().map(|&s| s as u64).collect(),
+    };
+    if seeds.is_empty() {
+        anyhow::bail!("scenario {} has no test seeds; pass --seed", scenario.name);
+    }
+    let replay = match &a.replay {
+        Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),
+        None => None,
+    };
+    let mut runs: Vec<CosimRun> = Vec::new();
+    let mut total = Overhead::default();
+    let mut offline_g = Vec::new();
+    let mut offline_n = Vec::new();
+    for &seed in &seeds {
+        let mut cfg = CosimConfig::for_scenario(&scenario, seed)?;
+        cfg.duration = duration;
+        cfg.every = a.every;
+        if let Some(x) = a.density {
+            cfg.demand.density_scale = x;
+        }
+        if let Some(x) = a.sigma {
+            cfg.demand.sigma = x;
+        }
+        if let Some(x) = a.speed_dev {
+            cfg.demand.speed_dev = x;
+        }
+        synthetic::validate_demand(&scenario, &cfg.demand)?;
+        if let Some(r) = &replay {
+            let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;
+            if a.duration.is_none() && cfg.duration < need {
+                cfg.duration = need;
+            }
+            cfg.replay = Some(r.clone());
+        }
+        if !a.no_log {
+            cfg.predictions_csv = Some(a.out.join(format!("predictions_seed{seed}.csv")));
+        }
+        let b = bar(1000);
+        let run = cosim::run_cosim(&scenario, &pm, &model, &cfg, |t, end| {
+            b.set_position(((t / end).clamp(0.0, 1.0) * 1000.0) as u64);
+            b.set_message(format!("{} seed {seed} {t:.0}/{end:.0} s", scenario.name));
+        })
+        .with_context(|| format!("co-simulating scenario '{}' with seed {seed}", scenario.name))?;
+        b.finish_and_clear();
+        eprintln!(
+            "seed {seed}: {} vehicles, {} scored, {} samples, overhead ratio {:.3}",
+            run.vehicles,
+            run.scored_vehicles,
+            run.grit.len(),
+            run.overhead.ratio()
+        );
+        total.add(&run.overhead);
+        if let Some(r) = &run.replay {
+            cosim::write_replay_csv(&a.out.join(format!("replay_seed{seed}.csv")), &scenario, r)?;
+            println!(
+                "replay: track {} → vehicle {} in the run; true goal {}; {} poses, seen {} steps, \
+                 max pose error {:.3} m, {} posteriors",
+                replay.as_ref().map(|x| x.track.id).unwrap_or(0),
+                r.track_id,
+                r.true_goal
+                    .map(|g| scenario.goals[g].name.clone())
+                    .unwrap_or_else(|| "none".into()),
+                r.poses,
+                r.observed,
+                r.max_pose_error,
+                r.points.len()
+            );
+            for p in r.points.iter().step_by((r.points.len() / 10).max(1)) {
+                let probs: Vec<String> = p
+                    .goals
+                    .iter()
+                    .zip(&p.grit)
+                    .map(|(g, q)| format!("{}={q:.2}", scenario.goals[*g].name))
+                    .collect();
+                println!("  t={:>7.2}s  GRIT {}", p.time, probs.join(" "));
+            }
+        }
+        if a.offline {
+            let mut params = grit_sumo::simulate::SimulateParams::for_scenario(&scenario, seed)?;
+            params.duration = cfg.duration;
+            params.demand = cfg.demand.clone();
+            let (rec, _) = grit_sumo::simulate::simulate_scenario(&scenario, &params, |_, _| {})?;
+            let (g, n) = cosim::offline_samples(&scenario, &pm, &model, &[rec])?;
+            let (on, off, diff) = cosim::sample_differences(&run.grit, &g);
+            eprintln!(
+                "seed {seed} offline: {} samples; only online {on}, only offline {off}, posteriors differ {diff}",
+                g.len()
+            );
+            offline_g.extend(g);
+            offline_n.extend(n);
+        }
+        runs.push(run);
+    }
+    let evals = cosim::evaluate_runs(&runs)?;
+    let mut per_vehicle: Vec<f64> = runs
+        .iter()
+        .flat_map(|r| r.grit_per_vehicle_s.iter().copied())
+        .collect();
+    per_vehicle.retain(|v| v.is_finite());
+    let timings: Vec<(String, eval::TimingStats)> = eval::timing_stats(&per_vehicle)
+        .map(|t| vec![("GRIT online (features + 2 posteriors)".to_string(), t)])
+        .unwrap_or_default();
+    let title = format!("{} online (cosim), seeds {:?}", scenario.name, seeds);
+    eval::write_evaluation(&a.out, &title, &evals, &timings)?;
+    let all_g: Vec<_> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
+    eval::write_predictions_csv(&a.out.join("samples_grit.csv"), &all_g)?;
+    let ov = overhead_text(&total);
+    grit_sumo::util::write_bytes_atomic(&a.out.join("overhead.txt"), ov.as_bytes())?;
+    grit_sumo::util::write_bytes_atomic(
+        &a.out.join("overhead.json"),
+        (serde_json::to_string_pretty(&total)? + "\n").as_bytes(),
+    )?;
+    println!("{title}\n\n{}", eval::summary_table(&evals));
+    if a.offline {
+        let off = vec![
+            eval::evaluate(cosim::METHOD_GRIT, &offline_g)?,
+            eval::evaluate(cosim::METHOD_NO_DT, &offline_n)?,
+        ];
+        let txt = cosim::write_online_vs_offline(&a.out.join("online_vs_offline.csv"), &evals, &off)?;
+        grit_sumo::util::write_bytes_atomic(&a.out.join("online_vs_offline.txt"), txt.as_bytes())?;
+        println!("online vs offline accuracy per fraction observed:\n{txt}");
+    }
+    print!("{ov}");
+    println!("wrote {}", a.out.display());
+    Ok(())
+}
+
+/// Arguments of the hidden `grit cosim-worker` subcommand (none: the job comes on stdin).
+#[derive(Debug, Args)]
+pub struct CosimWorkerArgs {}
+
+/// Serves one `cosim.stress` job (worker side of `grit stress`).
+pub fn worker(_a: CosimWorkerArgs) -> anyhow::Result<()> {
+    let code =
+        grit_sumo::sumo::worker::serve(&[(grit_sumo::stress::JOB_KIND, grit_sumo::stress::handle_job)]);
+    std::process::exit(code)
+}

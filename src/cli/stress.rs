@@ -1,0 +1,91 @@
+//! `grit stress`: online accuracy and entropy over a grid of demand settings × seeds.
+
+use super::cosim::load_model;
+use anyhow::Context;
+use clap::Args;
+use grit_sumo::scenario::{synthetic, Scenario};
+use grit_sumo::stress;
+use grit_sumo::sumo::worker::WorkerPool;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// `grit stress`: run the scenario's model online over a grid of settings
+/// (`--sweep density=0.5,1,1.5,sigma=0.2,0.8`, keys density / sigma / speed_dev), each with
+/// `--seeds N` replicates in worker processes; write a table and a plot per setting.
+#[derive(Debug, Args)]
+pub struct StressArgs {
+    /// Scenario name.
+    #[arg(long)]
+    pub scenario: String,
+    /// Sweep(s): `KEY=v1,v2[,KEY=v1,...]`; may be repeated.
+    #[arg(long, required = true)]
+    pub sweep: Vec<String>,
+    /// Replicates (seeds) per setting.
+    #[arg(long, default_value_t = 3)]
+    pub seeds: u32,
+    /// The model (default: `models/<scenario>.json`).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Simulated seconds per replicate (default: the scenario's duration).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Compute posteriors every K steps.
+    #[arg(long, default_value_t = 1)]
+    pub every: u32,
+    /// Worker processes (default: the number of cores).
+    #[arg(long)]
+    pub workers: Option<usize>,
+    /// Report directory.
+    #[arg(long, default_value = "stress-report")]
+    pub out: PathBuf,
+}
+
+/// Runs `grit stress`.
+pub fn run(a: StressArgs) -> anyhow::Result<()> {
+    let scenario = Scenario::by_name(&a.scenario)?;
+    let src = synthetic::sumo_source(&scenario)?;
+    let sweeps = stress::parse_sweeps(&a.sweep)?;
+    let settings = stress::grid(&src.demand, &sweeps);
+    for s in &settings {
+        let mut d = (*src.demand).clone();
+        s.apply(&mut d);
+        synthetic::validate_demand(&scenario, &d)?;
+    }
+    let (_, model) = load_model(&scenario, a.model.as_deref())?;
+    let duration = a.duration.unwrap_or(src.sim.duration);
+    let workers = a
+        .workers
+        .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let pool = WorkerPool::current_exe(workers)?.worker_args(vec!["cosim-worker".into()]);
+    let n = settings.len() * a.seeds as usize;
+    let bar = ProgressBar::new_spinner();
+    if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
+        bar.set_style(ProgressStyle::with_template("{spinner} {msg} ({elapsed})").expect("valid template"));
+        bar.enable_steady_tick(Duration::from_millis(200));
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_message(format!(
+        "stress {}: {} settings × {} seeds = {n} runs of {duration} s on {workers} workers",
+        scenario.name,
+        settings.len(),
+        a.seeds
+    ));
+    let report = stress::run_stress(&scenario, &model, &settings, a.seeds, duration, a.every, &pool)?;
+    bar.finish_and_clear();
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let (_, txt) = stress::write_stress_report(&a.out, &report)?;
+    print!("{txt}");
+    println!("wrote {}", a.out.display());
+    if let Some((l, seed, e)) = report.failures.first() {
+        return Err(stress::StressError::Failed {
+            n: report.failures.len(),
+            total: n,
+            first: format!("{l} seed {seed}: {e}"),
+        }
+        .into());
+    }
+    Ok(())
+}

@@ -1,0 +1,1021 @@
+//! Online goal recognition inside a running SUMO simulation (co-simulation).
+//!
+//! [`run_cosim`] starts a scenario's SUMO simulation in-process and, at every step (or every
+//! `every` steps), computes the GRIT and GRIT-no-DT posteriors of every target vehicle on the
+//! lane map from what has been observed so far, through [`OnlineFeatures`] (per-step features
+//! from the lane-map caches; each vehicle's first observed state is kept for the goal types;
+//! nothing is recomputed over the history).
+//!
+//! # Scoring: the same samples as the offline dataset
+//! When a vehicle leaves the simulation (or the run ends), its predictions are scored against
+//! its true goal with the definitions of [`crate::dataset`], applied to the states observed
+//! online: true goal = [`label_track`] (the goal reached last), trajectory trimmed at the goal
+//! frame, the multi-goal prefix (leading states with more than one reachable goal; the count
+//! is taken online at every step, it equals [`crate::goals::reachable_count`]), kept when the
+//! prefix is longer than [`MIN_PREFIX`] and the true goal is reachable from the first state,
+//! and the 11 samples of [`sample_indices`] at fractions 0, 0.1, ..., 1. The posterior scored
+//! at a sample is the one computed online at that step; with `every > 1` it is the latest one
+//! computed at or before the sample's step (what the observer knew then). The samples become
+//! [`eval::SamplePosterior`]s (episode = seed, agent id = the track id that
+//! [`crate::simulate`] gives the vehicle) and go through [`eval::evaluate`], so online metrics
+//! use exactly the code of `grit eval`.
+//!
+//! Track ids, states and the per-step agent order are those of [`crate::simulate`]: a
+//! recording of the same run (same scenario, seed, duration and demand) gives the same
+//! dataset rows, and with `every = 1` the online samples and posteriors equal the offline
+//! ones (see [`offline_samples`]), with one documented difference: the offline frame view
+//! drops *parked* tracks (first-to-last displacement < 1 m, known only once a track ends),
+//! which an online observer cannot know; in a SUMO run these are only vehicles inserted in
+//! the last second of the run.
+//!
+//! # Overhead
+//! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot)
+//! and the GRIT work (features, inference, bookkeeping, scoring, logging).
+//!
+//! # Replay of an external vehicle
+//! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is
+//! injected: at its first frame the vehicle is added, and before every step until its last
+//! frame it is placed at the recorded pose with `moveToXY` (free placement), while SUMO's
+//! traffic reacts to it. Its goal is predicted like any other vehicle's; its whole posterior
+//! history is returned ([`ReplayResult`]).
+
+use crate::data::{AgentClass, AgentState, Recording, Track};
+use crate::dataset::{self, label_track, multi_goal_prefix, sample_indices, MIN_PREFIX};
+use crate::eval::{self, SamplePosterior};
+use crate::features::{FrameAgent, OnlineFeatures};
+use crate::infer::{Candidate, Method, Recogniser};
+use crate::map::{load_sumo_net, PreparedMap};
+use crate::scenario::synthetic::{self, DemandParams, SimOptions};
+use crate::scenario::Scenario;
+use crate::simulate::class_of_vclass;
+use crate::sumo::{Simulation, Snapshot};
+use crate::tree::GritModel;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// An error specific to co-simulation input.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CosimError {
+    /// The model was trained for another scenario (or for other goals).
+    #[error("model {path}: {message}")]
+    Model {
+        /// The model file (or "<in memory>").
+        path: PathBuf,
+        /// What does not match.
+        message: String,
+    },
+    /// A parameter is out of range.
+    #[error("cosim {scenario}: {message}")]
+    Param {
+        /// The scenario.
+        scenario: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The replay track cannot be used.
+    #[error("replay {path}: {message}")]
+    Replay {
+        /// The tracks file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Name of the injected vehicle in SUMO.
+pub const REPLAY_VEHICLE: &str = "grit_replay";
+
+/// A recorded track to inject ([`CosimConfig::replay`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReplayTrack {
+    /// The tracks file it came from (for messages and the report).
+    pub source: PathBuf,
+    /// The track; `initial_frame` is the step (at the scenario's step length) at which it is
+    /// injected, states are centre poses in the scenario's frame.
+    pub track: Track,
+}
+
+/// Settings of one co-simulation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CosimConfig {
+    /// SUMO seed (also the episode id of the samples; must fit a `u32`).
+    pub seed: u64,
+    /// Simulated seconds.
+    pub duration: f64,
+    /// The demand (start from the scenario's `[source.demand]`).
+    pub demand: DemandParams,
+    /// Compute posteriors every `every` steps (≥ 1; a vehicle's first step is always computed).
+    pub every: u32,
+    /// Write every computed posterior to this CSV (see [`PREDICTION_COLUMNS`]).
+    pub predictions_csv: Option<PathBuf>,
+    /// A recorded vehicle to inject and drive with `moveToXY`.
+    pub replay: Option<ReplayTrack>,
+}
+
+impl CosimConfig {
+    /// The scenario's defaults for a seed: its demand and duration, every step, no log.
+    pub fn for_scenario(scenario: &Scenario, seed: u64) -> Result<Self, crate::Error> {
+        let src = synthetic::sumo_source(scenario)?;
+        Ok(CosimConfig {
+            seed,
+            duration: src.sim.duration,
+            demand: (*src.demand).clone(),
+            every: 1,
+            predictions_csv: None,
+            replay: None,
+        })
+    }
+}
+
+/// Wall-clock seconds of the parts of a co-simulation, measured in the same run.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Overhead {
+    /// Steps simulated.
+    pub steps: u64,
+    /// Vehicle states processed (sum over steps of the vehicles present).
+    pub vehicle_steps: u64,
+    /// Posteriors computed (vehicle × step, both methods).
+    pub predictions: u64,
+    /// Time in SUMO's `step()`.
+    pub sumo_step_s: f64,
+    /// Time reading every vehicle's state (`snapshot`).
+    pub snapshot_s: f64,
+    /// Time of the GRIT work: states, features, inference, bookkeeping, scoring, logging.
+    pub grit_s: f64,
+}
+
+impl Overhead {
+    /// (SUMO + GRIT) / SUMO with SUMO = stepping + reading the states, the cost of any
+    /// co-simulation that observes the vehicles.
+    pub fn ratio(&self) -> f64 {
+        let sumo = self.sumo_step_s + self.snapshot_s;
+        (sumo + self.grit_s) / sumo
+    }
+
+    /// The strict ratio (step + snapshot + GRIT) / step: reading the states counted as overhead.
+    pub fn ratio_strict(&self) -> f64 {
+        (self.sumo_step_s + self.snapshot_s + self.grit_s) / self.sumo_step_s
+    }
+
+    /// Adds another run's times.
+    pub fn add(&mut self, o: &Overhead) {
+        self.steps += o.steps;
+        self.vehicle_steps += o.vehicle_steps;
+        self.predictions += o.predictions;
+        self.sumo_step_s += o.sumo_step_s;
+        self.snapshot_s += o.snapshot_s;
+        self.grit_s += o.grit_s;
+    }
+}
+
+/// One computed posterior of the replayed vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayPoint {
+    /// Frame (step index).
+    pub frame: u32,
+    /// Simulated time (s).
+    pub time: f64,
+    /// Where SUMO placed the vehicle (centre).
+    pub x: f64,
+    /// Where SUMO placed the vehicle (centre).
+    pub y: f64,
+    /// Distance between the SUMO pose and the recorded pose (m).
+    pub pose_error: f64,
+    /// Reachable goals.
+    pub goals: Vec<usize>,
+    /// GRIT posterior over `goals`.
+    pub grit: Vec<f64>,
+    /// GRIT-no-DT posterior over `goals`.
+    pub no_dt: Vec<f64>,
+}
+
+/// The replayed vehicle's outcome.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReplayResult {
+    /// Its track id in the run.
+    pub track_id: u32,
+    /// Its true goal (label of the recorded poses), if it reached one.
+    pub true_goal: Option<usize>,
+    /// Recorded states injected.
+    pub poses: usize,
+    /// Steps at which SUMO reported it.
+    pub observed: usize,
+    /// Largest distance between a SUMO pose and the recorded pose (m).
+    pub max_pose_error: f64,
+    /// Every posterior computed for it, in time order.
+    pub points: Vec<ReplayPoint>,
+}
+
+/// The outcome of one co-simulation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CosimRun {
+    /// The seed.
+    pub seed: u64,
+    /// Scored samples, GRIT.
+    pub grit: Vec<SamplePosterior>,
+    /// Scored samples, GRIT-no-DT (same keys as `grit`).
+    pub no_dt: Vec<SamplePosterior>,
+    /// Vehicles seen.
+    pub vehicles: u64,
+    /// Target vehicles whose trajectory was scored.
+    pub scored_vehicles: u64,
+    /// Target vehicles that reached no goal.
+    pub no_goal: u64,
+    /// Timings.
+    pub overhead: Overhead,
+    /// Per-step GRIT time per vehicle with at least one reachable goal (s), for the timing plot.
+    pub grit_per_vehicle_s: Vec<f64>,
+    /// The replayed vehicle, when one was injected.
+    pub replay: Option<ReplayResult>,
+}
+
+/// Columns of the predictions log: one row per computed (step, vehicle); `goals` and the
+/// probabilities are `;`-separated lists in goal order.
+pub const PREDICTION_COLUMNS: [&str; 8] = [
+    "time",
+    "frame",
+    "track_id",
+    "vehicle",
+    "goals",
+    "grit",
+    "grit_no_dt",
+    "grit_predicted",
+];
+
+/// Checks that `model` fits `scenario`: same scenario name and every goal index in range.
+pub fn check_model(model: &GritModel, scenario: &Scenario, path: &Path) -> Result<(), CosimError> {
+    let bad = |message: String| CosimError::Model {
+        path: path.to_path_buf(),
+        message,
+    };
+    if model.scenario != scenario.name {
+        return Err(bad(format!(
+            "trained for scenario {:?}, not {:?}",
+            model.scenario, scenario.name
+        )));
+    }
+    let n = scenario.goals.len();
+    if let Some(g) = model
+        .trees
+        .iter()
+        .map(|t| t.goal)
+        .chain(model.priors.iter().map(|p| p.goal))
+        .find(|&g| g >= n)
+    {
+        return Err(bad(format!(
+            "refers to goal {g} but scenario {} has {n} goals",
+            scenario.name
+        )));
+    }
+    Ok(())
+}
+
+/// The prepared lane map of a SUMO scenario (its `.net.xml` with the scenario's goals).
+pub fn prepared_map(scenario: &Scenario) -> Result<PreparedMap, crate::Error> {
+    let net = synthetic::net_path(scenario)?;
+    let map = load_sumo_net(&net)?;
+    Ok(PreparedMap::new(map, &scenario.goals)?)
+}
+
+/// SUMO's command line for a run: the demand written into `tmp`, the same options as
+/// [`crate::simulate`] (frames `0..=duration/dt`, one SUMO step per frame). Returns (args,
+/// step length, frames).
+fn sumo_command(
+    scenario: &Scenario,
+    cfg: &CosimConfig,
+    tmp: &Path,
+) -> Result<(Vec<String>, f64, u32), crate::Error> {
+    let src = synthetic::sumo_source(scenario)?;
+    let bad = |message: String| CosimError::Param {
+        scenario: scenario.name.clone(),
+        message,
+    };
+    if u32::try_from(cfg.seed).is_err() {
+        return Err(bad(format!("seed {} does not fit a u32", cfg.seed)).into());
+    }
+    if cfg.every == 0 {
+        return Err(bad("--every must be at least 1".into()).into());
+    }
+    let dt = src.sim.step_length;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(bad(format!("step length must be > 0, got {dt}")).into());
+    }
+    if !(cfg.duration.is_finite() && cfg.duration > 0.0) {
+        return Err(bad(format!("duration must be > 0 s, got {}", cfg.duration)).into());
+    }
+    let last = (cfg.duration / dt).round();
+    if last > (u32::MAX - 1) as f64 {
+        return Err(bad(format!("duration {} s is too long", cfg.duration)).into());
+    }
+    let frames = last as u32 + 1;
+    let mut demand = cfg.demand.clone();
+    if demand.end < cfg.duration {
+        demand.end = cfg.duration;
+    }
+    let routes = tmp.join(format!("{}.rou.xml", scenario.name));
+    synthetic::write_demand(scenario, &demand, &routes)?;
+    let mut opts = SimOptions::for_scenario(src, cfg.seed);
+    opts.end = frames as f64 * dt;
+    let mut args = vec!["sumo".to_string()];
+    args.extend(synthetic::sumo_args(scenario, &routes, &opts)?);
+    args.extend(
+        [
+            "--no-warnings",
+            "true",
+            "--duration-log.disable",
+            "true",
+            "--verbose",
+            "false",
+        ]
+        .map(String::from),
+    );
+    Ok((args, dt, frames))
+}
+
+/// What is kept per vehicle while it is in the simulation.
+struct Live {
+    track_id: u32,
+    class: AgentClass,
+    /// Observed states, one per step present.
+    states: Vec<AgentState>,
+    /// Reachable-goal count per state (for the multi-goal prefix).
+    counts: Vec<u8>,
+    /// Computed posteriors: (state index, goals, GRIT, GRIT-no-DT), in state order.
+    posts: Vec<(u32, Vec<usize>, Vec<f64>, Vec<f64>)>,
+    last_frame: u32,
+}
+
+fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
+    let (s, c) = heading.sin_cos();
+    (lon * c - lat * s, lon * s + lat * c)
+}
+
+fn join_f(v: &[f64]) -> String {
+    v.iter().map(|p| format!("{p:.6}")).collect::<Vec<_>>().join(";")
+}
+
+/// Scores one finished vehicle: the dataset's labelling and samples on its observed states.
+fn score(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    episode: u32,
+    live: &Live,
+    grit: &mut Vec<SamplePosterior>,
+    no_dt: &mut Vec<SamplePosterior>,
+) -> ScoreOutcome {
+    if !dataset::DEFAULT_TARGETS.contains(&live.class) || live.states.is_empty() {
+        return ScoreOutcome::NotTarget;
+    }
+    let Some(lab) = label_track(scenario, &live.states) else {
+        return ScoreOutcome::NoGoal;
+    };
+    let n = lab.trimmed_len;
+    let prefix = live.counts[..n].iter().position(|&c| c <= 1).unwrap_or(n);
+    debug_assert_eq!(prefix, multi_goal_prefix(pm, &live.states[..n]));
+    if prefix <= MIN_PREFIX {
+        return ScoreOutcome::Excluded;
+    }
+    // The true goal must be reachable from the first state (first posterior is at index 0).
+    match live.posts.first() {
+        Some((0, goals, _, _)) if goals.contains(&lab.true_goal) => {}
+        _ => return ScoreOutcome::Excluded,
+    }
+    for (k, idx) in sample_indices(prefix).into_iter().enumerate() {
+        let pos = live.posts.partition_point(|p| p.0 as usize <= idx);
+        if pos == 0 {
+            continue;
+        }
+        let (_, goals, pg, pn) = &live.posts[pos - 1];
+        let base = SamplePosterior {
+            episode,
+            agent_id: live.track_id,
+            frame_id: live.states[idx].frame,
+            fraction_observed: k as f64 / 10.0,
+            true_goal: lab.true_goal,
+            goals: goals.clone(),
+            probs: pg.clone(),
+        };
+        no_dt.push(SamplePosterior {
+            probs: pn.clone(),
+            ..base.clone()
+        });
+        grit.push(base);
+    }
+    ScoreOutcome::Scored
+}
+
+enum ScoreOutcome {
+    NotTarget,
+    NoGoal,
+    Excluded,
+    Scored,
+}
+
+/// Runs one co-simulation. `progress` is called about once per simulated second with
+/// (simulated time, duration). Deterministic for a given scenario, model and config.
+pub fn run_cosim(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    model: &GritModel,
+    cfg: &CosimConfig,
+    mut progress: impl FnMut(f64, f64),
+) -> Result<CosimRun, crate::Error> {
+    check_model(model, scenario, Path::new("<model>"))?;
+    if pm.num_goals() != scenario.goals.len() {
+        return Err(CosimError::Param {
+            scenario: scenario.name.clone(),
+            message: format!(
+                "the prepared map has {} goals, the scenario {}",
+                pm.num_goals(),
+                scenario.goals.len()
+            ),
+        }
+        .into());
+    }
+    let tmp = tempfile::Builder::new()
+        .prefix("grit-cosim-")
+        .tempdir()
+        .map_err(|e| crate::Error::Io {
+            path: std::env::temp_dir(),
+            source: e,
+        })?;
+    let (args, dt, frames) = sumo_command(scenario, cfg, tmp.path())?;
+    if let Some(r) = &cfg.replay {
+        if r.track.states.is_empty() {
+            return Err(CosimError::Replay {
+                path: r.source.clone(),
+                message: format!("track {} has no states", r.track.id),
+            }
+            .into());
+        }
+        if r.track.final_frame() >= frames {
+            return Err(CosimError::Replay {
+                path: r.source.clone(),
+                message: format!(
+                    "track {} ends at frame {} but the run has {frames} frames (--duration {})",
+                    r.track.id,
+                    r.track.final_frame(),
+                    cfg.duration
+                ),
+            }
+            .into());
+        }
+    }
+    let recogniser = Recogniser::new(model);
+    let mut online = OnlineFeatures::new(pm);
+    let mut log = match &cfg.predictions_csv {
+        Some(p) => Some(PredictionLog::create(p)?),
+        None => None,
+    };
+    let mut sim = Simulation::start_args(&args, Some(frames as f64 * dt), dt)?;
+    let mut snap = Snapshot::default();
+    let mut live: Vec<Live> = Vec::new();
+    // Symbol → index into `live`.
+    let mut open_of: Vec<Option<u32>> = Vec::new();
+    let mut next_track: u32 = 0;
+    let episode = cfg.seed as u32;
+    let mut out = CosimRun {
+        seed: cfg.seed,
+        grit: Vec::new(),
+        no_dt: Vec::new(),
+        vehicles: 0,
+        scored_vehicles: 0,
+        no_goal: 0,
+        overhead: Overhead::default(),
+        grit_per_vehicle_s: Vec::new(),
+        replay: None,
+    };
+    let mut agents: Vec<FrameAgent> = Vec::new();
+    let mut names: Vec<u32> = Vec::new(); // symbol per agent, same order as `agents`
+    let mut cands: Vec<Candidate> = Vec::new();
+    let mut new_ids: Vec<u32> = Vec::new();
+    // Symbols of the vehicles with an open track.
+    let mut open: Vec<u32> = Vec::new();
+    let mut replay_sym: Option<u32> = None;
+    let mut replay_res = cfg.replay.as_ref().map(|_| ReplayResult {
+        track_id: u32::MAX,
+        true_goal: None,
+        poses: 0,
+        observed: 0,
+        max_pose_error: 0.0,
+        points: Vec::new(),
+    });
+    let mut replay_track_live: Option<u32> = None;
+    for frame in 0..frames {
+        // Inject / drive the external vehicle.
+        let mut replay_pose: Option<&AgentState> = None;
+        if let Some(r) = &cfg.replay {
+            if let Some(st) = r.track.at(frame) {
+                if frame == r.track.initial_frame {
+                    let edge = start_edge(pm, st).ok_or_else(|| CosimError::Replay {
+                        path: r.source.clone(),
+                        message: format!(
+                            "track {} starts at ({:.2}, {:.2}), on no lane of {}",
+                            r.track.id, st.x, st.y, scenario.name
+                        ),
+                    })?;
+                    sim.add_external_vehicle(REPLAY_VEHICLE, &[edge.as_str()], None)?;
+                }
+                sim.move_to_pose(REPLAY_VEHICLE, st.x, st.y, st.heading)?;
+                replay_pose = Some(st);
+                if let Some(rr) = &mut replay_res {
+                    rr.poses += 1;
+                }
+            }
+        }
+        let t0 = Instant::now();
+        sim.step()?;
+        let t1 = Instant::now();
+        sim.snapshot(&mut snap)?;
+        let t2 = Instant::now();
+        out.overhead.sumo_step_s += (t1 - t0).as_secs_f64();
+        out.overhead.snapshot_s += (t2 - t1).as_secs_f64();
+        out.overhead.steps += 1;
+        out.overhead.vehicle_steps += snap.vehicles.len() as u64;
+        let time = frame as f64 * dt;
+        if replay_sym.is_none() && replay_pose.is_some() {
+            replay_sym = sim.lookup(REPLAY_VEHICLE).map(|s| s.0);
+        }
+
+        // GRIT work starts here.
+        agents.clear();
+        names.clear();
+        new_ids.clear();
+        for v in &snap.vehicles {
+            let sym = v.id.0 as usize;
+            if open_of.len() <= sym {
+                open_of.resize(sym + 1, None);
+            }
+            // A replayed vehicle is followed only while it is driven by the recording.
+            if Some(v.id.0) == replay_sym && replay_pose.is_none() {
+                continue;
+            }
+            let idx = match open_of[sym] {
+                Some(i) => i,
+                None => {
+                    let vclass = sim.name(v.vclass);
+                    let class = if Some(v.id.0) == replay_sym {
+                        cfg.replay
+                            .as_ref()
+                            .map(|r| r.track.class)
+                            .unwrap_or(AgentClass::Car)
+                    } else {
+                        class_of_vclass(vclass).ok_or_else(|| {
+                            crate::simulate::SimulateError::UnknownClass {
+                                vehicle: sim.name(v.id).to_string(),
+                                vclass: vclass.to_string(),
+                            }
+                        })?
+                    };
+                    let i = live.len() as u32;
+                    live.push(Live {
+                        track_id: next_track,
+                        class,
+                        states: Vec::new(),
+                        counts: Vec::new(),
+                        posts: Vec::new(),
+                        last_frame: frame,
+                    });
+                    if Some(v.id.0) == replay_sym {
+                        replay_track_live = Some(i);
+                    }
+                    next_track += 1;
+                    out.vehicles += 1;
+                    open_of[sym] = Some(i);
+                    open.push(sym as u32);
+                    i
+                }
+            };
+            let l = &mut live[idx as usize];
+            let a_lat = match l.states.last() {
+                Some(prev) => (v.lat_speed - prev.v_lat) / dt,
+                None => 0.0,
+            };
+            let (vx, vy) = rotate(v.speed, v.lat_speed, v.heading);
+            let (ax, ay) = rotate(v.accel, a_lat, v.heading);
+            let st = AgentState {
+                frame,
+                x: v.x,
+                y: v.y,
+                heading: v.heading,
+                vx,
+                vy,
+                ax,
+                ay,
+                v_lon: v.speed,
+                v_lat: v.lat_speed,
+                a_lon: v.accel,
+                a_lat,
+            };
+            if l.states.is_empty() {
+                new_ids.push(l.track_id);
+            }
+            l.states.push(st);
+            l.counts.push(0);
+            l.last_frame = frame;
+            agents.push(FrameAgent {
+                id: l.track_id,
+                class: l.class,
+                state: st,
+            });
+            names.push(v.id.0);
+        }
+        // Recording order (track id), as the offline frame view.
+        let mut order: Vec<usize> = (0..agents.len()).collect();
+        order.sort_by_key(|&i| agents[i].id);
+        let sorted_agents: Vec<FrameAgent> = order.iter().map(|&i| agents[i]).collect();
+        let sorted_syms: Vec<u32> = order.iter().map(|&i| names[i]).collect();
+        let compute_all = frame % cfg.every == 0;
+        let feats = online.step(&sorted_agents, |a| {
+            dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
+        });
+        let mut fi = 0usize;
+        let mut n_pred = 0usize;
+        for (ai, a) in sorted_agents.iter().enumerate() {
+            let li = open_of[sorted_syms[ai] as usize].expect("present vehicles are open") as usize;
+            let l = &mut live[li];
+            let si = l.states.len() - 1;
+            let gf = if fi < feats.len() && feats[fi].0 == a.id {
+                fi += 1;
+                Some(&feats[fi - 1].1)
+            } else {
+                None
+            };
+            let Some(gf) = gf else {
+                if !(compute_all || si == 0) && dataset::DEFAULT_TARGETS.contains(&a.class) {
+                    // Not computed this step: only the count for the multi-goal prefix.
+                    let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading);
+                    l.counts[si] = c.min(u8::MAX as usize) as u8;
+                }
+                continue;
+            };
+            l.counts[si] = gf.len().min(u8::MAX as usize) as u8;
+            cands.clear();
+            cands.extend(gf.iter().map(|g| Candidate {
+                goal: g.goal.goal,
+                goal_type: g.goal.goal_type,
+                features: g.features,
+            }));
+            let pg = recogniser.posterior(&cands, Method::Grit)?;
+            let pn = recogniser.posterior(&cands, Method::NoDt)?;
+            n_pred += 1;
+            if let Some(log) = &mut log {
+                log.row(
+                    time,
+                    frame,
+                    l.track_id,
+                    sim.name(crate::sumo::Sym(sorted_syms[ai])),
+                    &pg,
+                    &pn,
+                )?;
+            }
+            if Some(li as u32) == replay_track_live {
+                if let (Some(rr), Some(rp)) = (&mut replay_res, replay_pose) {
+                    let st = l.states[si];
+                    rr.points.push(ReplayPoint {
+                        frame,
+                        time,
+                        x: st.x,
+                        y: st.y,
+                        pose_error: ((st.x - rp.x).powi(2) + (st.y - rp.y).powi(2)).sqrt(),
+                        goals: pg.goals.clone(),
+                        grit: pg.probs.clone(),
+                        no_dt: pn.probs.clone(),
+                    });
+                }
+            }
+            l.posts.push((si as u32, pg.goals, pg.probs, pn.probs));
+        }
+        // The replayed vehicle: pose check on every step it is driven.
+        if let (Some(rr), Some(rp), Some(li)) = (&mut replay_res, replay_pose, replay_track_live) {
+            let l = &live[li as usize];
+            if l.last_frame == frame {
+                let st = l.states[l.states.len() - 1];
+                rr.observed += 1;
+                rr.track_id = l.track_id;
+                let e = ((st.x - rp.x).powi(2) + (st.y - rp.y).powi(2)).sqrt();
+                rr.max_pose_error = rr.max_pose_error.max(e);
+            }
+        }
+        out.overhead.predictions += 2 * n_pred as u64;
+        // Finish the vehicles absent from this step (arrived, teleporting, or replay ended).
+        let last = frame + 1 == frames;
+        let mut finished: Vec<u32> = Vec::new();
+        open.retain(|&sym| {
+            let li = open_of[sym as usize].expect("open vehicles have a track");
+            if live[li as usize].last_frame == frame && !last {
+                true
+            } else {
+                finished.push(sym);
+                false
+            }
+        });
+        for sym in finished {
+            let sym = sym as usize;
+            let li = open_of[sym].expect("open vehicles have a track");
+            open_of[sym] = None;
+            let l = std::mem::replace(
+                &mut live[li as usize],
+                Live {
+                    track_id: 0,
+                    class: AgentClass::Pedestrian,
+                    states: Vec::new(),
+                    counts: Vec::new(),
+                    posts: Vec::new(),
+                    last_frame: 0,
+                },
+            );
+            online.forget(l.track_id);
+            if Some(li) == replay_track_live {
+                if let Some(rr) = &mut replay_res {
+                    rr.true_goal = label_track(scenario, &l.states).map(|x| x.true_goal);
+                }
+                replay_track_live = None;
+            }
+            match score(scenario, pm, episode, &l, &mut out.grit, &mut out.no_dt) {
+                ScoreOutcome::Scored => out.scored_vehicles += 1,
+                ScoreOutcome::NoGoal => out.no_goal += 1,
+                _ => {}
+            }
+        }
+        let t3 = Instant::now();
+        let g = (t3 - t2).as_secs_f64();
+        out.overhead.grit_s += g;
+        if n_pred > 0 {
+            out.grit_per_vehicle_s.push(g / n_pred as f64);
+        }
+        if frame % 25 == 0 || last {
+            progress(time, cfg.duration);
+        }
+    }
+    sim.close()?;
+    if let Some(log) = log {
+        let t = Instant::now();
+        log.finish()?;
+        out.overhead.grit_s += t.elapsed().as_secs_f64();
+    }
+    out.replay = replay_res;
+    Ok(out)
+}
+
+/// The SUMO edge of the lane under a pose (for the injected vehicle's route).
+fn start_edge(pm: &PreparedMap, st: &AgentState) -> Option<String> {
+    let cands = pm.candidate_lanes(&crate::map::Point::new(st.x, st.y), st.heading);
+    cands
+        .iter()
+        .map(|c| &pm.map.lanes[c.lane as usize])
+        .find(|l| !l.in_junction)
+        .and_then(|l| l.edge.clone())
+}
+
+/// Streams the predictions CSV to a temporary file next to the target, renamed at the end.
+struct PredictionLog {
+    path: PathBuf,
+    tmp: tempfile::NamedTempFile,
+    w: std::io::BufWriter<std::fs::File>,
+}
+
+impl PredictionLog {
+    fn create(path: &Path) -> Result<Self, crate::Error> {
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let io = |e: std::io::Error| crate::Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        };
+        std::fs::create_dir_all(dir).map_err(io)?;
+        let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+        let f = tmp.reopen().map_err(io)?;
+        let mut w = std::io::BufWriter::new(f);
+        writeln!(w, "{}", PREDICTION_COLUMNS.join(",")).map_err(io)?;
+        Ok(PredictionLog {
+            path: path.to_path_buf(),
+            tmp,
+            w,
+        })
+    }
+
+    fn row(
+        &mut self,
+        time: f64,
+        frame: u32,
+        track: u32,
+        vehicle: &str,
+        pg: &crate::infer::Posterior,
+        pn: &crate::infer::Posterior,
+    ) -> Result<(), crate::Error> {
+        let goals = pg
+            .goals
+            .iter()
+            .map(|g| g.to_string())
+            .collect::<Vec<_>>()
+            .join(";");
+        writeln!(
+            self.w,
+            "{time:.2},{frame},{track},{vehicle},{goals},{},{},{}",
+            join_f(&pg.probs),
+            join_f(&pn.probs),
+            pg.predicted()
+        )
+        .map_err(|e| crate::Error::Io {
+            path: self.path.clone(),
+            source: e,
+        })
+    }
+
+    fn finish(mut self) -> Result<(), crate::Error> {
+        let io = |path: &Path, e: std::io::Error| crate::Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        };
+        self.w.flush().map_err(|e| io(&self.path, e))?;
+        drop(self.w);
+        self.tmp
+            .persist(&self.path)
+            .map_err(|e| io(&self.path, e.error))?;
+        Ok(())
+    }
+}
+
+/// The offline counterpart of a run: the samples `grit eval` scores on a recording of the
+/// same run (dataset rows of [`dataset::build_dataset`], posteriors of
+/// [`Recogniser::batch`]), as (GRIT, GRIT-no-DT).
+pub fn offline_samples(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    model: &GritModel,
+    recordings: &[Recording],
+) -> Result<(Vec<SamplePosterior>, Vec<SamplePosterior>), crate::Error> {
+    let rows = dataset::build_dataset(scenario, pm, recordings)?;
+    let rec = Recogniser::new(model);
+    let conv = |m: Method| -> Result<Vec<SamplePosterior>, crate::Error> {
+        Ok(rec
+            .batch(&rows, m)?
+            .into_iter()
+            .map(|s| SamplePosterior {
+                episode: s.episode,
+                agent_id: s.agent_id,
+                frame_id: s.frame_id,
+                fraction_observed: s.fraction_observed,
+                true_goal: s.true_goal,
+                goals: s.posterior.goals,
+                probs: s.posterior.probs,
+            })
+            .collect())
+    };
+    Ok((conv(Method::Grit)?, conv(Method::NoDt)?))
+}
+
+/// Method names used in reports.
+pub const METHOD_GRIT: &str = "GRIT";
+/// Method name of the prior baseline.
+pub const METHOD_NO_DT: &str = "GRIT-no-DT";
+
+/// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT).
+pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {
+    let g: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
+    let n: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.no_dt.iter().cloned()).collect();
+    let e =
+        |m: &str, s: &[SamplePosterior]| eval::evaluate(m, s).map_err(|e| crate::Error::Other(e.to_string()));
+    Ok(vec![e(METHOD_GRIT, &g)?, e(METHOD_NO_DT, &n)?])
+}
+
+/// Writes `online_vs_offline.csv`: per fraction bin and method, n / accuracy / SEM online and
+/// offline, and the number of samples whose posteriors differ. Returns the text table too.
+pub fn write_online_vs_offline(
+    path: &Path,
+    online: &[eval::MethodEval],
+    offline: &[eval::MethodEval],
+) -> Result<String, crate::Error> {
+    let mut csv = String::from(
+        "method,fraction_observed,n_online,accuracy_online,sem_online,n_offline,accuracy_offline,sem_offline,difference\n",
+    );
+    let mut txt = format!(
+        "{:<11} {:>5} {:>6} {:>15} {:>6} {:>15} {:>8}\n",
+        "method", "frac", "n_on", "acc_on ± sem", "n_off", "acc_off ± sem", "diff"
+    );
+    for (on, off) in online.iter().zip(offline) {
+        for k in 0..on.bins.len().min(off.bins.len()) {
+            let (a, b) = (&on.bins[k], &off.bins[k]);
+            let d = a.accuracy.mean - b.accuracy.mean;
+            csv.push_str(&format!(
+                "{},{:.1},{},{:.6},{:.6},{},{:.6},{:.6},{:.6}\n",
+                on.method,
+                eval::bin_fraction(k),
+                a.n,
+                a.accuracy.mean,
+                a.accuracy.sem,
+                b.n,
+                b.accuracy.mean,
+                b.accuracy.sem,
+                d
+            ));
+            txt.push_str(&format!(
+                "{:<11} {:>5.1} {:>6} {:>7.3} ± {:.3} {:>6} {:>7.3} ± {:.3} {:>8.4}\n",
+                on.method,
+                eval::bin_fraction(k),
+                a.n,
+                a.accuracy.mean,
+                a.accuracy.sem,
+                b.n,
+                b.accuracy.mean,
+                b.accuracy.sem,
+                d
+            ));
+        }
+    }
+    crate::util::write_bytes_atomic(path, csv.as_bytes())?;
+    Ok(txt)
+}
+
+/// Compares online and offline samples key by key ((episode, agent, frame)): returns
+/// (keys only online, keys only offline, common keys whose posteriors differ by more than
+/// 1e-9 or whose goals differ).
+pub fn sample_differences(online: &[SamplePosterior], offline: &[SamplePosterior]) -> (usize, usize, usize) {
+    use std::collections::BTreeMap;
+    let key = |s: &SamplePosterior| (s.episode, s.agent_id, s.frame_id);
+    let on: BTreeMap<_, _> = online.iter().map(|s| (key(s), s)).collect();
+    let off: BTreeMap<_, _> = offline.iter().map(|s| (key(s), s)).collect();
+    let only_on = on.keys().filter(|k| !off.contains_key(k)).count();
+    let only_off = off.keys().filter(|k| !on.contains_key(k)).count();
+    let differ = on
+        .iter()
+        .filter_map(|(k, a)| off.get(k).map(|b| (a, b)))
+        .filter(|(a, b)| {
+            a.goals != b.goals
+                || a.true_goal != b.true_goal
+                || a.fraction_observed != b.fraction_observed
+                || a.probs.iter().zip(&b.probs).any(|(x, y)| (x - y).abs() > 1e-9)
+        })
+        .count();
+    (only_on, only_off, differ)
+}
+
+/// Writes the replayed vehicle's posterior over time as CSV: `frame,time,x,y,pose_error,`
+/// then `grit_G<i>` and `no_dt_G<i>` for every goal of the scenario (empty when unreachable).
+pub fn write_replay_csv(path: &Path, scenario: &Scenario, r: &ReplayResult) -> Result<(), crate::Error> {
+    let ng = scenario.goals.len();
+    let mut s = String::from("frame,time,x,y,pose_error");
+    for g in &scenario.goals {
+        s.push_str(&format!(",grit_{}", g.name));
+    }
+    for g in &scenario.goals {
+        s.push_str(&format!(",no_dt_{}", g.name));
+    }
+    s.push('\n');
+    for p in &r.points {
+        s.push_str(&format!(
+            "{},{:.2},{:.4},{:.4},{:.6}",
+            p.frame, p.time, p.x, p.y, p.pose_error
+        ));
+        for probs in [&p.grit, &p.no_dt] {
+            for g in 0..ng {
+                match p.goals.iter().position(|&x| x == g) {
+                    Some(i) => s.push_str(&format!(",{:.6}", probs[i])),
+                    None => s.push(','),
+                }
+            }
+        }
+        s.push('\n');
+    }
+    crate::util::write_bytes_atomic(path, s.as_bytes())?;
+    Ok(())
+}
+
+/// Trains a model for `scenario` on simulated recordings of `seeds` (`duration` seconds each,
+/// the scenario's demand): [`crate::simulate::simulate_scenario`], [`dataset::build_dataset`]
+/// and [`crate::tree::train_model`] with the default hyper-parameters. For scenarios without a
+/// committed model (tests, `grit cosim --train-seeds`); `grit train` does the grid search.
+pub fn train_on_simulations(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    seeds: &[u64],
+    duration: f64,
+) -> Result<GritModel, crate::Error> {
+    let mut recs = Vec::new();
+    for &seed in seeds {
+        let mut p = crate::simulate::SimulateParams::for_scenario(scenario, seed)?;
+        p.duration = duration;
+        recs.push(crate::simulate::simulate_scenario(scenario, &p, |_, _| {})?.0);
+    }
+    let rows = dataset::build_dataset(scenario, pm, &recs)?;
+    if rows.is_empty() {
+        return Err(CosimError::Param {
+            scenario: scenario.name.clone(),
+            message: format!("no training samples from seeds {seeds:?} of {duration} s"),
+        }
+        .into());
+    }
+    Ok(crate::tree::train_model(
+        &scenario.name,
+        &scenario.goals,
+        &rows,
+        crate::tree::train::default_hyper(),
+        crate::tree::FeatureOrder::Deterministic,
+    )?)
+}

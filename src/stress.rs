@@ -1,0 +1,577 @@
+//! Stress tests: the online accuracy and entropy of a scenario's model over a grid of demand
+//! settings (traffic density, driver imperfection, speed deviation), each with several seeds.
+//!
+//! Every (setting, replicate) is one co-simulation ([`crate::cosim::run_cosim`]) in its own
+//! worker process (libsumo allows one simulation per process), with a seed derived from
+//! (scenario, setting, replicate) by [`derive_seed`], so results do not depend on the number
+//! of workers or on the order in which jobs finish. The samples of a setting's replicates are
+//! pooled and scored with [`crate::eval::evaluate`] (GRIT and GRIT-no-DT).
+//!
+//! Sweeps are written `density=0.5,1,1.5,sigma=0.2,0.8` (keys start a new list) or as several
+//! `--sweep` arguments; keys: `density` (multiplies every arm's vehicles per hour), `sigma`
+//! (Krauss imperfection, 0..1) and `speed_dev` (speed-factor deviation). Keys not swept keep
+//! the scenario's value.
+
+use crate::cosim::{self, CosimConfig, Overhead, METHOD_GRIT, METHOD_NO_DT};
+use crate::eval::{self, MethodEval, SamplePosterior};
+use crate::scenario::synthetic::{self, DemandParams};
+use crate::scenario::Scenario;
+use crate::sumo::worker::{Job, WorkerPool};
+use crate::tree::GritModel;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The job kind of one stress replicate in a worker process.
+pub const JOB_KIND: &str = "cosim.stress";
+
+/// The sweepable keys, in grid order.
+pub const SWEEP_KEYS: [&str; 3] = ["density", "sigma", "speed_dev"];
+
+/// An error in stress-test settings or results.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum StressError {
+    /// A `--sweep` specification is malformed.
+    #[error("--sweep {spec:?}: {message}")]
+    Sweep {
+        /// The specification.
+        spec: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A parameter is out of range.
+    #[error("stress: {0}")]
+    Param(String),
+    /// Jobs failed (the others' results are in the report).
+    #[error("{n} of {total} stress jobs failed; first: {first}")]
+    Failed {
+        /// Failed jobs.
+        n: usize,
+        /// All jobs.
+        total: usize,
+        /// The first failure.
+        first: String,
+    },
+}
+
+/// One demand setting of the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Setting {
+    /// Density scale.
+    pub density: f64,
+    /// Driver imperfection (Krauss sigma).
+    pub sigma: f64,
+    /// Speed-factor deviation.
+    pub speed_dev: f64,
+}
+
+impl Setting {
+    /// `density=…,sigma=…,speed_dev=…` (shortest number form), used in tables and seeds.
+    pub fn label(&self) -> String {
+        format!(
+            "density={},sigma={},speed_dev={}",
+            self.density, self.sigma, self.speed_dev
+        )
+    }
+
+    /// Applies the setting to a demand.
+    pub fn apply(&self, d: &mut DemandParams) {
+        d.density_scale = self.density;
+        d.sigma = self.sigma;
+        d.speed_dev = self.speed_dev;
+    }
+}
+
+/// Parses `--sweep` arguments into values per key (each key at most once overall).
+pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, StressError> {
+    let mut out: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    for spec in specs {
+        let bad = |message: String| StressError::Sweep {
+            spec: spec.clone(),
+            message,
+        };
+        let mut key: Option<String> = None;
+        for tok in spec.split(',').map(str::trim) {
+            let val = match tok.split_once('=') {
+                Some((k, v)) => {
+                    let k = k.trim().to_string();
+                    if !SWEEP_KEYS.contains(&k.as_str()) {
+                        return Err(bad(format!(
+                            "unknown key {k:?} (known: {})",
+                            SWEEP_KEYS.join(", ")
+                        )));
+                    }
+                    if out.contains_key(&k) {
+                        return Err(bad(format!("key {k:?} given twice")));
+                    }
+                    out.insert(k.clone(), Vec::new());
+                    key = Some(k);
+                    v.trim()
+                }
+                None => tok,
+            };
+            let Some(k) = &key else {
+                return Err(bad(format!("{tok:?} comes before any key=")));
+            };
+            let v: f64 = val
+                .parse()
+                .map_err(|_| bad(format!("{val:?} is not a number (key {k})")))?;
+            let ok = v.is_finite()
+                && match k.as_str() {
+                    "density" => v > 0.0,
+                    "sigma" => (0.0..=1.0).contains(&v),
+                    _ => v >= 0.0,
+                };
+            if !ok {
+                let range = match k.as_str() {
+                    "density" => "> 0",
+                    "sigma" => "in [0, 1]",
+                    _ => "≥ 0",
+                };
+                return Err(bad(format!("{k} must be {range}, got {val}")));
+            }
+            let list = out.get_mut(k).expect("key inserted");
+            if list.contains(&v) {
+                return Err(bad(format!("{k}={v} listed twice")));
+            }
+            list.push(v);
+        }
+    }
+    if out.is_empty() {
+        return Err(StressError::Sweep {
+            spec: String::new(),
+            message: "no sweep given (e.g. --sweep density=0.5,1,1.5,sigma=0.2,0.8)".into(),
+        });
+    }
+    if let Some((k, _)) = out.iter().find(|(_, v)| v.is_empty()) {
+        return Err(StressError::Sweep {
+            spec: specs.join(" "),
+            message: format!("key {k} has no values"),
+        });
+    }
+    Ok(out)
+}
+
+/// The grid: the Cartesian product of the swept values (density slowest, then sigma, then
+/// speed_dev, each in the order given); keys not swept keep `base`'s value.
+pub fn grid(base: &DemandParams, sweeps: &BTreeMap<String, Vec<f64>>) -> Vec<Setting> {
+    let get = |k: &str, d: f64| sweeps.get(k).cloned().unwrap_or_else(|| vec![d]);
+    let mut out = Vec::new();
+    for density in get("density", base.density_scale) {
+        for sigma in get("sigma", base.sigma) {
+            for speed_dev in get("speed_dev", base.speed_dev) {
+                out.push(Setting {
+                    density,
+                    sigma,
+                    speed_dev,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The seed of replicate `r` of a setting: the first 31 bits of
+/// SHA-256(`"<scenario>|<setting label>|<r>"`), plus 1 (never 0).
+pub fn derive_seed(scenario: &str, setting: &Setting, replicate: u32) -> u64 {
+    let h = crate::util::sha256_hex(format!("{scenario}|{}|{replicate}", setting.label()).as_bytes());
+    let v = u32::from_str_radix(&h[..8], 16).expect("hex digest");
+    u64::from(v & 0x7fff_fffe) + 1
+}
+
+/// One stress replicate, as sent to a worker process.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StressJob {
+    /// Scenario name.
+    pub scenario: String,
+    /// The model file.
+    pub model: PathBuf,
+    /// The setting.
+    pub setting: Setting,
+    /// Replicate number.
+    pub replicate: u32,
+    /// SUMO seed ([`derive_seed`]).
+    pub seed: u64,
+    /// Simulated seconds.
+    pub duration: f64,
+    /// Posteriors every `every` steps.
+    pub every: u32,
+}
+
+/// A replicate's result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StressJobResult {
+    /// GRIT samples.
+    pub grit: Vec<SamplePosterior>,
+    /// GRIT-no-DT samples.
+    pub no_dt: Vec<SamplePosterior>,
+    /// Vehicles seen.
+    pub vehicles: u64,
+    /// Vehicles scored.
+    pub scored_vehicles: u64,
+    /// Timings.
+    pub overhead: Overhead,
+}
+
+/// Runs one replicate in this process.
+pub fn run_job(job: &StressJob) -> Result<StressJobResult, crate::Error> {
+    let scenario = Scenario::by_name(&job.scenario)?;
+    let model = GritModel::load(&job.model)?;
+    cosim::check_model(&model, &scenario, &job.model)?;
+    let pm = cosim::prepared_map(&scenario)?;
+    let mut cfg = CosimConfig::for_scenario(&scenario, job.seed)?;
+    cfg.duration = job.duration;
+    cfg.every = job.every;
+    job.setting.apply(&mut cfg.demand);
+    let run = cosim::run_cosim(&scenario, &pm, &model, &cfg, |_, _| {})?;
+    Ok(StressJobResult {
+        grit: run.grit,
+        no_dt: run.no_dt,
+        vehicles: run.vehicles,
+        scored_vehicles: run.scored_vehicles,
+        overhead: run.overhead,
+    })
+}
+
+/// The worker-side handler of [`JOB_KIND`].
+pub fn handle_job(params: &serde_json::Value) -> Result<serde_json::Value, String> {
+    let job: StressJob =
+        serde_json::from_value(params.clone()).map_err(|e| format!("{JOB_KIND} parameters: {e}"))?;
+    let r = run_job(&job).map_err(|e| e.to_string())?;
+    serde_json::to_value(r).map_err(|e| e.to_string())
+}
+
+/// The results of one setting.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SettingResult {
+    /// The setting.
+    pub setting: Setting,
+    /// Seeds run (successful replicates).
+    pub seeds: Vec<u64>,
+    /// Vehicles seen over the replicates.
+    pub vehicles: u64,
+    /// Vehicles scored over the replicates.
+    pub scored_vehicles: u64,
+    /// GRIT metrics (pooled samples); `None` when no sample was scored.
+    pub grit: Option<MethodEval>,
+    /// GRIT-no-DT metrics.
+    pub no_dt: Option<MethodEval>,
+}
+
+/// A whole stress run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StressReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// Replicates per setting.
+    pub seeds_per_setting: u32,
+    /// Simulated seconds per replicate.
+    pub duration: f64,
+    /// Per setting, in grid order.
+    pub settings: Vec<SettingResult>,
+    /// Failed jobs: (setting label, seed, error).
+    pub failures: Vec<(String, u64, String)>,
+}
+
+/// Runs the grid on `pool` (workers started with the `grit cosim-worker` subcommand, see
+/// [`WorkerPool::worker_args`]).
+#[allow(clippy::too_many_arguments)]
+pub fn run_stress(
+    scenario: &Scenario,
+    model: &Path,
+    settings: &[Setting],
+    seeds: u32,
+    duration: f64,
+    every: u32,
+    pool: &WorkerPool,
+) -> Result<StressReport, crate::Error> {
+    synthetic::sumo_source(scenario)?;
+    if seeds == 0 {
+        return Err(StressError::Param("--seeds must be at least 1".into()).into());
+    }
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(StressError::Param(format!("duration must be > 0 s, got {duration}")).into());
+    }
+    if settings.is_empty() {
+        return Err(StressError::Param("no settings".into()).into());
+    }
+    let m = GritModel::load(model)?;
+    cosim::check_model(&m, scenario, model)?;
+    let model = std::path::absolute(model).map_err(|e| crate::Error::Io {
+        path: model.to_path_buf(),
+        source: e,
+    })?;
+    let mut jobs = Vec::new();
+    let mut meta = Vec::new();
+    for (si, s) in settings.iter().enumerate() {
+        for r in 0..seeds {
+            let job = StressJob {
+                scenario: scenario.name.clone(),
+                model: model.clone(),
+                setting: *s,
+                replicate: r,
+                seed: derive_seed(&scenario.name, s, r),
+                duration,
+                every,
+            };
+            meta.push((si, job.seed));
+            jobs.push(Job::new(JOB_KIND, &job)?);
+        }
+    }
+    let results = pool.run(&jobs);
+    let mut per: Vec<(Vec<u64>, u64, u64, Vec<SamplePosterior>, Vec<SamplePosterior>)> =
+        vec![(Vec::new(), 0, 0, Vec::new(), Vec::new()); settings.len()];
+    let mut failures = Vec::new();
+    for ((si, seed), res) in meta.into_iter().zip(results) {
+        match res.and_then(|v| {
+            serde_json::from_value::<StressJobResult>(v).map_err(|e| crate::sumo::worker::JobFailure {
+                error: format!("malformed result: {e}"),
+                exit_code: None,
+                stderr_tail: String::new(),
+            })
+        }) {
+            Ok(r) => {
+                let p = &mut per[si];
+                p.0.push(seed);
+                p.1 += r.vehicles;
+                p.2 += r.scored_vehicles;
+                p.3.extend(r.grit);
+                p.4.extend(r.no_dt);
+            }
+            Err(f) => failures.push((settings[si].label(), seed, f.to_string())),
+        }
+    }
+    let mut out = Vec::new();
+    for (s, (seeds, vehicles, scored, g, n)) in settings.iter().zip(per) {
+        let ev = |m: &str, x: &[SamplePosterior]| -> Result<Option<MethodEval>, crate::Error> {
+            if x.is_empty() {
+                return Ok(None);
+            }
+            eval::evaluate(m, x)
+                .map(Some)
+                .map_err(|e| crate::Error::Other(e.to_string()))
+        };
+        out.push(SettingResult {
+            setting: *s,
+            seeds,
+            vehicles,
+            scored_vehicles: scored,
+            grit: ev(METHOD_GRIT, &g)?,
+            no_dt: ev(METHOD_NO_DT, &n)?,
+        });
+    }
+    Ok(StressReport {
+        scenario: scenario.name.clone(),
+        seeds_per_setting: seeds,
+        duration,
+        settings: out,
+        failures,
+    })
+}
+
+fn f6(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.6}")
+    } else {
+        String::new()
+    }
+}
+
+/// Files written by [`write_stress_report`].
+pub const REPORT_FILES: [&str; 5] = [
+    "stress.csv",
+    "stress_per_fraction.csv",
+    "stress.svg",
+    "stress.png",
+    "summary.txt",
+];
+
+/// Writes the report into `dir`: `stress.csv` (one row per setting: accuracy and normalised
+/// entropy averaged over the fractions and over all samples with SEM, for GRIT and
+/// GRIT-no-DT), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
+/// (GRIT's accuracy and entropy against the fraction observed, one curve per setting) and
+/// `summary.txt`. Returns the paths and the summary text.
+pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>, String), crate::Error> {
+    let mut paths = Vec::new();
+    let mut csv = String::from(
+        "density,sigma,speed_dev,seeds,vehicles,scored_vehicles,samples,\
+         grit_accuracy_avg,grit_norm_entropy_avg,grit_accuracy,grit_accuracy_sem,grit_norm_entropy,grit_norm_entropy_sem,\
+         no_dt_accuracy_avg,no_dt_norm_entropy_avg\n",
+    );
+    let mut pf = String::from("density,sigma,speed_dev,method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem\n");
+    let mut txt = format!(
+        "stress: scenario {}, {} seed(s) per setting, {} s each\n\n{:<40} {:>7} {:>16} {:>16} {:>10}\n",
+        r.scenario,
+        r.seeds_per_setting,
+        r.duration,
+        "setting",
+        "samples",
+        "GRIT acc(avg)",
+        "GRIT H(avg)",
+        "no-DT acc"
+    );
+    for s in &r.settings {
+        let st = &s.setting;
+        let avg = |m: &Option<MethodEval>, acc: bool| {
+            m.as_ref()
+                .map(|e| {
+                    if acc {
+                        e.bin_average(|b| b.accuracy)
+                    } else {
+                        e.bin_average(|b| b.norm_entropy)
+                    }
+                })
+                .unwrap_or(f64::NAN)
+        };
+        let n = s.grit.as_ref().map(|e| e.overall.n).unwrap_or(0);
+        let o = s.grit.as_ref().map(|e| e.overall.clone());
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            st.density,
+            st.sigma,
+            st.speed_dev,
+            s.seeds.len(),
+            s.vehicles,
+            s.scored_vehicles,
+            n,
+            f6(avg(&s.grit, true)),
+            f6(avg(&s.grit, false)),
+            f6(o.as_ref().map(|m| m.accuracy.mean).unwrap_or(f64::NAN)),
+            f6(o.as_ref().map(|m| m.accuracy.sem).unwrap_or(f64::NAN)),
+            f6(o.as_ref().map(|m| m.norm_entropy.mean).unwrap_or(f64::NAN)),
+            f6(o.as_ref().map(|m| m.norm_entropy.sem).unwrap_or(f64::NAN)),
+            f6(avg(&s.no_dt, true)),
+            f6(avg(&s.no_dt, false)),
+        ));
+        txt.push_str(&format!(
+            "{:<40} {:>7} {:>16.3} {:>16.3} {:>10.3}\n",
+            st.label(),
+            n,
+            avg(&s.grit, true),
+            avg(&s.grit, false),
+            avg(&s.no_dt, true)
+        ));
+        for m in [&s.grit, &s.no_dt].into_iter().flatten() {
+            for (k, b) in m.bins.iter().enumerate() {
+                pf.push_str(&format!(
+                    "{},{},{},{},{:.1},{},{},{},{},{}\n",
+                    st.density,
+                    st.sigma,
+                    st.speed_dev,
+                    m.method,
+                    eval::bin_fraction(k),
+                    b.n,
+                    f6(b.accuracy.mean),
+                    f6(b.accuracy.sem),
+                    f6(b.norm_entropy.mean),
+                    f6(b.norm_entropy.sem)
+                ));
+            }
+        }
+    }
+    if !r.failures.is_empty() {
+        txt.push_str(&format!("\n{} failed job(s):\n", r.failures.len()));
+        for (l, seed, e) in &r.failures {
+            txt.push_str(&format!("  {l} seed {seed}: {e}\n"));
+        }
+    }
+    let p = dir.join("stress.csv");
+    crate::util::write_bytes_atomic(&p, csv.as_bytes())?;
+    paths.push(p);
+    let p = dir.join("stress_per_fraction.csv");
+    crate::util::write_bytes_atomic(&p, pf.as_bytes())?;
+    paths.push(p);
+    let curves: Vec<MethodEval> = r
+        .settings
+        .iter()
+        .filter_map(|s| {
+            s.grit.as_ref().map(|e| MethodEval {
+                method: format!(
+                    "d={} σ={} sd={}",
+                    s.setting.density, s.setting.sigma, s.setting.speed_dev
+                ),
+                ..e.clone()
+            })
+        })
+        .collect();
+    if !curves.is_empty() {
+        let plotted = eval::plot::plot_fraction_observed(
+            &dir.join("stress"),
+            &format!("{}: GRIT online under stress", r.scenario),
+            &curves,
+        )
+        .map_err(|e| crate::Error::Other(e.to_string()))?;
+        paths.extend(plotted);
+    }
+    let p = dir.join("summary.txt");
+    crate::util::write_bytes_atomic(&p, txt.as_bytes())?;
+    paths.push(p);
+    Ok((paths, txt))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sweep_syntax_single_and_repeated() {
+        let a = parse_sweeps(&["density=0.5,1,1.5,sigma=0.2,0.8".into()]).unwrap();
+        let b = parse_sweeps(&["density=0.5,1,1.5".into(), "sigma=0.2,0.8".into()]).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a["density"], vec![0.5, 1.0, 1.5]);
+        assert_eq!(a["sigma"], vec![0.2, 0.8]);
+        let base = DemandParams::default();
+        let g = grid(&base, &a);
+        assert_eq!(g.len(), 6);
+        assert_eq!(
+            g[1],
+            Setting {
+                density: 0.5,
+                sigma: 0.8,
+                speed_dev: base.speed_dev
+            }
+        );
+        assert_eq!(g[5].density, 1.5);
+    }
+
+    #[test]
+    fn sweep_errors() {
+        for bad in [
+            "1,2",
+            "density=",
+            "density=0",
+            "sigma=1.5",
+            "foo=1",
+            "density=1,1",
+            "density=x",
+        ] {
+            assert!(parse_sweeps(&[bad.into()]).is_err(), "{bad}");
+        }
+        assert!(parse_sweeps(&["density=1".into(), "density=2".into()]).is_err());
+        assert!(parse_sweeps(&[]).is_err());
+    }
+
+    #[test]
+    fn seeds_are_deterministic_and_distinct() {
+        let s = Setting {
+            density: 1.0,
+            sigma: 0.5,
+            speed_dev: 0.1,
+        };
+        let t = Setting { density: 1.5, ..s };
+        assert_eq!(derive_seed("a", &s, 0), derive_seed("a", &s, 0));
+        let all = [
+            derive_seed("a", &s, 0),
+            derive_seed("a", &s, 1),
+            derive_seed("a", &t, 0),
+            derive_seed("b", &s, 0),
+        ];
+        for i in 0..all.len() {
+            assert!(all[i] >= 1 && all[i] <= u32::MAX as u64);
+            for j in 0..i {
+                assert_ne!(all[i], all[j]);
+            }
+        }
+    }
+}
