@@ -1,0 +1,272 @@
+//! Online scoring in a live SUMO run (`grit_sumo::cosim`): per-fraction metrics, agreement with
+//! the offline evaluation of a recording of the same run, replay of a recorded vehicle with
+//! moveToXY, and bad input. SUMO runs are serialised with `sumo::test_lock`.
+
+use grit_sumo::cosim::{self, CosimConfig, CosimError, ReplayTrack};
+use grit_sumo::dataset::label_track;
+use grit_sumo::map::PreparedMap;
+use grit_sumo::scenario::Scenario;
+use grit_sumo::simulate::{simulate_scenario, SimulateParams};
+use grit_sumo::sumo::test_lock;
+use grit_sumo::tree::GritModel;
+use std::sync::OnceLock;
+
+const SCENARIO: &str = "t_junction";
+const RUN_S: f64 = 90.0;
+
+struct Setup {
+    scenario: Scenario,
+    pm: PreparedMap,
+    model: GritModel,
+}
+
+/// A model trained on two short simulated training runs (seeds 1, 2).
+fn setup() -> &'static Setup {
+    static S: OnceLock<Setup> = OnceLock::new();
+    S.get_or_init(|| {
+        let scenario = Scenario::by_name(SCENARIO).unwrap();
+        let pm = cosim::prepared_map(&scenario).unwrap();
+        let model = {
+            let _g = test_lock();
+            cosim::train_on_simulations(&scenario, &pm, &[1, 2], RUN_S).unwrap()
+        };
+        Setup { scenario, pm, model }
+    })
+}
+
+fn config(s: &Setup, seed: u64) -> CosimConfig {
+    let mut cfg = CosimConfig::for_scenario(&s.scenario, seed).unwrap();
+    cfg.duration = RUN_S;
+    cfg
+}
+
+#[test]
+fn online_scores_equal_offline_eval_of_the_recording() {
+    let s = setup();
+    let _g = test_lock();
+    let cfg = config(s, 8);
+    let run = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    assert!(
+        run.scored_vehicles >= 10,
+        "only {} vehicles scored",
+        run.scored_vehicles
+    );
+    assert_eq!(run.grit.len(), run.no_dt.len());
+    let evals = cosim::evaluate_runs(std::slice::from_ref(&run)).unwrap();
+    // Per-fraction metrics: every bin has one sample per scored vehicle.
+    for e in &evals {
+        assert_eq!(e.bins.len(), 11);
+        for b in &e.bins {
+            assert_eq!(b.n as u64, run.scored_vehicles, "{}", e.method);
+            assert!((0.0..=1.0).contains(&b.accuracy.mean));
+            assert!((0.0..=1.0).contains(&b.norm_entropy.mean));
+        }
+    }
+
+    // The offline path on a recording of the same run.
+    let mut p = SimulateParams::for_scenario(&s.scenario, 8).unwrap();
+    p.duration = RUN_S;
+    p.demand = cfg.demand.clone();
+    let (rec, _) = simulate_scenario(&s.scenario, &p, |_, _| {}).unwrap();
+    let (g, n) = cosim::offline_samples(&s.scenario, &s.pm, &s.model, &[rec]).unwrap();
+    assert_eq!(cosim::sample_differences(&run.grit, &g), (0, 0, 0));
+    assert_eq!(cosim::sample_differences(&run.no_dt, &n), (0, 0, 0));
+    let off = [
+        grit_sumo::eval::evaluate(cosim::METHOD_GRIT, &g).unwrap(),
+        grit_sumo::eval::evaluate(cosim::METHOD_NO_DT, &n).unwrap(),
+    ];
+    for (a, b) in evals.iter().zip(&off) {
+        for (x, y) in a.bins.iter().zip(&b.bins) {
+            assert_eq!(x.n, y.n);
+            assert_eq!(x.accuracy.mean, y.accuracy.mean);
+            assert_eq!(x.norm_entropy.mean, y.norm_entropy.mean);
+            assert_eq!(x.cross_entropy.mean, y.cross_entropy.mean);
+        }
+    }
+    // GRIT's trees are informative: better than the priors late in the trajectory.
+    assert!(evals[0].bins[9].accuracy.mean >= evals[1].bins[9].accuracy.mean);
+
+    // Every 5 steps: the same samples (keys) are scored, with the latest posterior computed.
+    let mut cfg5 = cfg.clone();
+    cfg5.every = 5;
+    let run5 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg5, |_, _| {}).unwrap();
+    let (only_on, only_off, _) = cosim::sample_differences(&run5.grit, &g);
+    assert_eq!((only_on, only_off), (0, 0));
+    assert!(run5.overhead.predictions < run.overhead.predictions / 3);
+    assert_eq!(run5.overhead.steps, run.overhead.steps);
+}
+
+#[test]
+fn predictions_log_and_determinism() {
+    let s = setup();
+    let _g = test_lock();
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = config(s, 9);
+    cfg.duration = 40.0;
+    cfg.predictions_csv = Some(dir.path().join("a.csv"));
+    let r1 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    cfg.predictions_csv = Some(dir.path().join("b.csv"));
+    let r2 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    assert_eq!(r1.grit, r2.grit);
+    let a = std::fs::read_to_string(dir.path().join("a.csv")).unwrap();
+    let b = std::fs::read_to_string(dir.path().join("b.csv")).unwrap();
+    assert_eq!(a, b);
+    let lines: Vec<&str> = a.lines().collect();
+    assert_eq!(lines[0], cosim::PREDICTION_COLUMNS.join(","));
+    assert_eq!(lines.len() as u64 - 1, r1.overhead.predictions / 2);
+    // Each row's GRIT probabilities sum to 1.
+    for l in &lines[1..] {
+        let f: Vec<&str> = l.split(',').collect();
+        let sum: f64 = f[5].split(';').map(|x| x.parse::<f64>().unwrap()).sum();
+        assert!((sum - 1.0).abs() < 1e-4, "{l}");
+    }
+}
+
+#[test]
+fn replayed_vehicle_follows_the_recording_and_is_predicted() {
+    let s = setup();
+    let _g = test_lock();
+    // A recording of another run supplies the trajectory.
+    let mut p = SimulateParams::for_scenario(&s.scenario, 3).unwrap();
+    p.duration = 60.0;
+    let (rec, _) = simulate_scenario(&s.scenario, &p, |_, _| {}).unwrap();
+    let track = rec
+        .tracks
+        .iter()
+        .find(|t| {
+            t.initial_frame > 50
+                && label_track(&s.scenario, &t.states).is_some()
+                && t.final_frame() + 10 < (60.0 / 0.04) as u32
+        })
+        .expect("a track reaching a goal")
+        .clone();
+    let truth = label_track(&s.scenario, &track.states).unwrap().true_goal;
+    let mut cfg = config(s, 8);
+    cfg.duration = 60.0;
+    cfg.replay = Some(ReplayTrack {
+        source: "memory".into(),
+        track: track.clone(),
+    });
+    let run = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    let r = run.replay.expect("replay result");
+    assert_eq!(r.poses, track.states.len());
+    assert_eq!(
+        r.observed, r.poses,
+        "SUMO reported the vehicle at every replayed step"
+    );
+    assert!(r.max_pose_error < 0.1, "max pose error {}", r.max_pose_error);
+    assert_eq!(r.true_goal, Some(truth));
+    assert!(r.points.len() > 10);
+    for (pt, st) in r.points.iter().zip(track.states.iter()) {
+        assert_eq!(pt.frame, st.frame);
+        assert!(pt.pose_error < 0.1);
+        assert!((pt.grit.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+    }
+    // The replayed vehicle is scored like any other (it has a track id in the run).
+    assert!(run.grit.iter().any(|x| x.agent_id == r.track_id) || r.points.len() < 11);
+    // Its CSV has one row per posterior.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("replay.csv");
+    cosim::write_replay_csv(&path, &s.scenario, &r).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap().lines().count(),
+        r.points.len() + 1
+    );
+}
+
+#[test]
+fn bad_input_gives_clear_errors() {
+    let s = setup();
+    let mut other = s.model.clone();
+    other.scenario = "roundabout".into();
+    match cosim::check_model(&other, &s.scenario, "m.json".as_ref()) {
+        Err(CosimError::Model { message, .. }) => assert!(message.contains("roundabout"), "{message}"),
+        r => panic!("expected a model error, got {r:?}"),
+    }
+    let _g = test_lock();
+    let mut cfg = config(s, 8);
+    cfg.every = 0;
+    let e = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("--every"), "{e}");
+    let mut cfg = config(s, 8);
+    cfg.seed = u64::MAX;
+    assert!(cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).is_err());
+    let e = cosim::run_cosim(&s.scenario, &s.pm, &other, &config(s, 8), |_, _| {}).unwrap_err();
+    assert!(e.to_string().contains("trained for scenario"), "{e}");
+}
+
+#[test]
+fn cli_errors_and_report() {
+    let s = setup();
+    let exe = env!("CARGO_BIN_EXE_grit");
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.json");
+    s.model.save(&model).unwrap();
+    let mut wrong = s.model.clone();
+    wrong.scenario = "roundabout".into();
+    let wrong_path = dir.path().join("wrong.json");
+    wrong.save(&wrong_path).unwrap();
+    let run = |args: &[&str]| {
+        let o = std::process::Command::new(exe).args(args).output().unwrap();
+        (
+            o.status.success(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+        )
+    };
+    let (ok, err, _) = run(&[
+        "cosim",
+        "--scenario",
+        "no_such_place",
+        "--model",
+        model.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("no_such_place"), "{err}");
+    let missing = dir.path().join("missing.json");
+    let (ok, err, _) = run(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--model",
+        missing.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("not found"), "{err}");
+    let (ok, err, _) = run(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--model",
+        wrong_path.to_str().unwrap(),
+    ]);
+    assert!(!ok && err.contains("trained for scenario"), "{err}");
+    let out = dir.path().join("rep");
+    let (ok, err, stdout) = run(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--model",
+        model.to_str().unwrap(),
+        "--seed",
+        "9",
+        "--duration",
+        "40",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("ratio"), "{stdout}");
+    for f in [
+        "metrics.csv",
+        "comparison.csv",
+        "fraction_observed.svg",
+        "fraction_observed.png",
+        "summary.txt",
+        "overhead.txt",
+        "predictions_seed9.csv",
+        "timing.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert!(metrics.contains("GRIT-no-DT"), "{metrics}");
+}
