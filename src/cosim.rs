@@ -1019,3 +1019,102 @@ pub fn train_on_simulations(
         crate::tree::FeatureOrder::Deterministic,
     )?)
 }
+
+/// Pooled online results of several runs ([`online_evaluation`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OnlineEvaluation {
+    /// One run per seed, in seed order.
+    pub runs: Vec<CosimRun>,
+    /// GRIT and GRIT-no-DT metrics of the pooled samples ([`evaluate_runs`]).
+    pub evals: Vec<eval::MethodEval>,
+    /// Summed timings.
+    pub overhead: Overhead,
+}
+
+/// Runs `seeds` one after another (scenario demand, `duration` or the scenario's, posteriors
+/// every `every` steps) and evaluates the pooled samples: the online scoring `grit demo` adds
+/// to its report. `progress(seed, t, duration)`.
+pub fn online_evaluation(
+    scenario: &Scenario,
+    pm: &PreparedMap,
+    model: &GritModel,
+    seeds: &[u64],
+    duration: Option<f64>,
+    every: u32,
+    mut progress: impl FnMut(u64, f64, f64),
+) -> Result<OnlineEvaluation, crate::Error> {
+    let mut runs = Vec::new();
+    let mut overhead = Overhead::default();
+    for &seed in seeds {
+        let mut cfg = CosimConfig::for_scenario(scenario, seed)?;
+        if let Some(d) = duration {
+            cfg.duration = d;
+        }
+        cfg.every = every;
+        let run = run_cosim(scenario, pm, model, &cfg, |t, d| progress(seed, t, d))?;
+        overhead.add(&run.overhead);
+        runs.push(run);
+    }
+    let evals = evaluate_runs(&runs)?;
+    Ok(OnlineEvaluation {
+        runs,
+        evals,
+        overhead,
+    })
+}
+
+/// The overhead as text (the `overhead.txt` of a report).
+pub fn overhead_text(o: &Overhead) -> String {
+    format!(
+        "steps {}\nvehicle states {}\nposteriors computed {}\nSUMO step s {:.3}\nsnapshot s {:.3}\nGRIT s {:.3}\n\
+         ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
+         ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
+         GRIT per vehicle-step {:.2} us\n",
+        o.steps,
+        o.vehicle_steps,
+        o.predictions,
+        o.sumo_step_s,
+        o.snapshot_s,
+        o.grit_s,
+        o.ratio(),
+        o.ratio_strict(),
+        1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
+    )
+}
+
+/// Writes an online report into `dir`: [`eval::write_evaluation`] of the pooled metrics (with
+/// the GRIT time per vehicle-step as timing), `samples_grit.csv` (every scored sample),
+/// `overhead.txt` and `overhead.json`. Returns the paths written.
+pub fn write_online_report(
+    dir: &Path,
+    title: &str,
+    runs: &[CosimRun],
+    evals: &[eval::MethodEval],
+) -> Result<Vec<PathBuf>, crate::Error> {
+    let per_vehicle: Vec<f64> = runs
+        .iter()
+        .flat_map(|r| r.grit_per_vehicle_s.iter().copied())
+        .filter(|v| v.is_finite())
+        .collect();
+    let timings: Vec<(String, eval::TimingStats)> = eval::timing_stats(&per_vehicle)
+        .map(|t| vec![("GRIT online per vehicle-step".to_string(), t)])
+        .unwrap_or_default();
+    let ee = |e: eval::EvalError| crate::Error::Other(e.to_string());
+    let mut paths = eval::write_evaluation(dir, title, evals, &timings).map_err(ee)?;
+    let all: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
+    let p = dir.join("samples_grit.csv");
+    eval::write_predictions_csv(&p, &all).map_err(ee)?;
+    paths.push(p);
+    let mut total = Overhead::default();
+    for r in runs {
+        total.add(&r.overhead);
+    }
+    let p = dir.join("overhead.txt");
+    crate::util::write_bytes_atomic(&p, overhead_text(&total).as_bytes())?;
+    paths.push(p);
+    let p = dir.join("overhead.json");
+    let json = serde_json::to_string_pretty(&total).map_err(|e| crate::Error::Other(e.to_string()))? + "\n";
+    crate::util::write_bytes_atomic(&p, json.as_bytes())?;
+    paths.push(p);
+    Ok(paths)
+}

@@ -270,3 +270,29 @@ fn cli_errors_and_report() {
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     assert!(metrics.contains("GRIT-no-DT"), "{metrics}");
 }
+
+#[test]
+fn demo_entry_point_pools_seeds_and_writes_report() {
+    let s = setup();
+    let _g = test_lock();
+    let mut calls = 0u32;
+    let ev = cosim::online_evaluation(&s.scenario, &s.pm, &s.model, &[8, 9], Some(40.0), 2, |_, _, _| {
+        calls += 1
+    })
+    .unwrap();
+    assert_eq!(ev.runs.len(), 2);
+    assert!(calls >= 2 * 40);
+    let n: usize = ev.runs.iter().map(|r| r.grit.len()).sum();
+    assert_eq!(ev.evals[0].overall.n, n);
+    assert_eq!(
+        ev.overhead.steps,
+        ev.runs.iter().map(|r| r.overhead.steps).sum::<u64>()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let paths = cosim::write_online_report(dir.path(), "t", &ev.runs, &ev.evals).unwrap();
+    for p in &paths {
+        assert!(p.is_file(), "{}", p.display());
+    }
+    let ov = std::fs::read_to_string(dir.path().join("overhead.txt")).unwrap();
+    assert!(ov.contains("ratio"), "{ov}");
+}

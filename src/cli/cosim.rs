@@ -164,24 +164,6 @@ fn read_replay(
     })
 }
 
-fn overhead_text(o: &Overhead) -> String {
-    format!(
-        "steps {}\nvehicle states {}\nposteriors computed {}\nSUMO step s {:.3}\nsnapshot s {:.3}\nGRIT s {:.3}\n\
-         ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
-         ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
-         GRIT per vehicle-step {:.2} us\n",
-        o.steps,
-        o.vehicle_steps,
-        o.predictions,
-        o.sumo_step_s,
-        o.snapshot_s,
-        o.grit_s,
-        o.ratio(),
-        o.ratio_strict(),
-        1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
-    )
-}
-
 /// Runs `grit cosim`.
 pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let scenario = Scenario::by_name(&a.scenario)?;
@@ -294,24 +276,9 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         runs.push(run);
     }
     let evals = cosim::evaluate_runs(&runs)?;
-    let mut per_vehicle: Vec<f64> = runs
-        .iter()
-        .flat_map(|r| r.grit_per_vehicle_s.iter().copied())
-        .collect();
-    per_vehicle.retain(|v| v.is_finite());
-    let timings: Vec<(String, eval::TimingStats)> = eval::timing_stats(&per_vehicle)
-        .map(|t| vec![("GRIT online (features + 2 posteriors)".to_string(), t)])
-        .unwrap_or_default();
     let title = format!("{} online (cosim), seeds {:?}", scenario.name, seeds);
-    eval::write_evaluation(&a.out, &title, &evals, &timings)?;
-    let all_g: Vec<_> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
-    eval::write_predictions_csv(&a.out.join("samples_grit.csv"), &all_g)?;
-    let ov = overhead_text(&total);
-    grit_sumo::util::write_bytes_atomic(&a.out.join("overhead.txt"), ov.as_bytes())?;
-    grit_sumo::util::write_bytes_atomic(
-        &a.out.join("overhead.json"),
-        (serde_json::to_string_pretty(&total)? + "\n").as_bytes(),
-    )?;
+    cosim::write_online_report(&a.out, &title, &runs, &evals)?;
+    let ov = cosim::overhead_text(&total);
     println!("{title}\n\n{}", eval::summary_table(&evals));
     if a.offline {
         let off = vec![
