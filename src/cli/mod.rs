@@ -1,15 +1,16 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
-mod map;
-
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cosim;
+mod explain;
+mod map;
 mod sim;
 mod simulate;
 mod stress;
+mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -26,12 +27,16 @@ pub struct Cli {
 /// All subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
+    Simulate(simulate::SimulateArgs),
+    /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
+    Explain(explain::Args),
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
     /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
     Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
-    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
-    Simulate(simulate::SimulateArgs),
     /// Online goal recognition in a live SUMO run, scored per fraction observed.
     Cosim(cosim::CosimArgs),
     /// Online accuracy and entropy over a grid of demand settings × seeds.
@@ -55,9 +60,11 @@ pub fn main() -> ExitCode {
     };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
-        Command::Map(args) => map::run(args),
-        Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Explain(a) => explain::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Map(a) => map::run(a),
+        Command::Sim(a) => sim::run(a),
         Command::Worker(a) => sim::worker(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Stress(a) => stress::run(a),
