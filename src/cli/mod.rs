@@ -5,11 +5,15 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod cosim;
+mod dataset;
+mod demo;
+mod eval;
 mod explain;
 mod map;
 mod sim;
 mod simulate;
 mod stress;
+mod train;
 mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
@@ -44,6 +48,14 @@ pub enum Command {
     /// Worker side of `grit stress` (internal: job JSON on stdin, result on stdout).
     #[command(hide = true, name = "cosim-worker")]
     CosimWorker(cosim::CosimWorkerArgs),
+    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
+    Dataset(dataset::DatasetArgs),
+    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
+    Train(train::TrainArgs),
+    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
+    Eval(eval::EvalArgs),
+    /// The whole pipeline on the default SUMO scenario, with a report directory.
+    Demo(demo::DemoArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -65,6 +77,10 @@ pub fn main() -> ExitCode {
         Command::Verify(a) => verify::run(a),
         Command::Map(a) => map::run(a),
         Command::Sim(a) => sim::run(a),
+        Command::Dataset(a) => dataset::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Worker(a) => sim::worker(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Stress(a) => stress::run(a),
