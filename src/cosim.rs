@@ -843,8 +843,8 @@ impl PredictionLog {
 }
 
 /// The offline counterpart of a run: the samples `grit eval` scores on a recording of the
-/// same run (dataset rows of [`dataset::build_dataset`], posteriors of
-/// [`Recogniser::batch`]), as (GRIT, GRIT-no-DT).
+/// same run (dataset rows of [`dataset::build_dataset`], evaluated by
+/// [`crate::pipeline::evaluate`], the code of `grit eval`), as (GRIT, GRIT-no-DT).
 pub fn offline_samples(
     scenario: &Scenario,
     pm: &PreparedMap,
@@ -852,29 +852,16 @@ pub fn offline_samples(
     recordings: &[Recording],
 ) -> Result<(Vec<SamplePosterior>, Vec<SamplePosterior>), crate::Error> {
     let rows = dataset::build_dataset(scenario, pm, recordings)?;
-    let rec = Recogniser::new(model);
-    let conv = |m: Method| -> Result<Vec<SamplePosterior>, crate::Error> {
-        Ok(rec
-            .batch(&rows, m)?
-            .into_iter()
-            .map(|s| SamplePosterior {
-                episode: s.episode,
-                agent_id: s.agent_id,
-                frame_id: s.frame_id,
-                fraction_observed: s.fraction_observed,
-                true_goal: s.true_goal,
-                goals: s.posterior.goals,
-                probs: s.posterior.probs,
-            })
-            .collect())
-    };
-    Ok((conv(Method::Grit)?, conv(Method::NoDt)?))
+    let mut ev = crate::pipeline::evaluate(model, &rows)?;
+    let no_dt = ev.samples.pop().unwrap_or_default();
+    let grit = ev.samples.pop().unwrap_or_default();
+    Ok((grit, no_dt))
 }
 
 /// Method names used in reports.
-pub const METHOD_GRIT: &str = "GRIT";
+pub const METHOD_GRIT: &str = crate::pipeline::GRIT;
 /// Method name of the prior baseline.
-pub const METHOD_NO_DT: &str = "GRIT-no-DT";
+pub const METHOD_NO_DT: &str = crate::pipeline::GRIT_NO_DT;
 
 /// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT).
 pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {

@@ -97,7 +97,7 @@ pub fn load_model(scenario: &Scenario, model: Option<&Path>) -> anyhow::Result<(
             scenario.name
         );
     }
-    let m = GritModel::load(&path)?;
+    let m = grit_sumo::pipeline::load_model(&path, scenario)?;
     cosim::check_model(&m, scenario, &path)?;
     Ok((m, path))
 }
