@@ -629,9 +629,14 @@ pub fn run_cosim(
         let sorted_agents: Vec<FrameAgent> = order.iter().map(|&i| agents[i]).collect();
         let sorted_syms: Vec<u32> = order.iter().map(|&i| names[i]).collect();
         let compute_all = frame % cfg.every == 0;
-        let feats = online.step(&sorted_agents, |a| {
-            dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
-        });
+        // Between computed steps the frame view is only rebuilt when a vehicle is new.
+        let feats = if compute_all || !new_ids.is_empty() {
+            online.step(&sorted_agents, |a| {
+                dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
+            })
+        } else {
+            Vec::new()
+        };
         let mut fi = 0usize;
         let mut n_pred = 0usize;
         for (ai, a) in sorted_agents.iter().enumerate() {
