@@ -344,9 +344,12 @@ struct Live {
     /// Reachable-goal count per state (for the multi-goal prefix).
     counts: Vec<u8>,
     /// Computed posteriors: (state index, goals, GRIT, GRIT-no-DT), in state order.
-    posts: Vec<(u32, Vec<usize>, Vec<f64>, Vec<f64>)>,
+    posts: Vec<StoredPosterior>,
     last_frame: u32,
 }
+
+/// (state index, goals, GRIT probabilities, GRIT-no-DT probabilities).
+type StoredPosterior = (u32, Vec<usize>, Vec<f64>, Vec<f64>);
 
 fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
     let (s, c) = heading.sin_cos();

@@ -320,8 +320,8 @@ pub fn run_stress(
         }
     }
     let results = pool.run(&jobs);
-    let mut per: Vec<(Vec<u64>, u64, u64, Vec<SamplePosterior>, Vec<SamplePosterior>)> =
-        vec![(Vec::new(), 0, 0, Vec::new(), Vec::new()); settings.len()];
+    type Pooled = (Vec<u64>, u64, u64, Vec<SamplePosterior>, Vec<SamplePosterior>);
+    let mut per: Vec<Pooled> = vec![(Vec::new(), 0, 0, Vec::new(), Vec::new()); settings.len()];
     let mut failures = Vec::new();
     for ((si, seed), res) in meta.into_iter().zip(results) {
         match res.and_then(|v| {
