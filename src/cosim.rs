@@ -30,7 +30,12 @@
 //!
 //! # Overhead
 //! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot)
-//! and the GRIT work (features, inference, bookkeeping, scoring, logging).
+//! and the GRIT work (features, inference, bookkeeping, scoring, logging). `benches/cosim.rs`
+//! prints the ratios per scenario. Between computed steps (`every > 1`) only the states and the
+//! reachable-goal count (for the multi-goal prefix) are taken; the frame view is rebuilt only
+//! when a vehicle appears. Most of the GRIT time is the lane map's point projections
+//! ([`crate::map::PreparedMap::project`], used by the frame view, the candidate lanes and the
+//! along-route distances), which dominate on the roundabout's long ring lanes.
 //!
 //! # Replay of an external vehicle
 //! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is
