@@ -1118,3 +1118,124 @@ pub fn write_online_report(
     paths.push(p);
     Ok(paths)
 }
+
+fn draw_replay<DB: plotters::prelude::DrawingBackend>(
+    root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    scenario: &Scenario,
+    r: &ReplayResult,
+) -> Result<(), String> {
+    use crate::eval::plot::{FONT, PALETTE};
+    use plotters::prelude::*;
+    let e2s = |e: &dyn std::fmt::Display| e.to_string();
+    root.fill(&WHITE).map_err(|e| e2s(&e))?;
+    let (t0, t1) = match (r.points.first(), r.points.last()) {
+        (Some(a), Some(b)) if b.time > a.time => (a.time, b.time),
+        (Some(a), _) => (a.time, a.time + 1.0),
+        _ => (0.0, 1.0),
+    };
+    let mut chart = ChartBuilder::on(&root)
+        .margin(20)
+        .caption(title, (FONT, 28))
+        .x_label_area_size(60)
+        .y_label_area_size(80)
+        .build_cartesian_2d(t0..t1, 0f64..1.05f64)
+        .map_err(|e| e2s(&e))?;
+    chart
+        .configure_mesh()
+        .x_desc("Simulated time (s)")
+        .y_desc("P(goal) (GRIT; dashed: GRIT-no-DT)")
+        .label_style((FONT, 18))
+        .axis_desc_style((FONT, 20))
+        .draw()
+        .map_err(|e| e2s(&e))?;
+    for (g, goal) in scenario.goals.iter().enumerate() {
+        let color = PALETTE[g % PALETTE.len()];
+        let series = |no_dt: bool| -> Vec<(f64, f64)> {
+            r.points
+                .iter()
+                .map(|p| {
+                    let probs = if no_dt { &p.no_dt } else { &p.grit };
+                    let v = p
+                        .goals
+                        .iter()
+                        .position(|&x| x == g)
+                        .map(|i| probs[i])
+                        .unwrap_or(0.0);
+                    (p.time, v)
+                })
+                .collect()
+        };
+        let truth = if r.true_goal == Some(g) {
+            " (true goal)"
+        } else {
+            ""
+        };
+        chart
+            .draw_series(LineSeries::new(series(false), color.stroke_width(3)))
+            .map_err(|e| e2s(&e))?
+            .label(format!("{}{truth}", goal.name))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(4)));
+        let dashed: Vec<(f64, f64)> = series(true);
+        chart
+            .draw_series(
+                dashed
+                    .chunks(2)
+                    .step_by(2)
+                    .filter(|c| c.len() == 2)
+                    .map(|c| PathElement::new(vec![c[0], c[1]], color.stroke_width(1))),
+            )
+            .map_err(|e| e2s(&e))?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::MiddleRight)
+        .label_font((FONT, 18))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()
+        .map_err(|e| e2s(&e))?;
+    root.present().map_err(|e| e2s(&e))?;
+    Ok(())
+}
+
+/// Plots the replayed vehicle's posterior over time (one line per goal; GRIT solid, GRIT-no-DT
+/// dashed) to `<stem>.svg` and `<stem>.png`, atomically. Returns the two paths.
+pub fn plot_replay(stem: &Path, scenario: &Scenario, r: &ReplayResult) -> Result<[PathBuf; 2], crate::Error> {
+    use plotters::prelude::*;
+    crate::eval::plot::register_font();
+    let size = (1100u32, 550u32);
+    let title = format!("{}: replayed vehicle {} posterior", scenario.name, r.track_id);
+    let svg_path = stem.with_extension("svg");
+    let png_path = stem.with_extension("png");
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
+        draw_replay(root, &title, scenario, r)
+            .map_err(|m| crate::Error::Other(format!("{}: {m}", svg_path.display())))?;
+    }
+    crate::util::write_bytes_atomic(&svg_path, svg.as_bytes())?;
+    let dir = png_path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let tmp = tempfile::Builder::new()
+        .prefix(".tmp-")
+        .suffix(".png")
+        .tempfile_in(&dir)
+        .map_err(|e| crate::Error::Io {
+            path: dir.clone(),
+            source: e,
+        })?;
+    {
+        let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
+        draw_replay(root, &title, scenario, r)
+            .map_err(|m| crate::Error::Other(format!("{}: {m}", png_path.display())))?;
+    }
+    tmp.persist(&png_path).map_err(|e| crate::Error::Io {
+        path: png_path.clone(),
+        source: e.error,
+    })?;
+    Ok([svg_path, png_path])
+}

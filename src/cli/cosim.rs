@@ -236,6 +236,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         total.add(&run.overhead);
         if let Some(r) = &run.replay {
             cosim::write_replay_csv(&a.out.join(format!("replay_seed{seed}.csv")), &scenario, r)?;
+            cosim::plot_replay(&a.out.join(format!("replay_seed{seed}")), &scenario, r)?;
             println!(
                 "replay: track {} → vehicle {} in the run; true goal {}; {} poses, seen {} steps, \
                  max pose error {:.3} m, {} posteriors",
