@@ -33,6 +33,14 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// Build a GRIT dataset (samples × reachable goals with the nine features) as CSV.
+    Dataset(dataset::DatasetArgs),
+    /// Train a GRIT model (trees per goal and goal type, priors) with a grid search.
+    Train(train::TrainArgs),
+    /// Evaluate a model on the test split: GRIT vs GRIT-no-DT, tables and plots.
+    Eval(eval::EvalArgs),
+    /// The main job: simulate, build datasets, train, evaluate, verify, and write a report.
+    Demo(demo::DemoArgs),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),
     /// Verify propositions over a model's trees (Z3 and/or the native verifier).
@@ -48,14 +56,6 @@ pub enum Command {
     /// Worker side of `grit stress` (internal: job JSON on stdin, result on stdout).
     #[command(hide = true, name = "cosim-worker")]
     CosimWorker(cosim::CosimWorkerArgs),
-    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
-    Dataset(dataset::DatasetArgs),
-    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
-    Train(train::TrainArgs),
-    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
-    Eval(eval::EvalArgs),
-    /// The whole pipeline on the default SUMO scenario, with a report directory.
-    Demo(demo::DemoArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -73,14 +73,14 @@ pub fn main() -> ExitCode {
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Simulate(a) => simulate::run(a),
-        Command::Explain(a) => explain::run(a),
-        Command::Verify(a) => verify::run(a),
-        Command::Map(a) => map::run(a),
-        Command::Sim(a) => sim::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
         Command::Demo(a) => demo::run(a),
+        Command::Explain(a) => explain::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Map(a) => map::run(a),
+        Command::Sim(a) => sim::run(a),
         Command::Worker(a) => sim::worker(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Stress(a) => stress::run(a),
