@@ -4,6 +4,7 @@
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+mod cosim;
 mod dataset;
 mod demo;
 mod eval;
@@ -11,6 +12,7 @@ mod explain;
 mod map;
 mod sim;
 mod simulate;
+mod stress;
 mod train;
 mod verify;
 
@@ -47,6 +49,13 @@ pub enum Command {
     Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
+    /// Online goal recognition in a live SUMO run, scored per fraction observed.
+    Cosim(cosim::CosimArgs),
+    /// Online accuracy and entropy over a grid of demand settings × seeds.
+    Stress(stress::StressArgs),
+    /// Worker side of `grit stress` (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true, name = "cosim-worker")]
+    CosimWorker(cosim::CosimWorkerArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -73,6 +82,9 @@ pub fn main() -> ExitCode {
         Command::Map(a) => map::run(a),
         Command::Sim(a) => sim::run(a),
         Command::Worker(a) => sim::worker(a),
+        Command::Cosim(a) => cosim::run(a),
+        Command::Stress(a) => stress::run(a),
+        Command::CosimWorker(a) => cosim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
