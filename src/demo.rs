@@ -22,7 +22,9 @@ pub struct VerifyStep {
 
 impl Default for VerifyStep {
     fn default() -> Self {
-        VerifyStep { domain: Domain::Physical }
+        VerifyStep {
+            domain: Domain::Physical,
+        }
     }
 }
 
@@ -32,7 +34,10 @@ impl DemoStep for VerifyStep {
     }
 
     fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error> {
-        let opts = props::FamilyOptions { domain: self.domain, ..Default::default() };
+        let opts = props::FamilyOptions {
+            domain: self.domain,
+            ..Default::default()
+        };
         let props = props::all_families(ctx.model, &opts)?;
         progress.stage("verification", props.len() as u64);
         let native = verify::run(ctx.model, &props, &mut NativeBackend)?;
@@ -69,11 +74,22 @@ impl DemoStep for VerifyStep {
             files.len()
         );
         let summary = format!(
-            "verification: {} ({})",
-            counts.iter().map(|(f, ok, n)| format!("{f} {ok}/{n}")).collect::<Vec<_>>().join(", "),
-            if z3_note.starts_with("Z3 and") { "z3 + native agree" } else { "native" }
+            "{} ({})",
+            counts
+                .iter()
+                .map(|(f, ok, n)| format!("{f} {ok}/{n}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            if z3_note.starts_with("Z3 and") {
+                "z3 + native agree"
+            } else {
+                "native"
+            }
         );
-        Ok(StepReport { markdown: md, summary })
+        Ok(StepReport {
+            markdown: md,
+            summary,
+        })
     }
 }
 
@@ -98,24 +114,46 @@ impl DemoStep for ExplainStep {
         keys.sort_unstable();
         keys.dedup();
         let pick = keys.into_iter().find(|k| {
-            ctx.test_rows.iter().filter(|r| (r.episode, r.agent_id, r.frame_id) == *k).count() >= 2
+            ctx.test_rows
+                .iter()
+                .filter(|r| (r.episode, r.agent_id, r.frame_id) == *k)
+                .count()
+                >= 2
         });
         let Some(key) = pick else {
             return Ok(StepReport {
                 markdown: "No test sample at fraction 0.5 with two or more goals.\n".into(),
-                summary: "explanation: no suitable test sample".into(),
+                summary: "no suitable test sample".into(),
             });
         };
-        let rows: Vec<_> = ctx.test_rows.iter().filter(|r| (r.episode, r.agent_id, r.frame_id) == key).collect();
-        let cands: Vec<_> = rows.iter().map(|r| (r.possible_goal, r.goal_type, r.features)).collect();
+        let rows: Vec<_> = ctx
+            .test_rows
+            .iter()
+            .filter(|r| (r.episode, r.agent_id, r.frame_id) == key)
+            .collect();
+        let cands: Vec<_> = rows
+            .iter()
+            .map(|r| (r.possible_goal, r.goal_type, r.features))
+            .collect();
         let ex = explain::explain_prediction(ctx.model, &cands).map_err(|e| Error::Other(e.to_string()))?;
         let true_goal = rows[0].true_goal;
         let dir = ctx.out.join("explain");
         for e in &ex {
-            if let Some(t) = ctx.model.trees.iter().find(|t| t.goal == e.goal && t.goal_type == e.goal_type) {
+            if let Some(t) = ctx
+                .model
+                .trees
+                .iter()
+                .find(|t| t.goal == e.goal && t.goal_type == e.goal_type)
+            {
                 let stem = format!("tree-G{}-{}", t.goal, t.goal_type);
-                crate::util::write_bytes_atomic(&dir.join(format!("{stem}.svg")), explain::tree_svg(t).as_bytes())?;
-                crate::util::write_bytes_atomic(&dir.join(format!("{stem}.dot")), explain::tree_dot(t).as_bytes())?;
+                crate::util::write_bytes_atomic(
+                    &dir.join(format!("{stem}.svg")),
+                    explain::tree_svg(t).as_bytes(),
+                )?;
+                crate::util::write_bytes_atomic(
+                    &dir.join(format!("{stem}.dot")),
+                    explain::tree_dot(t).as_bytes(),
+                )?;
             }
         }
         let mut md = String::new();
@@ -125,15 +163,94 @@ impl DemoStep for ExplainStep {
             key.0, key.1, key.2
         );
         let _ = writeln!(md, "```\n{}```", explain::render_explanation(&ex));
-        let _ = writeln!(md, "\nThe trees of these goals are drawn in `explain/` (SVG and DOT).");
+        let _ = writeln!(
+            md,
+            "\nThe trees of these goals are drawn in `explain/` (SVG and DOT)."
+        );
         let best = ex
             .iter()
             .max_by(|a, b| a.posterior.total_cmp(&b.posterior).then(b.goal.cmp(&a.goal)))
             .expect("at least two goals");
         let summary = format!(
-            "explanation: vehicle {} predicted G{} (P = {:.2}, true G{true_goal}): {}",
+            "vehicle {} predicted G{} (P = {:.2}, true G{true_goal}): {}",
             key.1, best.goal, best.posterior, best.sentence
         );
-        Ok(StepReport { markdown: md, summary })
+        Ok(StepReport {
+            markdown: md,
+            summary,
+        })
+    }
+}
+
+/// Online scoring inside the running simulation: re-runs the test seeds in SUMO with GRIT
+/// predicting every vehicle at every step ([`crate::cosim::online_evaluation`]), scores the
+/// predictions with the metrics of the offline evaluation, and compares the two (they use the
+/// same samples, so they should agree). Writes `online/`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct OnlineStep;
+
+impl DemoStep for OnlineStep {
+    fn name(&self) -> &str {
+        "online scoring in the running simulation"
+    }
+
+    fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error> {
+        let seeds: Vec<u64> = ctx.test_recordings.iter().map(|r| r.meta.id as u64).collect();
+        let duration = ctx.test_recordings.first().map(|r| r.meta.duration);
+        progress.stage("online scoring", seeds.len() as u64);
+        let online = crate::cosim::online_evaluation(
+            ctx.scenario,
+            ctx.map,
+            ctx.model,
+            &seeds,
+            duration,
+            1,
+            |_, _, _| {},
+        )?;
+        progress.finish();
+        let dir = ctx.out.join("online");
+        crate::cosim::write_online_report(
+            &dir,
+            &format!("{} online", ctx.scenario.name),
+            &online.runs,
+            &online.evals,
+        )?;
+        let offline = ctx.evaluation.mean_accuracy();
+        let mut md = String::new();
+        let _ = writeln!(
+            md,
+            "Test seeds {seeds:?}, GRIT predicting every vehicle at every step (25 Hz).\n"
+        );
+        let _ = writeln!(
+            md,
+            "| method | online accuracy (mean over fractions) | offline accuracy |\n|---|---|---|"
+        );
+        for e in &online.evals {
+            let off = offline
+                .iter()
+                .find(|(m, _)| *m == e.method)
+                .map_or(f64::NAN, |(_, a)| *a);
+            let _ = writeln!(
+                md,
+                "| {} | {:.3} | {:.3} |",
+                e.method,
+                e.bin_average(|m| m.accuracy),
+                off
+            );
+        }
+        let ratio = online.overhead.ratio();
+        let _ = writeln!(
+            md,
+            "\nOverhead (SUMO + GRIT) / SUMO in this run: {ratio:.2} (wall-clock; see `online/`)."
+        );
+        let grit_online = online
+            .evals
+            .first()
+            .map_or(f64::NAN, |e| e.bin_average(|m| m.accuracy));
+        let summary = format!("GRIT accuracy {grit_online:.3} online (overhead ×{ratio:.2})");
+        Ok(StepReport {
+            markdown: md,
+            summary,
+        })
     }
 }

@@ -53,7 +53,8 @@ pub fn run(a: DemoArgs) -> anyhow::Result<()> {
     let t0 = std::time::Instant::now();
     let verify_step = grit_sumo::demo::VerifyStep::default();
     let explain_step = grit_sumo::demo::ExplainStep;
-    let steps: [&dyn pipeline::DemoStep; 2] = [&verify_step, &explain_step];
+    let online_step = grit_sumo::demo::OnlineStep;
+    let steps: [&dyn pipeline::DemoStep; 3] = [&online_step, &verify_step, &explain_step];
     let report = pipeline::run_demo(&opts, &steps, &Bars::new())?;
     print!("{}", report.summary);
     println!("done in {:.1} s", t0.elapsed().as_secs_f64());
