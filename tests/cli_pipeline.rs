@@ -338,8 +338,16 @@ fn demo_writes_a_report() {
         "eval/fraction_observed.svg",
         "eval/timing.png",
         "recordings/05_tracks.csv",
+        "online/metrics.csv",
+        "online/fraction_observed.png",
+        "verify/report.md",
+        "explain/",
     ] {
-        assert!(rep.join(f).is_file(), "{f} missing");
+        let p = rep.join(f);
+        assert!(
+            if f.ends_with('/') { p.is_dir() } else { p.is_file() },
+            "{f} missing"
+        );
     }
     let md = std::fs::read_to_string(rep.join("report.md")).unwrap();
     for s in [
@@ -348,8 +356,21 @@ fn demo_writes_a_report() {
         "## Training",
         "## Evaluation",
         "## Inference time",
+        "## online scoring in the running simulation",
+        "## verification",
+        "## an explained prediction",
+        "has likelihood",
     ] {
         assert!(md.contains(s), "report lacks {s}");
     }
+    // The online scoring uses the offline samples: its accuracy equals the offline one.
+    let online = md.split("## online scoring").nth(1).unwrap();
+    let grit_row = online
+        .lines()
+        .find(|l| l.starts_with("| GRIT |"))
+        .expect("online GRIT row");
+    let cells: Vec<&str> = grit_row.split('|').map(str::trim).collect();
+    assert_eq!(cells[2], cells[3], "online vs offline accuracy: {grit_row}");
+    assert!(std::fs::read_dir(rep.join("verify/smt")).unwrap().count() > 0);
     grit_sumo::tree::GritModel::load(&rep.join("t_junction.json")).unwrap();
 }
