@@ -45,7 +45,7 @@ pub struct CosimArgs {
     #[arg(long)]
     pub speed_dev: Option<f64>,
     /// Report directory.
-    #[arg(long, default_value = "cosim-report")]
+    #[arg(long, default_value = "out/cosim")]
     pub out: PathBuf,
     /// Also simulate a recording of each run and evaluate it offline (dataset + batch
     /// inference), side by side with the online scores (`online_vs_offline.csv`).

@@ -38,7 +38,7 @@ pub struct StressArgs {
     #[arg(long)]
     pub workers: Option<usize>,
     /// Report directory.
-    #[arg(long, default_value = "stress-report")]
+    #[arg(long, default_value = "out/stress")]
     pub out: PathBuf,
 }
 
