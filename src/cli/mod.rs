@@ -3,8 +3,11 @@
 
 mod map;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
+
+mod sim;
+mod simulate;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -23,14 +26,30 @@ pub struct Cli {
 pub enum Command {
     /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
     Map(map::MapArgs),
+    /// SUMO simulations (headless runs).
+    Sim(sim::SimArgs),
+    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
+    Simulate(simulate::SimulateArgs),
+    /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true)]
+    Worker(sim::WorkerArgs),
 }
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // `--version` shows the linked SUMO version too (known only at run time).
+    let version: &'static str = Box::leak(sim::version_string().into_boxed_str());
+    let matches = Cli::command().version(version).get_matches();
+    let cli = match Cli::from_arg_matches(&matches) {
+        Ok(c) => c,
+        Err(e) => e.exit(),
+    };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Map(args) => map::run(args),
+        Command::Sim(a) => sim::run(a),
+        Command::Simulate(a) => simulate::run(a),
+        Command::Worker(a) => sim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
