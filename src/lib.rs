@@ -22,10 +22,12 @@
 //! | metrics, tables and plots | [`eval`] |
 //! | interpretation of trees and predictions | [`explain`] |
 //! | formal verification (SMT-LIB2 / Z3, native) | [`verify`] |
+//! | batch runs of many jobs on worker processes, shards | [`batch`] |
 //!
 //! The command-line front end (`grit`) lives in `src/cli/` and `src/main.rs`; it only parses
 //! arguments and turns the library's typed errors into messages.
 
+pub mod batch;
 pub mod data;
 pub mod dataset;
 pub mod error;

@@ -6,6 +6,7 @@ mod map;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+mod batch;
 mod sim;
 mod simulate;
 
@@ -30,6 +31,8 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// Run a manifest of jobs on worker processes (resumable, shardable); `merge` shards.
+    Batch(batch::BatchArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -50,6 +53,7 @@ pub fn main() -> ExitCode {
         Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Worker(a) => sim::worker(a),
+        Command::Batch(a) => batch::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

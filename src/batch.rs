@@ -1,0 +1,1279 @@
+//! Batch runs: many independent jobs (simulate / cosim / stress / eval) from one manifest, on
+//! N worker processes, resumable, shardable over machines, with a deterministic report.
+//!
+//! # Manifest (TOML)
+//! ```toml
+//! base_seed = 42                 # optional (default 0): feeds every derived seed
+//!
+//! [[jobs]]
+//! name = "tj"                    # optional: job-id prefix ([A-Za-z0-9_.-]); default j<entry>-<kind>-<scenario>
+//! kind = "simulate"              # simulate | cosim | stress | eval
+//! scenario = "t_junction"        # a scenario of the repository ...
+//! # scenario_file = "my/scenario.toml"   # ... or a scenario file, relative to the manifest
+//! replicates = 3                 # jobs with derived seeds (see below) ...
+//! # seeds = [1, 2, 3]            # ... or explicit seeds (exactly one of the two)
+//! [jobs.params]                  # the kind's parameters (unknown keys are errors)
+//! duration = 60.0
+//! density = 1.5
+//! ```
+//! Parameters of `simulate`: `duration`, `density` (scale of every arm's rate), `sigma`,
+//! `speed_dev`, `goal_shares` (one weight per goal), `per_arm` (table arm → vehicles/hour),
+//! the same as `grit simulate`'s options.
+//!
+//! A kind whose library function is not part of this build is refused when the manifest is
+//! validated ([`JobKind::available`]), never silently skipped.
+//!
+//! # Expansion, ids and seeds
+//! Entries expand in file order; an entry with `replicates = R` gives R jobs, one with
+//! `seeds = [..]` one job per seed. The job **index** is the position in that expanded list
+//! (0-based). Job **ids**: `<name>-r<replicate>` (replicate 0-based, two digits at least) or
+//! `<name>-s<seed>` for explicit seeds; ids must be unique.
+//! A **derived seed** is the first 4 bytes (big-endian) of
+//! `SHA-256("grit-batch/v1\n{base_seed}\n{scenario}\n{entry}\n{replicate}")` with the top
+//! bit cleared (0 ..= 2^31 − 1, valid for SUMO and as an inD recording id), where `scenario`
+//! is the scenario's name (or the `scenario_file` as written) and `entry` the 0-based entry
+//! index. It depends only on the manifest, never on workers, shards or order of completion.
+//!
+//! # Sharding
+//! `--shard i/N` runs the jobs whose index mod N == i (0 ≤ i < N). Every shard writes the
+//! full job list (`jobs.json`) so [`merge`] can check that the shards come from one manifest.
+//!
+//! # Output directory
+//! - `jobs.json`: the expanded job list ([`JobSpec`]s, index order);
+//! - `jobs/<id>/`: the job's files, each written atomically, then `timing.json`, then
+//!   **`result.json` last** ([`JobResult`]): its presence (with the job's spec hash) means done.
+//!   A failed job has `failure.json` (error, exit code, stderr tail) and no `result.json`;
+//! - `report.json`: the deterministic report ([`Report`]): jobs sorted by id with their
+//!   results or errors, no timings; identical for any number of workers and for merged shards;
+//! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings.
+//!
+//! A rerun skips jobs whose `result.json` matches their spec; a job directory without one is
+//! cleared and the job runs again.
+
+use crate::scenario::{synthetic, Scenario};
+use crate::simulate::{simulate_scenario, SimulateParams};
+use crate::sumo::worker::{self, Handler, JobFailure, WorkerPool};
+use crate::util::{self, IoError};
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The worker job kind of batch jobs (`grit batch worker`).
+pub const WORKER_KIND: &str = "batch.job";
+/// The file whose presence marks a finished job.
+pub const RESULT_FILE: &str = "result.json";
+/// A failed job's error file.
+pub const FAILURE_FILE: &str = "failure.json";
+/// A finished job's timings (written just before [`RESULT_FILE`]).
+pub const TIMING_FILE: &str = "timing.json";
+/// The expanded job list of a batch directory.
+pub const JOBS_FILE: &str = "jobs.json";
+/// The deterministic report of a batch directory.
+pub const REPORT_FILE: &str = "report.json";
+/// The per-run summary of a batch directory.
+pub const SUMMARY_FILE: &str = "summary.json";
+
+/// Errors of batch manifests, runs and merges.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum BatchError {
+    /// The manifest is malformed or inconsistent; `key` is the TOML key concerned.
+    #[error("{path}: {key}: {message}")]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// The key (e.g. `jobs[1].kind`), or `(file)` for the whole file.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A file could not be read or written.
+    #[error(transparent)]
+    Io(#[from] IoError),
+    /// A batch directory's file is malformed or inconsistent with the others.
+    #[error("{path}: {message}")]
+    Dir {
+        /// The file or directory.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+    /// A `--shard` argument is not `i/N` with 0 ≤ i < N.
+    #[error("bad shard '{0}': expected i/N with 0 <= i < N (e.g. 0/4)")]
+    Shard(String),
+}
+
+/// What a job does; each kind is the library function of the command of the same name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JobKind {
+    /// [`crate::simulate::simulate_scenario`] (`grit simulate`): a synthetic recording.
+    Simulate,
+    /// Online goal recognition in a live simulation (`grit cosim`).
+    Cosim,
+    /// A stress sweep (`grit stress`).
+    Stress,
+    /// Offline evaluation of a model (`grit eval`).
+    Eval,
+}
+
+impl JobKind {
+    /// Every kind, in manifest spelling order.
+    pub const ALL: [JobKind; 4] = [JobKind::Simulate, JobKind::Cosim, JobKind::Stress, JobKind::Eval];
+
+    /// The manifest spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            JobKind::Simulate => "simulate",
+            JobKind::Cosim => "cosim",
+            JobKind::Stress => "stress",
+            JobKind::Eval => "eval",
+        }
+    }
+
+    /// Parses the manifest spelling.
+    pub fn parse(s: &str) -> Option<JobKind> {
+        JobKind::ALL.into_iter().find(|k| k.as_str() == s)
+    }
+
+    /// Whether this build has the kind's library function.
+    pub fn available(self) -> bool {
+        matches!(self, JobKind::Simulate)
+    }
+}
+
+/// Parameters of a `simulate` job (`grit simulate`'s options); unset = the scenario's default.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulateJobParams {
+    /// Simulated seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Scale of every arm's vehicles per hour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Krauss driver imperfection.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<f64>,
+    /// Standard deviation of the speed factor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_dev: Option<f64>,
+    /// Destination weight per goal, in goal order.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub goal_shares: Option<Vec<f64>>,
+    /// Vehicles per hour per arm name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub per_arm: Option<BTreeMap<String, f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawManifest {
+    #[serde(default)]
+    base_seed: u64,
+    #[serde(default)]
+    jobs: Vec<RawEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEntry {
+    name: Option<String>,
+    kind: String,
+    scenario: Option<String>,
+    scenario_file: Option<String>,
+    seeds: Option<Vec<u64>>,
+    replicates: Option<u32>,
+    #[serde(default)]
+    params: Option<toml::Table>,
+}
+
+/// One expanded job: everything that determines its outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobSpec {
+    /// Stable id (also the directory name under `jobs/`).
+    pub id: String,
+    /// 0-based position in the expanded job list (sharding uses it).
+    pub index: usize,
+    /// 0-based manifest entry.
+    pub entry: usize,
+    /// What the job does.
+    pub kind: JobKind,
+    /// Scenario name, or the `scenario_file` as written in the manifest.
+    pub scenario: String,
+    /// Whether `scenario` is a file (relative to the manifest's directory).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub scenario_is_file: bool,
+    /// The job's seed (explicit or derived).
+    pub seed: u64,
+    /// Replicate number within its entry (`None` for explicit seeds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replicate: Option<u32>,
+    /// The kind's parameters, as validated (JSON object).
+    pub params: Value,
+}
+
+impl JobSpec {
+    /// SHA-256 of the spec without its index and entry (which move when entries are inserted
+    /// before it): a `result.json` with another hash is stale and the job runs again.
+    pub fn spec_hash(&self) -> String {
+        let v = serde_json::json!({
+            "id": self.id, "kind": self.kind, "scenario": self.scenario,
+            "scenario_is_file": self.scenario_is_file, "seed": self.seed, "params": self.params,
+        });
+        util::sha256_hex(v.to_string().as_bytes())
+    }
+}
+
+/// A validated manifest and its expansion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Manifest {
+    /// The manifest file.
+    pub path: PathBuf,
+    /// Base of the derived seeds.
+    pub base_seed: u64,
+    /// The expanded jobs, index order.
+    pub jobs: Vec<JobSpec>,
+}
+
+/// The derived seed of replicate `replicate` of entry `entry` (see the module docs).
+pub fn derive_seed(base_seed: u64, scenario: &str, entry: usize, replicate: u32) -> u64 {
+    use sha2::Digest;
+    let text = format!("grit-batch/v1\n{base_seed}\n{scenario}\n{entry}\n{replicate}");
+    let d = sha2::Sha256::digest(text.as_bytes());
+    (u32::from_be_bytes([d[0], d[1], d[2], d[3]]) & 0x7fff_ffff) as u64
+}
+
+fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.len() <= 100
+        && !s.starts_with('.')
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.'))
+}
+
+impl Manifest {
+    /// Reads, validates and expands a manifest file. Errors name the file and the key.
+    pub fn load(path: &Path) -> Result<Manifest, BatchError> {
+        let text = util::read_to_string(path)?;
+        Manifest::parse(path, &text)
+    }
+
+    /// [`Manifest::load`] on text (`path` names it in errors and anchors `scenario_file`s).
+    pub fn parse(path: &Path, text: &str) -> Result<Manifest, BatchError> {
+        let err = |key: String, message: String| BatchError::Manifest {
+            path: path.to_path_buf(),
+            key,
+            message,
+        };
+        let raw: RawManifest = toml::from_str(text).map_err(|e| {
+            let key = e
+                .span()
+                .and_then(|s| key_at(text, s.start))
+                .unwrap_or_else(|| "(file)".to_string());
+            err(key, e.message().trim().to_string() + &line_of(text, e.span()))
+        })?;
+        if raw.jobs.is_empty() {
+            return Err(err("jobs".into(), "the manifest lists no [[jobs]]".into()));
+        }
+        let dir = manifest_dir(path);
+        let mut jobs = Vec::new();
+        let mut ids: BTreeMap<String, String> = BTreeMap::new();
+        for (e, entry) in raw.jobs.iter().enumerate() {
+            let key = |k: &str| format!("jobs[{e}].{k}");
+            let kind = JobKind::parse(&entry.kind).ok_or_else(|| {
+                err(
+                    key("kind"),
+                    format!(
+                        "unknown kind '{}' (known: {})",
+                        entry.kind,
+                        JobKind::ALL.map(|k| k.as_str()).join(", ")
+                    ),
+                )
+            })?;
+            if !kind.available() {
+                return Err(err(
+                    key("kind"),
+                    format!(
+                        "kind '{}' is not available in this build: its library function is not merged yet (available: {})",
+                        kind.as_str(),
+                        JobKind::ALL.into_iter().filter(|k| k.available()).map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
+                    ),
+                ));
+            }
+            let (scenario_name, scenario, is_file) = match (&entry.scenario, &entry.scenario_file) {
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        key("scenario_file"),
+                        "give either scenario or scenario_file, not both".into(),
+                    ))
+                }
+                (None, None) => {
+                    return Err(err(
+                        key("scenario"),
+                        "missing: give scenario or scenario_file".into(),
+                    ))
+                }
+                (Some(name), None) => {
+                    let sc = Scenario::by_name(name).map_err(|e| err(key("scenario"), e.to_string()))?;
+                    (name.clone(), sc, false)
+                }
+                (None, Some(file)) => {
+                    let p = dir.join(file);
+                    if !p.is_file() {
+                        return Err(err(
+                            key("scenario_file"),
+                            format!("{} does not exist", p.display()),
+                        ));
+                    }
+                    // Parsed here so typos fail early; whether it runs is the job's business.
+                    let sc = Scenario::load(&p).map_err(|e| err(key("scenario_file"), e.to_string()))?;
+                    (file.clone(), sc, true)
+                }
+            };
+            let params = validate_params(kind, entry.params.clone(), &scenario, &key("params"))
+                .map_err(|(k, m)| err(k, m))?;
+            let name = match &entry.name {
+                Some(n) if !valid_name(n) => {
+                    return Err(err(
+                        key("name"),
+                        format!("'{n}' is not a valid job name (letters, digits, '_', '-', '.'; not starting with '.')"),
+                    ))
+                }
+                Some(n) => n.clone(),
+                None => {
+                    let safe: String = scenario
+                        .name
+                        .chars()
+                        .map(|c| if c.is_ascii_alphanumeric() || c == '_' || c == '-' { c } else { '_' })
+                        .collect();
+                    format!("j{e}-{}-{safe}", kind.as_str())
+                }
+            };
+            let seeds: Vec<(u64, Option<u32>)> = match (&entry.seeds, entry.replicates) {
+                (Some(_), Some(_)) => {
+                    return Err(err(
+                        key("replicates"),
+                        "give either seeds or replicates, not both".into(),
+                    ))
+                }
+                (None, None) => {
+                    return Err(err(
+                        key("seeds"),
+                        "missing: give seeds = [..] or replicates = N".into(),
+                    ))
+                }
+                (Some(s), None) => {
+                    if s.is_empty() {
+                        return Err(err(key("seeds"), "empty list".into()));
+                    }
+                    if let Some(bad) = s.iter().find(|v| **v > u32::MAX as u64) {
+                        return Err(err(
+                            key("seeds"),
+                            format!("seed {bad} does not fit a recording id (u32)"),
+                        ));
+                    }
+                    s.iter().map(|v| (*v, None)).collect()
+                }
+                (None, Some(0)) => return Err(err(key("replicates"), "must be at least 1".into())),
+                (None, Some(r)) => (0..r)
+                    .map(|i| (derive_seed(raw.base_seed, &scenario_name, e, i), Some(i)))
+                    .collect(),
+            };
+            for (seed, rep) in seeds {
+                let id = match rep {
+                    Some(r) => format!("{name}-r{r:02}"),
+                    None => format!("{name}-s{seed}"),
+                };
+                let here = match rep {
+                    Some(_) => key("replicates"),
+                    None => key("seeds"),
+                };
+                if let Some(prev) = ids.insert(id.clone(), here.clone()) {
+                    return Err(err(
+                        here,
+                        format!("job id '{id}' is also produced by {prev} (set distinct names, or remove the duplicate seed)"),
+                    ));
+                }
+                jobs.push(JobSpec {
+                    id,
+                    index: jobs.len(),
+                    entry: e,
+                    kind,
+                    scenario: scenario_name.clone(),
+                    scenario_is_file: is_file,
+                    seed,
+                    replicate: rep,
+                    params: params.clone(),
+                });
+            }
+        }
+        Ok(Manifest {
+            path: path.to_path_buf(),
+            base_seed: raw.base_seed,
+            jobs,
+        })
+    }
+
+    /// The jobs of shard `shard` (all jobs when `None`): index mod N == i.
+    pub fn shard_jobs(&self, shard: Option<Shard>) -> Vec<&JobSpec> {
+        self.jobs
+            .iter()
+            .filter(|j| shard.is_none_or(|s| j.index % s.count == s.index))
+            .collect()
+    }
+}
+
+fn manifest_dir(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+fn line_of(text: &str, span: Option<std::ops::Range<usize>>) -> String {
+    match span {
+        Some(s) => format!(
+            " (line {})",
+            text[..s.start.min(text.len())].matches('\n').count() + 1
+        ),
+        None => String::new(),
+    }
+}
+
+/// The dotted key of the TOML line containing byte `pos` (table header + key), for errors.
+fn key_at(text: &str, pos: usize) -> Option<String> {
+    let pos = pos.min(text.len());
+    let mut table = String::new();
+    let mut entries: BTreeMap<String, usize> = BTreeMap::new();
+    let mut start = 0;
+    for line in text.split_inclusive('\n') {
+        let end = start + line.len();
+        let t = line.trim();
+        if let Some(h) = t.strip_prefix("[[").and_then(|h| h.split("]]").next()) {
+            let h = h.trim().to_string();
+            let n = entries.entry(h.clone()).and_modify(|n| *n += 1).or_insert(0);
+            table = format!("{h}[{n}]");
+        } else if let Some(h) = t.strip_prefix('[').and_then(|h| h.split(']').next()) {
+            let h = h.trim();
+            // `[jobs.params]` belongs to the last `[[jobs]]`.
+            table = match h.split_once('.') {
+                Some((parent, rest)) if entries.contains_key(parent) => {
+                    format!("{parent}[{}].{rest}", entries[parent])
+                }
+                _ => h.to_string(),
+            };
+        }
+        if pos >= start && pos < end.max(start + 1) {
+            let k = t.split('=').next().unwrap_or("").trim();
+            let is_header = t.starts_with('[');
+            return Some(match (table.is_empty(), is_header || k.is_empty()) {
+                (true, _) => k.to_string(),
+                (false, true) => table,
+                (false, false) => format!("{table}.{k}"),
+            });
+        }
+        start = end;
+    }
+    None
+}
+
+fn validate_params(
+    kind: JobKind,
+    params: Option<toml::Table>,
+    scenario: &Scenario,
+    key: &str,
+) -> Result<Value, (String, String)> {
+    let table = params.unwrap_or_default();
+    match kind {
+        JobKind::Simulate => {
+            let p: SimulateJobParams = toml::Value::Table(table)
+                .try_into()
+                .map_err(|e: toml::de::Error| (key.to_string(), e.message().trim().to_string()))?;
+            let check = |name: &str, v: Option<f64>, lo: f64, hi: f64| match v {
+                Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
+                    Err((format!("{key}.{name}"), format!("{x} is outside [{lo}, {hi}]")))
+                }
+                _ => Ok(()),
+            };
+            check("duration", p.duration, 0.04, 1e7)?;
+            check("density", p.density, 0.0, 1e3)?;
+            check("sigma", p.sigma, 0.0, 1.0)?;
+            check("speed_dev", p.speed_dev, 0.0, 10.0)?;
+            if let Some(s) = &p.goal_shares {
+                if s.len() != scenario.goals.len() {
+                    return Err((
+                        format!("{key}.goal_shares"),
+                        format!(
+                            "{} values, the scenario '{}' has {} goals",
+                            s.len(),
+                            scenario.name,
+                            scenario.goals.len()
+                        ),
+                    ));
+                }
+            }
+            serde_json::to_value(&p).map_err(|e| (key.to_string(), e.to_string()))
+        }
+        other => Err((
+            key.to_string(),
+            format!("kind '{}' has no parameter schema in this build", other.as_str()),
+        )),
+    }
+}
+
+/// One shard of a manifest: the jobs with index mod `count` == `index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based shard number.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = BatchError;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || BatchError::Shard(s.to_string());
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let index: usize = i.trim().parse().map_err(|_| bad())?;
+        let count: usize = n.trim().parse().map_err(|_| bad())?;
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+/// `result.json`: a finished job (deterministic: no timings).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobResult {
+    /// The job's id.
+    pub id: String,
+    /// [`JobSpec::spec_hash`] of the spec it was run with.
+    pub spec_hash: String,
+    /// The kind's result (for `simulate`: the summary without timings and the output files
+    /// with their SHA-256).
+    pub result: Value,
+}
+
+/// `failure.json`: a failed job.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct JobFailureRecord {
+    /// The job's id.
+    pub id: String,
+    /// [`JobSpec::spec_hash`].
+    pub spec_hash: String,
+    /// The error message.
+    pub error: String,
+    /// The worker's exit code, if it exited.
+    pub exit_code: Option<i32>,
+    /// The last lines of the worker's stderr.
+    pub stderr_tail: String,
+}
+
+/// What the worker process receives for a batch job.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct WorkerRequest {
+    /// The job.
+    pub spec: JobSpec,
+    /// The resolved scenario file when the job names one.
+    pub scenario_path: Option<PathBuf>,
+    /// The job's output directory.
+    pub out: PathBuf,
+}
+
+/// The handlers `grit batch worker` serves: the sumo built-ins plus [`WORKER_KIND`].
+pub fn worker_handlers() -> Vec<(&'static str, Handler)> {
+    let mut h = worker::builtin_handlers();
+    h.push((WORKER_KIND, handle_job));
+    h
+}
+
+/// The worker side of a batch job: runs the kind's library function, writes the outputs into
+/// the job directory and returns `{"result": .., "timing": ..}`.
+pub fn handle_job(params: &Value) -> Result<Value, String> {
+    let req: WorkerRequest =
+        serde_json::from_value(params.clone()).map_err(|e| format!("batch job request: {e}"))?;
+    match req.spec.kind {
+        JobKind::Simulate => run_simulate(&req),
+        other => Err(format!(
+            "kind '{}' is not available in this build",
+            other.as_str()
+        )),
+    }
+}
+
+fn load_scenario(req: &WorkerRequest) -> Result<Scenario, String> {
+    match &req.scenario_path {
+        Some(p) => Scenario::load_validated(p).map_err(|e| e.to_string()),
+        None => Scenario::by_name(&req.spec.scenario).map_err(|e| e.to_string()),
+    }
+}
+
+/// Timing keys of [`crate::simulate::SimulateSummary`] moved out of the deterministic part.
+const SIMULATE_TIMING_KEYS: [&str; 2] = ["wall_s", "sim_per_wall"];
+
+fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
+    let t0 = Instant::now();
+    let p: SimulateJobParams =
+        serde_json::from_value(req.spec.params.clone()).map_err(|e| format!("simulate parameters: {e}"))?;
+    let scenario = load_scenario(req)?;
+    let mut params = SimulateParams::for_scenario(&scenario, req.spec.seed).map_err(|e| e.to_string())?;
+    if let Some(d) = p.duration {
+        params.duration = d;
+    }
+    if let Some(x) = p.density {
+        params.demand.density_scale = x;
+    }
+    if let Some(x) = p.sigma {
+        params.demand.sigma = x;
+    }
+    if let Some(x) = p.speed_dev {
+        params.demand.speed_dev = x;
+    }
+    if let Some(s) = &p.goal_shares {
+        params.set_goal_shares(&scenario, s).map_err(|e| e.to_string())?;
+    }
+    if let Some(rates) = &p.per_arm {
+        let mut map = params.demand.per_arm.clone().unwrap_or_default();
+        map.extend(rates.iter().map(|(k, v)| (k.clone(), *v)));
+        params.demand.per_arm = Some(map);
+    }
+    synthetic::validate_demand(&scenario, &params.demand).map_err(|e| e.to_string())?;
+    let (recording, summary) = simulate_scenario(&scenario, &params, |_, _| {}).map_err(|e| {
+        format!(
+            "simulating scenario '{}' with seed {}: {e}",
+            scenario.name, req.spec.seed
+        )
+    })?;
+    crate::data::write_recording(&req.out, &recording).map_err(|e| e.to_string())?;
+    let mut summary = serde_json::to_value(&summary).map_err(|e| e.to_string())?;
+    let mut timing = serde_json::Map::new();
+    if let Some(obj) = summary.as_object_mut() {
+        for k in SIMULATE_TIMING_KEYS {
+            if let Some(v) = obj.remove(k) {
+                timing.insert(k.to_string(), v);
+            }
+        }
+    }
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())? + "\n";
+    util::write_bytes_atomic(&req.out.join("summary.json"), json.as_bytes()).map_err(|e| e.to_string())?;
+    timing.insert("worker_s".into(), serde_json::json!(t0.elapsed().as_secs_f64()));
+    let files = file_hashes(&req.out).map_err(|e| e.to_string())?;
+    Ok(serde_json::json!({
+        "result": { "summary": summary, "files": files },
+        "timing": Value::Object(timing),
+    }))
+}
+
+/// SHA-256 of every regular file in `dir` (not hidden, not the batch's own files), by name.
+fn file_hashes(dir: &Path) -> Result<BTreeMap<String, String>, IoError> {
+    let mut out = BTreeMap::new();
+    for e in std::fs::read_dir(dir).map_err(|e| IoError::new(dir, e))? {
+        let e = e.map_err(|e| IoError::new(dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with('.') || [RESULT_FILE, FAILURE_FILE, TIMING_FILE].contains(&name.as_str()) {
+            continue;
+        }
+        let p = e.path();
+        if p.is_file() {
+            let bytes = std::fs::read(&p).map_err(|e| IoError::new(&p, e))?;
+            out.insert(name, util::sha256_hex(&bytes));
+        }
+    }
+    Ok(out)
+}
+
+/// Options of [`run_batch`].
+#[derive(Debug, Clone)]
+pub struct RunOptions {
+    /// Worker processes at once (≥ 1).
+    pub workers: usize,
+    /// Run only this shard.
+    pub shard: Option<Shard>,
+    /// The batch directory.
+    pub out: PathBuf,
+    /// The `grit` executable that serves `batch worker`.
+    pub exe: PathBuf,
+    /// Draw a progress bar on stderr.
+    pub progress: bool,
+}
+
+/// One job's outcome in a [`RunSummary`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunJob {
+    /// The job's id.
+    pub id: String,
+    /// `done`, `skipped` (finished by an earlier run) or `failed`.
+    pub status: String,
+    /// Wall seconds in this run (0 for skipped jobs).
+    pub wall_s: f64,
+    /// The error of a failed job (with the stderr tail).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// `summary.json`: what one run (or merge) did, with timings (not deterministic).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// The shard run, if any.
+    pub shard: Option<String>,
+    /// Worker processes.
+    pub workers: usize,
+    /// Jobs of this shard.
+    pub jobs: usize,
+    /// Jobs finished in this run.
+    pub done: usize,
+    /// Jobs finished earlier and skipped.
+    pub skipped: usize,
+    /// Jobs that failed in this run.
+    pub failed: usize,
+    /// Wall seconds of the whole run.
+    pub wall_s: f64,
+    /// Sum of the jobs' wall seconds in this run.
+    pub job_wall_s: f64,
+    /// Per job, sorted by id.
+    pub per_job: Vec<RunJob>,
+}
+
+impl RunSummary {
+    /// A human-readable summary (failed jobs with their errors).
+    pub fn to_text(&self) -> String {
+        let mut s =
+            format!(
+            "batch{}: {} jobs: {} done, {} skipped, {} failed; {:.2} s wall, {:.2} s in jobs ({} workers)\n",
+            self.shard.as_ref().map(|s| format!(" shard {s}")).unwrap_or_default(),
+            self.jobs,
+            self.done,
+            self.skipped,
+            self.failed,
+            self.wall_s,
+            self.job_wall_s,
+            self.workers
+        );
+        for j in self.per_job.iter().filter(|j| j.status == "failed") {
+            s += &format!(
+                "FAILED {}: {}\n",
+                j.id,
+                j.error.as_deref().unwrap_or("").replace('\n', "\n    ")
+            );
+        }
+        s
+    }
+}
+
+/// One job in a [`Report`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReportJob {
+    /// The job's id.
+    pub id: String,
+    /// Its index in the manifest's expansion.
+    pub index: usize,
+    /// Its kind.
+    pub kind: JobKind,
+    /// Its scenario.
+    pub scenario: String,
+    /// Its seed.
+    pub seed: u64,
+    /// `done`, `failed` or `missing` (not run, or killed).
+    pub status: String,
+    /// A done job's result.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub result: Option<Value>,
+    /// A failed job's error message.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// `report.json`: the deterministic report (jobs sorted by id, no timings).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// SHA-256 of `jobs.json` (identifies the manifest's expansion).
+    pub jobs_sha256: String,
+    /// The shard, when the directory holds one shard's run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
+    /// Jobs done.
+    pub done: usize,
+    /// Jobs failed.
+    pub failed: usize,
+    /// Jobs neither done nor failed.
+    pub missing: usize,
+    /// Per job, sorted by id.
+    pub jobs: Vec<ReportJob>,
+}
+
+fn job_dir(out: &Path, id: &str) -> PathBuf {
+    out.join("jobs").join(id)
+}
+
+fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, BatchError> {
+    let text = util::read_to_string(path)?;
+    serde_json::from_str(&text).map_err(|e| BatchError::Dir {
+        path: path.to_path_buf(),
+        message: format!("malformed: {e}"),
+    })
+}
+
+fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<(), BatchError> {
+    let text = serde_json::to_string_pretty(v).map_err(|e| BatchError::Dir {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })? + "\n";
+    Ok(util::write_bytes_atomic(path, text.as_bytes())?)
+}
+
+/// The finished result of `spec` in `out`, if its `result.json` exists and matches the spec.
+pub fn finished(out: &Path, spec: &JobSpec) -> Option<JobResult> {
+    let p = job_dir(out, &spec.id).join(RESULT_FILE);
+    let r: JobResult = read_json(&p).ok()?;
+    (r.id == spec.id && r.spec_hash == spec.spec_hash()).then_some(r)
+}
+
+fn failure(out: &Path, spec: &JobSpec) -> Option<JobFailureRecord> {
+    let p = job_dir(out, &spec.id).join(FAILURE_FILE);
+    let r: JobFailureRecord = read_json(&p).ok()?;
+    (r.id == spec.id && r.spec_hash == spec.spec_hash()).then_some(r)
+}
+
+fn jobs_json(jobs: &[JobSpec]) -> Result<String, BatchError> {
+    serde_json::to_string_pretty(jobs)
+        .map(|s| s + "\n")
+        .map_err(|e| BatchError::Dir {
+            path: PathBuf::from(JOBS_FILE),
+            message: e.to_string(),
+        })
+}
+
+/// Builds the deterministic report of `jobs` from what `out` holds.
+pub fn build_report(
+    out: &Path,
+    all_jobs: &[JobSpec],
+    jobs: &[&JobSpec],
+    shard: Option<Shard>,
+) -> Result<Report, BatchError> {
+    let mut list = Vec::new();
+    for spec in jobs {
+        let (status, result, error) = if let Some(r) = finished(out, spec) {
+            ("done", Some(r.result), None)
+        } else if let Some(f) = failure(out, spec) {
+            ("failed", None, Some(f.error))
+        } else {
+            ("missing", None, None)
+        };
+        list.push(ReportJob {
+            id: spec.id.clone(),
+            index: spec.index,
+            kind: spec.kind,
+            scenario: spec.scenario.clone(),
+            seed: spec.seed,
+            status: status.into(),
+            result,
+            error,
+        });
+    }
+    list.sort_by(|a, b| a.id.cmp(&b.id));
+    let count = |s: &str| list.iter().filter(|j| j.status == s).count();
+    Ok(Report {
+        jobs_sha256: util::sha256_hex(jobs_json(all_jobs)?.as_bytes()),
+        shard: shard.map(|s| s.to_string()),
+        done: count("done"),
+        failed: count("failed"),
+        missing: count("missing"),
+        jobs: list,
+    })
+}
+
+/// Runs a manifest's jobs (or one shard's) into `opts.out`; see the module docs. Returns the
+/// run summary (also written to `summary.json`); failed jobs are in it, not an `Err`.
+pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, BatchError> {
+    let t0 = Instant::now();
+    let out = &opts.out;
+    util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
+    let mine = manifest.shard_jobs(opts.shard);
+    let mut per_job: Vec<RunJob> = Vec::new();
+    let mut pending: Vec<&JobSpec> = Vec::new();
+    for spec in &mine {
+        if finished(out, spec).is_some() {
+            per_job.push(RunJob {
+                id: spec.id.clone(),
+                status: "skipped".into(),
+                wall_s: 0.0,
+                error: None,
+            });
+        } else {
+            pending.push(spec);
+        }
+    }
+    let dir = manifest_dir(&manifest.path);
+    let dir = std::fs::canonicalize(&dir).unwrap_or(dir);
+    let bar = indicatif::ProgressBar::new(pending.len() as u64);
+    if opts.progress {
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "batch [{bar:40}] {pos}/{len} jobs ({elapsed}, eta {eta}) {msg}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+    } else {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<RunJob>> = Mutex::new(Vec::new());
+    let first_error: Mutex<Option<BatchError>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..opts.workers.max(1).min(pending.len()) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                if i >= pending.len() {
+                    break;
+                }
+                let spec = pending[i];
+                match run_one(spec, &dir, out, &opts.exe) {
+                    Ok(r) => {
+                        if r.status == "failed" {
+                            bar.println(format!(
+                                "job {} failed: {}",
+                                r.id,
+                                r.error.as_deref().unwrap_or("")
+                            ));
+                        }
+                        bar.set_message(r.id.clone());
+                        results.lock().unwrap_or_else(|p| p.into_inner()).push(r);
+                    }
+                    Err(e) => {
+                        first_error
+                            .lock()
+                            .unwrap_or_else(|p| p.into_inner())
+                            .get_or_insert(e);
+                    }
+                }
+                bar.inc(1);
+            });
+        }
+    });
+    bar.finish_and_clear();
+    if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e);
+    }
+    per_job.extend(results.into_inner().unwrap_or_else(|p| p.into_inner()));
+    per_job.sort_by(|a, b| a.id.cmp(&b.id));
+    let report = build_report(out, &manifest.jobs, &mine, opts.shard)?;
+    write_json(&out.join(REPORT_FILE), &report)?;
+    let count = |s: &str| per_job.iter().filter(|j| j.status == s).count();
+    let summary = RunSummary {
+        shard: opts.shard.map(|s| s.to_string()),
+        workers: opts.workers.max(1),
+        jobs: mine.len(),
+        done: count("done"),
+        skipped: count("skipped"),
+        failed: count("failed"),
+        wall_s: t0.elapsed().as_secs_f64(),
+        job_wall_s: per_job.iter().map(|j| j.wall_s).sum(),
+        per_job,
+    };
+    write_json(&out.join(SUMMARY_FILE), &summary)?;
+    Ok(summary)
+}
+
+/// Runs one job in a worker process; I/O errors of the batch directory are `Err`, the job's
+/// own failure is a `failed` [`RunJob`].
+fn run_one(spec: &JobSpec, manifest_dir: &Path, out: &Path, exe: &Path) -> Result<RunJob, BatchError> {
+    let t0 = Instant::now();
+    let dir = job_dir(out, &spec.id);
+    if dir.exists() {
+        std::fs::remove_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
+    }
+    std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
+    let req = WorkerRequest {
+        spec: spec.clone(),
+        scenario_path: spec.scenario_is_file.then(|| manifest_dir.join(&spec.scenario)),
+        out: std::fs::canonicalize(&dir).unwrap_or(dir.clone()),
+    };
+    let job = worker::Job {
+        kind: WORKER_KIND.into(),
+        params: serde_json::to_value(&req).map_err(|e| BatchError::Dir {
+            path: dir.clone(),
+            message: e.to_string(),
+        })?,
+    };
+    let pool = WorkerPool::new(exe, 1).worker_args(vec!["batch".into(), "worker".into()]);
+    let outcome = pool.run(std::slice::from_ref(&job)).pop().unwrap_or_else(|| {
+        Err(JobFailure {
+            error: "job was not run".into(),
+            exit_code: None,
+            stderr_tail: String::new(),
+        })
+    });
+    let wall_s = t0.elapsed().as_secs_f64();
+    let reply = outcome.and_then(|v| {
+        let result = v.get("result").cloned();
+        match result {
+            Some(r) => Ok((r, v.get("timing").cloned().unwrap_or(Value::Null))),
+            None => Err(JobFailure {
+                error: format!("worker reply has no result: {v}"),
+                exit_code: None,
+                stderr_tail: String::new(),
+            }),
+        }
+    });
+    match reply {
+        Ok((result, timing)) => {
+            write_json(
+                &dir.join(TIMING_FILE),
+                &serde_json::json!({ "wall_s": wall_s, "worker": timing }),
+            )?;
+            write_json(
+                &dir.join(RESULT_FILE),
+                &JobResult {
+                    id: spec.id.clone(),
+                    spec_hash: spec.spec_hash(),
+                    result,
+                },
+            )?;
+            Ok(RunJob {
+                id: spec.id.clone(),
+                status: "done".into(),
+                wall_s,
+                error: None,
+            })
+        }
+        Err(f) => {
+            write_json(
+                &dir.join(FAILURE_FILE),
+                &JobFailureRecord {
+                    id: spec.id.clone(),
+                    spec_hash: spec.spec_hash(),
+                    error: f.error.clone(),
+                    exit_code: f.exit_code,
+                    stderr_tail: f.stderr_tail.clone(),
+                },
+            )?;
+            Ok(RunJob {
+                id: spec.id.clone(),
+                status: "failed".into(),
+                wall_s,
+                error: Some(f.to_string()),
+            })
+        }
+    }
+}
+
+/// What [`merge`] did.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MergeSummary {
+    /// The directories merged.
+    pub sources: Vec<PathBuf>,
+    /// The merged report's counts.
+    pub done: usize,
+    /// Failed jobs.
+    pub failed: usize,
+    /// Jobs found in no directory.
+    pub missing: usize,
+}
+
+fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
+    std::fs::create_dir_all(to).map_err(|e| IoError::new(to, e))?;
+    let mut entries: Vec<_> = std::fs::read_dir(from)
+        .map_err(|e| IoError::new(from, e))?
+        .filter_map(|e| e.ok())
+        .collect();
+    entries.sort_by_key(|e| e.file_name());
+    // result.json last, so a half-copied job directory is not "done".
+    entries.sort_by_key(|e| e.file_name() == RESULT_FILE);
+    for e in entries {
+        let p = e.path();
+        let name = e.file_name();
+        if name.to_string_lossy().starts_with('.') {
+            continue;
+        }
+        if p.is_dir() {
+            copy_dir(&p, &to.join(&name))?;
+        } else {
+            let bytes = std::fs::read(&p).map_err(|e| IoError::new(&p, e))?;
+            util::write_bytes_atomic(&to.join(&name), &bytes)?;
+        }
+    }
+    Ok(())
+}
+
+/// Joins shard directories into `out`: checks they share one `jobs.json`, copies each job's
+/// directory (a done one wins over a failed one) and writes `jobs.json`, `report.json` (the
+/// same bytes as an unsharded run's) and `summary.json`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
+    let Some(first) = dirs.first() else {
+        return Err(BatchError::Dir {
+            path: out.to_path_buf(),
+            message: "no directories to merge".into(),
+        });
+    };
+    let first_jobs = util::read_to_string(&first.join(JOBS_FILE))?;
+    for d in &dirs[1..] {
+        let p = d.join(JOBS_FILE);
+        if util::read_to_string(&p)? != first_jobs {
+            return Err(BatchError::Dir {
+                path: p,
+                message: format!(
+                    "differs from {}: the shards come from different manifests",
+                    first.join(JOBS_FILE).display()
+                ),
+            });
+        }
+    }
+    let jobs: Vec<JobSpec> = read_json(&first.join(JOBS_FILE))?;
+    for spec in &jobs {
+        let done = dirs.iter().find(|d| finished(d, spec).is_some());
+        let src = done.or_else(|| dirs.iter().find(|d| failure(d, spec).is_some()));
+        if let Some(src) = src {
+            let from = job_dir(src, &spec.id);
+            let to = job_dir(out, &spec.id);
+            if std::fs::canonicalize(&from).ok() != std::fs::canonicalize(&to).ok() {
+                if to.exists() {
+                    std::fs::remove_dir_all(&to).map_err(|e| IoError::new(&to, e))?;
+                }
+                copy_dir(&from, &to)?;
+            }
+        }
+    }
+    util::write_bytes_atomic(&out.join(JOBS_FILE), first_jobs.as_bytes())?;
+    let refs: Vec<&JobSpec> = jobs.iter().collect();
+    let report = build_report(out, &jobs, &refs, None)?;
+    write_json(&out.join(REPORT_FILE), &report)?;
+    let summary = MergeSummary {
+        sources: dirs.to_vec(),
+        done: report.done,
+        failed: report.failed,
+        missing: report.missing,
+    };
+    write_json(&out.join(SUMMARY_FILE), &summary)?;
+    Ok(summary)
+}
+
+/// Unused-set check helper for tests and callers: the ids of a report with a given status.
+pub fn ids_with_status(report: &Report, status: &str) -> BTreeSet<String> {
+    report
+        .jobs
+        .iter()
+        .filter(|j| j.status == status)
+        .map(|j| j.id.clone())
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Manifest, BatchError> {
+        Manifest::parse(Path::new("m.toml"), text)
+    }
+
+    #[test]
+    fn expansion_ids_and_seeds_are_stable() {
+        let m = parse(
+            "base_seed = 7\n[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 2\n\
+             [jobs.params]\nduration = 5.0\n[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [3, 4]\n",
+        )
+        .unwrap();
+        let ids: Vec<_> = m.jobs.iter().map(|j| j.id.as_str()).collect();
+        assert_eq!(
+            ids,
+            [
+                "j0-simulate-t_junction-r00",
+                "j0-simulate-t_junction-r01",
+                "x-s3",
+                "x-s4"
+            ]
+        );
+        assert_eq!(m.jobs[0].seed, derive_seed(7, "t_junction", 0, 0));
+        assert_ne!(m.jobs[0].seed, m.jobs[1].seed);
+        assert_ne!(
+            derive_seed(7, "t_junction", 0, 0),
+            derive_seed(8, "t_junction", 0, 0)
+        );
+        assert!(m.jobs[0].seed <= 0x7fff_ffff);
+        assert_eq!(m.jobs[3].seed, 4);
+        assert_eq!(m.jobs[0].params["duration"], 5.0);
+        let again = parse(
+            "base_seed = 7\n[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 2\n\
+             [jobs.params]\nduration = 5.0\n",
+        )
+        .unwrap();
+        assert_eq!(again.jobs[1], m.jobs[1]);
+    }
+
+    #[test]
+    fn shards_partition_the_jobs() {
+        let m = parse("[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 5\n").unwrap();
+        let s0 = m.shard_jobs(Some("0/2".parse().unwrap()));
+        let s1 = m.shard_jobs(Some("1/2".parse().unwrap()));
+        assert_eq!(s0.iter().map(|j| j.index).collect::<Vec<_>>(), [0, 2, 4]);
+        assert_eq!(s1.iter().map(|j| j.index).collect::<Vec<_>>(), [1, 3]);
+        assert!("2/2".parse::<Shard>().is_err());
+        assert!("1/0".parse::<Shard>().is_err());
+        assert!("a/2".parse::<Shard>().is_err());
+    }
+
+    fn key_of(text: &str) -> String {
+        match parse(text) {
+            Err(BatchError::Manifest { key, .. }) => key,
+            other => panic!("expected a manifest error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn errors_name_the_key() {
+        let base = "[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 1\n";
+        assert_eq!(key_of(&base.replace("simulate", "flyby")), "jobs[0].kind");
+        assert_eq!(key_of(&base.replace("t_junction", "nowhere")), "jobs[0].scenario");
+        assert_eq!(
+            key_of(&format!(
+                "{base}[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\nbogus = 1\n"
+            )),
+            "jobs[1].bogus"
+        );
+        assert_eq!(
+            key_of(&format!("{base}[jobs.params]\nsigma = 3.0\n")),
+            "jobs[0].params.sigma"
+        );
+        assert_eq!(
+            key_of(&format!("{base}[jobs.params]\nwarp = 3.0\n")),
+            "jobs[0].params"
+        );
+        assert_eq!(
+            key_of(&base.replace("replicates = 1", "replicates = 0")),
+            "jobs[0].replicates"
+        );
+        assert_eq!(key_of(&base.replace("replicates = 1", "")), "jobs[0].seeds");
+        let named = base.replace("replicates = 1", "seeds = [2]\nname = \"a\"");
+        assert_eq!(key_of(&format!("{named}{named}")), "jobs[1].seeds");
+    }
+
+    #[test]
+    fn unavailable_kinds_are_refused() {
+        for k in JobKind::ALL.into_iter().filter(|k| !k.available()) {
+            let text = format!(
+                "[[jobs]]\nkind = \"{}\"\nscenario = \"t_junction\"\nreplicates = 1\n",
+                k.as_str()
+            );
+            match parse(&text) {
+                Err(BatchError::Manifest { key, message, .. }) => {
+                    assert_eq!(key, "jobs[0].kind");
+                    assert!(message.contains("not available"), "{message}");
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+}

@@ -1,0 +1,104 @@
+//! `grit batch`: run a manifest of jobs on worker processes, shard it, merge shards.
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use grit_sumo::batch::{self, Manifest, RunOptions, Shard};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+/// `grit batch MANIFEST [--workers N] [--shard i/N] [--out DIR]`, `grit batch merge DIR... --out DIR`.
+///
+/// Jobs run in child processes (one SUMO each); each job's outputs go to `DIR/jobs/<id>/`
+/// with `result.json` written last; a rerun skips finished jobs. Exit status 1 when a job
+/// failed. See docs/batch.md for the manifest format.
+#[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct BatchArgs {
+    /// The manifest (TOML).
+    #[arg(required = true)]
+    pub manifest: Option<PathBuf>,
+    /// Worker processes at once (default: the number of cores).
+    #[arg(long)]
+    pub workers: Option<usize>,
+    /// Run only the jobs whose index mod N == i (0-based), e.g. `--shard 0/4`.
+    #[arg(long)]
+    pub shard: Option<Shard>,
+    /// Output directory (default: `batch-out/<manifest name>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// `merge`, or the hidden worker side.
+    #[command(subcommand)]
+    pub command: Option<BatchCommand>,
+}
+
+/// Subcommands of `grit batch`.
+#[derive(Debug, Subcommand)]
+pub enum BatchCommand {
+    /// Join shard directories into one report (the same report as an unsharded run).
+    Merge(MergeArgs),
+    /// Worker-process side of a batch job (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true)]
+    Worker,
+}
+
+/// `grit batch merge DIR1 DIR2 ... --out DIR`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' output directories.
+    #[arg(required = true, num_args = 1..)]
+    pub dirs: Vec<PathBuf>,
+    /// The merged directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `grit batch`.
+pub fn run(a: BatchArgs) -> anyhow::Result<()> {
+    match a.command {
+        Some(BatchCommand::Worker) => {
+            let code = grit_sumo::sumo::worker::serve(&batch::worker_handlers());
+            std::process::exit(code)
+        }
+        Some(BatchCommand::Merge(m)) => {
+            let s = batch::merge(&m.dirs, &m.out)?;
+            println!(
+                "merged {} directories into {}: {} done, {} failed, {} missing",
+                s.sources.len(),
+                m.out.display(),
+                s.done,
+                s.failed,
+                s.missing
+            );
+            if s.failed > 0 || s.missing > 0 {
+                anyhow::bail!("{} jobs failed and {} are missing", s.failed, s.missing);
+            }
+            Ok(())
+        }
+        None => {
+            let path = a.manifest.context("a manifest is required")?;
+            let manifest = Manifest::load(&path)?;
+            let out = a.out.unwrap_or_else(|| {
+                let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned());
+                PathBuf::from("batch-out").join(stem.unwrap_or_else(|| "batch".into()))
+            });
+            let workers = a
+                .workers
+                .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1))
+                .max(1);
+            let opts = RunOptions {
+                workers,
+                shard: a.shard,
+                out: out.clone(),
+                exe: std::env::current_exe().context("locating the grit executable")?,
+                progress: std::io::stderr().is_terminal() && std::env::var_os("CI").is_none(),
+            };
+            let summary = batch::run_batch(&manifest, &opts)?;
+            print!("{}", summary.to_text());
+            println!("wrote {}", out.display());
+            if summary.failed > 0 {
+                anyhow::bail!("{} of {} jobs failed", summary.failed, summary.jobs);
+            }
+            Ok(())
+        }
+    }
+}
