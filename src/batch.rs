@@ -491,9 +491,7 @@ fn validate_params(
     let table = params.unwrap_or_default();
     match kind {
         JobKind::Simulate => {
-            let p: SimulateJobParams = toml::Value::Table(table)
-                .try_into()
-                .map_err(|e: toml::de::Error| (key.to_string(), e.message().trim().to_string()))?;
+            let p: SimulateJobParams = typed_params(table, key)?;
             let check = |name: &str, v: Option<f64>, lo: f64, hi: f64| match v {
                 Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
                     Err((format!("{key}.{name}"), format!("{x} is outside [{lo}, {hi}]")))
@@ -523,6 +521,29 @@ fn validate_params(
             key.to_string(),
             format!("kind '{}' has no parameter schema in this build", other.as_str()),
         )),
+    }
+}
+
+/// Deserialises a kind's parameter table; on error, names the first offending key
+/// (`jobs[i].params.<key>`) when one alone is at fault.
+fn typed_params<T: serde::de::DeserializeOwned>(
+    table: toml::Table,
+    key: &str,
+) -> Result<T, (String, String)> {
+    match toml::Value::Table(table.clone()).try_into::<T>() {
+        Ok(p) => Ok(p),
+        Err(e) => {
+            let culprit = table.iter().find(|(k, v)| {
+                let mut one = toml::Table::new();
+                one.insert((*k).clone(), (*v).clone());
+                toml::Value::Table(one).try_into::<T>().is_err()
+            });
+            let at = match culprit {
+                Some((k, _)) => format!("{key}.{k}"),
+                None => key.to_string(),
+            };
+            Err((at, e.message().trim().to_string()))
+        }
     }
 }
 
@@ -1249,7 +1270,7 @@ mod tests {
         );
         assert_eq!(
             key_of(&format!("{base}[jobs.params]\nwarp = 3.0\n")),
-            "jobs[0].params"
+            "jobs[0].params.warp"
         );
         assert_eq!(
             key_of(&base.replace("replicates = 1", "replicates = 0")),

@@ -1,0 +1,469 @@
+//! End-to-end tests of `grit batch`: determinism across worker counts and shards, resume after
+//! a kill, a broken job failing alone, manifest errors naming the file and key.
+//!
+//! Every SUMO run happens in `grit` child processes, so these tests need no in-process mutex.
+
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant, SystemTime};
+
+const GRIT: &str = env!("CARGO_BIN_EXE_grit");
+
+fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/batch")
+}
+
+fn grit(args: &[&str]) -> Output {
+    Command::new(GRIT)
+        .args(args)
+        .env("CI", "1")
+        .output()
+        .expect("grit runs")
+}
+
+fn batch(manifest: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "batch",
+        manifest.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    grit(&args)
+}
+
+fn ok(o: &Output) {
+    assert!(
+        o.status.success(),
+        "grit failed: {}\nstdout:\n{}\nstderr:\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn json(path: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())))
+        .unwrap()
+}
+
+/// Every file under `dir/jobs` except the timings, as relative path → bytes.
+fn job_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    for job in std::fs::read_dir(dir.join("jobs")).unwrap() {
+        let job = job.unwrap().path();
+        for f in std::fs::read_dir(&job).unwrap() {
+            let f = f.unwrap().path();
+            let name = f.file_name().unwrap().to_string_lossy().into_owned();
+            if name == "timing.json" {
+                continue;
+            }
+            let rel = format!("{}/{name}", job.file_name().unwrap().to_string_lossy());
+            out.insert(rel, std::fs::read(&f).unwrap());
+        }
+    }
+    out
+}
+
+/// Four short jobs: two derived-seed replicates and two explicit seeds.
+fn small_manifest(dir: &Path) -> PathBuf {
+    let p = dir.join("m.toml");
+    std::fs::write(
+        &p,
+        r#"base_seed = 11
+[[jobs]]
+name = "tj"
+kind = "simulate"
+scenario = "t_junction"
+replicates = 2
+[jobs.params]
+duration = 20.0
+
+[[jobs]]
+name = "dense"
+kind = "simulate"
+scenario = "t_junction"
+seeds = [3, 4]
+[jobs.params]
+duration = 15.0
+density = 1.5
+"#,
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn one_and_two_workers_and_merged_shards_give_identical_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = small_manifest(tmp.path());
+    let one = tmp.path().join("one");
+    let two = tmp.path().join("two");
+    ok(&batch(&m, &one, &["--workers", "1"]));
+    ok(&batch(&m, &two, &["--workers", "2"]));
+
+    let report = std::fs::read(one.join("report.json")).unwrap();
+    assert_eq!(
+        report,
+        std::fs::read(two.join("report.json")).unwrap(),
+        "report differs between 1 and 2 workers"
+    );
+    let files_one = job_files(&one);
+    assert_eq!(
+        files_one,
+        job_files(&two),
+        "job outputs differ between 1 and 2 workers"
+    );
+
+    let r: Value = serde_json::from_slice(&report).unwrap();
+    assert_eq!(r["done"], 4);
+    assert_eq!(r["failed"], 0);
+    let ids: Vec<&str> = r["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["id"].as_str().unwrap())
+        .collect();
+    assert_eq!(ids, ["dense-s3", "dense-s4", "tj-r00", "tj-r01"], "sorted by id");
+    // Different seeds give different recordings (the comparison above is not vacuous).
+    let tracks: BTreeSet<&Vec<u8>> = files_one
+        .iter()
+        .filter(|(k, _)| k.ends_with("_tracks.csv"))
+        .map(|(_, v)| v)
+        .collect();
+    assert_eq!(tracks.len(), 4, "four distinct recordings");
+    // Each result.json lists its files with their hashes, matching what is on disk.
+    for j in r["jobs"].as_array().unwrap() {
+        let id = j["id"].as_str().unwrap();
+        for (name, hash) in j["result"]["files"].as_object().unwrap() {
+            let bytes = &files_one[&format!("{id}/{name}")];
+            assert_eq!(hash.as_str().unwrap(), grit_sumo::util::sha256_hex(bytes));
+        }
+        assert!(
+            j["result"]["summary"].get("wall_s").is_none(),
+            "no timings in the report"
+        );
+    }
+    // The explicit seeds are the recording ids; derived seeds are not the replicate numbers.
+    assert!(files_one.contains_key("dense-s3/03_tracks.csv"));
+    let tj_seed = r["jobs"][2]["seed"].as_u64().unwrap();
+    assert_eq!(tj_seed, grit_sumo::batch::derive_seed(11, "t_junction", 0, 0));
+
+    // Two shards, merged, equal the unsharded run.
+    let s0 = tmp.path().join("s0");
+    let s1 = tmp.path().join("s1");
+    ok(&batch(&m, &s0, &["--shard", "0/2", "--workers", "1"]));
+    ok(&batch(&m, &s1, &["--shard", "1/2", "--workers", "1"]));
+    let r0 = json(&s0.join("report.json"));
+    let idx0: Vec<u64> = r0["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["index"].as_u64().unwrap())
+        .collect();
+    assert_eq!(
+        idx0.iter().copied().collect::<BTreeSet<_>>(),
+        BTreeSet::from([0, 2])
+    );
+    assert_eq!(r0["shard"], "0/2");
+    let merged = tmp.path().join("merged");
+    ok(&grit(&[
+        "batch",
+        "merge",
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]));
+    assert_eq!(
+        String::from_utf8(std::fs::read(merged.join("report.json")).unwrap()).unwrap(),
+        String::from_utf8(report.clone()).unwrap(),
+        "merged shards' report differs from the unsharded one"
+    );
+    assert_eq!(job_files(&merged), files_one);
+
+    // A merge of one shard alone reports the other shard's jobs as missing, and fails.
+    let partial = tmp.path().join("partial");
+    let o = grit(&[
+        "batch",
+        "merge",
+        s0.to_str().unwrap(),
+        "--out",
+        partial.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert_eq!(json(&partial.join("report.json"))["missing"], 2);
+}
+
+#[test]
+fn merge_refuses_shards_of_different_manifests() {
+    let tmp = tempfile::tempdir().unwrap();
+    let a = tmp.path().join("a.toml");
+    let b = tmp.path().join("b.toml");
+    let job = |seed: u32| {
+        format!("[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [{seed}]\n[jobs.params]\nduration = 2.0\n")
+    };
+    std::fs::write(&a, job(1)).unwrap();
+    std::fs::write(&b, job(2)).unwrap();
+    ok(&batch(&a, &tmp.path().join("oa"), &[]));
+    ok(&batch(&b, &tmp.path().join("ob"), &[]));
+    let o = grit(&[
+        "batch",
+        "merge",
+        tmp.path().join("oa").to_str().unwrap(),
+        tmp.path().join("ob").to_str().unwrap(),
+        "--out",
+        tmp.path().join("m").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("different manifests") && err.contains("jobs.json"),
+        "{err}"
+    );
+}
+
+fn mtime(p: &Path) -> SystemTime {
+    std::fs::metadata(p).unwrap().modified().unwrap()
+}
+
+#[cfg(unix)]
+#[test]
+fn killed_batch_resumes_with_only_the_missing_jobs() {
+    use std::os::unix::process::CommandExt;
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("m.toml");
+    std::fs::write(
+        &m,
+        "[[jobs]]\nname = \"k\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 6\n[jobs.params]\nduration = 150.0\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let mut child = Command::new(GRIT)
+        .args([
+            "batch",
+            m.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--workers",
+            "1",
+        ])
+        .env("CI", "1")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .process_group(0)
+        .spawn()
+        .unwrap();
+    let ids: Vec<String> = (0..6).map(|r| format!("k-r{r:02}")).collect();
+    let result = |id: &str| out.join("jobs").join(id).join("result.json");
+    let t0 = Instant::now();
+    while !ids.iter().any(|id| result(id).exists()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no job finished within 120 s"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the batch ended before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // Kill the whole process group: the batch and its worker child.
+    let st = Command::new("kill")
+        .args(["-KILL", "--", &format!("-{}", child.id())])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let _ = child.wait();
+    let finished: BTreeSet<String> = ids.iter().filter(|id| result(id).exists()).cloned().collect();
+    assert!(!finished.is_empty());
+    assert!(
+        finished.len() < ids.len(),
+        "every job finished before the kill; the test proves nothing"
+    );
+    let before: BTreeMap<String, SystemTime> = finished
+        .iter()
+        .map(|id| (id.clone(), mtime(&result(id))))
+        .collect();
+    assert!(
+        !out.join("summary.json").exists(),
+        "the killed run must not have written its summary"
+    );
+
+    std::thread::sleep(Duration::from_millis(50));
+    ok(&batch(&m, &out, &["--workers", "2"]));
+    let s = json(&out.join("summary.json"));
+    let status_of = |st: &str| -> BTreeSet<String> {
+        s["per_job"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|j| j["status"] == st)
+            .map(|j| j["id"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(status_of("skipped"), finished, "the finished jobs are skipped");
+    let rest: BTreeSet<String> = ids.iter().filter(|id| !finished.contains(*id)).cloned().collect();
+    assert_eq!(status_of("done"), rest, "only the missing jobs run");
+    for (id, t) in &before {
+        assert_eq!(mtime(&result(id)), *t, "{id} was rewritten");
+    }
+    assert_eq!(json(&out.join("report.json"))["done"], 6);
+
+    // A third run does nothing.
+    ok(&batch(&m, &out, &[]));
+    let s = json(&out.join("summary.json"));
+    assert_eq!((s["done"].as_u64(), s["skipped"].as_u64()), (Some(0), Some(6)));
+}
+
+#[test]
+fn a_broken_scenario_fails_alone_and_is_retried() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("m.toml");
+    let broken = data_dir().join("broken/scenario.toml");
+    std::fs::write(
+        &m,
+        format!(
+            "[[jobs]]\nname = \"good\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1, 2]\n\
+             [jobs.params]\nduration = 10.0\n\n[[jobs]]\nname = \"bad\"\nkind = \"simulate\"\n\
+             scenario_file = {:?}\nseeds = [1]\n",
+            broken.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    let o = batch(&m, &out, &["--workers", "2"]);
+    assert!(!o.status.success(), "a failed job makes the exit status non-zero");
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("2 done") && stdout.contains("1 failed"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("FAILED bad-s1") && stdout.contains("broken.net.xml"),
+        "{stdout}"
+    );
+    let r = json(&out.join("report.json"));
+    assert_eq!((r["done"].as_u64(), r["failed"].as_u64()), (Some(2), Some(1)));
+    let bad = r["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|j| j["id"] == "bad-s1")
+        .unwrap();
+    assert_eq!(bad["status"], "failed");
+    let err = bad["error"].as_str().unwrap();
+    assert!(
+        err.contains("broken.net.xml") && err.contains("malformed XML"),
+        "{err}"
+    );
+    let f = json(&out.join("jobs/bad-s1/failure.json"));
+    assert_eq!(f["exit_code"], 1);
+    assert!(f["stderr_tail"]
+        .as_str()
+        .unwrap()
+        .contains("grit worker: running batch.job"));
+    assert!(!out.join("jobs/bad-s1/result.json").exists());
+    for id in ["good-s1", "good-s2"] {
+        assert!(out.join("jobs").join(id).join("result.json").exists());
+    }
+    // A rerun retries the failed job only.
+    let o = batch(&m, &out, &[]);
+    assert!(!o.status.success());
+    let s = json(&out.join("summary.json"));
+    assert_eq!(
+        (s["skipped"].as_u64(), s["failed"].as_u64(), s["done"].as_u64()),
+        (Some(2), Some(1), Some(0))
+    );
+}
+
+/// Runs `grit batch` on a manifest text and returns its stderr (the run must fail).
+fn manifest_error(text: &str) -> (String, String) {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("bad.toml");
+    std::fs::write(&m, text).unwrap();
+    let o = batch(&m, &tmp.path().join("out"), &[]);
+    assert!(!o.status.success(), "manifest accepted:\n{text}");
+    assert!(!tmp.path().join("out").exists(), "nothing runs on a bad manifest");
+    (
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        m.display().to_string(),
+    )
+}
+
+#[test]
+fn manifest_errors_name_the_file_and_key() {
+    let job = "[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n";
+    let cases = [
+        (
+            job.replace("simulate", "teleport"),
+            "jobs[0].kind",
+            "unknown kind 'teleport'",
+        ),
+        (
+            job.replace("t_junction", "atlantis"),
+            "jobs[0].scenario",
+            "unknown scenario 'atlantis'",
+        ),
+        (format!("{job}{job}speed = 3\n"), "jobs[1].speed", "unknown field"),
+        (
+            format!("{job}[jobs.params]\nwarp = 9\n"),
+            "jobs[0].params.warp",
+            "unknown field `warp`",
+        ),
+        (
+            format!("{job}[jobs.params]\nsigma = \"high\"\n"),
+            "jobs[0].params.sigma",
+            "invalid type",
+        ),
+        (
+            format!("{job}[jobs.params]\ndensity = -1.0\n"),
+            "jobs[0].params.density",
+            "outside",
+        ),
+        (
+            job.replace("seeds = [1]", "seeds = [1]\nreplicates = 2"),
+            "jobs[0].replicates",
+            "not both",
+        ),
+        (
+            job.replace("seeds = [1]", "seeds = [1, 1]"),
+            "jobs[0].seeds",
+            "also produced by",
+        ),
+        (
+            "base_seed = \"x\"\n".to_string() + job,
+            "base_seed",
+            "invalid type",
+        ),
+        (
+            "[[jobs]]\nscenario = \"t_junction\"\nseeds = [1]\n".to_string(),
+            "jobs[0]",
+            "missing field `kind`",
+        ),
+    ];
+    for (text, key, what) in cases {
+        let (err, file) = manifest_error(&text);
+        assert!(err.contains(&file), "error does not name the file {file}: {err}");
+        assert!(
+            err.contains(&format!(": {key}")),
+            "error does not name the key {key}: {err}"
+        );
+        assert!(err.contains(what), "error does not say '{what}': {err}");
+    }
+    // A missing manifest names its path too.
+    let o = grit(&["batch", "/nonexistent/m.toml", "--out", "/tmp/never"]);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/m.toml"));
+}
+
+#[test]
+fn the_ci_manifest_is_valid() {
+    let m = grit_sumo::batch::Manifest::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("batch/ci.toml"))
+        .unwrap();
+    assert!((2..=8).contains(&m.jobs.len()), "{} jobs", m.jobs.len());
+    let ids: BTreeSet<_> = m.jobs.iter().map(|j| j.id.clone()).collect();
+    assert_eq!(ids.len(), m.jobs.len());
+}
