@@ -7,8 +7,12 @@ use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod batch;
+mod dataset;
+mod demo;
+mod eval;
 mod sim;
 mod simulate;
+mod train;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -33,6 +37,14 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
     /// Run a manifest of jobs on worker processes (resumable, shardable); `merge` shards.
     Batch(batch::BatchArgs),
+    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
+    Dataset(dataset::DatasetArgs),
+    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
+    Train(train::TrainArgs),
+    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
+    Eval(eval::EvalArgs),
+    /// The whole pipeline on the default SUMO scenario, with a report directory.
+    Demo(demo::DemoArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -52,6 +64,10 @@ pub fn main() -> ExitCode {
         Command::Map(args) => map::run(args),
         Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Dataset(a) => dataset::run(a),
+        Command::Train(a) => train::run(a),
+        Command::Eval(a) => eval::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Worker(a) => sim::worker(a),
         Command::Batch(a) => batch::run(a),
     };
