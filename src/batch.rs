@@ -142,7 +142,8 @@ impl JobKind {
 
     /// Whether this build has the kind's library function.
     pub fn available(self) -> bool {
-        matches!(self, JobKind::Simulate)
+        // Every kind's library function is in this build (simulate, cosim, stress, pipeline).
+        true
     }
 }
 
@@ -168,6 +169,67 @@ pub struct SimulateJobParams {
     /// Vehicles per hour per arm name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub per_arm: Option<BTreeMap<String, f64>>,
+}
+
+/// Parameters of an `eval` job (`grit eval` on the recording `seed`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EvalJobParams {
+    /// The model file, relative to the manifest (default `models/<scenario>.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// Simulated seconds of a SUMO scenario's recording (default: the scenario's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// A real site's inD/rounD copy, relative to the manifest (`--data`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub data: Option<String>,
+}
+
+/// Parameters of a `cosim` job (`grit cosim` for one seed).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CosimJobParams {
+    /// The model file, relative to the manifest (default `models/<scenario>.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// Posteriors every K steps (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub every: Option<u32>,
+    /// Simulated seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Scale of every arm's vehicles per hour.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// Krauss driver imperfection.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<f64>,
+    /// Standard deviation of the speed factor.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_dev: Option<f64>,
+}
+
+/// Parameters of a `stress` entry: a grid (`grit stress --sweep`), expanded into one job per
+/// (setting, seed), each a co-simulation with that setting.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StressJobParams {
+    /// The model file, relative to the manifest (default `models/<scenario>.json`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<String>,
+    /// Posteriors every K steps (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub every: Option<u32>,
+    /// Simulated seconds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    /// Sweeps as `grit stress --sweep` takes them, e.g. `["density=0.5,1", "sigma=0.2,0.8"]`.
+    #[serde(default)]
+    pub sweep: Vec<String>,
+    /// The setting of one expanded job (set by the expansion, not in manifests).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub setting: Option<crate::stress::Setting>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -335,7 +397,7 @@ impl Manifest {
                     (file.clone(), sc, true)
                 }
             };
-            let params = validate_params(kind, entry.params.clone(), &scenario, &key("params"))
+            let params = validate_params(kind, entry.params.clone(), &scenario, &dir, &key("params"))
                 .map_err(|(k, m)| err(k, m))?;
             let name = match &entry.name {
                 Some(n) if !valid_name(n) => {
@@ -380,11 +442,88 @@ impl Manifest {
                     s.iter().map(|v| (*v, None)).collect()
                 }
                 (None, Some(0)) => return Err(err(key("replicates"), "must be at least 1".into())),
-                (None, Some(r)) => (0..r)
-                    .map(|i| (derive_seed(raw.base_seed, &scenario_name, e, i), Some(i)))
-                    .collect(),
+                // Derived below, per setting.
+                (None, Some(r)) => (0..r).map(|i| (0, Some(i))).collect(),
             };
-            for (seed, rep) in seeds {
+            // A stress entry is a grid: one job per (setting, seed).
+            let settings: Vec<Option<(usize, crate::stress::Setting)>> = if kind == JobKind::Stress {
+                let p: StressJobParams =
+                    serde_json::from_value(params.clone()).map_err(|e| err(key("params"), e.to_string()))?;
+                let sweeps = crate::stress::parse_sweeps(&p.sweep)
+                    .map_err(|e| err(key("params.sweep"), e.to_string()))?;
+                let base =
+                    synthetic::sumo_source(&scenario).map_err(|e| err(key("scenario"), e.to_string()))?;
+                crate::stress::grid(&base.demand, &sweeps)
+                    .into_iter()
+                    .enumerate()
+                    .map(Some)
+                    .collect()
+            } else {
+                vec![None]
+            };
+            for setting in &settings {
+                let (name, params, seed_key) = match setting {
+                    Some((g, st)) => {
+                        let mut p = params.clone();
+                        p["setting"] =
+                            serde_json::to_value(st).map_err(|e| err(key("params"), e.to_string()))?;
+                        (
+                            format!("{name}-g{g:02}"),
+                            p,
+                            format!("{scenario_name}|{}", st.label()),
+                        )
+                    }
+                    None => (name.clone(), params.clone(), scenario_name.clone()),
+                };
+                jobs_of_entry(
+                    &mut jobs,
+                    &mut ids,
+                    &seeds,
+                    &name,
+                    &params,
+                    &seed_key,
+                    raw.base_seed,
+                    e,
+                    &key,
+                    &err,
+                    kind,
+                    &scenario_name,
+                    is_file,
+                )?;
+            }
+        }
+        Ok(Manifest {
+            path: path.to_path_buf(),
+            base_seed: raw.base_seed,
+            jobs,
+        })
+    }
+}
+
+/// Pushes one job per seed of an entry (after its settings expansion).
+#[allow(clippy::too_many_arguments)]
+fn jobs_of_entry(
+    jobs: &mut Vec<JobSpec>,
+    ids: &mut BTreeMap<String, String>,
+    seeds: &[(u64, Option<u32>)],
+    name: &str,
+    params: &Value,
+    seed_key: &str,
+    base_seed: u64,
+    e: usize,
+    key: &dyn Fn(&str) -> String,
+    err: &dyn Fn(String, String) -> BatchError,
+    kind: JobKind,
+    scenario_name: &str,
+    is_file: bool,
+) -> Result<(), BatchError> {
+    {
+        {
+            for &(explicit, rep) in seeds {
+                let seed = match rep {
+                    Some(i) => derive_seed(base_seed, seed_key, e, i),
+                    None => explicit,
+                };
                 let id = match rep {
                     Some(r) => format!("{name}-r{r:02}"),
                     None => format!("{name}-s{seed}"),
@@ -404,7 +543,7 @@ impl Manifest {
                     index: jobs.len(),
                     entry: e,
                     kind,
-                    scenario: scenario_name.clone(),
+                    scenario: scenario_name.to_string(),
                     scenario_is_file: is_file,
                     seed,
                     replicate: rep,
@@ -412,13 +551,11 @@ impl Manifest {
                 });
             }
         }
-        Ok(Manifest {
-            path: path.to_path_buf(),
-            base_seed: raw.base_seed,
-            jobs,
-        })
     }
+    Ok(())
+}
 
+impl Manifest {
     /// The jobs of shard `shard` (all jobs when `None`): index mod N == i.
     pub fn shard_jobs(&self, shard: Option<Shard>) -> Vec<&JobSpec> {
         self.jobs
@@ -482,14 +619,100 @@ fn key_at(text: &str, pos: usize) -> Option<String> {
     None
 }
 
+fn check_range(key: &str, name: &str, v: Option<f64>, lo: f64, hi: f64) -> Result<(), (String, String)> {
+    match v {
+        Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
+            Err((format!("{key}.{name}"), format!("{x} is outside [{lo}, {hi}]")))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// The model file of a job: `model` relative to the manifest, or the scenario's default.
+fn model_path(model: Option<&str>, scenario: &Scenario, manifest_dir: &Path) -> PathBuf {
+    match model {
+        Some(m) => manifest_dir.join(m),
+        None => crate::pipeline::default_model_path(scenario),
+    }
+}
+
+fn check_model_file(
+    model: Option<&str>,
+    scenario: &Scenario,
+    dir: &Path,
+    key: &str,
+) -> Result<(), (String, String)> {
+    let p = model_path(model, scenario, dir);
+    if p.is_file() {
+        Ok(())
+    } else {
+        Err((
+            format!("{key}.model"),
+            format!("model file {} does not exist", p.display()),
+        ))
+    }
+}
+
+fn check_every(key: &str, every: Option<u32>) -> Result<(), (String, String)> {
+    match every {
+        Some(0) => Err((format!("{key}.every"), "must be at least 1".into())),
+        _ => Ok(()),
+    }
+}
+
 fn validate_params(
     kind: JobKind,
     params: Option<toml::Table>,
     scenario: &Scenario,
+    dir: &Path,
     key: &str,
 ) -> Result<Value, (String, String)> {
     let table = params.unwrap_or_default();
+    let to_json = |v: Result<Value, serde_json::Error>| v.map_err(|e| (key.to_string(), e.to_string()));
     match kind {
+        JobKind::Eval => {
+            let p: EvalJobParams = typed_params(table, key)?;
+            check_range(key, "duration", p.duration, 0.04, 1e7)?;
+            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            if let Some(d) = &p.data {
+                if !dir.join(d).is_dir() {
+                    return Err((
+                        format!("{key}.data"),
+                        format!("{} is not a directory", dir.join(d).display()),
+                    ));
+                }
+            }
+            to_json(serde_json::to_value(&p))
+        }
+        JobKind::Cosim => {
+            let p: CosimJobParams = typed_params(table, key)?;
+            check_range(key, "duration", p.duration, 0.04, 1e7)?;
+            check_range(key, "density", p.density, 0.0, 1e3)?;
+            check_range(key, "sigma", p.sigma, 0.0, 1.0)?;
+            check_range(key, "speed_dev", p.speed_dev, 0.0, 10.0)?;
+            check_every(key, p.every)?;
+            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            to_json(serde_json::to_value(&p))
+        }
+        JobKind::Stress => {
+            let p: StressJobParams = typed_params(table, key)?;
+            if p.setting.is_some() {
+                return Err((
+                    format!("{key}.setting"),
+                    "is set by the expansion; give sweep = [..]".into(),
+                ));
+            }
+            if p.sweep.is_empty() {
+                return Err((
+                    format!("{key}.sweep"),
+                    "missing: e.g. sweep = [\"density=0.5,1\", \"sigma=0.2,0.8\"]".into(),
+                ));
+            }
+            check_range(key, "duration", p.duration, 0.04, 1e7)?;
+            check_every(key, p.every)?;
+            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            to_json(serde_json::to_value(&p))
+        }
         JobKind::Simulate => {
             let p: SimulateJobParams = typed_params(table, key)?;
             let check = |name: &str, v: Option<f64>, lo: f64, hi: f64| match v {
@@ -517,10 +740,6 @@ fn validate_params(
             }
             serde_json::to_value(&p).map_err(|e| (key.to_string(), e.to_string()))
         }
-        other => Err((
-            key.to_string(),
-            format!("kind '{}' has no parameter schema in this build", other.as_str()),
-        )),
     }
 }
 
@@ -612,6 +831,8 @@ pub struct WorkerRequest {
     pub scenario_path: Option<PathBuf>,
     /// The job's output directory.
     pub out: PathBuf,
+    /// The manifest's directory (model and data paths are relative to it).
+    pub manifest_dir: PathBuf,
 }
 
 /// The handlers `grit batch worker` serves: the sumo built-ins plus [`WORKER_KIND`].
@@ -628,10 +849,29 @@ pub fn handle_job(params: &Value) -> Result<Value, String> {
         serde_json::from_value(params.clone()).map_err(|e| format!("batch job request: {e}"))?;
     match req.spec.kind {
         JobKind::Simulate => run_simulate(&req),
-        other => Err(format!(
-            "kind '{}' is not available in this build",
-            other.as_str()
-        )),
+        JobKind::Eval => run_eval(&req),
+        JobKind::Cosim => {
+            let p: CosimJobParams = serde_json::from_value(req.spec.params.clone())
+                .map_err(|e| format!("cosim parameters: {e}"))?;
+            let setting = |d: &mut synthetic::DemandParams| {
+                if let Some(x) = p.density {
+                    d.density_scale = x;
+                }
+                if let Some(x) = p.sigma {
+                    d.sigma = x;
+                }
+                if let Some(x) = p.speed_dev {
+                    d.speed_dev = x;
+                }
+            };
+            run_online(&req, p.model.as_deref(), p.every, p.duration, setting)
+        }
+        JobKind::Stress => {
+            let p: StressJobParams = serde_json::from_value(req.spec.params.clone())
+                .map_err(|e| format!("stress parameters: {e}"))?;
+            let st = p.setting.ok_or("stress job without a setting")?;
+            run_online(&req, p.model.as_deref(), p.every, p.duration, |d| st.apply(d))
+        }
     }
 }
 
@@ -695,6 +935,100 @@ fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     Ok(serde_json::json!({
         "result": { "summary": summary, "files": files },
         "timing": Value::Object(timing),
+    }))
+}
+
+fn run_eval(req: &WorkerRequest) -> Result<Value, String> {
+    use crate::pipeline;
+    let t0 = Instant::now();
+    let p: EvalJobParams =
+        serde_json::from_value(req.spec.params.clone()).map_err(|e| format!("eval parameters: {e}"))?;
+    let scenario = load_scenario(req)?;
+    let model_file = model_path(p.model.as_deref(), &scenario, &req.manifest_dir);
+    let model = pipeline::load_model(&model_file, &scenario).map_err(|e| e.to_string())?;
+    let id = u32::try_from(req.spec.seed)
+        .map_err(|_| format!("seed {} is not a recording id (u32)", req.spec.seed))?;
+    // Simulated recordings go to a scratch directory: their stamps hold wall times, and the
+    // job directory holds only deterministic outputs.
+    let scratch = tempfile::Builder::new()
+        .prefix("grit-batch-eval-")
+        .tempdir()
+        .map_err(|e| format!("scratch directory: {e}"))?;
+    let inputs = pipeline::Inputs {
+        data: p.data.as_ref().map(|d| req.manifest_dir.join(d)),
+        recordings: Some(scratch.path().to_path_buf()),
+        sim: pipeline::SimOverrides { duration: p.duration },
+    };
+    let recs = pipeline::load_recordings(&scenario, &inputs, &[id], &pipeline::NoProgress)
+        .map_err(|e| e.to_string())?;
+    let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref()).map_err(|e| e.to_string())?;
+    let rows = pipeline::build_rows(&scenario, &pm, &recs).map_err(|e| e.to_string())?;
+    let ev = pipeline::evaluate(&model, &rows).map_err(|e| e.to_string())?;
+    let title = format!("{} (recording {id})", scenario.name);
+    pipeline::write_eval_dir(&req.out, &title, &ev).map_err(|e| e.to_string())?;
+    let files = file_hashes(&req.out).map_err(|e| e.to_string())?;
+    Ok(serde_json::json!({
+        "result": { "rows": rows.len(), "evals": ev.evals, "files": files },
+        "timing": { "worker_s": t0.elapsed().as_secs_f64() },
+    }))
+}
+
+/// A co-simulation (kinds `cosim` and `stress`): online posteriors scored like `grit eval`;
+/// writes `samples_grit.csv` and `samples_no_dt.csv`; the overhead goes to the timings.
+fn run_online(
+    req: &WorkerRequest,
+    model: Option<&str>,
+    every: Option<u32>,
+    duration: Option<f64>,
+    demand: impl FnOnce(&mut synthetic::DemandParams),
+) -> Result<Value, String> {
+    use crate::cosim;
+    let t0 = Instant::now();
+    let scenario = load_scenario(req)?;
+    let model_file = model_path(model, &scenario, &req.manifest_dir);
+    let m =
+        crate::tree::GritModel::load(&model_file).map_err(|e| format!("{}: {e}", model_file.display()))?;
+    cosim::check_model(&m, &scenario, &model_file).map_err(|e| e.to_string())?;
+    let pm = cosim::prepared_map(&scenario).map_err(|e| e.to_string())?;
+    let mut cfg = cosim::CosimConfig::for_scenario(&scenario, req.spec.seed).map_err(|e| e.to_string())?;
+    if let Some(d) = duration {
+        cfg.duration = d;
+    }
+    if let Some(k) = every {
+        cfg.every = k;
+    }
+    demand(&mut cfg.demand);
+    synthetic::validate_demand(&scenario, &cfg.demand).map_err(|e| e.to_string())?;
+    let run = cosim::run_cosim(&scenario, &pm, &m, &cfg, |_, _| {}).map_err(|e| {
+        format!(
+            "co-simulating scenario '{}' with seed {}: {e}",
+            scenario.name, req.spec.seed
+        )
+    })?;
+    let ee = |e: crate::eval::EvalError| e.to_string();
+    crate::eval::write_predictions_csv(&req.out.join("samples_grit.csv"), &run.grit).map_err(ee)?;
+    crate::eval::write_predictions_csv(&req.out.join("samples_no_dt.csv"), &run.no_dt).map_err(ee)?;
+    // A short run may score no vehicle: then there are no metrics, which is a result too.
+    let evals = if run.grit.is_empty() {
+        Vec::new()
+    } else {
+        cosim::evaluate_runs(std::slice::from_ref(&run)).map_err(|e| e.to_string())?
+    };
+    let files = file_hashes(&req.out).map_err(|e| e.to_string())?;
+    Ok(serde_json::json!({
+        "result": {
+            "vehicles": run.vehicles,
+            "scored_vehicles": run.scored_vehicles,
+            "no_goal": run.no_goal,
+            "samples": run.grit.len(),
+            "evals": evals,
+            "files": files,
+        },
+        "timing": {
+            "worker_s": t0.elapsed().as_secs_f64(),
+            "overhead": run.overhead,
+            "overhead_ratio": run.overhead.ratio(),
+        },
     }))
 }
 
@@ -1022,6 +1356,7 @@ fn run_one(spec: &JobSpec, manifest_dir: &Path, out: &Path, exe: &Path) -> Resul
         spec: spec.clone(),
         scenario_path: spec.scenario_is_file.then(|| manifest_dir.join(&spec.scenario)),
         out: std::fs::canonicalize(&dir).unwrap_or(dir.clone()),
+        manifest_dir: manifest_dir.to_path_buf(),
     };
     let job = worker::Job {
         kind: WORKER_KIND.into(),

@@ -20,6 +20,8 @@
 //! | CART decision trees, GRIT likelihoods, priors, models | [`tree`] |
 //! | the Bayesian posterior over goals | [`infer`] |
 //! | metrics, tables and plots | [`eval`] |
+//! | online recognition in a live simulation (co-simulation) | [`cosim`] |
+//! | stress tests over demand settings | [`stress`] |
 //! | interpretation of trees and predictions | [`explain`] |
 //! | formal verification (SMT-LIB2 / Z3, native) | [`verify`] |
 //! | batch runs of many jobs on worker processes, shards | [`batch`] |
@@ -28,6 +30,7 @@
 //! arguments and turns the library's typed errors into messages.
 
 pub mod batch;
+pub mod cosim;
 pub mod data;
 pub mod dataset;
 pub mod error;
@@ -40,6 +43,7 @@ pub mod map;
 pub mod pipeline;
 pub mod scenario;
 pub mod simulate;
+pub mod stress;
 pub mod sumo;
 pub mod tree;
 pub mod util;

@@ -1,18 +1,21 @@
 //! Command-line parsing and dispatch. Each subcommand lives in its own file with an `Args`
 //! struct (clap derive) and a `run` function; library errors become messages here.
 
-mod map;
-
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
 mod batch;
+mod cosim;
 mod dataset;
 mod demo;
 mod eval;
+mod explain;
+mod map;
 mod sim;
 mod simulate;
+mod stress;
 mod train;
+mod verify;
 
 /// grit: SUMO junction simulations and GRIT goal recognition.
 #[derive(Debug, Parser)]
@@ -29,12 +32,16 @@ pub struct Cli {
 /// All subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
+    Simulate(simulate::SimulateArgs),
+    /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
+    Explain(explain::Args),
+    /// Verify propositions over a model's trees (Z3 and/or the native verifier).
+    Verify(verify::Args),
     /// Lane maps: counts and problems (`info`), SVG drawing (`render`).
     Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
-    /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
-    Simulate(simulate::SimulateArgs),
     /// Run a manifest of jobs on worker processes (resumable, shardable); `merge` shards.
     Batch(batch::BatchArgs),
     /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
@@ -45,6 +52,13 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// The whole pipeline on the default SUMO scenario, with a report directory.
     Demo(demo::DemoArgs),
+    /// Online goal recognition in a live SUMO run, scored per fraction observed.
+    Cosim(cosim::CosimArgs),
+    /// Online accuracy and entropy over a grid of demand settings × seeds.
+    Stress(stress::StressArgs),
+    /// Worker side of `grit stress` (internal: job JSON on stdin, result on stdout).
+    #[command(hide = true, name = "cosim-worker")]
+    CosimWorker(cosim::CosimWorkerArgs),
     /// Worker-process side of parallel runs (internal: job JSON on stdin, result on stdout).
     #[command(hide = true)]
     Worker(sim::WorkerArgs),
@@ -61,8 +75,6 @@ pub fn main() -> ExitCode {
     };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
-        Command::Map(args) => map::run(args),
-        Command::Sim(a) => sim::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
@@ -70,6 +82,13 @@ pub fn main() -> ExitCode {
         Command::Demo(a) => demo::run(a),
         Command::Worker(a) => sim::worker(a),
         Command::Batch(a) => batch::run(a),
+        Command::Explain(a) => explain::run(a),
+        Command::Verify(a) => verify::run(a),
+        Command::Map(a) => map::run(a),
+        Command::Sim(a) => sim::run(a),
+        Command::Cosim(a) => cosim::run(a),
+        Command::Stress(a) => stress::run(a),
+        Command::CosimWorker(a) => cosim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
