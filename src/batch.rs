@@ -16,12 +16,27 @@
 //! duration = 60.0
 //! density = 1.5
 //! ```
-//! Parameters of `simulate`: `duration`, `density` (scale of every arm's rate), `sigma`,
-//! `speed_dev`, `goal_shares` (one weight per goal), `per_arm` (table arm → vehicles/hour),
-//! the same as `grit simulate`'s options.
+//! Parameters per kind (unknown keys are errors naming the key; paths are relative to the
+//! manifest):
+//! - `simulate` ([`SimulateJobParams`], [`crate::simulate::simulate_scenario`]): `duration`,
+//!   `density` (scale of every arm's rate), `sigma`, `speed_dev`, `goal_shares` (one weight per
+//!   goal), `per_arm` (table arm → vehicles/hour), as `grit simulate`. Outputs: the inD-format
+//!   recording (`<seed>_tracks.csv`, ...) and `summary.json` (without its wall-time fields).
+//! - `eval` ([`EvalJobParams`], [`crate::pipeline::evaluate`]): `model` (default
+//!   `models/<scenario>.json`), `duration`, `data` (a real site's dataset copy). The job's seed
+//!   is the recording id evaluated (simulated in a scratch directory for SUMO scenarios).
+//!   Outputs: `grit eval`'s tables, plots and predictions (no inference timing).
+//! - `cosim` ([`CosimJobParams`], [`crate::cosim::run_cosim`]): `model`, `every`, `duration`,
+//!   `density`, `sigma`, `speed_dev`. Outputs: `samples_grit.csv`, `samples_no_dt.csv`; the
+//!   result has the metrics of both methods; the overhead goes to `timing.json`.
+//! - `stress` ([`StressJobParams`]): `model`, `every`, `duration`, `sweep` (as `grit stress
+//!   --sweep`, e.g. `["density=0.5,1", "sigma=0.2,0.8"]`). The entry expands into one job per
+//!   (setting of the grid, seed) with ids `<name>-g<setting>-r<replicate>`; each is a
+//!   co-simulation with that setting, outputs as `cosim`. Pooling the replicates of a setting
+//!   into one table is `grit stress`'s job; the batch report lists every replicate.
 //!
 //! A kind whose library function is not part of this build is refused when the manifest is
-//! validated ([`JobKind::available`]), never silently skipped.
+//! validated ([`JobKind::available`]), never silently skipped (in this build all four are).
 //!
 //! # Expansion, ids and seeds
 //! Entries expand in file order; an entry with `replicates = R` gives R jobs, one with
@@ -31,8 +46,9 @@
 //! A **derived seed** is the first 4 bytes (big-endian) of
 //! `SHA-256("grit-batch/v1\n{base_seed}\n{scenario}\n{entry}\n{replicate}")` with the top
 //! bit cleared (0 ..= 2^31 − 1, valid for SUMO and as an inD recording id), where `scenario`
-//! is the scenario's name (or the `scenario_file` as written) and `entry` the 0-based entry
-//! index. It depends only on the manifest, never on workers, shards or order of completion.
+//! is the scenario's name (or the `scenario_file` as written; for a stress job
+//! `<scenario>|<setting label>`, e.g. `t_junction|density=0.5,sigma=0.2,speed_dev=0.1`) and
+//! `entry` the 0-based entry index. It depends only on the manifest, never on workers, shards or order of completion.
 //!
 //! # Sharding
 //! `--shard i/N` runs the jobs whose index mod N == i (0 ≤ i < N). Every shard writes the
@@ -1617,19 +1633,49 @@ mod tests {
     }
 
     #[test]
-    fn unavailable_kinds_are_refused() {
-        for k in JobKind::ALL.into_iter().filter(|k| !k.available()) {
+    fn every_kind_is_accepted_and_stress_expands_its_grid() {
+        for k in JobKind::ALL {
+            assert!(k.available(), "{k:?}");
+            let extra = if k == JobKind::Stress {
+                "[jobs.params]\nsweep = [\"density=0.5\"]\n"
+            } else {
+                ""
+            };
             let text = format!(
-                "[[jobs]]\nkind = \"{}\"\nscenario = \"t_junction\"\nreplicates = 1\n",
+                "[[jobs]]\nkind = \"{}\"\nscenario = \"t_junction\"\nseeds = [1]\n{extra}",
                 k.as_str()
             );
-            match parse(&text) {
-                Err(BatchError::Manifest { key, message, .. }) => {
-                    assert_eq!(key, "jobs[0].kind");
-                    assert!(message.contains("not available"), "{message}");
-                }
-                other => panic!("{other:?}"),
-            }
+            let m = parse(&text).unwrap_or_else(|e| panic!("{k:?}: {e}"));
+            assert_eq!(m.jobs[0].kind, k);
         }
+        let m = parse(
+            "base_seed = 3\n[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\nreplicates = 2\n\
+             [jobs.params]\nsweep = [\"density=0.5,1.5\", \"sigma=0.2\"]\nduration = 30.0\n",
+        )
+        .unwrap();
+        let ids: Vec<_> = m.jobs.iter().map(|j| j.id.as_str()).collect();
+        assert_eq!(ids, ["st-g00-r00", "st-g00-r01", "st-g01-r00", "st-g01-r01"]);
+        assert_eq!(m.jobs[0].params["setting"]["density"], 0.5);
+        assert_eq!(m.jobs[2].params["setting"]["density"], 1.5);
+        assert_eq!(m.jobs[2].params["setting"]["sigma"], 0.2);
+        let seeds: BTreeSet<u64> = m.jobs.iter().map(|j| j.seed).collect();
+        assert_eq!(seeds.len(), 4, "settings and replicates get distinct seeds");
+        assert_eq!(
+            m.jobs[1].seed,
+            derive_seed(3, "t_junction|density=0.5,sigma=0.2,speed_dev=0.1", 0, 1)
+        );
+        // Bad sweeps and missing models name their key.
+        let bad = |p: &str| {
+            key_of(&format!(
+                "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1]\n[jobs.params]\n{p}\n"
+            ))
+        };
+        assert_eq!(bad("sweep = [\"warp=2\"]"), "jobs[0].params.sweep");
+        assert_eq!(
+            bad("sweep = [\"density=1\"]\nmodel = \"nope.json\""),
+            "jobs[0].params.model"
+        );
+        assert_eq!(bad("sweep = [\"density=1\"]\nevery = 0"), "jobs[0].params.every");
+        assert_eq!(bad(""), "jobs[0].params.sweep");
     }
 }

@@ -67,7 +67,8 @@ fn job_files(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     out
 }
 
-/// Four short jobs: two derived-seed replicates and two explicit seeds.
+/// Six short jobs: simulate (two derived-seed replicates and two explicit seeds), one eval and
+/// one cosim job.
 fn small_manifest(dir: &Path) -> PathBuf {
     let p = dir.join("m.toml");
     std::fs::write(
@@ -89,6 +90,23 @@ seeds = [3, 4]
 [jobs.params]
 duration = 15.0
 density = 1.5
+
+[[jobs]]
+name = "ev"
+kind = "eval"
+scenario = "t_junction"
+seeds = [8]
+[jobs.params]
+duration = 60.0
+
+[[jobs]]
+name = "co"
+kind = "cosim"
+scenario = "t_junction"
+seeds = [9]
+[jobs.params]
+duration = 60.0
+every = 4
 "#,
     )
     .unwrap();
@@ -118,7 +136,7 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
     );
 
     let r: Value = serde_json::from_slice(&report).unwrap();
-    assert_eq!(r["done"], 4);
+    assert_eq!(r["done"], 6);
     assert_eq!(r["failed"], 0);
     let ids: Vec<&str> = r["jobs"]
         .as_array()
@@ -126,7 +144,20 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         .iter()
         .map(|j| j["id"].as_str().unwrap())
         .collect();
-    assert_eq!(ids, ["dense-s3", "dense-s4", "tj-r00", "tj-r01"], "sorted by id");
+    assert_eq!(
+        ids,
+        ["co-s9", "dense-s3", "dense-s4", "ev-s8", "tj-r00", "tj-r01"],
+        "sorted by id"
+    );
+    // The eval and cosim jobs scored vehicles: GRIT and GRIT-no-DT metrics in the report.
+    for j in &r["jobs"].as_array().unwrap()[..] {
+        if ["co-s9", "ev-s8"].contains(&j["id"].as_str().unwrap()) {
+            let evals = j["result"]["evals"].as_array().unwrap();
+            assert_eq!(evals.len(), 2, "{}", j["id"]);
+            assert_eq!(evals[0]["method"], "GRIT");
+            assert!(evals[0]["overall"]["n"].as_u64().unwrap() > 0);
+        }
+    }
     // Different seeds give different recordings (the comparison above is not vacuous).
     let tracks: BTreeSet<&Vec<u8>> = files_one
         .iter()
@@ -148,7 +179,9 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
     }
     // The explicit seeds are the recording ids; derived seeds are not the replicate numbers.
     assert!(files_one.contains_key("dense-s3/03_tracks.csv"));
-    let tj_seed = r["jobs"][2]["seed"].as_u64().unwrap();
+    assert!(files_one.contains_key("ev-s8/metrics.csv"));
+    assert!(files_one.contains_key("co-s9/samples_grit.csv"));
+    let tj_seed = r["jobs"][4]["seed"].as_u64().unwrap();
     assert_eq!(tj_seed, grit_sumo::batch::derive_seed(11, "t_junction", 0, 0));
 
     // Two shards, merged, equal the unsharded run.
@@ -165,7 +198,7 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         .collect();
     assert_eq!(
         idx0.iter().copied().collect::<BTreeSet<_>>(),
-        BTreeSet::from([0, 2])
+        BTreeSet::from([0, 2, 4])
     );
     assert_eq!(r0["shard"], "0/2");
     let merged = tmp.path().join("merged");
@@ -194,7 +227,7 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         partial.to_str().unwrap(),
     ]);
     assert!(!o.status.success());
-    assert_eq!(json(&partial.join("report.json"))["missing"], 2);
+    assert_eq!(json(&partial.join("report.json"))["missing"], 3);
 }
 
 #[test]
@@ -464,6 +497,8 @@ fn the_ci_manifest_is_valid() {
     let m = grit_sumo::batch::Manifest::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("batch/ci.toml"))
         .unwrap();
     assert!((2..=8).contains(&m.jobs.len()), "{} jobs", m.jobs.len());
+    let kinds: BTreeSet<_> = m.jobs.iter().map(|j| j.kind).collect();
+    assert_eq!(kinds.len(), 4, "every kind is exercised in CI: {kinds:?}");
     let ids: BTreeSet<_> = m.jobs.iter().map(|j| j.id.clone()).collect();
     assert_eq!(ids.len(), m.jobs.len());
 }
