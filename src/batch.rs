@@ -533,40 +533,36 @@ fn jobs_of_entry(
     scenario_name: &str,
     is_file: bool,
 ) -> Result<(), BatchError> {
-    {
-        {
-            for &(explicit, rep) in seeds {
-                let seed = match rep {
-                    Some(i) => derive_seed(base_seed, seed_key, e, i),
-                    None => explicit,
-                };
-                let id = match rep {
-                    Some(r) => format!("{name}-r{r:02}"),
-                    None => format!("{name}-s{seed}"),
-                };
-                let here = match rep {
-                    Some(_) => key("replicates"),
-                    None => key("seeds"),
-                };
-                if let Some(prev) = ids.insert(id.clone(), here.clone()) {
-                    return Err(err(
-                        here,
-                        format!("job id '{id}' is also produced by {prev} (set distinct names, or remove the duplicate seed)"),
-                    ));
-                }
-                jobs.push(JobSpec {
-                    id,
-                    index: jobs.len(),
-                    entry: e,
-                    kind,
-                    scenario: scenario_name.to_string(),
-                    scenario_is_file: is_file,
-                    seed,
-                    replicate: rep,
-                    params: params.clone(),
-                });
-            }
+    for &(explicit, rep) in seeds {
+        let seed = match rep {
+            Some(i) => derive_seed(base_seed, seed_key, e, i),
+            None => explicit,
+        };
+        let id = match rep {
+            Some(r) => format!("{name}-r{r:02}"),
+            None => format!("{name}-s{seed}"),
+        };
+        let here = match rep {
+            Some(_) => key("replicates"),
+            None => key("seeds"),
+        };
+        if let Some(prev) = ids.insert(id.clone(), here.clone()) {
+            return Err(err(
+                here,
+                format!("job id '{id}' is also produced by {prev} (set distinct names, or remove the duplicate seed)"),
+            ));
         }
+        jobs.push(JobSpec {
+            id,
+            index: jobs.len(),
+            entry: e,
+            kind,
+            scenario: scenario_name.to_string(),
+            scenario_is_file: is_file,
+            seed,
+            replicate: rep,
+            params: params.clone(),
+        });
     }
     Ok(())
 }
@@ -1533,7 +1529,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     Ok(summary)
 }
 
-/// Unused-set check helper for tests and callers: the ids of a report with a given status.
+/// The ids of a report's jobs with a given status (`done`, `failed`, `missing`).
 pub fn ids_with_status(report: &Report, status: &str) -> BTreeSet<String> {
     report
         .jobs
