@@ -34,6 +34,14 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
+    /// The whole pipeline on the default SUMO scenario, with a report directory.
+    Demo(demo::DemoArgs),
+    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
+    Dataset(dataset::DatasetArgs),
+    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
+    Train(train::TrainArgs),
+    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
+    Eval(eval::EvalArgs),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),
     /// Verify propositions over a model's trees (Z3 and/or the native verifier).
@@ -44,14 +52,6 @@ pub enum Command {
     Sim(sim::SimArgs),
     /// Run a manifest of jobs on worker processes (resumable, shardable); `merge` shards.
     Batch(batch::BatchArgs),
-    /// Build a GRIT dataset (samples × reachable goals, nine features) of a scenario as CSV.
-    Dataset(dataset::DatasetArgs),
-    /// Train a scenario's GRIT model with a grid search over α and ccp_alpha.
-    Train(train::TrainArgs),
-    /// Evaluate GRIT and GRIT-no-DT on a scenario's test recordings (tables, plots, timing).
-    Eval(eval::EvalArgs),
-    /// The whole pipeline on the default SUMO scenario, with a report directory.
-    Demo(demo::DemoArgs),
     /// Online goal recognition in a live SUMO run, scored per fraction observed.
     Cosim(cosim::CosimArgs),
     /// Online accuracy and entropy over a grid of demand settings × seeds.
@@ -76,11 +76,10 @@ pub fn main() -> ExitCode {
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Simulate(a) => simulate::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Demo(a) => demo::run(a),
-        Command::Worker(a) => sim::worker(a),
         Command::Batch(a) => batch::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Verify(a) => verify::run(a),
@@ -89,6 +88,7 @@ pub fn main() -> ExitCode {
         Command::Cosim(a) => cosim::run(a),
         Command::Stress(a) => stress::run(a),
         Command::CosimWorker(a) => cosim::worker(a),
+        Command::Worker(a) => sim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
