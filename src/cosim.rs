@@ -30,7 +30,12 @@
 //!
 //! # Overhead
 //! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot)
-//! and the GRIT work (features, inference, bookkeeping, scoring, logging).
+//! and the GRIT work (features, inference, bookkeeping, scoring, logging). `benches/cosim.rs`
+//! prints the ratios per scenario. Between computed steps (`every > 1`) only the states and the
+//! reachable-goal count (for the multi-goal prefix) are taken; the frame view is rebuilt only
+//! when a vehicle appears. Most of the GRIT time is the lane map's point projections
+//! ([`crate::map::PreparedMap::project`], used by the frame view, the candidate lanes and the
+//! along-route distances), which dominate on the roundabout's long ring lanes.
 //!
 //! # Replay of an external vehicle
 //! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is
@@ -344,9 +349,12 @@ struct Live {
     /// Reachable-goal count per state (for the multi-goal prefix).
     counts: Vec<u8>,
     /// Computed posteriors: (state index, goals, GRIT, GRIT-no-DT), in state order.
-    posts: Vec<(u32, Vec<usize>, Vec<f64>, Vec<f64>)>,
+    posts: Vec<StoredPosterior>,
     last_frame: u32,
 }
+
+/// (state index, goals, GRIT probabilities, GRIT-no-DT probabilities).
+type StoredPosterior = (u32, Vec<usize>, Vec<f64>, Vec<f64>);
 
 fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
     let (s, c) = heading.sin_cos();
@@ -629,9 +637,14 @@ pub fn run_cosim(
         let sorted_agents: Vec<FrameAgent> = order.iter().map(|&i| agents[i]).collect();
         let sorted_syms: Vec<u32> = order.iter().map(|&i| names[i]).collect();
         let compute_all = frame % cfg.every == 0;
-        let feats = online.step(&sorted_agents, |a| {
-            dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
-        });
+        // Between computed steps the frame view is only rebuilt when a vehicle is new.
+        let feats = if compute_all || !new_ids.is_empty() {
+            online.step(&sorted_agents, |a| {
+                dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
+            })
+        } else {
+            Vec::new()
+        };
         let mut fi = 0usize;
         let mut n_pred = 0usize;
         for (ai, a) in sorted_agents.iter().enumerate() {
@@ -843,8 +856,8 @@ impl PredictionLog {
 }
 
 /// The offline counterpart of a run: the samples `grit eval` scores on a recording of the
-/// same run (dataset rows of [`dataset::build_dataset`], posteriors of
-/// [`Recogniser::batch`]), as (GRIT, GRIT-no-DT).
+/// same run (dataset rows of [`dataset::build_dataset`], evaluated by
+/// [`crate::pipeline::evaluate`], the code of `grit eval`), as (GRIT, GRIT-no-DT).
 pub fn offline_samples(
     scenario: &Scenario,
     pm: &PreparedMap,
@@ -852,29 +865,16 @@ pub fn offline_samples(
     recordings: &[Recording],
 ) -> Result<(Vec<SamplePosterior>, Vec<SamplePosterior>), crate::Error> {
     let rows = dataset::build_dataset(scenario, pm, recordings)?;
-    let rec = Recogniser::new(model);
-    let conv = |m: Method| -> Result<Vec<SamplePosterior>, crate::Error> {
-        Ok(rec
-            .batch(&rows, m)?
-            .into_iter()
-            .map(|s| SamplePosterior {
-                episode: s.episode,
-                agent_id: s.agent_id,
-                frame_id: s.frame_id,
-                fraction_observed: s.fraction_observed,
-                true_goal: s.true_goal,
-                goals: s.posterior.goals,
-                probs: s.posterior.probs,
-            })
-            .collect())
-    };
-    Ok((conv(Method::Grit)?, conv(Method::NoDt)?))
+    let mut ev = crate::pipeline::evaluate(model, &rows)?;
+    let no_dt = ev.samples.pop().unwrap_or_default();
+    let grit = ev.samples.pop().unwrap_or_default();
+    Ok((grit, no_dt))
 }
 
 /// Method names used in reports.
-pub const METHOD_GRIT: &str = "GRIT";
+pub const METHOD_GRIT: &str = crate::pipeline::GRIT;
 /// Method name of the prior baseline.
-pub const METHOD_NO_DT: &str = "GRIT-no-DT";
+pub const METHOD_NO_DT: &str = crate::pipeline::GRIT_NO_DT;
 
 /// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT).
 pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {
