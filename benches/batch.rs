@@ -19,7 +19,8 @@ fn loadavg() -> String {
         .unwrap_or_else(|_| "n/a".into())
 }
 
-fn run(manifest: &Path, out: &Path, workers: usize) -> f64 {
+/// Wall seconds of the batch, and the sum of its jobs' wall seconds (from `summary.json`).
+fn run(manifest: &Path, out: &Path, workers: usize) -> (f64, f64) {
     if out.exists() {
         std::fs::remove_dir_all(out).expect("clear the output");
     }
@@ -41,7 +42,10 @@ fn run(manifest: &Path, out: &Path, workers: usize) -> f64 {
         "grit batch failed: {}",
         String::from_utf8_lossy(&o.stderr)
     );
-    wall
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).expect("summary.json"))
+            .expect("summary.json parses");
+    (wall, summary["job_wall_s"].as_f64().unwrap_or(f64::NAN))
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -76,15 +80,19 @@ fn main() {
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     println!("batch of 8 simulate jobs (t_junction, {duration} s each), {rounds} rounds, {cores} cores");
     // Warm-up (page cache, first SUMO start).
-    run(&manifest, &tmp.path().join("warm"), 2);
+    let _ = run(&manifest, &tmp.path().join("warm"), 2);
     let (mut one, mut two) = (Vec::new(), Vec::new());
     for r in 0..rounds {
         let l = loadavg();
-        let a = run(&manifest, &tmp.path().join("one"), 1);
-        let b = run(&manifest, &tmp.path().join("two"), 2);
+        let (a, ja) = run(&manifest, &tmp.path().join("one"), 1);
+        let (b, jb) = run(&manifest, &tmp.path().join("two"), 2);
+        // With 2 idle cores a job takes as long on 2 workers as on 1 (ratio ~1); a ratio near
+        // 2 means the two workers shared about one core's worth of CPU.
         println!(
-            "round {r}: 1 worker {a:7.3} s   2 workers {b:7.3} s   speed-up {:.2}x   (load before: {l})",
-            a / b
+            "round {r}: 1 worker {a:7.3} s   2 workers {b:7.3} s   speed-up {:.2}x   \
+             per-job time 2w/1w {:.2}   (load before: {l})",
+            a / b,
+            jb / ja
         );
         one.push(a);
         two.push(b);
