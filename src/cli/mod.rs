@@ -4,6 +4,7 @@
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+mod batch;
 mod cosim;
 mod dataset;
 mod demo;
@@ -49,6 +50,8 @@ pub enum Command {
     Map(map::MapArgs),
     /// SUMO simulations (headless runs).
     Sim(sim::SimArgs),
+    /// Run a manifest of jobs on worker processes (resumable, shardable); `merge` shards.
+    Batch(batch::BatchArgs),
     /// Online goal recognition in a live SUMO run, scored per fraction observed.
     Cosim(cosim::CosimArgs),
     /// Online accuracy and entropy over a grid of demand settings × seeds.
@@ -73,18 +76,19 @@ pub fn main() -> ExitCode {
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
         Command::Simulate(a) => simulate::run(a),
+        Command::Demo(a) => demo::run(a),
         Command::Dataset(a) => dataset::run(a),
         Command::Train(a) => train::run(a),
         Command::Eval(a) => eval::run(a),
-        Command::Demo(a) => demo::run(a),
+        Command::Batch(a) => batch::run(a),
         Command::Explain(a) => explain::run(a),
         Command::Verify(a) => verify::run(a),
         Command::Map(a) => map::run(a),
         Command::Sim(a) => sim::run(a),
-        Command::Worker(a) => sim::worker(a),
         Command::Cosim(a) => cosim::run(a),
         Command::Stress(a) => stress::run(a),
         Command::CosimWorker(a) => cosim::worker(a),
+        Command::Worker(a) => sim::worker(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
