@@ -136,8 +136,7 @@ impl FrameView {
                 if !pm.map.lanes[lane as usize].drivable {
                     continue;
                 }
-                let proj = pm.project(lane, &p);
-                if pm.contains_projected(lane, &p, &proj) {
+                if let Some(proj) = pm.project_if_contained(lane, &p) {
                     self.scratch.push((
                         lane,
                         LaneEntry {

@@ -376,6 +376,30 @@ impl PreparedMap {
         project(&self.map.lanes[lane as usize].centreline, p)
     }
 
+    /// Whether lane `lane` contains `p`, with the projection when it does (the lane heading
+    /// is computed only for containing lanes). Same result as [`Self::contains`] followed by
+    /// [`Self::project`].
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
+    pub fn project_if_contained(&self, lane: LaneIdx, p: &Point) -> Option<Projection> {
+        let l = &self.map.lanes[lane as usize];
+        let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+        let proj = Projection {
+            s,
+            lateral,
+            heading: 0.0,
+            beyond_ends,
+        };
+        if !self.contains_projected(lane, p, &proj) {
+            return None;
+        }
+        Some(Projection {
+            heading: heading_at(&l.centreline, s),
+            ..proj
+        })
+    }
+
     /// Whether lane `lane` contains `p` (see the module docs).
     ///
     /// # Panics
@@ -471,11 +495,20 @@ impl PreparedMap {
             if !l.drivable {
                 continue;
             }
-            let proj = project(&l.centreline, p);
+            // The lane heading is only needed once the distance test passes (it depends on
+            // the arc length alone, so computing it later changes nothing).
+            let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+            let mut proj = Projection {
+                s,
+                lateral,
+                heading: 0.0,
+                beyond_ends,
+            };
             let distance = self.lane_distance(lane, p, &proj);
             if distance >= CANDIDATE_RADIUS {
                 continue;
             }
+            proj.heading = heading_at(&l.centreline, s);
             let angle = wrap_angle(heading - proj.heading);
             if angle.abs() >= CANDIDATE_MAX_ANGLE {
                 continue;
@@ -517,10 +550,11 @@ impl PreparedMap {
         let mut best = f64::INFINITY;
         let mut val = 0.0;
         for (k, &l) in gr.route.lanes.iter().enumerate() {
-            let pr = self.project(l, p);
-            if pr.lateral.abs() < best {
-                best = pr.lateral.abs();
-                val = gr.lane_offsets[k] + pr.s;
+            // Only arc length and lateral offset are used: no lane heading needed.
+            let (s, lateral, _) = project_polyline(&self.map.lanes[l as usize].centreline, p);
+            if lateral.abs() < best {
+                best = lateral.abs();
+                val = gr.lane_offsets[k] + s;
             }
         }
         val
