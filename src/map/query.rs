@@ -284,6 +284,24 @@ pub struct PreparedMap {
     goal_points: Vec<Point>,
     goal_lanes: Vec<Vec<LaneIdx>>,
     routes: Vec<Option<GoalRoute>>,
+    /// Bounding box `[min x, min y, max x, max y]` of each lane's centreline.
+    centreline_bbox: Vec<[f64; 4]>,
+}
+
+/// Safety margin (metres) when a bounding-box distance rules out a lane in
+/// [`PreparedMap::dist_along_route`]: far above the rounding error of a projection, so a lane
+/// is skipped only when its computed |lateral| could not have won.
+const BBOX_PRUNE_MARGIN: f64 = 1e-6;
+
+fn centreline_bbox(pl: &Polyline) -> [f64; 4] {
+    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for p in &pl.points {
+        b[0] = b[0].min(p.x);
+        b[1] = b[1].min(p.y);
+        b[2] = b[2].max(p.x);
+        b[3] = b[3].max(p.y);
+    }
+    b
 }
 
 impl PreparedMap {
@@ -298,7 +316,14 @@ impl PreparedMap {
             goal_points: goals.iter().map(|g| Point::new(g.x, g.y)).collect(),
             goal_lanes: Vec::new(),
             routes: Vec::new(),
+            centreline_bbox: Vec::new(),
         };
+        pm.centreline_bbox = pm
+            .map
+            .lanes
+            .iter()
+            .map(|l| centreline_bbox(&l.centreline))
+            .collect();
         for (gi, g) in goals.iter().enumerate() {
             if !g.x.is_finite() || !g.y.is_finite() {
                 return Err(MapError::Query(format!(
@@ -550,6 +575,18 @@ impl PreparedMap {
         let mut best = f64::INFINITY;
         let mut val = 0.0;
         for (k, &l) in gr.route.lanes.iter().enumerate() {
+            // A lane whose centreline bounding box is farther than the best |lateral| so far
+            // (plus a margin above rounding error) cannot win the strict `<` below: skip its
+            // projection. The result is the same as projecting onto every lane.
+            if best.is_finite() {
+                let b = &self.centreline_bbox[l as usize];
+                let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+                let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+                let lim = best + BBOX_PRUNE_MARGIN;
+                if dx * dx + dy * dy > lim * lim {
+                    continue;
+                }
+            }
             // Only arc length and lateral offset are used: no lane heading needed.
             let (s, lateral, _) = project_polyline(&self.map.lanes[l as usize].centreline, p);
             if lateral.abs() < best {
