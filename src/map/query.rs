@@ -409,6 +409,20 @@ impl PreparedMap {
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn project_if_contained(&self, lane: LaneIdx, p: &Point) -> Option<Projection> {
         let l = &self.map.lanes[lane as usize];
+        let polygon =
+            self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+        if !polygon {
+            // Centreline rule: containment needs |lateral| <= width/2, and |lateral| is at
+            // least the distance to the centreline's bounding box; skip the projection when
+            // that distance exceeds width/2 by more than rounding error.
+            let b = &self.centreline_bbox[lane as usize];
+            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+            let lim = 0.5 * l.width + BBOX_PRUNE_MARGIN;
+            if dx * dx + dy * dy > lim * lim {
+                return None;
+            }
+        }
         let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
         let proj = Projection {
             s,
