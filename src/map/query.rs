@@ -284,6 +284,24 @@ pub struct PreparedMap {
     goal_points: Vec<Point>,
     goal_lanes: Vec<Vec<LaneIdx>>,
     routes: Vec<Option<GoalRoute>>,
+    /// Bounding box `[min x, min y, max x, max y]` of each lane's centreline.
+    centreline_bbox: Vec<[f64; 4]>,
+}
+
+/// Safety margin (metres) when a bounding-box distance rules out a lane in
+/// [`PreparedMap::dist_along_route`]: far above the rounding error of a projection, so a lane
+/// is skipped only when its computed |lateral| could not have won.
+const BBOX_PRUNE_MARGIN: f64 = 1e-6;
+
+fn centreline_bbox(pl: &Polyline) -> [f64; 4] {
+    let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for p in &pl.points {
+        b[0] = b[0].min(p.x);
+        b[1] = b[1].min(p.y);
+        b[2] = b[2].max(p.x);
+        b[3] = b[3].max(p.y);
+    }
+    b
 }
 
 impl PreparedMap {
@@ -298,7 +316,14 @@ impl PreparedMap {
             goal_points: goals.iter().map(|g| Point::new(g.x, g.y)).collect(),
             goal_lanes: Vec::new(),
             routes: Vec::new(),
+            centreline_bbox: Vec::new(),
         };
+        pm.centreline_bbox = pm
+            .map
+            .lanes
+            .iter()
+            .map(|l| centreline_bbox(&l.centreline))
+            .collect();
         for (gi, g) in goals.iter().enumerate() {
             if !g.x.is_finite() || !g.y.is_finite() {
                 return Err(MapError::Query(format!(
@@ -374,6 +399,44 @@ impl PreparedMap {
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn project(&self, lane: LaneIdx, p: &Point) -> Projection {
         project(&self.map.lanes[lane as usize].centreline, p)
+    }
+
+    /// Whether lane `lane` contains `p`, with the projection when it does (the lane heading
+    /// is computed only for containing lanes). Same result as [`Self::contains`] followed by
+    /// [`Self::project`].
+    ///
+    /// # Panics
+    /// If `lane` is not a lane of the map (like slice indexing).
+    pub fn project_if_contained(&self, lane: LaneIdx, p: &Point) -> Option<Projection> {
+        let l = &self.map.lanes[lane as usize];
+        let polygon =
+            self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+        if !polygon {
+            // Centreline rule: containment needs |lateral| <= width/2, and |lateral| is at
+            // least the distance to the centreline's bounding box; skip the projection when
+            // that distance exceeds width/2 by more than rounding error.
+            let b = &self.centreline_bbox[lane as usize];
+            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+            let lim = 0.5 * l.width + BBOX_PRUNE_MARGIN;
+            if dx * dx + dy * dy > lim * lim {
+                return None;
+            }
+        }
+        let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+        let proj = Projection {
+            s,
+            lateral,
+            heading: 0.0,
+            beyond_ends,
+        };
+        if !self.contains_projected(lane, p, &proj) {
+            return None;
+        }
+        Some(Projection {
+            heading: heading_at(&l.centreline, s),
+            ..proj
+        })
     }
 
     /// Whether lane `lane` contains `p` (see the module docs).
@@ -471,11 +534,20 @@ impl PreparedMap {
             if !l.drivable {
                 continue;
             }
-            let proj = project(&l.centreline, p);
+            // The lane heading is only needed once the distance test passes (it depends on
+            // the arc length alone, so computing it later changes nothing).
+            let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+            let mut proj = Projection {
+                s,
+                lateral,
+                heading: 0.0,
+                beyond_ends,
+            };
             let distance = self.lane_distance(lane, p, &proj);
             if distance >= CANDIDATE_RADIUS {
                 continue;
             }
+            proj.heading = heading_at(&l.centreline, s);
             let angle = wrap_angle(heading - proj.heading);
             if angle.abs() >= CANDIDATE_MAX_ANGLE {
                 continue;
@@ -517,10 +589,23 @@ impl PreparedMap {
         let mut best = f64::INFINITY;
         let mut val = 0.0;
         for (k, &l) in gr.route.lanes.iter().enumerate() {
-            let pr = self.project(l, p);
-            if pr.lateral.abs() < best {
-                best = pr.lateral.abs();
-                val = gr.lane_offsets[k] + pr.s;
+            // A lane whose centreline bounding box is farther than the best |lateral| so far
+            // (plus a margin above rounding error) cannot win the strict `<` below: skip its
+            // projection. The result is the same as projecting onto every lane.
+            if best.is_finite() {
+                let b = &self.centreline_bbox[l as usize];
+                let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+                let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+                let lim = best + BBOX_PRUNE_MARGIN;
+                if dx * dx + dy * dy > lim * lim {
+                    continue;
+                }
+            }
+            // Only arc length and lateral offset are used: no lane heading needed.
+            let (s, lateral, _) = project_polyline(&self.map.lanes[l as usize].centreline, p);
+            if lateral.abs() < best {
+                best = lateral.abs();
+                val = gr.lane_offsets[k] + s;
             }
         }
         val
