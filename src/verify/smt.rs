@@ -32,6 +32,16 @@ use crate::tree::GritModel;
 use crate::tree::Tree;
 use std::fmt::Write;
 
+/// Solver options sent before any query, by the piped backend and in every written script.
+///
+/// `smt.arith.solver 2` selects Z3's older arithmetic solver. On the tree queries (nested
+/// `ite`s over threshold atoms, a few linear or degree-2 comparisons) it takes about half the
+/// time per `check-sat` of the default (`6`); measured over the 512 queries of
+/// `models/roundabout.json` in one push/pop session: 5.9 → 2.8 ms per query, with the same
+/// sat/unsat answer on every query. The option is Z3-specific; under the SMT-LIB standard a
+/// solver that does not know it answers `unsupported` and carries on.
+pub const SOLVER_OPTIONS: &str = "(set-option :smt.arith.solver 2)\n";
+
 /// How posteriors are encoded (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Encoding {
@@ -86,6 +96,7 @@ impl SmtQuery {
             let _ = writeln!(s, "; {line}");
         }
         let _ = writeln!(s, "(set-option :produce-models true)");
+        s.push_str(SOLVER_OPTIONS);
         let _ = writeln!(s, "(set-logic {})", self.logic);
         for (_, d) in &self.prelude {
             s.push_str(d);

@@ -12,6 +12,8 @@
 //! `(push 1)` … `(check-sat)` `(echo "<sentinel>")`, and on `sat` a `(get-value …)`, then
 //! `(pop 1)`. The sentinel delimits the answer; a query that takes longer than the timeout
 //! (plus a grace period) kills the child, reports unknown, and the next query restarts it.
+//! The child runs with [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS) (Z3's older arithmetic
+//! solver, about 2× faster per query on these tree queries than the default).
 
 use super::query::{Assignment, Query};
 use super::sexpr::{parse, to_bool, to_rational, Sexp};
@@ -172,7 +174,8 @@ impl Z3Process {
         };
         let ms = timeout.as_millis().max(1);
         p.send(&format!(
-            "(set-option :print-success false)\n(set-option :produce-models true)\n(set-option :timeout {ms})\n"
+            "(set-option :print-success false)\n(set-option :produce-models true)\n{}(set-option :timeout {ms})\n",
+            super::smt::SOLVER_OPTIONS
         ))?;
         Ok(p)
     }
