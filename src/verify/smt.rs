@@ -34,13 +34,21 @@ use std::fmt::Write;
 
 /// Solver options sent before any query, by the piped backend and in every written script.
 ///
-/// `smt.arith.solver 2` selects Z3's older arithmetic solver. On the tree queries (nested
-/// `ite`s over threshold atoms, a few linear or degree-2 comparisons) it takes about half the
-/// time per `check-sat` of the default (`6`); measured over the 512 queries of
-/// `models/roundabout.json` in one push/pop session: 5.9 → 2.8 ms per query, with the same
-/// sat/unsat answer on every query. The option is Z3-specific; under the SMT-LIB standard a
-/// solver that does not know it answers `unsupported` and carries on.
-pub const SOLVER_OPTIONS: &str = "(set-option :smt.arith.solver 2)\n";
+/// - `smt.arith.solver 2`: Z3's older arithmetic solver instead of the default (`6`);
+/// - `smt.arith.propagate_eqs false`: no propagation of equalities between arithmetic terms
+///   (the tree `ite`s make many candidate equalities, none of which these queries need);
+/// - `smt.arith.propagation_mode 0`: no bound propagation.
+///
+/// On the tree queries (nested `ite`s over threshold atoms, a few linear or degree-2
+/// comparisons) this cuts the time per `check-sat` about 3×. Measured over the 512 queries of
+/// `models/roundabout.json` in one push/pop session (wall time per query, two runs): default
+/// 4.3/4.1 ms; `arith.solver 2` 2.3/2.1 ms; plus `propagate_eqs false` 1.6/1.5 ms; plus
+/// `propagation_mode 0` 1.3/1.3 ms; the same sat/unsat answer on every query in each setting.
+/// The options are Z3-specific; under the SMT-LIB standard a solver that does not know one
+/// answers `unsupported` and carries on.
+pub const SOLVER_OPTIONS: &str = "(set-option :smt.arith.solver 2)\n\
+(set-option :smt.arith.propagate_eqs false)\n\
+(set-option :smt.arith.propagation_mode 0)\n";
 
 /// How posteriors are encoded (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

@@ -13,7 +13,8 @@
 //! `(pop 1)`. The sentinel delimits the answer; a query that takes longer than the timeout
 //! (plus a grace period) kills the child, reports unknown, and the next query restarts it.
 //! The child runs with [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS) (Z3's older arithmetic
-//! solver, about 2× faster per query on these tree queries than the default).
+//! solver without equality and bound propagation, about 3× faster per query on these tree
+//! queries than the defaults).
 
 use super::query::{Assignment, Query};
 use super::sexpr::{parse, to_bool, to_rational, Sexp};
