@@ -50,7 +50,7 @@ use crate::eval::{self, SamplePosterior};
 use crate::features::{FrameAgent, OnlineFeatures};
 use crate::infer::{Candidate, Method, Recogniser};
 use crate::map::{load_sumo_net, PreparedMap};
-use crate::scenario::synthetic::{self, DemandParams, SimOptions};
+use crate::scenario::synthetic::{self, DemandParams};
 use crate::scenario::Scenario;
 use crate::simulate::class_of_vclass;
 use crate::sumo::{Simulation, Snapshot};
@@ -285,61 +285,6 @@ pub fn prepared_map(scenario: &Scenario) -> Result<PreparedMap, crate::Error> {
     Ok(PreparedMap::new(map, &scenario.goals)?)
 }
 
-/// SUMO's command line for a run: the demand written into `tmp`, the same options as
-/// [`crate::simulate`] (frames `0..=duration/dt`, one SUMO step per frame). Returns (args,
-/// step length, frames).
-fn sumo_command(
-    scenario: &Scenario,
-    cfg: &CosimConfig,
-    tmp: &Path,
-) -> Result<(Vec<String>, f64, u32), crate::Error> {
-    let src = synthetic::sumo_source(scenario)?;
-    let bad = |message: String| CosimError::Param {
-        scenario: scenario.name.clone(),
-        message,
-    };
-    if u32::try_from(cfg.seed).is_err() {
-        return Err(bad(format!("seed {} does not fit a u32", cfg.seed)).into());
-    }
-    if cfg.every == 0 {
-        return Err(bad("--every must be at least 1".into()).into());
-    }
-    let dt = src.sim.step_length;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(bad(format!("step length must be > 0, got {dt}")).into());
-    }
-    if !(cfg.duration.is_finite() && cfg.duration > 0.0) {
-        return Err(bad(format!("duration must be > 0 s, got {}", cfg.duration)).into());
-    }
-    let last = (cfg.duration / dt).round();
-    if last > (u32::MAX - 1) as f64 {
-        return Err(bad(format!("duration {} s is too long", cfg.duration)).into());
-    }
-    let frames = last as u32 + 1;
-    let mut demand = cfg.demand.clone();
-    if demand.end < cfg.duration {
-        demand.end = cfg.duration;
-    }
-    let routes = tmp.join(format!("{}.rou.xml", scenario.name));
-    synthetic::write_demand(scenario, &demand, &routes)?;
-    let mut opts = SimOptions::for_scenario(src, cfg.seed);
-    opts.end = frames as f64 * dt;
-    let mut args = vec!["sumo".to_string()];
-    args.extend(synthetic::sumo_args(scenario, &routes, &opts)?);
-    args.extend(
-        [
-            "--no-warnings",
-            "true",
-            "--duration-log.disable",
-            "true",
-            "--verbose",
-            "false",
-        ]
-        .map(String::from),
-    );
-    Ok((args, dt, frames))
-}
-
 /// What is kept per vehicle while it is in the simulation.
 struct Live {
     track_id: u32,
@@ -443,14 +388,29 @@ pub fn run_cosim(
         }
         .into());
     }
-    let tmp = tempfile::Builder::new()
-        .prefix("grit-cosim-")
-        .tempdir()
-        .map_err(|e| crate::Error::Io {
-            path: std::env::temp_dir(),
-            source: e,
-        })?;
-    let (args, dt, frames) = sumo_command(scenario, cfg, tmp.path())?;
+    {
+        let bad = |message: String| CosimError::Param {
+            scenario: scenario.name.clone(),
+            message,
+        };
+        if u32::try_from(cfg.seed).is_err() {
+            return Err(bad(format!("seed {} does not fit a u32", cfg.seed)).into());
+        }
+        if cfg.every == 0 {
+            return Err(bad("--every must be at least 1".into()).into());
+        }
+    }
+    // The same SUMO run as `grit simulate` (demand, options, frames), so that online scoring
+    // sees exactly the states a recording of this run holds.
+    let prepared = crate::simulate::prepare(
+        scenario,
+        &crate::simulate::SimulateParams {
+            seed: cfg.seed,
+            duration: cfg.duration,
+            demand: cfg.demand.clone(),
+        },
+    )?;
+    let (args, dt, frames) = (prepared.args.clone(), prepared.step_length, prepared.frames);
     if let Some(r) = &cfg.replay {
         if r.track.states.is_empty() {
             return Err(CosimError::Replay {

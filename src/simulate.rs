@@ -280,16 +280,21 @@ pub fn class_of_vclass(vclass: &str) -> Option<AgentClass> {
 }
 
 /// A prepared run: demand written, SUMO's command line, the frame count.
-struct Prepared {
+/// A prepared SUMO run of a scenario: the demand written into a temporary directory (kept
+/// alive as long as this value: SUMO reads routes while it runs) and SUMO's command line. Shared
+/// by recording runs and co-simulation so that both drive SUMO identically.
+pub(crate) struct Prepared {
     _tmp: tempfile::TempDir,
-    args: Vec<String>,
-    step_length: f64,
-    frames: u32,
+    pub(crate) args: Vec<String>,
+    pub(crate) step_length: f64,
+    pub(crate) frames: u32,
     net: PathBuf,
     gridlock_after: f64,
 }
 
-fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Prepared, crate::Error> {
+/// Validates the parameters, writes the demand and builds SUMO's command line (frames
+/// `0..=duration/dt`, one SUMO step per frame).
+pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Prepared, crate::Error> {
     let src = synthetic::sumo_source(scenario)?;
     let bad = |message: String| SimulateError::Param {
         scenario: scenario.name.clone(),

@@ -662,23 +662,10 @@ pub fn netconvert_args(scenario: &Scenario, out: &Path) -> Result<Vec<String>, S
 }
 
 /// Where a SUMO program (`sumo`, `netconvert`) is: `$SUMO_HOME/bin/<name>` when `SUMO_HOME`
-/// is set, otherwise the pinned wheel in the project cache,
-/// `~/.cache/grit-sumo/eclipse-sumo-1.28.0/sumo/bin/<name>`. `None` when neither exists.
+/// is set, otherwise the SUMO the build found or provisioned ([`crate::sumo::tools::binary`]).
+/// `None` when it does not exist.
 pub fn find_sumo_program(name: &str) -> Option<PathBuf> {
-    let mut candidates = Vec::new();
-    if let Some(home) = std::env::var_os("SUMO_HOME") {
-        candidates.push(PathBuf::from(home).join("bin").join(name));
-    }
-    if let Some(home) = std::env::var_os("HOME") {
-        candidates.push(
-            PathBuf::from(home)
-                .join(".cache/grit-sumo")
-                .join(format!("eclipse-sumo-{SUMO_VERSION}"))
-                .join("sumo/bin")
-                .join(name),
-        );
-    }
-    candidates.into_iter().find(|p| p.is_file())
+    crate::sumo::tools::binary(name).ok()
 }
 
 /// Removes the header comment netconvert writes (date, options, file names) so two nets can
