@@ -534,6 +534,22 @@ impl PreparedMap {
             if !l.drivable {
                 continue;
             }
+            // Centreline rule (not Lanelet2 polygons): the lane distance is at least the
+            // distance to the centreline's bounding box minus half the width, so a lane whose
+            // box is farther than the candidate radius plus half the width (plus a margin
+            // above rounding error) cannot pass the test below: skip its projection.
+            let polygon = self.map.source == MapSource::Lanelet2
+                && l.left_border.len() >= 2
+                && l.right_border.len() >= 2;
+            if !polygon {
+                let b = &self.centreline_bbox[lane as usize];
+                let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+                let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+                let lim = CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN;
+                if dx * dx + dy * dy > lim * lim {
+                    continue;
+                }
+            }
             // The lane heading is only needed once the distance test passes (it depends on
             // the arc length alone, so computing it later changes nothing).
             let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
