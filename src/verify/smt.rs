@@ -15,18 +15,50 @@
 //! `prob = L · π`, `S = Σ prob` per scene. The script asserts the domain constraints and
 //! `(not Ψ)`: unsat means Ψ is verified.
 //!
+//! **Tree functions are simplified exactly before they are written.** Every split is checked
+//! against the interval its feature is known to lie in at that node, and a split decided by
+//! it is replaced by the branch taken; a split whose two branches come out as the same text
+//! is replaced by that text. The interval comes from the ancestors' splits (a split implied by
+//! an ancestor, `x > 3` under `x > 5`, has an unsatisfiable side) and from the facts of the
+//! query's top level (`Facts`): the top-level conjuncts of ¬Ψ in negation normal form fix
+//! `in_correct_lane` literals and bounds (`speed < 1`, `oncoming_vehicle_dist = 20`), the
+//! [`Domain::Physical`] bounds, and the top-level equalities ("all else equal") merge
+//! variables, whose class gets the intersection of its members' facts; each tree call then
+//! takes the class representatives as arguments. Since the script asserts ¬Ψ (hence these
+//! facts), the simplified function equals the tree wherever the assertions hold: the script
+//! is equisatisfiable, and its models are models of the unsimplified encoding. A function
+//! specialised to a context has its own text, hence its own hashed name, so a long-lived
+//! solver still defines each variant once. Measured with `cargo bench --bench verify`
+//! (median µs per query, reference domain; before → after, two runs on a shared 2-core
+//! machine): lane_highest 4225 → 2399/3005, lane_bound 5645 → 4548/4369, entropy 7067 →
+//! 7845/6595, lane_likelihood 4268 → 2862/3332, oncoming 2165 → 375/426; the median over
+//! the ten family/domain rows 4268 → 3895/3823. On that benchmark's random trees much of the
+//! gain is from splits implied by their ancestors, which trees grown by CART from data
+//! (non-empty children) do not have; the context facts help on any model (`in_correct_lane`
+//! fixed per instance; the oncoming family fixes four features).
+//!
+//! Prototyped on dumped scripts and rejected (z3 5.4, push/pop, steady state per
+//! lane_highest query, 1.9 ms check-sat + 1.1 ms get-value for this encoding unsimplified):
+//! fully propositional (threshold Booleans, node Booleans, order-encoded likelihoods) 5.5 ms
+//! (≈70 KB of text per query; also under `QF_FD`); order-encoded likelihoods over `Bool`
+//! tree functions with real features 4.0 ms; those tree functions asserted once at the base
+//! level behind activation literals 5.5 ms; `check-sat-using` tactic pipelines ≈9 ms;
+//! `(reset)` with the trees resent per query slower still; `prob`/`S` inlined into ¬Ψ −5%.
+//! Z3's cost grows with the size of the internalised problem (about a microsecond per term,
+//! also in model construction for `get-value`), so shrinking the trees is what pays.
+//!
 //! Two encodings of the posterior `P = prob / S`, both exact:
 //! - [`Encoding::Linear`] (the default): every comparison of fractions `a/b ⋈ c/d` with
 //!   positive denominators is cross-multiplied, `a·d ⋈ c·b`. Two posteriors of the same
 //!   scene share their denominator, so `P_i ⋈ P_j` becomes `prob_i ⋈ prob_j`, and
 //!   `P_i ⋈ c` becomes `prob_i ⋈ c·S`: linear (QF_LRA), which Z3 decides with its simplex
-//!   core in well under a millisecond. Comparisons across scenes (`P_t1 ⋈ P_t0`) multiply two
+//!   core. Comparisons across scenes (`P_t1 ⋈ P_t0`) multiply two
 //!   sums and stay polynomial (QF_NRA, degree 2). Correct because S > 0: leaf likelihoods and
 //!   priors are validated positive whenever Ψ mentions a posterior.
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
 use super::exact::smt_real;
-use super::query::{Atom, Cmp, FVar, Formula, Inst, Query, Slot, Term};
+use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Slot, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
 use crate::tree::Tree;
@@ -138,37 +170,227 @@ fn sum_name(scene: usize) -> String {
 /// `x1` = `in_correct_lane` Boolean).
 fn param_decision(feature: usize, threshold: f64) -> String {
     if feature == IN_CORRECT_LANE {
-        if threshold < 0.0 {
-            "true".into()
-        } else if threshold >= 1.0 {
-            "false".into()
-        } else {
-            format!("x{feature}")
-        }
+        format!("x{feature}")
     } else {
         format!("(> x{feature} {})", smt_real(threshold))
     }
 }
 
-fn ite_text(tree: &Tree, ni: usize, out: &mut String) {
-    match tree.nodes[ni].split {
-        None => out.push_str(&smt_real(tree.nodes[ni].likelihood)),
-        Some(sp) => {
-            let _ = write!(out, "(ite {} ", param_decision(sp.feature, sp.threshold));
-            ite_text(tree, sp.true_child as usize, out);
-            out.push(' ');
-            ite_text(tree, sp.false_child as usize, out);
-            out.push(')');
+/// What the top level of ¬Ψ (and the domain) fixes about a feature variable: an interval for
+/// a real feature, a truth value for `in_correct_lane`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Known {
+    lo: f64,
+    lo_strict: bool,
+    hi: f64,
+    hi_strict: bool,
+    icl: Option<bool>,
+}
+
+impl Known {
+    const ANY: Known = Known {
+        lo: f64::NEG_INFINITY,
+        lo_strict: true,
+        hi: f64::INFINITY,
+        hi_strict: true,
+        icl: None,
+    };
+    fn raise(&mut self, x: f64, strict: bool) {
+        if x > self.lo || (x == self.lo && strict) {
+            self.lo = x;
+            self.lo_strict = strict;
+        }
+    }
+    fn lower(&mut self, x: f64, strict: bool) {
+        if x < self.hi || (x == self.hi && strict) {
+            self.hi = x;
+            self.hi_strict = strict;
+        }
+    }
+    fn apply(&mut self, op: Cmp, c: f64) {
+        match op {
+            Cmp::Gt => self.raise(c, true),
+            Cmp::Ge => self.raise(c, false),
+            Cmp::Lt => self.lower(c, true),
+            Cmp::Le => self.lower(c, false),
+            Cmp::Eq => {
+                self.raise(c, false);
+                self.lower(c, false);
+            }
+            Cmp::Ne => {}
+        }
+    }
+    fn intersect(&mut self, o: &Known) {
+        self.raise(o.lo, o.lo_strict);
+        self.lower(o.hi, o.hi_strict);
+        if self.icl.is_none() {
+            self.icl = o.icl;
+        }
+    }
+    /// `Some(b)` when every value in the interval decides `x > t` as `b`.
+    fn decides_gt(&self, t: f64) -> Option<bool> {
+        if self.lo > t || (self.lo == t && self.lo_strict) {
+            Some(true)
+        } else if self.hi <= t {
+            Some(false)
+        } else {
+            None
         }
     }
 }
 
+/// Facts of the top level of ¬Ψ: variables made equal by its top-level equalities (merged to
+/// a representative, the smallest member) and the bounds and `in_correct_lane` values its
+/// top-level atoms and the domain impose on each class.
+struct Facts {
+    rep: std::collections::BTreeMap<FVar, FVar>,
+    known: std::collections::BTreeMap<FVar, Known>,
+}
+
+impl Facts {
+    fn of(q: &Query) -> Facts {
+        fn conjuncts<'a>(f: &'a Formula, out: &mut Vec<&'a Formula>) {
+            match f {
+                Formula::And(v) => v.iter().for_each(|x| conjuncts(x, out)),
+                _ => out.push(f),
+            }
+        }
+        let neg = nnf(&q.psi, true);
+        let mut top = Vec::new();
+        conjuncts(&neg, &mut top);
+        let mut parent: std::collections::BTreeMap<FVar, FVar> = Default::default();
+        fn find(p: &std::collections::BTreeMap<FVar, FVar>, mut v: FVar) -> FVar {
+            while let Some(&u) = p.get(&v) {
+                if u == v {
+                    break;
+                }
+                v = u;
+            }
+            v
+        }
+        for f in &top {
+            if let Formula::Atom(Atom::FeatFeat(x, Cmp::Eq, y)) = f {
+                let (a, b) = (find(&parent, q.canon(*x)), find(&parent, q.canon(*y)));
+                if a != b {
+                    let (root, child) = if a < b { (a, b) } else { (b, a) };
+                    parent.insert(child, root);
+                }
+            }
+        }
+        let mut rep = std::collections::BTreeMap::new();
+        for v in q.variables() {
+            rep.insert(v, find(&parent, v));
+        }
+        let mut per_var: std::collections::BTreeMap<FVar, Known> = Default::default();
+        for f in &top {
+            let (v, k) = match f {
+                Formula::Atom(Atom::Icl(v)) => (
+                    *v,
+                    Known {
+                        icl: Some(true),
+                        ..Known::ANY
+                    },
+                ),
+                Formula::Not(x) => match x.as_ref() {
+                    Formula::Atom(Atom::Icl(v)) => (
+                        *v,
+                        Known {
+                            icl: Some(false),
+                            ..Known::ANY
+                        },
+                    ),
+                    _ => continue,
+                },
+                Formula::Atom(Atom::FeatConst(v, op, c)) => {
+                    let mut k = Known::ANY;
+                    k.apply(*op, *c);
+                    (*v, k)
+                }
+                _ => continue,
+            };
+            per_var.entry(q.canon(v)).or_insert(Known::ANY).intersect(&k);
+        }
+        if q.domain == Domain::Physical {
+            for v in q.variables() {
+                if v.feature != IN_CORRECT_LANE {
+                    let (lo, hi) = physical_bounds(v.feature);
+                    let k = per_var.entry(v).or_insert(Known::ANY);
+                    k.raise(lo, false);
+                    k.lower(hi, false);
+                }
+            }
+        }
+        let mut known: std::collections::BTreeMap<FVar, Known> = Default::default();
+        for (v, k) in per_var {
+            known.entry(rep[&v]).or_insert(Known::ANY).intersect(&k);
+        }
+        Facts { rep, known }
+    }
+    fn rep(&self, v: FVar) -> FVar {
+        self.rep.get(&v).copied().unwrap_or(v)
+    }
+    fn known(&self, v: FVar) -> Known {
+        self.known.get(&self.rep(v)).copied().unwrap_or(Known::ANY)
+    }
+}
+
+/// The tree's `ite` text below node `ni`, given what is known about each parameter: a split
+/// decided by the interval of its feature (by the facts or by the ancestors' splits: its path
+/// condition is then unsatisfiable on one side) is replaced by the branch taken, and a split
+/// whose two branches come out as the same text by that text.
+fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
+    let Some(sp) = tree.nodes[ni].split else {
+        return smt_real(tree.nodes[ni].likelihood);
+    };
+    let (f, t) = (sp.feature, sp.threshold);
+    let (yes, no) = (sp.true_child as usize, sp.false_child as usize);
+    let decided = if f == IN_CORRECT_LANE {
+        if t < 0.0 {
+            Some(true)
+        } else if t >= 1.0 {
+            Some(false)
+        } else {
+            ctx[f].icl
+        }
+    } else {
+        ctx[f].decides_gt(t)
+    };
+    if let Some(b) = decided {
+        return ite_text(tree, if b { yes } else { no }, ctx);
+    }
+    let saved = ctx[f];
+    if f == IN_CORRECT_LANE {
+        ctx[f].icl = Some(true);
+    } else {
+        ctx[f].raise(t, true);
+    }
+    let a = ite_text(tree, yes, ctx);
+    ctx[f] = saved;
+    if f == IN_CORRECT_LANE {
+        ctx[f].icl = Some(false);
+    } else {
+        ctx[f].lower(t, false);
+    }
+    let b = ite_text(tree, no, ctx);
+    ctx[f] = saved;
+    if a == b {
+        return a;
+    }
+    format!("(ite {} {a} {b})", param_decision(f, t))
+}
+
 /// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
-/// type and a hash of its text so that different trees never share a name. Returns (name,
+/// type and a hash of its text so that different trees never share a name. Branches whose
+/// path condition is unsatisfiable are dropped (see [`tree_function_given`]). Returns (name,
 /// definition).
 pub fn tree_function(slot: &Slot, tree: &Tree) -> (String, String) {
-    let mut body = String::new();
-    ite_text(tree, 0, &mut body);
+    tree_function_given(slot, tree, &mut [Known::ANY; NUM_FEATURES])
+}
+
+/// [`tree_function`] specialised to what the query's top level fixes about the parameters:
+/// equal to the tree wherever the facts hold, which the query asserts.
+fn tree_function_given(slot: &Slot, tree: &Tree, ctx: &mut [Known; NUM_FEATURES]) -> (String, String) {
+    let body = ite_text(tree, 0, ctx);
     let hash = &crate::util::sha256_hex(body.as_bytes())[..12];
     let name = format!("tree_{}_{hash}", slot.ident());
     let params: Vec<String> = (0..NUM_FEATURES)
@@ -195,7 +417,8 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let _ = writeln!(body, "(declare-fun {name} () {sort})");
         values.push((name, ValueRef::Feature(v)));
     }
-    // Trees.
+    // Trees, specialised to the facts of ¬Ψ's top level.
+    let facts = Facts::of(q);
     for inst in q.instances() {
         let slot = &q.slots[inst.slot];
         let tree = &model.trees[slot.tree].tree;
@@ -203,12 +426,16 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
         let _ = writeln!(body, "(declare-fun {l} () Real)");
         values.push((l.clone(), ValueRef::Likelihood(inst)));
-        let (fname, def) = tree_function(slot, tree);
+        let mut ctx = [Known::ANY; NUM_FEATURES];
+        for (f, k) in ctx.iter_mut().enumerate() {
+            *k = facts.known(q.var(inst.scene, inst.slot, f));
+        }
+        let (fname, def) = tree_function_given(slot, tree, &mut ctx);
         if !prelude.iter().any(|(n, _)| *n == fname) {
             prelude.push((fname.clone(), def));
         }
         let args: Vec<String> = (0..NUM_FEATURES)
-            .map(|f| q.var_name(q.var(inst.scene, inst.slot, f)))
+            .map(|f| q.var_name(facts.rep(q.var(inst.scene, inst.slot, f))))
             .collect();
         let _ = writeln!(body, "(assert (= {l} ({fname} {})))", args.join(" "));
     }
@@ -380,5 +607,87 @@ fn atom_text(q: &Query, a: &Atom, enc: Encoding, nl: &mut bool) -> String {
                 cmp_text(*op, &lhs, &rhs)
             }
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::GoalType;
+    use crate::tree::{Node, Split};
+
+    fn leaf(l: f64) -> Node {
+        Node {
+            split: None,
+            n_samples: 1,
+            n_goal: 1,
+            weighted: [1.0, 1.0],
+            impurity: 0.0,
+            likelihood: l,
+        }
+    }
+    fn split(feature: usize, threshold: f64, t: u32, f: u32) -> Node {
+        Node {
+            split: Some(Split {
+                feature,
+                threshold,
+                true_child: t,
+                false_child: f,
+            }),
+            ..leaf(0.5)
+        }
+    }
+    fn slot() -> Slot {
+        Slot {
+            tree: 0,
+            goal: 1,
+            goal_type: GoalType::StraightOn,
+            prior: 0.5,
+        }
+    }
+
+    /// `x0 > 5 ? (x0 > 3 ? 0.25 : 0.75) : (in_correct_lane ? 0.5 : (x2 > 1 ? 0.125 : 0.125))`:
+    /// `x0 > 3` is implied by its ancestor and the last split has equal branches.
+    fn tree() -> Tree {
+        Tree {
+            nodes: vec![
+                split(0, 5.0, 1, 4),
+                split(0, 3.0, 2, 3),
+                leaf(0.25),
+                leaf(0.75),
+                split(IN_CORRECT_LANE, 0.5, 5, 6),
+                leaf(0.5),
+                split(2, 1.0, 7, 8),
+                leaf(0.125),
+                leaf(0.125),
+            ],
+        }
+    }
+
+    #[test]
+    fn implied_splits_and_equal_branches_are_dropped() {
+        let (_, def) = tree_function(&slot(), &tree());
+        // The body, and the `define-fun`'s closing parenthesis.
+        let body = def.lines().nth(1).unwrap().trim();
+        assert_eq!(
+            body,
+            "(ite (> x0 5.0) (/ 1.0 4.0) (ite x1 (/ 1.0 2.0) (/ 1.0 8.0))))"
+        );
+    }
+
+    #[test]
+    fn facts_of_the_top_level_specialise_the_tree() {
+        let mut ctx = [Known::ANY; NUM_FEATURES];
+        ctx[IN_CORRECT_LANE].icl = Some(false);
+        ctx[0].apply(Cmp::Le, 5.0);
+        let (name, def) = tree_function_given(&slot(), &tree(), &mut ctx);
+        assert_eq!(def.lines().nth(1).unwrap().trim(), "(/ 1.0 8.0))");
+        // A different text gets a different name.
+        assert_ne!(name, tree_function(&slot(), &tree()).0);
+        // Bounds that leave the split open keep it: x0 ≥ 5 does not decide x0 > 5.
+        let mut ctx = [Known::ANY; NUM_FEATURES];
+        ctx[0].apply(Cmp::Ge, 5.0);
+        let (_, def) = tree_function_given(&slot(), &tree(), &mut ctx);
+        assert!(def.contains("(ite (> x0 5.0) (/ 1.0 4.0)"), "{def}");
     }
 }
