@@ -20,8 +20,19 @@ fn main() {
         .ok()
         .and_then(|v| v.parse().ok());
     println!(
-        "{:<20} {:>5} {:>8} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10}",
-        "scenario", "every", "veh/step", "sumo s", "snap s", "grit s", "ratio", "strict", "us/veh"
+        "{:<20} {:>5} {:>8} {:>10} {:>10} {:>10} {:>8} {:>8} {:>10} {:>8} {:>8} {:>8}",
+        "scenario",
+        "every",
+        "veh/step",
+        "sumo s",
+        "snap s",
+        "grit s",
+        "ratio",
+        "strict",
+        "us/veh",
+        "feat s",
+        "infer s",
+        "score s"
     );
     for name in names.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let scenario = Scenario::by_name(name).expect("scenario");
@@ -44,7 +55,7 @@ fn main() {
             let run = cosim::run_cosim(&scenario, &pm, &model, &cfg, |_, _| {}).expect("cosim");
             let o = run.overhead;
             println!(
-                "{:<20} {:>5} {:>8.1} {:>10.3} {:>10.3} {:>10.3} {:>8.3} {:>8.3} {:>10.2}",
+                "{:<20} {:>5} {:>8.1} {:>10.3} {:>10.3} {:>10.3} {:>8.3} {:>8.3} {:>10.2} {:>8.3} {:>8.3} {:>8.3}",
                 name,
                 every,
                 o.vehicle_steps as f64 / o.steps as f64,
@@ -53,7 +64,10 @@ fn main() {
                 o.grit_s,
                 o.ratio(),
                 o.ratio_strict(),
-                1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
+                1e6 * o.grit_s / o.vehicle_steps.max(1) as f64,
+                o.features_s,
+                o.inference_s,
+                o.scoring_s
             );
         }
     }

@@ -111,8 +111,11 @@ fn features_and_inference_per_vehicle(b: divan::Bencher) {
     let fx = FeatureExtractor::new(&pm);
     let tree = deep_tree(7);
     let priors = [0.25f64; 4];
+    // A fresh copy of the frame's view per run: the view memoises projections and distances
+    // for its frame, and a reused view would time cached answers.
     b.counter(divan::counter::ItemsCount::new(agents.len()))
-        .bench_local(|| {
+        .with_inputs(|| view.clone())
+        .bench_local_values(|view| {
             let mut acc = 0.0;
             for a in &agents {
                 let gf = fx.features_all(a.id, &a.state, &a.state, &view);
@@ -139,7 +142,8 @@ fn features_only_per_vehicle(b: divan::Bencher) {
     let view = FrameView::new(&pm, agents.iter().copied());
     let fx = FeatureExtractor::new(&pm);
     b.counter(divan::counter::ItemsCount::new(agents.len()))
-        .bench_local(|| {
+        .with_inputs(|| view.clone())
+        .bench_local_values(|view| {
             for a in &agents {
                 divan::black_box(fx.features_all(a.id, &a.state, &a.state, &view));
             }

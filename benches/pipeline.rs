@@ -197,7 +197,8 @@ fn features_and_posterior_one_vehicle_crossroad(b: divan::Bencher) {
     let view = FrameView::from_recording(&d.pm, r, frame);
     let tr = r.track(agent).unwrap();
     let (st, first) = (tr.at(frame).unwrap(), &tr.states[0]);
-    b.bench(|| {
+    // A fresh copy of the frame's view per run (it memoises per frame).
+    b.with_inputs(|| view.clone()).bench_local_values(|view| {
         let f = fx.features_all(agent, divan::black_box(st), first, &view);
         let cands: Vec<Candidate> = f
             .iter()

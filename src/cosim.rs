@@ -30,13 +30,26 @@
 //!
 //! # Overhead
 //! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot)
-//! and the GRIT work (features, inference, bookkeeping, scoring, logging). `benches/cosim.rs`
-//! prints the ratios per scenario. Between computed steps (`every > 1`) only the states and the
-//! reachable-goal count (for the multi-goal prefix) are taken; the frame view is rebuilt only
-//! when a vehicle appears. Most of the GRIT time is the lane map's point projections
-//! ([`crate::map::PreparedMap::project`], used by the frame view, the candidate lanes and the
-//! along-route distances), which dominate on the roundabout's long ring lanes.
+//! and the GRIT work (features, inference, bookkeeping, scoring, logging), with the features,
+//! the inference and the scoring also timed apart. `benches/cosim.rs` prints the ratios per
+//! scenario. What keeps the GRIT work small, every step exact (the posteriors are the offline
+//! ones bit for bit):
+//! - the frame view memoises every projection of a vehicle onto a lane and every distance
+//!   along a route for the step, shared by the lane index, the candidate lanes and the
+//!   vehicle-in-front search of every (vehicle, goal) ([`crate::features::FrameView`]);
+//! - along-route distances start from the lane the vehicle was found in and look only at that
+//!   lane's precomputed rivals on the route
+//!   ([`crate::map::PreparedMap::dist_along_route_seeded`]);
+//! - the interaction features (vehicle in front, oncoming vehicle) are computed only when a
+//!   tree walk reaches a split on them ([`crate::infer::Recogniser::probs_lazy`]);
+//! - a vehicle with one reachable goal gets posterior 1 without features or trees (exact:
+//!   `L·π / (L·π)` = 1, and the uniform fallback over one goal is 1 too);
+//! - no allocation per vehicle and step (reused buffers, posteriors stored flat).
 //!
+//! Between computed steps (`every > 1`) only the states and, until the multi-goal prefix has
+//! ended, the reachable-goal count are taken; the frame view is rebuilt only when a vehicle
+//! appears.
+
 //! # Replay of an external vehicle
 //! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is
 //! injected: at its first frame the vehicle is added, and before every step until its last
@@ -48,7 +61,7 @@ use crate::data::{AgentClass, AgentState, Recording, Track};
 use crate::dataset::{self, label_track, multi_goal_prefix, sample_indices, MIN_PREFIX};
 use crate::eval::{self, SamplePosterior};
 use crate::features::{FrameAgent, OnlineFeatures};
-use crate::infer::{Candidate, Method, Recogniser};
+use crate::infer::{Method, Recogniser};
 use crate::map::{load_sumo_net, PreparedMap};
 use crate::scenario::synthetic::{self, DemandParams};
 use crate::scenario::Scenario;
@@ -150,6 +163,15 @@ pub struct Overhead {
     pub snapshot_s: f64,
     /// Time of the GRIT work: states, features, inference, bookkeeping, scoring, logging.
     pub grit_s: f64,
+    /// Part of `grit_s`: frame view and features.
+    #[serde(default)]
+    pub features_s: f64,
+    /// Part of `grit_s`: posteriors (both methods), logging and storing them.
+    #[serde(default)]
+    pub inference_s: f64,
+    /// Part of `grit_s`: labelling and scoring the vehicles that left.
+    #[serde(default)]
+    pub scoring_s: f64,
 }
 
 impl Overhead {
@@ -173,6 +195,9 @@ impl Overhead {
         self.sumo_step_s += o.sumo_step_s;
         self.snapshot_s += o.snapshot_s;
         self.grit_s += o.grit_s;
+        self.features_s += o.features_s;
+        self.inference_s += o.inference_s;
+        self.scoring_s += o.scoring_s;
     }
 }
 
@@ -291,15 +316,51 @@ struct Live {
     class: AgentClass,
     /// Observed states, one per step present.
     states: Vec<AgentState>,
-    /// Reachable-goal count per state (for the multi-goal prefix).
+    /// Reachable-goal count per state (for the multi-goal prefix; only counts up to the first
+    /// one ≤ 1 matter, later ones may be left 0).
     counts: Vec<u8>,
-    /// Computed posteriors: (state index, goals, GRIT, GRIT-no-DT), in state order.
-    posts: Vec<StoredPosterior>,
+    /// Whether a count ≤ 1 has been stored (the multi-goal prefix has ended).
+    prefix_ended: bool,
+    /// Computed posteriors, in state order, stored flat (no allocation per step).
+    posts: Posts,
     last_frame: u32,
 }
 
-/// (state index, goals, GRIT probabilities, GRIT-no-DT probabilities).
-type StoredPosterior = (u32, Vec<usize>, Vec<f64>, Vec<f64>);
+/// Posteriors of one vehicle: the `k`-th is at state `state[k]` over the goals
+/// `goals[start[k]..start[k + 1]]` (the last one ends at `goals.len()`), with GRIT and
+/// GRIT-no-DT probabilities at the same positions.
+#[derive(Default)]
+struct Posts {
+    state: Vec<u32>,
+    start: Vec<u32>,
+    goals: Vec<usize>,
+    grit: Vec<f64>,
+    no_dt: Vec<f64>,
+}
+
+impl Posts {
+    fn len(&self) -> usize {
+        self.state.len()
+    }
+    fn push(&mut self, state: u32, goals: impl Iterator<Item = usize>, grit: &[f64], no_dt: &[f64]) {
+        self.state.push(state);
+        self.start.push(self.goals.len() as u32);
+        self.goals.extend(goals);
+        self.grit.extend_from_slice(grit);
+        self.no_dt.extend_from_slice(no_dt);
+    }
+    /// (state index, goals, GRIT, GRIT-no-DT) of the `k`-th posterior.
+    fn get(&self, k: usize) -> (u32, &[usize], &[f64], &[f64]) {
+        let a = self.start[k] as usize;
+        let b = self.start.get(k + 1).map_or(self.goals.len(), |&e| e as usize);
+        (
+            self.state[k],
+            &self.goals[a..b],
+            &self.grit[a..b],
+            &self.no_dt[a..b],
+        )
+    }
+}
 
 fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
     let (s, c) = heading.sin_cos();
@@ -332,27 +393,30 @@ fn score(
         return ScoreOutcome::Excluded;
     }
     // The true goal must be reachable from the first state (first posterior is at index 0).
-    match live.posts.first() {
-        Some((0, goals, _, _)) if goals.contains(&lab.true_goal) => {}
+    if live.posts.len() == 0 {
+        return ScoreOutcome::Excluded;
+    }
+    match live.posts.get(0) {
+        (0, goals, _, _) if goals.contains(&lab.true_goal) => {}
         _ => return ScoreOutcome::Excluded,
     }
     for (k, idx) in sample_indices(prefix).into_iter().enumerate() {
-        let pos = live.posts.partition_point(|p| p.0 as usize <= idx);
+        let pos = live.posts.state.partition_point(|&p| p as usize <= idx);
         if pos == 0 {
             continue;
         }
-        let (_, goals, pg, pn) = &live.posts[pos - 1];
+        let (_, goals, pg, pn) = live.posts.get(pos - 1);
         let base = SamplePosterior {
             episode,
             agent_id: live.track_id,
             frame_id: live.states[idx].frame,
             fraction_observed: k as f64 / 10.0,
             true_goal: lab.true_goal,
-            goals: goals.clone(),
-            probs: pg.clone(),
+            goals: goals.to_vec(),
+            probs: pg.to_vec(),
         };
         no_dt.push(SamplePosterior {
-            probs: pn.clone(),
+            probs: pn.to_vec(),
             ..base.clone()
         });
         grit.push(base);
@@ -433,7 +497,9 @@ pub fn run_cosim(
         }
     }
     let recogniser = Recogniser::new(model);
-    let mut online = OnlineFeatures::new(pm);
+    let mut online = OnlineFeatures::new(pm)
+        .with_min_goals_for_features(2)
+        .with_lazy_interactions(true);
     let mut log = match &cfg.predictions_csv {
         Some(p) => Some(PredictionLog::create(p)?),
         None => None,
@@ -458,7 +524,13 @@ pub fn run_cosim(
     };
     let mut agents: Vec<FrameAgent> = Vec::new();
     let mut names: Vec<u32> = Vec::new(); // symbol per agent, same order as `agents`
-    let mut cands: Vec<Candidate> = Vec::new();
+    let mut goal_types: Vec<(usize, crate::scenario::GoalType)> = Vec::new();
+    let mut feats = crate::features::OnlineStep::default();
+    let (mut pg, mut pn, mut goals_buf) = (Vec::new(), Vec::new(), Vec::new());
+    let mut order: Vec<usize> = Vec::new();
+    let mut sorted_agents: Vec<FrameAgent> = Vec::new();
+    let mut sorted_syms: Vec<u32> = Vec::new();
+    let mut finished: Vec<u32> = Vec::new();
     let mut new_ids: Vec<u32> = Vec::new();
     // Symbols of the vehicles with an open track.
     let mut open: Vec<u32> = Vec::new();
@@ -544,7 +616,8 @@ pub fn run_cosim(
                         class,
                         states: Vec::new(),
                         counts: Vec::new(),
-                        posts: Vec::new(),
+                        prefix_ended: false,
+                        posts: Posts::default(),
                         last_frame: frame,
                     });
                     if Some(v.id.0) == replay_sym {
@@ -592,57 +665,88 @@ pub fn run_cosim(
             names.push(v.id.0);
         }
         // Recording order (track id), as the offline frame view.
-        let mut order: Vec<usize> = (0..agents.len()).collect();
+        order.clear();
+        order.extend(0..agents.len());
         order.sort_by_key(|&i| agents[i].id);
-        let sorted_agents: Vec<FrameAgent> = order.iter().map(|&i| agents[i]).collect();
-        let sorted_syms: Vec<u32> = order.iter().map(|&i| names[i]).collect();
+        sorted_agents.clear();
+        sorted_agents.extend(order.iter().map(|&i| agents[i]));
+        sorted_syms.clear();
+        sorted_syms.extend(order.iter().map(|&i| names[i]));
         let compute_all = frame % cfg.every == 0;
+        let tf0 = Instant::now();
         // Between computed steps the frame view is only rebuilt when a vehicle is new.
-        let feats = if compute_all || !new_ids.is_empty() {
-            online.step(&sorted_agents, |a| {
-                dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id))
-            })
+        if compute_all || !new_ids.is_empty() {
+            online.step_into(
+                &sorted_agents,
+                |a| dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id)),
+                &mut feats,
+            );
         } else {
-            Vec::new()
-        };
+            feats.vehicles.clear();
+        }
+        let tf1 = Instant::now();
+        out.overhead.features_s += (tf1 - tf0).as_secs_f64();
         let mut fi = 0usize;
         let mut n_pred = 0usize;
         for (ai, a) in sorted_agents.iter().enumerate() {
             let li = open_of[sorted_syms[ai] as usize].expect("present vehicles are open") as usize;
             let l = &mut live[li];
             let si = l.states.len() - 1;
-            let gf = if fi < feats.len() && feats[fi].0 == a.id {
+            let k = if fi < feats.vehicles.len() && feats.vehicles[fi].0 == a.id {
                 fi += 1;
-                Some(&feats[fi - 1].1)
+                Some(fi - 1)
             } else {
                 None
             };
-            let Some(gf) = gf else {
-                if !(compute_all || si == 0) && dataset::DEFAULT_TARGETS.contains(&a.class) {
-                    // Not computed this step: only the count for the multi-goal prefix.
+            let Some(k) = k else {
+                if !(compute_all || si == 0 || l.prefix_ended) && dataset::DEFAULT_TARGETS.contains(&a.class)
+                {
+                    // Not computed this step: only the count for the multi-goal prefix, until
+                    // the prefix has ended.
                     let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading);
                     l.counts[si] = c.min(u8::MAX as usize) as u8;
                 }
+                l.prefix_ended |= l.counts[si] <= 1;
                 continue;
             };
-            l.counts[si] = gf.len().min(u8::MAX as usize) as u8;
-            cands.clear();
-            cands.extend(gf.iter().map(|g| Candidate {
-                goal: g.goal.goal,
-                goal_type: g.goal.goal_type,
-                features: g.features,
-            }));
-            let pg = recogniser.posterior(&cands, Method::Grit)?;
-            let pn = recogniser.posterior(&cands, Method::NoDt)?;
+            let (_, g0, g1) = feats.vehicles[k];
+            l.counts[si] = (g1 - g0).min(u8::MAX as usize) as u8;
+            l.prefix_ended |= l.counts[si] <= 1;
+            if feats.computed[k] {
+                goal_types.clear();
+                goal_types.extend(
+                    feats.goals[g0..g1]
+                        .iter()
+                        .map(|g| (g.goal.goal, g.goal.goal_type)),
+                );
+                // The interaction features are computed only when a tree walk needs them.
+                recogniser.probs_lazy(
+                    &goal_types,
+                    Method::Grit,
+                    |j, f| online.fill(&mut feats, g0 + j, f),
+                    &mut pg,
+                )?;
+                recogniser.probs_lazy(&goal_types, Method::NoDt, |_, _| 0.0, &mut pn)?;
+            } else {
+                // One reachable goal: the posterior is 1 for it (`L·π / (L·π)`, or the
+                // uniform fallback over one goal), with either method.
+                debug_assert_eq!(g1 - g0, 1);
+                pg.clear();
+                pg.push(1.0);
+                pn.clear();
+                pn.push(1.0);
+            }
+            let gf = feats.goals_of(k);
             n_pred += 1;
             if let Some(log) = &mut log {
+                goals_buf.clear();
+                goals_buf.extend(gf.iter().map(|g| g.goal.goal));
                 log.row(
                     time,
                     frame,
                     l.track_id,
                     sim.name(crate::sumo::Sym(sorted_syms[ai])),
-                    &pg,
-                    &pn,
+                    (&goals_buf, &pg, &pn),
                 )?;
             }
             if Some(li as u32) == replay_track_live {
@@ -654,14 +758,16 @@ pub fn run_cosim(
                         x: st.x,
                         y: st.y,
                         pose_error: ((st.x - rp.x).powi(2) + (st.y - rp.y).powi(2)).sqrt(),
-                        goals: pg.goals.clone(),
-                        grit: pg.probs.clone(),
-                        no_dt: pn.probs.clone(),
+                        goals: gf.iter().map(|g| g.goal.goal).collect(),
+                        grit: pg.clone(),
+                        no_dt: pn.clone(),
                     });
                 }
             }
-            l.posts.push((si as u32, pg.goals, pg.probs, pn.probs));
+            l.posts.push(si as u32, gf.iter().map(|g| g.goal.goal), &pg, &pn);
         }
+        let tf2 = Instant::now();
+        out.overhead.inference_s += (tf2 - tf1).as_secs_f64();
         // The replayed vehicle: pose check on every step it is driven.
         if let (Some(rr), Some(rp), Some(li)) = (&mut replay_res, replay_pose, replay_track_live) {
             let l = &live[li as usize];
@@ -676,7 +782,8 @@ pub fn run_cosim(
         out.overhead.predictions += 2 * n_pred as u64;
         // Finish the vehicles absent from this step (arrived, teleporting, or replay ended).
         let last = frame + 1 == frames;
-        let mut finished: Vec<u32> = Vec::new();
+        let ts0 = Instant::now();
+        finished.clear();
         open.retain(|&sym| {
             let li = open_of[sym as usize].expect("open vehicles have a track");
             if live[li as usize].last_frame == frame && !last {
@@ -686,7 +793,7 @@ pub fn run_cosim(
                 false
             }
         });
-        for sym in finished {
+        for &sym in &finished {
             let sym = sym as usize;
             let li = open_of[sym].expect("open vehicles have a track");
             open_of[sym] = None;
@@ -697,7 +804,8 @@ pub fn run_cosim(
                     class: AgentClass::Pedestrian,
                     states: Vec::new(),
                     counts: Vec::new(),
-                    posts: Vec::new(),
+                    prefix_ended: false,
+                    posts: Posts::default(),
                     last_frame: 0,
                 },
             );
@@ -715,6 +823,7 @@ pub fn run_cosim(
             }
         }
         let t3 = Instant::now();
+        out.overhead.scoring_s += (t3 - ts0).as_secs_f64();
         let g = (t3 - t2).as_secs_f64();
         out.overhead.grit_s += g;
         if n_pred > 0 {
@@ -779,21 +888,15 @@ impl PredictionLog {
         frame: u32,
         track: u32,
         vehicle: &str,
-        pg: &crate::infer::Posterior,
-        pn: &crate::infer::Posterior,
+        (goals, pg, pn): (&[usize], &[f64], &[f64]),
     ) -> Result<(), crate::Error> {
-        let goals = pg
-            .goals
-            .iter()
-            .map(|g| g.to_string())
-            .collect::<Vec<_>>()
-            .join(";");
+        let goal_list = goals.iter().map(|g| g.to_string()).collect::<Vec<_>>().join(";");
         writeln!(
             self.w,
-            "{time:.2},{frame},{track},{vehicle},{goals},{},{},{}",
-            join_f(&pg.probs),
-            join_f(&pn.probs),
-            pg.predicted()
+            "{time:.2},{frame},{track},{vehicle},{goal_list},{},{},{}",
+            join_f(pg),
+            join_f(pn),
+            crate::infer::predicted_goal(goals, pg)
         )
         .map_err(|e| crate::Error::Io {
             path: self.path.clone(),

@@ -76,10 +76,16 @@ pub const DEFAULT_SPEED: f64 = 20.0;
 
 use crate::data::{AgentClass, AgentState, Recording};
 use crate::goals::{self, ReachableGoal};
-use crate::map::query::wrap_angle;
+use crate::map::query::{heading_at, project_polyline, wrap_angle};
 use crate::map::{GoalRoute, LaneIdx, Point, PreparedMap};
 use crate::scenario::GoalType;
+use std::cell::RefCell;
 use std::f64::consts::FRAC_PI_4;
+
+/// The vehicle-in-front features (distance, speed).
+pub const FRONT_FEATURES: std::ops::Range<usize> = 5..7;
+/// The oncoming-vehicle features (distance, speed).
+pub const ONCOMING_FEATURES: std::ops::Range<usize> = 7..9;
 
 /// Minimum along-path gap for a vehicle to count as "in front" (metres).
 pub const FRONT_MIN_GAP: f64 = 1e-4;
@@ -102,15 +108,41 @@ struct LaneEntry {
     angle: f64,
 }
 
+/// A memoised centreline projection of one agent onto one lane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ProjMemo {
+    lane: LaneIdx,
+    /// `project_polyline(centreline, p)`.
+    s: f64,
+    lateral: f64,
+    beyond: bool,
+    /// `heading_at(centreline, s)`, NaN until computed.
+    heading: f64,
+}
+
 /// All other road users of one frame, indexed by the lanes containing them (built once per
 /// frame, shared by every vehicle and goal). Pedestrians are dropped; parked vehicles must be
 /// left out by the caller ([`FrameView::from_recording`] does it with `Track::is_parked`).
+///
+/// The view also memoises, for the frame, every centreline projection of an agent's centre
+/// onto a lane and every agent's distance along a goal route: the lane index, the candidate
+/// lanes of each vehicle and the vehicle-in-front search of every (vehicle, goal) all ask for
+/// the same projections, and each is computed once per frame. Memoised values are the values
+/// the direct computation returns, bit for bit. A view belongs to the map it was built on
+/// (routes are memoised by address) and to one frame; benchmarks that query one view
+/// repeatedly should query fresh clones of it.
 #[derive(Debug, Clone, Default)]
 pub struct FrameView {
     agents: Vec<FrameAgent>,
     lane_start: Vec<u32>,
     entries: Vec<LaneEntry>,
     scratch: Vec<(LaneIdx, LaneEntry)>,
+    /// (agent id, agent index), sorted by id.
+    by_id: Vec<(u32, u32)>,
+    /// Per agent: its projections computed so far this frame.
+    proj: RefCell<Vec<Vec<ProjMemo>>>,
+    /// Per agent: (route address, `dist_along_route`) computed so far this frame.
+    along: RefCell<Vec<Vec<(usize, f64)>>>,
 }
 
 impl FrameView {
@@ -129,6 +161,21 @@ impl FrameView {
                 a.class != AgentClass::Pedestrian && a.state.x.is_finite() && a.state.y.is_finite()
             }),
         );
+        let n = self.agents.len();
+        self.by_id.clear();
+        self.by_id
+            .extend(self.agents.iter().enumerate().map(|(i, a)| (a.id, i as u32)));
+        self.by_id.sort_unstable();
+        {
+            let proj = self.proj.get_mut();
+            proj.truncate(n);
+            proj.iter_mut().for_each(Vec::clear);
+            proj.resize_with(n, Vec::new);
+            let along = self.along.get_mut();
+            along.truncate(n);
+            along.iter_mut().for_each(Vec::clear);
+            along.resize_with(n, Vec::new);
+        }
         self.scratch.clear();
         for (ai, a) in self.agents.iter().enumerate() {
             let p = Point::new(a.state.x, a.state.y);
@@ -136,7 +183,22 @@ impl FrameView {
                 if !pm.map.lanes[lane as usize].drivable {
                     continue;
                 }
-                if let Some(proj) = pm.project_if_contained(lane, &p) {
+                let memo = &mut self.proj.get_mut()[ai];
+                let contained = pm.project_if_contained_with(lane, &p, |l| {
+                    let (s, lateral, beyond) = project_polyline(&pm.map.lanes[l as usize].centreline, &p);
+                    memo.push(ProjMemo {
+                        lane: l,
+                        s,
+                        lateral,
+                        beyond,
+                        heading: f64::NAN,
+                    });
+                    (s, lateral, beyond)
+                });
+                if let Some(proj) = contained {
+                    if let Some(m) = memo.last_mut() {
+                        m.heading = proj.heading;
+                    }
                     self.scratch.push((
                         lane,
                         LaneEntry {
@@ -161,6 +223,66 @@ impl FrameView {
         }
         self.entries.clear();
         self.entries.extend(self.scratch.iter().map(|(_, e)| *e));
+    }
+
+    /// The index of the agent with id `id` whose centre is exactly `p`, if it is in the view.
+    fn agent_at(&self, id: u32, p: &Point) -> Option<u32> {
+        let k = self.by_id.binary_search_by_key(&id, |e| e.0).ok()?;
+        let i = self.by_id[k].1;
+        let st = &self.agents[i as usize].state;
+        (st.x.to_bits() == p.x.to_bits() && st.y.to_bits() == p.y.to_bits()).then_some(i)
+    }
+
+    /// `project_polyline(centreline of lane, centre of agent)`, memoised.
+    fn projection(&self, pm: &PreparedMap, agent: u32, lane: LaneIdx) -> (f64, f64, bool) {
+        let mut memo = self.proj.borrow_mut();
+        let m = &mut memo[agent as usize];
+        if let Some(e) = m.iter().find(|e| e.lane == lane) {
+            return (e.s, e.lateral, e.beyond);
+        }
+        let st = &self.agents[agent as usize].state;
+        let (s, lateral, beyond) =
+            project_polyline(&pm.map.lanes[lane as usize].centreline, &Point::new(st.x, st.y));
+        m.push(ProjMemo {
+            lane,
+            s,
+            lateral,
+            beyond,
+            heading: f64::NAN,
+        });
+        (s, lateral, beyond)
+    }
+
+    /// `heading_at(centreline of lane, s)` where `s` is the agent's memoised arc length there.
+    fn lane_heading(&self, pm: &PreparedMap, agent: u32, lane: LaneIdx, s: f64) -> f64 {
+        let mut memo = self.proj.borrow_mut();
+        let m = &mut memo[agent as usize];
+        match m
+            .iter_mut()
+            .find(|e| e.lane == lane && e.s.to_bits() == s.to_bits())
+        {
+            Some(e) => {
+                if e.heading.is_nan() {
+                    e.heading = heading_at(&pm.map.lanes[lane as usize].centreline, s);
+                }
+                e.heading
+            }
+            None => heading_at(&pm.map.lanes[lane as usize].centreline, s),
+        }
+    }
+
+    /// `dist_along_route(gr, centre of agent)`, memoised per (agent, route); `seed` is a route
+    /// position whose lane likely contains the agent (it only speeds the search up).
+    fn dist_along(&self, pm: &PreparedMap, gr: &GoalRoute, agent: u32, seed: Option<usize>) -> f64 {
+        let key = gr as *const GoalRoute as usize;
+        if let Some(&(_, d)) = self.along.borrow()[agent as usize].iter().find(|e| e.0 == key) {
+            return d;
+        }
+        let st = &self.agents[agent as usize].state;
+        let p = Point::new(st.x, st.y);
+        let d = pm.dist_along_route_seeded(gr, &p, seed, |l| self.projection(pm, agent, l));
+        self.along.borrow_mut()[agent as usize].push((key, d));
+        d
     }
 
     /// The view of frame `frame` of a recording: every track present then that is neither a
@@ -235,7 +357,7 @@ impl<'a> FeatureExtractor<'a> {
         first: &AgentState,
         frame: &FrameView,
     ) -> Vec<GoalFeatures> {
-        let goals = goals::reachable_goals(self.pm, state, first);
+        let goals = self.reachable_in_frame(ego, state, first, frame);
         goals
             .into_iter()
             .filter_map(|g| {
@@ -245,6 +367,33 @@ impl<'a> FeatureExtractor<'a> {
                 })
             })
             .collect()
+    }
+
+    /// [`goals::reachable_goals`] for vehicle `ego` at `state`, with the candidate-lane
+    /// projections taken from (and added to) the frame's memo when the vehicle is in `frame`.
+    /// Same result as [`goals::reachable_goals`].
+    pub fn reachable_in_frame(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        first: &AgentState,
+        frame: &FrameView,
+    ) -> Vec<ReachableGoal> {
+        let p = Point::new(state.x, state.y);
+        match frame.agent_at(ego, &p) {
+            Some(i) => {
+                let mut cands = Vec::new();
+                self.pm.candidate_lanes_with(
+                    &p,
+                    state.heading,
+                    &mut cands,
+                    |l| frame.projection(self.pm, i, l),
+                    |l, s| frame.lane_heading(self.pm, i, l, s),
+                );
+                goals::reachable_from_candidates(self.pm, &cands, first.heading)
+            }
+            None => goals::reachable_goals(self.pm, state, first),
+        }
     }
 
     /// Features for one goal: `None` when the goal is not reachable from `state`.
@@ -281,33 +430,67 @@ impl<'a> FeatureExtractor<'a> {
         frame: &FrameView,
         g: &ReachableGoal,
     ) -> Option<[f64; NUM_FEATURES]> {
+        let mut f = self.ego_features(state, g)?;
+        self.interaction_features(ego, state, frame, g, FRONT_FEATURES.start, &mut f);
+        self.interaction_features(ego, state, frame, g, ONCOMING_FEATURES.start, &mut f);
+        Some(f)
+    }
+
+    /// The features of one goal that depend on the ego alone (0–4: path length, in correct
+    /// lane, speed, acceleration, angle in lane); the interaction features (5–8) are NaN, to be
+    /// filled by [`Self::interaction_features`]. `None` when the start lane has no route.
+    pub fn ego_features(&self, state: &AgentState, g: &ReachableGoal) -> Option<[f64; NUM_FEATURES]> {
         let gr = self.pm.route(g.start_lane, g.goal)?;
-        let p = Point::new(state.x, state.y);
         let path_len = gr.path_length(g.start.s);
         let angle = wrap_angle(state.heading - g.start.heading);
-        let (fd, fs) = self.vehicle_in_front(ego, &p, gr, frame);
-        let (od, os) = self.oncoming(ego, gr, frame);
         Some([
             path_len,
             if gr.in_correct_lane { 1.0 } else { 0.0 },
             state.v_lon,
             state.a_lon,
             angle,
-            fd,
-            fs,
-            od,
-            os,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
+            f64::NAN,
         ])
+    }
+
+    /// Fills the pair of interaction features that `feature` belongs to: the vehicle in front
+    /// (5, 6) or the oncoming vehicle (7, 8). Does nothing for features 0–4 or when the start
+    /// lane has no route. Used lazily online: a tree walk asks for a feature only when it
+    /// reaches a split on it.
+    pub fn interaction_features(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        frame: &FrameView,
+        g: &ReachableGoal,
+        feature: usize,
+        f: &mut [f64; NUM_FEATURES],
+    ) {
+        let Some(gr) = self.pm.route(g.start_lane, g.goal) else {
+            return;
+        };
+        if FRONT_FEATURES.contains(&feature) {
+            let p = Point::new(state.x, state.y);
+            (f[5], f[6]) = self.vehicle_in_front(ego, &p, gr, frame);
+        } else if ONCOMING_FEATURES.contains(&feature) {
+            (f[7], f[8]) = self.oncoming(ego, gr, frame);
+        }
     }
 
     /// `(distance, speed)` of the vehicle in front along the route, or (100, 20).
     pub fn vehicle_in_front(&self, ego: u32, p: &Point, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
-        let ego_d = self.pm.dist_along_route(gr, p);
+        let ego_d = match frame.agent_at(ego, p) {
+            Some(i) => frame.dist_along(self.pm, gr, i, Some(0)),
+            None => self.pm.dist_along_route(gr, p),
+        };
         let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
         let mut best_d = f64::INFINITY;
         let mut seen: [u32; 32] = [u32::MAX; 32];
         let mut nseen = 0usize;
-        for &lane in &gr.route.lanes {
+        for (k, &lane) in gr.route.lanes.iter().enumerate() {
             for e in frame.in_lane(lane) {
                 let a = &frame.agents[e.agent as usize];
                 if a.id == ego {
@@ -320,8 +503,7 @@ impl<'a> FeatureExtractor<'a> {
                     seen[nseen] = e.agent;
                     nseen += 1;
                 }
-                let q = Point::new(a.state.x, a.state.y);
-                let d = self.pm.dist_along_route(gr, &q) - ego_d;
+                let d = frame.dist_along(self.pm, gr, e.agent, Some(k)) - ego_d;
                 if d > FRONT_MIN_GAP && d < best_d {
                     best_d = d;
                     best = (d, a.state.v_lon);
@@ -351,12 +533,13 @@ impl<'a> FeatureExtractor<'a> {
     }
 }
 
-/// Online feature extraction for a live simulation: call [`OnlineFeatures::step`] once per
-/// step with every road user's state; it keeps each vehicle's first observed state (goal
-/// types are frozen from it, reference §5 / Q21), rebuilds the per-frame lane index in place,
-/// and returns the features of every reachable goal of every target vehicle. Nothing is
-/// recomputed over the history: per vehicle and step the cost is one candidate-lane query plus
-/// the per-goal lookups in the map's caches.
+/// Online feature extraction for a live simulation: call [`OnlineFeatures::step_into`] (or
+/// [`OnlineFeatures::step`]) once per step with every road user's state; it keeps each
+/// vehicle's first observed state (goal types are frozen from it, reference §5 / Q21),
+/// rebuilds the per-frame lane index in place, and returns the features of every reachable goal
+/// of every target vehicle. Nothing is recomputed over the history: per vehicle and step the
+/// cost is one candidate-lane query plus the per-goal lookups in the map's caches, with every
+/// projection shared through the frame's memo ([`FrameView`]).
 ///
 /// Parked vehicles cannot be recognised online before their track ends; every non-pedestrian
 /// road user passed in counts as a vehicle (filter the input to change that).
@@ -365,6 +548,30 @@ pub struct OnlineFeatures<'a> {
     fx: FeatureExtractor<'a>,
     first: std::collections::BTreeMap<u32, AgentState>,
     view: FrameView,
+    min_goals: usize,
+    lazy: bool,
+}
+
+/// What [`OnlineFeatures::step_into`] produces for one step, in reusable buffers.
+#[derive(Debug, Clone, Default)]
+pub struct OnlineStep {
+    /// `(vehicle id, start, end)`: the vehicle's goals are `goals[start..end]`.
+    pub vehicles: Vec<(u32, usize, usize)>,
+    /// Reachable goals with their features, vehicle after vehicle (goal order within one).
+    pub goals: Vec<GoalFeatures>,
+    /// Per entry of `goals`: the vehicle's id and state.
+    pub owner: Vec<(u32, AgentState)>,
+    /// Whether the features of each vehicle were computed (see
+    /// [`OnlineFeatures::with_min_goals_for_features`]); otherwise they are NaN.
+    pub computed: Vec<bool>,
+}
+
+impl OnlineStep {
+    /// The goals of the `k`-th vehicle.
+    pub fn goals_of(&self, k: usize) -> &[GoalFeatures] {
+        let (_, a, b) = self.vehicles[k];
+        &self.goals[a..b]
+    }
 }
 
 impl<'a> OnlineFeatures<'a> {
@@ -374,27 +581,98 @@ impl<'a> OnlineFeatures<'a> {
             fx: FeatureExtractor::new(pm),
             first: Default::default(),
             view: FrameView::default(),
+            min_goals: 1,
+            lazy: false,
         }
     }
 
+    /// Computes features only for vehicles with at least `n` reachable goals; the others get
+    /// their reachable goals with NaN features. With one reachable goal the posterior is 1 for
+    /// it whatever the features (`L·π / (L·π)`, or the uniform fallback over one goal), so
+    /// online recognition sets `n = 2` and skips that work. Default 1 (always compute).
+    pub fn with_min_goals_for_features(mut self, n: usize) -> Self {
+        self.min_goals = n;
+        self
+    }
+
+    /// With `lazy`, [`Self::step_into`] computes only the ego features (0–4) and leaves the
+    /// interaction features (5–8) NaN; [`Self::fill`] computes a pair on demand (a tree walk
+    /// needs the vehicle in front or the oncoming vehicle only on some paths). Default false.
+    pub fn with_lazy_interactions(mut self, lazy: bool) -> Self {
+        self.lazy = lazy;
+        self
+    }
+
+    /// Fills the interaction-feature pair of `feature` for goal `j` of `out` (a step's output
+    /// from [`Self::step_into`] of this step), if still NaN, and returns its value.
+    pub fn fill(&self, out: &mut OnlineStep, j: usize, feature: usize) -> f64 {
+        if out.goals[j].features[feature].is_nan() {
+            let (id, state) = out.owner[j];
+            let g = out.goals[j].goal;
+            self.fx
+                .interaction_features(id, &state, &self.view, &g, feature, &mut out.goals[j].features);
+        }
+        out.goals[j].features[feature]
+    }
+
     /// Processes one step: `agents` are all road users now; `is_target` selects the vehicles
-    /// whose goals are wanted. Returns `(vehicle id, features per reachable goal)` in input
-    /// order, for targets with at least one reachable goal.
+    /// whose goals are wanted. Fills `out` (cleared first) with the targets that have at least
+    /// one reachable goal, in input order.
+    pub fn step_into(
+        &mut self,
+        agents: &[FrameAgent],
+        is_target: impl Fn(&FrameAgent) -> bool,
+        out: &mut OnlineStep,
+    ) {
+        out.vehicles.clear();
+        out.goals.clear();
+        out.owner.clear();
+        out.computed.clear();
+        self.view.rebuild(self.fx.pm, agents.iter().copied());
+        for a in agents.iter().filter(|a| is_target(a)) {
+            let first = *self.first.entry(a.id).or_insert(a.state);
+            let goals = self.fx.reachable_in_frame(a.id, &a.state, &first, &self.view);
+            if goals.is_empty() {
+                continue;
+            }
+            let start = out.goals.len();
+            let compute = goals.len() >= self.min_goals;
+            for g in goals {
+                let features = if !compute {
+                    [f64::NAN; NUM_FEATURES]
+                } else if self.lazy {
+                    match self.fx.ego_features(&a.state, &g) {
+                        Some(f) => f,
+                        None => continue,
+                    }
+                } else {
+                    match self.fx.features_for(a.id, &a.state, &self.view, &g) {
+                        Some(f) => f,
+                        None => continue,
+                    }
+                };
+                out.goals.push(GoalFeatures { goal: g, features });
+                out.owner.push((a.id, a.state));
+            }
+            if out.goals.len() > start {
+                out.vehicles.push((a.id, start, out.goals.len()));
+                out.computed.push(compute);
+            }
+        }
+    }
+
+    /// [`Self::step_into`] returning owned vectors: `(vehicle id, features per reachable
+    /// goal)` in input order, for targets with at least one reachable goal.
     pub fn step(
         &mut self,
         agents: &[FrameAgent],
         is_target: impl Fn(&FrameAgent) -> bool,
     ) -> Vec<(u32, Vec<GoalFeatures>)> {
-        self.view.rebuild(self.fx.pm, agents.iter().copied());
-        let mut out = Vec::new();
-        for a in agents.iter().filter(|a| is_target(a)) {
-            let first = *self.first.entry(a.id).or_insert(a.state);
-            let gf = self.fx.features_all(a.id, &a.state, &first, &self.view);
-            if !gf.is_empty() {
-                out.push((a.id, gf));
-            }
-        }
-        out
+        let mut out = OnlineStep::default();
+        self.step_into(agents, is_target, &mut out);
+        (0..out.vehicles.len())
+            .map(|k| (out.vehicles[k].0, out.goals_of(k).to_vec()))
+            .collect()
     }
 
     /// The first observed state of a vehicle.

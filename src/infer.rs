@@ -109,15 +109,7 @@ pub struct Posterior {
 impl Posterior {
     /// The most probable goal; ties go to the lowest goal index.
     pub fn predicted(&self) -> usize {
-        let mut best = 0usize;
-        for i in 1..self.probs.len() {
-            if self.probs[i] > self.probs[best]
-                || (self.probs[i] == self.probs[best] && self.goals[i] < self.goals[best])
-            {
-                best = i;
-            }
-        }
-        self.goals[best]
+        predicted_goal(&self.goals, &self.probs)
     }
 
     /// The probability of `goal` (0 if it is not among the reachable goals).
@@ -219,24 +211,86 @@ impl<'m> Recogniser<'m> {
         self.posterior_ctx(cands, method, || "sample".to_string())
     }
 
-    fn posterior_ctx(
+    /// GRIT's posterior probabilities alone, into a reusable buffer (cleared first): the
+    /// same numbers as [`Self::posterior`]`.probs`, bit for bit, without the other vectors.
+    pub fn probs_into(
         &self,
         cands: &[Candidate],
         method: Method,
-        ctx: impl Fn() -> String,
-    ) -> Result<Posterior, InferError> {
+        probs: &mut Vec<f64>,
+    ) -> Result<(), InferError> {
+        probs.clear();
+        let total = self.accumulate(cands, method, &|| "sample".to_string(), |_, _, _, score| {
+            probs.push(score)
+        })?;
+        normalise(probs, total);
+        Ok(())
+    }
+
+    /// [`Self::probs_into`] with features fetched on demand: goal `j` of `goals` (goal, type)
+    /// has its feature `f` given by `feature(j, f)`, asked only when the tree walk reaches a
+    /// split on `f` (GRIT-no-DT asks for none). Same probabilities as [`Self::probs_into`] over
+    /// the same feature values. A non-finite feature value is an error, as there.
+    pub fn probs_lazy(
+        &self,
+        goals: &[(usize, GoalType)],
+        method: Method,
+        mut feature: impl FnMut(usize, usize) -> f64,
+        probs: &mut Vec<f64>,
+    ) -> Result<(), InferError> {
+        let ctx = || "sample".to_string();
+        probs.clear();
+        if goals.is_empty() {
+            return Err(InferError::Empty { context: ctx() });
+        }
+        let mut total = 0.0;
+        for (j, &(goal, goal_type)) in goals.iter().enumerate() {
+            if goals[..j].iter().any(|d| d.0 == goal) {
+                return Err(InferError::DuplicateGoal { context: ctx(), goal });
+            }
+            let (tree, prior) = self.lookup(goal, goal_type);
+            let l = match (method, tree) {
+                (Method::Grit, Some(t)) => {
+                    let mut bad = None;
+                    let leaf = t.leaf_with(|f| {
+                        let v = feature(j, f);
+                        if !v.is_finite() && bad.is_none() {
+                            bad = Some((f, v));
+                        }
+                        v
+                    });
+                    if let Some((f, value)) = bad {
+                        return Err(InferError::NonFinite {
+                            context: ctx(),
+                            goal,
+                            feature: FEATURE_NAMES[f],
+                            value,
+                        });
+                    }
+                    t.nodes[leaf].likelihood
+                }
+                _ => 0.5,
+            };
+            let score = l * prior;
+            total += score;
+            probs.push(score);
+        }
+        normalise(probs, total);
+        Ok(())
+    }
+
+    /// Validates `cands` and calls `each(candidate, likelihood, prior, likelihood × prior)` in
+    /// order; returns the sum of the scores.
+    fn accumulate(
+        &self,
+        cands: &[Candidate],
+        method: Method,
+        ctx: &dyn Fn() -> String,
+        mut each: impl FnMut(&Candidate, f64, f64, f64),
+    ) -> Result<f64, InferError> {
         if cands.is_empty() {
             return Err(InferError::Empty { context: ctx() });
         }
-        let n = cands.len();
-        let mut post = Posterior {
-            goals: Vec::with_capacity(n),
-            goal_types: Vec::with_capacity(n),
-            probs: Vec::with_capacity(n),
-            likelihoods: Vec::with_capacity(n),
-            priors: Vec::with_capacity(n),
-            uniform_fallback: false,
-        };
         let mut total = 0.0;
         for (i, c) in cands.iter().enumerate() {
             if cands[..i].iter().any(|d| d.goal == c.goal) {
@@ -260,23 +314,34 @@ impl<'m> Recogniser<'m> {
             };
             let score = l * prior;
             total += score;
+            each(c, l, prior, score);
+        }
+        Ok(total)
+    }
+
+    fn posterior_ctx(
+        &self,
+        cands: &[Candidate],
+        method: Method,
+        ctx: impl Fn() -> String,
+    ) -> Result<Posterior, InferError> {
+        let n = cands.len();
+        let mut post = Posterior {
+            goals: Vec::with_capacity(n),
+            goal_types: Vec::with_capacity(n),
+            probs: Vec::with_capacity(n),
+            likelihoods: Vec::with_capacity(n),
+            priors: Vec::with_capacity(n),
+            uniform_fallback: false,
+        };
+        let total = self.accumulate(cands, method, &ctx, |c, l, prior, score| {
             post.goals.push(c.goal);
             post.goal_types.push(c.goal_type);
             post.likelihoods.push(l);
             post.priors.push(prior);
             post.probs.push(score);
-        }
-        if total > 0.0 {
-            for p in &mut post.probs {
-                *p /= total;
-            }
-        } else {
-            post.uniform_fallback = true;
-            let u = 1.0 / n as f64;
-            for p in &mut post.probs {
-                *p = u;
-            }
-        }
+        })?;
+        post.uniform_fallback = normalise(&mut post.probs, total);
         Ok(post)
     }
 
@@ -325,6 +390,38 @@ pub fn group_samples(rows: &[Row]) -> Vec<Vec<usize>> {
             v
         })
         .collect()
+}
+
+/// The most probable of `goals` under `probs` (same positions), the lower goal index on a tie
+/// ([`Posterior::predicted`]).
+///
+/// # Panics
+/// If `goals` is empty or shorter than `probs`.
+pub fn predicted_goal(goals: &[usize], probs: &[f64]) -> usize {
+    let mut best = 0usize;
+    for i in 1..probs.len() {
+        if probs[i] > probs[best] || (probs[i] == probs[best] && goals[i] < goals[best]) {
+            best = i;
+        }
+    }
+    goals[best]
+}
+
+/// Divides the scores by their total; a zero total gives the uniform distribution (returns
+/// true then).
+fn normalise(probs: &mut [f64], total: f64) -> bool {
+    if total > 0.0 {
+        for p in probs.iter_mut() {
+            *p /= total;
+        }
+        false
+    } else {
+        let u = 1.0 / probs.len() as f64;
+        for p in probs.iter_mut() {
+            *p = u;
+        }
+        true
+    }
 }
 
 /// The posterior of one sample with `model` (see [`Recogniser::posterior`]; index the model

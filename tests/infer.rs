@@ -243,3 +243,74 @@ fn batch_groups_rows_by_sample_and_matches_single_posteriors() {
         "{e}"
     );
 }
+
+#[test]
+fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
+    // The committed roundabout model, features drawn at random: `probs_into` and `probs_lazy`
+    // (features fetched only where a tree walk needs them) give `posterior().probs` bit for
+    // bit, with both methods; the lazy walk never asks GRIT-no-DT for a feature.
+    let path = grit_sumo::util::repo_dir().join("models/roundabout.json");
+    let m = GritModel::load(&path).unwrap();
+    let r = Recogniser::new(&m);
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let types = [
+        GoalType::StraightOn,
+        GoalType::TurnLeft,
+        GoalType::TurnRight,
+        GoalType::UTurn,
+    ];
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    let mut asked_some = false;
+    for _ in 0..2000 {
+        let n = 1 + (next() * 4.0) as usize;
+        let cands: Vec<Candidate> = (0..n)
+            .map(|g| Candidate {
+                goal: g,
+                goal_type: types[(next() * 4.0) as usize % 4],
+                features: [
+                    next() * 120.0,
+                    (next() > 0.5) as u8 as f64,
+                    next() * 15.0,
+                    next() * 6.0 - 3.0,
+                    next() - 0.5,
+                    next() * 100.0,
+                    next() * 20.0,
+                    next() * 120.0 - 20.0,
+                    next() * 20.0,
+                ],
+            })
+            .collect();
+        let gt: Vec<(usize, GoalType)> = cands.iter().map(|c| (c.goal, c.goal_type)).collect();
+        for method in [Method::Grit, Method::NoDt] {
+            let full = r.posterior(&cands, method).unwrap();
+            r.probs_into(&cands, method, &mut a).unwrap();
+            r.probs_lazy(
+                &gt,
+                method,
+                |j, f| {
+                    assert_eq!(method, Method::Grit, "GRIT-no-DT asked for a feature");
+                    asked_some = true;
+                    cands[j].features[f]
+                },
+                &mut b,
+            )
+            .unwrap();
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&a), bits(&full.probs));
+            assert_eq!(bits(&b), bits(&full.probs));
+        }
+    }
+    assert!(asked_some);
+    // A non-finite feature reached by a walk is an error, as in `posterior`.
+    let gt = [(0usize, GoalType::StraightOn), (1, GoalType::TurnLeft)];
+    let e = r
+        .probs_lazy(&gt, Method::Grit, |_, _| f64::NAN, &mut b)
+        .unwrap_err();
+    assert!(matches!(e, InferError::NonFinite { .. }), "{e}");
+}

@@ -401,3 +401,75 @@ fn prepared_routes_agree_with_direct_dijkstra() {
     assert!(pm.route(9999, 0).is_none());
     assert!(pm.route(0, 99).is_none());
 }
+
+/// `dist_along_route` by brute force: the route lane with the smallest |lateral| (the first in
+/// route order on a tie), no pruning.
+fn dist_along_brute(pm: &PreparedMap, gr: &grit_sumo::map::GoalRoute, p: &Point) -> f64 {
+    let mut best = f64::INFINITY;
+    let mut val = 0.0;
+    for (k, &l) in gr.route.lanes.iter().enumerate() {
+        let (s, lat, _) = grit_sumo::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, p);
+        if lat.abs() < best {
+            best = lat.abs();
+            val = gr.lane_offsets[k] + s;
+        }
+    }
+    val
+}
+
+#[test]
+fn dist_along_route_pruned_and_seeded_equal_brute_force() {
+    // Every route of the roundabout and the marked crossroad (curved ring lanes, junction
+    // lanes, lane changes), points on and beside every route lane and at its ends: the
+    // bounding-box pruning and every seed (with its rival lists) give the brute-force value
+    // bit for bit.
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut checked = 0usize;
+    for name in ["roundabout", "crossroad_marked"] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+        for lane in 0..pm.map.lanes.len() as u32 {
+            for g in 0..pm.num_goals() {
+                let Some(gr) = pm.route(lane, g) else { continue };
+                for &l in &gr.route.lanes {
+                    let c = &pm.map.lanes[l as usize].centreline;
+                    let len = *c.arc.last().unwrap();
+                    for _ in 0..6 {
+                        let s = (next() * 1.2 - 0.1) * len;
+                        let base = point_at(c, s);
+                        let h = heading_at(c, s.clamp(0.0, len));
+                        let off = (next() - 0.5) * 2.0 * pm.map.lanes[l as usize].width;
+                        let p = Point::new(base.x - off * h.sin(), base.y + off * h.cos());
+                        let want = dist_along_brute(&pm, gr, &p);
+                        assert_eq!(
+                            pm.dist_along_route(gr, &p).to_bits(),
+                            want.to_bits(),
+                            "{name} lane {lane} goal {g}"
+                        );
+                        for seed in 0..gr.route.lanes.len() {
+                            let got = pm.dist_along_route_seeded(gr, &p, Some(seed), |l| {
+                                grit_sumo::map::query::project_polyline(
+                                    &pm.map.lanes[l as usize].centreline,
+                                    &p,
+                                )
+                            });
+                            assert_eq!(
+                                got.to_bits(),
+                                want.to_bits(),
+                                "{name} lane {lane} goal {g} seed {seed}"
+                            );
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 1000, "only {checked} checks");
+}

@@ -262,6 +262,10 @@ pub struct GoalRoute {
     pub crossings: Vec<OncomingLane>,
     /// Watched lanes (crossed lanes and their predecessors within 100 m), sorted by lane.
     pub oncoming: Vec<OncomingLane>,
+    /// Per route position `k`: the other positions whose lane's centreline box comes within
+    /// the width of lane `k` of lane `k`'s box, ascending. For a point inside lane `k`, only
+    /// these lanes can be nearer than lane `k` ([`PreparedMap::dist_along_route_seeded`]).
+    pub(crate) rivals: Vec<Vec<u32>>,
 }
 
 impl GoalRoute {
@@ -292,6 +296,17 @@ pub struct PreparedMap {
 /// [`PreparedMap::dist_along_route`]: far above the rounding error of a projection, so a lane
 /// is skipped only when its computed |lateral| could not have won.
 const BBOX_PRUNE_MARGIN: f64 = 1e-6;
+
+/// Extra reach (metres) of [`GoalRoute`]'s rival lists, far above rounding error and
+/// [`BBOX_PRUNE_MARGIN`].
+const RIVAL_MARGIN: f64 = 1e-3;
+
+/// Distance between two boxes `[min x, min y, max x, max y]` (0 when they overlap).
+fn box_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    let dx = (a[0] - b[2]).max(b[0] - a[2]).max(0.0);
+    let dy = (a[1] - b[3]).max(b[1] - a[3]).max(0.0);
+    (dx * dx + dy * dy).sqrt()
+}
 
 fn centreline_bbox(pl: &Polyline) -> [f64; 4] {
     let mut b = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
@@ -408,6 +423,20 @@ impl PreparedMap {
     /// # Panics
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn project_if_contained(&self, lane: LaneIdx, p: &Point) -> Option<Projection> {
+        self.project_if_contained_with(lane, p, |l| {
+            project_polyline(&self.map.lanes[l as usize].centreline, p)
+        })
+    }
+
+    /// [`Self::project_if_contained`] with the centreline projection of `p` supplied by
+    /// `proj(lane)`, which must return `project_polyline(centreline, p)` (a per-frame memo
+    /// does: [`crate::features::FrameView`]). The lane heading is computed here.
+    pub fn project_if_contained_with(
+        &self,
+        lane: LaneIdx,
+        p: &Point,
+        proj: impl FnOnce(LaneIdx) -> (f64, f64, bool),
+    ) -> Option<Projection> {
         let l = &self.map.lanes[lane as usize];
         let polygon =
             self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
@@ -423,7 +452,7 @@ impl PreparedMap {
                 return None;
             }
         }
-        let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+        let (s, lateral, beyond_ends) = proj(lane);
         let proj = Projection {
             s,
             lateral,
@@ -525,6 +554,28 @@ impl PreparedMap {
 
     /// [`Self::candidate_lanes`] into a reusable buffer (cleared first).
     pub fn candidate_lanes_into(&self, p: &Point, heading: f64, out: &mut Vec<Candidate>) {
+        self.candidate_lanes_with(
+            p,
+            heading,
+            out,
+            |l| project_polyline(&self.map.lanes[l as usize].centreline, p),
+            |l, s| heading_at(&self.map.lanes[l as usize].centreline, s),
+        );
+    }
+
+    /// [`Self::candidate_lanes_into`] with the centreline projection of `p` supplied by
+    /// `proj(lane)` (must equal `project_polyline(centreline, p)`) and the lane heading by
+    /// `lane_heading(lane, s)` (must equal `heading_at(centreline, s)`), so that a per-frame
+    /// memo ([`crate::features::FrameView`]) can share projections between queries. Same
+    /// result as [`Self::candidate_lanes_into`].
+    pub fn candidate_lanes_with(
+        &self,
+        p: &Point,
+        heading: f64,
+        out: &mut Vec<Candidate>,
+        mut proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
+        mut lane_heading: impl FnMut(LaneIdx, f64) -> f64,
+    ) {
         out.clear();
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return;
@@ -552,19 +603,19 @@ impl PreparedMap {
             }
             // The lane heading is only needed once the distance test passes (it depends on
             // the arc length alone, so computing it later changes nothing).
-            let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
-            let mut proj = Projection {
+            let (s, lateral, beyond_ends) = proj(lane);
+            let mut pr = Projection {
                 s,
                 lateral,
                 heading: 0.0,
                 beyond_ends,
             };
-            let distance = self.lane_distance(lane, p, &proj);
+            let distance = self.lane_distance(lane, p, &pr);
             if distance >= CANDIDATE_RADIUS {
                 continue;
             }
-            proj.heading = heading_at(&l.centreline, s);
-            let angle = wrap_angle(heading - proj.heading);
+            pr.heading = lane_heading(lane, s);
+            let angle = wrap_angle(heading - pr.heading);
             if angle.abs() >= CANDIDATE_MAX_ANGLE {
                 continue;
             }
@@ -572,7 +623,7 @@ impl PreparedMap {
                 lane,
                 distance,
                 angle,
-                projection: proj,
+                projection: pr,
             });
         }
         out.sort_by(|a, b| {
@@ -602,12 +653,66 @@ impl PreparedMap {
     /// `dist_along_path` of `p` along a route (Q4 fixed; see the module docs), with the
     /// projection on every route lane computed here.
     pub fn dist_along_route(&self, gr: &GoalRoute, p: &Point) -> f64 {
+        self.dist_along_route_with(gr, p, |l| {
+            project_polyline(&self.map.lanes[l as usize].centreline, p)
+        })
+    }
+
+    /// [`Self::dist_along_route`] with the centreline projection of `p` supplied by
+    /// `proj(lane)` (must equal `project_polyline(centreline, p)`; a per-frame memo does).
+    pub fn dist_along_route_with(
+        &self,
+        gr: &GoalRoute,
+        p: &Point,
+        proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
+    ) -> f64 {
+        self.dist_along_route_seeded(gr, p, None, proj)
+    }
+
+    /// [`Self::dist_along_route_with`], evaluating route lane `seed` (an index into
+    /// `gr.route.lanes`, typically a lane known to contain `p`) first so that the bounding-box
+    /// test prunes most other lanes. Same result for any seed: the route lane with the smallest
+    /// |lateral| wins, the first in route order on a tie, as in [`Self::dist_along_route`].
+    pub fn dist_along_route_seeded(
+        &self,
+        gr: &GoalRoute,
+        p: &Point,
+        seed: Option<usize>,
+        mut proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
+    ) -> f64 {
+        let lanes = &gr.route.lanes;
         let mut best = f64::INFINITY;
+        let mut best_k = usize::MAX;
         let mut val = 0.0;
-        for (k, &l) in gr.route.lanes.iter().enumerate() {
+        let mut only_rivals = false;
+        if let Some(k) = seed.filter(|&k| k < lanes.len()) {
+            let (s, lateral, _) = proj(lanes[k]);
+            if lateral.abs() < best {
+                best = lateral.abs();
+                best_k = k;
+                val = gr.lane_offsets[k] + s;
+            }
+            // Within half its width of lane k, p is within the width (plus a margin) of lane
+            // k's box, so a lane whose box is farther from that box than the width plus the
+            // margin is farther from p than `best` and would be pruned below: only the rivals
+            // of k need a look.
+            only_rivals = best <= 0.5 * self.map.lanes[lanes[k] as usize].width;
+        }
+        let all = 0..lanes.len() as u32;
+        let order: &mut dyn Iterator<Item = u32> = if only_rivals {
+            &mut gr.rivals[best_k].iter().copied()
+        } else {
+            &mut all.clone()
+        };
+        for k in order {
+            let k = k as usize;
+            let l = lanes[k];
+            if k == best_k {
+                continue;
+            }
             // A lane whose centreline bounding box is farther than the best |lateral| so far
-            // (plus a margin above rounding error) cannot win the strict `<` below: skip its
-            // projection. The result is the same as projecting onto every lane.
+            // (plus a margin above rounding error) cannot beat it: skip its projection. The
+            // result is the same as projecting onto every lane.
             if best.is_finite() {
                 let b = &self.centreline_bbox[l as usize];
                 let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
@@ -618,9 +723,13 @@ impl PreparedMap {
                 }
             }
             // Only arc length and lateral offset are used: no lane heading needed.
-            let (s, lateral, _) = project_polyline(&self.map.lanes[l as usize].centreline, p);
-            if lateral.abs() < best {
-                best = lateral.abs();
+            let (s, lateral, _) = proj(l);
+            let a = lateral.abs();
+            // Strictly smaller wins; an equal one wins only from an earlier route position
+            // (possible only after a seed), so ties go to the first lane in route order.
+            if a < best || (a == best && k < best_k) {
+                best = a;
+                best_k = k;
                 val = gr.lane_offsets[k] + s;
             }
         }
@@ -663,6 +772,18 @@ impl PreparedMap {
         }
         let in_correct_lane = route.no_lane_change();
         let (crossings, oncoming) = self.lanes_to_cross(lanes);
+        let rivals = (0..n)
+            .map(|k| {
+                let bk = &self.centreline_bbox[lanes[k] as usize];
+                let reach = self.map.lanes[lanes[k] as usize].width.max(0.0) + RIVAL_MARGIN;
+                (0..n)
+                    .filter(|&j| {
+                        j != k && box_distance(bk, &self.centreline_bbox[lanes[j] as usize]) <= reach
+                    })
+                    .map(|j| j as u32)
+                    .collect()
+            })
+            .collect();
         Some(GoalRoute {
             route,
             goal_arc,
@@ -672,6 +793,7 @@ impl PreparedMap {
             in_correct_lane,
             crossings,
             oncoming,
+            rivals,
         })
     }
 
