@@ -362,8 +362,8 @@ impl Posts {
     }
 }
 
-fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
-    let (s, c) = heading.sin_cos();
+/// (lon, lat) rotated by the heading whose `(sin, cos)` is given.
+fn rotate(lon: f64, lat: f64, (s, c): (f64, f64)) -> (f64, f64) {
     (lon * c - lat * s, lon * s + lat * c)
 }
 
@@ -635,8 +635,9 @@ pub fn run_cosim(
                 Some(prev) => (v.lat_speed - prev.v_lat) / dt,
                 None => 0.0,
             };
-            let (vx, vy) = rotate(v.speed, v.lat_speed, v.heading);
-            let (ax, ay) = rotate(v.accel, a_lat, v.heading);
+            let sc = v.heading.sin_cos();
+            let (vx, vy) = rotate(v.speed, v.lat_speed, sc);
+            let (ax, ay) = rotate(v.accel, a_lat, sc);
             let st = AgentState {
                 frame,
                 x: v.x,

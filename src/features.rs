@@ -105,7 +105,6 @@ pub struct FrameAgent {
 struct LaneEntry {
     agent: u32,
     s: f64,
-    angle: f64,
 }
 
 /// A memoised centreline projection of one agent onto one lane.
@@ -184,7 +183,7 @@ impl FrameView {
                     continue;
                 }
                 let memo = &mut self.proj.get_mut()[ai];
-                let contained = pm.project_if_contained_with(lane, &p, |l| {
+                let contained = pm.contained_projection_with(lane, &p, |l| {
                     let (s, lateral, beyond) = project_polyline(&pm.map.lanes[l as usize].centreline, &p);
                     memo.push(ProjMemo {
                         lane: l,
@@ -195,16 +194,14 @@ impl FrameView {
                     });
                     (s, lateral, beyond)
                 });
+                // The lane heading there is computed when first needed (candidate lanes,
+                // oncoming vehicles), through the memo.
                 if let Some(proj) = contained {
-                    if let Some(m) = memo.last_mut() {
-                        m.heading = proj.heading;
-                    }
                     self.scratch.push((
                         lane,
                         LaneEntry {
                             agent: ai as u32,
                             s: proj.s,
-                            angle: wrap_angle(a.state.heading - proj.heading),
                         },
                     ));
                 }
@@ -520,7 +517,11 @@ impl<'a> FeatureExtractor<'a> {
         for w in &gr.oncoming {
             for e in frame.in_lane(w.lane) {
                 let a = &frame.agents[e.agent as usize];
-                if a.id == ego || e.angle.abs() > FRAC_PI_4 {
+                if a.id == ego {
+                    continue;
+                }
+                let angle = wrap_angle(a.state.heading - frame.lane_heading(self.pm, e.agent, w.lane, e.s));
+                if angle.abs() > FRAC_PI_4 {
                     continue;
                 }
                 let d = w.offset - e.s;

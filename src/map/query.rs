@@ -437,6 +437,21 @@ impl PreparedMap {
         p: &Point,
         proj: impl FnOnce(LaneIdx) -> (f64, f64, bool),
     ) -> Option<Projection> {
+        let pr = self.contained_projection_with(lane, p, proj)?;
+        Some(Projection {
+            heading: heading_at(&self.map.lanes[lane as usize].centreline, pr.s),
+            ..pr
+        })
+    }
+
+    /// [`Self::project_if_contained_with`] without the lane heading (left NaN): whether lane
+    /// `lane` contains `p`, with the arc length and lateral offset when it does.
+    pub fn contained_projection_with(
+        &self,
+        lane: LaneIdx,
+        p: &Point,
+        proj: impl FnOnce(LaneIdx) -> (f64, f64, bool),
+    ) -> Option<Projection> {
         let l = &self.map.lanes[lane as usize];
         let polygon =
             self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
@@ -456,16 +471,10 @@ impl PreparedMap {
         let proj = Projection {
             s,
             lateral,
-            heading: 0.0,
+            heading: f64::NAN,
             beyond_ends,
         };
-        if !self.contains_projected(lane, p, &proj) {
-            return None;
-        }
-        Some(Projection {
-            heading: heading_at(&l.centreline, s),
-            ..proj
-        })
+        self.contains_projected(lane, p, &proj).then_some(proj)
     }
 
     /// Whether lane `lane` contains `p` (see the module docs).
