@@ -1,7 +1,8 @@
 //! Median time per proposition per tree (or goal pair) with Z3 (one piped process, push/pop per
 //! query) and with the native verifier, on a realistic hand-generated model: 12 random trees
 //! of depth up to 7. Prints a table (wall-clock medians; for Z3 also the solver's own CPU time
-//! per query, mean over the family, from /proc); then divan times single queries.
+//! per query, mean over the family, from /proc); first the same medians over the committed
+//! models (`models/*.json`, trees trained on the scenarios); then divan times single queries.
 //!
 //! Run: `cargo bench --bench verify`.
 
@@ -43,7 +44,63 @@ fn per_query(m: &GritModel, props: &[Proposition], b: &mut dyn Backend, reps: us
     median(meds)
 }
 
+/// The same table over the committed models (`models/*.json`): trees trained by the pipeline.
+fn committed_models() {
+    let dir = grit_sumo::util::repo_dir().join("models");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    paths.retain(|p| p.extension().is_some_and(|e| e == "json"));
+    paths.sort();
+    if paths.is_empty() {
+        println!("no committed models under {}", dir.display());
+        return;
+    }
+    println!(
+        "{:<20} {:<18} {:>8} {:>8} {:>14} {:>14} {:>9}",
+        "model", "family", "domain", "queries", "z3 linear µs", "native µs", "z3/native"
+    );
+    let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
+    let (mut all_z, mut all_n) = (Vec::new(), Vec::new());
+    for path in &paths {
+        let m = GritModel::load(path).expect("model");
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        for domain in [Domain::Reference, Domain::Physical] {
+            let opts = FamilyOptions {
+                domain,
+                ..Default::default()
+            };
+            for fam in Family::ALL {
+                let props = family_queries(&m, fam, &opts).unwrap();
+                if props.is_empty() {
+                    continue;
+                }
+                let zl = per_query(&m, &props, &mut z3l, 3);
+                let nat = per_query(&m, &props, &mut NativeBackend, 21);
+                all_z.push(zl);
+                all_n.push(nat);
+                println!(
+                    "{:<20} {:<18} {:>8} {:>8} {:>14.1} {:>14.2} {:>9.0}",
+                    name,
+                    fam.id(),
+                    format!("{domain:?}").to_lowercase(),
+                    props.len(),
+                    zl,
+                    nat,
+                    zl / nat
+                );
+            }
+        }
+    }
+    println!(
+        "committed models, median per proposition per tree over (model, family, domain): z3 {:.1} µs (target < 1000), native {:.2} µs (target < 10)",
+        median(all_z),
+        median(all_n)
+    );
+}
+
 fn main() {
+    committed_models();
     let m = model();
     let st = grit_sumo::explain::tree_stats(m);
     println!(

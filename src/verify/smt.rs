@@ -4,16 +4,20 @@
 //! Real (ite (> x4 t) ... ...))`: nested `ite`s over its decisions `x > t` (`in_correct_lane`
 //! is a Bool), the leaves' likelihoods at the bottom. This is the paper's node encoding
 //! (`N_true child = N_n ∧ D_n`, `N_leaf ⇒ L = L_leaf`) with the node variables eliminated;
-//! it is 3–4× faster in Z3 than one implication per leaf. Per instance (scene, goal) a Real
-//! `L_t<s>_<goal>` equals the tree function applied to the instance's feature variables. A
-//! long-lived solver defines the functions once at its base level. (Asserting tree copies
-//! with their own variables at the base level instead makes a repeated query 4× faster, but
-//! every later check-sat then searches all copies of all trees, and a sweep over a model's
-//! trees became slower; measured and rejected.) Feature
-//! variables are shared across goals or per goal as in [`Query::shared`]. Thresholds, leaf
-//! values, priors and constants are written as exact rationals ([`smt_real`]).
-//! `prob = L · π`, `S = Σ prob` per scene. The script asserts the domain constraints and
-//! `(not Ψ)`: unsat means Ψ is verified.
+//! it is 3–4× faster in Z3 than one implication per leaf. The [`SmtQuery::prelude`] holds
+//! what does not depend on the proposition: the tree functions, the feature variables
+//! (`declare-fun`, free constants) and, per instance (scene, goal), the tree applied to the
+//! instance's variables (`(define-fun Lterm_<hash> () Real (tree_… vars…))`, named after its
+//! text). A long-lived solver sends each of these once, at its base level, so they are parsed
+//! and built once per process, not once per query; nothing is *asserted* there. (Asserting
+//! tree copies at the base level instead makes a repeated query 4× faster, but every later
+//! check-sat then searches all copies of all trees, and a sweep over a model's trees became
+//! slower; measured and rejected.) The [`SmtQuery::body`], sent between `(push 1)` and
+//! `(pop 1)`, names the instance terms `L_t<s>_<goal>`, defines `prob = L · π` and
+//! `S = Σ prob` per scene (`define-fun`, no extra variables), asserts the domain constraints
+//! and `(not Ψ)`: unsat means Ψ is verified. Feature variables are shared across goals or per
+//! goal as in [`Query::shared`]. Thresholds, leaf values, priors and constants are written as
+//! exact rationals ([`smt_real`]).
 //!
 //! **Tree functions are simplified exactly before they are written.** Every split is checked
 //! against the interval its feature is known to lie in at that node, and a split decided by
@@ -66,6 +70,10 @@ use std::fmt::Write;
 
 /// Solver options sent before any query, by the piped backend and in every written script.
 ///
+/// - `auto_config false`: no per-`check-sat` configuration from the declared logic (with
+///   `(set-logic QF_LRA)` in a script, z3 5.4 otherwise spends about 1 ms per check-sat in
+///   push/pop mode choosing and setting up a logic-specific solver: 200 repeats of one
+///   t_junction query took 0.31 s with it, 0.07 s without);
 /// - `smt.arith.solver 2`: Z3's older arithmetic solver instead of the default (`6`);
 /// - `smt.arith.propagate_eqs false`: no propagation of equalities between arithmetic terms
 ///   (the tree `ite`s make many candidate equalities, none of which these queries need);
@@ -78,7 +86,8 @@ use std::fmt::Write;
 /// `propagation_mode 0` 1.3/1.3 ms; the same sat/unsat answer on every query in each setting.
 /// The options are Z3-specific; under the SMT-LIB standard a solver that does not know one
 /// answers `unsupported` and carries on.
-pub const SOLVER_OPTIONS: &str = "(set-option :smt.arith.solver 2)\n\
+pub const SOLVER_OPTIONS: &str = "(set-option :auto_config false)\n\
+(set-option :smt.arith.solver 2)\n\
 (set-option :smt.arith.propagate_eqs false)\n\
 (set-option :smt.arith.propagation_mode 0)\n";
 
@@ -117,8 +126,9 @@ pub enum ValueRef {
 pub struct SmtQuery {
     /// `QF_LRA` or `QF_NRA`.
     pub logic: &'static str,
-    /// Tree functions `(name, define-fun text)` ([`tree_function`]): the same for every query on
-    /// the same tree, so a long-lived solver defines each once at its base level.
+    /// Base-level commands `(key, text)`, in order: tree functions ([`tree_function`]), feature
+    /// declarations and instance terms. The same for every query on the same trees, so a
+    /// long-lived solver sends each key once.
     pub prelude: Vec<(String, String)>,
     /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between
     /// `(push 1)` and `(pop 1)`.
@@ -414,7 +424,13 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         } else {
             "Real"
         };
-        let _ = writeln!(body, "(declare-fun {name} () {sort})");
+        // Declared at the base level of a long-lived solver (free constants: queries only
+        // constrain them inside their push/pop), so they and the tree terms over them are
+        // built once per solver process, not once per query.
+        prelude.push((
+            format!("declare {name} {sort}"),
+            format!("(declare-fun {name} () {sort})\n"),
+        ));
         values.push((name, ValueRef::Feature(v)));
     }
     // Trees, specialised to the facts of ¬Ψ's top level.
@@ -424,7 +440,6 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let tree = &model.trees[slot.tree].tree;
         let l = l_name(q, inst);
         let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
-        let _ = writeln!(body, "(declare-fun {l} () Real)");
         values.push((l.clone(), ValueRef::Likelihood(inst)));
         let mut ctx = [Known::ANY; NUM_FEATURES];
         for (f, k) in ctx.iter_mut().enumerate() {
@@ -437,7 +452,14 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let args: Vec<String> = (0..NUM_FEATURES)
             .map(|f| q.var_name(facts.rep(q.var(inst.scene, inst.slot, f))))
             .collect();
-        let _ = writeln!(body, "(assert (= {l} ({fname} {})))", args.join(" "));
+        // The tree applied to the instance's variables, defined once at the base level under a
+        // name fixed by its text; the query names it `L_t<s>_<goal>`.
+        let call = format!("({fname} {})", args.join(" "));
+        let lterm = format!("Lterm_{}", &crate::util::sha256_hex(call.as_bytes())[..16]);
+        if !prelude.iter().any(|(n, _)| *n == lterm) {
+            prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real {call})\n")));
+        }
+        let _ = writeln!(body, "(define-fun {l} () Real {lterm})");
     }
     // Posterior terms.
     let uses_prob = {
@@ -457,29 +479,26 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             for slot in 0..q.slots.len() {
                 let i = Inst { scene, slot };
                 let pn = prob_name(q, i);
-                let _ = writeln!(body, "(declare-fun {pn} () Real)");
                 let _ = writeln!(
                     body,
-                    "(assert (= {pn} (* {} {})))",
+                    "(define-fun {pn} () Real (* {} {}))",
                     l_name(q, i),
                     smt_real(q.slots[slot].prior)
                 );
                 probs.push(pn);
             }
             let sn = sum_name(scene);
-            let _ = writeln!(body, "(declare-fun {sn} () Real)");
             let sum = if probs.len() == 1 {
                 probs[0].clone()
             } else {
                 format!("(+ {})", probs.join(" "))
             };
-            let _ = writeln!(body, "(assert (= {sn} {sum}))");
+            let _ = writeln!(body, "(define-fun {sn} () Real {sum})");
             if enc == Encoding::Nonlinear {
                 for slot in 0..q.slots.len() {
                     let i = Inst { scene, slot };
                     let p = p_name(q, i);
-                    let _ = writeln!(body, "(declare-fun {p} () Real)");
-                    let _ = writeln!(body, "(assert (= {p} (/ {} {sn})))", prob_name(q, i));
+                    let _ = writeln!(body, "(define-fun {p} () Real (/ {} {sn}))", prob_name(q, i));
                 }
             }
         }

@@ -8,16 +8,18 @@
 //! 4. otherwise that directory is provisioned with
 //!    `python3 -m pip install --no-deps --target <dir> z3-solver==5.4.0.0` and searched again.
 //!
-//! [`Z3Process`] keeps one `z3 -in -smt2` child for many queries: each is sent as
-//! `(push 1)` … `(check-sat)` `(echo "<sentinel>")`, and on `sat` a `(get-value …)`, then
-//! `(pop 1)`. The sentinel delimits the answer; a query that takes longer than the timeout
-//! (plus a grace period) kills the child, reports unknown, and the next query restarts it.
-//! The child runs with [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS) (Z3's older arithmetic
-//! solver without equality and bound propagation, about 3× faster per query on these tree
-//! queries than the defaults).
+//! [`Z3Process`] keeps one `z3 -in -smt2` child for many queries, one round trip each: the
+//! query's new base-level definitions (tree functions, feature declarations, tree terms; see
+//! [`super::smt`]), then `(push 1)` … `(check-sat)` `(echo "<verdict mark>")` `(get-value …)`
+//! `(get-info :reason-unknown)` `(pop 1)` `(echo "<sentinel>")`. The mark separates the verdict
+//! from the answers after it (on unsat z3 answers the `get-value` with an error, which is
+//! ignored); the sentinel ends the answer. A query that takes longer than the timeout kills
+//! the child and reports unknown; the next query restarts it (z3's own `:timeout` option is not
+//! used: it arms a timer thread for every `check-sat`). The child runs with
+//! [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS).
 
 use super::query::{Assignment, Query};
-use super::sexpr::{parse, to_bool, to_rational, Sexp};
+use super::sexpr::{parse_all, to_bool, to_rational, Sexp};
 use super::smt::{encode, Encoding, ValueRef};
 use super::{Backend, Outcome, VerifyError};
 use crate::features::IN_CORRECT_LANE;
@@ -132,6 +134,8 @@ fn not_found(detail: &str) -> VerifyError {
 }
 
 const SENTINEL: &str = "@@grit-end@@";
+/// Printed right after the verdict of a query.
+const VERDICT: &str = "@@grit-verdict@@";
 
 /// A running `z3 -in -smt2` child.
 pub struct Z3Process {
@@ -173,9 +177,11 @@ impl Z3Process {
             timeout,
             defined: Default::default(),
         };
-        let ms = timeout.as_millis().max(1);
+        // No `:timeout` option: z3 arms a timer thread for every check-sat under it (about
+        // 0.2 ms a query here); the deadline of each round trip kills and restarts the child
+        // instead.
         p.send(&format!(
-            "(set-option :print-success false)\n(set-option :produce-models true)\n{}(set-option :timeout {ms})\n",
+            "(set-option :print-success false)\n(set-option :produce-models true)\n{}",
             super::smt::SOLVER_OPTIONS
         ))?;
         Ok(p)
@@ -244,24 +250,28 @@ impl Z3Process {
 
     /// Defines `(name, text)` at the base level unless already defined in this process.
     pub fn define(&mut self, defs: &[(String, String)]) -> Result<(), VerifyError> {
-        let mut text = String::new();
-        for (n, d) in defs {
-            if !self.defined.contains(n) {
-                text.push_str(d);
-            }
-        }
+        let text = self.pending_definitions(defs);
         if text.is_empty() {
             return Ok(());
         }
         match self.round_trip(&text)? {
-            Some(_) => {
-                self.defined.extend(defs.iter().map(|(n, _)| n.clone()));
-                Ok(())
-            }
+            Some(_) => Ok(()),
             None => Err(VerifyError::Solver(
                 "timeout while defining tree functions".into(),
             )),
         }
+    }
+
+    /// The text of the definitions in `defs` not yet sent to this process, which are then
+    /// taken as defined (the caller sends the text before anything that uses them).
+    fn pending_definitions(&mut self, defs: &[(String, String)]) -> String {
+        let mut text = String::new();
+        for (n, d) in defs {
+            if self.defined.insert(n.clone()) {
+                text.push_str(d);
+            }
+        }
+        text
     }
 
     /// Checks an encoded query: `Ok(None)` for unsat, `Ok(Some(values))` for sat with the
@@ -271,31 +281,100 @@ impl Z3Process {
         body: &str,
         get_value: &str,
     ) -> Result<Result<Option<Sexp>, String>, VerifyError> {
-        let Some(ans) = self.round_trip(&format!("(push 1)\n{body}(check-sat)\n"))? else {
-            return Ok(Err(format!("timeout after {:?}", self.timeout)));
-        };
-        let verdict = ans.first().map(|s| s.trim().to_string()).unwrap_or_default();
-        let res = match verdict.as_str() {
-            "unsat" => Ok(None),
-            "sat" => match self.round_trip(get_value)? {
-                Some(lines) => Ok(Some(parse(&lines.join("\n"))?)),
-                None => Err("timeout in get-value".to_string()),
+        self.check_with_definitions(&[], body, get_value)
+    }
+
+    /// [`Self::check_text`] after the definitions `defs` not yet sent, all in one round trip:
+    /// `defs (push 1) body (check-sat) (echo mark) (get-value …) (get-info :reason-unknown)
+    /// (pop 1) (echo sentinel)`. On unsat z3 answers the `get-value` with an error ("model is
+    /// not available"), which is expected and ignored; an error before the verdict is a
+    /// solver error.
+    pub fn check_with_definitions(
+        &mut self,
+        defs: &[(String, String)],
+        body: &str,
+        get_value: &str,
+    ) -> Result<Result<Option<Sexp>, String>, VerifyError> {
+        let pending = self.pending_definitions(defs);
+        let text = format!(
+            "{pending}(push 1)\n{body}(check-sat)\n(echo \"{VERDICT}\")\n{get_value}(get-info :reason-unknown)\n(pop 1)\n(echo \"{SENTINEL}\")\n"
+        );
+        self.send(&text)?;
+        let deadline = std::time::Instant::now() + self.timeout;
+        let mut before: Vec<String> = Vec::new();
+        let mut after: Vec<String> = Vec::new();
+        let mut seen_mark = false;
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(l) if l.trim() == SENTINEL => break,
+                Ok(l) if l.trim() == VERDICT => seen_mark = true,
+                Ok(l) => {
+                    if l.trim().is_empty() {
+                        continue;
+                    }
+                    if seen_mark {
+                        after.push(l);
+                    } else if l.trim_start().starts_with("(error") {
+                        // Drain to the sentinel so that the next query starts clean.
+                        let msg = format!("z3: {}", l.trim());
+                        let _ = self.drain();
+                        return Err(VerifyError::Solver(msg));
+                    } else {
+                        before.push(l);
+                    }
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    self.restart()?;
+                    return Ok(Err(format!("timeout after {:?}", self.timeout)));
+                }
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Err(VerifyError::Solver("z3 exited unexpectedly".into()))
+                }
+            }
+        }
+        let verdict = before.first().map(|s| s.trim().to_string()).unwrap_or_default();
+        // After the mark: the get-value answer (sat) or an error line (otherwise), then the
+        // reason-unknown answer, one S-expression each.
+        let answers = parse_all(&after.join("\n")).unwrap_or_default();
+        match verdict.as_str() {
+            "unsat" => Ok(Ok(None)),
+            "sat" => match answers.into_iter().next() {
+                Some(v @ Sexp::List(_)) if !is_error(&v) => Ok(Ok(Some(v))),
+                other => Err(VerifyError::Solver(format!(
+                    "no get-value answer after sat: {other:?}"
+                ))),
             },
             "unknown" => {
-                let why = self
-                    .round_trip("(get-info :reason-unknown)\n")?
-                    .map(|l| l.join(" "))
+                let why = answers
+                    .iter()
+                    .rev()
+                    .find(|a| !is_error(a))
+                    .map(|a| format!("{a:?}"))
                     .unwrap_or_default();
-                Err(format!("unknown {why}"))
+                Ok(Err(format!("unknown {why}")))
             }
-            other => {
-                let _ = self.send("(pop 1)\n");
-                return Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}")));
-            }
-        };
-        self.send("(pop 1)\n")?;
-        Ok(res)
+            other => Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}"))),
+        }
     }
+
+    /// Reads up to the sentinel (after an error), discarding the lines.
+    fn drain(&mut self) -> Result<(), VerifyError> {
+        let deadline = std::time::Instant::now() + self.timeout;
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            match self.lines.recv_timeout(left) {
+                Ok(l) if l.trim() == SENTINEL => return Ok(()),
+                Ok(_) => {}
+                Err(_) => return self.restart(),
+            }
+        }
+    }
+}
+
+/// Whether an answer is z3's `(error "...")`.
+fn is_error(s: &Sexp) -> bool {
+    matches!(s, Sexp::List(v) if v.first() == Some(&Sexp::Atom("error".into())))
 }
 
 impl Drop for Z3Process {
@@ -345,8 +424,10 @@ impl Backend for Z3Backend {
 
     fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
         let enc = encode(model, q, self.encoding);
-        self.proc.define(&enc.prelude)?;
-        match self.proc.check_text(&enc.body, &enc.get_value_command())? {
+        match self
+            .proc
+            .check_with_definitions(&enc.prelude, &enc.body, &enc.get_value_command())?
+        {
             Err(why) => Ok(Outcome::Unknown(why)),
             Ok(None) => Ok(Outcome::Verified),
             Ok(Some(sexp)) => {
