@@ -1131,6 +1131,7 @@ pub fn online_evaluation(
 pub fn overhead_text(o: &Overhead) -> String {
     format!(
         "steps {}\nvehicle states {}\nposteriors computed {}\nSUMO step s {:.3}\nsnapshot s {:.3}\nGRIT s {:.3}\n\
+         of which features s {:.3}, inference s {:.3}, scoring s {:.3}\n\
          ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
          ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
          GRIT per vehicle-step {:.2} us\n",
@@ -1140,6 +1141,9 @@ pub fn overhead_text(o: &Overhead) -> String {
         o.sumo_step_s,
         o.snapshot_s,
         o.grit_s,
+        o.features_s,
+        o.inference_s,
+        o.scoring_s,
         o.ratio(),
         o.ratio_strict(),
         1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
