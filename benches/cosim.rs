@@ -3,7 +3,10 @@
 //! steps, the state snapshot and the GRIT work (features, two posteriors per vehicle and step,
 //! bookkeeping, scoring) in the same run, and prints (SUMO + GRIT) / SUMO with SUMO = step +
 //! snapshot (target ≤ 1.10), the strict ratio against the steps alone, and the GRIT time per
-//! vehicle-step; for posteriors every step and every 5 steps (5 Hz).
+//! vehicle-step; for posteriors every step, every 5 steps (5 Hz), and every step with GRIT on
+//! its own thread (`pipe`): `wall` is the whole loop's wall-clock time / (SUMO step +
+//! snapshot), the slowdown a user sees (inline ≈ `ratio`; pipelined, GRIT's time overlaps
+//! SUMO's when a core is free). The time split of GRIT (features, inference, scoring) follows.
 //!
 //! The model is `models/<scenario>.json` when present, else one trained on two short
 //! simulated runs (seeds 1 and 2, 120 s). Run: `cargo bench --bench cosim` (env
@@ -45,24 +48,27 @@ fn main() {
         } else {
             cosim::train_on_simulations(&scenario, &pm, &[1, 2], 120.0).expect("training")
         };
-        for every in [1u32, 5] {
+        for (every, pipeline) in [(1u32, false), (5, false), (1, true)] {
             let mut cfg =
                 CosimConfig::for_scenario(&scenario, scenario.split.test[0] as u64).expect("config");
             if let Some(d) = duration {
                 cfg.duration = d;
             }
             cfg.every = every;
+            cfg.pipeline = pipeline;
             let run = cosim::run_cosim(&scenario, &pm, &model, &cfg, |_, _| {}).expect("cosim");
             let o = run.overhead;
             println!(
-                "{:<20} {:>5} {:>8.1} {:>10.3} {:>10.3} {:>10.3} {:>8.3} {:>8.3} {:>10.2} {:>8.3} {:>8.3} {:>8.3}",
+                "{:<20} {:>5} {:>4} {:>8.1} {:>10.3} {:>10.3} {:>10.3} {:>8.3} {:>8.3} {:>8.3} {:>10.2} {:>8.3} {:>8.3} {:>8.3}",
                 name,
                 every,
+                if pipeline { "yes" } else { "no" },
                 o.vehicle_steps as f64 / o.steps as f64,
                 o.sumo_step_s,
                 o.snapshot_s,
                 o.grit_s,
                 o.ratio(),
+                o.ratio_wall(),
                 o.ratio_strict(),
                 1e6 * o.grit_s / o.vehicle_steps.max(1) as f64,
                 o.features_s,

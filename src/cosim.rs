@@ -49,6 +49,13 @@
 //! Between computed steps (`every > 1`) only the states and, until the multi-goal prefix has
 //! ended, the reachable-goal count are taken; the frame view is rebuilt only when a vehicle
 //! appears.
+//!
+//! With [`CosimConfig::pipeline`] (`grit cosim --pipeline`) GRIT runs on a second thread, one
+//! batch of steps (one simulated second) behind SUMO: the main thread only steps SUMO, reads
+//! the states and hands them over, so on a machine with a free core GRIT's time overlaps
+//! SUMO's and the run's wall-clock time ([`Overhead::ratio_wall`]) stays close to SUMO's
+//! alone. The GRIT thread processes the steps in order, so every result is the inline one
+//! (tested). In batch runs that already use every core, leave it off.
 
 //! # Replay of an external vehicle
 //! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is
@@ -131,6 +138,9 @@ pub struct CosimConfig {
     pub predictions_csv: Option<PathBuf>,
     /// A recorded vehicle to inject and drive with `moveToXY`.
     pub replay: Option<ReplayTrack>,
+    /// Run GRIT on a second thread beside SUMO (one step behind), so that on a machine with a
+    /// free core its work overlaps SUMO's steps instead of adding to them. Same results.
+    pub pipeline: bool,
 }
 
 impl CosimConfig {
@@ -143,6 +153,7 @@ impl CosimConfig {
             demand: (*src.demand).clone(),
             every: 1,
             predictions_csv: None,
+            pipeline: false,
             replay: None,
         })
     }
@@ -172,6 +183,12 @@ pub struct Overhead {
     /// Part of `grit_s`: labelling and scoring the vehicles that left.
     #[serde(default)]
     pub scoring_s: f64,
+    /// Wall-clock seconds of the whole stepping loop (SUMO, GRIT, handing over).
+    #[serde(default)]
+    pub wall_s: f64,
+    /// Whether GRIT ran on its own thread beside SUMO ([`CosimConfig::pipeline`]).
+    #[serde(default)]
+    pub pipelined: bool,
 }
 
 impl Overhead {
@@ -180,6 +197,12 @@ impl Overhead {
     pub fn ratio(&self) -> f64 {
         let sumo = self.sumo_step_s + self.snapshot_s;
         (sumo + self.grit_s) / sumo
+    }
+
+    /// Wall-clock ratio: the whole loop's wall time / (SUMO step + snapshot). Equals about
+    /// [`Self::ratio`] inline; with [`CosimConfig::pipeline`] GRIT's time overlaps SUMO's.
+    pub fn ratio_wall(&self) -> f64 {
+        self.wall_s / (self.sumo_step_s + self.snapshot_s)
     }
 
     /// The strict ratio (step + snapshot + GRIT) / step: reading the states counted as overhead.
@@ -198,6 +221,8 @@ impl Overhead {
         self.features_s += o.features_s;
         self.inference_s += o.inference_s;
         self.scoring_s += o.scoring_s;
+        self.wall_s += o.wall_s;
+        self.pipelined |= o.pipelined;
     }
 }
 
@@ -496,57 +521,73 @@ pub fn run_cosim(
             .into());
         }
     }
-    let recogniser = Recogniser::new(model);
-    let mut online = OnlineFeatures::new(pm)
-        .with_min_goals_for_features(2)
-        .with_lazy_interactions(true);
-    let mut log = match &cfg.predictions_csv {
+    let log = match &cfg.predictions_csv {
         Some(p) => Some(PredictionLog::create(p)?),
         None => None,
     };
+    let mut side = GritSide {
+        scenario,
+        pm,
+        cfg,
+        dt,
+        frames,
+        episode: cfg.seed as u32,
+        recogniser: Recogniser::new(model),
+        online: OnlineFeatures::new(pm)
+            .with_min_goals_for_features(2)
+            .with_lazy_interactions(true),
+        log,
+        live: Vec::new(),
+        open_of: Vec::new(),
+        next_track: 0,
+        out: CosimRun {
+            seed: cfg.seed,
+            grit: Vec::new(),
+            no_dt: Vec::new(),
+            vehicles: 0,
+            scored_vehicles: 0,
+            no_goal: 0,
+            overhead: Overhead::default(),
+            grit_per_vehicle_s: Vec::new(),
+            replay: None,
+        },
+        agents: Vec::new(),
+        agent_syms: Vec::new(),
+        goal_types: Vec::new(),
+        feats: crate::features::OnlineStep::default(),
+        pg: Vec::new(),
+        pn: Vec::new(),
+        goals_buf: Vec::new(),
+        order: Vec::new(),
+        sorted_agents: Vec::new(),
+        sorted_syms: Vec::new(),
+        finished: Vec::new(),
+        new_ids: Vec::new(),
+        open: Vec::new(),
+        replay_res: cfg.replay.as_ref().map(|_| ReplayResult {
+            track_id: u32::MAX,
+            true_goal: None,
+            poses: 0,
+            observed: 0,
+            max_pose_error: 0.0,
+            points: Vec::new(),
+        }),
+        replay_track_live: None,
+        names: Vec::new(),
+    };
     let mut sim = Simulation::start_args(&args, Some(frames as f64 * dt), dt)?;
     let mut snap = Snapshot::default();
-    let mut live: Vec<Live> = Vec::new();
-    // Symbol → index into `live`.
-    let mut open_of: Vec<Option<u32>> = Vec::new();
-    let mut next_track: u32 = 0;
-    let episode = cfg.seed as u32;
-    let mut out = CosimRun {
-        seed: cfg.seed,
-        grit: Vec::new(),
-        no_dt: Vec::new(),
-        vehicles: 0,
-        scored_vehicles: 0,
-        no_goal: 0,
-        overhead: Overhead::default(),
-        grit_per_vehicle_s: Vec::new(),
-        replay: None,
-    };
-    let mut agents: Vec<FrameAgent> = Vec::new();
-    let mut names: Vec<u32> = Vec::new(); // symbol per agent, same order as `agents`
-    let mut goal_types: Vec<(usize, crate::scenario::GoalType)> = Vec::new();
-    let mut feats = crate::features::OnlineStep::default();
-    let (mut pg, mut pn, mut goals_buf) = (Vec::new(), Vec::new(), Vec::new());
-    let mut order: Vec<usize> = Vec::new();
-    let mut sorted_agents: Vec<FrameAgent> = Vec::new();
-    let mut sorted_syms: Vec<u32> = Vec::new();
-    let mut finished: Vec<u32> = Vec::new();
-    let mut new_ids: Vec<u32> = Vec::new();
-    // Symbols of the vehicles with an open track.
-    let mut open: Vec<u32> = Vec::new();
     let mut replay_sym: Option<u32> = None;
-    let mut replay_res = cfg.replay.as_ref().map(|_| ReplayResult {
-        track_id: u32::MAX,
-        true_goal: None,
-        poses: 0,
-        observed: 0,
-        max_pose_error: 0.0,
-        points: Vec::new(),
-    });
-    let mut replay_track_live: Option<u32> = None;
-    for frame in 0..frames {
-        // Inject / drive the external vehicle.
-        let mut replay_pose: Option<&AgentState> = None;
+    let mut sumo = Overhead::default();
+    let mut poses = 0usize;
+    let wall0 = Instant::now();
+    // One SUMO step: drive the external vehicle, step, read the states.
+    let mut sumo_step = |sim: &mut Simulation,
+                         snap: &mut Snapshot,
+                         frame: u32,
+                         replay_sym: &mut Option<u32>|
+     -> Result<Option<AgentState>, crate::Error> {
+        let mut replay_pose = None;
         if let Some(r) = &cfg.replay {
             if let Some(st) = r.track.at(frame) {
                 if frame == r.track.initial_frame {
@@ -560,43 +601,209 @@ pub fn run_cosim(
                     sim.add_external_vehicle(REPLAY_VEHICLE, &[edge.as_str()], None)?;
                 }
                 sim.move_to_pose(REPLAY_VEHICLE, st.x, st.y, st.heading)?;
-                replay_pose = Some(st);
-                if let Some(rr) = &mut replay_res {
-                    rr.poses += 1;
-                }
+                replay_pose = Some(*st);
+                poses += 1;
             }
         }
         let t0 = Instant::now();
         sim.step()?;
         let t1 = Instant::now();
-        sim.snapshot(&mut snap)?;
+        sim.snapshot(snap)?;
         let t2 = Instant::now();
-        out.overhead.sumo_step_s += (t1 - t0).as_secs_f64();
-        out.overhead.snapshot_s += (t2 - t1).as_secs_f64();
-        out.overhead.steps += 1;
-        out.overhead.vehicle_steps += snap.vehicles.len() as u64;
-        let time = frame as f64 * dt;
+        sumo.sumo_step_s += (t1 - t0).as_secs_f64();
+        sumo.snapshot_s += (t2 - t1).as_secs_f64();
+        sumo.steps += 1;
+        sumo.vehicle_steps += snap.vehicles.len() as u64;
         if replay_sym.is_none() && replay_pose.is_some() {
-            replay_sym = sim.lookup(REPLAY_VEHICLE).map(|s| s.0);
+            *replay_sym = sim.lookup(REPLAY_VEHICLE).map(|s| s.0);
         }
+        Ok(replay_pose)
+    };
+    if cfg.pipeline {
+        // GRIT on its own thread, one step behind SUMO: the main thread steps SUMO and sends
+        // each step's states (and the names new since the last step); the GRIT thread
+        // processes the steps in order, so the results are those of the inline loop.
+        // Steps go over in batches of PIPELINE_BATCH: a SUMO step takes only tens of µs, and
+        // waking the other thread for every one of them costs more than GRIT's work.
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<StepInput>>(2);
+        let res = std::thread::scope(|sc| -> Result<(), crate::Error> {
+            let worker = sc.spawn(|| -> Result<(), crate::Error> {
+                for batch in rx {
+                    for input in batch {
+                        side.names.extend(input.new_names);
+                        let names = std::mem::take(&mut side.names);
+                        let r = side.step(
+                            input.frame,
+                            &input.vehicles,
+                            &names,
+                            input.replay_pose.as_ref(),
+                            input.replay_sym,
+                        );
+                        side.names = names;
+                        r?;
+                    }
+                }
+                Ok(())
+            });
+            let mut sent_names = 0usize;
+            let mut main = || -> Result<(), crate::Error> {
+                let mut batch = Vec::with_capacity(PIPELINE_BATCH);
+                for frame in 0..frames {
+                    let replay_pose = sumo_step(&mut sim, &mut snap, frame, &mut replay_sym)?;
+                    let all = sim.symbol_names();
+                    batch.push(StepInput {
+                        frame,
+                        vehicles: snap.vehicles.clone(),
+                        new_names: all[sent_names..].to_vec(),
+                        replay_pose,
+                        replay_sym,
+                    });
+                    sent_names = all.len();
+                    if (batch.len() == PIPELINE_BATCH || frame + 1 == frames)
+                        && tx
+                            .send(std::mem::replace(&mut batch, Vec::with_capacity(PIPELINE_BATCH)))
+                            .is_err()
+                    {
+                        // The GRIT thread stopped: its error is reported below.
+                        break;
+                    }
+                    if frame % 25 == 0 || frame + 1 == frames {
+                        progress(frame as f64 * dt, cfg.duration);
+                    }
+                }
+                Ok(())
+            };
+            let sent = main();
+            drop(tx);
+            let grit = worker.join().unwrap_or_else(|_| {
+                Err(CosimError::Param {
+                    scenario: scenario.name.clone(),
+                    message: "the GRIT thread panicked".into(),
+                }
+                .into())
+            });
+            grit.and(sent)
+        });
+        res?;
+    } else {
+        for frame in 0..frames {
+            let replay_pose = sumo_step(&mut sim, &mut snap, frame, &mut replay_sym)?;
+            side.step(
+                frame,
+                &snap.vehicles,
+                sim.symbol_names(),
+                replay_pose.as_ref(),
+                replay_sym,
+            )?;
+            if frame % 25 == 0 || frame + 1 == frames {
+                progress(frame as f64 * dt, cfg.duration);
+            }
+        }
+    }
+    let wall_s = wall0.elapsed().as_secs_f64();
+    sim.close()?;
+    let mut out = side.finish()?;
+    out.overhead.sumo_step_s = sumo.sumo_step_s;
+    out.overhead.snapshot_s = sumo.snapshot_s;
+    out.overhead.steps = sumo.steps;
+    out.overhead.vehicle_steps = sumo.vehicle_steps;
+    out.overhead.wall_s = wall_s;
+    out.overhead.pipelined = cfg.pipeline;
+    if let Some(rr) = &mut out.replay {
+        rr.poses = poses;
+    }
+    Ok(out)
+}
 
+/// Steps handed to the GRIT thread at a time in pipelined mode (one simulated second at 25 Hz).
+const PIPELINE_BATCH: usize = 25;
+
+/// One SUMO step's states as the GRIT side receives them.
+struct StepInput {
+    frame: u32,
+    vehicles: Vec<crate::sumo::VehicleState>,
+    /// Symbol names new since the previous step (the table only grows).
+    new_names: Vec<String>,
+    replay_pose: Option<AgentState>,
+    replay_sym: Option<u32>,
+}
+
+/// Everything GRIT keeps during a co-simulation: the online features, the vehicles' histories
+/// and posteriors, the scores; fed one SUMO step at a time ([`GritSide::step`]).
+struct GritSide<'a> {
+    scenario: &'a Scenario,
+    pm: &'a PreparedMap,
+    cfg: &'a CosimConfig,
+    dt: f64,
+    frames: u32,
+    episode: u32,
+    recogniser: Recogniser<'a>,
+    online: OnlineFeatures<'a>,
+    log: Option<PredictionLog>,
+    live: Vec<Live>,
+    /// Symbol → index into `live`.
+    open_of: Vec<Option<u32>>,
+    next_track: u32,
+    out: CosimRun,
+    agents: Vec<FrameAgent>,
+    /// Symbol per agent, same order as `agents`.
+    agent_syms: Vec<u32>,
+    goal_types: Vec<(usize, crate::scenario::GoalType)>,
+    feats: crate::features::OnlineStep,
+    pg: Vec<f64>,
+    pn: Vec<f64>,
+    goals_buf: Vec<usize>,
+    order: Vec<usize>,
+    sorted_agents: Vec<FrameAgent>,
+    sorted_syms: Vec<u32>,
+    finished: Vec<u32>,
+    new_ids: Vec<u32>,
+    /// Symbols of the vehicles with an open track.
+    open: Vec<u32>,
+    replay_res: Option<ReplayResult>,
+    replay_track_live: Option<u32>,
+    /// Symbol names (pipelined mode: the GRIT thread's copy of SUMO's table).
+    names: Vec<String>,
+}
+
+impl GritSide<'_> {
+    /// Processes one step's states (`names` indexed by symbol).
+    fn step(
+        &mut self,
+        frame: u32,
+        vehicles: &[crate::sumo::VehicleState],
+        names: &[String],
+        replay_pose: Option<&AgentState>,
+        replay_sym: Option<u32>,
+    ) -> Result<(), crate::Error> {
+        let t_start = Instant::now();
+        let (scenario, pm, cfg, dt, frames, episode) = (
+            self.scenario,
+            self.pm,
+            self.cfg,
+            self.dt,
+            self.frames,
+            self.episode,
+        );
+        let names_of = |s: crate::sumo::Sym| names.get(s.0 as usize).map(String::as_str).unwrap_or("");
+        let time = frame as f64 * dt;
         // GRIT work starts here.
-        agents.clear();
-        names.clear();
-        new_ids.clear();
-        for v in &snap.vehicles {
+        self.agents.clear();
+        self.agent_syms.clear();
+        self.new_ids.clear();
+        for v in vehicles {
             let sym = v.id.0 as usize;
-            if open_of.len() <= sym {
-                open_of.resize(sym + 1, None);
+            if self.open_of.len() <= sym {
+                self.open_of.resize(sym + 1, None);
             }
             // A replayed vehicle is followed only while it is driven by the recording.
             if Some(v.id.0) == replay_sym && replay_pose.is_none() {
                 continue;
             }
-            let idx = match open_of[sym] {
+            let idx = match self.open_of[sym] {
                 Some(i) => i,
                 None => {
-                    let vclass = sim.name(v.vclass);
+                    let vclass = names_of(v.vclass);
                     let class = if Some(v.id.0) == replay_sym {
                         cfg.replay
                             .as_ref()
@@ -605,14 +812,14 @@ pub fn run_cosim(
                     } else {
                         class_of_vclass(vclass).ok_or_else(|| {
                             crate::simulate::SimulateError::UnknownClass {
-                                vehicle: sim.name(v.id).to_string(),
+                                vehicle: names_of(v.id).to_string(),
                                 vclass: vclass.to_string(),
                             }
                         })?
                     };
-                    let i = live.len() as u32;
-                    live.push(Live {
-                        track_id: next_track,
+                    let i = self.live.len() as u32;
+                    self.live.push(Live {
+                        track_id: self.next_track,
                         class,
                         states: Vec::new(),
                         counts: Vec::new(),
@@ -621,16 +828,16 @@ pub fn run_cosim(
                         last_frame: frame,
                     });
                     if Some(v.id.0) == replay_sym {
-                        replay_track_live = Some(i);
+                        self.replay_track_live = Some(i);
                     }
-                    next_track += 1;
-                    out.vehicles += 1;
-                    open_of[sym] = Some(i);
-                    open.push(sym as u32);
+                    self.next_track += 1;
+                    self.out.vehicles += 1;
+                    self.open_of[sym] = Some(i);
+                    self.open.push(sym as u32);
                     i
                 }
             };
-            let l = &mut live[idx as usize];
+            let l = &mut self.live[idx as usize];
             let a_lat = match l.states.last() {
                 Some(prev) => (v.lat_speed - prev.v_lat) / dt,
                 None => 0.0,
@@ -653,47 +860,52 @@ pub fn run_cosim(
                 a_lat,
             };
             if l.states.is_empty() {
-                new_ids.push(l.track_id);
+                self.new_ids.push(l.track_id);
             }
             l.states.push(st);
             l.counts.push(0);
             l.last_frame = frame;
-            agents.push(FrameAgent {
+            self.agents.push(FrameAgent {
                 id: l.track_id,
                 class: l.class,
                 state: st,
             });
-            names.push(v.id.0);
+            self.agent_syms.push(v.id.0);
         }
         // Recording order (track id), as the offline frame view.
-        order.clear();
-        order.extend(0..agents.len());
-        order.sort_by_key(|&i| agents[i].id);
-        sorted_agents.clear();
-        sorted_agents.extend(order.iter().map(|&i| agents[i]));
-        sorted_syms.clear();
-        sorted_syms.extend(order.iter().map(|&i| names[i]));
-        let compute_all = frame % cfg.every == 0;
+        self.order.clear();
+        self.order.extend(0..self.agents.len());
+        self.order.sort_by_key(|&i| self.agents[i].id);
+        self.sorted_agents.clear();
+        self.sorted_agents
+            .extend(self.order.iter().map(|&i| self.agents[i]));
+        self.sorted_syms.clear();
+        self.sorted_syms
+            .extend(self.order.iter().map(|&i| self.agent_syms[i]));
+        let compute_all = frame.is_multiple_of(cfg.every);
         let tf0 = Instant::now();
         // Between computed steps the frame view is only rebuilt when a vehicle is new.
-        if compute_all || !new_ids.is_empty() {
-            online.step_into(
-                &sorted_agents,
-                |a| dataset::DEFAULT_TARGETS.contains(&a.class) && (compute_all || new_ids.contains(&a.id)),
-                &mut feats,
+        if compute_all || !self.new_ids.is_empty() {
+            self.online.step_into(
+                &self.sorted_agents,
+                |a| {
+                    dataset::DEFAULT_TARGETS.contains(&a.class)
+                        && (compute_all || self.new_ids.contains(&a.id))
+                },
+                &mut self.feats,
             );
         } else {
-            feats.vehicles.clear();
+            self.feats.vehicles.clear();
         }
         let tf1 = Instant::now();
-        out.overhead.features_s += (tf1 - tf0).as_secs_f64();
+        self.out.overhead.features_s += (tf1 - tf0).as_secs_f64();
         let mut fi = 0usize;
         let mut n_pred = 0usize;
-        for (ai, a) in sorted_agents.iter().enumerate() {
-            let li = open_of[sorted_syms[ai] as usize].expect("present vehicles are open") as usize;
-            let l = &mut live[li];
+        for (ai, a) in self.sorted_agents.iter().enumerate() {
+            let li = self.open_of[self.sorted_syms[ai] as usize].expect("present vehicles are open") as usize;
+            let l = &mut self.live[li];
             let si = l.states.len() - 1;
-            let k = if fi < feats.vehicles.len() && feats.vehicles[fi].0 == a.id {
+            let k = if fi < self.feats.vehicles.len() && self.feats.vehicles[fi].0 == a.id {
                 fi += 1;
                 Some(fi - 1)
             } else {
@@ -710,48 +922,49 @@ pub fn run_cosim(
                 l.prefix_ended |= l.counts[si] <= 1;
                 continue;
             };
-            let (_, g0, g1) = feats.vehicles[k];
+            let (_, g0, g1) = self.feats.vehicles[k];
             l.counts[si] = (g1 - g0).min(u8::MAX as usize) as u8;
             l.prefix_ended |= l.counts[si] <= 1;
-            if feats.computed[k] {
-                goal_types.clear();
-                goal_types.extend(
-                    feats.goals[g0..g1]
+            if self.feats.computed[k] {
+                self.goal_types.clear();
+                self.goal_types.extend(
+                    self.feats.goals[g0..g1]
                         .iter()
                         .map(|g| (g.goal.goal, g.goal.goal_type)),
                 );
                 // The interaction features are computed only when a tree walk needs them.
-                recogniser.probs_lazy(
-                    &goal_types,
+                self.recogniser.probs_lazy(
+                    &self.goal_types,
                     Method::Grit,
-                    |j, f| online.fill(&mut feats, g0 + j, f),
-                    &mut pg,
+                    |j, f| self.online.fill(&mut self.feats, g0 + j, f),
+                    &mut self.pg,
                 )?;
-                recogniser.probs_lazy(&goal_types, Method::NoDt, |_, _| 0.0, &mut pn)?;
+                self.recogniser
+                    .probs_lazy(&self.goal_types, Method::NoDt, |_, _| 0.0, &mut self.pn)?;
             } else {
                 // One reachable goal: the posterior is 1 for it (`L·π / (L·π)`, or the
                 // uniform fallback over one goal), with either method.
                 debug_assert_eq!(g1 - g0, 1);
-                pg.clear();
-                pg.push(1.0);
-                pn.clear();
-                pn.push(1.0);
+                self.pg.clear();
+                self.pg.push(1.0);
+                self.pn.clear();
+                self.pn.push(1.0);
             }
-            let gf = feats.goals_of(k);
+            let gf = self.feats.goals_of(k);
             n_pred += 1;
-            if let Some(log) = &mut log {
-                goals_buf.clear();
-                goals_buf.extend(gf.iter().map(|g| g.goal.goal));
+            if let Some(log) = &mut self.log {
+                self.goals_buf.clear();
+                self.goals_buf.extend(gf.iter().map(|g| g.goal.goal));
                 log.row(
                     time,
                     frame,
                     l.track_id,
-                    sim.name(crate::sumo::Sym(sorted_syms[ai])),
-                    (&goals_buf, &pg, &pn),
+                    names_of(crate::sumo::Sym(self.sorted_syms[ai])),
+                    (&self.goals_buf, &self.pg, &self.pn),
                 )?;
             }
-            if Some(li as u32) == replay_track_live {
-                if let (Some(rr), Some(rp)) = (&mut replay_res, replay_pose) {
+            if Some(li as u32) == self.replay_track_live {
+                if let (Some(rr), Some(rp)) = (&mut self.replay_res, replay_pose) {
                     let st = l.states[si];
                     rr.points.push(ReplayPoint {
                         frame,
@@ -760,18 +973,19 @@ pub fn run_cosim(
                         y: st.y,
                         pose_error: ((st.x - rp.x).powi(2) + (st.y - rp.y).powi(2)).sqrt(),
                         goals: gf.iter().map(|g| g.goal.goal).collect(),
-                        grit: pg.clone(),
-                        no_dt: pn.clone(),
+                        grit: self.pg.clone(),
+                        no_dt: self.pn.clone(),
                     });
                 }
             }
-            l.posts.push(si as u32, gf.iter().map(|g| g.goal.goal), &pg, &pn);
+            l.posts
+                .push(si as u32, gf.iter().map(|g| g.goal.goal), &self.pg, &self.pn);
         }
         let tf2 = Instant::now();
-        out.overhead.inference_s += (tf2 - tf1).as_secs_f64();
+        self.out.overhead.inference_s += (tf2 - tf1).as_secs_f64();
         // The replayed vehicle: pose check on every step it is driven.
-        if let (Some(rr), Some(rp), Some(li)) = (&mut replay_res, replay_pose, replay_track_live) {
-            let l = &live[li as usize];
+        if let (Some(rr), Some(rp), Some(li)) = (&mut self.replay_res, replay_pose, self.replay_track_live) {
+            let l = &self.live[li as usize];
             if l.last_frame == frame {
                 let st = l.states[l.states.len() - 1];
                 rr.observed += 1;
@@ -780,26 +994,26 @@ pub fn run_cosim(
                 rr.max_pose_error = rr.max_pose_error.max(e);
             }
         }
-        out.overhead.predictions += 2 * n_pred as u64;
+        self.out.overhead.predictions += 2 * n_pred as u64;
         // Finish the vehicles absent from this step (arrived, teleporting, or replay ended).
         let last = frame + 1 == frames;
         let ts0 = Instant::now();
-        finished.clear();
-        open.retain(|&sym| {
-            let li = open_of[sym as usize].expect("open vehicles have a track");
-            if live[li as usize].last_frame == frame && !last {
+        self.finished.clear();
+        self.open.retain(|&sym| {
+            let li = self.open_of[sym as usize].expect("open vehicles have a track");
+            if self.live[li as usize].last_frame == frame && !last {
                 true
             } else {
-                finished.push(sym);
+                self.finished.push(sym);
                 false
             }
         });
-        for &sym in &finished {
+        for &sym in &self.finished {
             let sym = sym as usize;
-            let li = open_of[sym].expect("open vehicles have a track");
-            open_of[sym] = None;
+            let li = self.open_of[sym].expect("open vehicles have a track");
+            self.open_of[sym] = None;
             let l = std::mem::replace(
-                &mut live[li as usize],
+                &mut self.live[li as usize],
                 Live {
                     track_id: 0,
                     class: AgentClass::Pedestrian,
@@ -810,38 +1024,39 @@ pub fn run_cosim(
                     last_frame: 0,
                 },
             );
-            online.forget(l.track_id);
-            if Some(li) == replay_track_live {
-                if let Some(rr) = &mut replay_res {
+            self.online.forget(l.track_id);
+            if Some(li) == self.replay_track_live {
+                if let Some(rr) = &mut self.replay_res {
                     rr.true_goal = label_track(scenario, &l.states).map(|x| x.true_goal);
                 }
-                replay_track_live = None;
+                self.replay_track_live = None;
             }
-            match score(scenario, pm, episode, &l, &mut out.grit, &mut out.no_dt) {
-                ScoreOutcome::Scored => out.scored_vehicles += 1,
-                ScoreOutcome::NoGoal => out.no_goal += 1,
+            match score(scenario, pm, episode, &l, &mut self.out.grit, &mut self.out.no_dt) {
+                ScoreOutcome::Scored => self.out.scored_vehicles += 1,
+                ScoreOutcome::NoGoal => self.out.no_goal += 1,
                 _ => {}
             }
         }
         let t3 = Instant::now();
-        out.overhead.scoring_s += (t3 - ts0).as_secs_f64();
-        let g = (t3 - t2).as_secs_f64();
-        out.overhead.grit_s += g;
+        self.out.overhead.scoring_s += (t3 - ts0).as_secs_f64();
+        let g = (t3 - t_start).as_secs_f64();
+        self.out.overhead.grit_s += g;
         if n_pred > 0 {
-            out.grit_per_vehicle_s.push(g / n_pred as f64);
+            self.out.grit_per_vehicle_s.push(g / n_pred as f64);
         }
-        if frame % 25 == 0 || last {
-            progress(time, cfg.duration);
+        Ok(())
+    }
+
+    /// Ends the run: closes the predictions log and returns the outcome.
+    fn finish(mut self) -> Result<CosimRun, crate::Error> {
+        if let Some(log) = self.log.take() {
+            let t = Instant::now();
+            log.finish()?;
+            self.out.overhead.grit_s += t.elapsed().as_secs_f64();
         }
+        self.out.replay = self.replay_res.take();
+        Ok(self.out)
     }
-    sim.close()?;
-    if let Some(log) = log {
-        let t = Instant::now();
-        log.finish()?;
-        out.overhead.grit_s += t.elapsed().as_secs_f64();
-    }
-    out.replay = replay_res;
-    Ok(out)
 }
 
 /// The SUMO edge of the lane under a pose (for the injected vehicle's route).
@@ -1134,6 +1349,7 @@ pub fn overhead_text(o: &Overhead) -> String {
          of which features s {:.3}, inference s {:.3}, scoring s {:.3}\n\
          ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
          ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
+         wall-clock loop s {:.3}, / (SUMO step + snapshot) {:.4}{}\n\
          GRIT per vehicle-step {:.2} us\n",
         o.steps,
         o.vehicle_steps,
@@ -1146,6 +1362,9 @@ pub fn overhead_text(o: &Overhead) -> String {
         o.scoring_s,
         o.ratio(),
         o.ratio_strict(),
+        o.wall_s,
+        o.ratio_wall(),
+        if o.pipelined { " (GRIT on its own thread)" } else { "" },
         1e6 * o.grit_s / o.vehicle_steps.max(1) as f64
     )
 }

@@ -111,6 +111,21 @@ fn predictions_log_and_determinism() {
     let a = std::fs::read_to_string(dir.path().join("a.csv")).unwrap();
     let b = std::fs::read_to_string(dir.path().join("b.csv")).unwrap();
     assert_eq!(a, b);
+    // GRIT on its own thread (pipelined): the same samples, counts and log, byte for byte.
+    cfg.pipeline = true;
+    cfg.predictions_csv = Some(dir.path().join("c.csv"));
+    let r3 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    assert_eq!(r3.grit, r1.grit);
+    assert_eq!(r3.no_dt, r1.no_dt);
+    assert_eq!(
+        (r3.vehicles, r3.scored_vehicles, r3.no_goal),
+        (r1.vehicles, r1.scored_vehicles, r1.no_goal)
+    );
+    assert_eq!(r3.overhead.predictions, r1.overhead.predictions);
+    assert_eq!(r3.overhead.steps, r1.overhead.steps);
+    assert!(r3.overhead.pipelined && !r1.overhead.pipelined);
+    assert!(r3.overhead.wall_s > 0.0);
+    assert_eq!(std::fs::read_to_string(dir.path().join("c.csv")).unwrap(), a);
     let lines: Vec<&str> = a.lines().collect();
     assert_eq!(lines[0], cosim::PREDICTION_COLUMNS.join(","));
     assert_eq!(lines.len() as u64 - 1, r1.overhead.predictions / 2);
@@ -162,6 +177,11 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
         assert!(pt.pose_error < 0.1);
         assert!((pt.grit.iter().sum::<f64>() - 1.0).abs() < 1e-9);
     }
+    // Pipelined, the replay gives the same poses and posteriors.
+    cfg.pipeline = true;
+    let piped = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    assert_eq!(piped.replay.as_ref(), Some(&r));
+    assert_eq!(piped.grit, run.grit);
     // The replayed vehicle is scored like any other (it has a track id in the run).
     assert!(run.grit.iter().any(|x| x.agent_id == r.track_id) || r.points.len() < 11);
     // Its CSV has one row per posterior.

@@ -61,6 +61,10 @@ pub struct CosimArgs {
     /// Do not write the per-step predictions log.
     #[arg(long)]
     pub no_log: bool,
+    /// Run GRIT on a second thread beside SUMO, one step behind (same results; on a machine
+    /// with a free core GRIT's time then overlaps SUMO's steps).
+    #[arg(long)]
+    pub pipeline: bool,
 }
 
 fn bar(len: u64) -> ProgressBar {
@@ -199,6 +203,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         let mut cfg = CosimConfig::for_scenario(&scenario, seed)?;
         cfg.duration = duration;
         cfg.every = a.every;
+        cfg.pipeline = a.pipeline;
         if let Some(x) = a.density {
             cfg.demand.density_scale = x;
         }
@@ -227,11 +232,12 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         .with_context(|| format!("co-simulating scenario '{}' with seed {seed}", scenario.name))?;
         b.finish_and_clear();
         eprintln!(
-            "seed {seed}: {} vehicles, {} scored, {} samples, overhead ratio {:.3}",
+            "seed {seed}: {} vehicles, {} scored, {} samples, overhead ratio {:.3} (wall clock {:.3})",
             run.vehicles,
             run.scored_vehicles,
             run.grit.len(),
-            run.overhead.ratio()
+            run.overhead.ratio(),
+            run.overhead.ratio_wall()
         );
         total.add(&run.overhead);
         if let Some(r) = &run.replay {

@@ -533,6 +533,11 @@ impl Simulation {
         Ok(())
     }
 
+    /// Every interned name of this simulation, indexed by [`Sym`] (the table only grows).
+    pub fn symbol_names(&self) -> &[String] {
+        &self.strings
+    }
+
     /// The name behind an interned symbol of this simulation ("" for an unknown symbol).
     pub fn name(&self, sym: Sym) -> &str {
         self.strings.get(sym.0 as usize).map(String::as_str).unwrap_or("")
