@@ -1,5 +1,8 @@
 //! The posterior of paper eq. (1) and GRIT-no-DT on hand-built models with known answers.
 
+#[path = "support/rng.rs"]
+mod rng;
+
 use grit_sumo::dataset::Row;
 use grit_sumo::infer::{posterior, Candidate, InferError, Method, Recogniser};
 use grit_sumo::scenario::GoalType;
@@ -252,13 +255,7 @@ fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
     let path = grit_sumo::util::repo_dir().join("models/roundabout.json");
     let m = GritModel::load(&path).unwrap();
     let r = Recogniser::new(&m);
-    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = rng::uniform(0x9e37_79b9_7f4a_7c15u64);
     let types = [
         GoalType::StraightOn,
         GoalType::TurnLeft,

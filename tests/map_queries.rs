@@ -2,6 +2,9 @@
 //! Lanelet2 costs and lane changes), path lengths, in-correct-lane, goal types, and the lanes
 //! to cross for oncoming vehicles.
 
+#[path = "support/rng.rs"]
+mod rng;
+
 #[path = "support/handmaps.rs"]
 mod handmaps;
 
@@ -423,13 +426,7 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
     // lanes, lane changes), points on and beside every route lane and at its ends: the
     // bounding-box pruning and every seed (with its rival lists) give the brute-force value
     // bit for bit.
-    let mut rng = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = rng::uniform(0x2545_f491_4f6c_dd1du64);
     let mut checked = 0usize;
     for name in ["roundabout", "crossroad_marked"] {
         let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();

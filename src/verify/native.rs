@@ -60,25 +60,28 @@ pub fn decide(model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
     }
 }
 
-/// An interval of the reals (or of {0, 1} when `binary`).
+/// An interval of the reals (or of {0, 1} when `binary`); also the SMT encoder's bounds on a
+/// variable.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Iv {
-    lo: f64,
-    lo_strict: bool,
-    hi: f64,
-    hi_strict: bool,
+pub(crate) struct Iv {
+    pub(crate) lo: f64,
+    pub(crate) lo_strict: bool,
+    pub(crate) hi: f64,
+    pub(crate) hi_strict: bool,
     binary: bool,
 }
 
 impl Iv {
+    /// All reals.
+    pub(crate) const ALL: Iv = Iv {
+        lo: f64::NEG_INFINITY,
+        lo_strict: true,
+        hi: f64::INFINITY,
+        hi_strict: true,
+        binary: false,
+    };
     fn all(binary: bool) -> Iv {
-        Iv {
-            lo: f64::NEG_INFINITY,
-            lo_strict: true,
-            hi: f64::INFINITY,
-            hi_strict: true,
-            binary,
-        }
+        Iv { binary, ..Iv::ALL }
     }
     fn contains(&self, x: f64) -> bool {
         (x > self.lo || (x == self.lo && !self.lo_strict))
@@ -92,21 +95,21 @@ impl Iv {
         }
     }
     /// Raises the lower bound to `x` (strict or not).
-    fn raise(&mut self, x: f64, strict: bool) {
+    pub(crate) fn raise(&mut self, x: f64, strict: bool) {
         if x > self.lo || (x == self.lo && strict) {
             self.lo = x;
             self.lo_strict = strict;
         }
     }
     /// Lowers the upper bound to `x`.
-    fn lower(&mut self, x: f64, strict: bool) {
+    pub(crate) fn lower(&mut self, x: f64, strict: bool) {
         if x < self.hi || (x == self.hi && strict) {
             self.hi = x;
             self.hi_strict = strict;
         }
     }
     /// Applies `x op c` (not `Ne`).
-    fn apply(&mut self, op: Cmp, c: f64) {
+    pub(crate) fn apply(&mut self, op: Cmp, c: f64) {
         match op {
             Cmp::Gt => self.raise(c, true),
             Cmp::Ge => self.raise(c, false),
@@ -119,7 +122,7 @@ impl Iv {
             Cmp::Ne => unreachable!("Ne is split into Lt ∨ Gt before applying"),
         }
     }
-    fn intersect(&mut self, o: &Iv) {
+    pub(crate) fn intersect(&mut self, o: &Iv) {
         self.raise(o.lo, o.lo_strict);
         self.lower(o.hi, o.hi_strict);
         self.binary |= o.binary;

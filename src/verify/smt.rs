@@ -62,6 +62,7 @@
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
 use super::exact::smt_real;
+use super::native::Iv;
 use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Slot, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
@@ -187,61 +188,36 @@ fn param_decision(feature: usize, threshold: f64) -> String {
 }
 
 /// What the top level of ¬Ψ (and the domain) fixes about a feature variable: an interval for
-/// a real feature, a truth value for `in_correct_lane`.
+/// a real feature (the native verifier's [`Iv`]), a truth value for `in_correct_lane`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Known {
-    lo: f64,
-    lo_strict: bool,
-    hi: f64,
-    hi_strict: bool,
+    iv: Iv,
     icl: Option<bool>,
 }
 
 impl Known {
     const ANY: Known = Known {
-        lo: f64::NEG_INFINITY,
-        lo_strict: true,
-        hi: f64::INFINITY,
-        hi_strict: true,
+        iv: Iv::ALL,
         icl: None,
     };
-    fn raise(&mut self, x: f64, strict: bool) {
-        if x > self.lo || (x == self.lo && strict) {
-            self.lo = x;
-            self.lo_strict = strict;
-        }
-    }
-    fn lower(&mut self, x: f64, strict: bool) {
-        if x < self.hi || (x == self.hi && strict) {
-            self.hi = x;
-            self.hi_strict = strict;
-        }
-    }
+    /// Applies `x op c`; `Ne` fixes no interval and is ignored.
     fn apply(&mut self, op: Cmp, c: f64) {
-        match op {
-            Cmp::Gt => self.raise(c, true),
-            Cmp::Ge => self.raise(c, false),
-            Cmp::Lt => self.lower(c, true),
-            Cmp::Le => self.lower(c, false),
-            Cmp::Eq => {
-                self.raise(c, false);
-                self.lower(c, false);
-            }
-            Cmp::Ne => {}
+        if op != Cmp::Ne {
+            self.iv.apply(op, c);
         }
     }
     fn intersect(&mut self, o: &Known) {
-        self.raise(o.lo, o.lo_strict);
-        self.lower(o.hi, o.hi_strict);
+        self.iv.intersect(&o.iv);
         if self.icl.is_none() {
             self.icl = o.icl;
         }
     }
     /// `Some(b)` when every value in the interval decides `x > t` as `b`.
     fn decides_gt(&self, t: f64) -> Option<bool> {
-        if self.lo > t || (self.lo == t && self.lo_strict) {
+        let iv = &self.iv;
+        if iv.lo > t || (iv.lo == t && iv.lo_strict) {
             Some(true)
-        } else if self.hi <= t {
+        } else if iv.hi <= t {
             Some(false)
         } else {
             None
@@ -325,8 +301,8 @@ impl Facts {
                 if v.feature != IN_CORRECT_LANE {
                     let (lo, hi) = physical_bounds(v.feature);
                     let k = per_var.entry(v).or_insert(Known::ANY);
-                    k.raise(lo, false);
-                    k.lower(hi, false);
+                    k.iv.raise(lo, false);
+                    k.iv.lower(hi, false);
                 }
             }
         }
@@ -372,14 +348,14 @@ fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(true);
     } else {
-        ctx[f].raise(t, true);
+        ctx[f].iv.raise(t, true);
     }
     let a = ite_text(tree, yes, ctx);
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(false);
     } else {
-        ctx[f].lower(t, false);
+        ctx[f].iv.lower(t, false);
     }
     let b = ite_text(tree, no, ctx);
     ctx[f] = saved;
