@@ -625,47 +625,58 @@ pub fn run_cosim(
         // processes the steps in order, so the results are those of the inline loop.
         // Steps go over in batches of PIPELINE_BATCH: a SUMO step takes only tens of µs, and
         // waking the other thread for every one of them costs more than GRIT's work.
-        let (tx, rx) = std::sync::mpsc::sync_channel::<Vec<StepInput>>(2);
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Batch>(2);
+        // Emptied batches come back for reuse, so that the steady state allocates nothing.
+        let (back_tx, back_rx) = std::sync::mpsc::channel::<Batch>();
         let res = std::thread::scope(|sc| -> Result<(), crate::Error> {
             let worker = sc.spawn(|| -> Result<(), crate::Error> {
-                for batch in rx {
-                    for input in batch {
-                        side.names.extend(input.new_names);
-                        let names = std::mem::take(&mut side.names);
-                        let r = side.step(
-                            input.frame,
-                            &input.vehicles,
+                for mut batch in rx {
+                    let mut names = std::mem::take(&mut side.names);
+                    names.append(&mut batch.names);
+                    let mut r = Ok(());
+                    for st in &batch.steps {
+                        r = side.step(
+                            st.frame,
+                            &batch.vehicles[st.start..st.end],
                             &names,
-                            input.replay_pose.as_ref(),
-                            input.replay_sym,
+                            st.replay_pose.as_ref(),
+                            st.replay_sym,
                         );
-                        side.names = names;
-                        r?;
+                        if r.is_err() {
+                            break;
+                        }
                     }
+                    side.names = names;
+                    r?;
+                    batch.steps.clear();
+                    batch.vehicles.clear();
+                    let _ = back_tx.send(batch);
                 }
                 Ok(())
             });
             let mut sent_names = 0usize;
             let mut main = || -> Result<(), crate::Error> {
-                let mut batch = Vec::with_capacity(PIPELINE_BATCH);
+                let mut batch = Batch::default();
                 for frame in 0..frames {
                     let replay_pose = sumo_step(&mut sim, &mut snap, frame, &mut replay_sym)?;
                     let all = sim.symbol_names();
-                    batch.push(StepInput {
+                    let start = batch.vehicles.len();
+                    batch.vehicles.extend_from_slice(&snap.vehicles);
+                    batch.names.extend_from_slice(&all[sent_names..]);
+                    sent_names = all.len();
+                    batch.steps.push(StepMeta {
                         frame,
-                        vehicles: snap.vehicles.clone(),
-                        new_names: all[sent_names..].to_vec(),
+                        start,
+                        end: batch.vehicles.len(),
                         replay_pose,
                         replay_sym,
                     });
-                    sent_names = all.len();
-                    if (batch.len() == PIPELINE_BATCH || frame + 1 == frames)
-                        && tx
-                            .send(std::mem::replace(&mut batch, Vec::with_capacity(PIPELINE_BATCH)))
-                            .is_err()
-                    {
-                        // The GRIT thread stopped: its error is reported below.
-                        break;
+                    if batch.steps.len() == PIPELINE_BATCH || frame + 1 == frames {
+                        let next = back_rx.try_recv().unwrap_or_default();
+                        if tx.send(std::mem::replace(&mut batch, next)).is_err() {
+                            // The GRIT thread stopped: its error is reported below.
+                            break;
+                        }
                     }
                     if frame % 25 == 0 || frame + 1 == frames {
                         progress(frame as f64 * dt, cfg.duration);
@@ -718,12 +729,21 @@ pub fn run_cosim(
 /// Steps handed to the GRIT thread at a time in pipelined mode (one simulated second at 25 Hz).
 const PIPELINE_BATCH: usize = 25;
 
-/// One SUMO step's states as the GRIT side receives them.
-struct StepInput {
-    frame: u32,
+/// Steps handed over to the GRIT thread in one message (pipelined mode).
+#[derive(Default)]
+struct Batch {
+    steps: Vec<StepMeta>,
+    /// Every step's vehicle states, one after the other.
     vehicles: Vec<crate::sumo::VehicleState>,
-    /// Symbol names new since the previous step (the table only grows).
-    new_names: Vec<String>,
+    /// Symbol names new since the previous batch (SUMO's table only grows).
+    names: Vec<String>,
+}
+
+/// One SUMO step of a [`Batch`]: its vehicles are `vehicles[start..end]`.
+struct StepMeta {
+    frame: u32,
+    start: usize,
+    end: usize,
     replay_pose: Option<AgentState>,
     replay_sym: Option<u32>,
 }
