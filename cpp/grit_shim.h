@@ -77,7 +77,7 @@ const char *grit_last_error(void);
 int grit_version(int32_t *api_version, const char **sumo_version);
 
 /**
- * Starts a simulation with SUMO's command line argv[0..argc] (argv[0] is ignored by SUMO).
+ * Starts a simulation with SUMO's command line `argv[0..argc]` (`argv[0]` is ignored by SUMO).
  * Resets the string table.
  */
 int grit_start(const char *const *argv, size_t argc);

@@ -87,7 +87,7 @@ pub enum CosimError {
     /// The model was trained for another scenario (or for other goals).
     #[error("model {path}: {message}")]
     Model {
-        /// The model file (or "<in memory>").
+        /// The model file (or `"<in memory>"`).
         path: PathBuf,
         /// What does not match.
         message: String,

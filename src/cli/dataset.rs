@@ -21,7 +21,7 @@ pub struct SourceArgs {
     #[arg(long)]
     pub data: Option<PathBuf>,
     /// SUMO scenarios: the recordings directory (one recording per seed; seeds missing there
-    /// are simulated into it). Default: out/recordings/<scenario>.
+    /// are simulated into it). Default: `out/recordings/<scenario>`.
     #[arg(long)]
     pub recordings: Option<PathBuf>,
     /// SUMO scenarios: simulated seconds of seeds simulated on demand (default: the

@@ -14,7 +14,7 @@ pub struct EvalArgs {
     /// Where the recordings come from.
     #[command(flatten)]
     pub source: SourceArgs,
-    /// The model (default: models/<scenario>.json in the repository).
+    /// The model (default: `models/<scenario>.json` in the repository).
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Which recordings to evaluate on (default: test).

@@ -13,7 +13,7 @@ pub struct TrainArgs {
     /// Where the recordings come from.
     #[command(flatten)]
     pub source: SourceArgs,
-    /// Output model file (default: models/<scenario>.json in the repository).
+    /// Output model file (default: `models/<scenario>.json` in the repository).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Laplace α values of the grid, e.g. `0.1,1,2`.

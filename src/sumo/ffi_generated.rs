@@ -114,7 +114,7 @@ unsafe extern "C" {
     ) -> ::std::os::raw::c_int;
 }
 unsafe extern "C" {
-    /** Starts a simulation with SUMO's command line argv[0..argc] (argv[0] is ignored by SUMO).
+    /** Starts a simulation with SUMO's command line `argv[0..argc]` (`argv[0]` is ignored by SUMO).
  Resets the string table.*/
     pub fn grit_start(
         argv: *const *const ::std::os::raw::c_char,

@@ -106,7 +106,7 @@ pub fn netconvert(config: &Path, out: &Path) -> Result<(), SumoError> {
 }
 
 /// The network text without its volatile header: everything before the `<net` element (the
-/// `<?xml?>` line and netconvert's "generated on <date>" comment with its configuration).
+/// `<?xml?>` line and netconvert's "generated on `<date>`" comment with its configuration).
 pub fn net_body(text: &str) -> &str {
     match text.find("<net ") {
         Some(i) => &text[i..],

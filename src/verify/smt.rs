@@ -367,7 +367,7 @@ fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
 
 /// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
 /// type and a hash of its text so that different trees never share a name. Branches whose
-/// path condition is unsatisfiable are dropped (see [`tree_function_given`]). Returns (name,
+/// path condition is unsatisfiable are dropped (see `tree_function_given`). Returns (name,
 /// definition).
 pub fn tree_function(slot: &Slot, tree: &Tree) -> (String, String) {
     tree_function_given(slot, tree, &mut [Known::ANY; NUM_FEATURES])
