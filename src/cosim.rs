@@ -50,8 +50,10 @@
 //! ended, the reachable-goal count are taken; the frame view is rebuilt only when a vehicle
 //! appears.
 //!
-//! With [`CosimConfig::pipeline`] (`grit cosim --pipeline`) GRIT runs on a second thread, one
-//! batch of steps (one simulated second) behind SUMO: the main thread only steps SUMO, reads
+//! With [`CosimConfig::pipeline`] (`grit cosim --pipeline`) GRIT runs on a second thread,
+//! behind SUMO by the batches in flight (25 steps each, one simulated second; at most about
+//! four, so the progress bar can run a few simulated seconds ahead of GRIT's work and of the
+//! predictions log until the end): the main thread only steps SUMO, reads
 //! the states and hands them over, so on a machine with a free core GRIT's time overlaps
 //! SUMO's and the run's wall-clock time ([`Overhead::ratio_wall`]) stays close to SUMO's
 //! alone. The GRIT thread processes the steps in order, so every result is the inline one
@@ -138,7 +140,7 @@ pub struct CosimConfig {
     pub predictions_csv: Option<PathBuf>,
     /// A recorded vehicle to inject and drive with `moveToXY`.
     pub replay: Option<ReplayTrack>,
-    /// Run GRIT on a second thread beside SUMO (one step behind), so that on a machine with a
+    /// Run GRIT on a second thread beside SUMO (a few batches of steps behind), so that on a machine with a
     /// free core its work overlaps SUMO's steps instead of adding to them. Same results.
     pub pipeline: bool,
 }
@@ -620,7 +622,7 @@ pub fn run_cosim(
         Ok(replay_pose)
     };
     if cfg.pipeline {
-        // GRIT on its own thread, one step behind SUMO: the main thread steps SUMO and sends
+        // GRIT on its own thread, a few batches behind SUMO: the main thread steps SUMO and sends
         // each step's states (and the names new since the last step); the GRIT thread
         // processes the steps in order, so the results are those of the inline loop.
         // Steps go over in batches of PIPELINE_BATCH: a SUMO step takes only tens of µs, and
@@ -658,7 +660,15 @@ pub fn run_cosim(
             let mut main = || -> Result<(), crate::Error> {
                 let mut batch = Batch::default();
                 for frame in 0..frames {
-                    let replay_pose = sumo_step(&mut sim, &mut snap, frame, &mut replay_sym)?;
+                    let replay_pose = match sumo_step(&mut sim, &mut snap, frame, &mut replay_sym) {
+                        Ok(p) => p,
+                        Err(e) => {
+                            // The steps before it still go to GRIT, so that an earlier GRIT
+                            // error wins as it does inline.
+                            let _ = tx.send(std::mem::take(&mut batch));
+                            return Err(e);
+                        }
+                    };
                     let all = sim.symbol_names();
                     let start = batch.vehicles.len();
                     batch.vehicles.extend_from_slice(&snap.vehicles);

@@ -479,8 +479,18 @@ impl<'a> FeatureExtractor<'a> {
 
     /// `(distance, speed)` of the vehicle in front along the route, or (100, 20).
     pub fn vehicle_in_front(&self, ego: u32, p: &Point, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
+        // The frame's memo (keyed by route address, seeded through the map's rival lists) only
+        // for the map's own routes; any other route is measured directly.
+        let own = self.pm.owns_route(gr);
+        let along = |agent: u32, seed: usize, q: &Point| {
+            if own {
+                frame.dist_along(self.pm, gr, agent, Some(seed))
+            } else {
+                self.pm.dist_along_route(gr, q)
+            }
+        };
         let ego_d = match frame.agent_at(ego, p) {
-            Some(i) => frame.dist_along(self.pm, gr, i, Some(0)),
+            Some(i) => along(i, 0, p),
             None => self.pm.dist_along_route(gr, p),
         };
         let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
@@ -500,7 +510,7 @@ impl<'a> FeatureExtractor<'a> {
                     seen[nseen] = e.agent;
                     nseen += 1;
                 }
-                let d = frame.dist_along(self.pm, gr, e.agent, Some(k)) - ego_d;
+                let d = along(e.agent, k, &Point::new(a.state.x, a.state.y)) - ego_d;
                 if d > FRONT_MIN_GAP && d < best_d {
                     best_d = d;
                     best = (d, a.state.v_lon);

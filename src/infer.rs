@@ -230,7 +230,8 @@ impl<'m> Recogniser<'m> {
     /// [`Self::probs_into`] with features fetched on demand: goal `j` of `goals` (goal, type)
     /// has its feature `f` given by `feature(j, f)`, asked only when the tree walk reaches a
     /// split on `f` (GRIT-no-DT asks for none). Same probabilities as [`Self::probs_into`] over
-    /// the same feature values. A non-finite feature value is an error, as there.
+    /// the same feature values. A non-finite value among the features a walk reaches is an
+    /// error; unlike [`Self::probs_into`], features no walk reaches are not checked.
     pub fn probs_lazy(
         &self,
         goals: &[(usize, GoalType)],

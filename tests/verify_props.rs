@@ -300,3 +300,25 @@ fn orderings_between_variables_cycles_and_disequalities() {
     // leaf when in lane... but not in lane (L = 0.1 for G0 either way) also equal → violated.
     assert_eq!(decide_all(&m, &props), vec![true, true, false, true, false]);
 }
+
+#[test]
+fn z3_process_recovers_from_errors_and_keeps_answers_in_step() {
+    // An error answer (a bad definition, a bad body) replaces the child, so the next query
+    // gets its own answer, not the rest of the failed one.
+    use grit_sumo::verify::z3::Z3Process;
+    let mut p = Z3Process::start_default(Duration::from_secs(20)).unwrap();
+    let bad = vec![(
+        "bad".to_string(),
+        "(define-fun bad () Real (+ undeclared 1))\n".to_string(),
+    )];
+    assert!(p.define(&bad).is_err());
+    let unsat = "(declare-fun a () Real)\n(assert (> a 1))\n(assert (< a 0))\n";
+    let sat = "(declare-fun b () Real)\n(assert (> b 1))\n";
+    assert_eq!(p.check_text(unsat, "(get-value (a))\n").unwrap(), Ok(None));
+    assert!(p
+        .check_text("(assert (> nope 1))\n", "(get-value (nope))\n")
+        .is_err());
+    let got = p.check_text(sat, "(get-value (b))\n").unwrap().unwrap();
+    assert!(got.is_some(), "sat with a model");
+    assert_eq!(p.check_text(unsat, "(get-value (a))\n").unwrap(), Ok(None));
+}

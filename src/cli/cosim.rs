@@ -61,7 +61,7 @@ pub struct CosimArgs {
     /// Do not write the per-step predictions log.
     #[arg(long)]
     pub no_log: bool,
-    /// Run GRIT on a second thread beside SUMO, one step behind (same results; on a machine
+    /// Run GRIT on a second thread beside SUMO, a few batches of steps behind (same results; on a machine
     /// with a free core GRIT's time then overlaps SUMO's steps).
     #[arg(long)]
     pub pipeline: bool,

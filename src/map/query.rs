@@ -398,6 +398,15 @@ impl PreparedMap {
         &self.goal_lanes[g]
     }
 
+    /// Whether `gr` is one of this map's cached routes (not a copy): per-map data such as its
+    /// rival lists then belong to it, and caches may key it by address.
+    pub fn owns_route(&self, gr: &GoalRoute) -> bool {
+        // A `GoalRoute` lying inside the table's buffer can only be one of its entries.
+        let r = self.routes.as_ptr_range();
+        let p = gr as *const GoalRoute as *const Option<GoalRoute>;
+        r.contains(&p)
+    }
+
     /// The cached route from `lane` to goal `g` (`None`: unreachable or unknown lane/goal).
     pub fn route(&self, lane: LaneIdx, g: usize) -> Option<&GoalRoute> {
         if g >= self.goals.len() {
@@ -682,6 +691,8 @@ impl PreparedMap {
     /// `gr.route.lanes`, typically a lane known to contain `p`) first so that the bounding-box
     /// test prunes most other lanes. Same result for any seed: the route lane with the smallest
     /// |lateral| wins, the first in route order on a tie, as in [`Self::dist_along_route`].
+    /// The rival lists are those of the route as this map built it: for a route whose lanes were
+    /// changed afterwards, use [`Self::dist_along_route`].
     pub fn dist_along_route_seeded(
         &self,
         gr: &GoalRoute,
@@ -705,7 +716,8 @@ impl PreparedMap {
             // k's box, so a lane whose box is farther from that box than the width plus the
             // margin is farther from p than `best` and would be pruned below: only the rivals
             // of k need a look.
-            only_rivals = best <= 0.5 * self.map.lanes[lanes[k] as usize].width;
+            only_rivals =
+                best <= 0.5 * self.map.lanes[lanes[k] as usize].width && gr.rivals.len() == lanes.len();
         }
         let all = 0..lanes.len() as u32;
         let order: &mut dyn Iterator<Item = u32> = if only_rivals {

@@ -13,9 +13,9 @@
 //! [`super::smt`]), then `(push 1)` … `(check-sat)` `(echo "<verdict mark>")` `(get-value …)`
 //! `(get-info :reason-unknown)` `(pop 1)` `(echo "<sentinel>")`. The mark separates the verdict
 //! from the answers after it (on unsat z3 answers the `get-value` with an error, which is
-//! ignored); the sentinel ends the answer. A query that takes longer than the timeout kills
-//! the child and reports unknown; the next query restarts it (z3's own `:timeout` option is not
-//! used: it arms a timer thread for every `check-sat`). The child runs with
+//! ignored); the sentinel ends the answer. z3's `:timeout` bounds each check-sat (it answers
+//! unknown); a child silent for the timeout plus a grace period is killed and
+//! is replaced by a fresh one, as is a child that answered with an error. The child runs with
 //! [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS).
 
 use super::query::{Assignment, Query};
@@ -134,6 +134,8 @@ fn not_found(detail: &str) -> VerifyError {
 }
 
 const SENTINEL: &str = "@@grit-end@@";
+/// Extra time beyond the query timeout before a silent child counts as hung.
+const GRACE: Duration = Duration::from_secs(2);
 /// Printed right after the verdict of a query.
 const VERDICT: &str = "@@grit-verdict@@";
 
@@ -177,11 +179,11 @@ impl Z3Process {
             timeout,
             defined: Default::default(),
         };
-        // No `:timeout` option: z3 arms a timer thread for every check-sat under it (about
-        // 0.2 ms a query here); the deadline of each round trip kills and restarts the child
-        // instead.
+        // z3's own `:timeout` bounds the solving (it answers unknown); the round-trip deadline
+        // (timeout plus a grace period for parsing and models) only catches a hung child.
+        let ms = timeout.as_millis().max(1);
         p.send(&format!(
-            "(set-option :print-success false)\n(set-option :produce-models true)\n{}",
+            "(set-option :print-success false)\n(set-option :produce-models true)\n{}(set-option :timeout {ms})\n",
             super::smt::SOLVER_OPTIONS
         ))?;
         Ok(p)
@@ -215,7 +217,7 @@ impl Z3Process {
     /// `None` on timeout (the child is then restarted).
     fn round_trip(&mut self, text: &str) -> Result<Option<Vec<String>>, VerifyError> {
         self.send(&format!("{text}(echo \"{SENTINEL}\")\n"))?;
-        let deadline = std::time::Instant::now() + self.timeout + Duration::from_secs(2);
+        let deadline = std::time::Instant::now() + self.timeout + GRACE;
         let mut out = Vec::new();
         loop {
             let left = deadline.saturating_duration_since(std::time::Instant::now());
@@ -223,7 +225,11 @@ impl Z3Process {
                 Ok(l) if l.trim() == SENTINEL => return Ok(Some(out)),
                 Ok(l) => {
                     if l.trim_start().starts_with("(error") {
-                        return Err(VerifyError::Solver(format!("z3: {}", l.trim())));
+                        // A fresh child, so that the unread rest of this answer (and any
+                        // definitions marked as sent) cannot reach the next query.
+                        let msg = format!("z3: {}", l.trim());
+                        self.restart()?;
+                        return Err(VerifyError::Solver(msg));
                     }
                     if !l.trim().is_empty() {
                         out.push(l);
@@ -300,7 +306,7 @@ impl Z3Process {
             "{pending}(push 1)\n{body}(check-sat)\n(echo \"{VERDICT}\")\n{get_value}(get-info :reason-unknown)\n(pop 1)\n(echo \"{SENTINEL}\")\n"
         );
         self.send(&text)?;
-        let deadline = std::time::Instant::now() + self.timeout;
+        let deadline = std::time::Instant::now() + self.timeout + GRACE;
         let mut before: Vec<String> = Vec::new();
         let mut after: Vec<String> = Vec::new();
         let mut seen_mark = false;
@@ -316,9 +322,10 @@ impl Z3Process {
                     if seen_mark {
                         after.push(l);
                     } else if l.trim_start().starts_with("(error") {
-                        // Drain to the sentinel so that the next query starts clean.
+                        // A fresh child, so that neither unread answers nor half-made
+                        // definitions reach the next query.
                         let msg = format!("z3: {}", l.trim());
-                        let _ = self.drain();
+                        self.restart()?;
                         return Err(VerifyError::Solver(msg));
                     } else {
                         before.push(l);
@@ -354,19 +361,11 @@ impl Z3Process {
                     .unwrap_or_default();
                 Ok(Err(format!("unknown {why}")))
             }
-            other => Err(VerifyError::Solver(format!("unexpected z3 answer {other:?}"))),
-        }
-    }
-
-    /// Reads up to the sentinel (after an error), discarding the lines.
-    fn drain(&mut self) -> Result<(), VerifyError> {
-        let deadline = std::time::Instant::now() + self.timeout;
-        loop {
-            let left = deadline.saturating_duration_since(std::time::Instant::now());
-            match self.lines.recv_timeout(left) {
-                Ok(l) if l.trim() == SENTINEL => return Ok(()),
-                Ok(_) => {}
-                Err(_) => return self.restart(),
+            other => {
+                // Out of step with the child: start afresh.
+                let msg = format!("unexpected z3 answer {other:?}");
+                self.restart()?;
+                Err(VerifyError::Solver(msg))
             }
         }
     }
