@@ -322,3 +322,37 @@ fn z3_process_recovers_from_errors_and_keeps_answers_in_step() {
     assert!(got.is_some(), "sat with a model");
     assert_eq!(p.check_text(unsat, "(get-value (a))\n").unwrap(), Ok(None));
 }
+
+#[test]
+fn base_level_definitions_are_constants_shared_across_queries() {
+    // z3 completes every model with each *function* defined in the session, so a base-level
+    // function per tree variant would slow every later counterexample; the prelude holds only
+    // 0-ary declarations and definitions, and a tree term over the same variables (same text)
+    // is one definition reused by every query that needs it.
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let mut keys = std::collections::BTreeMap::<String, usize>::new();
+    for fam in Family::ALL {
+        for p in family_queries(&m, fam, &FamilyOptions::default()).unwrap() {
+            let e = encode(&m, &p.query, Encoding::Linear);
+            for (key, text) in &e.prelude {
+                let head = text.split_whitespace().take(3).collect::<Vec<_>>();
+                assert!(
+                    matches!(head[..], ["(declare-fun", _, "()"] | ["(define-fun", _, "()"]),
+                    "{}: base-level entry is not a constant: {text}",
+                    p.query.name
+                );
+                *keys.entry(key.clone()).or_default() += 1;
+            }
+            assert!(
+                e.prelude.iter().any(|(_, t)| t.starts_with("(define-fun Lterm_")),
+                "{}: the trees are base-level terms",
+                p.query.name
+            );
+        }
+    }
+    assert!(
+        keys.iter().any(|(k, &n)| k.starts_with("Lterm_") && n > 1),
+        "some tree term is shared by two queries: {keys:?}"
+    );
+}

@@ -1,18 +1,24 @@
 //! SMT-LIB2 encoding of a [`Query`].
 //!
-//! Each tree is a function of the nine features, `(define-fun tree_<goal>_<type>_<hash> (...)
-//! Real (ite (> x4 t) ... ...))`: nested `ite`s over its decisions `x > t` (`in_correct_lane`
-//! is a Bool), the leaves' likelihoods at the bottom. This is the paper's node encoding
-//! (`N_true child = N_n ∧ D_n`, `N_leaf ⇒ L = L_leaf`) with the node variables eliminated;
-//! it is 3–4× faster in Z3 than one implication per leaf. The [`SmtQuery::prelude`] holds
-//! what does not depend on the proposition: the tree functions, the feature variables
-//! (`declare-fun`, free constants) and, per instance (scene, goal), the tree applied to the
-//! instance's variables (`(define-fun Lterm_<hash> () Real (tree_… vars…))`, named after its
-//! text). A long-lived solver sends each of these once, at its base level, so they are parsed
-//! and built once per process, not once per query; nothing is *asserted* there. (Asserting
-//! tree copies at the base level instead makes a repeated query 4× faster, but every later
-//! check-sat then searches all copies of all trees, and a sweep over a model's trees became
-//! slower; measured and rejected.) The [`SmtQuery::body`], sent between `(push 1)` and
+//! Each tree applied to an instance's variables (scene, goal) is a term of nested `ite`s over
+//! its decisions `x > t` (`in_correct_lane` is a Bool), the leaves' likelihoods at the bottom.
+//! This is the paper's node encoding (`N_true child = N_n ∧ D_n`, `N_leaf ⇒ L = L_leaf`) with
+//! the node variables eliminated; it is 3–4× faster in Z3 than one implication per leaf. The
+//! [`SmtQuery::prelude`] holds what does not depend on the proposition: the feature variables
+//! (`declare-fun`, free constants) and, per instance, that term as a constant
+//! (`(define-fun Lterm_<hash> () Real (ite …))`, named after its text). A long-lived solver
+//! sends each of these once, at its base level, so they are parsed and built once per
+//! process, not once per query; nothing is *asserted* there. (Asserting tree copies at the
+//! base level instead, even behind activation literals, makes a repeated query up to 4×
+//! faster, but every later check-sat then searches all copies of all trees, and a sweep over a
+//! model's trees became slower; measured and rejected.) The terms are 0-ary definitions, not
+//! functions of nine parameters applied per instance: z3 5.4 completes every model it is asked
+//! for (`get-value` on sat) with an interpretation of every defined *function* of the session,
+//! so each base-level function definition added about 6 µs to every later counterexample (500
+//! of them: +3 ms per `get-value`), while 0-ary definitions cost nothing there. Measured with
+//! `cargo bench --bench verify` (one z3 process over the four committed models, median of the
+//! 40 family/domain rows): 2175 µs with tree functions, 1404 µs with 0-ary terms; the
+//! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs. The [`SmtQuery::body`], sent between `(push 1)` and
 //! `(pop 1)`, names the instance terms `L_t<s>_<goal>`, defines `prob = L · π` and
 //! `S = Σ prob` per scene (`define-fun`, no extra variables), asserts the domain constraints
 //! and `(not Ψ)`: unsat means Ψ is verified. Feature variables are shared across goals or per
@@ -177,13 +183,13 @@ fn sum_name(scene: usize) -> String {
     format!("S_t{scene}")
 }
 
-/// The condition `x_f > t` of a split inside a tree function (parameters `x0` … `x8`,
-/// `x1` = `in_correct_lane` Boolean).
-fn param_decision(feature: usize, threshold: f64) -> String {
+/// The condition `x > t` of a split on feature `feature`, the variable written `name`
+/// (`in_correct_lane` is a Boolean: the condition is the variable itself).
+fn decision(name: &str, feature: usize, threshold: f64) -> String {
     if feature == IN_CORRECT_LANE {
-        format!("x{feature}")
+        name.to_string()
     } else {
-        format!("(> x{feature} {})", smt_real(threshold))
+        format!("(> {name} {})", smt_real(threshold))
     }
 }
 
@@ -325,6 +331,12 @@ impl Facts {
 /// condition is then unsatisfiable on one side) is replaced by the branch taken, and a split
 /// whose two branches come out as the same text by that text.
 fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
+    let names: Vec<String> = (0..NUM_FEATURES).map(|f| format!("x{f}")).collect();
+    ite_text_named(tree, ni, ctx, &names)
+}
+
+/// [`ite_text`] with feature `f` written as `names[f]`.
+fn ite_text_named(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) -> String {
     let Some(sp) = tree.nodes[ni].split else {
         return smt_real(tree.nodes[ni].likelihood);
     };
@@ -342,7 +354,7 @@ fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
         ctx[f].decides_gt(t)
     };
     if let Some(b) = decided {
-        return ite_text(tree, if b { yes } else { no }, ctx);
+        return ite_text_named(tree, if b { yes } else { no }, ctx, names);
     }
     let saved = ctx[f];
     if f == IN_CORRECT_LANE {
@@ -350,19 +362,19 @@ fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
     } else {
         ctx[f].iv.raise(t, true);
     }
-    let a = ite_text(tree, yes, ctx);
+    let a = ite_text_named(tree, yes, ctx, names);
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(false);
     } else {
         ctx[f].iv.lower(t, false);
     }
-    let b = ite_text(tree, no, ctx);
+    let b = ite_text_named(tree, no, ctx, names);
     ctx[f] = saved;
     if a == b {
         return a;
     }
-    format!("(ite {} {a} {b})", param_decision(f, t))
+    format!("(ite {} {a} {b})", decision(&names[f], f, t))
 }
 
 /// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
@@ -421,19 +433,16 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         for (f, k) in ctx.iter_mut().enumerate() {
             *k = facts.known(q.var(inst.scene, inst.slot, f));
         }
-        let (fname, def) = tree_function_given(slot, tree, &mut ctx);
-        if !prelude.iter().any(|(n, _)| *n == fname) {
-            prelude.push((fname.clone(), def));
-        }
         let args: Vec<String> = (0..NUM_FEATURES)
             .map(|f| q.var_name(facts.rep(q.var(inst.scene, inst.slot, f))))
             .collect();
-        // The tree applied to the instance's variables, defined once at the base level under a
-        // name fixed by its text; the query names it `L_t<s>_<goal>`.
-        let call = format!("({fname} {})", args.join(" "));
-        let lterm = format!("Lterm_{}", &crate::util::sha256_hex(call.as_bytes())[..16]);
+        // The tree over the instance's variables (their class representatives), defined once
+        // at the base level as a constant named after its text; the query names it
+        // `L_t<s>_<goal>`.
+        let text = ite_text_named(tree, 0, &mut ctx, &args);
+        let lterm = format!("Lterm_{}", &crate::util::sha256_hex(text.as_bytes())[..16]);
         if !prelude.iter().any(|(n, _)| *n == lterm) {
-            prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real {call})\n")));
+            prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
         }
         let _ = writeln!(body, "(define-fun {l} () Real {lterm})");
     }

@@ -144,7 +144,10 @@ pub struct Z3Process {
     path: PathBuf,
     child: Child,
     stdin: ChildStdin,
-    lines: Receiver<String>,
+    /// Answers from the child's stdout, one block of lines per sentinel (one wake-up per
+    /// query, not one per line), and the lines of the current block not yet consumed.
+    lines: Receiver<Vec<String>>,
+    pending: std::collections::VecDeque<String>,
     timeout: Duration,
     /// Names defined at the base level (tree functions), reused across queries.
     defined: std::collections::BTreeSet<String>,
@@ -164,11 +167,18 @@ impl Z3Process {
         let stdout = child.stdout.take().expect("piped stdout");
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
+            let mut block = Vec::new();
             for line in BufReader::new(stdout).lines() {
                 let Ok(line) = line else { break };
-                if tx.send(line).is_err() {
-                    break;
+                let end = line.trim() == SENTINEL;
+                block.push(line);
+                if end && tx.send(std::mem::take(&mut block)).is_err() {
+                    return;
                 }
+            }
+            // What came before the end of the output (the child died mid-answer).
+            if !block.is_empty() {
+                let _ = tx.send(block);
             }
         });
         let mut p = Z3Process {
@@ -176,6 +186,7 @@ impl Z3Process {
             child,
             stdin,
             lines: rx,
+            pending: Default::default(),
             timeout,
             defined: Default::default(),
         };
@@ -220,8 +231,7 @@ impl Z3Process {
         let deadline = std::time::Instant::now() + self.timeout + GRACE;
         let mut out = Vec::new();
         loop {
-            let left = deadline.saturating_duration_since(std::time::Instant::now());
-            match self.lines.recv_timeout(left) {
+            match self.next_line(deadline) {
                 Ok(l) if l.trim() == SENTINEL => return Ok(Some(out)),
                 Ok(l) => {
                     if l.trim_start().starts_with("(error") {
@@ -243,6 +253,18 @@ impl Z3Process {
                     return Err(VerifyError::Solver("z3 exited unexpectedly".into()))
                 }
             }
+        }
+    }
+
+    /// The next line of the child's answers, waiting until `deadline` for the next block.
+    fn next_line(&mut self, deadline: std::time::Instant) -> Result<String, RecvTimeoutError> {
+        loop {
+            if let Some(l) = self.pending.pop_front() {
+                return Ok(l);
+            }
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            let block = self.lines.recv_timeout(left)?;
+            self.pending.extend(block);
         }
     }
 
@@ -311,8 +333,7 @@ impl Z3Process {
         let mut after: Vec<String> = Vec::new();
         let mut seen_mark = false;
         loop {
-            let left = deadline.saturating_duration_since(std::time::Instant::now());
-            match self.lines.recv_timeout(left) {
+            match self.next_line(deadline) {
                 Ok(l) if l.trim() == SENTINEL => break,
                 Ok(l) if l.trim() == VERDICT => seen_mark = true,
                 Ok(l) => {
