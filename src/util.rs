@@ -77,8 +77,14 @@ pub fn read_to_string(path: &Path) -> Result<String, IoError> {
 /// Hex SHA-256 of some bytes (used for data hashes in models and manifests).
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
+    const HEX: &[u8; 16] = b"0123456789abcdef";
     let digest = sha2::Sha256::digest(bytes);
-    digest.iter().map(|b| format!("{b:02x}")).collect()
+    let mut s = String::with_capacity(64);
+    for b in digest {
+        s.push(HEX[(b >> 4) as usize] as char);
+        s.push(HEX[(b & 15) as usize] as char);
+    }
+    s
 }
 
 /// The directory of the checked-out repository (where `sumo_nets/` and `models/` live), as

@@ -45,10 +45,18 @@ pub fn smt_real(x: f64) -> String {
         return "0.0".to_string();
     }
     let (negative, m, k) = dyadic(x);
+    // In u128 where it fits (thresholds, likelihoods and priors of ordinary size), with big
+    // integers otherwise; the same text either way.
     let body = if k <= 0 {
         // Integer: m · 2^(−k).
-        let n = BigInt::from(m) << ((-k) as usize);
-        format!("{n}.0")
+        let shift = (-k) as u32;
+        if m.leading_zeros() + 64 > shift {
+            format!("{}.0", (m as u128) << shift)
+        } else {
+            format!("{}.0", BigInt::from(m) << (shift as usize))
+        }
+    } else if k < 128 {
+        format!("(/ {m}.0 {}.0)", 1u128 << k)
     } else {
         let d = BigInt::one() << (k as usize);
         format!("(/ {m}.0 {d}.0)")

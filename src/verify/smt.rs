@@ -337,8 +337,17 @@ fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
 
 /// [`ite_text`] with feature `f` written as `names[f]`.
 fn ite_text_named(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) -> String {
+    let mut out = String::new();
+    write_ite(&mut out, tree, ni, ctx, names);
+    out
+}
+
+/// Appends [`ite_text_named`]'s text to `out` (one buffer for the whole tree, no copies of the
+/// subtrees).
+fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) {
     let Some(sp) = tree.nodes[ni].split else {
-        return smt_real(tree.nodes[ni].likelihood);
+        out.push_str(&smt_real(tree.nodes[ni].likelihood));
+        return;
     };
     let (f, t) = (sp.feature, sp.threshold);
     let (yes, no) = (sp.true_child as usize, sp.false_child as usize);
@@ -354,27 +363,36 @@ fn ite_text_named(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names
         ctx[f].decides_gt(t)
     };
     if let Some(b) = decided {
-        return ite_text_named(tree, if b { yes } else { no }, ctx, names);
+        return write_ite(out, tree, if b { yes } else { no }, ctx, names);
     }
+    let start = out.len();
+    let _ = write!(out, "(ite {} ", decision(&names[f], f, t));
     let saved = ctx[f];
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(true);
     } else {
         ctx[f].iv.raise(t, true);
     }
-    let a = ite_text_named(tree, yes, ctx, names);
+    let a0 = out.len();
+    write_ite(out, tree, yes, ctx, names);
+    let a1 = out.len();
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(false);
     } else {
         ctx[f].iv.lower(t, false);
     }
-    let b = ite_text_named(tree, no, ctx, names);
+    out.push(' ');
+    let b0 = out.len();
+    write_ite(out, tree, no, ctx, names);
     ctx[f] = saved;
-    if a == b {
-        return a;
+    if out[a0..a1] == out[b0..] {
+        // Equal branches: the split is replaced by its branch.
+        out.truncate(a1);
+        out.replace_range(start..a0, "");
+    } else {
+        out.push(')');
     }
-    format!("(ite {} {a} {b})", decision(&names[f], f, t))
 }
 
 /// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
