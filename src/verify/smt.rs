@@ -18,8 +18,8 @@
 //! of them: +3 ms per `get-value`), while 0-ary definitions cost nothing there. Measured with
 //! `cargo bench --bench verify` (one z3 process over the four committed models, median of the
 //! 40 family/domain rows): 2175 µs with tree functions, 1404 µs with 0-ary terms; the
-//! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs. The [`SmtQuery::body`], sent between `(push 1)` and
-//! `(pop 1)`, names the instance terms `L_t<s>_<goal>`, defines `prob = L · π` and
+//! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs. The [`SmtQuery::body`],
+//! sent between `(push 1)` and `(pop 1)`, names the instance terms `L_t<s>_<goal>`, defines `prob = L · π` and
 //! `S = Σ prob` per scene (`define-fun`, no extra variables), asserts the domain constraints
 //! and `(not Ψ)`: unsat means Ψ is verified. Feature variables are shared across goals or per
 //! goal as in [`Query::shared`]. Thresholds, leaf values, priors and constants are written as
@@ -133,8 +133,8 @@ pub enum ValueRef {
 pub struct SmtQuery {
     /// `QF_LRA` or `QF_NRA`.
     pub logic: &'static str,
-    /// Base-level commands `(key, text)`, in order: tree functions ([`tree_function`]), feature
-    /// declarations and instance terms. The same for every query on the same trees, so a
+    /// Base-level commands `(key, text)`, in order: feature declarations and instance terms
+    /// (`Lterm_<hash>`, 0-ary). The same for every query on the same trees and facts, so a
     /// long-lived solver sends each key once.
     pub prelude: Vec<(String, String)>,
     /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between

@@ -9,7 +9,7 @@
 //!    `python3 -m pip install --no-deps --target <dir> z3-solver==5.4.0.0` and searched again.
 //!
 //! [`Z3Process`] keeps one `z3 -in -smt2` child for many queries, one round trip each: the
-//! query's new base-level definitions (tree functions, feature declarations, tree terms; see
+//! query's new base-level definitions (feature declarations and tree terms; see
 //! [`super::smt`]), then `(push 1)` … `(check-sat)` `(echo "<verdict mark>")` `(get-value …)`
 //! `(get-info :reason-unknown)` `(pop 1)` `(echo "<sentinel>")`. The mark separates the verdict
 //! from the answers after it (on unsat z3 answers the `get-value` with an error, which is
@@ -149,7 +149,8 @@ pub struct Z3Process {
     lines: Receiver<Vec<String>>,
     pending: std::collections::VecDeque<String>,
     timeout: Duration,
-    /// Names defined at the base level (tree functions), reused across queries.
+    /// Names defined at the base level (feature declarations, tree terms), reused across
+    /// queries.
     defined: std::collections::BTreeSet<String>,
 }
 
@@ -285,7 +286,7 @@ impl Z3Process {
         match self.round_trip(&text)? {
             Some(_) => Ok(()),
             None => Err(VerifyError::Solver(
-                "timeout while defining tree functions".into(),
+                "timeout while sending base-level definitions".into(),
             )),
         }
     }
