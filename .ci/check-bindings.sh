@@ -10,11 +10,13 @@ cd "$(dirname "$0")/.."
 
 find_libclang() {
     local d
-    if [[ -n "${LIBCLANG_PATH:-}" ]] && compgen -G "$LIBCLANG_PATH/libclang*.so*" >/dev/null; then
+    if [[ -n "${LIBCLANG_PATH:-}" ]] && { compgen -G "$LIBCLANG_PATH/libclang.so*" || compgen -G "$LIBCLANG_PATH/libclang-[0-9]*.so*"; } >/dev/null; then
         return 0
     fi
     for d in /usr/lib/llvm-*/lib /usr/lib/x86_64-linux-gnu /usr/lib64 /usr/local/lib; do
-        if compgen -G "$d/libclang.so*" >/dev/null || compgen -G "$d/libclang-*.so*" >/dev/null; then
+        # libclang.so* or libclang-<version>.so*, not libclang-cpp (the C++ library, which
+        # bindgen cannot use and which some machines have without libclang).
+        if compgen -G "$d/libclang.so*" >/dev/null || compgen -G "$d/libclang-[0-9]*.so*" >/dev/null; then
             if compgen -G "$d/clang/*/include/stddef.h" >/dev/null || [[ "$d" != /usr/lib/llvm-* ]]; then
                 export LIBCLANG_PATH="$d"
                 return 0

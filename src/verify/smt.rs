@@ -69,7 +69,7 @@
 
 use super::exact::smt_real;
 use super::native::Iv;
-use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Slot, Term};
+use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
 use crate::tree::Tree;
@@ -326,23 +326,17 @@ impl Facts {
     }
 }
 
-/// The tree's `ite` text below node `ni`, given what is known about each parameter: a split
-/// decided by the interval of its feature (by the facts or by the ancestors' splits: its path
-/// condition is then unsatisfiable on one side) is replaced by the branch taken, and a split
-/// whose two branches come out as the same text by that text.
-fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES]) -> String {
-    let names: Vec<String> = (0..NUM_FEATURES).map(|f| format!("x{f}")).collect();
-    ite_text_named(tree, ni, ctx, &names)
-}
-
-/// [`ite_text`] with feature `f` written as `names[f]`.
-fn ite_text_named(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) -> String {
+/// The tree's `ite` text below node `ni`, feature `f` written as `names[f]`, given what is
+/// known about each feature: a split decided by the interval of its feature (by the facts or by
+/// the ancestors' splits: its path condition is then unsatisfiable on one side) is replaced by
+/// the branch taken, and a split whose two branches come out as the same text by that text.
+fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) -> String {
     let mut out = String::new();
     write_ite(&mut out, tree, ni, ctx, names);
     out
 }
 
-/// Appends [`ite_text_named`]'s text to `out` (one buffer for the whole tree, no copies of the
+/// Appends [`ite_text`]'s text to `out` (one buffer for the whole tree, no copies of the
 /// subtrees).
 fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) {
     let Some(sp) = tree.nodes[ni].split else {
@@ -395,27 +389,6 @@ fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEA
     }
 }
 
-/// A tree as an SMT-LIB2 function of the nine features (`define-fun`), named after its goal,
-/// type and a hash of its text so that different trees never share a name. Branches whose
-/// path condition is unsatisfiable are dropped (see `tree_function_given`). Returns (name,
-/// definition).
-pub fn tree_function(slot: &Slot, tree: &Tree) -> (String, String) {
-    tree_function_given(slot, tree, &mut [Known::ANY; NUM_FEATURES])
-}
-
-/// [`tree_function`] specialised to what the query's top level fixes about the parameters:
-/// equal to the tree wherever the facts hold, which the query asserts.
-fn tree_function_given(slot: &Slot, tree: &Tree, ctx: &mut [Known; NUM_FEATURES]) -> (String, String) {
-    let body = ite_text(tree, 0, ctx);
-    let hash = &crate::util::sha256_hex(body.as_bytes())[..12];
-    let name = format!("tree_{}_{hash}", slot.ident());
-    let params: Vec<String> = (0..NUM_FEATURES)
-        .map(|f| format!("(x{f} {})", if f == IN_CORRECT_LANE { "Bool" } else { "Real" }))
-        .collect();
-    let def = format!("(define-fun {name} ({}) Real\n  {body})\n", params.join(" "));
-    (name, def)
-}
-
 /// Encodes a query. The model must be the one the query was built from.
 pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut body = String::new();
@@ -457,7 +430,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         // The tree over the instance's variables (their class representatives), defined once
         // at the base level as a constant named after its text; the query names it
         // `L_t<s>_<goal>`.
-        let text = ite_text_named(tree, 0, &mut ctx, &args);
+        let text = ite_text(tree, 0, &mut ctx, &args);
         let lterm = format!("Lterm_{}", &crate::util::sha256_hex(text.as_bytes())[..16]);
         if !prelude.iter().any(|(n, _)| *n == lterm) {
             prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
@@ -635,7 +608,6 @@ fn atom_text(q: &Query, a: &Atom, enc: Encoding, nl: &mut bool) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::GoalType;
     use crate::tree::{Node, Split};
 
     fn leaf(l: f64) -> Node {
@@ -659,14 +631,6 @@ mod tests {
             ..leaf(0.5)
         }
     }
-    fn slot() -> Slot {
-        Slot {
-            tree: 0,
-            goal: 1,
-            goal_type: GoalType::StraightOn,
-            prior: 0.5,
-        }
-    }
 
     /// `x0 > 5 ? (x0 > 3 ? 0.25 : 0.75) : (in_correct_lane ? 0.5 : (x2 > 1 ? 0.125 : 0.125))`:
     /// `x0 > 3` is implied by its ancestor and the last split has equal branches.
@@ -686,14 +650,16 @@ mod tests {
         }
     }
 
+    fn text(ctx: &mut [Known; NUM_FEATURES]) -> String {
+        let names: Vec<String> = (0..NUM_FEATURES).map(|f| format!("x{f}")).collect();
+        ite_text(&tree(), 0, ctx, &names)
+    }
+
     #[test]
     fn implied_splits_and_equal_branches_are_dropped() {
-        let (_, def) = tree_function(&slot(), &tree());
-        // The body, and the `define-fun`'s closing parenthesis.
-        let body = def.lines().nth(1).unwrap().trim();
         assert_eq!(
-            body,
-            "(ite (> x0 5.0) (/ 1.0 4.0) (ite x1 (/ 1.0 2.0) (/ 1.0 8.0))))"
+            text(&mut [Known::ANY; NUM_FEATURES]),
+            "(ite (> x0 5.0) (/ 1.0 4.0) (ite x1 (/ 1.0 2.0) (/ 1.0 8.0)))"
         );
     }
 
@@ -702,14 +668,11 @@ mod tests {
         let mut ctx = [Known::ANY; NUM_FEATURES];
         ctx[IN_CORRECT_LANE].icl = Some(false);
         ctx[0].apply(Cmp::Le, 5.0);
-        let (name, def) = tree_function_given(&slot(), &tree(), &mut ctx);
-        assert_eq!(def.lines().nth(1).unwrap().trim(), "(/ 1.0 8.0))");
-        // A different text gets a different name.
-        assert_ne!(name, tree_function(&slot(), &tree()).0);
+        assert_eq!(text(&mut ctx), "(/ 1.0 8.0)");
         // Bounds that leave the split open keep it: x0 ≥ 5 does not decide x0 > 5.
         let mut ctx = [Known::ANY; NUM_FEATURES];
         ctx[0].apply(Cmp::Ge, 5.0);
-        let (_, def) = tree_function_given(&slot(), &tree(), &mut ctx);
-        assert!(def.contains("(ite (> x0 5.0) (/ 1.0 4.0)"), "{def}");
+        let t = text(&mut ctx);
+        assert!(t.starts_with("(ite (> x0 5.0) (/ 1.0 4.0)"), "{t}");
     }
 }
