@@ -2,7 +2,8 @@
 //! query) and with the native verifier, on a realistic hand-generated model: 12 random trees
 //! of depth up to 7. Prints a table (wall-clock medians; for Z3 also the solver's own CPU time
 //! per query, mean over the family, from /proc); first the same medians over the committed
-//! models (`models/*.json`, trees trained on the scenarios); then divan times single queries.
+//! models (`models/*.json`, trees trained on the scenarios) and, per family, where a Z3 query's
+//! time goes (encoding, check-sat, get-value); then divan times single queries.
 //!
 //! Run: `cargo bench --bench verify`.
 
@@ -99,8 +100,67 @@ fn committed_models() {
     );
 }
 
+/// Where a Z3 query's time goes, per family over the committed models (reference domain; one
+/// z3 process; medians over the queries): encoding in Rust, sending the query's base-level
+/// definitions not yet sent (one round trip; 0 µs-ish when all are reused), the round trip
+/// push, body, check-sat, pop, and the same with the counterexample's `get-value` (a model is
+/// built on sat).
+fn z3_breakdown() {
+    use grit_sumo::verify::smt::encode;
+    use grit_sumo::verify::z3::Z3Process;
+    let dir = grit_sumo::util::repo_dir().join("models");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
+        .unwrap_or_default();
+    paths.retain(|p| p.extension().is_some_and(|e| e == "json"));
+    paths.sort();
+    let mut z = Z3Process::start_default(Duration::from_secs(60)).expect("z3");
+    println!(
+        "{:<18} {:>8} {:>10} {:>12} {:>10} {:>16} {:>8}",
+        "family", "queries", "encode µs", "new defs µs", "check µs", "check+value µs", "sat"
+    );
+    for fam in Family::ALL {
+        let (mut te, mut td, mut tc, mut tv, mut n, mut sat) = (vec![], vec![], vec![], vec![], 0, 0);
+        for path in &paths {
+            let m = GritModel::load(path).expect("model");
+            for p in family_queries(&m, fam, &FamilyOptions::default()).unwrap() {
+                let t = Instant::now();
+                let e = encode(&m, &p.query, Encoding::Linear);
+                te.push(t.elapsed().as_secs_f64() * 1e6);
+                let t = Instant::now();
+                z.define(&e.prelude).expect("z3");
+                td.push(t.elapsed().as_secs_f64() * 1e6);
+                let t = Instant::now();
+                let r = z.check_with_definitions(&[], &e.body, "").expect("z3");
+                tc.push(t.elapsed().as_secs_f64() * 1e6);
+                let t = Instant::now();
+                let v = z
+                    .check_with_definitions(&[], &e.body, &e.get_value_command())
+                    .expect("z3");
+                assert_eq!(v.is_ok(), r.is_ok(), "{}: the same verdict", p.query.name);
+                tv.push(t.elapsed().as_secs_f64() * 1e6);
+                n += 1;
+                sat += usize::from(matches!(r, Ok(Some(_))));
+            }
+        }
+        if n > 0 {
+            println!(
+                "{:<18} {:>8} {:>10.1} {:>12.1} {:>10.1} {:>16.1} {:>8}",
+                fam.id(),
+                n,
+                median(te),
+                median(td),
+                median(tc),
+                median(tv),
+                sat
+            );
+        }
+    }
+}
+
 fn main() {
     committed_models();
+    z3_breakdown();
     let m = model();
     let st = grit_sumo::explain::tree_stats(m);
     println!(
