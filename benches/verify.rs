@@ -45,16 +45,25 @@ fn per_query(m: &GritModel, props: &[Proposition], b: &mut dyn Backend, reps: us
     median(meds)
 }
 
-/// The same table over the committed models (`models/*.json`): trees trained by the pipeline.
-fn committed_models() {
+/// The committed models (`models/*.json`, trees trained by the pipeline), sorted by path.
+fn committed_model_paths() -> Vec<std::path::PathBuf> {
     let dir = grit_sumo::util::repo_dir().join("models");
     let mut paths: Vec<_> = std::fs::read_dir(&dir)
         .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
         .unwrap_or_default();
     paths.retain(|p| p.extension().is_some_and(|e| e == "json"));
     paths.sort();
+    paths
+}
+
+/// The same table over the committed models.
+fn committed_models() {
+    let paths = committed_model_paths();
     if paths.is_empty() {
-        println!("no committed models under {}", dir.display());
+        println!(
+            "no committed models under {}",
+            grit_sumo::util::repo_dir().join("models").display()
+        );
         return;
     }
     println!(
@@ -108,12 +117,7 @@ fn committed_models() {
 fn z3_breakdown() {
     use grit_sumo::verify::smt::encode;
     use grit_sumo::verify::z3::Z3Process;
-    let dir = grit_sumo::util::repo_dir().join("models");
-    let mut paths: Vec<_> = std::fs::read_dir(&dir)
-        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect())
-        .unwrap_or_default();
-    paths.retain(|p| p.extension().is_some_and(|e| e == "json"));
-    paths.sort();
+    let paths = committed_model_paths();
     let mut z = Z3Process::start_default(Duration::from_secs(60)).expect("z3");
     println!(
         "{:<18} {:>8} {:>10} {:>12} {:>10} {:>16} {:>8}",
