@@ -356,3 +356,21 @@ fn base_level_definitions_are_constants_shared_across_queries() {
         "some tree term is shared by two queries: {keys:?}"
     );
 }
+
+#[test]
+fn z3_timeout_answers_unknown_and_the_next_query_is_in_step() {
+    // x³ + y³ + z³ = 42 has only huge solutions: z3 cannot settle it within 200 ms, answers
+    // unknown (its own :timeout), and the child stays usable for the next query (trivial, far
+    // within the timeout even on a loaded machine).
+    use grit_sumo::verify::z3::Z3Process;
+    let mut p = Z3Process::start_default(Duration::from_millis(200)).unwrap();
+    let hard = "(declare-fun x () Int)\n(declare-fun y () Int)\n(declare-fun z () Int)\n\
+                (assert (> x 1000))\n(assert (= (+ (* x x x) (* y y y) (* z z z)) 42))\n";
+    match p.check_text(hard, "(get-value (x))\n").unwrap() {
+        Err(why) => assert!(why.contains("unknown") || why.contains("timeout"), "{why}"),
+        Ok(v) => panic!("decided within 200 ms: {v:?}"),
+    }
+    let sat = "(declare-fun b () Real)\n(assert (> b 1))\n";
+    let got = p.check_text(sat, "(get-value (b))\n").unwrap().unwrap();
+    assert!(got.is_some(), "sat with a model after the unknown");
+}
