@@ -18,14 +18,15 @@
 //! of them: +3 ms per `get-value`), while 0-ary definitions cost nothing there. Measured with
 //! `cargo bench --bench verify` (one z3 process over the four committed models, median of the
 //! 40 family/domain rows): 2175 µs with tree functions, 1404 µs with 0-ary terms; the
-//! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs. The [`SmtQuery::body`],
-//! sent between `(push 1)` and `(pop 1)`, names the instance terms `L_t<s>_<goal>`, defines `prob = L · π` and
-//! `S = Σ prob` per scene (`define-fun`, no extra variables), asserts the domain constraints
-//! and `(not Ψ)`: unsat means Ψ is verified. Feature variables are shared across goals or per
-//! goal as in [`Query::shared`]. Thresholds, leaf values, priors and constants are written as
-//! exact rationals ([`smt_real`]).
+//! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs.
 //!
-//! **Tree functions are simplified exactly before they are written.** Every split is checked
+//! The [`SmtQuery::body`], sent between `(push 1)` and `(pop 1)`, names the instance terms
+//! `L_t<s>_<goal>`, defines `prob = L · π` and `S = Σ prob` per scene (`define-fun`, no extra
+//! variables), asserts the domain constraints and `(not Ψ)`: unsat means Ψ is verified.
+//! Feature variables are shared across goals or per goal as in [`Query::shared`]. Thresholds,
+//! leaf values, priors and constants are written as exact rationals ([`smt_real`]).
+//!
+//! **Trees are simplified exactly before they are written.** Every split is checked
 //! against the interval its feature is known to lie in at that node, and a split decided by
 //! it is replaced by the branch taken; a split whose two branches come out as the same text
 //! is replaced by that text. The interval comes from the ancestors' splits (a split implied by
@@ -33,10 +34,10 @@
 //! query's top level (`Facts`): the top-level conjuncts of ¬Ψ in negation normal form fix
 //! `in_correct_lane` literals and bounds (`speed < 1`, `oncoming_vehicle_dist = 20`), the
 //! [`Domain::Physical`] bounds, and the top-level equalities ("all else equal") merge
-//! variables, whose class gets the intersection of its members' facts; each tree call then
-//! takes the class representatives as arguments. Since the script asserts ¬Ψ (hence these
-//! facts), the simplified function equals the tree wherever the assertions hold: the script
-//! is equisatisfiable, and its models are models of the unsimplified encoding. A function
+//! variables, whose class gets the intersection of its members' facts; each tree term is then
+//! written over the class representatives. Since the script asserts ¬Ψ (hence these
+//! facts), the simplified term equals the tree wherever the assertions hold: the script is
+//! equisatisfiable, and its models are models of the unsimplified encoding. A term
 //! specialised to a context has its own text, hence its own hashed name, so a long-lived
 //! solver still defines each variant once. Measured with `cargo bench --bench verify`
 //! (median µs per query, reference domain; before → after, two runs on a shared 2-core
