@@ -358,6 +358,84 @@ fn base_level_definitions_are_constants_shared_across_queries() {
 }
 
 #[test]
+fn get_value_asks_for_exactly_the_variables_a_query_mentions() {
+    // z3's get-value costs per term, so it is asked for one variable per class of top-level
+    // equalities, and only for classes the query constrains; the others are free (0 in the
+    // counterexample). The trees split on the front vehicle's speed but not on the ego's:
+    // `speed_t0` occurs only inside `vehicle_in_front_speed_t0` (and in the entropy family's
+    // "all else equal" equalities) and is not asked for, except for the physical domain's bounds.
+    use grit_sumo::verify::smt::encode;
+    const FRONT_SPEED: usize = 6;
+    let a = split(
+        ICL,
+        0.5,
+        split(FRONT_SPEED, 3.0, leaf(0.25), leaf(0.875)),
+        leaf(0.1),
+    );
+    let b = split(
+        ICL,
+        0.5,
+        leaf(0.75),
+        split(FRONT_SPEED, 7.5, leaf(0.4), leaf(0.05)),
+    );
+    let m = model(&[(0, StraightOn, 0.5, a), (1, TurnLeft, 0.5, b)]);
+    let mut props = Vec::new();
+    for domain in [Domain::Reference, Domain::Physical] {
+        let opts = FamilyOptions {
+            domain,
+            ..FamilyOptions::default()
+        };
+        for fam in Family::ALL {
+            props.extend(family_queries(&m, fam, &opts).unwrap());
+        }
+    }
+    let mut front_asked = false;
+    for p in &props {
+        let e = encode(&m, &p.query, Encoding::Linear);
+        let mut text = e.body.clone();
+        for (_, d) in &e.prelude {
+            if !d.starts_with("(declare-fun") {
+                text.push_str(d);
+            }
+        }
+        let symbols: std::collections::BTreeSet<&str> = text
+            .split(|c: char| c == '(' || c == ')' || c.is_whitespace())
+            .collect();
+        let asked: Vec<&str> = e.values.iter().map(|(n, _)| n.as_str()).collect();
+        // Every asked-for name occurs in the query, and no class is asked for twice.
+        for (name, members) in &e.values {
+            assert!(
+                symbols.contains(name.as_str()),
+                "{}: {name} does not occur",
+                p.query.name
+            );
+            assert!(!members.is_empty());
+        }
+        let all: Vec<_> = e.values.iter().flat_map(|(_, m)| m.clone()).collect();
+        let distinct: std::collections::BTreeSet<_> = all.iter().collect();
+        assert_eq!(
+            all.len(),
+            distinct.len(),
+            "{}: a variable in two classes",
+            p.query.name
+        );
+        // The ego's speed is in no tree and only the oncoming family's Ψ bounds it: asked for
+        // only there or where a domain bound mentions it.
+        assert!(
+            p.group == "oncoming"
+                || p.query.domain == Domain::Physical
+                || !asked.iter().any(|n| n.starts_with("speed_")),
+            "{}: {asked:?}",
+            p.query.name
+        );
+        front_asked |= asked.iter().any(|n| n.starts_with("vehicle_in_front_speed_"));
+    }
+    assert!(front_asked, "some query mentions the front vehicle's speed");
+    // The counterexamples still replay, and both backends agree.
+    decide_all(&m, &props);
+}
+
+#[test]
 fn z3_timeout_answers_unknown_and_the_next_query_is_in_step() {
     // x³ + y³ + z³ = 42 has only huge solutions: z3 cannot settle it within 200 ms, answers
     // unknown (its own :timeout), and the child stays usable for the next query (trivial, far

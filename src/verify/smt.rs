@@ -23,6 +23,16 @@
 //! The [`SmtQuery::body`], sent between `(push 1)` and `(pop 1)`, names the instance terms
 //! `L_t<s>_<goal>`, defines `prob = L · π` and `S = Σ prob` per scene (`define-fun`, no extra
 //! variables), asserts the domain constraints and `(not Ψ)`: unsat means Ψ is verified.
+//! On sat, [`SmtQuery::values`] lists what the counterexample asks z3 for: one variable per
+//! class of top-level equalities (its members take its value) and only the classes ¬Ψ
+//! constrains (a tree term splits on one, another atom or a domain bound mentions one); the
+//! rest are free and 0, as z3's model completion has them. Each `get-value` term costs z3
+//! work (callgrind on dumped roundabout `lane_highest` queries: about 65 thousand
+//! instructions per term, against about 1 million for building the model and 4 million for
+//! the check-sat), so asking for the 13 features and 2 likelihoods of a pair query took 6.08
+//! million instructions per query and asking for the needed ones 5.46 million (−10 %); on
+//! the entropy family the "all else equal" classes cut the list from 26 names (and 4
+//! likelihoods) to at most 15.
 //! Feature variables are shared across goals or per goal as in [`Query::shared`]. Thresholds,
 //! leaf values, priors and constants are written as exact rationals ([`smt_real`]).
 //!
@@ -120,15 +130,6 @@ impl std::str::FromStr for Encoding {
     }
 }
 
-/// What a `get-value` entry refers to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ValueRef {
-    /// A canonical feature variable.
-    Feature(FVar),
-    /// The likelihood of an instance.
-    Likelihood(Inst),
-}
-
 /// An encoded query.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmtQuery {
@@ -141,8 +142,9 @@ pub struct SmtQuery {
     /// Declarations and assertions (no `set-logic`, no `check-sat`): the part sent between
     /// `(push 1)` and `(pop 1)`.
     pub body: String,
-    /// Names to ask for with `get-value` on sat, and what each is.
-    pub values: Vec<(String, ValueRef)>,
+    /// What to ask for with `get-value` on sat: a variable's name and the variables that take
+    /// its value (its class of top-level equalities). Variables in no entry are free (0).
+    pub values: Vec<(String, Vec<FVar>)>,
 }
 
 impl SmtQuery {
@@ -165,7 +167,12 @@ impl SmtQuery {
     }
 
     /// The `(get-value (...))` command for the counterexample variables.
+    /// With no variable to ask for (every one is free), it asks for `true`, so that a sat
+    /// answer is still followed by a value list (`get-value` refuses an empty one).
     pub fn get_value_command(&self) -> String {
+        if self.values.is_empty() {
+            return "(get-value (true))\n".to_string();
+        }
         let names: Vec<&str> = self.values.iter().map(|(n, _)| n.as_str()).collect();
         format!("(get-value ({}))\n", names.join(" "))
     }
@@ -238,6 +245,9 @@ impl Known {
 struct Facts {
     rep: std::collections::BTreeMap<FVar, FVar>,
     known: std::collections::BTreeMap<FVar, Known>,
+    /// Canonical variables that ¬Ψ mentions other than in its top-level equalities between
+    /// variables (which the classes of `rep` stand for).
+    mentioned: std::collections::BTreeSet<FVar>,
 }
 
 impl Facts {
@@ -273,6 +283,22 @@ impl Facts {
         let mut rep = std::collections::BTreeMap::new();
         for v in q.variables() {
             rep.insert(v, find(&parent, v));
+        }
+        let mut mentioned = std::collections::BTreeSet::new();
+        for f in &top {
+            if matches!(f, Formula::Atom(Atom::FeatFeat(_, Cmp::Eq, _))) {
+                continue;
+            }
+            super::query::visit_atoms(f, &mut |a| match a {
+                Atom::Icl(v) | Atom::FeatConst(v, _, _) => {
+                    mentioned.insert(q.canon(*v));
+                }
+                Atom::FeatFeat(x, _, y) => {
+                    mentioned.insert(q.canon(*x));
+                    mentioned.insert(q.canon(*y));
+                }
+                Atom::Prob(..) => {}
+            });
         }
         let mut per_var: std::collections::BTreeMap<FVar, Known> = Default::default();
         for f in &top {
@@ -317,7 +343,11 @@ impl Facts {
         for (v, k) in per_var {
             known.entry(rep[&v]).or_insert(Known::ANY).intersect(&k);
         }
-        Facts { rep, known }
+        Facts {
+            rep,
+            known,
+            mentioned,
+        }
     }
     fn rep(&self, v: FVar) -> FVar {
         self.rep.get(&v).copied().unwrap_or(v)
@@ -331,15 +361,29 @@ impl Facts {
 /// known about each feature: a split decided by the interval of its feature (by the facts or by
 /// the ancestors' splits: its path condition is then unsatisfiable on one side) is replaced by
 /// the branch taken, and a split whose two branches come out as the same text by that text.
-fn ite_text(tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) -> String {
+/// Also returns, per feature, whether the text splits on it.
+fn ite_text(
+    tree: &Tree,
+    ni: usize,
+    ctx: &mut [Known; NUM_FEATURES],
+    names: &[String],
+) -> (String, [bool; NUM_FEATURES]) {
     let mut out = String::new();
-    write_ite(&mut out, tree, ni, ctx, names);
-    out
+    let mut splits = [0u32; NUM_FEATURES];
+    write_ite(&mut out, tree, ni, ctx, names, &mut splits);
+    (out, splits.map(|n| n > 0))
 }
 
 /// Appends [`ite_text`]'s text to `out` (one buffer for the whole tree, no copies of the
-/// subtrees).
-fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEATURES], names: &[String]) {
+/// subtrees); `splits[f]` counts the splits on feature `f` in the text written.
+fn write_ite(
+    out: &mut String,
+    tree: &Tree,
+    ni: usize,
+    ctx: &mut [Known; NUM_FEATURES],
+    names: &[String],
+    splits: &mut [u32; NUM_FEATURES],
+) {
     let Some(sp) = tree.nodes[ni].split else {
         out.push_str(&smt_real(tree.nodes[ni].likelihood));
         return;
@@ -358,7 +402,7 @@ fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEA
         ctx[f].decides_gt(t)
     };
     if let Some(b) = decided {
-        return write_ite(out, tree, if b { yes } else { no }, ctx, names);
+        return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits);
     }
     let start = out.len();
     let _ = write!(out, "(ite {} ", decision(&names[f], f, t));
@@ -369,7 +413,7 @@ fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEA
         ctx[f].iv.raise(t, true);
     }
     let a0 = out.len();
-    write_ite(out, tree, yes, ctx, names);
+    write_ite(out, tree, yes, ctx, names, splits);
     let a1 = out.len();
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
@@ -379,14 +423,18 @@ fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEA
     }
     out.push(' ');
     let b0 = out.len();
-    write_ite(out, tree, no, ctx, names);
+    let before_no = *splits;
+    write_ite(out, tree, no, ctx, names, splits);
     ctx[f] = saved;
     if out[a0..a1] == out[b0..] {
-        // Equal branches: the split is replaced by its branch.
+        // Equal branches: the split is replaced by its branch (the splits of the dropped copy
+        // and the split itself leave the text).
         out.truncate(a1);
         out.replace_range(start..a0, "");
+        *splits = before_no;
     } else {
         out.push(')');
+        splits[f] += 1;
     }
 }
 
@@ -394,7 +442,6 @@ fn write_ite(out: &mut String, tree: &Tree, ni: usize, ctx: &mut [Known; NUM_FEA
 pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut body = String::new();
     let mut nonlinear = enc == Encoding::Nonlinear;
-    let mut values = Vec::new();
     let mut prelude: Vec<(String, String)> = Vec::new();
     // Features.
     for v in q.variables() {
@@ -411,8 +458,9 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             format!("declare {name} {sort}"),
             format!("(declare-fun {name} () {sort})\n"),
         ));
-        values.push((name, ValueRef::Feature(v)));
     }
+    // Class representatives some tree term splits on.
+    let mut split_on = std::collections::BTreeSet::new();
     // Trees, specialised to the facts of ¬Ψ's top level.
     let facts = Facts::of(q);
     for inst in q.instances() {
@@ -420,7 +468,6 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let tree = &model.trees[slot.tree].tree;
         let l = l_name(q, inst);
         let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
-        values.push((l.clone(), ValueRef::Likelihood(inst)));
         let mut ctx = [Known::ANY; NUM_FEATURES];
         for (f, k) in ctx.iter_mut().enumerate() {
             *k = facts.known(q.var(inst.scene, inst.slot, f));
@@ -431,12 +478,17 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         // The tree over the instance's variables (their class representatives), defined once
         // at the base level as a constant named after its text; the query names it
         // `L_t<s>_<goal>`.
-        let text = ite_text(tree, 0, &mut ctx, &args);
+        let (text, splits) = ite_text(tree, 0, &mut ctx, &args);
         let lterm = format!("Lterm_{}", &crate::util::sha256_hex(text.as_bytes())[..16]);
         if !prelude.iter().any(|(n, _)| *n == lterm) {
             prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
         }
         let _ = writeln!(body, "(define-fun {l} () Real {lterm})");
+        for (f, &on) in splits.iter().enumerate() {
+            if on {
+                split_on.insert(facts.rep(q.var(inst.scene, inst.slot, f)));
+            }
+        }
     }
     // Posterior terms.
     let uses_prob = {
@@ -513,6 +565,32 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     );
     let _ = writeln!(body, "(assert (not {psi}))");
     let logic = if nonlinear { "QF_NRA" } else { "QF_LRA" };
+    // z3's `get-value` costs per term, so it is asked for one variable per class of
+    // top-level equalities (the others equal it in every model), and only for a class that
+    // ¬Ψ constrains otherwise (a tree splits on it, another atom or a domain bound mentions
+    // it); every other class is free, 0 in the counterexample (as z3's model completion has
+    // it).
+    let mut values: Vec<(String, Vec<FVar>)> = Vec::new();
+    let vars = q.variables();
+    let reps: Vec<FVar> = vars.iter().map(|&v| facts.rep(v)).collect();
+    for (&r, &v) in reps.iter().zip(&vars) {
+        if r != v {
+            continue;
+        }
+        let members: Vec<FVar> = vars
+            .iter()
+            .zip(&reps)
+            .filter(|&(_, &ru)| ru == r)
+            .map(|(&u, _)| u)
+            .collect();
+        let name = q.var_name(r);
+        let needed = q.domain == super::query::Domain::Physical
+            || members.iter().any(|u| facts.mentioned.contains(u))
+            || split_on.contains(&r);
+        if needed {
+            values.push((name, members));
+        }
+    }
     SmtQuery {
         logic,
         prelude,
@@ -653,7 +731,7 @@ mod tests {
 
     fn text(ctx: &mut [Known; NUM_FEATURES]) -> String {
         let names: Vec<String> = (0..NUM_FEATURES).map(|f| format!("x{f}")).collect();
-        ite_text(&tree(), 0, ctx, &names)
+        ite_text(&tree(), 0, ctx, &names).0
     }
 
     #[test]
@@ -662,6 +740,20 @@ mod tests {
             text(&mut [Known::ANY; NUM_FEATURES]),
             "(ite (> x0 5.0) (/ 1.0 4.0) (ite x1 (/ 1.0 2.0) (/ 1.0 8.0)))"
         );
+    }
+
+    #[test]
+    fn splits_are_reported_for_the_text_written() {
+        let names: Vec<String> = (0..NUM_FEATURES).map(|f| format!("x{f}")).collect();
+        let (_, on) = ite_text(&tree(), 0, &mut [Known::ANY; NUM_FEATURES], &names);
+        // x0 and in_correct_lane (x1) stay; x2's split has equal branches and is dropped.
+        let expect: Vec<bool> = (0..NUM_FEATURES).map(|f| f == 0 || f == 1).collect();
+        assert_eq!(on.to_vec(), expect);
+        let mut ctx = [Known::ANY; NUM_FEATURES];
+        ctx[IN_CORRECT_LANE].icl = Some(false);
+        ctx[0].apply(Cmp::Le, 5.0);
+        let (t, on) = ite_text(&tree(), 0, &mut ctx, &names);
+        assert_eq!((t.as_str(), on), ("(/ 1.0 8.0)", [false; NUM_FEATURES]));
     }
 
     #[test]

@@ -20,7 +20,7 @@
 
 use super::query::{Assignment, Query};
 use super::sexpr::{parse_all, to_bool, to_rational, Sexp};
-use super::smt::{encode, Encoding, ValueRef};
+use super::smt::{encode, Encoding};
 use super::{Backend, Outcome, VerifyError};
 use crate::features::IN_CORRECT_LANE;
 use crate::tree::GritModel;
@@ -456,7 +456,7 @@ impl Backend for Z3Backend {
                     return Err(VerifyError::Solver("get-value answer is not a list".into()));
                 };
                 let mut a = Assignment::default();
-                for (pair, (name, what)) in pairs.iter().zip(&enc.values) {
+                for (pair, (name, members)) in pairs.iter().zip(&enc.values) {
                     let Sexp::List(kv) = pair else {
                         return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
                     };
@@ -465,16 +465,17 @@ impl Backend for Z3Backend {
                             "get-value entry {pair:?} is not for {name}"
                         )));
                     }
-                    if let ValueRef::Feature(v) = what {
-                        let x = if v.feature == IN_CORRECT_LANE {
-                            if to_bool(&kv[1])? {
-                                1.0
-                            } else {
-                                0.0
-                            }
+                    let Some(first) = members.first() else { continue };
+                    let x = if first.feature == IN_CORRECT_LANE {
+                        if to_bool(&kv[1])? {
+                            1.0
                         } else {
-                            super::exact::ratio_to_f64(&to_rational(&kv[1])?)
-                        };
+                            0.0
+                        }
+                    } else {
+                        super::exact::ratio_to_f64(&to_rational(&kv[1])?)
+                    };
+                    for v in members {
                         a.values.insert(*v, x);
                     }
                 }
