@@ -10,7 +10,8 @@
 //!
 //! The model is `models/<scenario>.json` when present, else one trained on two short
 //! simulated runs (seeds 1 and 2, 120 s). Run: `cargo bench --bench cosim` (env
-//! `GRIT_BENCH_SCENARIOS=t_junction,roundabout`, `GRIT_BENCH_DURATION=300`).
+//! `GRIT_BENCH_SCENARIOS=t_junction,roundabout`, `GRIT_BENCH_DURATION=300`,
+//! `GRIT_BENCH_CONFIGS=1,5,1p`: the runs, K = posteriors every K steps, `p` = pipelined).
 
 use grit_sumo::cosim::{self, CosimConfig};
 use grit_sumo::scenario::Scenario;
@@ -22,6 +23,20 @@ fn main() {
     let duration: Option<f64> = std::env::var("GRIT_BENCH_DURATION")
         .ok()
         .and_then(|v| v.parse().ok());
+    // `GRIT_BENCH_CONFIGS=1,5,1p`: posteriors every K steps, `p` = pipelined.
+    let configs: Vec<(u32, bool)> = std::env::var("GRIT_BENCH_CONFIGS")
+        .unwrap_or_else(|_| "1,5,1p".into())
+        .split(',')
+        .map(|c| {
+            let c = c.trim();
+            let pipe = c.ends_with('p');
+            let k = c
+                .trim_end_matches('p')
+                .parse()
+                .expect("GRIT_BENCH_CONFIGS: K or Kp, comma-separated");
+            (k, pipe)
+        })
+        .collect();
     println!(
         "{:<20} {:>5} {:>4} {:>8} {:>10} {:>10} {:>10} {:>8} {:>8} {:>8} {:>10} {:>8} {:>8} {:>8}",
         "scenario",
@@ -50,7 +65,7 @@ fn main() {
         } else {
             cosim::train_on_simulations(&scenario, &pm, &[1, 2], 120.0).expect("training")
         };
-        for (every, pipeline) in [(1u32, false), (5, false), (1, true)] {
+        for &(every, pipeline) in &configs {
             let mut cfg =
                 CosimConfig::for_scenario(&scenario, scenario.split.test[0] as u64).expect("config");
             if let Some(d) = duration {
