@@ -348,6 +348,9 @@ struct Live {
     counts: Vec<u8>,
     /// Whether a count ≤ 1 has been stored (the multi-goal prefix has ended).
     prefix_ended: bool,
+    /// The last pose (bits of x, y, heading) whose count was computed between posterior
+    /// steps, with that count: a stopped vehicle's next count is the same, not recomputed.
+    count_memo: Option<([u64; 3], u8)>,
     /// Computed posteriors, in state order, stored flat (no allocation per step).
     posts: Posts,
     last_frame: u32,
@@ -854,6 +857,7 @@ impl GritSide<'_> {
                         states: Vec::new(),
                         counts: Vec::new(),
                         prefix_ended: false,
+                        count_memo: None,
                         posts: Posts::default(),
                         last_frame: frame,
                     });
@@ -946,8 +950,21 @@ impl GritSide<'_> {
                 {
                     // Not computed this step: only the count for the multi-goal prefix, until
                     // the prefix has ended.
-                    let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading);
-                    l.counts[si] = c.min(u8::MAX as usize) as u8;
+                    let pose = [
+                        a.state.x.to_bits(),
+                        a.state.y.to_bits(),
+                        a.state.heading.to_bits(),
+                    ];
+                    let c = match l.count_memo {
+                        Some((p, c)) if p == pose => c,
+                        _ => {
+                            let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading)
+                                .min(u8::MAX as usize) as u8;
+                            l.count_memo = Some((pose, c));
+                            c
+                        }
+                    };
+                    l.counts[si] = c;
                 }
                 l.prefix_ended |= l.counts[si] <= 1;
                 continue;
@@ -1050,6 +1067,7 @@ impl GritSide<'_> {
                     states: Vec::new(),
                     counts: Vec::new(),
                     prefix_ended: false,
+                    count_memo: None,
                     posts: Posts::default(),
                     last_frame: 0,
                 },

@@ -104,7 +104,14 @@ pub struct FrameAgent {
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct LaneEntry {
     agent: u32,
+    /// The agent's id (copied: the searches below skip the ego by id).
+    id: u32,
     s: f64,
+    /// The agent's longitudinal speed.
+    v_lon: f64,
+    /// Whether the agent's heading is within π/4 of the lane's at `s` (the oncoming-vehicle
+    /// test: `!(|wrap(h − h_lane)| > π/4)`).
+    aligned: bool,
 }
 
 /// A memoised centreline projection of one agent onto one lane.
@@ -135,6 +142,8 @@ pub struct FrameView {
     agents: Vec<FrameAgent>,
     lane_start: Vec<u32>,
     entries: Vec<LaneEntry>,
+    /// The lanes with at least one entry, ascending.
+    occupied: Vec<LaneIdx>,
     scratch: Vec<(LaneIdx, LaneEntry)>,
     /// (agent id, agent index), sorted by id.
     by_id: Vec<(u32, u32)>,
@@ -194,14 +203,27 @@ impl FrameView {
                     });
                     (s, lateral, beyond)
                 });
-                // The lane heading there is computed when first needed (candidate lanes,
-                // oncoming vehicles), through the memo.
+                // The lane heading at a containing lane is needed by the candidate lanes of
+                // a target and by the oncoming-vehicle search: computed here, once, and kept
+                // in the memo for the candidate lanes.
                 if let Some(proj) = contained {
+                    let h = heading_at(&pm.map.lanes[lane as usize].centreline, proj.s);
+                    if let Some(m) = memo
+                        .iter_mut()
+                        .rev()
+                        .find(|e| e.lane == lane && e.s.to_bits() == proj.s.to_bits())
+                    {
+                        m.heading = h;
+                    }
                     self.scratch.push((
                         lane,
                         LaneEntry {
                             agent: ai as u32,
+                            id: a.id,
                             s: proj.s,
+                            v_lon: a.state.v_lon,
+                            aligned: wrap_angle(a.state.heading - h).abs().partial_cmp(&FRAC_PI_4)
+                                != Some(std::cmp::Ordering::Greater),
                         },
                     ));
                 }
@@ -220,6 +242,9 @@ impl FrameView {
         }
         self.entries.clear();
         self.entries.extend(self.scratch.iter().map(|(_, e)| *e));
+        self.occupied.clear();
+        self.occupied.extend(self.scratch.iter().map(|(l, _)| *l));
+        self.occupied.dedup();
     }
 
     /// The index of the agent with id `id` whose centre is exactly `p`, if it is in the view.
@@ -380,7 +405,7 @@ impl<'a> FeatureExtractor<'a> {
         match frame.agent_at(ego, &p) {
             Some(i) => {
                 let mut cands = Vec::new();
-                self.pm.candidate_lanes_with(
+                self.pm.start_candidates_with(
                     &p,
                     state.heading,
                     &mut cands,
@@ -477,11 +502,81 @@ impl<'a> FeatureExtractor<'a> {
         }
     }
 
-    /// `(distance, speed)` of the vehicle in front along the route, or (100, 20).
+    /// `(distance, speed)` of the vehicle in front along the route, or (100, 20): the other
+    /// vehicle on a route lane whose distance along the route exceeds the ego's by the most
+    /// less than every other's and by more than [`FRONT_MIN_GAP`]; on equal distances, the
+    /// one met first going through the route lanes in order (vehicles in one lane in frame
+    /// order).
     pub fn vehicle_in_front(&self, ego: u32, p: &Point, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
         // The frame's memo (keyed by route address, seeded through the map's rival lists) only
         // for the map's own routes; any other route is measured directly.
         let own = self.pm.owns_route(gr);
+        if !own {
+            return self.vehicle_in_front_scan(ego, p, gr, frame, false);
+        }
+        // The vehicles on route lanes, each with the first route position holding it: found
+        // from the frame's occupied lanes and the route's lane set (a frame holds few
+        // vehicles, a route many lanes).
+        let mut hits: [(u32, u32); 32] = [(0, 0); 32];
+        let mut n = 0usize;
+        for &lane in &frame.occupied {
+            match gr.has_lane(lane) {
+                Some(true) => {}
+                Some(false) => continue,
+                None => return self.vehicle_in_front_scan(ego, p, gr, frame, own),
+            }
+            let k = gr
+                .route
+                .lanes
+                .iter()
+                .position(|&l| l == lane)
+                .expect("a lane in the route's set is on the route") as u32;
+            for e in frame.in_lane(lane) {
+                if e.id == ego {
+                    continue;
+                }
+                match hits[..n].iter_mut().find(|h| h.1 == e.agent) {
+                    Some(h) => h.0 = h.0.min(k),
+                    None if n < 32 => {
+                        hits[n] = (k, e.agent);
+                        n += 1;
+                    }
+                    None => return self.vehicle_in_front_scan(ego, p, gr, frame, own),
+                }
+            }
+        }
+        if n == 0 {
+            return (DEFAULT_DIST, DEFAULT_SPEED);
+        }
+        let ego_d = match frame.agent_at(ego, p) {
+            Some(i) => frame.dist_along(self.pm, gr, i, Some(0)),
+            None => self.pm.dist_along_route(gr, p),
+        };
+        // The scan's order: route position, then frame order; the first of equal distances wins.
+        let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
+        let mut best_d = f64::INFINITY;
+        let mut best_key = (u32::MAX, u32::MAX);
+        for &(k, agent) in &hits[..n] {
+            let d = frame.dist_along(self.pm, gr, agent, Some(k as usize)) - ego_d;
+            if d > FRONT_MIN_GAP && (d < best_d || (d == best_d && (k, agent) < best_key)) {
+                best_d = d;
+                best_key = (k, agent);
+                best = (d, frame.agents[agent as usize].state.v_lon);
+            }
+        }
+        best
+    }
+
+    /// [`Self::vehicle_in_front`] by going through every route lane in order (the definition;
+    /// used for routes not built by this map and for crowded routes).
+    fn vehicle_in_front_scan(
+        &self,
+        ego: u32,
+        p: &Point,
+        gr: &GoalRoute,
+        frame: &FrameView,
+        own: bool,
+    ) -> (f64, f64) {
         let along = |agent: u32, seed: usize, q: &Point| {
             if own {
                 frame.dist_along(self.pm, gr, agent, Some(seed))
@@ -526,17 +621,12 @@ impl<'a> FeatureExtractor<'a> {
         let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
         for w in &gr.oncoming {
             for e in frame.in_lane(w.lane) {
-                let a = &frame.agents[e.agent as usize];
-                if a.id == ego {
-                    continue;
-                }
-                let angle = wrap_angle(a.state.heading - frame.lane_heading(self.pm, e.agent, w.lane, e.s));
-                if angle.abs() > FRAC_PI_4 {
+                if e.id == ego || !e.aligned {
                     continue;
                 }
                 let d = w.offset - e.s;
                 if d < best.0 {
-                    best = (d, a.state.v_lon);
+                    best = (d, e.v_lon);
                 }
             }
         }

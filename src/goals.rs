@@ -61,16 +61,21 @@ pub fn goal_type(pm: &PreparedMap, g: usize, first_heading: f64, gr: &GoalRoute)
 
 /// The number of goals reachable from a pose (used for the multi-goal prefix).
 pub fn reachable_count(pm: &PreparedMap, x: f64, y: f64, heading: f64) -> usize {
-    let cands = pm.candidate_lanes(&Point::new(x, y), heading);
-    (0..pm.num_goals())
-        .filter(|&g| cands.iter().any(|c| pm.route(c.lane, g).is_some()))
-        .count()
+    pm.reachable_count(&Point::new(x, y), heading)
 }
 
 /// The goals reachable from `state`, with goal types from `first` (the first observed state of
 /// the same vehicle), in goal order.
 pub fn reachable_goals(pm: &PreparedMap, state: &AgentState, first: &AgentState) -> Vec<ReachableGoal> {
-    let cands = pm.candidate_lanes(&Point::new(state.x, state.y), state.heading);
+    let p = Point::new(state.x, state.y);
+    let mut cands = Vec::new();
+    pm.start_candidates_with(
+        &p,
+        state.heading,
+        &mut cands,
+        |l| crate::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, &p),
+        |l, s| crate::map::query::heading_at(&pm.map.lanes[l as usize].centreline, s),
+    );
     reachable_from_candidates(pm, &cands, first.heading)
 }
 

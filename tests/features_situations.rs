@@ -391,3 +391,114 @@ fn crossing_a_painted_line_triggers_oncoming_without_a_yield() {
     assert!(gr.crossings.iter().any(|c| c.lane == we));
     assert!(gr.oncoming.iter().any(|c| c.lane == idx(&pm.map, "W_in")));
 }
+
+#[path = "support/rng.rs"]
+mod rng;
+
+/// Random traffic on the lanes of an embedded scenario map: `n` cars on random drivable
+/// lanes, some exact copies of another car's pose (equal distances) with another speed.
+fn random_frame(pm: &PreparedMap, n: usize, next: &mut impl FnMut() -> f64) -> Vec<FrameAgent> {
+    use grit_sumo::map::query::{heading_at, point_at};
+    let lanes: Vec<usize> = (0..pm.map.lanes.len())
+        .filter(|&l| pm.map.lanes[l].drivable)
+        .collect();
+    let mut out: Vec<FrameAgent> = Vec::new();
+    for i in 0..n {
+        if i > 0 && next() < 0.15 {
+            let k = (next() * out.len() as f64) as usize;
+            let mut s = out[k].state;
+            s.v_lon += 1.0 + next();
+            out.push(agent(100 + i as u32, AgentClass::Car, s));
+            continue;
+        }
+        let l = &pm.map.lanes[lanes[(next() * lanes.len() as f64) as usize]];
+        let len = *l.centreline.arc.last().unwrap();
+        let s = next() * len;
+        let p = point_at(&l.centreline, s);
+        let h = heading_at(&l.centreline, s);
+        let off = (next() - 0.5) * l.width;
+        // Mostly along the lane, sometimes across or against it.
+        let dh = if next() < 0.8 {
+            (next() - 0.5) * 0.6
+        } else {
+            (next() - 0.5) * 2.0 * PI
+        };
+        let s = st(
+            p.x - off * h.sin(),
+            p.y + off * h.cos(),
+            wrap_angle(h + dh),
+            10.0 * next(),
+        );
+        out.push(agent(100 + i as u32, AgentClass::Car, s));
+    }
+    out
+}
+
+#[test]
+fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
+    // The vehicle-in-front search over the frame's occupied lanes equals the scan over the
+    // route lanes with direct projections (a copy of the route is not the map's, so it takes
+    // that path), bit for bit, ties included; the oncoming vehicle equals its definition
+    // computed from scratch (containment, lane heading, |angle| ≤ π/4, nearest crossing).
+    use grit_sumo::map::query::{heading_at, project_polyline};
+    let mut next = rng::uniform(0x51_7cc1_b727_220au64);
+    let mut compared = [0usize; 2];
+    for name in ["roundabout", "crossroad_marked"] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+        let fx = FeatureExtractor::new(&pm);
+        for round in 0..60 {
+            // Up to 70 cars: some routes hold more than 32 of them.
+            let n = 2 + (round % 10) * 7;
+            let agents = random_frame(&pm, n, &mut next);
+            let frame = FrameView::new(&pm, agents.iter().copied());
+            for ego in &agents {
+                let es = ego.state;
+                let p = grit_sumo::map::Point::new(es.x, es.y);
+                for g in grit_sumo::goals::reachable_goals(&pm, &es, &es) {
+                    let gr = pm.route(g.start_lane, g.goal).unwrap();
+                    let copy = gr.clone();
+                    let got = fx.vehicle_in_front(ego.id, &p, gr, &frame);
+                    let want = fx.vehicle_in_front(ego.id, &p, &copy, &frame);
+                    assert_eq!(
+                        (got.0.to_bits(), got.1.to_bits()),
+                        (want.0.to_bits(), want.1.to_bits()),
+                        "{name} round {round} ego {} goal {}",
+                        ego.id,
+                        g.goal
+                    );
+                    compared[(got.0 != DEFAULT_DIST) as usize] += 1;
+                    let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
+                    for w in &gr.oncoming {
+                        for a in &agents {
+                            let q = grit_sumo::map::Point::new(a.state.x, a.state.y);
+                            if a.id == ego.id || !pm.contains(w.lane, &q) {
+                                continue;
+                            }
+                            let c = &pm.map.lanes[w.lane as usize].centreline;
+                            let (s, _, _) = project_polyline(c, &q);
+                            if wrap_angle(a.state.heading - heading_at(c, s)).abs()
+                                > std::f64::consts::FRAC_PI_4
+                            {
+                                continue;
+                            }
+                            if w.offset - s < best.0 {
+                                best = (w.offset - s, a.state.v_lon);
+                            }
+                        }
+                    }
+                    let got = fx.oncoming(ego.id, gr, &frame);
+                    assert_eq!(
+                        (got.0.to_bits(), got.1.to_bits()),
+                        (best.0.to_bits(), best.1.to_bits()),
+                        "{name} round {round} ego {} goal {} oncoming",
+                        ego.id,
+                        g.goal
+                    );
+                }
+            }
+        }
+    }
+    // Both outcomes occur often: a vehicle in front found, and none.
+    assert!(compared.iter().all(|&c| c > 200), "{compared:?}");
+}

@@ -470,3 +470,60 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
     }
     assert!(checked > 1000, "only {checked} checks");
 }
+
+#[test]
+fn reachable_count_and_start_candidates_equal_the_full_candidate_list() {
+    // Poses on and beside every lane of every embedded scenario map and of the hand-built
+    // maps, with headings along, across and against the lane: the reachable-goal count
+    // (which tests only lanes that could add a goal) and the goals found from the start
+    // candidates (lanes with a route only) equal those from every candidate lane.
+    let mut next = rng::uniform(0x9e37_79b9_7f4a_7c15u64);
+    let mut maps: Vec<(String, PreparedMap)> = Vec::new();
+    for name in [
+        "t_junction",
+        "crossroad_marked",
+        "crossroad_unmarked",
+        "roundabout",
+    ] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        maps.push((name.into(), grit_sumo::cosim::prepared_map(&sc).unwrap()));
+    }
+    for (name, (map, goals)) in [
+        ("hand t_junction", t_junction()),
+        ("hand crossroad", crossroad()),
+        ("hand two_lane_road", two_lane_road()),
+    ] {
+        maps.push((name.into(), PreparedMap::new(map, &goals).unwrap()));
+    }
+    let mut counts = [0usize; 4];
+    for (name, pm) in &maps {
+        for lane in &pm.map.lanes {
+            let c = &lane.centreline;
+            let len = *c.arc.last().unwrap();
+            for _ in 0..8 {
+                let s = (next() * 1.2 - 0.1) * len;
+                let base = point_at(c, s);
+                let h = heading_at(c, s.clamp(0.0, len));
+                let off = (next() - 0.5) * 3.0 * lane.width;
+                let p = Point::new(base.x - off * h.sin(), base.y + off * h.cos());
+                let heading = wrap_angle(h + (next() - 0.5) * 2.0 * PI);
+                let all = pm.candidate_lanes(&p, heading);
+                let want = (0..pm.num_goals())
+                    .filter(|&g| all.iter().any(|c| pm.route(c.lane, g).is_some()))
+                    .count();
+                assert_eq!(
+                    pm.reachable_count(&p, heading),
+                    want,
+                    "{name} at {p:?} heading {heading}"
+                );
+                counts[want.min(3)] += 1;
+                let st = state(p.x, p.y, heading);
+                let got = reachable_goals(pm, &st, &st);
+                let from_all = grit_sumo::goals::reachable_from_candidates(pm, &all, heading);
+                assert_eq!(got, from_all, "{name} at {p:?} heading {heading}");
+            }
+        }
+    }
+    // The sample covers poses with no, one and several reachable goals.
+    assert!(counts.iter().all(|&c| c > 20), "{counts:?}");
+}

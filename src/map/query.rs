@@ -75,7 +75,14 @@ pub const FOLLOWING_DEPTH: usize = 10;
 
 /// Wraps an angle to (−π, π].
 pub fn wrap_angle(a: f64) -> f64 {
-    let r = (a + PI).rem_euclid(2.0 * PI) - PI;
+    let x = a + PI;
+    // `x.rem_euclid(2π)` is `x` itself for x in [0, 2π) (fmod is exact and returns its
+    // argument there): skip the library call, same bits.
+    let r = if (0.0..2.0 * PI).contains(&x) {
+        x - PI
+    } else {
+        x.rem_euclid(2.0 * PI) - PI
+    };
     if r <= -PI {
         r + 2.0 * PI
     } else {
@@ -266,6 +273,18 @@ pub struct GoalRoute {
     /// the width of lane `k` of lane `k`'s box, ascending. For a point inside lane `k`, only
     /// these lanes can be nearer than lane `k` ([`PreparedMap::dist_along_route_seeded`]).
     pub(crate) rivals: Vec<Vec<u32>>,
+    /// The route's lanes as a bit set over the map's lane indices (bit `l % 64` of word
+    /// `l / 64`), for the vehicle-in-front search.
+    pub(crate) lane_bits: Vec<u64>,
+}
+
+impl GoalRoute {
+    /// Whether `lane` is one of the route's lanes, by its bit set; `None` when the route has
+    /// no bit set covering `lane` (a route not built by [`PreparedMap`]).
+    pub(crate) fn has_lane(&self, lane: LaneIdx) -> Option<bool> {
+        let w = self.lane_bits.get(lane as usize / 64)?;
+        Some(w >> (lane % 64) & 1 == 1)
+    }
 }
 
 impl GoalRoute {
@@ -290,6 +309,11 @@ pub struct PreparedMap {
     routes: Vec<Option<GoalRoute>>,
     /// Bounding box `[min x, min y, max x, max y]` of each lane's centreline.
     centreline_bbox: Vec<[f64; 4]>,
+    /// Per lane: whether some goal has a route from it.
+    reaches_any: Vec<bool>,
+    /// Per lane: bit `g` set when goal `g` has a route from it (`None` with more than 64
+    /// goals).
+    reach_mask: Option<Vec<u64>>,
 }
 
 /// Safety margin (metres) when a bounding-box distance rules out a lane in
@@ -332,6 +356,8 @@ impl PreparedMap {
             goal_lanes: Vec::new(),
             routes: Vec::new(),
             centreline_bbox: Vec::new(),
+            reaches_any: Vec::new(),
+            reach_mask: None,
         };
         pm.centreline_bbox = pm
             .map
@@ -380,6 +406,20 @@ impl PreparedMap {
             }
         }
         pm.routes = routes;
+        pm.reaches_any = (0..nl)
+            .map(|l| pm.routes[l * ng..(l + 1) * ng].iter().any(Option::is_some))
+            .collect();
+        pm.reach_mask = (ng <= 64).then(|| {
+            (0..nl)
+                .map(|l| {
+                    pm.routes[l * ng..(l + 1) * ng]
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, r)| r.is_some())
+                        .fold(0u64, |m, (g, _)| m | 1 << g)
+                })
+                .collect()
+        });
         Ok(pm)
     }
 
@@ -591,58 +631,49 @@ impl PreparedMap {
         p: &Point,
         heading: f64,
         out: &mut Vec<Candidate>,
+        proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
+        lane_heading: impl FnMut(LaneIdx, f64) -> f64,
+    ) {
+        self.candidates_filtered(p, heading, out, proj, lane_heading, |_| true);
+    }
+
+    /// [`Self::candidate_lanes_with`] without the lanes from which no goal is reachable:
+    /// the candidates that can be a start lane. [`crate::goals::reachable_from_candidates`]
+    /// gives the same goals from these as from all candidates (a lane with no route is never
+    /// chosen, and the order of the others is the same), for less work.
+    pub fn start_candidates_with(
+        &self,
+        p: &Point,
+        heading: f64,
+        out: &mut Vec<Candidate>,
+        proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
+        lane_heading: impl FnMut(LaneIdx, f64) -> f64,
+    ) {
+        self.candidates_filtered(p, heading, out, proj, lane_heading, |l| {
+            self.reaches_any[l as usize]
+        });
+    }
+
+    fn candidates_filtered(
+        &self,
+        p: &Point,
+        heading: f64,
+        out: &mut Vec<Candidate>,
         mut proj: impl FnMut(LaneIdx) -> (f64, f64, bool),
         mut lane_heading: impl FnMut(LaneIdx, f64) -> f64,
+        keep: impl Fn(LaneIdx) -> bool,
     ) {
         out.clear();
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return;
         }
         for &lane in self.index.lanes_near(p) {
-            let l = &self.map.lanes[lane as usize];
-            if !l.drivable {
+            if !keep(lane) {
                 continue;
             }
-            // Centreline rule (not Lanelet2 polygons): the lane distance is at least the
-            // distance to the centreline's bounding box minus half the width, so a lane whose
-            // box is farther than the candidate radius plus half the width (plus a margin
-            // above rounding error) cannot pass the test below: skip its projection.
-            let polygon = self.map.source == MapSource::Lanelet2
-                && l.left_border.len() >= 2
-                && l.right_border.len() >= 2;
-            if !polygon {
-                let b = &self.centreline_bbox[lane as usize];
-                let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
-                let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-                let lim = CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN;
-                if dx * dx + dy * dy > lim * lim {
-                    continue;
-                }
+            if let Some(c) = self.candidate(lane, p, heading, &mut proj, &mut lane_heading) {
+                out.push(c);
             }
-            // The lane heading is only needed once the distance test passes (it depends on
-            // the arc length alone, so computing it later changes nothing).
-            let (s, lateral, beyond_ends) = proj(lane);
-            let mut pr = Projection {
-                s,
-                lateral,
-                heading: 0.0,
-                beyond_ends,
-            };
-            let distance = self.lane_distance(lane, p, &pr);
-            if distance >= CANDIDATE_RADIUS {
-                continue;
-            }
-            pr.heading = lane_heading(lane, s);
-            let angle = wrap_angle(heading - pr.heading);
-            if angle.abs() >= CANDIDATE_MAX_ANGLE {
-                continue;
-            }
-            out.push(Candidate {
-                lane,
-                distance,
-                angle,
-                projection: pr,
-            });
         }
         out.sort_by(|a, b| {
             a.distance
@@ -650,6 +681,102 @@ impl PreparedMap {
                 .then(a.angle.abs().total_cmp(&b.angle.abs()))
                 .then(a.lane.cmp(&b.lane))
         });
+    }
+
+    /// Whether `lane` is a candidate start lane for the pose (`p`, `heading`; both finite),
+    /// with the candidate when it is.
+    fn candidate(
+        &self,
+        lane: LaneIdx,
+        p: &Point,
+        heading: f64,
+        proj: &mut impl FnMut(LaneIdx) -> (f64, f64, bool),
+        lane_heading: &mut impl FnMut(LaneIdx, f64) -> f64,
+    ) -> Option<Candidate> {
+        let l = &self.map.lanes[lane as usize];
+        if !l.drivable {
+            return None;
+        }
+        // Centreline rule (not Lanelet2 polygons): the lane distance is at least the
+        // distance to the centreline's bounding box minus half the width, so a lane whose
+        // box is farther than the candidate radius plus half the width (plus a margin
+        // above rounding error) cannot pass the test below: skip its projection.
+        let polygon =
+            self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+        if !polygon {
+            let b = &self.centreline_bbox[lane as usize];
+            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+            let lim = CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN;
+            if dx * dx + dy * dy > lim * lim {
+                return None;
+            }
+        }
+        // The lane heading is only needed once the distance test passes (it depends on
+        // the arc length alone, so computing it later changes nothing).
+        let (s, lateral, beyond_ends) = proj(lane);
+        let mut pr = Projection {
+            s,
+            lateral,
+            heading: 0.0,
+            beyond_ends,
+        };
+        let distance = self.lane_distance(lane, p, &pr);
+        if distance >= CANDIDATE_RADIUS {
+            return None;
+        }
+        pr.heading = lane_heading(lane, s);
+        let angle = wrap_angle(heading - pr.heading);
+        if angle.abs() >= CANDIDATE_MAX_ANGLE {
+            return None;
+        }
+        Some(Candidate {
+            lane,
+            distance,
+            angle,
+            projection: pr,
+        })
+    }
+
+    /// The number of goals reachable from a pose: goals with a route from at least one
+    /// candidate lane ([`crate::goals::reachable_count`]). Tests only the lanes that could
+    /// add a goal to those already found, and stops once every goal is found.
+    pub fn reachable_count(&self, p: &Point, heading: f64) -> usize {
+        if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
+            return 0;
+        }
+        let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
+        let mut lane_heading = |l: LaneIdx, s: f64| heading_at(&self.map.lanes[l as usize].centreline, s);
+        let Some(masks) = &self.reach_mask else {
+            // More goals than mask bits: every candidate, then every goal.
+            let mut cands = Vec::new();
+            self.start_candidates_with(p, heading, &mut cands, proj, lane_heading);
+            return (0..self.num_goals())
+                .filter(|&g| cands.iter().any(|c| self.route(c.lane, g).is_some()))
+                .count();
+        };
+        let all = if self.num_goals() == 64 {
+            u64::MAX
+        } else {
+            (1u64 << self.num_goals()) - 1
+        };
+        let mut found = 0u64;
+        for &lane in self.index.lanes_near(p) {
+            let m = masks[lane as usize];
+            if m & !found == 0 {
+                continue;
+            }
+            if self
+                .candidate(lane, p, heading, &mut proj, &mut lane_heading)
+                .is_some()
+            {
+                found |= m;
+                if found == all {
+                    break;
+                }
+            }
+        }
+        found.count_ones() as usize
     }
 
     /// The drivable lanes containing `p`, in lane order.
@@ -805,6 +932,10 @@ impl PreparedMap {
                     .collect()
             })
             .collect();
+        let mut lane_bits = vec![0u64; self.map.lanes.len().div_ceil(64)];
+        for &l in &route.lanes {
+            lane_bits[l as usize / 64] |= 1 << (l % 64);
+        }
         Some(GoalRoute {
             route,
             goal_arc,
@@ -815,6 +946,7 @@ impl PreparedMap {
             crossings,
             oncoming,
             rivals,
+            lane_bits,
         })
     }
 
@@ -919,5 +1051,55 @@ impl PreparedMap {
             .map(|(lane, offset)| OncomingLane { lane, offset })
             .collect();
         (crossing_list, oncoming)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// The formula `wrap_angle` computes, with the library remainder on every input.
+    fn wrap_reference(a: f64) -> f64 {
+        let r = (a + PI).rem_euclid(2.0 * PI) - PI;
+        if r <= -PI {
+            r + 2.0 * PI
+        } else {
+            r
+        }
+    }
+
+    #[test]
+    fn wrap_angle_fast_path_keeps_the_bits_at_the_edges() {
+        let edges = [
+            0.0,
+            -0.0,
+            PI,
+            -PI,
+            PI - 1e-16,
+            -PI + 1e-16,
+            std::f64::consts::TAU,
+            -std::f64::consts::TAU,
+            3.0 * PI,
+            -3.0 * PI,
+            f64::MIN_POSITIVE,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        for a in edges
+            .into_iter()
+            .chain(edges.iter().map(|&e| f64::from_bits(e.to_bits().wrapping_add(1))))
+        {
+            assert_eq!(wrap_angle(a).to_bits(), wrap_reference(a).to_bits(), "a = {a:e}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn wrap_angle_equals_the_library_formula(a in -20.0f64..20.0) {
+            prop_assert_eq!(wrap_angle(a).to_bits(), wrap_reference(a).to_bits());
+        }
     }
 }
