@@ -706,13 +706,23 @@ impl<'a> OnlineFeatures<'a> {
 
     /// Fills the interaction-feature pair of `feature` for goal `j` of `out` (a step's output
     /// from [`Self::step_into`] of this step), if still NaN, and returns its value.
+    #[inline]
     pub fn fill(&self, out: &mut OnlineStep, j: usize, feature: usize) -> f64 {
-        if out.goals[j].features[feature].is_nan() {
-            let (id, state) = out.owner[j];
-            let g = out.goals[j].goal;
-            self.fx
-                .interaction_features(id, &state, &self.view, &g, feature, &mut out.goals[j].features);
+        let v = out.goals[j].features[feature];
+        if v.is_nan() {
+            self.fill_pair(out, j, feature)
+        } else {
+            v
         }
+    }
+
+    /// [`Self::fill`] when the value is still NaN: computes the pair.
+    #[inline(never)]
+    fn fill_pair(&self, out: &mut OnlineStep, j: usize, feature: usize) -> f64 {
+        let (id, state) = out.owner[j];
+        let g = out.goals[j].goal;
+        self.fx
+            .interaction_features(id, &state, &self.view, &g, feature, &mut out.goals[j].features);
         out.goals[j].features[feature]
     }
 

@@ -472,8 +472,8 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
 }
 
 #[test]
-fn reachable_count_and_start_candidates_equal_the_full_candidate_list() {
-    // Poses on and beside every lane of every embedded scenario map and of the hand-built
+fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions() {
+    // The candidate lanes equal the candidate test applied to every drivable lane. Poses on and beside every lane of every embedded scenario map and of the hand-built
     // maps, with headings along, across and against the lane: the reachable-goal count
     // (which tests only lanes that could add a goal) and the goals found from the start
     // candidates (lanes with a route only) equal those from every candidate lane.
@@ -500,14 +500,41 @@ fn reachable_count_and_start_candidates_equal_the_full_candidate_list() {
         for lane in &pm.map.lanes {
             let c = &lane.centreline;
             let len = *c.arc.last().unwrap();
-            for _ in 0..8 {
+            for i in 0..12 {
                 let s = (next() * 1.2 - 0.1) * len;
                 let base = point_at(c, s);
                 let h = heading_at(c, s.clamp(0.0, len));
                 let off = (next() - 0.5) * 3.0 * lane.width;
                 let p = Point::new(base.x - off * h.sin(), base.y + off * h.cos());
-                let heading = wrap_angle(h + (next() - 0.5) * 2.0 * PI);
+                // Any heading, or one near the edge of the angle test.
+                let dh = if i % 3 == 0 {
+                    let eps = if next() < 0.5 { 0.02 } else { 1e-12 };
+                    (PI / 4.0 + (next() - 0.5) * eps) * if next() < 0.5 { 1.0 } else { -1.0 }
+                } else {
+                    (next() - 0.5) * 2.0 * PI
+                };
+                let heading = wrap_angle(h + dh);
                 let all = pm.candidate_lanes(&p, heading);
+                // The candidate test on every drivable lane of the map, from the public
+                // primitives (no index, no pruning).
+                let mut brute: Vec<(u32, u64, u64)> = (0..pm.map.lanes.len() as u32)
+                    .filter(|&l| pm.map.lanes[l as usize].drivable)
+                    .filter_map(|l| {
+                        let pr = project(&pm.map.lanes[l as usize].centreline, &p);
+                        let d = pm.lane_distance(l, &p, &pr);
+                        let a = wrap_angle(heading - pr.heading);
+                        (d < grit_sumo::map::query::CANDIDATE_RADIUS
+                            && a.abs() < grit_sumo::map::query::CANDIDATE_MAX_ANGLE)
+                            .then_some((l, d.to_bits(), a.to_bits()))
+                    })
+                    .collect();
+                brute.sort();
+                let mut fast: Vec<(u32, u64, u64)> = all
+                    .iter()
+                    .map(|c| (c.lane, c.distance.to_bits(), c.angle.to_bits()))
+                    .collect();
+                fast.sort();
+                assert_eq!(fast, brute, "{name} at {p:?} heading {heading}");
                 let want = (0..pm.num_goals())
                     .filter(|&g| all.iter().any(|c| pm.route(c.lane, g).is_some()))
                     .count();

@@ -166,6 +166,12 @@ pub fn point_at(pl: &Polyline, s: f64) -> Point {
 /// Lane heading at arc length `s`: forward difference over [`HEADING_EPS`], backward at the
 /// end (GRIT's `get_lanelet_heading`).
 pub fn heading_at(pl: &Polyline, s: f64) -> f64 {
+    let (dx, dy) = heading_chord(pl, s);
+    dy.atan2(dx)
+}
+
+/// The chord `(dx, dy)` whose direction [`heading_at`] returns.
+fn heading_chord(pl: &Polyline, s: f64) -> (f64, f64) {
     let len = *pl.arc.last().unwrap_or(&0.0);
     let s = s.clamp(0.0, len);
     let (a, b) = if s + HEADING_EPS <= len {
@@ -173,7 +179,25 @@ pub fn heading_at(pl: &Polyline, s: f64) -> f64 {
     } else {
         (point_at(pl, s - HEADING_EPS), point_at(pl, s))
     };
-    (b.y - a.y).atan2(b.x - a.x)
+    (b.x - a.x, b.y - a.y)
+}
+
+/// Whether `|wrap(heading − heading_at(pl, s))| < max_angle` for `max_angle` = π/4, given
+/// `(cos, sin)` of `heading`: decided from the heading chord without `atan2` when the angle
+/// is clearly away from π/4 (by more than 1e-9 rad, far above the rounding error of either
+/// computation), and by the `atan2` formula otherwise: the same answer in every case.
+fn within_quarter_turn(pl: &Polyline, s: f64, heading: f64, (sin, cos): (f64, f64)) -> bool {
+    let (dx, dy) = heading_chord(pl, s);
+    // |d| cos θ and |d| sin θ, θ the angle from the heading to the chord: |θ| < π/4 exactly
+    // when cos θ > |sin θ|, and m ≈ |d| √2 (π/4 − |θ|) near the boundary.
+    let dot = cos * dx + sin * dy;
+    let cross = cos * dy - sin * dx;
+    let m = dot - cross.abs();
+    let n2 = dx * dx + dy * dy;
+    if m * m > 1e-18 * n2 && n2 > 0.0 {
+        return m > 0.0;
+    }
+    wrap_angle(heading - dy.atan2(dx)).abs() < FRAC_PI_4
 }
 
 /// Projects `p` onto a lane's centreline, with the lane heading there.
@@ -309,6 +333,10 @@ pub struct PreparedMap {
     routes: Vec<Option<GoalRoute>>,
     /// Bounding box `[min x, min y, max x, max y]` of each lane's centreline.
     centreline_bbox: Vec<[f64; 4]>,
+    /// Per lane: `(centre, half width)` of the smallest arc of directions holding every
+    /// segment direction of its centreline, the half width widened by a margin above the
+    /// rounding error of a lane heading (infinite when the arc is not narrow enough to use).
+    lane_dirs: Vec<(f64, f64)>,
     /// Per lane: whether some goal has a route from it.
     reaches_any: Vec<bool>,
     /// Per lane: bit `g` set when goal `g` has a route from it (`None` with more than 64
@@ -330,6 +358,56 @@ fn box_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     let dx = (a[0] - b[2]).max(b[0] - a[2]).max(0.0);
     let dy = (a[1] - b[3]).max(b[1] - a[3]).max(0.0);
     (dx * dx + dy * dy).sqrt()
+}
+
+/// `(centre, half width)` of the arc of directions that every lane heading of `pl` lies in
+/// ([`heading_at`]: the direction of a chord between two points of the polyline, so a positive
+/// combination of segment vectors, inside the smallest arc holding the segments' directions
+/// when that arc is narrower than π), widened by a margin far above the rounding error of a
+/// chord [`HEADING_EPS`] long at the polyline's coordinates. Infinite half width when the
+/// polyline is too short or turns too much for the bound to be used.
+fn direction_arc(pl: &Polyline) -> (f64, f64) {
+    const NONE: (f64, f64) = (0.0, f64::INFINITY);
+    let len = pl.arc.last().copied().unwrap_or(0.0);
+    if pl.points.len() < 2 || len.is_nan() || len <= 4.0 * HEADING_EPS {
+        return NONE;
+    }
+    let mut dirs: Vec<f64> = Vec::with_capacity(pl.points.len() - 1);
+    let mut scale = 0.0f64;
+    for w in pl.points.windows(2) {
+        let d = w[1] - w[0];
+        scale = scale
+            .max(w[0].x.abs())
+            .max(w[0].y.abs())
+            .max(w[1].x.abs())
+            .max(w[1].y.abs());
+        if d.x != 0.0 || d.y != 0.0 {
+            dirs.push(d.y.atan2(d.x));
+        }
+    }
+    if dirs.is_empty() || !scale.is_finite() {
+        return NONE;
+    }
+    dirs.sort_by(f64::total_cmp);
+    // The widest gap between neighbouring directions (around the circle); the arc is the rest.
+    let n = dirs.len();
+    let (mut gap, mut after) = (dirs[0] + 2.0 * PI - dirs[n - 1], 0usize);
+    for i in 1..n {
+        if dirs[i] - dirs[i - 1] > gap {
+            gap = dirs[i] - dirs[i - 1];
+            after = i;
+        }
+    }
+    let width = 2.0 * PI - gap;
+    let start = dirs[after];
+    let half = 0.5 * width;
+    // A chord HEADING_EPS long between points rounded at this scale: its direction is off by
+    // about ulp(scale) / HEADING_EPS; the margin is a hundred times that, and at least 1e-3.
+    let margin = (100.0 * scale * f64::EPSILON / HEADING_EPS).max(1e-3);
+    if half + margin >= 0.45 * PI {
+        return NONE;
+    }
+    (wrap_angle(start + half), half + margin)
 }
 
 fn centreline_bbox(pl: &Polyline) -> [f64; 4] {
@@ -356,9 +434,16 @@ impl PreparedMap {
             goal_lanes: Vec::new(),
             routes: Vec::new(),
             centreline_bbox: Vec::new(),
+            lane_dirs: Vec::new(),
             reaches_any: Vec::new(),
             reach_mask: None,
         };
+        pm.lane_dirs = pm
+            .map
+            .lanes
+            .iter()
+            .map(|l| direction_arc(&l.centreline))
+            .collect();
         pm.centreline_bbox = pm
             .map
             .lanes
@@ -693,8 +778,40 @@ impl PreparedMap {
         proj: &mut impl FnMut(LaneIdx) -> (f64, f64, bool),
         lane_heading: &mut impl FnMut(LaneIdx, f64) -> f64,
     ) -> Option<Candidate> {
+        let (mut pr, distance) = self.candidate_distance(lane, p, heading, proj)?;
+        // The lane heading is only needed once the distance test passes (it depends on
+        // the arc length alone, so computing it later changes nothing).
+        pr.heading = lane_heading(lane, pr.s);
+        let angle = wrap_angle(heading - pr.heading);
+        if angle.abs() >= CANDIDATE_MAX_ANGLE {
+            return None;
+        }
+        Some(Candidate {
+            lane,
+            distance,
+            angle,
+            projection: pr,
+        })
+    }
+
+    /// The candidate tests before the lane heading: `lane` drivable, not ruled out by its
+    /// directions, and nearer than [`CANDIDATE_RADIUS`]; the projection (heading NaN) and the
+    /// lane distance when it passes.
+    fn candidate_distance(
+        &self,
+        lane: LaneIdx,
+        p: &Point,
+        heading: f64,
+        proj: &mut impl FnMut(LaneIdx) -> (f64, f64, bool),
+    ) -> Option<(Projection, f64)> {
         let l = &self.map.lanes[lane as usize];
         if !l.drivable {
+            return None;
+        }
+        // Every lane heading of this lane is within `half` of `centre`: a heading farther
+        // than that plus the maximum angle from `centre` fails the angle test.
+        let (centre, half) = self.lane_dirs[lane as usize];
+        if wrap_angle(heading - centre).abs() > half + CANDIDATE_MAX_ANGLE {
             return None;
         }
         // Centreline rule (not Lanelet2 polygons): the lane distance is at least the
@@ -712,45 +829,32 @@ impl PreparedMap {
                 return None;
             }
         }
-        // The lane heading is only needed once the distance test passes (it depends on
-        // the arc length alone, so computing it later changes nothing).
         let (s, lateral, beyond_ends) = proj(lane);
-        let mut pr = Projection {
+        let pr = Projection {
             s,
             lateral,
-            heading: 0.0,
+            heading: f64::NAN,
             beyond_ends,
         };
         let distance = self.lane_distance(lane, p, &pr);
-        if distance >= CANDIDATE_RADIUS {
-            return None;
-        }
-        pr.heading = lane_heading(lane, s);
-        let angle = wrap_angle(heading - pr.heading);
-        if angle.abs() >= CANDIDATE_MAX_ANGLE {
-            return None;
-        }
-        Some(Candidate {
-            lane,
-            distance,
-            angle,
-            projection: pr,
-        })
+        (distance < CANDIDATE_RADIUS).then_some((pr, distance))
     }
 
     /// The number of goals reachable from a pose: goals with a route from at least one
     /// candidate lane ([`crate::goals::reachable_count`]). Tests only the lanes that could
-    /// add a goal to those already found, and stops once every goal is found.
+    /// add a goal to those already found, stops once every goal is found, and decides the
+    /// angle test without `atan2` away from its boundary (same answer).
     pub fn reachable_count(&self, p: &Point, heading: f64) -> usize {
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return 0;
         }
         let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
-        let mut lane_heading = |l: LaneIdx, s: f64| heading_at(&self.map.lanes[l as usize].centreline, s);
         let Some(masks) = &self.reach_mask else {
             // More goals than mask bits: every candidate, then every goal.
             let mut cands = Vec::new();
-            self.start_candidates_with(p, heading, &mut cands, proj, lane_heading);
+            self.start_candidates_with(p, heading, &mut cands, proj, |l, s| {
+                heading_at(&self.map.lanes[l as usize].centreline, s)
+            });
             return (0..self.num_goals())
                 .filter(|&g| cands.iter().any(|c| self.route(c.lane, g).is_some()))
                 .count();
@@ -760,16 +864,19 @@ impl PreparedMap {
         } else {
             (1u64 << self.num_goals()) - 1
         };
+        // The angle test is `|wrap(heading − lane heading)| < CANDIDATE_MAX_ANGLE`.
+        const _: () = assert!(CANDIDATE_MAX_ANGLE == FRAC_PI_4);
+        let sc = heading.sin_cos();
         let mut found = 0u64;
         for &lane in self.index.lanes_near(p) {
             let m = masks[lane as usize];
             if m & !found == 0 {
                 continue;
             }
-            if self
-                .candidate(lane, p, heading, &mut proj, &mut lane_heading)
-                .is_some()
-            {
+            let Some((pr, _)) = self.candidate_distance(lane, p, heading, &mut proj) else {
+                continue;
+            };
+            if within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc) {
                 found |= m;
                 if found == all {
                     break;
@@ -1094,6 +1201,48 @@ mod tests {
         {
             assert_eq!(wrap_angle(a).to_bits(), wrap_reference(a).to_bits(), "a = {a:e}");
         }
+    }
+
+    #[test]
+    fn quarter_turn_test_equals_the_atan2_formula() {
+        // Chords in every direction, headings at every angle to them and within 1e-15 to
+        // 1e-3 rad of the ±π/4 boundary: the same answer as the formula.
+        let pl = Polyline::new(vec![Point::new(0.0, 0.0), Point::new(10.0, 0.0)]);
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut near = 0;
+        for i in 0..200_000 {
+            let a = (next() - 0.5) * 2.0 * PI;
+            let r = 1.0 + 1e4 * next();
+            let c = Point::new(r * next(), -r * next());
+            let d = Point::new(c.x + 20.0 * a.cos(), c.y + 20.0 * a.sin());
+            let pl = if i % 2 == 0 {
+                Polyline::new(vec![c, d])
+            } else {
+                pl.clone()
+            };
+            let s = next() * 20.0;
+            let lane_h = heading_at(&pl, s);
+            let h = if i % 3 == 0 {
+                (next() - 0.5) * 2.0 * PI
+            } else {
+                near += 1;
+                let side = if next() < 0.5 { FRAC_PI_4 } else { -FRAC_PI_4 };
+                wrap_angle(lane_h + side + (next() - 0.5) * 10f64.powf(-15.0 + 12.0 * next()))
+            };
+            let want = wrap_angle(h - lane_h).abs() < FRAC_PI_4;
+            assert_eq!(
+                within_quarter_turn(&pl, s, h, h.sin_cos()),
+                want,
+                "h {h} lane {lane_h}"
+            );
+        }
+        assert!(near > 100_000);
     }
 
     proptest! {
