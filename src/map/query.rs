@@ -593,11 +593,7 @@ impl PreparedMap {
             // Centreline rule: containment needs |lateral| <= width/2, and |lateral| is at
             // least the distance to the centreline's bounding box; skip the projection when
             // that distance exceeds width/2 by more than rounding error.
-            let b = &self.centreline_bbox[lane as usize];
-            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
-            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-            let lim = 0.5 * l.width + BBOX_PRUNE_MARGIN;
-            if dx * dx + dy * dy > lim * lim {
+            if self.box_farther_than(lane, p, 0.5 * l.width + BBOX_PRUNE_MARGIN) {
                 return None;
             }
         }
@@ -609,6 +605,14 @@ impl PreparedMap {
             beyond_ends,
         };
         self.contains_projected(lane, p, &proj).then_some(proj)
+    }
+
+    /// Whether `p` is farther than `lim` from the bounding box of `lane`'s centreline.
+    fn box_farther_than(&self, lane: LaneIdx, p: &Point, lim: f64) -> bool {
+        let b = &self.centreline_bbox[lane as usize];
+        let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+        let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+        dx * dx + dy * dy > lim * lim
     }
 
     /// Whether lane `lane` contains `p` (see the module docs).
@@ -820,14 +824,8 @@ impl PreparedMap {
         // above rounding error) cannot pass the test below: skip its projection.
         let polygon =
             self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
-        if !polygon {
-            let b = &self.centreline_bbox[lane as usize];
-            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
-            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-            let lim = CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN;
-            if dx * dx + dy * dy > lim * lim {
-                return None;
-            }
+        if !polygon && self.box_farther_than(lane, p, CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN) {
+            return None;
         }
         let (s, lateral, beyond_ends) = proj(lane);
         let pr = Projection {
@@ -968,14 +966,8 @@ impl PreparedMap {
             // A lane whose centreline bounding box is farther than the best |lateral| so far
             // (plus a margin above rounding error) cannot beat it: skip its projection. The
             // result is the same as projecting onto every lane.
-            if best.is_finite() {
-                let b = &self.centreline_bbox[l as usize];
-                let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
-                let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-                let lim = best + BBOX_PRUNE_MARGIN;
-                if dx * dx + dy * dy > lim * lim {
-                    continue;
-                }
+            if best.is_finite() && self.box_farther_than(l, p, best + BBOX_PRUNE_MARGIN) {
+                continue;
             }
             // Only arc length and lateral offset are used: no lane heading needed.
             let (s, lateral, _) = proj(l);
