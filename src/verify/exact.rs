@@ -40,31 +40,41 @@ fn dyadic(x: f64) -> (bool, u64, i32) {
 /// Panics are impossible; non-finite inputs are the caller's responsibility (checked when a
 /// model is validated) and are written as `0.0` with `debug_assert`.
 pub fn smt_real(x: f64) -> String {
+    let mut s = String::new();
+    write_smt_real(&mut s, x);
+    s
+}
+
+/// Appends [`smt_real`]'s text to `out` (no temporary strings for ordinary sizes).
+pub fn write_smt_real(out: &mut String, x: f64) {
+    use std::fmt::Write as _;
     debug_assert!(x.is_finite(), "non-finite value {x} in SMT text");
     if !x.is_finite() || x == 0.0 {
-        return "0.0".to_string();
+        out.push_str("0.0");
+        return;
     }
     let (negative, m, k) = dyadic(x);
+    if negative {
+        out.push_str("(- ");
+    }
     // In u128 where it fits (thresholds, likelihoods and priors of ordinary size), with big
     // integers otherwise; the same text either way.
-    let body = if k <= 0 {
+    let _ = if k <= 0 {
         // Integer: m · 2^(−k).
         let shift = (-k) as u32;
         if m.leading_zeros() + 64 > shift {
-            format!("{}.0", (m as u128) << shift)
+            write!(out, "{}.0", (m as u128) << shift)
         } else {
-            format!("{}.0", BigInt::from(m) << (shift as usize))
+            write!(out, "{}.0", BigInt::from(m) << (shift as usize))
         }
     } else if k < 128 {
-        format!("(/ {m}.0 {}.0)", 1u128 << k)
+        write!(out, "(/ {m}.0 {}.0)", 1u128 << k)
     } else {
         let d = BigInt::one() << (k as usize);
-        format!("(/ {m}.0 {d}.0)")
+        write!(out, "(/ {m}.0 {d}.0)")
     };
     if negative {
-        format!("(- {body})")
-    } else {
-        body
+        out.push(')');
     }
 }
 

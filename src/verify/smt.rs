@@ -78,7 +78,7 @@
 //!   priors are validated positive whenever Ψ mentions a posterior.
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
-use super::exact::smt_real;
+use super::exact::{smt_real, write_smt_real};
 use super::native::Iv;
 use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
@@ -189,16 +189,6 @@ fn p_name(q: &Query, i: Inst) -> String {
 }
 fn sum_name(scene: usize) -> String {
     format!("S_t{scene}")
-}
-
-/// The condition `x > t` of a split on feature `feature`, the variable written `name`
-/// (`in_correct_lane` is a Boolean: the condition is the variable itself).
-fn decision(name: &str, feature: usize, threshold: f64) -> String {
-    if feature == IN_CORRECT_LANE {
-        name.to_string()
-    } else {
-        format!("(> {name} {})", smt_real(threshold))
-    }
 }
 
 /// What the top level of ¬Ψ (and the domain) fixes about a feature variable: an interval for
@@ -385,7 +375,7 @@ fn write_ite(
     splits: &mut [u32; NUM_FEATURES],
 ) {
     let Some(sp) = tree.nodes[ni].split else {
-        out.push_str(&smt_real(tree.nodes[ni].likelihood));
+        write_smt_real(out, tree.nodes[ni].likelihood);
         return;
     };
     let (f, t) = (sp.feature, sp.threshold);
@@ -405,7 +395,15 @@ fn write_ite(
         return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits);
     }
     let start = out.len();
-    let _ = write!(out, "(ite {} ", decision(&names[f], f, t));
+    out.push_str("(ite ");
+    if f == IN_CORRECT_LANE {
+        out.push_str(&names[f]);
+    } else {
+        let _ = write!(out, "(> {} ", names[f]);
+        write_smt_real(out, t);
+        out.push(')');
+    }
+    out.push(' ');
     let saved = ctx[f];
     if f == IN_CORRECT_LANE {
         ctx[f].icl = Some(true);
@@ -479,7 +477,14 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         // at the base level as a constant named after its text; the query names it
         // `L_t<s>_<goal>`.
         let (text, splits) = ite_text(tree, 0, &mut ctx, &args);
-        let lterm = format!("Lterm_{}", &crate::util::sha256_hex(text.as_bytes())[..16]);
+        // Named after its text (FNV-1a, 64 bits): the same name in every run and file; a
+        // solver process checks that a name it has seen comes with the same text.
+        let lterm = format!("Lterm_{:016x}", {
+            use std::hash::Hasher as _;
+            let mut h = fnv::FnvHasher::default();
+            h.write(text.as_bytes());
+            h.finish()
+        });
         if !prelude.iter().any(|(n, _)| *n == lterm) {
             prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
         }

@@ -150,8 +150,37 @@ pub struct Z3Process {
     pending: std::collections::VecDeque<String>,
     timeout: Duration,
     /// Names defined at the base level (feature declarations, tree terms), reused across
-    /// queries.
-    defined: std::collections::BTreeSet<String>,
+    /// queries, with the text that defined them.
+    defined: Definitions,
+}
+
+/// The base-level definitions a solver process has been sent: name → text.
+#[derive(Debug, Default)]
+struct Definitions(std::collections::HashMap<String, String>);
+
+impl Definitions {
+    /// The text of those of `defs` not defined yet, which are then taken as defined. A name
+    /// already defined with another text is an error: tree terms are named after a 64-bit hash
+    /// of their text, and a collision must not reuse the wrong definition.
+    fn pending(&mut self, defs: &[(String, String)]) -> Result<String, VerifyError> {
+        use std::collections::hash_map::Entry;
+        let mut text = String::new();
+        for (n, d) in defs {
+            match self.0.entry(n.clone()) {
+                Entry::Vacant(e) => {
+                    text.push_str(d);
+                    e.insert(d.clone());
+                }
+                Entry::Occupied(e) if e.get() != d => {
+                    return Err(VerifyError::Solver(format!(
+                        "two different definitions named {n} in one z3 session (hash collision)"
+                    )));
+                }
+                Entry::Occupied(_) => {}
+            }
+        }
+        Ok(text)
+    }
 }
 
 impl Z3Process {
@@ -279,7 +308,7 @@ impl Z3Process {
 
     /// Defines `(name, text)` at the base level unless already defined in this process.
     pub fn define(&mut self, defs: &[(String, String)]) -> Result<(), VerifyError> {
-        let text = self.pending_definitions(defs);
+        let text = self.pending_definitions(defs)?;
         if text.is_empty() {
             return Ok(());
         }
@@ -293,14 +322,8 @@ impl Z3Process {
 
     /// The text of the definitions in `defs` not yet sent to this process, which are then
     /// taken as defined (the caller sends the text before anything that uses them).
-    fn pending_definitions(&mut self, defs: &[(String, String)]) -> String {
-        let mut text = String::new();
-        for (n, d) in defs {
-            if self.defined.insert(n.clone()) {
-                text.push_str(d);
-            }
-        }
-        text
+    fn pending_definitions(&mut self, defs: &[(String, String)]) -> Result<String, VerifyError> {
+        self.defined.pending(defs)
     }
 
     /// Checks an encoded query: `Ok(None)` for unsat, `Ok(Some(values))` for sat with the
@@ -324,7 +347,7 @@ impl Z3Process {
         body: &str,
         get_value: &str,
     ) -> Result<Result<Option<Sexp>, String>, VerifyError> {
-        let pending = self.pending_definitions(defs);
+        let pending = self.pending_definitions(defs)?;
         let text = format!(
             "{pending}(push 1)\n{body}(check-sat)\n(echo \"{VERDICT}\")\n{get_value}(get-info :reason-unknown)\n(pop 1)\n(echo \"{SENTINEL}\")\n"
         );
@@ -482,5 +505,34 @@ impl Backend for Z3Backend {
                 Ok(Outcome::Violated(a))
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod definition_tests {
+    use super::Definitions;
+
+    #[test]
+    fn definitions_are_sent_once_and_a_name_clash_is_an_error() {
+        let mut d = Definitions::default();
+        let a = (
+            "Lterm_1".to_string(),
+            "(define-fun Lterm_1 () Real 1.0)\n".to_string(),
+        );
+        let b = (
+            "Lterm_2".to_string(),
+            "(define-fun Lterm_2 () Real 2.0)\n".to_string(),
+        );
+        assert_eq!(d.pending(std::slice::from_ref(&a)).unwrap(), a.1);
+        // Already sent: nothing to send again; a new one is sent alone.
+        assert_eq!(d.pending(&[a.clone(), b.clone()]).unwrap(), b.1);
+        assert_eq!(d.pending(&[a.clone(), b.clone()]).unwrap(), "");
+        // The same name with another text.
+        let clash = (
+            "Lterm_1".to_string(),
+            "(define-fun Lterm_1 () Real 3.0)\n".to_string(),
+        );
+        let e = d.pending(&[clash]).unwrap_err().to_string();
+        assert!(e.contains("Lterm_1") && e.contains("collision"), "{e}");
     }
 }
