@@ -21,8 +21,20 @@
 //! t_junction `lane_highest` row, last in the run, 2792 → 1404 µs.
 //!
 //! The [`SmtQuery::body`], sent between `(push 1)` and `(pop 1)`, names the instance terms
-//! `L_t<s>_<goal>`, defines `prob = L · π` and `S = Σ prob` per scene (`define-fun`, no extra
-//! variables), asserts the domain constraints and `(not Ψ)`: unsat means Ψ is verified.
+//! `L_t<s>_<goal>`, defines `prob = L · π` and `S = Σ prob` per scene (`define-fun`), asserts
+//! the domain constraints and `(not Ψ)`: unsat means Ψ is verified. When ¬Ψ compares
+//! posteriors and stays linear (the pair families `lane_highest` and `lane_bound`), each
+//! `L_t<s>_<goal>` is a variable declared in the query's scope with `(assert (= L Lterm_…))`;
+//! otherwise it is a `define-fun` for the term. The two are equisatisfiable with the same
+//! feature values in every model, but z3 spends less on the variable form when two trees meet
+//! in one comparison (it no longer rewrites the comparison over the expanded `ite` trees):
+//! the 192 roundabout `lane_highest` scripts take 0.190 s of z3 CPU instead of 0.238 s, and
+//! the 192 `lane_bound` ones 0.228 s instead of 0.324 s (means of five alternating runs;
+//! callgrind: 7.47 → 5.46 and 9.50 → 6.35 million instructions per query). On the
+//! single-tree families (likelihoods compared directly) the variable form is slower (0.90 →
+//! 1.32 million per `lane_likelihood` query); the entropy family's cross-scene comparisons
+//! multiply two tree values (QF_NRA) and keep the substituted terms (not measured in the
+//! variable form).
 //! On sat, [`SmtQuery::values`] lists what the counterexample asks z3 for: one variable per
 //! class of top-level equalities (its members take its value) and only the classes ¬Ψ
 //! constrains (a tree term splits on one, another atom or a domain bound mentions one); the
@@ -461,6 +473,25 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut split_on = std::collections::BTreeSet::new();
     // Trees, specialised to the facts of ¬Ψ's top level.
     let facts = Facts::of(q);
+    let uses_prob = {
+        let mut u = false;
+        super::query::visit_atoms(&q.psi, &mut |a| {
+            if let Atom::Prob(x, _, y) = a {
+                if matches!(x, Term::P(_)) || matches!(y, Term::P(_)) {
+                    u = true;
+                }
+            }
+        });
+        u
+    };
+    let psi = formula_text(q, &q.psi, enc, &mut nonlinear);
+    // A proposition over probabilities that stays linear names each tree's value with a
+    // variable equal to the tree term, so the comparison is between two variables: z3 then
+    // spends a third less on these queries than with the term substituted into the
+    // comparison (measured on the committed models). Otherwise (likelihoods compared
+    // directly, or cross-scene posteriors whose linear form multiplies two tree values) the
+    // term is substituted: `L_…` is a macro for it.
+    let tree_vars = uses_prob && !nonlinear;
     for inst in q.instances() {
         let slot = &q.slots[inst.slot];
         let tree = &model.trees[slot.tree].tree;
@@ -488,7 +519,11 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         if !prelude.iter().any(|(n, _)| *n == lterm) {
             prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
         }
-        let _ = writeln!(body, "(define-fun {l} () Real {lterm})");
+        if tree_vars {
+            let _ = writeln!(body, "(declare-fun {l} () Real)\n(assert (= {l} {lterm}))");
+        } else {
+            let _ = writeln!(body, "(define-fun {l} () Real {lterm})");
+        }
         for (f, &on) in splits.iter().enumerate() {
             if on {
                 split_on.insert(facts.rep(q.var(inst.scene, inst.slot, f)));
@@ -496,17 +531,6 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         }
     }
     // Posterior terms.
-    let uses_prob = {
-        let mut u = false;
-        super::query::visit_atoms(&q.psi, &mut |a| {
-            if let Atom::Prob(x, _, y) = a {
-                if matches!(x, Term::P(_)) || matches!(y, Term::P(_)) {
-                    u = true;
-                }
-            }
-        });
-        u
-    };
     if uses_prob {
         for scene in 0..q.scenes {
             let mut probs = Vec::new();
@@ -562,7 +586,6 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
         }
     }
-    let psi = formula_text(q, &q.psi, enc, &mut nonlinear);
     let _ = writeln!(
         body,
         "; negated proposition: {}",
