@@ -45,6 +45,34 @@ fn per_query(m: &GritModel, props: &[Proposition], b: &mut dyn Backend, reps: us
     median(meds)
 }
 
+/// [`per_query`] for two backends in alternation (each repetition of a query runs on `a`,
+/// then on `b`): (median for `a`, median for `b`).
+fn per_query_pair(
+    m: &GritModel,
+    props: &[Proposition],
+    a: &mut dyn Backend,
+    b: &mut dyn Backend,
+    reps: usize,
+) -> (f64, f64) {
+    let (mut ma, mut mb) = (Vec::new(), Vec::new());
+    for p in props {
+        let (mut ta, mut tb) = (Vec::new(), Vec::new());
+        let time = |be: &mut dyn Backend, ts: &mut Vec<f64>| {
+            let t = Instant::now();
+            let o = be.check(m, &p.query).expect("query decided");
+            ts.push(t.elapsed().as_secs_f64() * 1e6);
+            std::hint::black_box(o);
+        };
+        for _ in 0..reps {
+            time(a, &mut ta);
+            time(b, &mut tb);
+        }
+        ma.push(median(ta));
+        mb.push(median(tb));
+    }
+    (median(ma), median(mb))
+}
+
 /// The committed models (`models/*.json`, trees trained by the pipeline), sorted by path.
 fn committed_model_paths() -> Vec<std::path::PathBuf> {
     let dir = grit_sumo::util::repo_dir().join("models");
@@ -67,11 +95,14 @@ fn committed_models() {
         return;
     }
     println!(
-        "{:<20} {:<18} {:>8} {:>8} {:>14} {:>14} {:>9}",
-        "model", "family", "domain", "queries", "z3 linear µs", "native µs", "z3/native"
+        "{:<20} {:<18} {:>8} {:>8} {:>14} {:>14} {:>14} {:>9}",
+        "model", "family", "domain", "queries", "z3 ranked µs", "z3 linear µs", "native µs", "z3/native"
     );
+    // One z3 process per encoding, used in alternation (the same query with one, then the
+    // other), so that both see the same machine.
+    let mut z3r = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).expect("z3");
     let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
-    let (mut all_z, mut all_n) = (Vec::new(), Vec::new());
+    let (mut all_z, mut all_l, mut all_n) = (Vec::new(), Vec::new(), Vec::new());
     for path in &paths {
         let m = GritModel::load(path).expect("model");
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
@@ -85,26 +116,29 @@ fn committed_models() {
                 if props.is_empty() {
                     continue;
                 }
-                let zl = per_query(&m, &props, &mut z3l, 3);
+                let (zr, zl) = per_query_pair(&m, &props, &mut z3r, &mut z3l, 3);
                 let nat = per_query(&m, &props, &mut NativeBackend, 21);
-                all_z.push(zl);
+                all_z.push(zr);
+                all_l.push(zl);
                 all_n.push(nat);
                 println!(
-                    "{:<20} {:<18} {:>8} {:>8} {:>14.1} {:>14.2} {:>9.0}",
+                    "{:<20} {:<18} {:>8} {:>8} {:>14.1} {:>14.1} {:>14.2} {:>9.0}",
                     name,
                     fam.id(),
                     format!("{domain:?}").to_lowercase(),
                     props.len(),
+                    zr,
                     zl,
                     nat,
-                    zl / nat
+                    zr / nat
                 );
             }
         }
     }
     println!(
-        "committed models, median per proposition per tree over (model, family, domain): z3 {:.1} µs (target < 1000), native {:.2} µs (target < 10)",
+        "committed models, median per proposition per tree over (model, family, domain): z3 {:.1} µs (target < 1000; linear encoding {:.1} µs), native {:.2} µs (target < 10)",
         median(all_z),
+        median(all_l),
         median(all_n)
     );
 }
@@ -119,6 +153,19 @@ fn z3_breakdown() {
     use grit_sumo::verify::z3::Z3Process;
     let paths = committed_model_paths();
     let mut z = Z3Process::start_default(Duration::from_secs(60)).expect("z3");
+    // The fixed cost of a round trip: push, an empty body, check-sat (sat at once), pop.
+    let rt: Vec<f64> = (0..200)
+        .map(|_| {
+            let t = Instant::now();
+            let r = z.check_text("", "(get-value (true))\n").expect("z3");
+            assert!(matches!(r, Ok(Some(_))), "an empty query is sat");
+            t.elapsed().as_secs_f64() * 1e6
+        })
+        .collect();
+    println!(
+        "round trip of an empty query (push, check-sat, get-value, pop): {:.1} µs (median of 200)",
+        median(rt)
+    );
     println!(
         "{:<18} {:>8} {:>10} {:>12} {:>10} {:>16} {:>8}",
         "family", "queries", "encode µs", "new defs µs", "check µs", "check+value µs", "sat"
@@ -129,7 +176,7 @@ fn z3_breakdown() {
             let m = GritModel::load(path).expect("model");
             for p in family_queries(&m, fam, &FamilyOptions::default()).unwrap() {
                 let t = Instant::now();
-                let e = encode(&m, &p.query, Encoding::Linear);
+                let e = encode(&m, &p.query, Encoding::Ranked);
                 te.push(t.elapsed().as_secs_f64() * 1e6);
                 let t = Instant::now();
                 z.define(&e.prelude).expect("z3");
@@ -175,9 +222,9 @@ fn main() {
     );
     println!(
         "{:<18} {:>8} {:>8} {:>14} {:>13} {:>14} {:>14} {:>9}",
-        "family", "domain", "queries", "z3 linear µs", "z3 CPU µs", "z3 nonlin µs", "native µs", "z3/native"
+        "family", "domain", "queries", "z3 ranked µs", "z3 CPU µs", "z3 nonlin µs", "native µs", "z3/native"
     );
-    let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
+    let mut z3l = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).expect("z3");
     let mut z3n = Z3Backend::new(Encoding::Nonlinear, Duration::from_secs(60)).expect("z3");
     let mut all_z = Vec::new();
     let mut all_n = Vec::new();
@@ -231,7 +278,7 @@ fn native_one_query(b: divan::Bencher, fam: Family) {
 fn z3_one_query(b: divan::Bencher, fam: Family) {
     let props = queries(fam);
     let q = &props[0].query;
-    let mut z = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).unwrap();
+    let mut z = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).unwrap();
     b.bench_local(|| z.check(model(), q).unwrap());
 }
 

@@ -42,7 +42,7 @@ impl DemoStep for VerifyStep {
         progress.stage("verification", props.len() as u64);
         let native = verify::run(ctx.model, &props, &mut NativeBackend)?;
         // Z3 is optional here: the native verifier is exact; Z3 is a cross-check.
-        let z3_note = match z3::Z3Backend::new(Encoding::Linear, Duration::from_secs(20)) {
+        let z3_note = match z3::Z3Backend::new(Encoding::default(), Duration::from_secs(20)) {
             Ok(mut b) => {
                 let z = verify::run(ctx.model, &props, &mut b)?;
                 verify::check_agreement(&native, &z)?;
@@ -52,7 +52,7 @@ impl DemoStep for VerifyStep {
         };
         progress.finish();
         let dir = ctx.out.join("verify");
-        let files = verify::write_smt_files(ctx.model, &props, Encoding::Linear, &dir.join("smt"))?;
+        let files = verify::write_smt_files(ctx.model, &props, Encoding::default(), &dir.join("smt"))?;
         let rep = verify::report(ctx.model, "native", self.domain, &native);
         crate::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
         let counts = verify::counts(&native);

@@ -49,6 +49,8 @@ fn agreement_on_fixed_random_models() {
     for seed in 0..6u64 {
         let m = support::random_model(seed, 4, 4, 0.25);
         for (domain, enc) in [
+            (Domain::Reference, Encoding::Ranked),
+            (Domain::Physical, Encoding::Ranked),
             (Domain::Reference, Encoding::Linear),
             (Domain::Physical, Encoding::Nonlinear),
         ] {
@@ -67,7 +69,8 @@ proptest! {
     fn agreement_on_random_small_trees(seed in any::<u64>(), n in 2usize..4, depth in 1usize..4, phys in any::<bool>()) {
         let m = support::random_model(seed, n, depth, 0.3);
         let domain = if phys { Domain::Physical } else { Domain::Reference };
-        agree(&m, domain, Encoding::Linear);
+        let enc = if seed % 2 == 0 { Encoding::Ranked } else { Encoding::Linear };
+        agree(&m, domain, enc);
     }
 }
 
@@ -90,9 +93,16 @@ fn agreement_on_committed_models() {
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
         let m: GritModel = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        for domain in [Domain::Reference, Domain::Physical] {
-            let (v, n) = agree(&m, domain, Encoding::Linear);
-            println!("{} {domain:?}: {v} of {n} verified, backends agree", f.display());
+        for (domain, enc) in [
+            (Domain::Reference, Encoding::Ranked),
+            (Domain::Physical, Encoding::Ranked),
+            (Domain::Reference, Encoding::Linear),
+        ] {
+            let (v, n) = agree(&m, domain, enc);
+            println!(
+                "{} {domain:?} {enc:?}: {v} of {n} verified, backends agree",
+                f.display()
+            );
         }
     }
 }

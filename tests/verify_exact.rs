@@ -68,12 +68,14 @@ fn sexpr_reader() {
 }
 
 /// Every query written by `write_smt_files` replays with `z3 file.smt2` to the verdict of the
-/// native verifier, in both encodings.
+/// native verifier, in every encoding.
 #[test]
 fn smt2_files_replay_with_z3() {
     let z3 = grit_sumo::verify::z3::find_z3().expect("z3 (provisioned into the cache)");
     let m = support::random_model(7, 4, 3, 0.3);
     for (enc, domain) in [
+        (Encoding::Ranked, grit_sumo::verify::Domain::Reference),
+        (Encoding::Ranked, grit_sumo::verify::Domain::Physical),
         (Encoding::Linear, grit_sumo::verify::Domain::Reference),
         (Encoding::Nonlinear, grit_sumo::verify::Domain::Physical),
     ] {

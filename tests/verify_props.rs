@@ -20,20 +20,23 @@ const ANGLE: usize = 4;
 const ONC: usize = 7;
 
 fn z3() -> Z3Backend {
-    Z3Backend::new(Encoding::Linear, Duration::from_secs(20))
+    Z3Backend::new(Encoding::Ranked, Duration::from_secs(20))
         .expect("z3 available (provisioned into the cache)")
 }
 
-/// Runs both backends (and the nonlinear encoding), asserts agreement and that every
+/// Runs both backends (z3 with each encoding), asserts agreement and that every
 /// counterexample replays; returns the native verdict statuses.
 fn decide_all(m: &GritModel, props: &[Proposition]) -> Vec<bool> {
     let native = run(m, props, &mut NativeBackend).unwrap();
     let zl = run(m, props, &mut z3()).unwrap();
+    let mut zlin_b = Z3Backend::new(Encoding::Linear, Duration::from_secs(20)).unwrap();
+    let zlin = run(m, props, &mut zlin_b).unwrap();
     let mut znl_b = Z3Backend::new(Encoding::Nonlinear, Duration::from_secs(20)).unwrap();
     let znl = run(m, props, &mut znl_b).unwrap();
     check_agreement(&native, &zl).unwrap();
+    check_agreement(&native, &zlin).unwrap();
     check_agreement(&native, &znl).unwrap();
-    for v in native.iter().chain(&zl).chain(&znl) {
+    for v in native.iter().chain(&zl).chain(&zlin).chain(&znl) {
         assert!(
             !matches!(v.status, Status::Unknown(_)),
             "{}: {:?}",
@@ -363,7 +366,7 @@ fn get_value_asks_for_exactly_the_variables_a_query_mentions() {
     // equalities, and only for classes the query constrains; the others are free (0 in the
     // counterexample). The trees split on the front vehicle's speed but not on the ego's:
     // `speed_t0` occurs only inside `vehicle_in_front_speed_t0` (and in the entropy family's
-    // "all else equal" equalities) and is not asked for, except for the physical domain's bounds.
+    // "all else equal" equalities) and is not asked for.
     use grit_sumo::verify::smt::encode;
     const FRONT_SPEED: usize = 6;
     let a = split(
@@ -420,14 +423,24 @@ fn get_value_asks_for_exactly_the_variables_a_query_mentions() {
             p.query.name
         );
         // The ego's speed is in no tree and only the oncoming family's Ψ bounds it: asked for
-        // only there or where a domain bound mentions it.
+        // only there (under the physical domain it only has to lie within its bounds).
         assert!(
-            p.group == "oncoming"
-                || p.query.domain == Domain::Physical
-                || !asked.iter().any(|n| n.starts_with("speed_")),
+            p.group == "oncoming" || !asked.iter().any(|n| n.starts_with("speed_")),
             "{}: {asked:?}",
             p.query.name
         );
+        // Under the physical domain every variable gets a value: asked for, or fixed (by the
+        // facts, or within its bounds), never left free.
+        if p.query.domain == Domain::Physical {
+            let fixed: Vec<_> = e.fixed.iter().flat_map(|(m, _)| m.clone()).collect();
+            for v in p.query.variables() {
+                assert!(
+                    all.contains(&v) || fixed.contains(&v),
+                    "{}: {v:?} has no value",
+                    p.query.name
+                );
+            }
+        }
         front_asked |= asked.iter().any(|n| n.starts_with("vehicle_in_front_speed_"));
     }
     assert!(front_asked, "some query mentions the front vehicle's speed");

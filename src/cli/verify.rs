@@ -40,8 +40,10 @@ pub struct Args {
     /// Domain constraints: `reference` (none, as the reference) or `physical`.
     #[arg(long, default_value = "reference")]
     pub domain: Domain,
-    /// Posterior encoding for Z3: `linear` (denominators multiplied out) or `nonlinear`.
-    #[arg(long, default_value = "linear")]
+    /// Encoding for Z3: `ranked` (linear, comparisons of two tree values decided on the
+    /// ranks of their values), `linear` (denominators multiplied out, exact likelihoods) or
+    /// `nonlinear` (posteriors as divisions, the reference's form).
+    #[arg(long, default_value = "ranked")]
     pub encoding: Encoding,
     /// The bound of the relaxed correct-lane family.
     #[arg(long, default_value_t = 0.2)]

@@ -128,7 +128,7 @@ impl Iv {
         self.binary |= o.binary;
     }
     /// A value inside a non-empty interval, preferring simple ones (0, 1, the lower bound).
-    fn pick(&self) -> f64 {
+    pub(crate) fn pick(&self) -> f64 {
         if self.binary {
             return if self.contains(0.0) { 0.0 } else { 1.0 };
         }

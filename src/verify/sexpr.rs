@@ -153,11 +153,101 @@ pub fn to_rational(e: &Sexp) -> Result<BigRational, VerifyError> {
     }
 }
 
+/// The `f64` nearest to a real value in solver syntax (as [`to_rational`] then
+/// [`ratio_to_f64`](super::exact::ratio_to_f64)), without big-number arithmetic for the forms
+/// z3 prints for these models: an integer `N.0`, `(/ N.0 D.0)` with both at most 2^53 or `D` a
+/// power of two (one rounding: the `u128 → f64` conversion and IEEE division are correctly
+/// rounded, and dividing by a power of two is exact here), and their negations `(- x)`.
+pub fn to_f64(e: &Sexp) -> Result<f64, VerifyError> {
+    fn int(a: &Sexp) -> Option<u128> {
+        let Sexp::Atom(a) = a else { return None };
+        let digits = a.strip_suffix(".0")?;
+        if digits.is_empty() || digits.len() > 38 || !digits.bytes().all(|b| b.is_ascii_digit()) {
+            return None;
+        }
+        digits.parse().ok()
+    }
+    fn fast(e: &Sexp) -> Option<f64> {
+        if let Some(n) = int(e) {
+            return Some(n as f64);
+        }
+        let Sexp::List(v) = e else { return None };
+        match (v.first(), v.len()) {
+            (Some(Sexp::Atom(op)), 2) if op == "-" => fast(&v[1]).map(|x| if x == 0.0 { 0.0 } else { -x }),
+            (Some(Sexp::Atom(op)), 3) if op == "/" => {
+                let (n, d) = (int(&v[1])?, int(&v[2])?);
+                const EXACT: u128 = 1 << 53;
+                ((d != 0 && n <= EXACT && d <= EXACT) || d.is_power_of_two()).then(|| n as f64 / d as f64)
+            }
+            _ => None,
+        }
+    }
+    match fast(e) {
+        Some(x) => Ok(x),
+        None => Ok(super::exact::ratio_to_f64(&to_rational(e)?)),
+    }
+}
+
 /// A Boolean value (`true` / `false`).
 pub fn to_bool(e: &Sexp) -> Result<bool, VerifyError> {
     match e {
         Sexp::Atom(a) if a == "true" => Ok(true),
         Sexp::Atom(a) if a == "false" => Ok(false),
         _ => Err(VerifyError::Solver(format!("not a Boolean value: {e:?}"))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn slow(e: &Sexp) -> f64 {
+        crate::verify::exact::ratio_to_f64(&to_rational(e).unwrap())
+    }
+
+    fn ratio(n: u128, d: u128, neg: bool) -> Sexp {
+        let r = if d == 1 {
+            format!("{n}.0")
+        } else {
+            format!("(/ {n}.0 {d}.0)")
+        };
+        let text = if neg { format!("(- {r})") } else { r };
+        parse_all(&text).unwrap().remove(0)
+    }
+
+    #[test]
+    fn fast_values_equal_the_exact_rounding_on_z3_forms() {
+        for (n, d) in [
+            (0, 1),
+            (3, 1),
+            (192421302269969651653, 2305843009213693952),
+            (13298273, 131072),
+            (1, 3),
+            (2, 3),
+            ((1 << 53) + 1, 1),
+            ((1 << 53) + 1, 1 << 60),
+            (u128::MAX / 3, 1 << 100),
+        ] {
+            for neg in [false, true] {
+                let e = ratio(n, d, neg);
+                assert_eq!(to_f64(&e).unwrap().to_bits(), slow(&e).to_bits(), "{e:?}");
+            }
+        }
+        // Not a fast form (a non-dyadic denominator above 2^53): the exact path.
+        let e = ratio(1, (1 << 60) + 1, false);
+        assert_eq!(to_f64(&e).unwrap(), slow(&e));
+        assert!(to_f64(&parse_all("(/ 1.0 0.0)").unwrap()[0]).is_err());
+    }
+
+    proptest! {
+        #[test]
+        fn fast_values_equal_the_exact_rounding(n in any::<u128>(), k in 0u32..127, small in 1u64..(1 << 53), neg: bool) {
+            let n = n >> (n % 7 * 16);
+            let e = ratio(n, 1u128 << k, neg);
+            prop_assert_eq!(to_f64(&e).unwrap().to_bits(), slow(&e).to_bits());
+            let e = ratio(n % (1 << 53), small as u128, neg);
+            prop_assert_eq!(to_f64(&e).unwrap().to_bits(), slow(&e).to_bits());
+        }
     }
 }

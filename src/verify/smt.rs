@@ -80,22 +80,51 @@
 //! Z3's cost grows with the size of the internalised problem (about a microsecond per term,
 //! also in model construction for `get-value`), so shrinking the trees is what pays.
 //!
-//! Two encodings of the posterior `P = prob / S`, both exact:
-//! - [`Encoding::Linear`] (the default): every comparison of fractions `a/b ⋈ c/d` with
+//! Three encodings of the posterior `P = prob / S`, all exact:
+//! - [`Encoding::Linear`]: every comparison of fractions `a/b ⋈ c/d` with
 //!   positive denominators is cross-multiplied, `a·d ⋈ c·b`. Two posteriors of the same
 //!   scene share their denominator, so `P_i ⋈ P_j` becomes `prob_i ⋈ prob_j`, and
 //!   `P_i ⋈ c` becomes `prob_i ⋈ c·S`: linear (QF_LRA), which Z3 decides with its simplex
 //!   core. Comparisons across scenes (`P_t1 ⋈ P_t0`) multiply two
 //!   sums and stay polynomial (QF_NRA, degree 2). Correct because S > 0: leaf likelihoods and
 //!   priors are validated positive whenever Ψ mentions a posterior.
+//! - [`Encoding::Ranked`] (the default): `Linear`, except that when every comparison of
+//!   posteriors in Ψ has two terms — `P_i ⋈ P_j` in one scene (`π_i L_i ⋈ π_j L_j`), or
+//!   `P_i ⋈ c` in a two-goal scene (`(1 − c) π_i L_i ⋈ c π_j L_j`) — each comparison is
+//!   decided on ranks. A tree value takes one of finitely many values (its leaves times the
+//!   coefficient), so the two sides' values are sorted together, exactly, and numbered:
+//!   consecutive values of one side with no value of the other between them compare alike
+//!   with every value of the other side and share a number, and a value both sides take
+//!   has its own. The comparison then holds exactly when the numbers compare the same way,
+//!   for every pair of leaves, so replacing each leaf by its number (an integer) changes
+//!   neither the truth of ¬Ψ at any feature values nor its models' features. Z3 no longer
+//!   does arithmetic on 53-bit mantissas times priors (its rational arithmetic was about a
+//!   third of its time on the pair queries), and leaves of a subtree that share a number
+//!   merge, so the trees it reads are smaller. The terms are specific to the comparison and
+//!   go in the query's scope (sent as base-level definitions, the 600-odd terms of the
+//!   roundabout model's queries made every later check-sat of the session slower: +17 % on
+//!   the pair families). A written script says in comments what each number stands for
+//!   (the exact values, [`RankTable::describe`]). Other queries (likelihoods compared
+//!   directly, cross-scene posteriors) are encoded as `Linear`. Measured with callgrind on
+//!   the roundabout model's 512 queries in one session (z3 instructions per query): 5.61 →
+//!   4.03 million on `lane_highest`, 6.77 → 3.90 million on `lane_bound`; with `cargo bench
+//!   --bench verify` (same run, the two encodings alternating per query), the median per
+//!   proposition over the committed models' 40 (model, family, domain) rows 1102 → 880 µs.
+//!   Rejected on the way: numbering every distinct value (no merging): 4.66/4.87 million;
+//!   the numbered terms as base-level definitions; as macros (`define-fun`) instead of
+//!   variables in the scope (+8 %); integer-sorted numbers (−0.6 %, not worth a second
+//!   sort); the comparison expanded into Boolean trees (one per number of one side: +15 %);
+//!   difference-logic solvers (`smt.arith.solver 1`/`3` over prior-scaled terms: 4× and 50×
+//!   slower).
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
-use super::exact::{smt_real, write_smt_real};
+use super::exact::{ratio_of, smt_ratio, smt_real, write_smt_real};
 use super::native::Iv;
 use super::query::{nnf, physical_bounds, Atom, Cmp, Domain, FVar, Formula, Inst, Query, Term};
 use crate::features::{IN_CORRECT_LANE, NUM_FEATURES};
 use crate::tree::GritModel;
 use crate::tree::Tree;
+use num_rational::BigRational;
 use std::fmt::Write;
 
 /// Solver options sent before any query, by the piped backend and in every written script.
@@ -107,7 +136,12 @@ use std::fmt::Write;
 /// - `smt.arith.solver 2`: Z3's older arithmetic solver instead of the default (`6`);
 /// - `smt.arith.propagate_eqs false`: no propagation of equalities between arithmetic terms
 ///   (the tree `ite`s make many candidate equalities, none of which these queries need);
-/// - `smt.arith.propagation_mode 0`: no bound propagation.
+/// - `smt.arith.propagation_mode 0`: no bound propagation;
+/// - `smt.propagate_values false`: no propagation of values in the assertions before each
+///   check-sat (a fact it could propagate, such as a fixed `in_correct_lane`, has already
+///   specialised the trees; see the module docs). Measured with callgrind on the 512 queries
+///   of `models/roundabout.json` in one session (ranked encoding): −7.8 % on the pair
+///   families, −5 % on `entropy` and `oncoming`, unchanged on `lane_likelihood`.
 ///
 /// On the tree queries (nested `ite`s over threshold atoms, a few linear or degree-2
 /// comparisons) this cuts the time per `check-sat` about 3×. Measured over the 512 queries of
@@ -119,13 +153,19 @@ use std::fmt::Write;
 pub const SOLVER_OPTIONS: &str = "(set-option :auto_config false)\n\
 (set-option :smt.arith.solver 2)\n\
 (set-option :smt.arith.propagate_eqs false)\n\
-(set-option :smt.arith.propagation_mode 0)\n";
+(set-option :smt.arith.propagation_mode 0)\n\
+(set-option :smt.propagate_values false)\n";
 
 /// How posteriors are encoded (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Encoding {
-    /// Denominators multiplied out (linear within a scene).
+    /// [`Encoding::Linear`], and each comparison of two tree values (a two-term comparison of
+    /// likelihoods or same-scene posteriors) decided on the ranks of the scaled leaf values
+    /// (see the module docs); queries with any other comparison of tree values are encoded
+    /// as `Linear`.
     #[default]
+    Ranked,
+    /// Denominators multiplied out (linear within a scene).
     Linear,
     /// `P = prob / S` with a real division (the reference's form).
     Nonlinear,
@@ -135,9 +175,12 @@ impl std::str::FromStr for Encoding {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
+            "ranked" => Ok(Encoding::Ranked),
             "linear" => Ok(Encoding::Linear),
             "nonlinear" => Ok(Encoding::Nonlinear),
-            _ => Err(format!("unknown encoding '{s}' (expected linear or nonlinear)")),
+            _ => Err(format!(
+                "unknown encoding '{s}' (expected ranked, linear or nonlinear)"
+            )),
         }
     }
 }
@@ -155,8 +198,78 @@ pub struct SmtQuery {
     /// `(push 1)` and `(pop 1)`.
     pub body: String,
     /// What to ask for with `get-value` on sat: a variable's name and the variables that take
-    /// its value (its class of top-level equalities). Variables in no entry are free (0).
+    /// its value (its class of top-level equalities). Variables in no entry (nor in
+    /// [`SmtQuery::fixed`]) are free (0).
     pub values: Vec<(String, Vec<FVar>)>,
+    /// Classes whose value the top level of ¬Ψ fixes (so every model has it), with that
+    /// value (`in_correct_lane` as 1.0/0.0): not asked for.
+    pub fixed: Vec<(Vec<FVar>, f64)>,
+    /// Under [`Encoding::Ranked`], what each rank stands for (written as comments into
+    /// [`SmtQuery::script`], not sent to a piped solver).
+    pub ranks: Vec<RankTable>,
+}
+
+/// The values behind the ranks of one comparison of tree values ([`Encoding::Ranked`]),
+/// written out (exactly) by [`RankTable::describe`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RankTable {
+    /// Per side: its variable and what it stands for.
+    sides: [(String, String); 2],
+    /// The coefficients of the two sides.
+    coefs: [Coef; 2],
+    /// Per rank, increasing, the least and the greatest `(side, leaf likelihood)` it stands
+    /// for (the value is `coefs[side] · leaf`).
+    classes: Vec<((usize, f64), (usize, f64))>,
+}
+
+impl RankTable {
+    /// The number of ranks.
+    pub fn len(&self) -> usize {
+        self.classes.len()
+    }
+
+    /// Whether there are no ranks (never, for a table of a comparison).
+    pub fn is_empty(&self) -> bool {
+        self.classes.is_empty()
+    }
+
+    /// The least and the greatest exact value rank `r` stands for.
+    pub fn values(&self, r: usize) -> (BigRational, BigRational) {
+        let v = |(side, leaf): (usize, f64)| self.coefs[side].exact() * ratio_of(leaf).unwrap_or_default();
+        (v(self.classes[r].0), v(self.classes[r].1))
+    }
+
+    /// Comment lines (`; …`) saying what the comparison's variables and ranks stand for.
+    pub fn describe(&self) -> String {
+        let mut s =
+            String::from("; a comparison of tree values decided on ranks (order-preserving, exact):\n");
+        for (k, (var, what)) in self.sides.iter().enumerate() {
+            let c = smt_ratio(&self.coefs[k].exact());
+            let _ = writeln!(s, ";   {var} = the rank of {c} · {what}");
+        }
+        for r in 0..self.classes.len() {
+            let side = |k: usize| ["a", "b"][k];
+            let (lo, hi) = self.values(r);
+            let (sl, sh) = (self.classes[r].0 .0, self.classes[r].1 .0);
+            if lo == hi {
+                let both = if sl == sh {
+                    side(sl).to_string()
+                } else {
+                    "a, b".into()
+                };
+                let _ = writeln!(s, ";   rank {r} ({both}): {}", smt_ratio(&lo));
+            } else {
+                let _ = writeln!(
+                    s,
+                    ";   rank {r} ({}): from {} to {}",
+                    side(sl),
+                    smt_ratio(&lo),
+                    smt_ratio(&hi)
+                );
+            }
+        }
+        s
+    }
 }
 
 impl SmtQuery {
@@ -166,6 +279,9 @@ impl SmtQuery {
         let mut s = String::new();
         for line in header.lines() {
             let _ = writeln!(s, "; {line}");
+        }
+        for t in &self.ranks {
+            s.push_str(&t.describe());
         }
         let _ = writeln!(s, "(set-option :produce-models true)");
         s.push_str(SOLVER_OPTIONS);
@@ -370,9 +486,20 @@ fn ite_text(
     ctx: &mut [Known; NUM_FEATURES],
     names: &[String],
 ) -> (String, [bool; NUM_FEATURES]) {
+    ite_text_with(tree, ni, ctx, names, &|out, v| write_smt_real(out, v))
+}
+
+/// [`ite_text`] with each leaf's likelihood written by `leaf` (its exact value, or its rank).
+fn ite_text_with(
+    tree: &Tree,
+    ni: usize,
+    ctx: &mut [Known; NUM_FEATURES],
+    names: &[String],
+    leaf: &dyn Fn(&mut String, f64),
+) -> (String, [bool; NUM_FEATURES]) {
     let mut out = String::new();
     let mut splits = [0u32; NUM_FEATURES];
-    write_ite(&mut out, tree, ni, ctx, names, &mut splits);
+    write_ite(&mut out, tree, ni, ctx, names, &mut splits, leaf);
     (out, splits.map(|n| n > 0))
 }
 
@@ -385,9 +512,10 @@ fn write_ite(
     ctx: &mut [Known; NUM_FEATURES],
     names: &[String],
     splits: &mut [u32; NUM_FEATURES],
+    leaf: &dyn Fn(&mut String, f64),
 ) {
     let Some(sp) = tree.nodes[ni].split else {
-        write_smt_real(out, tree.nodes[ni].likelihood);
+        leaf(out, tree.nodes[ni].likelihood);
         return;
     };
     let (f, t) = (sp.feature, sp.threshold);
@@ -404,7 +532,7 @@ fn write_ite(
         ctx[f].decides_gt(t)
     };
     if let Some(b) = decided {
-        return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits);
+        return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits, leaf);
     }
     let start = out.len();
     out.push_str("(ite ");
@@ -423,7 +551,7 @@ fn write_ite(
         ctx[f].iv.raise(t, true);
     }
     let a0 = out.len();
-    write_ite(out, tree, yes, ctx, names, splits);
+    write_ite(out, tree, yes, ctx, names, splits, leaf);
     let a1 = out.len();
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
@@ -434,7 +562,7 @@ fn write_ite(
     out.push(' ');
     let b0 = out.len();
     let before_no = *splits;
-    write_ite(out, tree, no, ctx, names, splits);
+    write_ite(out, tree, no, ctx, names, splits, leaf);
     ctx[f] = saved;
     if out[a0..a1] == out[b0..] {
         // Equal branches: the split is replaced by its branch (the splits of the dropped copy
@@ -448,14 +576,201 @@ fn write_ite(
     }
 }
 
+/// One side of a comparison of tree values under [`Encoding::Ranked`]: `coef · L(inst)`.
+#[derive(Debug, Clone, Copy)]
+struct Side {
+    inst: Inst,
+    coef: Coef,
+}
+
+/// A side's coefficient: the prior times 1, `c` or `1 − c` (exact, computed only when
+/// needed; its `f64` approximation orders values that are far apart).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Coef {
+    prior: f64,
+    factor: Factor,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Factor {
+    One,
+    C(f64),
+    OneMinus(f64),
+}
+
+impl Coef {
+    fn approx(&self) -> f64 {
+        match self.factor {
+            Factor::One => self.prior,
+            Factor::C(c) => c * self.prior,
+            Factor::OneMinus(c) => (1.0 - c) * self.prior,
+        }
+    }
+    fn exact(&self) -> BigRational {
+        let r = |x: f64| ratio_of(x).unwrap_or_default();
+        let f = match self.factor {
+            Factor::One => BigRational::from_integer(1.into()),
+            Factor::C(c) => r(c),
+            Factor::OneMinus(c) => BigRational::from_integer(1.into()) - r(c),
+        };
+        f * r(self.prior)
+    }
+}
+
+/// A comparison `a ⋈ b` of two scaled tree values, equivalent to a comparison of posteriors
+/// under the linear encoding.
+struct TwoTerm {
+    a: Side,
+    op: Cmp,
+    b: Side,
+}
+
+/// The two-term form of `x ⋈ y` ([`Encoding::Ranked`]), when it has one: posteriors of one
+/// scene against each other (`π_i L_i ⋈ π_j L_j`, the denominator cancels), and a posterior
+/// against a constant in a two-goal scene (`P_i ⋈ c` ⇔ `(1 − c) π_i L_i ⋈ c π_j L_j`,
+/// subtracting `c π_i L_i` from both sides of `π_i L_i ⋈ c S`).
+fn two_term(q: &Query, x: &Term, op: Cmp, y: &Term) -> Option<TwoTerm> {
+    let side = |inst: Inst, factor: Factor| Side {
+        inst,
+        coef: Coef {
+            prior: q.slots[inst.slot].prior,
+            factor,
+        },
+    };
+    let other = |i: Inst| Inst {
+        scene: i.scene,
+        slot: 1 - i.slot,
+    };
+    let (a, b) = match (*x, *y) {
+        (Term::P(i), Term::P(j)) if i.scene == j.scene => (side(i, Factor::One), side(j, Factor::One)),
+        (Term::P(i), Term::Const(c)) if q.slots.len() == 2 && c.is_finite() => {
+            (side(i, Factor::OneMinus(c)), side(other(i), Factor::C(c)))
+        }
+        (Term::Const(c), Term::P(i)) if q.slots.len() == 2 && c.is_finite() => {
+            (side(other(i), Factor::C(c)), side(i, Factor::OneMinus(c)))
+        }
+        _ => return None,
+    };
+    Some(TwoTerm { a, op, b })
+}
+
+/// The two-term forms of all `Prob` atoms of Ψ, in the order [`formula_with`] visits them;
+/// `None` when Ψ has none or one without a two-term form.
+fn two_term_atoms(q: &Query) -> Option<Vec<TwoTerm>> {
+    let mut out = Vec::new();
+    let mut all = true;
+    super::query::visit_atoms(&q.psi, &mut |a| {
+        if let Atom::Prob(x, op, y) = a {
+            match two_term(q, x, *op, y) {
+                Some(t) if all => out.push(t),
+                _ => all = false,
+            }
+        }
+    });
+    (all && !out.is_empty()).then_some(out)
+}
+
+/// Per side, a map from a leaf likelihood's `f64` bits to its rank.
+type RankMaps = [fnv::FnvHashMap<u64, u32>; 2];
+
+/// The ranks of a comparison's values and what each stands for.
+struct Ranks {
+    maps: RankMaps,
+    /// Per rank, the least and the greatest `(side, leaf value)` it stands for.
+    classes: Vec<((usize, f64), (usize, f64))>,
+}
+
+/// The coarsest exact ranking of the values the two sides of `a ⋈ b` can take (each side:
+/// its tree's leaf likelihoods times its coefficient). The values are sorted together
+/// (exactly); consecutive values of one side with no value of the other side between them
+/// compare the same way with every value of the other side, so they share a rank, and a
+/// value both sides can take is a rank of its own. Then `a ⋈ b` ⇔ `rank(a) ⋈ rank(b)` for
+/// every pair of leaves: replacing each side's leaves by their ranks changes neither the
+/// comparison's truth at any feature values nor anything else in the query, and leaves of a
+/// subtree that all share a rank merge into one when the tree is written.
+fn rank_sides(model: &GritModel, q: &Query, t: &TwoTerm) -> Ranks {
+    let leaves = |side: &Side| -> Vec<f64> {
+        let tree = &model.trees[q.slots[side.inst.slot].tree].tree;
+        tree.nodes
+            .iter()
+            .filter(|n| n.split.is_none())
+            .map(|n| n.likelihood)
+            .collect()
+    };
+    rank_values([&leaves(&t.a), &leaves(&t.b)], [t.a.coef, t.b.coef])
+}
+
+/// [`rank_sides`] over the two sides' leaf values and coefficients.
+fn rank_values(leaves: [&[f64]; 2], coefs: [Coef; 2]) -> Ranks {
+    // (side, leaf value, approximate scaled value).
+    let mut vals: Vec<(usize, f64, f64)> = Vec::new();
+    for (k, side) in leaves.into_iter().enumerate() {
+        let c = coefs[k].approx();
+        let mut leaves = side.to_vec();
+        leaves.sort_by(f64::total_cmp);
+        leaves.dedup_by(|a, b| a.to_bits() == b.to_bits());
+        vals.extend(leaves.into_iter().map(|v| (k, v, v * c)));
+    }
+    let exact_coefs: [std::cell::OnceCell<BigRational>; 2] = Default::default();
+    let exact = |v: &(usize, f64, f64)| -> BigRational {
+        exact_coefs[v.0].get_or_init(|| coefs[v.0].exact()) * ratio_of(v.1).unwrap_or_default()
+    };
+    // The f64 products are within a few ulps of the exact values: far apart, their order is
+    // the exact order; close, it is decided exactly (by the leaves alone under one
+    // coefficient).
+    let order = |x: &(usize, f64, f64), y: &(usize, f64, f64)| -> std::cmp::Ordering {
+        let scale = x.2.abs().max(y.2.abs());
+        if (x.2 - y.2).abs() > 1e-12 * scale {
+            x.2.total_cmp(&y.2)
+        } else if coefs[x.0] == coefs[y.0] {
+            x.1.total_cmp(&y.1)
+        } else {
+            exact(x).cmp(&exact(y))
+        }
+    };
+    vals.sort_by(order);
+    // Groups of equal values, with the sides that take them (bit 0: a, bit 1: b).
+    let mut groups: Vec<(usize, usize, u8)> = Vec::new(); // (first, last, sides)
+    for (n, v) in vals.iter().enumerate() {
+        match groups.last_mut() {
+            Some(g) if order(&vals[g.1], v) == std::cmp::Ordering::Equal => {
+                g.1 = n;
+                g.2 |= 1 << v.0;
+            }
+            _ => groups.push((n, n, 1 << v.0)),
+        }
+    }
+    let mut maps: RankMaps = Default::default();
+    let mut classes: Vec<((usize, f64), (usize, f64))> = Vec::new();
+    let mut prev_sides = 0u8;
+    for &(first, last, sides) in &groups {
+        let join = !classes.is_empty() && sides == prev_sides && sides != 3;
+        if !join {
+            classes.push(((vals[first].0, vals[first].1), (vals[last].0, vals[last].1)));
+        } else if let Some(c) = classes.last_mut() {
+            c.1 = (vals[last].0, vals[last].1);
+        }
+        prev_sides = sides;
+        let rank = (classes.len() - 1) as u32;
+        for v in &vals[first..=last] {
+            maps[v.0].insert(v.1.to_bits(), rank);
+        }
+    }
+    Ranks { maps, classes }
+}
+
 /// Encodes a query. The model must be the one the query was built from.
 pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut body = String::new();
     let mut nonlinear = enc == Encoding::Nonlinear;
     let mut prelude: Vec<(String, String)> = Vec::new();
+    // The name of every (canonical) variable, made once.
+    let names: fnv::FnvHashMap<FVar, String> =
+        q.variables().into_iter().map(|v| (v, q.var_name(v))).collect();
+    let name_of = |v: FVar| -> &str { &names[&q.canon(v)] };
     // Features.
     for v in q.variables() {
-        let name = q.var_name(v);
+        let name = name_of(v);
         let sort = if v.feature == IN_CORRECT_LANE {
             "Bool"
         } else {
@@ -484,7 +799,41 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         });
         u
     };
-    let psi = formula_text(q, &q.psi, enc, &mut nonlinear);
+    // Under the ranked encoding, the comparisons of tree values and the ranks of their sides;
+    // a query without that form is encoded as linear.
+    let ranked: Option<Vec<(TwoTerm, Ranks)>> = if enc == Encoding::Ranked {
+        two_term_atoms(q).map(|v| {
+            v.into_iter()
+                .map(|t| {
+                    let r = rank_sides(model, q, &t);
+                    (t, r)
+                })
+                .collect()
+        })
+    } else {
+        None
+    };
+    let enc = if enc == Encoding::Ranked {
+        Encoding::Linear
+    } else {
+        enc
+    };
+    let mut ranks = Vec::new();
+    let psi = match &ranked {
+        None => formula_text(q, &q.psi, enc, &mut nonlinear),
+        Some(atoms) => {
+            let mut k = 0;
+            formula_with(&q.psi, &mut |a| match a {
+                Atom::Prob(..) => {
+                    let (t, _) = &atoms[k];
+                    let text = cmp_text(t.op, &rank_var(q, k, 0, t.a.inst), &rank_var(q, k, 1, t.b.inst));
+                    k += 1;
+                    text
+                }
+                _ => atom_text(q, a, enc, &mut false),
+            })
+        }
+    };
     // A proposition over probabilities that stays linear names each tree's value with a
     // variable equal to the tree term, so the comparison is between two variables: z3 then
     // spends a third less on these queries than with the term substituted into the
@@ -492,7 +841,57 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     // directly, or cross-scene posteriors whose linear form multiplies two tree values) the
     // term is substituted: `L_…` is a macro for it.
     let tree_vars = uses_prob && !nonlinear;
-    for inst in q.instances() {
+    let instances = if ranked.is_some() {
+        Vec::new()
+    } else {
+        q.instances()
+    };
+    for (k, (t, rk)) in ranked.iter().flatten().enumerate() {
+        for (ab, side) in [&t.a, &t.b].into_iter().enumerate() {
+            let inst = side.inst;
+            let slot = &q.slots[inst.slot];
+            let tree = &model.trees[slot.tree].tree;
+            let r = rank_var(q, k, ab, inst);
+            let _ = writeln!(
+                body,
+                "; rank of the scaled value of the tree of {} at t{} in comparison {k}",
+                slot.label(),
+                inst.scene
+            );
+            let mut ctx = [Known::ANY; NUM_FEATURES];
+            for (f, kn) in ctx.iter_mut().enumerate() {
+                *kn = facts.known(q.var(inst.scene, inst.slot, f));
+            }
+            let args: Vec<String> = (0..NUM_FEATURES)
+                .map(|f| name_of(facts.rep(q.var(inst.scene, inst.slot, f))).to_string())
+                .collect();
+            let map = &rk.maps[ab];
+            let (text, splits) = ite_text_with(tree, 0, &mut ctx, &args, &|out, v| {
+                let _ = write!(out, "{}.0", map[&v.to_bits()]);
+            });
+            // In the query's scope: ranks are specific to the comparison, so a term is rarely
+            // seen again, and base-level definitions make every later check-sat of a session
+            // slower.
+            let _ = writeln!(body, "(declare-fun {r} () Real)\n(assert (= {r} {text}))");
+            for (f, &on) in splits.iter().enumerate() {
+                if on {
+                    split_on.insert(facts.rep(q.var(inst.scene, inst.slot, f)));
+                }
+            }
+        }
+        let describe = |s: &Side, ab: usize| {
+            (
+                rank_var(q, k, ab, s.inst),
+                format!("L({} at t{})", q.slots[s.inst.slot].label(), s.inst.scene),
+            )
+        };
+        ranks.push(RankTable {
+            sides: [describe(&t.a, 0), describe(&t.b, 1)],
+            coefs: [t.a.coef, t.b.coef],
+            classes: rk.classes.clone(),
+        });
+    }
+    for inst in instances {
         let slot = &q.slots[inst.slot];
         let tree = &model.trees[slot.tree].tree;
         let l = l_name(q, inst);
@@ -510,12 +909,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let (text, splits) = ite_text(tree, 0, &mut ctx, &args);
         // Named after its text (FNV-1a, 64 bits): the same name in every run and file; a
         // solver process checks that a name it has seen comes with the same text.
-        let lterm = format!("Lterm_{:016x}", {
-            use std::hash::Hasher as _;
-            let mut h = fnv::FnvHasher::default();
-            h.write(text.as_bytes());
-            h.finish()
-        });
+        let lterm = format!("Lterm_{:016x}", fnv_hash(&text));
         if !prelude.iter().any(|(n, _)| *n == lterm) {
             prelude.push((lterm.clone(), format!("(define-fun {lterm} () Real\n  {text})\n")));
         }
@@ -530,8 +924,8 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
         }
     }
-    // Posterior terms.
-    if uses_prob {
+    // Posterior terms (not used by the ranked comparisons).
+    if uses_prob && ranked.is_none() {
         for scene in 0..q.scenes {
             let mut probs = Vec::new();
             for slot in 0..q.slots.len() {
@@ -561,15 +955,26 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
         }
     }
+    // Classes ¬Ψ constrains beyond the domain: a tree splits on them, or an atom other than
+    // a top-level equality mentions a member.
+    let constrained: std::collections::BTreeSet<FVar> = q
+        .variables()
+        .into_iter()
+        .filter(|&v| facts.mentioned.contains(&v) || split_on.contains(&facts.rep(v)))
+        .map(|v| facts.rep(v))
+        .collect();
     // Domain.
     if q.domain == super::query::Domain::Physical {
         let _ = writeln!(body, "; physical domain");
         for v in q.variables() {
-            if v.feature == IN_CORRECT_LANE {
+            // The bounds of a class nothing else constrains hold for some value of it (the
+            // same interval for every member, a feature's bounds): they cannot change the
+            // answer and are left out; its counterexample value is picked within them.
+            if v.feature == IN_CORRECT_LANE || !constrained.contains(&facts.rep(v)) {
                 continue;
             }
             let (lo, hi) = super::query::physical_bounds(v.feature);
-            let name = q.var_name(v);
+            let name = name_of(v);
             if lo.is_finite() {
                 let _ = writeln!(body, "(assert (>= {name} {}))", smt_real(lo));
             }
@@ -580,7 +985,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         if q.slots.len() >= 2 && !q.shared[IN_CORRECT_LANE] {
             for scene in 0..q.scenes {
                 let any: Vec<String> = (0..q.slots.len())
-                    .map(|s| q.var_name(q.var(scene, s, IN_CORRECT_LANE)))
+                    .map(|s| name_of(q.var(scene, s, IN_CORRECT_LANE)).to_string())
                     .collect();
                 let _ = writeln!(body, "(assert (or {}))", any.join(" "));
             }
@@ -595,10 +1000,12 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let logic = if nonlinear { "QF_NRA" } else { "QF_LRA" };
     // z3's `get-value` costs per term, so it is asked for one variable per class of
     // top-level equalities (the others equal it in every model), and only for a class that
-    // ¬Ψ constrains otherwise (a tree splits on it, another atom or a domain bound mentions
-    // it); every other class is free, 0 in the counterexample (as z3's model completion has
-    // it).
+    // ¬Ψ constrains otherwise (a tree splits on it, another atom mentions it); a class whose
+    // value the facts fix takes that value, a class only bounded by the physical domain a
+    // value within its bounds, and every other class is free, 0 in the counterexample (as
+    // z3's model completion has it).
     let mut values: Vec<(String, Vec<FVar>)> = Vec::new();
+    let mut fixed_values: Vec<(Vec<FVar>, f64)> = Vec::new();
     let vars = q.variables();
     let reps: Vec<FVar> = vars.iter().map(|&v| facts.rep(v)).collect();
     for (&r, &v) in reps.iter().zip(&vars) {
@@ -611,12 +1018,29 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             .filter(|&(_, &ru)| ru == r)
             .map(|(&u, _)| u)
             .collect();
-        let name = q.var_name(r);
-        let needed = q.domain == super::query::Domain::Physical
-            || members.iter().any(|u| facts.mentioned.contains(u))
-            || split_on.contains(&r);
+        // A class whose value the top level of ¬Ψ fixes (an `in_correct_lane` literal, or
+        // `x = c`) has it in every model: not asked for.
+        let k = facts.known(r);
+        let fixed = if r.feature == IN_CORRECT_LANE {
+            k.icl.map(|b| if b { 1.0 } else { 0.0 })
+        } else {
+            (k.iv.lo == k.iv.hi && !k.iv.lo_strict && !k.iv.hi_strict && k.iv.lo.is_finite())
+                .then_some(k.iv.lo)
+        };
+        if let Some(x) = fixed {
+            fixed_values.push((members, x));
+            continue;
+        }
+        let physical = q.domain == super::query::Domain::Physical;
+        // Under the physical domain, `in_correct_lane` of a goal is constrained by the
+        // "some goal's lane" disjunction; a real class nothing else constrains only has to
+        // lie within its bounds, so it takes a value there.
+        let needed = constrained.contains(&r)
+            || (physical && r.feature == IN_CORRECT_LANE && q.slots.len() >= 2 && !q.shared[IN_CORRECT_LANE]);
         if needed {
-            values.push((name, members));
+            values.push((name_of(r).to_string(), members));
+        } else if physical && r.feature != IN_CORRECT_LANE {
+            fixed_values.push((members, k.iv.pick()));
         }
     }
     SmtQuery {
@@ -624,36 +1048,50 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         prelude,
         body,
         values,
+        fixed: fixed_values,
+        ranks,
     }
 }
 
+/// FNV-1a (64 bits) of a term's text: its name in every run and file.
+fn fnv_hash(text: &str) -> u64 {
+    use std::hash::Hasher as _;
+    let mut h = fnv::FnvHasher::default();
+    h.write(text.as_bytes());
+    h.finish()
+}
+
+/// The variable of side `ab` (0 or 1) of ranked comparison `k`.
+fn rank_var(q: &Query, k: usize, ab: usize, i: Inst) -> String {
+    format!("R{k}{}_t{}_{}", ["a", "b"][ab], i.scene, q.slots[i.slot].ident())
+}
+
 fn formula_text(q: &Query, f: &Formula, enc: Encoding, nl: &mut bool) -> String {
+    formula_with(f, &mut |a| atom_text(q, a, enc, nl))
+}
+
+/// The text of a formula with each atom written by `atom`, atoms visited in the order of
+/// [`super::query::visit_atoms`].
+fn formula_with(f: &Formula, atom: &mut dyn FnMut(&Atom) -> String) -> String {
+    let list = |v: &[Formula], atom: &mut dyn FnMut(&Atom) -> String| {
+        v.iter()
+            .map(|x| formula_with(x, atom))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
     match f {
         Formula::True => "true".into(),
         Formula::False => "false".into(),
-        Formula::Atom(a) => atom_text(q, a, enc, nl),
-        Formula::Not(x) => format!("(not {})", formula_text(q, x, enc, nl)),
+        Formula::Atom(a) => atom(a),
+        Formula::Not(x) => format!("(not {})", formula_with(x, atom)),
         Formula::And(v) if v.is_empty() => "true".into(),
         Formula::Or(v) if v.is_empty() => "false".into(),
-        Formula::And(v) => format!(
-            "(and {})",
-            v.iter()
-                .map(|x| formula_text(q, x, enc, nl))
-                .collect::<Vec<_>>()
-                .join(" ")
-        ),
-        Formula::Or(v) => format!(
-            "(or {})",
-            v.iter()
-                .map(|x| formula_text(q, x, enc, nl))
-                .collect::<Vec<_>>()
-                .join(" ")
-        ),
-        Formula::Implies(a, b) => format!(
-            "(=> {} {})",
-            formula_text(q, a, enc, nl),
-            formula_text(q, b, enc, nl)
-        ),
+        Formula::And(v) => format!("(and {})", list(v, atom)),
+        Formula::Or(v) => format!("(or {})", list(v, atom)),
+        Formula::Implies(a, b) => {
+            let x = formula_with(a, atom);
+            format!("(=> {x} {})", formula_with(b, atom))
+        }
     }
 }
 
@@ -678,7 +1116,7 @@ fn atom_text(q: &Query, a: &Atom, enc: Encoding, nl: &mut bool) -> String {
                 };
                 cmp_text(*op, &t(x), &t(y))
             }
-            Encoding::Linear => {
+            Encoding::Linear | Encoding::Ranked => {
                 // Same-scene posteriors: the common denominator cancels.
                 if let (Term::P(i), Term::P(j)) = (x, y) {
                     if i.scene == j.scene {
@@ -782,6 +1220,69 @@ mod tests {
         ctx[0].apply(Cmp::Le, 5.0);
         let (t, on) = ite_text(&tree(), 0, &mut ctx, &names);
         assert_eq!((t.as_str(), on), ("(/ 1.0 8.0)", [false; NUM_FEATURES]));
+    }
+
+    /// For every pair of leaves and every comparison, the ranks compare as the exact scaled
+    /// values do; one-sided runs share a rank.
+    fn check_ranks(a: &[f64], b: &[f64], coefs: [Coef; 2]) -> usize {
+        let r = rank_values([a, b], coefs);
+        let ex = |k: usize, v: f64| coefs[k].exact() * ratio_of(v).unwrap();
+        for &x in a {
+            for &y in b {
+                let exact = ex(0, x).cmp(&ex(1, y));
+                let ranked = r.maps[0][&x.to_bits()].cmp(&r.maps[1][&y.to_bits()]);
+                assert_eq!(exact, ranked, "{x} · {:?} vs {y} · {:?}", coefs[0], coefs[1]);
+            }
+        }
+        r.classes.len()
+    }
+
+    #[test]
+    fn ranks_preserve_every_comparison_and_merge_one_sided_runs() {
+        let one = |p: f64| Coef {
+            prior: p,
+            factor: Factor::One,
+        };
+        // All of a above all of b: two ranks.
+        assert_eq!(
+            check_ranks(&[0.5, 0.75, 0.9], &[0.1, 0.2], [one(1.0), one(1.0)]),
+            2
+        );
+        // Interleaved, with values both sides take (0.5 · 0.1 = 0.05, 0.5 · 0.5 = 0.25): ranks
+        // {0.05}, {0.25}, {0.3 (b)}, {0.45 (a)}.
+        assert_eq!(
+            check_ranks(&[0.1, 0.5, 0.9], &[0.05, 0.25, 0.3], [one(0.5), one(1.0)]),
+            4
+        );
+        // Near ties decided exactly: 0.1 · 3 and 0.3 differ in f64 by rounding only.
+        let c = Coef {
+            prior: 3.0,
+            factor: Factor::OneMinus(0.2),
+        };
+        check_ranks(&[0.1, 0.125], &[0.3, 0.24, 0.3 * 0.8], [c, one(1.0)]);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn ranks_preserve_every_comparison(
+            a in proptest::collection::vec(0.0f64..1.0, 1..12),
+            b in proptest::collection::vec(0.0f64..1.0, 1..12),
+            pa in 0.01f64..1.0,
+            pb in 0.01f64..1.0,
+            c in -0.5f64..1.5,
+            kind in 0u8..3,
+        ) {
+            // Some values shared between the sides and, half the time, one prior: ties occur.
+            let mut b = b;
+            b.push(a[0]);
+            let pb = if c > 0.5 { pa } else { pb };
+            let (fa, fb) = match kind {
+                0 => (Factor::One, Factor::One),
+                1 => (Factor::OneMinus(c), Factor::C(c)),
+                _ => (Factor::C(c), Factor::OneMinus(c)),
+            };
+            check_ranks(&a, &b, [Coef { prior: pa, factor: fa }, Coef { prior: pb, factor: fb }]);
+        }
     }
 
     #[test]

@@ -19,7 +19,7 @@
 //! [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS).
 
 use super::query::{Assignment, Query};
-use super::sexpr::{parse_all, to_bool, to_rational, Sexp};
+use super::sexpr::{parse_all, to_bool, to_f64, Sexp};
 use super::smt::{encode, Encoding};
 use super::{Backend, Outcome, VerifyError};
 use crate::features::IN_CORRECT_LANE;
@@ -479,6 +479,11 @@ impl Backend for Z3Backend {
                     return Err(VerifyError::Solver("get-value answer is not a list".into()));
                 };
                 let mut a = Assignment::default();
+                for (members, x) in &enc.fixed {
+                    for v in members {
+                        a.values.insert(*v, *x);
+                    }
+                }
                 for (pair, (name, members)) in pairs.iter().zip(&enc.values) {
                     let Sexp::List(kv) = pair else {
                         return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
@@ -496,7 +501,7 @@ impl Backend for Z3Backend {
                             0.0
                         }
                     } else {
-                        super::exact::ratio_to_f64(&to_rational(&kv[1])?)
+                        to_f64(&kv[1])?
                     };
                     for v in members {
                         a.values.insert(*v, x);
