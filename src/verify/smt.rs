@@ -235,7 +235,12 @@ impl RankTable {
 
     /// The least and the greatest exact value rank `r` stands for.
     pub fn values(&self, r: usize) -> (BigRational, BigRational) {
-        let v = |(side, leaf): (usize, f64)| self.coefs[side].exact() * ratio_of(leaf).unwrap_or_default();
+        self.values_with(r, &[self.coefs[0].exact(), self.coefs[1].exact()])
+    }
+
+    /// [`RankTable::values`] with the exact coefficients given.
+    fn values_with(&self, r: usize, coefs: &[BigRational; 2]) -> (BigRational, BigRational) {
+        let v = |(side, leaf): (usize, f64)| dyadic_mul(&coefs[side], &ratio_of(leaf).unwrap_or_default());
         (v(self.classes[r].0), v(self.classes[r].1))
     }
 
@@ -243,13 +248,14 @@ impl RankTable {
     pub fn describe(&self) -> String {
         let mut s =
             String::from("; a comparison of tree values decided on ranks (order-preserving, exact):\n");
+        let coefs = [self.coefs[0].exact(), self.coefs[1].exact()];
         for (k, (var, what)) in self.sides.iter().enumerate() {
-            let c = smt_ratio(&self.coefs[k].exact());
+            let c = smt_ratio(&coefs[k]);
             let _ = writeln!(s, ";   {var} = the rank of {c} · {what}");
         }
         for r in 0..self.classes.len() {
             let side = |k: usize| ["a", "b"][k];
-            let (lo, hi) = self.values(r);
+            let (lo, hi) = self.values_with(r, &coefs);
             let (sl, sh) = (self.classes[r].0 .0, self.classes[r].1 .0);
             if lo == hi {
                 let both = if sl == sh {
@@ -574,6 +580,28 @@ fn write_ite(
         out.push(')');
         splits[f] += 1;
     }
+}
+
+/// The product of two rationals whose denominators are powers of two (exact `f64`s and
+/// their products and differences), reduced by shifting out common factors of two instead
+/// of a gcd (which `BigRational`'s product computes, slowly); any other input is multiplied
+/// as usual.
+fn dyadic_mul(a: &BigRational, b: &BigRational) -> BigRational {
+    use num_traits::Zero;
+    let pow2 = |x: &num_bigint::BigInt| x.magnitude().count_ones() == 1;
+    if !(pow2(a.denom()) && pow2(b.denom())) {
+        return a * b;
+    }
+    let n = a.numer() * b.numer();
+    let d = a.denom() * b.denom();
+    if n.is_zero() {
+        return BigRational::zero();
+    }
+    let tz = n
+        .trailing_zeros()
+        .unwrap_or(0)
+        .min(d.trailing_zeros().unwrap_or(0));
+    BigRational::new_raw(n >> tz, d >> tz)
 }
 
 /// One side of a comparison of tree values under [`Encoding::Ranked`]: `coef · L(inst)`.
@@ -1235,6 +1263,22 @@ mod tests {
             }
         }
         r.classes.len()
+    }
+
+    #[test]
+    fn dyadic_products_equal_reduced_products() {
+        let vals = [0.0, 1.0, -0.5, 0.1, 3.0, 1e-300, 6.0e20, -7.25, 0.2];
+        for &x in &vals {
+            for &y in &vals {
+                let (a, b) = (ratio_of(x).unwrap(), ratio_of(y).unwrap());
+                assert_eq!(dyadic_mul(&a, &b), &a * &b, "{x} · {y}");
+                let one_minus = BigRational::from_integer(1.into()) - &a;
+                assert_eq!(dyadic_mul(&one_minus, &b), &one_minus * &b, "(1 − {x}) · {y}");
+            }
+        }
+        // Not dyadic: the usual product.
+        let third = BigRational::new(1.into(), 3.into());
+        assert_eq!(dyadic_mul(&third, &third), BigRational::new(1.into(), 9.into()));
     }
 
     #[test]
