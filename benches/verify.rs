@@ -98,13 +98,13 @@ fn committed_models() {
         "{:<20} {:<18} {:>8} {:>8} {:>14} {:>14} {:>14} {:>9}",
         "model", "family", "domain", "queries", "z3 ranked µs", "z3 linear µs", "native µs", "z3/native"
     );
-    // One z3 process per encoding, used in alternation (the same query with one, then the
-    // other), so that both see the same machine.
-    let mut z3r = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).expect("z3");
-    let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
     let (mut all_z, mut all_l, mut all_n) = (Vec::new(), Vec::new(), Vec::new());
     for path in &paths {
         let m = GritModel::load(path).expect("model");
+        // Per model (as `grit verify` runs), one z3 process per encoding, used in alternation
+        // (the same query with one, then the other), so that both see the same machine.
+        let mut z3r = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).expect("z3");
+        let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
         for domain in [Domain::Reference, Domain::Physical] {
             let opts = FamilyOptions {

@@ -445,17 +445,19 @@ impl Query {
     /// The name of a feature variable in SMT text and tables: `speed_t0`,
     /// `path_to_goal_length_t1_G2_turn_left`.
     pub fn var_name(&self, v: FVar) -> String {
+        use std::fmt::Write as _;
         let v = self.canon(v);
-        if v.slot == SHARED {
-            format!("{}_t{}", FEATURE_NAMES[v.feature], v.scene)
-        } else {
-            format!(
-                "{}_t{}_{}",
-                FEATURE_NAMES[v.feature],
-                v.scene,
-                self.slots[v.slot].ident()
-            )
+        // Built piecewise: `format!` with four arguments costs a few thousand instructions,
+        // and the SMT encoder names every variable of every query.
+        let mut s = String::with_capacity(48);
+        s.push_str(FEATURE_NAMES[v.feature]);
+        let _ = write!(s, "_t{}", v.scene);
+        if v.slot != SHARED {
+            let slot = &self.slots[v.slot];
+            let _ = write!(s, "_G{}_", slot.goal);
+            s.push_str(slot.goal_type.as_str());
         }
+        s
     }
 
     /// The feature row of an instance under an assignment of canonical variables.

@@ -545,7 +545,9 @@ fn write_ite(
     if f == IN_CORRECT_LANE {
         out.push_str(&names[f]);
     } else {
-        let _ = write!(out, "(> {} ", names[f]);
+        out.push_str("(> ");
+        out.push_str(&names[f]);
+        out.push(' ');
         write_smt_real(out, t);
         out.push(')');
     }
@@ -807,10 +809,20 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         // Declared at the base level of a long-lived solver (free constants: queries only
         // constrain them inside their push/pop), so they and the tree terms over them are
         // built once per solver process, not once per query.
-        prelude.push((
-            format!("declare {name} {sort}"),
-            format!("(declare-fun {name} () {sort})\n"),
-        ));
+        // (Built with `push_str`: `format!` costs a few thousand instructions a call, and
+        // this runs for every variable of every query.)
+        let mut key = String::with_capacity(name.len() + 13);
+        key.push_str("declare ");
+        key.push_str(name);
+        key.push(' ');
+        key.push_str(sort);
+        let mut text = String::with_capacity(name.len() + 24);
+        text.push_str("(declare-fun ");
+        text.push_str(name);
+        text.push_str(" () ");
+        text.push_str(sort);
+        text.push_str(")\n");
+        prelude.push((key, text));
     }
     // Class representatives some tree term splits on.
     let mut split_on = std::collections::BTreeSet::new();
@@ -879,13 +891,8 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             let inst = side.inst;
             let slot = &q.slots[inst.slot];
             let tree = &model.trees[slot.tree].tree;
+            // (What `r` stands for is in the script's header, [`RankTable::describe`].)
             let r = rank_var(q, k, ab, inst);
-            let _ = writeln!(
-                body,
-                "; rank of the scaled value of the tree of {} at t{} in comparison {k}",
-                slot.label(),
-                inst.scene
-            );
             let mut ctx = [Known::ANY; NUM_FEATURES];
             for (f, kn) in ctx.iter_mut().enumerate() {
                 *kn = facts.known(q.var(inst.scene, inst.slot, f));
@@ -895,7 +902,8 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
                 .collect();
             let map = &rk.maps[ab];
             let (text, splits) = ite_text_with(tree, 0, &mut ctx, &args, &|out, v| {
-                let _ = write!(out, "{}.0", map[&v.to_bits()]);
+                push_uint(out, map[&v.to_bits()] as u64);
+                out.push_str(".0");
             });
             // In the query's scope: ranks are specific to the comparison, so a term is rarely
             // seen again, and base-level definitions make every later check-sat of a session
@@ -908,10 +916,16 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
         }
         let describe = |s: &Side, ab: usize| {
-            (
-                rank_var(q, k, ab, s.inst),
-                format!("L({} at t{})", q.slots[s.inst.slot].label(), s.inst.scene),
-            )
+            let slot = &q.slots[s.inst.slot];
+            let mut what = String::with_capacity(32);
+            what.push_str("L(G");
+            push_uint(&mut what, slot.goal as u64);
+            what.push(' ');
+            what.push_str(slot.goal_type.as_str());
+            what.push_str(" at t");
+            push_uint(&mut what, s.inst.scene as u64);
+            what.push(')');
+            (rank_var(q, k, ab, s.inst), what)
         };
         ranks.push(RankTable {
             sides: [describe(&t.a, 0), describe(&t.b, 1)],
@@ -1092,6 +1106,21 @@ fn fnv_hash(text: &str) -> u64 {
 /// The variable of side `ab` (0 or 1) of ranked comparison `k`.
 fn rank_var(q: &Query, k: usize, ab: usize, i: Inst) -> String {
     format!("R{k}{}_t{}_{}", ["a", "b"][ab], i.scene, q.slots[i.slot].ident())
+}
+
+/// Appends the decimal digits of `n` (without `format!`'s machinery).
+fn push_uint(out: &mut String, mut n: u64) {
+    let mut buf = [0u8; 20];
+    let mut i = buf.len();
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
 }
 
 fn formula_text(q: &Query, f: &Formula, enc: Encoding, nl: &mut bool) -> String {
