@@ -233,11 +233,21 @@ pub struct Slot {
 impl Slot {
     /// Label such as `G1 straight_on`.
     pub fn label(&self) -> String {
-        format!("G{} {}", self.goal, self.goal_type)
+        self.joined(' ')
     }
     /// Identifier fragment such as `G1_straight_on` (used in SMT names).
     pub fn ident(&self) -> String {
-        format!("G{}_{}", self.goal, self.goal_type)
+        self.joined('_')
+    }
+    /// `G<goal><sep><goal type>`, built piecewise: the SMT encoder names every variable of
+    /// every query, and `format!` costs a few thousand instructions a call.
+    fn joined(&self, sep: char) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::with_capacity(24);
+        let _ = write!(s, "G{}", self.goal);
+        s.push(sep);
+        s.push_str(self.goal_type.as_str());
+        s
     }
 }
 
@@ -447,15 +457,13 @@ impl Query {
     pub fn var_name(&self, v: FVar) -> String {
         use std::fmt::Write as _;
         let v = self.canon(v);
-        // Built piecewise: `format!` with four arguments costs a few thousand instructions,
-        // and the SMT encoder names every variable of every query.
+        // Built piecewise (see `Slot::joined`).
         let mut s = String::with_capacity(48);
         s.push_str(FEATURE_NAMES[v.feature]);
         let _ = write!(s, "_t{}", v.scene);
         if v.slot != SHARED {
-            let slot = &self.slots[v.slot];
-            let _ = write!(s, "_G{}_", slot.goal);
-            s.push_str(slot.goal_type.as_str());
+            s.push('_');
+            s.push_str(&self.slots[v.slot].ident());
         }
         s
     }

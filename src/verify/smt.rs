@@ -916,12 +916,9 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
         }
         let describe = |s: &Side, ab: usize| {
-            let slot = &q.slots[s.inst.slot];
             let mut what = String::with_capacity(32);
-            what.push_str("L(G");
-            push_uint(&mut what, slot.goal as u64);
-            what.push(' ');
-            what.push_str(slot.goal_type.as_str());
+            what.push_str("L(");
+            what.push_str(&q.slots[s.inst.slot].label());
             what.push_str(" at t");
             push_uint(&mut what, s.inst.scene as u64);
             what.push(')');
