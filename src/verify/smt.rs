@@ -159,10 +159,10 @@ pub const SOLVER_OPTIONS: &str = "(set-option :auto_config false)\n\
 /// How posteriors are encoded (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Encoding {
-    /// [`Encoding::Linear`], and each comparison of two tree values (a two-term comparison of
-    /// likelihoods or same-scene posteriors) decided on the ranks of the scaled leaf values
-    /// (see the module docs); queries with any other comparison of tree values are encoded
-    /// as `Linear`.
+    /// [`Encoding::Linear`], and each two-term comparison of posteriors (two goals of one
+    /// scene, or a goal against a constant in a two-goal scene) decided on the ranks of the
+    /// scaled leaf values (see the module docs); queries with any other comparison of tree
+    /// values are encoded as `Linear`.
     #[default]
     Ranked,
     /// Denominators multiplied out (linear within a scene).
@@ -223,23 +223,9 @@ pub struct RankTable {
 }
 
 impl RankTable {
-    /// The number of ranks.
-    pub fn len(&self) -> usize {
-        self.classes.len()
-    }
-
-    /// Whether there are no ranks (never, for a table of a comparison).
-    pub fn is_empty(&self) -> bool {
-        self.classes.is_empty()
-    }
-
-    /// The least and the greatest exact value rank `r` stands for.
-    pub fn values(&self, r: usize) -> (BigRational, BigRational) {
-        self.values_with(r, &[self.coefs[0].exact(), self.coefs[1].exact()])
-    }
-
-    /// [`RankTable::values`] with the exact coefficients given.
-    fn values_with(&self, r: usize, coefs: &[BigRational; 2]) -> (BigRational, BigRational) {
+    /// The least and the greatest exact value rank `r` stands for, given the exact
+    /// coefficients.
+    fn values(&self, r: usize, coefs: &[BigRational; 2]) -> (BigRational, BigRational) {
         let v = |(side, leaf): (usize, f64)| dyadic_mul(&coefs[side], &ratio_of(leaf).unwrap_or_default());
         (v(self.classes[r].0), v(self.classes[r].1))
     }
@@ -255,7 +241,7 @@ impl RankTable {
         }
         for r in 0..self.classes.len() {
             let side = |k: usize| ["a", "b"][k];
-            let (lo, hi) = self.values_with(r, &coefs);
+            let (lo, hi) = self.values(r, &coefs);
             let (sl, sh) = (self.classes[r].0 .0, self.classes[r].1 .0);
             if lo == hi {
                 let both = if sl == sh {
@@ -881,6 +867,18 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     // directly, or cross-scene posteriors whose linear form multiplies two tree values) the
     // term is substituted: `L_…` is a macro for it.
     let tree_vars = uses_prob && !nonlinear;
+    // What the facts say about an instance's features, and the names of their classes'
+    // representatives: a tree term is written over these.
+    let context = |inst: Inst| {
+        let mut ctx = [Known::ANY; NUM_FEATURES];
+        for (f, k) in ctx.iter_mut().enumerate() {
+            *k = facts.known(q.var(inst.scene, inst.slot, f));
+        }
+        let args: Vec<String> = (0..NUM_FEATURES)
+            .map(|f| name_of(facts.rep(q.var(inst.scene, inst.slot, f))).to_string())
+            .collect();
+        (ctx, args)
+    };
     let instances = if ranked.is_some() {
         Vec::new()
     } else {
@@ -893,17 +891,10 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             let tree = &model.trees[slot.tree].tree;
             // (What `r` stands for is in the script's header, [`RankTable::describe`].)
             let r = rank_var(q, k, ab, inst);
-            let mut ctx = [Known::ANY; NUM_FEATURES];
-            for (f, kn) in ctx.iter_mut().enumerate() {
-                *kn = facts.known(q.var(inst.scene, inst.slot, f));
-            }
-            let args: Vec<String> = (0..NUM_FEATURES)
-                .map(|f| name_of(facts.rep(q.var(inst.scene, inst.slot, f))).to_string())
-                .collect();
+            let (mut ctx, args) = context(inst);
             let map = &rk.maps[ab];
             let (text, splits) = ite_text_with(tree, 0, &mut ctx, &args, &|out, v| {
-                push_uint(out, map[&v.to_bits()] as u64);
-                out.push_str(".0");
+                write_smt_real(out, f64::from(map[&v.to_bits()]));
             });
             // In the query's scope: ranks are specific to the comparison, so a term is rarely
             // seen again, and base-level definitions make every later check-sat of a session
@@ -920,7 +911,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             what.push_str("L(");
             what.push_str(&q.slots[s.inst.slot].label());
             what.push_str(" at t");
-            push_uint(&mut what, s.inst.scene as u64);
+            let _ = write!(what, "{}", s.inst.scene);
             what.push(')');
             (rank_var(q, k, ab, s.inst), what)
         };
@@ -935,13 +926,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         let tree = &model.trees[slot.tree].tree;
         let l = l_name(q, inst);
         let _ = writeln!(body, "; tree of {} at t{}", slot.label(), inst.scene);
-        let mut ctx = [Known::ANY; NUM_FEATURES];
-        for (f, k) in ctx.iter_mut().enumerate() {
-            *k = facts.known(q.var(inst.scene, inst.slot, f));
-        }
-        let args: Vec<String> = (0..NUM_FEATURES)
-            .map(|f| q.var_name(facts.rep(q.var(inst.scene, inst.slot, f))))
-            .collect();
+        let (mut ctx, args) = context(inst);
         // The tree over the instance's variables (their class representatives), defined once
         // at the base level as a constant named after its text; the query names it
         // `L_t<s>_<goal>`.
@@ -1103,21 +1088,6 @@ fn fnv_hash(text: &str) -> u64 {
 /// The variable of side `ab` (0 or 1) of ranked comparison `k`.
 fn rank_var(q: &Query, k: usize, ab: usize, i: Inst) -> String {
     format!("R{k}{}_t{}_{}", ["a", "b"][ab], i.scene, q.slots[i.slot].ident())
-}
-
-/// Appends the decimal digits of `n` (without `format!`'s machinery).
-fn push_uint(out: &mut String, mut n: u64) {
-    let mut buf = [0u8; 20];
-    let mut i = buf.len();
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
-        }
-    }
-    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
 }
 
 fn formula_text(q: &Query, f: &Formula, enc: Encoding, nl: &mut bool) -> String {
