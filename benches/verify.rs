@@ -1,5 +1,6 @@
 //! Median time per proposition per tree (or goal pair) with Z3 (one piped process, push/pop per
-//! query) and with the native verifier, on a realistic hand-generated model: 12 random trees
+//! query, queries pipelined as `grit verify` sends them; also one at a time, in the same run)
+//! and with the native verifier, on a realistic hand-generated model: 12 random trees
 //! of depth up to 7. Prints a table (wall-clock medians; for Z3 also the solver's own CPU time
 //! per query, mean over the family, from /proc); first the same medians over the committed
 //! models (`models/*.json`, trees trained on the scenarios) and, per family, where a Z3 query's
@@ -45,32 +46,45 @@ fn per_query(m: &GritModel, props: &[Proposition], b: &mut dyn Backend, reps: us
     median(meds)
 }
 
-/// [`per_query`] for two backends in alternation (each repetition of a query runs on `a`,
-/// then on `b`): (median for `a`, median for `b`).
-fn per_query_pair(
-    m: &GritModel,
-    props: &[Proposition],
-    a: &mut dyn Backend,
-    b: &mut dyn Backend,
-    reps: usize,
-) -> (f64, f64) {
-    let (mut ma, mut mb) = (Vec::new(), Vec::new());
-    for p in props {
-        let (mut ta, mut tb) = (Vec::new(), Vec::new());
-        let time = |be: &mut dyn Backend, ts: &mut Vec<f64>| {
+/// Per query, the time from the previous query's decision to its own when `b` decides the
+/// queries in one [`Backend::check_each`] call (pipelined for z3: the cost per proposition of
+/// a whole run, as `grit verify` reports it), in microseconds.
+fn intervals(m: &GritModel, props: &[Proposition], b: &mut dyn Backend) -> Vec<f64> {
+    let qs: Vec<_> = props.iter().map(|p| &p.query).collect();
+    let mut out = vec![0.0; qs.len()];
+    let mut last = Instant::now();
+    b.check_each(m, &qs, &mut |i, o| {
+        let now = Instant::now();
+        out[i] = (now - last).as_secs_f64() * 1e6;
+        last = now;
+        std::hint::black_box(o);
+        Ok(())
+    })
+    .expect("queries decided");
+    out
+}
+
+/// Per query, its time alone (submitted, then waited for) with [`Backend::check`].
+fn one_at_a_time(m: &GritModel, props: &[Proposition], b: &mut dyn Backend) -> Vec<f64> {
+    props
+        .iter()
+        .map(|p| {
             let t = Instant::now();
-            let o = be.check(m, &p.query).expect("query decided");
-            ts.push(t.elapsed().as_secs_f64() * 1e6);
+            let o = b.check(m, &p.query).expect("query decided");
             std::hint::black_box(o);
-        };
-        for _ in 0..reps {
-            time(a, &mut ta);
-            time(b, &mut tb);
-        }
-        ma.push(median(ta));
-        mb.push(median(tb));
-    }
-    (median(ma), median(mb))
+            t.elapsed().as_secs_f64() * 1e6
+        })
+        .collect()
+}
+
+/// Median over queries of the per-query median over the repetitions (`runs[rep][query]`).
+fn median_of_medians(runs: &[Vec<f64>]) -> f64 {
+    let n = runs[0].len();
+    median(
+        (0..n)
+            .map(|q| median(runs.iter().map(|r| r[q]).collect()))
+            .collect(),
+    )
 }
 
 /// The committed models (`models/*.json`, trees trained by the pipeline), sorted by path.
@@ -95,14 +109,24 @@ fn committed_models() {
         return;
     }
     println!(
-        "{:<20} {:<18} {:>8} {:>8} {:>14} {:>14} {:>14} {:>9}",
-        "model", "family", "domain", "queries", "z3 ranked µs", "z3 linear µs", "native µs", "z3/native"
+        "{:<20} {:<18} {:>8} {:>8} {:>13} {:>13} {:>13} {:>10} {:>9}",
+        "model",
+        "family",
+        "domain",
+        "queries",
+        "z3 ranked µs",
+        "one-by-one µs",
+        "z3 linear µs",
+        "native µs",
+        "z3/native"
     );
-    let (mut all_z, mut all_l, mut all_n) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut all_z, mut all_o, mut all_l, mut all_n) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for path in &paths {
         let m = GritModel::load(path).expect("model");
-        // Per model (as `grit verify` runs), one z3 process per encoding, used in alternation
-        // (the same query with one, then the other), so that both see the same machine.
+        // Per model (as `grit verify` runs), one z3 process per encoding. Each repetition runs
+        // the family pipelined in the ranked encoding (as `grit verify` does), one query at a
+        // time in the same process, and pipelined in the linear encoding, so that the three
+        // see the same machine.
         let mut z3r = Z3Backend::new(Encoding::Ranked, Duration::from_secs(60)).expect("z3");
         let mut z3l = Z3Backend::new(Encoding::Linear, Duration::from_secs(60)).expect("z3");
         let name = path.file_stem().unwrap().to_string_lossy().to_string();
@@ -116,18 +140,30 @@ fn committed_models() {
                 if props.is_empty() {
                     continue;
                 }
-                let (zr, zl) = per_query_pair(&m, &props, &mut z3r, &mut z3l, 3);
+                let (mut rr, mut ro, mut rl) = (Vec::new(), Vec::new(), Vec::new());
+                for _ in 0..3 {
+                    rr.push(intervals(&m, &props, &mut z3r));
+                    ro.push(one_at_a_time(&m, &props, &mut z3r));
+                    rl.push(intervals(&m, &props, &mut z3l));
+                }
+                let (zr, zo, zl) = (
+                    median_of_medians(&rr),
+                    median_of_medians(&ro),
+                    median_of_medians(&rl),
+                );
                 let nat = per_query(&m, &props, &mut NativeBackend, 21);
                 all_z.push(zr);
+                all_o.push(zo);
                 all_l.push(zl);
                 all_n.push(nat);
                 println!(
-                    "{:<20} {:<18} {:>8} {:>8} {:>14.1} {:>14.1} {:>14.2} {:>9.0}",
+                    "{:<20} {:<18} {:>8} {:>8} {:>13.1} {:>13.1} {:>13.1} {:>10.2} {:>9.0}",
                     name,
                     fam.id(),
                     format!("{domain:?}").to_lowercase(),
                     props.len(),
                     zr,
+                    zo,
                     zl,
                     nat,
                     zr / nat
@@ -136,8 +172,10 @@ fn committed_models() {
         }
     }
     println!(
-        "committed models, median per proposition per tree over (model, family, domain): z3 {:.1} µs (target < 1000; linear encoding {:.1} µs), native {:.2} µs (target < 10)",
-        median(all_z),
+        "committed models, median per proposition per tree over (model, family, domain): z3 {:.1} µs (target < 1000; one query at a time {:.1} µs, ratio {:.2}; linear encoding {:.1} µs), native {:.2} µs (target < 10)",
+        median(all_z.clone()),
+        median(all_o.clone()),
+        median(all_z) / median(all_o),
         median(all_l),
         median(all_n)
     );
@@ -236,7 +274,8 @@ fn main() {
         for fam in Family::ALL {
             let props = family_queries(m, fam, &opts).unwrap();
             let cpu0 = z3l.solver_cpu_seconds().unwrap_or(f64::NAN);
-            let zl = per_query(m, &props, &mut z3l, 3);
+            let runs: Vec<Vec<f64>> = (0..3).map(|_| intervals(m, &props, &mut z3l)).collect();
+            let zl = median_of_medians(&runs);
             let cpu = (z3l.solver_cpu_seconds().unwrap_or(f64::NAN) - cpu0) * 1e6 / (3 * props.len()) as f64;
             let zn = per_query(m, &props, &mut z3n, 1);
             let nat = per_query(m, &props, &mut NativeBackend, 21);

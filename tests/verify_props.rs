@@ -465,3 +465,121 @@ fn z3_timeout_answers_unknown_and_the_next_query_is_in_step() {
     let got = p.check_text(sat, "(get-value (b))\n").unwrap().unwrap();
     assert!(got.is_some(), "sat with a model after the unknown");
 }
+
+#[test]
+fn z3_answers_to_queries_sent_ahead_come_back_in_order() {
+    // Queries submitted before the previous answers are read (as the pipelined backend sends
+    // them) are answered in the order sent, through an unknown (z3's own timeout) and an
+    // error (which restarts the child: the queries sent after it are then lost, none in
+    // flight, and the caller sends them again).
+    use grit_sumo::verify::z3::Z3Process;
+    let mut p = Z3Process::start_default(Duration::from_millis(200)).unwrap();
+    let unsat = "(declare-fun a () Real)\n(assert (> a 1))\n(assert (< a 0))\n";
+    let sat = "(declare-fun b () Real)\n(assert (> b 1))\n";
+    let hard = "(declare-fun x () Int)\n(declare-fun y () Int)\n(declare-fun z () Int)\n\
+                (assert (> x 1000))\n(assert (= (+ (* x x x) (* y y y) (* z z z)) 42))\n";
+    p.submit(&[], unsat, "(get-value (a))\n").unwrap();
+    p.submit(&[], hard, "(get-value (x))\n").unwrap();
+    p.submit(&[], sat, "(get-value (b))\n").unwrap();
+    assert_eq!(p.in_flight(), 3);
+    assert_eq!(p.receive().unwrap(), Ok(None), "first: unsat");
+    assert!(p.receive().unwrap().is_err(), "second: unknown");
+    let got = p.receive().unwrap().unwrap().expect("third: sat with a model");
+    assert!(format!("{got:?}").contains('b'), "{got:?}");
+    assert_eq!(p.in_flight(), 0);
+    assert!(p.receive().is_err(), "nothing in flight");
+    p.submit(&[], sat, "(get-value (b))\n").unwrap();
+    p.submit(&[], "(assert (> nope 1))\n", "(get-value (nope))\n")
+        .unwrap();
+    p.submit(&[], unsat, "(get-value (a))\n").unwrap();
+    assert!(p.receive().unwrap().unwrap().is_some());
+    assert!(p.receive().is_err(), "the error is the second query's");
+    assert_eq!(p.in_flight(), 0, "the query after the error went with the child");
+    p.submit(&[], unsat, "(get-value (a))\n").unwrap();
+    assert_eq!(p.receive().unwrap(), Ok(None), "sent again: its own answer");
+}
+
+#[cfg(unix)]
+#[test]
+fn pipelined_backend_sends_again_the_queries_lost_with_a_hung_solver() {
+    // A stand-in solver (a shell script that speaks just enough SMT-LIB: `unsat` to every
+    // check-sat, and echoes) hangs on its second check-sat. The backend's deadline (timeout
+    // plus grace) replaces it, that query is unknown, and the one already sent behind it,
+    // lost with the child, is sent again: every later proposition gets its own answer.
+    use grit_sumo::verify::z3::Z3Process;
+    use std::os::unix::fs::PermissionsExt;
+    let dir = std::env::temp_dir().join(format!("grit-fake-z3-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fake = dir.join("z3");
+    let count = dir.join("check-sats");
+    std::fs::write(
+        &fake,
+        format!(
+            "#!/bin/sh\nn=0\nwhile IFS= read -r line; do\n  case \"$line\" in\n    \
+             *'(check-sat)'*) n=$((n+1)); echo x >> '{}'; \
+             if [ \"$n\" -eq 2 ] && [ ! -e '{}.hung' ]; then touch '{}.hung'; sleep 6; fi; echo unsat ;;\n    \
+             *'(echo \"'*) s=${{line#*\\\"}}; echo \"${{s%%\\\"*}}\" ;;\n  esac\ndone\n",
+            count.display(),
+            count.display(),
+            count.display()
+        ),
+    )
+    .unwrap();
+    std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let proc = Z3Process::start(&fake, Duration::from_millis(100)).unwrap();
+    let mut b = Z3Backend::from_process(proc, Encoding::Ranked);
+    let m = lane_model(true);
+    let props: Vec<Proposition> = grit_sumo::verify::all_families(&m, &FamilyOptions::default())
+        .unwrap()
+        .into_iter()
+        .take(4)
+        .collect();
+    assert_eq!(props.len(), 4);
+    let v = run(&m, &props, &mut b).unwrap();
+    let kinds: Vec<&str> = v
+        .iter()
+        .map(|x| match &x.status {
+            Status::Verified => "verified",
+            Status::Unknown(_) => "unknown",
+            Status::Violated(_) => "violated",
+        })
+        .collect();
+    assert_eq!(kinds, ["verified", "unknown", "verified", "verified"]);
+    // The hung child never read the third query (sent behind the second); its replacement
+    // answered the third and the fourth. (Without the resend, the third would get the
+    // fourth's answer and the fourth none: unknown.)
+    let n = std::fs::read_to_string(&count).unwrap().lines().count();
+    assert_eq!(n, 4, "check-sats seen by the stand-in solvers");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ranked_pair_queries_write_features_by_the_rank_of_their_thresholds() {
+    // In the ranked encoding a pair query compares small integers only: leaves by rank,
+    // features by the rank of their value among their thresholds (0.05, not dyadic, is a
+    // 53-bit fraction in the linear encoding); the script lists what each rank stands for,
+    // exactly; and z3's counterexamples map back to feature values that replay (decide_all).
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let props = family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()).unwrap();
+    assert!(!props.is_empty());
+    let mut with_ranks = 0;
+    for p in &props {
+        let r = encode(&m, &p.query, Encoding::Ranked);
+        let l = encode(&m, &p.query, Encoding::Linear);
+        assert!(!r.body.contains("(/ "), "ranked body:\n{}", r.body);
+        let all_l: String = l.prelude.iter().map(|(_, t)| t.as_str()).collect();
+        assert!(all_l.contains("(/ "), "linear prelude:\n{all_l}");
+        // (A query whose trees the facts reduce to constants has no feature left to rank.)
+        if !r.feature_ranks.is_empty() {
+            with_ranks += 1;
+            let script = r.script("test");
+            assert!(
+                script.contains("1 = (/ 3602879701896397.0 72057594037927936.0)"),
+                "{script}"
+            );
+        }
+    }
+    assert!(with_ranks > 0, "some query ranks the angle's threshold");
+    decide_all(&m, &props);
+}

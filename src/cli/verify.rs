@@ -41,7 +41,7 @@ pub struct Args {
     #[arg(long, default_value = "reference")]
     pub domain: Domain,
     /// Encoding for Z3: `ranked` (linear, comparisons of two tree values decided on the
-    /// ranks of their values), `linear` (denominators multiplied out, exact likelihoods) or
+    /// ranks of their values, features on the ranks of their thresholds), `linear` (denominators multiplied out, exact likelihoods) or
     /// `nonlinear` (posteriors as divisions, the reference's form).
     #[arg(long, default_value = "ranked")]
     pub encoding: Encoding,

@@ -84,6 +84,21 @@ pub trait Backend {
     fn name(&self) -> &'static str;
     /// Decides ¬Ψ of `q` (built from `model`).
     fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError>;
+    /// Decides the queries in order, calling `done(i, outcome)` as query `i` is decided (in
+    /// order). A backend may work on several at once; by default they are checked one after
+    /// the other with [`Backend::check`].
+    fn check_each(
+        &mut self,
+        model: &GritModel,
+        queries: &[&Query],
+        done: &mut dyn FnMut(usize, Outcome) -> Result<(), VerifyError>,
+    ) -> Result<(), VerifyError> {
+        for (i, q) in queries.iter().enumerate() {
+            let o = self.check(model, q)?;
+            done(i, o)?;
+        }
+        Ok(())
+    }
 }
 
 /// One instance (goal at a time point) of a counterexample.
@@ -248,7 +263,9 @@ pub struct Verdict {
     pub multi_scene: bool,
     /// The status.
     pub status: Status,
-    /// Wall time of the decision in microseconds.
+    /// Wall time of the decision in microseconds: from the previous proposition's decision
+    /// (or the start of the run) to this one's, so that with a pipelined backend the times
+    /// add up to the run's.
     pub micros: f64,
 }
 
@@ -258,11 +275,26 @@ pub fn run(
     props: &[Proposition],
     backend: &mut dyn Backend,
 ) -> Result<Vec<Verdict>, VerifyError> {
+    let queries: Vec<&Query> = props.iter().map(|p| &p.query).collect();
+    // Each proposition's time runs from the previous decision (or the start) to its own:
+    // with a backend that works ahead (z3, pipelined) that is the cost per proposition of the
+    // whole run, the waits between queries included.
+    let mut decided: Vec<Option<(Outcome, f64)>> = vec![None; props.len()];
+    let mut last = std::time::Instant::now();
+    backend.check_each(model, &queries, &mut |i, o| {
+        let now = std::time::Instant::now();
+        decided[i] = Some((o, (now - last).as_secs_f64() * 1e6));
+        last = now;
+        Ok(())
+    })?;
     let mut out = Vec::new();
-    for p in props {
-        let t = std::time::Instant::now();
-        let o = backend.check(model, &p.query)?;
-        let micros = t.elapsed().as_secs_f64() * 1e6;
+    for (p, d) in props.iter().zip(decided) {
+        let Some((o, micros)) = d else {
+            return Err(VerifyError::Solver(format!(
+                "{}: the backend left the proposition undecided",
+                p.query.name
+            )));
+        };
         let status = match o {
             Outcome::Verified => Status::Verified,
             Outcome::Unknown(w) => Status::Unknown(w),

@@ -80,6 +80,10 @@ impl Iv {
         hi_strict: true,
         binary: false,
     };
+    /// The open interval (lo, hi) of the reals (either end may be infinite).
+    pub(crate) fn open(lo: f64, hi: f64) -> Iv {
+        Iv { lo, hi, ..Iv::ALL }
+    }
     fn all(binary: bool) -> Iv {
         Iv { binary, ..Iv::ALL }
     }

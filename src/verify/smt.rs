@@ -116,6 +116,21 @@
 //!   sort); the comparison expanded into Boolean trees (one per number of one side: +15 %);
 //!   difference-logic solvers (`smt.arith.solver 1`/`3` over prior-scaled terms: 4× and 50×
 //!   slower).
+//!
+//!   The real features of a ranked query are numbered too (`Points`): each feature class
+//!   is written as the rank of its value among the points it is compared with (the
+//!   thresholds of the splits written on it, the constants of ¬Ψ, its physical bounds).
+//!   `t_k ↦ k` extends to a strictly increasing map of the reals, so every atom keeps its
+//!   truth and the query its satisfiability; a model's value maps back to a feature value
+//!   on the same side of every point (`unrank`), and the counterexample replays through
+//!   inference as before. z3 then parses, simplifies and internalises small integers instead
+//!   of `(/ m 2^k)` rationals: 1392 → 1130 million z3 instructions (−19 %) over the
+//!   roundabout model's 384 pair queries. Leaving out the leaves the facts make unreachable
+//!   when ranking the sides changed the text of 0.5 % of them. A query that compares two
+//!   features of different classes (a user proposition such as `speed > vehicle_in_front_speed`)
+//!   keeps its exact thresholds: one map would have to serve both.
+//!
+//!   The written script lists, per feature, the exact point each rank stands for.
 //! - [`Encoding::Nonlinear`]: the reference encoding, `P = prob / S` as a division (QF_NRA).
 
 use super::exact::{ratio_of, smt_ratio, smt_real, write_smt_real};
@@ -201,12 +216,19 @@ pub struct SmtQuery {
     /// its value (its class of top-level equalities). Variables in no entry (nor in
     /// [`SmtQuery::fixed`]) are free (0).
     pub values: Vec<(String, Vec<FVar>)>,
+    /// Per entry of [`SmtQuery::values`], for a feature written by rank (the ranked
+    /// encoding's `Points`): its points, which its model value maps back through.
+    pub value_points: Vec<Option<Vec<f64>>>,
     /// Classes whose value the top level of ¬Ψ fixes (so every model has it), with that
     /// value (`in_correct_lane` as 1.0/0.0): not asked for.
     pub fixed: Vec<(Vec<FVar>, f64)>,
     /// Under [`Encoding::Ranked`], what each rank stands for (written as comments into
     /// [`SmtQuery::script`], not sent to a piped solver).
     pub ranks: Vec<RankTable>,
+    /// Under [`Encoding::Ranked`], the features written by the rank of their value among
+    /// their points (the name of the class's representative, the points): written as
+    /// comments into [`SmtQuery::script`].
+    pub feature_ranks: Vec<(String, Vec<f64>)>,
 }
 
 /// The values behind the ranks of one comparison of tree values ([`Encoding::Ranked`]),
@@ -274,6 +296,20 @@ impl SmtQuery {
         }
         for t in &self.ranks {
             s.push_str(&t.describe());
+        }
+        if !self.feature_ranks.is_empty() {
+            s.push_str(
+                "; real features written as the rank of their value among the points below \
+                 (order-preserving, exact): k stands for the k-th point, a value strictly between \
+                 two ranks (or beyond the ends) for one strictly between the points (or beyond)\n",
+            );
+            for (name, pts) in &self.feature_ranks {
+                let _ = write!(s, ";   {name}:");
+                for (k, p) in pts.iter().enumerate() {
+                    let _ = write!(s, " {} = {}", k + 1, smt_real(*p));
+                }
+                s.push('\n');
+            }
         }
         let _ = writeln!(s, "(set-option :produce-models true)");
         s.push_str(SOLVER_OPTIONS);
@@ -478,21 +514,45 @@ fn ite_text(
     ctx: &mut [Known; NUM_FEATURES],
     names: &[String],
 ) -> (String, [bool; NUM_FEATURES]) {
-    ite_text_with(tree, ni, ctx, names, &|out, v| write_smt_real(out, v))
+    ite_text_with(
+        tree,
+        ni,
+        ctx,
+        names,
+        &|out, v| write_smt_real(out, v),
+        &|out, _, t| write_smt_real(out, t),
+    )
 }
 
-/// [`ite_text`] with each leaf's likelihood written by `leaf` (its exact value, or its rank).
+/// [`ite_text`] with each leaf's likelihood written by `leaf` (its exact value, or its rank)
+/// and each split's threshold `t` on feature `f` by `thr(out, f, t)` (its exact value, or its
+/// rank among the feature's thresholds).
 fn ite_text_with(
     tree: &Tree,
     ni: usize,
     ctx: &mut [Known; NUM_FEATURES],
     names: &[String],
     leaf: &dyn Fn(&mut String, f64),
+    thr: &dyn Fn(&mut String, usize, f64),
 ) -> (String, [bool; NUM_FEATURES]) {
     let mut out = String::new();
     let mut splits = [0u32; NUM_FEATURES];
-    write_ite(&mut out, tree, ni, ctx, names, &mut splits, leaf);
+    write_ite(
+        &mut out,
+        tree,
+        ni,
+        ctx,
+        names,
+        &mut splits,
+        &Writers { leaf, thr },
+    );
     (out, splits.map(|n| n > 0))
+}
+
+/// How [`write_ite`] writes a leaf's likelihood and a split's threshold (on a feature).
+struct Writers<'a> {
+    leaf: &'a dyn Fn(&mut String, f64),
+    thr: &'a dyn Fn(&mut String, usize, f64),
 }
 
 /// Appends [`ite_text`]'s text to `out` (one buffer for the whole tree, no copies of the
@@ -504,27 +564,16 @@ fn write_ite(
     ctx: &mut [Known; NUM_FEATURES],
     names: &[String],
     splits: &mut [u32; NUM_FEATURES],
-    leaf: &dyn Fn(&mut String, f64),
+    w: &Writers,
 ) {
     let Some(sp) = tree.nodes[ni].split else {
-        leaf(out, tree.nodes[ni].likelihood);
+        (w.leaf)(out, tree.nodes[ni].likelihood);
         return;
     };
     let (f, t) = (sp.feature, sp.threshold);
     let (yes, no) = (sp.true_child as usize, sp.false_child as usize);
-    let decided = if f == IN_CORRECT_LANE {
-        if t < 0.0 {
-            Some(true)
-        } else if t >= 1.0 {
-            Some(false)
-        } else {
-            ctx[f].icl
-        }
-    } else {
-        ctx[f].decides_gt(t)
-    };
-    if let Some(b) = decided {
-        return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits, leaf);
+    if let Some(b) = decided(ctx, f, t) {
+        return write_ite(out, tree, if b { yes } else { no }, ctx, names, splits, w);
     }
     let start = out.len();
     out.push_str("(ite ");
@@ -534,7 +583,7 @@ fn write_ite(
         out.push_str("(> ");
         out.push_str(&names[f]);
         out.push(' ');
-        write_smt_real(out, t);
+        (w.thr)(out, f, t);
         out.push(')');
     }
     out.push(' ');
@@ -545,7 +594,7 @@ fn write_ite(
         ctx[f].iv.raise(t, true);
     }
     let a0 = out.len();
-    write_ite(out, tree, yes, ctx, names, splits, leaf);
+    write_ite(out, tree, yes, ctx, names, splits, w);
     let a1 = out.len();
     ctx[f] = saved;
     if f == IN_CORRECT_LANE {
@@ -556,7 +605,7 @@ fn write_ite(
     out.push(' ');
     let b0 = out.len();
     let before_no = *splits;
-    write_ite(out, tree, no, ctx, names, splits, leaf);
+    write_ite(out, tree, no, ctx, names, splits, w);
     ctx[f] = saved;
     if out[a0..a1] == out[b0..] {
         // Equal branches: the split is replaced by its branch (the splits of the dropped copy
@@ -568,6 +617,61 @@ fn write_ite(
         out.push(')');
         splits[f] += 1;
     }
+}
+
+/// `Some(b)` when what is known about feature `f` decides the split `f > t` (for
+/// `in_correct_lane`, `t` is 0.5) as `b`.
+fn decided(ctx: &[Known; NUM_FEATURES], f: usize, t: f64) -> Option<bool> {
+    if f == IN_CORRECT_LANE {
+        if t < 0.0 {
+            Some(true)
+        } else if t >= 1.0 {
+            Some(false)
+        } else {
+            ctx[f].icl
+        }
+    } else {
+        ctx[f].decides_gt(t)
+    }
+}
+
+/// Appends to `out` the likelihoods of the leaves below node `ni` that some feature values
+/// reach, given what is known about each feature: exactly the leaves [`write_ite`] can write
+/// (a split decided by its feature's interval is followed on the side taken only). The
+/// splits on the way that are not decided so (those [`write_ite`] can write) go to `splits`
+/// as (feature, threshold).
+fn reachable(
+    tree: &Tree,
+    ni: usize,
+    ctx: &mut [Known; NUM_FEATURES],
+    out: &mut Vec<f64>,
+    splits: &mut Vec<(usize, f64)>,
+) {
+    let Some(sp) = tree.nodes[ni].split else {
+        out.push(tree.nodes[ni].likelihood);
+        return;
+    };
+    let (f, t) = (sp.feature, sp.threshold);
+    let (yes, no) = (sp.true_child as usize, sp.false_child as usize);
+    if let Some(b) = decided(ctx, f, t) {
+        return reachable(tree, if b { yes } else { no }, ctx, out, splits);
+    }
+    splits.push((f, t));
+    let saved = ctx[f];
+    if f == IN_CORRECT_LANE {
+        ctx[f].icl = Some(true);
+    } else {
+        ctx[f].iv.raise(t, true);
+    }
+    reachable(tree, yes, ctx, out, splits);
+    ctx[f] = saved;
+    if f == IN_CORRECT_LANE {
+        ctx[f].icl = Some(false);
+    } else {
+        ctx[f].iv.lower(t, false);
+    }
+    reachable(tree, no, ctx, out, splits);
+    ctx[f] = saved;
 }
 
 /// The product of two rationals whose denominators are powers of two (exact `f64`s and
@@ -696,6 +800,99 @@ struct Ranks {
     classes: Vec<((usize, f64), (usize, f64))>,
 }
 
+/// Under the ranked encoding, each real feature class (by its representative) is written as
+/// the rank of its value among the points it is compared with: the thresholds of the splits
+/// written on it, the constants ¬Ψ compares it with and its physical bounds, sorted and
+/// distinct. The map `t_k ↦ k` (1-based) extends to a strictly increasing map of the reals
+/// (linear between consecutive points, a shift beyond the ends), so every atom `x ⋈ t`
+/// keeps its truth, and z3 compares small integers instead of the thresholds' 53-bit
+/// rationals (a fifth fewer z3 instructions on the committed models' pair queries). A model's
+/// value maps back with [`unrank`].
+type Points = std::collections::BTreeMap<FVar, Vec<f64>>;
+
+/// [`Points`] for a ranked query, or `None` when ¬Ψ compares two features of different
+/// classes (they would need one common map): such a query keeps its exact thresholds.
+fn threshold_points(
+    model: &GritModel,
+    q: &Query,
+    facts: &Facts,
+    atoms: &[(TwoTerm, Ranks)],
+    known: &dyn Fn(Inst) -> [Known; NUM_FEATURES],
+) -> Option<Points> {
+    let mut across = false;
+    let mut points: Points = Default::default();
+    super::query::visit_atoms(&q.psi, &mut |a| match a {
+        Atom::FeatFeat(x, _, y) => {
+            across |= facts.rep(q.canon(*x)) != facts.rep(q.canon(*y));
+        }
+        Atom::FeatConst(v, _, c) => points.entry(facts.rep(q.canon(*v))).or_default().push(*c),
+        _ => {}
+    });
+    if across {
+        return None;
+    }
+    for (t, _) in atoms {
+        for side in [&t.a, &t.b] {
+            let inst = side.inst;
+            let tree = &model.trees[q.slots[inst.slot].tree].tree;
+            let mut splits = Vec::new();
+            reachable(tree, 0, &mut known(inst), &mut Vec::new(), &mut splits);
+            for (f, th) in splits {
+                if f != IN_CORRECT_LANE {
+                    let r = facts.rep(q.var(inst.scene, inst.slot, f));
+                    points.entry(r).or_default().push(th);
+                }
+            }
+        }
+    }
+    if q.domain == Domain::Physical {
+        for v in q.variables() {
+            if v.feature != IN_CORRECT_LANE {
+                let (lo, hi) = physical_bounds(v.feature);
+                let e = points.entry(facts.rep(v)).or_default();
+                e.extend([lo, hi].into_iter().filter(|x| x.is_finite()));
+            }
+        }
+    }
+    for p in points.values_mut() {
+        p.sort_by(f64::total_cmp);
+        p.dedup_by(|a, b| a == b);
+    }
+    Some(points)
+}
+
+/// Writes the rank (1-based) of `t` among `points` ([`Points`]); `t` must be one of them.
+fn write_point_rank(out: &mut String, points: &[f64], t: f64) {
+    let k = points.partition_point(|&p| p < t);
+    assert!(
+        points.get(k) == Some(&t),
+        "threshold {t} not among the points collected for its feature"
+    );
+    write_smt_real(out, (k + 1) as f64);
+}
+
+/// The feature value a model's value `x` of a ranked feature ([`Points`]) stands for: the
+/// point `t_k` for `x = k`, and for `x` strictly between two ranks (or beyond the ends) a
+/// value strictly between the corresponding points (or beyond the ends).
+pub(crate) fn unrank(points: &[f64], x: f64) -> f64 {
+    let m = points.len();
+    if m == 0 {
+        return x;
+    }
+    if x.fract() == 0.0 && x >= 1.0 && x <= m as f64 {
+        return points[x as usize - 1];
+    }
+    let (lo, hi) = if x < 1.0 {
+        (f64::NEG_INFINITY, points[0])
+    } else if x > m as f64 {
+        (points[m - 1], f64::INFINITY)
+    } else {
+        let k = x.floor() as usize;
+        (points[k - 1], points[k])
+    };
+    Iv::open(lo, hi).pick()
+}
+
 /// The coarsest exact ranking of the values the two sides of `a ⋈ b` can take (each side:
 /// its tree's leaf likelihoods times its coefficient). The values are sorted together
 /// (exactly); consecutive values of one side with no value of the other side between them
@@ -704,14 +901,21 @@ struct Ranks {
 /// every pair of leaves: replacing each side's leaves by their ranks changes neither the
 /// comparison's truth at any feature values nor anything else in the query, and leaves of a
 /// subtree that all share a rank merge into one when the tree is written.
-fn rank_sides(model: &GritModel, q: &Query, t: &TwoTerm) -> Ranks {
+///
+/// Only the leaves a side can reach given what the facts say about its features count
+/// (`known(inst)`): the others are never written, and leaving them out makes the ranks
+/// coarser and the trees written smaller.
+fn rank_sides(
+    model: &GritModel,
+    q: &Query,
+    t: &TwoTerm,
+    known: &dyn Fn(Inst) -> [Known; NUM_FEATURES],
+) -> Ranks {
     let leaves = |side: &Side| -> Vec<f64> {
         let tree = &model.trees[q.slots[side.inst.slot].tree].tree;
-        tree.nodes
-            .iter()
-            .filter(|n| n.split.is_none())
-            .map(|n| n.likelihood)
-            .collect()
+        let mut out = Vec::new();
+        reachable(tree, 0, &mut known(side.inst), &mut out, &mut Vec::new());
+        out
     };
     rank_values([&leaves(&t.a), &leaves(&t.b)], [t.a.coef, t.b.coef])
 }
@@ -814,6 +1018,10 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     let mut split_on = std::collections::BTreeSet::new();
     // Trees, specialised to the facts of ¬Ψ's top level.
     let facts = Facts::of(q);
+    // What the facts say about each feature of an instance.
+    let known = |inst: Inst| -> [Known; NUM_FEATURES] {
+        std::array::from_fn(|f| facts.known(q.var(inst.scene, inst.slot, f)))
+    };
     let uses_prob = {
         let mut u = false;
         super::query::visit_atoms(&q.psi, &mut |a| {
@@ -831,13 +1039,21 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         two_term_atoms(q).map(|v| {
             v.into_iter()
                 .map(|t| {
-                    let r = rank_sides(model, q, &t);
+                    let r = rank_sides(model, q, &t, &known);
                     (t, r)
                 })
                 .collect()
         })
     } else {
         None
+    };
+    let points: Option<Points> = ranked
+        .as_deref()
+        .and_then(|atoms| threshold_points(model, q, &facts, atoms, &known));
+    // A feature class's value as written: its rank among its points, or its exact value.
+    let write_value = |out: &mut String, rep: FVar, x: f64| match &points {
+        Some(p) => write_point_rank(out, &p[&rep], x),
+        None => write_smt_real(out, x),
     };
     let enc = if enc == Encoding::Ranked {
         Encoding::Linear
@@ -856,6 +1072,11 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
                     k += 1;
                     text
                 }
+                Atom::FeatConst(v, op, c) if points.is_some() => {
+                    let mut x = String::new();
+                    write_value(&mut x, facts.rep(q.canon(*v)), *c);
+                    cmp_text(*op, &q.var_name(*v), &x)
+                }
                 _ => atom_text(q, a, enc, &mut false),
             })
         }
@@ -870,10 +1091,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     // What the facts say about an instance's features, and the names of their classes'
     // representatives: a tree term is written over these.
     let context = |inst: Inst| {
-        let mut ctx = [Known::ANY; NUM_FEATURES];
-        for (f, k) in ctx.iter_mut().enumerate() {
-            *k = facts.known(q.var(inst.scene, inst.slot, f));
-        }
+        let ctx = known(inst);
         let args: Vec<String> = (0..NUM_FEATURES)
             .map(|f| name_of(facts.rep(q.var(inst.scene, inst.slot, f))).to_string())
             .collect();
@@ -893,9 +1111,14 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             let r = rank_var(q, k, ab, inst);
             let (mut ctx, args) = context(inst);
             let map = &rk.maps[ab];
-            let (text, splits) = ite_text_with(tree, 0, &mut ctx, &args, &|out, v| {
-                write_smt_real(out, f64::from(map[&v.to_bits()]));
-            });
+            let (text, splits) = ite_text_with(
+                tree,
+                0,
+                &mut ctx,
+                &args,
+                &|out, v| write_smt_real(out, f64::from(map[&v.to_bits()])),
+                &|out, f, t| write_value(out, facts.rep(q.var(inst.scene, inst.slot, f)), t),
+            );
             // In the query's scope: ranks are specific to the comparison, so a term is rarely
             // seen again, and base-level definitions make every later check-sat of a session
             // slower.
@@ -999,11 +1222,12 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             }
             let (lo, hi) = super::query::physical_bounds(v.feature);
             let name = name_of(v);
-            if lo.is_finite() {
-                let _ = writeln!(body, "(assert (>= {name} {}))", smt_real(lo));
-            }
-            if hi.is_finite() {
-                let _ = writeln!(body, "(assert (<= {name} {}))", smt_real(hi));
+            for (x, op) in [(lo, ">="), (hi, "<=")] {
+                if x.is_finite() {
+                    let mut c = String::new();
+                    write_value(&mut c, facts.rep(v), x);
+                    let _ = writeln!(body, "(assert ({op} {name} {c}))");
+                }
             }
         }
         if q.slots.len() >= 2 && !q.shared[IN_CORRECT_LANE] {
@@ -1030,6 +1254,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     // z3's model completion has it).
     let mut values: Vec<(String, Vec<FVar>)> = Vec::new();
     let mut fixed_values: Vec<(Vec<FVar>, f64)> = Vec::new();
+    let mut value_points: Vec<Option<Vec<f64>>> = Vec::new();
     let vars = q.variables();
     let reps: Vec<FVar> = vars.iter().map(|&v| facts.rep(v)).collect();
     for (&r, &v) in reps.iter().zip(&vars) {
@@ -1063,6 +1288,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
             || (physical && r.feature == IN_CORRECT_LANE && q.slots.len() >= 2 && !q.shared[IN_CORRECT_LANE]);
         if needed {
             values.push((name_of(r).to_string(), members));
+            value_points.push(points.as_ref().and_then(|p| p.get(&r).cloned()));
         } else if physical && r.feature != IN_CORRECT_LANE {
             fixed_values.push((members, k.iv.pick()));
         }
@@ -1072,8 +1298,16 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         prelude,
         body,
         values,
+        value_points,
         fixed: fixed_values,
         ranks,
+        feature_ranks: points
+            .map(|p| {
+                p.into_iter()
+                    .map(|(r, pts)| (name_of(r).to_string(), pts))
+                    .collect()
+            })
+            .unwrap_or_default(),
     }
 }
 
@@ -1322,6 +1556,46 @@ mod tests {
                 _ => (Factor::C(c), Factor::OneMinus(c)),
             };
             check_ranks(&a, &b, [Coef { prior: pa, factor: fa }, Coef { prior: pb, factor: fb }]);
+        }
+    }
+
+    /// `unrank(points, x)` lies on the same side of every point `t_k` as `x` of `k`.
+    fn check_unrank(points: &[f64], x: f64) {
+        let v = unrank(points, x);
+        for (k, &p) in points.iter().enumerate() {
+            let rank = (k + 1) as f64;
+            assert_eq!(
+                v.partial_cmp(&p),
+                x.partial_cmp(&rank),
+                "x = {x} ↦ {v} against point {k} = {p} of {points:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn unranked_values_keep_their_side_of_every_point() {
+        let pts = [-2.5, 0.05, 0.1, 7.0];
+        assert_eq!(unrank(&pts, 2.0), 0.05);
+        assert_eq!(unrank(&pts, 4.0), 7.0);
+        for x in [-3.0, 0.0, 0.5, 1.0, 1.5, 2.0, 2.25, 3.0, 3.5, 4.0, 4.5, 9.0] {
+            check_unrank(&pts, x);
+        }
+        // Adjacent points with 0 between them: 0 is picked, strictly inside.
+        check_unrank(&[-1.0, 1.0], 1.5);
+        assert_eq!(unrank(&[-1.0, 1.0], 1.5), 0.0);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn unranked_values_keep_their_side_of_every_point_random(
+            raw in proptest::collection::vec(-1000.0f64..1000.0, 1..10),
+            x2 in -4i32..26,
+        ) {
+            let mut pts = raw;
+            pts.sort_by(f64::total_cmp);
+            pts.dedup();
+            // Ranks and halves between them, below and beyond the ends.
+            check_unrank(&pts, f64::from(x2) / 2.0);
         }
     }
 

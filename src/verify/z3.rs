@@ -20,7 +20,7 @@
 
 use super::query::{Assignment, Query};
 use super::sexpr::{parse_all, to_bool, to_f64, Sexp};
-use super::smt::{encode, Encoding};
+use super::smt::{encode, Encoding, SmtQuery};
 use super::{Backend, Outcome, VerifyError};
 use crate::features::IN_CORRECT_LANE;
 use crate::tree::GritModel;
@@ -149,6 +149,11 @@ pub struct Z3Process {
     lines: Receiver<Vec<String>>,
     pending: std::collections::VecDeque<String>,
     timeout: Duration,
+    /// Queries sent ([`Self::submit`]) whose answers have not been read yet.
+    in_flight: usize,
+    /// When the child started on the oldest query in flight, at the latest: when it was
+    /// sent to an idle child, or when the answer before it arrived.
+    busy_since: std::time::Instant,
     /// Names defined at the base level (feature declarations, tree terms), reused across
     /// queries, with the text that defined them.
     defined: Definitions,
@@ -218,6 +223,8 @@ impl Z3Process {
             lines: rx,
             pending: Default::default(),
             timeout,
+            in_flight: 0,
+            busy_since: std::time::Instant::now(),
             defined: Default::default(),
         };
         // z3's own `:timeout` bounds the solving (it answers unknown); the round-trip deadline
@@ -257,6 +264,11 @@ impl Z3Process {
     /// Sends `text` followed by the sentinel echo and returns the lines answered before it;
     /// `None` on timeout (the child is then restarted).
     fn round_trip(&mut self, text: &str) -> Result<Option<Vec<String>>, VerifyError> {
+        if self.in_flight > 0 {
+            return Err(VerifyError::Solver(
+                "a z3 round trip while queries are in flight".into(),
+            ));
+        }
         self.send(&format!("{text}(echo \"{SENTINEL}\")\n"))?;
         let deadline = std::time::Instant::now() + self.timeout + GRACE;
         let mut out = Vec::new();
@@ -347,12 +359,56 @@ impl Z3Process {
         body: &str,
         get_value: &str,
     ) -> Result<Result<Option<Sexp>, String>, VerifyError> {
+        self.submit(defs, body, get_value)?;
+        self.receive()
+    }
+
+    /// Sends a query as [`Self::check_with_definitions`] does, without waiting for its
+    /// answer: queries submitted before their predecessors are answered keep the child busy
+    /// (it reads the next query as soon as it has answered one, instead of waiting for the
+    /// caller to read the answer and send the next). [`Self::receive`] reads the answers in
+    /// the order sent.
+    pub fn submit(
+        &mut self,
+        defs: &[(String, String)],
+        body: &str,
+        get_value: &str,
+    ) -> Result<(), VerifyError> {
         let pending = self.pending_definitions(defs)?;
-        let text = format!(
-            "{pending}(push 1)\n{body}(check-sat)\n(echo \"{VERDICT}\")\n{get_value}(get-info :reason-unknown)\n(pop 1)\n(echo \"{SENTINEL}\")\n"
-        );
+        let mut text = String::with_capacity(pending.len() + body.len() + get_value.len() + 128);
+        text.push_str(&pending);
+        text.push_str("(push 1)\n");
+        text.push_str(body);
+        text.push_str("(check-sat)\n(echo \"");
+        text.push_str(VERDICT);
+        text.push_str("\")\n");
+        text.push_str(get_value);
+        text.push_str("(get-info :reason-unknown)\n(pop 1)\n(echo \"");
+        text.push_str(SENTINEL);
+        text.push_str("\")\n");
+        if self.in_flight == 0 {
+            self.busy_since = std::time::Instant::now();
+        }
         self.send(&text)?;
-        let deadline = std::time::Instant::now() + self.timeout + GRACE;
+        self.in_flight += 1;
+        Ok(())
+    }
+
+    /// Queries submitted and not yet answered. A timeout or an error restarts the child, and
+    /// the queries submitted after the one that failed are then lost (0 in flight): the caller
+    /// submits them again.
+    pub fn in_flight(&self) -> usize {
+        self.in_flight
+    }
+
+    /// The answer to the oldest query in flight ([`Self::submit`]), as
+    /// [`Self::check_with_definitions`] returns it. Its deadline runs from when the child
+    /// could start on it (the previous answer, or its submission to an idle child).
+    pub fn receive(&mut self) -> Result<Result<Option<Sexp>, String>, VerifyError> {
+        if self.in_flight == 0 {
+            return Err(VerifyError::Solver("no z3 query in flight".into()));
+        }
+        let deadline = self.busy_since + self.timeout + GRACE;
         let mut before: Vec<String> = Vec::new();
         let mut after: Vec<String> = Vec::new();
         let mut seen_mark = false;
@@ -385,6 +441,8 @@ impl Z3Process {
                 }
             }
         }
+        self.in_flight -= 1;
+        self.busy_since = std::time::Instant::now();
         let verdict = before.first().map(|s| s.trim().to_string()).unwrap_or_default();
         // After the mark: the get-value answer (sat) or an error line (otherwise), then the
         // reason-unknown answer, one S-expression each.
@@ -455,6 +513,12 @@ impl Z3Backend {
 }
 
 impl Z3Backend {
+    /// A backend over a process already started (for example, with [`Z3Process::start`] on a
+    /// particular binary).
+    pub fn from_process(proc: Z3Process, encoding: Encoding) -> Self {
+        Z3Backend { proc, encoding }
+    }
+
     /// CPU seconds used by the z3 child so far (see [`Z3Process::cpu_seconds`]).
     pub fn solver_cpu_seconds(&self) -> Option<f64> {
         self.proc.cpu_seconds()
@@ -468,47 +532,96 @@ impl Backend for Z3Backend {
 
     fn check(&mut self, model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
         let enc = encode(model, q, self.encoding);
-        match self
+        let answer = self
             .proc
-            .check_with_definitions(&enc.prelude, &enc.body, &enc.get_value_command())?
-        {
-            Err(why) => Ok(Outcome::Unknown(why)),
-            Ok(None) => Ok(Outcome::Verified),
-            Ok(Some(sexp)) => {
-                let Sexp::List(pairs) = sexp else {
-                    return Err(VerifyError::Solver("get-value answer is not a list".into()));
-                };
-                let mut a = Assignment::default();
-                for (members, x) in &enc.fixed {
-                    for v in members {
-                        a.values.insert(*v, *x);
-                    }
-                }
-                for (pair, (name, members)) in pairs.iter().zip(&enc.values) {
-                    let Sexp::List(kv) = pair else {
-                        return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
-                    };
-                    if kv.len() != 2 || kv[0] != Sexp::Atom(name.clone()) {
-                        return Err(VerifyError::Solver(format!(
-                            "get-value entry {pair:?} is not for {name}"
-                        )));
-                    }
-                    let Some(first) = members.first() else { continue };
-                    let x = if first.feature == IN_CORRECT_LANE {
-                        if to_bool(&kv[1])? {
-                            1.0
-                        } else {
-                            0.0
-                        }
-                    } else {
-                        to_f64(&kv[1])?
-                    };
-                    for v in members {
-                        a.values.insert(*v, x);
-                    }
-                }
-                Ok(Outcome::Violated(a))
+            .check_with_definitions(&enc.prelude, &enc.body, &enc.get_value_command())?;
+        outcome(&enc, answer)
+    }
+
+    /// Pipelined: up to two queries (`WINDOW`) are sent ahead, so z3 goes from one query to the
+    /// next without waiting for this process to read an answer, and the next query is
+    /// encoded while z3 solves the current one (on the other core).
+    fn check_each(
+        &mut self,
+        model: &GritModel,
+        queries: &[&Query],
+        done: &mut dyn FnMut(usize, Outcome) -> Result<(), VerifyError>,
+    ) -> Result<(), VerifyError> {
+        let mut in_flight: std::collections::VecDeque<(usize, SmtQuery)> = Default::default();
+        let mut next = 0;
+        while next < queries.len() || !in_flight.is_empty() {
+            while next < queries.len() && in_flight.len() < WINDOW {
+                let enc = encode(model, queries[next], self.encoding);
+                self.proc
+                    .submit(&enc.prelude, &enc.body, &enc.get_value_command())?;
+                in_flight.push_back((next, enc));
+                next += 1;
             }
+            let Some((i, enc)) = in_flight.pop_front() else {
+                break;
+            };
+            let answer = self.proc.receive()?;
+            if self.proc.in_flight() < in_flight.len() {
+                // The child was restarted (a hung query): the queries sent after this one
+                // went with it, so they are sent again, in order.
+                for (_, e) in &in_flight {
+                    self.proc.submit(&e.prelude, &e.body, &e.get_value_command())?;
+                }
+            }
+            done(i, outcome(&enc, answer)?)?;
+        }
+        Ok(())
+    }
+}
+
+/// How many queries [`Z3Backend::check_each`] keeps sent ahead of the answer it waits for:
+/// two are enough for z3 never to wait (one being solved, one queued behind it).
+const WINDOW: usize = 2;
+
+/// The outcome of an encoded query from z3's answer (the counterexample from its
+/// `get-value`, with the values the facts fix).
+fn outcome(enc: &SmtQuery, answer: Result<Option<Sexp>, String>) -> Result<Outcome, VerifyError> {
+    match answer {
+        Err(why) => Ok(Outcome::Unknown(why)),
+        Ok(None) => Ok(Outcome::Verified),
+        Ok(Some(sexp)) => {
+            let Sexp::List(pairs) = sexp else {
+                return Err(VerifyError::Solver("get-value answer is not a list".into()));
+            };
+            let mut a = Assignment::default();
+            for (members, x) in &enc.fixed {
+                for v in members {
+                    a.values.insert(*v, *x);
+                }
+            }
+            for (n, (pair, (name, members))) in pairs.iter().zip(&enc.values).enumerate() {
+                let Sexp::List(kv) = pair else {
+                    return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
+                };
+                if kv.len() != 2 || kv[0] != Sexp::Atom(name.clone()) {
+                    return Err(VerifyError::Solver(format!(
+                        "get-value entry {pair:?} is not for {name}"
+                    )));
+                }
+                let Some(first) = members.first() else { continue };
+                let x = if first.feature == IN_CORRECT_LANE {
+                    if to_bool(&kv[1])? {
+                        1.0
+                    } else {
+                        0.0
+                    }
+                } else {
+                    let x = to_f64(&kv[1])?;
+                    match enc.value_points.get(n) {
+                        Some(Some(points)) => super::smt::unrank(points, x),
+                        _ => x,
+                    }
+                };
+                for v in members {
+                    a.values.insert(*v, x);
+                }
+            }
+            Ok(Outcome::Violated(a))
         }
     }
 }
