@@ -588,20 +588,12 @@ fn write_ite(
     }
     out.push(' ');
     let saved = ctx[f];
-    if f == IN_CORRECT_LANE {
-        ctx[f].icl = Some(true);
-    } else {
-        ctx[f].iv.raise(t, true);
-    }
+    take_branch(ctx, f, t, true);
     let a0 = out.len();
     write_ite(out, tree, yes, ctx, names, splits, w);
     let a1 = out.len();
     ctx[f] = saved;
-    if f == IN_CORRECT_LANE {
-        ctx[f].icl = Some(false);
-    } else {
-        ctx[f].iv.lower(t, false);
-    }
+    take_branch(ctx, f, t, false);
     out.push(' ');
     let b0 = out.len();
     let before_no = *splits;
@@ -635,6 +627,16 @@ fn decided(ctx: &[Known; NUM_FEATURES], f: usize, t: f64) -> Option<bool> {
     }
 }
 
+/// Narrows what is known about feature `f` to one branch of the split `f > t`: the true
+/// branch (`f > t`, `in_correct_lane` true) or the false one.
+fn take_branch(ctx: &mut [Known; NUM_FEATURES], f: usize, t: f64, branch: bool) {
+    match (f == IN_CORRECT_LANE, branch) {
+        (true, b) => ctx[f].icl = Some(b),
+        (false, true) => ctx[f].iv.raise(t, true),
+        (false, false) => ctx[f].iv.lower(t, false),
+    }
+}
+
 /// Appends to `out` the likelihoods of the leaves below node `ni` that some feature values
 /// reach, given what is known about each feature: exactly the leaves [`write_ite`] can write
 /// (a split decided by its feature's interval is followed on the side taken only). The
@@ -658,18 +660,10 @@ fn reachable(
     }
     splits.push((f, t));
     let saved = ctx[f];
-    if f == IN_CORRECT_LANE {
-        ctx[f].icl = Some(true);
-    } else {
-        ctx[f].iv.raise(t, true);
-    }
+    take_branch(ctx, f, t, true);
     reachable(tree, yes, ctx, out, splits);
     ctx[f] = saved;
-    if f == IN_CORRECT_LANE {
-        ctx[f].icl = Some(false);
-    } else {
-        ctx[f].iv.lower(t, false);
-    }
+    take_branch(ctx, f, t, false);
     reachable(tree, no, ctx, out, splits);
     ctx[f] = saved;
 }
