@@ -792,6 +792,9 @@ struct Ranks {
     maps: RankMaps,
     /// Per rank, the least and the greatest `(side, leaf value)` it stands for.
     classes: Vec<((usize, f64), (usize, f64))>,
+    /// Per side, the splits its tree can write, (feature, threshold) ([`reachable`]'s, from
+    /// the walk that found the side's leaves).
+    splits: [Vec<(usize, f64)>; 2],
 }
 
 /// Under the ranked encoding, each real feature class (by its representative) is written as
@@ -806,13 +809,7 @@ type Points = std::collections::BTreeMap<FVar, Vec<f64>>;
 
 /// [`Points`] for a ranked query, or `None` when ¬Ψ compares two features of different
 /// classes (they would need one common map): such a query keeps its exact thresholds.
-fn threshold_points(
-    model: &GritModel,
-    q: &Query,
-    facts: &Facts,
-    atoms: &[(TwoTerm, Ranks)],
-    known: &dyn Fn(Inst) -> [Known; NUM_FEATURES],
-) -> Option<Points> {
+fn threshold_points(q: &Query, facts: &Facts, atoms: &[(TwoTerm, Ranks)]) -> Option<Points> {
     let mut across = false;
     let mut points: Points = Default::default();
     super::query::visit_atoms(&q.psi, &mut |a| match a {
@@ -825,13 +822,10 @@ fn threshold_points(
     if across {
         return None;
     }
-    for (t, _) in atoms {
-        for side in [&t.a, &t.b] {
+    for (t, rk) in atoms {
+        for (side, splits) in [&t.a, &t.b].into_iter().zip(&rk.splits) {
             let inst = side.inst;
-            let tree = &model.trees[q.slots[inst.slot].tree].tree;
-            let mut splits = Vec::new();
-            reachable(tree, 0, &mut known(inst), &mut Vec::new(), &mut splits);
-            for (f, th) in splits {
+            for &(f, th) in splits {
                 if f != IN_CORRECT_LANE {
                     let r = facts.rep(q.var(inst.scene, inst.slot, f));
                     points.entry(r).or_default().push(th);
@@ -905,13 +899,16 @@ fn rank_sides(
     t: &TwoTerm,
     known: &dyn Fn(Inst) -> [Known; NUM_FEATURES],
 ) -> Ranks {
-    let leaves = |side: &Side| -> Vec<f64> {
+    let walk = |side: &Side| {
         let tree = &model.trees[q.slots[side.inst.slot].tree].tree;
-        let mut out = Vec::new();
-        reachable(tree, 0, &mut known(side.inst), &mut out, &mut Vec::new());
-        out
+        let (mut leaves, mut splits) = (Vec::new(), Vec::new());
+        reachable(tree, 0, &mut known(side.inst), &mut leaves, &mut splits);
+        (leaves, splits)
     };
-    rank_values([&leaves(&t.a), &leaves(&t.b)], [t.a.coef, t.b.coef])
+    let ((la, sa), (lb, sb)) = (walk(&t.a), walk(&t.b));
+    let mut r = rank_values([&la, &lb], [t.a.coef, t.b.coef]);
+    r.splits = [sa, sb];
+    r
 }
 
 /// [`rank_sides`] over the two sides' leaf values and coefficients.
@@ -970,7 +967,11 @@ fn rank_values(leaves: [&[f64]; 2], coefs: [Coef; 2]) -> Ranks {
             maps[v.0].insert(v.1.to_bits(), rank);
         }
     }
-    Ranks { maps, classes }
+    Ranks {
+        maps,
+        classes,
+        splits: Default::default(),
+    }
 }
 
 /// Encodes a query. The model must be the one the query was built from.
@@ -1043,7 +1044,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
     };
     let points: Option<Points> = ranked
         .as_deref()
-        .and_then(|atoms| threshold_points(model, q, &facts, atoms, &known));
+        .and_then(|atoms| threshold_points(q, &facts, atoms));
     // A feature class's value as written: its rank among its points, or its exact value.
     let write_value = |out: &mut String, rep: FVar, x: f64| match &points {
         Some(p) => write_point_rank(out, &p[&rep], x),
