@@ -77,7 +77,7 @@ pub const DEFAULT_SPEED: f64 = 20.0;
 use crate::data::{AgentClass, AgentState, Recording};
 use crate::goals::{self, ReachableGoal};
 use crate::map::query::{heading_at, project_polyline, wrap_angle};
-use crate::map::{GoalRoute, LaneIdx, Point, PreparedMap};
+use crate::map::{Candidate, GoalRoute, LaneIdx, Point, PreparedMap};
 use crate::scenario::GoalType;
 use std::cell::RefCell;
 use std::f64::consts::FRAC_PI_4;
@@ -144,6 +144,8 @@ pub struct FrameView {
     entries: Vec<LaneEntry>,
     /// The lanes with at least one entry, ascending.
     occupied: Vec<LaneIdx>,
+    /// The same lanes as a bit set over the map's lanes (bit `l % 64` of word `l / 64`).
+    occupied_bits: Vec<u64>,
     scratch: Vec<(LaneIdx, LaneEntry)>,
     /// (agent id, agent index), sorted by id.
     by_id: Vec<(u32, u32)>,
@@ -245,6 +247,11 @@ impl FrameView {
         self.occupied.clear();
         self.occupied.extend(self.scratch.iter().map(|(l, _)| *l));
         self.occupied.dedup();
+        self.occupied_bits.clear();
+        self.occupied_bits.resize(nl.div_ceil(64), 0);
+        for &l in &self.occupied {
+            self.occupied_bits[l as usize / 64] |= 1 << (l % 64);
+        }
     }
 
     /// The index of the agent with id `id` whose centre is exactly `p`, if it is in the view.
@@ -401,20 +408,35 @@ impl<'a> FeatureExtractor<'a> {
         first: &AgentState,
         frame: &FrameView,
     ) -> Vec<ReachableGoal> {
+        let mut out = Vec::new();
+        self.reachable_in_frame_into(ego, state, first, frame, &mut Vec::new(), &mut out);
+        out
+    }
+
+    /// [`Self::reachable_in_frame`] into reusable buffers: the candidate lanes go to `cands`,
+    /// the goals to `out` (both cleared first).
+    pub fn reachable_in_frame_into(
+        &self,
+        ego: u32,
+        state: &AgentState,
+        first: &AgentState,
+        frame: &FrameView,
+        cands: &mut Vec<Candidate>,
+        out: &mut Vec<ReachableGoal>,
+    ) {
         let p = Point::new(state.x, state.y);
         match frame.agent_at(ego, &p) {
             Some(i) => {
-                let mut cands = Vec::new();
                 self.pm.start_candidates_with(
                     &p,
                     state.heading,
-                    &mut cands,
+                    cands,
                     |l| frame.projection(self.pm, i, l),
                     |l, s| frame.lane_heading(self.pm, i, l, s),
                 );
-                goals::reachable_from_candidates(self.pm, &cands, first.heading)
+                goals::reachable_from_candidates_into(self.pm, cands, first.heading, out);
             }
-            None => goals::reachable_goals(self.pm, state, first),
+            None => *out = goals::reachable_goals(self.pm, state, first),
         }
     }
 
@@ -517,14 +539,30 @@ impl<'a> FeatureExtractor<'a> {
         // The vehicles on route lanes, each with the first route position holding it: found
         // from the frame's occupied lanes and the route's lane set (a frame holds few
         // vehicles, a route many lanes).
+        // The route's lane set covers every lane of the map the view was built on (else the
+        // scan, which needs no bit set).
+        if gr.lane_bits.len() < frame.occupied_bits.len() {
+            return self.vehicle_in_front_scan(ego, p, gr, frame, own);
+        }
         let mut hits: [(u32, u32); 32] = [(0, 0); 32];
         let mut n = 0usize;
-        for &lane in &frame.occupied {
-            match gr.has_lane(lane) {
-                Some(true) => {}
-                Some(false) => continue,
-                None => return self.vehicle_in_front_scan(ego, p, gr, frame, own),
-            }
+        // The occupied route lanes in ascending order: the set bits of both sets.
+        let on_route = frame
+            .occupied_bits
+            .iter()
+            .zip(&gr.lane_bits)
+            .enumerate()
+            .flat_map(|(w, (&a, &b))| {
+                let mut bits = a & b;
+                std::iter::from_fn(move || {
+                    (bits != 0).then(|| {
+                        let t = bits.trailing_zeros();
+                        bits &= bits - 1;
+                        (w * 64) as LaneIdx + t as LaneIdx
+                    })
+                })
+            });
+        for lane in on_route {
             let k = gr
                 .route
                 .lanes
@@ -651,6 +689,9 @@ pub struct OnlineFeatures<'a> {
     view: FrameView,
     min_goals: usize,
     lazy: bool,
+    /// Reused per target: its candidate lanes and reachable goals.
+    cands: Vec<Candidate>,
+    reach: Vec<ReachableGoal>,
 }
 
 /// What [`OnlineFeatures::step_into`] produces for one step, in reusable buffers.
@@ -660,8 +701,10 @@ pub struct OnlineStep {
     pub vehicles: Vec<(u32, usize, usize)>,
     /// Reachable goals with their features, vehicle after vehicle (goal order within one).
     pub goals: Vec<GoalFeatures>,
-    /// Per entry of `goals`: the vehicle's id and state.
-    pub owner: Vec<(u32, AgentState)>,
+    /// Per entry of `goals`: its vehicle, as an index into `vehicles` and `states`.
+    pub owner: Vec<u32>,
+    /// Per entry of `vehicles`: the vehicle's state.
+    pub states: Vec<AgentState>,
     /// Whether the features of each vehicle were computed (see
     /// [`OnlineFeatures::with_min_goals_for_features`]); otherwise they are NaN.
     pub computed: Vec<bool>,
@@ -684,6 +727,8 @@ impl<'a> OnlineFeatures<'a> {
             view: FrameView::default(),
             min_goals: 1,
             lazy: false,
+            cands: Vec::new(),
+            reach: Vec::new(),
         }
     }
 
@@ -719,7 +764,8 @@ impl<'a> OnlineFeatures<'a> {
     /// [`Self::fill`] when the value is still NaN: computes the pair.
     #[inline(never)]
     fn fill_pair(&self, out: &mut OnlineStep, j: usize, feature: usize) -> f64 {
-        let (id, state) = out.owner[j];
+        let k = out.owner[j] as usize;
+        let (id, state) = (out.vehicles[k].0, out.states[k]);
         let g = out.goals[j].goal;
         self.fx
             .interaction_features(id, &state, &self.view, &g, feature, &mut out.goals[j].features);
@@ -738,17 +784,25 @@ impl<'a> OnlineFeatures<'a> {
         out.vehicles.clear();
         out.goals.clear();
         out.owner.clear();
+        out.states.clear();
         out.computed.clear();
         self.view.rebuild(self.fx.pm, agents.iter().copied());
         for a in agents.iter().filter(|a| is_target(a)) {
             let first = *self.first.entry(a.id).or_insert(a.state);
-            let goals = self.fx.reachable_in_frame(a.id, &a.state, &first, &self.view);
-            if goals.is_empty() {
+            self.fx.reachable_in_frame_into(
+                a.id,
+                &a.state,
+                &first,
+                &self.view,
+                &mut self.cands,
+                &mut self.reach,
+            );
+            if self.reach.is_empty() {
                 continue;
             }
             let start = out.goals.len();
-            let compute = goals.len() >= self.min_goals;
-            for g in goals {
+            let compute = self.reach.len() >= self.min_goals;
+            for &g in &self.reach {
                 let features = if !compute {
                     [f64::NAN; NUM_FEATURES]
                 } else if self.lazy {
@@ -763,10 +817,11 @@ impl<'a> OnlineFeatures<'a> {
                     }
                 };
                 out.goals.push(GoalFeatures { goal: g, features });
-                out.owner.push((a.id, a.state));
+                out.owner.push(out.vehicles.len() as u32);
             }
             if out.goals.len() > start {
                 out.vehicles.push((a.id, start, out.goals.len()));
+                out.states.push(a.state);
                 out.computed.push(compute);
             }
         }

@@ -86,6 +86,18 @@ pub fn reachable_from_candidates(
     first_heading: f64,
 ) -> Vec<ReachableGoal> {
     let mut out = Vec::with_capacity(pm.num_goals());
+    reachable_from_candidates_into(pm, cands, first_heading, &mut out);
+    out
+}
+
+/// [`reachable_from_candidates`] into a reusable buffer (cleared first).
+pub fn reachable_from_candidates_into(
+    pm: &PreparedMap,
+    cands: &[Candidate],
+    first_heading: f64,
+    out: &mut Vec<ReachableGoal>,
+) {
+    out.clear();
     for g in 0..pm.num_goals() {
         for c in cands {
             if let Some(gr) = pm.route(c.lane, g) {
@@ -101,5 +113,4 @@ pub fn reachable_from_candidates(
             }
         }
     }
-    out
 }

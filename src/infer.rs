@@ -158,12 +158,51 @@ fn type_index(t: GoalType) -> usize {
     }
 }
 
+/// A node of a tree flattened for walking (24 bytes, trees one after the other in
+/// [`Recogniser`]): a split sends `x` to `true_child` when `x[feature] > value`, else to
+/// `false_child` (indices into the same array); a leaf has `feature == WalkNode::LEAF` and its
+/// likelihood in `value`. Same routing and likelihoods as [`Tree::leaf`] on the tree it was
+/// made from, in a third of the memory of [`crate::tree::Node`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WalkNode {
+    value: f64,
+    feature: u32,
+    true_child: u32,
+    false_child: u32,
+}
+
+impl WalkNode {
+    const LEAF: u32 = u32::MAX;
+}
+
+/// Appends `tree`'s nodes to `walk` (children re-indexed); returns the root's index.
+fn flatten(tree: &Tree, walk: &mut Vec<WalkNode>) -> u32 {
+    let base = walk.len() as u32;
+    walk.extend(tree.nodes.iter().map(|n| match n.split {
+        Some(s) => WalkNode {
+            value: s.threshold,
+            feature: s.feature as u32,
+            true_child: base + s.true_child,
+            false_child: base + s.false_child,
+        },
+        None => WalkNode {
+            value: n.likelihood,
+            feature: WalkNode::LEAF,
+            true_child: 0,
+            false_child: 0,
+        },
+    }));
+    base
+}
+
 /// A model indexed for fast lookups of (goal, type) → (tree, prior).
 #[derive(Debug, Clone)]
 pub struct Recogniser<'m> {
     model: &'m GritModel,
-    /// Sorted by key `goal * 4 + type`: (key, tree index in `model.trees`, prior).
-    table: Vec<(usize, Option<usize>, f64)>,
+    /// Sorted by key `goal * 4 + type`: (key, root of the tree in `walk`, prior).
+    table: Vec<(usize, Option<u32>, f64)>,
+    /// Every tree of the model flattened for walking.
+    walk: Vec<WalkNode>,
 }
 
 impl<'m> Recogniser<'m> {
@@ -183,11 +222,15 @@ impl<'m> Recogniser<'m> {
                 .or_default();
             e.1.get_or_insert(p.prior);
         }
+        let mut walk = Vec::new();
         let table = map
             .into_iter()
-            .map(|(k, (t, p))| (k, t, p.unwrap_or(0.0)))
+            .map(|(k, (t, p))| {
+                let root = t.map(|i| flatten(&model.trees[i].tree, &mut walk));
+                (k, root, p.unwrap_or(0.0))
+            })
             .collect();
-        Recogniser { model, table }
+        Recogniser { model, table, walk }
     }
 
     /// The model.
@@ -195,14 +238,31 @@ impl<'m> Recogniser<'m> {
         self.model
     }
 
-    fn lookup(&self, goal: usize, t: GoalType) -> (Option<&Tree>, f64) {
+    /// The root in [`Self::walk`] of the tree of (goal, type), if there is one, and its prior.
+    fn lookup(&self, goal: usize, t: GoalType) -> (Option<u32>, f64) {
         let key = goal.saturating_mul(4).saturating_add(type_index(t));
         match self.table.binary_search_by_key(&key, |e| e.0) {
             Ok(i) => {
-                let (_, ti, p) = self.table[i];
-                (ti.map(|i| &self.model.trees[i].tree), p)
+                let (_, root, p) = self.table[i];
+                (root, p)
             }
             Err(_) => (None, 0.0),
+        }
+    }
+
+    /// The likelihood of the leaf that `x` reaches from `root` ([`Tree::likelihood`]).
+    fn likelihood(&self, root: u32, x: &[f64; NUM_FEATURES]) -> f64 {
+        let mut i = root as usize;
+        loop {
+            let n = &self.walk[i];
+            if n.feature == WalkNode::LEAF {
+                return n.value;
+            }
+            i = if x[n.feature as usize] > n.value {
+                n.true_child
+            } else {
+                n.false_child
+            } as usize;
         }
     }
 
@@ -249,26 +309,28 @@ impl<'m> Recogniser<'m> {
             if goals[..j].iter().any(|d| d.0 == goal) {
                 return Err(InferError::DuplicateGoal { context: ctx(), goal });
             }
-            let (tree, prior) = self.lookup(goal, goal_type);
-            let l = match (method, tree) {
-                (Method::Grit, Some(t)) => {
-                    let mut bad = None;
-                    let leaf = t.leaf_with(|f| {
-                        let v = feature(j, f);
-                        if !v.is_finite() && bad.is_none() {
-                            bad = Some((f, v));
+            let (root, prior) = self.lookup(goal, goal_type);
+            let l = match (method, root) {
+                // The walk of `Tree::leaf_with`; the first non-finite value reached is the error.
+                (Method::Grit, Some(root)) => {
+                    let mut i = root as usize;
+                    loop {
+                        let n = &self.walk[i];
+                        if n.feature == WalkNode::LEAF {
+                            break n.value;
                         }
-                        v
-                    });
-                    if let Some((f, value)) = bad {
-                        return Err(InferError::NonFinite {
-                            context: ctx(),
-                            goal,
-                            feature: FEATURE_NAMES[f],
-                            value,
-                        });
+                        let f = n.feature as usize;
+                        let v = feature(j, f);
+                        if !v.is_finite() {
+                            return Err(InferError::NonFinite {
+                                context: ctx(),
+                                goal,
+                                feature: FEATURE_NAMES[f],
+                                value: v,
+                            });
+                        }
+                        i = if v > n.value { n.true_child } else { n.false_child } as usize;
                     }
-                    t.nodes[leaf].likelihood
                 }
                 _ => 0.5,
             };
@@ -308,9 +370,9 @@ impl<'m> Recogniser<'m> {
                     value: c.features[f],
                 });
             }
-            let (tree, prior) = self.lookup(c.goal, c.goal_type);
-            let l = match (method, tree) {
-                (Method::Grit, Some(t)) => t.likelihood(&c.features),
+            let (root, prior) = self.lookup(c.goal, c.goal_type);
+            let l = match (method, root) {
+                (Method::Grit, Some(root)) => self.likelihood(root, &c.features),
                 _ => 0.5,
             };
             let score = l * prior;

@@ -251,7 +251,8 @@ fn batch_groups_rows_by_sample_and_matches_single_posteriors() {
 fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
     // The committed roundabout model, features drawn at random: `probs_into` and `probs_lazy`
     // (features fetched only where a tree walk needs them) give `posterior().probs` bit for
-    // bit, with both methods; the lazy walk never asks GRIT-no-DT for a feature.
+    // bit, with both methods; the lazy walk never asks GRIT-no-DT for a feature; the
+    // likelihoods are those of the model's trees.
     let path = grit_sumo::util::repo_dir().join("models/roundabout.json");
     let m = GritModel::load(&path).unwrap();
     let r = Recogniser::new(&m);
@@ -286,6 +287,14 @@ fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
         let gt: Vec<(usize, GoalType)> = cands.iter().map(|c| (c.goal, c.goal_type)).collect();
         for method in [Method::Grit, Method::NoDt] {
             let full = r.posterior(&cands, method).unwrap();
+            // The recogniser's flattened trees reach the leaves `Tree::likelihood` reaches.
+            for (c, l) in cands.iter().zip(&full.likelihoods) {
+                let want = match (method, m.tree(c.goal, c.goal_type)) {
+                    (Method::Grit, Some(t)) => t.likelihood(&c.features),
+                    _ => 0.5,
+                };
+                assert_eq!(l.to_bits(), want.to_bits(), "goal {} {:?}", c.goal, c.goal_type);
+            }
             r.probs_into(&cands, method, &mut a).unwrap();
             r.probs_lazy(
                 &gt,

@@ -303,15 +303,6 @@ pub struct GoalRoute {
 }
 
 impl GoalRoute {
-    /// Whether `lane` is one of the route's lanes, by its bit set; `None` when the route has
-    /// no bit set covering `lane` (a route not built by [`PreparedMap`]).
-    pub(crate) fn has_lane(&self, lane: LaneIdx) -> Option<bool> {
-        let w = self.lane_bits.get(lane as usize / 64)?;
-        Some(w >> (lane % 64) & 1 == 1)
-    }
-}
-
-impl GoalRoute {
     /// `path_to_goal_length` for a vehicle whose arc length on the start lane is `s0`.
     pub fn path_length(&self, s0: f64) -> f64 {
         self.remaining - s0
