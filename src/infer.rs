@@ -250,19 +250,22 @@ impl<'m> Recogniser<'m> {
         }
     }
 
-    /// The likelihood of the leaf that `x` reaches from `root` ([`Tree::likelihood`]).
-    fn likelihood(&self, root: u32, x: &[f64; NUM_FEATURES]) -> f64 {
+    /// The likelihood of the leaf reached from `root` ([`Tree::likelihood`]), the features
+    /// given by `x(feature)` as the walk reaches splits on them; the first non-finite one
+    /// reached ends the walk as `Err((feature, value))`.
+    fn walk(&self, root: u32, mut x: impl FnMut(usize) -> f64) -> Result<f64, (usize, f64)> {
         let mut i = root as usize;
         loop {
             let n = &self.walk[i];
             if n.feature == WalkNode::LEAF {
-                return n.value;
+                return Ok(n.value);
             }
-            i = if x[n.feature as usize] > n.value {
-                n.true_child
-            } else {
-                n.false_child
-            } as usize;
+            let f = n.feature as usize;
+            let v = x(f);
+            if !v.is_finite() {
+                return Err((f, v));
+            }
+            i = if v > n.value { n.true_child } else { n.false_child } as usize;
         }
     }
 
@@ -311,26 +314,14 @@ impl<'m> Recogniser<'m> {
             }
             let (root, prior) = self.lookup(goal, goal_type);
             let l = match (method, root) {
-                // The walk of `Tree::leaf_with`; the first non-finite value reached is the error.
                 (Method::Grit, Some(root)) => {
-                    let mut i = root as usize;
-                    loop {
-                        let n = &self.walk[i];
-                        if n.feature == WalkNode::LEAF {
-                            break n.value;
-                        }
-                        let f = n.feature as usize;
-                        let v = feature(j, f);
-                        if !v.is_finite() {
-                            return Err(InferError::NonFinite {
-                                context: ctx(),
-                                goal,
-                                feature: FEATURE_NAMES[f],
-                                value: v,
-                            });
-                        }
-                        i = if v > n.value { n.true_child } else { n.false_child } as usize;
-                    }
+                    self.walk(root, |f| feature(j, f))
+                        .map_err(|(f, value)| InferError::NonFinite {
+                            context: ctx(),
+                            goal,
+                            feature: FEATURE_NAMES[f],
+                            value,
+                        })?
                 }
                 _ => 0.5,
             };
@@ -372,7 +363,9 @@ impl<'m> Recogniser<'m> {
             }
             let (root, prior) = self.lookup(c.goal, c.goal_type);
             let l = match (method, root) {
-                (Method::Grit, Some(root)) => self.likelihood(root, &c.features),
+                (Method::Grit, Some(root)) => self
+                    .walk(root, |f| c.features[f])
+                    .expect("every feature was checked finite above"),
                 _ => 0.5,
             };
             let score = l * prior;

@@ -72,20 +72,6 @@ impl Tree {
         i
     }
 
-    /// [`Self::leaf`] with the features given by `x(feature)`, asked only for the features the
-    /// walk reaches (in walk order, possibly repeatedly).
-    pub fn leaf_with(&self, mut x: impl FnMut(usize) -> f64) -> usize {
-        let mut i = 0usize;
-        while let Some(s) = self.nodes[i].split {
-            i = if x(s.feature) > s.threshold {
-                s.true_child
-            } else {
-                s.false_child
-            } as usize;
-        }
-        i
-    }
-
     /// The likelihood L(x | goal, type): the value of the leaf reached.
     pub fn likelihood(&self, x: &[f64]) -> f64 {
         self.nodes[self.leaf(x)].likelihood
