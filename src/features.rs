@@ -537,16 +537,15 @@ impl<'a> FeatureExtractor<'a> {
             return self.vehicle_in_front_scan(ego, p, gr, frame, false);
         }
         // The vehicles on route lanes, each with the first route position holding it: found
-        // from the frame's occupied lanes and the route's lane set (a frame holds few
-        // vehicles, a route many lanes).
-        // The route's lane set covers every lane of the map the view was built on (else the
-        // scan, which needs no bit set).
+        // from the lanes both the frame's occupied-lane set and the route's lane set hold (a
+        // frame holds few vehicles, a route many lanes). A route whose set does not cover the
+        // view's lanes takes the scan, which needs no set.
         if gr.lane_bits.len() < frame.occupied_bits.len() {
             return self.vehicle_in_front_scan(ego, p, gr, frame, own);
         }
         let mut hits: [(u32, u32); 32] = [(0, 0); 32];
         let mut n = 0usize;
-        // The occupied route lanes in ascending order: the set bits of both sets.
+        // The occupied route lanes in ascending lane order.
         let on_route = frame
             .occupied_bits
             .iter()
