@@ -351,6 +351,10 @@ struct Live {
     /// The last pose (bits of x, y, heading) whose count was computed between posterior
     /// steps, with that count: a stopped vehicle's next count is the same, not recomputed.
     count_memo: Option<([u64; 3], u8)>,
+    /// The (goal, type) pairs of the last GRIT-no-DT posterior computed, with it: that
+    /// posterior depends on the pairs alone (priors), so the next step with the same pairs
+    /// reuses it.
+    no_dt_memo: (Vec<(usize, crate::scenario::GoalType)>, Vec<f64>),
     /// Computed posteriors, in state order, stored flat (no allocation per step).
     posts: Posts,
     last_frame: u32,
@@ -858,6 +862,7 @@ impl GritSide<'_> {
                         counts: Vec::new(),
                         prefix_ended: false,
                         count_memo: None,
+                        no_dt_memo: Default::default(),
                         posts: Posts::default(),
                         last_frame: frame,
                     });
@@ -986,8 +991,13 @@ impl GritSide<'_> {
                     |j, f| self.online.fill(&mut self.feats, g0 + j, f),
                     &mut self.pg,
                 )?;
-                self.recogniser
-                    .probs_lazy(&self.goal_types, Method::NoDt, |_, _| 0.0, &mut self.pn)?;
+                let (pairs, probs) = &mut l.no_dt_memo;
+                if *pairs != self.goal_types {
+                    self.recogniser
+                        .probs_lazy(&self.goal_types, Method::NoDt, |_, _| 0.0, probs)?;
+                    pairs.clone_from(&self.goal_types);
+                }
+                self.pn.clone_from(probs);
             } else {
                 // One reachable goal: the posterior is 1 for it (`L·π / (L·π)`, or the
                 // uniform fallback over one goal), with either method.
@@ -1068,6 +1078,7 @@ impl GritSide<'_> {
                     counts: Vec::new(),
                     prefix_ended: false,
                     count_memo: None,
+                    no_dt_memo: Default::default(),
                     posts: Posts::default(),
                     last_frame: 0,
                 },

@@ -656,7 +656,7 @@ impl<'a> FeatureExtractor<'a> {
     /// negative once past it), or (100, 20).
     pub fn oncoming(&self, ego: u32, gr: &GoalRoute, frame: &FrameView) -> (f64, f64) {
         let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
-        for w in &gr.oncoming {
+        let mut watch = |w: &crate::map::OncomingLane| {
             for e in frame.in_lane(w.lane) {
                 if e.id == ego || !e.aligned {
                     continue;
@@ -665,6 +665,26 @@ impl<'a> FeatureExtractor<'a> {
                 if d < best.0 {
                     best = (d, e.v_lon);
                 }
+            }
+        };
+        // The watched lanes (one entry per lane, ascending) that hold a vehicle, from the AND
+        // of the frame's and the route's lane sets: the same lanes in the same order as going
+        // through every watched lane. Only for the map's own routes (their sets match their
+        // lists) covering the view's lanes.
+        if !self.pm.owns_route(gr) || gr.oncoming_bits.len() < frame.occupied_bits.len() {
+            gr.oncoming.iter().for_each(watch);
+            return best;
+        }
+        let mut i = 0;
+        for (w, (&a, &b)) in frame.occupied_bits.iter().zip(&gr.oncoming_bits).enumerate() {
+            let mut bits = a & b;
+            while bits != 0 {
+                let lane = (w * 64) as LaneIdx + bits.trailing_zeros() as LaneIdx;
+                bits &= bits - 1;
+                while gr.oncoming[i].lane < lane {
+                    i += 1;
+                }
+                watch(&gr.oncoming[i]);
             }
         }
         best

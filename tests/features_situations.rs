@@ -443,6 +443,7 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
     use grit_sumo::map::query::{heading_at, project_polyline};
     let mut next = rng::uniform(0x51_7cc1_b727_220au64);
     let mut compared = [0usize; 2];
+    let mut oncoming_found = 0usize;
     for name in ["roundabout", "crossroad_marked"] {
         let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
         let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
@@ -487,18 +488,24 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
                             }
                         }
                     }
-                    let got = fx.oncoming(ego.id, gr, &frame);
-                    assert_eq!(
-                        (got.0.to_bits(), got.1.to_bits()),
-                        (best.0.to_bits(), best.1.to_bits()),
-                        "{name} round {round} ego {} goal {} oncoming",
-                        ego.id,
-                        g.goal
-                    );
+                    // The map's route searches the occupied watched lanes from its lane set,
+                    // the copy goes through its list: both equal the definition.
+                    for (path, r) in [("set", gr), ("list", &copy)] {
+                        let got = fx.oncoming(ego.id, r, &frame);
+                        assert_eq!(
+                            (got.0.to_bits(), got.1.to_bits()),
+                            (best.0.to_bits(), best.1.to_bits()),
+                            "{name} round {round} ego {} goal {} oncoming ({path})",
+                            ego.id,
+                            g.goal
+                        );
+                    }
+                    oncoming_found += (best.0 != DEFAULT_DIST) as usize;
                 }
             }
         }
     }
     // Both outcomes occur often: a vehicle in front found, and none.
     assert!(compared.iter().all(|&c| c > 200), "{compared:?}");
+    assert!(oncoming_found > 200, "{oncoming_found}");
 }

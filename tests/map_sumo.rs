@@ -972,7 +972,10 @@ fn cli_map_info_and_render() {
         .output()
         .unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/a.net.xml"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/a.net.xml"), "{err}");
+    // The cause is said once (the error's own text already names it).
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
     std::fs::write(&scenario, "goals = 3\n").unwrap();
     let out = std::process::Command::new(exe)
         .args(["map", "render"])

@@ -300,6 +300,9 @@ pub struct GoalRoute {
     /// The route's lanes as a bit set over the map's lane indices (bit `l % 64` of word
     /// `l / 64`), for the vehicle-in-front search.
     pub(crate) lane_bits: Vec<u64>,
+    /// The watched lanes ([`Self::oncoming`]) as a bit set like [`Self::lane_bits`], for the
+    /// oncoming-vehicle search.
+    pub(crate) oncoming_bits: Vec<u64>,
 }
 
 impl GoalRoute {
@@ -1022,10 +1025,15 @@ impl PreparedMap {
                     .collect()
             })
             .collect();
-        let mut lane_bits = vec![0u64; self.map.lanes.len().div_ceil(64)];
-        for &l in &route.lanes {
-            lane_bits[l as usize / 64] |= 1 << (l % 64);
-        }
+        let bits = |lanes: &mut dyn Iterator<Item = LaneIdx>| {
+            let mut b = vec![0u64; self.map.lanes.len().div_ceil(64)];
+            for l in lanes {
+                b[l as usize / 64] |= 1 << (l % 64);
+            }
+            b
+        };
+        let lane_bits = bits(&mut route.lanes.iter().copied());
+        let oncoming_bits = bits(&mut oncoming.iter().map(|w| w.lane));
         Some(GoalRoute {
             route,
             goal_arc,
@@ -1037,6 +1045,7 @@ impl PreparedMap {
             oncoming,
             rivals,
             lane_bits,
+            oncoming_bits,
         })
     }
 
