@@ -127,3 +127,25 @@ fn init_tracing(filter: Option<&str>) {
         .with_writer(std::io::stderr)
         .try_init();
 }
+
+#[cfg(test)]
+mod tests {
+    use super::error_message;
+
+    #[test]
+    fn error_message_says_each_cause_once() {
+        // A library error that names its source in its own text: the source is not repeated.
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file");
+        let e = anyhow::Error::new(grit_sumo::Error::Io {
+            path: "a.net.xml".into(),
+            source: io,
+        });
+        assert_eq!(error_message(&e), "a.net.xml: No such file");
+        // Context over a cause it does not contain: both, outermost first.
+        let e = anyhow::anyhow!("--every must be at least 1").context("co-simulating seed 8");
+        assert_eq!(
+            error_message(&e),
+            "co-simulating seed 8: --every must be at least 1"
+        );
+    }
+}
