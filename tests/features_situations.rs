@@ -441,6 +441,7 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
     // that path), bit for bit, ties included; the oncoming vehicle equals its definition
     // computed from scratch (containment, lane heading, |angle| ≤ π/4, nearest crossing).
     use grit_sumo::map::query::{heading_at, project_polyline};
+    let bits = |(d, v): (f64, f64)| (d.to_bits(), v.to_bits());
     let mut next = rng::uniform(0x51_7cc1_b727_220au64);
     let mut compared = [0usize; 2];
     let mut oncoming_found = 0usize;
@@ -461,13 +462,8 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
                     let copy = gr.clone();
                     let got = fx.vehicle_in_front(ego.id, &p, gr, &frame);
                     let want = fx.vehicle_in_front(ego.id, &p, &copy, &frame);
-                    assert_eq!(
-                        (got.0.to_bits(), got.1.to_bits()),
-                        (want.0.to_bits(), want.1.to_bits()),
-                        "{name} round {round} ego {} goal {}",
-                        ego.id,
-                        g.goal
-                    );
+                    let what = format!("{name} round {round} ego {} goal {}", ego.id, g.goal);
+                    assert_eq!(bits(got), bits(want), "{what}");
                     compared[(got.0 != DEFAULT_DIST) as usize] += 1;
                     let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
                     for w in &gr.oncoming {
@@ -492,13 +488,7 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
                     // the copy goes through its list: both equal the definition.
                     for (path, r) in [("set", gr), ("list", &copy)] {
                         let got = fx.oncoming(ego.id, r, &frame);
-                        assert_eq!(
-                            (got.0.to_bits(), got.1.to_bits()),
-                            (best.0.to_bits(), best.1.to_bits()),
-                            "{name} round {round} ego {} goal {} oncoming ({path})",
-                            ego.id,
-                            g.goal
-                        );
+                        assert_eq!(bits(got), bits(best), "{what} oncoming ({path})");
                     }
                     oncoming_found += (best.0 != DEFAULT_DIST) as usize;
                 }
