@@ -41,7 +41,9 @@
 //!   lane's precomputed rivals on the route
 //!   ([`crate::map::PreparedMap::dist_along_route_seeded`]);
 //! - the interaction features (vehicle in front, oncoming vehicle) are computed only when a
-//!   tree walk reaches a split on them ([`crate::infer::Recogniser::probs_lazy`]);
+//!   tree walk reaches a split on them ([`crate::infer::Recogniser::probs_planned`]);
+//! - what depends on a vehicle's (goal, type) pairs alone (their trees and priors, and
+//!   GRIT-no-DT's posterior) is kept while the pairs do not change;
 //! - a vehicle with one reachable goal gets posterior 1 without features or trees (exact:
 //!   `L·π / (L·π)` = 1, and the uniform fallback over one goal is 1 too);
 //! - no allocation per vehicle and step (reused buffers, posteriors stored flat).
@@ -351,13 +353,40 @@ struct Live {
     /// The last pose (bits of x, y, heading) whose count was computed between posterior
     /// steps, with that count: a stopped vehicle's next count is the same, not recomputed.
     count_memo: Option<([u64; 3], u8)>,
-    /// The (goal, type) pairs of the last GRIT-no-DT posterior computed, with it: that
-    /// posterior depends on the pairs alone (priors), so the next step with the same pairs
-    /// reuses it.
-    no_dt_memo: (Vec<(usize, crate::scenario::GoalType)>, Vec<f64>),
+    /// What depends on the vehicle's (goal, type) pairs alone, for the last pairs seen.
+    pairs: PairsMemo,
     /// Computed posteriors, in state order, stored flat (no allocation per step).
     posts: Posts,
     last_frame: u32,
+}
+
+/// The (goal, type) pairs of a vehicle's last posterior with what depends on them alone: their
+/// plan ([`Recogniser::plan`]: trees and priors) and GRIT-no-DT's posterior (priors only). A
+/// vehicle keeps its pairs over many steps, so these are computed when the pairs change.
+#[derive(Default)]
+struct PairsMemo {
+    pairs: Vec<(usize, crate::scenario::GoalType)>,
+    plan: Vec<crate::infer::PlannedGoal>,
+    no_dt: Vec<f64>,
+}
+
+impl PairsMemo {
+    /// Makes the memo hold `pairs` (recomputing its plan and GRIT-no-DT posterior only when
+    /// they differ from those it holds).
+    fn update(
+        &mut self,
+        r: &Recogniser<'_>,
+        pairs: &[(usize, crate::scenario::GoalType)],
+    ) -> Result<(), crate::infer::InferError> {
+        if self.pairs != pairs {
+            // No pairs (matching no list a posterior is computed for) until both are redone.
+            self.pairs.clear();
+            r.plan(pairs, &mut self.plan)?;
+            r.probs_planned(&self.plan, Method::NoDt, |_, _| 0.0, &mut self.no_dt)?;
+            self.pairs.extend_from_slice(pairs);
+        }
+        Ok(())
+    }
 }
 
 /// Posteriors of one vehicle: the `k`-th is at state `state[k]` over the goals
@@ -862,7 +891,7 @@ impl GritSide<'_> {
                         counts: Vec::new(),
                         prefix_ended: false,
                         count_memo: None,
-                        no_dt_memo: Default::default(),
+                        pairs: PairsMemo::default(),
                         posts: Posts::default(),
                         last_frame: frame,
                     });
@@ -984,20 +1013,16 @@ impl GritSide<'_> {
                         .iter()
                         .map(|g| (g.goal.goal, g.goal.goal_type)),
                 );
+                let m = &mut l.pairs;
+                m.update(&self.recogniser, &self.goal_types)?;
                 // The interaction features are computed only when a tree walk needs them.
-                self.recogniser.probs_lazy(
-                    &self.goal_types,
+                self.recogniser.probs_planned(
+                    &m.plan,
                     Method::Grit,
                     |j, f| self.online.fill(&mut self.feats, g0 + j, f),
                     &mut self.pg,
                 )?;
-                let (pairs, probs) = &mut l.no_dt_memo;
-                if *pairs != self.goal_types {
-                    self.recogniser
-                        .probs_lazy(&self.goal_types, Method::NoDt, |_, _| 0.0, probs)?;
-                    pairs.clone_from(&self.goal_types);
-                }
-                self.pn.clone_from(probs);
+                self.pn.clone_from(&m.no_dt);
             } else {
                 // One reachable goal: the posterior is 1 for it (`L·π / (L·π)`, or the
                 // uniform fallback over one goal), with either method.
@@ -1078,7 +1103,7 @@ impl GritSide<'_> {
                     counts: Vec::new(),
                     prefix_ended: false,
                     count_memo: None,
-                    no_dt_memo: Default::default(),
+                    pairs: PairsMemo::default(),
                     posts: Posts::default(),
                     last_frame: 0,
                 },
@@ -1584,4 +1609,45 @@ pub fn plot_replay(stem: &Path, scenario: &Scenario, r: &ReplayResult) -> Result
         source: e.error,
     })?;
     Ok([svg_path, png_path])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::GoalType;
+
+    #[test]
+    fn pairs_memo_follows_the_pairs() {
+        // Through changing pairs (fewer goals, other types, back again, a repeated list), the
+        // memo's plan and GRIT-no-DT posterior are those computed afresh for the pairs it holds.
+        let m = GritModel::load(&crate::util::repo_dir().join("models/roundabout.json")).unwrap();
+        let r = Recogniser::new(&m);
+        let (s, l) = (GoalType::StraightOn, GoalType::TurnLeft);
+        let lists: [&[(usize, GoalType)]; 6] = [
+            &[(0, s), (1, l), (2, s), (3, l)],
+            &[(0, s), (1, l), (2, s), (3, l)],
+            &[(1, l), (2, s), (3, l)],
+            &[(1, s), (2, s), (3, l)],
+            &[(0, s), (1, l), (2, s), (3, l)],
+            &[(2, s)],
+        ];
+        let mut memo = PairsMemo::default();
+        for pairs in lists {
+            memo.update(&r, pairs).unwrap();
+            let (mut plan, mut no_dt) = (Vec::new(), Vec::new());
+            r.plan(pairs, &mut plan).unwrap();
+            r.probs_lazy(pairs, Method::NoDt, |_, _| 0.0, &mut no_dt).unwrap();
+            assert_eq!(memo.pairs, pairs);
+            assert_eq!(memo.plan, plan);
+            assert_eq!(memo.no_dt, no_dt);
+        }
+        // A bad list is an error; the memo then holds no pairs, so the list before it is
+        // planned again, not taken from the clobbered plan.
+        assert!(memo.update(&r, &[(1, s), (1, l)]).is_err());
+        assert!(memo.pairs.is_empty());
+        memo.update(&r, &[(2, s)]).unwrap();
+        let mut plan = Vec::new();
+        r.plan(&[(2, s)], &mut plan).unwrap();
+        assert_eq!(memo.plan, plan);
+    }
 }

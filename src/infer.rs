@@ -299,33 +299,63 @@ impl<'m> Recogniser<'m> {
         &self,
         goals: &[(usize, GoalType)],
         method: Method,
-        mut feature: impl FnMut(usize, usize) -> f64,
+        feature: impl FnMut(usize, usize) -> f64,
         probs: &mut Vec<f64>,
     ) -> Result<(), InferError> {
+        let mut plan = Vec::with_capacity(goals.len());
+        self.plan(goals, &mut plan)?;
+        self.probs_planned(&plan, method, feature, probs)
+    }
+
+    /// What [`Self::probs_planned`] needs of a list of (goal, type) pairs, into `plan` (cleared
+    /// first): per pair its goal, the root of its tree (if the model has one) and its prior. A
+    /// plan depends on the pairs alone, so a caller whose pairs do not change (a vehicle from
+    /// one step to the next) can keep it. Errors on an empty list or a repeated goal.
+    pub fn plan(&self, goals: &[(usize, GoalType)], plan: &mut Vec<PlannedGoal>) -> Result<(), InferError> {
         let ctx = || "sample".to_string();
-        probs.clear();
+        plan.clear();
         if goals.is_empty() {
             return Err(InferError::Empty { context: ctx() });
         }
-        let mut total = 0.0;
         for (j, &(goal, goal_type)) in goals.iter().enumerate() {
             if goals[..j].iter().any(|d| d.0 == goal) {
                 return Err(InferError::DuplicateGoal { context: ctx(), goal });
             }
             let (root, prior) = self.lookup(goal, goal_type);
-            let l = match (method, root) {
+            plan.push(PlannedGoal { goal, root, prior });
+        }
+        Ok(())
+    }
+
+    /// [`Self::probs_lazy`] over a [`Self::plan`] of its pairs: the same probabilities.
+    pub fn probs_planned(
+        &self,
+        plan: &[PlannedGoal],
+        method: Method,
+        mut feature: impl FnMut(usize, usize) -> f64,
+        probs: &mut Vec<f64>,
+    ) -> Result<(), InferError> {
+        probs.clear();
+        if plan.is_empty() {
+            return Err(InferError::Empty {
+                context: "sample".to_string(),
+            });
+        }
+        let mut total = 0.0;
+        for (j, g) in plan.iter().enumerate() {
+            let l = match (method, g.root) {
                 (Method::Grit, Some(root)) => {
                     self.walk(root, |f| feature(j, f))
                         .map_err(|(f, value)| InferError::NonFinite {
-                            context: ctx(),
-                            goal,
+                            context: "sample".to_string(),
+                            goal: g.goal,
                             feature: FEATURE_NAMES[f],
                             value,
                         })?
                 }
                 _ => 0.5,
             };
-            let score = l * prior;
+            let score = l * g.prior;
             total += score;
             probs.push(score);
         }
@@ -478,6 +508,17 @@ fn normalise(probs: &mut [f64], total: f64) -> bool {
         }
         true
     }
+}
+
+/// One (goal, type) pair of a [`Recogniser::plan`]: its goal, the root of its tree in the
+/// recogniser's flattened trees (none when the model has no tree for the pair) and its prior.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlannedGoal {
+    /// The goal.
+    pub goal: usize,
+    root: Option<u32>,
+    /// The prior of (goal, type); 0 when the model has none.
+    pub prior: f64,
 }
 
 /// The posterior of one sample with `model` (see [`Recogniser::posterior`]; index the model

@@ -319,4 +319,21 @@ fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
         .probs_lazy(&gt, Method::Grit, |_, _| f64::NAN, &mut b)
         .unwrap_err();
     assert!(matches!(e, InferError::NonFinite { .. }), "{e}");
+    // A plan of the pairs, kept and reused, gives the same posterior as `probs_lazy`; planning
+    // an empty list or a repeated goal is an error.
+    let mut plan = Vec::new();
+    r.plan(&gt, &mut plan).unwrap();
+    for _ in 0..50 {
+        let f: Vec<[f64; 9]> = (0..2).map(|_| std::array::from_fn(|_| next() * 50.0)).collect();
+        r.probs_lazy(&gt, Method::Grit, |j, k| f[j][k], &mut a).unwrap();
+        r.probs_planned(&plan, Method::Grit, |j, k| f[j][k], &mut b)
+            .unwrap();
+        assert_eq!(a, b);
+    }
+    assert!(matches!(r.plan(&[], &mut plan), Err(InferError::Empty { .. })));
+    let dup = [(1usize, GoalType::StraightOn), (1, GoalType::TurnLeft)];
+    assert!(matches!(
+        r.plan(&dup, &mut plan),
+        Err(InferError::DuplicateGoal { goal: 1, .. })
+    ));
 }
