@@ -1162,16 +1162,11 @@ struct PredictionLog {
 
 impl PredictionLog {
     fn create(path: &Path) -> Result<Self, crate::Error> {
-        let dir = path
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
+        let tmp = crate::util::temp_beside(path, "")?;
         let io = |e: std::io::Error| crate::Error::Io {
             path: path.to_path_buf(),
             source: e,
         };
-        std::fs::create_dir_all(dir).map_err(io)?;
-        let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
         let f = tmp.reopen().map_err(io)?;
         let mut w = std::io::BufWriter::new(f);
         writeln!(w, "{}", PREDICTION_COLUMNS.join(",")).map_err(io)?;
@@ -1205,15 +1200,12 @@ impl PredictionLog {
     }
 
     fn finish(mut self) -> Result<(), crate::Error> {
-        let io = |path: &Path, e: std::io::Error| crate::Error::Io {
-            path: path.to_path_buf(),
+        self.w.flush().map_err(|e| crate::Error::Io {
+            path: self.path.clone(),
             source: e,
-        };
-        self.w.flush().map_err(|e| io(&self.path, e))?;
+        })?;
         drop(self.w);
-        self.tmp
-            .persist(&self.path)
-            .map_err(|e| io(&self.path, e.error))?;
+        crate::util::persist(self.tmp, &self.path)?;
         Ok(())
     }
 }
@@ -1586,28 +1578,13 @@ pub fn plot_replay(stem: &Path, scenario: &Scenario, r: &ReplayResult) -> Result
             .map_err(|m| crate::Error::Other(format!("{}: {m}", svg_path.display())))?;
     }
     crate::util::write_bytes_atomic(&svg_path, svg.as_bytes())?;
-    let dir = png_path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
-    let tmp = tempfile::Builder::new()
-        .prefix(".tmp-")
-        .suffix(".png")
-        .tempfile_in(&dir)
-        .map_err(|e| crate::Error::Io {
-            path: dir.clone(),
-            source: e,
-        })?;
+    let tmp = crate::util::temp_beside(&png_path, ".png")?;
     {
         let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
         draw_replay(root, &title, scenario, r)
             .map_err(|m| crate::Error::Other(format!("{}: {m}", png_path.display())))?;
     }
-    tmp.persist(&png_path).map_err(|e| crate::Error::Io {
-        path: png_path.clone(),
-        source: e.error,
-    })?;
+    crate::util::persist(tmp, &png_path)?;
     Ok([svg_path, png_path])
 }
 

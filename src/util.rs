@@ -33,6 +33,32 @@ impl From<IoError> for crate::Error {
     }
 }
 
+/// A new temporary file beside `path` (same directory, created if missing, name starting
+/// `.tmp-` and ending `suffix`), readable by all like any other output (tempfile's default is
+/// owner-only). Write it, then [`persist`] it to `path`; dropped instead, it is removed.
+pub fn temp_beside(path: &Path, suffix: &str) -> Result<tempfile::NamedTempFile, IoError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".tmp-").suffix(suffix);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    builder.tempfile_in(&dir).map_err(|e| IoError::new(&dir, e))
+}
+
+/// Flushes a temporary file from [`temp_beside`] to disk and renames it over `path`.
+pub fn persist(tmp: tempfile::NamedTempFile, path: &Path) -> Result<(), IoError> {
+    tmp.as_file().sync_all().map_err(|e| IoError::new(path, e))?;
+    tmp.persist(path).map_err(|e| IoError::new(path, e.error))?;
+    Ok(())
+}
+
 /// Writes a file atomically: the content goes to a temporary file in the same directory,
 /// which is then renamed over `path`. A reader never sees a half-written file, and a failure
 /// leaves any previous file untouched. Parent directories are created.
@@ -40,28 +66,13 @@ pub fn write_atomic(
     path: &Path,
     write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
 ) -> Result<(), IoError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".tmp-");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        // Ordinary output files: readable by all (tempfile's default is owner-only).
-        builder.permissions(std::fs::Permissions::from_mode(0o644));
-    }
-    let mut tmp = builder.tempfile_in(&dir).map_err(|e| IoError::new(&dir, e))?;
+    let mut tmp = temp_beside(path, "")?;
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         write(&mut buf).map_err(|e| IoError::new(path, e))?;
         buf.flush().map_err(|e| IoError::new(path, e))?;
     }
-    tmp.as_file().sync_all().map_err(|e| IoError::new(path, e))?;
-    tmp.persist(path).map_err(|e| IoError::new(path, e.error))?;
-    Ok(())
+    persist(tmp, path)
 }
 
 /// Writes bytes to `path` atomically (see [`write_atomic`]).

@@ -286,7 +286,23 @@ fn cli_errors_and_report() {
         "timing.png",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
+        // Streamed and plotted files have the mode of every other output (not a temporary
+        // file's owner-only mode).
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = |f: &str| std::fs::metadata(out.join(f)).unwrap().permissions().mode() & 0o777;
+            assert_eq!(mode(f), mode("summary.txt"), "{f}");
+        }
     }
+    // No temporary file is left behind.
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".tmp-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     assert!(metrics.contains("GRIT-no-DT"), "{metrics}");
 }

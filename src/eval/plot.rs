@@ -175,15 +175,7 @@ fn render_both(
 
     // PNG: plotters encodes when the backend is presented; draw into a temporary file next to
     // the target and rename it into place.
-    let dir = match png_path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = tempfile::Builder::new()
-        .prefix(".tmp-")
-        .suffix(".png")
-        .tempfile_in(&dir)
-        .map_err(|e| crate::util::IoError::new(&dir, e))?;
+    let tmp = crate::util::temp_beside(&png_path, ".png")?;
     {
         let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
         draw_png(root).map_err(|message| EvalError::Plot {
@@ -191,8 +183,7 @@ fn render_both(
             message,
         })?;
     }
-    tmp.persist(&png_path)
-        .map_err(|e| crate::util::IoError::new(&png_path, e.error))?;
+    crate::util::persist(tmp, &png_path)?;
     Ok([svg_path, png_path])
 }
 
