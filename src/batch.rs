@@ -449,10 +449,13 @@ impl Manifest {
                     if s.is_empty() {
                         return Err(err(key("seeds"), "empty list".into()));
                     }
-                    if let Some(bad) = s.iter().find(|v| **v > u32::MAX as u64) {
+                    if let Some(bad) = s.iter().find(|v| **v > crate::sumo::MAX_SEED) {
                         return Err(err(
                             key("seeds"),
-                            format!("seed {bad} does not fit a recording id (u32)"),
+                            format!(
+                                "seed {bad} is too large: SUMO takes seeds up to {}",
+                                crate::sumo::MAX_SEED
+                            ),
                         ));
                     }
                     s.iter().map(|v| (*v, None)).collect()
@@ -665,6 +668,22 @@ fn check_model_file(
     }
 }
 
+/// The traffic settings of a job against their ranges
+/// ([`crate::scenario::synthetic::setting_range`]).
+fn check_settings(
+    key: &str,
+    density: Option<f64>,
+    sigma: Option<f64>,
+    speed_dev: Option<f64>,
+) -> Result<(), (String, String)> {
+    for (name, v) in [("density", density), ("sigma", sigma), ("speed_dev", speed_dev)] {
+        if let Some(r) = crate::scenario::synthetic::setting_range(name) {
+            check_range(key, name, v, *r.start(), *r.end())?;
+        }
+    }
+    Ok(())
+}
+
 fn check_every(key: &str, every: Option<u32>) -> Result<(), (String, String)> {
     match every {
         Some(0) => Err((format!("{key}.every"), "must be at least 1".into())),
@@ -699,9 +718,7 @@ fn validate_params(
         JobKind::Cosim => {
             let p: CosimJobParams = typed_params(table, key)?;
             check_range(key, "duration", p.duration, 0.04, 1e7)?;
-            check_range(key, "density", p.density, 0.0, 1e3)?;
-            check_range(key, "sigma", p.sigma, 0.0, 1.0)?;
-            check_range(key, "speed_dev", p.speed_dev, 0.0, 10.0)?;
+            check_settings(key, p.density, p.sigma, p.speed_dev)?;
             check_every(key, p.every)?;
             check_model_file(p.model.as_deref(), scenario, dir, key)?;
             to_json(serde_json::to_value(&p))
@@ -727,16 +744,8 @@ fn validate_params(
         }
         JobKind::Simulate => {
             let p: SimulateJobParams = typed_params(table, key)?;
-            let check = |name: &str, v: Option<f64>, lo: f64, hi: f64| match v {
-                Some(x) if !(x.is_finite() && x >= lo && x <= hi) => {
-                    Err((format!("{key}.{name}"), format!("{x} is outside [{lo}, {hi}]")))
-                }
-                _ => Ok(()),
-            };
-            check("duration", p.duration, 0.04, 1e7)?;
-            check("density", p.density, 0.0, 1e3)?;
-            check("sigma", p.sigma, 0.0, 1.0)?;
-            check("speed_dev", p.speed_dev, 0.0, 10.0)?;
+            check_range(key, "duration", p.duration, 0.04, 1e7)?;
+            check_settings(key, p.density, p.sigma, p.speed_dev)?;
             if let Some(s) = &p.goal_shares {
                 if s.len() != scenario.goals.len() {
                     return Err((

@@ -520,8 +520,13 @@ pub fn run_cosim(
             scenario: scenario.name.clone(),
             message,
         };
-        if u32::try_from(cfg.seed).is_err() {
-            return Err(bad(format!("seed {} does not fit a u32", cfg.seed)).into());
+        if cfg.seed > crate::sumo::MAX_SEED {
+            return Err(bad(format!(
+                "seed {} is too large: SUMO takes seeds up to {}",
+                cfg.seed,
+                crate::sumo::MAX_SEED
+            ))
+            .into());
         }
         if cfg.every == 0 {
             return Err(bad("--every must be at least 1".into()).into());

@@ -300,11 +300,11 @@ pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Pr
         scenario: scenario.name.clone(),
         message,
     };
-    if u32::try_from(params.seed).is_err() {
+    if params.seed > crate::sumo::MAX_SEED {
         return Err(bad(format!(
-            "seed {} does not fit a recording id (at most {})",
+            "seed {} is too large: SUMO takes seeds up to {}",
             params.seed,
-            u32::MAX
+            crate::sumo::MAX_SEED
         ))
         .into());
     }

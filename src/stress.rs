@@ -117,20 +117,11 @@ pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, Stre
             let v: f64 = val
                 .parse()
                 .map_err(|_| bad(format!("{val:?} is not a number (key {k})")))?;
-            let ok = v.is_finite()
-                && match k.as_str() {
-                    "density" => v > 0.0,
-                    "sigma" => (0.0..=1.0).contains(&v),
-                    _ => v >= 0.0,
-                };
-            if !ok {
-                let range = match k.as_str() {
-                    "density" => "> 0",
-                    "sigma" => "in [0, 1]",
-                    _ => "≥ 0",
-                };
-                return Err(bad(format!("{k} must be {range}, got {val}")));
+            // A density of 0 would be a setting without traffic.
+            if k == "density" && v == 0.0 {
+                return Err(bad("density must be > 0, got 0".into()));
             }
+            crate::scenario::synthetic::check_setting(k, v).map_err(bad)?;
             let list = out.get_mut(k).expect("key inserted");
             if list.contains(&v) {
                 return Err(bad(format!("{k}={v} listed twice")));

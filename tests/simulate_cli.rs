@@ -290,7 +290,124 @@ fn bad_input_is_a_clear_error() {
             "sigma",
         ),
     ];
-    for (args, expected) in cases {
+    // Traffic settings and seeds out of range (the ranges of batch manifests), on every
+    // command that takes them, before any work: a huge density would only queue vehicles.
+    let range_cases: [(&[&str], &str); 9] = [
+        (
+            &[
+                "simulate",
+                "--scenario",
+                "t_junction",
+                "--seed",
+                "1",
+                "--out",
+                o,
+                "--density",
+                "1e5",
+            ],
+            "density 100000 is outside [0, 1000]",
+        ),
+        (
+            &[
+                "simulate",
+                "--scenario",
+                "t_junction",
+                "--seed",
+                "1",
+                "--out",
+                o,
+                "--density",
+                "-1",
+            ],
+            "density -1 is outside [0, 1000]",
+        ),
+        (
+            &[
+                "simulate",
+                "--scenario",
+                "t_junction",
+                "--seed",
+                "2147483648",
+                "--out",
+                o,
+            ],
+            "SUMO takes seeds up to 2147483647",
+        ),
+        (
+            &[
+                "cosim",
+                "--scenario",
+                "t_junction",
+                "--out",
+                o,
+                "--speed-dev",
+                "11",
+            ],
+            "speed_dev 11 is outside [0, 10]",
+        ),
+        (
+            &["cosim", "--scenario", "t_junction", "--out", o, "--every", "0"],
+            "must be at least 1",
+        ),
+        (
+            &[
+                "stress",
+                "--scenario",
+                "t_junction",
+                "--out",
+                o,
+                "--sweep",
+                "density=1e9",
+                "--seeds",
+                "1",
+            ],
+            "density 1000000000 is outside [0, 1000]",
+        ),
+        (
+            &[
+                "stress",
+                "--scenario",
+                "t_junction",
+                "--out",
+                o,
+                "--sweep",
+                "density=1",
+                "--seeds",
+                "1",
+                "--every",
+                "0",
+            ],
+            "must be at least 1",
+        ),
+        (
+            &[
+                "stress",
+                "--scenario",
+                "t_junction",
+                "--out",
+                o,
+                "--sweep",
+                "density=1",
+                "--seeds",
+                "1",
+                "--workers",
+                "0",
+            ],
+            "must be at least 1",
+        ),
+        (
+            &[
+                "sim",
+                "run",
+                "--net",
+                "sumo_nets/t_junction/t_junction.net.xml",
+                "--seed",
+                "3000000000",
+            ],
+            "SUMO takes seeds up to 2147483647",
+        ),
+    ];
+    for (args, expected) in cases.iter().chain(range_cases.iter()) {
         let r = grit(args);
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(!r.status.success(), "{args:?} succeeded");

@@ -82,6 +82,61 @@ fn verify_errors_are_clear() {
 }
 
 #[test]
+fn explain_and_verify_check_the_model_as_eval_does() {
+    // A tree whose child points back at its root (a walk would never end), a child out of
+    // range, a likelihood above 1 and a goal the scenario does not have: both commands refuse
+    // each, naming the file and the fault, with no panic.
+    let dir = tempfile::tempdir().unwrap();
+    let good: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(grit_sumo::util::repo_dir().join("models/t_junction.json")).unwrap(),
+    )
+    .unwrap();
+    type Edit = fn(&mut serde_json::Value);
+    let cases: [(&str, Edit, &str); 4] = [
+        (
+            "cycle",
+            |m| m["trees"][0]["tree"]["nodes"][0]["split"]["true_child"] = 0.into(),
+            "child index 0",
+        ),
+        (
+            "range",
+            |m| m["trees"][0]["tree"]["nodes"][0]["split"]["true_child"] = 999.into(),
+            "child index 999",
+        ),
+        (
+            "likelihood",
+            |m| m["trees"][0]["tree"]["nodes"][1]["likelihood"] = 2.0.into(),
+            "likelihood 2",
+        ),
+        ("goal", |m| m["trees"][0]["goal"] = 7.into(), "goal 7"),
+    ];
+    for (name, edit, want) in cases {
+        let mut m = good.clone();
+        edit(&mut m);
+        let path = dir.path().join(format!("{name}.json"));
+        std::fs::write(&path, serde_json::to_string(&m).unwrap()).unwrap();
+        for cmd in [
+            &["explain", "--out"][..],
+            &["verify", "--backend", "native", "--out"][..],
+        ] {
+            let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+                .args(cmd)
+                .arg(dir.path().join(format!("out-{name}")))
+                .arg("--model")
+                .arg(&path)
+                .output()
+                .unwrap();
+            let e = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "{name} {cmd:?}: {e}");
+            assert!(
+                e.contains(&path.display().to_string()) && e.contains(want),
+                "{name} {cmd:?}: {e}"
+            );
+        }
+    }
+}
+
+#[test]
 fn explain_writes_figures_and_the_sentence() {
     let out = tempfile::tempdir().unwrap();
     let o = Command::new(env!("CARGO_BIN_EXE_grit"))

@@ -18,7 +18,7 @@ pub struct BatchArgs {
     #[arg(required = true)]
     pub manifest: Option<PathBuf>,
     /// Worker processes at once (default: the number of cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::workers_arg)]
     pub workers: Option<usize>,
     /// Run only the jobs whose index mod N == i (0-based), e.g. `--shard 0/4`.
     #[arg(long)]

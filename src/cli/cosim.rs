@@ -24,25 +24,25 @@ pub struct CosimArgs {
     pub model: Option<PathBuf>,
     /// Instead of loading a model, train one (default hyper-parameters) on simulated
     /// recordings of these seeds; it is saved as `<out>/model.json`.
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::seed_arg)]
     pub train_seeds: Option<Vec<u64>>,
     /// Compute posteriors every K steps.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::every_arg)]
     pub every: u32,
     /// Seeds, one run each (default: the scenario's test split).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::seed_arg)]
     pub seed: Option<Vec<u64>>,
     /// Simulated seconds per run (default: the scenario's `[source.sim] duration`).
     #[arg(long)]
     pub duration: Option<f64>,
-    /// Multiplies every arm's traffic density.
-    #[arg(long)]
+    /// Multiplies every arm's traffic density, 0..1000.
+    #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
-    #[arg(long)]
+    #[arg(long, value_parser = super::sigma_arg, allow_hyphen_values = true)]
     pub sigma: Option<f64>,
-    /// Standard deviation of the drivers' speed factor.
-    #[arg(long)]
+    /// Standard deviation of the drivers' speed factor, 0..10.
+    #[arg(long, value_parser = super::speed_dev_arg, allow_hyphen_values = true)]
     pub speed_dev: Option<f64>,
     /// Report directory.
     #[arg(long, default_value = "out/cosim")]

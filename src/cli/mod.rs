@@ -64,6 +64,62 @@ pub enum Command {
     Worker(sim::WorkerArgs),
 }
 
+/// Parses a traffic setting's value on the command line and checks its range
+/// ([`grit_sumo::scenario::synthetic::setting_range`]).
+fn setting_arg(name: &'static str, s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
+    grit_sumo::scenario::synthetic::check_setting(name, v)?;
+    Ok(v)
+}
+
+/// `--density` ([`setting_arg`]).
+pub(crate) fn density_arg(s: &str) -> Result<f64, String> {
+    setting_arg("density", s)
+}
+
+/// `--sigma` ([`setting_arg`]).
+pub(crate) fn sigma_arg(s: &str) -> Result<f64, String> {
+    setting_arg("sigma", s)
+}
+
+/// `--speed-dev` ([`setting_arg`]).
+pub(crate) fn speed_dev_arg(s: &str) -> Result<f64, String> {
+    setting_arg("speed_dev", s)
+}
+
+/// A seed on the command line: at most [`grit_sumo::sumo::MAX_SEED`] (SUMO's limit).
+pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
+    let v: u64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a non-negative integer"))?;
+    if v > grit_sumo::sumo::MAX_SEED {
+        return Err(format!(
+            "{v} is too large: SUMO takes seeds up to {}",
+            grit_sumo::sumo::MAX_SEED
+        ));
+    }
+    Ok(v)
+}
+
+/// A count of worker processes on the command line: at least 1.
+pub(crate) fn workers_arg(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{s:?} is not a positive integer")),
+    }
+}
+
+/// `--every K` on the command line: at least 1.
+pub(crate) fn every_arg(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{s:?} is not a positive integer")),
+    }
+}
+
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
     // `--version` shows the linked SUMO version too (known only at run time).

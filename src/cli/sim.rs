@@ -32,8 +32,8 @@ pub struct RunArgs {
     /// Route / flow files (.rou.xml); repeat for several.
     #[arg(long, required = true, num_args = 1..)]
     pub routes: Vec<PathBuf>,
-    /// Random seed.
-    #[arg(long, default_value_t = 1)]
+    /// Random seed (at most 2147483647).
+    #[arg(long, default_value_t = 1, value_parser = super::seed_arg)]
     pub seed: u64,
     /// End time (simulated seconds).
     #[arg(long)]

@@ -20,8 +20,8 @@ pub struct SimulateArgs {
     /// Scenario name (`sumo_nets/<name>/scenario.toml`).
     #[arg(long)]
     pub scenario: String,
-    /// SUMO seed, also the recording id.
-    #[arg(long)]
+    /// SUMO seed, also the recording id (at most 2147483647).
+    #[arg(long, value_parser = super::seed_arg)]
     pub seed: u64,
     /// Simulated seconds (default: the scenario's `[source.sim] duration`).
     #[arg(long)]
@@ -29,14 +29,14 @@ pub struct SimulateArgs {
     /// Output directory (created if needed).
     #[arg(long)]
     pub out: PathBuf,
-    /// Multiplies every arm's traffic density (vehicles per hour).
-    #[arg(long)]
+    /// Multiplies every arm's traffic density (vehicles per hour), 0..1000.
+    #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
-    #[arg(long)]
+    #[arg(long, value_parser = super::sigma_arg, allow_hyphen_values = true)]
     pub sigma: Option<f64>,
-    /// Standard deviation of the drivers' speed factor.
-    #[arg(long)]
+    /// Standard deviation of the drivers' speed factor, 0..10.
+    #[arg(long, value_parser = super::speed_dev_arg, allow_hyphen_values = true)]
     pub speed_dev: Option<f64>,
     /// Destination weights per goal, in goal order: `a,b,c` (one per goal).
     #[arg(long, value_delimiter = ',', num_args = 1..)]

@@ -32,10 +32,10 @@ pub struct StressArgs {
     #[arg(long)]
     pub duration: Option<f64>,
     /// Compute posteriors every K steps.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = super::every_arg)]
     pub every: u32,
     /// Worker processes (default: the number of cores).
-    #[arg(long)]
+    #[arg(long, value_parser = super::workers_arg)]
     pub workers: Option<usize>,
     /// Report directory.
     #[arg(long, default_value = "out/stress")]

@@ -60,22 +60,14 @@ pub struct Args {
     pub out: Option<PathBuf>,
 }
 
-/// Reads a model file (JSON) and checks its feature names.
+/// Reads a model file with the checks every command applies ([`GritModel::load`]: schema,
+/// feature names, well-formed trees, likelihoods and priors in range) and, when the model's
+/// scenario is one of the repository's, checks it against that scenario's goals and goal
+/// types ([`grit_sumo::pipeline::check_model`]).
 pub fn load_model(path: &Path) -> Result<GritModel> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
-    let m: GritModel =
-        serde_json::from_str(&text).with_context(|| format!("{}: not a GRIT model", path.display()))?;
-    let expect: Vec<String> = grit_sumo::features::FEATURE_NAMES
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    if m.feature_names != expect {
-        bail!(
-            "{}: feature names {:?} differ from {:?}",
-            path.display(),
-            m.feature_names,
-            expect
-        );
+    let m = GritModel::load(path)?;
+    if let Ok(scenario) = grit_sumo::scenario::Scenario::by_name(&m.scenario) {
+        grit_sumo::pipeline::check_model(&m, &scenario, path)?;
     }
     Ok(m)
 }

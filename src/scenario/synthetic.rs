@@ -298,6 +298,35 @@ pub fn validate_arms(scenario: &Scenario) -> Result<(), ScenarioError> {
     Ok(())
 }
 
+/// Accepted range of the traffic density multiplier (`--density`, a manifest's `density`, a
+/// stress sweep's `density`): beyond it a run only queues vehicles that never fit.
+pub const DENSITY_RANGE: std::ops::RangeInclusive<f64> = 0.0..=1000.0;
+/// Accepted range of the driver imperfection (Krauss sigma).
+pub const SIGMA_RANGE: std::ops::RangeInclusive<f64> = 0.0..=1.0;
+/// Accepted range of the standard deviation of the drivers' speed factor.
+pub const SPEED_DEV_RANGE: std::ops::RangeInclusive<f64> = 0.0..=10.0;
+
+/// The accepted range of a traffic setting users vary (`density`, `sigma`, `speed_dev`).
+pub fn setting_range(name: &str) -> Option<std::ops::RangeInclusive<f64>> {
+    match name {
+        "density" => Some(DENSITY_RANGE),
+        "sigma" => Some(SIGMA_RANGE),
+        "speed_dev" => Some(SPEED_DEV_RANGE),
+        _ => None,
+    }
+}
+
+/// Checks a value of a traffic setting against [`setting_range`]: the message says the range.
+pub fn check_setting(name: &str, v: f64) -> Result<(), String> {
+    match setting_range(name) {
+        Some(r) if !(v.is_finite() && r.contains(&v)) => {
+            Err(format!("{name} {v} is outside [{}, {}]", r.start(), r.end()))
+        }
+        Some(_) => Ok(()),
+        None => Err(format!("unknown setting {name:?}")),
+    }
+}
+
 /// Checks demand parameters against a scenario: finite, non-negative rates, σ, speed
 /// deviation, truck share and impatience in range, known arm names, binomial rates ≤ 3600/h.
 pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(), ScenarioError> {

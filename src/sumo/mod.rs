@@ -42,6 +42,10 @@ pub use sim::{
 /// The SUMO version this crate pins and is built against.
 pub const PINNED_SUMO_VERSION: &str = "1.28.0";
 
+/// The largest seed SUMO takes: its `--seed` option is a signed 32-bit integer. Recording ids
+/// are seeds, so the same bound holds for them.
+pub const MAX_SEED: u64 = i32::MAX as u64;
+
 /// An error from SUMO or from driving it.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
