@@ -80,6 +80,26 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_atomic(path, |w| w.write_all(bytes))
 }
 
+/// The message of an XML parse error of `text`, with where it is: `(line L, column C)`. A file
+/// that ends inside an element (truncated) is reported at its end; roxmltree gives no
+/// position for that.
+pub fn xml_error_message(e: &roxmltree::Error, text: &str) -> String {
+    let pos = e.pos();
+    let full = e.to_string();
+    let msg = full
+        .strip_suffix(&format!(" at {}:{}", pos.row, pos.col))
+        .unwrap_or(&full);
+    match e {
+        roxmltree::Error::UnclosedRootNode | roxmltree::Error::UnexpectedEndOfStream => {
+            let t = text.trim_end_matches(['\n', '\r']);
+            let line = t.split('\n').count();
+            let col = t.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("{msg}: the file ends at line {line}, column {col} before the document is closed (truncated?)")
+        }
+        _ => format!("{msg} (line {}, column {})", pos.row, pos.col),
+    }
+}
+
 /// Reads a whole file to a string, tagging errors with the path.
 pub fn read_to_string(path: &Path) -> Result<String, IoError> {
     std::fs::read_to_string(path).map_err(|e| IoError::new(path, e))

@@ -589,6 +589,39 @@ fn other_bad_references_and_values() {
 }
 
 #[test]
+fn a_repeated_node_id_is_an_error_or_in_tolerant_mode_a_problem() {
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    let node = "<node id='-2' lat='48.99999928898' lon='8.39986328814'/>";
+    let twice = text.replacen(
+        node,
+        &format!("{node}\n  <node id='-2' lat='48.9999' lon='8.3998'/>"),
+        1,
+    );
+    assert_ne!(twice, text);
+    let path = Path::new("twice.osm");
+    let err = grit_sumo::map::lanelet2::parse_lanelet2(&twice, path, ORIGIN, &Lanelet2Options::default())
+        .unwrap_err();
+    assert!(
+        matches!(&err, MapError::Invalid { element: "node", id, message, .. }
+            if id == "-2" && message.contains("duplicate id") && message.contains("line 17")),
+        "{err:?}"
+    );
+    let opts = Lanelet2Options {
+        tolerant: true,
+        ..Default::default()
+    };
+    let (_, report) = grit_sumo::map::lanelet2::parse_lanelet2(&twice, path, ORIGIN, &opts).unwrap();
+    assert!(
+        report
+            .problems
+            .iter()
+            .any(|p| p.contains("node -2: duplicate id")),
+        "{:?}",
+        report.problems
+    );
+}
+
+#[test]
 fn tolerant_mode_reports_instead_of_failing() {
     let opts = Lanelet2Options {
         tolerant: true,

@@ -758,6 +758,41 @@ fn malformed_xml_is_an_error_with_position() {
 }
 
 #[test]
+fn truncated_duplicated_and_empty_nets_are_errors_naming_the_fault() {
+    // A file cut off inside an element: reported at its end, not at line 1.
+    let text = t_text();
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = lines[..64].join("\n");
+    let msg = parse(&cut).unwrap_err().to_string();
+    assert!(
+        msg.contains("bad.net.xml") && msg.contains("line 64") && msg.contains("truncated"),
+        "{msg}"
+    );
+    // The same edge twice (its lanes renamed, so that only the edge id repeats).
+    let edge = "    <edge id=\"W2C\" from=\"W\" to=\"C\" priority=\"3\">\n        <lane id=\"W2C_9\" index=\"0\" speed=\"13.89\" length=\"92.80\" shape=\"0.00,98.40 92.80,98.40\"/>\n    </edge>\n";
+    let twice = text.replacen("    <edge id=\"W2C\"", &format!("{edge}    <edge id=\"W2C\""), 1);
+    assert_ne!(twice, text);
+    let msg = parse(&twice).unwrap_err().to_string();
+    assert!(
+        msg.contains("edge W2C") && msg.contains("duplicate edge id"),
+        "{msg}"
+    );
+    // Two lanes of one edge with the same index.
+    let lane = r#"<lane id="W2C_0" index="0" speed="13.89" length="92.80" shape="0.00,98.40 92.80,98.40"/>"#;
+    let same_index = text.replacen(
+        lane,
+        &format!("{lane}\n        {}", lane.replace("W2C_0", "W2C_1")),
+        1,
+    );
+    assert_ne!(same_index, text);
+    let msg = parse(&same_index).unwrap_err().to_string();
+    assert!(msg.contains("W2C_1") && msg.contains("index 0"), "{msg}");
+    // No lanes at all.
+    let msg = parse("<net version=\"1.20\"></net>").unwrap_err().to_string();
+    assert!(msg.contains("bad.net.xml") && msg.contains("no lanes"), "{msg}");
+}
+
+#[test]
 fn lane_without_shape_is_an_error_naming_it() {
     let text = t_text().replace(
         r#"<lane id="W2C_0" index="0" speed="13.89" length="92.80" shape="0.00,98.40 92.80,98.40"/>"#,

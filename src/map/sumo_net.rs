@@ -67,12 +67,9 @@ pub fn load_sumo_net_with(path: &Path, options: SumoNetOptions) -> Result<LaneMa
 /// Parses the text of a `.net.xml` file; `path` is only used in error messages and
 /// [`MapMeta::path`].
 pub fn parse_sumo_net(text: &str, path: &Path) -> Result<LaneMap, MapError> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        MapError::Xml {
-            path: path.to_path_buf(),
-            message: format!("{e} (line {}, column {})", pos.row, pos.col),
-        }
+    let doc = roxmltree::Document::parse(text).map_err(|e| MapError::Xml {
+        path: path.to_path_buf(),
+        message: crate::util::xml_error_message(&e, text),
     })?;
     Reader::new(path).read(&doc)
 }
@@ -172,6 +169,9 @@ impl Reader {
                     let id = node
                         .attribute("id")
                         .ok_or_else(|| self.invalid("edge", "?", "edge without id"))?;
+                    if by_edge.contains_key(id) || skipped_edges.contains(id) {
+                        return Err(self.invalid("edge", id, "duplicate edge id"));
+                    }
                     let function = node.attribute("function").unwrap_or("normal");
                     if matches!(function, "walkingarea" | "crossing") {
                         skipped_edges.insert(id.to_string());
@@ -190,6 +190,13 @@ impl Reader {
                             return Err(self.invalid("lane", &lane_id, "duplicate lane id"));
                         }
                         let index = info.index;
+                        if slots.contains_key(&index) {
+                            return Err(self.invalid(
+                                "lane",
+                                &lane_id,
+                                format!("index {index} is also another lane's of edge {id}"),
+                            ));
+                        }
                         let slot = match lane {
                             Some(lane) => {
                                 let idx = lanes.len() as LaneIdx;
@@ -327,6 +334,13 @@ impl Reader {
             }
         }
 
+        if lanes.is_empty() {
+            return Err(self.invalid(
+                "net",
+                "root",
+                "no lanes (every <edge> is missing, pedestrian-only, a crossing or a walking area)",
+            ));
+        }
         let meta = MapMeta {
             path: self.path.clone(),
             lefthand,

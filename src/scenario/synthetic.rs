@@ -970,7 +970,7 @@ fn read_xml(path: &Path) -> Result<String, ScenarioError> {
 fn parse_xml<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>, ScenarioError> {
     roxmltree::Document::parse(text).map_err(|e| ScenarioError::Parse {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        message: crate::util::xml_error_message(&e, text),
     })
 }
 

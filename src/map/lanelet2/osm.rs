@@ -89,16 +89,9 @@ pub(crate) fn parse(
     tolerant: bool,
     report: &mut Lanelet2Report,
 ) -> Result<Osm, MapError> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| {
-        let pos = e.pos();
-        let text = e.to_string();
-        let text = text
-            .strip_suffix(&format!(" at {}:{}", pos.row, pos.col))
-            .unwrap_or(&text);
-        MapError::Xml {
-            path: path.to_path_buf(),
-            message: format!("{text} (line {}, column {})", pos.row, pos.col),
-        }
+    let doc = roxmltree::Document::parse(text).map_err(|e| MapError::Xml {
+        path: path.to_path_buf(),
+        message: crate::util::xml_error_message(&e, text),
     })?;
     let root = doc.root_element();
     if !root.has_tag_name("osm") {
@@ -159,6 +152,14 @@ pub(crate) fn parse(
                 match projected {
                     Ok([x, y]) => {
                         if osm.nodes.insert(id, Point::new(x, y)).is_some() {
+                            if !tolerant {
+                                return Err(MapError::Invalid {
+                                    path: path.to_path_buf(),
+                                    element: "node",
+                                    id: id.to_string(),
+                                    message: format!("duplicate id (line {line})"),
+                                });
+                            }
                             report
                                 .problems
                                 .push(format!("node {id}: duplicate id, the last one is used"));
