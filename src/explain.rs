@@ -484,6 +484,19 @@ pub fn explain_prediction(
         if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
             return Err(bad("given twice".into()));
         }
+        let known =
+            model.tree(*g, *ty).is_some() || model.priors.iter().any(|p| p.goal == *g && p.goal_type == *ty);
+        if !known {
+            let pairs: Vec<String> = model
+                .priors
+                .iter()
+                .map(|p| format!("G{}:{}", p.goal, p.goal_type))
+                .collect();
+            return Err(bad(format!(
+                "the model has no tree and no prior for it (its goals: {})",
+                pairs.join(", ")
+            )));
+        }
         let (has_tree, steps, l) = match model.tree(*g, *ty) {
             Some(t) => (true, path_steps(t, x), t.likelihood(x)),
             None => (false, vec![], 0.5),

@@ -374,3 +374,79 @@ fn demo_writes_a_report() {
     assert!(std::fs::read_dir(rep.join("verify/smt")).unwrap().count() > 0);
     grit_sumo::tree::GritModel::load(&rep.join("t_junction.json")).unwrap();
 }
+
+#[test]
+fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
+    // Each fails at once (no SUMO run) and says what is wrong and where.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let f = file.to_str().unwrap();
+    let model = grit_sumo::util::repo_dir().join("models/t_junction.json");
+    let m = model.to_str().unwrap();
+    let missing = d.join("77_tracks.csv");
+    let cases: [(Vec<&str>, &str); 8] = [
+        (
+            vec!["simulate", "--scenario", "t_junction", "--seed", "1", "--out", f],
+            "exists and is not a directory",
+        ),
+        (
+            vec!["cosim", "--scenario", "t_junction", "--out", f],
+            "exists and is not a directory",
+        ),
+        (
+            vec!["cosim", "--scenario", "t_junction", "--seed", "8", "--seed", "8"],
+            "--seed 8 is given twice",
+        ),
+        (
+            vec![
+                "cosim",
+                "--scenario",
+                "t_junction",
+                "--replay",
+                missing.to_str().unwrap(),
+            ],
+            "77_tracks.csv: no such file",
+        ),
+        (
+            vec!["verify", "--model", m, "--bound", "5"],
+            "5 is not a probability in [0, 1]",
+        ),
+        (
+            vec![
+                "explain",
+                "--model",
+                m,
+                "--features",
+                "G9:straight_on:1,1,1,1,1,1,1,1,1",
+            ],
+            "G9 straight_on: the model has no tree and no prior",
+        ),
+        (vec!["map", "info", d.to_str().unwrap()], "is a directory"),
+        (
+            vec![
+                "simulate",
+                "--scenario",
+                "heckstrasse",
+                "--seed",
+                "1",
+                "--out",
+                "o",
+            ],
+            "scenarios/heckstrasse.toml: scenario 'heckstrasse' is not a SUMO scenario",
+        ),
+    ];
+    for (args, want) in cases {
+        let err = fails(d, &args);
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+    // Nothing was written into the working directory.
+    let left: Vec<_> = std::fs::read_dir(d)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "{left:?}");
+}

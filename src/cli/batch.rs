@@ -24,7 +24,7 @@ pub struct BatchArgs {
     #[arg(long)]
     pub shard: Option<Shard>,
     /// Output directory (default: `batch-out/<manifest name>`).
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
     /// `merge`, or the hidden worker side.
     #[command(subcommand)]
@@ -48,7 +48,7 @@ pub struct MergeArgs {
     #[arg(required = true, num_args = 1..)]
     pub dirs: Vec<PathBuf>,
     /// The merged directory.
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: PathBuf,
 }
 

@@ -45,7 +45,7 @@ pub struct CosimArgs {
     #[arg(long, value_parser = super::speed_dev_arg, allow_hyphen_values = true)]
     pub speed_dev: Option<f64>,
     /// Report directory.
-    #[arg(long, default_value = "out/cosim")]
+    #[arg(long, default_value = "out/cosim", value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// Also simulate a recording of each run and evaluate it offline (dataset + batch
     /// inference), side by side with the online scores (`online_vs_offline.csv`).
@@ -129,6 +129,9 @@ fn read_replay(
         .parent()
         .filter(|p| !p.as_os_str().is_empty())
         .unwrap_or(Path::new("."));
+    if !path.is_file() {
+        anyhow::bail!("{}: no such file", path.display());
+    }
     let rec = grit_sumo::data::read_recording(dir, id)?;
     if (rec.meta.frame_rate * dt - 1.0).abs() > 1e-6 {
         anyhow::bail!(
@@ -173,6 +176,20 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let scenario = Scenario::by_name(&a.scenario)?;
     let src = synthetic::sumo_source(&scenario)?;
     let pm = cosim::prepared_map(&scenario)?;
+    let seeds: Vec<u64> = match &a.seed {
+        Some(s) => s.clone(),
+        None => scenario.split.test.iter().map(|&s| s as u64).collect(),
+    };
+    if seeds.is_empty() {
+        anyhow::bail!("scenario {} has no test seeds; pass --seed", scenario.name);
+    }
+    if let Some((_, s)) = seeds.iter().enumerate().find(|(i, s)| seeds[..*i].contains(s)) {
+        anyhow::bail!("--seed {s} is given twice (each seed is one run, reported by its seed)");
+    }
+    let replay = match &a.replay {
+        Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),
+        None => None,
+    };
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let duration = a.duration.unwrap_or(src.sim.duration);
     let model = match &a.train_seeds {
@@ -183,17 +200,6 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
             m
         }
         None => load_model(&scenario, a.model.as_deref())?.0,
-    };
-    let seeds: Vec<u64> = match &a.seed {
-        Some(s) => s.clone(),
-        None => scenario.split.test.iter().map(|&s| s as u64).collect(),
-    };
-    if seeds.is_empty() {
-        anyhow::bail!("scenario {} has no test seeds; pass --seed", scenario.name);
-    }
-    let replay = match &a.replay {
-        Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),
-        None => None,
     };
     let mut runs: Vec<CosimRun> = Vec::new();
     let mut total = Overhead::default();

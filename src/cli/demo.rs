@@ -11,7 +11,7 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 pub struct DemoArgs {
     /// Report directory.
-    #[arg(long, default_value = "out/demo")]
+    #[arg(long, default_value = "out/demo", value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// SUMO scenario.
     #[arg(long, default_value = pipeline::DEMO_SCENARIO)]

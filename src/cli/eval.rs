@@ -24,7 +24,7 @@ pub struct EvalArgs {
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub ids: Option<Vec<u32>>,
     /// Output directory.
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// Skip the inference-time measurement.
     #[arg(long)]

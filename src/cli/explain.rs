@@ -14,7 +14,7 @@ pub struct Args {
     #[arg(long)]
     pub model: PathBuf,
     /// Write every tree as `tree-G<goal>-<type>.dot` and `.svg` into this directory.
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
     /// A feature row per possible goal: `G1:straight_on:f1,...,f9` (features in the model's
     /// order; in_correct_lane as 0/1 or true/false). Repeat per goal.

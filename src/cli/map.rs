@@ -98,6 +98,11 @@ pub fn load_map_with_report(
         let (map, report) =
             grit_sumo::map::load_lanelet2_with(path, origin, &grit_sumo::map::Lanelet2Options::default())?;
         Ok((map, Some(report)))
+    } else if path.is_dir() {
+        bail!(
+            "{}: is a directory (expected a SUMO .net.xml or a Lanelet2 .osm file)",
+            path.display()
+        )
     } else {
         bail!(
             "{}: unknown map format (expected a SUMO .net.xml or a Lanelet2 .osm file)",

@@ -111,6 +111,24 @@ pub(crate) fn workers_arg(s: &str) -> Result<usize, String> {
     }
 }
 
+/// An output directory on the command line: a path that is not an existing file.
+pub(crate) fn out_dir_arg(s: &str) -> Result<std::path::PathBuf, String> {
+    let p = std::path::PathBuf::from(s);
+    if p.exists() && !p.is_dir() {
+        return Err(format!("{s} exists and is not a directory"));
+    }
+    Ok(p)
+}
+
+/// A probability on the command line: a number in [0, 1].
+pub(crate) fn probability_arg(s: &str) -> Result<f64, String> {
+    let v: f64 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
+    if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+        return Err(format!("{v} is not a probability in [0, 1]"));
+    }
+    Ok(v)
+}
+
 /// `--every K` on the command line: at least 1.
 pub(crate) fn every_arg(s: &str) -> Result<u32, String> {
     match s.trim().parse::<u32>() {

@@ -27,7 +27,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub duration: Option<f64>,
     /// Output directory (created if needed).
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// Multiplies every arm's traffic density (vehicles per hour), 0..1000.
     #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]

@@ -38,7 +38,7 @@ pub struct StressArgs {
     #[arg(long, value_parser = super::workers_arg)]
     pub workers: Option<usize>,
     /// Report directory.
-    #[arg(long, default_value = "out/stress")]
+    #[arg(long, default_value = "out/stress", value_parser = super::out_dir_arg)]
     pub out: PathBuf,
 }
 

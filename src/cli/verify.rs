@@ -46,7 +46,7 @@ pub struct Args {
     #[arg(long, default_value = "ranked")]
     pub encoding: Encoding,
     /// The bound of the relaxed correct-lane family.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = 0.2, value_parser = super::probability_arg)]
     pub bound: f64,
     /// Two-goal situations: comma list of `G1.straight_on:G2.turn_left` (default: every pair
     /// of trees with distinct goals).
@@ -56,7 +56,7 @@ pub struct Args {
     #[arg(long, default_value_t = 30000)]
     pub timeout_ms: u64,
     /// Output directory: `report.md` and every query as `smt/<name>.smt2`.
-    #[arg(long)]
+    #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
 }
 

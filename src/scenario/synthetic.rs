@@ -220,8 +220,16 @@ pub fn sumo_source(scenario: &Scenario) -> Result<&SumoSource, ScenarioError> {
     }
 }
 
+/// The file a scenario was read from, for messages: `scenario.toml` of a SUMO scenario's
+/// directory, or `<name>.toml` beside the other real scenarios.
 fn scenario_file(scenario: &Scenario) -> PathBuf {
-    scenario.dir.join("scenario.toml")
+    let own = scenario.dir.join("scenario.toml");
+    let named = scenario.dir.join(format!("{}.toml", scenario.name));
+    if !own.is_file() && named.is_file() {
+        named
+    } else {
+        own
+    }
 }
 
 fn invalid(scenario: &Scenario, message: String) -> ScenarioError {
