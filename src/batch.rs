@@ -88,6 +88,9 @@ pub const FAILURE_FILE: &str = "failure.json";
 pub const TIMING_FILE: &str = "timing.json";
 /// The expanded job list of a batch directory.
 pub const JOBS_FILE: &str = "jobs.json";
+
+/// The most replicates one manifest entry may ask for.
+pub const MAX_REPLICATES: u32 = 10_000;
 /// The deterministic report of a batch directory.
 pub const REPORT_FILE: &str = "report.json";
 /// The per-run summary of a batch directory.
@@ -461,6 +464,14 @@ impl Manifest {
                     s.iter().map(|v| (*v, None)).collect()
                 }
                 (None, Some(0)) => return Err(err(key("replicates"), "must be at least 1".into())),
+                (None, Some(r)) if r > MAX_REPLICATES => {
+                    return Err(err(
+                        key("replicates"),
+                        format!(
+                            "{r} is more than {MAX_REPLICATES} (split the entry, or use several manifests)"
+                        ),
+                    ))
+                }
                 // Derived below, per setting.
                 (None, Some(r)) => (0..r).map(|i| (0, Some(i))).collect(),
             };

@@ -467,6 +467,11 @@ fn manifest_errors_name_the_file_and_key() {
             "also produced by",
         ),
         (
+            job.replace("seeds = [1]", "replicates = 100000000"),
+            "jobs[0].replicates",
+            "more than 10000",
+        ),
+        (
             job.replace("seeds = [1]", "seeds = [3000000000]"),
             "jobs[0].seeds",
             "SUMO takes seeds up to 2147483647",

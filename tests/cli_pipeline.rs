@@ -386,7 +386,33 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
     let model = grit_sumo::util::repo_dir().join("models/t_junction.json");
     let m = model.to_str().unwrap();
     let missing = d.join("77_tracks.csv");
-    let cases: [(Vec<&str>, &str); 8] = [
+    let cases: [(Vec<&str>, &str); 10] = [
+        (
+            vec![
+                "eval",
+                "--scenario",
+                "t_junction",
+                "--data",
+                "/nonexistent",
+                "--out",
+                "o",
+            ],
+            "--data is for real-site scenarios",
+        ),
+        (
+            vec![
+                "dataset",
+                "--scenario",
+                "t_junction",
+                "--split",
+                "test",
+                "--ids",
+                "1",
+                "--out",
+                "o.csv",
+            ],
+            "cannot be used with",
+        ),
         (
             vec!["simulate", "--scenario", "t_junction", "--seed", "1", "--out", f],
             "exists and is not a directory",

@@ -34,6 +34,19 @@ impl SourceArgs {
     /// The scenario and the inputs.
     pub fn resolve(&self) -> anyhow::Result<(Scenario, Inputs)> {
         let scenario = Scenario::by_name(&self.scenario)?;
+        match (&scenario.source, &self.data, &self.recordings) {
+            (grit_sumo::scenario::Source::Sumo(_), Some(_), _) => anyhow::bail!(
+                "--data is for real-site scenarios (your inD/rounD copy); SUMO scenario '{}' \
+                 reads and simulates its recordings in --recordings DIR",
+                scenario.name
+            ),
+            (grit_sumo::scenario::Source::Real(_), _, Some(_)) => anyhow::bail!(
+                "--recordings is for SUMO scenarios; real-site scenario '{}' reads its \
+                 recordings from your inD/rounD copy, given with --data DIR",
+                scenario.name
+            ),
+            _ => {}
+        }
         if let Some(d) = self.duration {
             anyhow::ensure!(d.is_finite() && d > 0.0, "--duration must be > 0 s, got {d}");
         }
@@ -62,7 +75,7 @@ pub struct DatasetArgs {
     #[arg(long, default_value = "all")]
     pub split: Part,
     /// Recording ids (seeds) to use instead of the split part's, e.g. `--ids 3,4`.
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split")]
     pub ids: Option<Vec<u32>>,
     /// Output CSV file (written atomically).
     #[arg(long)]
