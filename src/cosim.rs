@@ -1451,8 +1451,8 @@ pub fn overhead_text(o: &Overhead) -> String {
 }
 
 /// Writes an online report into `dir`: [`eval::write_evaluation`] of the pooled metrics (with
-/// the GRIT time per vehicle-step as timing), `samples_grit.csv` (every scored sample),
-/// `overhead.txt` and `overhead.json`. Returns the paths written.
+/// the GRIT time per vehicle-step as timing), `samples_grit.csv` and `samples_no_dt.csv`
+/// (every scored sample of each method), `overhead.txt` and `overhead.json`. Returns the paths written.
 pub fn write_online_report(
     dir: &Path,
     title: &str,
@@ -1469,10 +1469,19 @@ pub fn write_online_report(
         .unwrap_or_default();
     let ee = |e: eval::EvalError| crate::Error::Other(e.to_string());
     let mut paths = eval::write_evaluation(dir, title, evals, &timings).map_err(ee)?;
-    let all: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
-    let p = dir.join("samples_grit.csv");
-    eval::write_predictions_csv(&p, &all).map_err(ee)?;
-    paths.push(p);
+    // Every scored sample of each method, as a batch cosim job writes them.
+    for (name, of) in [
+        (
+            "samples_grit.csv",
+            (|r: &CosimRun| &r.grit) as fn(&CosimRun) -> &Vec<SamplePosterior>,
+        ),
+        ("samples_no_dt.csv", |r: &CosimRun| &r.no_dt),
+    ] {
+        let all: Vec<SamplePosterior> = runs.iter().flat_map(|r| of(r).iter().cloned()).collect();
+        let p = dir.join(name);
+        eval::write_predictions_csv(&p, &all).map_err(ee)?;
+        paths.push(p);
+    }
     let mut total = Overhead::default();
     for r in runs {
         total.add(&r.overhead);

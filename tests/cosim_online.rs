@@ -283,6 +283,8 @@ fn cli_errors_and_report() {
         "summary.txt",
         "overhead.txt",
         "predictions_seed9.csv",
+        "samples_grit.csv",
+        "samples_no_dt.csv",
         "timing.png",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");

@@ -63,6 +63,31 @@ fn parse_row(s: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
 /// Runs `grit explain`.
 pub fn run(a: Args) -> Result<()> {
     let m = super::verify::load_model(&a.model)?;
+    // The feature rows are read before anything is printed or written.
+    let mut rows = Vec::new();
+    for f in &a.features {
+        rows.push(parse_row(f)?);
+    }
+    if let Some(p) = &a.features_json {
+        let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
+        let js: Vec<Row> =
+            serde_json::from_str(&text).with_context(|| format!("{}: bad feature rows", p.display()))?;
+        for (i, r) in js.into_iter().enumerate() {
+            let x: [f64; NUM_FEATURES] = r.features.try_into().map_err(|v: Vec<f64>| {
+                anyhow::anyhow!(
+                    "{}: row {i}: {} features, expected {NUM_FEATURES}",
+                    p.display(),
+                    v.len()
+                )
+            })?;
+            rows.push((r.goal, r.goal_type, x));
+        }
+    }
+    let ex = if rows.is_empty() {
+        None
+    } else {
+        Some(explain::explain_prediction(&m, &rows)?)
+    };
     let stats = explain::tree_stats(&m);
     println!("{}", explain::stats_table(&stats));
     if let Some(dir) = &a.out {
@@ -83,27 +108,7 @@ pub fn run(a: Args) -> Result<()> {
             dir.display()
         );
     }
-    let mut rows = Vec::new();
-    for f in &a.features {
-        rows.push(parse_row(f)?);
-    }
-    if let Some(p) = &a.features_json {
-        let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
-        let js: Vec<Row> =
-            serde_json::from_str(&text).with_context(|| format!("{}: bad feature rows", p.display()))?;
-        for (i, r) in js.into_iter().enumerate() {
-            let x: [f64; NUM_FEATURES] = r.features.try_into().map_err(|v: Vec<f64>| {
-                anyhow::anyhow!(
-                    "{}: row {i}: {} features, expected {NUM_FEATURES}",
-                    p.display(),
-                    v.len()
-                )
-            })?;
-            rows.push((r.goal, r.goal_type, x));
-        }
-    }
-    if !rows.is_empty() {
-        let ex = explain::explain_prediction(&m, &rows)?;
+    if let Some(ex) = ex {
         println!("{}", explain::render_explanation(&ex));
     }
     Ok(())
