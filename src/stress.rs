@@ -435,14 +435,22 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             f6(avg(&s.no_dt, true)),
             f6(avg(&s.no_dt, false)),
         ));
-        txt.push_str(&format!(
-            "{:<40} {:>7} {:>16.3} {:>16.3} {:>10.3}\n",
-            st.label(),
-            n,
-            avg(&s.grit, true),
-            avg(&s.grit, false),
-            avg(&s.no_dt, true)
-        ));
+        if n == 0 {
+            txt.push_str(&format!(
+                "{:<40} {:>7}   no samples: no vehicle was scored\n",
+                st.label(),
+                n
+            ));
+        } else {
+            txt.push_str(&format!(
+                "{:<40} {:>7} {:>16.3} {:>16.3} {:>10.3}\n",
+                st.label(),
+                n,
+                avg(&s.grit, true),
+                avg(&s.grit, false),
+                avg(&s.no_dt, true)
+            ));
+        }
         for m in [&s.grit, &s.no_dt].into_iter().flatten() {
             for (k, b) in m.bins.iter().enumerate() {
                 pf.push_str(&format!(
