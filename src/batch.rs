@@ -452,14 +452,8 @@ impl Manifest {
                     if s.is_empty() {
                         return Err(err(key("seeds"), "empty list".into()));
                     }
-                    if let Some(bad) = s.iter().find(|v| **v > crate::sumo::MAX_SEED) {
-                        return Err(err(
-                            key("seeds"),
-                            format!(
-                                "seed {bad} is too large: SUMO takes seeds up to {}",
-                                crate::sumo::MAX_SEED
-                            ),
-                        ));
+                    if let Some(e) = s.iter().find_map(|&v| crate::sumo::check_seed(v).err()) {
+                        return Err(err(key("seeds"), e));
                     }
                     s.iter().map(|v| (*v, None)).collect()
                 }

@@ -520,14 +520,7 @@ pub fn run_cosim(
             scenario: scenario.name.clone(),
             message,
         };
-        if cfg.seed > crate::sumo::MAX_SEED {
-            return Err(bad(format!(
-                "seed {} is too large: SUMO takes seeds up to {}",
-                cfg.seed,
-                crate::sumo::MAX_SEED
-            ))
-            .into());
-        }
+        crate::sumo::check_seed(cfg.seed).map_err(bad)?;
         if cfg.every == 0 {
             return Err(bad("--every must be at least 1".into()).into());
         }

@@ -484,19 +484,6 @@ pub fn explain_prediction(
         if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
             return Err(bad("given twice".into()));
         }
-        let known =
-            model.tree(*g, *ty).is_some() || model.priors.iter().any(|p| p.goal == *g && p.goal_type == *ty);
-        if !known {
-            let pairs: Vec<String> = model
-                .priors
-                .iter()
-                .map(|p| format!("G{}:{}", p.goal, p.goal_type))
-                .collect();
-            return Err(bad(format!(
-                "the model has no tree and no prior for it (its goals: {})",
-                pairs.join(", ")
-            )));
-        }
         let (has_tree, steps, l) = match model.tree(*g, *ty) {
             Some(t) => (true, path_steps(t, x), t.likelihood(x)),
             None => (false, vec![], 0.5),
@@ -516,8 +503,23 @@ pub fn explain_prediction(
     }
     let z: f64 = out.iter().map(|e| e.likelihood * e.prior).sum();
     if z <= 0.0 || !z.is_finite() {
+        // Say which rows have no prior: a (goal, type) the model never saw counts 0.
+        let unknown: Vec<String> = out
+            .iter()
+            .filter(|e| e.prior == 0.0)
+            .map(|e| format!("G{}:{}", e.goal, e.goal_type))
+            .collect();
+        let known: Vec<String> = model
+            .priors
+            .iter()
+            .filter(|p| p.prior > 0.0)
+            .map(|p| format!("G{}:{}", p.goal, p.goal_type))
+            .collect();
         return Err(ExplainError::Input(format!(
-            "the posterior is undefined: Σ prior·likelihood = {z}"
+            "the posterior is undefined: Σ prior·likelihood = {z}; the model has no prior for {} \
+             (its goals: {})",
+            unknown.join(", "),
+            known.join(", ")
         )));
     }
     for e in &mut out {

@@ -300,14 +300,7 @@ pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Pr
         scenario: scenario.name.clone(),
         message,
     };
-    if params.seed > crate::sumo::MAX_SEED {
-        return Err(bad(format!(
-            "seed {} is too large: SUMO takes seeds up to {}",
-            params.seed,
-            crate::sumo::MAX_SEED
-        ))
-        .into());
-    }
+    crate::sumo::check_seed(params.seed).map_err(bad)?;
     let step_length = src.sim.step_length;
     if !(step_length.is_finite() && step_length > 0.0) {
         return Err(bad(format!("step length must be > 0, got {step_length}")).into());

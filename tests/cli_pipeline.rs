@@ -447,7 +447,7 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
                 "--features",
                 "G9:straight_on:1,1,1,1,1,1,1,1,1",
             ],
-            "G9 straight_on: the model has no tree and no prior",
+            "the model has no prior for G9:straight_on (its goals: G0:turn_right",
         ),
         (vec!["map", "info", d.to_str().unwrap()], "is a directory"),
         (

@@ -290,124 +290,7 @@ fn bad_input_is_a_clear_error() {
             "sigma",
         ),
     ];
-    // Traffic settings and seeds out of range (the ranges of batch manifests), on every
-    // command that takes them, before any work: a huge density would only queue vehicles.
-    let range_cases: [(&[&str], &str); 9] = [
-        (
-            &[
-                "simulate",
-                "--scenario",
-                "t_junction",
-                "--seed",
-                "1",
-                "--out",
-                o,
-                "--density",
-                "1e5",
-            ],
-            "density 100000 is outside [0, 1000]",
-        ),
-        (
-            &[
-                "simulate",
-                "--scenario",
-                "t_junction",
-                "--seed",
-                "1",
-                "--out",
-                o,
-                "--density",
-                "-1",
-            ],
-            "density -1 is outside [0, 1000]",
-        ),
-        (
-            &[
-                "simulate",
-                "--scenario",
-                "t_junction",
-                "--seed",
-                "2147483648",
-                "--out",
-                o,
-            ],
-            "SUMO takes seeds up to 2147483647",
-        ),
-        (
-            &[
-                "cosim",
-                "--scenario",
-                "t_junction",
-                "--out",
-                o,
-                "--speed-dev",
-                "11",
-            ],
-            "speed_dev 11 is outside [0, 10]",
-        ),
-        (
-            &["cosim", "--scenario", "t_junction", "--out", o, "--every", "0"],
-            "must be at least 1",
-        ),
-        (
-            &[
-                "stress",
-                "--scenario",
-                "t_junction",
-                "--out",
-                o,
-                "--sweep",
-                "density=1e9",
-                "--seeds",
-                "1",
-            ],
-            "density 1000000000 is outside [0, 1000]",
-        ),
-        (
-            &[
-                "stress",
-                "--scenario",
-                "t_junction",
-                "--out",
-                o,
-                "--sweep",
-                "density=1",
-                "--seeds",
-                "1",
-                "--every",
-                "0",
-            ],
-            "must be at least 1",
-        ),
-        (
-            &[
-                "stress",
-                "--scenario",
-                "t_junction",
-                "--out",
-                o,
-                "--sweep",
-                "density=1",
-                "--seeds",
-                "1",
-                "--workers",
-                "0",
-            ],
-            "must be at least 1",
-        ),
-        (
-            &[
-                "sim",
-                "run",
-                "--net",
-                "sumo_nets/t_junction/t_junction.net.xml",
-                "--seed",
-                "3000000000",
-            ],
-            "SUMO takes seeds up to 2147483647",
-        ),
-    ];
-    for (args, expected) in cases.iter().chain(range_cases.iter()) {
+    let refused = |args: &[&str], expected: &str| {
         let r = grit(args);
         let err = String::from_utf8_lossy(&r.stderr);
         assert!(!r.status.success(), "{args:?} succeeded");
@@ -415,6 +298,71 @@ fn bad_input_is_a_clear_error() {
             err.contains(expected),
             "{args:?}: expected '{expected}' in: {err}"
         );
+    };
+    for (args, expected) in cases {
+        refused(args, expected);
+    }
+    // Traffic settings and seeds out of range (the ranges of batch manifests), on every
+    // command that takes them, before any work: a huge density would only queue vehicles.
+    // Each is `grit <command> --scenario t_junction --out o <rest>`.
+    let stress = ["--sweep", "density=1", "--seeds", "1"];
+    let range_cases: [(&str, Vec<&str>, &str); 8] = [
+        (
+            "simulate",
+            vec!["--seed", "1", "--density", "1e5"],
+            "density 100000 is outside [0, 1000]",
+        ),
+        (
+            "simulate",
+            vec!["--seed", "1", "--density", "-1"],
+            "density -1 is outside [0, 1000]",
+        ),
+        (
+            "simulate",
+            vec!["--seed", "2147483648"],
+            "SUMO takes seeds up to 2147483647",
+        ),
+        (
+            "cosim",
+            vec!["--speed-dev", "11"],
+            "speed_dev 11 is outside [0, 10]",
+        ),
+        ("cosim", vec!["--every", "0"], "must be at least 1"),
+        (
+            "stress",
+            vec!["--sweep", "density=1e9", "--seeds", "1"],
+            "density 1000000000 is outside [0, 1000]",
+        ),
+        (
+            "stress",
+            [&stress[..], &["--every", "0"]].concat(),
+            "must be at least 1",
+        ),
+        (
+            "stress",
+            [&stress[..], &["--workers", "0"]].concat(),
+            "must be at least 1",
+        ),
+    ];
+    let sim_run = vec![
+        "sim",
+        "run",
+        "--net",
+        "sumo_nets/t_junction/t_junction.net.xml",
+        "--seed",
+        "3000000000",
+    ];
+    let all = range_cases
+        .iter()
+        .map(|(cmd, rest, want)| {
+            (
+                [&[*cmd, "--scenario", "t_junction", "--out", o][..], rest].concat(),
+                *want,
+            )
+        })
+        .chain([(sim_run, "SUMO takes seeds up to 2147483647")]);
+    for (args, expected) in all {
+        refused(&args, expected);
     }
     assert!(!out.exists(), "nothing is written on bad input");
 }

@@ -240,10 +240,11 @@ fn bad_parameters_are_refused() {
     assert_eq!(shares["west"], 2.0);
     assert_eq!(shares["south"], 3.0);
 
-    let mut q = SimulateParams::for_scenario(&sc, u64::from(u32::MAX) + 1).unwrap();
+    // SUMO's seeds are signed 32-bit: the first seed above is refused before SUMO starts.
+    let mut q = SimulateParams::for_scenario(&sc, grit_sumo::sumo::MAX_SEED + 1).unwrap();
     q.duration = 1.0;
     let err = simulate_scenario(&sc, &q, |_, _| {}).unwrap_err().to_string();
-    assert!(err.contains("recording id"), "{err}");
+    assert!(err.contains("seed 2147483648 is too large"), "{err}");
     let mut q = SimulateParams::for_scenario(&sc, 1).unwrap();
     q.duration = f64::NAN;
     let err = simulate_scenario(&sc, &q, |_, _| {}).unwrap_err().to_string();

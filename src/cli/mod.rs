@@ -93,22 +93,22 @@ pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
         .trim()
         .parse()
         .map_err(|_| format!("{s:?} is not a non-negative integer"))?;
-    if v > grit_sumo::sumo::MAX_SEED {
-        return Err(format!(
-            "{v} is too large: SUMO takes seeds up to {}",
-            grit_sumo::sumo::MAX_SEED
-        ));
-    }
+    grit_sumo::sumo::check_seed(v)?;
     Ok(v)
+}
+
+/// A whole number of at least 1 on the command line, of the flag's type.
+fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(s: &str) -> Result<T, String> {
+    match s.trim().parse::<T>() {
+        Ok(n) if n == T::from(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err(format!("{s:?} is not a positive integer")),
+    }
 }
 
 /// A count of worker processes on the command line: at least 1.
 pub(crate) fn workers_arg(s: &str) -> Result<usize, String> {
-    match s.trim().parse::<usize>() {
-        Ok(0) => Err("must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(_) => Err(format!("{s:?} is not a positive integer")),
-    }
+    at_least_one(s)
 }
 
 /// An output directory on the command line: a path that is not an existing file.
@@ -131,11 +131,7 @@ pub(crate) fn probability_arg(s: &str) -> Result<f64, String> {
 
 /// `--every K` on the command line: at least 1.
 pub(crate) fn every_arg(s: &str) -> Result<u32, String> {
-    match s.trim().parse::<u32>() {
-        Ok(0) => Err("must be at least 1".into()),
-        Ok(n) => Ok(n),
-        Err(_) => Err(format!("{s:?} is not a positive integer")),
-    }
+    at_least_one(s)
 }
 
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.

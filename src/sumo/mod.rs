@@ -46,6 +46,16 @@ pub const PINNED_SUMO_VERSION: &str = "1.28.0";
 /// are seeds, so the same bound holds for them.
 pub const MAX_SEED: u64 = i32::MAX as u64;
 
+/// Checks a seed against [`MAX_SEED`]; the message says the limit.
+pub fn check_seed(seed: u64) -> Result<(), String> {
+    if seed > MAX_SEED {
+        return Err(format!(
+            "seed {seed} is too large: SUMO takes seeds up to {MAX_SEED}"
+        ));
+    }
+    Ok(())
+}
+
 /// An error from SUMO or from driving it.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
