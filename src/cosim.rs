@@ -1463,14 +1463,12 @@ pub fn write_online_report(
     let ee = |e: eval::EvalError| crate::Error::Other(e.to_string());
     let mut paths = eval::write_evaluation(dir, title, evals, &timings).map_err(ee)?;
     // Every scored sample of each method, as a batch cosim job writes them.
-    for (name, of) in [
-        (
-            "samples_grit.csv",
-            (|r: &CosimRun| &r.grit) as fn(&CosimRun) -> &Vec<SamplePosterior>,
-        ),
-        ("samples_no_dt.csv", |r: &CosimRun| &r.no_dt),
-    ] {
-        let all: Vec<SamplePosterior> = runs.iter().flat_map(|r| of(r).iter().cloned()).collect();
+    for (name, grit) in [("samples_grit.csv", true), ("samples_no_dt.csv", false)] {
+        let all: Vec<SamplePosterior> = runs
+            .iter()
+            .flat_map(|r| if grit { &r.grit } else { &r.no_dt })
+            .cloned()
+            .collect();
         let p = dir.join(name);
         eval::write_predictions_csv(&p, &all).map_err(ee)?;
         paths.push(p);

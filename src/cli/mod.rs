@@ -64,10 +64,15 @@ pub enum Command {
     Worker(sim::WorkerArgs),
 }
 
+/// A number on the command line.
+fn number(s: &str) -> Result<f64, String> {
+    s.trim().parse().map_err(|_| format!("{s:?} is not a number"))
+}
+
 /// Parses a traffic setting's value on the command line and checks its range
 /// ([`grit_sumo::scenario::synthetic::setting_range`]).
 fn setting_arg(name: &'static str, s: &str) -> Result<f64, String> {
-    let v: f64 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
+    let v = number(s)?;
     grit_sumo::scenario::synthetic::check_setting(name, v)?;
     Ok(v)
 }
@@ -122,7 +127,7 @@ pub(crate) fn out_dir_arg(s: &str) -> Result<std::path::PathBuf, String> {
 
 /// A probability on the command line: a number in [0, 1].
 pub(crate) fn probability_arg(s: &str) -> Result<f64, String> {
-    let v: f64 = s.trim().parse().map_err(|_| format!("{s:?} is not a number"))?;
+    let v = number(s)?;
     if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
         return Err(format!("{v} is not a probability in [0, 1]"));
     }

@@ -61,10 +61,11 @@
 //!
 //! Bad input is an error naming the file and the element id: malformed XML (with line and
 //! column), a lanelet pointing at a missing way or regulatory element, a way with a missing
-//! node, a node without a valid lat/lon or whose id repeats another's, a lanelet without a `left` or `right` member, a
-//! border with fewer than two distinct points, border ways that do not connect, a regulatory
-//! element pointing at a missing lanelet. [`Lanelet2Options::tolerant`] instead drops the
-//! offending element and lists it in [`Lanelet2Report::problems`] (what `grit map info` wants).
+//! node, a node without a valid lat/lon or whose id repeats another's, a lanelet without a
+//! `left` or `right` member, a border with fewer than two distinct points, border ways that
+//! do not connect, a regulatory element pointing at a missing lanelet.
+//! [`Lanelet2Options::tolerant`] instead drops the offending element and lists it in
+//! [`Lanelet2Report::problems`] (what `grit map info` wants).
 
 mod geom;
 mod osm;
