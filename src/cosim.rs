@@ -1504,7 +1504,10 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
     };
     let mut chart = ChartBuilder::on(&root)
         .margin(20)
-        .caption(title, (FONT, 28))
+        .caption(
+            title,
+            (FONT, crate::eval::plot::fitted_font_size(&root, title, 28.0)),
+        )
         .x_label_area_size(60)
         .y_label_area_size(80)
         .build_cartesian_2d(t0..t1, 0f64..1.05f64)
@@ -1544,15 +1547,8 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
             .map_err(|e| e2s(&e))?
             .label(format!("{}{truth}", goal.name))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 30, y)], color.stroke_width(4)));
-        let dashed: Vec<(f64, f64)> = series(true);
         chart
-            .draw_series(
-                dashed
-                    .chunks(2)
-                    .step_by(2)
-                    .filter(|c| c.len() == 2)
-                    .map(|c| PathElement::new(vec![c[0], c[1]], color.stroke_width(1))),
-            )
+            .draw_series(DashedLineSeries::new(series(true), 10, 7, color.stroke_width(2)))
             .map_err(|e| e2s(&e))?;
     }
     chart
@@ -1568,29 +1564,24 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
 }
 
 /// Plots the replayed vehicle's posterior over time (one line per goal; GRIT solid, GRIT-no-DT
-/// dashed) to `<stem>.svg` and `<stem>.png`, atomically. Returns the two paths.
-pub fn plot_replay(stem: &Path, scenario: &Scenario, r: &ReplayResult) -> Result<[PathBuf; 2], crate::Error> {
-    use plotters::prelude::*;
-    crate::eval::plot::register_font();
-    let size = (1100u32, 550u32);
-    let title = format!("{}: replayed vehicle {} posterior", scenario.name, r.track_id);
-    let svg_path = stem.with_extension("svg");
-    let png_path = stem.with_extension("png");
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, size).into_drawing_area();
-        draw_replay(root, &title, scenario, r)
-            .map_err(|m| crate::Error::Other(format!("{}: {m}", svg_path.display())))?;
-    }
-    crate::util::write_bytes_atomic(&svg_path, svg.as_bytes())?;
-    let tmp = crate::util::temp_beside(&png_path, ".png")?;
-    {
-        let root = BitMapBackend::new(tmp.path(), size).into_drawing_area();
-        draw_replay(root, &title, scenario, r)
-            .map_err(|m| crate::Error::Other(format!("{}: {m}", png_path.display())))?;
-    }
-    crate::util::persist(tmp, &png_path)?;
-    Ok([svg_path, png_path])
+/// dashed) to `<stem>.svg` and `<stem>.png`, atomically; `replayed` names the recorded track
+/// in the title (e.g. `track 1 of 03_tracks.csv`). Returns the two paths.
+pub fn plot_replay(
+    stem: &Path,
+    scenario: &Scenario,
+    r: &ReplayResult,
+    replayed: &str,
+) -> Result<[PathBuf; 2], crate::Error> {
+    let title = format!(
+        "{}: posterior of the replayed {replayed} (vehicle {} in the run)",
+        scenario.name, r.track_id
+    );
+    Ok(crate::eval::plot::render_both(
+        stem,
+        (1100, 550),
+        |root| draw_replay(root, &title, scenario, r),
+        |root| draw_replay(root, &title, scenario, r),
+    )?)
 }
 
 #[cfg(test)]

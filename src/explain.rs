@@ -109,7 +109,13 @@ pub fn stats_table(stats: &[TreeStats]) -> String {
     s
 }
 
+/// A threshold for people: two decimals, or two significant digits when it is smaller than
+/// 0.01 in magnitude (a split at −0.00027 rad is not "at 0.00"); exactly zero is `0.00`.
 fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && x.abs() < 0.005 {
+        let decimals = (1 - x.abs().log10().floor() as i32).max(2) as usize;
+        return format!("{x:.decimals$}");
+    }
     let s = format!("{x:.2}");
     if s == "-0.00" {
         "0.00".into()
@@ -571,4 +577,22 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod num_tests {
+    use super::num;
+
+    #[test]
+    fn small_thresholds_keep_two_significant_digits() {
+        assert_eq!(num(-0.0002667166118044406), "-0.00027");
+        assert_eq!(num(0.0012), "0.0012");
+        assert_eq!(num(0.004), "0.0040");
+        assert_eq!(num(0.0049), "0.0049");
+        assert_eq!(num(0.006), "0.01");
+        assert_eq!(num(5.534), "5.53");
+        assert_eq!(num(-0.0), "0.00");
+        assert_eq!(num(0.0), "0.00");
+        assert_eq!(num(-1.907), "-1.91");
+    }
 }

@@ -370,19 +370,22 @@ fn f6(v: f64) -> String {
 }
 
 /// Files written by [`write_stress_report`].
-pub const REPORT_FILES: [&str; 5] = [
+pub const REPORT_FILES: [&str; 7] = [
     "stress.csv",
     "stress_per_fraction.csv",
     "stress.svg",
     "stress.png",
+    "stress_settings.svg",
+    "stress_settings.png",
     "summary.txt",
 ];
 
 /// Writes the report into `dir`: `stress.csv` (one row per setting: accuracy and normalised
 /// entropy averaged over the fractions and over all samples with SEM, for GRIT and
 /// GRIT-no-DT), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
-/// (GRIT's accuracy and entropy against the fraction observed, one curve per setting) and
-/// `summary.txt`. Returns the paths and the summary text.
+/// (GRIT's accuracy and entropy against the fraction observed, one curve per setting),
+/// `stress_settings.{svg,png}` (accuracy and entropy over all samples per setting, ±SEM, GRIT
+/// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt`. Returns the paths and the summary text.
 pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>, String), crate::Error> {
     let mut paths = Vec::new();
     let mut csv = String::from(
@@ -499,6 +502,59 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             &dir.join("stress"),
             &format!("{}: GRIT online under stress", r.scenario),
             &curves,
+        )
+        .map_err(|e| crate::Error::Other(e.to_string()))?;
+        paths.extend(plotted);
+    }
+    // Labels name only the parameters that vary over the grid (all three when none does).
+    let varies: [bool; 3] = {
+        let vals = |f: fn(&Setting) -> f64| {
+            let first = r.settings.first().map(|s| f(&s.setting));
+            r.settings.iter().any(|s| Some(f(&s.setting)) != first)
+        };
+        let v = [vals(|s| s.density), vals(|s| s.sigma), vals(|s| s.speed_dev)];
+        if v.iter().any(|&b| b) {
+            v
+        } else {
+            [true; 3]
+        }
+    };
+    let bars: Vec<eval::plot::SettingBars> = r
+        .settings
+        .iter()
+        .map(|s| {
+            let st = &s.setting;
+            let label = [("d", st.density), ("σ", st.sigma), ("sd", st.speed_dev)]
+                .iter()
+                .zip(varies)
+                .filter(|(_, v)| *v)
+                .map(|((k, x), _)| format!("{k}={x}"))
+                .collect::<Vec<_>>()
+                .join("\n");
+            let nan = eval::Stat {
+                mean: f64::NAN,
+                sem: f64::NAN,
+            };
+            eval::plot::SettingBars {
+                label,
+                accuracy: s.grit.as_ref().map(|e| e.overall.accuracy).unwrap_or(nan),
+                norm_entropy: s.grit.as_ref().map(|e| e.overall.norm_entropy).unwrap_or(nan),
+                baseline: s
+                    .no_dt
+                    .as_ref()
+                    .map(|e| (e.overall.accuracy.mean, e.overall.norm_entropy.mean)),
+            }
+        })
+        .collect();
+    if !bars.is_empty() {
+        let plotted = eval::plot::plot_settings(
+            &dir.join("stress_settings"),
+            &format!(
+                "{}: GRIT online per setting (all samples, mean ± SEM; {} seed(s) each)",
+                r.scenario, r.seeds_per_setting
+            ),
+            (METHOD_GRIT, METHOD_NO_DT),
+            &bars,
         )
         .map_err(|e| crate::Error::Other(e.to_string()))?;
         paths.extend(plotted);

@@ -192,6 +192,23 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
         std::fs::read_to_string(&path).unwrap().lines().count(),
         r.points.len() + 1
     );
+    // Its plot names the recorded track and the true goal, and has one solid line per goal
+    // plus GRIT-no-DT's dashes.
+    let [svg, png] =
+        cosim::plot_replay(&dir.path().join("replay"), &s.scenario, &r, "track 7 of x.csv").unwrap();
+    assert!(std::fs::read(png).unwrap().starts_with(b"\x89PNG"));
+    let svg = std::fs::read_to_string(svg).unwrap();
+    assert!(
+        svg.contains(&format!(
+            "posterior of the replayed track 7 of x.csv (vehicle {} in the run)",
+            r.track_id
+        )),
+        "title missing"
+    );
+    let truth_name = &s.scenario.goals[truth].name;
+    assert!(svg.contains(&format!("{truth_name} (true goal)")));
+    // The dashes are separate short lines.
+    assert!(svg.matches("<polyline").count() > 10 * s.scenario.goals.len());
 }
 
 #[test]

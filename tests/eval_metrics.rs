@@ -1,6 +1,6 @@
 //! Evaluation metrics with hand-computed values, tables and plots.
 
-use grit_sumo::eval::plot::{plot_fraction_observed, plot_timing};
+use grit_sumo::eval::plot::{plot_fraction_observed, plot_settings, plot_timing, SettingBars};
 use grit_sumo::eval::{
     evaluate, mean_sem, timing_stats, write_comparison_csv, write_metrics_csv, write_predictions_csv,
     write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
@@ -347,6 +347,167 @@ fn plots_are_written_deterministically() {
     plot_timing(&tmp.path().join("one"), "one", &rows[..1]).unwrap();
     assert!(plot_timing(&tmp.path().join("none"), "none", &[]).is_err());
     assert!(plot_fraction_observed(&tmp.path().join("none"), "none", &[]).is_err());
+}
+
+/// `(x, width)` of every filled `<rect>` in an SVG whose fill is `fill`.
+fn rects_with_fill(svg: &str, fill: &str) -> Vec<(f64, f64)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
+    };
+    svg.split("<rect")
+        .skip(1)
+        .map(|r| &r[..r.find('>').unwrap()])
+        .filter(|r| r.contains(&format!("fill=\"{fill}\"")))
+        .map(|r| (attr(r, "x"), attr(r, "width")))
+        .collect()
+}
+
+/// The x of the text element holding exactly `text`, and its font size.
+fn text_at(svg: &str, text: &str) -> (f64, f64) {
+    let tag = svg
+        .split("<text")
+        .skip(1)
+        .find(|t| {
+            let body = &t[t.find('>').unwrap() + 1..];
+            body[..body.find("</text>").unwrap()].trim() == text
+        })
+        .unwrap_or_else(|| panic!("no text {text}"));
+    let attr = |name: &str| -> f64 {
+        let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
+    };
+    (attr("x"), attr("font-size"))
+}
+
+#[test]
+fn timing_bars_sit_over_their_labels_and_titles_fit() {
+    let tmp = tempfile::tempdir().unwrap();
+    let stats = |v: &[f64]| timing_stats(v).unwrap();
+    let rows = [
+        ("first".to_string(), stats(&[2e-5, 3e-5, 2.5e-5])),
+        ("second".to_string(), stats(&[1e-6, 1.2e-6, 0.9e-6])),
+        ("third".to_string(), stats(&[4e-6, 5e-6, 6e-6])),
+    ];
+    // One bar (cosim's plot) and three: each bar has a positive width, lies inside the
+    // 900 px figure, is centred under its label, and the bars do not overlap.
+    for n in [1, 3] {
+        let [svg, _] = plot_timing(&tmp.path().join(format!("t{n}")), "short", &rows[..n]).unwrap();
+        let svg = std::fs::read_to_string(svg).unwrap();
+        for (i, (label, _)) in rows[..n].iter().enumerate() {
+            let fill = ["#0072B2", "#E69F00", "#009E73"][i];
+            let bars = rects_with_fill(&svg, fill);
+            assert_eq!(bars.len(), 1, "{n} rows: bar {i}");
+            let (x, w) = bars[0];
+            assert!(
+                w > 100.0 && x >= 0.0 && x + w <= 900.0,
+                "{n} rows: bar {i} at {x} width {w}"
+            );
+            let (lx, _) = text_at(&svg, label);
+            assert!(
+                (x + w / 2.0 - lx).abs() <= 2.0,
+                "{n} rows: bar {i} centre {} label {lx}",
+                x + w / 2.0
+            );
+            if i > 0 {
+                let (px, pw) = rects_with_fill(&svg, ["#0072B2", "#E69F00"][i - 1])[0];
+                assert!(px + pw < x, "bars {} and {i} overlap", i - 1);
+            }
+        }
+    }
+    // A title too long for the figure at the default size is drawn smaller.
+    let long = "crossroad_unmarked online (cosim), seeds [8, 9, 10, 11]: inference time per vehicle";
+    let [short_svg, _] = plot_timing(&tmp.path().join("s"), "short", &rows[..1]).unwrap();
+    let [long_svg, _] = plot_timing(&tmp.path().join("l"), long, &rows[..1]).unwrap();
+    let (_, short_size) = text_at(&std::fs::read_to_string(short_svg).unwrap(), "short");
+    let (_, long_size) = text_at(&std::fs::read_to_string(long_svg).unwrap(), long);
+    assert!(
+        long_size < short_size * 0.9,
+        "title sizes {long_size} and {short_size}"
+    );
+}
+
+/// `(y, height)` of every `<rect>` whose fill is `fill`.
+fn rect_heights(svg: &str, fill: &str) -> Vec<(f64, f64)> {
+    svg.split("<rect")
+        .skip(1)
+        .map(|r| &r[..r.find('>').unwrap()])
+        .filter(|r| r.contains(&format!("fill=\"{fill}\"")))
+        .map(|r| {
+            let attr = |name: &str| -> f64 {
+                let k = r.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+                r[k..k + r[k..].find('"').unwrap()].parse().unwrap()
+            };
+            (attr("y"), attr("height"))
+        })
+        .collect()
+}
+
+#[test]
+fn setting_bars_are_as_high_as_their_means_and_sit_over_their_labels() {
+    use grit_sumo::eval::Stat;
+    let st = |mean: f64| Stat { mean, sem: 0.02 };
+    let rows: Vec<SettingBars> = [(0.8, 0.5), (0.4, 0.9), (f64::NAN, f64::NAN), (0.6, 0.2)]
+        .iter()
+        .enumerate()
+        .map(|(i, &(acc, ent))| SettingBars {
+            label: format!("d={i}\nσ=0.{i}"),
+            accuracy: st(acc),
+            norm_entropy: st(ent),
+            baseline: Some((0.5, 0.95)),
+        })
+        .collect();
+    let tmp = tempfile::tempdir().unwrap();
+    let [svg, png] = plot_settings(&tmp.path().join("s"), "settings", ("GRIT", "GRIT-no-DT"), &rows).unwrap();
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    let svg = std::fs::read_to_string(svg).unwrap();
+    // Per panel: the legend's swatch plus one bar per setting with a value (the NaN one has
+    // none), in setting order from left to right.
+    let bars: Vec<(f64, f64)> = rects_with_fill(&svg, "#0072B2")
+        .into_iter()
+        .zip(rect_heights(&svg, "#0072B2"))
+        .map(|((x, w), (_, h))| (x + w / 2.0, h))
+        .filter(|&(_, h)| h > 20.0)
+        .collect();
+    assert_eq!(bars.len(), 6, "{bars:?}");
+    for (panel, means) in [(0, [0.8, 0.4, 0.6]), (1, [0.5, 0.9, 0.2])] {
+        let b = &bars[3 * panel..3 * panel + 3];
+        // Heights in proportion to the means (one pixel of rounding).
+        let unit = b[0].1 / means[0];
+        for (k, &(_, h)) in b.iter().enumerate() {
+            assert!(
+                (h - unit * means[k]).abs() <= 1.5,
+                "panel {panel} bar {k}: {h} vs {}",
+                unit * means[k]
+            );
+        }
+        // Centred over the labels of settings 0, 1 and 3 of this panel.
+        let label_x = |text: &str, nth: usize| {
+            svg.split("<text")
+                .skip(1)
+                .filter(|t| {
+                    let body = &t[t.find('>').unwrap() + 1..];
+                    body[..body.find("</text>").unwrap()].trim() == text
+                })
+                .map(|t| {
+                    let k = t.find(" x=\"").unwrap() + 4;
+                    t[k..k + t[k..].find('"').unwrap()].parse::<f64>().unwrap()
+                })
+                .nth(nth)
+                .unwrap()
+        };
+        for (k, setting) in [0, 1, 3].into_iter().enumerate() {
+            for line in [format!("d={setting}"), format!("σ=0.{setting}")] {
+                let lx = label_x(&line, panel);
+                assert!(
+                    (b[k].0 - lx).abs() <= 2.0,
+                    "panel {panel}: bar {k} at {} label {line} at {lx}",
+                    b[k].0
+                );
+            }
+        }
+    }
+    assert!(plot_settings(&tmp.path().join("none"), "none", ("a", "b"), &[]).is_err());
 }
 
 #[test]

@@ -62,8 +62,15 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
     assert_eq!(pf.lines().count(), 1 + 2 * 2 * 11, "{pf}");
     let svg = std::fs::read_to_string(a.join("stress.svg")).unwrap();
     assert!(svg.contains("d=0.5") && svg.contains("d=1.5"));
+    // The per-setting plot labels its bars by the swept parameter only.
+    let bars = std::fs::read_to_string(a.join("stress_settings.svg")).unwrap();
+    assert!(bars.contains("d=0.5") && bars.contains("d=1.5") && !bars.contains("σ="));
     run("1", &b);
     assert_eq!(table, std::fs::read_to_string(b.join("stress.csv")).unwrap());
+    assert_eq!(
+        bars,
+        std::fs::read_to_string(b.join("stress_settings.svg")).unwrap()
+    );
 
     // Bad sweeps and a model for another scenario fail with a message.
     let o = std::process::Command::new(exe)

@@ -248,7 +248,15 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         total.add(&run.overhead);
         if let Some(r) = &run.replay {
             cosim::write_replay_csv(&a.out.join(format!("replay_seed{seed}.csv")), &scenario, r)?;
-            cosim::plot_replay(&a.out.join(format!("replay_seed{seed}")), &scenario, r)?;
+            let replayed = match &replay {
+                Some(x) => format!(
+                    "track {} of {}",
+                    x.track.id,
+                    x.source.file_name().unwrap_or_default().to_string_lossy()
+                ),
+                None => "track".into(),
+            };
+            cosim::plot_replay(&a.out.join(format!("replay_seed{seed}")), &scenario, r, &replayed)?;
             println!(
                 "replay: track {} → vehicle {} in the run; true goal {}; {} poses, seen {} steps, \
                  max pose error {:.3} m, {} posteriors",

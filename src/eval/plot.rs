@@ -8,7 +8,10 @@
 //! - [`plot_timing`]: mean inference time per vehicle on a log scale with SEM error bars (paper
 //!   Fig. "inference time"), plus the p99 as a marker.
 //!
-//! Both write `<stem>.svg` and `<stem>.png` atomically (a temporary file renamed into place).
+//! - [`plot_settings`]: accuracy and normalised entropy per setting (one bar per setting, ±SEM,
+//!   a second method as a marker), for `grit stress`: where predictions degrade.
+//!
+//! All write `<stem>.svg` and `<stem>.png` atomically (a temporary file renamed into place).
 
 use super::{bin_fraction, EvalError, MethodEval, Metrics, Stat, TimingStats};
 use plotters::coord::Shift;
@@ -48,7 +51,25 @@ pub const FRACTION_SIZE: (u32, u32) = (1400, 600);
 /// Size of the timing figure.
 pub const TIMING_SIZE: (u32, u32) = (900, 600);
 
-type DrawResult = Result<(), String>;
+pub(crate) type DrawResult = Result<(), String>;
+
+/// The largest font size up to `max` (and at least 12) at which `text` fits in the width of
+/// `area` less 40 px (a title that would otherwise run off the figure's edges).
+pub(crate) fn fitted_font_size<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    max: f64,
+) -> f64 {
+    let room = area.dim_in_pixel().0.saturating_sub(40);
+    let mut size = max;
+    while size > 12.0 {
+        match area.estimate_text_size(text, &TextStyle::from((FONT, size).into_font())) {
+            Ok((w, _)) if w > room => size -= 1.0,
+            _ => break,
+        }
+    }
+    size
+}
 
 fn e2s<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
@@ -133,7 +154,11 @@ fn draw_fraction<DB: DrawingBackend>(
     evals: &[MethodEval],
 ) -> DrawResult {
     root.fill(&WHITE).map_err(e2s)?;
-    let root = root.margin(12, 0, 0, 0).titled(title, (FONT, 34)).map_err(e2s)?;
+    let size = fitted_font_size(&root, title, 34.0);
+    let root = root
+        .margin(12, 0, 0, 0)
+        .titled(title, (FONT, size))
+        .map_err(e2s)?;
     let panels = root.split_evenly((1, 2));
     draw_metric_panel(
         &panels[0],
@@ -154,7 +179,7 @@ fn draw_fraction<DB: DrawingBackend>(
 }
 
 /// Renders with an SVG and a PNG backend and writes `<stem>.svg` and `<stem>.png` atomically.
-fn render_both(
+pub(crate) fn render_both(
     stem: &Path,
     size: (u32, u32),
     draw_svg: impl FnOnce(DrawingArea<SVGBackend, Shift>) -> DrawResult,
@@ -230,24 +255,21 @@ fn draw_timing<DB: DrawingBackend>(
     } else {
         (1e-6, 1.0)
     };
-    let n = rows.len() as u32;
-    let labels: Vec<String> = rows.iter().map(|(l, _)| l.clone()).collect();
+    // Row i occupies x in [i, i + 1] and is drawn around i + 0.5. A plain numeric axis, with
+    // the labels placed under the bars by hand: plotters' segmented axis maps a single
+    // segment (0..0) onto a bar of negative width.
+    let n = rows.len() as f64;
     let mut chart = ChartBuilder::on(&root)
         .margin(20)
-        .caption(title, (FONT, 30))
+        .caption(title, (FONT, fitted_font_size(&root, title, 30.0)))
         .x_label_area_size(60)
         .y_label_area_size(110)
-        // A segmented range a..b has one segment per value in a..=b.
-        .build_cartesian_2d((0u32..n - 1).into_segmented(), (lo..hi).log_scale())
+        .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
         .map_err(e2s)?;
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(rows.len())
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => labels.get(*i as usize).cloned().unwrap_or_default(),
-            _ => String::new(),
-        })
+        .x_labels(0)
         .y_label_formatter(&|y| format!("{y:.0e}"))
         .y_desc("Inference time per vehicle (s)")
         .label_style((FONT, 20))
@@ -256,51 +278,60 @@ fn draw_timing<DB: DrawingBackend>(
         .bold_line_style(RGBColor(210, 210, 210))
         .draw()
         .map_err(e2s)?;
+    let label_style =
+        TextStyle::from((FONT, 20).into_font())
+            .color(&BLACK)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ));
+    for (i, (label, _)) in rows.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(i as f64 + 0.5, lo));
+        root.draw(&Text::new(label.clone(), (x, y + 10), label_style.clone()))
+            .map_err(e2s)?;
+    }
     for (i, (_, t)) in rows.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
-        let i = i as u32;
+        let x = i as f64 + 0.5;
         if t.mean > 0.0 {
-            let mut bar = Rectangle::new(
-                [(SegmentValue::Exact(i), lo), (SegmentValue::Exact(i + 1), t.mean)],
-                color.mix(0.8).filled(),
-            );
-            bar.set_margin(0, 0, 30, 30);
+            let bar = Rectangle::new([(x - 0.38, lo), (x + 0.38, t.mean)], color.mix(0.8).filled());
             chart.draw_series(std::iter::once(bar)).map_err(e2s)?;
         }
         if t.sem.is_finite() && t.mean > 0.0 {
             let low = (t.mean - t.sem).max(lo);
             let hi_v = t.mean + t.sem;
-            let x = SegmentValue::CenterOf(i);
             let style = BLACK.stroke_width(2);
             chart
                 .draw_series(std::iter::once(PathElement::new(
-                    vec![(x.clone(), low), (x.clone(), hi_v)],
+                    vec![(x, low), (x, hi_v)],
                     style,
                 )))
                 .map_err(e2s)?;
             chart
-                .draw_series([low, hi_v].into_iter().map(|y| {
-                    EmptyElement::at((x.clone(), y)) + PathElement::new(vec![(-12, 0), (12, 0)], style)
-                }))
+                .draw_series(
+                    [low, hi_v]
+                        .into_iter()
+                        .map(|y| EmptyElement::at((x, y)) + PathElement::new(vec![(-12, 0), (12, 0)], style)),
+                )
                 .map_err(e2s)?;
         }
     }
-    let p99: Vec<(SegmentValue<u32>, f64)> = rows
+    let p99: Vec<(f64, f64)> = rows
         .iter()
         .enumerate()
         .filter(|(_, (_, t))| t.p99 > 0.0)
-        .map(|(i, (_, t))| (SegmentValue::CenterOf(i as u32), t.p99))
+        .map(|(i, (_, t))| (i as f64 + 0.5, t.p99))
         .collect();
     chart
         .draw_series(p99.into_iter().map(|p| TriangleMarker::new(p, 9, BLACK.filled())))
         .map_err(e2s)?
         .label("p99")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 9, BLACK.filled()));
-    let p50: Vec<(SegmentValue<u32>, f64)> = rows
+    let p50: Vec<(f64, f64)> = rows
         .iter()
         .enumerate()
         .filter(|(_, (_, t))| t.p50 > 0.0)
-        .map(|(i, (_, t))| (SegmentValue::CenterOf(i as u32), t.p50))
+        .map(|(i, (_, t))| (i as f64 + 0.5, t.p50))
         .collect();
     chart
         .draw_series(p50.into_iter().map(|p| Cross::new(p, 7, BLACK.stroke_width(2))))
@@ -336,5 +367,192 @@ pub fn plot_timing(
         TIMING_SIZE,
         |r| draw_timing(r, title, rows),
         |r| draw_timing(r, title, rows),
+    )
+}
+
+/// One setting (one group of bars) of [`plot_settings`].
+#[derive(Debug, Clone)]
+pub struct SettingBars {
+    /// The label under the bars; `\n` starts a new line.
+    pub label: String,
+    /// The first method's accuracy and normalised entropy (drawn as bars with ±SEM).
+    pub accuracy: Stat,
+    /// See [`Self::accuracy`].
+    pub norm_entropy: Stat,
+    /// The second method's accuracy and normalised entropy (drawn as diamonds), if any.
+    pub baseline: Option<(f64, f64)>,
+}
+
+fn draw_settings_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    name: &str,
+    methods: (&str, &str),
+    rows: &[SettingBars],
+    value: &dyn Fn(&SettingBars) -> (Stat, Option<f64>),
+    legend_pos: SeriesLabelPosition,
+) -> DrawResult {
+    let n = rows.len() as f64;
+    let lines = rows.iter().map(|r| r.label.lines().count()).max().unwrap_or(1) as u32;
+    let mut chart = ChartBuilder::on(area)
+        .margin(20)
+        .caption(name, (FONT, 30))
+        .x_label_area_size(20 + 24 * lines)
+        .y_label_area_size(80)
+        // Room above 1 for the legend, which then covers no bar or marker.
+        .build_cartesian_2d(0.0..n, 0f64..1.3f64)
+        .map_err(e2s)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(0)
+        .y_labels(14)
+        .y_label_formatter(&|y| {
+            if *y <= 1.0 + 1e-9 {
+                format!("{y:.1}")
+            } else {
+                String::new()
+            }
+        })
+        .y_desc(name)
+        .label_style((FONT, 20))
+        .axis_desc_style((FONT, 24))
+        .max_light_lines(1)
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(e2s)?;
+    let style =
+        TextStyle::from((FONT, 18).into_font())
+            .color(&BLACK)
+            .pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Center,
+                plotters::style::text_anchor::VPos::Top,
+            ));
+    // `backend_coord` is in the figure's pixels, `area.draw` in the panel's.
+    let (bx, by) = area.get_base_pixel();
+    for (i, r) in rows.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(i as f64 + 0.5, 0.0));
+        let (x, y) = (x - bx, y - by);
+        for (k, line) in r.label.lines().enumerate() {
+            area.draw(&Text::new(
+                line.to_string(),
+                (x, y + 8 + 22 * k as i32),
+                style.clone(),
+            ))
+            .map_err(e2s)?;
+        }
+    }
+    let color = PALETTE[0];
+    let bars: Vec<(f64, Stat)> = rows
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (i as f64 + 0.5, value(r).0))
+        .filter(|(_, s)| s.mean.is_finite())
+        .collect();
+    chart
+        .draw_series(
+            bars.iter().map(|&(x, s)| {
+                Rectangle::new([(x - 0.35, 0.0), (x + 0.35, s.mean)], color.mix(0.8).filled())
+            }),
+        )
+        .map_err(e2s)?
+        .label(methods.0.to_string())
+        .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 24, y + 8)], color.mix(0.8).filled()));
+    let bar_style = BLACK.stroke_width(2);
+    for &(x, s) in bars.iter().filter(|(_, s)| s.sem.is_finite()) {
+        let (low, high) = ((s.mean - s.sem).max(0.0), (s.mean + s.sem).min(1.0));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(x, low), (x, high)],
+                bar_style,
+            )))
+            .map_err(e2s)?;
+        chart
+            .draw_series(
+                [low, high]
+                    .into_iter()
+                    .map(|y| EmptyElement::at((x, y)) + PathElement::new(vec![(-8, 0), (8, 0)], bar_style)),
+            )
+            .map_err(e2s)?;
+    }
+    let base: Vec<(f64, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| value(r).1.filter(|v| v.is_finite()).map(|v| (i as f64 + 0.5, v)))
+        .collect();
+    if !base.is_empty() {
+        let c = PALETTE[1];
+        let diamond = move |(x, y): (i32, i32)| {
+            Polygon::new(vec![(x, y - 8), (x + 8, y), (x, y + 8), (x - 8, y)], c.filled())
+        };
+        chart
+            .draw_series(base.into_iter().map(|p| EmptyElement::at(p) + diamond((0, 0))))
+            .map_err(e2s)?
+            .label(methods.1.to_string())
+            .legend(move |(x, y)| diamond((x + 12, y)));
+    }
+    chart
+        .configure_series_labels()
+        .position(legend_pos)
+        .margin(12)
+        .legend_area_size(40)
+        .label_font((FONT, 22))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(e2s)?;
+    Ok(())
+}
+
+fn draw_settings<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    methods: (&str, &str),
+    rows: &[SettingBars],
+) -> DrawResult {
+    root.fill(&WHITE).map_err(e2s)?;
+    let size = fitted_font_size(&root, title, 34.0);
+    let root = root
+        .margin(12, 0, 0, 0)
+        .titled(title, (FONT, size))
+        .map_err(e2s)?;
+    let panels = root.split_evenly((1, 2));
+    draw_settings_panel(
+        &panels[0],
+        "Accuracy",
+        methods,
+        rows,
+        &|r| (r.accuracy, r.baseline.map(|b| b.0)),
+        SeriesLabelPosition::UpperRight,
+    )?;
+    draw_settings_panel(
+        &panels[1],
+        "Normalised entropy",
+        methods,
+        rows,
+        &|r| (r.norm_entropy, r.baseline.map(|b| b.1)),
+        SeriesLabelPosition::UpperRight,
+    )?;
+    root.present().map_err(e2s)?;
+    Ok(())
+}
+
+/// Draws accuracy and normalised entropy per setting, side by side: one bar (±SEM) per setting
+/// for the first of `methods`, a diamond for the second, to `<stem>.svg` and `<stem>.png`.
+/// Returns the two paths.
+pub fn plot_settings(
+    stem: &Path,
+    title: &str,
+    methods: (&str, &str),
+    rows: &[SettingBars],
+) -> Result<[PathBuf; 2], EvalError> {
+    if rows.is_empty() {
+        return Err(EvalError::Empty("no settings to plot".into()));
+    }
+    render_both(
+        stem,
+        FRACTION_SIZE,
+        |r| draw_settings(r, title, methods, rows),
+        |r| draw_settings(r, title, methods, rows),
     )
 }
