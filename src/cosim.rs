@@ -1360,7 +1360,10 @@ pub fn train_on_simulations(
     if rows.is_empty() {
         return Err(CosimError::Param {
             scenario: scenario.name.clone(),
-            message: format!("no training samples from seeds {seeds:?} of {duration} s"),
+            message: format!(
+                "no training samples from seeds {} of {duration} s",
+                crate::util::comma_list(seeds)
+            ),
         }
         .into());
     }
@@ -1424,7 +1427,7 @@ pub fn overhead_text(o: &Overhead) -> String {
          ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
          ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
          wall-clock loop s {:.3}, / (SUMO step + snapshot) {:.4}{}\n\
-         GRIT per vehicle-step {:.2} us\n",
+         GRIT per vehicle-step {:.2} µs\n",
         o.steps,
         o.vehicle_steps,
         o.predictions,

@@ -42,18 +42,21 @@ impl DemoStep for VerifyStep {
         progress.stage("verification", props.len() as u64);
         let native = verify::run(ctx.model, &props, &mut NativeBackend)?;
         // Z3 is optional here: the native verifier is exact; Z3 is a cross-check.
-        let z3_note = match z3::Z3Backend::new(Encoding::default(), Duration::from_secs(20)) {
+        let (backend, z3_note) = match z3::Z3Backend::new(Encoding::default(), Duration::from_secs(20)) {
             Ok(mut b) => {
                 let z = verify::run(ctx.model, &props, &mut b)?;
                 verify::check_agreement(&native, &z)?;
-                "Z3 and the native verifier agree on every proposition".to_string()
+                (
+                    "z3+native (agree)",
+                    "Z3 and the native verifier agree on every proposition".to_string(),
+                )
             }
-            Err(e) => format!("Z3 not available ({e}); native verifier only"),
+            Err(e) => ("native", format!("Z3 not available ({e}); native verifier only")),
         };
         progress.finish();
         let dir = ctx.out.join("verify");
         let files = verify::write_smt_files(ctx.model, &props, Encoding::default(), &dir.join("smt"))?;
-        let rep = verify::report(ctx.model, "native", self.domain, &native);
+        let rep = verify::report(ctx.model, backend, self.domain, &native);
         crate::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
         let counts = verify::counts(&native);
         let mut md = String::new();
@@ -219,7 +222,8 @@ impl DemoStep for OnlineStep {
         let mut md = String::new();
         let _ = writeln!(
             md,
-            "Test seeds {seeds:?}, GRIT predicting every vehicle at every step (25 Hz).\n"
+            "Test seeds {}, GRIT predicting every vehicle at every step (25 Hz).\n",
+            crate::util::comma_list(&seeds)
         );
         let _ = writeln!(
             md,
@@ -241,7 +245,8 @@ impl DemoStep for OnlineStep {
         let ratio = online.overhead.ratio();
         let _ = writeln!(
             md,
-            "\nOverhead (SUMO + GRIT) / SUMO in this run: {ratio:.2} (wall-clock; see `online/`)."
+            "\nOverhead (SUMO step + state read + GRIT) / (SUMO step + state read) in this run: \
+             {ratio:.2} (summed times; the wall-clock ratio is in `online/overhead.txt`)."
         );
         let grit_online = online
             .evals

@@ -109,19 +109,9 @@ pub fn stats_table(stats: &[TreeStats]) -> String {
     s
 }
 
-/// A threshold for people: two decimals, or two significant digits when it is smaller than
-/// 0.01 in magnitude (a split at −0.00027 rad is not "at 0.00"); exactly zero is `0.00`.
+/// A threshold, likelihood ratio or likelihood for people ([`crate::util::fixed_or_sig`]).
 fn num(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && x.abs() < 0.005 {
-        let decimals = (1 - x.abs().log10().floor() as i32).max(2) as usize;
-        return format!("{x:.decimals$}");
-    }
-    let s = format!("{x:.2}");
-    if s == "-0.00" {
-        "0.00".into()
-    } else {
-        s
-    }
+    crate::util::fixed_or_sig(x, 2)
 }
 
 /// The decision rule of a split as text: `speed > 5.53`, `in_correct_lane`.
@@ -220,8 +210,8 @@ pub fn tree_dot(gt: &GoalTree) -> String {
         };
         let _ = writeln!(
             s,
-            "  n{i} [label=\"{:.3}\\n{rule}\", fillcolor=\"{fill}\"];",
-            n.likelihood
+            "  n{i} [label=\"{}\\n{rule}\", fillcolor=\"{fill}\"];",
+            crate::util::fixed_or_sig(n.likelihood, 3)
         );
     }
     for (i, n) in t.nodes.iter().enumerate() {
@@ -230,7 +220,8 @@ pub fn tree_dot(gt: &GoalTree) -> String {
                 let w = edge_weight(t, i, c as usize);
                 let _ = writeln!(
                     s,
-                    "  n{i} -> n{c} [label=\"{tf} ×{w:.2}\", color=\"{col}\", fontcolor=\"{col}\"];"
+                    "  n{i} -> n{c} [label=\"{tf} ×{}\", color=\"{col}\", fontcolor=\"{col}\"];",
+                    num(w)
                 );
             }
         }
@@ -331,7 +322,7 @@ pub fn tree_svg(gt: &GoalTree) -> String {
                 let _ = writeln!(s, "<line x1=\"{x1:.1}\" y1=\"{y1:.1}\" x2=\"{x2:.1}\" y2=\"{y2:.1}\" stroke=\"{col}\" stroke-width=\"1.6\"/>");
                 let (mx, my) = (x1 + (x2 - x1) * 0.55, y1 + (y2 - y1) * 0.55);
                 let w = edge_weight(t, i, c);
-                let label = format!("{tf} ×{w:.2}");
+                let label = format!("{tf} ×{}", num(w));
                 let lw = label.chars().count() as f64 * 7.0 + 6.0;
                 let _ = writeln!(
                     s,
@@ -362,10 +353,10 @@ pub fn tree_svg(gt: &GoalTree) -> String {
         );
         let _ = writeln!(
             s,
-            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"13\" text-anchor=\"middle\" font-weight=\"bold\">{:.3}</text>",
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-size=\"13\" text-anchor=\"middle\" font-weight=\"bold\">{}</text>",
             cx(i),
             y + 16.0,
-            n.likelihood
+            crate::util::fixed_or_sig(n.likelihood, 3)
         );
         let fs = if rule.chars().count() as f64 * 6.6 + 14.0 > col_w - 8.0 {
             10
@@ -399,6 +390,20 @@ pub struct Step {
     pub likelihood: f64,
     /// The phrase for the step.
     pub phrase: String,
+    /// The observed value of the split's feature as text (none for `in_correct_lane`, whose
+    /// phrase says it).
+    pub observed: Option<String>,
+}
+
+impl Step {
+    /// What a sentence says about the step: the phrase, the observed value and the weight,
+    /// e.g. "its speed is above 5.53 m/s (here 7.20, ×1.31)".
+    pub fn clause(&self) -> String {
+        match &self.observed {
+            Some(v) => format!("{} (here {v}, ×{})", self.phrase, num(self.weight)),
+            None => format!("{} (×{})", self.phrase, num(self.weight)),
+        }
+    }
 }
 
 /// The explanation for one goal.
@@ -424,7 +429,17 @@ pub struct GoalExplanation {
     pub sentence: String,
 }
 
-/// The path a row takes through a tree, with the weight of each step.
+/// The observed value of a split's feature, with as many decimals (2 to 6) as it takes not to
+/// read as the printed threshold: "above 0.05 (here 0.10)", "above 0.05 (here 0.0504)".
+fn observed_text(value: f64, threshold: f64) -> String {
+    let t = num(threshold).parse::<f64>().ok();
+    (2..=6)
+        .map(|d| crate::util::fixed_or_sig(value, d))
+        .find(|v| v.parse::<f64>().ok() != t)
+        .unwrap_or_else(|| format!("{value}"))
+}
+
+/// The path a row takes through a tree, with the weight and the observed value of each step.
 pub fn path_steps(tree: &Tree, x: &[f64; NUM_FEATURES]) -> Vec<Step> {
     let mut steps = Vec::new();
     let mut i = 0usize;
@@ -438,6 +453,7 @@ pub fn path_steps(tree: &Tree, x: &[f64; NUM_FEATURES]) -> Vec<Step> {
             weight: edge_weight(tree, i, c),
             likelihood: tree.nodes[c].likelihood,
             phrase: step_phrase(&s, went_true),
+            observed: (s.feature != IN_CORRECT_LANE).then(|| observed_text(x[s.feature], s.threshold)),
         });
         i = c;
     }
@@ -446,14 +462,17 @@ pub fn path_steps(tree: &Tree, x: &[f64; NUM_FEATURES]) -> Vec<Step> {
 
 /// The sentence for one goal: steps whose weight rounds to ×1.00 are left out.
 pub fn sentence(goal: usize, goal_type: GoalType, likelihood: f64, steps: &[Step], has_tree: bool) -> String {
-    let head = format!("G{goal} {goal_type} has likelihood {likelihood:.3}");
+    let head = format!(
+        "G{goal} {goal_type} has likelihood {}",
+        crate::util::fixed_or_sig(likelihood, 3)
+    );
     if !has_tree {
         return format!("{head} (no tree for this goal type: the default 0.5)");
     }
     let parts: Vec<String> = steps
         .iter()
         .filter(|s| format!("{:.2}", s.weight) != "1.00")
-        .map(|s| format!("{} (×{:.2})", s.phrase, s.weight))
+        .map(Step::clause)
         .collect();
     match parts.len() {
         0 if steps.is_empty() => format!("{head} (a single leaf: the tree has no decisions)"),
@@ -545,13 +564,13 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
         for st in &e.steps {
             let _ = writeln!(
                 s,
-                "  node {:>3}: {} → {} ({}): ×{:.2} = {:.3}",
+                "  node {:>3}: {} → {} ({}): ×{} = {}",
                 st.node,
                 rule_text(&st.split),
                 if st.went_true { "T" } else { "F" },
                 st.phrase,
-                st.weight,
-                st.likelihood
+                num(st.weight),
+                crate::util::fixed_or_sig(st.likelihood, 3)
             );
         }
     }
@@ -562,8 +581,12 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
     for e in ex {
         let _ = writeln!(
             s,
-            "| G{} {} | {:.4} | {:.4} | {:.4} |",
-            e.goal, e.goal_type, e.prior, e.likelihood, e.posterior
+            "| G{} {} | {} | {} | {} |",
+            e.goal,
+            e.goal_type,
+            crate::util::fixed_or_sig(e.prior, 4),
+            crate::util::fixed_or_sig(e.likelihood, 4),
+            crate::util::fixed_or_sig(e.posterior, 4)
         );
     }
     if let Some(best) = ex
@@ -572,27 +595,11 @@ pub fn render_explanation(ex: &[GoalExplanation]) -> String {
     {
         let _ = writeln!(
             s,
-            "\nmost probable: G{} {} ({:.3})",
-            best.goal, best.goal_type, best.posterior
+            "\nmost probable: G{} {} ({})",
+            best.goal,
+            best.goal_type,
+            crate::util::fixed_or_sig(best.posterior, 3)
         );
     }
     s
-}
-
-#[cfg(test)]
-mod num_tests {
-    use super::num;
-
-    #[test]
-    fn small_thresholds_keep_two_significant_digits() {
-        assert_eq!(num(-0.0002667166118044406), "-0.00027");
-        assert_eq!(num(0.0012), "0.0012");
-        assert_eq!(num(0.004), "0.0040");
-        assert_eq!(num(0.0049), "0.0049");
-        assert_eq!(num(0.006), "0.01");
-        assert_eq!(num(5.534), "5.53");
-        assert_eq!(num(-0.0), "0.00");
-        assert_eq!(num(0.0), "0.00");
-        assert_eq!(num(-1.907), "-1.91");
-    }
 }

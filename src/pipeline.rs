@@ -1104,11 +1104,17 @@ fn report_markdown(
         let _ = writeln!(s, "\n![timing](eval/timing.svg)\n");
     }
     for (name, r) in steps {
-        let _ = writeln!(s, "## {name}\n\n{}\n", r.markdown.trim_end());
+        // Step names are lower-case (they also start console lines); headings are capitalised.
+        let mut chars = name.chars();
+        let heading: String = chars
+            .next()
+            .map(|c| c.to_uppercase().chain(chars).collect())
+            .unwrap_or_default();
+        let _ = writeln!(s, "## {heading}\n\n{}\n", r.markdown.trim_end());
     }
     let _ = writeln!(s, "## Run time\n\n| stage | seconds |\n|---|---|");
     for (n, t) in stages {
-        let _ = writeln!(s, "| {n} | {t:.1} |");
+        let _ = writeln!(s, "| {n} | {} |", crate::util::fixed_or_sig(*t, 1));
     }
     s
 }

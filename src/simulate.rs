@@ -203,6 +203,7 @@ impl SimulateSummary {
     /// The summary as text for people (what `grit simulate` prints).
     pub fn to_text(&self) -> String {
         use std::fmt::Write as _;
+        let vehicles = |n: u64| if n == 1 { "vehicle" } else { "vehicles" };
         let mut s = String::new();
         let _ = writeln!(
             s,
@@ -226,15 +227,17 @@ impl SimulateSummary {
         let reached: u64 = self.goals.iter().map(|g| g.vehicles).sum();
         let _ = writeln!(
             s,
-            "goals      {reached} vehicles reached a goal, {} none",
+            "goals      {reached} {} reached a goal, {} none",
+            vehicles(reached),
             self.no_goal
         );
         for g in &self.goals {
             let _ = writeln!(
                 s,
-                "  {:<4} {:>6} vehicles  {:>5.1} %",
+                "  {:<4} {:>6} {:<8}  {:>5.1} %",
                 g.name,
                 g.vehicles,
+                vehicles(g.vehicles),
                 100.0 * g.share
             );
         }
@@ -536,7 +539,8 @@ pub fn simulate_scenario_observed(
         teleports: counters.teleports,
         gridlock: stall.gridlocked(prep.gridlock_after),
         gridlock_after: prep.gridlock_after,
-        longest_standstill: longest,
+        // A whole number of steps; rounded so that step sums print as 6.8, not 6.800000000000001.
+        longest_standstill: (longest * 1e6).round() / 1e6,
         longest_standstill_vehicle: who.map(str::to_string),
         tracks: recording.tracks.len() as u64,
         states,

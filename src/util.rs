@@ -1,4 +1,4 @@
-//! Small shared helpers: atomic file output and stable hashing.
+//! Small shared helpers: atomic file output, stable hashing and number formatting for people.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -128,4 +128,48 @@ pub fn repo_dir() -> &'static Path {
 pub fn shared_dir() -> Option<PathBuf> {
     let p = repo_dir().join("..").join("shared");
     p.is_dir().then_some(p)
+}
+
+/// Items separated by ", " (seeds in titles and messages: `8, 9`).
+pub fn comma_list<T: std::fmt::Display>(items: &[T]) -> String {
+    items.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+/// `x` with `decimals` decimals, for tables and figures; a non-zero `x` that would print as
+/// zero there gets two significant digits instead (`0.00027`, not `0.00`), and `-0` prints as
+/// `0`. Never uses an exponent.
+pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
+    let half_unit = 0.5 * 10f64.powi(-(decimals as i32));
+    if x != 0.0 && x.is_finite() && x.abs() < half_unit {
+        let sig = (1 - x.abs().log10().floor() as i32).max(decimals as i32) as usize;
+        return format!("{x:.sig$}");
+    }
+    let s = format!("{x:.decimals$}");
+    match s.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+#[cfg(test)]
+mod format_tests {
+    use super::fixed_or_sig;
+
+    #[test]
+    fn small_values_keep_two_significant_digits() {
+        assert_eq!(fixed_or_sig(-0.0002667166118044406, 2), "-0.00027");
+        assert_eq!(fixed_or_sig(0.0012, 2), "0.0012");
+        assert_eq!(fixed_or_sig(0.004, 2), "0.0040");
+        assert_eq!(fixed_or_sig(0.006, 2), "0.01");
+        assert_eq!(fixed_or_sig(5.534, 2), "5.53");
+        assert_eq!(fixed_or_sig(-0.0, 2), "0.00");
+        assert_eq!(fixed_or_sig(0.0, 3), "0.000");
+        assert_eq!(fixed_or_sig(-1.907, 2), "-1.91");
+        assert_eq!(fixed_or_sig(0.00011, 3), "0.00011");
+        assert_eq!(fixed_or_sig(0.0004, 3), "0.00040");
+        assert_eq!(fixed_or_sig(0.0006, 3), "0.001");
+        assert_eq!(fixed_or_sig(0.99801, 4), "0.9980");
+        assert_eq!(fixed_or_sig(-0.00001, 4), "-0.000010");
+        assert_eq!(fixed_or_sig(f64::NAN, 2), "NaN");
+    }
 }

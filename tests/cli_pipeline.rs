@@ -356,15 +356,15 @@ fn demo_writes_a_report() {
         "## Training",
         "## Evaluation",
         "## Inference time",
-        "## online scoring in the running simulation",
-        "## verification",
-        "## an explained prediction",
+        "## Online scoring in the running simulation",
+        "## Verification",
+        "## An explained prediction",
         "has likelihood",
     ] {
         assert!(md.contains(s), "report lacks {s}");
     }
     // The online scoring uses the offline samples: its accuracy equals the offline one.
-    let online = md.split("## online scoring").nth(1).unwrap();
+    let online = md.split("## Online scoring").nth(1).unwrap();
     let grit_row = online
         .lines()
         .find(|l| l.starts_with("| GRIT |"))

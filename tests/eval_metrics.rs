@@ -396,7 +396,11 @@ fn timing_bars_sit_over_their_labels_and_titles_fit() {
         let svg = std::fs::read_to_string(svg).unwrap();
         for (i, (label, _)) in rows[..n].iter().enumerate() {
             let fill = ["#0072B2", "#E69F00", "#009E73"][i];
-            let bars = rects_with_fill(&svg, fill);
+            // (The legend's 20 px swatch of the first colour is not a bar.)
+            let bars: Vec<(f64, f64)> = rects_with_fill(&svg, fill)
+                .into_iter()
+                .filter(|r| r.1 > 30.0)
+                .collect();
             assert_eq!(bars.len(), 1, "{n} rows: bar {i}");
             let (x, w) = bars[0];
             assert!(
@@ -410,7 +414,10 @@ fn timing_bars_sit_over_their_labels_and_titles_fit() {
                 x + w / 2.0
             );
             if i > 0 {
-                let (px, pw) = rects_with_fill(&svg, ["#0072B2", "#E69F00"][i - 1])[0];
+                let (px, pw) = *rects_with_fill(&svg, ["#0072B2", "#E69F00"][i - 1])
+                    .iter()
+                    .find(|r| r.1 > 30.0)
+                    .unwrap();
                 assert!(px + pw < x, "bars {} and {i} overlap", i - 1);
             }
         }
@@ -522,6 +529,11 @@ fn summary_table_and_report_directory() {
         lines[2].starts_with("     0.0") && lines[2].contains("0.667 ± 0.333"),
         "{t}"
     );
+    // The sample count of each bin is its second column.
+    let n_of = |line: &str| line.split_whitespace().nth(1).unwrap().to_string();
+    assert_eq!(n_of(lines[0]), "n");
+    assert_eq!(n_of(lines[2]), a.bins[0].n.to_string());
+    assert_eq!(n_of(lines[13]), a.overall.n.to_string());
     // Empty bin shown as '-'.
     assert!(lines[3].contains(" -  "), "{t}");
     assert!(

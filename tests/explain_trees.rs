@@ -28,9 +28,17 @@ fn paper_sentence_and_posterior() {
         ],
     )
     .unwrap();
+    // The paper's sentence, with the observed value of each compared feature.
     assert_eq!(
         ex[1].sentence,
-        "G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (×0.30)"
+        "G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (here 0.10, ×0.30)"
+    );
+    // An observed value that prints like its threshold gets more decimals.
+    let near = explain_prediction(&m, &[(1, StraightOn, row(70.0, 1.0, 3.0, 0.0504))]).unwrap();
+    assert!(
+        near[0].sentence.contains("above 0.05 rad (here 0.0504, ×0.30)"),
+        "{}",
+        near[0].sentence
     );
     // Weights multiply from the root's 0.5 to the leaf.
     let prod: f64 = ex[1].steps.iter().map(|s| s.weight).product();

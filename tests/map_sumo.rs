@@ -951,6 +951,37 @@ fn render_is_deterministic_and_draws_everything() {
     assert_eq!(group("lanes"), map.lanes.len());
     assert_eq!(group("conflicts"), pairs);
     assert!(a.contains("G&lt;0&gt;"));
+    // The legend names only what the map has: this crossroad has no roundabout lanes.
+    assert!(!map.lanes.iter().any(|l| l.roundabout));
+    assert!(a.contains(">junction lane<") && !a.contains(">roundabout lane<"));
+    // Centrelines stay thin against the lanes, even when the map is drawn kilometres wide.
+    let widest_centreline = |svg: &str| {
+        roxmltree::Document::parse(svg)
+            .unwrap()
+            .descendants()
+            .filter(|n| n.has_tag_name("polyline"))
+            .map(|n| n.attribute("stroke-width").unwrap().parse::<f64>().unwrap())
+            .fold(0.0, f64::max)
+    };
+    let mut wide = map.clone();
+    for l in &mut wide.lanes {
+        for p in l
+            .centreline
+            .points
+            .iter_mut()
+            .chain(l.left_border.iter_mut())
+            .chain(l.right_border.iter_mut())
+        {
+            // Spread the lanes apart: the map becomes 40 times larger, the lanes do not.
+            *p = Point::new(p.x * 40.0, p.y * 40.0);
+        }
+    }
+    let typical = map.lanes.iter().map(|l| l.width).fold(f64::INFINITY, f64::min);
+    let w = widest_centreline(&grit_sumo::map::render::render_svg(&wide, &[]));
+    assert!(
+        w <= typical / 5.0,
+        "centreline {w} m wide for lanes of {typical} m"
+    );
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sub/map.svg");
     grit_sumo::map::render::write_svg(&map, &goals, &out).unwrap();

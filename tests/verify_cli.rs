@@ -150,7 +150,7 @@ fn explain_writes_figures_and_the_sentence() {
         .unwrap();
     let s = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{s}{}", String::from_utf8_lossy(&o.stderr));
-    assert!(s.contains("G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (×0.30)"), "{s}");
+    assert!(s.contains("G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (here 0.10, ×0.30)"), "{s}");
     assert!(s.contains("average depth 2.00 over 3 trees"));
     for t in ["tree-G0-turn_right", "tree-G1-straight_on", "tree-G2-turn_left"] {
         assert!(

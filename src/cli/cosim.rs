@@ -194,7 +194,10 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let duration = a.duration.unwrap_or(src.sim.duration);
     let model = match &a.train_seeds {
         Some(seeds) => {
-            eprintln!("training a model on seeds {seeds:?} ({duration} s each)");
+            eprintln!(
+                "training a model on seeds {} ({duration} s each)",
+                grit_sumo::util::comma_list(seeds)
+            );
             let m = cosim::train_on_simulations(&scenario, &pm, seeds, duration)?;
             m.save(&a.out.join("model.json"))?;
             m
@@ -297,7 +300,11 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         runs.push(run);
     }
     let evals = cosim::evaluate_runs(&runs)?;
-    let title = format!("{} online (cosim), seeds {:?}", scenario.name, seeds);
+    let title = format!(
+        "{} online (cosim), seeds {}",
+        scenario.name,
+        grit_sumo::util::comma_list(&seeds)
+    );
     cosim::write_online_report(&a.out, &title, &runs, &evals)?;
     let ov = cosim::overhead_text(&total);
     println!("{title}\n\n{}", eval::summary_table(&evals));

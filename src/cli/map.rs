@@ -135,7 +135,14 @@ fn info_text(map: &LaneMap) -> String {
     let lanes = &map.lanes;
     let count = |f: &dyn Fn(&grit_sumo::map::Lane) -> bool| lanes.iter().filter(|l| f(l)).count();
     let _ = writeln!(s, "map:              {}", map.meta.path.display());
-    let _ = writeln!(s, "source:           {:?}", map.source);
+    let _ = writeln!(
+        s,
+        "source:           {}",
+        match map.source {
+            grit_sumo::map::MapSource::SumoNet => "SUMO network",
+            grit_sumo::map::MapSource::Lanelet2 => "Lanelet2 map",
+        }
+    );
     let _ = writeln!(s, "lefthand:         {}", map.meta.lefthand);
     if map.meta.net_offset != [0.0, 0.0] {
         let _ = writeln!(
@@ -228,7 +235,15 @@ fn lanes_text(map: &LaneMap) -> String {
             flags.join(" ")
         );
         let succ: Vec<&str> = l.successors.iter().map(|&j| name(j)).collect();
-        let _ = writeln!(s, "  successors: {}", succ.join(" "));
+        let _ = writeln!(
+            s,
+            "  successors: {}",
+            if succ.is_empty() {
+                "none".to_string()
+            } else {
+                succ.join(" ")
+            }
+        );
         for (side, nb) in [("left", l.left), ("right", l.right)] {
             if let Some(nb) = nb {
                 let _ = writeln!(

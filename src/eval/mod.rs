@@ -590,9 +590,9 @@ pub fn write_timing_csv(path: &Path, rows: &[(String, TimingStats)]) -> Result<(
     Ok(())
 }
 
-/// A plain-text table for terminals and notes: one row per fraction observed plus `all`, per
-/// method `accuracy ± SEM` and `normalised entropy ± SEM` (3 decimals), then the bin-averaged
-/// accuracy. Methods in the given order.
+/// A plain-text table for terminals and notes: one row per fraction observed plus `all`, with
+/// the number of samples `n` in it and per method `accuracy ± SEM` and `normalised entropy ±
+/// SEM` (3 decimals), then the bin-averaged accuracy. Methods in the given order.
 pub fn summary_table(evals: &[MethodEval]) -> String {
     let cell = |s: Stat| {
         if s.mean.is_nan() {
@@ -604,18 +604,26 @@ pub fn summary_table(evals: &[MethodEval]) -> String {
         }
     };
     let mut rows: Vec<Vec<String>> = Vec::new();
-    let mut header = vec!["fraction".to_string()];
+    // `n`: the samples in the bin (the first method's; methods are scored on the same ones).
+    let mut header = vec!["fraction".to_string(), "n".to_string()];
     for e in evals {
         header.push(format!("{} accuracy", e.method));
         header.push(format!("{} norm. entropy", e.method));
     }
     rows.push(header);
     for k in 0..=NUM_BINS {
-        let mut r = vec![if k < NUM_BINS {
-            format!("{:.1}", bin_fraction(k))
-        } else {
-            "all".to_string()
-        }];
+        let n = evals
+            .first()
+            .map(|e| if k < NUM_BINS { e.bins[k].n } else { e.overall.n })
+            .unwrap_or(0);
+        let mut r = vec![
+            if k < NUM_BINS {
+                format!("{:.1}", bin_fraction(k))
+            } else {
+                "all".to_string()
+            },
+            n.to_string(),
+        ];
         for e in evals {
             let m = if k < NUM_BINS { &e.bins[k] } else { &e.overall };
             r.push(cell(m.accuracy));
@@ -623,7 +631,7 @@ pub fn summary_table(evals: &[MethodEval]) -> String {
         }
         rows.push(r);
     }
-    let mut avg = vec!["bin mean".to_string()];
+    let mut avg = vec!["bin mean".to_string(), String::new()];
     for e in evals {
         avg.push(format!("{:.3}", e.bin_average(|m| m.accuracy)));
         avg.push(format!("{:.3}", e.bin_average(|m| m.norm_entropy)));

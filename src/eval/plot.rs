@@ -244,7 +244,8 @@ fn draw_timing<DB: DrawingBackend>(
         .fold(f64::INFINITY, f64::min);
     let hi_val = rows
         .iter()
-        .flat_map(|(_, t)| [t.mean + t.sem.max(0.0), t.p99, t.max])
+        // The maximum is not drawn: it would only stretch the axis by empty decades.
+        .flat_map(|(_, t)| [t.mean + t.sem.max(0.0), t.p99])
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max);
     let (lo, hi) = if lo_val.is_finite() && hi_val > 0.0 {
@@ -327,6 +328,16 @@ fn draw_timing<DB: DrawingBackend>(
         .map_err(e2s)?
         .label("p99")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 9, BLACK.filled()));
+    // The bars' legend entry: the mean with its ±SEM whisker.
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+        .map_err(e2s)?
+        .label("mean ± SEM")
+        .legend(|(x, y)| {
+            EmptyElement::at((x, y))
+                + Rectangle::new([(0, -7), (20, 7)], PALETTE[0].mix(0.8).filled())
+                + PathElement::new(vec![(10, -10), (10, 10)], BLACK.stroke_width(2))
+        });
     let p50: Vec<(f64, f64)> = rows
         .iter()
         .enumerate()

@@ -105,9 +105,21 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
         ("#9467bd", "merge"),
         ("#ff7f0e", "overlap"),
     ];
+    // Only what the map has: each lane class present, each kind of conflict present.
+    let present = |i: usize, colour: &str| {
+        if i < 4 {
+            map.lanes.iter().any(|l| lane_colour(l) == colour)
+        } else {
+            let kind = [ConflictKind::Crossing, ConflictKind::Merge, ConflictKind::Overlap][i - 4];
+            map.conflicts.iter().flatten().any(|c| c.kind == kind)
+        }
+    };
     let mut lx = margin;
     let ly = margin + font * 3.0;
     for (i, (colour, label)) in legend.iter().enumerate() {
+        if !present(i, colour) {
+            continue;
+        }
         if i < 4 {
             let _ = writeln!(
                 s,
@@ -135,7 +147,14 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
     }
 
     // Lane areas: normal lanes first, then junction lanes on top.
-    let stroke = extent / 2000.0;
+    // Outlines thin against the lanes themselves: on a map kilometres across, extent / 2000
+    // alone would draw centrelines wider than the lanes.
+    let stroke = {
+        let mut widths: Vec<f64> = map.lanes.iter().map(|l| l.width).filter(|w| *w > 0.0).collect();
+        widths.sort_by(f64::total_cmp);
+        let typical = widths.get(widths.len() / 2).copied().unwrap_or(3.5);
+        (extent / 2000.0).min(typical / 25.0)
+    };
     let mut order: Vec<usize> = (0..map.lanes.len()).collect();
     order.sort_by_key(|&i| (map.lanes[i].in_junction, map.lanes[i].drivable, i));
     s.push_str("<g id=\"lanes\">\n");

@@ -109,27 +109,12 @@ pub fn is_exact_f64(r: &BigRational) -> bool {
     f.is_finite() && ratio_of(f).as_ref() == Some(r)
 }
 
-/// Short human text of a value for tables: up to 4 significant decimals.
+/// A value for counterexample tables: the shortest decimal that reads back as exactly this
+/// `f64` (so a reader can place it against a tree's thresholds, however close), without an
+/// exponent; whole numbers without decimals.
 pub fn short(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
     }
-    if x.fract() == 0.0 && x.abs() < 1e9 {
-        return format!("{x:.0}");
-    }
-    let a = x.abs();
-    let s = if a >= 100.0 {
-        format!("{x:.2}")
-    } else if a >= 1.0 {
-        format!("{x:.3}")
-    } else if a >= 0.001 {
-        format!("{x:.4}")
-    } else {
-        format!("{x:.3e}")
-    };
-    if s.contains('.') && !s.contains('e') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
+    format!("{x}")
 }

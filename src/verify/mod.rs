@@ -201,8 +201,8 @@ impl Counterexample {
         let mut lr = vec!["goal likelihood".to_string()];
         let mut pr = vec!["goal probability".to_string()];
         for c in &self.columns {
-            lr.push(format!("{:.4}", c.likelihood));
-            pr.push(format!("{:.4}", c.probability));
+            lr.push(crate::util::fixed_or_sig(c.likelihood, 4));
+            pr.push(crate::util::fixed_or_sig(c.probability, 4));
         }
         rows.push(lr);
         // A posterior over a single goal is always 1: only shown with two or more goals.
@@ -363,6 +363,28 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
         model.scenario,
         model.trees.len()
     );
+    match domain {
+        Domain::Reference => s.push_str(
+            "Domain: as the reference implementation, every feature ranges over all reals \
+             (`in_correct_lane` is a Boolean). A counterexample may therefore be physically \
+             impossible (a negative path length or speed); `--domain physical` rules those out.\n\n",
+        ),
+        Domain::Physical => {
+            s.push_str(
+                "Domain: physically possible values, and in scenes with two or more goals the \
+                 vehicle in the lane of at least one:\n\n| feature | range |\n|---|---|\n",
+            );
+            for (f, name) in FEATURE_NAMES.iter().enumerate() {
+                if f == IN_CORRECT_LANE {
+                    let _ = writeln!(s, "| {name} | true or false |");
+                } else {
+                    let (lo, hi) = query::physical_bounds(f);
+                    let _ = writeln!(s, "| {name} | [{}, {}] |", exact::short(lo), exact::short(hi));
+                }
+            }
+            s.push('\n');
+        }
+    }
     for (g, v, n) in counts(verdicts) {
         let _ = writeln!(s, "- {g}: verified for {v} of {n}");
     }
