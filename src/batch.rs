@@ -61,6 +61,8 @@
 //!   A failed job has `failure.json` (error, exit code, stderr tail) and no `result.json`;
 //! - `report.json`: the deterministic report ([`Report`]): jobs sorted by id with their
 //!   results or errors, no timings; identical for any number of workers and for merged shards;
+//! - `report.md`: the same for people ([`report_markdown`]): one row per job with its
+//!   parameters and headline result, and per stress setting the mean over its replicates;
 //! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings.
 //!
 //! A rerun skips jobs whose `result.json` matches their spec; a job directory without one is
@@ -95,6 +97,8 @@ pub const MAX_REPLICATES: u32 = 10_000;
 pub const REPORT_FILE: &str = "report.json";
 /// The per-run summary of a batch directory.
 pub const SUMMARY_FILE: &str = "summary.json";
+/// The report for people (markdown tables; deterministic like [`REPORT_FILE`]).
+pub const REPORT_MD_FILE: &str = "report.md";
 
 /// Errors of batch manifests, runs and merges.
 #[derive(Debug, thiserror::Error)]
@@ -1276,6 +1280,198 @@ pub fn build_report(
     })
 }
 
+/// A job's parameters in one line: `key=value` in key order, nested objects flattened
+/// (a stress setting gives `density=0.7 sigma=0.5 speed_dev=0.1`), the sweep left out (the
+/// setting says which point of it the job is).
+fn params_text(params: &Value) -> String {
+    fn flat(prefix: &str, v: &Value, out: &mut Vec<String>) {
+        match v {
+            Value::Object(m) => {
+                for (k, x) in m {
+                    if prefix.is_empty() && k == "sweep" {
+                        continue;
+                    }
+                    flat(if matches!(x, Value::Object(_)) { "" } else { k }, x, out);
+                }
+            }
+            Value::Array(a) => out.push(format!(
+                "{prefix}={}",
+                a.iter()
+                    .map(|x| x.to_string().trim_matches('"').to_string())
+                    .collect::<Vec<_>>()
+                    .join(",")
+            )),
+            Value::String(x) => out.push(format!("{prefix}={x}")),
+            x => out.push(format!("{prefix}={x}")),
+        }
+    }
+    let mut out = Vec::new();
+    flat("", params, &mut out);
+    out.join(" ")
+}
+
+/// One method's accuracy and normalised entropy (bin means) in a job result.
+struct MethodHeadline {
+    method: String,
+    accuracy: f64,
+    norm_entropy: f64,
+}
+
+/// The methods' headlines of a job result with `evals`, and its sample count.
+fn eval_headline(result: &Value) -> Option<(Vec<MethodHeadline>, usize)> {
+    let evals: Vec<crate::eval::MethodEval> = serde_json::from_value(result.get("evals")?.clone()).ok()?;
+    let n = evals.first().map(|e| e.overall.n).unwrap_or(0);
+    Some((
+        evals
+            .iter()
+            .map(|e| MethodHeadline {
+                method: e.method.clone(),
+                accuracy: e.bin_average(|m| m.accuracy),
+                norm_entropy: e.bin_average(|m| m.norm_entropy),
+            })
+            .collect(),
+        n,
+    ))
+}
+
+/// A stress setting's jobs in [`report_markdown`]: how many, and GRIT's (accuracy, entropy)
+/// of each finished one.
+#[derive(Default)]
+struct SettingRuns {
+    jobs: usize,
+    grit: Vec<(f64, f64)>,
+}
+
+/// `report.md`: the report for people. A table of every job (kind, scenario, seed, parameters,
+/// status, headline result: accuracy and normalised entropy for eval, cosim and stress jobs,
+/// tracks and arrivals for simulate jobs, the error for failed ones), then per stress setting
+/// GRIT's accuracy and entropy averaged over its replicates (± SEM over replicates).
+/// Deterministic: built from `report` and the specs only.
+pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
+    use std::fmt::Write as _;
+    let spec_of = |id: &str| specs.iter().find(|s| s.id == id);
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Batch report\n\n{} done, {} failed, {} missing{}.\n",
+        report.done,
+        report.failed,
+        report.missing,
+        report
+            .shard
+            .as_ref()
+            .map(|x| format!(" (shard {x})"))
+            .unwrap_or_default()
+    );
+    let _ = writeln!(
+        s,
+        "| job | kind | scenario | seed | parameters | status | result |\n|---|---|---|---|---|---|---|"
+    );
+    let cell = |x: String| x.replace('|', "\\|").replace('\n', " ");
+    for j in &report.jobs {
+        let params = spec_of(&j.id)
+            .map(|sp| params_text(&sp.params))
+            .unwrap_or_default();
+        let result = match (&j.result, &j.error) {
+            (Some(r), _) => {
+                if let Some((methods, n)) = eval_headline(r) {
+                    let parts: Vec<String> = methods
+                        .iter()
+                        .map(|m| {
+                            format!(
+                                "{} accuracy {:.3}, entropy {:.3}",
+                                m.method, m.accuracy, m.norm_entropy
+                            )
+                        })
+                        .collect();
+                    format!("{}; {n} samples", parts.join("; "))
+                } else if let Some(sm) = r.get("summary") {
+                    let g = |k: &str| sm.get(k).and_then(Value::as_u64).unwrap_or(0);
+                    format!(
+                        "{} tracks, {} arrived, {} teleports",
+                        g("tracks"),
+                        g("arrived"),
+                        g("teleports")
+                    )
+                } else {
+                    String::new()
+                }
+            }
+            (None, Some(e)) => {
+                let first = e.lines().next().unwrap_or("");
+                let mut t: String = first.chars().take(160).collect();
+                if first.chars().count() > 160 {
+                    t.push('…');
+                }
+                t
+            }
+            _ => "-".into(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            cell(j.id.clone()),
+            j.kind.as_str(),
+            cell(j.scenario.clone()),
+            j.seed,
+            cell(params),
+            j.status,
+            cell(result)
+        );
+    }
+    // Stress settings: (entry, scenario, setting) → GRIT's per-replicate bin means.
+    let mut groups: BTreeMap<(usize, String, String), SettingRuns> = BTreeMap::new();
+    for j in report.jobs.iter().filter(|j| j.kind == JobKind::Stress) {
+        let Some(sp) = spec_of(&j.id) else { continue };
+        let setting = sp
+            .params
+            .get("setting")
+            .map(|x| params_text(&serde_json::json!({ "s": x })));
+        let entry = groups
+            .entry((sp.entry, sp.scenario.clone(), setting.unwrap_or_default()))
+            .or_default();
+        entry.jobs += 1;
+        if let Some((methods, _)) = j.result.as_ref().and_then(eval_headline) {
+            if let Some(m) = methods.first() {
+                entry.grit.push((m.accuracy, m.norm_entropy));
+            }
+        }
+    }
+    if !groups.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Stress settings\n\nGRIT's accuracy and normalised entropy (bin means), averaged over the \
+             setting's finished replicates, ± SEM over replicates.\n\n\
+             | scenario | setting | replicates finished | accuracy | entropy |\n|---|---|---|---|---|"
+        );
+        let fmt = |v: &[f64]| {
+            let st = crate::eval::mean_sem(v);
+            if st.mean.is_nan() {
+                "-".to_string()
+            } else if st.sem.is_nan() {
+                format!("{:.3}", st.mean)
+            } else {
+                format!("{:.3} ± {:.3}", st.mean, st.sem)
+            }
+        };
+        for ((_, scenario, setting), runs) in &groups {
+            let (total, v) = (runs.jobs, &runs.grit);
+            let acc: Vec<f64> = v.iter().map(|x| x.0).filter(|x| x.is_finite()).collect();
+            let ent: Vec<f64> = v.iter().map(|x| x.1).filter(|x| x.is_finite()).collect();
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} of {total} | {} | {} |",
+                cell(scenario.clone()),
+                cell(setting.clone()),
+                v.len(),
+                fmt(&acc),
+                fmt(&ent)
+            );
+        }
+    }
+    s
+}
+
 /// Runs a manifest's jobs (or one shard's) into `opts.out`; see the module docs. Returns the
 /// run summary (also written to `summary.json`); failed jobs are in it, not an `Err`.
 pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, BatchError> {
@@ -1353,6 +1549,10 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     per_job.sort_by(|a, b| a.id.cmp(&b.id));
     let report = build_report(out, &manifest.jobs, &mine, opts.shard)?;
     write_json(&out.join(REPORT_FILE), &report)?;
+    util::write_bytes_atomic(
+        &out.join(REPORT_MD_FILE),
+        report_markdown(&report, &manifest.jobs).as_bytes(),
+    )?;
     let count = |s: &str| per_job.iter().filter(|j| j.status == s).count();
     let summary = RunSummary {
         shard: opts.shard.map(|s| s.to_string()),
@@ -1533,6 +1733,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     let refs: Vec<&JobSpec> = jobs.iter().collect();
     let report = build_report(out, &jobs, &refs, None)?;
     write_json(&out.join(REPORT_FILE), &report)?;
+    util::write_bytes_atomic(
+        &out.join(REPORT_MD_FILE),
+        report_markdown(&report, &jobs).as_bytes(),
+    )?;
     let summary = MergeSummary {
         sources: dirs.to_vec(),
         done: report.done,
@@ -1559,6 +1763,97 @@ mod tests {
 
     fn parse(text: &str) -> Result<Manifest, BatchError> {
         Manifest::parse(Path::new("m.toml"), text)
+    }
+
+    /// A stress job's result whose GRIT samples are right `right` times out of 4 in every bin.
+    fn stress_result(right: usize) -> Value {
+        let samples: Vec<crate::eval::SamplePosterior> = (0..=10)
+            .flat_map(|k| {
+                (0..4).map(move |a| crate::eval::SamplePosterior {
+                    episode: 1,
+                    agent_id: a,
+                    frame_id: k,
+                    fraction_observed: k as f64 / 10.0,
+                    true_goal: if (a as usize) < right { 0 } else { 1 },
+                    goals: vec![0, 1],
+                    probs: vec![0.75, 0.25],
+                })
+            })
+            .collect();
+        let e = crate::eval::evaluate("GRIT", &samples).unwrap();
+        serde_json::json!({ "evals": [e] })
+    }
+
+    #[test]
+    fn markdown_report_rows_and_stress_settings() {
+        let m = parse(
+            "[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\nreplicates = 2\n\
+             [jobs.params]\nsweep = [\"density=0.5,1\"]\nduration = 5.0\n",
+        )
+        .unwrap();
+        assert_eq!(m.jobs.len(), 4);
+        // Setting 0: replicates right 4/4 and 2/4 of the time; setting 1: one replicate failed.
+        let outcome = |i: usize| -> (Option<Value>, Option<String>) {
+            match i {
+                0 => (Some(stress_result(4)), None),
+                1 => (Some(stress_result(2)), None),
+                2 => (Some(stress_result(1)), None),
+                _ => (None, Some("SUMO: boom | bad\nsecond line".into())),
+            }
+        };
+        let report = Report {
+            jobs_sha256: String::new(),
+            shard: None,
+            done: 3,
+            failed: 1,
+            missing: 0,
+            jobs: m
+                .jobs
+                .iter()
+                .enumerate()
+                .map(|(i, sp)| {
+                    let (result, error) = outcome(i);
+                    ReportJob {
+                        id: sp.id.clone(),
+                        index: sp.index,
+                        kind: sp.kind,
+                        scenario: sp.scenario.clone(),
+                        seed: sp.seed,
+                        status: if error.is_some() { "failed" } else { "done" }.into(),
+                        result,
+                        error,
+                    }
+                })
+                .collect(),
+        };
+        let md = report_markdown(&report, &m.jobs);
+        assert!(md.contains("3 done, 1 failed, 0 missing."), "{md}");
+        let row = |id: &str| {
+            md.lines()
+                .find(|l| l.starts_with(&format!("| {id} |")))
+                .unwrap()
+                .to_string()
+        };
+        let r0 = row(&m.jobs[0].id);
+        assert!(r0.contains("density=0.5") && !r0.contains("sweep"), "{r0}");
+        assert!(
+            r0.contains("GRIT accuracy 1.000") && r0.contains("44 samples"),
+            "{r0}"
+        );
+        // The failed job: its error's first line, with the table's separator escaped.
+        let r3 = row(&m.jobs[3].id);
+        assert!(
+            r3.contains("| failed |") && r3.contains("SUMO: boom \\| bad") && !r3.contains("second"),
+            "{r3}"
+        );
+        // Per setting, the mean over replicates ± SEM: (1 + 0.5) / 2 = 0.75 ± 0.25.
+        let s0 = md
+            .lines()
+            .find(|l| l.contains("| density=0.5 "))
+            .unwrap_or_else(|| panic!("{md}"));
+        assert!(s0.contains("| 2 of 2 | 0.750 ± 0.250 |"), "{s0}");
+        let s1 = md.lines().find(|l| l.contains("| density=1.0 ")).unwrap();
+        assert!(s1.contains("| 1 of 2 | 0.250 |"), "{s1}");
     }
 
     #[test]

@@ -128,6 +128,22 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         std::fs::read(two.join("report.json")).unwrap(),
         "report differs between 1 and 2 workers"
     );
+    let report_md = std::fs::read_to_string(one.join("report.md")).unwrap();
+    assert_eq!(
+        report_md,
+        std::fs::read_to_string(two.join("report.md")).unwrap(),
+        "report.md differs between 1 and 2 workers"
+    );
+    // One table row per job, each done with its result.
+    let rows: Vec<&str> = report_md
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains(" | done | "))
+        .collect();
+    assert_eq!(
+        rows.len(),
+        json(&one.join("report.json"))["done"].as_u64().unwrap() as usize,
+        "{report_md}"
+    );
     let files_one = job_files(&one);
     assert_eq!(
         files_one,
@@ -214,6 +230,11 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         String::from_utf8(std::fs::read(merged.join("report.json")).unwrap()).unwrap(),
         String::from_utf8(report.clone()).unwrap(),
         "merged shards' report differs from the unsharded one"
+    );
+    assert_eq!(
+        std::fs::read_to_string(merged.join("report.md")).unwrap(),
+        report_md,
+        "merged shards' report.md differs from the unsharded one"
     );
     assert_eq!(job_files(&merged), files_one);
 
@@ -391,6 +412,16 @@ fn a_broken_scenario_fails_alone_and_is_retried() {
     assert!(
         err.contains("broken.net.xml") && err.contains("malformed XML"),
         "{err}"
+    );
+    // The markdown report gives the failed job's error in its row.
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    let row = md
+        .lines()
+        .find(|l| l.starts_with("| bad-s1 |"))
+        .expect("a row for bad-s1");
+    assert!(
+        row.contains("| failed |") && row.contains("broken.net.xml"),
+        "{row}"
     );
     let f = json(&out.join("jobs/bad-s1/failure.json"));
     assert_eq!(f["exit_code"], 1);
