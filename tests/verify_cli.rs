@@ -38,6 +38,13 @@ fn verify_writes_report_and_replayable_queries() {
     let rep = std::fs::read_to_string(out.path().join("report.md")).unwrap();
     assert!(rep.contains("## lane_g1-G1_straight_on-G2_turn_left: VIOLATED"));
     assert!(rep.contains("| goal probability"));
+    // The report says what its domain admits and lists what is not verified up front.
+    assert!(rep.contains("may therefore be physically impossible"), "{rep}");
+    let head = &rep[..rep.find("\n## ").unwrap()];
+    assert!(
+        head.contains("- lane_g1: `lane_g1-G1_straight_on-G2_turn_left`") && !head.contains("- lane_g2: `"),
+        "{head}"
+    );
     let n = std::fs::read_dir(out.path().join("smt")).unwrap().count();
     assert_eq!(n, 6 + 6 + 3 + 3 + 3 + 1 + 1 + 1 + 2);
     // Same inputs, same bytes.

@@ -388,6 +388,34 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
     for (g, v, n) in counts(verdicts) {
         let _ = writeln!(s, "- {g}: verified for {v} of {n}");
     }
+    // The propositions not verified, by family, so a long report can be searched for them.
+    let mut first = true;
+    for (g, v, n) in counts(verdicts) {
+        if v == n {
+            continue;
+        }
+        if first {
+            s.push_str("\nNot verified (the sections below give each counterexample):\n\n");
+            first = false;
+        }
+        let names: Vec<&str> = verdicts
+            .iter()
+            .filter(|x| x.group == g && !matches!(x.status, Status::Verified))
+            .map(|x| x.name.as_str())
+            .collect();
+        const SHOWN: usize = 6;
+        let more = names.len().saturating_sub(SHOWN);
+        let _ = writeln!(
+            s,
+            "- {g}: `{}`{}",
+            names[..names.len().min(SHOWN)].join("`, `"),
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        );
+    }
     s.push('\n');
     for v in verdicts {
         let st = match &v.status {
