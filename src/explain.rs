@@ -250,34 +250,72 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Node positions of a tidy layout: leaves on consecutive columns in left-to-right (true
-/// branch first) order, each internal node centred over its two children; returns (column,
-/// level) per node.
+/// Node positions of a tidy layout (after Reingold and Tilford): every internal node centred
+/// over its two children, the true branch on the left, and each right subtree pushed as close
+/// to its left sibling as their contours allow, at least one column apart on every level they
+/// share. A shallow leaf therefore does not claim a column of its own below its level, and an
+/// unbalanced tree is drawn much narrower than one column per leaf. Returns (column, level) per
+/// node, the leftmost node at column 0.
 pub fn layout(tree: &Tree) -> Vec<(f64, usize)> {
-    let mut pos = vec![(0.0, 0usize); tree.nodes.len()];
-    let mut next = 0.0;
+    let n = tree.nodes.len();
+    // Per node: its x relative to its parent, and its subtree's (min, max) x per level below
+    // it, relative to the node itself.
+    let mut rel = vec![0.0f64; n];
+    let mut contour: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    let mut level = vec![0usize; n];
     // Iterative post-order.
-    let mut stack = vec![(0usize, 0usize, false)];
-    while let Some((i, d, done)) = stack.pop() {
+    let mut stack = vec![(0usize, false)];
+    while let Some((i, done)) = stack.pop() {
         match tree.nodes[i].split {
-            None => {
-                pos[i] = (next, d);
-                next += 1.0;
-            }
+            None => contour[i] = vec![(0.0, 0.0)],
             Some(s) if done => {
-                pos[i] = (
-                    (pos[s.true_child as usize].0 + pos[s.false_child as usize].0) / 2.0,
-                    d,
-                );
+                let (l, r) = (s.true_child as usize, s.false_child as usize);
+                let (lc, rc) = (std::mem::take(&mut contour[l]), std::mem::take(&mut contour[r]));
+                let sep = lc
+                    .iter()
+                    .zip(&rc)
+                    .map(|(a, b)| a.1 - b.0 + 1.0)
+                    .fold(1.0, f64::max);
+                rel[l] = -sep / 2.0;
+                rel[r] = sep / 2.0;
+                let mut c = vec![(0.0, 0.0)];
+                for d in 0..lc.len().max(rc.len()) {
+                    let sides = [
+                        lc.get(d).map(|x| (x.0 - sep / 2.0, x.1 - sep / 2.0)),
+                        rc.get(d).map(|x| (x.0 + sep / 2.0, x.1 + sep / 2.0)),
+                    ];
+                    let lo = sides.iter().flatten().map(|x| x.0).fold(f64::INFINITY, f64::min);
+                    let hi = sides
+                        .iter()
+                        .flatten()
+                        .map(|x| x.1)
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    c.push((lo, hi));
+                }
+                contour[i] = c;
             }
             Some(s) => {
-                stack.push((i, d, true));
-                stack.push((s.false_child as usize, d + 1, false));
-                stack.push((s.true_child as usize, d + 1, false));
+                level[s.true_child as usize] = level[i] + 1;
+                level[s.false_child as usize] = level[i] + 1;
+                stack.push((i, true));
+                stack.push((s.false_child as usize, false));
+                stack.push((s.true_child as usize, false));
             }
         }
     }
-    pos
+    // Absolute positions, parents before children (pre-order).
+    let mut x = vec![0.0f64; n];
+    let mut stack = vec![0usize];
+    while let Some(i) = stack.pop() {
+        if let Some(s) = tree.nodes[i].split {
+            for c in [s.true_child as usize, s.false_child as usize] {
+                x[c] = x[i] + rel[c];
+                stack.push(c);
+            }
+        }
+    }
+    let min = x.iter().copied().fold(f64::INFINITY, f64::min);
+    x.iter().zip(&level).map(|(&v, &d)| (v - min, d)).collect()
 }
 
 /// The tree as a standalone SVG figure.

@@ -128,25 +128,66 @@ fn dot_and_svg_figures() {
     assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
     assert_eq!(svg.matches("<line").count(), 6);
     assert!(svg.contains(">T ×0.30<") && svg.contains(">angle_in_lane &gt; 0.05<"));
-    // Layout: leaves on distinct columns, parents centred over their children.
-    let big = support::random_model(11, 1, 7, 0.2);
-    let t = &big.trees[0].tree;
-    let pos = layout(t);
-    let mut leaf_cols: Vec<f64> = t
-        .nodes
-        .iter()
-        .zip(&pos)
-        .filter(|(n, _)| n.split.is_none())
-        .map(|(_, p)| p.0)
-        .collect();
-    let n = leaf_cols.len();
-    leaf_cols.dedup();
-    assert_eq!(leaf_cols.len(), n, "leaf columns distinct and increasing");
-    for (i, nd) in t.nodes.iter().enumerate() {
-        if let Some(s) = nd.split {
-            let (a, b) = (pos[s.true_child as usize], pos[s.false_child as usize]);
-            assert_eq!(pos[i].0, (a.0 + b.0) / 2.0);
-            assert!(a.0 < b.0 && a.1 == pos[i].1 + 1);
+    // Layout: parents centred over their children (true branch left), nodes of one level at
+    // least a column apart, never wider than a column per leaf.
+    for seed in [11, 12, 13] {
+        let big = support::random_model(seed, 1, 7, 0.2);
+        let t = &big.trees[0].tree;
+        let pos = layout(t);
+        for (i, nd) in t.nodes.iter().enumerate() {
+            if let Some(s) = nd.split {
+                let (a, b) = (pos[s.true_child as usize], pos[s.false_child as usize]);
+                assert!((pos[i].0 - (a.0 + b.0) / 2.0).abs() < 1e-9);
+                assert!(a.0 < b.0 && a.1 == pos[i].1 + 1 && b.1 == a.1);
+            }
         }
+        let levels = pos.iter().map(|p| p.1).max().unwrap();
+        for d in 0..=levels {
+            let mut xs: Vec<f64> = pos.iter().filter(|p| p.1 == d).map(|p| p.0).collect();
+            xs.sort_by(f64::total_cmp);
+            assert!(
+                xs.windows(2).all(|w| w[1] - w[0] >= 1.0 - 1e-9),
+                "seed {seed} level {d}: {xs:?}"
+            );
+        }
+        let leaves = t.nodes.iter().filter(|n| n.split.is_none()).count() as f64;
+        let width = pos.iter().map(|p| p.0).fold(0.0, f64::max);
+        assert!(
+            pos.iter().any(|p| p.0 == 0.0) && width <= leaves - 1.0,
+            "seed {seed}: {width}"
+        );
     }
+    // An unbalanced tree (each false branch splits again) drifts half a column per level
+    // instead of taking a column per leaf: 4.5 columns for 9 leaves, not 8.
+    let comb = {
+        use grit_sumo::tree::{Node, Split, Tree};
+        let t_leaf = || Node {
+            split: None,
+            n_samples: 1,
+            n_goal: 0,
+            weighted: [1.0, 0.0],
+            impurity: 0.0,
+            likelihood: 0.5,
+        };
+        let k = 8;
+        let mut nodes = Vec::new();
+        for d in 0..k {
+            nodes.push(Node {
+                split: Some(Split {
+                    feature: 2,
+                    threshold: d as f64,
+                    true_child: (2 * d + 1) as u32,
+                    false_child: (2 * d + 2) as u32,
+                }),
+                ..t_leaf()
+            });
+            nodes.push(t_leaf());
+        }
+        // Node 2d splits at depth d, 2d + 1 is its (true) leaf; the last node is a leaf.
+        nodes.push(t_leaf());
+        Tree { nodes }
+    };
+    let pos = layout(&comb);
+    let width = pos.iter().map(|p| p.0).fold(0.0, f64::max);
+    assert!(width <= 4.5 + 1e-9, "comb of 9 leaves drawn {width} columns wide");
 }
