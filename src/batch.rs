@@ -1334,11 +1334,15 @@ fn eval_headline(result: &Value) -> Option<(Vec<MethodHeadline>, usize)> {
     ))
 }
 
-/// A stress setting's jobs in [`report_markdown`]: how many, and GRIT's (accuracy, entropy)
-/// of each finished one.
+/// A stress setting's jobs in [`report_markdown`]: its name, scenario and setting, how many
+/// jobs and how many done, and GRIT's (accuracy, entropy) of each with scored vehicles.
 #[derive(Default)]
 struct SettingRuns {
+    name: String,
+    scenario: String,
+    setting: String,
     jobs: usize,
+    done: usize,
     grit: Vec<(f64, f64)>,
 }
 
@@ -1349,7 +1353,7 @@ struct SettingRuns {
 /// Deterministic: built from `report` and the specs only.
 pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
     use std::fmt::Write as _;
-    let spec_of = |id: &str| specs.iter().find(|s| s.id == id);
+    let by_id: BTreeMap<&str, &JobSpec> = specs.iter().map(|s| (s.id.as_str(), s)).collect();
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -1367,14 +1371,21 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
         s,
         "| job | kind | scenario | seed | parameters | status | result |\n|---|---|---|---|---|---|---|"
     );
-    let cell = |x: String| x.replace('|', "\\|").replace('\n', " ");
+    // A table cell: backslashes first, so that an escaped `|` stays escaped; one line.
+    let cell = |x: &str| {
+        x.replace('\\', "\\\\")
+            .replace('|', "\\|")
+            .replace(['\r', '\n'], " ")
+    };
     for j in &report.jobs {
-        let params = spec_of(&j.id)
+        let params = by_id
+            .get(j.id.as_str())
             .map(|sp| params_text(&sp.params))
             .unwrap_or_default();
         let result = match (&j.result, &j.error) {
-            (Some(r), _) => {
-                if let Some((methods, n)) = eval_headline(r) {
+            (Some(r), _) => match (eval_headline(r), r.get("summary")) {
+                (Some((methods, _)), _) if methods.is_empty() => "no vehicle scored".to_string(),
+                (Some((methods, n)), _) => {
                     let parts: Vec<String> = methods
                         .iter()
                         .map(|m| {
@@ -1385,7 +1396,8 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
                         })
                         .collect();
                     format!("{}; {n} samples", parts.join("; "))
-                } else if let Some(sm) = r.get("summary") {
+                }
+                (None, Some(sm)) => {
                     let g = |k: &str| sm.get(k).and_then(Value::as_u64).unwrap_or(0);
                     format!(
                         "{} tracks, {} arrived, {} teleports",
@@ -1393,10 +1405,9 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
                         g("arrived"),
                         g("teleports")
                     )
-                } else {
-                    String::new()
                 }
-            }
+                (None, None) => String::new(),
+            },
             (None, Some(e)) => {
                 let first = e.lines().next().unwrap_or("");
                 let mut t: String = first.chars().take(160).collect();
@@ -1410,30 +1421,52 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
         let _ = writeln!(
             s,
             "| {} | {} | {} | {} | {} | {} | {} |",
-            cell(j.id.clone()),
+            cell(&j.id),
             j.kind.as_str(),
-            cell(j.scenario.clone()),
+            cell(&j.scenario),
             j.seed,
-            cell(params),
+            cell(&params),
             j.status,
-            cell(result)
+            cell(&result)
         );
     }
-    // Stress settings: (entry, scenario, setting) → GRIT's per-replicate bin means.
-    let mut groups: BTreeMap<(usize, String, String), SettingRuns> = BTreeMap::new();
-    for j in report.jobs.iter().filter(|j| j.kind == JobKind::Stress) {
-        let Some(sp) = spec_of(&j.id) else { continue };
-        let setting = sp
-            .params
-            .get("setting")
-            .map(|x| params_text(&serde_json::json!({ "s": x })));
-        let entry = groups
-            .entry((sp.entry, sp.scenario.clone(), setting.unwrap_or_default()))
-            .or_default();
-        entry.jobs += 1;
+    // Stress settings, in job order: one group per (manifest entry, setting), named by its
+    // jobs' id without the replicate (`<name>-g<setting>`).
+    let mut groups: Vec<SettingRuns> = Vec::new();
+    let mut group_of: BTreeMap<String, usize> = BTreeMap::new();
+    let mut stress: Vec<(&ReportJob, &JobSpec)> = report
+        .jobs
+        .iter()
+        .filter(|j| j.kind == JobKind::Stress)
+        .filter_map(|j| Some((j, *by_id.get(j.id.as_str())?)))
+        .collect();
+    stress.sort_by_key(|(_, sp)| sp.index);
+    for (j, sp) in stress {
+        let name = match sp.replicate {
+            Some(_) => sp.id.rsplit_once("-r").map_or(sp.id.as_str(), |x| x.0),
+            None => sp.id.as_str(),
+        };
+        let k = *group_of.entry(name.to_string()).or_insert_with(|| {
+            let setting = sp
+                .params
+                .get("setting")
+                .and_then(|x| serde_json::from_value::<crate::stress::Setting>(x.clone()).ok());
+            groups.push(SettingRuns {
+                name: name.to_string(),
+                scenario: sp.scenario.clone(),
+                setting: setting.map(|x| x.label()).unwrap_or_default(),
+                ..Default::default()
+            });
+            groups.len() - 1
+        });
+        let g = &mut groups[k];
+        g.jobs += 1;
+        if j.status == "done" {
+            g.done += 1;
+        }
         if let Some((methods, _)) = j.result.as_ref().and_then(eval_headline) {
             if let Some(m) = methods.first() {
-                entry.grit.push((m.accuracy, m.norm_entropy));
+                g.grit.push((m.accuracy, m.norm_entropy));
             }
         }
     }
@@ -1441,31 +1474,24 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
         let _ = writeln!(
             s,
             "\n## Stress settings\n\nGRIT's accuracy and normalised entropy (bin means), averaged over the \
-             setting's finished replicates, ± SEM over replicates.\n\n\
-             | scenario | setting | replicates finished | accuracy | entropy |\n|---|---|---|---|---|"
+             setting's replicates with scored vehicles, ± SEM over replicates.\n\n\
+             | settings | scenario | setting | replicates done | with samples | accuracy | entropy |\n\
+             |---|---|---|---|---|---|---|"
         );
-        let fmt = |v: &[f64]| {
-            let st = crate::eval::mean_sem(v);
-            if st.mean.is_nan() {
-                "-".to_string()
-            } else if st.sem.is_nan() {
-                format!("{:.3}", st.mean)
-            } else {
-                format!("{:.3} ± {:.3}", st.mean, st.sem)
-            }
-        };
-        for ((_, scenario, setting), runs) in &groups {
-            let (total, v) = (runs.jobs, &runs.grit);
-            let acc: Vec<f64> = v.iter().map(|x| x.0).filter(|x| x.is_finite()).collect();
-            let ent: Vec<f64> = v.iter().map(|x| x.1).filter(|x| x.is_finite()).collect();
+        for g in &groups {
+            let acc: Vec<f64> = g.grit.iter().map(|x| x.0).filter(|x| x.is_finite()).collect();
+            let ent: Vec<f64> = g.grit.iter().map(|x| x.1).filter(|x| x.is_finite()).collect();
             let _ = writeln!(
                 s,
-                "| {} | {} | {} of {total} | {} | {} |",
-                cell(scenario.clone()),
-                cell(setting.clone()),
-                v.len(),
-                fmt(&acc),
-                fmt(&ent)
+                "| {} | {} | {} | {} of {} | {} | {} | {} |",
+                cell(&g.name),
+                cell(&g.scenario),
+                cell(&g.setting),
+                g.done,
+                g.jobs,
+                g.grit.len(),
+                crate::eval::stat_text(crate::eval::mean_sem(&acc)),
+                crate::eval::stat_text(crate::eval::mean_sem(&ent))
             );
         }
     }
@@ -1765,11 +1791,12 @@ mod tests {
         Manifest::parse(Path::new("m.toml"), text)
     }
 
-    /// A stress job's result whose GRIT samples are right `right` times out of 4 in every bin.
-    fn stress_result(right: usize) -> Value {
+    /// A stress job's result with `vehicles` scored vehicles, the first `right` of them
+    /// predicted right in every bin.
+    fn stress_result(vehicles: u32, right: usize) -> Value {
         let samples: Vec<crate::eval::SamplePosterior> = (0..=10)
             .flat_map(|k| {
-                (0..4).map(move |a| crate::eval::SamplePosterior {
+                (0..vehicles).map(move |a| crate::eval::SamplePosterior {
                     episode: 1,
                     agent_id: a,
                     frame_id: k,
@@ -1787,32 +1814,39 @@ mod tests {
     #[test]
     fn markdown_report_rows_and_stress_settings() {
         let m = parse(
-            "[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\nreplicates = 2\n\
-             [jobs.params]\nsweep = [\"density=0.5,1\"]\nduration = 5.0\n",
+            "[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\nreplicates = 3\n\
+             [jobs.params]\nsweep = [\"density=10,2\"]\nduration = 5.0\n",
         )
         .unwrap();
-        assert_eq!(m.jobs.len(), 4);
-        // Setting 0: replicates right 4/4 and 2/4 of the time; setting 1: one replicate failed.
-        let outcome = |i: usize| -> (Option<Value>, Option<String>) {
-            match i {
-                0 => (Some(stress_result(4)), None),
-                1 => (Some(stress_result(2)), None),
-                2 => (Some(stress_result(1)), None),
-                _ => (None, Some("SUMO: boom | bad\nsecond line".into())),
+        assert_eq!(m.jobs.len(), 6);
+        // Written to JSON and read back, as a worker's result.json is (NaN becomes null).
+        let through_json =
+            |v: Value| serde_json::from_str::<Value>(&serde_json::to_string(&v).unwrap()).unwrap();
+        // The jobs in index order, whatever the expansion's order of settings and replicates.
+        let mut order: Vec<&JobSpec> = m.jobs.iter().collect();
+        order.sort_by_key(|sp| (sp.id.clone(), sp.index));
+        let outcome = |id: &str| -> (Option<Value>, Option<String>) {
+            match id {
+                // density 10: right 4/4 and 2/4 of the time, and one run without scored vehicles.
+                "st-g00-r00" => (Some(stress_result(4, 4)), None),
+                "st-g00-r01" => (Some(stress_result(4, 2)), None),
+                "st-g00-r02" => (Some(serde_json::json!({ "evals": [] })), None),
+                // density 2: one scored vehicle (undefined SEMs), one failure, right 1/4.
+                "st-g01-r00" => (Some(through_json(stress_result(1, 1))), None),
+                "st-g01-r01" => (None, Some("SUMO: boom \\| bad\r\nsecond line".into())),
+                _ => (Some(stress_result(4, 1)), None),
             }
         };
         let report = Report {
             jobs_sha256: String::new(),
             shard: None,
-            done: 3,
+            done: 5,
             failed: 1,
             missing: 0,
-            jobs: m
-                .jobs
+            jobs: order
                 .iter()
-                .enumerate()
-                .map(|(i, sp)| {
-                    let (result, error) = outcome(i);
+                .map(|sp| {
+                    let (result, error) = outcome(&sp.id);
                     ReportJob {
                         id: sp.id.clone(),
                         index: sp.index,
@@ -1827,33 +1861,49 @@ mod tests {
                 .collect(),
         };
         let md = report_markdown(&report, &m.jobs);
-        assert!(md.contains("3 done, 1 failed, 0 missing."), "{md}");
+        assert!(md.contains("5 done, 1 failed, 0 missing."), "{md}");
         let row = |id: &str| {
             md.lines()
                 .find(|l| l.starts_with(&format!("| {id} |")))
-                .unwrap()
+                .unwrap_or_else(|| panic!("no row {id} in\n{md}"))
                 .to_string()
         };
-        let r0 = row(&m.jobs[0].id);
-        assert!(r0.contains("density=0.5") && !r0.contains("sweep"), "{r0}");
+        let r0 = row("st-g00-r00");
+        assert!(r0.contains("density=10") && !r0.contains("sweep"), "{r0}");
         assert!(
             r0.contains("GRIT accuracy 1.000") && r0.contains("44 samples"),
             "{r0}"
         );
-        // The failed job: its error's first line, with the table's separator escaped.
-        let r3 = row(&m.jobs[3].id);
+        assert!(row("st-g00-r02").contains("| done | no vehicle scored |"));
+        // A single scored vehicle: NaN SEMs came back from JSON as null, the row still has its
+        // accuracy.
         assert!(
-            r3.contains("| failed |") && r3.contains("SUMO: boom \\| bad") && !r3.contains("second"),
-            "{r3}"
+            row("st-g01-r00").contains("GRIT accuracy 1.000") && row("st-g01-r00").contains("11 samples")
         );
-        // Per setting, the mean over replicates ± SEM: (1 + 0.5) / 2 = 0.75 ± 0.25.
-        let s0 = md
-            .lines()
-            .find(|l| l.contains("| density=0.5 "))
-            .unwrap_or_else(|| panic!("{md}"));
-        assert!(s0.contains("| 2 of 2 | 0.750 ± 0.250 |"), "{s0}");
-        let s1 = md.lines().find(|l| l.contains("| density=1.0 ")).unwrap();
-        assert!(s1.contains("| 1 of 2 | 0.250 |"), "{s1}");
+        // The failed job: its error's first line, the backslash and separator escaped.
+        let r = row("st-g01-r01");
+        assert!(
+            r.contains("| failed |") && r.contains("SUMO: boom \\\\\\| bad") && !r.contains("second"),
+            "{r}"
+        );
+        assert_eq!(r.matches(" | ").count(), 6, "{r}");
+        // Per setting, in job order (density 10 before 2), the mean over the replicates with
+        // samples ± SEM: (1 + 0.5) / 2 = 0.75 ± 0.25.
+        let section = &md[md.find("## Stress settings").unwrap()..];
+        let settings: Vec<&str> = section.lines().filter(|l| l.starts_with("| st-g0")).collect();
+        assert_eq!(settings.len(), 2, "{md}");
+        assert!(settings[0].contains("| density=10,sigma="), "{}", settings[0]);
+        assert!(
+            settings[0].contains("| 3 of 3 | 2 | 0.750 ± 0.250 |"),
+            "{}",
+            settings[0]
+        );
+        assert!(settings[1].contains("| density=2,sigma="), "{}", settings[1]);
+        assert!(
+            settings[1].contains("| 2 of 3 | 2 | 0.625 ± 0.375 |"),
+            "{}",
+            settings[1]
+        );
     }
 
     #[test]

@@ -3,12 +3,13 @@
 //! - Tree figures like the paper's trained-tree figure ([`tree_dot`], [`tree_svg`]): each node
 //!   shows its likelihood and its decision rule, each edge the multiplicative weight
 //!   child likelihood / parent likelihood and whether it is the True (T) or False (F) branch.
-//!   The SVG uses its own tidy layout (leaves left to right in order, each parent centred over
-//!   its children), no Graphviz needed.
+//!   The SVG uses its own tidy layout ([`layout`]: each parent centred over its children,
+//!   subtrees packed by their contours), no Graphviz needed.
 //! - One prediction explained ([`explain_prediction`]): per goal the path through its tree
 //!   with the weight of each step and a sentence ("G1 straight_on has likelihood 0.291
 //!   because the vehicle is in the correct lane (×1.97) and its angle in the lane is above
-//!   0.05 rad (×0.30)"), then the posterior (paper eq. 1; a missing tree counts as 0.5).
+//!   0.05 rad (here 0.10, ×0.30)": the paper's sentence with the observed values), then the
+//!   posterior (paper eq. 1; a missing tree counts as 0.5).
 //! - Tree statistics ([`tree_stats`]): depth and leaves per tree, and the average depth.
 
 use crate::features::{FEATURE_NAMES, IN_CORRECT_LANE, NUM_FEATURES};
@@ -129,7 +130,11 @@ pub fn rule_text(s: &Split) -> String {
 
 /// The phrase for taking one branch of a split ("its speed is above 5.53 m/s").
 pub fn step_phrase(s: &Split, went_true: bool) -> String {
-    let t = num(s.threshold);
+    phrase_at(s, went_true, &num(s.threshold))
+}
+
+/// [`step_phrase`] with the threshold written as `t`.
+fn phrase_at(s: &Split, went_true: bool, t: &str) -> String {
     let (yes, no) = match s.feature {
         0 => (
             format!("its path to the goal is longer than {t} m"),
@@ -467,14 +472,30 @@ pub struct GoalExplanation {
     pub sentence: String,
 }
 
-/// The observed value of a split's feature, with as many decimals (2 to 6) as it takes not to
-/// read as the printed threshold: "above 0.05 (here 0.10)", "above 0.05 (here 0.0504)".
-fn observed_text(value: f64, threshold: f64) -> String {
-    let t = num(threshold).parse::<f64>().ok();
+/// A split's threshold and the observed value as text at one precision, the fewest decimals
+/// (2 to 6) at which they read as different numbers in the right order: "above 0.05 (here
+/// 0.10)", "at most 0.0534 (here 0.0532)". The threshold at 2 decimals when the value is
+/// exactly on it.
+fn threshold_and_value(threshold: f64, value: f64) -> (String, String) {
+    let ordered = |t: &str, v: &str| match (t.parse::<f64>(), v.parse::<f64>()) {
+        (Ok(t), Ok(v)) => (v > t) == (value > threshold) && v != t,
+        _ => false,
+    };
     (2..=6)
-        .map(|d| crate::util::fixed_or_sig(value, d))
-        .find(|v| v.parse::<f64>().ok() != t)
-        .unwrap_or_else(|| format!("{value}"))
+        .map(|d| {
+            (
+                crate::util::fixed_or_sig(threshold, d),
+                crate::util::fixed_or_sig(value, d),
+            )
+        })
+        .find(|(t, v)| ordered(t, v))
+        .unwrap_or_else(|| {
+            if value == threshold {
+                (num(threshold), num(value))
+            } else {
+                (format!("{threshold}"), format!("{value}"))
+            }
+        })
 }
 
 /// The path a row takes through a tree, with the weight and the observed value of each step.
@@ -484,14 +505,20 @@ pub fn path_steps(tree: &Tree, x: &[f64; NUM_FEATURES]) -> Vec<Step> {
     while let Some(s) = tree.nodes[i].split {
         let went_true = x[s.feature] > s.threshold;
         let c = if went_true { s.true_child } else { s.false_child } as usize;
+        let (phrase, observed) = if s.feature == IN_CORRECT_LANE {
+            (step_phrase(&s, went_true), None)
+        } else {
+            let (t, v) = threshold_and_value(s.threshold, x[s.feature]);
+            (phrase_at(&s, went_true, &t), Some(v))
+        };
         steps.push(Step {
             node: i,
             split: s,
             went_true,
             weight: edge_weight(tree, i, c),
             likelihood: tree.nodes[c].likelihood,
-            phrase: step_phrase(&s, went_true),
-            observed: (s.feature != IN_CORRECT_LANE).then(|| observed_text(x[s.feature], s.threshold)),
+            phrase,
+            observed,
         });
         i = c;
     }

@@ -531,10 +531,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
                 .map(|((k, x), _)| format!("{k}={x}"))
                 .collect::<Vec<_>>()
                 .join("\n");
-            let nan = eval::Stat {
-                mean: f64::NAN,
-                sem: f64::NAN,
-            };
+            let nan = eval::mean_sem(&[]);
             eval::plot::SettingBars {
                 label,
                 accuracy: s.grit.as_ref().map(|e| e.overall.accuracy).unwrap_or(nan),

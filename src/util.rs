@@ -137,17 +137,22 @@ pub fn comma_list<T: std::fmt::Display>(items: &[T]) -> String {
 
 /// `x` with `decimals` decimals, for tables and figures; a non-zero `x` that would print as
 /// zero there gets two significant digits instead (`0.00027`, not `0.00`), and `-0` prints as
-/// `0`. Never uses an exponent.
+/// `0`. Below 1e-12 in magnitude it takes an exponent (`1.0e-300`) rather than hundreds of
+/// zeros.
 pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
-    let half_unit = 0.5 * 10f64.powi(-(decimals as i32));
-    if x != 0.0 && x.is_finite() && x.abs() < half_unit {
+    let s = format!("{x:.decimals$}");
+    let zero = s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.');
+    if x != 0.0 && x.is_finite() && zero {
+        if x.abs() < 1e-12 {
+            return format!("{x:.1e}");
+        }
         let sig = (1 - x.abs().log10().floor() as i32).max(decimals as i32) as usize;
         return format!("{x:.sig$}");
     }
-    let s = format!("{x:.decimals$}");
-    match s.strip_prefix('-') {
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
-        _ => s,
+    if zero {
+        s.trim_start_matches('-').to_string()
+    } else {
+        s
     }
 }
 
@@ -171,5 +176,12 @@ mod format_tests {
         assert_eq!(fixed_or_sig(0.99801, 4), "0.9980");
         assert_eq!(fixed_or_sig(-0.00001, 4), "-0.000010");
         assert_eq!(fixed_or_sig(f64::NAN, 2), "NaN");
+        // Ties that round to zero, extremes, no decimals.
+        assert_eq!(fixed_or_sig(0.5, 0), "0.50");
+        assert_eq!(fixed_or_sig(-0.5, 0), "-0.50");
+        assert_eq!(fixed_or_sig(0.005, 2), "0.01");
+        assert_eq!(fixed_or_sig(1e-300, 2), "1.0e-300");
+        assert_eq!(fixed_or_sig(2.5, 0), "2");
+        assert!(fixed_or_sig(1e300, 2).len() < 310);
     }
 }

@@ -144,6 +144,16 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
         json(&one.join("report.json"))["done"].as_u64().unwrap() as usize,
         "{report_md}"
     );
+    // Each done job's result cell is filled: metrics for the recognition jobs, counts for
+    // simulations.
+    for r in &rows {
+        let kind = r.split(" | ").nth(1).unwrap();
+        let ok = match kind {
+            "simulate" => r.contains(" tracks, "),
+            _ => r.contains("GRIT accuracy ") || r.contains("no vehicle scored"),
+        };
+        assert!(ok, "{r}");
+    }
     let files_one = job_files(&one);
     assert_eq!(
         files_one,

@@ -349,35 +349,54 @@ fn plots_are_written_deterministically() {
     assert!(plot_fraction_observed(&tmp.path().join("none"), "none", &[]).is_err());
 }
 
-/// `(x, width)` of every filled `<rect>` in an SVG whose fill is `fill`.
-fn rects_with_fill(svg: &str, fill: &str) -> Vec<(f64, f64)> {
-    let attr = |tag: &str, name: &str| -> f64 {
-        let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
-        tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
-    };
+/// A numeric attribute of an SVG start tag's text.
+fn attr(tag: &str, name: &str) -> f64 {
+    let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+    tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
+}
+
+/// The `<rect>` start tags of an SVG whose fill is `fill`.
+fn rects(svg: &str, fill: &str) -> Vec<String> {
     svg.split("<rect")
         .skip(1)
-        .map(|r| &r[..r.find('>').unwrap()])
+        .map(|r| r[..r.find('>').unwrap()].to_string())
         .filter(|r| r.contains(&format!("fill=\"{fill}\"")))
+        .collect()
+}
+
+/// `(x, width)` of every `<rect>` whose fill is `fill`.
+fn rects_with_fill(svg: &str, fill: &str) -> Vec<(f64, f64)> {
+    rects(svg, fill)
+        .iter()
         .map(|r| (attr(r, "x"), attr(r, "width")))
         .collect()
 }
 
-/// The x of the text element holding exactly `text`, and its font size.
-fn text_at(svg: &str, text: &str) -> (f64, f64) {
-    let tag = svg
-        .split("<text")
+/// `(y, height)` of every `<rect>` whose fill is `fill`.
+fn rect_heights(svg: &str, fill: &str) -> Vec<(f64, f64)> {
+    rects(svg, fill)
+        .iter()
+        .map(|r| (attr(r, "y"), attr(r, "height")))
+        .collect()
+}
+
+/// `(x, font size)` of every text element holding exactly `text`, in document order.
+fn texts_at(svg: &str, text: &str) -> Vec<(f64, f64)> {
+    svg.split("<text")
         .skip(1)
-        .find(|t| {
+        .filter(|t| {
             let body = &t[t.find('>').unwrap() + 1..];
             body[..body.find("</text>").unwrap()].trim() == text
         })
-        .unwrap_or_else(|| panic!("no text {text}"));
-    let attr = |name: &str| -> f64 {
-        let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
-        tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
-    };
-    (attr("x"), attr("font-size"))
+        .map(|t| (attr(t, "x"), attr(t, "font-size")))
+        .collect()
+}
+
+/// The x and font size of the first text element holding exactly `text`.
+fn text_at(svg: &str, text: &str) -> (f64, f64) {
+    *texts_at(svg, text)
+        .first()
+        .unwrap_or_else(|| panic!("no text {text}"))
 }
 
 #[test]
@@ -434,22 +453,6 @@ fn timing_bars_sit_over_their_labels_and_titles_fit() {
     );
 }
 
-/// `(y, height)` of every `<rect>` whose fill is `fill`.
-fn rect_heights(svg: &str, fill: &str) -> Vec<(f64, f64)> {
-    svg.split("<rect")
-        .skip(1)
-        .map(|r| &r[..r.find('>').unwrap()])
-        .filter(|r| r.contains(&format!("fill=\"{fill}\"")))
-        .map(|r| {
-            let attr = |name: &str| -> f64 {
-                let k = r.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
-                r[k..k + r[k..].find('"').unwrap()].parse().unwrap()
-            };
-            (attr("y"), attr("height"))
-        })
-        .collect()
-}
-
 #[test]
 fn setting_bars_are_as_high_as_their_means_and_sit_over_their_labels() {
     use grit_sumo::eval::Stat;
@@ -489,20 +492,7 @@ fn setting_bars_are_as_high_as_their_means_and_sit_over_their_labels() {
             );
         }
         // Centred over the labels of settings 0, 1 and 3 of this panel.
-        let label_x = |text: &str, nth: usize| {
-            svg.split("<text")
-                .skip(1)
-                .filter(|t| {
-                    let body = &t[t.find('>').unwrap() + 1..];
-                    body[..body.find("</text>").unwrap()].trim() == text
-                })
-                .map(|t| {
-                    let k = t.find(" x=\"").unwrap() + 4;
-                    t[k..k + t[k..].find('"').unwrap()].parse::<f64>().unwrap()
-                })
-                .nth(nth)
-                .unwrap()
-        };
+        let label_x = |text: &str, nth: usize| texts_at(&svg, text)[nth].0;
         for (k, setting) in [0, 1, 3].into_iter().enumerate() {
             for line in [format!("d={setting}"), format!("σ=0.{setting}")] {
                 let lx = label_x(&line, panel);

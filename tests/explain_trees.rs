@@ -33,13 +33,31 @@ fn paper_sentence_and_posterior() {
         ex[1].sentence,
         "G1 straight_on has likelihood 0.291 because the vehicle is in the correct lane (×1.97) and its angle in the lane is above 0.05 rad (here 0.10, ×0.30)"
     );
-    // An observed value that prints like its threshold gets more decimals.
+    // An observed value that prints like its threshold gets more decimals, and so does the
+    // threshold, so that the two read as different numbers in the right order.
     let near = explain_prediction(&m, &[(1, StraightOn, row(70.0, 1.0, 3.0, 0.0504))]).unwrap();
     assert!(
-        near[0].sentence.contains("above 0.05 rad (here 0.0504, ×0.30)"),
+        near[0].sentence.contains("above 0.0500 rad (here 0.0504, ×0.30)"),
         "{}",
         near[0].sentence
     );
+    let mut m2 = m.clone();
+    for t in &mut m2.trees {
+        for n in &mut t.tree.nodes {
+            if let Some(sp) = &mut n.split {
+                if sp.feature == 4 {
+                    sp.threshold = 0.0534;
+                }
+            }
+        }
+    }
+    for (v, want) in [
+        (0.0504, "at most 0.053 rad (here 0.050,"),
+        (0.0532, "at most 0.0534 rad (here 0.0532,"),
+    ] {
+        let e = explain_prediction(&m2, &[(1, StraightOn, row(70.0, 1.0, 3.0, v))]).unwrap();
+        assert!(e[0].sentence.contains(want), "{v}: {}", e[0].sentence);
+    }
     // Weights multiply from the root's 0.5 to the leaf.
     let prod: f64 = ex[1].steps.iter().map(|s| s.weight).product();
     assert!((0.5 * prod - 0.291).abs() < 1e-12);

@@ -212,13 +212,21 @@ pub fn bin_fraction(k: usize) -> f64 {
     k as f64 / 10.0
 }
 
-/// A mean with its standard error.
+/// A mean with its standard error. In JSON a NaN is written as `null` (serde_json's choice)
+/// and read back as NaN.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Stat {
     /// Mean (NaN for no values).
+    #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
     /// Standard error of the mean, sample standard deviation (ddof = 1) / √n (NaN for n < 2).
+    #[serde(deserialize_with = "nan_if_null")]
     pub sem: f64,
+}
+
+/// A number, or NaN for `null`.
+fn nan_if_null<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(<Option<f64> as serde::Deserialize>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 /// Mean and SEM (ddof = 1) of some values, summed in the given order.
@@ -590,19 +598,23 @@ pub fn write_timing_csv(path: &Path, rows: &[(String, TimingStats)]) -> Result<(
     Ok(())
 }
 
+/// A statistic for tables: `0.812 ± 0.031`, the mean alone when the SEM is undefined, `-` when
+/// the mean is.
+pub fn stat_text(s: Stat) -> String {
+    if s.mean.is_nan() {
+        "-".to_string()
+    } else if s.sem.is_nan() {
+        format!("{:.3}", s.mean)
+    } else {
+        format!("{:.3} ± {:.3}", s.mean, s.sem)
+    }
+}
+
 /// A plain-text table for terminals and notes: one row per fraction observed plus `all`, with
 /// the number of samples `n` in it and per method `accuracy ± SEM` and `normalised entropy ±
 /// SEM` (3 decimals), then the bin-averaged accuracy. Methods in the given order.
 pub fn summary_table(evals: &[MethodEval]) -> String {
-    let cell = |s: Stat| {
-        if s.mean.is_nan() {
-            "-".to_string()
-        } else if s.sem.is_nan() {
-            format!("{:.3}", s.mean)
-        } else {
-            format!("{:.3} ± {:.3}", s.mean, s.sem)
-        }
-    };
+    let cell = stat_text;
     let mut rows: Vec<Vec<String>> = Vec::new();
     // `n`: the samples in the bin (the first method's; methods are scored on the same ones).
     let mut header = vec!["fraction".to_string(), "n".to_string()];

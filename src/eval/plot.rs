@@ -71,6 +71,50 @@ pub(crate) fn fitted_font_size<DB: DrawingBackend>(
     size
 }
 
+/// White figure with a title fitted to its width; returns the area below the title.
+fn titled_figure<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    root.fill(&WHITE).map_err(e2s)?;
+    let size = fitted_font_size(&root, title, 34.0);
+    root.margin(12, 0, 0, 0).titled(title, (FONT, size)).map_err(e2s)
+}
+
+/// Black text of `size` px anchored at its top centre (labels under bars).
+fn centred_top(size: u32) -> TextStyle<'static> {
+    TextStyle::from((FONT, size).into_font())
+        .color(&BLACK)
+        .pos(plotters::style::text_anchor::Pos::new(
+            plotters::style::text_anchor::HPos::Center,
+            plotters::style::text_anchor::VPos::Top,
+        ))
+}
+
+/// A ±SEM whisker at `x` from `low` to `high`, with caps `cap` px to each side.
+fn whisker<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    x: f64,
+    (low, high): (f64, f64),
+    cap: i32,
+) -> DrawResult {
+    let style = BLACK.stroke_width(2);
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(x, low), (x, high)],
+            style,
+        )))
+        .map_err(e2s)?;
+    chart
+        .draw_series(
+            [low, high]
+                .into_iter()
+                .map(|y| EmptyElement::at((x, y)) + PathElement::new(vec![(-cap, 0), (cap, 0)], style)),
+        )
+        .map_err(e2s)?;
+    Ok(())
+}
+
 fn e2s<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
@@ -153,12 +197,7 @@ fn draw_fraction<DB: DrawingBackend>(
     title: &str,
     evals: &[MethodEval],
 ) -> DrawResult {
-    root.fill(&WHITE).map_err(e2s)?;
-    let size = fitted_font_size(&root, title, 34.0);
-    let root = root
-        .margin(12, 0, 0, 0)
-        .titled(title, (FONT, size))
-        .map_err(e2s)?;
+    let root = titled_figure(root, title)?;
     let panels = root.split_evenly((1, 2));
     draw_metric_panel(
         &panels[0],
@@ -279,13 +318,7 @@ fn draw_timing<DB: DrawingBackend>(
         .bold_line_style(RGBColor(210, 210, 210))
         .draw()
         .map_err(e2s)?;
-    let label_style =
-        TextStyle::from((FONT, 20).into_font())
-            .color(&BLACK)
-            .pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Center,
-                plotters::style::text_anchor::VPos::Top,
-            ));
+    let label_style = centred_top(20);
     for (i, (label, _)) in rows.iter().enumerate() {
         let (x, y) = chart.backend_coord(&(i as f64 + 0.5, lo));
         root.draw(&Text::new(label.clone(), (x, y + 10), label_style.clone()))
@@ -299,22 +332,7 @@ fn draw_timing<DB: DrawingBackend>(
             chart.draw_series(std::iter::once(bar)).map_err(e2s)?;
         }
         if t.sem.is_finite() && t.mean > 0.0 {
-            let low = (t.mean - t.sem).max(lo);
-            let hi_v = t.mean + t.sem;
-            let style = BLACK.stroke_width(2);
-            chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(x, low), (x, hi_v)],
-                    style,
-                )))
-                .map_err(e2s)?;
-            chart
-                .draw_series(
-                    [low, hi_v]
-                        .into_iter()
-                        .map(|y| EmptyElement::at((x, y)) + PathElement::new(vec![(-12, 0), (12, 0)], style)),
-                )
-                .map_err(e2s)?;
+            whisker(&mut chart, x, ((t.mean - t.sem).max(lo), t.mean + t.sem), 12)?;
         }
     }
     let p99: Vec<(f64, f64)> = rows
@@ -432,13 +450,7 @@ fn draw_settings_panel<DB: DrawingBackend>(
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()
         .map_err(e2s)?;
-    let style =
-        TextStyle::from((FONT, 18).into_font())
-            .color(&BLACK)
-            .pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Center,
-                plotters::style::text_anchor::VPos::Top,
-            ));
+    let style = centred_top(18);
     // `backend_coord` is in the figure's pixels, `area.draw` in the panel's.
     let (bx, by) = area.get_base_pixel();
     for (i, r) in rows.iter().enumerate() {
@@ -469,22 +481,13 @@ fn draw_settings_panel<DB: DrawingBackend>(
         .map_err(e2s)?
         .label(methods.0.to_string())
         .legend(move |(x, y)| Rectangle::new([(x, y - 8), (x + 24, y + 8)], color.mix(0.8).filled()));
-    let bar_style = BLACK.stroke_width(2);
     for &(x, s) in bars.iter().filter(|(_, s)| s.sem.is_finite()) {
-        let (low, high) = ((s.mean - s.sem).max(0.0), (s.mean + s.sem).min(1.0));
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                vec![(x, low), (x, high)],
-                bar_style,
-            )))
-            .map_err(e2s)?;
-        chart
-            .draw_series(
-                [low, high]
-                    .into_iter()
-                    .map(|y| EmptyElement::at((x, y)) + PathElement::new(vec![(-8, 0), (8, 0)], bar_style)),
-            )
-            .map_err(e2s)?;
+        whisker(
+            &mut chart,
+            x,
+            ((s.mean - s.sem).max(0.0), (s.mean + s.sem).min(1.0)),
+            8,
+        )?;
     }
     let base: Vec<(f64, f64)> = rows
         .iter()
@@ -521,12 +524,7 @@ fn draw_settings<DB: DrawingBackend>(
     methods: (&str, &str),
     rows: &[SettingBars],
 ) -> DrawResult {
-    root.fill(&WHITE).map_err(e2s)?;
-    let size = fitted_font_size(&root, title, 34.0);
-    let root = root
-        .margin(12, 0, 0, 0)
-        .titled(title, (FONT, size))
-        .map_err(e2s)?;
+    let root = titled_figure(root, title)?;
     let panels = root.split_evenly((1, 2));
     draw_settings_panel(
         &panels[0],

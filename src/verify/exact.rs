@@ -111,10 +111,17 @@ pub fn is_exact_f64(r: &BigRational) -> bool {
 
 /// A value for counterexample tables: the shortest decimal that reads back as exactly this
 /// `f64` (so a reader can place it against a tree's thresholds, however close), without an
-/// exponent; whole numbers without decimals.
+/// exponent between 1e-9 and 1e15; whole numbers without decimals; ±∞ as `∞`.
 pub fn short(x: f64) -> String {
     if x == 0.0 {
         return "0".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "∞" } else { "-∞" }.into();
+    }
+    // Exact either way; an exponent only where plain digits would run to dozens of zeros.
+    if x.abs() < 1e-9 || x.abs() >= 1e15 {
+        return format!("{x:e}");
     }
     format!("{x}")
 }

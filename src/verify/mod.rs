@@ -379,7 +379,14 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
                     let _ = writeln!(s, "| {name} | true or false |");
                 } else {
                     let (lo, hi) = query::physical_bounds(f);
-                    let _ = writeln!(s, "| {name} | [{}, {}] |", exact::short(lo), exact::short(hi));
+                    let _ = writeln!(
+                        s,
+                        "| {name} | {}{}, {}{} |",
+                        if lo.is_finite() { "[" } else { "(" },
+                        exact::short(lo),
+                        exact::short(hi),
+                        if hi.is_finite() { "]" } else { ")" }
+                    );
                 }
             }
             s.push('\n');
