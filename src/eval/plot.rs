@@ -91,6 +91,37 @@ fn centred_top(size: u32) -> TextStyle<'static> {
         ))
 }
 
+/// The legend of an accuracy or entropy panel.
+fn panel_legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    pos: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .margin(12)
+        .legend_area_size(40)
+        .label_font((FONT, 22))
+        .background_style(WHITE.mix(0.9))
+        .border_style(RGBColor(160, 160, 160))
+        .draw()
+        .map_err(e2s)
+}
+
+/// A titled figure of two panels side by side, accuracy left and normalised entropy right;
+/// `panel(area, name, is_accuracy)` draws one.
+fn accuracy_and_entropy<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    mut panel: impl FnMut(&DrawingArea<DB, Shift>, &str, bool) -> DrawResult,
+) -> DrawResult {
+    let root = titled_figure(root, title)?;
+    let panels = root.split_evenly((1, 2));
+    panel(&panels[0], "Accuracy", true)?;
+    panel(&panels[1], "Normalised entropy", false)?;
+    root.present().map_err(e2s)
+}
+
 /// A ±SEM whisker at `x` from `low` to `high`, with caps `cap` px to each side.
 fn whisker<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
     chart: &mut ChartContext<'_, DB, CT>,
@@ -179,17 +210,7 @@ fn draw_metric_panel<DB: DrawingBackend>(
             .draw_series(line.iter().map(|&p| Circle::new(p, 5, color.filled())))
             .map_err(e2s)?;
     }
-    chart
-        .configure_series_labels()
-        .position(legend_pos)
-        .margin(12)
-        .legend_area_size(40)
-        .label_font((FONT, 22))
-        .background_style(WHITE.mix(0.9))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()
-        .map_err(e2s)?;
-    Ok(())
+    panel_legend(&mut chart, legend_pos)
 }
 
 fn draw_fraction<DB: DrawingBackend>(
@@ -197,24 +218,25 @@ fn draw_fraction<DB: DrawingBackend>(
     title: &str,
     evals: &[MethodEval],
 ) -> DrawResult {
-    let root = titled_figure(root, title)?;
-    let panels = root.split_evenly((1, 2));
-    draw_metric_panel(
-        &panels[0],
-        evals,
-        "Accuracy",
-        &|m| m.accuracy,
-        SeriesLabelPosition::LowerRight,
-    )?;
-    draw_metric_panel(
-        &panels[1],
-        evals,
-        "Normalised entropy",
-        &|m| m.norm_entropy,
-        SeriesLabelPosition::LowerLeft,
-    )?;
-    root.present().map_err(e2s)?;
-    Ok(())
+    accuracy_and_entropy(root, title, |area, name, acc| {
+        if acc {
+            draw_metric_panel(
+                area,
+                evals,
+                name,
+                &|m| m.accuracy,
+                SeriesLabelPosition::LowerRight,
+            )
+        } else {
+            draw_metric_panel(
+                area,
+                evals,
+                name,
+                &|m| m.norm_entropy,
+                SeriesLabelPosition::LowerLeft,
+            )
+        }
+    })
 }
 
 /// Renders with an SVG and a PNG backend and writes `<stem>.svg` and `<stem>.png` atomically.
@@ -505,17 +527,7 @@ fn draw_settings_panel<DB: DrawingBackend>(
             .label(methods.1.to_string())
             .legend(move |(x, y)| diamond((x + 12, y)));
     }
-    chart
-        .configure_series_labels()
-        .position(legend_pos)
-        .margin(12)
-        .legend_area_size(40)
-        .label_font((FONT, 22))
-        .background_style(WHITE.mix(0.9))
-        .border_style(RGBColor(160, 160, 160))
-        .draw()
-        .map_err(e2s)?;
-    Ok(())
+    panel_legend(&mut chart, legend_pos)
 }
 
 fn draw_settings<DB: DrawingBackend>(
@@ -524,26 +536,16 @@ fn draw_settings<DB: DrawingBackend>(
     methods: (&str, &str),
     rows: &[SettingBars],
 ) -> DrawResult {
-    let root = titled_figure(root, title)?;
-    let panels = root.split_evenly((1, 2));
-    draw_settings_panel(
-        &panels[0],
-        "Accuracy",
-        methods,
-        rows,
-        &|r| (r.accuracy, r.baseline.map(|b| b.0)),
-        SeriesLabelPosition::UpperRight,
-    )?;
-    draw_settings_panel(
-        &panels[1],
-        "Normalised entropy",
-        methods,
-        rows,
-        &|r| (r.norm_entropy, r.baseline.map(|b| b.1)),
-        SeriesLabelPosition::UpperRight,
-    )?;
-    root.present().map_err(e2s)?;
-    Ok(())
+    accuracy_and_entropy(root, title, |area, name, acc| {
+        let value = |r: &SettingBars| {
+            if acc {
+                (r.accuracy, r.baseline.map(|b| b.0))
+            } else {
+                (r.norm_entropy, r.baseline.map(|b| b.1))
+            }
+        };
+        draw_settings_panel(area, name, methods, rows, &value, SeriesLabelPosition::UpperRight)
+    })
 }
 
 /// Draws accuracy and normalised entropy per setting, side by side: one bar (±SEM) per setting
