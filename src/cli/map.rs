@@ -190,11 +190,7 @@ fn info_text(map: &LaneMap) -> String {
     let _ = writeln!(
         s,
         "conflicts:        {total_conf} ({})",
-        if detail.is_empty() {
-            "none".to_string()
-        } else {
-            detail.join(", ")
-        }
+        list_or_none(&detail, ", ")
     );
     let problems = map.problems();
     if problems.is_empty() {
@@ -235,15 +231,7 @@ fn lanes_text(map: &LaneMap) -> String {
             flags.join(" ")
         );
         let succ: Vec<&str> = l.successors.iter().map(|&j| name(j)).collect();
-        let _ = writeln!(
-            s,
-            "  successors: {}",
-            if succ.is_empty() {
-                "none".to_string()
-            } else {
-                succ.join(" ")
-            }
-        );
+        let _ = writeln!(s, "  successors: {}", list_or_none(&succ, " "));
         for (side, nb) in [("left", l.left), ("right", l.right)] {
             if let Some(nb) = nb {
                 let _ = writeln!(
@@ -322,4 +310,13 @@ fn render(a: RenderArgs) -> anyhow::Result<()> {
         goals.len()
     );
     Ok(())
+}
+
+/// `items` joined by `sep`, or `none` when there are none.
+fn list_or_none<T: AsRef<str>>(items: &[T], sep: &str) -> String {
+    if items.is_empty() {
+        "none".to_string()
+    } else {
+        items.iter().map(AsRef::as_ref).collect::<Vec<_>>().join(sep)
+    }
 }
