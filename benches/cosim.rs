@@ -1,12 +1,13 @@
 //! Benchmark: the overhead of online GRIT inside a live SUMO run. For each scenario, one
 //! co-simulation at the default density (the scenario's demand and duration) times SUMO's
-//! steps, the state snapshot and the GRIT work (features, two posteriors per vehicle and step,
-//! bookkeeping, scoring) in the same run, and prints (SUMO + GRIT) / SUMO with SUMO = step +
-//! snapshot (target ≤ 1.10), the strict ratio against the steps alone, and the GRIT time per
-//! vehicle-step; for posteriors every step, every 5 steps (5 Hz), and every step with GRIT on
-//! its own thread (`pipe`): `wall` is the whole loop's wall-clock time / (SUMO step +
-//! snapshot), the slowdown a user sees (inline ≈ `ratio`; pipelined, GRIT's time overlaps
-//! SUMO's when a core is free). The time split of GRIT (features, inference, scoring) follows.
+//! steps, the state snapshot (pose and motion: the fields GRIT reads) and the GRIT work
+//! (features, two posteriors per vehicle and step, bookkeeping, scoring) in the same run, and
+//! prints (SUMO + GRIT) / SUMO with SUMO = step + snapshot (target ≤ 1.10), the strict ratio
+//! against the steps alone, and the GRIT time per vehicle-step; for posteriors every step,
+//! every 5 steps (5 Hz), and every step with GRIT on its own thread (`pipe`): `wall` is the
+//! whole loop's wall-clock time / (SUMO step + snapshot), the slowdown a user sees (inline ≈
+//! `ratio`; pipelined, GRIT's time overlaps SUMO's when a core is free). The time split of
+//! GRIT (features, inference, scoring) follows.
 //!
 //! The model is `models/<scenario>.json` when present, else one trained on two short
 //! simulated runs (seeds 1 and 2, 120 s). Run: `cargo bench --bench cosim` (env

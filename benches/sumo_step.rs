@@ -7,7 +7,7 @@
 //!
 //! Run: `cargo bench --bench sumo_step` (env `GRIT_BENCH_STEPS`, `GRIT_BENCH_REPS`).
 
-use grit_sumo::sumo::{SimConfig, Simulation, Snapshot};
+use grit_sumo::sumo::{SimConfig, Simulation, Snapshot, SnapshotFields};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -75,6 +75,22 @@ fn rust_loop(steps: u64) -> ((f64, f64), f64, u64) {
     (t.stop(), sum, n)
 }
 
+/// The Rust API loop reading pose and motion only (`SnapshotFields::Motion`, what recordings
+/// and online GRIT read). Returns ((wall s, CPU s), vehicle states).
+fn motion_loop(steps: u64) -> ((f64, f64), u64) {
+    let mut sim = Simulation::start(&config()).expect("start");
+    let mut snap = Snapshot::default();
+    let mut n = 0u64;
+    let t = Timer::start();
+    for _ in 0..steps {
+        sim.step().expect("step");
+        sim.snapshot_fields(&mut snap, SnapshotFields::Motion)
+            .expect("snapshot");
+        n += snap.vehicles.len() as u64;
+    }
+    (t.stop(), n)
+}
+
 /// The C++ loop inside the shim. Returns ((wall s, CPU s), checksum, vehicle states).
 fn cpp_loop(steps: u64) -> ((f64, f64), f64, u64) {
     let mut sim = Simulation::start(&config()).expect("start");
@@ -97,7 +113,7 @@ fn main() {
     let quick = std::env::args().all(|a| a != "--bench");
     let steps = env_u64("GRIT_BENCH_STEPS", if quick { 200 } else { 5000 });
     let reps = env_u64("GRIT_BENCH_REPS", if quick { 1 } else { 7 }) as usize;
-    let (mut t_step, mut t_rust, mut t_cpp) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut t_step, mut t_rust, mut t_cpp, mut t_motion) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let mut states = 0;
     for rep in 0..reps {
         // Alternate the order so that drifts of the shared machine hit both alike.
@@ -119,6 +135,9 @@ fn main() {
         t_rust.push(r.0);
         t_cpp.push(c.0);
         t_step.push(step_only(steps));
+        let m = motion_loop(steps);
+        assert_eq!(m.1, r.2, "the motion-only read sees the same vehicles");
+        t_motion.push(m.0);
     }
     let wall = |v: &[(f64, f64)]| median(v.iter().map(|x| x.0).collect());
     let cpu = |v: &[(f64, f64)]| min(&v.iter().map(|x| x.1).collect::<Vec<_>>());
@@ -130,7 +149,7 @@ fn main() {
         ("CPU time, min of reps", &cpu as &dyn Fn(&[(f64, f64)]) -> f64),
         ("wall time, median", &wall),
     ] {
-        let (s, r, c) = (f(&t_step), f(&t_rust), f(&t_cpp));
+        let (s, r, c, m) = (f(&t_step), f(&t_rust), f(&t_cpp), f(&t_motion));
         let per = |t: f64| (t - s).max(0.0) / states.max(1) as f64 * 1e9;
         println!("  [{label}]");
         println!("    step only (no reads):           {:8.1} ms", s * 1e3);
@@ -152,6 +171,17 @@ fn main() {
             println!(
                 "    ratio of read overheads:        {:8.3}  ((Rust - step) / (C++ - step))",
                 (r - s) / (c - s)
+            );
+        }
+        println!(
+            "    Rust API, pose and motion only: {:8.1} ms  ({:.0} ns per vehicle-state read)",
+            m * 1e3,
+            per(m)
+        );
+        if r > s {
+            println!(
+                "    motion-only / full read:        {:8.3}  ((motion - step) / (Rust - step))",
+                (m - s) / (r - s)
             );
         }
     }

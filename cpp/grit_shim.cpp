@@ -115,25 +115,34 @@ const StaticInfo &statics_of(uint32_t vid, const std::string &id) {
     return info;
 }
 
-/// Reads one vehicle's state with libsumo's getters.
-void read_vehicle(const std::string &id, GritVehicleRaw &r) {
+/// Reads one vehicle's state with libsumo's getters: the motion fields always, the lane fields
+/// when `lane_fields` (otherwise they are set to "none").
+void read_vehicle(const std::string &id, GritVehicleRaw &r, bool lane_fields) {
     const uint32_t vid = g_state.strings.intern(id);
     const StaticInfo &info = statics_of(vid, id);
     const libsumo::TraCIPosition p = libsumo::Vehicle::getPosition(id);
     r.id = vid;
-    r.lane = g_state.strings.intern(libsumo::Vehicle::getLaneID(id));
-    r.edge = g_state.strings.intern(libsumo::Vehicle::getRoadID(id));
     r.vtype = info.vtype;
     r.vclass = info.vclass;
-    r.lane_index = libsumo::Vehicle::getLaneIndex(id);
     r.x = p.x;
     r.y = p.y;
     r.angle = libsumo::Vehicle::getAngle(id);
     r.speed = libsumo::Vehicle::getSpeed(id);
     r.accel = libsumo::Vehicle::getAcceleration(id);
     r.lat_speed = libsumo::Vehicle::getLateralSpeed(id);
-    r.lane_pos = libsumo::Vehicle::getLanePosition(id);
-    r.lat_pos = libsumo::Vehicle::getLateralLanePosition(id);
+    if (lane_fields) {
+        r.lane = g_state.strings.intern(libsumo::Vehicle::getLaneID(id));
+        r.edge = g_state.strings.intern(libsumo::Vehicle::getRoadID(id));
+        r.lane_index = libsumo::Vehicle::getLaneIndex(id);
+        r.lane_pos = libsumo::Vehicle::getLanePosition(id);
+        r.lat_pos = libsumo::Vehicle::getLateralLanePosition(id);
+    } else {
+        r.lane = 0;
+        r.edge = 0;
+        r.lane_index = libsumo::INVALID_INT_VALUE;
+        r.lane_pos = libsumo::INVALID_DOUBLE_VALUE;
+        r.lat_pos = libsumo::INVALID_DOUBLE_VALUE;
+    }
     r.length = info.length;
     r.width = info.width;
 }
@@ -339,9 +348,13 @@ int grit_vehicle_count(size_t *n) {
     });
 }
 
-int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n) {
+int grit_snapshot_fields(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields) {
     return guard([&] {
         if (n == nullptr || (out == nullptr && cap > 0)) return arg_error("grit_snapshot: null pointer");
+        if ((fields & ~uint32_t(GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE)) != 0) {
+            return arg_error("grit_snapshot_fields: unknown field bits");
+        }
+        const bool lane_fields = (fields & GRIT_FIELDS_LANE) != 0;
         g_state.id_scratch = libsumo::Vehicle::getIDList();
         const auto &ids = g_state.id_scratch;
         *n = ids.size();
@@ -350,10 +363,14 @@ int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n) {
             return int(GRIT_ERR_BUFFER);
         }
         for (size_t i = 0; i < ids.size(); ++i) {
-            read_vehicle(ids[i], out[i]);
+            read_vehicle(ids[i], out[i], lane_fields);
         }
         return int(GRIT_OK);
     });
+}
+
+int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n) {
+    return grit_snapshot_fields(out, cap, n, GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE);
 }
 
 int grit_ids(GritIdList which, uint32_t *out, size_t cap, size_t *n) {
@@ -461,7 +478,7 @@ int grit_bench_cpp_loop(uint64_t steps, double *checksum, uint64_t *vehicle_stat
             const std::vector<std::string> ids = libsumo::Vehicle::getIDList();
             buf.resize(ids.size());
             for (size_t i = 0; i < ids.size(); ++i) {
-                read_vehicle(ids[i], buf[i]);
+                read_vehicle(ids[i], buf[i], true);
             }
             for (const GritVehicleRaw &r : buf) {
                 const double a = r.angle * kDeg;

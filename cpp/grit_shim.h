@@ -124,6 +124,22 @@ int grit_vehicle_count(size_t *n);
  */
 int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n);
 
+/** Which groups of fields grit_snapshot_fields() reads (bit flags). */
+typedef enum GritFields {
+    /** Position, angle, speed, acceleration, lateral speed (and the static id, type, class,
+        length and width, which every snapshot fills). */
+    GRIT_FIELDS_MOTION = 1,
+    /** Lane and edge ids, lane index, position along and offset from the lane. */
+    GRIT_FIELDS_LANE = 2,
+} GritFields;
+
+/**
+ * grit_snapshot() reading only the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is
+ * always read). Fields of groups not read are "none": lane and edge 0, lane_index -2^30,
+ * lane_pos and lat_pos -2^30. grit_snapshot() is fields = GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE.
+ */
+int grit_snapshot_fields(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields);
+
 /** Which id list grit_ids() reads. */
 typedef enum GritIdList {
     /** Vehicles that departed (were inserted) in the last step. */

@@ -29,8 +29,9 @@
 //! the last second of the run.
 //!
 //! # Overhead
-//! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot)
-//! and the GRIT work (features, inference, bookkeeping, scoring, logging), with the features,
+//! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot;
+//! pose and motion only, [`crate::sumo::SnapshotFields::Motion`]: the lane getters GRIT does
+//! not use are not called, so they do not pad SUMO's side of the ratio) and the GRIT work (features, inference, bookkeeping, scoring, logging), with the features,
 //! the inference and the scoring also timed apart. `benches/cosim.rs` prints the ratios per
 //! scenario. What keeps the GRIT work small, every step exact (the posteriors are the offline
 //! ones bit for bit):
@@ -174,7 +175,7 @@ pub struct Overhead {
     pub predictions: u64,
     /// Time in SUMO's `step()`.
     pub sumo_step_s: f64,
-    /// Time reading every vehicle's state (`snapshot`).
+    /// Time reading every vehicle's pose and motion (`snapshot_fields`, motion only).
     pub snapshot_s: f64,
     /// Time of the GRIT work: states, features, inference, bookkeeping, scoring, logging.
     pub grit_s: f64,
@@ -644,7 +645,7 @@ pub fn run_cosim(
         let t0 = Instant::now();
         sim.step()?;
         let t1 = Instant::now();
-        sim.snapshot(snap)?;
+        sim.snapshot_fields(snap, crate::sumo::SnapshotFields::Motion)?;
         let t2 = Instant::now();
         sumo.sumo_step_s += (t1 - t0).as_secs_f64();
         sumo.snapshot_s += (t2 - t1).as_secs_f64();

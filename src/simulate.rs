@@ -416,7 +416,8 @@ pub fn simulate_scenario_observed(
     let mut states = 0u64;
     for frame in 0..prep.frames {
         sim.step()?;
-        sim.snapshot(&mut snap)?;
+        // Recordings hold pose and motion only: the lane getters are not called.
+        sim.snapshot_fields(&mut snap, crate::sumo::SnapshotFields::Motion)?;
         let time = frame as f64 * dt;
         for v in &snap.vehicles {
             let sym = v.id.0 as usize;

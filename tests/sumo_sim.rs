@@ -1,7 +1,8 @@
 //! Tests of the in-process SUMO API on the T-junction in tests/data/sumo/.
 
 use grit_sumo::sumo::{
-    heading_from_sumo_angle, run_simulation, test_lock, SimConfig, SimRun, Simulation, Snapshot, SumoError,
+    heading_from_sumo_angle, run_simulation, test_lock, SimConfig, SimRun, Simulation, Snapshot,
+    SnapshotFields, SumoError,
 };
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -113,6 +114,7 @@ fn snapshot_matches_sumo_getters() {
         .seed(42);
     let mut sim = Simulation::start(&config).unwrap();
     let mut snap = Snapshot::default();
+    let mut motion = Snapshot::default();
     let mut checked = 0;
     let mut max_vehicles = 0;
     let mut classes = std::collections::BTreeSet::new();
@@ -120,6 +122,21 @@ fn snapshot_matches_sumo_getters() {
         sim.step().unwrap();
         sim.snapshot(&mut snap).unwrap();
         assert_eq!(snap.invalid, 0);
+        // The motion-only read of the same step: the same vehicles and values, no lane fields.
+        sim.snapshot_fields(&mut motion, SnapshotFields::Motion).unwrap();
+        assert_eq!(motion.time, snap.time);
+        assert_eq!(motion.vehicles.len(), snap.vehicles.len());
+        for (m, v) in motion.vehicles.iter().zip(&snap.vehicles) {
+            let lane_free = grit_sumo::sumo::VehicleState {
+                lane: None,
+                lane_index: None,
+                lane_pos: None,
+                lat_offset: None,
+                edge: None,
+                ..*v
+            };
+            assert_eq!(*m, lane_free);
+        }
         max_vehicles = max_vehicles.max(snap.vehicles.len());
         assert_eq!(snap.vehicles.len(), sim.vehicle_ids().unwrap().len());
         assert_eq!(snap.vehicles.len(), sim.vehicle_count().unwrap());

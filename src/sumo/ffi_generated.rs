@@ -192,6 +192,24 @@ unsafe extern "C" {
         n: *mut usize,
     ) -> ::std::os::raw::c_int;
 }
+/** Position, angle, speed, acceleration, lateral speed (and the static id, type, class,
+length and width, which every snapshot fills).*/
+pub const GRIT_FIELDS_MOTION: GritFields = 1;
+/// Lane and edge ids, lane index, position along and offset from the lane.
+pub const GRIT_FIELDS_LANE: GritFields = 2;
+/// Which groups of fields grit_snapshot_fields() reads (bit flags).
+pub type GritFields = ::std::os::raw::c_uint;
+unsafe extern "C" {
+    /** grit_snapshot() reading only the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is
+ always read). Fields of groups not read are "none": lane and edge 0, lane_index -2^30,
+ lane_pos and lat_pos -2^30. grit_snapshot() is fields = GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE.*/
+    pub fn grit_snapshot_fields(
+        out: *mut GritVehicleRaw,
+        cap: usize,
+        n: *mut usize,
+        fields: u32,
+    ) -> ::std::os::raw::c_int;
+}
 /// Vehicles that departed (were inserted) in the last step.
 pub const GRIT_IDS_DEPARTED: GritIdList = 0;
 /// Vehicles that arrived (left the network) in the last step.

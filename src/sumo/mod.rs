@@ -35,8 +35,8 @@ use std::sync::{Mutex, MutexGuard};
 
 pub use run::{run_simulation, SimRun, SimSummary};
 pub use sim::{
-    heading_from_sumo_angle, sumo_angle_from_heading, SimConfig, Simulation, Snapshot, Sym, VehicleState,
-    DEFAULT_STEP_LENGTH,
+    heading_from_sumo_angle, sumo_angle_from_heading, SimConfig, Simulation, Snapshot, SnapshotFields, Sym,
+    VehicleState, DEFAULT_STEP_LENGTH,
 };
 
 /// The SUMO version this crate pins and is built against.

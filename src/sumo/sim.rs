@@ -260,7 +260,8 @@ pub struct VehicleState {
     pub accel: f64,
     /// Lateral speed (m/s, positive to the left).
     pub lat_speed: f64,
-    /// Lane id, `None` when on no lane (free placement by moveToXY).
+    /// Lane id, `None` when on no lane (free placement by moveToXY) or not read
+    /// ([`SnapshotFields::Motion`]; likewise the other lane fields and `edge`).
     pub lane: Option<Sym>,
     /// Lane index (0 = outermost), `None` when on no lane.
     pub lane_index: Option<u32>,
@@ -278,6 +279,18 @@ pub struct VehicleState {
     pub vclass: Sym,
     /// Vehicle type id.
     pub vtype: Sym,
+}
+
+/// Which fields [`Simulation::snapshot_fields`] reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SnapshotFields {
+    /// Every field of [`VehicleState`].
+    #[default]
+    All,
+    /// Pose and motion only (position, heading, speed, acceleration, lateral speed, and the
+    /// per-vehicle constants); the lane fields are `None`. What recordings and online GRIT
+    /// need.
+    Motion,
 }
 
 /// A reusable buffer for the state of every vehicle in one step.
@@ -554,8 +567,20 @@ impl Simulation {
     }
 
     /// Fills `snap` with the state of every vehicle now in the network (one FFI call for all
-    /// vehicles), reusing its buffers.
+    /// vehicles), reusing its buffers: every field ([`SnapshotFields::All`]).
     pub fn snapshot(&mut self, snap: &mut Snapshot) -> Result<(), SumoError> {
+        self.snapshot_fields(snap, SnapshotFields::All)
+    }
+
+    /// [`Self::snapshot`] reading only `fields`: with [`SnapshotFields::Motion`] the lane
+    /// fields of every [`VehicleState`] (`lane`, `lane_index`, `lane_pos`, `lat_offset`,
+    /// `edge`) are `None`, and the five libsumo getters behind them are not called (half of
+    /// the getters per vehicle). The other fields are the same as with [`Self::snapshot`].
+    pub fn snapshot_fields(&mut self, snap: &mut Snapshot, fields: SnapshotFields) -> Result<(), SumoError> {
+        let bits = match fields {
+            SnapshotFields::All => ffi::GRIT_FIELDS_MOTION | ffi::GRIT_FIELDS_LANE,
+            SnapshotFields::Motion => ffi::GRIT_FIELDS_MOTION,
+        };
         // The buffer only grows; when SUMO has more vehicles than it holds, the shim says how
         // many (GRIT_ERR_BUFFER, nothing filled) and the call is repeated once.
         if snap.raw.is_empty() {
@@ -564,7 +589,8 @@ impl Simulation {
         let count = loop {
             let mut n = 0usize;
             // SAFETY: snap.raw has snap.raw.len() writable elements.
-            let status = unsafe { ffi::grit_snapshot(snap.raw.as_mut_ptr(), snap.raw.len(), &mut n) };
+            let status =
+                unsafe { ffi::grit_snapshot_fields(snap.raw.as_mut_ptr(), snap.raw.len(), &mut n, bits) };
             if status == ffi::GRIT_ERR_BUFFER as i32 {
                 snap.raw.resize(n.max(snap.raw.len()) * 2, zero_raw());
                 continue;
