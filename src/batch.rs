@@ -66,7 +66,10 @@
 //! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings.
 //!
 //! A rerun skips jobs whose `result.json` matches their spec; a job directory without one is
-//! cleared and the job runs again.
+//! cleared and the job runs again. A directory whose `jobs/` holds a job the manifest does not
+//! have (another manifest's outputs, or a job since removed from the manifest) is refused
+//! before anything is written ([`BatchError::ForeignJobs`]), by [`run_batch`] and [`merge`]
+//! alike: use a fresh directory, or remove those job directories.
 
 use crate::scenario::{synthetic, Scenario};
 use crate::simulate::{simulate_scenario, SimulateParams};
@@ -128,6 +131,41 @@ pub enum BatchError {
     /// A `--shard` argument is not `i/N` with 0 ≤ i < N.
     #[error("bad shard '{0}': expected i/N with 0 <= i < N (e.g. 0/4)")]
     Shard(String),
+    /// The output directory holds job directories that are not jobs of the manifest being run
+    /// or merged: the outputs of another manifest, which the run would mix with its own.
+    #[error("{}", foreign_message(dir, foreign, manifest))]
+    ForeignJobs {
+        /// The output directory (`--out`).
+        dir: PathBuf,
+        /// The ids of the foreign job directories under `dir/jobs/`, sorted (all of them; the
+        /// message names the first three).
+        foreign: Vec<String>,
+        /// The manifest run, or the `jobs.json` of the shards merged.
+        manifest: PathBuf,
+    },
+}
+
+/// How many foreign job ids a [`BatchError::ForeignJobs`] message names.
+const FOREIGN_SHOWN: usize = 3;
+
+fn foreign_message(dir: &Path, foreign: &[String], manifest: &Path) -> String {
+    let shown = foreign[..foreign.len().min(FOREIGN_SHOWN)].join(", ");
+    let more = match foreign.len().saturating_sub(FOREIGN_SHOWN) {
+        0 => String::new(),
+        n => format!(" and {n} more"),
+    };
+    let (noun, verb) = if foreign.len() == 1 {
+        ("job", "is")
+    } else {
+        ("jobs", "are")
+    };
+    format!(
+        "{}: holds the outputs of another manifest ({noun} {shown}{more} {verb} not in {}); \
+         use a fresh --out directory, or remove those job directories from {}",
+        dir.display(),
+        manifest.display(),
+        dir.join("jobs").display()
+    )
 }
 
 /// What a job does; each kind is the library function of the command of the same name.
@@ -1232,6 +1270,42 @@ fn failure(out: &Path, spec: &JobSpec) -> Option<JobFailureRecord> {
     (r.id == spec.id && r.spec_hash == spec.spec_hash()).then_some(r)
 }
 
+/// The names of the job directories under `out/jobs/` that are not ids of `jobs`, sorted
+/// (hidden entries and plain files are not job directories).
+fn foreign_job_dirs(out: &Path, jobs: &[JobSpec]) -> Result<Vec<String>, BatchError> {
+    let dir = out.join("jobs");
+    let entries = match std::fs::read_dir(&dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(IoError::new(&dir, e).into()),
+    };
+    let ids: BTreeSet<&str> = jobs.iter().map(|j| j.id.as_str()).collect();
+    let mut foreign = Vec::new();
+    for e in entries {
+        let e = e.map_err(|e| IoError::new(&dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !name.starts_with('.') && e.path().is_dir() && !ids.contains(name.as_str()) {
+            foreign.push(name);
+        }
+    }
+    foreign.sort();
+    Ok(foreign)
+}
+
+/// Refuses an output directory holding another manifest's job directories
+/// ([`BatchError::ForeignJobs`]); `manifest` names what `jobs` come from in the message.
+fn check_no_foreign_jobs(out: &Path, jobs: &[JobSpec], manifest: &Path) -> Result<(), BatchError> {
+    let foreign = foreign_job_dirs(out, jobs)?;
+    if foreign.is_empty() {
+        return Ok(());
+    }
+    Err(BatchError::ForeignJobs {
+        dir: out.to_path_buf(),
+        foreign,
+        manifest: manifest.to_path_buf(),
+    })
+}
+
 fn jobs_json(jobs: &[JobSpec]) -> Result<String, BatchError> {
     serde_json::to_string_pretty(jobs)
         .map(|s| s + "\n")
@@ -1500,9 +1574,15 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
 
 /// Runs a manifest's jobs (or one shard's) into `opts.out`; see the module docs. Returns the
 /// run summary (also written to `summary.json`); failed jobs are in it, not an `Err`.
+///
+/// Before writing anything, refuses an `opts.out` whose `jobs/` holds directories of jobs the
+/// manifest does not have ([`BatchError::ForeignJobs`]: the outputs of another manifest). The
+/// same manifest (a resume, another shard), or one that adds jobs or changes the parameters of
+/// its ids, passes; a changed job runs again.
 pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, BatchError> {
     let t0 = Instant::now();
     let out = &opts.out;
+    check_no_foreign_jobs(out, &manifest.jobs, &manifest.path)?;
     util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
     let mine = manifest.shard_jobs(opts.shard);
     let mut per_job: Vec<RunJob> = Vec::new();
@@ -1719,7 +1799,9 @@ fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
 
 /// Joins shard directories into `out`: checks they share one `jobs.json`, copies each job's
 /// directory (a done one wins over a failed one) and writes `jobs.json`, `report.json` (the
-/// same bytes as an unsharded run's) and `summary.json`.
+/// same bytes as an unsharded run's) and `summary.json`. Like [`run_batch`], refuses an `out`
+/// holding job directories that are not jobs of the shards' manifest
+/// ([`BatchError::ForeignJobs`]) before writing anything.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     let Some(first) = dirs.first() else {
         return Err(BatchError::Dir {
@@ -1741,6 +1823,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         }
     }
     let jobs: Vec<JobSpec> = read_json(&first.join(JOBS_FILE))?;
+    check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
     for spec in &jobs {
         let done = dirs.iter().find(|d| finished(d, spec).is_some());
         let src = done.or_else(|| dirs.iter().find(|d| failure(d, spec).is_some()));

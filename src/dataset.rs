@@ -17,6 +17,13 @@
 //!    [`crate::features`], goal types from the first state; `episode` = the recording id.
 //!
 //! Other road users (front/oncoming) are all tracks but pedestrians and parked tracks.
+//!
+//! Datasets are written and read as CSV ([`write_csv`], [`read_csv`]). A CSV used for a
+//! scenario is read with [`read_csv_for`], which rejects rows that no dataset of the scenario
+//! can hold (a dataset of another scenario): a goal index the scenario does not have, or a
+//! goal type other than the only one a goal configures; it names the file, line and value.
+//! [`check_rows`] does the same check on rows in memory. A computed goal type that a goal with
+//! several configured types does not configure is kept, as in building (reference Q13).
 
 use crate::features::NUM_FEATURES;
 use crate::scenario::GoalType;
@@ -116,6 +123,21 @@ pub enum DatasetError {
         /// 1-based line number.
         line: u64,
         /// What is wrong.
+        message: String,
+    },
+    /// A CSV row that no dataset of the scenario it is used for can hold (typically a dataset
+    /// of another scenario): its `possible_goal` or `true_goal` is not a goal of the scenario,
+    /// or its `goal_type` or `true_goal_type` is not the only type the scenario configures for
+    /// that goal.
+    #[error("{path}:{line}: {message}; is this a dataset of another scenario?")]
+    Scenario {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: u64,
+        /// The scenario's name.
+        scenario: String,
+        /// What is wrong: the column, its value and what the scenario has instead.
         message: String,
     },
     /// The inputs are inconsistent (e.g. a non-finite state value in a recording).
@@ -323,18 +345,131 @@ pub fn write_csv_to(w: &mut dyn std::io::Write, rows: &[Row]) -> std::io::Result
     Ok(())
 }
 
+/// What is wrong with a row for `scenario`, or `None` when a dataset of the scenario can hold
+/// it: a `possible_goal` or `true_goal` that is not a goal of the scenario, or a goal type
+/// other than the only one a goal configures (such a goal always gets that type,
+/// [`goals::goal_type`]). A goal with several configured types may get a computed type it does
+/// not configure (kept, as the reference does: it has no prior, [`unconfigured_type`]).
+fn row_mismatch(scenario: &Scenario, row: &Row) -> Option<String> {
+    let n = scenario.goals.len();
+    let pairs = [
+        ("possible_goal", row.possible_goal, "goal_type", row.goal_type),
+        ("true_goal", row.true_goal, "true_goal_type", row.true_goal_type),
+    ];
+    for (goal_col, g, type_col, t) in pairs {
+        let Some(goal) = scenario.goals.get(g) else {
+            let has = match n {
+                0 => "it has no goals".to_string(),
+                1 => "its only goal is 0".to_string(),
+                _ => format!("its goals are 0 to {}", n - 1),
+            };
+            return Some(format!(
+                "column {goal_col}: {g} is not a goal of scenario '{}' ({has})",
+                scenario.name
+            ));
+        };
+        if let [only] = goal.types[..] {
+            if t != only {
+                return Some(format!(
+                    "column {type_col}: {t} is not the goal type of goal {g} ({}) in scenario \
+                     '{}' (its only type is {only})",
+                    goal.name, scenario.name
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// Whether a row's `goal_type` or `true_goal_type` is one the scenario does not configure for
+/// the goal (possible in a dataset of the scenario; such a pair has no prior and no tree).
+fn unconfigured_type(scenario: &Scenario, row: &Row) -> bool {
+    let configured =
+        |g: usize, t: GoalType| scenario.goals.get(g).is_some_and(|goal| goal.types.contains(&t));
+    !configured(row.possible_goal, row.goal_type) || !configured(row.true_goal, row.true_goal_type)
+}
+
+/// Checks that every row can come from a dataset of `scenario` (goal indices below the number
+/// of goals; a goal that configures one type has that type); `what` names the rows in the
+/// error (e.g. `training`), with the row's 0-based index, episode, agent and frame. For rows
+/// read from a CSV, [`read_csv_for`] gives the file and line instead.
+pub fn check_rows(scenario: &Scenario, rows: &[Row], what: &str) -> Result<(), DatasetError> {
+    for (i, r) in rows.iter().enumerate() {
+        if let Some(m) = row_mismatch(scenario, r) {
+            return Err(DatasetError::Invalid(format!(
+                "{what} row {i} (episode {}, agent {}, frame {}): {m}",
+                r.episode, r.agent_id, r.frame_id
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// Reads a dataset CSV written by [`write_csv`] (or the reference, with the same columns;
 /// `in_correct_lane` may be `True`/`False`/`1`/`0`, goal types snake_case or hyphenated).
+/// The rows are not checked against a scenario; [`read_csv_for`] does that.
 pub fn read_csv(path: &Path) -> Result<Vec<Row>, DatasetError> {
-    let file = std::fs::File::open(path).map_err(|e| DatasetError::Io {
+    read_csv_from(open_csv(path)?, path)
+}
+
+/// Reads a dataset CSV for `scenario` ([`read_csv`]) and rejects the first row that cannot
+/// come from a dataset of the scenario ([`DatasetError::Scenario`], naming the file, the line,
+/// the column and its value, see [`check_rows`]): a `possible_goal` or `true_goal` that is not
+/// a goal of the scenario, or a `goal_type` / `true_goal_type` other than the only type a goal
+/// configures. Rows with a computed type their goal does not configure are kept (as in
+/// [`build_dataset`]) and counted in a warning naming the first one's line.
+pub fn read_csv_for(path: &Path, scenario: &Scenario) -> Result<Vec<Row>, DatasetError> {
+    read_csv_for_from(open_csv(path)?, path, scenario)
+}
+
+/// [`read_csv_for`] from a reader; `path` names it in errors.
+pub fn read_csv_for_from(
+    r: impl std::io::Read,
+    path: &Path,
+    scenario: &Scenario,
+) -> Result<Vec<Row>, DatasetError> {
+    let rows = read_rows(r, path)?;
+    if let Some((line, m)) = rows
+        .iter()
+        .find_map(|(line, row)| row_mismatch(scenario, row).map(|m| (*line, m)))
+    {
+        return Err(DatasetError::Scenario {
+            path: path.to_path_buf(),
+            line,
+            scenario: scenario.name.clone(),
+            message: m,
+        });
+    }
+    let mut unconfigured = rows.iter().filter(|(_, row)| unconfigured_type(scenario, row));
+    if let Some((first, _)) = unconfigured.next() {
+        let which = match unconfigured.count() {
+            0 => format!("line {first} has"),
+            more => format!("{} rows (the first on line {first}) have", more + 1),
+        };
+        tracing::warn!(
+            "{}: {which} a goal type that scenario '{}' does not configure for the goal (kept, \
+             as by `grit dataset`: such a goal has no prior and gets probability 0)",
+            path.display(),
+            scenario.name
+        );
+    }
+    Ok(rows.into_iter().map(|(_, row)| row).collect())
+}
+
+fn open_csv(path: &Path) -> Result<std::fs::File, DatasetError> {
+    std::fs::File::open(path).map_err(|e| DatasetError::Io {
         path: path.to_path_buf(),
         source: e,
-    })?;
-    read_csv_from(file, path)
+    })
 }
 
 /// Reads a dataset CSV from a reader; `path` names it in errors.
 pub fn read_csv_from(r: impl std::io::Read, path: &Path) -> Result<Vec<Row>, DatasetError> {
+    Ok(read_rows(r, path)?.into_iter().map(|(_, row)| row).collect())
+}
+
+/// The rows of a dataset CSV with the 1-based line each starts on.
+fn read_rows(r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, DatasetError> {
     let err = |line: u64, message: String| DatasetError::Csv {
         path: path.to_path_buf(),
         line,
@@ -401,18 +536,21 @@ pub fn read_csv_from(r: impl std::io::Read, path: &Path) -> Result<Vec<Row>, Dat
             let v = int(i)?;
             u32::try_from(v).map_err(|_| err(line, format!("column {}: out of range", CSV_COLUMNS[i])))
         };
-        rows.push(Row {
-            features,
-            goal_type: gt(9)?,
-            agent_id: u32_of(10)?,
-            possible_goal: int(11)? as usize,
-            true_goal: int(12)? as usize,
-            true_goal_type: gt(13)?,
-            frame_id: u32_of(14)?,
-            initial_frame_id: u32_of(15)?,
-            fraction_observed: num(16)?,
-            episode: u32_of(17)?,
-        });
+        rows.push((
+            line,
+            Row {
+                features,
+                goal_type: gt(9)?,
+                agent_id: u32_of(10)?,
+                possible_goal: int(11)? as usize,
+                true_goal: int(12)? as usize,
+                true_goal_type: gt(13)?,
+                frame_id: u32_of(14)?,
+                initial_frame_id: u32_of(15)?,
+                fraction_observed: num(16)?,
+                episode: u32_of(17)?,
+            },
+        ));
     }
     Ok(rows)
 }

@@ -1,5 +1,6 @@
 //! End-to-end tests of `grit batch`: determinism across worker counts and shards, resume after
-//! a kill, a broken job failing alone, manifest errors naming the file and key.
+//! a kill, a broken job failing alone, manifest errors naming the file and key, output
+//! directories of another manifest refused (by runs and merges).
 //!
 //! Every SUMO run happens in `grit` child processes, so these tests need no in-process mutex.
 
@@ -287,6 +288,209 @@ fn merge_refuses_shards_of_different_manifests() {
         err.contains("different manifests") && err.contains("jobs.json"),
         "{err}"
     );
+}
+
+/// Makes `out` look like a run of `m` in which the jobs `ids` finished: `jobs.json` and a
+/// `result.json` matching each job's spec (so a run of `m` skips them), without running SUMO.
+fn fake_finished(m: &grit_sumo::batch::Manifest, out: &Path, ids: &[&str]) {
+    std::fs::create_dir_all(out).unwrap();
+    let jobs = serde_json::to_string_pretty(&m.jobs).unwrap() + "\n";
+    std::fs::write(out.join("jobs.json"), jobs).unwrap();
+    for spec in m.jobs.iter().filter(|j| ids.contains(&j.id.as_str())) {
+        let dir = out.join("jobs").join(&spec.id);
+        std::fs::create_dir_all(&dir).unwrap();
+        let r = grit_sumo::batch::JobResult {
+            id: spec.id.clone(),
+            spec_hash: spec.spec_hash(),
+            result: serde_json::json!({ "summary": { "tracks": 1 } }),
+        };
+        std::fs::write(dir.join("result.json"), serde_json::to_string(&r).unwrap()).unwrap();
+    }
+}
+
+/// A one-entry simulate manifest `name` with these seeds and duration, written to `path`.
+fn seeds_manifest(path: &Path, name: &str, seeds: &str, duration: f64) -> grit_sumo::batch::Manifest {
+    std::fs::write(
+        path,
+        format!(
+            "[[jobs]]\nname = \"{name}\"\nkind = \"simulate\"\nscenario = \"t_junction\"\n\
+             seeds = [{seeds}]\n[jobs.params]\nduration = {duration:?}\n"
+        ),
+    )
+    .unwrap();
+    grit_sumo::batch::Manifest::load(path).unwrap()
+}
+
+/// Every file under `dir`, as relative path → bytes.
+fn tree(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    let mut out = BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                todo.push(p);
+            } else {
+                out.insert(
+                    p.strip_prefix(dir).unwrap().to_path_buf(),
+                    std::fs::read(&p).unwrap(),
+                );
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn an_out_dir_of_another_manifest_is_refused_before_anything_is_written() {
+    // No job runs here: every refused command fails before starting one, and the one run that
+    // passes finds its only job finished.
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let a = seeds_manifest(&t.join("a.toml"), "a", "1, 2, 3, 4, 5", 2.0);
+    let b_path = t.join("b.toml");
+    let b = seeds_manifest(&b_path, "b", "1", 2.0);
+    let out = t.join("out");
+    fake_finished(&a, &out, &["a-s1", "a-s2", "a-s3", "a-s4", "a-s5"]);
+    // b's own job is finished too, so that once the directory is b's the run needs no SUMO.
+    fake_finished(&b, &t.join("ob"), &["b-s1"]);
+    let before = tree(&out);
+
+    let o = batch(&b_path, &out, &[]);
+    assert!(
+        !o.status.success(),
+        "a directory of another manifest was accepted"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    let want = format!(
+        "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
+         {}); use a fresh --out directory, or remove those job directories from {}",
+        out.display(),
+        b_path.display(),
+        out.join("jobs").display()
+    );
+    assert!(err.contains(&want), "{err}\nwanted: {want}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(tree(&out), before, "the refused run wrote into {}", out.display());
+
+    // Merging b's outputs into a's directory is refused the same way.
+    let ob = t.join("ob");
+    let o = grit(&[
+        "batch",
+        "merge",
+        ob.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success(),
+        "a merge into another manifest's directory was accepted"
+    );
+    let err = String::from_utf8_lossy(&o.stderr);
+    let want = format!(
+        "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
+         {}); use a fresh --out directory",
+        out.display(),
+        ob.join("jobs.json").display()
+    );
+    assert!(err.contains(&want), "{err}\nwanted: {want}");
+    assert_eq!(
+        tree(&out),
+        before,
+        "the refused merge wrote into {}",
+        out.display()
+    );
+
+    // With one foreign job directory left, it is named alone.
+    for id in ["a-s1", "a-s2", "a-s3", "a-s4"] {
+        std::fs::remove_dir_all(out.join("jobs").join(id)).unwrap();
+    }
+    let o = batch(&b_path, &out, &[]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("(job a-s5 is not in "), "{err}");
+    // Once those directories are removed, the directory is usable (a's old jobs.json aside).
+    std::fs::remove_dir_all(out.join("jobs").join("a-s5")).unwrap();
+    ok(&grit(&[
+        "batch",
+        "merge",
+        ob.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]));
+    ok(&batch(&b_path, &out, &[]));
+    let s = json(&out.join("summary.json"));
+    assert_eq!((s["skipped"].as_u64(), s["done"].as_u64()), (Some(1), Some(0)));
+    assert_eq!(json(&out.join("jobs.json")), json(&ob.join("jobs.json")));
+}
+
+#[test]
+fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
+    use grit_sumo::batch::{run_batch, BatchError, RunOptions};
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let out = t.join("out");
+    let a = seeds_manifest(&t.join("a.toml"), "a", "1, 2, 3, 4", 2.0);
+    fake_finished(&a, &out, &["a-s1", "a-s2", "a-s3", "a-s4"]);
+    // A worker that cannot start: a job that would run fails at once (no SUMO), so the summary
+    // says which jobs a run would have run.
+    let opts = |shard: Option<&str>| RunOptions {
+        workers: 1,
+        shard: shard.map(|s| s.parse().unwrap()),
+        out: out.clone(),
+        exe: t.join("no-such-grit"),
+        progress: false,
+    };
+    let ids = |s: &grit_sumo::batch::RunSummary, status: &str| -> Vec<String> {
+        s.per_job
+            .iter()
+            .filter(|j| j.status == status)
+            .map(|j| j.id.clone())
+            .collect()
+    };
+    // Resume: everything is finished.
+    let s = run_batch(&a, &opts(None)).unwrap();
+    assert_eq!((s.skipped, s.done, s.failed), (4, 0, 0));
+    // A shard of the same manifest (its jobs.json lists every job).
+    let s = run_batch(&a, &opts(Some("1/2"))).unwrap();
+    assert_eq!(ids(&s, "skipped"), ["a-s2", "a-s4"]);
+    // A manifest that adds a job: only the new one runs.
+    let grown = seeds_manifest(&t.join("grown.toml"), "a", "1, 2, 3, 4, 5", 2.0);
+    let s = run_batch(&grown, &opts(None)).unwrap();
+    assert_eq!(ids(&s, "failed"), ["a-s5"]);
+    assert_eq!(s.skipped, 4);
+    // The same ids with other parameters: every job runs again.
+    let changed = seeds_manifest(&t.join("changed.toml"), "a", "1, 2, 3, 4, 5", 3.0);
+    let s = run_batch(&changed, &opts(None)).unwrap();
+    assert_eq!((s.skipped, s.failed), (0, 5));
+    assert_eq!(
+        json(&out.join("jobs.json")),
+        serde_json::to_value(&changed.jobs).unwrap()
+    );
+
+    // A manifest without some of the directory's jobs is another manifest: refused, unchanged.
+    let before = tree(&out);
+    let fewer = seeds_manifest(&t.join("fewer.toml"), "a", "1, 2", 3.0);
+    match run_batch(&fewer, &opts(None)) {
+        Err(BatchError::ForeignJobs {
+            dir,
+            foreign,
+            manifest,
+        }) => {
+            assert_eq!(dir, out);
+            assert_eq!(foreign, ["a-s3", "a-s4", "a-s5"]);
+            assert_eq!(manifest, t.join("fewer.toml"));
+        }
+        other => panic!("expected ForeignJobs, got {other:?}"),
+    }
+    assert_eq!(tree(&out), before);
+
+    // Shards of one manifest merge into one of the shard directories.
+    let (s0, s1) = (t.join("s0"), t.join("s1"));
+    fake_finished(&a, &s0, &["a-s1", "a-s3"]);
+    fake_finished(&a, &s1, &["a-s2", "a-s4"]);
+    let m = grit_sumo::batch::merge(&[s0.clone(), s1.clone()], &s0).unwrap();
+    assert_eq!((m.done, m.missing), (4, 0));
 }
 
 fn mtime(p: &Path) -> SystemTime {

@@ -1,6 +1,7 @@
 //! `grit dataset`, `grit train`, `grit eval`, `grit demo` end to end on short SUMO runs of the
 //! T-junction (each test simulates its own seeds into a temporary directory), the real-site
-//! error path, model refusal and determinism.
+//! error path, model refusal and determinism; `grit train` refusing dataset CSVs of another
+//! scenario.
 
 use grit_sumo::dataset::{read_csv, CSV_COLUMNS};
 use grit_sumo::features::FEATURE_NAMES;
@@ -373,6 +374,96 @@ fn demo_writes_a_report() {
     assert_eq!(cells[2], cells[3], "online vs offline accuracy: {grit_row}");
     assert!(std::fs::read_dir(rep.join("verify/smt")).unwrap().count() > 0);
     grit_sumo::tree::GritModel::load(&rep.join("t_junction.json")).unwrap();
+}
+
+#[test]
+fn train_refuses_dataset_csvs_of_another_scenario() {
+    use grit_sumo::scenario::Scenario;
+    use grit_sumo::tree::synth::synthetic_rows;
+    // Synthetic rows stand in for `grit dataset` output: no SUMO run.
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let tj = Scenario::by_name("t_junction").unwrap();
+    let write = |name: &str, rows: &[grit_sumo::dataset::Row]| {
+        grit_sumo::dataset::write_csv(&d.join(name), rows).unwrap();
+    };
+    let train_rows = synthetic_rows(&tj.goals, 40, 1, 1);
+    write("train.csv", &train_rows);
+    write("valid.csv", &synthetic_rows(&tj.goals, 10, 7, 2));
+    let train = |t: &str, v: &str, out: &str| -> Vec<String> {
+        [
+            "train",
+            "--scenario",
+            "t_junction",
+            "--train-csv",
+            t,
+            "--valid-csv",
+            v,
+            "--alphas",
+            "1",
+            "--ccp-alphas",
+            "0",
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let run = |args: &[String], succeeds: bool| -> String {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        if succeeds {
+            ok(d, &a)
+        } else {
+            fails(d, &a)
+        }
+    };
+    // The scenario's own rows train.
+    let stdout = run(&train("train.csv", "valid.csv", "m.json"), true);
+    assert!(stdout.contains("chosen alpha 1"), "{stdout}");
+    assert!(d.join("m.json").is_file());
+
+    // Row 5 (line 7) with goal 3, which the T-junction (3 goals) does not have.
+    let mut rows = train_rows.clone();
+    rows[5].possible_goal = 3;
+    write("goal3.csv", &rows);
+    let err = run(&train("goal3.csv", "valid.csv", "m3.json"), false);
+    assert!(
+        err.contains(
+            "goal3.csv:7: column possible_goal: 3 is not a goal of scenario 't_junction' \
+             (its goals are 0 to 2); is this a dataset of another scenario?"
+        ),
+        "{err}"
+    );
+    // A validation row whose true goal type is u_turn, which no T-junction goal configures: a
+    // computed type the scenario's own datasets can have (its goals configure two types each),
+    // so it is kept, with a warning naming the file and line.
+    let mut rows = synthetic_rows(&tj.goals, 10, 7, 2);
+    rows[0].true_goal_type = grit_sumo::scenario::GoalType::UTurn;
+    write("uturn.csv", &rows);
+    let mut a = train("train.csv", "uturn.csv", "m4.json");
+    a.extend(["--log".to_string(), "warn".to_string()]);
+    let o = grit(d, &a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("uturn.csv: line 2 has a goal type that scenario 't_junction' does not configure"),
+        "{err}"
+    );
+    std::fs::remove_file(d.join("m4.json")).unwrap();
+    // A dataset of the roundabout (four goals, its own goal types).
+    let round = Scenario::by_name("roundabout").unwrap();
+    write("round.csv", &synthetic_rows(&round.goals, 40, 1, 1));
+    let err = run(&train("round.csv", "valid.csv", "m5.json"), false);
+    assert!(
+        err.contains("round.csv:")
+            && err.contains("scenario 't_junction'")
+            && err.contains("another scenario"),
+        "{err}"
+    );
+    for (e, out) in [("goal3", "m3.json"), ("round", "m5.json")] {
+        assert!(!d.join(out).exists(), "{e}: a model was written");
+    }
 }
 
 #[test]

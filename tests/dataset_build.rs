@@ -1,13 +1,14 @@
 //! Dataset building on a synthetic recording: labelling, trimming, multi-goal prefix,
-//! inclusion, 11 sample indices, one row per (sample, reachable goal), CSV round trip.
+//! inclusion, 11 sample indices, one row per (sample, reachable goal), CSV round trip, CSVs
+//! of another scenario refused.
 
 #[path = "support/handmaps.rs"]
 mod handmaps;
 
 use grit_sumo::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
 use grit_sumo::dataset::{
-    build_dataset, build_dataset_with, label_track, multi_goal_prefix, read_csv, read_csv_from,
-    sample_indices, write_csv, DatasetError, DatasetOptions, CSV_COLUMNS,
+    build_dataset, build_dataset_with, check_rows, label_track, multi_goal_prefix, read_csv, read_csv_for,
+    read_csv_for_from, read_csv_from, sample_indices, write_csv, DatasetError, DatasetOptions, CSV_COLUMNS,
 };
 use grit_sumo::goals::reachable_count;
 use grit_sumo::map::PreparedMap;
@@ -287,6 +288,100 @@ fn bad_csv_names_file_and_line() {
     assert_eq!(rows[0].features[1], 1.0);
     let e = read_csv(std::path::Path::new("/nonexistent/x.csv")).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/x.csv"));
+}
+
+#[test]
+fn csv_rows_of_another_scenario_are_refused_with_file_line_and_value() {
+    // hand_t: G0 straight_on/turn_right, G1 turn_left/turn_right, G2 straight_on/turn_left.
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    assert!(rows.len() > 3);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("d.csv");
+    write_csv(&p, &rows).unwrap();
+    // The scenario's own dataset passes, row for row.
+    assert_eq!(read_csv_for(&p, &sc).unwrap(), rows);
+    check_rows(&sc, &rows, "training").unwrap();
+
+    // `single`: G0 configures only straight_on and G1 only turn_left (a goal configuring one
+    // type always gets it); G2 keeps two.
+    let mut single = sc.clone();
+    single.name = "single".into();
+    single.goals[0].types = vec![GoalType::StraightOn];
+    single.goals[1].types = vec![GoalType::TurnLeft];
+    let header = CSV_COLUMNS.join(",");
+    let f = "1.5,True,3,0.1,0.01,100,20,100,20";
+    let good = format!("{f},straight_on,4,0,0,straight_on,10,5,0,7");
+    // A computed type that a goal with several types does not configure is kept (Q13).
+    let unconfigured = format!("{f},u_turn,4,2,0,straight_on,10,5,0,7");
+    let csv = |third: &str| format!("{header}\n{good}\n{unconfigured}\n{f},{third},10,5,0,7\n");
+    let cases = [
+        (
+            "straight_on,4,3,0,straight_on",
+            "column possible_goal: 3 is not a goal of scenario 'single' (its goals are 0 to 2)",
+            false,
+        ),
+        (
+            "straight_on,4,0,7,straight_on",
+            "column true_goal: 7 is not a goal of scenario 'single' (its goals are 0 to 2)",
+            false,
+        ),
+        (
+            "turn_right,4,0,0,straight_on",
+            "column goal_type: turn_right is not the goal type of goal 0 (G0) in scenario 'single' \
+             (its only type is straight_on)",
+            true,
+        ),
+        (
+            "straight_on,4,0,1,straight_on",
+            "column true_goal_type: straight_on is not the goal type of goal 1 (G1) in scenario \
+             'single' (its only type is turn_left)",
+            true,
+        ),
+    ];
+    let name = std::path::Path::new("other.csv");
+    for (third, want, fits_hand_t) in cases {
+        let text = csv(third);
+        // Plain reading does not know the scenario and accepts the row.
+        let plain = read_csv_from(text.as_bytes(), name).unwrap();
+        assert_eq!(plain.len(), 3);
+        let e = read_csv_for_from(text.as_bytes(), name, &single).unwrap_err();
+        let msg = e.to_string();
+        assert_eq!(
+            msg,
+            format!("other.csv:4: {want}; is this a dataset of another scenario?")
+        );
+        match e {
+            DatasetError::Scenario { line, scenario, .. } => {
+                assert_eq!((line, scenario.as_str()), (4, "single"))
+            }
+            other => panic!("not a scenario mismatch: {other:?}"),
+        }
+        // The same rows in memory: named by their index.
+        let e = check_rows(&single, &plain, "training").unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!("training row 2 (episode 7, agent 4, frame 10): {want}")
+        );
+        // In hand_t, whose goals configure two types each, a type row is a possible one.
+        assert_eq!(
+            read_csv_for_from(text.as_bytes(), name, &sc).is_ok(),
+            fits_hand_t,
+            "{third}"
+        );
+    }
+    // Only the good and the unconfigured row: accepted.
+    let text = format!("{header}\n{good}\n{unconfigured}\n");
+    let kept = read_csv_for_from(text.as_bytes(), name, &single).unwrap();
+    assert_eq!(kept[1].goal_type, GoalType::UTurn);
+    // From a file, the error names the file's path.
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, csv("straight_on,4,3,0,straight_on")).unwrap();
+    let msg = read_csv_for(&bad, &single).unwrap_err().to_string();
+    assert!(
+        msg.starts_with(&format!("{}:4: column possible_goal: 3 ", bad.display())),
+        "{msg}"
+    );
 }
 
 #[test]

@@ -1,6 +1,6 @@
 //! The evaluation side of the pipeline on synthetic rows: GRIT and GRIT-no-DT side by side,
 //! the no-DT baseline equal to the argmax of the priors over the reachable goals, tables, model
-//! checks against a scenario.
+//! checks against a scenario, training refusing rows of another scenario.
 
 use grit_sumo::pipeline::{self, accuracy_table, check_model, rises_with_fraction, TrainOptions};
 use grit_sumo::scenario::{synthetic::SumoSource, GoalType, Scenario, Source, Split};
@@ -130,4 +130,78 @@ fn models_that_do_not_fit_the_scenario_are_refused() {
     m.scenario = "elsewhere".into();
     let e = check_model(&m, &sc, p).unwrap_err().to_string();
     assert!(e.contains("trained for scenario 'elsewhere'"), "{e}");
+}
+
+#[test]
+fn training_refuses_rows_of_another_scenario() {
+    let sc = scenario();
+    let opts = TrainOptions {
+        alphas: vec![1.0],
+        ccp_alphas: vec![0.0],
+        ..TrainOptions::default()
+    };
+    let train = synthetic_rows(&sc.goals, 60, 1, 1);
+    let valid = synthetic_rows(&sc.goals, 20, 2, 2);
+    pipeline::train(&sc, &train, &valid, &opts).unwrap();
+
+    // The same rows for a scenario whose goal 1 configures only turn_left (so every dataset of
+    // it has turn_left there): the first row with goal 1 as straight_on (its possible goal,
+    // else its true goal) is refused, by its index.
+    let mut narrower = sc.clone();
+    narrower.goals[1].types = vec![GoalType::TurnLeft];
+    let so1 = |g: usize, t: GoalType| g == 1 && t == GoalType::StraightOn;
+    let at = train
+        .iter()
+        .position(|r| so1(r.possible_goal, r.goal_type) || so1(r.true_goal, r.true_goal_type))
+        .unwrap();
+    let col = if so1(train[at].possible_goal, train[at].goal_type) {
+        "goal_type"
+    } else {
+        "true_goal_type"
+    };
+    let e = pipeline::train(&narrower, &train, &valid, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with(&format!("training row {at} (episode 1, ")), "{e}");
+    assert!(
+        e.contains(&format!(
+            "column {col}: straight_on is not the goal type of goal 1 (G1) in scenario 'synth' \
+             (its only type is turn_left)"
+        )),
+        "{e}"
+    );
+    // With two types at goal 1, straight_on is a computed type it does not configure: such
+    // rows occur in the scenario's own datasets (no prior, probability 0) and are kept.
+    let mut two = sc.clone();
+    two.goals[1].types = vec![GoalType::TurnLeft, GoalType::TurnRight];
+    pipeline::train(&two, &train, &valid, &opts).unwrap();
+    // Validation rows of a scenario with four goals: a goal index out of range.
+    let four = goals_with_types(4, &[GoalType::TurnLeft, GoalType::StraightOn]);
+    let valid4 = synthetic_rows(&four, 20, 2, 2);
+    let i = valid4
+        .iter()
+        .position(|r| r.possible_goal == 3 || r.true_goal == 3)
+        .unwrap();
+    let e = pipeline::train(&sc, &train, &valid4, &opts)
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with(&format!("validation row {i} ")), "{e}");
+    assert!(
+        e.contains("3 is not a goal of scenario 'synth' (its goals are 0 to 2)"),
+        "{e}"
+    );
+
+    // From a CSV: the file and line (header on line 1, so row i on line i + 2).
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("valid4.csv");
+    grit_sumo::dataset::write_csv(&p, &valid4).unwrap();
+    let e = pipeline::read_dataset_csv(&p, &sc).unwrap_err().to_string();
+    assert!(e.starts_with(&format!("{}:{}: ", p.display(), i + 2)), "{e}");
+    assert!(
+        e.contains("scenario 'synth'") && e.contains("another scenario"),
+        "{e}"
+    );
+    let p = dir.path().join("valid.csv");
+    grit_sumo::dataset::write_csv(&p, &valid).unwrap();
+    assert_eq!(pipeline::read_dataset_csv(&p, &sc).unwrap(), valid);
 }

@@ -25,7 +25,8 @@ pub struct TrainArgs {
     /// Also write the grid as CSV here.
     #[arg(long)]
     pub grid_csv: Option<PathBuf>,
-    /// Use a dataset CSV for training instead of building it (from `grit dataset`).
+    /// Use a dataset CSV for training instead of building it (from `grit dataset` for the same
+    /// scenario: a row no dataset of the scenario can hold is an error naming file and line).
     #[arg(long, requires = "valid_csv")]
     pub train_csv: Option<PathBuf>,
     /// Use a dataset CSV for validation instead of building it.
@@ -45,7 +46,10 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     }
     let bars = Bars::new();
     let (train, valid) = match (&a.train_csv, &a.valid_csv) {
-        (Some(t), Some(v)) => (grit_sumo::dataset::read_csv(t)?, grit_sumo::dataset::read_csv(v)?),
+        (Some(t), Some(v)) => (
+            pipeline::read_dataset_csv(t, &scenario)?,
+            pipeline::read_dataset_csv(v, &scenario)?,
+        ),
         _ => {
             let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
             let t = pipeline::dataset_of_part(&scenario, &pm, &inputs, Part::Train, &bars)?;
