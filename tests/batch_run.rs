@@ -356,49 +356,44 @@ fn an_out_dir_of_another_manifest_is_refused_before_anything_is_written() {
     fake_finished(&b, &t.join("ob"), &["b-s1"]);
     let before = tree(&out);
 
-    let o = batch(&b_path, &out, &[]);
-    assert!(
-        !o.status.success(),
-        "a directory of another manifest was accepted"
+    // A refused command fails with `want` in its message, without a panic, and leaves the
+    // directory as it was.
+    let refused = |o: std::process::Output, want: String, what: &str| {
+        assert!(!o.status.success(), "{what} was accepted");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(&want), "{err}\nwanted: {want}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(tree(&out), before, "{what} wrote into {}", out.display());
+    };
+    refused(
+        batch(&b_path, &out, &[]),
+        format!(
+            "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
+             {}); use a fresh --out directory, or remove those job directories from {}",
+            out.display(),
+            b_path.display(),
+            out.join("jobs").display()
+        ),
+        "a run into a directory of another manifest",
     );
-    let err = String::from_utf8_lossy(&o.stderr);
-    let want = format!(
-        "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
-         {}); use a fresh --out directory, or remove those job directories from {}",
-        out.display(),
-        b_path.display(),
-        out.join("jobs").display()
-    );
-    assert!(err.contains(&want), "{err}\nwanted: {want}");
-    assert!(!err.contains("panicked"), "{err}");
-    assert_eq!(tree(&out), before, "the refused run wrote into {}", out.display());
 
     // Merging b's outputs into a's directory is refused the same way.
     let ob = t.join("ob");
-    let o = grit(&[
-        "batch",
-        "merge",
-        ob.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert!(
-        !o.status.success(),
-        "a merge into another manifest's directory was accepted"
-    );
-    let err = String::from_utf8_lossy(&o.stderr);
-    let want = format!(
-        "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
-         {}); use a fresh --out directory",
-        out.display(),
-        ob.join("jobs.json").display()
-    );
-    assert!(err.contains(&want), "{err}\nwanted: {want}");
-    assert_eq!(
-        tree(&out),
-        before,
-        "the refused merge wrote into {}",
-        out.display()
+    refused(
+        grit(&[
+            "batch",
+            "merge",
+            ob.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]),
+        format!(
+            "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
+             {}); use a fresh --out directory",
+            out.display(),
+            ob.join("jobs.json").display()
+        ),
+        "a merge into another manifest's directory",
     );
 
     // With one foreign job directory left, it is named alone.
