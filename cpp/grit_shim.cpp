@@ -348,11 +348,11 @@ int grit_vehicle_count(size_t *n) {
     });
 }
 
-int grit_snapshot_fields(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields) {
+int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields) {
     return guard([&] {
         if (n == nullptr || (out == nullptr && cap > 0)) return arg_error("grit_snapshot: null pointer");
         if ((fields & ~uint32_t(GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE)) != 0) {
-            return arg_error("grit_snapshot_fields: unknown field bits");
+            return arg_error("grit_snapshot: unknown field bits");
         }
         const bool lane_fields = (fields & GRIT_FIELDS_LANE) != 0;
         g_state.id_scratch = libsumo::Vehicle::getIDList();
@@ -367,10 +367,6 @@ int grit_snapshot_fields(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fi
         }
         return int(GRIT_OK);
     });
-}
-
-int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n) {
-    return grit_snapshot_fields(out, cap, n, GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE);
 }
 
 int grit_ids(GritIdList which, uint32_t *out, size_t cap, size_t *n) {

@@ -118,13 +118,7 @@ int grit_min_expected(int32_t *n);
 /** Writes the number of vehicles in the network now. */
 int grit_vehicle_count(size_t *n);
 
-/**
- * Fills out[0..cap] with the state of every vehicle in the network (in SUMO's id order) and
- * writes the number of vehicles to *n. Returns GRIT_ERR_BUFFER (and fills nothing) when cap < *n.
- */
-int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n);
-
-/** Which groups of fields grit_snapshot_fields() reads (bit flags). */
+/** Which groups of fields grit_snapshot() reads (bit flags). */
 typedef enum GritFields {
     /** Position, angle, speed, acceleration, lateral speed (and the static id, type, class,
         length and width, which every snapshot fills). */
@@ -134,11 +128,12 @@ typedef enum GritFields {
 } GritFields;
 
 /**
- * grit_snapshot() reading only the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is
- * always read). Fields of groups not read are "none": lane and edge 0, lane_index -2^30,
- * lane_pos and lat_pos -2^30. grit_snapshot() is fields = GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE.
+ * Fills out[0..cap] with the state of every vehicle in the network (in SUMO's id order) and
+ * writes the number of vehicles to *n. Returns GRIT_ERR_BUFFER (and fills nothing) when cap < *n.
+ * Reads the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is always read); fields of
+ * groups not read are "none": lane and edge 0, lane_index, lane_pos and lat_pos -2^30.
  */
-int grit_snapshot_fields(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields);
+int grit_snapshot(GritVehicleRaw *out, size_t cap, size_t *n, uint32_t fields);
 
 /** Which id list grit_ids() reads. */
 typedef enum GritIdList {

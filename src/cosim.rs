@@ -31,8 +31,9 @@
 //! # Overhead
 //! [`Overhead`] times, in the same run, SUMO's steps, reading the vehicle states (snapshot;
 //! pose and motion only, [`crate::sumo::SnapshotFields::Motion`]: the lane getters GRIT does
-//! not use are not called, so they do not pad SUMO's side of the ratio) and the GRIT work (features, inference, bookkeeping, scoring, logging), with the features,
-//! the inference and the scoring also timed apart. `benches/cosim.rs` prints the ratios per
+//! not use are not called, so they do not pad SUMO's side of the ratio) and the GRIT work
+//! (features, inference, bookkeeping, scoring, logging), with the features, the inference and
+//! the scoring also timed apart. `benches/cosim.rs` prints the ratios per
 //! scenario. What keeps the GRIT work small, every step exact (the posteriors are the offline
 //! ones bit for bit):
 //! - the frame view memoises every projection of a vehicle onto a lane and every distance

@@ -5,7 +5,7 @@
 //! |---|---|
 //! | the scenario's lane map (SUMO net, or the Lanelet2 map of the user's inD/rounD copy) | [`prepared_map`] |
 //! | recordings of a split part (simulated and cached for SUMO scenarios, read for real sites) | [`load_recordings`] |
-//! | dataset rows | [`build_rows`] (= [`crate::dataset::build_dataset`]), or from a CSV checked against the scenario: [`read_dataset_csv`] |
+//! | dataset rows | [`build_rows`] (= [`crate::dataset::build_dataset`]), or from a CSV checked against the scenario: [`crate::dataset::read_csv_for`] |
 //! | grid search over α × ccp_alpha on the validation split, model | [`train`], [`grid_table`] |
 //! | evaluation of GRIT and GRIT-no-DT on the test split, inference timing | [`evaluate`], [`time_inference`], [`write_eval_dir`] |
 //! | the whole demo with a report directory | [`run_demo`] (extra steps: [`DemoStep`]) |
@@ -373,13 +373,6 @@ pub fn dataset_of_part(
     build_rows(scenario, pm, &recs)
 }
 
-/// Reads a dataset CSV (from `grit dataset`) to train `scenario` with
-/// ([`dataset::read_csv_for`]): a row whose goal or goal type is not the scenario's is an
-/// error naming the file, the line and the value.
-pub fn read_dataset_csv(path: &Path, scenario: &Scenario) -> Result<Vec<Row>, Error> {
-    Ok(dataset::read_csv_for(path, scenario)?)
-}
-
 /// Options of [`train`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrainOptions {
@@ -409,7 +402,7 @@ impl Default for TrainOptions {
 ///
 /// Rows whose goals or goal types are not the scenario's are rejected
 /// ([`dataset::check_rows`]); rows from a dataset CSV are best read with
-/// [`read_dataset_csv`], which names the file and line of such a row.
+/// [`dataset::read_csv_for`], which names the file and line of such a row.
 pub fn train(
     scenario: &Scenario,
     train_rows: &[Row],

@@ -195,7 +195,7 @@ fn training_refuses_rows_of_another_scenario() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("valid4.csv");
     grit_sumo::dataset::write_csv(&p, &valid4).unwrap();
-    let e = pipeline::read_dataset_csv(&p, &sc).unwrap_err().to_string();
+    let e = grit_sumo::dataset::read_csv_for(&p, &sc).unwrap_err().to_string();
     assert!(e.starts_with(&format!("{}:{}: ", p.display(), i + 2)), "{e}");
     assert!(
         e.contains("scenario 'synth'") && e.contains("another scenario"),
@@ -203,5 +203,5 @@ fn training_refuses_rows_of_another_scenario() {
     );
     let p = dir.path().join("valid.csv");
     grit_sumo::dataset::write_csv(&p, &valid).unwrap();
-    assert_eq!(pipeline::read_dataset_csv(&p, &sc).unwrap(), valid);
+    assert_eq!(grit_sumo::dataset::read_csv_for(&p, &sc).unwrap(), valid);
 }

@@ -47,8 +47,8 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     let bars = Bars::new();
     let (train, valid) = match (&a.train_csv, &a.valid_csv) {
         (Some(t), Some(v)) => (
-            pipeline::read_dataset_csv(t, &scenario)?,
-            pipeline::read_dataset_csv(v, &scenario)?,
+            grit_sumo::dataset::read_csv_for(t, &scenario)?,
+            grit_sumo::dataset::read_csv_for(v, &scenario)?,
         ),
         _ => {
             let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;

@@ -183,27 +183,19 @@ unsafe extern "C" {
     /// Writes the number of vehicles in the network now.
     pub fn grit_vehicle_count(n: *mut usize) -> ::std::os::raw::c_int;
 }
-unsafe extern "C" {
-    /** Fills out[0..cap] with the state of every vehicle in the network (in SUMO's id order) and
- writes the number of vehicles to *n. Returns GRIT_ERR_BUFFER (and fills nothing) when cap < *n.*/
-    pub fn grit_snapshot(
-        out: *mut GritVehicleRaw,
-        cap: usize,
-        n: *mut usize,
-    ) -> ::std::os::raw::c_int;
-}
 /** Position, angle, speed, acceleration, lateral speed (and the static id, type, class,
 length and width, which every snapshot fills).*/
 pub const GRIT_FIELDS_MOTION: GritFields = 1;
 /// Lane and edge ids, lane index, position along and offset from the lane.
 pub const GRIT_FIELDS_LANE: GritFields = 2;
-/// Which groups of fields grit_snapshot_fields() reads (bit flags).
+/// Which groups of fields grit_snapshot() reads (bit flags).
 pub type GritFields = ::std::os::raw::c_uint;
 unsafe extern "C" {
-    /** grit_snapshot() reading only the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is
- always read). Fields of groups not read are "none": lane and edge 0, lane_index -2^30,
- lane_pos and lat_pos -2^30. grit_snapshot() is fields = GRIT_FIELDS_MOTION | GRIT_FIELDS_LANE.*/
-    pub fn grit_snapshot_fields(
+    /** Fills out[0..cap] with the state of every vehicle in the network (in SUMO's id order) and
+ writes the number of vehicles to *n. Returns GRIT_ERR_BUFFER (and fills nothing) when cap < *n.
+ Reads the groups of `fields` (GritFields bits; GRIT_FIELDS_MOTION is always read); fields of
+ groups not read are "none": lane and edge 0, lane_index, lane_pos and lat_pos -2^30.*/
+    pub fn grit_snapshot(
         out: *mut GritVehicleRaw,
         cap: usize,
         n: *mut usize,

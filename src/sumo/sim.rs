@@ -589,8 +589,7 @@ impl Simulation {
         let count = loop {
             let mut n = 0usize;
             // SAFETY: snap.raw has snap.raw.len() writable elements.
-            let status =
-                unsafe { ffi::grit_snapshot_fields(snap.raw.as_mut_ptr(), snap.raw.len(), &mut n, bits) };
+            let status = unsafe { ffi::grit_snapshot(snap.raw.as_mut_ptr(), snap.raw.len(), &mut n, bits) };
             if status == ffi::GRIT_ERR_BUFFER as i32 {
                 snap.raw.resize(n.max(snap.raw.len()) * 2, zero_raw());
                 continue;
