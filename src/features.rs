@@ -76,6 +76,7 @@ pub const DEFAULT_SPEED: f64 = 20.0;
 
 use crate::data::{AgentClass, AgentState, Recording};
 use crate::goals::{self, ReachableGoal};
+use crate::map::query::NearLane;
 use crate::map::query::{heading_at, project_polyline, wrap_angle};
 use crate::map::{Candidate, GoalRoute, LaneIdx, Point, PreparedMap};
 use crate::scenario::GoalType;
@@ -114,29 +115,30 @@ struct LaneEntry {
     aligned: bool,
 }
 
-/// A memoised centreline projection of one agent onto one lane.
+/// A centreline projection of one agent onto one lane computed after the view was built.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ProjMemo {
+    agent: u32,
     lane: LaneIdx,
     /// `project_polyline(centreline, p)`.
     s: f64,
     lateral: f64,
     beyond: bool,
-    /// `heading_at(centreline, s)`, NaN until computed.
-    heading: f64,
 }
 
 /// All other road users of one frame, indexed by the lanes containing them (built once per
 /// frame, shared by every vehicle and goal). Pedestrians are dropped; parked vehicles must be
 /// left out by the caller ([`FrameView::from_recording`] does it with `Track::is_parked`).
 ///
-/// The view also memoises, for the frame, every centreline projection of an agent's centre
-/// onto a lane and every agent's distance along a goal route: the lane index, the candidate
-/// lanes of each vehicle and the vehicle-in-front search of every (vehicle, goal) all ask for
-/// the same projections, and each is computed once per frame. Memoised values are the values
-/// the direct computation returns, bit for bit. A view belongs to the map it was built on
-/// (routes are memoised by address) and to one frame; benchmarks that query one view
-/// repeatedly should query fresh clones of it.
+/// The view also keeps, for the frame, every centreline projection of an agent's centre onto
+/// a lane and every agent's distance along a goal route: the lane index, the candidate lanes
+/// of each vehicle and the vehicle-in-front search of every (vehicle, goal) all ask for the
+/// same projections, and each is computed once per frame. Building the view projects each
+/// agent onto its nearby lanes in one pass that also finds the start candidates of the agents
+/// asked for ([`FrameView::rebuild_with`]). Kept values are the values the direct computation
+/// returns, bit for bit. A view belongs to the map it was built on (routes are memoised by
+/// address) and to one frame; benchmarks that query one view repeatedly should query fresh
+/// clones of it.
 #[derive(Debug, Clone, Default)]
 pub struct FrameView {
     agents: Vec<FrameAgent>,
@@ -149,8 +151,16 @@ pub struct FrameView {
     scratch: Vec<(LaneIdx, LaneEntry)>,
     /// (agent id, agent index), sorted by id.
     by_id: Vec<(u32, u32)>,
-    /// Per agent: its projections computed so far this frame.
-    proj: RefCell<Vec<Vec<ProjMemo>>>,
+    /// The lanes projected while building: agent `a`'s are `near[near_start[a]..near_start[a + 1]]`.
+    near: Vec<NearLane>,
+    near_start: Vec<u32>,
+    /// The start candidates found while building: agent `a`'s are
+    /// `cands[cand_start[a]..cand_start[a + 1]]`, valid when `has_cands[a]`.
+    cands: Vec<Candidate>,
+    cand_start: Vec<u32>,
+    has_cands: Vec<bool>,
+    /// Projections computed after building.
+    extra: RefCell<Vec<ProjMemo>>,
     /// Per agent: (route address, `dist_along_route`) computed so far this frame.
     along: RefCell<Vec<Vec<(usize, f64)>>>,
 }
@@ -165,6 +175,18 @@ impl FrameView {
 
     /// Rebuilds the view in place, reusing its buffers (online use: once per simulation step).
     pub fn rebuild(&mut self, pm: &PreparedMap, agents: impl IntoIterator<Item = FrameAgent>) {
+        self.rebuild_with(pm, agents, |_| false);
+    }
+
+    /// [`Self::rebuild`], also finding the start candidates of the agents for which
+    /// `want_candidates` holds, in the same pass over their nearby lanes (then
+    /// [`FeatureExtractor::reachable_in_frame_into`] takes them from the view).
+    pub fn rebuild_with(
+        &mut self,
+        pm: &PreparedMap,
+        agents: impl IntoIterator<Item = FrameAgent>,
+        want_candidates: impl Fn(&FrameAgent) -> bool,
+    ) {
         self.agents.clear();
         self.agents.extend(
             agents.into_iter().filter(|a| {
@@ -176,59 +198,51 @@ impl FrameView {
         self.by_id
             .extend(self.agents.iter().enumerate().map(|(i, a)| (a.id, i as u32)));
         self.by_id.sort_unstable();
+        self.extra.get_mut().clear();
         {
-            let proj = self.proj.get_mut();
-            proj.truncate(n);
-            proj.iter_mut().for_each(Vec::clear);
-            proj.resize_with(n, Vec::new);
             let along = self.along.get_mut();
             along.truncate(n);
             along.iter_mut().for_each(Vec::clear);
             along.resize_with(n, Vec::new);
         }
         self.scratch.clear();
+        self.near.clear();
+        self.near_start.clear();
+        self.near_start.push(0);
+        self.cands.clear();
+        self.cand_start.clear();
+        self.cand_start.push(0);
+        self.has_cands.clear();
         for (ai, a) in self.agents.iter().enumerate() {
             let p = Point::new(a.state.x, a.state.y);
-            for &lane in pm.index.lanes_near(&p) {
-                if !pm.map.lanes[lane as usize].drivable {
+            let want = want_candidates(a);
+            let from = self.near.len();
+            pm.scan_near(
+                &p,
+                want.then_some(a.state.heading),
+                &mut self.near,
+                &mut self.cands,
+            );
+            self.near_start.push(self.near.len() as u32);
+            self.cand_start.push(self.cands.len() as u32);
+            self.has_cands.push(want);
+            for nl in &self.near[from..] {
+                if !nl.contained {
                     continue;
                 }
-                let memo = &mut self.proj.get_mut()[ai];
-                let contained = pm.contained_projection_with(lane, &p, |l| {
-                    let (s, lateral, beyond) = project_polyline(&pm.map.lanes[l as usize].centreline, &p);
-                    memo.push(ProjMemo {
-                        lane: l,
-                        s,
-                        lateral,
-                        beyond,
-                        heading: f64::NAN,
-                    });
-                    (s, lateral, beyond)
-                });
-                // The lane heading at a containing lane is needed by the candidate lanes of
-                // a target and by the oncoming-vehicle search: computed here, once, and kept
-                // in the memo for the candidate lanes.
-                if let Some(proj) = contained {
-                    let h = heading_at(&pm.map.lanes[lane as usize].centreline, proj.s);
-                    if let Some(m) = memo
-                        .iter_mut()
-                        .rev()
-                        .find(|e| e.lane == lane && e.s.to_bits() == proj.s.to_bits())
-                    {
-                        m.heading = h;
-                    }
-                    self.scratch.push((
-                        lane,
-                        LaneEntry {
-                            agent: ai as u32,
-                            id: a.id,
-                            s: proj.s,
-                            v_lon: a.state.v_lon,
-                            aligned: wrap_angle(a.state.heading - h).abs().partial_cmp(&FRAC_PI_4)
-                                != Some(std::cmp::Ordering::Greater),
-                        },
-                    ));
-                }
+                self.scratch.push((
+                    nl.lane,
+                    LaneEntry {
+                        agent: ai as u32,
+                        id: a.id,
+                        s: nl.s,
+                        v_lon: a.state.v_lon,
+                        aligned: wrap_angle(a.state.heading - nl.heading)
+                            .abs()
+                            .partial_cmp(&FRAC_PI_4)
+                            != Some(std::cmp::Ordering::Greater),
+                    },
+                ));
             }
         }
         // Stable by lane, then agent order (scratch is already in agent order).
@@ -254,6 +268,12 @@ impl FrameView {
         }
     }
 
+    /// The lanes agent `agent` was projected onto while building.
+    fn near_of(&self, agent: u32) -> &[NearLane] {
+        let a = agent as usize;
+        &self.near[self.near_start[a] as usize..self.near_start[a + 1] as usize]
+    }
+
     /// The index of the agent with id `id` whose centre is exactly `p`, if it is in the view.
     fn agent_at(&self, id: u32, p: &Point) -> Option<u32> {
         let k = self.by_id.binary_search_by_key(&id, |e| e.0).ok()?;
@@ -264,38 +284,34 @@ impl FrameView {
 
     /// `project_polyline(centreline of lane, centre of agent)`, memoised.
     fn projection(&self, pm: &PreparedMap, agent: u32, lane: LaneIdx) -> (f64, f64, bool) {
-        let mut memo = self.proj.borrow_mut();
-        let m = &mut memo[agent as usize];
-        if let Some(e) = m.iter().find(|e| e.lane == lane) {
+        if let Some(e) = self.near_of(agent).iter().find(|e| e.lane == lane) {
+            return (e.s, e.lateral, e.beyond);
+        }
+        let mut extra = self.extra.borrow_mut();
+        if let Some(e) = extra.iter().find(|e| e.agent == agent && e.lane == lane) {
             return (e.s, e.lateral, e.beyond);
         }
         let st = &self.agents[agent as usize].state;
         let (s, lateral, beyond) =
             project_polyline(&pm.map.lanes[lane as usize].centreline, &Point::new(st.x, st.y));
-        m.push(ProjMemo {
+        extra.push(ProjMemo {
+            agent,
             lane,
             s,
             lateral,
             beyond,
-            heading: f64::NAN,
         });
         (s, lateral, beyond)
     }
 
-    /// `heading_at(centreline of lane, s)` where `s` is the agent's memoised arc length there.
+    /// `heading_at(centreline of lane, s)` where `s` is the agent's arc length there.
     fn lane_heading(&self, pm: &PreparedMap, agent: u32, lane: LaneIdx, s: f64) -> f64 {
-        let mut memo = self.proj.borrow_mut();
-        let m = &mut memo[agent as usize];
-        match m
-            .iter_mut()
-            .find(|e| e.lane == lane && e.s.to_bits() == s.to_bits())
+        match self
+            .near_of(agent)
+            .iter()
+            .find(|e| e.lane == lane && e.s.to_bits() == s.to_bits() && !e.heading.is_nan())
         {
-            Some(e) => {
-                if e.heading.is_nan() {
-                    e.heading = heading_at(&pm.map.lanes[lane as usize].centreline, s);
-                }
-                e.heading
-            }
+            Some(e) => e.heading,
             None => heading_at(&pm.map.lanes[lane as usize].centreline, s),
         }
     }
@@ -426,6 +442,17 @@ impl<'a> FeatureExtractor<'a> {
     ) {
         let p = Point::new(state.x, state.y);
         match frame.agent_at(ego, &p) {
+            Some(i)
+                if frame.has_cands[i as usize]
+                    && frame.agents[i as usize].state.heading.to_bits() == state.heading.to_bits() =>
+            {
+                let i = i as usize;
+                cands.clear();
+                cands.extend_from_slice(
+                    &frame.cands[frame.cand_start[i] as usize..frame.cand_start[i + 1] as usize],
+                );
+                goals::reachable_from_candidates_into(self.pm, cands, first.heading, out);
+            }
             Some(i) => {
                 self.pm.start_candidates_with(
                     &p,
@@ -589,15 +616,22 @@ impl<'a> FeatureExtractor<'a> {
             Some(i) => frame.dist_along(self.pm, gr, i, Some(0)),
             None => self.pm.dist_along_route(gr, p),
         };
-        // The scan's order: route position, then frame order; the first of equal distances wins.
+        // The scan's order: route position, then frame order; the first of equal distances
+        // wins. Going through the vehicles in that order, the route's lower bounds of the
+        // distance of a vehicle first held at position k or later stop the search once no
+        // later vehicle can come nearer than the best so far (the same result: a stopped-at
+        // vehicle's d is at least the bound minus ego_d, which exceeds the best d).
+        let hits = &mut hits[..n];
+        hits.sort_unstable();
         let mut best = (DEFAULT_DIST, DEFAULT_SPEED);
         let mut best_d = f64::INFINITY;
-        let mut best_key = (u32::MAX, u32::MAX);
-        for &(k, agent) in &hits[..n] {
+        for &(k, agent) in hits.iter() {
+            if gr.front_lb[k as usize] - ego_d > best_d {
+                break;
+            }
             let d = frame.dist_along(self.pm, gr, agent, Some(k as usize)) - ego_d;
-            if d > FRONT_MIN_GAP && (d < best_d || (d == best_d && (k, agent) < best_key)) {
+            if d > FRONT_MIN_GAP && d < best_d {
                 best_d = d;
-                best_key = (k, agent);
                 best = (d, frame.agents[agent as usize].state.v_lon);
             }
         }
@@ -805,7 +839,8 @@ impl<'a> OnlineFeatures<'a> {
         out.owner.clear();
         out.states.clear();
         out.computed.clear();
-        self.view.rebuild(self.fx.pm, agents.iter().copied());
+        self.view
+            .rebuild_with(self.fx.pm, agents.iter().copied(), &is_target);
         for a in agents.iter().filter(|a| is_target(a)) {
             let first = *self.first.entry(a.id).or_insert(a.state);
             self.fx.reachable_in_frame_into(

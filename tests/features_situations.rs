@@ -454,14 +454,27 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
             let n = 2 + (round % 10) * 7;
             let agents = random_frame(&pm, n, &mut next);
             let frame = FrameView::new(&pm, agents.iter().copied());
+            // A view that found every agent's start candidates while it was built gives the
+            // same reachable goals (start lanes, projections, goal types) as the direct search,
+            // and the same vehicle-in-front results as the view without them.
+            let mut with_cands = FrameView::default();
+            with_cands.rebuild_with(&pm, agents.iter().copied(), |a| a.id % 3 != 0);
             for ego in &agents {
                 let es = ego.state;
                 let p = grit_sumo::map::Point::new(es.x, es.y);
+                let first = agents[0].state;
+                assert_eq!(
+                    fx.reachable_in_frame(ego.id, &es, &first, &with_cands),
+                    grit_sumo::goals::reachable_goals(&pm, &es, &first),
+                    "{name} round {round} ego {}",
+                    ego.id
+                );
                 for g in grit_sumo::goals::reachable_goals(&pm, &es, &es) {
                     let gr = pm.route(g.start_lane, g.goal).unwrap();
                     let copy = gr.clone();
                     let got = fx.vehicle_in_front(ego.id, &p, gr, &frame);
                     let want = fx.vehicle_in_front(ego.id, &p, &copy, &frame);
+                    assert_eq!(bits(fx.vehicle_in_front(ego.id, &p, gr, &with_cands)), bits(want));
                     let what = format!("{name} round {round} ego {} goal {}", ego.id, g.goal);
                     assert_eq!(bits(got), bits(want), "{what}");
                     compared[(got.0 != DEFAULT_DIST) as usize] += 1;

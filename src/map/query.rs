@@ -263,6 +263,30 @@ pub struct Candidate {
     pub projection: Projection,
 }
 
+/// The order of candidate lanes: closer first, then smaller |angle|, then lane index.
+fn candidate_order(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
+    a.distance
+        .total_cmp(&b.distance)
+        .then(a.angle.abs().total_cmp(&b.angle.abs()))
+        .then(a.lane.cmp(&b.lane))
+}
+
+/// One drivable lane near a point, projected by [`PreparedMap::scan_near`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct NearLane {
+    /// The lane.
+    pub lane: LaneIdx,
+    /// `project_polyline(centreline, p)`: arc length, lateral offset, beyond the ends.
+    pub s: f64,
+    pub lateral: f64,
+    pub beyond: bool,
+    /// `heading_at(centreline, s)` when the lane contains the point or passed the candidate
+    /// distance test, NaN otherwise.
+    pub heading: f64,
+    /// Whether the lane contains the point.
+    pub contained: bool,
+}
+
 /// A watched lane for oncoming vehicles: vehicles on it at arc `s` are at distance
 /// `offset − s` from the crossing point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -297,6 +321,11 @@ pub struct GoalRoute {
     /// the width of lane `k` of lane `k`'s box, ascending. For a point inside lane `k`, only
     /// these lanes can be nearer than lane `k` ([`PreparedMap::dist_along_route_seeded`]).
     pub(crate) rivals: Vec<Vec<u32>>,
+    /// Per route position `k`: a lower bound of `dist_along_route` for every point that lane
+    /// `k'` contains, over all `k' ≥ k` (non-decreasing in `k`; −∞ where no bound holds). The
+    /// vehicle-in-front search stops at the first position whose bound rules out beating the
+    /// best vehicle found so far.
+    pub(crate) front_lb: Vec<f64>,
     /// The route's lanes as a bit set over the map's lane indices (bit `l % 64` of word
     /// `l / 64`), for the vehicle-in-front search.
     pub(crate) lane_bits: Vec<u64>,
@@ -352,6 +381,34 @@ fn box_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     let dx = (a[0] - b[2]).max(b[0] - a[2]).max(0.0);
     let dy = (a[1] - b[3]).max(b[1] - a[3]).max(0.0);
     (dx * dx + dy * dy).sqrt()
+}
+
+/// [`GoalRoute::front_lb`] of a route. A point that lane `k` contains by the centreline rule
+/// has |lateral| ≤ w/2 there, so the route lane with the smallest |lateral| is `k` or one of
+/// its rivals `j`, and its arc length is at least −|lateral_j| ≥ −w/2 (negative only before
+/// the first vertex, where |lateral| is the distance to it): `dist_along_route ≥ offset_j −
+/// w/2`. Lanelet2 polygon lanes contain points farther out, so they get no bound.
+fn front_lower_bounds(map: &LaneMap, lanes: &[LaneIdx], offsets: &[f64], rivals: &[Vec<u32>]) -> Vec<f64> {
+    let n = lanes.len();
+    let mut lb: Vec<f64> = (0..n)
+        .map(|k| {
+            let l = &map.lanes[lanes[k] as usize];
+            let polygon =
+                map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+            if polygon || rivals.len() != n || !l.width.is_finite() {
+                return f64::NEG_INFINITY;
+            }
+            let min_offset = rivals[k]
+                .iter()
+                .map(|&j| offsets[j as usize])
+                .fold(offsets[k], f64::min);
+            min_offset - 0.5 * l.width - RIVAL_MARGIN
+        })
+        .collect();
+    for k in (0..n.saturating_sub(1)).rev() {
+        lb[k] = lb[k].min(lb[k + 1]);
+    }
+    lb
 }
 
 /// `(centre, half width)` of the arc of directions that every lane heading of `pl` lies in
@@ -758,12 +815,7 @@ impl PreparedMap {
                 out.push(c);
             }
         }
-        out.sort_by(|a, b| {
-            a.distance
-                .total_cmp(&b.distance)
-                .then(a.angle.abs().total_cmp(&b.angle.abs()))
-                .then(a.lane.cmp(&b.lane))
-        });
+        out.sort_by(candidate_order);
     }
 
     /// Whether `lane` is a candidate start lane for the pose (`p`, `heading`; both finite),
@@ -832,11 +884,108 @@ impl PreparedMap {
         (distance < CANDIDATE_RADIUS).then_some((pr, distance))
     }
 
+    /// One pass over the drivable lanes near `p` that answers, for each, both the containment
+    /// test ([`Self::contained_projection_with`]) and, when `heading` is given, the start
+    /// candidate test ([`Self::start_candidates_with`]), projecting each lane at most once and
+    /// computing its lane heading at most once. Appends to `near` every lane it projected (in
+    /// [`crate::map::LaneIndex::lanes_near`] order) and to `cands` the start candidates, sorted
+    /// as [`Self::start_candidates_with`] sorts them. Same projections, containment and
+    /// candidates as those functions, bit for bit.
+    pub(crate) fn scan_near(
+        &self,
+        p: &Point,
+        heading: Option<f64>,
+        near: &mut Vec<NearLane>,
+        cands: &mut Vec<Candidate>,
+    ) {
+        let from = cands.len();
+        let finite = p.x.is_finite() && p.y.is_finite();
+        let want = heading.filter(|h| finite && h.is_finite());
+        for &lane in self.index.lanes_near(p) {
+            let l = &self.map.lanes[lane as usize];
+            if !l.drivable {
+                continue;
+            }
+            let polygon = self.map.source == MapSource::Lanelet2
+                && l.left_border.len() >= 2
+                && l.right_border.len() >= 2;
+            // `box_farther_than` for both limits from one box distance.
+            let b = &self.centreline_bbox[lane as usize];
+            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
+            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
+            let d2 = dx * dx + dy * dy;
+            let farther = |lim: f64| d2 > lim * lim;
+            let may_contain = polygon || !farther(0.5 * l.width + BBOX_PRUNE_MARGIN);
+            let may_cand = want.is_some_and(|h| {
+                let (centre, half) = self.lane_dirs[lane as usize];
+                // As in `candidate_distance`: ruled out when the heading is farther from every
+                // lane heading than the maximum angle (NaN comparisons rule nothing out).
+                let facing_away = wrap_angle(h - centre).abs() > half + CANDIDATE_MAX_ANGLE;
+                self.reaches_any[lane as usize]
+                    && !facing_away
+                    && (polygon || !farther(CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN))
+            });
+            if !may_contain && !may_cand {
+                continue;
+            }
+            let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+            let pr = Projection {
+                s,
+                lateral,
+                heading: f64::NAN,
+                beyond_ends,
+            };
+            let contained = may_contain && self.contains_projected(lane, p, &pr);
+            let mut h_lane = if contained {
+                heading_at(&l.centreline, s)
+            } else {
+                f64::NAN
+            };
+            if let (true, Some(h)) = (may_cand, want) {
+                let distance = self.lane_distance(lane, p, &pr);
+                if distance < CANDIDATE_RADIUS {
+                    if !contained {
+                        h_lane = heading_at(&l.centreline, s);
+                    }
+                    let angle = wrap_angle(h - h_lane);
+                    // As in `candidate`: a NaN angle is kept.
+                    let too_wide = angle.abs() >= CANDIDATE_MAX_ANGLE;
+                    if !too_wide {
+                        cands.push(Candidate {
+                            lane,
+                            distance,
+                            angle,
+                            projection: Projection {
+                                heading: h_lane,
+                                ..pr
+                            },
+                        });
+                    }
+                }
+            }
+            near.push(NearLane {
+                lane,
+                s,
+                lateral,
+                beyond: beyond_ends,
+                heading: h_lane,
+                contained,
+            });
+        }
+        cands[from..].sort_by(candidate_order);
+    }
+
     /// The number of goals reachable from a pose: goals with a route from at least one
     /// candidate lane ([`crate::goals::reachable_count`]). Tests only the lanes that could
     /// add a goal to those already found, stops once every goal is found, and decides the
     /// angle test without `atan2` away from its boundary (same answer).
     pub fn reachable_count(&self, p: &Point, heading: f64) -> usize {
+        self.reachable_count_capped(p, heading, usize::MAX)
+    }
+
+    /// `min(reachable_count(p, heading), cap)`, stopping as soon as `cap` goals are found
+    /// (the multi-goal prefix only asks whether more than one goal is reachable: `cap = 2`).
+    pub fn reachable_count_capped(&self, p: &Point, heading: f64, cap: usize) -> usize {
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return 0;
         }
@@ -849,7 +998,8 @@ impl PreparedMap {
             });
             return (0..self.num_goals())
                 .filter(|&g| cands.iter().any(|c| self.route(c.lane, g).is_some()))
-                .count();
+                .count()
+                .min(cap);
         };
         let all = if self.num_goals() == 64 {
             u64::MAX
@@ -870,12 +1020,12 @@ impl PreparedMap {
             };
             if within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc) {
                 found |= m;
-                if found == all {
+                if found == all || found.count_ones() as usize >= cap {
                     break;
                 }
             }
         }
-        found.count_ones() as usize
+        (found.count_ones() as usize).min(cap)
     }
 
     /// The drivable lanes containing `p`, in lane order.
@@ -1013,7 +1163,7 @@ impl PreparedMap {
         }
         let in_correct_lane = route.no_lane_change();
         let (crossings, oncoming) = self.lanes_to_cross(lanes);
-        let rivals = (0..n)
+        let rivals: Vec<Vec<u32>> = (0..n)
             .map(|k| {
                 let bk = &self.centreline_bbox[lanes[k] as usize];
                 let reach = self.map.lanes[lanes[k] as usize].width.max(0.0) + RIVAL_MARGIN;
@@ -1025,6 +1175,7 @@ impl PreparedMap {
                     .collect()
             })
             .collect();
+        let front_lb = front_lower_bounds(&self.map, lanes, &lane_offsets, &rivals);
         let bits = |lanes: &mut dyn Iterator<Item = LaneIdx>| {
             let mut b = vec![0u64; self.map.lanes.len().div_ceil(64)];
             for l in lanes {
@@ -1044,6 +1195,7 @@ impl PreparedMap {
             crossings,
             oncoming,
             rivals,
+            front_lb,
             lane_bits,
             oncoming_bits,
         })
