@@ -342,6 +342,15 @@ fn plots_are_written_deterministically() {
     let [svg, png] = plot_timing(&dir.join("timing"), "Inference time per vehicle", &rows).unwrap();
     let svg_text = std::fs::read_to_string(&svg).unwrap();
     assert!(svg_text.contains("GRIT-no-DT") && svg_text.contains("Inference time per vehicle"));
+    // In µs, as the tables: 0.9 µs to 90 µs gets the decades 1 to 100 labelled plainly.
+    assert!(svg_text.contains("Inference time per vehicle (µs)"), "{svg_text}");
+    for decade in ["\n1\n", "\n10\n", "\n100\n"] {
+        assert!(svg_text.contains(decade), "no tick {decade}");
+    }
+    assert!(
+        !svg_text.contains("e-0") && !svg_text.contains("e-1"),
+        "ticks in exponent notation"
+    );
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     // A single bar works too.
     plot_timing(&tmp.path().join("one"), "one", &rows[..1]).unwrap();

@@ -5,7 +5,7 @@
 //!   trajectory observed, one line per method with a shaded ±SEM band (paper Fig. "fraction
 //!   observed"). The entropy panel shows the *normalised* entropy (the reference plotted the raw
 //!   entropy under that title, §8.3).
-//! - [`plot_timing`]: mean inference time per vehicle on a log scale with SEM error bars (paper
+//! - [`plot_timing`]: mean inference time per vehicle (in µs) on a log scale with SEM error bars (paper
 //!   Fig. "inference time"), plus the p99 as a marker.
 //!
 //! - [`plot_settings`]: accuracy and normalised entropy per setting (one bar per setting, ±SEM,
@@ -298,6 +298,25 @@ fn draw_timing<DB: DrawingBackend>(
     rows: &[(String, TimingStats)],
 ) -> DrawResult {
     root.fill(&WHITE).map_err(e2s)?;
+    // Drawn in µs, the unit of the tables beside the figure.
+    let rows: Vec<(String, TimingStats)> = rows
+        .iter()
+        .map(|(label, t)| {
+            let us = |v: f64| v * 1e6;
+            (
+                label.clone(),
+                TimingStats {
+                    n: t.n,
+                    mean: us(t.mean),
+                    sem: us(t.sem),
+                    p50: us(t.p50),
+                    p99: us(t.p99),
+                    max: us(t.max),
+                },
+            )
+        })
+        .collect();
+    let rows = rows.as_slice();
     let lo_val = rows
         .iter()
         .flat_map(|(_, t)| [t.mean - t.sem.max(0.0), t.p50, t.mean])
@@ -315,7 +334,7 @@ fn draw_timing<DB: DrawingBackend>(
             10f64.powf((hi_val * 1.5).log10().ceil()),
         )
     } else {
-        (1e-6, 1.0)
+        (0.1, 1e3)
     };
     // Row i occupies x in [i, i + 1] and is drawn around i + 0.5. A plain numeric axis, with
     // the labels placed under the bars by hand: plotters' segmented axis maps a single
@@ -332,8 +351,16 @@ fn draw_timing<DB: DrawingBackend>(
         .configure_mesh()
         .disable_x_mesh()
         .x_labels(0)
-        .y_label_formatter(&|y| format!("{y:.0e}"))
-        .y_desc("Inference time per vehicle (s)")
+        .y_label_formatter(&|y| {
+            // Decades: 0.01, 0.1, 1, 10, 100, ... (no float noise such as 0.30000000000000004).
+            if *y >= 1.0 {
+                format!("{y:.0}")
+            } else {
+                let digits = (-y.log10().floor()).max(0.0) as usize;
+                format!("{y:.digits$}")
+            }
+        })
+        .y_desc("Inference time per vehicle (µs)")
         .label_style((FONT, 20))
         .axis_desc_style((FONT, 22))
         .light_line_style(RGBColor(235, 235, 235))
