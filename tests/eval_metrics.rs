@@ -568,3 +568,48 @@ fn summary_table_and_report_directory() {
     let written = grit_sumo::eval::write_evaluation(tmp.path(), "x", &[a], &[]).unwrap();
     assert_eq!(written.len(), 5);
 }
+
+#[test]
+fn many_settings_get_a_wider_figure_with_labels_apart() {
+    // 27 settings (3 × 3 × 3, as a full `grit stress` sweep): the figure widens so that the
+    // labels under neighbouring bars do not run into each other.
+    use grit_sumo::eval::Stat;
+    let mut rows = Vec::new();
+    for d in [0.5, 1.0, 1.5] {
+        for sigma in [0.1, 0.5, 0.9] {
+            for sd in [0.05, 0.1, 0.25] {
+                rows.push(SettingBars {
+                    label: format!("d={d}\nσ={sigma}\nsd={sd}"),
+                    accuracy: Stat { mean: 0.7, sem: 0.05 },
+                    norm_entropy: Stat { mean: 0.4, sem: 0.05 },
+                    baseline: None,
+                });
+            }
+        }
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let [svg, _] = plot_settings(
+        &tmp.path().join("many"),
+        "27 settings",
+        ("GRIT", "GRIT-no-DT"),
+        &rows,
+    )
+    .unwrap();
+    let svg = std::fs::read_to_string(svg).unwrap();
+    let width = attr(&svg[..svg.find('>').unwrap()], "width");
+    assert!(width > 1400.0, "width {width}");
+    // The "sd=0.25" lines (the widest, about 70 px at 18 px) of one panel, left to right.
+    let xs: Vec<f64> = texts_at(&svg, "sd=0.25").into_iter().map(|t| t.0).collect();
+    assert_eq!(xs.len(), 18, "9 per panel");
+    let mut all: Vec<f64> = rows
+        .iter()
+        .flat_map(|r| r.label.lines().last().map(str::to_string))
+        .flat_map(|line| texts_at(&svg, &line).into_iter().map(|t| t.0).collect::<Vec<_>>())
+        .collect();
+    all.sort_by(f64::total_cmp);
+    all.dedup();
+    assert_eq!(all.len(), 54, "27 label positions per panel");
+    for w in all.windows(2) {
+        assert!(w[1] - w[0] >= 75.0, "labels {} px apart", w[1] - w[0]);
+    }
+}

@@ -499,7 +499,7 @@ fn draw_settings_panel<DB: DrawingBackend>(
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()
         .map_err(e2s)?;
-    let style = centred_top(18);
+    let style = centred_top(SETTING_LABEL_FONT as u32);
     // `backend_coord` is in the figure's pixels, `area.draw` in the panel's.
     let (bx, by) = area.get_base_pixel();
     for (i, r) in rows.iter().enumerate() {
@@ -575,6 +575,34 @@ fn draw_settings<DB: DrawingBackend>(
     })
 }
 
+/// The size of a [`plot_settings`] figure: [`FRACTION_SIZE`], widened so that each setting's
+/// slot is wider than its widest label line (many settings would otherwise overlap their
+/// labels).
+fn settings_size(rows: &[SettingBars]) -> (u32, u32) {
+    register_font();
+    let mut scratch = String::new();
+    let probe = SVGBackend::with_string(&mut scratch, (10, 10)).into_drawing_area();
+    let style = TextStyle::from((FONT, SETTING_LABEL_FONT).into_font());
+    let widest = rows
+        .iter()
+        .flat_map(|r| r.label.lines())
+        .map(|line| {
+            probe
+                .estimate_text_size(line, &style)
+                .map(|(w, _)| w)
+                .unwrap_or(0)
+        })
+        .max()
+        .unwrap_or(0);
+    let slot = (widest + 16).max(40);
+    // Per panel: the slots plus the y-label area and margins (as in `draw_settings_panel`).
+    let panel = rows.len() as u32 * slot + 140;
+    (FRACTION_SIZE.0.max(2 * panel), FRACTION_SIZE.1)
+}
+
+/// Font size of the setting labels under the bars.
+const SETTING_LABEL_FONT: f64 = 18.0;
+
 /// Draws accuracy and normalised entropy per setting, side by side: one bar (±SEM) per setting
 /// for the first of `methods`, a diamond for the second, to `<stem>.svg` and `<stem>.png`.
 /// Returns the two paths.
@@ -589,7 +617,7 @@ pub fn plot_settings(
     }
     render_both(
         stem,
-        FRACTION_SIZE,
+        settings_size(rows),
         |r| draw_settings(r, title, methods, rows),
         |r| draw_settings(r, title, methods, rows),
     )
