@@ -347,9 +347,8 @@ struct Live {
     class: AgentClass,
     /// Observed states, one per step present.
     states: Vec<AgentState>,
-    /// Reachable-goal count per state (for the multi-goal prefix; only whether it is ≤ 1
-    /// matters, and only up to the first one that is: later ones may be left 0, and counts
-    /// not computed with the features are stored as 1 or 2).
+    /// Reachable-goal count per state (for the multi-goal prefix; only counts up to the first
+    /// one ≤ 1 matter, later ones may be left 0).
     counts: Vec<u8>,
     /// Whether a count ≤ 1 has been stored (the multi-goal prefix has ended).
     prefix_ended: bool,
@@ -993,11 +992,8 @@ impl GritSide<'_> {
                     let c = match l.count_memo {
                         Some((p, c)) if p == pose => c,
                         _ => {
-                            // Only `count <= 1` matters: 2 stands for "more than one", 1
-                            // for "at most one".
-                            let several =
-                                crate::goals::several_reachable(pm, a.state.x, a.state.y, a.state.heading);
-                            let c = 1 + several as u8;
+                            let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading)
+                                .min(u8::MAX as usize) as u8;
                             l.count_memo = Some((pose, c));
                             c
                         }

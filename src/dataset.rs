@@ -200,7 +200,7 @@ pub fn label_track(scenario: &Scenario, states: &[AgentState]) -> Option<Labelle
 pub fn multi_goal_prefix(pm: &PreparedMap, states: &[AgentState]) -> usize {
     states
         .iter()
-        .position(|s| !goals::several_reachable(pm, s.x, s.y, s.heading))
+        .position(|s| goals::reachable_count(pm, s.x, s.y, s.heading) <= 1)
         .unwrap_or(states.len())
 }
 

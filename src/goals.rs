@@ -59,15 +59,9 @@ pub fn goal_type(pm: &PreparedMap, g: usize, first_heading: f64, gr: &GoalRoute)
     (t, types.contains(&t))
 }
 
-/// The number of goals reachable from a pose.
+/// The number of goals reachable from a pose (used for the multi-goal prefix).
 pub fn reachable_count(pm: &PreparedMap, x: f64, y: f64, heading: f64) -> usize {
     pm.reachable_count(&Point::new(x, y), heading)
-}
-
-/// Whether more than one goal is reachable from a pose (`reachable_count > 1`, the test of
-/// the multi-goal prefix), stopping at the second goal found.
-pub fn several_reachable(pm: &PreparedMap, x: f64, y: f64, heading: f64) -> bool {
-    pm.reachable_count_capped(&Point::new(x, y), heading, 2) > 1
 }
 
 /// The goals reachable from `state`, with goal types from `first` (the first observed state of

@@ -475,7 +475,7 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
 fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions() {
     // The candidate lanes equal the candidate test applied to every drivable lane. Poses on and beside every lane of every embedded scenario map and of the hand-built
     // maps, with headings along, across and against the lane: the reachable-goal count
-    // (which tests only lanes that could add a goal; capped, it stops early) and the goals found from the start
+    // (which tests only lanes that could add a goal) and the goals found from the start
     // candidates (lanes with a route only) equal those from every candidate lane.
     let mut next = rng::uniform(0x9e37_79b9_7f4a_7c15u64);
     let mut maps: Vec<(String, PreparedMap)> = Vec::new();
@@ -543,13 +543,6 @@ fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions(
                     want,
                     "{name} at {p:?} heading {heading}"
                 );
-                for cap in 1..=3 {
-                    assert_eq!(
-                        pm.reachable_count_capped(&p, heading, cap),
-                        want.min(cap),
-                        "{name} at {p:?} heading {heading} cap {cap}"
-                    );
-                }
                 counts[want.min(3)] += 1;
                 let st = state(p.x, p.y, heading);
                 let got = reachable_goals(pm, &st, &st);

@@ -980,12 +980,6 @@ impl PreparedMap {
     /// add a goal to those already found, stops once every goal is found, and decides the
     /// angle test without `atan2` away from its boundary (same answer).
     pub fn reachable_count(&self, p: &Point, heading: f64) -> usize {
-        self.reachable_count_capped(p, heading, usize::MAX)
-    }
-
-    /// `min(reachable_count(p, heading), cap)`, stopping as soon as `cap` goals are found
-    /// (the multi-goal prefix only asks whether more than one goal is reachable: `cap = 2`).
-    pub fn reachable_count_capped(&self, p: &Point, heading: f64, cap: usize) -> usize {
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return 0;
         }
@@ -998,8 +992,7 @@ impl PreparedMap {
             });
             return (0..self.num_goals())
                 .filter(|&g| cands.iter().any(|c| self.route(c.lane, g).is_some()))
-                .count()
-                .min(cap);
+                .count();
         };
         let all = if self.num_goals() == 64 {
             u64::MAX
@@ -1020,12 +1013,12 @@ impl PreparedMap {
             };
             if within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc) {
                 found |= m;
-                if found == all || found.count_ones() as usize >= cap {
+                if found == all {
                     break;
                 }
             }
         }
-        (found.count_ones() as usize).min(cap)
+        found.count_ones() as usize
     }
 
     /// The drivable lanes containing `p`, in lane order.
