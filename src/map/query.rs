@@ -660,10 +660,23 @@ impl PreparedMap {
 
     /// Whether `p` is farther than `lim` from the bounding box of `lane`'s centreline.
     fn box_farther_than(&self, lane: LaneIdx, p: &Point, lim: f64) -> bool {
+        self.box_distance2(lane, p) > lim * lim
+    }
+
+    /// The squared distance from `p` to the bounding box of `lane`'s centreline.
+    fn box_distance2(&self, lane: LaneIdx, p: &Point) -> f64 {
         let b = &self.centreline_bbox[lane as usize];
         let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
         let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-        dx * dx + dy * dy > lim * lim
+        dx * dx + dy * dy
+    }
+
+    /// Whether every lane heading of `lane` is farther than the candidate angle from
+    /// `heading` (its headings lie within `half` of `centre`), so that it cannot be a
+    /// candidate (a NaN heading rules nothing out).
+    fn facing_away(&self, lane: LaneIdx, heading: f64) -> bool {
+        let (centre, half) = self.lane_dirs[lane as usize];
+        wrap_angle(heading - centre).abs() > half + CANDIDATE_MAX_ANGLE
     }
 
     /// Whether lane `lane` contains `p` (see the module docs).
@@ -858,10 +871,8 @@ impl PreparedMap {
         if !l.drivable {
             return None;
         }
-        // Every lane heading of this lane is within `half` of `centre`: a heading farther
-        // than that plus the maximum angle from `centre` fails the angle test.
-        let (centre, half) = self.lane_dirs[lane as usize];
-        if wrap_angle(heading - centre).abs() > half + CANDIDATE_MAX_ANGLE {
+        // A heading farther than the maximum angle from every lane heading fails the angle test.
+        if self.facing_away(lane, heading) {
             return None;
         }
         // Centreline rule (not Lanelet2 polygons): the lane distance is at least the
@@ -909,20 +920,14 @@ impl PreparedMap {
             let polygon = self.map.source == MapSource::Lanelet2
                 && l.left_border.len() >= 2
                 && l.right_border.len() >= 2;
-            // `box_farther_than` for both limits from one box distance.
-            let b = &self.centreline_bbox[lane as usize];
-            let dx = (b[0] - p.x).max(p.x - b[2]).max(0.0);
-            let dy = (b[1] - p.y).max(p.y - b[3]).max(0.0);
-            let d2 = dx * dx + dy * dy;
+            // The box tests of `contained_projection_with` and `candidate_distance` from one
+            // box distance.
+            let d2 = self.box_distance2(lane, p);
             let farther = |lim: f64| d2 > lim * lim;
             let may_contain = polygon || !farther(0.5 * l.width + BBOX_PRUNE_MARGIN);
             let may_cand = want.is_some_and(|h| {
-                let (centre, half) = self.lane_dirs[lane as usize];
-                // As in `candidate_distance`: ruled out when the heading is farther from every
-                // lane heading than the maximum angle (NaN comparisons rule nothing out).
-                let facing_away = wrap_angle(h - centre).abs() > half + CANDIDATE_MAX_ANGLE;
                 self.reaches_any[lane as usize]
-                    && !facing_away
+                    && !self.facing_away(lane, h)
                     && (polygon || !farther(CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN))
             });
             if !may_contain && !may_cand {
