@@ -304,18 +304,6 @@ impl FrameView {
         (s, lateral, beyond)
     }
 
-    /// `heading_at(centreline of lane, s)` where `s` is the agent's arc length there.
-    fn lane_heading(&self, pm: &PreparedMap, agent: u32, lane: LaneIdx, s: f64) -> f64 {
-        match self
-            .near_of(agent)
-            .iter()
-            .find(|e| e.lane == lane && e.s.to_bits() == s.to_bits() && !e.heading.is_nan())
-        {
-            Some(e) => e.heading,
-            None => heading_at(&pm.map.lanes[lane as usize].centreline, s),
-        }
-    }
-
     /// `dist_along_route(gr, centre of agent)`, memoised per (agent, route); `seed` is a route
     /// position whose lane likely contains the agent (it only speeds the search up).
     fn dist_along(&self, pm: &PreparedMap, gr: &GoalRoute, agent: u32, seed: Option<usize>) -> f64 {
@@ -459,7 +447,7 @@ impl<'a> FeatureExtractor<'a> {
                     state.heading,
                     cands,
                     |l| frame.projection(self.pm, i, l),
-                    |l, s| frame.lane_heading(self.pm, i, l, s),
+                    |l, s| heading_at(&self.pm.map.lanes[l as usize].centreline, s),
                 );
                 goals::reachable_from_candidates_into(self.pm, cands, first.heading, out);
             }

@@ -263,6 +263,12 @@ pub struct Candidate {
     pub projection: Projection,
 }
 
+/// Whether lane `l` of `map` is contained by its polygon (a Lanelet2 lane with both borders)
+/// rather than by the centreline rule.
+fn has_polygon(map: &LaneMap, l: &super::Lane) -> bool {
+    map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2
+}
+
 /// The order of candidate lanes: closer first, then smaller |angle|, then lane index.
 fn candidate_order(a: &Candidate, b: &Candidate) -> std::cmp::Ordering {
     a.distance
@@ -393,8 +399,7 @@ fn front_lower_bounds(map: &LaneMap, lanes: &[LaneIdx], offsets: &[f64], rivals:
     let mut lb: Vec<f64> = (0..n)
         .map(|k| {
             let l = &map.lanes[lanes[k] as usize];
-            let polygon =
-                map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+            let polygon = has_polygon(map, l);
             if polygon || rivals.len() != n || !l.width.is_finite() {
                 return f64::NEG_INFINITY;
             }
@@ -638,8 +643,7 @@ impl PreparedMap {
         proj: impl FnOnce(LaneIdx) -> (f64, f64, bool),
     ) -> Option<Projection> {
         let l = &self.map.lanes[lane as usize];
-        let polygon =
-            self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+        let polygon = has_polygon(&self.map, l);
         if !polygon {
             // Centreline rule: containment needs |lateral| <= width/2, and |lateral| is at
             // least the distance to the centreline's bounding box; skip the projection when
@@ -685,7 +689,7 @@ impl PreparedMap {
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn contains(&self, lane: LaneIdx, p: &Point) -> bool {
         let l = &self.map.lanes[lane as usize];
-        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+        if has_polygon(&self.map, l) {
             return point_in_polygon(&l.left_border, &l.right_border, p);
         }
         let (_, lat, beyond) = project_polyline(&l.centreline, p);
@@ -698,7 +702,7 @@ impl PreparedMap {
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn contains_projected(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> bool {
         let l = &self.map.lanes[lane as usize];
-        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+        if has_polygon(&self.map, l) {
             return point_in_polygon(&l.left_border, &l.right_border, p);
         }
         !proj.beyond_ends && proj.lateral.abs() <= 0.5 * l.width
@@ -710,7 +714,7 @@ impl PreparedMap {
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn lane_distance(&self, lane: LaneIdx, p: &Point, proj: &Projection) -> f64 {
         let l = &self.map.lanes[lane as usize];
-        if self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2 {
+        if has_polygon(&self.map, l) {
             if point_in_polygon(&l.left_border, &l.right_border, p) {
                 return 0.0;
             }
@@ -879,8 +883,7 @@ impl PreparedMap {
         // distance to the centreline's bounding box minus half the width, so a lane whose
         // box is farther than the candidate radius plus half the width (plus a margin
         // above rounding error) cannot pass the test below: skip its projection.
-        let polygon =
-            self.map.source == MapSource::Lanelet2 && l.left_border.len() >= 2 && l.right_border.len() >= 2;
+        let polygon = has_polygon(&self.map, l);
         if !polygon && self.box_farther_than(lane, p, CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN) {
             return None;
         }
@@ -917,9 +920,7 @@ impl PreparedMap {
             if !l.drivable {
                 continue;
             }
-            let polygon = self.map.source == MapSource::Lanelet2
-                && l.left_border.len() >= 2
-                && l.right_border.len() >= 2;
+            let polygon = has_polygon(&self.map, l);
             // The box tests of `contained_projection_with` and `candidate_distance` from one
             // box distance.
             let d2 = self.box_distance2(lane, p);
