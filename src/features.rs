@@ -81,7 +81,6 @@ use crate::map::query::{heading_at, project_polyline, wrap_angle};
 use crate::map::{Candidate, GoalRoute, LaneIdx, Point, PreparedMap};
 use crate::scenario::GoalType;
 use std::cell::RefCell;
-use std::f64::consts::FRAC_PI_4;
 
 /// The vehicle-in-front features (distance, speed).
 pub const FRONT_FEATURES: std::ops::Range<usize> = 5..7;
@@ -217,12 +216,7 @@ impl FrameView {
             let p = Point::new(a.state.x, a.state.y);
             let want = want_candidates(a);
             let from = self.near.len();
-            pm.scan_near(
-                &p,
-                want.then_some(a.state.heading),
-                &mut self.near,
-                &mut self.cands,
-            );
+            pm.scan_near(&p, a.state.heading, want, &mut self.near, &mut self.cands);
             self.near_start.push(self.near.len() as u32);
             self.cand_start.push(self.cands.len() as u32);
             self.has_cands.push(want);
@@ -237,10 +231,7 @@ impl FrameView {
                         id: a.id,
                         s: nl.s,
                         v_lon: a.state.v_lon,
-                        aligned: wrap_angle(a.state.heading - nl.heading)
-                            .abs()
-                            .partial_cmp(&FRAC_PI_4)
-                            != Some(std::cmp::Ordering::Greater),
+                        aligned: nl.aligned,
                     },
                 ));
             }

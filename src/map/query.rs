@@ -105,11 +105,18 @@ pub struct Projection {
 
 /// Projects `p` onto a polyline: `(s, signed lateral, beyond_ends)`.
 pub fn project_polyline(pl: &Polyline, p: &Point) -> (f64, f64, bool) {
+    let (s, lateral, beyond, _) = project_polyline_seg(pl, p);
+    (s, lateral, beyond)
+}
+
+/// [`project_polyline`] with the index of the segment projected onto (0 for a polyline of
+/// fewer than two points).
+fn project_polyline_seg(pl: &Polyline, p: &Point) -> (f64, f64, bool, usize) {
     let pts = &pl.points;
     let nseg = pts.len().saturating_sub(1);
     if nseg == 0 {
         let d = pts.first().map(|q| (p - q).norm()).unwrap_or(f64::INFINITY);
-        return (0.0, d, true);
+        return (0.0, d, true, 0);
     }
     let mut best = f64::INFINITY;
     let mut best_i = 0usize;
@@ -142,7 +149,7 @@ pub fn project_polyline(pl: &Polyline, p: &Point) -> (f64, f64, bool) {
     let cross = d.x * (p.y - a.y) - d.y * (p.x - a.x);
     let dist = best.sqrt();
     let lateral = if cross >= 0.0 { dist } else { -dist };
-    (s, lateral, beyond)
+    (s, lateral, beyond, best_i)
 }
 
 /// The point at arc length `s` (clamped to the polyline).
@@ -158,6 +165,29 @@ pub fn point_at(pl: &Polyline, s: f64) -> Point {
         0 => 0,
         k => (k - 1).min(pts.len() - 2),
     };
+    let seg = pl.arc[i + 1] - pl.arc[i];
+    let t = if seg > 0.0 { (s - pl.arc[i]) / seg } else { 0.0 };
+    pts[i] + (pts[i + 1] - pts[i]) * t
+}
+
+/// [`point_at`] given a guess of the segment holding `s` (any index): the same segment is
+/// found by walking from the guess instead of by binary search, so the same point.
+fn point_at_from(pl: &Polyline, s: f64, guess: usize) -> Point {
+    let pts = &pl.points;
+    if pts.len() < 2 || !s.is_finite() {
+        return point_at(pl, s);
+    }
+    let len = *pl.arc.last().unwrap_or(&0.0);
+    let s = s.clamp(0.0, len);
+    // `point_at`'s index: the last vertex i ≤ n − 2 with arc[i] ≤ s, or 0 when there is none.
+    let last = pts.len() - 2;
+    let mut i = guess.min(last);
+    while i < last && pl.arc[i + 1] <= s {
+        i += 1;
+    }
+    while i > 0 && pl.arc[i] > s {
+        i -= 1;
+    }
     let seg = pl.arc[i + 1] - pl.arc[i];
     let t = if seg > 0.0 { (s - pl.arc[i]) / seg } else { 0.0 };
     pts[i] + (pts[i + 1] - pts[i]) * t
@@ -182,10 +212,30 @@ fn heading_chord(pl: &Polyline, s: f64) -> (f64, f64) {
     (b.x - a.x, b.y - a.y)
 }
 
-/// Whether `|wrap(heading − heading_at(pl, s))| < max_angle` for `max_angle` = π/4, given
-/// `(cos, sin)` of `heading`: decided from the heading chord without `atan2` when the angle
-/// is clearly away from π/4 (by more than 1e-9 rad, far above the rounding error of either
-/// computation), and by the `atan2` formula otherwise: the same answer in every case.
+/// [`heading_chord`] given a guess of the segment holding `s` (the projection's segment):
+/// the same chord, without the binary searches.
+fn heading_chord_from(pl: &Polyline, s: f64, guess: usize) -> (f64, f64) {
+    let len = *pl.arc.last().unwrap_or(&0.0);
+    let s = s.clamp(0.0, len);
+    let (a, b) = if s + HEADING_EPS <= len {
+        (
+            point_at_from(pl, s, guess),
+            point_at_from(pl, s + HEADING_EPS, guess),
+        )
+    } else {
+        (
+            point_at_from(pl, s - HEADING_EPS, guess),
+            point_at_from(pl, s, guess),
+        )
+    };
+    (b.x - a.x, b.y - a.y)
+}
+
+/// Whether `|wrap(heading − heading_at(pl, s))| < π/4`, given `(sin, cos)` of `heading`:
+/// decided from the heading chord without `atan2` when the angle is clearly away from π/4 (by
+/// more than 1e-9 rad, far above the rounding error of either computation), and by the
+/// `atan2` formula otherwise (also for a degenerate chord, and for a heading outside
+/// [−2π, 2π], where the wrapped difference loses bits): the same answer in every case.
 fn within_quarter_turn(pl: &Polyline, s: f64, heading: f64, (sin, cos): (f64, f64)) -> bool {
     let (dx, dy) = heading_chord(pl, s);
     // |d| cos θ and |d| sin θ, θ the angle from the heading to the chord: |θ| < π/4 exactly
@@ -194,7 +244,7 @@ fn within_quarter_turn(pl: &Polyline, s: f64, heading: f64, (sin, cos): (f64, f6
     let cross = cos * dy - sin * dx;
     let m = dot - cross.abs();
     let n2 = dx * dx + dy * dy;
-    if m * m > 1e-18 * n2 && n2 > 0.0 {
+    if m * m > 1e-18 * n2 && n2 > 0.0 && heading.abs() <= 2.0 * PI {
         return m > 0.0;
     }
     wrap_angle(heading - dy.atan2(dx)).abs() < FRAC_PI_4
@@ -286,11 +336,12 @@ pub(crate) struct NearLane {
     pub s: f64,
     pub lateral: f64,
     pub beyond: bool,
-    /// `heading_at(centreline, s)` when the lane contains the point or passed the candidate
-    /// distance test, NaN otherwise.
-    pub heading: f64,
     /// Whether the lane contains the point.
     pub contained: bool,
+    /// For a lane containing the point: whether the heading given to the scan is within a
+    /// quarter turn of the lane heading there, `|wrap(heading − heading_at(centreline, s))|
+    /// ≤ π/4` (true for a NaN angle); false for the other lanes.
+    pub aligned: bool,
 }
 
 /// A watched lane for oncoming vehicles: vehicles on it at arc `s` are at distance
@@ -899,22 +950,26 @@ impl PreparedMap {
     }
 
     /// One pass over the drivable lanes near `p` that answers, for each, both the containment
-    /// test ([`Self::contained_projection_with`]) and, when `heading` is given, the start
-    /// candidate test ([`Self::start_candidates_with`]), projecting each lane at most once and
-    /// computing its lane heading at most once. Appends to `near` every lane it projected (in
-    /// [`crate::map::LaneIndex::lanes_near`] order) and to `cands` the start candidates, sorted
-    /// as [`Self::start_candidates_with`] sorts them. Same projections, containment and
-    /// candidates as those functions, bit for bit.
+    /// test ([`Self::contained_projection_with`]) and, when `want_candidates`, the start
+    /// candidate test ([`Self::start_candidates_with`]) for `heading`, projecting each lane at
+    /// most once. Appends to `near` every lane it projected (in
+    /// [`crate::map::LaneIndex::lanes_near`] order), with [`NearLane::aligned`] for the lanes
+    /// containing `p`, and to `cands` the start candidates, sorted as
+    /// [`Self::start_candidates_with`] sorts them. Same projections, containment and candidates
+    /// as those functions, bit for bit. The lane heading is computed once per lane, only for
+    /// the lanes containing `p` or within the candidate distance, and from the projection's
+    /// segment ([`heading_chord_from`]).
     pub(crate) fn scan_near(
         &self,
         p: &Point,
-        heading: Option<f64>,
+        heading: f64,
+        want_candidates: bool,
         near: &mut Vec<NearLane>,
         cands: &mut Vec<Candidate>,
     ) {
         let from = cands.len();
         let finite = p.x.is_finite() && p.y.is_finite();
-        let want = heading.filter(|h| finite && h.is_finite());
+        let want = (want_candidates && finite && heading.is_finite()).then_some(heading);
         for &lane in self.index.lanes_near(p) {
             let l = &self.map.lanes[lane as usize];
             if !l.drivable {
@@ -934,7 +989,7 @@ impl PreparedMap {
             if !may_contain && !may_cand {
                 continue;
             }
-            let (s, lateral, beyond_ends) = project_polyline(&l.centreline, p);
+            let (s, lateral, beyond_ends, seg) = project_polyline_seg(&l.centreline, p);
             let pr = Projection {
                 s,
                 lateral,
@@ -942,30 +997,35 @@ impl PreparedMap {
                 beyond_ends,
             };
             let contained = may_contain && self.contains_projected(lane, p, &pr);
-            let mut h_lane = if contained {
-                heading_at(&l.centreline, s)
-            } else {
-                f64::NAN
-            };
-            if let (true, Some(h)) = (may_cand, want) {
+            let is_cand = may_cand && {
                 let distance = self.lane_distance(lane, p, &pr);
-                if distance < CANDIDATE_RADIUS {
-                    if !contained {
-                        h_lane = heading_at(&l.centreline, s);
-                    }
-                    let angle = wrap_angle(h - h_lane);
-                    // As in `candidate`: a NaN angle is kept.
-                    let too_wide = angle.abs() >= CANDIDATE_MAX_ANGLE;
-                    if !too_wide {
-                        cands.push(Candidate {
-                            lane,
-                            distance,
-                            angle,
-                            projection: Projection {
-                                heading: h_lane,
-                                ..pr
-                            },
-                        });
+                distance < CANDIDATE_RADIUS && {
+                    cands.push(Candidate {
+                        lane,
+                        distance,
+                        angle: f64::NAN,
+                        projection: pr,
+                    });
+                    true
+                }
+            };
+            let mut aligned = false;
+            if contained || is_cand {
+                // The lane heading, once, from the chord at the projection's segment.
+                let (dx, dy) = heading_chord_from(&l.centreline, s, seg);
+                let h_lane = dy.atan2(dx);
+                let angle = wrap_angle(heading - h_lane);
+                // `|θ| ≤ π/4`, or NaN.
+                aligned =
+                    contained && angle.abs().partial_cmp(&FRAC_PI_4) != Some(std::cmp::Ordering::Greater);
+                if is_cand {
+                    // As in `candidate`: kept unless `|angle| ≥ π/4` (a NaN angle is kept).
+                    if angle.abs() >= CANDIDATE_MAX_ANGLE {
+                        cands.pop();
+                    } else {
+                        let c = cands.last_mut().expect("pushed above");
+                        c.angle = angle;
+                        c.projection.heading = h_lane;
                     }
                 }
             }
@@ -974,8 +1034,8 @@ impl PreparedMap {
                 s,
                 lateral,
                 beyond: beyond_ends,
-                heading: h_lane,
                 contained,
+                aligned,
             });
         }
         cands[from..].sort_by(candidate_order);
@@ -1386,6 +1446,83 @@ mod tests {
             );
         }
         assert!(near > 100_000);
+        // Headings far outside (−π, π], where `heading − lane heading` rounds by up to 1e-6
+        // rad, around the angles where that rounded difference crosses π/4: the formula's
+        // answer (the chord, from the exact sine and cosine, can differ there).
+        let lane_h = heading_at(&pl, 1.0);
+        for k in 0..400 {
+            let turns = (1e9 + 7919.0 * k as f64).round() * if k % 2 == 0 { 1.0 } else { -1.0 };
+            let mut h = lane_h + FRAC_PI_4 + 2.0 * PI * turns;
+            for _ in 0..4 {
+                h = h.next_down();
+            }
+            for _ in 0..8 {
+                let want = wrap_angle(h - lane_h).abs() < FRAC_PI_4;
+                assert_eq!(within_quarter_turn(&pl, 1.0, h, h.sin_cos()), want, "h {h}");
+                h = h.next_up();
+            }
+        }
+        for h in [f64::INFINITY, f64::NAN] {
+            assert!(!within_quarter_turn(&pl, 1.0, h, h.sin_cos()), "h {h}");
+        }
+    }
+
+    #[test]
+    fn chords_from_a_segment_guess_equal_the_binary_search() {
+        // Polylines with zero-length segments and repeated points; arc lengths at vertices,
+        // just beside them, beyond both ends, NaN; every guess: the same points and chords.
+        let lines = [
+            vec![Point::new(0.0, 0.0), Point::new(1.0, 0.0)],
+            vec![
+                Point::new(0.0, 0.0),
+                Point::new(0.0, 0.0),
+                Point::new(2.0, 1.0),
+                Point::new(2.0, 1.0),
+                Point::new(2.0, 1.0),
+                Point::new(3.0, -1.0),
+                Point::new(3.00005, -1.0),
+                Point::new(7.0, 4.0),
+            ],
+            vec![Point::new(5.0, 5.0)],
+            vec![Point::new(1.0, 1.0), Point::new(1.0, 1.0)],
+        ];
+        let mut checked = 0;
+        for pts in lines {
+            let pl = Polyline::new(pts);
+            let len = *pl.arc.last().unwrap_or(&0.0);
+            let mut ss = vec![
+                -1.0,
+                0.0,
+                len,
+                len + 1.0,
+                len - HEADING_EPS,
+                len - 0.5 * HEADING_EPS,
+                f64::NAN,
+            ];
+            for &a in &pl.arc {
+                for e in [0.0, 1e-12, -1e-12, HEADING_EPS, -HEADING_EPS, 0.3] {
+                    ss.push(a + e);
+                }
+            }
+            for &s in &ss {
+                for guess in 0..pl.points.len() + 2 {
+                    let (a, b) = (point_at(&pl, s), point_at_from(&pl, s, guess));
+                    assert_eq!(
+                        (a.x.to_bits(), a.y.to_bits()),
+                        (b.x.to_bits(), b.y.to_bits()),
+                        "s {s} guess {guess}"
+                    );
+                    let (c, d) = (heading_chord(&pl, s), heading_chord_from(&pl, s, guess));
+                    assert_eq!(
+                        (c.0.to_bits(), c.1.to_bits()),
+                        (d.0.to_bits(), d.1.to_bits()),
+                        "s {s} guess {guess}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 500, "{checked}");
     }
 
     proptest! {
