@@ -10,8 +10,8 @@
 //! When a vehicle leaves the simulation (or the run ends), its predictions are scored against
 //! its true goal with the definitions of [`crate::dataset`], applied to the states observed
 //! online: true goal = [`label_track`] (the goal reached last), trajectory trimmed at the goal
-//! frame, the multi-goal prefix (leading states with more than one reachable goal; the count
-//! is taken online at every step, it equals [`crate::goals::reachable_count`]), kept when the
+//! frame, the multi-goal prefix (leading states with more than one reachable goal; tested
+//! online at every step, the same answer as [`crate::goals::reachable_count`] `> 1`), kept when the
 //! prefix is longer than [`MIN_PREFIX`] and the true goal is reachable from the first state,
 //! and the 11 samples of [`sample_indices`] at fractions 0, 0.1, ..., 1. The posterior scored
 //! at a sample is the one computed online at that step; with `every > 1` it is the latest one
@@ -51,8 +51,9 @@
 //! - no allocation per vehicle and step (reused buffers, posteriors stored flat).
 //!
 //! Between computed steps (`every > 1`) only the states and, until the multi-goal prefix has
-//! ended, the reachable-goal count are taken; the frame view is rebuilt only when a vehicle
-//! appears.
+//! ended, whether several goals are reachable are taken
+//! ([`PreparedMap::several_goals_reachable`], which tests first the start lane that proved it
+//! at an earlier step); the frame view is rebuilt only when a vehicle appears.
 //!
 //! With [`CosimConfig::pipeline`] (`grit cosim --pipeline`) GRIT runs on a second thread,
 //! behind SUMO by the batches in flight (25 steps each, one simulated second; at most about
@@ -345,16 +346,22 @@ pub fn prepared_map(scenario: &Scenario) -> Result<PreparedMap, crate::Error> {
 struct Live {
     track_id: u32,
     class: AgentClass,
-    /// Observed states, one per step present.
+    /// Observed states, one per step present. Features, labels and scores read the pose and
+    /// the vehicle-frame motion only, so the world-frame `vx, vy, ax, ay` are left NaN (no
+    /// trigonometry per vehicle and step); a recording of the run ([`crate::simulate`]) has
+    /// them.
     states: Vec<AgentState>,
-    /// Reachable-goal count per state (for the multi-goal prefix; only counts up to the first
-    /// one ≤ 1 matter, later ones may be left 0).
-    counts: Vec<u8>,
-    /// Whether a count ≤ 1 has been stored (the multi-goal prefix has ended).
+    /// Per state: whether more than one goal was reachable (the multi-goal prefix is the run
+    /// of leading `true`s; values after the first `false` are not computed and left `false`).
+    several: Vec<bool>,
+    /// Whether a `false` has been stored (the multi-goal prefix has ended).
     prefix_ended: bool,
-    /// The last pose (bits of x, y, heading) whose count was computed between posterior
-    /// steps, with that count: a stopped vehicle's next count is the same, not recomputed.
-    count_memo: Option<([u64; 3], u8)>,
+    /// The last pose (bits of x, y, heading) tested between posterior steps, with the answer:
+    /// a stopped vehicle's next answer is the same, not recomputed.
+    several_memo: Option<([u64; 3], bool)>,
+    /// A start lane that proved several goals reachable at an earlier step, tested first
+    /// ([`PreparedMap::several_goals_reachable`]).
+    witness: Option<crate::map::LaneIdx>,
     /// What depends on the vehicle's (goal, type) pairs alone, for the last pairs seen.
     pairs: PairsMemo,
     /// Computed posteriors, in state order, stored flat (no allocation per step).
@@ -427,11 +434,6 @@ impl Posts {
     }
 }
 
-/// (lon, lat) rotated by the heading whose `(sin, cos)` is given.
-fn rotate(lon: f64, lat: f64, (s, c): (f64, f64)) -> (f64, f64) {
-    (lon * c - lat * s, lon * s + lat * c)
-}
-
 fn join_f(v: &[f64]) -> String {
     v.iter().map(|p| format!("{p:.6}")).collect::<Vec<_>>().join(";")
 }
@@ -452,7 +454,7 @@ fn score(
         return ScoreOutcome::NoGoal;
     };
     let n = lab.trimmed_len;
-    let prefix = live.counts[..n].iter().position(|&c| c <= 1).unwrap_or(n);
+    let prefix = live.several[..n].iter().position(|&m| !m).unwrap_or(n);
     debug_assert_eq!(prefix, multi_goal_prefix(pm, &live.states[..n]));
     if prefix <= MIN_PREFIX {
         return ScoreOutcome::Excluded;
@@ -888,9 +890,10 @@ impl GritSide<'_> {
                         track_id: self.next_track,
                         class,
                         states: Vec::new(),
-                        counts: Vec::new(),
+                        several: Vec::new(),
                         prefix_ended: false,
-                        count_memo: None,
+                        several_memo: None,
+                        witness: None,
                         pairs: PairsMemo::default(),
                         posts: Posts::default(),
                         last_frame: frame,
@@ -910,18 +913,16 @@ impl GritSide<'_> {
                 Some(prev) => (v.lat_speed - prev.v_lat) / dt,
                 None => 0.0,
             };
-            let sc = v.heading.sin_cos();
-            let (vx, vy) = rotate(v.speed, v.lat_speed, sc);
-            let (ax, ay) = rotate(v.accel, a_lat, sc);
+            // The world-frame components are not read online (see `Live::states`).
             let st = AgentState {
                 frame,
                 x: v.x,
                 y: v.y,
                 heading: v.heading,
-                vx,
-                vy,
-                ax,
-                ay,
+                vx: f64::NAN,
+                vy: f64::NAN,
+                ax: f64::NAN,
+                ay: f64::NAN,
                 v_lon: v.speed,
                 v_lat: v.lat_speed,
                 a_lon: v.accel,
@@ -931,7 +932,7 @@ impl GritSide<'_> {
                 self.new_ids.push(l.track_id);
             }
             l.states.push(st);
-            l.counts.push(0);
+            l.several.push(false);
             l.last_frame = frame;
             self.agents.push(FrameAgent {
                 id: l.track_id,
@@ -982,30 +983,30 @@ impl GritSide<'_> {
             let Some(k) = k else {
                 if !(compute_all || si == 0 || l.prefix_ended) && dataset::DEFAULT_TARGETS.contains(&a.class)
                 {
-                    // Not computed this step: only the count for the multi-goal prefix, until
+                    // Not computed this step: only the multi-goal prefix test, until
                     // the prefix has ended.
                     let pose = [
                         a.state.x.to_bits(),
                         a.state.y.to_bits(),
                         a.state.heading.to_bits(),
                     ];
-                    let c = match l.count_memo {
-                        Some((p, c)) if p == pose => c,
+                    let m = match l.several_memo {
+                        Some((p, m)) if p == pose => m,
                         _ => {
-                            let c = crate::goals::reachable_count(pm, a.state.x, a.state.y, a.state.heading)
-                                .min(u8::MAX as usize) as u8;
-                            l.count_memo = Some((pose, c));
-                            c
+                            let p = crate::map::Point::new(a.state.x, a.state.y);
+                            let m = pm.several_goals_reachable(&p, a.state.heading, &mut l.witness);
+                            l.several_memo = Some((pose, m));
+                            m
                         }
                     };
-                    l.counts[si] = c;
+                    l.several[si] = m;
                 }
-                l.prefix_ended |= l.counts[si] <= 1;
+                l.prefix_ended |= !l.several[si];
                 continue;
             };
             let (_, g0, g1) = self.feats.vehicles[k];
-            l.counts[si] = (g1 - g0).min(u8::MAX as usize) as u8;
-            l.prefix_ended |= l.counts[si] <= 1;
+            l.several[si] = g1 - g0 > 1;
+            l.prefix_ended |= !l.several[si];
             if self.feats.computed[k] {
                 self.goal_types.clear();
                 self.goal_types.extend(
@@ -1100,9 +1101,10 @@ impl GritSide<'_> {
                     track_id: 0,
                     class: AgentClass::Pedestrian,
                     states: Vec::new(),
-                    counts: Vec::new(),
+                    several: Vec::new(),
                     prefix_ended: false,
-                    count_memo: None,
+                    several_memo: None,
+                    witness: None,
                     pairs: PairsMemo::default(),
                     posts: Posts::default(),
                     last_frame: 0,

@@ -554,3 +554,50 @@ fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions(
     // The sample covers poses with no, one and several reachable goals.
     assert!(counts.iter().all(|&c| c > 20), "{counts:?}");
 }
+
+#[test]
+fn several_goals_test_with_a_witness_lane_equals_the_count() {
+    // Vehicles driving along the lanes of every embedded scenario map (consecutive poses, so
+    // the witness lane of one step is tried at the next), with drifting headings, jumps, and
+    // now and then a witness lane picked at random: the answer always equals
+    // `reachable_count > 1`, whatever the witness.
+    let mut next = rng::uniform(0x243f_6a88_85a3_08d3u64);
+    let mut answers = [0usize; 2];
+    let mut by_witness = 0usize;
+    for name in [
+        "t_junction",
+        "crossroad_marked",
+        "crossroad_unmarked",
+        "roundabout",
+    ] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+        let n = pm.map.lanes.len();
+        for lane in 0..n {
+            let c = &pm.map.lanes[lane].centreline;
+            let len = *c.arc.last().unwrap();
+            let mut witness = None;
+            let mut s = -2.0;
+            while s < len + 2.0 {
+                let base = point_at(c, s);
+                let h = heading_at(c, s.clamp(0.0, len));
+                let off = (next() - 0.5) * pm.map.lanes[lane].width;
+                let p = Point::new(base.x - off * h.sin(), base.y + off * h.cos());
+                let heading = wrap_angle(h + (next() - 0.5) * if next() < 0.9 { 0.5 } else { 2.0 * PI });
+                if next() < 0.05 {
+                    witness = Some((next() * n as f64) as u32);
+                }
+                let had = witness.is_some();
+                let got = pm.several_goals_reachable(&p, heading, &mut witness);
+                let want = pm.reachable_count(&p, heading) > 1;
+                assert_eq!(got, want, "{name} lane {lane} at {p:?} heading {heading}");
+                answers[got as usize] += 1;
+                by_witness += (had && got) as usize;
+                s += 0.3 + next() * if next() < 0.95 { 1.0 } else { 20.0 };
+            }
+        }
+    }
+    // Both answers occur often, and many yes answers came after a witness was set.
+    assert!(answers.iter().all(|&a| a > 500), "{answers:?}");
+    assert!(by_witness > 1000, "{by_witness}");
+}

@@ -1087,6 +1087,52 @@ impl PreparedMap {
         found.count_ones() as usize
     }
 
+    /// Whether more than one goal is reachable from a pose: `reachable_count(p, heading) > 1`,
+    /// the test of the multi-goal prefix. `witness` carries a start lane from which several
+    /// goals have routes between calls for the same vehicle: when that lane is still among the
+    /// lanes near `p` and still a start candidate, the answer is yes after testing it alone;
+    /// otherwise the lanes are tested as in [`Self::reachable_count`], stopping at the second
+    /// goal, and `witness` is set to the candidate lane that proved it (or cleared). Any
+    /// `witness` gives the same answer: it only chooses which lane is tested first.
+    pub fn several_goals_reachable(&self, p: &Point, heading: f64, witness: &mut Option<LaneIdx>) -> bool {
+        if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
+            *witness = None;
+            return false;
+        }
+        let Some(masks) = &self.reach_mask else {
+            return self.reachable_count(p, heading) > 1;
+        };
+        let near = self.index.lanes_near(p);
+        let sc = heading.sin_cos();
+        let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
+        let mut is_candidate = |lane: LaneIdx| {
+            self.candidate_distance(lane, p, heading, &mut proj)
+                .is_some_and(|(pr, _)| {
+                    within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc)
+                })
+        };
+        // `lanes_near` lists each lane once, in increasing order.
+        if let Some(w) = *witness {
+            if masks[w as usize].count_ones() >= 2 && near.binary_search(&w).is_ok() && is_candidate(w) {
+                return true;
+            }
+        }
+        let mut found = 0u64;
+        for &lane in near {
+            let m = masks[lane as usize];
+            if m & !found == 0 || !is_candidate(lane) {
+                continue;
+            }
+            found |= m;
+            if found.count_ones() >= 2 {
+                *witness = (m.count_ones() >= 2).then_some(lane);
+                return true;
+            }
+        }
+        *witness = None;
+        false
+    }
+
     /// The drivable lanes containing `p`, in lane order.
     pub fn lanes_containing(&self, p: &Point) -> Vec<LaneIdx> {
         self.index
