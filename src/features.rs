@@ -567,13 +567,13 @@ impl<'a> FeatureExtractor<'a> {
                     })
                 })
             });
+        // The route's first position of each lane, met in the same ascending lane order.
+        let mut first = gr.lane_first.iter();
         for lane in on_route {
-            let k = gr
-                .route
-                .lanes
-                .iter()
-                .position(|&l| l == lane)
-                .expect("a lane in the route's set is on the route") as u32;
+            let k = first
+                .find(|e| e.0 == lane)
+                .expect("a lane in the route's set is on the route")
+                .1;
             for e in frame.in_lane(lane) {
                 if e.id == ego {
                     continue;

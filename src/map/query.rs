@@ -386,6 +386,9 @@ pub struct GoalRoute {
     /// The route's lanes as a bit set over the map's lane indices (bit `l % 64` of word
     /// `l / 64`), for the vehicle-in-front search.
     pub(crate) lane_bits: Vec<u64>,
+    /// `(lane, first route position holding it)` for every lane of the route, in ascending
+    /// lane order (the order the vehicle-in-front search meets them in [`Self::lane_bits`]).
+    pub(crate) lane_first: Vec<(LaneIdx, u32)>,
     /// The watched lanes ([`Self::oncoming`]) as a bit set like [`Self::lane_bits`], for the
     /// oncoming-vehicle search.
     pub(crate) oncoming_bits: Vec<u64>,
@@ -1289,6 +1292,13 @@ impl PreparedMap {
             b
         };
         let lane_bits = bits(&mut route.lanes.iter().copied());
+        let mut lane_first: Vec<(LaneIdx, u32)> = Vec::with_capacity(route.lanes.len());
+        for (k, &l) in route.lanes.iter().enumerate() {
+            if !route.lanes[..k].contains(&l) {
+                lane_first.push((l, k as u32));
+            }
+        }
+        lane_first.sort_unstable();
         let oncoming_bits = bits(&mut oncoming.iter().map(|w| w.lane));
         Some(GoalRoute {
             route,
@@ -1302,6 +1312,7 @@ impl PreparedMap {
             rivals,
             front_lb,
             lane_bits,
+            lane_first,
             oncoming_bits,
         })
     }
