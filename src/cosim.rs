@@ -50,8 +50,8 @@
 //!   `L·π / (L·π)` = 1, and the uniform fallback over one goal is 1 too);
 //! - no allocation per vehicle and step (reused buffers, posteriors stored flat).
 //!
-//! Between computed steps (`every > 1`) only the states and, until the multi-goal prefix has
-//! ended, whether several goals are reachable are taken
+//! Between computed steps (`every > 1`) only the states are taken and, until the multi-goal
+//! prefix has ended, whether several goals are reachable
 //! ([`PreparedMap::several_goals_reachable`], which tests first the start lane that proved it
 //! at an earlier step); the frame view is rebuilt only when a vehicle appears.
 //!

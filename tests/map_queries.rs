@@ -471,6 +471,22 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
     assert!(checked > 1000, "only {checked} checks");
 }
 
+/// The prepared maps of the embedded scenarios, by name.
+fn scenario_maps() -> Vec<(String, PreparedMap)> {
+    [
+        "t_junction",
+        "crossroad_marked",
+        "crossroad_unmarked",
+        "roundabout",
+    ]
+    .into_iter()
+    .map(|name| {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        (name.to_string(), grit_sumo::cosim::prepared_map(&sc).unwrap())
+    })
+    .collect()
+}
+
 #[test]
 fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions() {
     // The candidate lanes equal the candidate test applied to every drivable lane. Poses on and beside every lane of every embedded scenario map and of the hand-built
@@ -478,16 +494,7 @@ fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions(
     // (which tests only lanes that could add a goal) and the goals found from the start
     // candidates (lanes with a route only) equal those from every candidate lane.
     let mut next = rng::uniform(0x9e37_79b9_7f4a_7c15u64);
-    let mut maps: Vec<(String, PreparedMap)> = Vec::new();
-    for name in [
-        "t_junction",
-        "crossroad_marked",
-        "crossroad_unmarked",
-        "roundabout",
-    ] {
-        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
-        maps.push((name.into(), grit_sumo::cosim::prepared_map(&sc).unwrap()));
-    }
+    let mut maps = scenario_maps();
     for (name, (map, goals)) in [
         ("hand t_junction", t_junction()),
         ("hand crossroad", crossroad()),
@@ -564,14 +571,7 @@ fn several_goals_test_with_a_witness_lane_equals_the_count() {
     let mut next = rng::uniform(0x243f_6a88_85a3_08d3u64);
     let mut answers = [0usize; 2];
     let mut by_witness = 0usize;
-    for name in [
-        "t_junction",
-        "crossroad_marked",
-        "crossroad_unmarked",
-        "roundabout",
-    ] {
-        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
-        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+    for (name, pm) in scenario_maps() {
         let n = pm.map.lanes.len();
         for lane in 0..n {
             let c = &pm.map.lanes[lane].centreline;

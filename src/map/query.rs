@@ -154,40 +154,42 @@ fn project_polyline_seg(pl: &Polyline, p: &Point) -> (f64, f64, bool, usize) {
 
 /// The point at arc length `s` (clamped to the polyline).
 pub fn point_at(pl: &Polyline, s: f64) -> Point {
+    point_at_with(pl, s, |s| {
+        // First vertex index with arc > s, minus one.
+        match pl.arc.partition_point(|&a| a <= s) {
+            0 => 0,
+            k => (k - 1).min(pl.points.len() - 2),
+        }
+    })
+}
+
+/// [`point_at`] given a guess of the segment holding `s` (any index): the same segment is
+/// found by walking from the guess instead of by binary search, so the same point.
+fn point_at_from(pl: &Polyline, s: f64, guess: usize) -> Point {
+    point_at_with(pl, s, |s| {
+        // The last vertex i ≤ n − 2 with arc[i] ≤ s, or 0 when there is none (NaN included).
+        let last = pl.points.len() - 2;
+        let mut i = guess.min(last);
+        while i < last && pl.arc[i + 1] <= s {
+            i += 1;
+        }
+        while i > 0 && (pl.arc[i] > s || s.is_nan()) {
+            i -= 1;
+        }
+        i
+    })
+}
+
+/// The point at arc length `s` (clamped) on the segment `segment(s)` picks, given polylines of
+/// at least two points.
+fn point_at_with(pl: &Polyline, s: f64, segment: impl FnOnce(f64) -> usize) -> Point {
     let pts = &pl.points;
     if pts.len() < 2 {
         return pts.first().copied().unwrap_or(Point::origin());
     }
     let len = *pl.arc.last().unwrap_or(&0.0);
     let s = s.clamp(0.0, len);
-    // First vertex index with arc > s, minus one.
-    let i = match pl.arc.partition_point(|&a| a <= s) {
-        0 => 0,
-        k => (k - 1).min(pts.len() - 2),
-    };
-    let seg = pl.arc[i + 1] - pl.arc[i];
-    let t = if seg > 0.0 { (s - pl.arc[i]) / seg } else { 0.0 };
-    pts[i] + (pts[i + 1] - pts[i]) * t
-}
-
-/// [`point_at`] given a guess of the segment holding `s` (any index): the same segment is
-/// found by walking from the guess instead of by binary search, so the same point.
-fn point_at_from(pl: &Polyline, s: f64, guess: usize) -> Point {
-    let pts = &pl.points;
-    if pts.len() < 2 || !s.is_finite() {
-        return point_at(pl, s);
-    }
-    let len = *pl.arc.last().unwrap_or(&0.0);
-    let s = s.clamp(0.0, len);
-    // `point_at`'s index: the last vertex i ≤ n − 2 with arc[i] ≤ s, or 0 when there is none.
-    let last = pts.len() - 2;
-    let mut i = guess.min(last);
-    while i < last && pl.arc[i + 1] <= s {
-        i += 1;
-    }
-    while i > 0 && pl.arc[i] > s {
-        i -= 1;
-    }
+    let i = segment(s);
     let seg = pl.arc[i + 1] - pl.arc[i];
     let t = if seg > 0.0 { (s - pl.arc[i]) / seg } else { 0.0 };
     pts[i] + (pts[i + 1] - pts[i]) * t
@@ -202,31 +204,24 @@ pub fn heading_at(pl: &Polyline, s: f64) -> f64 {
 
 /// The chord `(dx, dy)` whose direction [`heading_at`] returns.
 fn heading_chord(pl: &Polyline, s: f64) -> (f64, f64) {
-    let len = *pl.arc.last().unwrap_or(&0.0);
-    let s = s.clamp(0.0, len);
-    let (a, b) = if s + HEADING_EPS <= len {
-        (point_at(pl, s), point_at(pl, s + HEADING_EPS))
-    } else {
-        (point_at(pl, s - HEADING_EPS), point_at(pl, s))
-    };
-    (b.x - a.x, b.y - a.y)
+    chord_with(pl, s, |s| point_at(pl, s))
 }
 
 /// [`heading_chord`] given a guess of the segment holding `s` (the projection's segment):
 /// the same chord, without the binary searches.
 fn heading_chord_from(pl: &Polyline, s: f64, guess: usize) -> (f64, f64) {
+    chord_with(pl, s, |s| point_at_from(pl, s, guess))
+}
+
+/// The chord [`HEADING_EPS`] long from `s` (clamped), backward at the end, between the points
+/// `at` gives.
+fn chord_with(pl: &Polyline, s: f64, at: impl Fn(f64) -> Point) -> (f64, f64) {
     let len = *pl.arc.last().unwrap_or(&0.0);
     let s = s.clamp(0.0, len);
     let (a, b) = if s + HEADING_EPS <= len {
-        (
-            point_at_from(pl, s, guess),
-            point_at_from(pl, s + HEADING_EPS, guess),
-        )
+        (at(s), at(s + HEADING_EPS))
     } else {
-        (
-            point_at_from(pl, s - HEADING_EPS, guess),
-            point_at_from(pl, s, guess),
-        )
+        (at(s - HEADING_EPS), at(s))
     };
     (b.x - a.x, b.y - a.y)
 }
@@ -1000,20 +995,14 @@ impl PreparedMap {
                 beyond_ends,
             };
             let contained = may_contain && self.contains_projected(lane, p, &pr);
-            let is_cand = may_cand && {
-                let distance = self.lane_distance(lane, p, &pr);
-                distance < CANDIDATE_RADIUS && {
-                    cands.push(Candidate {
-                        lane,
-                        distance,
-                        angle: f64::NAN,
-                        projection: pr,
-                    });
-                    true
-                }
+            let cand_distance = if may_cand {
+                let d = self.lane_distance(lane, p, &pr);
+                (d < CANDIDATE_RADIUS).then_some(d)
+            } else {
+                None
             };
             let mut aligned = false;
-            if contained || is_cand {
+            if contained || cand_distance.is_some() {
                 // The lane heading, once, from the chord at the projection's segment.
                 let (dx, dy) = heading_chord_from(&l.centreline, s, seg);
                 let h_lane = dy.atan2(dx);
@@ -1021,15 +1010,18 @@ impl PreparedMap {
                 // `|θ| ≤ π/4`, or NaN.
                 aligned =
                     contained && angle.abs().partial_cmp(&FRAC_PI_4) != Some(std::cmp::Ordering::Greater);
-                if is_cand {
-                    // As in `candidate`: kept unless `|angle| ≥ π/4` (a NaN angle is kept).
-                    if angle.abs() >= CANDIDATE_MAX_ANGLE {
-                        cands.pop();
-                    } else {
-                        let c = cands.last_mut().expect("pushed above");
-                        c.angle = angle;
-                        c.projection.heading = h_lane;
-                    }
+                // As in `candidate`: kept unless `|angle| ≥ π/4` (a NaN angle is kept).
+                let kept = angle.abs() < CANDIDATE_MAX_ANGLE || angle.is_nan();
+                if let Some(distance) = cand_distance.filter(|_| kept) {
+                    cands.push(Candidate {
+                        lane,
+                        distance,
+                        angle,
+                        projection: Projection {
+                            heading: h_lane,
+                            ..pr
+                        },
+                    });
                 }
             }
             near.push(NearLane {
