@@ -76,8 +76,7 @@ pub const DEFAULT_SPEED: f64 = 20.0;
 
 use crate::data::{AgentClass, AgentState, Recording};
 use crate::goals::{self, ReachableGoal};
-use crate::map::query::NearLane;
-use crate::map::query::{heading_at, project_polyline, wrap_angle};
+use crate::map::query::{heading_at, project_polyline, wrap_angle, NearLane};
 use crate::map::{Candidate, GoalRoute, LaneIdx, Point, PreparedMap};
 use crate::scenario::GoalType;
 use std::cell::RefCell;

@@ -1044,7 +1044,7 @@ impl PreparedMap {
         if !p.x.is_finite() || !p.y.is_finite() || !heading.is_finite() {
             return 0;
         }
-        let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
+        let proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
         let Some(masks) = &self.reach_mask else {
             // More goals than mask bits: every candidate, then every goal.
             let mut cands = Vec::new();
@@ -1060,26 +1060,47 @@ impl PreparedMap {
         } else {
             (1u64 << self.num_goals()) - 1
         };
+        let (found, _) = self.candidate_goal_masks(masks, p, heading, None, |found| found == all);
+        found.count_ones() as usize
+    }
+
+    /// The union of the goal masks of the start candidates for a pose (finite), testing first
+    /// `first` (any lane: skipped unless among the lanes near `p`), then the lanes near `p`
+    /// that could add a goal, and stopping once `enough(found)`: `(found, the lane whose mask
+    /// made it enough)`. The angle test is decided by [`within_quarter_turn`].
+    fn candidate_goal_masks(
+        &self,
+        masks: &[u64],
+        p: &Point,
+        heading: f64,
+        first: Option<LaneIdx>,
+        enough: impl Fn(u64) -> bool,
+    ) -> (u64, Option<LaneIdx>) {
         // The angle test is `|wrap(heading − lane heading)| < CANDIDATE_MAX_ANGLE`.
         const _: () = assert!(CANDIDATE_MAX_ANGLE == FRAC_PI_4);
+        let near = self.index.lanes_near(p);
         let sc = heading.sin_cos();
+        let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
+        let mut is_candidate = |lane: LaneIdx| {
+            self.candidate_distance(lane, p, heading, &mut proj)
+                .is_some_and(|(pr, _)| {
+                    within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc)
+                })
+        };
         let mut found = 0u64;
-        for &lane in self.index.lanes_near(p) {
+        // `lanes_near` lists each lane once, in increasing order.
+        let first = first.filter(|w| near.binary_search(w).is_ok());
+        for lane in first.into_iter().chain(near.iter().copied()) {
             let m = masks[lane as usize];
-            if m & !found == 0 {
+            if m & !found == 0 || !is_candidate(lane) {
                 continue;
             }
-            let Some((pr, _)) = self.candidate_distance(lane, p, heading, &mut proj) else {
-                continue;
-            };
-            if within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc) {
-                found |= m;
-                if found == all {
-                    break;
-                }
+            found |= m;
+            if enough(found) {
+                return (found, Some(lane));
             }
         }
-        found.count_ones() as usize
+        (found, None)
     }
 
     /// Whether more than one goal is reachable from a pose: `reachable_count(p, heading) > 1`,
@@ -1097,35 +1118,11 @@ impl PreparedMap {
         let Some(masks) = &self.reach_mask else {
             return self.reachable_count(p, heading) > 1;
         };
-        let near = self.index.lanes_near(p);
-        let sc = heading.sin_cos();
-        let mut proj = |l: LaneIdx| project_polyline(&self.map.lanes[l as usize].centreline, p);
-        let mut is_candidate = |lane: LaneIdx| {
-            self.candidate_distance(lane, p, heading, &mut proj)
-                .is_some_and(|(pr, _)| {
-                    within_quarter_turn(&self.map.lanes[lane as usize].centreline, pr.s, heading, sc)
-                })
-        };
-        // `lanes_near` lists each lane once, in increasing order.
-        if let Some(w) = *witness {
-            if masks[w as usize].count_ones() >= 2 && near.binary_search(&w).is_ok() && is_candidate(w) {
-                return true;
-            }
-        }
-        let mut found = 0u64;
-        for &lane in near {
-            let m = masks[lane as usize];
-            if m & !found == 0 || !is_candidate(lane) {
-                continue;
-            }
-            found |= m;
-            if found.count_ones() >= 2 {
-                *witness = (m.count_ones() >= 2).then_some(lane);
-                return true;
-            }
-        }
-        *witness = None;
-        false
+        let several = |found: u64| found.count_ones() >= 2;
+        let (found, lane) = self.candidate_goal_masks(masks, p, heading, *witness, several);
+        // A witness only where one lane's goals suffice.
+        *witness = lane.filter(|&l| several(masks[l as usize]));
+        several(found)
     }
 
     /// The drivable lanes containing `p`, in lane order.
