@@ -157,6 +157,10 @@ pub struct FrameView {
     cands: Vec<Candidate>,
     cand_start: Vec<u32>,
     has_cands: Vec<bool>,
+    /// Per agent: its nearest lane and arc length there when that lane is nearer than every
+    /// other ([`PreparedMap::unique_nearest`]); `dist_along_route` on a route through it
+    /// needs no search.
+    nearest: Vec<Option<(LaneIdx, f64)>>,
     /// Projections computed after building.
     extra: RefCell<Vec<ProjMemo>>,
     /// Per agent: (route address, `dist_along_route`) computed so far this frame.
@@ -211,6 +215,7 @@ impl FrameView {
         self.cand_start.clear();
         self.cand_start.push(0);
         self.has_cands.clear();
+        self.nearest.clear();
         for (ai, a) in self.agents.iter().enumerate() {
             let p = Point::new(a.state.x, a.state.y);
             let want = want_candidates(a);
@@ -219,6 +224,7 @@ impl FrameView {
             self.near_start.push(self.near.len() as u32);
             self.cand_start.push(self.cands.len() as u32);
             self.has_cands.push(want);
+            self.nearest.push(pm.unique_nearest(&self.near[from..]));
             for nl in &self.near[from..] {
                 if !nl.contained {
                     continue;
@@ -297,6 +303,13 @@ impl FrameView {
     /// `dist_along_route(gr, centre of agent)`, memoised per (agent, route); `seed` is a route
     /// position whose lane likely contains the agent (it only speeds the search up).
     fn dist_along(&self, pm: &PreparedMap, gr: &GoalRoute, agent: u32, seed: Option<usize>) -> f64 {
+        debug_assert!(pm.owns_route(gr));
+        // The nearest lane of all, when on the route, is the route lane the search would find.
+        if let Some((lane, s)) = self.nearest[agent as usize] {
+            if let Some(k) = gr.first_position(lane) {
+                return gr.lane_offsets[k] + s;
+            }
+        }
         let key = gr as *const GoalRoute as usize;
         if let Some(&(_, d)) = self.along.borrow()[agent as usize].iter().find(|e| e.0 == key) {
             return d;

@@ -259,6 +259,44 @@ fn front_distance_after_a_lane_change_is_not_inflated() {
     assert_eq!(f[CORRECT], 1.0);
 }
 
+#[test]
+fn front_distance_is_measured_on_the_nearest_route_lane_even_one_the_scan_left_out() {
+    // On route A0 → B0 → B1 → C1, B0 is wide (3.5 m) and B1 narrow (2.5 m) and slightly
+    // slanted. The other car is inside B0, 1.7 m left of its centre and about 1.5 m from B1's
+    // centreline: nearer to B1, but farther than B1's half width from B1's box, so the frame's
+    // lane scan never projects it onto B1. Its distance along the route is still measured on
+    // B1, the route lane nearest to it, as the definition says.
+    let (mut map, goals) = two_lane_road();
+    let (b0, b1) = (idx(&map, "B0") as usize, idx(&map, "B1") as usize);
+    map.lanes[b0].width = 3.5;
+    map.lanes[b1].width = 2.5;
+    map.lanes[b1].centreline = grit_sumo::map::Polyline::new(straight((100.0, 3.0), (160.0, 3.4), 4));
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    let ego = st(20.0, 0.0, 0.0, 10.0);
+    let other = st(130.0, 1.7, 0.0, 8.0);
+    let frame = FrameView::new(
+        &pm,
+        [agent(1, AgentClass::Car, ego), agent(2, AgentClass::Car, other)],
+    );
+    let g = grit_sumo::goals::reachable_goals(&pm, &ego, &ego)
+        .into_iter()
+        .find(|g| g.goal == 0)
+        .unwrap();
+    let gr = pm.route(g.start_lane, 0).unwrap();
+    assert!(gr.route.lanes.contains(&(b1 as u32)));
+    let at = |s: &AgentState| grit_sumo::map::Point::new(s.x, s.y);
+    let want = pm.dist_along_route(gr, &at(&other)) - pm.dist_along_route(gr, &at(&ego));
+    // Measured on B0 instead, the distance would differ.
+    let k0 = gr.route.lanes.iter().position(|&l| l == b0 as u32).unwrap();
+    let (s0, _, _) = grit_sumo::map::query::project_polyline(&pm.map.lanes[b0].centreline, &at(&other));
+    let on_b0 = gr.lane_offsets[k0] + s0 - pm.dist_along_route(gr, &at(&ego));
+    assert!((want - on_b0).abs() > 1e-4, "{want} vs {on_b0}");
+    let (f, _) = fx.features(1, &ego, &ego, &frame, 0).unwrap();
+    assert_eq!(f[FD].to_bits(), want.to_bits(), "{} vs {want}", f[FD]);
+    assert_eq!(f[FS], 8.0);
+}
+
 fn track(id: u32, class: AgentClass, states: Vec<AgentState>) -> Track {
     Track {
         id,

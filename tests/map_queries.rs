@@ -383,6 +383,31 @@ fn grid_index_never_misses_a_nearby_lane() {
 }
 
 #[test]
+fn index_of_a_huge_map_keeps_its_cell_count_bounded() {
+    // Two short lanes 40 km apart: 2 m cells would need 400 million cells; the grid takes
+    // larger cells instead and still lists each lane at points on and beside it.
+    use grit_sumo::map::index::{LaneIndex, DEFAULT_CELL, MAX_CELLS};
+    let lanes = vec![
+        lane("near", straight((0.0, 0.0), (50.0, 0.0), 3), W),
+        lane("far", straight((40_000.0, 40_000.0), (40_050.0, 40_000.0), 3), W),
+    ];
+    let map = finish(MapSource::SumoNet, lanes);
+    let index = LaneIndex::new(&map, 3.0, DEFAULT_CELL);
+    assert!(
+        index.num_cells() <= MAX_CELLS + MAX_CELLS / 50,
+        "{}",
+        index.num_cells()
+    );
+    for (l, (x, y)) in [(0u32, (25.0, 0.0)), (0, (49.0, 2.9)), (1, (40_020.0, 39_997.5))] {
+        assert!(
+            index.lanes_near(&Point::new(x, y)).contains(&l),
+            "lane {l} at ({x}, {y})"
+        );
+    }
+    assert!(index.lanes_near(&Point::new(20_000.0, 20_000.0)).is_empty());
+}
+
+#[test]
 fn prepared_routes_agree_with_direct_dijkstra() {
     let (map, goals) = crossroad();
     let pm = PreparedMap::new(map.clone(), &goals).unwrap();

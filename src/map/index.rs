@@ -20,11 +20,17 @@ pub struct LaneIndex {
     cell_lanes: Vec<LaneIdx>,
 }
 
-/// Default cell size in metres.
-pub const DEFAULT_CELL: f64 = 8.0;
+/// Default cell size in metres: small cells list fewer lanes per query (a 2 m cell lists
+/// about half the lanes an 8 m cell does near a roundabout's ring).
+pub const DEFAULT_CELL: f64 = 2.0;
+
+/// About the most cells a grid may have: a larger map gets cells larger than asked for, so the
+/// index of a city-sized net stays a few megabytes.
+pub const MAX_CELLS: usize = 1 << 20;
 
 impl LaneIndex {
-    /// Builds the grid for `map`. Each lane is padded by `query_radius + width/2`.
+    /// Builds the grid for `map` with cells of `cell` metres (larger for a map that would need
+    /// more than [`MAX_CELLS`]). Each lane is padded by `query_radius + width/2`.
     pub fn new(map: &LaneMap, query_radius: f64, cell: f64) -> Self {
         let mut min = [f64::INFINITY; 2];
         let mut max = [f64::NEG_INFINITY; 2];
@@ -53,6 +59,9 @@ impl LaneIndex {
         min[1] -= max_pad;
         max[0] += max_pad;
         max[1] += max_pad;
+        // Cells of at least `cell` metres, and about `MAX_CELLS` of them at most.
+        let area = (max[0] - min[0]) * (max[1] - min[1]);
+        let cell = cell.max((area / MAX_CELLS as f64).sqrt() * 1.01);
         let nx = (((max[0] - min[0]) / cell).ceil() as usize).max(1);
         let ny = (((max[1] - min[1]) / cell).ceil() as usize).max(1);
         let mut cells: Vec<Vec<LaneIdx>> = vec![Vec::new(); nx * ny];

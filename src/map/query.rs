@@ -339,6 +339,23 @@ pub(crate) struct NearLane {
     pub aligned: bool,
 }
 
+/// The lane of `near` with the smallest |lateral| and its arc length, if that |lateral| is
+/// below `bound` and no other lane of `near` has the same |lateral| (NaN laterals never win).
+fn unique_nearest_below(near: &[NearLane], bound: f64) -> Option<(LaneIdx, f64)> {
+    let mut best: Option<&NearLane> = None;
+    let mut m = f64::INFINITY;
+    let mut tie = false;
+    for nl in near {
+        let a = nl.lateral.abs();
+        if a < m {
+            (m, best, tie) = (a, Some(nl), false);
+        } else if a == m {
+            tie = true;
+        }
+    }
+    best.filter(|_| !tie && m < bound).map(|nl| (nl.lane, nl.s))
+}
+
 /// A watched lane for oncoming vehicles: vehicles on it at arc `s` are at distance
 /// `offset − s` from the crossing point.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -390,6 +407,14 @@ pub struct GoalRoute {
 }
 
 impl GoalRoute {
+    /// The first route position holding `lane`, if the route goes through it.
+    pub(crate) fn first_position(&self, lane: LaneIdx) -> Option<usize> {
+        self.lane_first
+            .binary_search_by_key(&lane, |e| e.0)
+            .ok()
+            .map(|i| self.lane_first[i].1 as usize)
+    }
+
     /// `path_to_goal_length` for a vehicle whose arc length on the start lane is `s0`.
     pub fn path_length(&self, s0: f64) -> f64 {
         self.remaining - s0
@@ -420,6 +445,11 @@ pub struct PreparedMap {
     /// Per lane: bit `g` set when goal `g` has a route from it (`None` with more than 64
     /// goals).
     reach_mask: Option<Vec<u64>>,
+    /// A distance below which the nearest lane [`Self::scan_near`] projects a point onto is
+    /// nearer than every other drivable lane it left out: the smaller of [`CANDIDATE_RADIUS`]
+    /// and the least half width of a drivable lane under the centreline rule (see
+    /// [`Self::unique_nearest`]).
+    near_bound: f64,
 }
 
 /// Safety margin (metres) when a bounding-box distance rules out a lane in
@@ -542,7 +572,14 @@ impl PreparedMap {
             lane_dirs: Vec::new(),
             reaches_any: Vec::new(),
             reach_mask: None,
+            near_bound: CANDIDATE_RADIUS,
         };
+        pm.near_bound = pm
+            .map
+            .lanes
+            .iter()
+            .filter(|l| l.drivable && !has_polygon(&pm.map, l))
+            .fold(CANDIDATE_RADIUS, |b, l| b.min(0.5 * l.width));
         pm.lane_dirs = pm
             .map
             .lanes
@@ -981,8 +1018,8 @@ impl PreparedMap {
             let may_contain = polygon || !farther(0.5 * l.width + BBOX_PRUNE_MARGIN);
             let may_cand = want.is_some_and(|h| {
                 self.reaches_any[lane as usize]
-                    && !self.facing_away(lane, h)
                     && (polygon || !farther(CANDIDATE_RADIUS + 0.5 * l.width + BBOX_PRUNE_MARGIN))
+                    && !self.facing_away(lane, h)
             });
             if !may_contain && !may_cand {
                 continue;
@@ -1034,6 +1071,19 @@ impl PreparedMap {
             });
         }
         cands[from..].sort_by(candidate_order);
+    }
+
+    /// The lane of `near` (one point's lanes from [`Self::scan_near`]) with the smallest
+    /// |lateral| and its arc length, when that lane is nearer to the point's centreline
+    /// projection than every other drivable lane of the map: its |lateral| is below
+    /// [`Self::near_bound`] and no other lane of `near` has the same |lateral|. Every drivable
+    /// lane the scan leaves out is farther than that bound: a lane the spatial index does not
+    /// list is farther than [`CANDIDATE_RADIUS`], and a listed one whose box test failed is
+    /// farther than its half width (plus a margin). Then `dist_along_route` of the point on
+    /// any route through that lane is the lane's first route offset plus that arc length
+    /// ([`GoalRoute::first_position`]).
+    pub(crate) fn unique_nearest(&self, near: &[NearLane]) -> Option<(LaneIdx, f64)> {
+        unique_nearest_below(near, self.near_bound)
     }
 
     /// The number of goals reachable from a pose: goals with a route from at least one
@@ -1423,6 +1473,33 @@ mod tests {
         } else {
             r
         }
+    }
+
+    #[test]
+    fn unique_nearest_needs_a_strict_minimum_below_the_bound() {
+        let nl = |lane: LaneIdx, lateral: f64| NearLane {
+            lane,
+            s: 10.0 + lane as f64,
+            lateral,
+            beyond: false,
+            contained: false,
+            aligned: false,
+        };
+        let got = |near: &[NearLane]| unique_nearest_below(near, 1.6);
+        assert_eq!(got(&[nl(4, 0.5)]), Some((4, 14.0)));
+        // The smallest |lateral| wins in any order; its sign does not matter.
+        assert_eq!(got(&[nl(1, 0.9), nl(2, -0.3), nl(3, 0.4)]), Some((2, 12.0)));
+        assert_eq!(got(&[nl(3, 0.4), nl(2, -0.3), nl(1, 0.9)]), Some((2, 12.0)));
+        // A tie (|−0.7| = |0.7|) leaves the route order to decide: no answer here.
+        assert_eq!(got(&[nl(1, 0.7), nl(2, -0.7)]), None);
+        assert_eq!(got(&[nl(1, 0.7), nl(3, 0.2), nl(2, -0.7)]), Some((3, 13.0)));
+        // At or above the bound, a lane the scan left out could be nearer.
+        assert_eq!(got(&[nl(1, 1.6)]), None);
+        assert_eq!(got(&[nl(1, 2.0), nl(2, 1.7)]), None);
+        // NaN laterals never win; nothing near, no answer.
+        assert_eq!(got(&[nl(1, f64::NAN), nl(2, 0.2)]), Some((2, 12.0)));
+        assert_eq!(got(&[nl(1, f64::NAN)]), None);
+        assert_eq!(got(&[]), None);
     }
 
     #[test]
