@@ -233,22 +233,36 @@ fn net_sha(scenario: &Scenario) -> Result<String, Error> {
 }
 
 /// Whether recording `id` must be (re-)simulated into `dir`: its files are missing, or its
-/// stamp records other parameters or another net.
-fn needs_simulation(dir: &Path, id: u32, params: &SimulateParams, net: &str) -> bool {
+/// stamp records other parameters or another net. A recording whose stamp names another
+/// scenario is refused, not replaced: the directory belongs to that scenario's runs.
+fn needs_simulation(
+    dir: &Path,
+    id: u32,
+    scenario: &str,
+    params: &SimulateParams,
+    net: &str,
+) -> Result<bool, Error> {
     let tracks = dir.join(&data::ind::file_names(id)[0]);
     if !tracks.is_file() {
-        return true;
+        return Ok(true);
     }
     let stamp = stamp_path(dir, id);
     if !stamp.is_file() {
-        return false; // the user's own recording
+        return Ok(false); // the user's own recording
     }
     match std::fs::read_to_string(&stamp)
         .ok()
         .and_then(|t| serde_json::from_str::<SimulationStamp>(&t).ok())
     {
-        Some(s) => s.params != *params || s.net_sha256 != net,
-        None => true,
+        Some(s) if s.scenario != scenario => Err(Error::Other(format!(
+            "{}: recording {id:02} in {} was simulated for scenario '{}', not '{scenario}'; \
+             give '{scenario}' its own recordings directory (--recordings)",
+            stamp.display(),
+            dir.display(),
+            s.scenario
+        ))),
+        Some(s) => Ok(s.params != *params || s.net_sha256 != net),
+        None => Ok(true),
     }
 }
 
@@ -270,7 +284,7 @@ pub fn ensure_simulated(
         if let Some(d) = sim.duration {
             params.duration = d;
         }
-        if needs_simulation(dir, id, &params, &net) {
+        if needs_simulation(dir, id, &scenario.name, &params, &net)? {
             todo.push(params);
         }
     }

@@ -567,3 +567,35 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
         .collect();
     assert_eq!(left.len(), 1, "{left:?}");
 }
+
+#[test]
+fn eval_on_recordings_without_samples_says_which_and_why() {
+    // Half a second of traffic: no vehicle reaches a goal, so there is nothing to score.
+    let tmp = tempfile::tempdir().unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
+    let err = fails(
+        tmp.path(),
+        &[
+            "eval",
+            "--scenario",
+            "t_junction",
+            "--model",
+            model.to_str().unwrap(),
+            "--recordings",
+            "rec",
+            "--duration",
+            "0.5",
+            "--ids",
+            "7",
+            "--out",
+            "ev",
+            "--no-timing",
+        ],
+    );
+    assert!(
+        err.contains("recordings 07 of scenario 't_junction' give no samples"),
+        "{err}"
+    );
+    assert!(err.contains("--duration"), "{err}");
+    assert!(!tmp.path().join("ev").join("report.md").exists());
+}

@@ -63,6 +63,32 @@ fn cache_simulates_missing_and_stale_seeds_and_keeps_user_recordings() {
 }
 
 #[test]
+fn another_scenarios_recording_is_refused_not_replaced() {
+    // A recordings directory of t_junction runs given to a roundabout run: the stamped
+    // recording is refused with its stamp named, and its files are left as they were.
+    let tj = Scenario::by_name("t_junction").unwrap();
+    let rb = Scenario::by_name("roundabout").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rec");
+    pipeline::load_recordings(&tj, &inputs(&dir, 4.0), &[5], &NoProgress).unwrap();
+    let tracks = dir.join("05_tracks.csv");
+    let (bytes, stamp) = (
+        std::fs::read(&tracks).unwrap(),
+        std::fs::read(pipeline::stamp_path(&dir, 5)).unwrap(),
+    );
+    let err = pipeline::load_recordings(&rb, &inputs(&dir, 4.0), &[5], &NoProgress)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("05_simulation.json"), "{err}");
+    assert!(
+        err.contains("'t_junction'") && err.contains("'roundabout'"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&tracks).unwrap(), bytes);
+    assert_eq!(std::fs::read(pipeline::stamp_path(&dir, 5)).unwrap(), stamp);
+}
+
+#[test]
 fn split_parts_and_names() {
     let sc = Scenario::by_name("t_junction").unwrap();
     assert_eq!(Part::Train.ids(&sc), sc.split.train);
