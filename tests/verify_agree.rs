@@ -106,3 +106,22 @@ fn agreement_on_committed_models() {
         }
     }
 }
+
+#[test]
+fn counterexamples_replay_when_z3_picks_values_closer_than_floats() {
+    // With every prior 1e-6 (the posteriors are those of uniform priors), z3 answers some
+    // "path lengths shorter at t1" queries with path lengths a hair apart, or a hair below a
+    // threshold: the counterexample's floats must keep those comparisons (they used to round
+    // onto each other, and the replay failed).
+    let path = grit_sumo::util::repo_dir().join("models/t_junction.json");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        println!("skipping: no {}", path.display());
+        return;
+    };
+    let mut m: GritModel = serde_json::from_str(&text).unwrap();
+    for p in &mut m.priors {
+        p.prior = 1e-6;
+    }
+    let (v, n) = agree(&m, Domain::Reference, Encoding::Ranked);
+    assert!(v < n, "some propositions are violated: {v} of {n} verified");
+}

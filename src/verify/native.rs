@@ -165,7 +165,7 @@ impl Iv {
     }
 }
 
-fn next_up(x: f64) -> f64 {
+pub(crate) fn next_up(x: f64) -> f64 {
     if x.is_nan() || x == f64::INFINITY {
         return x;
     }
@@ -175,7 +175,7 @@ fn next_up(x: f64) -> f64 {
     let b = x.to_bits();
     f64::from_bits(if x > 0.0 { b + 1 } else { b - 1 })
 }
-fn next_down(x: f64) -> f64 {
+pub(crate) fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 

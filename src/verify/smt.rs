@@ -219,6 +219,11 @@ pub struct SmtQuery {
     /// Per entry of [`SmtQuery::values`], for a feature written by rank (the ranked
     /// encoding's `Points`): its points, which its model value maps back through.
     pub value_points: Vec<Option<Vec<f64>>>,
+    /// Per real feature (by index), every constant a value of that feature is compared with
+    /// in the query or its trees (thresholds, the atoms' constants, physical bounds), sorted
+    /// and distinct: z3's exact values of an unranked query map to floats on the same side of
+    /// each and in the same order as one another ([`embed_exact`]).
+    pub feature_constants: Vec<Vec<f64>>,
     /// Classes whose value the top level of ¬Ψ fixes (so every model has it), with that
     /// value (`in_correct_lane` as 1.0/0.0): not asked for.
     pub fixed: Vec<(Vec<FVar>, f64)>,
@@ -881,6 +886,138 @@ pub(crate) fn unrank(points: &[f64], x: f64) -> f64 {
     Iv::open(lo, hi).pick()
 }
 
+/// [`SmtQuery::feature_constants`]: per real feature, the thresholds of every split on it in
+/// the query's trees, the constants ¬Ψ compares it with, and its physical bounds under the
+/// physical domain.
+fn feature_constants(model: &GritModel, q: &Query) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = vec![Vec::new(); NUM_FEATURES];
+    for slot in &q.slots {
+        for nd in &model.trees[slot.tree].tree.nodes {
+            if let Some(sp) = &nd.split {
+                if let Some(v) = out.get_mut(sp.feature) {
+                    v.push(sp.threshold);
+                }
+            }
+        }
+    }
+    super::query::visit_atoms(&q.psi, &mut |a| {
+        if let Atom::FeatConst(v, _, c) = a {
+            if let Some(o) = out.get_mut(v.feature) {
+                o.push(*c);
+            }
+        }
+    });
+    if q.domain == Domain::Physical {
+        for (f, o) in out.iter_mut().enumerate() {
+            if f != IN_CORRECT_LANE {
+                let (lo, hi) = physical_bounds(f);
+                o.extend([lo, hi].into_iter().filter(|x| x.is_finite()));
+            }
+        }
+    }
+    for o in &mut out {
+        o.retain(|x| x.is_finite());
+        o.sort_by(f64::total_cmp);
+        o.dedup();
+    }
+    out
+}
+
+/// Floats for a model's exact values `xs` of one real feature, given the constants `points`
+/// it is compared with (sorted, distinct, finite): each float lies on the same side of every
+/// point as its value (equal to a point it equals), and the floats are in the same order as
+/// the values, equal only for equal values, so every comparison with a constant or between
+/// two values of the feature holds of the floats as of the model. Each value's nearest float
+/// is kept where that already does it; values between the same two points that it would
+/// merge, reorder or push onto a point are spread out between those points instead. Only
+/// between points fewer floats apart than there are values can they not be kept apart.
+pub(crate) fn embed_exact(points: &[f64], xs: &[BigRational]) -> Vec<f64> {
+    let exact: Vec<BigRational> = points.iter().filter_map(|&p| ratio_of(p)).collect();
+    // Per value: `Ok(point)` on a point, `Err(k)` strictly between points k − 1 and k
+    // (k = 0: below the first, k = m: above the last).
+    let place: Vec<Result<f64, usize>> = xs
+        .iter()
+        .map(|x| {
+            let k = exact.partition_point(|p| p < x);
+            if exact.get(k) == Some(x) {
+                Ok(points[k])
+            } else {
+                Err(k)
+            }
+        })
+        .collect();
+    let mut out = vec![f64::NAN; xs.len()];
+    let mut done = vec![false; xs.len()];
+    for i in 0..xs.len() {
+        if done[i] {
+            continue;
+        }
+        let k = match place[i] {
+            Ok(p) => {
+                out[i] = p;
+                done[i] = true;
+                continue;
+            }
+            Err(k) => k,
+        };
+        let members: Vec<usize> = (i..xs.len()).filter(|&j| place[j] == Err(k)).collect();
+        let mut distinct: Vec<&BigRational> = members.iter().map(|&j| &xs[j]).collect();
+        distinct.sort();
+        distinct.dedup();
+        let lo = if k == 0 { f64::NEG_INFINITY } else { points[k - 1] };
+        let hi = points.get(k).copied().unwrap_or(f64::INFINITY);
+        let nearest: Vec<f64> = distinct.iter().map(|x| super::exact::ratio_to_f64(x)).collect();
+        let vals = if strictly_inside(&nearest, lo, hi) {
+            nearest
+        } else {
+            spread_open(lo, hi, distinct.len()).unwrap_or(nearest)
+        };
+        for j in members {
+            let r = distinct
+                .binary_search(&&xs[j])
+                .expect("a member's value is listed");
+            out[j] = vals[r];
+            done[j] = true;
+        }
+    }
+    out
+}
+
+/// Whether `v` is strictly increasing and strictly between `lo` and `hi`.
+fn strictly_inside(v: &[f64], lo: f64, hi: f64) -> bool {
+    v.first().is_some_and(|&a| a > lo)
+        && v.last().is_some_and(|&b| b < hi)
+        && v.windows(2).all(|w| w[0] < w[1])
+}
+
+/// `n` floats strictly increasing and strictly between `lo` and `hi` (either may be
+/// infinite), evenly spread where the interval is finite; `None` when it holds fewer floats.
+fn spread_open(lo: f64, hi: f64, n: usize) -> Option<Vec<f64>> {
+    use super::native::{next_down, next_up};
+    let even: Vec<f64> = (1..=n)
+        .map(|i| match (lo.is_finite(), hi.is_finite()) {
+            (true, true) => lo + (hi - lo) * (i as f64 / (n + 1) as f64),
+            (false, true) => hi - (n + 1 - i) as f64,
+            (true, false) => lo + i as f64,
+            (false, false) => i as f64,
+        })
+        .collect();
+    if strictly_inside(&even, lo, hi) {
+        return Some(even);
+    }
+    // Adjacent floats from a finite end.
+    let mut steps = Vec::with_capacity(n);
+    let mut x = if lo.is_finite() { lo } else { hi };
+    for _ in 0..n {
+        x = if lo.is_finite() { next_up(x) } else { next_down(x) };
+        steps.push(x);
+    }
+    if !lo.is_finite() {
+        steps.reverse();
+    }
+    strictly_inside(&steps, lo, hi).then_some(steps)
+}
+
 /// The coarsest exact ranking of the values the two sides of `a ⋈ b` can take (each side:
 /// its tree's leaf likelihoods times its coefficient). The values are sorted together
 /// (exactly); consecutive values of one side with no value of the other side between them
@@ -1294,6 +1431,7 @@ pub fn encode(model: &GritModel, q: &Query, enc: Encoding) -> SmtQuery {
         body,
         values,
         value_points,
+        feature_constants: feature_constants(model, q),
         fixed: fixed_values,
         ranks,
         feature_ranks: points
@@ -1564,6 +1702,63 @@ mod tests {
                 x.partial_cmp(&rank),
                 "x = {x} ↦ {v} against point {k} = {p} of {points:?}"
             );
+        }
+    }
+
+    #[test]
+    fn exact_values_embed_on_their_side_of_every_constant_and_in_order() {
+        let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        let tiny = BigRational::new(1.into(), num_bigint::BigInt::from(10).pow(30));
+        let c = ratio_of(85.037_193_298_339_84).unwrap();
+        let pts = [0.5, 85.037_193_298_339_84];
+        // A hair below a constant (its nearest float is the constant), two values a hair
+        // apart (one nearest float), a value on a constant, one far above, one below.
+        let xs = [
+            &c - &tiny,
+            q(1, 1),
+            q(1, 1) + &tiny,
+            c.clone(),
+            q(200, 1),
+            q(-3, 1),
+            q(1, 1),
+        ];
+        let v = embed_exact(&pts, &xs);
+        assert!(v[0] < pts[1] && v[0] > pts[0], "{v:?}");
+        assert!(pts[0] < v[1] && v[1] < v[2] && v[2] < pts[1], "{v:?}");
+        assert_eq!(v[1], v[6]);
+        assert_eq!(v[3], pts[1]);
+        assert_eq!((v[4], v[5]), (200.0, -3.0));
+        // Values whose nearest floats already keep every comparison stay as they are.
+        assert_eq!(embed_exact(&pts, &[q(3, 4), q(10, 1)]), vec![0.75, 10.0]);
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn exact_values_embed_keeping_every_comparison(
+            raw in proptest::collection::vec(-50.0f64..50.0, 0..6),
+            nums in proptest::collection::vec(-400i64..400, 1..12),
+            den_exp in 0u32..70,
+        ) {
+            // Denominators up to 2^69: many values closer together than a float's spacing.
+            let mut pts: Vec<f64> = raw.iter().map(|x| (x * 8.0).round() / 8.0).collect();
+            pts.sort_by(f64::total_cmp);
+            pts.dedup();
+            let den = num_bigint::BigInt::from(2).pow(den_exp);
+            let xs: Vec<BigRational> = nums
+                .iter()
+                .map(|&n| BigRational::new(n.into(), 1.into()) / BigRational::from_integer(8.into())
+                    + BigRational::new(n.signum().into(), den.clone()))
+                .collect();
+            let v = embed_exact(&pts, &xs);
+            for (i, x) in xs.iter().enumerate() {
+                for &p in &pts {
+                    let pe = ratio_of(p).unwrap();
+                    proptest::prop_assert_eq!(v[i].partial_cmp(&p), Some(x.cmp(&pe)), "{:?} {:?}", xs, v);
+                }
+                for (j, y) in xs.iter().enumerate() {
+                    proptest::prop_assert_eq!(v[i].partial_cmp(&v[j]), Some(x.cmp(y)));
+                }
+            }
         }
     }
 

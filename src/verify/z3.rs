@@ -19,11 +19,12 @@
 //! [`SOLVER_OPTIONS`](super::smt::SOLVER_OPTIONS).
 
 use super::query::{Assignment, Query};
-use super::sexpr::{parse_all, to_bool, to_f64, Sexp};
+use super::sexpr::{parse_all, to_bool, to_f64, to_rational, Sexp};
 use super::smt::{encode, Encoding, SmtQuery};
 use super::{Backend, Outcome, VerifyError};
 use crate::features::IN_CORRECT_LANE;
 use crate::tree::GritModel;
+use num_rational::BigRational;
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
@@ -594,6 +595,10 @@ fn outcome(enc: &SmtQuery, answer: Result<Option<Sexp>, String>) -> Result<Outco
                     a.values.insert(*v, *x);
                 }
             }
+            // Unranked real values, exact, per feature: embedded in floats together so that
+            // comparisons with constants and between them keep their truth.
+            let mut exact: Vec<Vec<(usize, BigRational)>> = vec![Vec::new(); enc.feature_constants.len()];
+            let mut floats: Vec<(usize, f64)> = Vec::new();
             for (n, (pair, (name, members))) in pairs.iter().zip(&enc.values).enumerate() {
                 let Sexp::List(kv) = pair else {
                     return Err(VerifyError::Solver(format!("bad get-value entry {pair:?}")));
@@ -604,20 +609,23 @@ fn outcome(enc: &SmtQuery, answer: Result<Option<Sexp>, String>) -> Result<Outco
                     )));
                 }
                 let Some(first) = members.first() else { continue };
-                let x = if first.feature == IN_CORRECT_LANE {
-                    if to_bool(&kv[1])? {
-                        1.0
-                    } else {
-                        0.0
-                    }
+                if first.feature == IN_CORRECT_LANE {
+                    floats.push((n, if to_bool(&kv[1])? { 1.0 } else { 0.0 }));
+                } else if let Some(Some(points)) = enc.value_points.get(n) {
+                    floats.push((n, super::smt::unrank(points, to_f64(&kv[1])?)));
+                } else if let Some(e) = exact.get_mut(first.feature) {
+                    e.push((n, to_rational(&kv[1])?));
                 } else {
-                    let x = to_f64(&kv[1])?;
-                    match enc.value_points.get(n) {
-                        Some(Some(points)) => super::smt::unrank(points, x),
-                        _ => x,
-                    }
-                };
-                for v in members {
+                    floats.push((n, to_f64(&kv[1])?));
+                }
+            }
+            for (f, vals) in exact.iter().enumerate() {
+                let xs: Vec<BigRational> = vals.iter().map(|(_, x)| x.clone()).collect();
+                let ys = super::smt::embed_exact(&enc.feature_constants[f], &xs);
+                floats.extend(vals.iter().map(|(n, _)| *n).zip(ys));
+            }
+            for (n, x) in floats {
+                for v in &enc.values[n].1 {
                     a.values.insert(*v, x);
                 }
             }
