@@ -295,9 +295,18 @@ pub(crate) struct Prepared {
     gridlock_after: f64,
 }
 
-/// Validates the parameters, writes the demand and builds SUMO's command line (frames
-/// `0..=duration/dt`, one SUMO step per frame).
-pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Prepared, crate::Error> {
+/// Checks the parameters of a run as [`simulate_scenario`] does before it writes anything or
+/// starts SUMO: a SUMO scenario, the seed, a positive duration of at most `u32::MAX` frames,
+/// a valid demand ([`synthetic::validate_demand`]) of at most [`MAX_VEHICLES_PER_RUN`]
+/// vehicles ([`check_demand_size`]). Whether the goals lie on the net's lanes is checked when
+/// the run loads its net.
+pub fn check_params(scenario: &Scenario, params: &SimulateParams) -> Result<(), crate::Error> {
+    checked(scenario, params).map(|_| ())
+}
+
+/// [`check_params`], returning the step length, the frame count and the demand of the run
+/// (flows extended to the end of the recording).
+fn checked(scenario: &Scenario, params: &SimulateParams) -> Result<(f64, u32, DemandParams), crate::Error> {
     let src = synthetic::sumo_source(scenario)?;
     let bad = |message: String| SimulateError::Param {
         scenario: scenario.name.clone(),
@@ -322,6 +331,15 @@ pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Pr
     if demand.end < params.duration {
         demand.end = params.duration;
     }
+    check_demand_size(scenario, &demand, params.duration)?;
+    Ok((step_length, frames, demand))
+}
+
+/// Validates the parameters ([`check_params`]), writes the demand and builds SUMO's command
+/// line (frames `0..=duration/dt`, one SUMO step per frame).
+pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Prepared, crate::Error> {
+    let src = synthetic::sumo_source(scenario)?;
+    let (step_length, frames, demand) = checked(scenario, params)?;
     let tmp = tempfile::Builder::new()
         .prefix("grit-simulate-")
         .tempdir()
@@ -329,7 +347,8 @@ pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Pr
             path: std::env::temp_dir(),
             source: e,
         })?;
-    let routes = tmp.path().join(format!("{}.rou.xml", scenario.name));
+    // A fixed name: never a path built from the scenario file's `name`.
+    let routes = tmp.path().join("demand.rou.xml");
     synthetic::write_demand(scenario, &demand, &routes)?;
     let mut opts = SimOptions::for_scenario(src, params.seed);
     // One extra step so that the last frame (at `duration`) is inside SUMO's end time.
@@ -358,8 +377,39 @@ pub(crate) fn prepare(scenario: &Scenario, params: &SimulateParams) -> Result<Pr
     })
 }
 
-fn speed_limit(net: &std::path::Path) -> Result<f64, crate::Error> {
-    let map = crate::map::load_sumo_net(net)?;
+/// The most vehicles one run may be asked for ([`check_demand_size`]). SUMO keeps every
+/// vehicle it could not insert yet (about 4 KB each, measured with SUMO 1.28), so an absurd
+/// demand exhausts memory instead of failing; 100 000 vehicles are about 400 MB at worst, and
+/// more than 50 hours of the scenarios' default traffic (1 100 – 2 000 vehicles per hour).
+pub const MAX_VEHICLES_PER_RUN: f64 = 100_000.0;
+
+/// Checks that a demand asks for at most [`MAX_VEHICLES_PER_RUN`] vehicles in a run of
+/// `duration` seconds: the expected count of its flows
+/// ([`synthetic::expected_vehicles`], vehicles per hour × density × the time the flows run
+/// within the run). Also validates the demand ([`synthetic::od_flows`]).
+pub fn check_demand_size(
+    scenario: &Scenario,
+    demand: &DemandParams,
+    duration: f64,
+) -> Result<(), crate::Error> {
+    let n = synthetic::expected_vehicles(scenario, demand, duration)?;
+    if n > MAX_VEHICLES_PER_RUN {
+        return Err(SimulateError::Param {
+            scenario: scenario.name.clone(),
+            message: format!(
+                "the demand asks for about {n:.0} vehicles in {duration} s (vehicles per hour × \
+                 density × duration), more than the limit of {MAX_VEHICLES_PER_RUN} vehicles per run: \
+                 lower the density, the arms' vehicles per hour or the duration"
+            ),
+        }
+        .into());
+    }
+    Ok(())
+}
+
+/// The highest speed limit of the map's non-junction drivable lanes (m/s), or
+/// [`DEFAULT_SPEED_LIMIT`] when it has none.
+fn speed_limit(map: &crate::map::LaneMap) -> f64 {
     let max = map
         .lanes
         .iter()
@@ -367,7 +417,11 @@ fn speed_limit(net: &std::path::Path) -> Result<f64, crate::Error> {
         .filter_map(|l| l.speed_limit)
         .filter(|v| v.is_finite() && *v > 0.0)
         .fold(f64::NAN, f64::max);
-    Ok(if max.is_nan() { DEFAULT_SPEED_LIMIT } else { max })
+    if max.is_nan() {
+        DEFAULT_SPEED_LIMIT
+    } else {
+        max
+    }
 }
 
 /// A track being recorded.
@@ -383,7 +437,9 @@ fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
     (lon * c - lat * s, lon * s + lat * c)
 }
 
-/// Runs the scenario with `params` and returns the recording and its summary. `progress` is
+/// Runs the scenario with `params` and returns the recording and its summary. Refuses, before
+/// SUMO starts, parameters [`check_params`] refuses and a goal on none of the net's drivable
+/// lanes ([`crate::map::query::check_goals`], as evaluation and co-simulation do). `progress` is
 /// called about once per simulated second with (simulated time, duration). Deterministic:
 /// the same scenario and parameters give the same recording.
 pub fn simulate_scenario(
@@ -403,7 +459,11 @@ pub fn simulate_scenario_observed(
     mut observer: impl FnMut(u32, &mut Simulation, &Snapshot) -> Result<(), crate::sumo::SumoError>,
 ) -> Result<(Recording, SimulateSummary), crate::Error> {
     let prep = prepare(scenario, params)?;
-    let speed_limit = speed_limit(&prep.net)?;
+    let map = crate::map::load_sumo_net(&prep.net)?;
+    // As `grit eval` and `grit cosim` do: a goal on no lane could never be reached.
+    crate::map::query::check_goals(&map, &scenario.goals)?;
+    let speed_limit = speed_limit(&map);
+    drop(map);
     let dt = prep.step_length;
     let t0 = Instant::now();
     let mut sim = Simulation::start_args(&prep.args, Some(prep.frames as f64 * dt), dt)?;

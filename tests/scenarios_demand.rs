@@ -202,6 +202,13 @@ fn bad_parameters_are_typed_errors() {
         ),
         (
             DemandParams {
+                per_arm: Some(BTreeMap::from([("west".to_string(), 1e9)])),
+                ..p.clone()
+            },
+            "per_arm.west must lie in [0, 100000]",
+        ),
+        (
+            DemandParams {
                 goal_shares: Some(BTreeMap::from([("east".to_string(), -1.0)])),
                 ..p.clone()
             },
@@ -299,4 +306,97 @@ fn committed_default_demand_is_up_to_date() {
         "stale demand (run sumo_nets/regen.sh): {}",
         stale.join(", ")
     );
+}
+
+/// Writes a copy of the T-junction's scenario.toml (its net by absolute path) edited by
+/// `edit` into a temporary directory; returns the directory and the file.
+fn edited_t_junction(edit: impl Fn(String) -> String) -> (tempfile::TempDir, std::path::PathBuf) {
+    let src = grit_sumo::util::repo_dir().join("sumo_nets/t_junction");
+    let text = std::fs::read_to_string(src.join("scenario.toml")).unwrap();
+    let net = src.join("t_junction.net.xml");
+    let text = text.replace(
+        "net = \"t_junction.net.xml\"",
+        &format!("net = {:?}", net.to_str().unwrap()),
+    );
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("scenario.toml");
+    std::fs::write(&file, edit(text)).unwrap();
+    (tmp, file)
+}
+
+#[test]
+fn scenario_file_keys_are_checked_on_load() {
+    let (_t, ok) = edited_t_junction(|s| s);
+    Scenario::load_validated(&ok).unwrap();
+    // A name that is not letters, digits, '_' and '-' is refused by the plain load already
+    // (file names are built from it).
+    // Every case is tried; the failures are reported together.
+    let mut failures = Vec::new();
+    for bad in ["../../etc", "a/b", "", "t junction"] {
+        let (_t, file) =
+            edited_t_junction(|s| s.replacen("name = \"t_junction\"", &format!("name = {bad:?}"), 1));
+        match Scenario::load(&file) {
+            Err(ScenarioError::Invalid { path, message }) => {
+                assert_eq!(path, file);
+                assert!(
+                    message.contains("name") && message.contains(&format!("'{bad}'")),
+                    "{message}"
+                );
+            }
+            other => failures.push(format!("name {bad:?}: {other:?}")),
+        }
+    }
+    // [source.sim] keys and the arms' rates.
+    let cases: [(&str, &str, &str); 8] = [
+        (
+            "gridlock_after = 120.0",
+            "gridlock_after = -1.0",
+            "source.sim.gridlock_after",
+        ),
+        (
+            "gridlock_after = 120.0",
+            "gridlock_after = nan",
+            "source.sim.gridlock_after",
+        ),
+        (
+            "lanechange_duration = 2.0",
+            "lanechange_duration = nan",
+            "source.sim.lanechange_duration",
+        ),
+        (
+            "lanechange_duration = 2.0",
+            "lanechange_duration = -2.0",
+            "source.sim.lanechange_duration",
+        ),
+        (
+            "step_length = 0.04",
+            "step_length = 1e9",
+            "source.sim.step_length",
+        ),
+        (
+            "step_length = 0.04",
+            "step_length = 0.0",
+            "source.sim.step_length",
+        ),
+        ("duration = 300.0", "duration = 0.0", "source.sim.duration"),
+        (
+            "vehs_per_hour = 450.0",
+            "vehs_per_hour = 1e9",
+            "arm 'west' vehs_per_hour must lie in [0, 100000]",
+        ),
+    ];
+    for (from, to, needle) in cases {
+        let (_t, file) = edited_t_junction(|s| {
+            assert!(s.contains(from), "{from}");
+            s.replacen(from, to, 1)
+        });
+        match Scenario::load_validated(&file) {
+            Err(ScenarioError::Invalid { path, message }) => {
+                assert_eq!(path, file, "{to}");
+                assert!(message.contains(needle), "{to}: '{needle}' not in '{message}'");
+            }
+            other => failures.push(format!("{to}: {other:?}")),
+        }
+    }
+    assert!(failures.is_empty(), "accepted:\n{}", failures.join("\n"));
 }

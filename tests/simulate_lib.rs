@@ -281,3 +281,30 @@ fn sumo_errors_come_back_with_sumo_message() {
     let _guard = grit_sumo::sumo::test_lock();
     simulate_scenario(&sc, &p, |_, _| {}).unwrap();
 }
+
+#[test]
+fn a_goal_off_the_map_is_refused_before_sumo_runs() {
+    // A copy of the T-junction whose goal G0 lies 15 km away from every lane: `grit eval` and
+    // `grit cosim` refuse it, and so does a recording run, before SUMO starts.
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    let dir = tempfile::tempdir().unwrap();
+    for e in std::fs::read_dir(&src).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), dir.path().join(e.file_name())).unwrap();
+    }
+    let file = dir.path().join("scenario.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.contains("x = 150.0\n"));
+    std::fs::write(&file, text.replacen("x = 150.0\n", "x = 15000.0\n", 1)).unwrap();
+    let sc = Scenario::load_validated(&file).unwrap();
+    let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
+    p.duration = 1.0;
+    let _guard = grit_sumo::sumo::test_lock();
+    let err = simulate_scenario(&sc, &p, |_, _| {}).expect_err("a goal on no lane is refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("t_junction.net.xml")
+            && msg.contains("goal G0 at (15000, 78.4) lies on no drivable lane"),
+        "{msg}"
+    );
+}

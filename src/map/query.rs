@@ -556,6 +556,59 @@ fn centreline_bbox(pl: &Polyline) -> [f64; 4] {
     b
 }
 
+/// The drivable lanes containing each goal's point (see [`PreparedMap::contains`]), found with
+/// `index`; an error naming the map and the goal when a goal has a non-finite position or lies
+/// on no drivable lane.
+fn goal_lanes_of(map: &LaneMap, index: &LaneIndex, goals: &[Goal]) -> Result<Vec<Vec<LaneIdx>>, MapError> {
+    let mut out = Vec::with_capacity(goals.len());
+    for (gi, g) in goals.iter().enumerate() {
+        if !g.x.is_finite() || !g.y.is_finite() {
+            return Err(MapError::Query(format!(
+                "{}: goal {} ({gi}) has a non-finite position",
+                map.meta.path.display(),
+                g.name
+            )));
+        }
+        let p = Point::new(g.x, g.y);
+        let lanes: Vec<LaneIdx> = index
+            .lanes_near(&p)
+            .iter()
+            .copied()
+            .filter(|&l| map.lanes[l as usize].drivable && lane_contains(map, l, &p))
+            .collect();
+        if lanes.is_empty() {
+            return Err(MapError::Query(format!(
+                "{}: goal {} at ({}, {}) lies on no drivable lane",
+                map.meta.path.display(),
+                g.name,
+                g.x,
+                g.y
+            )));
+        }
+        out.push(lanes);
+    }
+    Ok(out)
+}
+
+/// Whether lane `lane` of `map` contains `p` ([`PreparedMap::contains`]).
+#[inline]
+fn lane_contains(map: &LaneMap, lane: LaneIdx, p: &Point) -> bool {
+    let l = &map.lanes[lane as usize];
+    if has_polygon(map, l) {
+        return point_in_polygon(&l.left_border, &l.right_border, p);
+    }
+    let (_, lat, beyond) = project_polyline(&l.centreline, p);
+    !beyond && lat.abs() <= 0.5 * l.width
+}
+
+/// Checks that every goal lies on a drivable lane of `map`, as [`PreparedMap::new`] does, without
+/// preparing the routes (only the lane index is built): the same error, naming the map and the
+/// goal, for a goal with a non-finite position or on no drivable lane.
+pub fn check_goals(map: &LaneMap, goals: &[Goal]) -> Result<(), MapError> {
+    let index = LaneIndex::new(map, CANDIDATE_RADIUS, DEFAULT_CELL);
+    goal_lanes_of(map, &index, goals).map(|_| ())
+}
+
 impl PreparedMap {
     /// Prepares `map` for the given goals. Fails when a goal lies on no drivable lane (it
     /// could never be reached) or has a non-finite position.
@@ -592,33 +645,7 @@ impl PreparedMap {
             .iter()
             .map(|l| centreline_bbox(&l.centreline))
             .collect();
-        for (gi, g) in goals.iter().enumerate() {
-            if !g.x.is_finite() || !g.y.is_finite() {
-                return Err(MapError::Query(format!(
-                    "{}: goal {} ({gi}) has a non-finite position",
-                    pm.map.meta.path.display(),
-                    g.name
-                )));
-            }
-            let p = pm.goal_points[gi];
-            let lanes: Vec<LaneIdx> = pm
-                .index
-                .lanes_near(&p)
-                .iter()
-                .copied()
-                .filter(|&l| pm.map.lanes[l as usize].drivable && pm.contains(l, &p))
-                .collect();
-            if lanes.is_empty() {
-                return Err(MapError::Query(format!(
-                    "{}: goal {} at ({}, {}) lies on no drivable lane",
-                    pm.map.meta.path.display(),
-                    g.name,
-                    g.x,
-                    g.y
-                )));
-            }
-            pm.goal_lanes.push(lanes);
-        }
+        pm.goal_lanes = goal_lanes_of(&pm.map, &pm.index, goals)?;
         let ng = goals.len();
         let nl = pm.map.lanes.len();
         let mut routes = Vec::with_capacity(nl * ng);
@@ -774,12 +801,7 @@ impl PreparedMap {
     /// # Panics
     /// If `lane` is not a lane of the map (like slice indexing).
     pub fn contains(&self, lane: LaneIdx, p: &Point) -> bool {
-        let l = &self.map.lanes[lane as usize];
-        if has_polygon(&self.map, l) {
-            return point_in_polygon(&l.left_border, &l.right_border, p);
-        }
-        let (_, lat, beyond) = project_polyline(&l.centreline, p);
-        !beyond && lat.abs() <= 0.5 * l.width
+        lane_contains(&self.map, lane, p)
     }
 
     /// Whether lane `lane` contains a point whose projection onto it is already known.

@@ -187,9 +187,27 @@ pub const REAL_SCENARIO_DIR: &str = "scenarios";
 /// The directory of SUMO scenarios under the repository root.
 pub const SUMO_NETS_DIR: &str = "sumo_nets";
 
+/// Whether `name` is a valid scenario name: non-empty, ASCII letters, digits, `_` and `-` only
+/// (scenario names become parts of file names: `scenarios/<name>.toml`, `models/<name>.json`,
+/// `out/recordings/<name>`).
+pub fn is_valid_name(name: &str) -> bool {
+    !name.is_empty()
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+fn invalid_name_message(name: &str) -> String {
+    format!(
+        "name '{name}' is not a valid scenario name (ASCII letters, digits, '_' and '-'; \
+         it becomes part of file names)"
+    )
+}
+
 impl Scenario {
     /// Reads a scenario file (TOML; `.json` files as JSON) and sets [`Scenario::dir`] to its
-    /// directory. Does not validate (see [`Scenario::validate`]).
+    /// directory. Checks only the `name` ([`is_valid_name`], since file names are built from
+    /// it); the rest is [`Scenario::validate`]'s.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
             path: path.to_path_buf(),
@@ -207,6 +225,12 @@ impl Scenario {
                 message: e.to_string(),
             })?
         };
+        if !is_valid_name(&sc.name) {
+            return Err(ScenarioError::Invalid {
+                path: path.to_path_buf(),
+                message: invalid_name_message(&sc.name),
+            });
+        }
         sc.dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
@@ -227,21 +251,28 @@ impl Scenario {
         Ok(sc)
     }
 
-    /// Checks the scenario's consistency: a name; at least two goals with unique names, finite
+    /// Checks the scenario's consistency: a valid name ([`is_valid_name`]); at least two goals with unique names, finite
     /// points, a non-empty list of distinct goal types and a positive radius; a positive
     /// default radius; a split with non-empty train and test parts and no recording in two
     /// parts or twice in one; for real sites a known dataset (`ind`/`round`), distinct
     /// recording ids that contain every split id, at least one relative map file name without
     /// `..`, and an origin with a valid latitude/longitude; for SUMO scenarios a net file that
-    /// exists relative to [`Scenario::dir`]. Errors are [`ScenarioError::Invalid`] naming
+    /// exists relative to [`Scenario::dir`], valid arms ([`synthetic::validate_arms`]), default
+    /// demand ([`synthetic::validate_demand`]) and `[source.sim]` settings
+    /// ([`synthetic::validate_sim`]). Whether the goals lie on the net's lanes is the map's to
+    /// say (the scenario module does not read maps): recording runs, evaluation and
+    /// co-simulation check it before they start. Errors are [`ScenarioError::Invalid`] naming
     /// [`Scenario::dir`] (use [`Scenario::load_validated`] for the file's name).
     pub fn validate(&self) -> Result<(), ScenarioError> {
         let bad = |message: String| ScenarioError::Invalid {
             path: self.dir.clone(),
             message: format!("scenario '{}': {message}", self.name),
         };
-        if self.name.trim().is_empty() {
-            return Err(bad("empty name".into()));
+        if !is_valid_name(&self.name) {
+            return Err(ScenarioError::Invalid {
+                path: self.dir.clone(),
+                message: invalid_name_message(&self.name),
+            });
         }
         if !(self.goal_radius.is_finite() && self.goal_radius > 0.0) {
             return Err(bad(format!(
@@ -348,6 +379,9 @@ impl Scenario {
                 if !net.is_file() {
                     return Err(bad(format!("network file {} not found", net.display())));
                 }
+                synthetic::validate_arms(self)?;
+                synthetic::validate_demand(self, &s.demand)?;
+                synthetic::validate_sim(self)?;
             }
         }
         Ok(())
@@ -374,10 +408,7 @@ impl Scenario {
 
     /// [`Scenario::by_name`] under another repository root. The file's `name` must equal `name`.
     pub fn by_name_in(root: &Path, name: &str) -> Result<Scenario, ScenarioError> {
-        let valid_name = !name.is_empty()
-            && name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let valid_name = is_valid_name(name);
         let unknown = || -> ScenarioError {
             ScenarioError::Unknown {
                 name: name.to_string(),

@@ -224,6 +224,9 @@ pub fn sumo_source(scenario: &Scenario) -> Result<&SumoSource, ScenarioError> {
 /// directory, or `<name>.toml` beside the other real scenarios.
 fn scenario_file(scenario: &Scenario) -> PathBuf {
     let own = scenario.dir.join("scenario.toml");
+    if !super::is_valid_name(&scenario.name) {
+        return own;
+    }
     let named = scenario.dir.join(format!("{}.toml", scenario.name));
     if !own.is_file() && named.is_file() {
         named
@@ -246,6 +249,35 @@ fn check_finite_nonneg(scenario: &Scenario, what: &str, v: f64) -> Result<(), Sc
         Err(invalid(
             scenario,
             format!("{what} must be a finite number ≥ 0, got {v}"),
+        ))
+    }
+}
+
+/// The most vehicles per hour one arm may send (an arm's own `vehs_per_hour`, a demand's
+/// `per_arm`, `grit simulate --per-arm`), before the density multiplier: a lane carries about
+/// 2 000 vehicles per hour, so this is the traffic of 50 lanes; beyond it a run only queues
+/// vehicles that never fit (and SUMO keeps every one of them in memory).
+pub const MAX_VEHS_PER_HOUR: f64 = 100_000.0;
+
+/// Checks a rate in vehicles per hour: finite, in `[0, MAX_VEHS_PER_HOUR]`. The message says
+/// the range.
+pub fn check_vehs_per_hour(v: f64) -> Result<(), String> {
+    if v.is_finite() && (0.0..=MAX_VEHS_PER_HOUR).contains(&v) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{v} vehicles per hour is outside [0, {MAX_VEHS_PER_HOUR}]"
+        ))
+    }
+}
+
+fn check_rate(scenario: &Scenario, what: &str, v: f64) -> Result<(), ScenarioError> {
+    if check_vehs_per_hour(v).is_ok() {
+        Ok(())
+    } else {
+        Err(invalid(
+            scenario,
+            format!("{what} must lie in [0, {MAX_VEHS_PER_HOUR}] vehicles per hour, got {v}"),
         ))
     }
 }
@@ -275,7 +307,7 @@ pub fn validate_arms(scenario: &Scenario) -> Result<(), ScenarioError> {
                 format!("arm '{}' has neither an entry nor an exit edge", arm.name),
             ));
         }
-        check_finite_nonneg(
+        check_rate(
             scenario,
             &format!("arm '{}' vehs_per_hour", arm.name),
             arm.vehs_per_hour,
@@ -335,8 +367,9 @@ pub fn check_setting(name: &str, v: f64) -> Result<(), String> {
     }
 }
 
-/// Checks demand parameters against a scenario: finite, non-negative rates, σ, speed
-/// deviation, truck share and impatience in range, known arm names, binomial rates ≤ 3600/h.
+/// Checks demand parameters against a scenario: finite, non-negative rates (per arm at most
+/// [`MAX_VEHS_PER_HOUR`]), σ, speed deviation, truck share and impatience in range, known arm
+/// names, binomial rates ≤ 3600/h.
 pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(), ScenarioError> {
     let src = sumo_source(scenario)?;
     check_finite_nonneg(scenario, "density_scale", params.density_scale)?;
@@ -364,7 +397,11 @@ pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(),
                         format!("{label}: unknown arm '{name}' (arms: {})", known.join(", ")),
                     ));
                 }
-                check_finite_nonneg(scenario, &format!("{label}.{name}"), *v)?;
+                if label == "per_arm" {
+                    check_rate(scenario, &format!("{label}.{name}"), *v)?;
+                } else {
+                    check_finite_nonneg(scenario, &format!("{label}.{name}"), *v)?;
+                }
             }
         }
     }
@@ -442,6 +479,76 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
         }
     }
     Ok(flows)
+}
+
+/// The expected number of vehicles a demand inserts (or tries to) in a run of `duration`
+/// seconds from time 0: every flow's vehicles per hour ([`od_flows`], density included) times
+/// the time its flows run within the run, `min(end, duration) − begin` (0 when negative).
+/// Validates the demand as [`od_flows`] does.
+pub fn expected_vehicles(
+    scenario: &Scenario,
+    params: &DemandParams,
+    duration: f64,
+) -> Result<f64, ScenarioError> {
+    let flows = od_flows(scenario, params)?;
+    let window = (params.end.min(duration) - params.begin).max(0.0);
+    Ok(flows.iter().map(|f| f.vehs_per_hour).sum::<f64>() * window / 3600.0)
+}
+
+/// Accepted range of `[source.sim] step_length` (s): SUMO's clock counts milliseconds, so a
+/// shorter step cannot be represented, and at more than 1 s (SUMO's default step) a recording
+/// has too few frames to follow a vehicle through a junction (inD records at 25 Hz, 0.04 s).
+pub const STEP_LENGTH_RANGE: std::ops::RangeInclusive<f64> = 0.001..=1.0;
+/// The longest `[source.sim] duration` and `gridlock_after` (s), as for a batch job's
+/// `duration`: 10⁷ s is almost four months of simulated time.
+pub const MAX_SIM_SECONDS: f64 = 1e7;
+/// The longest `[source.sim] lanechange_duration` (s): a lane change of more than a minute is
+/// no manoeuvre SUMO's lane-change model describes.
+pub const MAX_LANECHANGE_DURATION: f64 = 60.0;
+
+/// Checks a SUMO scenario's `[source.sim]` settings: `duration` in (0, [`MAX_SIM_SECONDS`]],
+/// `step_length` in [`STEP_LENGTH_RANGE`], `lanechange_duration` in
+/// [0, [`MAX_LANECHANGE_DURATION`]] (0: instantaneous), `gridlock_after` in
+/// (0, [`MAX_SIM_SECONDS`]]. Errors name the key (`source.sim.step_length`, ...).
+pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
+    let sim = &sumo_source(scenario)?.sim;
+    let positive = |v: f64, hi: f64| v.is_finite() && v > 0.0 && v <= hi;
+    let checks = [
+        (
+            "duration",
+            sim.duration,
+            positive(sim.duration, MAX_SIM_SECONDS),
+            format!("(0, {MAX_SIM_SECONDS}]"),
+        ),
+        (
+            "step_length",
+            sim.step_length,
+            sim.step_length.is_finite() && STEP_LENGTH_RANGE.contains(&sim.step_length),
+            format!("[{}, {}]", STEP_LENGTH_RANGE.start(), STEP_LENGTH_RANGE.end()),
+        ),
+        (
+            "lanechange_duration",
+            sim.lanechange_duration,
+            sim.lanechange_duration.is_finite()
+                && (0.0..=MAX_LANECHANGE_DURATION).contains(&sim.lanechange_duration),
+            format!("[0, {MAX_LANECHANGE_DURATION}]"),
+        ),
+        (
+            "gridlock_after",
+            sim.gridlock_after,
+            positive(sim.gridlock_after, MAX_SIM_SECONDS),
+            format!("(0, {MAX_SIM_SECONDS}]"),
+        ),
+    ];
+    for (key, v, ok, range) in checks {
+        if !ok {
+            return Err(invalid(
+                scenario,
+                format!("source.sim.{key} must lie in {range} s, got {v}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Formats a number for SUMO files: fixed decimals, no trailing noise, deterministic.
