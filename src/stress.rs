@@ -25,6 +25,21 @@ use std::path::{Path, PathBuf};
 /// The job kind of one stress replicate in a worker process.
 pub const JOB_KIND: &str = "cosim.stress";
 
+/// The most replicates (seeds) per setting (`grit stress --seeds`), as for a batch entry's
+/// `replicates` ([`crate::batch::MAX_REPLICATES`]).
+pub const MAX_SEEDS: u32 = 10_000;
+
+/// Checks a number of replicates per setting: 1 ..= [`MAX_SEEDS`]; the message says the limit.
+pub fn check_seeds(seeds: u32) -> Result<(), String> {
+    match seeds {
+        0 => Err("must be at least 1".into()),
+        n if n > MAX_SEEDS => Err(format!(
+            "{n} is more than {MAX_SEEDS} (run fewer replicates per setting, or several stress runs)"
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// The sweepable keys, in grid order.
 pub const SWEEP_KEYS: [&str; 3] = ["density", "sigma", "speed_dev"];
 
@@ -278,9 +293,7 @@ pub fn run_stress(
     pool: &WorkerPool,
 ) -> Result<StressReport, crate::Error> {
     synthetic::sumo_source(scenario)?;
-    if seeds == 0 {
-        return Err(StressError::Param("--seeds must be at least 1".into()).into());
-    }
+    check_seeds(seeds).map_err(|e| StressError::Param(format!("--seeds {e}")))?;
     if !(duration.is_finite() && duration > 0.0) {
         return Err(StressError::Param(format!("duration must be > 0 s, got {duration}")).into());
     }

@@ -477,7 +477,7 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
     let model = grit_sumo::util::repo_dir().join("models/t_junction.json");
     let m = model.to_str().unwrap();
     let missing = d.join("77_tracks.csv");
-    let cases: [(Vec<&str>, &str); 10] = [
+    let cases: [(Vec<&str>, &str); 13] = [
         (
             vec![
                 "eval",
@@ -515,6 +515,54 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
         (
             vec!["cosim", "--scenario", "t_junction", "--seed", "8", "--seed", "8"],
             "--seed 8 is given twice",
+        ),
+        (
+            vec![
+                "dataset",
+                "--scenario",
+                "t_junction",
+                "--recordings",
+                "recs",
+                "--duration",
+                "5",
+                "--ids",
+                "1,1",
+                "--out",
+                "o.csv",
+            ],
+            "--ids 1 is given twice",
+        ),
+        (
+            vec![
+                "eval",
+                "--scenario",
+                "t_junction",
+                "--recordings",
+                "recs",
+                "--duration",
+                "5",
+                "--ids",
+                "8,9,8",
+                "--out",
+                "ev",
+            ],
+            "--ids 8 is given twice",
+        ),
+        (
+            vec![
+                "cosim",
+                "--scenario",
+                "t_junction",
+                "--duration",
+                "5",
+                "--train-seeds",
+                "1,1",
+                "--seed",
+                "8",
+                "--out",
+                "co",
+            ],
+            "--train-seeds 1 is given twice",
         ),
         (
             vec![

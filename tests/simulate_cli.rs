@@ -306,7 +306,7 @@ fn bad_input_is_a_clear_error() {
     // command that takes them, before any work: a huge density would only queue vehicles.
     // Each is `grit <command> --scenario t_junction --out o <rest>`.
     let stress = ["--sweep", "density=1", "--seeds", "1"];
-    let range_cases: [(&str, Vec<&str>, &str); 8] = [
+    let range_cases: [(&str, Vec<&str>, &str); 9] = [
         (
             "simulate",
             vec!["--seed", "1", "--density", "1e5"],
@@ -343,6 +343,11 @@ fn bad_input_is_a_clear_error() {
             [&stress[..], &["--workers", "0"]].concat(),
             "must be at least 1",
         ),
+        (
+            "stress",
+            vec!["--sweep", "density=1", "--seeds", "100000"],
+            "100000 is more than 10000",
+        ),
     ];
     let sim_run = vec![
         "sim",
@@ -363,6 +368,66 @@ fn bad_input_is_a_clear_error() {
         .chain([(sim_run, "SUMO takes seeds up to 2147483647")]);
     for (args, expected) in all {
         refused(&args, expected);
+    }
+    assert!(!out.exists(), "nothing is written on bad input");
+}
+
+#[test]
+fn demand_limits_and_repeated_arms_are_refused() {
+    // Each is refused at once, before SUMO runs: vehicles per hour of an arm above the limit,
+    // an arm given twice, and a demand (vehicles per hour × density × duration) of more
+    // vehicles than a run may have (a SUMO run keeps every vehicle it cannot insert).
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("x");
+    let o = out.to_str().unwrap();
+    let cases: [(Vec<&str>, &[&str]); 6] = [
+        (
+            vec!["--duration", "5", "--per-arm", "west=1e308"],
+            &["west=1e308", "vehicles per hour must lie in [0, 100000]"],
+        ),
+        (
+            vec!["--duration", "5", "--per-arm", "east=10,west=1e9"],
+            &["west=1e9", "vehicles per hour must lie in [0, 100000]"],
+        ),
+        (
+            vec!["--duration", "5", "--per-arm", "west=100,west=200"],
+            &["--per-arm: arm 'west' is given twice"],
+        ),
+        (
+            vec![
+                "--duration",
+                "5",
+                "--per-arm",
+                "west=100",
+                "--per-arm",
+                "west=200",
+            ],
+            &["--per-arm: arm 'west' is given twice"],
+        ),
+        // 1100 veh/h × 1000 × 400 s ≈ 122 000 vehicles.
+        (
+            vec!["--duration", "400", "--density", "1000"],
+            &["about 122222 vehicles", "limit of 100000 vehicles per run"],
+        ),
+        // 1100 veh/h × 400 000 s ≈ 122 000 vehicles too.
+        (
+            vec!["--duration", "400000"],
+            &["about 122222 vehicles", "limit of 100000 vehicles per run"],
+        ),
+    ];
+    for (rest, wants) in cases {
+        let args = [
+            &["simulate", "--scenario", "t_junction", "--seed", "1", "--out", o][..],
+            &rest,
+        ]
+        .concat();
+        let r = grit(&args);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert!(!r.status.success(), "{args:?} succeeded");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        for want in wants {
+            assert!(err.contains(want), "{args:?}: expected '{want}' in: {err}");
+        }
     }
     assert!(!out.exists(), "nothing is written on bad input");
 }

@@ -183,8 +183,9 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     if seeds.is_empty() {
         anyhow::bail!("scenario {} has no test seeds; pass --seed", scenario.name);
     }
-    if let Some((_, s)) = seeds.iter().enumerate().find(|(i, s)| seeds[..*i].contains(s)) {
-        anyhow::bail!("--seed {s} is given twice (each seed is one run, reported by its seed)");
+    super::check_distinct("--seed", &seeds, "each seed is one run, reported by its seed")?;
+    if let Some(t) = &a.train_seeds {
+        super::check_distinct("--train-seeds", t, "each seed is one training recording")?;
     }
     let replay = match &a.replay {
         Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),

@@ -84,6 +84,9 @@ pub struct DatasetArgs {
 
 /// Runs `grit dataset`.
 pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
+    if let Some(ids) = &a.ids {
+        super::check_distinct("--ids", ids, "each recording is used once")?;
+    }
     let (scenario, inputs) = a.source.resolve()?;
     let ids = a.ids.clone().unwrap_or_else(|| a.split.ids(&scenario));
     anyhow::ensure!(

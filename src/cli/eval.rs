@@ -33,6 +33,9 @@ pub struct EvalArgs {
 
 /// Runs `grit eval`.
 pub fn run(a: EvalArgs) -> anyhow::Result<()> {
+    if let Some(ids) = &a.ids {
+        super::check_distinct("--ids", ids, "each recording is used once")?;
+    }
     let (scenario, inputs) = a.source.resolve()?;
     let model_path = a
         .model

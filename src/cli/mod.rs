@@ -102,6 +102,27 @@ pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
     Ok(v)
 }
 
+/// Refuses a list given on the command line (`--ids 1,1`, `--seed 8 --seed 8`) that has a
+/// value twice: `{flag} {value} is given twice ({why})`.
+pub(crate) fn check_distinct<T: PartialEq + std::fmt::Display>(
+    flag: &str,
+    values: &[T],
+    why: &str,
+) -> anyhow::Result<()> {
+    if let Some((_, v)) = values.iter().enumerate().find(|(i, v)| values[..*i].contains(v)) {
+        anyhow::bail!("{flag} {v} is given twice ({why})");
+    }
+    Ok(())
+}
+
+/// `grit stress --seeds N`: 1 ..= [`grit_sumo::stress::MAX_SEEDS`] replicates per setting
+/// (the cap of a batch entry's `replicates`).
+pub(crate) fn replicates_arg(s: &str) -> Result<u32, String> {
+    let n: u32 = at_least_one(s)?;
+    grit_sumo::stress::check_seeds(n)?;
+    Ok(n)
+}
+
 /// A whole number of at least 1 on the command line, of the flag's type.
 fn at_least_one<T: std::str::FromStr + PartialEq + From<u8>>(s: &str) -> Result<T, String> {
     match s.trim().parse::<T>() {

@@ -41,7 +41,8 @@ pub struct SimulateArgs {
     /// Destination weights per goal, in goal order: `a,b,c` (one per goal).
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub goal_shares: Option<Vec<f64>>,
-    /// Vehicles per hour per arm: `ARM=VPH[,ARM=VPH...]` (replaces the scenario's values).
+    /// Vehicles per hour per arm: `ARM=VPH[,ARM=VPH...]` (replaces the scenario's values;
+    /// each arm once, 0..100000 vehicles per hour).
     #[arg(long, value_delimiter = ',', value_parser = parse_arm_rate, num_args = 1..)]
     pub per_arm: Option<Vec<(String, f64)>>,
     /// Print the summary as JSON instead of text.
@@ -57,8 +58,11 @@ fn parse_arm_rate(s: &str) -> Result<(String, f64), String> {
         .trim()
         .parse()
         .map_err(|_| format!("'{v}' in '{s}' is not a number"))?;
-    if !(v.is_finite() && v >= 0.0) {
-        return Err(format!("vehicles per hour must be finite and ≥ 0, got {v}"));
+    if synthetic::check_vehs_per_hour(v).is_err() {
+        return Err(format!(
+            "'{s}': vehicles per hour must lie in [0, {}]",
+            synthetic::MAX_VEHS_PER_HOUR
+        ));
     }
     Ok((name.trim().to_string(), v))
 }
@@ -83,6 +87,8 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         params.set_goal_shares(&scenario, shares)?;
     }
     if let Some(rates) = &a.per_arm {
+        let names: Vec<String> = rates.iter().map(|(n, _)| format!("'{n}'")).collect();
+        super::check_distinct("--per-arm: arm", &names, "one rate per arm")?;
         let mut map: BTreeMap<String, f64> = params.demand.per_arm.clone().unwrap_or_default();
         map.extend(rates.iter().cloned());
         params.demand.per_arm = Some(map);

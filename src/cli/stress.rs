@@ -22,8 +22,8 @@ pub struct StressArgs {
     /// Sweep(s): `KEY=v1,v2[,KEY=v1,...]`; may be repeated.
     #[arg(long, required = true)]
     pub sweep: Vec<String>,
-    /// Replicates (seeds) per setting.
-    #[arg(long, default_value_t = 3)]
+    /// Replicates (seeds) per setting, 1..10000.
+    #[arg(long, default_value_t = 3, value_parser = super::replicates_arg)]
     pub seeds: u32,
     /// The model (default: `models/<scenario>.json`).
     #[arg(long)]
