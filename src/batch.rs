@@ -37,6 +37,13 @@
 //!
 //! A kind whose library function is not part of this build is refused when the manifest is
 //! validated ([`JobKind::available`]), never silently skipped (in this build all four are).
+//! Validation also checks what a job's run would refuse before it starts: a `scenario_file`
+//! is validated ([`Scenario::load_validated`]; whether its net loads is the job's business),
+//! `simulate`, `cosim` and `stress` need a SUMO scenario (a real site only has `eval`),
+//! `per_arm` names the scenario's arms with rates up to
+//! [`synthetic::MAX_VEHS_PER_HOUR`], goal shares are usable, and each run's demand is valid
+//! and of at most [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles
+//! ([`crate::simulate::check_params`]).
 //!
 //! # Expansion, ids and seeds
 //! Entries expand in file order; an entry with `replicates = R` gives R jobs, one with
@@ -94,8 +101,8 @@ pub const TIMING_FILE: &str = "timing.json";
 /// The expanded job list of a batch directory.
 pub const JOBS_FILE: &str = "jobs.json";
 
-/// The most replicates one manifest entry may ask for.
-pub const MAX_REPLICATES: u32 = 10_000;
+/// The most replicates one manifest entry may ask for (the cap of `grit stress --seeds` too).
+pub const MAX_REPLICATES: u32 = crate::stress::MAX_SEEDS;
 /// The deterministic report of a batch directory.
 pub const REPORT_FILE: &str = "report.json";
 /// The per-run summary of a batch directory.
@@ -453,11 +460,24 @@ impl Manifest {
                             format!("{} does not exist", p.display()),
                         ));
                     }
-                    // Parsed here so typos fail early; whether it runs is the job's business.
-                    let sc = Scenario::load(&p).map_err(|e| err(key("scenario_file"), e.to_string()))?;
+                    // Validated here so that mistakes in it fail early (its name, its keys);
+                    // whether its net loads is the job's business.
+                    let sc =
+                        Scenario::load_validated(&p).map_err(|e| err(key("scenario_file"), e.to_string()))?;
                     (file.clone(), sc, true)
                 }
             };
+            if kind != JobKind::Eval && synthetic::sumo_source(&scenario).is_err() {
+                return Err(err(
+                    key(if is_file { "scenario_file" } else { "scenario" }),
+                    format!(
+                        "kind '{}' runs SUMO, but '{}' is a real inD/rounD site (its recordings \
+                         come from the dataset: use kind = \"eval\" with params.data)",
+                        kind.as_str(),
+                        scenario.name
+                    ),
+                ));
+            }
             let params = validate_params(kind, entry.params.clone(), &scenario, &dir, &key("params"))
                 .map_err(|(k, m)| err(k, m))?;
             let name = match &entry.name {
@@ -519,11 +539,18 @@ impl Manifest {
                     .map_err(|e| err(key("params.sweep"), e.to_string()))?;
                 let base =
                     synthetic::sumo_source(&scenario).map_err(|e| err(key("scenario"), e.to_string()))?;
-                crate::stress::grid(&base.demand, &sweeps)
-                    .into_iter()
-                    .enumerate()
-                    .map(Some)
-                    .collect()
+                let grid = crate::stress::grid(&base.demand, &sweeps);
+                for st in &grid {
+                    let mut run = SimulateParams::for_scenario(&scenario, 0)
+                        .map_err(|e| err(key("params"), e.to_string()))?;
+                    st.apply(&mut run.demand);
+                    if let Some(d) = p.duration {
+                        run.duration = d;
+                    }
+                    check_run(&scenario, &run, &key("params"))
+                        .map_err(|(k, m)| err(k, format!("setting {}: {m}", st.label())))?;
+                }
+                grid.into_iter().enumerate().map(Some).collect()
             } else {
                 vec![None]
             };
@@ -751,6 +778,13 @@ fn validate_params(
         JobKind::Eval => {
             let p: EvalJobParams = typed_params(table, key)?;
             check_range(key, "duration", p.duration, 0.04, 1e7)?;
+            if let (Some(d), Ok(_)) = (p.duration, synthetic::sumo_source(scenario)) {
+                // The recording evaluated is simulated with the scenario's demand.
+                let mut run = SimulateParams::for_scenario(scenario, 0)
+                    .map_err(|e| (key.to_string(), e.to_string()))?;
+                run.duration = d;
+                check_run(scenario, &run, key)?;
+            }
             check_model_file(p.model.as_deref(), scenario, dir, key)?;
             if let Some(d) = &p.data {
                 if !dir.join(d).is_dir() {
@@ -768,6 +802,13 @@ fn validate_params(
             check_settings(key, p.density, p.sigma, p.speed_dev)?;
             check_every(key, p.every)?;
             check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            let mut run =
+                SimulateParams::for_scenario(scenario, 0).map_err(|e| (key.to_string(), e.to_string()))?;
+            cosim_demand(&p, &mut run.demand);
+            if let Some(d) = p.duration {
+                run.duration = d;
+            }
+            check_run(scenario, &run, key)?;
             to_json(serde_json::to_value(&p))
         }
         JobKind::Stress => {
@@ -806,9 +847,74 @@ fn validate_params(
                     ));
                 }
             }
+            let src = synthetic::sumo_source(scenario).map_err(|e| (key.to_string(), e.to_string()))?;
+            for (arm, v) in p.per_arm.iter().flatten() {
+                let at = format!("{key}.per_arm.{arm}");
+                if !src.arms.iter().any(|a| &a.name == arm) {
+                    let known: Vec<_> = src.arms.iter().map(|a| a.name.as_str()).collect();
+                    return Err((at, format!("unknown arm '{arm}' (arms: {})", known.join(", "))));
+                }
+                synthetic::check_vehs_per_hour(*v).map_err(|m| (at, m))?;
+            }
+            if let Some(s) = &p.goal_shares {
+                let mut run = SimulateParams::for_scenario(scenario, 0)
+                    .map_err(|e| (key.to_string(), e.to_string()))?;
+                run.set_goal_shares(scenario, s)
+                    .map_err(|e| (format!("{key}.goal_shares"), e.to_string()))?;
+            }
+            let run = simulate_params(scenario, 0, &p).map_err(|e| (key.to_string(), e))?;
+            check_run(scenario, &run, key)?;
             serde_json::to_value(&p).map_err(|e| (key.to_string(), e.to_string()))
         }
     }
+}
+
+/// Checks the parameters of one run of a job as the run will before it starts
+/// ([`crate::simulate::check_params`]: the demand and its size); errors name `key` (the job's
+/// `params`). The seed is checked apart (any valid seed gives the same answer).
+fn check_run(scenario: &Scenario, run: &SimulateParams, key: &str) -> Result<(), (String, String)> {
+    crate::simulate::check_params(scenario, run).map_err(|e| (key.to_string(), e.to_string()))
+}
+
+/// A `cosim` job's traffic settings applied to a demand.
+fn cosim_demand(p: &CosimJobParams, d: &mut synthetic::DemandParams) {
+    if let Some(x) = p.density {
+        d.density_scale = x;
+    }
+    if let Some(x) = p.sigma {
+        d.sigma = x;
+    }
+    if let Some(x) = p.speed_dev {
+        d.speed_dev = x;
+    }
+}
+
+/// The parameters of a `simulate` job's run with seed `seed`: the scenario's defaults with the
+/// job's settings, validated ([`synthetic::validate_demand`]).
+fn simulate_params(scenario: &Scenario, seed: u64, p: &SimulateJobParams) -> Result<SimulateParams, String> {
+    let mut params = SimulateParams::for_scenario(scenario, seed).map_err(|e| e.to_string())?;
+    if let Some(d) = p.duration {
+        params.duration = d;
+    }
+    if let Some(x) = p.density {
+        params.demand.density_scale = x;
+    }
+    if let Some(x) = p.sigma {
+        params.demand.sigma = x;
+    }
+    if let Some(x) = p.speed_dev {
+        params.demand.speed_dev = x;
+    }
+    if let Some(s) = &p.goal_shares {
+        params.set_goal_shares(scenario, s).map_err(|e| e.to_string())?;
+    }
+    if let Some(rates) = &p.per_arm {
+        let mut map = params.demand.per_arm.clone().unwrap_or_default();
+        map.extend(rates.iter().map(|(k, v)| (k.clone(), *v)));
+        params.demand.per_arm = Some(map);
+    }
+    synthetic::validate_demand(scenario, &params.demand).map_err(|e| e.to_string())?;
+    Ok(params)
 }
 
 /// Deserialises a kind's parameter table; on error, names the first offending key
@@ -921,18 +1027,9 @@ pub fn handle_job(params: &Value) -> Result<Value, String> {
         JobKind::Cosim => {
             let p: CosimJobParams = serde_json::from_value(req.spec.params.clone())
                 .map_err(|e| format!("cosim parameters: {e}"))?;
-            let setting = |d: &mut synthetic::DemandParams| {
-                if let Some(x) = p.density {
-                    d.density_scale = x;
-                }
-                if let Some(x) = p.sigma {
-                    d.sigma = x;
-                }
-                if let Some(x) = p.speed_dev {
-                    d.speed_dev = x;
-                }
-            };
-            run_online(&req, p.model.as_deref(), p.every, p.duration, setting)
+            run_online(&req, p.model.as_deref(), p.every, p.duration, |d| {
+                cosim_demand(&p, d)
+            })
         }
         JobKind::Stress => {
             let p: StressJobParams = serde_json::from_value(req.spec.params.clone())
@@ -958,28 +1055,7 @@ fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     let p: SimulateJobParams =
         serde_json::from_value(req.spec.params.clone()).map_err(|e| format!("simulate parameters: {e}"))?;
     let scenario = load_scenario(req)?;
-    let mut params = SimulateParams::for_scenario(&scenario, req.spec.seed).map_err(|e| e.to_string())?;
-    if let Some(d) = p.duration {
-        params.duration = d;
-    }
-    if let Some(x) = p.density {
-        params.demand.density_scale = x;
-    }
-    if let Some(x) = p.sigma {
-        params.demand.sigma = x;
-    }
-    if let Some(x) = p.speed_dev {
-        params.demand.speed_dev = x;
-    }
-    if let Some(s) = &p.goal_shares {
-        params.set_goal_shares(&scenario, s).map_err(|e| e.to_string())?;
-    }
-    if let Some(rates) = &p.per_arm {
-        let mut map = params.demand.per_arm.clone().unwrap_or_default();
-        map.extend(rates.iter().map(|(k, v)| (k.clone(), *v)));
-        params.demand.per_arm = Some(map);
-    }
-    synthetic::validate_demand(&scenario, &params.demand).map_err(|e| e.to_string())?;
+    let params = simulate_params(&scenario, req.spec.seed, &p)?;
     let (recording, summary) = simulate_scenario(&scenario, &params, |_, _| {}).map_err(|e| {
         format!(
             "simulating scenario '{}' with seed {}: {e}",

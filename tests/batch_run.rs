@@ -726,6 +726,42 @@ fn manifest_errors_name_the_file_and_key() {
             "jobs[0]",
             "missing field `kind`",
         ),
+        (
+            format!("{job}[jobs.params]\nper_arm = {{ nowhere = 100.0 }}\n"),
+            "jobs[0].params.per_arm.nowhere",
+            "unknown arm 'nowhere' (arms: west, east, south)",
+        ),
+        (
+            format!("{job}[jobs.params]\nper_arm = {{ east = 10.0, west = 1e9 }}\n"),
+            "jobs[0].params.per_arm.west",
+            "1000000000 vehicles per hour is outside [0, 100000]",
+        ),
+        (
+            format!("{job}[jobs.params]\nper_arm = {{ west = 1.0, west = 2.0 }}\n"),
+            "jobs[0].params.per_arm",
+            "duplicate key",
+        ),
+        (
+            format!("{job}[jobs.params]\ngoal_shares = [0.0, 0.0, 0.0]\n"),
+            "jobs[0].params.goal_shares",
+            "all 0",
+        ),
+        (
+            format!("{job}[jobs.params]\nduration = 400000.0\n"),
+            "jobs[0].params",
+            "limit of 100000 vehicles per run",
+        ),
+        (
+            job.replace("t_junction", "heckstrasse"),
+            "jobs[0].scenario",
+            "kind 'simulate' runs SUMO, but 'heckstrasse' is a real inD/rounD site",
+        ),
+        (
+            job.replace("simulate", "cosim")
+                .replace("t_junction", "heckstrasse"),
+            "jobs[0].scenario",
+            "kind 'cosim' runs SUMO, but 'heckstrasse' is a real inD/rounD site",
+        ),
     ];
     for (text, key, what) in cases {
         let (err, file) = manifest_error(&text);
@@ -751,4 +787,47 @@ fn the_ci_manifest_is_valid() {
     assert_eq!(kinds.len(), 4, "every kind is exercised in CI: {kinds:?}");
     let ids: BTreeSet<_> = m.jobs.iter().map(|j| j.id.clone()).collect();
     assert_eq!(ids.len(), m.jobs.len());
+}
+
+#[test]
+fn scenario_files_are_validated_with_the_manifest() {
+    // A scenario file's name becomes part of file names, and its [source.sim] settings drive
+    // every run: both are checked when the manifest is, naming the manifest, the job's key
+    // and the scenario file with its key.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    let text = std::fs::read_to_string(src.join("scenario.toml"))
+        .unwrap()
+        .replace(
+            "net = \"t_junction.net.xml\"",
+            &format!("net = {:?}", src.join("t_junction.net.xml").to_str().unwrap()),
+        );
+    let cases = [
+        (
+            "name = \"t_junction\"",
+            "name = \"../../etc\"",
+            "name '../../etc'",
+        ),
+        (
+            "step_length = 0.04",
+            "step_length = 1e9",
+            "source.sim.step_length",
+        ),
+    ];
+    for (from, to, what) in cases {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("scenario.toml");
+        std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+        let (err, manifest) = manifest_error(&format!(
+            "[[jobs]]\nkind = \"simulate\"\nscenario_file = {:?}\nseeds = [1]\n",
+            file.to_str().unwrap()
+        ));
+        for want in [
+            manifest.as_str(),
+            ": jobs[0].scenario_file",
+            file.to_str().unwrap(),
+            what,
+        ] {
+            assert!(err.contains(want), "{to}: '{want}' not in: {err}");
+        }
+    }
 }
