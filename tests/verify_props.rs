@@ -274,6 +274,81 @@ fn proposition_file_errors_name_file_and_line() {
 }
 
 #[test]
+fn proposition_numbers_out_of_range_are_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("num.props");
+    for (text, needle) in [
+        ("\nx: forall A: speed > 1e999\n", "number 1e999 is out of range"),
+        ("\nx: forall A: -1e400 < L[A]\n", "number -1e400 is out of range"),
+    ] {
+        std::fs::write(&f, text).unwrap();
+        let e = grit_sumo::verify::props::load_props(&f).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}:2:", f.display())), "{e}");
+        assert!(e.contains(needle), "{e} should mention {needle}");
+    }
+    // The largest finite numbers are still numbers.
+    std::fs::write(&f, "x: forall A: speed < 1.7e308 and L[A] > -1.7e308\n").unwrap();
+    grit_sumo::verify::props::load_props(&f).unwrap();
+}
+
+#[test]
+fn proposition_nesting_is_limited_and_the_limit_is_safe_for_every_pass() {
+    use grit_sumo::verify::props::MAX_NESTING;
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("deep.props");
+    // Past the limit: parentheses, `not` and `=>` chains, far past it too (each of these
+    // overflowed the stack before there was a limit); the error names the file and line.
+    let n = 20_000;
+    for formula in [
+        format!("{}true{}", "(".repeat(n), ")".repeat(n)),
+        format!("{}true", "not ".repeat(100_000)),
+        format!("{}true", "true => ".repeat(n)),
+        format!("{}true{}", "(".repeat(MAX_NESTING), ")".repeat(MAX_NESTING)),
+        format!("{}true", "not ".repeat(MAX_NESTING)),
+    ] {
+        std::fs::write(&f, format!("# deep\nx: forall G1.straight_on: {formula}\n")).unwrap();
+        let e = grit_sumo::verify::props::load_props(&f).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("{}:2:", f.display())), "{e}");
+        assert!(e.contains(&format!("deeper than {MAX_NESTING}")), "{e}");
+    }
+    // At the limit: parsed, instantiated, encoded and decided by both backends (this test
+    // runs on a test thread's stack, smaller than the main thread's).
+    let half = (MAX_NESTING - 1) / 2;
+    let at_limit = [
+        // 1 (the formula) + 2 per `not (` + the last `not`s: exactly MAX_NESTING levels.
+        format!(
+            "{}{}L[A] >= 0{}",
+            "not (".repeat(half),
+            "not ".repeat(MAX_NESTING - 1 - 2 * half),
+            ")".repeat(half)
+        ),
+        format!("{}L[A] >= 0", "true => ".repeat(MAX_NESTING - 1)),
+        format!(
+            "{}L[A] >= 0 or in_correct_lane[A]{}",
+            "(".repeat(MAX_NESTING - 1),
+            ")".repeat(MAX_NESTING - 1)
+        ),
+    ];
+    let text: String = at_limit
+        .iter()
+        .enumerate()
+        .map(|(i, fm)| format!("d{i}: forall A = G0.straight_on: {fm}\n"))
+        .collect();
+    std::fs::write(&f, text).unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let m = lane_model(true);
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(&m, &f, u, Domain::Reference).unwrap());
+    }
+    assert_eq!(props.len(), 3);
+    // L >= 0 under an even number of `not`s is verified (odd: violated); the other two are
+    // verified.
+    let nots = MAX_NESTING - 1 - half;
+    assert_eq!(decide_all(&m, &props), vec![nots.is_multiple_of(2), true, true]);
+}
+
+#[test]
 fn backend_names() {
     assert_eq!(NativeBackend.name(), "native");
     assert_eq!(z3().name(), "z3");

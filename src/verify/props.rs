@@ -28,8 +28,10 @@
 //!   assignments of distinct goals, in model order). All bound goals take part in every time
 //!   point: the posterior `P[X]` is over the bound goals.
 //! - FORMULA: `not`, `and`, `or`, `=>` (right associative, weakest), parentheses, `true`,
-//!   `false`, and comparisons `<`, `<=`, `>`, `>=`, `=`, `!=` between terms.
-//! - Terms: a number (decimal, parsed to the nearest `f64`, then used exactly); a feature
+//!   `false`, and comparisons `<`, `<=`, `>`, `>=`, `=`, `!=` between terms. Formulas nest at
+//!   most [`MAX_NESTING`] levels deep.
+//! - Terms: a number (decimal, parsed to the nearest `f64`, then used exactly; a number beyond
+//!   the `f64` range is an error); a feature
 //!   `name[X]` or `name[X@t1]` (a shared feature may also be written `name` or `name@t1`);
 //!   `L[X]`, `L[X@t1]` (likelihood) and `P[X]`, `P[X@t1]` (posterior). Time points are `t0`
 //!   (the default), `t1`, ... . Feature terms compare with numbers or with features; `L`/`P`
@@ -378,6 +380,9 @@ fn lex(s: &str) -> Result<Vec<Tok>, String> {
             }
             let t: String = c[st..i].iter().collect();
             let v: f64 = t.parse().map_err(|_| format!("bad number '{t}'"))?;
+            if !v.is_finite() {
+                return Err(format!("number {t} is out of range (beyond ±{:e})", f64::MAX));
+            }
             out.push(Tok::Num(v));
         } else {
             let two: String = c[i..(i + 2).min(c.len())].iter().collect();
@@ -433,11 +438,19 @@ pub struct UserProp {
     scenes: usize,
 }
 
+/// The deepest nesting a proposition may have: parentheses, `not` and the right operands of
+/// `=>` each count one level. The parser and every later pass over a formula (instantiation,
+/// normal forms, the SMT encoder, the native verifier, evaluation of counterexamples) recurse
+/// once per level, so the limit keeps them far from the end of any thread's stack.
+pub const MAX_NESTING: usize = 200;
+
 struct Parser<'a> {
     t: &'a [Tok],
     i: usize,
     bindings: &'a [Binding],
     scenes: usize,
+    /// Current nesting depth (see [`MAX_NESTING`]).
+    depth: usize,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -513,13 +526,28 @@ impl<'a> Parser<'a> {
         let scene = if self.eat_op("@") { self.scene_name()? } else { 0 };
         Ok(Inst { scene, slot })
     }
-    fn implies(&mut self) -> Result<Formula, String> {
-        let a = self.or()?;
-        if self.eat_op("=>") {
-            let b = self.implies()?;
-            return Ok(Formula::implies(a, b));
+    /// Enters one nesting level: an error past [`MAX_NESTING`].
+    fn enter(&mut self) -> Result<(), String> {
+        self.depth += 1;
+        if self.depth > MAX_NESTING {
+            return Err(format!(
+                "the formula nests deeper than {MAX_NESTING} levels (parentheses, 'not' and '=>' at {})",
+                self.show()
+            ));
         }
-        Ok(a)
+        Ok(())
+    }
+    fn implies(&mut self) -> Result<Formula, String> {
+        self.enter()?;
+        let a = self.or()?;
+        let f = if self.eat_op("=>") {
+            let b = self.implies()?;
+            Formula::implies(a, b)
+        } else {
+            a
+        };
+        self.depth -= 1;
+        Ok(f)
     }
     fn or(&mut self) -> Result<Formula, String> {
         let mut v = vec![self.and()?];
@@ -541,7 +569,10 @@ impl<'a> Parser<'a> {
     }
     fn unary(&mut self) -> Result<Formula, String> {
         if self.eat_kw("not") {
-            return Ok(Formula::not(self.unary()?));
+            self.enter()?;
+            let f = Formula::not(self.unary()?);
+            self.depth -= 1;
+            return Ok(f);
         }
         if self.eat_kw("true") {
             return Ok(Formula::True);
@@ -730,6 +761,7 @@ fn parse_line(line: &str, lineno: usize) -> Result<UserProp, String> {
         i: 0,
         bindings: &[],
         scenes: 1,
+        depth: 0,
     };
     let name = p.ident()?;
     p.expect_op(":")?;
@@ -772,6 +804,7 @@ fn parse_line(line: &str, lineno: usize) -> Result<UserProp, String> {
         i: p.i,
         bindings: &bindings,
         scenes: 1,
+        depth: 0,
     };
     let formula = fp.implies()?;
     if fp.i != toks.len() {
