@@ -551,9 +551,27 @@ pub fn sentence(goal: usize, goal_type: GoalType, likelihood: f64, steps: &[Step
     }
 }
 
+/// Checks one feature row of an explanation: every value finite and `in_correct_lane` 0 or 1
+/// (the Boolean the features produce; any other value would walk the trees as if it were one
+/// of them). The message names the feature.
+pub fn check_feature_row(x: &[f64; NUM_FEATURES]) -> Result<(), String> {
+    if let Some(f) = x.iter().position(|v| !v.is_finite()) {
+        return Err(format!("{} is {}", FEATURE_NAMES[f], x[f]));
+    }
+    let icl = x[IN_CORRECT_LANE];
+    if icl != 0.0 && icl != 1.0 {
+        return Err(format!(
+            "{} is {icl}: it must be 0 or 1 (false or true)",
+            FEATURE_NAMES[IN_CORRECT_LANE]
+        ));
+    }
+    Ok(())
+}
+
 /// Explains one prediction from one feature row per possible goal: the path and sentence per
 /// goal and the posterior over the given goals (prior × likelihood, normalised; a pair with
-/// no tree has likelihood 0.5 as in the reference).
+/// no tree has likelihood 0.5 as in the reference). Each row must pass
+/// [`check_feature_row`].
 pub fn explain_prediction(
     model: &GritModel,
     rows: &[(usize, GoalType, [f64; NUM_FEATURES])],
@@ -568,9 +586,7 @@ pub fn explain_prediction(
             goal_type: *ty,
             message: m,
         };
-        if let Some(f) = x.iter().position(|v| !v.is_finite()) {
-            return Err(bad(format!("{} is {}", FEATURE_NAMES[f], x[f])));
-        }
+        check_feature_row(x).map_err(bad)?;
         if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
             return Err(bad("given twice".into()));
         }

@@ -90,6 +90,14 @@ fn bad_rows_and_missing_trees() {
         "{e}"
     );
     assert!(explain_prediction(&m, &[]).is_err());
+    // in_correct_lane is Boolean: 2 would walk the trees as "in the lane".
+    let e = explain_prediction(&m, &[(1, StraightOn, row(1.0, 2.0, 0.0, 0.0))])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("G1 straight_on") && e.contains("in_correct_lane is 2: it must be 0 or 1"),
+        "{e}"
+    );
     let dup = explain_prediction(
         &m,
         &[

@@ -353,6 +353,16 @@ fn invalid_model_files_are_refused_with_the_file_named() {
             "implausible",
             Box::new(|v| v["priors"][0]["goal"] = 5000000.into()),
         ),
+        ("has no trees", Box::new(|v| v["trees"] = serde_json::json!([]))),
+        ("has no priors", Box::new(|v| v["priors"] = serde_json::json!([]))),
+        (
+            "priors sum to 0",
+            Box::new(|v| {
+                for p in v["priors"].as_array_mut().unwrap() {
+                    p["prior"] = 0.0.into();
+                }
+            }),
+        ),
     ];
     for (expect, edit) in cases {
         let (_d, p) = write_edited(&m, edit);

@@ -91,7 +91,8 @@ fn verify_errors_are_clear() {
 #[test]
 fn explain_and_verify_check_the_model_as_eval_does() {
     // A tree whose child points back at its root (a walk would never end), a child out of
-    // range, a likelihood above 1 and a goal the scenario does not have: both commands refuse
+    // range, a likelihood above 1, a goal the scenario does not have, no trees at all and
+    // all-zero priors (uniform or undefined posteriors): both commands refuse
     // each, naming the file and the fault, with no panic.
     let dir = tempfile::tempdir().unwrap();
     let good: serde_json::Value = serde_json::from_str(
@@ -99,7 +100,7 @@ fn explain_and_verify_check_the_model_as_eval_does() {
     )
     .unwrap();
     type Edit = fn(&mut serde_json::Value);
-    let cases: [(&str, Edit, &str); 4] = [
+    let cases: [(&str, Edit, &str); 6] = [
         (
             "cycle",
             |m| m["trees"][0]["tree"]["nodes"][0]["split"]["true_child"] = 0.into(),
@@ -116,6 +117,16 @@ fn explain_and_verify_check_the_model_as_eval_does() {
             "likelihood 2",
         ),
         ("goal", |m| m["trees"][0]["goal"] = 7.into(), "goal 7"),
+        ("no-trees", |m| m["trees"] = serde_json::json!([]), "no trees"),
+        (
+            "zero-priors",
+            |m| {
+                for p in m["priors"].as_array_mut().unwrap() {
+                    p["prior"] = 0.0.into();
+                }
+            },
+            "priors sum to 0",
+        ),
     ];
     for (name, edit, want) in cases {
         let mut m = good.clone();
@@ -171,4 +182,48 @@ fn explain_writes_figures_and_the_sentence() {
         .output()
         .unwrap();
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("3 values, expected 9"));
+}
+
+#[test]
+fn explain_refuses_an_in_correct_lane_that_is_not_boolean() {
+    // in_correct_lane is 0/1 (or false/true); 2 or 0.5 is refused naming the argument, or the
+    // file and row of --features-json; 0, 1, true and false are accepted.
+    let dir = tempfile::tempdir().unwrap();
+    let explain = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(["explain", "--model"])
+            .arg(data("heckstrasse-hand.json"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    for icl in ["2", "0.5", "-1"] {
+        let arg = format!("G1:straight_on:70,{icl},3,-1,0.1,100,20,100,20");
+        let o = explain(&["--features", &arg]);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{e}");
+        assert!(
+            e.contains(&format!("--features '{arg}'")) && e.contains(&format!("in_correct_lane is {icl}")),
+            "{e}"
+        );
+    }
+    let json = dir.path().join("rows.json");
+    std::fs::write(
+        &json,
+        r#"[{"goal": 1, "goal_type": "straight_on", "features": [70, 1, 3, -1, 0.1, 100, 20, 100, 20]},
+            {"goal": 2, "goal_type": "turn_left", "features": [50, 2, 3, -1, 0.1, 100, 20, 100, 20]}]"#,
+    )
+    .unwrap();
+    let o = explain(&["--features-json", json.to_str().unwrap()]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains(&format!("{}: row 1: in_correct_lane is 2", json.display())),
+        "{e}"
+    );
+    for icl in ["0", "1", "true", "false"] {
+        let arg = format!("G1:straight_on:70,{icl},3,-1,0.1,100,20,100,20");
+        let o = explain(&["--features", &arg]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
 }

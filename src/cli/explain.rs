@@ -57,6 +57,7 @@ fn parse_row(s: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
     let x: [f64; NUM_FEATURES] = vals.try_into().map_err(|v: Vec<f64>| {
         anyhow::anyhow!("--features '{s}': {} values, expected {NUM_FEATURES}", v.len())
     })?;
+    explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("--features '{s}': {e}"))?;
     Ok((goal, ty, x))
 }
 
@@ -80,6 +81,7 @@ pub fn run(a: Args) -> Result<()> {
                     v.len()
                 )
             })?;
+            explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("{}: row {i}: {e}", p.display()))?;
             rows.push((r.goal, r.goal_type, x));
         }
     }

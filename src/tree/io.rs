@@ -15,8 +15,14 @@ impl GritModel {
     /// Checks the model's consistency: schema version, feature names and order equal to
     /// [`FEATURE_NAMES`], every tree a proper tree (child indices in range and after their
     /// parent, each node but the root with exactly one parent), feature indices in range,
-    /// finite thresholds, likelihoods in (0, 1), priors in [0, 1], α > 0, at most one tree and
-    /// one prior per (goal, type), goal indices below [`MAX_GOALS`].
+    /// finite thresholds, likelihoods in (0, 1), priors in [0, 1] with a positive sum, at least
+    /// one tree, α > 0, at most one tree and one prior per (goal, type), goal indices below
+    /// [`MAX_GOALS`].
+    ///
+    /// A (goal, type) without a tree is allowed (its likelihood is 0.5, as in the reference;
+    /// training gives every configured pair a tree, but a hand-made model may leave out a goal
+    /// no vehicle can reach), and so is a single zero prior; a model with no trees at all, or
+    /// whose priors are all zero (or missing), gives no posterior and is refused.
     pub fn validate(&self) -> Result<(), String> {
         if self.schema_version != MODEL_SCHEMA_VERSION {
             return Err(format!(
@@ -53,6 +59,21 @@ impl GritModel {
             if !seen.insert((p.goal, p.goal_type)) {
                 return Err(format!("duplicate prior for goal {} {}", p.goal, p.goal_type));
             }
+        }
+        let prior_sum: f64 = self.priors.iter().map(|p| p.prior).sum();
+        if !(prior_sum > 0.0 && prior_sum.is_finite()) {
+            return Err(if self.priors.is_empty() {
+                "the model has no priors (every (goal, type) needs one, and at least one must be positive)"
+                    .to_string()
+            } else {
+                format!(
+                    "the priors sum to {prior_sum}: at least one of the {} priors must be positive",
+                    self.priors.len()
+                )
+            });
+        }
+        if self.trees.is_empty() {
+            return Err("the model has no trees (\"trees\" is empty)".to_string());
         }
         let mut seen = std::collections::BTreeSet::new();
         for t in &self.trees {
