@@ -61,6 +61,7 @@ use crate::features::{FeatureExtractor, FrameView, FEATURE_NAMES, IN_CORRECT_LAN
 use crate::goals;
 use crate::map::PreparedMap;
 use crate::scenario::Scenario;
+use crate::util::CsvLineCounter;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -139,6 +140,14 @@ pub enum DatasetError {
         scenario: String,
         /// What is wrong: the column, its value and what the scenario has instead.
         message: String,
+    },
+    /// A dataset CSV with a header and no rows, where rows are needed ([`require_rows`]).
+    #[error("{path}: the file has a header but no rows; {what} needs at least one")]
+    NoRows {
+        /// The file.
+        path: PathBuf,
+        /// What needs the rows (e.g. `training`).
+        what: String,
     },
     /// The inputs are inconsistent (e.g. a non-finite state value in a recording).
     #[error("{0}")]
@@ -406,7 +415,14 @@ pub fn check_rows(scenario: &Scenario, rows: &[Row], what: &str) -> Result<(), D
 }
 
 /// Reads a dataset CSV written by [`write_csv`] (or the reference, with the same columns;
-/// `in_correct_lane` may be `True`/`False`/`1`/`0`, goal types snake_case or hyphenated).
+/// `in_correct_lane` may be `True`/`False`/`1`/`0`, goal types snake_case or hyphenated; LF or
+/// CRLF line endings). Values no dataset can hold are errors naming the file, line, column
+/// and value ([`DatasetError::Csv`]): a number that is not finite (`NaN`, `inf`, `1e999`), a
+/// feature beyond the float32 range the trees are trained in, an `angle_in_lane` outside
+/// [−π, π], a `vehicle_in_front_dist` that is not positive, an `oncoming_vehicle_dist` above
+/// [`crate::features::DEFAULT_DIST`] (its value when there is none), a `fraction_observed`
+/// outside [0, 1], a `frame_id` before the `initial_frame_id`. Other features are unbounded
+/// (path lengths are negative past the goal, speeds negative when reversing).
 /// The rows are not checked against a scenario; [`read_csv_for`] does that.
 pub fn read_csv(path: &Path) -> Result<Vec<Row>, DatasetError> {
     read_csv_from(open_csv(path)?, path)
@@ -456,6 +472,46 @@ pub fn read_csv_for_from(
     Ok(rows.into_iter().map(|(_, row)| row).collect())
 }
 
+/// Checks that a dataset read from `path` has rows: a header-only file is
+/// [`DatasetError::NoRows`], naming the file and `what` needs the rows (e.g. `training`).
+pub fn require_rows(path: &Path, rows: &[Row], what: &str) -> Result<(), DatasetError> {
+    if rows.is_empty() {
+        return Err(DatasetError::NoRows {
+            path: path.to_path_buf(),
+            what: what.to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// Why `v` (read as `text`) cannot be a value of CSV column `i` in a dataset (see
+/// [`read_csv`]), or `None`.
+fn value_problem(i: usize, v: f64, text: &str) -> Option<String> {
+    use std::f64::consts::PI;
+    if !v.is_finite() {
+        return Some(format!("{text} is not a finite number"));
+    }
+    if i < NUM_FEATURES && (v as f32).is_infinite() {
+        return Some(format!(
+            "{v:e} is out of range (beyond ±{:e}, the float32 range the trees are trained in)",
+            f32::MAX
+        ));
+    }
+    match CSV_COLUMNS[i] {
+        "angle_in_lane" if !(-PI..=PI).contains(&v) => Some(format!("{v} is not an angle in [-π, π]")),
+        "vehicle_in_front_dist" if v <= 0.0 => Some(format!(
+            "{v} is not positive (the vehicle in front is ahead; {} when there is none)",
+            crate::features::DEFAULT_DIST
+        )),
+        "oncoming_vehicle_dist" if v > crate::features::DEFAULT_DIST => Some(format!(
+            "{v} is more than {} (the distance when there is no oncoming vehicle)",
+            crate::features::DEFAULT_DIST
+        )),
+        "fraction_observed" if !(0.0..=1.0).contains(&v) => Some(format!("{v} is not in [0, 1]")),
+        _ => None,
+    }
+}
+
 fn open_csv(path: &Path) -> Result<std::fs::File, DatasetError> {
     std::fs::File::open(path).map_err(|e| DatasetError::Io {
         path: path.to_path_buf(),
@@ -469,13 +525,26 @@ pub fn read_csv_from(r: impl std::io::Read, path: &Path) -> Result<Vec<Row>, Dat
 }
 
 /// The rows of a dataset CSV with the 1-based line each starts on.
-fn read_rows(r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, DatasetError> {
+fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, DatasetError> {
     let err = |line: u64, message: String| DatasetError::Csv {
         path: path.to_path_buf(),
         line,
         message,
     };
-    let mut rd = csv::ReaderBuilder::new().has_headers(true).from_reader(r);
+    // The whole file: lines are counted from byte offsets ([`CsvLineCounter`]; the `csv`
+    // crate's own count is one short in CRLF files).
+    let mut bytes = Vec::new();
+    r.read_to_end(&mut bytes).map_err(|e| DatasetError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    let line_of = |lines: &mut CsvLineCounter, p: Option<&csv::Position>| {
+        p.map_or(0, |p| lines.line_at(&bytes, p.byte() as usize))
+    };
+    let mut lines = CsvLineCounter::new();
+    let mut rd = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(bytes.as_slice());
     let headers = rd.headers().map_err(|e| err(1, e.to_string()))?.clone();
     let got: Vec<&str> = headers.iter().collect();
     if got != CSV_COLUMNS {
@@ -486,11 +555,8 @@ fn read_rows(r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, Data
     }
     let mut rows = Vec::new();
     for rec in rd.records() {
-        let rec = rec.map_err(|e| {
-            let line = e.position().map(|p| p.line()).unwrap_or(0);
-            err(line, e.to_string())
-        })?;
-        let line = rec.position().map(|p| p.line()).unwrap_or(0);
+        let rec = rec.map_err(|e| err(line_of(&mut CsvLineCounter::new(), e.position()), e.to_string()))?;
+        let line = line_of(&mut lines, rec.position());
         let field = |i: usize| rec.get(i).unwrap_or("");
         let num = |i: usize| -> Result<f64, DatasetError> {
             let s = field(i);
@@ -500,6 +566,9 @@ fn read_rows(r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, Data
                 .map_err(|_| err(line, format!("column {}: not a number: '{s}'", CSV_COLUMNS[i])))?;
             if v.is_nan() {
                 return Err(err(line, format!("column {}: NaN", CSV_COLUMNS[i])));
+            }
+            if let Some(m) = value_problem(i, v, s.trim()) {
+                return Err(err(line, format!("column {}: {m}", CSV_COLUMNS[i])));
             }
             Ok(v)
         };
@@ -536,21 +605,28 @@ fn read_rows(r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, Data
             let v = int(i)?;
             u32::try_from(v).map_err(|_| err(line, format!("column {}: out of range", CSV_COLUMNS[i])))
         };
-        rows.push((
-            line,
-            Row {
-                features,
-                goal_type: gt(9)?,
-                agent_id: u32_of(10)?,
-                possible_goal: int(11)? as usize,
-                true_goal: int(12)? as usize,
-                true_goal_type: gt(13)?,
-                frame_id: u32_of(14)?,
-                initial_frame_id: u32_of(15)?,
-                fraction_observed: num(16)?,
-                episode: u32_of(17)?,
-            },
-        ));
+        let row = Row {
+            features,
+            goal_type: gt(9)?,
+            agent_id: u32_of(10)?,
+            possible_goal: int(11)? as usize,
+            true_goal: int(12)? as usize,
+            true_goal_type: gt(13)?,
+            frame_id: u32_of(14)?,
+            initial_frame_id: u32_of(15)?,
+            fraction_observed: num(16)?,
+            episode: u32_of(17)?,
+        };
+        if row.frame_id < row.initial_frame_id {
+            return Err(err(
+                line,
+                format!(
+                    "column frame_id: {} is before initial_frame_id {}",
+                    row.frame_id, row.initial_frame_id
+                ),
+            ));
+        }
+        rows.push((line, row));
     }
     Ok(rows)
 }

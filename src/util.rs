@@ -100,6 +100,42 @@ pub fn xml_error_message(e: &roxmltree::Error, text: &str) -> String {
     }
 }
 
+/// The 1-based line of a record of a CSV file read with the `csv` crate, from the byte offset
+/// the crate gives (`Position::byte`). The crate's own line count is one short in CRLF files:
+/// after a CRLF it reports a record as starting at the `\n` of the previous line's terminator.
+/// Counts incrementally, for increasing offsets (a smaller offset starts again from the top).
+#[derive(Debug, Clone)]
+pub struct CsvLineCounter {
+    offset: usize,
+    line: u64,
+}
+
+impl Default for CsvLineCounter {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl CsvLineCounter {
+    /// A counter at the start of the file (line 1).
+    pub fn new() -> Self {
+        Self { offset: 0, line: 1 }
+    }
+
+    /// The 1-based line of the record the `csv` crate reports at byte `offset` of `bytes`
+    /// (the whole file).
+    pub fn line_at(&mut self, bytes: &[u8], offset: usize) -> u64 {
+        let offset = offset.min(bytes.len());
+        if offset < self.offset {
+            *self = Self::new();
+        }
+        self.line += bytes[self.offset..offset].iter().filter(|&&b| b == b'\n').count() as u64;
+        self.offset = offset;
+        // A record reported at the '\n' of a CRLF is on the next line.
+        self.line + u64::from(bytes.get(offset) == Some(&b'\n'))
+    }
+}
+
 /// Reads a whole file to a string, tagging errors with the path.
 pub fn read_to_string(path: &Path) -> Result<String, IoError> {
     std::fs::read_to_string(path).map_err(|e| IoError::new(path, e))

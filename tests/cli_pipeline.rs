@@ -467,6 +467,198 @@ fn train_refuses_dataset_csvs_of_another_scenario() {
 }
 
 #[test]
+fn train_reports_bad_dataset_csv_values_with_file_and_line() {
+    use grit_sumo::scenario::Scenario;
+    use grit_sumo::tree::synth::synthetic_rows;
+    // Synthetic rows stand in for `grit dataset` output: no SUMO run.
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let tj = Scenario::by_name("t_junction").unwrap();
+    grit_sumo::dataset::write_csv(&d.join("train.csv"), &synthetic_rows(&tj.goals, 20, 1, 1)).unwrap();
+    grit_sumo::dataset::write_csv(&d.join("valid.csv"), &synthetic_rows(&tj.goals, 5, 7, 2)).unwrap();
+    let text = std::fs::read_to_string(d.join("train.csv")).unwrap();
+    let col = |name: &str| CSV_COLUMNS.iter().position(|c| *c == name).unwrap();
+    // `text` with field `c` of (1-based) line `line` set to `v`, lines ending in `eol`.
+    let edited = |line: usize, c: usize, v: &str, eol: &str| -> String {
+        text.lines()
+            .enumerate()
+            .map(|(i, l)| {
+                let mut f: Vec<&str> = l.split(',').collect();
+                if i + 1 == line {
+                    f[c] = v;
+                }
+                format!("{}{eol}", f.join(","))
+            })
+            .collect()
+    };
+    let train = |t: &str, v: &str| -> String {
+        fails(
+            d,
+            &[
+                "train",
+                "--scenario",
+                "t_junction",
+                "--train-csv",
+                t,
+                "--valid-csv",
+                v,
+                "--alphas",
+                "1",
+                "--ccp-alphas",
+                "0",
+                "--out",
+                "m.json",
+            ],
+        )
+    };
+    let speed = col("speed");
+    let cases: Vec<(usize, usize, &str, &str, &str)> = vec![
+        // (line, column, value, line ending, expected message after "FILE:LINE: ")
+        (3, 0, "NaN", "\r\n", "column path_to_goal_length: NaN"),
+        (3, 0, "NaN", "\n", "column path_to_goal_length: NaN"),
+        (
+            5,
+            0,
+            "inf",
+            "\r\n",
+            "column path_to_goal_length: inf is not a finite number",
+        ),
+        (
+            2,
+            speed,
+            "1e999",
+            "\n",
+            "column speed: 1e999 is not a finite number",
+        ),
+        (
+            4,
+            speed,
+            "-inf",
+            "\n",
+            "column speed: -inf is not a finite number",
+        ),
+        (
+            6,
+            speed,
+            "1e300",
+            "\r\n",
+            "column speed: 1e300 is out of range (beyond ±3.4028235e38, the float32 range",
+        ),
+        (
+            7,
+            col("fraction_observed"),
+            "2",
+            "\n",
+            "column fraction_observed: 2 is not in [0, 1]",
+        ),
+        (
+            2,
+            col("fraction_observed"),
+            "-0.1",
+            "\r\n",
+            "column fraction_observed: -0.1 is not in [0, 1]",
+        ),
+        (
+            3,
+            col("angle_in_lane"),
+            "3.5",
+            "\n",
+            "column angle_in_lane: 3.5 is not an angle in [-π, π]",
+        ),
+        (
+            3,
+            col("vehicle_in_front_dist"),
+            "0",
+            "\n",
+            "column vehicle_in_front_dist: 0 is not positive",
+        ),
+        (
+            3,
+            col("oncoming_vehicle_dist"),
+            "100.5",
+            "\n",
+            "column oncoming_vehicle_dist: 100.5 is more than 100",
+        ),
+        (
+            8,
+            col("frame_id"),
+            "1",
+            "\r\n",
+            "column frame_id: 1 is before initial_frame_id",
+        ),
+    ];
+    for (k, (line, c, v, eol, want)) in cases.into_iter().enumerate() {
+        let name = format!("bad{k}.csv");
+        std::fs::write(d.join(&name), edited(line, c, v, eol)).unwrap();
+        let err = train(&name, "valid.csv");
+        assert!(
+            err.contains(&format!("{name}:{line}: {want}")),
+            "{v} {eol:?}: {err}"
+        );
+        assert!(err.len() < 400, "a short message: {err}");
+    }
+    // A CRLF file with good values trains, as does the same with values every `grit dataset`
+    // may write: negative path lengths (past the goal), speeds (reversing) and oncoming
+    // distances (past the crossing point), angles of exactly ±π, fractions 0 and 1.
+    let crlf = edited(0, 0, "", "\r\n");
+    std::fs::write(d.join("crlf.csv"), &crlf).unwrap();
+    let mut ok_text = crlf.clone();
+    for (c, v) in [
+        (0, "-3.5"),
+        (speed, "-0.5"),
+        (col("oncoming_vehicle_dist"), "-12.25"),
+        (col("angle_in_lane"), &*format!("{}", std::f64::consts::PI)),
+    ] {
+        ok_text = ok_text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| {
+                let mut f: Vec<&str> = l.split(',').collect();
+                if i == 2 {
+                    f[c] = v;
+                }
+                format!("{}\r\n", f.join(","))
+            })
+            .collect();
+    }
+    std::fs::write(d.join("ok.csv"), &ok_text).unwrap();
+    for t in ["crlf.csv", "ok.csv"] {
+        ok(
+            d,
+            &[
+                "train",
+                "--scenario",
+                "t_junction",
+                "--train-csv",
+                t,
+                "--valid-csv",
+                "crlf.csv",
+                "--alphas",
+                "1",
+                "--ccp-alphas",
+                "0",
+                "--out",
+                "m.json",
+            ],
+        );
+    }
+    // Header-only files: the error names the file.
+    std::fs::write(d.join("empty.csv"), format!("{}\n", CSV_COLUMNS.join(","))).unwrap();
+    let err = train("train.csv", "empty.csv");
+    assert!(
+        err.contains(
+            "empty.csv: the file has a header but no rows; the grid search's validation needs at least one"
+        ),
+        "{err}"
+    );
+    let err = train("empty.csv", "valid.csv");
+    assert!(
+        err.contains("empty.csv: the file has a header but no rows; training needs at least one"),
+        "{err}"
+    );
+}
+
+#[test]
 fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
     // Each fails at once (no SUMO run) and says what is wrong and where.
     let dir = tempfile::tempdir().unwrap();

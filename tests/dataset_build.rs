@@ -291,6 +291,54 @@ fn bad_csv_names_file_and_line() {
 }
 
 #[test]
+fn crlf_csv_reads_the_same_and_errors_name_the_right_line() {
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    assert!(rows.len() > 3);
+    let mut lf = Vec::new();
+    grit_sumo::dataset::write_csv_to(&mut lf, &rows).unwrap();
+    let lf = String::from_utf8(lf).unwrap();
+    let crlf = lf.replace('\n', "\r\n");
+    let p = std::path::Path::new("d.csv");
+    assert_eq!(read_csv_from(crlf.as_bytes(), p).unwrap(), rows);
+    for text in [&lf, &crlf] {
+        let eol = if text.contains('\r') { "\r\n" } else { "\n" };
+        let lines: Vec<&str> = text.split(eol).collect();
+        // A bad value on line 3 (the second row), then a row with a field missing on line 4
+        // (an error of the CSV parser itself).
+        let mut bad = lines.clone();
+        let nan = format!("NaN{}", &lines[2][lines[2].find(',').unwrap()..]);
+        bad[2] = &nan;
+        let e = read_csv_from(bad.join(eol).as_bytes(), p)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("d.csv:3: column path_to_goal_length: NaN"),
+            "{eol:?}: {e}"
+        );
+        let mut short = lines.clone();
+        let cut = &lines[3][..lines[3].rfind(',').unwrap()];
+        short[3] = cut;
+        let e = read_csv_from(short.join(eol).as_bytes(), p)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("d.csv:4:"), "{eol:?}: {e}");
+    }
+}
+
+#[test]
+fn header_only_csv_is_refused_where_rows_are_needed() {
+    let p = std::path::Path::new("/data/empty.csv");
+    let rows = read_csv_from(format!("{}\r\n", CSV_COLUMNS.join(",")).as_bytes(), p).unwrap();
+    let e = grit_sumo::dataset::require_rows(p, &rows, "training").unwrap_err();
+    assert!(matches!(e, DatasetError::NoRows { .. }));
+    assert_eq!(
+        e.to_string(),
+        "/data/empty.csv: the file has a header but no rows; training needs at least one"
+    );
+}
+
+#[test]
 fn csv_rows_of_another_scenario_are_refused_with_file_line_and_value() {
     // hand_t: G0 straight_on/turn_right, G1 turn_left/turn_right, G2 straight_on/turn_left.
     let (sc, pm) = scenario();

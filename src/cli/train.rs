@@ -46,10 +46,14 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     }
     let bars = Bars::new();
     let (train, valid) = match (&a.train_csv, &a.valid_csv) {
-        (Some(t), Some(v)) => (
-            grit_sumo::dataset::read_csv_for(t, &scenario)?,
-            grit_sumo::dataset::read_csv_for(v, &scenario)?,
-        ),
+        (Some(t), Some(v)) => {
+            use grit_sumo::dataset::{read_csv_for, require_rows};
+            let train = read_csv_for(t, &scenario)?;
+            require_rows(t, &train, "training")?;
+            let valid = read_csv_for(v, &scenario)?;
+            require_rows(v, &valid, "the grid search's validation")?;
+            (train, valid)
+        }
         _ => {
             let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
             let t = pipeline::dataset_of_part(&scenario, &pm, &inputs, Part::Train, &bars)?;

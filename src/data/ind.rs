@@ -13,7 +13,7 @@
 //! [0, 360)), atomically, so that synthetic recordings go through the same reader as real ones.
 
 use super::{AgentClass, AgentState, DataError, Recording, RecordingMeta, Track};
-use crate::util::write_atomic;
+use crate::util::{write_atomic, CsvLineCounter};
 use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 use std::path::{Path, PathBuf};
@@ -137,30 +137,6 @@ struct CsvFile {
     names: Vec<String>,
 }
 
-/// Counts lines incrementally: the 1-based line of a byte offset, for increasing offsets.
-struct LineCounter {
-    offset: usize,
-    line: u64,
-}
-
-impl LineCounter {
-    fn new() -> Self {
-        Self { offset: 0, line: 1 }
-    }
-
-    fn line_at(&mut self, bytes: &[u8], offset: usize) -> u64 {
-        let offset = offset.min(bytes.len());
-        if offset < self.offset {
-            *self = Self::new();
-        }
-        self.line += bytes[self.offset..offset].iter().filter(|&&b| b == b'\n').count() as u64;
-        self.offset = offset;
-        // After a CRLF the `csv` crate reports a record as starting at the '\n' of the
-        // previous line's terminator: that record is on the next line.
-        self.line + u64::from(bytes.get(offset) == Some(&b'\n'))
-    }
-}
-
 impl CsvFile {
     fn open(path: &Path) -> Result<Self, DataError> {
         let bytes: std::sync::Arc<[u8]> = std::fs::read(path)
@@ -243,7 +219,7 @@ fn csv_error(path: &Path, bytes: &[u8], e: &csv::Error) -> DataError {
             path: path.to_path_buf(),
             line: e
                 .position()
-                .map(|p| LineCounter::new().line_at(bytes, p.byte() as usize))
+                .map(|p| CsvLineCounter::new().line_at(bytes, p.byte() as usize))
                 .unwrap_or(0),
             message: e.to_string(),
         },
@@ -314,7 +290,7 @@ fn for_each_record(
     let mut record = csv::ByteRecord::new();
     let path = file.path.clone();
     let bytes = file.bytes.clone();
-    let mut lines = LineCounter::new();
+    let mut lines = CsvLineCounter::new();
     loop {
         match file.reader.read_byte_record(&mut record) {
             Ok(true) => {}

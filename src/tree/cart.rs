@@ -744,7 +744,7 @@ pub fn fit(
             let v = x[i * n_features + f];
             if !v.is_finite() || (v as f32).is_infinite() {
                 return Err(TreeError::Data(format!(
-                    "sample {i} feature {f}: value {v} is not finite in float32"
+                    "sample {i} feature {f}: value {v:e} is not finite in float32"
                 )));
             }
             xf[f * n + i] = v as f32;

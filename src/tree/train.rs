@@ -96,9 +96,13 @@ fn check_rows(goals: &[Goal], rows: &[Row], what: &str) -> Result<(), TreeError>
                 goals.len()
             )));
         }
-        if let Some(f) = r.features.iter().position(|v| !v.is_finite()) {
+        if let Some(f) = r
+            .features
+            .iter()
+            .position(|v| !v.is_finite() || (*v as f32).is_infinite())
+        {
             return Err(TreeError::Data(format!(
-                "{}: feature {} is {}",
+                "{}: feature {} is {:e}, not a finite float32 (the trees are trained in float32)",
                 at(),
                 FEATURE_NAMES[f],
                 r.features[f]
