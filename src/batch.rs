@@ -1245,7 +1245,12 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, BatchErro
     let text = util::read_to_string(path)?;
     serde_json::from_str(&text).map_err(|e| BatchError::Dir {
         path: path.to_path_buf(),
-        message: format!("malformed: {e}"),
+        message: if text.trim().is_empty() {
+            "empty file (expected JSON)".to_string()
+        } else {
+            // serde_json's message ends with "at line L column C".
+            format!("malformed JSON: {e}")
+        },
     })
 }
 
@@ -1770,6 +1775,44 @@ pub struct MergeSummary {
     pub failed: usize,
     /// Jobs found in no directory.
     pub missing: usize,
+    /// `result.json` files of the shards that could not be used (malformed, empty,
+    /// unreadable, or for another spec of the job), in job order, then directory order. A job whose
+    /// only result is one of these counts as missing; `grit batch` on that shard runs it
+    /// again.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unreadable: Vec<UnreadableResult>,
+}
+
+/// A `result.json` that [`merge`] could not use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct UnreadableResult {
+    /// The file.
+    pub path: PathBuf,
+    /// The job it belongs to.
+    pub job: String,
+    /// What is wrong with it (for malformed JSON, with the line and column).
+    pub message: String,
+    /// Whether the job was done in another directory (and so is not missing).
+    pub done_elsewhere: bool,
+}
+
+/// What is wrong with the `result.json` of `spec` in `dir`, when there is one that
+/// [`finished`] does not accept.
+fn result_problem(dir: &Path, spec: &JobSpec) -> Option<(PathBuf, String)> {
+    let p = job_dir(dir, &spec.id).join(RESULT_FILE);
+    if !p.exists() {
+        return None;
+    }
+    let problem = match read_json::<JobResult>(&p) {
+        Err(BatchError::Dir { message, .. }) => message,
+        Err(e) => e.to_string(),
+        Ok(r) if r.id != spec.id => format!("is the result of job '{}', not '{}'", r.id, spec.id),
+        Ok(r) if r.spec_hash != spec.spec_hash() => {
+            "is the result of another spec of the job (a stale spec hash)".to_string()
+        }
+        Ok(_) => return None,
+    };
+    Some((p, problem))
 }
 
 fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
@@ -1801,7 +1844,10 @@ fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
 /// directory (a done one wins over a failed one) and writes `jobs.json`, `report.json` (the
 /// same bytes as an unsharded run's) and `summary.json`. Like [`run_batch`], refuses an `out`
 /// holding job directories that are not jobs of the shards' manifest
-/// ([`BatchError::ForeignJobs`]) before writing anything.
+/// ([`BatchError::ForeignJobs`]) before writing anything. A malformed `jobs.json` is an error
+/// naming the file, line and column; a `result.json` that cannot be used is listed, with its
+/// file, in the summary ([`MergeSummary::unreadable`]; `grit batch merge` prints a warning
+/// for each).
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     let Some(first) = dirs.first() else {
         return Err(BatchError::Dir {
@@ -1810,8 +1856,12 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         });
     };
     let first_jobs = util::read_to_string(&first.join(JOBS_FILE))?;
+    // Every jobs.json must parse before they are compared: a malformed one is reported as
+    // such, not as another manifest's.
+    let jobs: Vec<JobSpec> = read_json(&first.join(JOBS_FILE))?;
     for d in &dirs[1..] {
         let p = d.join(JOBS_FILE);
+        let _: Vec<JobSpec> = read_json(&p)?;
         if util::read_to_string(&p)? != first_jobs {
             return Err(BatchError::Dir {
                 path: p,
@@ -1822,10 +1872,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
             });
         }
     }
-    let jobs: Vec<JobSpec> = read_json(&first.join(JOBS_FILE))?;
     check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
+    let mut unreadable = Vec::new();
     for spec in &jobs {
         let done = dirs.iter().find(|d| finished(d, spec).is_some());
+        for d in dirs {
+            if let Some((path, message)) = result_problem(d, spec) {
+                unreadable.push(UnreadableResult {
+                    path,
+                    job: spec.id.clone(),
+                    message,
+                    done_elsewhere: done.is_some(),
+                });
+            }
+        }
         let src = done.or_else(|| dirs.iter().find(|d| failure(d, spec).is_some()));
         if let Some(src) = src {
             let from = job_dir(src, &spec.id);
@@ -1851,6 +1911,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         done: report.done,
         failed: report.failed,
         missing: report.missing,
+        unreadable,
     };
     write_json(&out.join(SUMMARY_FILE), &summary)?;
     Ok(summary)

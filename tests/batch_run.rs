@@ -488,6 +488,95 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     assert_eq!((m.done, m.missing), (4, 0));
 }
 
+#[test]
+fn merge_names_a_malformed_jobs_json_and_unusable_result_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let a = seeds_manifest(&t.join("a.toml"), "a", "1, 2, 3, 4", 2.0);
+    let (s0, s1) = (t.join("s0"), t.join("s1"));
+    let merge = |out: &str| {
+        grit(&[
+            "batch",
+            "merge",
+            s0.to_str().unwrap(),
+            s1.to_str().unwrap(),
+            "--out",
+            t.join(out).to_str().unwrap(),
+        ])
+    };
+    // A malformed jobs.json, in the first shard or another: malformed, with line and column,
+    // not "different manifests"; nothing is merged.
+    for (bad, text) in [(&s1, "{"), (&s0, "[\n  {\"id\": 1,\n"), (&s1, "")] {
+        fake_finished(&a, &s0, &["a-s1", "a-s3"]);
+        fake_finished(&a, &s1, &["a-s2", "a-s4"]);
+        std::fs::write(bad.join("jobs.json"), text).unwrap();
+        let o = merge("m-jobs");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        let want = if text.is_empty() {
+            format!("{}: empty file", bad.join("jobs.json").display())
+        } else {
+            format!("{}: malformed JSON: ", bad.join("jobs.json").display())
+        };
+        assert!(err.contains(&want), "{err}");
+        assert!(
+            text.is_empty() || err.contains(" line ") && err.contains(" column "),
+            "{err}"
+        );
+        assert!(!err.contains("different manifests"), "{err}");
+        assert!(!t.join("m-jobs").exists());
+    }
+    // Unusable result.json files: empty, malformed, another job's. Each is named; the jobs
+    // they leave not done count as missing (exit status 1), one done in the other shard is not.
+    fake_finished(&a, &s0, &["a-s1", "a-s3"]);
+    fake_finished(&a, &s1, &["a-s2", "a-s4"]);
+    let result = |d: &Path, id: &str| d.join("jobs").join(id).join("result.json");
+    std::fs::write(result(&s1, "a-s2"), "").unwrap();
+    std::fs::write(result(&s1, "a-s4"), "{\"id\": \"a-s4\",").unwrap();
+    std::fs::create_dir_all(result(&s1, "a-s1").parent().unwrap()).unwrap();
+    std::fs::copy(result(&s0, "a-s3"), result(&s1, "a-s1")).unwrap();
+    let o = merge("m-res");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    for (file, what, end) in [
+        (
+            result(&s1, "a-s1"),
+            "a-s1: is the result of job 'a-s3', not 'a-s1'",
+            "(done in another directory)",
+        ),
+        (result(&s1, "a-s2"), "a-s2: empty file", "(counted as missing;"),
+        (
+            result(&s1, "a-s4"),
+            "a-s4: malformed JSON: ",
+            "(counted as missing;",
+        ),
+    ] {
+        let line = err
+            .lines()
+            .find(|l| {
+                l.starts_with(&format!(
+                    "warning: {}: unusable result of job {what}",
+                    file.display()
+                ))
+            })
+            .unwrap_or_else(|| panic!("no warning for {}: {err}", file.display()));
+        assert!(line.contains(end), "{line}");
+    }
+    assert!(err.contains("line 1 column"), "{err}");
+    let summary = json(&t.join("m-res").join("summary.json"));
+    assert_eq!(
+        (summary["done"].as_u64(), summary["missing"].as_u64()),
+        (Some(2), Some(2))
+    );
+    let listed: Vec<&str> = summary["unreadable"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| u["job"].as_str().unwrap())
+        .collect();
+    assert_eq!(listed, ["a-s1", "a-s2", "a-s4"]);
+}
+
 fn mtime(p: &Path) -> SystemTime {
     std::fs::metadata(p).unwrap().modified().unwrap()
 }

@@ -61,6 +61,19 @@ pub fn run(a: BatchArgs) -> anyhow::Result<()> {
         }
         Some(BatchCommand::Merge(m)) => {
             let s = batch::merge(&m.dirs, &m.out)?;
+            for u in &s.unreadable {
+                eprintln!(
+                    "warning: {}: unusable result of job {}: {}{}",
+                    u.path.display(),
+                    u.job,
+                    u.message,
+                    if u.done_elsewhere {
+                        " (done in another directory)"
+                    } else {
+                        " (counted as missing; `grit batch` on that directory runs it again)"
+                    }
+                );
+            }
             println!(
                 "merged {} directories into {}: {} done, {} failed, {} missing",
                 s.sources.len(),
