@@ -989,6 +989,53 @@ fn render_is_deterministic_and_draws_everything() {
 }
 
 #[test]
+fn cli_invalid_log_filter_is_an_error_and_an_invalid_rust_log_a_warning() {
+    let exe = env!("CARGO_BIN_EXE_grit");
+    let info = |log: Option<&str>, rust_log: Option<&str>| {
+        let mut c = std::process::Command::new(exe);
+        if let Some(l) = log {
+            c.args(["--log", l]);
+        }
+        match rust_log {
+            Some(v) => c.env("RUST_LOG", v),
+            None => c.env_remove("RUST_LOG"),
+        };
+        c.args(["map", "info"])
+            .arg(net_path("t_junction"))
+            .output()
+            .unwrap()
+    };
+    // --log: refused before anything runs, naming the value.
+    for bad in ["bogus[[[=", "info,[[["] {
+        let o = info(Some(bad), None);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{err}");
+        assert!(o.stdout.is_empty(), "nothing ran");
+        assert!(
+            err.contains(&format!("'{bad}'")) && err.contains("--log") && err.contains("not a log filter"),
+            "{err}"
+        );
+    }
+    // Valid filters run.
+    for good in ["info", "grit_sumo=trace,warn"] {
+        let o = info(Some(good), None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    // RUST_LOG stays a warning (as the help says) and the command runs.
+    let o = info(None, Some("bogus[[[="));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("warning: ignoring RUST_LOG=\"bogus[[[=\""), "{err}");
+    // --log wins over RUST_LOG.
+    let o = info(Some("warn"), Some("bogus[[[="));
+    assert!(
+        o.status.success() && o.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
 fn cli_map_info_and_render() {
     let exe = env!("CARGO_BIN_EXE_grit");
     let out = std::process::Command::new(exe)

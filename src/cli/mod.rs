@@ -21,8 +21,10 @@ mod verify;
 #[derive(Debug, Parser)]
 #[command(name = "grit", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
-    /// Log level filter (e.g. `info`, `debug`, `grit_sumo=trace`); also `RUST_LOG`.
-    #[arg(long, global = true)]
+    /// Log level filter (e.g. `info`, `debug`, `grit_sumo=trace`); an invalid filter is an
+    /// error. Without `--log`, `RUST_LOG` is used (an invalid `RUST_LOG` is only a warning, and
+    /// the default `warn` applies).
+    #[arg(long, global = true, value_parser = log_filter_arg)]
     pub log: Option<String>,
     /// The subcommand.
     #[command(subcommand)]
@@ -116,6 +118,14 @@ pub(crate) fn workers_arg(s: &str) -> Result<usize, String> {
     at_least_one(s)
 }
 
+/// A `--log` filter on the command line: every directive must parse (tracing's own parser
+/// would drop a bad one with a warning).
+pub(crate) fn log_filter_arg(s: &str) -> Result<String, String> {
+    tracing_subscriber::EnvFilter::try_new(s)
+        .map(|_| s.to_string())
+        .map_err(|e| format!("not a log filter ({e}); e.g. `info`, `debug`, `grit_sumo=trace`"))
+}
+
 /// An output directory on the command line: a path that is not an existing file.
 pub(crate) fn out_dir_arg(s: &str) -> Result<std::path::PathBuf, String> {
     let p = std::path::PathBuf::from(s);
@@ -191,11 +201,23 @@ pub fn error_message(e: &anyhow::Error) -> String {
     msg
 }
 
+/// Logs to stderr with `filter` (`--log`, checked by [`log_filter_arg`]), else `RUST_LOG`, else
+/// `warn`; an invalid `RUST_LOG` is reported as a warning and `warn` applies.
 fn init_tracing(filter: Option<&str>) {
     use tracing_subscriber::EnvFilter;
+    let from_env = || match std::env::var(EnvFilter::DEFAULT_ENV) {
+        Ok(v) => match EnvFilter::try_new(&v) {
+            Ok(f) => Some(f),
+            Err(e) => {
+                eprintln!("warning: ignoring RUST_LOG={v:?}: not a log filter ({e}); using `warn`");
+                None
+            }
+        },
+        Err(_) => None,
+    };
     let filter = filter
         .map(EnvFilter::new)
-        .or_else(|| EnvFilter::try_from_default_env().ok())
+        .or_else(from_env)
         .unwrap_or_else(|| EnvFilter::new("warn"));
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
