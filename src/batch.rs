@@ -804,7 +804,7 @@ fn validate_params(
             check_model_file(p.model.as_deref(), scenario, dir, key)?;
             let mut run =
                 SimulateParams::for_scenario(scenario, 0).map_err(|e| (key.to_string(), e.to_string()))?;
-            cosim_demand(&p, &mut run.demand);
+            run.demand.set_settings(p.density, p.sigma, p.speed_dev);
             if let Some(d) = p.duration {
                 run.duration = d;
             }
@@ -876,19 +876,6 @@ fn check_run(scenario: &Scenario, run: &SimulateParams, key: &str) -> Result<(),
     crate::simulate::check_params(scenario, run).map_err(|e| (key.to_string(), e.to_string()))
 }
 
-/// A `cosim` job's traffic settings applied to a demand.
-fn cosim_demand(p: &CosimJobParams, d: &mut synthetic::DemandParams) {
-    if let Some(x) = p.density {
-        d.density_scale = x;
-    }
-    if let Some(x) = p.sigma {
-        d.sigma = x;
-    }
-    if let Some(x) = p.speed_dev {
-        d.speed_dev = x;
-    }
-}
-
 /// The parameters of a `simulate` job's run with seed `seed`: the scenario's defaults with the
 /// job's settings, validated ([`synthetic::validate_demand`]).
 fn simulate_params(scenario: &Scenario, seed: u64, p: &SimulateJobParams) -> Result<SimulateParams, String> {
@@ -896,22 +883,14 @@ fn simulate_params(scenario: &Scenario, seed: u64, p: &SimulateJobParams) -> Res
     if let Some(d) = p.duration {
         params.duration = d;
     }
-    if let Some(x) = p.density {
-        params.demand.density_scale = x;
-    }
-    if let Some(x) = p.sigma {
-        params.demand.sigma = x;
-    }
-    if let Some(x) = p.speed_dev {
-        params.demand.speed_dev = x;
-    }
+    params.demand.set_settings(p.density, p.sigma, p.speed_dev);
     if let Some(s) = &p.goal_shares {
         params.set_goal_shares(scenario, s).map_err(|e| e.to_string())?;
     }
     if let Some(rates) = &p.per_arm {
-        let mut map = params.demand.per_arm.clone().unwrap_or_default();
-        map.extend(rates.iter().map(|(k, v)| (k.clone(), *v)));
-        params.demand.per_arm = Some(map);
+        params
+            .demand
+            .set_arm_rates(rates.iter().map(|(k, v)| (k.clone(), *v)));
     }
     synthetic::validate_demand(scenario, &params.demand).map_err(|e| e.to_string())?;
     Ok(params)
@@ -1028,7 +1007,7 @@ pub fn handle_job(params: &Value) -> Result<Value, String> {
             let p: CosimJobParams = serde_json::from_value(req.spec.params.clone())
                 .map_err(|e| format!("cosim parameters: {e}"))?;
             run_online(&req, p.model.as_deref(), p.every, p.duration, |d| {
-                cosim_demand(&p, d)
+                d.set_settings(p.density, p.sigma, p.speed_dev)
             })
         }
         JobKind::Stress => {

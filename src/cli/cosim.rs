@@ -214,15 +214,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         cfg.duration = duration;
         cfg.every = a.every;
         cfg.pipeline = a.pipeline;
-        if let Some(x) = a.density {
-            cfg.demand.density_scale = x;
-        }
-        if let Some(x) = a.sigma {
-            cfg.demand.sigma = x;
-        }
-        if let Some(x) = a.speed_dev {
-            cfg.demand.speed_dev = x;
-        }
+        cfg.demand.set_settings(a.density, a.sigma, a.speed_dev);
         synthetic::validate_demand(&scenario, &cfg.demand)?;
         if let Some(r) = &replay {
             let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;

@@ -7,7 +7,6 @@ use grit_sumo::map::Point;
 use grit_sumo::scenario::{synthetic, Scenario};
 use grit_sumo::simulate::{simulate_scenario, SimulateParams};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
@@ -74,24 +73,14 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if let Some(d) = a.duration {
         params.duration = d;
     }
-    if let Some(x) = a.density {
-        params.demand.density_scale = x;
-    }
-    if let Some(x) = a.sigma {
-        params.demand.sigma = x;
-    }
-    if let Some(x) = a.speed_dev {
-        params.demand.speed_dev = x;
-    }
+    params.demand.set_settings(a.density, a.sigma, a.speed_dev);
     if let Some(shares) = &a.goal_shares {
         params.set_goal_shares(&scenario, shares)?;
     }
     if let Some(rates) = &a.per_arm {
         let names: Vec<String> = rates.iter().map(|(n, _)| format!("'{n}'")).collect();
         super::check_distinct("--per-arm: arm", &names, "one rate per arm")?;
-        let mut map: BTreeMap<String, f64> = params.demand.per_arm.clone().unwrap_or_default();
-        map.extend(rates.iter().cloned());
-        params.demand.per_arm = Some(map);
+        params.demand.set_arm_rates(rates.iter().cloned());
     }
     synthetic::validate_demand(&scenario, &params.demand)?;
 

@@ -149,6 +149,27 @@ pub struct DemandParams {
     pub end: f64,
 }
 
+impl DemandParams {
+    /// Overrides the traffic settings given: the density multiplier, the driver imperfection
+    /// and the speed deviation (as `--density`, `--sigma`, `--speed-dev` and their batch keys).
+    pub fn set_settings(&mut self, density: Option<f64>, sigma: Option<f64>, speed_dev: Option<f64>) {
+        if let Some(x) = density {
+            self.density_scale = x;
+        }
+        if let Some(x) = sigma {
+            self.sigma = x;
+        }
+        if let Some(x) = speed_dev {
+            self.speed_dev = x;
+        }
+    }
+
+    /// Sets the vehicles per hour of the arms given, keeping the other arms' rates.
+    pub fn set_arm_rates(&mut self, rates: impl IntoIterator<Item = (String, f64)>) {
+        self.per_arm.get_or_insert_with(BTreeMap::new).extend(rates);
+    }
+}
+
 impl Default for DemandParams {
     fn default() -> Self {
         Self {
