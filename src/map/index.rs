@@ -20,12 +20,13 @@ pub struct LaneIndex {
     cell_lanes: Vec<LaneIdx>,
 }
 
-/// Default cell size in metres: small cells list fewer lanes per query (a 2 m cell lists
-/// about half the lanes an 8 m cell does near a roundabout's ring).
+/// Default cell size in metres: small cells list fewer lanes per query, so fewer lanes go
+/// through the exact tests (on the roundabout profile run, 2 m cells instead of 8 m took the
+/// lane scan from 43 M to 40 M instructions).
 pub const DEFAULT_CELL: f64 = 2.0;
 
 /// About the most cells a grid may have: a larger map gets cells larger than asked for, so the
-/// index of a city-sized net stays a few megabytes.
+/// grid of a city-sized net stays small (its cell table a few megabytes).
 pub const MAX_CELLS: usize = 1 << 20;
 
 impl LaneIndex {
