@@ -222,7 +222,7 @@ pub struct SmtQuery {
     /// Per real feature (by index), every constant a value of that feature is compared with
     /// in the query or its trees (thresholds, the atoms' constants, physical bounds), sorted
     /// and distinct: z3's exact values of an unranked query map to floats on the same side of
-    /// each and in the same order as one another ([`embed_exact`]).
+    /// each and in the same order as one another (`embed_exact`).
     pub feature_constants: Vec<Vec<f64>>,
     /// Classes whose value the top level of ¬Ψ fixes (so every model has it), with that
     /// value (`in_correct_lane` as 1.0/0.0): not asked for.
