@@ -41,6 +41,12 @@ pub fn temp_beside(path: &Path, suffix: &str) -> Result<tempfile::NamedTempFile,
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    if dir.exists() && !dir.is_dir() {
+        return Err(IoError::new(
+            &dir,
+            std::io::Error::other("exists and is not a directory"),
+        ));
+    }
     std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
     let mut builder = tempfile::Builder::new();
     builder.prefix(".tmp-").suffix(suffix);

@@ -839,3 +839,60 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
     assert!(err.contains("--duration"), "{err}");
     assert!(!tmp.path().join("ev").join("report.md").exists());
 }
+
+#[test]
+fn refusals_leave_nothing_behind_and_say_what_is_wrong() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    // A broken model: refused before the output directory is made.
+    std::fs::write(d.join("bad.json"), "{").unwrap();
+    let err = fails(
+        d,
+        &[
+            "cosim",
+            "--scenario",
+            "t_junction",
+            "--seed",
+            "8",
+            "--duration",
+            "5",
+            "--model",
+            "bad.json",
+            "--out",
+            "co",
+        ],
+    );
+    assert!(err.contains("bad.json"), "{err}");
+    assert!(
+        !d.join("co").exists(),
+        "an empty output directory was left behind"
+    );
+    // A recordings "directory" that is a file.
+    std::fs::write(d.join("rec"), "not a directory").unwrap();
+    let err = fails(
+        d,
+        &[
+            "dataset",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec",
+            "--ids",
+            "1",
+            "--duration",
+            "2",
+            "--out",
+            "a.csv",
+        ],
+    );
+    assert!(err.contains("rec: exists and is not a directory"), "{err}");
+    // A map without lanes says so (and its total length is 0.0, not -0.0).
+    std::fs::write(
+        d.join("empty.osm"),
+        "<?xml version=\"1.0\"?>\n<osm version=\"0.6\"></osm>\n",
+    )
+    .unwrap();
+    let out = ok(d, &["map", "info", "empty.osm", "--origin", "49,8.4"]);
+    assert!(out.contains("problems:         the map has no lanes"), "{out}");
+    assert!(out.contains("total length:   0.0 m"), "{out}");
+}

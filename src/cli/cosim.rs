@@ -191,10 +191,16 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),
         None => None,
     };
+    // A model given is checked before anything is written (no empty output directory left).
+    let given = match &a.train_seeds {
+        Some(_) => None,
+        None => Some(load_model(&scenario, a.model.as_deref())?.0),
+    };
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let duration = a.duration.unwrap_or(src.sim.duration);
-    let model = match &a.train_seeds {
-        Some(seeds) => {
+    let model = match (&a.train_seeds, given) {
+        (_, Some(m)) => m,
+        (Some(seeds), None) => {
             eprintln!(
                 "training a model on seeds {} ({duration} s each)",
                 grit_sumo::util::comma_list(seeds)
@@ -203,7 +209,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
             m.save(&a.out.join("model.json"))?;
             m
         }
-        None => load_model(&scenario, a.model.as_deref())?.0,
+        (None, None) => unreachable!("a model is given or trained"),
     };
     let mut runs: Vec<CosimRun> = Vec::new();
     let mut total = Overhead::default();

@@ -159,7 +159,8 @@ fn info_text(map: &LaneMap) -> String {
     let _ = writeln!(s, "  in junctions:   {}", count(&|l| l.in_junction));
     let _ = writeln!(s, "  roundabout:     {}", count(&|l| l.roundabout));
     let _ = writeln!(s, "  yielding:       {}", count(&|l| l.yields));
-    let total: f64 = lanes.iter().map(|l| l.length()).sum();
+    // `+ 0.0`: an empty sum is −0.0.
+    let total: f64 = lanes.iter().map(|l| l.length()).sum::<f64>() + 0.0;
     let _ = writeln!(s, "  total length:   {total:.1} m");
     let succ: usize = lanes.iter().map(|l| l.successors.len()).sum();
     let _ = writeln!(s, "successor links:  {succ}");
@@ -193,7 +194,9 @@ fn info_text(map: &LaneMap) -> String {
         list_or_none(&detail, ", ")
     );
     let problems = map.problems();
-    if problems.is_empty() {
+    if lanes.is_empty() {
+        let _ = writeln!(s, "problems:         the map has no lanes");
+    } else if problems.is_empty() {
         let _ = writeln!(s, "problems:         none");
     } else {
         let _ = writeln!(s, "problems:         {}", problems.len());
