@@ -35,6 +35,25 @@ fn fails(dir: &Path, args: &[&str]) -> String {
     String::from_utf8(o.stderr).unwrap()
 }
 
+/// `grit train` on dataset CSVs with a one-point grid (α = 1, ccp_alpha = 0).
+fn train_csv_args<'a>(train: &'a str, valid: &'a str, out: &'a str) -> [&'a str; 13] {
+    [
+        "train",
+        "--scenario",
+        "t_junction",
+        "--train-csv",
+        train,
+        "--valid-csv",
+        valid,
+        "--alphas",
+        "1",
+        "--ccp-alphas",
+        "0",
+        "--out",
+        out,
+    ]
+}
+
 #[test]
 fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic() {
     let tmp = tempfile::tempdir().unwrap();
@@ -391,24 +410,7 @@ fn train_refuses_dataset_csvs_of_another_scenario() {
     write("train.csv", &train_rows);
     write("valid.csv", &synthetic_rows(&tj.goals, 10, 7, 2));
     let train = |t: &str, v: &str, out: &str| -> Vec<String> {
-        [
-            "train",
-            "--scenario",
-            "t_junction",
-            "--train-csv",
-            t,
-            "--valid-csv",
-            v,
-            "--alphas",
-            "1",
-            "--ccp-alphas",
-            "0",
-            "--out",
-            out,
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
+        train_csv_args(t, v, out).iter().map(|s| s.to_string()).collect()
     };
     let run = |args: &[String], succeeds: bool| -> String {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
@@ -491,26 +493,7 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
             })
             .collect()
     };
-    let train = |t: &str, v: &str| -> String {
-        fails(
-            d,
-            &[
-                "train",
-                "--scenario",
-                "t_junction",
-                "--train-csv",
-                t,
-                "--valid-csv",
-                v,
-                "--alphas",
-                "1",
-                "--ccp-alphas",
-                "0",
-                "--out",
-                "m.json",
-            ],
-        )
-    };
+    let train = |t: &str, v: &str| -> String { fails(d, &train_csv_args(t, v, "m.json")) };
     let speed = col("speed");
     let cases: Vec<(usize, usize, &str, &str, &str)> = vec![
         // (line, column, value, line ending, expected message after "FILE:LINE: ")

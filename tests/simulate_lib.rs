@@ -251,10 +251,9 @@ fn bad_parameters_are_refused() {
     assert!(err.contains("duration"), "{err}");
 }
 
-#[test]
-fn sumo_errors_come_back_with_sumo_message() {
-    // A copy of the T-junction whose west arm departs from an edge the net does not have:
-    // SUMO refuses the demand, and the error says so.
+/// A copy of the T-junction scenario directory whose `scenario.toml` has the first `from`
+/// (which must be there) replaced by `to`: the directory (kept alive by the caller) and the file.
+fn t_junction_copy_with(from: &str, to: &str) -> (tempfile::TempDir, std::path::PathBuf) {
     let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
     let dir = tempfile::tempdir().unwrap();
     for e in std::fs::read_dir(&src).unwrap() {
@@ -263,8 +262,16 @@ fn sumo_errors_come_back_with_sumo_message() {
     }
     let file = dir.path().join("scenario.toml");
     let text = std::fs::read_to_string(&file).unwrap();
-    assert!(text.contains("entry = \"W2C\""));
-    std::fs::write(&file, text.replace("entry = \"W2C\"", "entry = \"NO_SUCH_EDGE\"")).unwrap();
+    assert!(text.contains(from), "{from:?} not in {}", file.display());
+    std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+    (dir, file)
+}
+
+#[test]
+fn sumo_errors_come_back_with_sumo_message() {
+    // A copy of the T-junction whose west arm departs from an edge the net does not have:
+    // SUMO refuses the demand, and the error says so.
+    let (_dir, file) = t_junction_copy_with("entry = \"W2C\"", "entry = \"NO_SUCH_EDGE\"");
     let sc = Scenario::load(&file).unwrap();
     let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
     p.duration = 5.0;
@@ -286,16 +293,7 @@ fn sumo_errors_come_back_with_sumo_message() {
 fn a_goal_off_the_map_is_refused_before_sumo_runs() {
     // A copy of the T-junction whose goal G0 lies 15 km away from every lane: `grit eval` and
     // `grit cosim` refuse it, and so does a recording run, before SUMO starts.
-    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
-    let dir = tempfile::tempdir().unwrap();
-    for e in std::fs::read_dir(&src).unwrap() {
-        let e = e.unwrap();
-        std::fs::copy(e.path(), dir.path().join(e.file_name())).unwrap();
-    }
-    let file = dir.path().join("scenario.toml");
-    let text = std::fs::read_to_string(&file).unwrap();
-    assert!(text.contains("x = 150.0\n"));
-    std::fs::write(&file, text.replacen("x = 150.0\n", "x = 15000.0\n", 1)).unwrap();
+    let (_dir, file) = t_junction_copy_with("x = 150.0\n", "x = 15000.0\n");
     let sc = Scenario::load_validated(&file).unwrap();
     let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
     p.duration = 1.0;
