@@ -729,7 +729,9 @@ impl<'a> FeatureExtractor<'a> {
 #[derive(Debug, Clone)]
 pub struct OnlineFeatures<'a> {
     fx: FeatureExtractor<'a>,
-    first: std::collections::BTreeMap<u32, AgentState>,
+    /// Each tracked vehicle's first observed state, sorted by id (ids mostly arrive in
+    /// increasing order, so a new one is usually appended).
+    first: Vec<(u32, AgentState)>,
     view: FrameView,
     min_goals: usize,
     lazy: bool,
@@ -767,7 +769,7 @@ impl<'a> OnlineFeatures<'a> {
     pub fn new(pm: &'a PreparedMap) -> Self {
         OnlineFeatures {
             fx: FeatureExtractor::new(pm),
-            first: Default::default(),
+            first: Vec::new(),
             view: FrameView::default(),
             min_goals: 1,
             lazy: false,
@@ -833,7 +835,7 @@ impl<'a> OnlineFeatures<'a> {
         self.view
             .rebuild_with(self.fx.pm, agents.iter().copied(), &is_target);
         for a in agents.iter().filter(|a| is_target(a)) {
-            let first = *self.first.entry(a.id).or_insert(a.state);
+            let first = self.first_or_insert(a.id, &a.state);
             self.fx.reachable_in_frame_into(
                 a.id,
                 &a.state,
@@ -886,14 +888,32 @@ impl<'a> OnlineFeatures<'a> {
             .collect()
     }
 
+    /// The first observed state of vehicle `id`, storing `state` as that when it has none.
+    fn first_or_insert(&mut self, id: u32, state: &AgentState) -> AgentState {
+        if self.first.last().is_none_or(|e| e.0 < id) {
+            self.first.push((id, *state));
+            return *state;
+        }
+        match self.first.binary_search_by_key(&id, |e| e.0) {
+            Ok(i) => self.first[i].1,
+            Err(i) => {
+                self.first.insert(i, (id, *state));
+                *state
+            }
+        }
+    }
+
     /// The first observed state of a vehicle.
     pub fn first_state(&self, id: u32) -> Option<&AgentState> {
-        self.first.get(&id)
+        let i = self.first.binary_search_by_key(&id, |e| e.0).ok()?;
+        Some(&self.first[i].1)
     }
 
     /// Forgets a vehicle that has left (or reached its goal).
     pub fn forget(&mut self, id: u32) {
-        self.first.remove(&id);
+        if let Ok(i) = self.first.binary_search_by_key(&id, |e| e.0) {
+            self.first.remove(i);
+        }
     }
 
     /// The frame view of the last step.

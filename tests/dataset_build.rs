@@ -466,3 +466,33 @@ fn online_features_equal_offline_rows() {
     online.forget(1);
     assert!(online.first_state(1).is_none());
 }
+
+#[test]
+fn online_features_keep_each_first_state_whatever_order_ids_arrive_in() {
+    use grit_sumo::features::{FrameAgent, OnlineFeatures};
+    let (_sc, pm) = scenario();
+    let rec = main_recording();
+    let t = &rec.tracks[0];
+    let (f0, f1) = (t.states[0].frame, t.final_frame());
+    let at = |id: u32, frame: u32| FrameAgent {
+        id,
+        class: t.class,
+        state: *t.at(frame).unwrap(),
+    };
+    let mut online = OnlineFeatures::new(&pm);
+    // Ids arrive 5, then 3 (before the last), then 4 (between), each step's order shuffled.
+    online.step(&[at(5, f0)], |_| true);
+    online.step(&[at(5, f0 + 1), at(3, f0 + 2)], |_| true);
+    online.step(&[at(4, f0 + 3), at(5, f0 + 4), at(3, f0 + 5)], |_| true);
+    online.step(&[at(3, f1), at(4, f1), at(5, f1)], |_| true);
+    assert_eq!(online.first_state(5).unwrap().frame, f0);
+    assert_eq!(online.first_state(3).unwrap().frame, f0 + 2);
+    assert_eq!(online.first_state(4).unwrap().frame, f0 + 3);
+    online.forget(4);
+    assert!(online.first_state(4).is_none());
+    assert_eq!(online.first_state(3).unwrap().frame, f0 + 2);
+    assert_eq!(online.first_state(5).unwrap().frame, f0);
+    // A forgotten id seen again starts afresh.
+    online.step(&[at(4, f1)], |_| true);
+    assert_eq!(online.first_state(4).unwrap().frame, f1);
+}
