@@ -34,6 +34,7 @@ pub mod cosim;
 pub mod data;
 pub mod dataset;
 pub mod demo;
+pub mod embedded;
 pub mod error;
 pub mod eval;
 pub mod explain;

@@ -534,11 +534,10 @@ pub fn load_model(path: &Path, scenario: &Scenario) -> Result<GritModel, Error> 
     Ok(model)
 }
 
-/// The default model file of a scenario: `models/<name>.json` in the repository.
+/// The default model file of a scenario: `models/<name>.json` in the data directory
+/// ([`crate::embedded::data_dir`]: the repository when run from it).
 pub fn default_model_path(scenario: &Scenario) -> PathBuf {
-    crate::util::repo_dir()
-        .join("models")
-        .join(format!("{}.json", scenario.name))
+    crate::embedded::data_path(Path::new("models").join(format!("{}.json", scenario.name)))
 }
 
 /// Converts the posteriors of [`Recogniser::batch`] to the samples [`crate::eval`] takes.

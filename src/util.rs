@@ -161,7 +161,8 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 /// The directory of the checked-out repository (where `sumo_nets/` and `models/` live), as
-/// known at compile time. Used to find the embedded scenarios when run from the source tree.
+/// known at compile time. The data directory while it exists ([`crate::embedded::data_dir`]),
+/// and where the developer fixtures of `../shared` are looked for.
 pub fn repo_dir() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }

@@ -81,11 +81,10 @@ fn bar(len: u64) -> ProgressBar {
     bar
 }
 
-/// The default model path of a scenario: `models/<name>.json` in the repository.
+/// The default model path of a scenario: `models/<name>.json` in the data directory (the
+/// repository when run from it; see [`grit_sumo::embedded`]).
 pub fn default_model(scenario: &str) -> PathBuf {
-    grit_sumo::util::repo_dir()
-        .join("models")
-        .join(format!("{scenario}.json"))
+    grit_sumo::embedded::data_path(std::path::Path::new("models").join(format!("{scenario}.json")))
 }
 
 /// Loads `--model` (or the default) and checks it fits the scenario.

@@ -109,6 +109,10 @@ pub enum ScenarioError {
         /// What is expected where.
         message: String,
     },
+    /// The data directory with the scenarios and models could not be found or written
+    /// ([`crate::embedded::data_dir`]).
+    #[error(transparent)]
+    DataDir(#[from] crate::embedded::EmbeddedError),
     /// A named scenario does not exist.
     #[error("unknown scenario '{name}' (known: {known})")]
     Unknown {
@@ -400,10 +404,11 @@ impl Scenario {
         }
     }
 
-    /// Finds, loads and validates the scenario `name` of the repository ([`crate::util::repo_dir`]):
+    /// Finds, loads and validates the scenario `name` of the data directory
+    /// ([`crate::embedded::data_dir`]: the repository when run from it):
     /// `sumo_nets/<name>/scenario.toml`, then `scenarios/<name>.toml`.
     pub fn by_name(name: &str) -> Result<Scenario, ScenarioError> {
-        Scenario::by_name_in(crate::util::repo_dir(), name)
+        Scenario::by_name_in(crate::embedded::data_dir()?, name)
     }
 
     /// [`Scenario::by_name`] under another repository root. The file's `name` must equal `name`.
@@ -435,9 +440,10 @@ impl Scenario {
         Ok(sc)
     }
 
-    /// The names of the repository's scenarios (SUMO and real), sorted, without duplicates.
+    /// The names of the data directory's scenarios (SUMO and real), sorted, without
+    /// duplicates.
     pub fn list() -> Result<Vec<String>, ScenarioError> {
-        Scenario::list_in(crate::util::repo_dir())
+        Scenario::list_in(crate::embedded::data_dir()?)
     }
 
     /// [`Scenario::list`] under another repository root.

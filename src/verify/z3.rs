@@ -39,10 +39,7 @@ pub const Z3_CACHE_NAME: &str = "z3-solver-5.4.0.0";
 /// The project cache directory: `$GRIT_CACHE_DIR`, else `$XDG_CACHE_HOME/grit-sumo`, else
 /// `$HOME/.cache/grit-sumo`.
 pub fn cache_dir() -> Option<PathBuf> {
-    let nonempty = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty()).map(PathBuf::from);
-    nonempty("GRIT_CACHE_DIR")
-        .or_else(|| nonempty("XDG_CACHE_HOME").map(|p| p.join("grit-sumo")))
-        .or_else(|| nonempty("HOME").map(|p| p.join(".cache").join("grit-sumo")))
+    crate::embedded::cache_dir()
 }
 
 fn runs(path: &Path) -> bool {
