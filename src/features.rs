@@ -563,40 +563,30 @@ impl<'a> FeatureExtractor<'a> {
         }
         let mut hits: [(u32, u32); 32] = [(0, 0); 32];
         let mut n = 0usize;
-        // The occupied route lanes in ascending lane order.
-        let on_route = frame
-            .occupied_bits
-            .iter()
-            .zip(&gr.lane_bits)
-            .enumerate()
-            .flat_map(|(w, (&a, &b))| {
-                let mut bits = a & b;
-                std::iter::from_fn(move || {
-                    (bits != 0).then(|| {
-                        let t = bits.trailing_zeros();
-                        bits &= bits - 1;
-                        (w * 64) as LaneIdx + t as LaneIdx
-                    })
-                })
-            });
-        // The route's first position of each lane, met in the same ascending lane order.
-        let mut first = gr.lane_first.iter();
-        for lane in on_route {
-            let k = first
-                .find(|e| e.0 == lane)
-                .expect("a lane in the route's set is on the route")
-                .1;
-            for e in frame.in_lane(lane) {
-                if e.id == ego {
-                    continue;
+        // The occupied route lanes in ascending lane order, each with the route's first
+        // position holding it (`lane_first` is met in the same ascending lane order).
+        let mut fi = 0usize;
+        for (w, (&a, &b)) in frame.occupied_bits.iter().zip(&gr.lane_bits).enumerate() {
+            let mut bits = a & b;
+            while bits != 0 {
+                let lane = (w * 64) as LaneIdx + bits.trailing_zeros() as LaneIdx;
+                bits &= bits - 1;
+                while gr.lane_first[fi].0 != lane {
+                    fi += 1;
                 }
-                match hits[..n].iter_mut().find(|h| h.1 == e.agent) {
-                    Some(h) => h.0 = h.0.min(k),
-                    None if n < 32 => {
-                        hits[n] = (k, e.agent);
-                        n += 1;
+                let k = gr.lane_first[fi].1;
+                for e in frame.in_lane(lane) {
+                    if e.id == ego {
+                        continue;
                     }
-                    None => return self.vehicle_in_front_scan(ego, p, gr, frame, own),
+                    match hits[..n].iter_mut().find(|h| h.1 == e.agent) {
+                        Some(h) => h.0 = h.0.min(k),
+                        None if n < 32 => {
+                            hits[n] = (k, e.agent);
+                            n += 1;
+                        }
+                        None => return self.vehicle_in_front_scan(ego, p, gr, frame, own),
+                    }
                 }
             }
         }
