@@ -1237,9 +1237,10 @@ pub const METHOD_NO_DT: &str = crate::pipeline::GRIT_NO_DT;
 pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {
     let g: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
     let n: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.no_dt.iter().cloned()).collect();
-    let e =
-        |m: &str, s: &[SamplePosterior]| eval::evaluate(m, s).map_err(|e| crate::Error::Other(e.to_string()));
-    Ok(vec![e(METHOD_GRIT, &g)?, e(METHOD_NO_DT, &n)?])
+    Ok(vec![
+        eval::evaluate(METHOD_GRIT, &g)?,
+        eval::evaluate(METHOD_NO_DT, &n)?,
+    ])
 }
 
 /// Writes `online_vs_offline.csv`: per fraction bin and method, n / accuracy / SEM online and
@@ -1467,8 +1468,7 @@ pub fn write_online_report(
     let timings: Vec<(String, eval::TimingStats)> = eval::timing_stats(&per_vehicle)
         .map(|t| vec![("GRIT online per vehicle-step".to_string(), t)])
         .unwrap_or_default();
-    let ee = |e: eval::EvalError| crate::Error::Other(e.to_string());
-    let mut paths = eval::write_evaluation(dir, title, evals, &timings).map_err(ee)?;
+    let mut paths = eval::write_evaluation(dir, title, evals, &timings)?;
     // Every scored sample of each method, as a batch cosim job writes them.
     for (name, grit) in [("samples_grit.csv", true), ("samples_no_dt.csv", false)] {
         let all: Vec<SamplePosterior> = runs
@@ -1477,7 +1477,7 @@ pub fn write_online_report(
             .cloned()
             .collect();
         let p = dir.join(name);
-        eval::write_predictions_csv(&p, &all).map_err(ee)?;
+        eval::write_predictions_csv(&p, &all)?;
         paths.push(p);
     }
     let mut total = Overhead::default();

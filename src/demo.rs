@@ -138,7 +138,7 @@ impl DemoStep for ExplainStep {
             .iter()
             .map(|r| (r.possible_goal, r.goal_type, r.features))
             .collect();
-        let ex = explain::explain_prediction(ctx.model, &cands).map_err(|e| Error::Other(e.to_string()))?;
+        let ex = explain::explain_prediction(ctx.model, &cands)?;
         let true_goal = rows[0].true_goal;
         let dir = ctx.out.join("explain");
         for e in &ex {

@@ -352,9 +352,7 @@ pub fn run_stress(
             if x.is_empty() {
                 return Ok(None);
             }
-            eval::evaluate(m, x)
-                .map(Some)
-                .map_err(|e| crate::Error::Other(e.to_string()))
+            Ok(Some(eval::evaluate(m, x)?))
         };
         out.push(SettingResult {
             setting: *s,
@@ -515,8 +513,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             &dir.join("stress"),
             &format!("{}: GRIT online under stress", r.scenario),
             &curves,
-        )
-        .map_err(|e| crate::Error::Other(e.to_string()))?;
+        )?;
         paths.extend(plotted);
     }
     // Labels name only the parameters that vary over the grid (all three when none does).
@@ -565,8 +562,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             ),
             (METHOD_GRIT, METHOD_NO_DT),
             &bars,
-        )
-        .map_err(|e| crate::Error::Other(e.to_string()))?;
+        )?;
         paths.extend(plotted);
     }
     let p = dir.join("summary.txt");

@@ -71,15 +71,6 @@ pub enum EvalError {
     },
 }
 
-impl From<EvalError> for crate::Error {
-    fn from(e: EvalError) -> Self {
-        match e {
-            EvalError::Io(io) => io.into(),
-            other => crate::Error::Other(other.to_string()),
-        }
-    }
-}
-
 /// The posterior over the reachable goals of one sample (one vehicle at one frame).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SamplePosterior {
