@@ -883,6 +883,8 @@ pub fn run_demo(
         ScenarioError::Invalid { message, .. } => Error::Other(format!("demo seeds: {message}")),
         other => other.into(),
     })?;
+    // The grid is checked before anything is simulated.
+    tree::train::check_grid(&opts.train.alphas, &opts.train.ccp_alphas)?;
     if scenario.split.valid.is_empty() {
         return Err(Error::Other("demo seeds: no validation seed".into()));
     }

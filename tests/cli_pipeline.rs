@@ -652,7 +652,35 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
     let model = grit_sumo::util::repo_dir().join("models/t_junction.json");
     let m = model.to_str().unwrap();
     let missing = d.join("77_tracks.csv");
-    let cases: [(Vec<&str>, &str); 13] = [
+    // `grit train` on recordings that would be simulated into `recs` if the grid were not
+    // checked first.
+    let train = |grid: &'static str, values: &'static str| {
+        vec![
+            "train",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "recs",
+            "--duration",
+            "5",
+            grid,
+            values,
+            "--out",
+            "m.json",
+        ]
+    };
+    let cases: [(Vec<&str>, &str); 18] = [
+        (train("--alphas", "0.1,1,0.1"), "--alphas 0.1 is given twice"),
+        (train("--ccp-alphas", "0,0.01,0"), "--ccp-alphas 0 is given twice"),
+        (
+            train("--alphas", "1,NaN"),
+            "alpha must be positive and finite, got NaN",
+        ),
+        (train("--alphas", "0"), "alpha must be positive and finite, got 0"),
+        (
+            train("--ccp-alphas", "-0.01"),
+            "ccp_alpha must be non-negative and finite, got -0.01",
+        ),
         (
             vec![
                 "eval",

@@ -375,3 +375,54 @@ fn invalid_model_files_are_refused_with_the_file_named() {
     let e = GritModel::load(&missing).unwrap_err();
     assert!(e.to_string().contains("absent.json"));
 }
+
+#[test]
+fn grid_search_refuses_repeated_and_invalid_grid_values() {
+    let goals = goals();
+    let (train, valid) = (train_rows(), valid_rows());
+    let search = |alphas: &[f64], ccps: &[f64]| {
+        grid_search(
+            "s",
+            &goals,
+            &train,
+            &valid,
+            alphas,
+            ccps,
+            default_hyper(),
+            FeatureOrder::Deterministic,
+        )
+    };
+    let cases: [(&[f64], &[f64], &str); 7] = [
+        (&[0.1, 1.0, 0.1], &[0.0], "alpha 0.1 is given twice in the grid"),
+        (
+            &[1.0],
+            &[0.0, 0.01, 0.01],
+            "ccp_alpha 0.01 is given twice in the grid",
+        ),
+        // -0 and 0 are the same pruning.
+        (&[1.0], &[0.0, -0.0], "ccp_alpha -0 is given twice in the grid"),
+        (
+            &[1.0, f64::NAN],
+            &[0.0],
+            "alpha must be positive and finite, got NaN",
+        ),
+        (&[-1.0], &[0.0], "alpha must be positive and finite, got -1"),
+        (
+            &[1.0],
+            &[-0.5],
+            "ccp_alpha must be non-negative and finite, got -0.5",
+        ),
+        (&[], &[0.0], "the grid needs at least one alpha and one ccp_alpha"),
+    ];
+    for (alphas, ccps, want) in cases {
+        let e = search(alphas, ccps).expect_err(want);
+        assert!(matches!(e, TreeError::Param(_)), "{e:?}");
+        assert!(e.to_string().contains(want), "{alphas:?} × {ccps:?}: {e}");
+        // The same check, on its own, gives the same error.
+        let direct = grit_sumo::tree::train::check_grid(alphas, ccps).unwrap_err();
+        assert_eq!(direct.to_string(), e.to_string());
+    }
+    // Distinct valid values pass, in any order.
+    grit_sumo::tree::train::check_grid(&[2.0, 0.1, 1.0], &[0.01, 0.0]).unwrap();
+    assert_eq!(search(&[2.0, 0.1], &[0.01, 0.0]).unwrap().table.len(), 4);
+}

@@ -4,6 +4,7 @@
 use super::dataset::{Bars, SourceArgs};
 use clap::Args;
 use grit_sumo::pipeline::{self, Part, Progress, TrainOptions};
+use grit_sumo::tree::train;
 use std::path::PathBuf;
 
 /// `grit train`: build the train and valid datasets, run the grid search (choosing by
@@ -16,11 +17,11 @@ pub struct TrainArgs {
     /// Output model file (default: `models/<scenario>.json` in the repository).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Laplace α values of the grid, e.g. `0.1,1,2`.
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    /// Laplace α values of the grid, e.g. `0.1,1,2` (each positive, each once).
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = alpha_arg, allow_negative_numbers = true)]
     pub alphas: Option<Vec<f64>>,
-    /// ccp_alpha values of the grid, e.g. `0,0.001,0.01`.
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    /// ccp_alpha values of the grid, e.g. `0,0.001,0.01` (each non-negative, each once).
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = ccp_alpha_arg, allow_negative_numbers = true)]
     pub ccp_alphas: Option<Vec<f64>>,
     /// Also write the grid as CSV here.
     #[arg(long)]
@@ -34,8 +35,28 @@ pub struct TrainArgs {
     pub valid_csv: Option<PathBuf>,
 }
 
+/// One `--alphas` value: a number that is a valid Laplace α ([`train::check_alpha`]).
+fn alpha_arg(s: &str) -> Result<f64, String> {
+    let v = super::number(s)?;
+    train::check_alpha(v).map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
+/// One `--ccp-alphas` value: a number that is a valid ccp_alpha ([`train::check_ccp_alpha`]).
+fn ccp_alpha_arg(s: &str) -> Result<f64, String> {
+    let v = super::number(s)?;
+    train::check_ccp_alpha(v).map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
 /// Runs `grit train`.
 pub fn run(a: TrainArgs) -> anyhow::Result<()> {
+    // The grid is checked before any recording is read or simulated.
+    for (flag, values) in [("--alphas", &a.alphas), ("--ccp-alphas", &a.ccp_alphas)] {
+        if let Some(v) = values {
+            super::check_distinct(flag, v, "each value is one point of the grid")?;
+        }
+    }
     let (scenario, inputs) = a.source.resolve()?;
     let mut opts = TrainOptions::default();
     if let Some(v) = a.alphas {

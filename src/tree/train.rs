@@ -27,21 +27,31 @@ pub fn default_hyper() -> HyperParams {
     }
 }
 
-/// Checks hyper-parameters: α > 0 and finite (likelihoods must stay in (0, 1)), ccp_alpha ≥ 0
-/// and finite, max_depth ≥ 1, min_samples_leaf ≥ 1.
+/// Checks a Laplace α: positive and finite (likelihoods must stay in (0, 1)).
+pub fn check_alpha(alpha: f64) -> Result<(), TreeError> {
+    if !(alpha.is_finite() && alpha > 0.0) {
+        return Err(TreeError::Param(format!(
+            "alpha must be positive and finite, got {alpha}"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks a ccp_alpha (minimal cost-complexity pruning): non-negative and finite.
+pub fn check_ccp_alpha(ccp_alpha: f64) -> Result<(), TreeError> {
+    if !(ccp_alpha.is_finite() && ccp_alpha >= 0.0) {
+        return Err(TreeError::Param(format!(
+            "ccp_alpha must be non-negative and finite, got {ccp_alpha}"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks hyper-parameters: α > 0 and finite ([`check_alpha`]), ccp_alpha ≥ 0 and finite
+/// ([`check_ccp_alpha`]), max_depth ≥ 1, min_samples_leaf ≥ 1.
 pub fn check_hyper(h: &HyperParams) -> Result<(), TreeError> {
-    if !(h.alpha.is_finite() && h.alpha > 0.0) {
-        return Err(TreeError::Param(format!(
-            "alpha must be positive and finite, got {}",
-            h.alpha
-        )));
-    }
-    if !(h.ccp_alpha.is_finite() && h.ccp_alpha >= 0.0) {
-        return Err(TreeError::Param(format!(
-            "ccp_alpha must be non-negative and finite, got {}",
-            h.ccp_alpha
-        )));
-    }
+    check_alpha(h.alpha)?;
+    check_ccp_alpha(h.ccp_alpha)?;
     if h.max_depth == 0 {
         return Err(TreeError::Param("max_depth must be at least 1".into()));
     }
@@ -271,11 +281,37 @@ pub struct GridResult {
     pub model: GritModel,
 }
 
+/// Checks the grid of a [`grid_search`]: at least one α and one ccp_alpha, each valid
+/// ([`check_alpha`], [`check_ccp_alpha`]) and each given once (a repeated value would only
+/// repeat grid points: the same models, scored twice). Errors name the value.
+pub fn check_grid(alphas: &[f64], ccp_alphas: &[f64]) -> Result<(), TreeError> {
+    if alphas.is_empty() || ccp_alphas.is_empty() {
+        return Err(TreeError::Param(
+            "the grid needs at least one alpha and one ccp_alpha".into(),
+        ));
+    }
+    for (name, values, check) in [
+        ("alpha", alphas, check_alpha as fn(f64) -> Result<(), TreeError>),
+        ("ccp_alpha", ccp_alphas, check_ccp_alpha),
+    ] {
+        for (i, &v) in values.iter().enumerate() {
+            check(v)?;
+            if values[..i].contains(&v) {
+                return Err(TreeError::Param(format!(
+                    "{name} {v} is given twice in the grid (each value once)"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Grid search over `alphas × ccp_alphas` (`max_depth` and `min_samples_leaf` from `base`):
 /// trains on `train`, scores on `valid` (GRIT posterior), and chooses the highest validation
 /// accuracy; ties → higher true-goal probability → fewer nodes → earlier grid point. The
 /// unpruned trees are fitted once (pruning and α do not change the CART fit); grid points
-/// are evaluated in parallel with rayon, deterministically.
+/// are evaluated in parallel with rayon, deterministically. The grid is checked first
+/// ([`check_grid`]: no empty list, no invalid or repeated value).
 #[allow(clippy::too_many_arguments)]
 pub fn grid_search(
     scenario_name: &str,
@@ -287,11 +323,7 @@ pub fn grid_search(
     base: HyperParams,
     order: FeatureOrder,
 ) -> Result<GridResult, TreeError> {
-    if alphas.is_empty() || ccp_alphas.is_empty() {
-        return Err(TreeError::Param(
-            "the grid needs at least one alpha and one ccp_alpha".into(),
-        ));
-    }
+    check_grid(alphas, ccp_alphas)?;
     if valid.is_empty() {
         return Err(TreeError::Data("no validation rows for the grid search".into()));
     }
