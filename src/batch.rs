@@ -38,11 +38,15 @@
 //! A kind whose library function is not part of this build is refused when the manifest is
 //! validated ([`JobKind::available`]), never silently skipped (in this build all four are).
 //! Validation also checks what a job's run would refuse before it starts: a `scenario_file`
-//! is validated ([`Scenario::load_validated`]; whether its net loads is the job's business),
-//! `simulate`, `cosim` and `stress` need a SUMO scenario (a real site only has `eval`),
-//! `per_arm` names the scenario's arms with rates up to
-//! [`synthetic::MAX_VEHS_PER_HOUR`], goal shares are usable, and each run's demand is valid
-//! and of at most [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles
+//! is validated ([`Scenario::load_validated`]), a SUMO scenario's goals lie on its net's
+//! drivable lanes (the error names the scenario file, the net and the goal; each scenario's
+//! net is loaded once per manifest, and a net that does not load is the job's business: that
+//! job fails alone, its error naming the scenario file and the net), `simulate`, `cosim` and
+//! `stress` need a SUMO scenario (a real site only has `eval`), a real site's `eval` jobs
+//! have `data` and explicit seeds that are the site's recording ids, a job's model loads and
+//! fits its scenario (each model once per scenario), `per_arm` names the scenario's arms with
+//! rates up to [`synthetic::MAX_VEHS_PER_HOUR`], goal shares are usable, and each run's
+//! demand is valid and of at most [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles
 //! ([`crate::simulate::check_params`]).
 //!
 //! # Expansion, ids and seeds
@@ -413,6 +417,7 @@ impl Manifest {
         let dir = manifest_dir(path);
         let mut jobs = Vec::new();
         let mut ids: BTreeMap<String, String> = BTreeMap::new();
+        let mut checked = Checked::default();
         for (e, entry) in raw.jobs.iter().enumerate() {
             let key = |k: &str| format!("jobs[{e}].{k}");
             let kind = JobKind::parse(&entry.kind).ok_or_else(|| {
@@ -460,16 +465,17 @@ impl Manifest {
                             format!("{} does not exist", p.display()),
                         ));
                     }
-                    // Validated here so that mistakes in it fail early (its name, its keys);
-                    // whether its net loads is the job's business.
+                    // Validated here so that mistakes in it fail early (its name, its keys; its
+                    // goals on its net below); whether its net loads is the job's business.
                     let sc =
                         Scenario::load_validated(&p).map_err(|e| err(key("scenario_file"), e.to_string()))?;
                     (file.clone(), sc, true)
                 }
             };
+            let scenario_key = key(if is_file { "scenario_file" } else { "scenario" });
             if kind != JobKind::Eval && synthetic::sumo_source(&scenario).is_err() {
                 return Err(err(
-                    key(if is_file { "scenario_file" } else { "scenario" }),
+                    scenario_key,
                     format!(
                         "kind '{}' runs SUMO, but '{}' is a real inD/rounD site (its recordings \
                          come from the dataset: use kind = \"eval\" with params.data)",
@@ -478,8 +484,61 @@ impl Manifest {
                     ),
                 ));
             }
-            let params = validate_params(kind, entry.params.clone(), &scenario, &dir, &key("params"))
-                .map_err(|(k, m)| err(k, m))?;
+            // The file the scenario was read from (`Scenario::by_name`'s for a name).
+            let file = match (is_file, scenario.real()) {
+                (true, _) => dir.join(&scenario_name),
+                (false, None) => scenario.dir.join(crate::scenario::SUMO_SCENARIO_FILE),
+                (false, Some(_)) => scenario.dir.join(format!("{}.toml", scenario.name)),
+            };
+            if let Some(problem) = checked.goals_off_map(&scenario, &file) {
+                return Err(err(scenario_key, problem));
+            }
+            // A real site's eval job evaluates one of the site's recordings: its seed is the
+            // recording's id, so derived seeds (replicates) cannot name one.
+            if let Some(r) = scenario.real() {
+                let ids = || {
+                    r.recordings
+                        .iter()
+                        .map(|i| format!("{i:02}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                if entry.replicates.is_some() {
+                    return Err(err(
+                        key("replicates"),
+                        format!(
+                            "'{}' is a real site: give seeds = [..], ids of its recordings ({}), not replicates",
+                            scenario.name,
+                            ids()
+                        ),
+                    ));
+                }
+                if let Some(s) = entry
+                    .seeds
+                    .iter()
+                    .flatten()
+                    .find(|&&s| !r.recordings.iter().any(|&i| u64::from(i) == s))
+                {
+                    return Err(err(
+                        key("seeds"),
+                        format!(
+                            "{s} is not a recording of the real site '{}' (its recordings: {})",
+                            scenario.name,
+                            ids()
+                        ),
+                    ));
+                }
+            }
+            let params = validate_params(
+                kind,
+                entry.params.clone(),
+                &scenario,
+                &file,
+                &dir,
+                &key("params"),
+                &mut checked,
+            )
+            .map_err(|(k, m)| err(k, m))?;
             let name = match &entry.name {
                 Some(n) if !valid_name(n) => {
                     return Err(err(
@@ -725,20 +784,80 @@ fn model_path(model: Option<&str>, scenario: &Scenario, manifest_dir: &Path) -> 
     }
 }
 
+/// Checks a job's model file as its run will: it exists, loads, and fits the scenario
+/// (`eval`: [`crate::pipeline::load_model`]; `cosim` and `stress`: [`crate::cosim::check_model`]).
+/// Each (model, scenario file, kind) is loaded once per manifest ([`Checked`]).
 fn check_model_file(
     model: Option<&str>,
     scenario: &Scenario,
+    file: &Path,
+    kind: JobKind,
     dir: &Path,
     key: &str,
+    checked: &mut Checked,
 ) -> Result<(), (String, String)> {
     let p = model_path(model, scenario, dir);
-    if p.is_file() {
-        Ok(())
-    } else {
-        Err((
-            format!("{key}.model"),
-            format!("model file {} does not exist", p.display()),
-        ))
+    let at = format!("{key}.model");
+    if !p.is_file() {
+        return Err((at, format!("model file {} does not exist", p.display())));
+    }
+    let eval = kind == JobKind::Eval;
+    let id = (canonical(&p), canonical(file), eval);
+    let problem = checked.models.entry(id).or_insert_with(|| {
+        let loaded = if eval {
+            crate::pipeline::load_model(&p, scenario).map(|_| ())
+        } else {
+            crate::tree::GritModel::load(&p)
+                .map_err(crate::Error::from)
+                .and_then(|m| Ok(crate::cosim::check_model(&m, scenario, &p)?))
+        };
+        loaded.err().map(|e| e.to_string())
+    });
+    match problem {
+        Some(m) => Err((at, m.clone())),
+        None => Ok(()),
+    }
+}
+
+/// The path with symbolic links and `..` resolved when it exists (so that one file named two
+/// ways is checked once), else as given.
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+/// What [`Manifest::parse`] checks once per manifest, whatever the number of entries naming
+/// the same files.
+#[derive(Default)]
+struct Checked {
+    /// Per scenario file: the goal off its net, if any ([`Checked::goals_off_map`]).
+    goals: BTreeMap<PathBuf, Option<String>>,
+    /// Per (model file, scenario file, `eval` or not): what is wrong with the model, if
+    /// anything ([`check_model_file`]).
+    models: BTreeMap<(PathBuf, PathBuf, bool), Option<String>>,
+}
+
+impl Checked {
+    /// A goal of a SUMO scenario (read from `file`) on none of its net's drivable lanes,
+    /// which every job of the scenario would refuse when it prepares the map
+    /// ([`crate::map::query::check_goals`], what [`crate::map::PreparedMap::new`] checks):
+    /// the message names the scenario file, the net and the goal. The net is loaded once per
+    /// scenario file and manifest. A net that does not load is the job's business (the job
+    /// fails alone with the loader's error); a real site's map is in the dataset copy, read
+    /// by the job.
+    fn goals_off_map(&mut self, scenario: &Scenario, file: &Path) -> Option<String> {
+        synthetic::sumo_source(scenario).ok()?;
+        self.goals
+            .entry(canonical(file))
+            .or_insert_with(|| {
+                let net = synthetic::net_path(scenario).ok()?;
+                let map = crate::map::load_sumo_net(&net).ok()?;
+                let e = crate::map::query::check_goals(&map, &scenario.goals).err()?;
+                Some(format!(
+                    "{}: {e} (every job of this scenario would fail; fix the goal's x, y)",
+                    file.display()
+                ))
+            })
+            .clone()
     }
 }
 
@@ -765,12 +884,16 @@ fn check_every(key: &str, every: Option<u32>) -> Result<(), (String, String)> {
     }
 }
 
+/// Validates a job's parameters against its scenario (read from `file`); paths are relative
+/// to the manifest's directory `dir`; errors name the key under `key` (`jobs[i].params`).
 fn validate_params(
     kind: JobKind,
     params: Option<toml::Table>,
     scenario: &Scenario,
+    file: &Path,
     dir: &Path,
     key: &str,
+    checked: &mut Checked,
 ) -> Result<Value, (String, String)> {
     let table = params.unwrap_or_default();
     let to_json = |v: Result<Value, serde_json::Error>| v.map_err(|e| (key.to_string(), e.to_string()));
@@ -785,7 +908,17 @@ fn validate_params(
                 run.duration = d;
                 check_run(scenario, &run, key)?;
             }
-            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            if let (Some(r), None) = (scenario.real(), &p.data) {
+                return Err((
+                    format!("{key}.data"),
+                    format!(
+                        "missing: '{}' is a real {} site: give data = \"DIR\", your copy of the dataset (relative to the manifest)",
+                        scenario.name,
+                        r.kind().map(|k| k.display_name()).unwrap_or(&r.dataset)
+                    ),
+                ));
+            }
+            check_model_file(p.model.as_deref(), scenario, file, kind, dir, key, checked)?;
             if let Some(d) = &p.data {
                 if !dir.join(d).is_dir() {
                     return Err((
@@ -801,7 +934,7 @@ fn validate_params(
             check_range(key, "duration", p.duration, 0.04, 1e7)?;
             check_settings(key, p.density, p.sigma, p.speed_dev)?;
             check_every(key, p.every)?;
-            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            check_model_file(p.model.as_deref(), scenario, file, kind, dir, key, checked)?;
             let mut run =
                 SimulateParams::for_scenario(scenario, 0).map_err(|e| (key.to_string(), e.to_string()))?;
             run.demand.set_settings(p.density, p.sigma, p.speed_dev);
@@ -827,7 +960,7 @@ fn validate_params(
             }
             check_range(key, "duration", p.duration, 0.04, 1e7)?;
             check_every(key, p.every)?;
-            check_model_file(p.model.as_deref(), scenario, dir, key)?;
+            check_model_file(p.model.as_deref(), scenario, file, kind, dir, key, checked)?;
             to_json(serde_json::to_value(&p))
         }
         JobKind::Simulate => {
@@ -1026,6 +1159,15 @@ fn load_scenario(req: &WorkerRequest) -> Result<Scenario, String> {
     }
 }
 
+/// How a job's errors name its scenario: `scenario 'NAME'`, with the scenario file of a
+/// `scenario_file` job (where its goals and net are set).
+fn scenario_label(req: &WorkerRequest, scenario: &Scenario) -> String {
+    match &req.scenario_path {
+        Some(p) => format!("scenario '{}' ({})", scenario.name, p.display()),
+        None => format!("scenario '{}'", scenario.name),
+    }
+}
+
 /// Timing keys of [`crate::simulate::SimulateSummary`] moved out of the deterministic part.
 const SIMULATE_TIMING_KEYS: [&str; 2] = ["wall_s", "sim_per_wall"];
 
@@ -1037,8 +1179,9 @@ fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     let params = simulate_params(&scenario, req.spec.seed, &p)?;
     let (recording, summary) = simulate_scenario(&scenario, &params, |_, _| {}).map_err(|e| {
         format!(
-            "simulating scenario '{}' with seed {}: {e}",
-            scenario.name, req.spec.seed
+            "simulating {} with seed {}: {e}",
+            scenario_label(req, &scenario),
+            req.spec.seed
         )
     })?;
     crate::data::write_recording(&req.out, &recording).map_err(|e| e.to_string())?;
@@ -1082,9 +1225,11 @@ fn run_eval(req: &WorkerRequest) -> Result<Value, String> {
         recordings: Some(scratch.path().to_path_buf()),
         sim: pipeline::SimOverrides { duration: p.duration },
     };
+    let label = scenario_label(req, &scenario);
     let recs = pipeline::load_recordings(&scenario, &inputs, &[id], &pipeline::NoProgress)
-        .map_err(|e| e.to_string())?;
-    let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref()).map_err(|e| e.to_string())?;
+        .map_err(|e| format!("{label}: {e}"))?;
+    let pm =
+        pipeline::prepared_map(&scenario, inputs.data.as_deref()).map_err(|e| format!("{label}: {e}"))?;
     let rows = pipeline::build_rows(&scenario, &pm, &recs).map_err(|e| e.to_string())?;
     let ev = pipeline::evaluate(&model, &rows).map_err(|e| e.to_string())?;
     let title = format!("{} (recording {id})", scenario.name);
@@ -1109,10 +1254,10 @@ fn run_online(
     let t0 = Instant::now();
     let scenario = load_scenario(req)?;
     let model_file = model_path(model, &scenario, &req.manifest_dir);
-    let m =
-        crate::tree::GritModel::load(&model_file).map_err(|e| format!("{}: {e}", model_file.display()))?;
+    let m = crate::tree::GritModel::load(&model_file).map_err(|e| e.to_string())?;
     cosim::check_model(&m, &scenario, &model_file).map_err(|e| e.to_string())?;
-    let pm = cosim::prepared_map(&scenario).map_err(|e| e.to_string())?;
+    let label = scenario_label(req, &scenario);
+    let pm = cosim::prepared_map(&scenario).map_err(|e| format!("{label}: {e}"))?;
     let mut cfg = cosim::CosimConfig::for_scenario(&scenario, req.spec.seed).map_err(|e| e.to_string())?;
     if let Some(d) = duration {
         cfg.duration = d;
@@ -1122,12 +1267,8 @@ fn run_online(
     }
     demand(&mut cfg.demand);
     synthetic::validate_demand(&scenario, &cfg.demand).map_err(|e| e.to_string())?;
-    let run = cosim::run_cosim(&scenario, &pm, &m, &cfg, |_, _| {}).map_err(|e| {
-        format!(
-            "co-simulating scenario '{}' with seed {}: {e}",
-            scenario.name, req.spec.seed
-        )
-    })?;
+    let run = cosim::run_cosim(&scenario, &pm, &m, &cfg, |_, _| {})
+        .map_err(|e| format!("co-simulating {label} with seed {}: {e}", req.spec.seed))?;
     let ee = |e: crate::eval::EvalError| e.to_string();
     crate::eval::write_predictions_csv(&req.out.join("samples_grit.csv"), &run.grit).map_err(ee)?;
     crate::eval::write_predictions_csv(&req.out.join("samples_no_dt.csv"), &run.no_dt).map_err(ee)?;

@@ -711,6 +711,12 @@ fn a_broken_scenario_fails_alone_and_is_retried() {
         err.contains("broken.net.xml") && err.contains("malformed XML"),
         "{err}"
     );
+    // A net that does not load is the job's business (validation leaves it to the job), and
+    // its error names the scenario file the job came from.
+    assert!(
+        err.contains(&format!("scenario 'broken_net' ({})", broken.display())),
+        "{err}"
+    );
     // The markdown report gives the failed job's error in its row.
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     let row = md
@@ -758,6 +764,12 @@ fn manifest_error(text: &str) -> (String, String) {
 #[test]
 fn manifest_errors_name_the_file_and_key() {
     let job = "[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n";
+    let real_eval = "[[jobs]]\nkind = \"eval\"\nscenario = \"heckstrasse\"\nseeds = [31]\n";
+    let other_model = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/roundabout.json")
+        .to_str()
+        .unwrap()
+        .to_string();
     let cases = [
         (
             job.replace("simulate", "teleport"),
@@ -851,6 +863,49 @@ fn manifest_errors_name_the_file_and_key() {
             "jobs[0].scenario",
             "kind 'cosim' runs SUMO, but 'heckstrasse' is a real inD/rounD site",
         ),
+        // A real site's eval jobs: its recordings come from `data`, and a seed is the id of
+        // one of them (derived seeds never are).
+        (
+            real_eval.to_string(),
+            "jobs[0].params.data",
+            "missing: 'heckstrasse' is a real inD site: give data = \"DIR\"",
+        ),
+        (
+            real_eval.replace("seeds = [31]", "seeds = [31, 7]"),
+            "jobs[0].seeds",
+            "7 is not a recording of the real site 'heckstrasse' (its recordings: 30, 31, 32)",
+        ),
+        (
+            real_eval.replace("seeds = [31]", "replicates = 2"),
+            "jobs[0].replicates",
+            "'heckstrasse' is a real site: give seeds = [..], ids of its recordings (30, 31, 32)",
+        ),
+        // A model of another scenario, refused as each kind's run would.
+        (
+            format!(
+                "{job}[[jobs]]\nkind = \"cosim\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+                 [jobs.params]\nmodel = {other_model:?}\n"
+            ),
+            "jobs[1].params.model",
+            "roundabout.json: trained for scenario \"roundabout\", not \"t_junction\"",
+        ),
+        (
+            format!(
+                "[[jobs]]\nkind = \"eval\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+                 [jobs.params]\nmodel = {other_model:?}\n"
+            ),
+            "jobs[0].params.model",
+            "roundabout.json: the model was trained for scenario 'roundabout', not 't_junction'",
+        ),
+        (
+            format!(
+                "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+                 [jobs.params]\nsweep = [\"density=1\"]\nmodel = {:?}\n",
+                data_dir().join("broken/scenario.toml").to_str().unwrap()
+            ),
+            "jobs[0].params.model",
+            "broken/scenario.toml: not a GRIT model",
+        ),
     ];
     for (text, key, what) in cases {
         let (err, file) = manifest_error(&text);
@@ -919,4 +974,52 @@ fn scenario_files_are_validated_with_the_manifest() {
             assert!(err.contains(want), "{to}: '{want}' not in: {err}");
         }
     }
+}
+
+#[test]
+fn a_goal_off_the_map_is_refused_with_the_manifest_naming_the_scenario_file_and_goal() {
+    // A copy of the T-junction whose goal G0 lies 15 km from every lane: every job on it would
+    // fail preparing the map, so the manifest is refused, naming the entry, the scenario file,
+    // the net and the goal, whatever the kind (each entry's scenario is checked, its net
+    // loaded once).
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    let net = src.join("t_junction.net.xml");
+    let text = std::fs::read_to_string(src.join("scenario.toml"))
+        .unwrap()
+        .replace(
+            "net = \"t_junction.net.xml\"",
+            &format!("net = {:?}", net.to_str().unwrap()),
+        );
+    let off = text.replacen("x = 150.0\n", "x = 15000.0\n", 1);
+    assert_ne!(off, text);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scenario.toml");
+    std::fs::write(&file, &off).unwrap();
+    let good = "[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n";
+    for kind in ["simulate", "eval", "cosim"] {
+        let (err, manifest) = manifest_error(&format!(
+            "{good}[[jobs]]\nkind = \"{kind}\"\nscenario_file = {:?}\nseeds = [1]\n{good}",
+            file.to_str().unwrap()
+        ));
+        for want in [
+            format!("{manifest}: jobs[1].scenario_file: {}: ", file.display()),
+            format!(
+                "{}: goal G0 at (15000, 78.4) lies on no drivable lane",
+                net.display()
+            ),
+        ] {
+            assert!(err.contains(&want), "{kind}: '{want}' not in: {err}");
+        }
+    }
+    // The same scenario with its goal back on the map validates.
+    std::fs::write(&file, &text).unwrap();
+    let m = grit_sumo::batch::Manifest::parse(
+        &dir.path().join("m.toml"),
+        &format!(
+            "{good}[[jobs]]\nkind = \"simulate\"\nscenario_file = {:?}\nseeds = [1]\n",
+            file.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    assert_eq!(m.jobs.len(), 2);
 }
