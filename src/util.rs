@@ -33,20 +33,54 @@ impl From<IoError> for crate::Error {
     }
 }
 
+/// The directory a file `path` is written in: its parent, `.` for a bare name.
+fn dir_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Refuses a directory `dir` that exists and is not a directory (an output cannot go in it).
+fn check_dir_target(dir: &Path) -> Result<(), IoError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(IoError::new(
+            dir,
+            std::io::Error::other("exists and is not a directory"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks, without writing anything, that [`write_atomic`] (or [`temp_beside`] and
+/// [`persist`]) can put a file at each of `paths`: its directory, if it exists, is a
+/// directory, and the path itself is not a directory (which a rename cannot replace). A
+/// command that checks all its outputs first leaves its output directory as it was when it
+/// refuses one. The error names the path.
+pub fn check_file_targets<P: AsRef<Path>>(paths: &[P]) -> Result<(), IoError> {
+    for p in paths {
+        let p = p.as_ref();
+        check_dir_target(&dir_of(p))?;
+        // Not following a symbolic link: a rename replaces the link, whatever it points to.
+        if std::fs::symlink_metadata(p).is_ok_and(|m| m.is_dir()) {
+            return Err(IoError::new(
+                p,
+                std::io::Error::new(
+                    std::io::ErrorKind::IsADirectory,
+                    "exists and is a directory, where a file is to be written",
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// A new temporary file beside `path` (same directory, created if missing, name starting
 /// `.tmp-` and ending `suffix`), readable by all like any other output (tempfile's default is
 /// owner-only). Write it, then [`persist`] it to `path`; dropped instead, it is removed.
 pub fn temp_beside(path: &Path, suffix: &str) -> Result<tempfile::NamedTempFile, IoError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if dir.exists() && !dir.is_dir() {
-        return Err(IoError::new(
-            &dir,
-            std::io::Error::other("exists and is not a directory"),
-        ));
-    }
+    let dir = dir_of(path);
+    check_dir_target(&dir)?;
     std::fs::create_dir_all(&dir).map_err(|e| IoError::new(&dir, e))?;
     let mut builder = tempfile::Builder::new();
     builder.prefix(".tmp-").suffix(suffix);
@@ -195,6 +229,48 @@ pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
         s.trim_start_matches('-').to_string()
     } else {
         s
+    }
+}
+
+#[cfg(test)]
+mod target_tests {
+    use super::{check_file_targets, write_bytes_atomic};
+
+    #[test]
+    fn file_targets_are_refused_where_a_write_would_fail_and_only_there() {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path();
+        std::fs::create_dir(d.join("dir")).unwrap();
+        std::fs::write(d.join("file"), "x").unwrap();
+        // Absent, an existing file, and a file in a directory yet to be made: writable.
+        let fine = [d.join("new.csv"), d.join("file"), d.join("sub/new.csv")];
+        check_file_targets(&fine).unwrap();
+        // A directory where the file goes, and a file where its directory goes: refused, the
+        // path named, as the write itself would fail.
+        for (target, named, what) in [
+            (d.join("dir"), d.join("dir"), "exists and is a directory"),
+            (
+                d.join("file/x.csv"),
+                d.join("file"),
+                "exists and is not a directory",
+            ),
+        ] {
+            let e = check_file_targets(&[&fine[0], &target]).unwrap_err();
+            assert_eq!(e.path, named);
+            assert!(e.to_string().contains(what), "{e}");
+            assert!(write_bytes_atomic(&target, b"y").is_err());
+        }
+        // Nothing was written by the checks.
+        assert!(!d.join("new.csv").exists() && !d.join("sub").exists());
+        // A symbolic link to a directory is replaced by a rename, not refused.
+        #[cfg(unix)]
+        {
+            std::os::unix::fs::symlink(d.join("dir"), d.join("link")).unwrap();
+            check_file_targets(&[d.join("link")]).unwrap();
+            write_bytes_atomic(&d.join("link"), b"z").unwrap();
+            assert_eq!(std::fs::read(d.join("link")).unwrap(), b"z");
+            assert!(d.join("dir").is_dir());
+        }
     }
 }
 

@@ -431,3 +431,64 @@ fn demand_limits_and_repeated_arms_are_refused() {
     }
     assert!(!out.exists(), "nothing is written on bad input");
 }
+
+/// Every file and directory under `dir` with the bytes of each file, by relative path.
+fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            if p.is_dir() {
+                stack.push(p);
+                out.push((rel, None));
+            } else {
+                out.push((rel, Some(std::fs::read(&p).unwrap())));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn an_output_name_taken_by_a_directory_is_refused_before_anything_is_written() {
+    // An --out holding an earlier run's file and, under one of the output names, a directory:
+    // the run is refused at once, naming that path, and --out is left exactly as it was (no
+    // new recording beside the old files, no temporary file).
+    for taken in [
+        "summary.json",
+        "map.svg",
+        "t_junction.net.xml",
+        "03_tracks.csv",
+        "03_recordingMeta.csv",
+    ] {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("out");
+        std::fs::create_dir_all(out.join(taken)).unwrap();
+        std::fs::write(out.join(taken).join("keep.txt"), "mine").unwrap();
+        std::fs::write(out.join("03_tracksMeta.csv"), "an earlier run\n").unwrap();
+        let before = tree(&out);
+        let o = grit(&[
+            "simulate",
+            "--scenario",
+            "t_junction",
+            "--seed",
+            "3",
+            "--duration",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(!o.status.success(), "{taken}: accepted");
+        let err = String::from_utf8_lossy(&o.stderr);
+        let want = format!(
+            "{}: exists and is a directory, where a file is to be written",
+            out.join(taken).display()
+        );
+        assert!(err.contains(&want), "{taken}: '{want}' not in: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+        assert_eq!(tree(&out), before, "{taken}: --out changed");
+    }
+}

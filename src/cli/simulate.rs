@@ -83,6 +83,17 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         params.demand.set_arm_rates(rates.iter().cloned());
     }
     synthetic::validate_demand(&scenario, &params.demand)?;
+    // Every output is checked before the run and before anything is written: a refused one
+    // leaves --out as it was.
+    let net = synthetic::net_path(&scenario)?;
+    let net_name = net.file_name().context("the scenario's net has no file name")?;
+    let id = u32::try_from(a.seed).context("the seed is not a recording id")?;
+    let mut targets: Vec<PathBuf> = grit_sumo::data::ind::file_names(id)
+        .iter()
+        .map(|n| a.out.join(n))
+        .collect();
+    targets.extend([net_name, "map.svg".as_ref(), "summary.json".as_ref()].map(|n| a.out.join(n)));
+    grit_sumo::util::check_file_targets(&targets)?;
 
     let bar = ProgressBar::new(1000);
     if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
@@ -101,10 +112,13 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     .with_context(|| format!("simulating scenario '{}' with seed {}", scenario.name, a.seed))?;
     bar.finish_and_clear();
 
+    anyhow::ensure!(
+        recording.meta.id == id,
+        "recording id {} is not the seed {id}",
+        recording.meta.id
+    );
     grit_sumo::data::write_recording(&a.out, &recording)?;
-    let net = synthetic::net_path(&scenario)?;
     let net_bytes = std::fs::read(&net).with_context(|| format!("reading {}", net.display()))?;
-    let net_name = net.file_name().context("the scenario's net has no file name")?;
     grit_sumo::util::write_bytes_atomic(&a.out.join(net_name), &net_bytes)?;
     let map = grit_sumo::map::load_sumo_net(&net)?;
     let goals: Vec<GoalMark> = scenario
