@@ -212,3 +212,71 @@ fn grit_reads_scenarios_from_grit_data_dir() {
     );
     assert!(!out_dir.exists());
 }
+
+#[test]
+fn grit_scenarios_lists_the_data_directory_and_names_a_broken_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = data_dir_with_a_copy(tmp.path());
+    let list = |json: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_grit"));
+        c.arg("scenarios").env("GRIT_DATA_DIR", &dir);
+        if json {
+            c.arg("--json");
+        }
+        c.output().unwrap()
+    };
+    let o = list(false);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains(&dir.display().to_string()), "{text}");
+    let t_copy = text
+        .lines()
+        .find(|l| l.starts_with("t_copy "))
+        .expect("t_copy listed");
+    assert!(
+        t_copy.contains("SUMO") && t_copy.contains(" 3 ") && t_copy.contains(" no "),
+        "{t_copy}"
+    );
+    let heck = text.lines().find(|l| l.starts_with("heckstrasse ")).unwrap();
+    assert!(heck.contains("inD site"), "{heck}");
+    let o = list(true);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        names,
+        [
+            "bendplatz",
+            "crossroad_marked",
+            "crossroad_unmarked",
+            "frankenberg",
+            "heckstrasse",
+            "round",
+            "roundabout",
+            "t_copy",
+            "t_junction"
+        ]
+    );
+    let rb = rows.iter().find(|r| r["name"] == "roundabout").unwrap();
+    assert_eq!(rb["goals"], 4);
+    assert!(rb["model"].as_str().unwrap().ends_with("models/roundabout.json"));
+    assert!(rows.iter().find(|r| r["name"] == "t_copy").unwrap()["model"].is_null());
+    // A scenario file that does not parse: listed with its error, the others still listed,
+    // and the exit status says so.
+    std::fs::write(
+        dir.join("sumo_nets").join("t_copy").join("scenario.toml"),
+        "name = [",
+    )
+    .unwrap();
+    let o = list(false);
+    let text = String::from_utf8_lossy(&o.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    let line = text.lines().find(|l| l.starts_with("t_copy ")).unwrap();
+    assert!(
+        line.contains("error:") && line.contains("scenario.toml"),
+        "{line}"
+    );
+    assert!(text.lines().any(|l| l.starts_with("t_junction ")), "{text}");
+    assert!(err.contains("1 scenario file(s) do not load: t_copy"), "{err}");
+}

@@ -11,6 +11,7 @@ mod demo;
 mod eval;
 mod explain;
 mod map;
+mod scenarios;
 mod sim;
 mod simulate;
 mod stress;
@@ -34,6 +35,8 @@ pub struct Cli {
 /// All subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// List the scenarios (SUMO junctions and real sites) with their goals and default models.
+    Scenarios(scenarios::ScenariosArgs),
     /// Simulate a SUMO scenario and write an inD-format recording, its map and a summary.
     Simulate(simulate::SimulateArgs),
     /// Build a GRIT dataset (samples × reachable goals with the nine features) as CSV.
@@ -181,6 +184,7 @@ pub fn main() -> ExitCode {
     };
     init_tracing(cli.log.as_deref());
     let result: anyhow::Result<()> = match cli.command {
+        Command::Scenarios(a) => scenarios::run(a),
         Command::Simulate(a) => simulate::run(a),
         Command::Demo(a) => demo::run(a),
         Command::Dataset(a) => dataset::run(a),
