@@ -126,10 +126,12 @@ pub fn data_dir() -> Result<&'static Path, EmbeddedError> {
 /// that is an error naming it.
 pub fn extract_to(dir: &Path) -> Result<(), EmbeddedError> {
     let io = |path: &Path, e: std::io::Error| EmbeddedError::Io(crate::util::IoError::new(path, e));
-    if dir.join(COMPLETE_MARKER).is_file() {
-        return Ok(());
-    }
+    // A copy appears whole (one rename, marker inside), so a directory seen existing is
+    // complete exactly when its marker is there.
     if dir.exists() {
+        if dir.join(COMPLETE_MARKER).is_file() {
+            return Ok(());
+        }
         return Err(EmbeddedError::DataDir {
             message: format!(
                 "{}: exists but is not a complete copy of the embedded scenarios and models \

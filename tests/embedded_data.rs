@@ -280,3 +280,23 @@ fn grit_scenarios_lists_the_data_directory_and_names_a_broken_file() {
     assert!(text.lines().any(|l| l.starts_with("t_junction ")), "{text}");
     assert!(err.contains("1 scenario file(s) do not load: t_copy"), "{err}");
 }
+
+#[test]
+fn processes_extracting_at_once_all_end_with_one_complete_copy() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("cache").join("data-race");
+    let results: Vec<_> = std::thread::scope(|s| {
+        let hs: Vec<_> = (0..4).map(|_| s.spawn(|| embedded::extract_to(&dir))).collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for r in &results {
+        assert!(r.is_ok(), "{r:?}");
+    }
+    assert!(tree_of(&dir) == tree_of(checkout()));
+    // The losers' temporary directories are gone.
+    let left: Vec<_> = std::fs::read_dir(tmp.path().join("cache"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, [std::ffi::OsString::from("data-race")]);
+}
