@@ -719,15 +719,30 @@ impl<'a> FeatureExtractor<'a> {
 #[derive(Debug, Clone)]
 pub struct OnlineFeatures<'a> {
     fx: FeatureExtractor<'a>,
-    /// Each tracked vehicle's first observed state, sorted by id (ids mostly arrive in
-    /// increasing order, so a new one is usually appended).
-    first: Vec<(u32, AgentState)>,
+    /// Each tracked vehicle, sorted by id (ids mostly arrive in increasing order, so a new
+    /// one is usually appended).
+    first: Vec<(u32, Tracked)>,
     view: FrameView,
     min_goals: usize,
     lazy: bool,
     /// Reused per target: its candidate lanes and reachable goals.
     cands: Vec<Candidate>,
     reach: Vec<ReachableGoal>,
+}
+
+/// What [`OnlineFeatures`] keeps per vehicle: its first observed state, and which start
+/// candidate gave each reachable goal at the last step.
+#[derive(Debug, Clone)]
+struct Tracked {
+    first: AgentState,
+    /// The start-candidate lanes of the last step, in candidate order.
+    lanes: Vec<LaneIdx>,
+    /// Per reachable goal then, in goal order: (goal, index into the candidates, goal type,
+    /// configured). [`goals::reachable_from_candidates_into`] depends on the candidates' lanes
+    /// in order (the first with a route to a goal is its start lane), the map and the first
+    /// heading only, so with the same lanes it gives these goals, starts and types again, each
+    /// start at its candidate's new projection.
+    pattern: Vec<(usize, u32, GoalType, bool)>,
 }
 
 /// What [`OnlineFeatures::step_into`] produces for one step, in reusable buffers.
@@ -825,15 +840,7 @@ impl<'a> OnlineFeatures<'a> {
         self.view
             .rebuild_with(self.fx.pm, agents.iter().copied(), &is_target);
         for a in agents.iter().filter(|a| is_target(a)) {
-            let first = self.first_or_insert(a.id, &a.state);
-            self.fx.reachable_in_frame_into(
-                a.id,
-                &a.state,
-                &first,
-                &self.view,
-                &mut self.cands,
-                &mut self.reach,
-            );
+            self.reachable(a);
             if self.reach.is_empty() {
                 continue;
             }
@@ -878,25 +885,85 @@ impl<'a> OnlineFeatures<'a> {
             .collect()
     }
 
-    /// The first observed state of vehicle `id`, storing `state` as that when it has none.
-    fn first_or_insert(&mut self, id: u32, state: &AgentState) -> AgentState {
+    /// The index in `first` of vehicle `id`, adding it with `state` as its first observed
+    /// state when it is new.
+    fn track_index(&mut self, id: u32, state: &AgentState) -> usize {
+        let new = || Tracked {
+            first: *state,
+            lanes: Vec::new(),
+            pattern: Vec::new(),
+        };
         if self.first.last().is_none_or(|e| e.0 < id) {
-            self.first.push((id, *state));
-            return *state;
+            self.first.push((id, new()));
+            return self.first.len() - 1;
         }
         match self.first.binary_search_by_key(&id, |e| e.0) {
-            Ok(i) => self.first[i].1,
+            Ok(i) => i,
             Err(i) => {
-                self.first.insert(i, (id, *state));
-                *state
+                self.first.insert(i, (id, new()));
+                i
             }
         }
+    }
+
+    /// The reachable goals of target `a` of this step's view into `self.reach`, as
+    /// [`FeatureExtractor::reachable_in_frame_into`] finds them (goal types from the vehicle's
+    /// first observed state). When the view holds the vehicle's start candidates and their
+    /// lanes are those of the vehicle's last step, the goals are rebuilt from the last step's
+    /// pattern ([`Tracked::pattern`]): the same goals, start lanes and types, with this
+    /// step's projections.
+    fn reachable(&mut self, a: &FrameAgent) {
+        let t = self.track_index(a.id, &a.state);
+        let first = self.first[t].1.first;
+        let view = &self.view;
+        let p = Point::new(a.state.x, a.state.y);
+        let from_view = view.agent_at(a.id, &p).filter(|&i| {
+            view.has_cands[i as usize]
+                && view.agents[i as usize].state.heading.to_bits() == a.state.heading.to_bits()
+        });
+        let Some(i) = from_view else {
+            self.fx
+                .reachable_in_frame_into(a.id, &a.state, &first, view, &mut self.cands, &mut self.reach);
+            self.first[t].1.pattern.clear();
+            self.first[t].1.lanes.clear();
+            return;
+        };
+        let i = i as usize;
+        let cands = &view.cands[view.cand_start[i] as usize..view.cand_start[i + 1] as usize];
+        let tr = &mut self.first[t].1;
+        self.reach.clear();
+        if !tr.lanes.is_empty() && tr.lanes.iter().copied().eq(cands.iter().map(|c| c.lane)) {
+            self.reach
+                .extend(tr.pattern.iter().map(|&(goal, k, goal_type, type_configured)| {
+                    let c = &cands[k as usize];
+                    ReachableGoal {
+                        goal,
+                        start_lane: c.lane,
+                        start: c.projection,
+                        goal_type,
+                        type_configured,
+                    }
+                }));
+            return;
+        }
+        goals::reachable_from_candidates_into(self.fx.pm, cands, first.heading, &mut self.reach);
+        tr.lanes.clear();
+        tr.lanes.extend(cands.iter().map(|c| c.lane));
+        tr.pattern.clear();
+        tr.pattern.extend(self.reach.iter().map(|r| {
+            // Candidate lanes are distinct: the start lane's candidate is the one with its lane.
+            let k = cands
+                .iter()
+                .position(|c| c.lane == r.start_lane)
+                .expect("a start lane is a candidate");
+            (r.goal, k as u32, r.goal_type, r.type_configured)
+        }));
     }
 
     /// The first observed state of a vehicle.
     pub fn first_state(&self, id: u32) -> Option<&AgentState> {
         let i = self.first.binary_search_by_key(&id, |e| e.0).ok()?;
-        Some(&self.first[i].1)
+        Some(&self.first[i].1.first)
     }
 
     /// Forgets a vehicle that has left (or reached its goal).

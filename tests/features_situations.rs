@@ -550,3 +550,83 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
     assert!(compared.iter().all(|&c| c > 200), "{compared:?}");
     assert!(oncoming_found > 200, "{oncoming_found}");
 }
+
+#[test]
+fn online_reachable_goals_equal_the_definition_as_cars_drive_and_drift() {
+    // Cars drive along lanes (continuing on a successor at a lane's end), drifting sideways
+    // and turning a little, and now and then jumping elsewhere, so their start candidates
+    // stay the same over many steps and change now and then. Every step, the online goals of
+    // every car (reusing the last step's pattern when the candidates' lanes are unchanged)
+    // equal the definition from the car's first observed state: goals, start lanes,
+    // projections and goal types, bit for bit.
+    use grit_sumo::features::OnlineFeatures;
+    use grit_sumo::map::query::{heading_at, point_at};
+    let mut next = rng::uniform(0x0a11_ce55_d21f_7e57u64);
+    let (mut steps, mut changed) = (0usize, 0usize);
+    for name in ["roundabout", "crossroad_marked"] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+        let lanes: Vec<usize> = (0..pm.map.lanes.len())
+            .filter(|&l| pm.map.lanes[l].drivable)
+            .collect();
+        let pick = |next: &mut dyn FnMut() -> f64| {
+            let l = lanes[(next() * lanes.len() as f64) as usize];
+            let len = *pm.map.lanes[l].centreline.arc.last().unwrap();
+            (l, next() * len, (next() - 0.5) * pm.map.lanes[l].width)
+        };
+        // (lane, arc length, lateral offset) per car.
+        let mut cars: Vec<(usize, f64, f64)> = (0..12).map(|_| pick(&mut next)).collect();
+        let mut online = OnlineFeatures::new(&pm);
+        let mut last: Vec<Option<Vec<grit_sumo::map::LaneIdx>>> = vec![None; cars.len()];
+        for _ in 0..400 {
+            let mut agents = Vec::new();
+            for (i, car) in cars.iter_mut().enumerate() {
+                let (l, s, off) = *car;
+                let c = &pm.map.lanes[l].centreline;
+                let p = point_at(c, s);
+                let h = heading_at(c, s);
+                let state = st(
+                    p.x - off * h.sin(),
+                    p.y + off * h.cos(),
+                    wrap_angle(h + 0.3 * off),
+                    8.0,
+                );
+                agents.push(agent(i as u32, AgentClass::Car, state));
+                // Next step: 0.5 m on, a small drift, sometimes a jump.
+                let len = *c.arc.last().unwrap();
+                *car = if next() < 0.01 {
+                    pick(&mut next)
+                } else if s + 0.5 <= len {
+                    (l, s + 0.5, (off + (next() - 0.5) * 0.2).clamp(-2.0, 2.0))
+                } else {
+                    match pm.map.lanes[l].successors.first() {
+                        Some(&n) => (n as usize, 0.0, off),
+                        None => pick(&mut next),
+                    }
+                };
+            }
+            let out = online.step(&agents, |_| true);
+            for a in &agents {
+                let first = *online.first_state(a.id).unwrap();
+                let want = grit_sumo::goals::reachable_goals(&pm, &a.state, &first);
+                let got = out
+                    .iter()
+                    .find(|(id, _)| *id == a.id)
+                    .map(|(_, g)| g.iter().map(|g| g.goal).collect::<Vec<_>>());
+                assert_eq!(got.unwrap_or_default(), want, "{name} car {}", a.id);
+                let cands: Vec<_> = pm
+                    .candidate_lanes(&grit_sumo::map::Point::new(a.state.x, a.state.y), a.state.heading)
+                    .iter()
+                    .map(|c| c.lane)
+                    .collect();
+                let k = a.id as usize;
+                changed += (last[k].as_ref() != Some(&cands)) as usize;
+                last[k] = Some(cands);
+                steps += 1;
+            }
+        }
+    }
+    // The candidates' lanes stay the same most steps (the pattern is reused) and change often
+    // enough (it is rebuilt).
+    assert!(changed > 200 && changed * 4 < steps, "{changed} of {steps}");
+}
