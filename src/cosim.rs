@@ -1451,9 +1451,27 @@ pub fn overhead_text(o: &Overhead) -> String {
     )
 }
 
+/// The files [`write_online_report`] writes into `dir`, in the order it writes them; `timing`:
+/// with the timing table and plots, written when some vehicle-step was timed (a command
+/// checking its outputs before the runs passes `true`: they may be written).
+pub fn online_report_files(dir: &Path, timing: bool) -> Vec<PathBuf> {
+    let mut paths = eval::evaluation_files(dir, timing);
+    paths.extend(ONLINE_REPORT_EXTRA.map(|n| dir.join(n)));
+    paths
+}
+
+/// The files [`write_online_report`] writes after [`eval::write_evaluation`]'s, in order.
+const ONLINE_REPORT_EXTRA: [&str; 4] = [
+    "samples_grit.csv",
+    "samples_no_dt.csv",
+    "overhead.txt",
+    "overhead.json",
+];
+
 /// Writes an online report into `dir`: [`eval::write_evaluation`] of the pooled metrics (with
 /// the GRIT time per vehicle-step as timing), `samples_grit.csv` and `samples_no_dt.csv`
-/// (every scored sample of each method), `overhead.txt` and `overhead.json`. Returns the paths written.
+/// (every scored sample of each method), `overhead.txt` and `overhead.json`. Returns the paths
+/// written ([`online_report_files`]).
 pub fn write_online_report(
     dir: &Path,
     title: &str,
@@ -1491,6 +1509,7 @@ pub fn write_online_report(
     let json = serde_json::to_string_pretty(&total).map_err(|e| crate::Error::Other(e.to_string()))? + "\n";
     crate::util::write_bytes_atomic(&p, json.as_bytes())?;
     paths.push(p);
+    debug_assert_eq!(paths, online_report_files(dir, !timings.is_empty()));
     Ok(paths)
 }
 

@@ -689,19 +689,34 @@ pub fn time_inference(
 
 /// Writes an evaluation into `dir`: [`eval::write_evaluation`]'s tables and plots, and the
 /// per-sample predictions of each method (`predictions_grit.csv`, `predictions_grit_no_dt.csv`).
-/// Returns the paths written.
+/// Returns the paths written (for an [`evaluate`] result, [`eval_dir_files`]).
 pub fn write_eval_dir(dir: &Path, title: &str, ev: &Evaluation) -> Result<Vec<PathBuf>, Error> {
     let mut paths = eval::write_evaluation(dir, title, &ev.evals, &ev.timings)?;
     for (e, s) in ev.evals.iter().zip(&ev.samples) {
-        let name = format!(
-            "predictions_{}.csv",
-            e.method.to_ascii_lowercase().replace('-', "_")
-        );
-        let p = dir.join(name);
+        let p = dir.join(predictions_file_name(&e.method));
         eval::write_predictions_csv(&p, s)?;
         paths.push(p);
     }
     Ok(paths)
+}
+
+/// The per-sample predictions file of a method in an evaluation directory:
+/// `predictions_<method>.csv`, lower case with `_` for `-` (`predictions_grit_no_dt.csv`).
+fn predictions_file_name(method: &str) -> String {
+    format!(
+        "predictions_{}.csv",
+        method.to_ascii_lowercase().replace('-', "_")
+    )
+}
+
+/// The files [`write_eval_dir`] writes into `dir` for an [`evaluate`] result (GRIT and
+/// GRIT-no-DT), in the order it writes them; `timing`: with inference timings
+/// ([`time_inference`]). A command checks them ([`crate::util::check_file_targets`]) before
+/// it does any work, so that a name it cannot write leaves `dir` as it was.
+pub fn eval_dir_files(dir: &Path, timing: bool) -> Vec<PathBuf> {
+    let mut paths = eval::evaluation_files(dir, timing);
+    paths.extend([GRIT, GRIT_NO_DT].map(|m| dir.join(predictions_file_name(m))));
+    paths
 }
 
 /// Per-method accuracy by fraction observed (11 values) and bin average, as a compact table

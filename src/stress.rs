@@ -391,6 +391,13 @@ pub const REPORT_FILES: [&str; 7] = [
     "summary.txt",
 ];
 
+/// The files [`write_stress_report`] may write into `dir` ([`REPORT_FILES`], in the order it
+/// writes them; the plots are written when some setting has samples). `grit stress` checks
+/// them ([`crate::util::check_file_targets`]) before it runs anything.
+pub fn report_files(dir: &Path) -> Vec<PathBuf> {
+    REPORT_FILES.iter().map(|n| dir.join(n)).collect()
+}
+
 /// Writes the report into `dir`: `stress.csv` (one row per setting: accuracy and normalised
 /// entropy averaged over the fractions and over all samples with SEM, for GRIT and
 /// GRIT-no-DT), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
@@ -568,6 +575,10 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
     let p = dir.join("summary.txt");
     crate::util::write_bytes_atomic(&p, txt.as_bytes())?;
     paths.push(p);
+    debug_assert!(
+        paths.iter().all(|p| report_files(dir).contains(p)),
+        "{paths:?} not all in REPORT_FILES"
+    );
     Ok((paths, txt))
 }
 

@@ -198,6 +198,11 @@ fn train_then_eval_end_to_end_deterministic_and_model_checks() {
     ] {
         assert!(d.join("ev").join(f).is_file(), "{f} missing");
     }
+    // The names `grit eval` checks before it works are exactly the files it wrote.
+    assert_eq!(
+        names_in(&d.join("ev")),
+        names_of(&grit_sumo::pipeline::eval_dir_files(&d.join("ev"), true))
+    );
     let metrics = std::fs::read_to_string(d.join("ev/metrics.csv")).unwrap();
     assert_eq!(
         metrics.lines().filter(|l| l.starts_with("GRIT,")).count(),
@@ -817,6 +822,98 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
         .map(|e| e.file_name())
         .collect();
     assert_eq!(left.len(), 1, "{left:?}");
+}
+
+/// Every entry under `dir` (relative path; a file's bytes, `None` for a directory), sorted.
+fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            if p.is_dir() {
+                stack.push(p);
+                out.push((rel, None));
+            } else {
+                out.push((rel, Some(std::fs::read(&p).unwrap())));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The names of the entries directly in `dir`, sorted.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// The file names of `paths`, sorted.
+fn names_of(paths: &[std::path::PathBuf]) -> Vec<String> {
+    let mut v: Vec<String> = paths
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Asserts that `o` failed saying that `path` exists and is a directory, without a panic.
+fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
+    assert!(!o.status.success(), "{}: accepted", path.display());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let want = format!(
+        "{}: exists and is a directory, where a file is to be written",
+        path.display()
+    );
+    assert!(err.contains(&want), "'{want}' not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn eval_refuses_an_output_name_taken_by_a_directory_before_any_work() {
+    // --out holds an earlier run's file and, under the last name `grit eval` writes, a
+    // directory: the command is refused before it simulates the recordings or writes
+    // anything, naming that path, and --out is left exactly as it was.
+    let tmp = tempfile::tempdir().unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
+    let out = tmp.path().join("ev");
+    let last = grit_sumo::pipeline::eval_dir_files(&out, true).pop().unwrap();
+    assert!(last.ends_with("predictions_grit_no_dt.csv"), "{}", last.display());
+    std::fs::create_dir_all(&last).unwrap();
+    std::fs::write(last.join("keep.txt"), "mine").unwrap();
+    std::fs::write(out.join("metrics.csv"), "an earlier run\n").unwrap();
+    let before = tree(&out);
+    let o = grit(
+        tmp.path(),
+        &[
+            "eval",
+            "--scenario",
+            "t_junction",
+            "--model",
+            model.to_str().unwrap(),
+            "--recordings",
+            "rec",
+            "--duration",
+            "60",
+            "--ids",
+            "7",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(tree(&out), before, "--out changed");
+    assert_refused_as_directory(&o, &last);
+    assert!(
+        !tmp.path().join("rec").exists(),
+        "recordings simulated before the check"
+    );
 }
 
 #[test]

@@ -9,6 +9,7 @@ use grit_sumo::scenario::Scenario;
 use grit_sumo::simulate::{simulate_scenario, SimulateParams};
 use grit_sumo::sumo::test_lock;
 use grit_sumo::tree::GritModel;
+use std::path::Path;
 use std::sync::OnceLock;
 
 const SCENARIO: &str = "t_junction";
@@ -324,6 +325,102 @@ fn cli_errors_and_report() {
     assert!(left.is_empty(), "{left:?}");
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     assert!(metrics.contains("GRIT-no-DT"), "{metrics}");
+    // The names `grit cosim` checks before it runs are exactly the files it wrote.
+    let mut expected = cosim::online_report_files(&out, true);
+    expected.push(out.join("predictions_seed9.csv"));
+    assert_eq!(names_in(&out), names_of(&expected));
+}
+
+/// Every entry under `dir` (relative path; a file's bytes, `None` for a directory), sorted.
+fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            if p.is_dir() {
+                stack.push(p);
+                out.push((rel, None));
+            } else {
+                out.push((rel, Some(std::fs::read(&p).unwrap())));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The names of the entries directly in `dir`, sorted.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// The file names of `paths`, sorted.
+fn names_of(paths: &[std::path::PathBuf]) -> Vec<String> {
+    let mut v: Vec<String> = paths
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Asserts that `o` failed saying that `path` exists and is a directory, without a panic.
+fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
+    assert!(!o.status.success(), "{}: accepted", path.display());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let want = format!(
+        "{}: exists and is a directory, where a file is to be written",
+        path.display()
+    );
+    assert!(err.contains(&want), "'{want}' not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn cosim_refuses_an_output_name_taken_by_a_directory_before_any_work() {
+    // --out holds an earlier run's file and, under the last name `grit cosim` writes, a
+    // directory: the command is refused before it trains or runs anything, naming that path,
+    // and --out is left exactly as it was (no model.json, no predictions log).
+    let exe = env!("CARGO_BIN_EXE_grit");
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("rep");
+    let last = cosim::online_report_files(&out, true).pop().unwrap();
+    assert!(last.ends_with("overhead.json"), "{}", last.display());
+    std::fs::create_dir_all(&last).unwrap();
+    std::fs::write(last.join("keep.txt"), "mine").unwrap();
+    std::fs::write(out.join("metrics.csv"), "an earlier run\n").unwrap();
+    let before = tree(&out);
+    let common = [
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--seed",
+        "9",
+        "--duration",
+        "40",
+        "--out",
+    ];
+    for extra in [
+        vec!["--model", model.to_str().unwrap()],
+        vec!["--train-seeds", "1"],
+    ] {
+        let o = std::process::Command::new(exe)
+            .args(common)
+            .arg(&out)
+            .args(&extra)
+            .output()
+            .unwrap();
+        assert_eq!(tree(&out), before, "{extra:?}: --out changed");
+        assert_refused_as_directory(&o, &last);
+    }
 }
 
 #[test]

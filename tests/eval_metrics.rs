@@ -561,12 +561,16 @@ fn summary_table_and_report_directory() {
     expected.sort();
     assert_eq!(names, expected);
     assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 8);
+    // The list a command checks before writing is the files written, in order.
+    assert_eq!(written, grit_sumo::eval::evaluation_files(tmp.path(), true));
     let summary = std::fs::read_to_string(tmp.path().join("summary.txt")).unwrap();
     assert!(summary.starts_with("heckstrasse\n\n"));
     // Without timings no timing files.
     let tmp = tempfile::tempdir().unwrap();
     let written = grit_sumo::eval::write_evaluation(tmp.path(), "x", &[a], &[]).unwrap();
     assert_eq!(written.len(), 5);
+    assert_eq!(written, grit_sumo::eval::evaluation_files(tmp.path(), false));
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 5);
 }
 
 #[test]

@@ -37,7 +37,7 @@ fn grit_and_no_dt_side_by_side() {
     let table = pipeline::grid_table(&g);
     assert_eq!(table.lines().count(), 3);
     assert_eq!(table.matches(" *").count(), 1, "{table}");
-    let ev = pipeline::evaluate(&g.model, &test).unwrap();
+    let mut ev = pipeline::evaluate(&g.model, &test).unwrap();
     assert_eq!(ev.evals.len(), 2);
     assert_eq!(ev.evals[0].method, pipeline::GRIT);
     assert_eq!(ev.evals[1].method, pipeline::GRIT_NO_DT);
@@ -77,6 +77,17 @@ fn grit_and_no_dt_side_by_side() {
     let files = pipeline::write_eval_dir(tmp.path(), "synth", &ev).unwrap();
     assert!(files.iter().all(|p| p.is_file()));
     assert!(tmp.path().join("predictions_grit_no_dt.csv").is_file());
+    // What `grit eval` checks before it works is what is written, in order, and nothing else.
+    assert_eq!(
+        files,
+        pipeline::eval_dir_files(tmp.path(), !ev.timings.is_empty())
+    );
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), files.len());
+    ev.timings = vec![("t".into(), grit_sumo::eval::timing_stats(&[1e-5, 2e-5]).unwrap())];
+    let tmp = tempfile::tempdir().unwrap();
+    let files = pipeline::write_eval_dir(tmp.path(), "synth", &ev).unwrap();
+    assert_eq!(files, pipeline::eval_dir_files(tmp.path(), true));
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), files.len());
 }
 
 #[test]

@@ -4,6 +4,7 @@
 use grit_sumo::cosim;
 use grit_sumo::scenario::Scenario;
 use grit_sumo::sumo::test_lock;
+use std::path::Path;
 
 #[test]
 fn tiny_grid_writes_table_and_plot_independent_of_workers() {
@@ -48,6 +49,8 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
     for f in grit_sumo::stress::REPORT_FILES {
         assert!(a.join(f).is_file(), "{f} missing");
     }
+    // The names `grit stress` checks before it runs are exactly the files it wrote.
+    assert_eq!(names_in(&a), names_of(&grit_sumo::stress::report_files(&a)));
     let table = std::fs::read_to_string(a.join("stress.csv")).unwrap();
     let rows: Vec<&str> = table.lines().collect();
     assert_eq!(rows.len(), 3, "{table}");
@@ -101,4 +104,91 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
         .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("trained for scenario"));
+}
+
+/// Every entry under `dir` (relative path; a file's bytes, `None` for a directory), sorted.
+fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
+            if p.is_dir() {
+                stack.push(p);
+                out.push((rel, None));
+            } else {
+                out.push((rel, Some(std::fs::read(&p).unwrap())));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The names of the entries directly in `dir`, sorted.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// The file names of `paths`, sorted.
+fn names_of(paths: &[std::path::PathBuf]) -> Vec<String> {
+    let mut v: Vec<String> = paths
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+/// Asserts that `o` failed saying that `path` exists and is a directory, without a panic.
+fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
+    assert!(!o.status.success(), "{}: accepted", path.display());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let want = format!(
+        "{}: exists and is a directory, where a file is to be written",
+        path.display()
+    );
+    assert!(err.contains(&want), "'{want}' not in: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn an_output_name_taken_by_a_directory_is_refused_before_any_run() {
+    // --out holds an earlier run's file and, under the last name `grit stress` writes, a
+    // directory: the command is refused before it runs anything, naming that path, and --out
+    // is left exactly as it was.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("st");
+    let last = grit_sumo::stress::report_files(&out).pop().unwrap();
+    assert!(last.ends_with("summary.txt"), "{}", last.display());
+    std::fs::create_dir_all(&last).unwrap();
+    std::fs::write(last.join("keep.txt"), "mine").unwrap();
+    std::fs::write(out.join("stress.csv"), "an earlier run\n").unwrap();
+    let before = tree(&out);
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "stress",
+            "--scenario",
+            "t_junction",
+            "--sweep",
+            "density=0.5",
+            "--seeds",
+            "1",
+            "--duration",
+            "5",
+            "--workers",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(tree(&out), before, "--out changed");
+    assert_refused_as_directory(&o, &last);
 }

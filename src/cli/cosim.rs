@@ -170,6 +170,31 @@ fn read_replay(
     })
 }
 
+/// The files `grit cosim` may write into `--out` for `seeds`, in the order it writes them:
+/// `model.json` (with `--train-seeds`), per seed `predictions_seed<seed>.csv` (without
+/// `--no-log`) and `replay_seed<seed>.{csv,svg,png}` (with `--replay`), the online report
+/// ([`cosim::online_report_files`], timing included) and `online_vs_offline.{csv,txt}` (with
+/// `--offline`). [`run`] checks them all before it writes anything.
+pub fn output_files(a: &CosimArgs, seeds: &[u64]) -> Vec<PathBuf> {
+    let mut paths = Vec::new();
+    if a.train_seeds.is_some() {
+        paths.push(a.out.join("model.json"));
+    }
+    for seed in seeds {
+        if !a.no_log {
+            paths.push(a.out.join(format!("predictions_seed{seed}.csv")));
+        }
+        if a.replay.is_some() {
+            paths.extend(["csv", "svg", "png"].map(|e| a.out.join(format!("replay_seed{seed}.{e}"))));
+        }
+    }
+    paths.extend(cosim::online_report_files(&a.out, true));
+    if a.offline {
+        paths.extend(["online_vs_offline.csv", "online_vs_offline.txt"].map(|n| a.out.join(n)));
+    }
+    paths
+}
+
 /// Runs `grit cosim`.
 pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let scenario = Scenario::by_name(&a.scenario)?;
@@ -195,6 +220,9 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         Some(_) => None,
         None => Some(load_model(&scenario, a.model.as_deref())?.0),
     };
+    // Every output is checked before the runs and before anything is written (--out is not
+    // even created): a refused one leaves --out as it was.
+    grit_sumo::util::check_file_targets(&output_files(&a, &seeds))?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let duration = a.duration.unwrap_or(src.sim.duration);
     let model = match (&a.train_seeds, given) {

@@ -36,6 +36,9 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
     if let Some(ids) = &a.ids {
         super::check_distinct("--ids", ids, "each recording is used once")?;
     }
+    // Every output is checked before any work (simulating missing recordings included) and
+    // before anything is written: a refused one leaves --out as it was.
+    grit_sumo::util::check_file_targets(&pipeline::eval_dir_files(&a.out, !a.no_timing))?;
     let (scenario, inputs) = a.source.resolve()?;
     let model_path = a
         .model

@@ -48,6 +48,9 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
     let src = synthetic::sumo_source(&scenario)?;
     let sweeps = stress::parse_sweeps(&a.sweep)?;
     let settings = stress::grid(&src.demand, &sweeps);
+    // Every output is checked before the runs and before anything is written: a refused one
+    // leaves --out as it was.
+    grit_sumo::util::check_file_targets(&stress::report_files(&a.out))?;
     for s in &settings {
         let mut d = (*src.demand).clone();
         s.apply(&mut d);

@@ -662,7 +662,8 @@ pub fn summary_table(evals: &[MethodEval]) -> String {
     out
 }
 
-/// The files [`write_evaluation`] writes into its directory.
+/// The files [`write_evaluation`] writes into its directory, in the order it writes them (the
+/// `timing.*` ones only with timings).
 pub const REPORT_FILES: [&str; 8] = [
     "metrics.csv",
     "comparison.csv",
@@ -673,6 +674,17 @@ pub const REPORT_FILES: [&str; 8] = [
     "timing.png",
     "summary.txt",
 ];
+
+/// The files [`write_evaluation`] writes into `dir` ([`REPORT_FILES`]), in the order it writes
+/// them; without `timing` (an empty `timings`) not the `timing.*` ones. A command checks them
+/// ([`crate::util::check_file_targets`]) before it writes anything.
+pub fn evaluation_files(dir: &Path, timing: bool) -> Vec<PathBuf> {
+    REPORT_FILES
+        .iter()
+        .filter(|n| timing || !n.starts_with("timing."))
+        .map(|n| dir.join(n))
+        .collect()
+}
 
 /// Writes a scenario's evaluation into `dir`: `metrics.csv` ([`write_metrics_csv`]),
 /// `comparison.csv` ([`write_comparison_csv`]), `fraction_observed.{svg,png}`
@@ -711,6 +723,7 @@ pub fn write_evaluation(
     let text = format!("{title}\n\n{}", summary_table(evals));
     crate::util::write_bytes_atomic(&p, text.as_bytes())?;
     out.push(p);
+    debug_assert_eq!(out, evaluation_files(dir, !timings.is_empty()));
     Ok(out)
 }
 
