@@ -8,6 +8,7 @@ use crate::explain;
 use crate::pipeline::{DemoContext, DemoStep, Progress, StepReport};
 use crate::verify::{self, native::NativeBackend, props, query::Domain, smt::Encoding, z3, Status};
 use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 /// Verifies the paper's four proposition families on the trained model with the native exact
@@ -31,6 +32,10 @@ impl Default for VerifyStep {
 impl DemoStep for VerifyStep {
     fn name(&self) -> &str {
         "verification"
+    }
+
+    fn output_files(&self, out: &Path) -> Vec<PathBuf> {
+        vec![out.join("verify").join("report.md")]
     }
 
     fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error> {
@@ -195,6 +200,10 @@ pub struct OnlineStep;
 impl DemoStep for OnlineStep {
     fn name(&self) -> &str {
         "online scoring in the running simulation"
+    }
+
+    fn output_files(&self, out: &Path) -> Vec<PathBuf> {
+        crate::cosim::online_report_files(&out.join("online"), true)
     }
 
     fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error> {

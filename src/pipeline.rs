@@ -818,6 +818,13 @@ pub struct DemoContext<'a> {
 pub trait DemoStep {
     /// The step's name (progress and report heading).
     fn name(&self) -> &str;
+    /// The files the step writes into the report directory `out` whose names are known before
+    /// the demo runs; [`run_demo`] checks them ([`crate::util::check_file_targets`]) before it
+    /// simulates or writes anything. None by default.
+    fn output_files(&self, out: &Path) -> Vec<PathBuf> {
+        let _ = out;
+        Vec::new()
+    }
     /// Runs the step.
     fn run(&self, ctx: &DemoContext<'_>, progress: &dyn Progress) -> Result<StepReport, Error>;
 }
@@ -864,6 +871,26 @@ fn counts(rows: &[Row]) -> (usize, usize, usize) {
     (tr.len(), sa.len(), rows.len())
 }
 
+/// The files [`run_demo`] writes into `out` whose names are known before it runs, in the order
+/// it writes them: the datasets, the model (`<scenario>.json`), `grid.csv`, `eval/`
+/// ([`eval_dir_files`]), each step's [`DemoStep::output_files`] and `report.md`. Not included:
+/// the recordings simulated into `out/recordings/` and the files named after the trained
+/// model (a step's `verify/smt/*.smt2`, `explain/tree-*`).
+pub fn demo_files(out: &Path, scenario: &str, steps: &[&dyn DemoStep]) -> Vec<PathBuf> {
+    let mut paths: Vec<PathBuf> = [Part::Train, Part::Valid, Part::Test]
+        .iter()
+        .map(|part| out.join(format!("dataset_{part}.csv")))
+        .collect();
+    paths.push(out.join(format!("{scenario}.json")));
+    paths.push(out.join("grid.csv"));
+    paths.extend(eval_dir_files(&out.join("eval"), true));
+    for s in steps {
+        paths.extend(s.output_files(out));
+    }
+    paths.push(out.join("report.md"));
+    paths
+}
+
 /// The demo: simulates the scenario's train, valid and test seeds into `out/recordings/`,
 /// builds the three datasets (CSV in `out/`), trains with the grid search (model and grid in
 /// `out/`), evaluates GRIT and GRIT-no-DT on the test seeds with inference timing (tables and
@@ -903,6 +930,9 @@ pub fn run_demo(
         return Err(Error::Other("demo seeds: no validation seed".into()));
     }
     let out = &opts.out;
+    // The outputs known up front are checked before anything is simulated or written: a
+    // refused one leaves `out` as it was.
+    crate::util::check_file_targets(&demo_files(out, &scenario.name, steps))?;
     let rec_dir = out.join("recordings");
     let inputs = Inputs {
         data: None,

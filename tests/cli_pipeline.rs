@@ -329,6 +329,51 @@ fn real_site_without_the_dataset_says_what_is_expected_where() {
     assert!(!d.join("x.csv").exists());
 }
 
+/// The steps `grit demo` runs after the evaluation, as its command line passes them.
+fn demo_steps() -> [&'static dyn grit_sumo::pipeline::DemoStep; 3] {
+    static VERIFY: std::sync::OnceLock<grit_sumo::demo::VerifyStep> = std::sync::OnceLock::new();
+    [
+        &grit_sumo::demo::OnlineStep,
+        VERIFY.get_or_init(grit_sumo::demo::VerifyStep::default),
+        &grit_sumo::demo::ExplainStep,
+    ]
+}
+
+#[test]
+fn demo_refuses_an_output_name_taken_by_a_directory_before_any_work() {
+    // --out holds an earlier run's file and, under the last name `grit demo` writes, a
+    // directory: the demo is refused before it simulates anything, naming that path, and
+    // --out is left exactly as it was (no recordings, datasets or model).
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("rep");
+    let last = grit_sumo::pipeline::demo_files(&out, "t_junction", &demo_steps())
+        .pop()
+        .unwrap();
+    assert!(last.ends_with("report.md"), "{}", last.display());
+    std::fs::create_dir_all(&last).unwrap();
+    std::fs::write(last.join("keep.txt"), "mine").unwrap();
+    std::fs::write(out.join("grid.csv"), "an earlier run\n").unwrap();
+    let before = tree(&out);
+    let o = grit(
+        tmp.path(),
+        &[
+            "demo",
+            "--out",
+            out.to_str().unwrap(),
+            "--duration",
+            "5",
+            "--train-seeds",
+            "1",
+            "--valid-seeds",
+            "2",
+            "--test-seeds",
+            "3",
+        ],
+    );
+    assert_eq!(tree(&out), before, "--out changed");
+    assert_refused_as_directory(&o, &last);
+}
+
 #[test]
 fn demo_writes_a_report() {
     let tmp = tempfile::tempdir().unwrap();
@@ -397,6 +442,10 @@ fn demo_writes_a_report() {
     let cells: Vec<&str> = grit_row.split('|').map(str::trim).collect();
     assert_eq!(cells[2], cells[3], "online vs offline accuracy: {grit_row}");
     assert!(std::fs::read_dir(rep.join("verify/smt")).unwrap().count() > 0);
+    // Every name `grit demo` checks before it runs is a file it wrote.
+    for p in grit_sumo::pipeline::demo_files(&rep, "t_junction", &demo_steps()) {
+        assert!(p.is_file(), "{} not written", p.display());
+    }
     grit_sumo::tree::GritModel::load(&rep.join("t_junction.json")).unwrap();
 }
 
