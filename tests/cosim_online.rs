@@ -10,6 +10,10 @@ use grit_sumo::simulate::{simulate_scenario, SimulateParams};
 use grit_sumo::sumo::test_lock;
 use grit_sumo::tree::GritModel;
 use std::path::Path;
+
+#[path = "support/outdir.rs"]
+mod outdir;
+use outdir::*;
 use std::sync::OnceLock;
 
 const SCENARIO: &str = "t_junction";
@@ -329,58 +333,6 @@ fn cli_errors_and_report() {
     let mut expected = cosim::online_report_files(&out, true);
     expected.push(out.join("predictions_seed9.csv"));
     assert_eq!(names_in(&out), names_of(&expected));
-}
-
-/// Every entry under `dir` (relative path; a file's bytes, `None` for a directory), sorted.
-fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-            if p.is_dir() {
-                stack.push(p);
-                out.push((rel, None));
-            } else {
-                out.push((rel, Some(std::fs::read(&p).unwrap())));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
-/// The names of the entries directly in `dir`, sorted.
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
-/// The file names of `paths`, sorted.
-fn names_of(paths: &[std::path::PathBuf]) -> Vec<String> {
-    let mut v: Vec<String> = paths
-        .iter()
-        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
-/// Asserts that `o` failed saying that `path` exists and is a directory, without a panic.
-fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
-    assert!(!o.status.success(), "{}: accepted", path.display());
-    let err = String::from_utf8_lossy(&o.stderr);
-    let want = format!(
-        "{}: exists and is a directory, where a file is to be written",
-        path.display()
-    );
-    assert!(err.contains(&want), "'{want}' not in: {err}");
-    assert!(!err.contains("panicked"), "{err}");
 }
 
 #[test]

@@ -3,6 +3,10 @@
 //! per scenario without teleports or gridlock and with every goal reached, bad input.
 
 use std::path::Path;
+
+#[path = "support/outdir.rs"]
+mod outdir;
+use outdir::*;
 use std::process::{Command, Output};
 
 const SCENARIOS: [&str; 4] = [
@@ -430,26 +434,6 @@ fn demand_limits_and_repeated_arms_are_refused() {
         }
     }
     assert!(!out.exists(), "nothing is written on bad input");
-}
-
-/// Every file and directory under `dir` with the bytes of each file, by relative path.
-fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-            if p.is_dir() {
-                stack.push(p);
-                out.push((rel, None));
-            } else {
-                out.push((rel, Some(std::fs::read(&p).unwrap())));
-            }
-        }
-    }
-    out.sort();
-    out
 }
 
 #[test]

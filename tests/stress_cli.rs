@@ -4,7 +4,9 @@
 use grit_sumo::cosim;
 use grit_sumo::scenario::Scenario;
 use grit_sumo::sumo::test_lock;
-use std::path::Path;
+#[path = "support/outdir.rs"]
+mod outdir;
+use outdir::*;
 
 #[test]
 fn tiny_grid_writes_table_and_plot_independent_of_workers() {
@@ -104,58 +106,6 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
         .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("trained for scenario"));
-}
-
-/// Every entry under `dir` (relative path; a file's bytes, `None` for a directory), sorted.
-fn tree(dir: &Path) -> Vec<(String, Option<Vec<u8>>)> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            let rel = p.strip_prefix(dir).unwrap().to_string_lossy().into_owned();
-            if p.is_dir() {
-                stack.push(p);
-                out.push((rel, None));
-            } else {
-                out.push((rel, Some(std::fs::read(&p).unwrap())));
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
-/// The names of the entries directly in `dir`, sorted.
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
-/// The file names of `paths`, sorted.
-fn names_of(paths: &[std::path::PathBuf]) -> Vec<String> {
-    let mut v: Vec<String> = paths
-        .iter()
-        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
-
-/// Asserts that `o` failed saying that `path` exists and is a directory, without a panic.
-fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
-    assert!(!o.status.success(), "{}: accepted", path.display());
-    let err = String::from_utf8_lossy(&o.stderr);
-    let want = format!(
-        "{}: exists and is a directory, where a file is to be written",
-        path.display()
-    );
-    assert!(err.contains(&want), "'{want}' not in: {err}");
-    assert!(!err.contains("panicked"), "{err}");
 }
 
 #[test]
