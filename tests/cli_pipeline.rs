@@ -354,10 +354,7 @@ fn demo_refuses_an_output_name_taken_by_a_directory_before_any_work() {
         .pop()
         .unwrap();
     assert!(last.ends_with("report.md"), "{}", last.display());
-    std::fs::create_dir_all(&last).unwrap();
-    std::fs::write(last.join("keep.txt"), "mine").unwrap();
-    std::fs::write(out.join("grid.csv"), "an earlier run\n").unwrap();
-    let before = tree(&out);
+    let before = take_with_a_directory(&out, &last, "grid.csv");
     let o = grit(
         tmp.path(),
         &[
@@ -887,10 +884,7 @@ fn eval_refuses_an_output_name_taken_by_a_directory_before_any_work() {
     let out = tmp.path().join("ev");
     let last = grit_sumo::pipeline::eval_dir_files(&out, true).pop().unwrap();
     assert!(last.ends_with("predictions_grit_no_dt.csv"), "{}", last.display());
-    std::fs::create_dir_all(&last).unwrap();
-    std::fs::write(last.join("keep.txt"), "mine").unwrap();
-    std::fs::write(out.join("metrics.csv"), "an earlier run\n").unwrap();
-    let before = tree(&out);
+    let before = take_with_a_directory(&out, &last, "metrics.csv");
     let o = grit(
         tmp.path(),
         &[

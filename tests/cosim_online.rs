@@ -346,10 +346,7 @@ fn cosim_refuses_an_output_name_taken_by_a_directory_before_any_work() {
     let out = tmp.path().join("rep");
     let last = cosim::online_report_files(&out, true).pop().unwrap();
     assert!(last.ends_with("overhead.json"), "{}", last.display());
-    std::fs::create_dir_all(&last).unwrap();
-    std::fs::write(last.join("keep.txt"), "mine").unwrap();
-    std::fs::write(out.join("metrics.csv"), "an earlier run\n").unwrap();
-    let before = tree(&out);
+    let before = take_with_a_directory(&out, &last, "metrics.csv");
     let common = [
         "cosim",
         "--scenario",

@@ -450,10 +450,7 @@ fn an_output_name_taken_by_a_directory_is_refused_before_anything_is_written() {
     ] {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("out");
-        std::fs::create_dir_all(out.join(taken)).unwrap();
-        std::fs::write(out.join(taken).join("keep.txt"), "mine").unwrap();
-        std::fs::write(out.join("03_tracksMeta.csv"), "an earlier run\n").unwrap();
-        let before = tree(&out);
+        let before = take_with_a_directory(&out, &out.join(taken), "03_tracksMeta.csv");
         let o = grit(&[
             "simulate",
             "--scenario",

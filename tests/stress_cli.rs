@@ -117,10 +117,7 @@ fn an_output_name_taken_by_a_directory_is_refused_before_any_run() {
     let out = tmp.path().join("st");
     let last = grit_sumo::stress::report_files(&out).pop().unwrap();
     assert!(last.ends_with("summary.txt"), "{}", last.display());
-    std::fs::create_dir_all(&last).unwrap();
-    std::fs::write(last.join("keep.txt"), "mine").unwrap();
-    std::fs::write(out.join("stress.csv"), "an earlier run\n").unwrap();
-    let before = tree(&out);
+    let before = take_with_a_directory(&out, &last, "stress.csv");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
         .args([
             "stress",

@@ -55,3 +55,13 @@ pub fn assert_refused_as_directory(o: &std::process::Output, path: &Path) {
     assert!(err.contains(&want), "'{want}' not in: {err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+/// Makes `taken` a directory holding a file of its own and writes `earlier` (an earlier
+/// run's output in the same `--out`), then returns the snapshot of `out` ([`tree`]) that a
+/// refusal must leave unchanged.
+pub fn take_with_a_directory(out: &Path, taken: &Path, earlier: &str) -> Vec<(String, Option<Vec<u8>>)> {
+    std::fs::create_dir_all(taken).unwrap();
+    std::fs::write(taken.join("keep.txt"), "mine").unwrap();
+    std::fs::write(out.join(earlier), "an earlier run\n").unwrap();
+    tree(out)
+}
