@@ -55,14 +55,15 @@
 //! ([`PreparedMap::several_goals_reachable`], which tests first the start lane that proved it
 //! at an earlier step); the frame view is rebuilt only when a vehicle appears.
 //!
-//! With [`CosimConfig::pipeline`] (`grit cosim --pipeline`) GRIT runs on a second thread,
-//! behind SUMO by the batches in flight (25 steps each, one simulated second; at most about
-//! four, so the progress bar can run a few simulated seconds ahead of GRIT's work and of the
-//! predictions log until the end): the main thread only steps SUMO, reads
-//! the states and hands them over, so on a machine with a free core GRIT's time overlaps
+//! With [`CosimConfig::pipeline`] (`grit cosim` on more than one core, or `--pipeline`) GRIT
+//! runs on a second thread, behind SUMO by the batches in flight (25 steps each, one simulated
+//! second; at most about four, so the progress bar can run a few simulated seconds ahead of
+//! GRIT's work and of the predictions log until the end): the main thread only steps SUMO,
+//! reads the states and hands them over, so on a machine with a free core GRIT's time overlaps
 //! SUMO's and the run's wall-clock time ([`Overhead::ratio_wall`]) stays close to SUMO's
 //! alone. The GRIT thread processes the steps in order, so every result is the inline one
-//! (tested). In batch runs that already use every core, leave it off.
+//! (tested). In batch runs that already use every core, leave it off
+//! ([`CosimConfig::for_scenario`] does).
 
 //! # Replay of an external vehicle
 //! With [`CosimConfig::replay`] a recorded trajectory (inD format, in the scenario's frame) is

@@ -397,3 +397,55 @@ fn demo_entry_point_pools_seeds_and_writes_report() {
     let ov = std::fs::read_to_string(dir.path().join("overhead.txt")).unwrap();
     assert!(ov.contains("ratio"), "{ov}");
 }
+
+#[test]
+fn cosim_runs_grit_on_its_own_thread_by_default_with_the_inline_results() {
+    // `grit cosim` pipelines GRIT when the machine has a second core (`--no-pipeline` keeps it
+    // inline, and the later of the two flags wins); the predictions, samples and metrics are
+    // the same bytes either way, only the timings differ.
+    let exe = env!("CARGO_BIN_EXE_grit");
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |name: &str, extra: &[&str]| {
+        let out = tmp.path().join(name);
+        let o = std::process::Command::new(exe)
+            .args(["cosim", "--scenario", SCENARIO, "--seed", "9", "--duration", "30"])
+            .arg("--model")
+            .arg(&model)
+            .arg("--out")
+            .arg(&out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let ov: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("overhead.json")).unwrap()).unwrap();
+        (
+            out,
+            ov["pipelined"].as_bool().expect("overhead.json has `pipelined`"),
+        )
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (auto, auto_p) = run("auto", &[]);
+    assert_eq!(auto_p, cores > 1, "default on {cores} cores");
+    let (inline, inline_p) = run("inline", &["--no-pipeline"]);
+    assert!(!inline_p);
+    let (_, last_p) = run("last", &["--no-pipeline", "--pipeline"]);
+    assert!(last_p);
+    let (_, last_p) = run("last2", &["--pipeline", "--no-pipeline"]);
+    assert!(!last_p);
+    for f in [
+        "predictions_seed9.csv",
+        "samples_grit.csv",
+        "samples_no_dt.csv",
+        "metrics.csv",
+    ] {
+        let a = std::fs::read(auto.join(f)).unwrap();
+        assert!(!a.is_empty(), "{f} empty");
+        assert_eq!(a, std::fs::read(inline.join(f)).unwrap(), "{f} differs");
+    }
+}

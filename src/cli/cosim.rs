@@ -61,10 +61,24 @@ pub struct CosimArgs {
     /// Do not write the per-step predictions log.
     #[arg(long)]
     pub no_log: bool,
-    /// Run GRIT on a second thread beside SUMO, a few batches of steps behind (same results; on a machine
-    /// with a free core GRIT's time then overlaps SUMO's steps).
-    #[arg(long)]
+    /// Run GRIT on a second thread beside SUMO, a few batches of steps behind (same results; GRIT's
+    /// time then overlaps SUMO's steps). The default when the machine has more than one core.
+    #[arg(long, overrides_with = "no_pipeline")]
     pub pipeline: bool,
+    /// Run GRIT inline, on SUMO's thread after each step (the default on a single core).
+    #[arg(long, overrides_with = "pipeline")]
+    pub no_pipeline: bool,
+}
+
+impl CosimArgs {
+    /// Whether GRIT runs on its own thread: `--pipeline`, `--no-pipeline`, else when the machine
+    /// has a second core for it.
+    pub fn pipelined(&self) -> bool {
+        if self.pipeline || self.no_pipeline {
+            return self.pipeline;
+        }
+        std::thread::available_parallelism().is_ok_and(|n| n.get() > 1)
+    }
 }
 
 fn bar(len: u64) -> ProgressBar {
@@ -246,7 +260,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         let mut cfg = CosimConfig::for_scenario(&scenario, seed)?;
         cfg.duration = duration;
         cfg.every = a.every;
-        cfg.pipeline = a.pipeline;
+        cfg.pipeline = a.pipelined();
         cfg.demand.set_settings(a.density, a.sigma, a.speed_dev);
         synthetic::validate_demand(&scenario, &cfg.demand)?;
         if let Some(r) = &replay {
