@@ -151,8 +151,16 @@ pub struct CosimConfig {
     pub pipeline: bool,
 }
 
+/// Whether GRIT should run on its own thread by default: when the machine has a second core
+/// for it (`grit cosim` and the demo's online scoring; batch and stress jobs stay inline, their
+/// worker processes already use every core).
+pub fn pipeline_by_default() -> bool {
+    std::thread::available_parallelism().is_ok_and(|n| n.get() > 1)
+}
+
 impl CosimConfig {
-    /// The scenario's defaults for a seed: its demand and duration, every step, no log.
+    /// The scenario's defaults for a seed: its demand and duration, every step, no log, GRIT
+    /// inline.
     pub fn for_scenario(scenario: &Scenario, seed: u64) -> Result<Self, crate::Error> {
         let src = synthetic::sumo_source(scenario)?;
         Ok(CosimConfig {
@@ -1394,8 +1402,9 @@ pub struct OnlineEvaluation {
 }
 
 /// Runs `seeds` one after another (scenario demand, `duration` or the scenario's, posteriors
-/// every `every` steps) and evaluates the pooled samples: the online scoring `grit demo` adds
-/// to its report. `progress(seed, t, duration)`.
+/// every `every` steps, GRIT on its own thread with `pipeline`) and evaluates the pooled
+/// samples: the online scoring `grit demo` adds to its report. `progress(seed, t, duration)`.
+#[allow(clippy::too_many_arguments)]
 pub fn online_evaluation(
     scenario: &Scenario,
     pm: &PreparedMap,
@@ -1403,6 +1412,7 @@ pub fn online_evaluation(
     seeds: &[u64],
     duration: Option<f64>,
     every: u32,
+    pipeline: bool,
     mut progress: impl FnMut(u64, f64, f64),
 ) -> Result<OnlineEvaluation, crate::Error> {
     let mut runs = Vec::new();
@@ -1413,6 +1423,7 @@ pub fn online_evaluation(
             cfg.duration = d;
         }
         cfg.every = every;
+        cfg.pipeline = pipeline;
         let run = run_cosim(scenario, pm, model, &cfg, |t, d| progress(seed, t, d))?;
         overhead.add(&run.overhead);
         runs.push(run);

@@ -217,6 +217,7 @@ impl DemoStep for OnlineStep {
             &seeds,
             duration,
             1,
+            crate::cosim::pipeline_by_default(),
             |_, _, _| {},
         )?;
         progress.finish();

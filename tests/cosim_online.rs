@@ -377,11 +377,19 @@ fn demo_entry_point_pools_seeds_and_writes_report() {
     let s = setup();
     let _g = test_lock();
     let mut calls = 0u32;
-    let ev = cosim::online_evaluation(&s.scenario, &s.pm, &s.model, &[8, 9], Some(40.0), 2, |_, _, _| {
-        calls += 1
-    })
+    let ev = cosim::online_evaluation(
+        &s.scenario,
+        &s.pm,
+        &s.model,
+        &[8, 9],
+        Some(40.0),
+        2,
+        true,
+        |_, _, _| calls += 1,
+    )
     .unwrap();
     assert_eq!(ev.runs.len(), 2);
+    assert!(ev.overhead.pipelined && ev.runs.iter().all(|r| r.overhead.pipelined));
     assert!(calls >= 2 * 40);
     let n: usize = ev.runs.iter().map(|r| r.grit.len()).sum();
     assert_eq!(ev.evals[0].overall.n, n);

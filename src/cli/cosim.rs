@@ -77,7 +77,7 @@ impl CosimArgs {
         if self.pipeline || self.no_pipeline {
             return self.pipeline;
         }
-        std::thread::available_parallelism().is_ok_and(|n| n.get() > 1)
+        cosim::pipeline_by_default()
     }
 }
 
