@@ -30,12 +30,10 @@ pub const JOB_KIND: &str = "cosim.stress";
 pub const MAX_SEEDS: u32 = 10_000;
 
 /// Checks a number of replicates per setting: 1 ..= [`MAX_SEEDS`]; the message says the limit.
-pub fn check_seeds(seeds: u32) -> Result<(), String> {
+pub fn check_seeds(seeds: u32) -> Result<(), StressError> {
     match seeds {
-        0 => Err("must be at least 1".into()),
-        n if n > MAX_SEEDS => Err(format!(
-            "{n} is more than {MAX_SEEDS} (run fewer replicates per setting, or several stress runs)"
-        )),
+        0 => Err(StressError::NoSeeds),
+        n if n > MAX_SEEDS => Err(StressError::TooManySeeds(n)),
         _ => Ok(()),
     }
 }
@@ -58,6 +56,12 @@ pub enum StressError {
     /// A parameter is out of range.
     #[error("stress: {0}")]
     Param(String),
+    /// No replicates per setting ([`check_seeds`] of 0).
+    #[error("must be at least 1")]
+    NoSeeds,
+    /// More replicates per setting than [`MAX_SEEDS`] ([`check_seeds`]).
+    #[error("{0} is more than {MAX_SEEDS} (run fewer replicates per setting, or several stress runs)")]
+    TooManySeeds(u32),
     /// Jobs failed (the others' results are in the report).
     #[error("{n} of {total} stress jobs failed; first: {first}")]
     Failed {
@@ -241,6 +245,8 @@ pub fn run_job(job: &StressJob) -> Result<StressJobResult, crate::Error> {
 }
 
 /// The worker-side handler of [`JOB_KIND`].
+// The error stays a `String`: it is the message the worker protocol sends back
+// (`crate::sumo::worker::Handler`).
 pub fn handle_job(params: &serde_json::Value) -> Result<serde_json::Value, String> {
     let job: StressJob =
         serde_json::from_value(params.clone()).map_err(|e| format!("{JOB_KIND} parameters: {e}"))?;

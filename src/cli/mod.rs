@@ -124,7 +124,7 @@ pub(crate) fn check_distinct<T: PartialEq + std::fmt::Display>(
 /// (the cap of a batch entry's `replicates`).
 pub(crate) fn replicates_arg(s: &str) -> Result<u32, String> {
     let n: u32 = at_least_one(s)?;
-    grit_sumo::stress::check_seeds(n)?;
+    grit_sumo::stress::check_seeds(n).map_err(|e| e.to_string())?;
     Ok(n)
 }
 
