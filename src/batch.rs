@@ -574,7 +574,7 @@ impl Manifest {
                         return Err(err(key("seeds"), "empty list".into()));
                     }
                     if let Some(e) = s.iter().find_map(|&v| crate::sumo::check_seed(v).err()) {
-                        return Err(err(key("seeds"), e));
+                        return Err(err(key("seeds"), e.to_string()));
                     }
                     s.iter().map(|v| (*v, None)).collect()
                 }

@@ -533,7 +533,7 @@ pub fn run_cosim(
             scenario: scenario.name.clone(),
             message,
         };
-        crate::sumo::check_seed(cfg.seed).map_err(bad)?;
+        crate::sumo::check_seed(cfg.seed).map_err(|e| bad(e.to_string()))?;
         if cfg.every == 0 {
             return Err(bad("--every must be at least 1".into()).into());
         }

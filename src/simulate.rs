@@ -312,7 +312,7 @@ fn checked(scenario: &Scenario, params: &SimulateParams) -> Result<(f64, u32, De
         scenario: scenario.name.clone(),
         message,
     };
-    crate::sumo::check_seed(params.seed).map_err(bad)?;
+    crate::sumo::check_seed(params.seed).map_err(|e| bad(e.to_string()))?;
     let step_length = src.sim.step_length;
     if !(step_length.is_finite() && step_length > 0.0) {
         return Err(bad(format!("step length must be > 0, got {step_length}")).into());

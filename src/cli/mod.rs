@@ -103,7 +103,7 @@ pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
         .trim()
         .parse()
         .map_err(|_| format!("{s:?} is not a non-negative integer"))?;
-    grit_sumo::sumo::check_seed(v)?;
+    grit_sumo::sumo::check_seed(v).map_err(|e| e.to_string())?;
     Ok(v)
 }
 

@@ -47,11 +47,9 @@ pub const PINNED_SUMO_VERSION: &str = "1.28.0";
 pub const MAX_SEED: u64 = i32::MAX as u64;
 
 /// Checks a seed against [`MAX_SEED`]; the message says the limit.
-pub fn check_seed(seed: u64) -> Result<(), String> {
+pub fn check_seed(seed: u64) -> Result<(), SumoError> {
     if seed > MAX_SEED {
-        return Err(format!(
-            "seed {seed} is too large: SUMO takes seeds up to {MAX_SEED}"
-        ));
+        return Err(SumoError::SeedTooLarge(seed));
     }
     Ok(())
 }
@@ -69,6 +67,9 @@ pub enum SumoError {
     /// A configuration problem detected before starting SUMO.
     #[error("{0}")]
     Config(String),
+    /// A seed above [`MAX_SEED`] ([`check_seed`]).
+    #[error("seed {0} is too large: SUMO takes seeds up to {MAX_SEED}")]
+    SeedTooLarge(u64),
     /// A file could not be read or written.
     #[error("{path}: {source}")]
     Io {
