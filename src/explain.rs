@@ -34,6 +34,22 @@ pub enum ExplainError {
     /// No goals given, or all posteriors zero.
     #[error("{0}")]
     Input(String),
+    /// A feature value in a row is NaN or infinite ([`check_feature_row`]).
+    #[error("{feature} is {value}")]
+    NotFinite {
+        /// The feature's name ([`FEATURE_NAMES`]).
+        feature: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// A Boolean feature (`in_correct_lane`) is neither 0 nor 1 ([`check_feature_row`]).
+    #[error("{feature} is {value}: it must be 0 or 1 (false or true)")]
+    NotBoolean {
+        /// The feature's name ([`FEATURE_NAMES`]).
+        feature: &'static str,
+        /// The value given.
+        value: f64,
+    },
 }
 
 /// Depth and size of one tree.
@@ -554,16 +570,19 @@ pub fn sentence(goal: usize, goal_type: GoalType, likelihood: f64, steps: &[Step
 /// Checks one feature row of an explanation: every value finite and `in_correct_lane` 0 or 1
 /// (the Boolean the features produce; any other value would walk the trees as if it were one
 /// of them). The message names the feature.
-pub fn check_feature_row(x: &[f64; NUM_FEATURES]) -> Result<(), String> {
+pub fn check_feature_row(x: &[f64; NUM_FEATURES]) -> Result<(), ExplainError> {
     if let Some(f) = x.iter().position(|v| !v.is_finite()) {
-        return Err(format!("{} is {}", FEATURE_NAMES[f], x[f]));
+        return Err(ExplainError::NotFinite {
+            feature: FEATURE_NAMES[f],
+            value: x[f],
+        });
     }
     let icl = x[IN_CORRECT_LANE];
     if icl != 0.0 && icl != 1.0 {
-        return Err(format!(
-            "{} is {icl}: it must be 0 or 1 (false or true)",
-            FEATURE_NAMES[IN_CORRECT_LANE]
-        ));
+        return Err(ExplainError::NotBoolean {
+            feature: FEATURE_NAMES[IN_CORRECT_LANE],
+            value: icl,
+        });
     }
     Ok(())
 }
@@ -586,7 +605,7 @@ pub fn explain_prediction(
             goal_type: *ty,
             message: m,
         };
-        check_feature_row(x).map_err(bad)?;
+        check_feature_row(x).map_err(|e| bad(e.to_string()))?;
         if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
             return Err(bad("given twice".into()));
         }
