@@ -987,7 +987,7 @@ fn validate_params(
                     let known: Vec<_> = src.arms.iter().map(|a| a.name.as_str()).collect();
                     return Err((at, format!("unknown arm '{arm}' (arms: {})", known.join(", "))));
                 }
-                synthetic::check_vehs_per_hour(*v).map_err(|m| (at, m))?;
+                synthetic::check_vehs_per_hour(*v).map_err(|e| (at, e.to_string()))?;
             }
             if let Some(s) = &p.goal_shares {
                 let mut run = SimulateParams::for_scenario(scenario, 0)

@@ -140,7 +140,7 @@ pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, Stre
             if k == "density" && v == 0.0 {
                 return Err(bad("density must be > 0, got 0".into()));
             }
-            crate::scenario::synthetic::check_setting(k, v).map_err(bad)?;
+            crate::scenario::synthetic::check_setting(k, v).map_err(|e| bad(e.to_string()))?;
             let list = out.get_mut(k).expect("key inserted");
             if list.contains(&v) {
                 return Err(bad(format!("{k}={v} listed twice")));

@@ -78,7 +78,7 @@ fn number(s: &str) -> Result<f64, String> {
 /// ([`grit_sumo::scenario::synthetic::setting_range`]).
 fn setting_arg(name: &'static str, s: &str) -> Result<f64, String> {
     let v = number(s)?;
-    grit_sumo::scenario::synthetic::check_setting(name, v)?;
+    grit_sumo::scenario::synthetic::check_setting(name, v).map_err(|e| e.to_string())?;
     Ok(v)
 }
 

@@ -121,6 +121,26 @@ pub enum ScenarioError {
         /// The known names.
         known: String,
     },
+    /// A rate in vehicles per hour is not finite or not in 0 ..=
+    /// [`synthetic::MAX_VEHS_PER_HOUR`] ([`synthetic::check_vehs_per_hour`]).
+    #[error("{0} vehicles per hour is outside [0, {max}]", max = synthetic::MAX_VEHS_PER_HOUR)]
+    VehsPerHour(f64),
+    /// A traffic setting is not finite or outside its range ([`synthetic::check_setting`]).
+    #[error("{name} {value} is outside [{min}, {max}]")]
+    SettingRange {
+        /// The setting (`density`, `sigma`, `speed_dev`).
+        name: String,
+        /// The value given.
+        value: f64,
+        /// The least value accepted ([`synthetic::setting_range`]).
+        min: f64,
+        /// The greatest value accepted.
+        max: f64,
+    },
+    /// A traffic setting that is not one of `density`, `sigma`, `speed_dev`
+    /// ([`synthetic::check_setting`]).
+    #[error("unknown setting {0:?}")]
+    UnknownSetting(String),
 }
 
 pub mod real;

@@ -282,13 +282,11 @@ pub const MAX_VEHS_PER_HOUR: f64 = 100_000.0;
 
 /// Checks a rate in vehicles per hour: finite, in `[0, MAX_VEHS_PER_HOUR]`. The message says
 /// the range.
-pub fn check_vehs_per_hour(v: f64) -> Result<(), String> {
+pub fn check_vehs_per_hour(v: f64) -> Result<(), ScenarioError> {
     if v.is_finite() && (0.0..=MAX_VEHS_PER_HOUR).contains(&v) {
         Ok(())
     } else {
-        Err(format!(
-            "{v} vehicles per hour is outside [0, {MAX_VEHS_PER_HOUR}]"
-        ))
+        Err(ScenarioError::VehsPerHour(v))
     }
 }
 
@@ -378,13 +376,16 @@ pub fn setting_range(name: &str) -> Option<std::ops::RangeInclusive<f64>> {
 }
 
 /// Checks a value of a traffic setting against [`setting_range`]: the message says the range.
-pub fn check_setting(name: &str, v: f64) -> Result<(), String> {
+pub fn check_setting(name: &str, v: f64) -> Result<(), ScenarioError> {
     match setting_range(name) {
-        Some(r) if !(v.is_finite() && r.contains(&v)) => {
-            Err(format!("{name} {v} is outside [{}, {}]", r.start(), r.end()))
-        }
+        Some(r) if !(v.is_finite() && r.contains(&v)) => Err(ScenarioError::SettingRange {
+            name: name.to_string(),
+            value: v,
+            min: *r.start(),
+            max: *r.end(),
+        }),
         Some(_) => Ok(()),
-        None => Err(format!("unknown setting {name:?}")),
+        None => Err(ScenarioError::UnknownSetting(name.to_string())),
     }
 }
 
