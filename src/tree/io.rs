@@ -23,12 +23,13 @@ impl GritModel {
     /// training gives every configured pair a tree, but a hand-made model may leave out a goal
     /// no vehicle can reach), and so is a single zero prior; a model with no trees at all, or
     /// whose priors are all zero (or missing), gives no posterior and is refused.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), TreeError> {
+        let bad = TreeError::Invalid;
         if self.schema_version != MODEL_SCHEMA_VERSION {
-            return Err(format!(
+            return Err(bad(format!(
                 "schema version {} is not supported (expected {MODEL_SCHEMA_VERSION})",
                 self.schema_version
-            ));
+            )));
         }
         if self.feature_names.len() != NUM_FEATURES
             || self
@@ -37,32 +38,38 @@ impl GritModel {
                 .zip(FEATURE_NAMES.iter())
                 .any(|(a, b)| a != b)
         {
-            return Err(format!(
+            return Err(bad(format!(
                 "feature names {:?} do not match this build's features {:?} (names and order must be equal)",
                 self.feature_names, FEATURE_NAMES
-            ));
+            )));
         }
         if !(self.hyper.alpha.is_finite() && self.hyper.alpha > 0.0) {
-            return Err(format!("alpha {} is not positive", self.hyper.alpha));
+            return Err(bad(format!("alpha {} is not positive", self.hyper.alpha)));
         }
         let mut seen = std::collections::BTreeSet::new();
         for p in &self.priors {
             if !(0.0..=1.0).contains(&p.prior) {
-                return Err(format!("prior of goal {} {} is {}", p.goal, p.goal_type, p.prior));
+                return Err(bad(format!(
+                    "prior of goal {} {} is {}",
+                    p.goal, p.goal_type, p.prior
+                )));
             }
             if p.goal >= MAX_GOALS {
-                return Err(format!(
+                return Err(bad(format!(
                     "prior goal index {} is implausible (at most {MAX_GOALS} goals)",
                     p.goal
-                ));
+                )));
             }
             if !seen.insert((p.goal, p.goal_type)) {
-                return Err(format!("duplicate prior for goal {} {}", p.goal, p.goal_type));
+                return Err(bad(format!(
+                    "duplicate prior for goal {} {}",
+                    p.goal, p.goal_type
+                )));
             }
         }
         let prior_sum: f64 = self.priors.iter().map(|p| p.prior).sum();
         if !(prior_sum > 0.0 && prior_sum.is_finite()) {
-            return Err(if self.priors.is_empty() {
+            return Err(bad(if self.priors.is_empty() {
                 "the model has no priors (every (goal, type) needs one, and at least one must be positive)"
                     .to_string()
             } else {
@@ -70,75 +77,91 @@ impl GritModel {
                     "the priors sum to {prior_sum}: at least one of the {} priors must be positive",
                     self.priors.len()
                 )
-            });
+            }));
         }
         if self.trees.is_empty() {
-            return Err("the model has no trees (\"trees\" is empty)".to_string());
+            return Err(bad("the model has no trees (\"trees\" is empty)".to_string()));
         }
         let mut seen = std::collections::BTreeSet::new();
         for t in &self.trees {
             if t.goal >= MAX_GOALS {
-                return Err(format!(
+                return Err(bad(format!(
                     "tree goal index {} is implausible (at most {MAX_GOALS} goals)",
                     t.goal
-                ));
+                )));
             }
             if !seen.insert((t.goal, t.goal_type)) {
-                return Err(format!("duplicate tree for goal {} {}", t.goal, t.goal_type));
+                return Err(bad(format!("duplicate tree for goal {} {}", t.goal, t.goal_type)));
             }
         }
         for (ti, gt) in self.trees.iter().enumerate() {
             let what = |k: usize| format!("tree {ti} (goal {} {}) node {k}", gt.goal, gt.goal_type);
             let nodes = &gt.tree.nodes;
             if nodes.is_empty() {
-                return Err(format!(
+                return Err(bad(format!(
                     "tree {ti} (goal {} {}) has no nodes",
                     gt.goal, gt.goal_type
-                ));
+                )));
             }
             let mut parents = vec![0u32; nodes.len()];
             for (k, nd) in nodes.iter().enumerate() {
                 if !(nd.likelihood > 0.0 && nd.likelihood < 1.0) {
-                    return Err(format!(
+                    return Err(bad(format!(
                         "{}: likelihood {} is not in (0, 1)",
                         what(k),
                         nd.likelihood
-                    ));
+                    )));
                 }
                 if nd.n_goal > nd.n_samples {
-                    return Err(format!(
+                    return Err(bad(format!(
                         "{}: n_goal {} > n_samples {}",
                         what(k),
                         nd.n_goal,
                         nd.n_samples
-                    ));
+                    )));
                 }
                 if let Some(s) = nd.split {
                     if s.feature >= NUM_FEATURES {
-                        return Err(format!("{}: feature index {} out of range", what(k), s.feature));
+                        return Err(bad(format!(
+                            "{}: feature index {} out of range",
+                            what(k),
+                            s.feature
+                        )));
                     }
                     if !s.threshold.is_finite() {
-                        return Err(format!("{}: threshold {} is not finite", what(k), s.threshold));
+                        return Err(bad(format!(
+                            "{}: threshold {} is not finite",
+                            what(k),
+                            s.threshold
+                        )));
                     }
                     for c in [s.true_child, s.false_child] {
                         let c = c as usize;
                         if c >= nodes.len() || c <= k {
-                            return Err(format!(
+                            return Err(bad(format!(
                                 "{}: child index {c} out of range (must be in {}..{})",
                                 what(k),
                                 k + 1,
                                 nodes.len()
-                            ));
+                            )));
                         }
                         parents[c] += 1;
                     }
                     if s.true_child == s.false_child {
-                        return Err(format!("{}: both children are node {}", what(k), s.true_child));
+                        return Err(bad(format!(
+                            "{}: both children are node {}",
+                            what(k),
+                            s.true_child
+                        )));
                     }
                 }
             }
             if let Some(k) = (1..nodes.len()).find(|&k| parents[k] != 1) {
-                return Err(format!("{}: has {} parents (expected 1)", what(k), parents[k]));
+                return Err(bad(format!(
+                    "{}: has {} parents (expected 1)",
+                    what(k),
+                    parents[k]
+                )));
             }
         }
         Ok(())
@@ -165,7 +188,7 @@ impl GritModel {
         let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
         let model: GritModel =
             serde_json::from_str(&text).map_err(|e| err(format!("not a GRIT model: {e}")))?;
-        model.validate().map_err(err)?;
+        model.validate().map_err(|e| err(e.to_string()))?;
         Ok(model)
     }
 }

@@ -36,6 +36,10 @@ pub enum TreeError {
     /// Bad training data (NaN, wrong width, ...).
     #[error("invalid training data: {0}")]
     Data(String),
+    /// A model is inconsistent ([`GritModel::validate`]); the message says what. Loading a
+    /// model file reports it as [`TreeError::Model`], naming the file.
+    #[error("{0}")]
+    Invalid(String),
     /// A model file could not be read or is inconsistent.
     #[error("{path}: {message}")]
     Model {
