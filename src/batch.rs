@@ -995,7 +995,7 @@ fn validate_params(
                 run.set_goal_shares(scenario, s)
                     .map_err(|e| (format!("{key}.goal_shares"), e.to_string()))?;
             }
-            let run = simulate_params(scenario, 0, &p).map_err(|e| (key.to_string(), e))?;
+            let run = simulate_params(scenario, 0, &p).map_err(|e| (key.to_string(), e.to_string()))?;
             check_run(scenario, &run, key)?;
             serde_json::to_value(&p).map_err(|e| (key.to_string(), e.to_string()))
         }
@@ -1011,21 +1011,25 @@ fn check_run(scenario: &Scenario, run: &SimulateParams, key: &str) -> Result<(),
 
 /// The parameters of a `simulate` job's run with seed `seed`: the scenario's defaults with the
 /// job's settings, validated ([`synthetic::validate_demand`]).
-fn simulate_params(scenario: &Scenario, seed: u64, p: &SimulateJobParams) -> Result<SimulateParams, String> {
-    let mut params = SimulateParams::for_scenario(scenario, seed).map_err(|e| e.to_string())?;
+fn simulate_params(
+    scenario: &Scenario,
+    seed: u64,
+    p: &SimulateJobParams,
+) -> Result<SimulateParams, crate::Error> {
+    let mut params = SimulateParams::for_scenario(scenario, seed)?;
     if let Some(d) = p.duration {
         params.duration = d;
     }
     params.demand.set_settings(p.density, p.sigma, p.speed_dev);
     if let Some(s) = &p.goal_shares {
-        params.set_goal_shares(scenario, s).map_err(|e| e.to_string())?;
+        params.set_goal_shares(scenario, s)?;
     }
     if let Some(rates) = &p.per_arm {
         params
             .demand
             .set_arm_rates(rates.iter().map(|(k, v)| (k.clone(), *v)));
     }
-    synthetic::validate_demand(scenario, &params.demand).map_err(|e| e.to_string())?;
+    synthetic::validate_demand(scenario, &params.demand)?;
     Ok(params)
 }
 
@@ -1176,7 +1180,7 @@ fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     let p: SimulateJobParams =
         serde_json::from_value(req.spec.params.clone()).map_err(|e| format!("simulate parameters: {e}"))?;
     let scenario = load_scenario(req)?;
-    let params = simulate_params(&scenario, req.spec.seed, &p)?;
+    let params = simulate_params(&scenario, req.spec.seed, &p).map_err(|e| e.to_string())?;
     let (recording, summary) = simulate_scenario(&scenario, &params, |_, _| {}).map_err(|e| {
         format!(
             "simulating {} with seed {}: {e}",
