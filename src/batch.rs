@@ -1134,6 +1134,7 @@ pub fn worker_handlers() -> Vec<(&'static str, Handler)> {
 
 /// The worker side of a batch job: runs the kind's library function, writes the outputs into
 /// the job directory and returns `{"result": .., "timing": ..}`.
+// The error stays a `String`: it is the message sent back over the worker protocol.
 pub fn handle_job(params: &Value) -> Result<Value, String> {
     let req: WorkerRequest =
         serde_json::from_value(params.clone()).map_err(|e| format!("batch job request: {e}"))?;
@@ -1156,6 +1157,7 @@ pub fn handle_job(params: &Value) -> Result<Value, String> {
     }
 }
 
+// A `String` error: a step of the worker-protocol handler `handle_job` (its message).
 fn load_scenario(req: &WorkerRequest) -> Result<Scenario, String> {
     match &req.scenario_path {
         Some(p) => Scenario::load_validated(p).map_err(|e| e.to_string()),
@@ -1175,6 +1177,7 @@ fn scenario_label(req: &WorkerRequest, scenario: &Scenario) -> String {
 /// Timing keys of [`crate::simulate::SimulateSummary`] moved out of the deterministic part.
 const SIMULATE_TIMING_KEYS: [&str; 2] = ["wall_s", "sim_per_wall"];
 
+// A `String` error: a step of the worker-protocol handler `handle_job` (its message).
 fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     let t0 = Instant::now();
     let p: SimulateJobParams =
@@ -1208,6 +1211,7 @@ fn run_simulate(req: &WorkerRequest) -> Result<Value, String> {
     }))
 }
 
+// A `String` error: a step of the worker-protocol handler `handle_job` (its message).
 fn run_eval(req: &WorkerRequest) -> Result<Value, String> {
     use crate::pipeline;
     let t0 = Instant::now();
@@ -1247,6 +1251,7 @@ fn run_eval(req: &WorkerRequest) -> Result<Value, String> {
 
 /// A co-simulation (kinds `cosim` and `stress`): online posteriors scored like `grit eval`;
 /// writes `samples_grit.csv` and `samples_no_dt.csv`; the overhead goes to the timings.
+// A `String` error: a step of the worker-protocol handler `handle_job` (its message).
 fn run_online(
     req: &WorkerRequest,
     model: Option<&str>,

@@ -1525,12 +1525,14 @@ pub fn write_online_report(
     Ok(paths)
 }
 
+// A plotters draw callback of `eval::plot::render_both`: its error stays the plotting-internal
+// `String` (`DrawResult`), which `render_both` turns into a typed error.
 fn draw_replay<DB: plotters::prelude::DrawingBackend>(
     root: plotters::prelude::DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
     scenario: &Scenario,
     r: &ReplayResult,
-) -> Result<(), String> {
+) -> crate::eval::plot::DrawResult {
     use crate::eval::plot::{FONT, PALETTE};
     use plotters::prelude::*;
     let e2s = |e: &dyn std::fmt::Display| e.to_string();

@@ -104,6 +104,7 @@ pub fn resolve(env: Option<&Path>, checkout: &Path, cache: Option<&Path>) -> Res
 
 /// The data directory of this process (see the module docs), resolved once.
 pub fn data_dir() -> Result<&'static Path, EmbeddedError> {
+    // The cached error is a message (`EmbeddedError` is not `Clone`); each call returns it typed.
     static DIR: OnceLock<Result<PathBuf, String>> = OnceLock::new();
     let r = DIR.get_or_init(|| {
         let env = std::env::var_os(DATA_DIR_VAR)

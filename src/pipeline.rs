@@ -115,6 +115,7 @@ impl std::fmt::Display for Part {
 }
 
 impl std::str::FromStr for Part {
+    // `Err = String`: a parse message that clap shows as-is and library callers wrap.
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {

@@ -61,6 +61,7 @@ pub fn run(args: MapArgs) -> anyhow::Result<()> {
     }
 }
 
+// A clap value parser: its `String` error is the message clap shows.
 fn parse_origin(s: &str) -> Result<[f64; 2], String> {
     let parts: Vec<&str> = s.split(',').collect();
     let bad = || format!("expected LAT,LON in degrees, got '{s}'");

@@ -69,6 +69,9 @@ pub enum Command {
     Worker(sim::WorkerArgs),
 }
 
+// The value parsers below (clap `value_parser`s and their helpers) return `String` errors:
+// the message clap shows.
+
 /// A number on the command line.
 fn number(s: &str) -> Result<f64, String> {
     s.trim().parse().map_err(|_| format!("{s:?} is not a number"))

@@ -49,6 +49,7 @@ pub struct SimulateArgs {
     pub json: bool,
 }
 
+// A clap value parser: its `String` error is the message clap shows.
 fn parse_arm_rate(s: &str) -> Result<(String, f64), String> {
     let (name, v) = s
         .split_once('=')

@@ -36,6 +36,7 @@ pub struct TrainArgs {
 }
 
 /// One `--alphas` value: a number that is a valid Laplace α ([`train::check_alpha`]).
+// A clap value parser: its `String` error is the message clap shows.
 fn alpha_arg(s: &str) -> Result<f64, String> {
     let v = super::number(s)?;
     train::check_alpha(v).map_err(|e| e.to_string())?;
@@ -43,6 +44,7 @@ fn alpha_arg(s: &str) -> Result<f64, String> {
 }
 
 /// One `--ccp-alphas` value: a number that is a valid ccp_alpha ([`train::check_ccp_alpha`]).
+// A clap value parser: its `String` error is the message clap shows.
 fn ccp_alpha_arg(s: &str) -> Result<f64, String> {
     let v = super::number(s)?;
     train::check_ccp_alpha(v).map_err(|e| e.to_string())?;

@@ -45,6 +45,7 @@ impl std::fmt::Display for GoalType {
 }
 
 impl std::str::FromStr for GoalType {
+    // `Err = String`: a parse message that clap shows as-is and library callers wrap.
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         GoalType::ALL

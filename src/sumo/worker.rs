@@ -85,6 +85,7 @@ impl std::fmt::Display for JobFailure {
 }
 
 /// A job handler of the worker side: parameters in, result or error message out.
+// The error stays a `String`: it is the message sent back over the worker protocol.
 pub type Handler = fn(&Value) -> Result<Value, String>;
 
 /// The handlers every `grit worker` knows: `sim.run` (a [`SimRun`] → [`super::SimSummary`]).
@@ -92,6 +93,7 @@ pub fn builtin_handlers() -> Vec<(&'static str, Handler)> {
     vec![("sim.run", handle_sim_run)]
 }
 
+// A `Handler`: its `String` error is the message sent back over the worker protocol.
 fn handle_sim_run(params: &Value) -> Result<Value, String> {
     let run: SimRun =
         serde_json::from_value(params.clone()).map_err(|e| format!("sim.run parameters: {e}"))?;

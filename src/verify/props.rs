@@ -444,6 +444,8 @@ pub struct UserProp {
 /// once per level, so the limit keeps them far from the end of any thread's stack.
 pub const MAX_NESTING: usize = 200;
 
+// The lexer and parser helpers return messages; `parse_props` makes them `VerifyError::Syntax`
+// with the file and line.
 struct Parser<'a> {
     t: &'a [Tok],
     i: usize,

@@ -179,6 +179,7 @@ pub enum Domain {
 }
 
 impl std::str::FromStr for Domain {
+    // `Err = String`: a parse message that clap shows as-is and library callers wrap.
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {

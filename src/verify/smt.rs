@@ -187,6 +187,7 @@ pub enum Encoding {
 }
 
 impl std::str::FromStr for Encoding {
+    // `Err = String`: a parse message that clap shows as-is and library callers wrap.
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
         match s {
