@@ -127,6 +127,90 @@ mod tests {
     }
 
     #[test]
+    fn range_checks_return_their_module_error_with_the_old_messages() {
+        // These checks returned `String`s; now each returns its module's error, and the
+        // message (what the CLI and the manifest checks show) is the same text.
+        use crate::explain::{check_feature_row, ExplainError};
+        use crate::features::{FEATURE_NAMES, IN_CORRECT_LANE, NUM_FEATURES};
+        use crate::scenario::{synthetic, ScenarioError};
+        use crate::stress::{check_seeds, StressError};
+        use crate::sumo::{check_seed, SumoError, MAX_SEED};
+
+        let e = check_seeds(0).unwrap_err();
+        assert!(matches!(e, StressError::NoSeeds), "{e:?}");
+        assert_eq!(e.to_string(), "must be at least 1");
+        let e = check_seeds(10_001).unwrap_err();
+        assert!(matches!(e, StressError::TooManySeeds(10_001)), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "10001 is more than 10000 (run fewer replicates per setting, or several stress runs)"
+        );
+        assert!(check_seeds(10_000).is_ok());
+
+        let e = check_seed(MAX_SEED + 1).unwrap_err();
+        assert!(
+            matches!(e, SumoError::SeedTooLarge(s) if s == MAX_SEED + 1),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "seed 2147483648 is too large: SUMO takes seeds up to 2147483647"
+        );
+        assert!(check_seed(MAX_SEED).is_ok());
+
+        let mut x = [0.0; NUM_FEATURES];
+        x[0] = f64::NAN;
+        let e = check_feature_row(&x).unwrap_err();
+        assert!(matches!(e, ExplainError::NotFinite { .. }), "{e:?}");
+        assert_eq!(e.to_string(), format!("{} is NaN", FEATURE_NAMES[0]));
+        x[0] = 0.0;
+        x[IN_CORRECT_LANE] = 2.0;
+        let e = check_feature_row(&x).unwrap_err();
+        assert!(
+            matches!(e, ExplainError::NotBoolean { value, .. } if value == 2.0),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "in_correct_lane is 2: it must be 0 or 1 (false or true)"
+        );
+
+        let e = synthetic::check_vehs_per_hour(1e9).unwrap_err();
+        assert!(matches!(e, ScenarioError::VehsPerHour(_)), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "1000000000 vehicles per hour is outside [0, 100000]"
+        );
+        let e = synthetic::check_setting("density", -1.0).unwrap_err();
+        assert!(matches!(e, ScenarioError::SettingRange { .. }), "{e:?}");
+        assert_eq!(e.to_string(), "density -1 is outside [0, 1000]");
+        let e = synthetic::check_setting("speed_dev", 11.0).unwrap_err();
+        assert_eq!(e.to_string(), "speed_dev 11 is outside [0, 10]");
+        let e = synthetic::check_setting("lanes", 1.0).unwrap_err();
+        assert!(
+            matches!(e, ScenarioError::UnknownSetting(ref n) if n == "lanes"),
+            "{e:?}"
+        );
+        assert_eq!(e.to_string(), "unknown setting \"lanes\"");
+
+        // A model's own check is typed; loading a file still names it.
+        let mut m =
+            crate::tree::GritModel::load(&crate::util::repo_dir().join("models/t_junction.json")).unwrap();
+        m.schema_version = 99;
+        let e = m.validate().unwrap_err();
+        assert!(matches!(e, crate::tree::TreeError::Invalid(_)), "{e:?}");
+        assert_eq!(e.to_string(), "schema version 99 is not supported (expected 1)");
+        m.schema_version = crate::tree::MODEL_SCHEMA_VERSION;
+        m.trees.clear();
+        let e = lift(m.validate()).unwrap_err();
+        assert!(
+            matches!(e, Error::Tree(crate::tree::TreeError::Invalid(_))),
+            "{e:?}"
+        );
+        assert_eq!(e.to_string(), "the model has no trees (\"trees\" is empty)");
+    }
+
+    #[test]
     fn an_eval_write_error_names_the_file_once_with_its_cause() {
         let dir = tempfile::tempdir().unwrap();
         let blocker = dir.path().join("file");
