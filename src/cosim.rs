@@ -151,9 +151,9 @@ pub struct CosimConfig {
     pub pipeline: bool,
 }
 
-/// Whether GRIT should run on its own thread by default: when the machine has a second core
-/// for it (`grit cosim` and the demo's online scoring; batch and stress jobs stay inline, their
-/// worker processes already use every core).
+/// Whether `grit cosim` runs GRIT on its own thread by default: when the machine has a second
+/// core for it. (Batch and stress jobs stay inline, their worker processes already use every
+/// core; so does the demo's online scoring, whose overhead figure is the inline one.)
 pub fn pipeline_by_default() -> bool {
     std::thread::available_parallelism().is_ok_and(|n| n.get() > 1)
 }

@@ -217,7 +217,10 @@ impl DemoStep for OnlineStep {
             &seeds,
             duration,
             1,
-            crate::cosim::pipeline_by_default(),
+            // Inline: the report's overhead is then GRIT's cost on SUMO's thread (on a second
+            // thread GRIT's CPU time comes out higher, and the few seconds of these runs gain
+            // nothing from the overlap).
+            false,
             |_, _, _| {},
         )?;
         progress.finish();
