@@ -1174,6 +1174,22 @@ fn scenario_label(req: &WorkerRequest, scenario: &Scenario) -> String {
     }
 }
 
+/// `s` when it has at most `max` characters, else its start and its end around " … ", `max`
+/// characters in all: an error's first line keeps what failed and its cause (the end), however
+/// long the paths between them are.
+fn clip_middle(s: &str, max: usize) -> String {
+    let n = s.chars().count();
+    if n <= max {
+        return s.to_string();
+    }
+    let head = max / 3;
+    let tail = max.saturating_sub(head + 3);
+    let mut t: String = s.chars().take(head).collect();
+    t.push_str(" … ");
+    t.extend(s.chars().skip(n - tail));
+    t
+}
+
 /// Timing keys of [`crate::simulate::SimulateSummary`] moved out of the deterministic part.
 const SIMULATE_TIMING_KEYS: [&str; 2] = ["wall_s", "sim_per_wall"];
 
@@ -1692,14 +1708,7 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
                 }
                 (None, None) => String::new(),
             },
-            (None, Some(e)) => {
-                let first = e.lines().next().unwrap_or("");
-                let mut t: String = first.chars().take(160).collect();
-                if first.chars().count() > 160 {
-                    t.push('…');
-                }
-                t
-            }
+            (None, Some(e)) => clip_middle(e.lines().next().unwrap_or(""), 160),
             _ => "-".into(),
         };
         let _ = writeln!(
@@ -2158,6 +2167,27 @@ mod tests {
             .collect();
         let e = crate::eval::evaluate("GRIT", &samples).unwrap();
         serde_json::json!({ "evals": [e] })
+    }
+
+    #[test]
+    fn long_errors_keep_their_start_and_cause_in_the_report() {
+        assert_eq!(clip_middle("short", 160), "short");
+        let exact = "x".repeat(160);
+        assert_eq!(clip_middle(&exact, 160), exact);
+        // A path long enough to push the file name and the cause past the first 160 characters.
+        let dir = format!("/tmp/{}", "deep/".repeat(40));
+        let e = format!(
+            "simulating scenario 'broken_net' ({dir}scenario.toml) with seed 1: {dir}broken.net.xml: \
+             malformed XML: invalid name token (line 5, column 1)"
+        );
+        let c = clip_middle(&e, 160);
+        assert_eq!(c.chars().count(), 160, "{c}");
+        assert!(c.starts_with("simulating scenario 'broken_net'"), "{c}");
+        assert!(
+            c.ends_with("broken.net.xml: malformed XML: invalid name token (line 5, column 1)"),
+            "{c}"
+        );
+        assert!(c.contains(" … "), "{c}");
     }
 
     #[test]
