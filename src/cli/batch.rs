@@ -74,14 +74,14 @@ pub fn run(a: BatchArgs) -> anyhow::Result<()> {
                     }
                 );
             }
-            println!(
+            outln!(
                 "merged {} directories into {}: {} done, {} failed, {} missing",
                 s.sources.len(),
                 m.out.display(),
                 s.done,
                 s.failed,
                 s.missing
-            );
+            )?;
             if s.failed > 0 || s.missing > 0 {
                 anyhow::bail!("{} jobs failed and {} are missing", s.failed, s.missing);
             }
@@ -106,8 +106,8 @@ pub fn run(a: BatchArgs) -> anyhow::Result<()> {
                 progress: std::io::stderr().is_terminal() && std::env::var_os("CI").is_none(),
             };
             let summary = batch::run_batch(&manifest, &opts)?;
-            print!("{}", summary.to_text());
-            println!("wrote {}", out.display());
+            out!("{}", summary.to_text())?;
+            outln!("wrote {}", out.display())?;
             if summary.failed > 0 {
                 anyhow::bail!("{} of {} jobs failed", summary.failed, summary.jobs);
             }

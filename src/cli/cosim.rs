@@ -300,7 +300,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
                 None => "track".into(),
             };
             cosim::plot_replay(&a.out.join(format!("replay_seed{seed}")), &scenario, r, &replayed)?;
-            println!(
+            outln!(
                 "replay: track {} → vehicle {} in the run; true goal {}; {} poses, seen {} steps, \
                  max pose error {:.3} m, {} posteriors",
                 replay.as_ref().map(|x| x.track.id).unwrap_or(0),
@@ -312,7 +312,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
                 r.observed,
                 r.max_pose_error,
                 r.points.len()
-            );
+            )?;
             for p in r.points.iter().step_by((r.points.len() / 10).max(1)) {
                 let probs: Vec<String> = p
                     .goals
@@ -320,7 +320,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
                     .zip(&p.grit)
                     .map(|(g, q)| format!("{}={q:.2}", scenario.goals[*g].name))
                     .collect();
-                println!("  t={:>7.2}s  GRIT {}", p.time, probs.join(" "));
+                outln!("  t={:>7.2}s  GRIT {}", p.time, probs.join(" "))?;
             }
         }
         if a.offline {
@@ -347,7 +347,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     );
     cosim::write_online_report(&a.out, &title, &runs, &evals)?;
     let ov = cosim::overhead_text(&total);
-    println!("{title}\n\n{}", eval::summary_table(&evals));
+    outln!("{title}\n\n{}", eval::summary_table(&evals))?;
     if a.offline {
         let off = vec![
             eval::evaluate(cosim::METHOD_GRIT, &offline_g)?,
@@ -355,10 +355,10 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         ];
         let txt = cosim::write_online_vs_offline(&a.out.join("online_vs_offline.csv"), &evals, &off)?;
         grit_sumo::util::write_bytes_atomic(&a.out.join("online_vs_offline.txt"), txt.as_bytes())?;
-        println!("online vs offline accuracy per fraction observed:\n{txt}");
+        outln!("online vs offline accuracy per fraction observed:\n{txt}")?;
     }
-    print!("{ov}");
-    println!("wrote {}", a.out.display());
+    out!("{ov}")?;
+    outln!("wrote {}", a.out.display())?;
     Ok(())
 }
 

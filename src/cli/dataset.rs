@@ -104,14 +104,14 @@ pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
     grit_sumo::dataset::write_csv(&a.out, &rows).with_context(|| format!("writing {}", a.out.display()))?;
     let trajectories: std::collections::BTreeSet<(u32, u32)> =
         rows.iter().map(|r| (r.episode, r.agent_id)).collect();
-    println!(
+    outln!(
         "scenario {}: recordings {}: {} trajectories, {} rows -> {}",
         scenario.name,
         ids.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(","),
         trajectories.len(),
         rows.len(),
         a.out.display()
-    );
+    )?;
     Ok(())
 }
 

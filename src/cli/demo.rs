@@ -56,7 +56,7 @@ pub fn run(a: DemoArgs) -> anyhow::Result<()> {
     let online_step = grit_sumo::demo::OnlineStep;
     let steps: [&dyn pipeline::DemoStep; 3] = [&online_step, &verify_step, &explain_step];
     let report = pipeline::run_demo(&opts, &steps, &Bars::new())?;
-    print!("{}", report.summary);
-    println!("done in {:.1} s", t0.elapsed().as_secs_f64());
+    out!("{}", report.summary)?;
+    outln!("done in {:.1} s", t0.elapsed().as_secs_f64())?;
     Ok(())
 }

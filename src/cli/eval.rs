@@ -84,19 +84,19 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         ids.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
     );
     let files = pipeline::write_eval_dir(&a.out, &title, &ev)?;
-    println!("{title}, model {}\n", model_path.display());
-    print!("{}", grit_sumo::eval::summary_table(&ev.evals));
-    println!();
-    print!("{}", pipeline::accuracy_table(&ev.evals));
+    outln!("{title}, model {}\n", model_path.display())?;
+    out!("{}", grit_sumo::eval::summary_table(&ev.evals))?;
+    outln!()?;
+    out!("{}", pipeline::accuracy_table(&ev.evals))?;
     for (l, t) in &ev.timings {
-        println!(
+        outln!(
             "{l}: n {} mean {:.2} µs, p50 {:.2} µs, p99 {:.2} µs",
             t.n,
             t.mean * 1e6,
             t.p50 * 1e6,
             t.p99 * 1e6
-        );
+        )?;
     }
-    println!("wrote {} files into {}", files.len(), a.out.display());
+    outln!("wrote {} files into {}", files.len(), a.out.display())?;
     Ok(())
 }

@@ -91,7 +91,7 @@ pub fn run(a: Args) -> Result<()> {
         Some(explain::explain_prediction(&m, &rows)?)
     };
     let stats = explain::tree_stats(&m);
-    println!("{}", explain::stats_table(&stats));
+    outln!("{}", explain::stats_table(&stats))?;
     if let Some(dir) = &a.out {
         for gt in &m.trees {
             let base = format!("tree-G{}-{}", gt.goal, gt.goal_type);
@@ -104,14 +104,14 @@ pub fn run(a: Args) -> Result<()> {
                 explain::tree_svg(gt).as_bytes(),
             )?;
         }
-        println!(
+        outln!(
             "wrote {} trees as DOT and SVG into {}",
             m.trees.len(),
             dir.display()
-        );
+        )?;
     }
     if let Some(ex) = ex {
-        println!("{}", explain::render_explanation(&ex));
+        outln!("{}", explain::render_explanation(&ex))?;
     }
     Ok(())
 }

@@ -119,12 +119,12 @@ pub fn load_map(path: &Path, origin: Option<[f64; 2]>) -> anyhow::Result<LaneMap
 
 fn info(a: InfoArgs) -> anyhow::Result<()> {
     let (map, report) = load_map_with_report(&a.file, a.origin)?;
-    print!("{}", info_text(&map));
+    out!("{}", info_text(&map))?;
     if let Some(report) = report {
-        print!("{report}");
+        out!("{report}")?;
     }
     if a.lanes {
-        print!("{}", lanes_text(&map));
+        out!("{}", lanes_text(&map))?;
     }
     Ok(())
 }
@@ -307,12 +307,12 @@ fn render(a: RenderArgs) -> anyhow::Result<()> {
         None => Vec::new(),
     };
     grit_sumo::map::render::write_svg(&map, &goals, &a.out)?;
-    println!(
+    outln!(
         "wrote {} ({} lanes, {} goals)",
         a.out.display(),
         map.lanes.len(),
         goals.len()
-    );
+    )?;
     Ok(())
 }
 

@@ -4,6 +4,28 @@
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+/// A failed write to stdout, said so.
+fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    anyhow::Error::new(e).context("writing to stdout")
+}
+
+/// `println!` that returns the write's result instead of panicking (a closed pipe, as in
+/// `grit scenarios | head`, is then a quiet exit; see [`main`]).
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err(crate::cli::stdout_error)
+    }};
+}
+
+/// `print!` that returns the write's result (see [`outln!`]).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout().lock(), $($arg)*).map_err(crate::cli::stdout_error)
+    }};
+}
+
 mod batch;
 mod cosim;
 mod dataset;
@@ -203,13 +225,29 @@ pub fn main() -> ExitCode {
         Command::CosimWorker(a) => cosim::worker(a),
         Command::Worker(a) => sim::worker(a),
     };
+    // stdout is flushed here so that a closed pipe is seen by this check, not by a panic at exit.
+    let result = result.and_then(|()| {
+        use std::io::Write as _;
+        std::io::stdout().flush().map_err(stdout_error)
+    });
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of our output went away (`grit scenarios | head`): stop quietly, as
+        // Unix tools do; every file output is already written atomically.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", error_message(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// Whether the error comes from writing to a pipe whose reader has gone.
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// The error and its causes, joined by ": ", each cause left out when the message so far

@@ -60,17 +60,20 @@ pub fn run(a: ScenariosArgs) -> anyhow::Result<()> {
         });
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&rows)?);
+        outln!("{}", serde_json::to_string_pretty(&rows)?)?;
     } else {
-        println!("scenarios in {}", dir.display());
+        outln!("scenarios in {}", dir.display())?;
         let w = rows.iter().map(|r| r.name.len()).max().unwrap_or(4).max(4);
-        println!(
+        outln!(
             "{:<w$}  {:<10}  {:>5}  {:<5}  description",
-            "name", "source", "goals", "model"
-        );
+            "name",
+            "source",
+            "goals",
+            "model"
+        )?;
         for r in &rows {
             match &r.error {
-                None => println!(
+                None => outln!(
                     "{:<w$}  {:<10}  {:>5}  {:<5}  {}",
                     r.name,
                     r.source,
@@ -78,8 +81,8 @@ pub fn run(a: ScenariosArgs) -> anyhow::Result<()> {
                     if r.model.is_some() { "yes" } else { "no" },
                     r.description
                 ),
-                Some(e) => println!("{:<w$}  error: {e}", r.name),
-            }
+                Some(e) => outln!("{:<w$}  error: {e}", r.name),
+            }?;
         }
     }
     let broken: Vec<&str> = rows

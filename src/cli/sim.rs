@@ -89,29 +89,30 @@ fn run_one(a: RunArgs) -> anyhow::Result<()> {
     .with_context(|| format!("simulating {}", run.net.display()))?;
     bar.finish_and_clear();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        outln!("{}", serde_json::to_string_pretty(&summary)?)?;
         return Ok(());
     }
-    println!("{} — seed {}", summary.sumo_version, summary.seed);
-    println!("  vehicles inserted: {}", summary.inserted);
-    println!("  vehicles arrived:  {}", summary.arrived);
-    println!("  teleports:         {}", summary.teleports);
-    println!(
+    outln!("{} — seed {}", summary.sumo_version, summary.seed)?;
+    outln!("  vehicles inserted: {}", summary.inserted)?;
+    outln!("  vehicles arrived:  {}", summary.arrived)?;
+    outln!("  teleports:         {}", summary.teleports)?;
+    outln!(
         "  simulated:         {:.2} s in {} steps",
-        summary.simulated_s, summary.steps
-    );
-    println!(
+        summary.simulated_s,
+        summary.steps
+    )?;
+    outln!(
         "  wall time:         {:.2} s ({:.0} steps/s, {:.1}x real time)",
         summary.wall_s,
         summary.steps_per_s,
         summary.simulated_s / summary.wall_s.max(1e-9)
-    );
+    )?;
     if let Some(p) = &run.trajectories {
-        println!(
+        outln!(
             "  trajectories:      {} ({} rows)",
             p.display(),
             summary.vehicle_states
-        );
+        )?;
     }
     Ok(())
 }

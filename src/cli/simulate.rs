@@ -136,10 +136,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     grit_sumo::util::write_bytes_atomic(&a.out.join("summary.json"), json.as_bytes())?;
 
     if a.json {
-        print!("{json}");
+        out!("{json}")?;
     } else {
-        print!("{}", summary.to_text());
-        println!("wrote {}", a.out.display());
+        out!("{}", summary.to_text())?;
+        outln!("wrote {}", a.out.display())?;
     }
     Ok(())
 }

@@ -80,8 +80,8 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let (_, txt) = stress::write_stress_report(&a.out, &report)?;
-    print!("{txt}");
-    println!("wrote {}", a.out.display());
+    out!("{txt}")?;
+    outln!("wrote {}", a.out.display())?;
     if let Some((l, seed, e)) = report.failures.first() {
         return Err(stress::StressError::Failed {
             n: report.failures.len(),

@@ -94,21 +94,21 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     if let Some(p) = &a.grid_csv {
         pipeline::write_grid_csv(p, &grid)?;
     }
-    println!(
+    outln!(
         "scenario {}: {} training rows, {} validation rows; grid of {} points in {secs:.2} s",
         scenario.name,
         train.len(),
         valid.len(),
         grid.table.len()
-    );
-    print!("{}", pipeline::grid_table(&grid));
-    println!(
+    )?;
+    out!("{}", pipeline::grid_table(&grid))?;
+    outln!(
         "chosen alpha {} ccp_alpha {} ({} trees, {} nodes) -> {}",
         grid.best.alpha,
         grid.best.ccp_alpha,
         grid.model.trees.len(),
         grid.model.trees.iter().map(|t| t.tree.nodes.len()).sum::<usize>(),
         out.display()
-    );
+    )?;
     Ok(())
 }

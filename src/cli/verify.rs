@@ -131,16 +131,17 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
     Ok(out)
 }
 
-fn print_verdicts(label: &str, v: &[Verdict]) {
-    println!("== {label}");
+fn print_verdicts(label: &str, v: &[Verdict]) -> Result<()> {
+    outln!("== {label}")?;
     for (g, ok, n) in verify::counts(v) {
-        println!("{g}: verified for {ok} of {n}");
+        outln!("{g}: verified for {ok} of {n}")?;
     }
     let mut times: Vec<f64> = v.iter().map(|x| x.micros).collect();
     times.sort_by(f64::total_cmp);
     if !times.is_empty() {
-        println!("median time per proposition: {:.1} µs", times[times.len() / 2]);
+        outln!("median time per proposition: {:.1} µs", times[times.len() / 2])?;
     }
+    Ok(())
 }
 
 /// Runs `grit verify`.
@@ -175,34 +176,34 @@ pub fn run(a: Args) -> Result<()> {
             Status::Violated(c) => format!("violated{}", if c.replay_ok { "" } else { " (replay FAILED)" }),
             Status::Unknown(w) => format!("unknown ({w})"),
         };
-        println!("{:<60} {st}", v.name);
+        outln!("{:<60} {st}", v.name)?;
     }
     for v in main {
         if let Status::Violated(c) = &v.status {
-            println!(
+            outln!(
                 "\ncounterexample to {}: {}\n{}",
                 v.name,
                 v.description,
                 c.table(v.multi_scene)
-            );
+            )?;
         }
     }
     if let Some(n) = &native {
-        print_verdicts("native", n);
+        print_verdicts("native", n)?;
     }
     if let Some(z) = &z3 {
-        print_verdicts("z3", z);
+        print_verdicts("z3", z)?;
     }
     if let Some(dir) = &a.out {
         let files = verify::write_smt_files(&m, &props, a.encoding, &dir.join("smt"))?;
         let rep = verify::report(&m, name, a.domain, main);
         grit_sumo::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
-        println!(
+        outln!(
             "wrote {} and {} .smt2 files in {}",
             dir.join("report.md").display(),
             files.len(),
             dir.join("smt").display()
-        );
+        )?;
     }
     if main
         .iter()
