@@ -116,6 +116,20 @@ pub enum CosimError {
         /// What is wrong.
         message: String,
     },
+    /// No vehicle's trajectory could be scored, so there are no metrics.
+    #[error(
+        "cosim (seeds {seeds}): no vehicle was scored ({vehicles} vehicles seen, {no_goal} reached no \
+         goal): a vehicle is scored once it reaches a goal after more than 10 steps with several \
+         goals reachable (run longer with --duration)"
+    )]
+    NothingScored {
+        /// The runs' seeds, comma-separated.
+        seeds: String,
+        /// Vehicles seen in all runs.
+        vehicles: u64,
+        /// Target vehicles that reached no goal.
+        no_goal: u64,
+    },
 }
 
 /// Name of the injected vehicle in SUMO.
@@ -1242,8 +1256,21 @@ pub const METHOD_GRIT: &str = crate::pipeline::GRIT;
 /// Method name of the prior baseline.
 pub const METHOD_NO_DT: &str = crate::pipeline::GRIT_NO_DT;
 
-/// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT).
+/// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT); runs that
+/// scored no vehicle at all are [`CosimError::NothingScored`].
 pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {
+    if runs.iter().all(|r| r.grit.is_empty()) {
+        return Err(CosimError::NothingScored {
+            seeds: runs
+                .iter()
+                .map(|r| r.seed.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            vehicles: runs.iter().map(|r| r.vehicles).sum(),
+            no_goal: runs.iter().map(|r| r.no_goal).sum(),
+        }
+        .into());
+    }
     let g: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.grit.iter().cloned()).collect();
     let n: Vec<SamplePosterior> = runs.iter().flat_map(|r| r.no_dt.iter().cloned()).collect();
     Ok(vec![

@@ -235,6 +235,22 @@ fn bad_input_gives_clear_errors() {
     assert!(cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).is_err());
     let e = cosim::run_cosim(&s.scenario, &s.pm, &other, &config(s, 8), |_, _| {}).unwrap_err();
     assert!(e.to_string().contains("trained for scenario"), "{e}");
+    // A run too short for any vehicle to be scored has no metrics, and says why.
+    let mut cfg = config(s, 8);
+    cfg.duration = 10.0;
+    let run = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    assert!(
+        run.vehicles > 0 && run.grit.is_empty(),
+        "{} vehicles",
+        run.vehicles
+    );
+    match cosim::evaluate_runs(&[run]) {
+        Err(grit_sumo::Error::Cosim(CosimError::NothingScored { seeds, vehicles, .. })) => {
+            assert_eq!(seeds, "8");
+            assert!(vehicles > 0);
+        }
+        r => panic!("expected NothingScored, got {r:?}"),
+    }
 }
 
 #[test]
