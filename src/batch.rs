@@ -21,7 +21,7 @@
 //! - `simulate` ([`SimulateJobParams`], [`crate::simulate::simulate_scenario`]): `duration`,
 //!   `density` (scale of every arm's rate), `sigma`, `speed_dev`, `goal_shares` (one weight per
 //!   goal), `per_arm` (table arm → vehicles/hour), as `grit simulate`. Outputs: the inD-format
-//!   recording (`<seed>_tracks.csv`, ...) and `summary.json` (without its wall-time fields).
+//!   recording (`NN_tracks.csv`, ... with NN the seed, two digits at least) and `summary.json` (without its wall-time fields).
 //! - `eval` ([`EvalJobParams`], [`crate::pipeline::evaluate`]): `model` (default
 //!   `models/<scenario>.json`), `duration`, `data` (a real site's dataset copy). The job's seed
 //!   is the recording id evaluated (simulated in a scratch directory for SUMO scenarios).

@@ -25,7 +25,13 @@
 //! | interpretation of trees and predictions | [`explain`] |
 //! | formal verification (SMT-LIB2 / Z3, native) | [`verify`] |
 //! | batch runs of many jobs on worker processes, shards | [`batch`] |
+//! | the library side of `grit dataset/train/eval/demo`: recordings on demand, grid search | [`pipeline`] |
+//! | the demo's extra steps (online scoring, verification, an explained prediction) | [`demo`] |
+//! | the scenarios and models built into the binary, and the data directory | [`embedded`] |
+//! | the crate's error type, wrapping every module's | [`error`] |
+//! | atomic file writes, hashing, number formatting, error positions | [`util`] |
 //!
+//! `ARCHITECTURE.md` in the repository says what each module owns and which it may call.
 //! The command-line front end (`grit`) lives in `src/cli/` and `src/main.rs`; it only parses
 //! arguments and turns the library's typed errors into messages.
 

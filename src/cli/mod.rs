@@ -67,7 +67,8 @@ pub enum Command {
     Train(train::TrainArgs),
     /// Evaluate a model on the test split: GRIT vs GRIT-no-DT, tables and plots.
     Eval(eval::EvalArgs),
-    /// The main job: simulate, build datasets, train, evaluate, verify, and write a report.
+    /// The main job: simulate, build datasets, train, evaluate, score online, verify, explain,
+    /// and write a report.
     Demo(demo::DemoArgs),
     /// Explain a model: tree figures (DOT/SVG), statistics, and one prediction.
     Explain(explain::Args),

@@ -16,7 +16,7 @@
 //! deviation `s` (ddof = 1, as pandas `.sem()`); SEM is NaN for n < 2 (written as an empty CSV
 //! field). The GRIT reference's two metric bugs are not copied: its "cross entropy" used the
 //! *maximum* probability instead of the true goal's, and its "normalised entropy" plot showed the
-//! raw entropy (reference-grit.md §8.3).
+//! raw entropy (Q9, Q10; reference-grit.md §8.3).
 //!
 //! Metrics are computed over the samples sorted by `(episode, agent_id, frame_id)`, so the
 //! results do not depend on the input order.

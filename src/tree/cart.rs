@@ -18,8 +18,10 @@
 //! - The feature visiting order: in [`FeatureOrder::SklearnCompat`] mode the Fisher–Yates draws
 //!   of sklearn's xorshift `our_rand_r` from a given splitter seed, with the known-constant
 //!   bookkeeping persisting across nodes; the first strictly better split wins. In
-//!   [`FeatureOrder::Deterministic`] mode features are visited in index order, so the lowest
-//!   feature index wins exact ties.
+//!   [`FeatureOrder::Deterministic`] mode (the default) features are visited in index order, so
+//!   the lowest feature index wins exact ties (the reference's ties depend on sklearn's random
+//!   draws: Q7). `SklearnCompat` is a library option for replaying sklearn's trees; the CLI
+//!   always trains in `Deterministic` mode.
 //! - Nodes are numbered in pre-order (left = `x <= t` before right = `x > t`).
 //!
 //! Routing convention of the fitted [`CartTree`]: sklearn's, `(x as f32) as f64 <= t` → left

@@ -174,7 +174,8 @@ pub enum Domain {
     #[default]
     Reference,
     /// Physically possible values (see [`physical_bounds`]) and, in scenes with two or more
-    /// goals, at least one goal whose lane the vehicle is in.
+    /// goals, at least one goal whose lane the vehicle is in (the reference has no domain
+    /// constraints, so some of its counterexamples are impossible scenes: Q12).
     Physical,
 }
 
