@@ -222,6 +222,28 @@ fn bad_parameters_are_typed_errors() {
             },
             "binomial",
         ),
+        // Shares that are each finite but overflow when summed (they used to give NaN rates
+        // and a SUMO run that never ended).
+        (
+            DemandParams {
+                goal_shares: Some(
+                    ["west", "east", "south"]
+                        .iter()
+                        .map(|a| (a.to_string(), 1e308))
+                        .collect(),
+                ),
+                ..p.clone()
+            },
+            "not a finite number",
+        ),
+        // A positive rate too small to be written (SUMO refused `exp(0)`).
+        (
+            DemandParams {
+                density_scale: 1e-6,
+                ..p.clone()
+            },
+            "below the smallest rate",
+        ),
     ];
     for (params, needle) in cases {
         match synthetic::demand_xml(&s, &params) {

@@ -466,6 +466,16 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
         if rate == 0.0 {
             continue;
         }
+        if !total.is_finite() {
+            return Err(invalid(
+                scenario,
+                format!(
+                    "arm '{}': its destinations' shares sum to {total}, not a finite number \
+                     (use smaller shares: only their ratios matter)",
+                    origin.name
+                ),
+            ));
+        }
         if total <= 0.0 {
             return Err(invalid(
                 scenario,
@@ -479,6 +489,19 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
             let v = rate * weight(d) / total;
             if v <= 0.0 {
                 continue;
+            }
+            // The demand file gives SUMO vehicles per second with 6 decimals: a positive rate
+            // that would be written as 0 is refused (SUMO rejects `exp(0)`), not dropped.
+            if num(v / 3600.0) == "0" {
+                return Err(invalid(
+                    scenario,
+                    format!(
+                        "flow {}→{}: {v} veh/h is below the smallest rate a demand file gives \
+                         SUMO ({MIN_FLOW_VEHS_PER_HOUR} veh/h, 5e-7 veh/s); raise the density \
+                         or the share, or set the arm's rate to 0",
+                        origin.name, d.name
+                    ),
+                ));
             }
             if params.arrivals == Arrivals::Binomial && v > 3600.0 {
                 return Err(invalid(
@@ -572,6 +595,10 @@ pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
     }
     Ok(())
 }
+
+/// The smallest positive flow rate (vehicles per hour) a generated demand file can hold: rates
+/// are written in vehicles per second with 6 decimals, and less than 5e-7 veh/s would be 0.
+pub const MIN_FLOW_VEHS_PER_HOUR: f64 = 0.0018;
 
 /// Formats a number for SUMO files: fixed decimals, no trailing noise, deterministic.
 fn num(v: f64) -> String {
