@@ -76,8 +76,9 @@
 //!   parameters and headline result, and per stress setting the mean over its replicates;
 //! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings.
 //!
-//! A rerun skips jobs whose `result.json` matches their spec; a job directory without one is
-//! cleared and the job runs again. A directory whose `jobs/` holds a job the manifest does not
+//! A rerun skips jobs whose `result.json` matches their spec and whose output files still have
+//! the SHA-256 it lists; any other job directory (none, a changed spec, a file changed or
+//! removed since) is cleared and the job runs again. A directory whose `jobs/` holds a job the manifest does not
 //! have (another manifest's outputs, or a job since removed from the manifest) is refused
 //! before anything is written ([`BatchError::ForeignJobs`]), by [`run_batch`] and [`merge`]
 //! alike: use a fresh directory, or remove those job directories.
@@ -1485,9 +1486,29 @@ fn write_json<T: Serialize>(path: &Path, v: &T) -> Result<(), BatchError> {
 
 /// The finished result of `spec` in `out`, if its `result.json` exists and matches the spec.
 pub fn finished(out: &Path, spec: &JobSpec) -> Option<JobResult> {
-    let p = job_dir(out, &spec.id).join(RESULT_FILE);
-    let r: JobResult = read_json(&p).ok()?;
-    (r.id == spec.id && r.spec_hash == spec.spec_hash()).then_some(r)
+    let dir = job_dir(out, &spec.id);
+    let r: JobResult = read_json(&dir.join(RESULT_FILE)).ok()?;
+    (r.id == spec.id && r.spec_hash == spec.spec_hash() && files_problem(&dir, &r).is_none()).then_some(r)
+}
+
+/// What differs between the output files a job's `result.json` lists (`result.files`, name →
+/// SHA-256) and the files in its directory: a file missing, unreadable or changed since.
+fn files_problem(dir: &Path, r: &JobResult) -> Option<String> {
+    let files = r.result.get("files")?.as_object()?;
+    for (name, want) in files {
+        let p = dir.join(name);
+        let got = match std::fs::read(&p) {
+            Ok(bytes) => util::sha256_hex(&bytes),
+            Err(e) => return Some(format!("lists {name}, which cannot be read ({e})")),
+        };
+        if Some(got.as_str()) != want.as_str() {
+            return Some(format!(
+                "lists {name} with SHA-256 {}, but the file has {got} (changed since the job ran)",
+                want.as_str().unwrap_or("?")
+            ));
+        }
+    }
+    None
 }
 
 fn failure(out: &Path, spec: &JobSpec) -> Option<JobFailureRecord> {
@@ -2024,7 +2045,10 @@ fn result_problem(dir: &Path, spec: &JobSpec) -> Option<(PathBuf, String)> {
         Ok(r) if r.spec_hash != spec.spec_hash() => {
             "is the result of another spec of the job (a stale spec hash)".to_string()
         }
-        Ok(_) => return None,
+        Ok(r) => match files_problem(&job_dir(dir, &spec.id), &r) {
+            Some(m) => m,
+            None => return None,
+        },
     };
     Some((p, problem))
 }

@@ -1023,3 +1023,51 @@ fn a_goal_off_the_map_is_refused_with_the_manifest_naming_the_scenario_file_and_
     .unwrap();
     assert_eq!(m.jobs.len(), 2);
 }
+
+#[test]
+fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("m.toml");
+    seeds_manifest(&m, "h", "1, 2, 3", 5.0);
+    let out = tmp.path().join("out");
+    ok(&batch(&m, &out, &["--workers", "1"]));
+    let clean = job_files(&out);
+    let tracks = |id: &str| {
+        let d = out.join("jobs").join(id);
+        std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.to_string_lossy().ends_with("_tracks.csv"))
+            .unwrap()
+    };
+    // One job's tracks emptied, another's removed, the third left alone.
+    std::fs::write(tracks("h-s1"), b"").unwrap();
+    std::fs::remove_file(tracks("h-s2")).unwrap();
+    // merge (before the rerun) uses neither: both are unreadable and missing.
+    let merged = tmp.path().join("merged");
+    let o = grit(&[
+        "batch",
+        "merge",
+        out.to_str().unwrap(),
+        "--out",
+        merged.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success(), "two jobs are missing");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("h-s1") && err.contains("changed since the job ran"),
+        "{err}"
+    );
+    assert!(err.contains("h-s2") && err.contains("cannot be read"), "{err}");
+    let ms = json(&merged.join("summary.json"));
+    assert_eq!(ms["unreadable"].as_array().unwrap().len(), 2, "{ms}");
+    // The rerun runs exactly those two again and restores their files.
+    ok(&batch(&m, &out, &["--workers", "1"]));
+    let s = json(&out.join("summary.json"));
+    assert_eq!(
+        (s["done"].as_u64(), s["skipped"].as_u64()),
+        (Some(2), Some(1)),
+        "{s}"
+    );
+    assert_eq!(job_files(&out), clean);
+}
