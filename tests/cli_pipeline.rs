@@ -548,6 +548,14 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
             })
             .collect()
     };
+    // A --grid-csv name taken by a directory is refused before the model is replaced.
+    std::fs::write(d.join("keep.json"), "keep").unwrap();
+    std::fs::create_dir(d.join("grid-dir")).unwrap();
+    let mut args = train_csv_args("train.csv", "valid.csv", "keep.json").to_vec();
+    args.extend(["--grid-csv", "grid-dir"]);
+    let err = fails(d, &args);
+    assert!(err.contains("grid-dir"), "{err}");
+    assert_eq!(std::fs::read_to_string(d.join("keep.json")).unwrap(), "keep");
     let train = |t: &str, v: &str| -> String { fails(d, &train_csv_args(t, v, "m.json")) };
     let speed = col("speed");
     let cases: Vec<(usize, usize, &str, &str, &str)> = vec![

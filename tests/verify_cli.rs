@@ -227,3 +227,48 @@ fn explain_refuses_an_in_correct_lane_that_is_not_boolean() {
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
 }
+
+/// A directory at one of the names `grit verify --out` / `grit explain --out` writes is refused
+/// before anything is written (no report, no query, no figure of another tree).
+#[test]
+fn verify_and_explain_refuse_an_output_name_taken_by_a_directory_before_writing() {
+    let out = tempfile::tempdir().unwrap();
+    let smt = out.path().join("smt");
+    std::fs::create_dir_all(smt.join("lane_g1-G1_straight_on-G2_turn_left.smt2")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--backend", "native", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--props")
+        .arg(data("example.props"))
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains("lane_g1-G1_straight_on-G2_turn_left.smt2"), "{err}");
+    assert!(!out.path().join("report.md").exists());
+    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 1, "a query was written");
+    assert!(o.stdout.is_empty(), "it ran before refusing");
+
+    let ex = tempfile::tempdir().unwrap();
+    let m = grit_sumo::tree::GritModel::load(&data("heckstrasse-hand.json")).unwrap();
+    let last = m.trees.last().unwrap();
+    let taken = format!("tree-G{}-{}.svg", last.goal, last.goal_type);
+    std::fs::create_dir(ex.path().join(&taken)).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--out")
+        .arg(ex.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(err.contains(&taken), "{err}");
+    assert_eq!(
+        std::fs::read_dir(ex.path()).unwrap().count(),
+        1,
+        "a figure was written"
+    );
+}

@@ -90,17 +90,29 @@ pub fn run(a: Args) -> Result<()> {
     } else {
         Some(explain::explain_prediction(&m, &rows)?)
     };
+    let tree_file = |dir: &std::path::Path, gt: &grit_sumo::tree::GoalTree, ext: &str| {
+        dir.join(format!("tree-G{}-{}.{ext}", gt.goal, gt.goal_type))
+    };
+    // The output names are checked before anything is written: one taken by a directory is
+    // refused with nothing written.
+    if let Some(dir) = &a.out {
+        let targets: Vec<_> = m
+            .trees
+            .iter()
+            .flat_map(|gt| [tree_file(dir, gt, "dot"), tree_file(dir, gt, "svg")])
+            .collect();
+        grit_sumo::util::check_file_targets(&targets)?;
+    }
     let stats = explain::tree_stats(&m);
     outln!("{}", explain::stats_table(&stats))?;
     if let Some(dir) = &a.out {
         for gt in &m.trees {
-            let base = format!("tree-G{}-{}", gt.goal, gt.goal_type);
             grit_sumo::util::write_bytes_atomic(
-                &dir.join(format!("{base}.dot")),
+                &tree_file(dir, gt, "dot"),
                 explain::tree_dot(gt).as_bytes(),
             )?;
             grit_sumo::util::write_bytes_atomic(
-                &dir.join(format!("{base}.svg")),
+                &tree_file(dir, gt, "svg"),
                 explain::tree_svg(gt).as_bytes(),
             )?;
         }

@@ -14,7 +14,8 @@ pub struct TrainArgs {
     /// Where the recordings come from.
     #[command(flatten)]
     pub source: SourceArgs,
-    /// Output model file (default: `models/<scenario>.json` in the repository).
+    /// Output model file (default: `models/<scenario>.json` in the data directory: the
+    /// checkout's, over its committed model, or `GRIT_DATA_DIR`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Laplace α values of the grid, e.g. `0.1,1,2` (each positive, each once).
@@ -60,6 +61,15 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
         }
     }
     let (scenario, inputs) = a.source.resolve()?;
+    // The outputs are checked before any work: a name taken by a directory is refused with
+    // nothing written (the model is not replaced and then the grid CSV refused).
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| pipeline::default_model_path(&scenario));
+    let mut targets = vec![out.clone()];
+    targets.extend(a.grid_csv.clone());
+    grit_sumo::util::check_file_targets(&targets)?;
     let mut opts = TrainOptions::default();
     if let Some(v) = a.alphas {
         opts.alphas = v;
@@ -89,11 +99,11 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     let grid = pipeline::train(&scenario, &train, &valid, &opts)?;
     let secs = t0.elapsed().as_secs_f64();
     bars.finish();
-    let out = a.out.unwrap_or_else(|| pipeline::default_model_path(&scenario));
-    grid.model.save(&out)?;
+    // The grid first: the model, which may replace an earlier one, is written last.
     if let Some(p) = &a.grid_csv {
         pipeline::write_grid_csv(p, &grid)?;
     }
+    grid.model.save(&out)?;
     outln!(
         "scenario {}: {} training rows, {} validation rows; grid of {} points in {secs:.2} s",
         scenario.name,

@@ -151,6 +151,13 @@ pub fn run(a: Args) -> Result<()> {
     if props.is_empty() {
         bail!("no propositions selected");
     }
+    // The output names are checked before any query runs: one taken by a directory is refused
+    // with nothing written.
+    if let Some(dir) = &a.out {
+        let mut targets = vec![dir.join("report.md")];
+        targets.extend(props.iter().map(|p| verify::smt_file_path(&dir.join("smt"), p)));
+        grit_sumo::util::check_file_targets(&targets)?;
+    }
     let timeout = Duration::from_millis(a.timeout_ms);
     let native = matches!(a.backend, BackendChoice::Native | BackendChoice::Both)
         .then(|| verify::run(&m, &props, &mut NativeBackend))

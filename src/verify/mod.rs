@@ -454,11 +454,16 @@ pub fn write_smt_files(
             "grit verify: {} ({})\n{}\nunsat = verified, sat = violated (the model is a counterexample)",
             p.query.name, model.scenario, p.query.description
         );
-        let path = dir.join(format!("{}.smt2", sanitize(&p.query.name)));
+        let path = smt_file_path(dir, p);
         crate::util::write_bytes_atomic(&path, e.script(&header).as_bytes())?;
         out.push(path);
     }
     Ok(out)
+}
+
+/// The file [`write_smt_files`] writes the query of `prop` to, in `dir`.
+pub fn smt_file_path(dir: &Path, prop: &Proposition) -> PathBuf {
+    dir.join(format!("{}.smt2", sanitize(&prop.query.name)))
 }
 
 fn sanitize(s: &str) -> String {
