@@ -356,6 +356,16 @@ fn invalid_model_files_are_refused_with_the_file_named() {
         ("has no trees", Box::new(|v| v["trees"] = serde_json::json!([]))),
         ("has no priors", Box::new(|v| v["priors"] = serde_json::json!([]))),
         (
+            "has no prior",
+            Box::new(|v| {
+                let (g, t) = (v["trees"][0]["goal"].clone(), v["trees"][0]["goal_type"].clone());
+                v["priors"]
+                    .as_array_mut()
+                    .unwrap()
+                    .retain(|p| (&p["goal"], &p["goal_type"]) != (&g, &t));
+            }),
+        ),
+        (
             "priors sum to 0",
             Box::new(|v| {
                 for p in v["priors"].as_array_mut().unwrap() {

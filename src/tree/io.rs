@@ -16,8 +16,8 @@ impl GritModel {
     /// [`FEATURE_NAMES`], every tree a proper tree (child indices in range and after their
     /// parent, each node but the root with exactly one parent), feature indices in range,
     /// finite thresholds, likelihoods in (0, 1), priors in [0, 1] with a positive sum, at least
-    /// one tree, α > 0, at most one tree and one prior per (goal, type), goal indices below
-    /// [`MAX_GOALS`].
+    /// one tree, α > 0, at most one tree and one prior per (goal, type), a prior for every tree's
+    /// (goal, type), goal indices below [`MAX_GOALS`].
     ///
     /// A (goal, type) without a tree is allowed (its likelihood is 0.5, as in the reference;
     /// training gives every configured pair a tree, but a hand-made model may leave out a goal
@@ -92,6 +92,18 @@ impl GritModel {
             }
             if !seen.insert((t.goal, t.goal_type)) {
                 return Err(bad(format!("duplicate tree for goal {} {}", t.goal, t.goal_type)));
+            }
+            // Training gives every tree's (goal, type) a prior; without one the tree could
+            // never matter (its goal's posterior would be 0), so the file is not a trained model.
+            if !self
+                .priors
+                .iter()
+                .any(|p| (p.goal, p.goal_type) == (t.goal, t.goal_type))
+            {
+                return Err(bad(format!(
+                    "tree for goal {} {} has no prior (every tree's (goal, type) needs one in \"priors\")",
+                    t.goal, t.goal_type
+                )));
             }
         }
         for (ti, gt) in self.trees.iter().enumerate() {
