@@ -575,6 +575,21 @@ fn other_bad_references_and_values() {
     );
     let err = load_lanelet2(&data("bad/does_not_exist.osm"), ORIGIN).unwrap_err();
     assert!(matches!(err, MapError::Io { .. }), "{err:?}");
+    // A longitude outside [-180, 180] (it was wrapped round and projected far away).
+    let text = std::fs::read_to_string(data("multiway.osm")).unwrap();
+    let first_lon = text.find("lon=\"").unwrap() + 5;
+    let end = first_lon + text[first_lon..].find('"').unwrap();
+    let bad = format!("{}500{}", &text[..first_lon], &text[end..]);
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("lon.osm");
+    std::fs::write(&p, bad).unwrap();
+    let err = load_lanelet2(&p, ORIGIN).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        matches!(&err, MapError::Invalid { element: "node", .. }) && msg.contains("longitude 500"),
+        "{msg}"
+    );
+    assert!(msg.contains("line "), "{msg}");
     let err = load_lanelet2(&data("multiway.osm"), [91.0, 0.0]).unwrap_err();
     assert!(
         matches!(

@@ -813,6 +813,16 @@ fn lane_without_shape_is_an_error_naming_it() {
     );
     let msg = parse(&text).unwrap_err().to_string();
     assert!(msg.contains("W2C_0") && msg.contains("nan"), "{msg}");
+    // A coordinate beyond any map (it made lane lengths infinite and the SVG unbounded).
+    let text = t_text().replace(
+        "shape=\"0.00,98.40 92.80,98.40\"",
+        "shape=\"0.00,98.40 1e308,98.40\"",
+    );
+    let msg = parse(&text).unwrap_err().to_string();
+    assert!(
+        msg.contains("W2C_0") && msg.contains("1e308") && msg.contains("within"),
+        "{msg}"
+    );
     // A single-point shape.
     let text = t_text().replace("shape=\"0.00,98.40 92.80,98.40\"", "shape=\"0.00,98.40\"");
     let msg = parse(&text).unwrap_err().to_string();
@@ -981,6 +991,35 @@ fn render_is_deterministic_and_draws_everything() {
     assert!(
         w <= typical / 5.0,
         "centreline {w} m wide for lanes of {typical} m"
+    );
+    // A map 10⁴ times larger, lanes included (kilometres long): the arrows along each
+    // centreline are capped, so the drawing's size stays bounded by the number of lanes.
+    let mut huge = map.clone();
+    for l in &mut huge.lanes {
+        for p in l
+            .centreline
+            .points
+            .iter_mut()
+            .chain(l.left_border.iter_mut())
+            .chain(l.right_border.iter_mut())
+        {
+            *p = Point::new(p.x * 1e4, p.y * 1e4);
+        }
+    }
+    let svg = grit_sumo::map::render::render_svg(&huge, &[]);
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let arrows = doc
+        .descendants()
+        .find(|n| n.attribute("id") == Some("centrelines"))
+        .unwrap()
+        .children()
+        .filter(|n| n.has_tag_name("polygon"))
+        .count();
+    assert!(arrows >= huge.lanes.len(), "{arrows} arrows");
+    assert!(
+        arrows <= 50 * huge.lanes.len(),
+        "{arrows} arrows for {} lanes",
+        huge.lanes.len()
     );
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("sub/map.svg");

@@ -22,6 +22,9 @@ pub struct GoalMark {
 
 /// Spacing of direction arrows along a centreline (metres).
 const ARROW_SPACING: f64 = 20.0;
+/// The most direction arrows drawn on one centreline (a very long lane gets them farther apart,
+/// so the SVG's size stays bounded by the number of lanes).
+const MAX_ARROWS_PER_LANE: usize = 50;
 
 /// Renders the map (and goals) as an SVG document.
 pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
@@ -205,7 +208,7 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
         );
         // Arrows at every ARROW_SPACING metres, at least one in the middle.
         let len = l.length();
-        let count = ((len / ARROW_SPACING).floor() as usize).max(1);
+        let count = ((len / ARROW_SPACING).floor() as usize).clamp(1, MAX_ARROWS_PER_LANE);
         for k in 0..count {
             let at = len * (k as f64 + 0.5) / count as f64;
             let (p, dir) = point_at(l, at);

@@ -445,7 +445,8 @@ impl Reader {
         if let Some(z) = it.next() {
             z.ok()?;
         }
-        if it.next().is_some() || !x.is_finite() || !y.is_finite() {
+        let ok = |v: f64| v.is_finite() && v.abs() <= super::MAX_COORDINATE;
+        if it.next().is_some() || !ok(x) || !ok(y) {
             return None;
         }
         Some(Point::new(x, y))
@@ -454,8 +455,17 @@ impl Reader {
     fn parse_shape(&self, s: &str, id: &str) -> Result<Vec<Point>, MapError> {
         s.split_whitespace()
             .map(|t| {
-                self.parse_xy(t)
-                    .ok_or_else(|| self.invalid("lane", id, format!("bad shape point '{t}'")))
+                self.parse_xy(t).ok_or_else(|| {
+                    self.invalid(
+                        "lane",
+                        id,
+                        format!(
+                            "bad shape point '{t}' (expected x,y or x,y,z in metres, each finite and \
+                         within ±{:e})",
+                            super::MAX_COORDINATE
+                        ),
+                    )
+                })
             })
             .collect()
     }

@@ -44,8 +44,12 @@ pub const UTM_FALSE_NORTHING_SOUTH: f64 = 10_000_000.0;
 /// An error from the projection: a coordinate outside the domain UTM is defined on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UtmError {
-    /// Latitude not within [−80°, 84°] (UTM's domain), or a coordinate that is not finite.
-    #[error("latitude {lat} / longitude {lon} is outside the UTM domain (lat in [-80, 84], finite)")]
+    /// Latitude not within [−80°, 84°] (UTM's domain), longitude not within [−180°, 180°]
+    /// (checked by [`forward`]), or a coordinate that is not finite.
+    #[error(
+        "latitude {lat} / longitude {lon} is outside the UTM domain (lat in [-80, 84], lon in \
+         [-180, 180], finite)"
+    )]
     OutOfDomain {
         /// Latitude, degrees.
         lat: f64,
@@ -131,7 +135,11 @@ pub fn central_meridian(zone: u8) -> f64 {
 /// zones 31X/33X/35X/37X), as GeographicLib's `UTMUPS::StandardZone` gives it for UTM
 /// latitudes.
 pub fn standard_zone(lat: f64, lon: f64) -> Result<u8, UtmError> {
-    if !lat.is_finite() || !lon.is_finite() || !(-80.0..=84.0).contains(&lat) {
+    if !lat.is_finite()
+        || !lon.is_finite()
+        || !(-80.0..=84.0).contains(&lat)
+        || !(-180.0..=180.0).contains(&lon)
+    {
         return Err(UtmError::OutOfDomain { lat, lon });
     }
     // Longitude reduced to [-180, 180).
@@ -165,7 +173,11 @@ pub fn forward(lat: f64, lon: f64, zone: u8, north: bool) -> Result<(f64, f64), 
     if !(1..=60).contains(&zone) {
         return Err(UtmError::BadZone(zone));
     }
-    if !lat.is_finite() || !lon.is_finite() || !(-80.0..=84.0).contains(&lat) {
+    if !lat.is_finite()
+        || !lon.is_finite()
+        || !(-80.0..=84.0).contains(&lat)
+        || !(-180.0..=180.0).contains(&lon)
+    {
         return Err(UtmError::OutOfDomain { lat, lon });
     }
     let s = series();
