@@ -369,7 +369,7 @@ fn scenario_file_keys_are_checked_on_load() {
         }
     }
     // [source.sim] keys and the arms' rates.
-    let cases: [(&str, &str, &str); 8] = [
+    let cases: [(&str, &str, &str); 9] = [
         (
             "gridlock_after = 120.0",
             "gridlock_after = -1.0",
@@ -406,6 +406,11 @@ fn scenario_file_keys_are_checked_on_load() {
             "vehs_per_hour = 1e9",
             "arm 'west' vehs_per_hour must lie in [0, 100000]",
         ),
+        (
+            "test = [8, 9]",
+            "test = [8, 3000000000]",
+            "split.test seed 3000000000 is too large",
+        ),
     ];
     for (from, to, needle) in cases {
         let (_t, file) = edited_t_junction(|s| {
@@ -418,6 +423,28 @@ fn scenario_file_keys_are_checked_on_load() {
                 assert!(message.contains(needle), "{to}: '{needle}' not in '{message}'");
             }
             other => failures.push(format!("{to}: {other:?}")),
+        }
+    }
+    // Unknown keys anywhere in the file (a typo would otherwise be ignored silently).
+    for (from, to, key) in [
+        (
+            "goal_radius = 1.5",
+            "goal_radius = 1.5\ndescripton = \"x\"",
+            "descripton",
+        ),
+        ("name = \"G0\"", "name = \"G0\"\nradiuss = 3.0", "radiuss"),
+        ("valid = [7]", "valid = [7]\ntset = [10]", "tset"),
+    ] {
+        let (_t, file) = edited_t_junction(|s| {
+            assert!(s.contains(from), "{from}");
+            s.replacen(from, to, 1)
+        });
+        match Scenario::load(&file) {
+            Err(ScenarioError::Parse { path, message }) => {
+                assert_eq!(path, file);
+                assert!(message.contains(key), "'{key}' not in '{message}'");
+            }
+            other => failures.push(format!("{key}: {other:?}")),
         }
     }
     assert!(failures.is_empty(), "accepted:\n{}", failures.join("\n"));

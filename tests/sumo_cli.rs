@@ -104,3 +104,25 @@ fn help_on_every_subcommand() {
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage"), "{args:?}");
     }
 }
+
+#[test]
+fn sim_run_refuses_times_that_give_no_step() {
+    for (end, dt, needle) in [
+        ("10", "100", "end time 10 s"),
+        ("10", "0", "step length 0 s"),
+        ("inf", "0.04", "end time inf s"),
+        ("0", "0.04", "end time 0 s"),
+    ] {
+        let out = grit()
+            .args(["sim", "run", "--net"])
+            .arg(data("tjunction.net.xml"))
+            .arg("--routes")
+            .arg(data("tjunction.rou.xml"))
+            .args(["--end", end, "--step-length", dt])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "--end {end} --step-length {dt} ran");
+        assert!(err.contains(needle), "'{needle}' not in {err}");
+    }
+}

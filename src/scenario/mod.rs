@@ -59,6 +59,7 @@ impl std::str::FromStr for GoalType {
 
 /// A goal: a point on an exit with a radius, and the goal types allowed for it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Goal {
     /// Display name, e.g. `G0`.
     pub name: String,
@@ -152,6 +153,7 @@ pub const DEFAULT_GOAL_RADIUS: f64 = 1.5;
 
 /// Which recordings (synthetic: seeds; real: recording ids) are train, valid and test.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Split {
     /// Training recordings.
     pub train: Vec<u32>,
@@ -173,6 +175,7 @@ pub enum Source {
 
 /// A scenario: goals, goal types, split, and the source of map and recordings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// Short name (`t_junction`, `heckstrasse`, ...).
     pub name: String,
@@ -348,6 +351,18 @@ impl Scenario {
                         "recording {id} is listed in split.{prev} and split.{part}"
                     )));
                 }
+            }
+        }
+        if let Source::Sumo(_) = &self.source {
+            // A SUMO scenario's recordings are simulated with their id as the seed.
+            if let Some((&id, part)) = seen
+                .iter()
+                .find(|(&id, _)| crate::sumo::check_seed(u64::from(id)).is_err())
+            {
+                return Err(bad(format!(
+                    "split.{part} seed {id} is too large: SUMO takes seeds up to {}",
+                    crate::sumo::MAX_SEED
+                )));
             }
         }
         match &self.source {

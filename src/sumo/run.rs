@@ -32,6 +32,26 @@ pub struct SimRun {
 }
 
 impl SimRun {
+    /// Checks the times before SUMO starts: the step length finite and at least 1 ms (SUMO's
+    /// clock counts milliseconds), the end finite and at least one step after time 0 (a run
+    /// that would take no step is refused, not reported as done). Errors are
+    /// [`SumoError::Config`] naming the option.
+    pub fn check(&self) -> Result<(), SumoError> {
+        let dt = self.step_length.unwrap_or(super::DEFAULT_STEP_LENGTH);
+        if !(dt.is_finite() && dt >= 0.001) {
+            return Err(SumoError::Config(format!(
+                "step length {dt} s: must be finite and at least 0.001 s"
+            )));
+        }
+        if !(self.end.is_finite() && self.end >= dt) {
+            return Err(SumoError::Config(format!(
+                "end time {} s: must be finite and at least one step ({dt} s), or the run takes no step",
+                self.end
+            )));
+        }
+        Ok(())
+    }
+
     /// The SUMO configuration of this run.
     pub fn config(&self) -> SimConfig {
         let mut c = SimConfig::new(&self.net).seed(self.seed).end(self.end);
@@ -78,6 +98,7 @@ pub const TRAJECTORY_HEADER: &str =
 /// Trajectories (centre positions, maths headings, one row per vehicle per step) go to
 /// `run.trajectories`, written atomically when the run has finished.
 pub fn run_simulation(run: &SimRun, mut progress: impl FnMut(f64, f64)) -> Result<SimSummary, SumoError> {
+    run.check()?;
     let (_, sumo_version) = super::linked_version()?;
     let config = run.config();
     let t0 = Instant::now();
