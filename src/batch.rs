@@ -852,11 +852,16 @@ impl Checked {
             .or_insert_with(|| {
                 let net = synthetic::net_path(scenario).ok()?;
                 let map = crate::map::load_sumo_net(&net).ok()?;
-                let e = crate::map::query::check_goals(&map, &scenario.goals).err()?;
-                Some(format!(
-                    "{}: {e} (every job of this scenario would fail; fix the goal's x, y)",
-                    file.display()
-                ))
+                let e = crate::simulate::check_scenario_on_net(scenario, &map, &net).err()?;
+                Some(match e {
+                    // The map's error names the net and the goal, not the scenario file.
+                    crate::Error::Map(e) => format!(
+                        "{}: {e} (every job of this scenario would fail; fix the goal's x, y)",
+                        file.display()
+                    ),
+                    // The scenario's error names the scenario file already.
+                    e => format!("{e} (every job of this scenario would fail)"),
+                })
             })
             .clone()
     }

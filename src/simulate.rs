@@ -438,8 +438,9 @@ fn rotate(lon: f64, lat: f64, heading: f64) -> (f64, f64) {
 }
 
 /// Runs the scenario with `params` and returns the recording and its summary. Refuses, before
-/// SUMO starts, parameters [`check_params`] refuses and a goal on none of the net's drivable
-/// lanes ([`crate::map::query::check_goals`], as evaluation and co-simulation do). `progress` is
+/// SUMO starts, parameters [`check_params`] refuses, a goal on none of the net's drivable
+/// lanes (as evaluation and co-simulation do) and arms that do not fit the net
+/// ([`check_scenario_on_net`]). `progress` is
 /// called about once per simulated second with (simulated time, duration). Deterministic:
 /// the same scenario and parameters give the same recording.
 pub fn simulate_scenario(
@@ -448,6 +449,28 @@ pub fn simulate_scenario(
     progress: impl FnMut(f64, f64),
 ) -> Result<(Recording, SimulateSummary), crate::Error> {
     simulate_scenario_observed(scenario, params, progress, |_, _, _| Ok(()))
+}
+
+/// Checks a SUMO scenario against its loaded net: every goal on a drivable lane
+/// ([`crate::map::query::check_goals`]), and the arms' edges in the net, each arm's goal on its
+/// exit and no goal on an entry edge ([`crate::scenario::synthetic::check_arms_on_net`]).
+pub fn check_scenario_on_net(
+    scenario: &Scenario,
+    map: &crate::map::LaneMap,
+    net: &std::path::Path,
+) -> Result<(), crate::Error> {
+    let lanes = crate::map::query::goal_lanes(map, &scenario.goals)?;
+    let edges: std::collections::BTreeSet<String> = map.lanes.iter().filter_map(|l| l.edge.clone()).collect();
+    let goal_edges: Vec<std::collections::BTreeSet<String>> = lanes
+        .iter()
+        .map(|ls| {
+            ls.iter()
+                .filter_map(|&l| map.lanes[l as usize].edge.clone())
+                .collect()
+        })
+        .collect();
+    crate::scenario::synthetic::check_arms_on_net(scenario, net, &edges, &goal_edges)?;
+    Ok(())
 }
 
 /// [`simulate_scenario`] with an observer called after each frame is recorded, with the frame
@@ -461,7 +484,7 @@ pub fn simulate_scenario_observed(
     let prep = prepare(scenario, params)?;
     let map = crate::map::load_sumo_net(&prep.net)?;
     // As `grit eval` and `grit cosim` do: a goal on no lane could never be reached.
-    crate::map::query::check_goals(&map, &scenario.goals)?;
+    check_scenario_on_net(scenario, &map, &prep.net)?;
     let speed_limit = speed_limit(&map);
     drop(map);
     let dt = prep.step_length;

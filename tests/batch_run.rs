@@ -1011,6 +1011,44 @@ fn a_goal_off_the_map_is_refused_with_the_manifest_naming_the_scenario_file_and_
             assert!(err.contains(&want), "{kind}: '{want}' not in: {err}");
         }
     }
+    // Arms that do not fit the net: an entry edge the net does not have, and a goal moved
+    // onto an entry edge (every vehicle from there would "reach" it as it departs).
+    let g1 = "name = \"G1\"\nx = 10.0\ny = 84.8\n";
+    assert!(text.contains(g1));
+    for (edited, want) in [
+        (
+            text.replacen("entry = \"W2C\"", "entry = \"NOPE\"", 1),
+            format!(
+                "arm 'west': entry edge 'NOPE' is not an edge of {}",
+                net.display()
+            ),
+        ),
+        (
+            text.replacen(g1, "name = \"G1\"\nx = 10.0\ny = 78.4\n", 1),
+            "goal G1 lies on arm 'west''s entry edge 'W2C'".to_string(),
+        ),
+        (
+            text.replacen("goal = 1", "goal = 9", 1)
+                .replacen("goal = 0", "goal = 1", 1)
+                .replacen("goal = 9", "goal = 0", 1),
+            "arm 'west': goal G0 does not lie on its exit edge 'C2W' (it lies on C2E)".to_string(),
+        ),
+    ] {
+        assert_ne!(edited, text);
+        std::fs::write(&file, &edited).unwrap();
+        let (err, _) = manifest_error(&format!(
+            "{good}[[jobs]]\nkind = \"simulate\"\nscenario_file = {:?}\nseeds = [1]\n",
+            file.to_str().unwrap()
+        ));
+        assert!(
+            err.contains(&want) && err.contains(&file.display().to_string()),
+            "'{want}' not in: {err}"
+        );
+        let sim = grit_sumo::scenario::Scenario::load(&file).unwrap();
+        let p = grit_sumo::simulate::SimulateParams::for_scenario(&sim, 1).unwrap();
+        let e = grit_sumo::simulate::simulate_scenario(&sim, &p, |_, _| {}).unwrap_err();
+        assert!(e.to_string().contains(&want), "'{want}' not in: {e}");
+    }
     // The same scenario with its goal back on the map validates.
     std::fs::write(&file, &text).unwrap();
     let m = grit_sumo::batch::Manifest::parse(

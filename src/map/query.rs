@@ -605,8 +605,13 @@ fn lane_contains(map: &LaneMap, lane: LaneIdx, p: &Point) -> bool {
 /// preparing the routes (only the lane index is built): the same error, naming the map and the
 /// goal, for a goal with a non-finite position or on no drivable lane.
 pub fn check_goals(map: &LaneMap, goals: &[Goal]) -> Result<(), MapError> {
+    goal_lanes(map, goals).map(|_| ())
+}
+
+/// The drivable lanes containing each goal's point, with [`check_goals`]'s errors.
+pub fn goal_lanes(map: &LaneMap, goals: &[Goal]) -> Result<Vec<Vec<LaneIdx>>, MapError> {
     let index = LaneIndex::new(map, CANDIDATE_RADIUS, DEFAULT_CELL);
-    goal_lanes_of(map, &index, goals).map(|_| ())
+    goal_lanes_of(map, &index, goals)
 }
 
 impl PreparedMap {

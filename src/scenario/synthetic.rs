@@ -256,6 +256,69 @@ fn scenario_file(scenario: &Scenario) -> PathBuf {
     }
 }
 
+/// Checks a SUMO scenario's arms against its net: every entry and exit edge is an edge of the
+/// net (`edges`), an arm's goal lies on its exit edge, and no goal lies on an edge vehicles
+/// depart on (where every vehicle would "reach" it at once). `goal_edges[g]` are the edges of
+/// the lanes containing goal `g`. Errors name the scenario file, the arm and the edge.
+pub fn check_arms_on_net(
+    scenario: &Scenario,
+    net: &Path,
+    edges: &std::collections::BTreeSet<String>,
+    goal_edges: &[std::collections::BTreeSet<String>],
+) -> Result<(), ScenarioError> {
+    let src = sumo_source(scenario)?;
+    let goal_name = |g: usize| scenario.goals.get(g).map_or("?", |g| g.name.as_str());
+    for arm in &src.arms {
+        for (what, edge) in [("entry", &arm.entry), ("exit", &arm.exit)] {
+            if let Some(e) = edge {
+                if !edges.contains(e) {
+                    return Err(invalid(
+                        scenario,
+                        format!(
+                            "arm '{}': {what} edge '{e}' is not an edge of {}",
+                            arm.name,
+                            net.display()
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    for arm in &src.arms {
+        if let Some(entry) = &arm.entry {
+            if let Some(g) = goal_edges.iter().position(|on| on.contains(entry)) {
+                return Err(invalid(
+                    scenario,
+                    format!(
+                        "goal {} lies on arm '{}''s entry edge '{entry}', where vehicles depart \
+                         (each would reach it at once); goals belong on exit edges",
+                        goal_name(g),
+                        arm.name
+                    ),
+                ));
+            }
+        }
+    }
+    for arm in &src.arms {
+        if let (Some(g), Some(exit)) = (arm.goal, &arm.exit) {
+            if let Some(on) = goal_edges.get(g) {
+                if !on.contains(exit) {
+                    return Err(invalid(
+                        scenario,
+                        format!(
+                            "arm '{}': goal {} does not lie on its exit edge '{exit}' (it lies on {})",
+                            arm.name,
+                            goal_name(g),
+                            on.iter().cloned().collect::<Vec<_>>().join(", ")
+                        ),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 fn invalid(scenario: &Scenario, message: String) -> ScenarioError {
     ScenarioError::Invalid {
         path: scenario_file(scenario),
