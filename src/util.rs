@@ -3,6 +3,11 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The largest coordinate magnitude (metres) a map or a trajectory may have: 10⁸ m is far beyond
+/// any map's extent on Earth (UTM northings stay below 10⁷), so a larger value is a broken file;
+/// lane lengths and spatial indices stay finite and bounded.
+pub const MAX_COORDINATE: f64 = 1e8;
+
 /// An I/O error tagged with the path it concerns.
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {source}")]

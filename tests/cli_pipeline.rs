@@ -949,6 +949,28 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
     );
     assert!(err.contains("--duration"), "{err}");
     assert!(!tmp.path().join("ev").join("report.md").exists());
+    // `grit dataset` on the same recording: the same refusal, and no CSV written.
+    let err = fails(
+        tmp.path(),
+        &[
+            "dataset",
+            "--scenario",
+            "t_junction",
+            "--recordings",
+            "rec",
+            "--duration",
+            "0.5",
+            "--ids",
+            "7",
+            "--out",
+            "d.csv",
+        ],
+    );
+    assert!(
+        err.contains("recordings 07 of scenario 't_junction' give no samples"),
+        "{err}"
+    );
+    assert!(!tmp.path().join("d.csv").exists());
 }
 
 #[test]

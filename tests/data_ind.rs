@@ -573,3 +573,13 @@ fn utf8_bom_before_the_header_is_accepted() {
     let a = read_recording(d.path(), 30).unwrap();
     assert_eq!(a, read_recording(&ind_dir(), 30).unwrap());
 }
+
+#[test]
+fn positions_beyond_any_map_and_negative_sizes_are_errors() {
+    let d = replace_line("30_tracks.csv", 5, |l| set_field(l, 4, "1e300"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracks.csv", 5, &["column 'xCenter'", "beyond any map"]);
+    let d = replace_line("30_tracksMeta.csv", 2, |l| set_field(l, 6, "-4.6"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracksMeta.csv", 2, &["length -4.6 is negative"]);
+}

@@ -82,6 +82,27 @@ pub struct DatasetArgs {
     pub out: PathBuf,
 }
 
+/// Refuses an empty dataset (nothing is written): no trajectory of the recordings `ids` gives a
+/// sample, which `grit train` and `grit eval` could not use either.
+pub fn check_samples(
+    rows: &[grit_sumo::dataset::Row],
+    ids: &[u32],
+    scenario: &grit_sumo::scenario::Scenario,
+) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        !rows.is_empty(),
+        "recordings {} of scenario '{}' give no samples: no vehicle reached a goal after more \
+         than 10 frames with several goals reachable (simulate longer with --duration, or use \
+         other recordings; tracks off the scenario's map reach no goal either)",
+        ids.iter()
+            .map(|i| format!("{i:02}"))
+            .collect::<Vec<_>>()
+            .join(","),
+        scenario.name
+    );
+    Ok(())
+}
+
 /// Runs `grit dataset`.
 pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
     if let Some(ids) = &a.ids {
@@ -101,6 +122,7 @@ pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
     bars.stage("building the dataset", 1);
     let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
     bars.finish();
+    check_samples(&rows, &ids, &scenario)?;
     grit_sumo::dataset::write_csv(&a.out, &rows).with_context(|| format!("writing {}", a.out.display()))?;
     let trajectories: std::collections::BTreeSet<(u32, u32)> =
         rows.iter().map(|r| (r.episode, r.agent_id)).collect();

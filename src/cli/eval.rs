@@ -57,17 +57,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
     let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
     bars.stage("dataset + evaluation", 1);
     let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
-    anyhow::ensure!(
-        !rows.is_empty(),
-        "recordings {} of scenario '{}' give no samples: no vehicle reached a goal after more \
-         than 10 frames with several goals reachable (simulate longer with --duration, or use \
-         other recordings)",
-        ids.iter()
-            .map(|i| format!("{i:02}"))
-            .collect::<Vec<_>>()
-            .join(","),
-        scenario.name
-    );
+    super::dataset::check_samples(&rows, &ids, &scenario)?;
     let mut ev = pipeline::evaluate(&model, &rows)?;
     if !a.no_timing {
         ev.timings = pipeline::time_inference(&pm, &model, &recs, &rows)?;

@@ -268,6 +268,18 @@ impl Fields<'_> {
         Ok(v)
     }
 
+    /// A position (metres): finite and within ±[`crate::util::MAX_COORDINATE`].
+    fn coord(&self, idx: usize, name: &str) -> Result<f64, DataError> {
+        let v = self.f64(idx, name)?;
+        if v.abs() > crate::util::MAX_COORDINATE {
+            return Err(self.err(format!(
+                "column '{name}': {v} m is beyond any map (at most ±{:e} m)",
+                crate::util::MAX_COORDINATE
+            )));
+        }
+        Ok(v)
+    }
+
     /// A non-negative integer, written as `25` or `25.00000`.
     fn u32(&self, idx: usize, name: &str) -> Result<u32, DataError> {
         let s = self.text(idx, name)?;
@@ -427,6 +439,11 @@ fn read_tracks_meta(path: &Path, recording_id: u32) -> Result<BTreeMap<u32, Trac
         }
         let width = r.f64(c_w, "width")?;
         let length = r.f64(c_l, "length")?;
+        for (name, v) in [("width", width), ("length", length)] {
+            if v < 0.0 {
+                return Err(r.err(format!("track {id}: {name} {v} is negative")));
+            }
+        }
         let class_s = r.text(c_class, "class")?;
         let class = AgentClass::parse(class_s).ok_or_else(|| {
             r.err(format!(
@@ -561,8 +578,8 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
         }
         v.push(AgentState {
             frame,
-            x: r.f64(c_x, "xCenter")?,
-            y: r.f64(c_y, "yCenter")?,
+            x: r.coord(c_x, "xCenter")?,
+            y: r.coord(c_y, "yCenter")?,
             heading: heading_from_degrees(r.f64(c_h, "heading")?),
             vx: r.f64(c_vx, "xVelocity")?,
             vy: r.f64(c_vy, "yVelocity")?,

@@ -22,10 +22,8 @@ pub use sumo_net::{load_sumo_net, load_sumo_net_with, SumoNetOptions};
 
 use std::path::PathBuf;
 
-/// The largest coordinate magnitude (metres) a map may have: 10⁸ m is far beyond any map's
-/// extent on Earth (UTM northings stay below 10⁷), so a larger value is a broken file, and
-/// lane lengths and spatial indices stay finite and bounded.
-pub const MAX_COORDINATE: f64 = 1e8;
+/// The largest coordinate magnitude (metres) a map may have ([`crate::util::MAX_COORDINATE`]).
+pub const MAX_COORDINATE: f64 = crate::util::MAX_COORDINATE;
 
 /// An error while loading or querying a lane map.
 #[derive(Debug, thiserror::Error)]
