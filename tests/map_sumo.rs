@@ -813,6 +813,30 @@ fn lane_without_shape_is_an_error_naming_it() {
     );
     let msg = parse(&text).unwrap_err().to_string();
     assert!(msg.contains("W2C_0") && msg.contains("nan"), "{msg}");
+    // Values SUMO does not define: an edge function, a lane speed, the lefthand flag.
+    let lane = r#"<lane id="W2C_0" index="0" speed="13.89""#;
+    assert!(t_text().contains(lane));
+    for (text, needles) in [
+        (
+            t_text().replacen("<edge id=\"W2C\"", "<edge id=\"W2C\" function=\"weird\"", 1),
+            ["edge W2C", "function 'weird'"],
+        ),
+        (
+            t_text().replacen(lane, &lane.replace("13.89", "-5"), 1),
+            ["W2C_0", "speed -5 is not positive"],
+        ),
+        (
+            t_text().replacen("<net ", "<net lefthand=\"maybe\" ", 1),
+            ["lefthand", "'maybe' is not true or false"],
+        ),
+    ] {
+        assert_ne!(text, t_text());
+        let msg = parse(&text).unwrap_err().to_string();
+        assert!(msg.contains("bad.net.xml"), "{msg}");
+        for n in needles {
+            assert!(msg.contains(n), "'{n}' not in {msg}");
+        }
+    }
     // A coordinate beyond any map (it made lane lengths infinite and the SVG unbounded).
     let text = t_text().replace(
         "shape=\"0.00,98.40 92.80,98.40\"",

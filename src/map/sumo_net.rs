@@ -140,7 +140,13 @@ impl Reader {
                 ),
             ));
         }
-        let lefthand = root.attribute("lefthand") == Some("true");
+        let lefthand = match root.attribute("lefthand") {
+            None | Some("false") | Some("0") => false,
+            Some("true") | Some("1") => true,
+            Some(v) => {
+                return Err(self.invalid("net", "lefthand", format!("lefthand '{v}' is not true or false")))
+            }
+        };
         let mut net_offset = [0.0, 0.0];
         let mut lanes: Vec<Lane> = Vec::new();
         let mut infos: Vec<LaneInfo> = Vec::new();
@@ -173,6 +179,19 @@ impl Reader {
                         return Err(self.invalid("edge", id, "duplicate edge id"));
                     }
                     let function = node.attribute("function").unwrap_or("normal");
+                    if !matches!(
+                        function,
+                        "normal" | "internal" | "connector" | "crossing" | "walkingarea"
+                    ) {
+                        return Err(self.invalid(
+                            "edge",
+                            id,
+                            format!(
+                                "function '{function}' is not one of SUMO's edge functions (normal, \
+                                 internal, connector, crossing, walkingarea)"
+                            ),
+                        ));
+                    }
                     if matches!(function, "walkingarea" | "crossing") {
                         skipped_edges.insert(id.to_string());
                         continue;
@@ -404,6 +423,9 @@ impl Reader {
             return Err(self.invalid("lane", id, format!("width {width} is not positive")));
         }
         let speed_limit = self.opt_f64(ln, "speed", id)?;
+        if let Some(v) = speed_limit.filter(|&v| v <= 0.0) {
+            return Err(self.invalid("lane", id, format!("speed {v} is not positive")));
+        }
         let (left_border, right_border) = borders(&points, width);
         let lane = Lane {
             name: id.to_string(),
