@@ -732,7 +732,35 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
             "m.json",
         ]
     };
-    let cases: [(Vec<&str>, &str); 18] = [
+    let cases: [(Vec<&str>, &str); 21] = [
+        (
+            vec!["demo", "--test-seeds", "3000000000", "--out", "dm"],
+            "seed 3000000000 is too large",
+        ),
+        (
+            vec![
+                "stress",
+                "--scenario",
+                "t_junction",
+                "--sweep",
+                "density=1",
+                "--duration",
+                "1e300",
+            ],
+            "1e300 s is not in (0, 10000000]",
+        ),
+        (
+            vec![
+                "dataset",
+                "--scenario",
+                "t_junction",
+                "--duration",
+                "0",
+                "--out",
+                "x.csv",
+            ],
+            "0 s is not in (0, 10000000]",
+        ),
         (train("--alphas", "0.1,1,0.1"), "--alphas 0.1 is given twice"),
         (train("--ccp-alphas", "0,0.01,0"), "--ccp-alphas 0 is given twice"),
         (

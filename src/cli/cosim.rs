@@ -33,7 +33,7 @@ pub struct CosimArgs {
     #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::seed_arg)]
     pub seed: Option<Vec<u64>>,
     /// Simulated seconds per run (default: the scenario's `[source.sim] duration`).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Multiplies every arm's traffic density, 0..1000.
     #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]

@@ -26,7 +26,7 @@ pub struct SourceArgs {
     pub recordings: Option<PathBuf>,
     /// SUMO scenarios: simulated seconds of seeds simulated on demand (default: the
     /// scenario's duration).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
 }
 
@@ -75,7 +75,7 @@ pub struct DatasetArgs {
     #[arg(long, default_value = "all")]
     pub split: Part,
     /// Recording ids (seeds) to use instead of the split part's, e.g. `--ids 3,4`.
-    #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split")]
+    #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split", value_parser = super::recording_id_arg)]
     pub ids: Option<Vec<u32>>,
     /// Output CSV file (written atomically).
     #[arg(long)]

@@ -17,16 +17,16 @@ pub struct DemoArgs {
     #[arg(long, default_value = pipeline::DEMO_SCENARIO)]
     pub scenario: String,
     /// Simulated seconds per seed (default: the scenario's duration).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Training seeds (default: the scenario's split.train).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::recording_id_arg)]
     pub train_seeds: Option<Vec<u32>>,
     /// Validation seeds (default: the scenario's split.valid).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::recording_id_arg)]
     pub valid_seeds: Option<Vec<u32>>,
     /// Test seeds (default: the scenario's split.test).
-    #[arg(long, value_delimiter = ',', num_args = 1..)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::recording_id_arg)]
     pub test_seeds: Option<Vec<u32>>,
 }
 

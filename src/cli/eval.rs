@@ -21,7 +21,7 @@ pub struct EvalArgs {
     #[arg(long, default_value = "test")]
     pub split: Part,
     /// Recording ids (seeds) to evaluate on instead of the split part's, e.g. `--ids 10,11`.
-    #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split")]
+    #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split", value_parser = super::recording_id_arg)]
     pub ids: Option<Vec<u32>>,
     /// Output directory.
     #[arg(long, value_parser = super::out_dir_arg)]

@@ -124,6 +124,25 @@ pub(crate) fn speed_dev_arg(s: &str) -> Result<f64, String> {
 }
 
 /// A seed on the command line: at most [`grit_sumo::sumo::MAX_SEED`] (SUMO's limit).
+/// Parses a `--duration` (simulated seconds): finite, positive and at most
+/// [`grit_sumo::scenario::synthetic::MAX_SIM_SECONDS`], checked before any work.
+pub(crate) fn duration_arg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let max = grit_sumo::scenario::synthetic::MAX_SIM_SECONDS;
+    if v.is_finite() && v > 0.0 && v <= max {
+        Ok(v)
+    } else {
+        Err(format!("{s} s is not in (0, {max}] simulated seconds"))
+    }
+}
+
+/// Parses one recording id / seed of a list (`--ids`, `--train-seeds`, ...): a non-negative
+/// integer SUMO takes as a seed (real sites' recording ids are small).
+pub(crate) fn recording_id_arg(s: &str) -> Result<u32, String> {
+    let v = seed_arg(s)?;
+    Ok(v as u32)
+}
+
 pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
     let v: u64 = s
         .trim()

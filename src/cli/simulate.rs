@@ -23,7 +23,7 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = super::seed_arg)]
     pub seed: u64,
     /// Simulated seconds (default: the scenario's `[source.sim] duration`).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Output directory (created if needed).
     #[arg(long, value_parser = super::out_dir_arg)]

@@ -29,7 +29,7 @@ pub struct StressArgs {
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Simulated seconds per replicate (default: the scenario's duration).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Compute posteriors every K steps.
     #[arg(long, default_value_t = 1, value_parser = super::every_arg)]
