@@ -161,6 +161,56 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
         .expect("a track reaching a goal")
         .clone();
     let truth = label_track(&s.scenario, &track.states).unwrap().true_goal;
+    // `grit cosim --replay` refuses a track that is not of a target class (a pedestrian would
+    // be driven as a car), and a --seed that is also a --train-seed.
+    let dir = tempfile::tempdir().unwrap();
+    let mut walker = rec.clone();
+    let k = walker.tracks.iter().position(|t| t.id == track.id).unwrap();
+    walker.tracks[k].class = grit_sumo::data::AgentClass::Pedestrian;
+    grit_sumo::data::ind::write_recording(dir.path(), &walker).unwrap();
+    let tracks = dir.path().join(format!("{:02}_tracks.csv", walker.meta.id));
+    let id = track.id.to_string();
+    let cli = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let o = cli(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--seed",
+        "8",
+        "--replay",
+        tracks.to_str().unwrap(),
+        "--track-id",
+        &id,
+        "--out",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains(&format!("track {id} is a pedestrian")),
+        "{err}"
+    );
+    let o = cli(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--seed",
+        "8",
+        "--train-seeds",
+        "1,8",
+        "--out",
+        dir.path().join("o").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("seed 8 is in both --seed and --train-seeds"),
+        "{err}"
+    );
+    assert!(!dir.path().join("o").exists());
     let mut cfg = config(s, 8);
     cfg.duration = 60.0;
     cfg.replay = Some(ReplayTrack {

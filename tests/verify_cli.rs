@@ -86,6 +86,39 @@ fn verify_errors_are_clear() {
         .output()
         .unwrap();
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("/nonexistent/m.json"));
+    // A family named twice would run its propositions twice.
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "verify",
+            "--backend",
+            "native",
+            "--families",
+            "entropy,entropy",
+            "--model",
+        ])
+        .arg(data("heckstrasse-hand.json"))
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("--families entropy is given twice"),
+        "{e}"
+    );
+    // An explanation file without rows explains nothing: refused, naming it.
+    let empty = dir.path().join("rows.json");
+    std::fs::write(&empty, "[]").unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--features-json")
+        .arg(&empty)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains("rows.json: no feature rows"),
+        "{e}"
+    );
 }
 
 #[test]

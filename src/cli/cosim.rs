@@ -178,6 +178,18 @@ fn read_replay(
                 )
             })?,
     };
+    // The injected vehicle is a car in SUMO and predicted as a target; a pedestrian or a
+    // bicycle driven as one would be neither what was recorded nor scored.
+    let targets = grit_sumo::dataset::DEFAULT_TARGETS;
+    if !targets.contains(&track.class) {
+        anyhow::bail!(
+            "{}: track {} is a {}; only tracks of the target classes ({}) can be replayed",
+            path.display(),
+            track.id,
+            track.class.as_str(),
+            targets.map(|c| c.as_str()).join(", ")
+        );
+    }
     Ok(ReplayTrack {
         source: path.to_path_buf(),
         track,
@@ -224,6 +236,14 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     super::check_distinct("--seed", &seeds, "each seed is one run, reported by its seed")?;
     if let Some(t) = &a.train_seeds {
         super::check_distinct("--train-seeds", t, "each seed is one training recording")?;
+        // As `grit demo` refuses overlapping splits: a model scored on its own training runs
+        // says nothing about recognition.
+        if let Some(s) = seeds.iter().find(|s| t.contains(s)) {
+            anyhow::bail!(
+                "seed {s} is in both --seed and --train-seeds: the model would be scored on its own \
+                 training data"
+            );
+        }
     }
     let replay = match &a.replay {
         Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),

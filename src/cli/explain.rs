@@ -73,6 +73,11 @@ pub fn run(a: Args) -> Result<()> {
         let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
         let js: Vec<Row> =
             serde_json::from_str(&text).with_context(|| format!("{}: bad feature rows", p.display()))?;
+        anyhow::ensure!(
+            !js.is_empty(),
+            "{}: no feature rows (expected a JSON list of {{goal, goal_type, features}})",
+            p.display()
+        );
         for (i, r) in js.into_iter().enumerate() {
             let x: [f64; NUM_FEATURES] = r.features.try_into().map_err(|v: Vec<f64>| {
                 anyhow::anyhow!(

@@ -119,6 +119,8 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
             })
             .collect::<Result<_>>()?,
     };
+    let ids: Vec<&str> = fams.iter().map(|f| f.id()).collect();
+    super::check_distinct("--families", &ids, "each family runs once")?;
     let mut out = Vec::new();
     for f in fams {
         out.extend(verify::family_queries(m, f, &opts)?);
