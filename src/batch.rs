@@ -463,7 +463,7 @@ impl Manifest {
                     if !p.is_file() {
                         return Err(err(
                             key("scenario_file"),
-                            format!("{} does not exist", p.display()),
+                            format!("{} {}", p.display(), util::why_not_a_file(&p)),
                         ));
                     }
                     // Validated here so that mistakes in it fail early (its name, its keys; its
@@ -800,7 +800,10 @@ fn check_model_file(
     let p = model_path(model, scenario, dir);
     let at = format!("{key}.model");
     if !p.is_file() {
-        return Err((at, format!("model file {} does not exist", p.display())));
+        return Err((
+            at,
+            format!("model file {} {}", p.display(), util::why_not_a_file(&p)),
+        ));
     }
     let eval = kind == JobKind::Eval;
     let id = (canonical(&p), canonical(file), eval);

@@ -8,6 +8,18 @@ use std::path::{Path, PathBuf};
 /// lane lengths and spatial indices stay finite and bounded.
 pub const MAX_COORDINATE: f64 = 1e8;
 
+/// Why `path` is not a readable file, for messages: "is a directory, not a file" or "does not
+/// exist" (meant for a path whose `is_file()` is false).
+pub fn why_not_a_file(path: &Path) -> &'static str {
+    if path.is_dir() {
+        "is a directory, not a file"
+    } else if path.exists() {
+        "is not a regular file"
+    } else {
+        "does not exist"
+    }
+}
+
 /// An I/O error tagged with the path it concerns.
 #[derive(Debug, thiserror::Error)]
 #[error("{path}: {source}")]
@@ -241,6 +253,13 @@ pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
 #[cfg(test)]
 mod target_tests {
     use super::{check_file_targets, write_bytes_atomic};
+
+    #[test]
+    fn why_not_a_file_tells_a_directory_from_a_missing_path() {
+        let tmp = tempfile::tempdir().unwrap();
+        assert_eq!(super::why_not_a_file(tmp.path()), "is a directory, not a file");
+        assert_eq!(super::why_not_a_file(&tmp.path().join("gone")), "does not exist");
+    }
 
     #[test]
     fn file_targets_are_refused_where_a_write_would_fail_and_only_there() {

@@ -153,15 +153,17 @@ impl SimConfig {
     pub fn validate(&self) -> Result<(), SumoError> {
         if !self.net.is_file() {
             return Err(SumoError::Config(format!(
-                "network file {} does not exist",
-                self.net.display()
+                "network file {} {}",
+                self.net.display(),
+                crate::util::why_not_a_file(&self.net)
             )));
         }
         for r in &self.routes {
             if !r.is_file() {
                 return Err(SumoError::Config(format!(
-                    "route file {} does not exist",
-                    r.display()
+                    "route file {} {}",
+                    r.display(),
+                    crate::util::why_not_a_file(r)
                 )));
             }
         }
