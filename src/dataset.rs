@@ -541,6 +541,12 @@ fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, 
     let line_of = |lines: &mut CsvLineCounter, p: Option<&csv::Position>| {
         p.map_or(0, |p| lines.line_at(&bytes, p.byte() as usize))
     };
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(err(
+            1,
+            "empty file: expected the dataset header line (as `grit dataset` writes)".to_string(),
+        ));
+    }
     let mut lines = CsvLineCounter::new();
     let mut rd = csv::ReaderBuilder::new()
         .has_headers(true)

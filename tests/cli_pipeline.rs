@@ -702,6 +702,13 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
         err.contains("empty.csv: the file has a header but no rows; training needs at least one"),
         "{err}"
     );
+    // A file with nothing in it, not even the header.
+    std::fs::write(d.join("blank.csv"), "").unwrap();
+    let err = train("train.csv", "blank.csv");
+    assert!(
+        err.contains("blank.csv:1: empty file: expected the dataset header"),
+        "{err}"
+    );
 }
 
 #[test]
