@@ -2053,10 +2053,7 @@ fn result_problem(dir: &Path, spec: &JobSpec) -> Option<(PathBuf, String)> {
         Ok(r) if r.spec_hash != spec.spec_hash() => {
             "is the result of another spec of the job (a stale spec hash)".to_string()
         }
-        Ok(r) => match files_problem(&job_dir(dir, &spec.id), &r) {
-            Some(m) => m,
-            None => return None,
-        },
+        Ok(r) => files_problem(&job_dir(dir, &spec.id), &r)?,
     };
     Some((p, problem))
 }
