@@ -1259,7 +1259,7 @@ pub const METHOD_NO_DT: &str = crate::pipeline::GRIT_NO_DT;
 /// Evaluates pooled online samples with [`eval::evaluate`]: (GRIT, GRIT-no-DT); runs that
 /// scored no vehicle at all are [`CosimError::NothingScored`].
 pub fn evaluate_runs(runs: &[CosimRun]) -> Result<Vec<eval::MethodEval>, crate::Error> {
-    if runs.iter().all(|r| r.grit.is_empty()) {
+    if !runs.is_empty() && runs.iter().all(|r| r.grit.is_empty()) {
         return Err(CosimError::NothingScored {
             seeds: runs
                 .iter()

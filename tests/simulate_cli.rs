@@ -275,7 +275,7 @@ fn bad_input_is_a_clear_error() {
                 "--out",
                 o,
             ],
-            "duration must be > 0",
+            "-5 s is not in (0, 10000000] simulated seconds",
         ),
         (
             &[

@@ -269,9 +269,18 @@ fn t_junction_copy_with(from: &str, to: &str) -> (tempfile::TempDir, std::path::
 
 #[test]
 fn sumo_errors_come_back_with_sumo_message() {
-    // A copy of the T-junction whose west arm departs from an edge the net does not have:
-    // SUMO refuses the demand, and the error says so.
-    let (_dir, file) = t_junction_copy_with("entry = \"W2C\"", "entry = \"NO_SUCH_EDGE\"");
+    // A copy of the T-junction whose net gives a junction a type SUMO does not know (the lane
+    // map does not read junction types, so only SUMO refuses it): the error is SUMO's own.
+    let (dir, file) = t_junction_copy_with("entry = \"W2C\"", "entry = \"W2C\"");
+    let net = dir.path().join("t_junction.net.xml");
+    let text = std::fs::read_to_string(&net).unwrap();
+    let bad = text.replacen(
+        "<junction id=\"C\" type=\"priority\"",
+        "<junction id=\"C\" type=\"NO_SUCH_TYPE\"",
+        1,
+    );
+    assert_ne!(bad, text);
+    std::fs::write(&net, bad).unwrap();
     let sc = Scenario::load(&file).unwrap();
     let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
     p.duration = 5.0;
@@ -279,7 +288,7 @@ fn sumo_errors_come_back_with_sumo_message() {
     let err = simulate_scenario(&sc, &p, |_, _| {}).unwrap_err();
     assert!(matches!(err, grit_sumo::Error::Sumo(_)), "{err:?}");
     let msg = err.to_string();
-    assert!(msg.contains("NO_SUCH_EDGE"), "{msg}");
+    assert!(msg.contains("junction 'C' is not a valid node type"), "{msg}");
     drop(_guard);
     // SUMO is usable again afterwards.
     let sc = scenario("t_junction");
