@@ -997,19 +997,25 @@ fn render_is_deterministic_and_draws_everything() {
             .map(|n| n.attribute("stroke-width").unwrap().parse::<f64>().unwrap())
             .fold(0.0, f64::max)
     };
-    let mut wide = map.clone();
-    for l in &mut wide.lanes {
-        for p in l
-            .centreline
-            .points
-            .iter_mut()
-            .chain(l.left_border.iter_mut())
-            .chain(l.right_border.iter_mut())
-        {
-            // Spread the lanes apart: the map becomes 40 times larger, the lanes do not.
-            *p = Point::new(p.x * 40.0, p.y * 40.0);
+    // The map with every point scaled by `k` (lane widths kept, arc lengths recomputed).
+    let scaled = |k: f64| {
+        let mut m = map.clone();
+        for l in &mut m.lanes {
+            let pts: Vec<Point> = l
+                .centreline
+                .points
+                .iter()
+                .map(|p| Point::new(p.x * k, p.y * k))
+                .collect();
+            l.centreline = grit_sumo::map::Polyline::new(pts);
+            for p in l.left_border.iter_mut().chain(l.right_border.iter_mut()) {
+                *p = Point::new(p.x * k, p.y * k);
+            }
         }
-    }
+        m
+    };
+    // Spread the lanes apart: the map becomes 40 times larger, the lanes' widths do not.
+    let wide = scaled(40.0);
     let typical = map.lanes.iter().map(|l| l.width).fold(f64::INFINITY, f64::min);
     let w = widest_centreline(&grit_sumo::map::render::render_svg(&wide, &[]));
     assert!(
@@ -1018,18 +1024,11 @@ fn render_is_deterministic_and_draws_everything() {
     );
     // A map 10⁴ times larger, lanes included (kilometres long): the arrows along each
     // centreline are capped, so the drawing's size stays bounded by the number of lanes.
-    let mut huge = map.clone();
-    for l in &mut huge.lanes {
-        for p in l
-            .centreline
-            .points
-            .iter_mut()
-            .chain(l.left_border.iter_mut())
-            .chain(l.right_border.iter_mut())
-        {
-            *p = Point::new(p.x * 1e4, p.y * 1e4);
-        }
-    }
+    let huge = scaled(1e4);
+    assert!(
+        huge.lanes.iter().any(|l| l.length() > 50.0 * 20.0),
+        "no lane needs the cap"
+    );
     let svg = grit_sumo::map::render::render_svg(&huge, &[]);
     let doc = roxmltree::Document::parse(&svg).unwrap();
     let arrows = doc
