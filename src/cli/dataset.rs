@@ -47,9 +47,6 @@ impl SourceArgs {
             ),
             _ => {}
         }
-        if let Some(d) = self.duration {
-            anyhow::ensure!(d.is_finite() && d > 0.0, "--duration must be > 0 s, got {d}");
-        }
         Ok((
             scenario,
             Inputs {

@@ -37,8 +37,8 @@ pub fn run(a: DemoArgs) -> anyhow::Result<()> {
         scenario: a.scenario,
         ..DemoOptions::default()
     };
+    // `--duration` is checked by its parser ([`super::duration_arg`]).
     if let Some(d) = a.duration {
-        anyhow::ensure!(d.is_finite() && d > 0.0, "--duration must be > 0 s, got {d}");
         opts.duration = Some(d);
     }
     if let Some(v) = a.train_seeds {

@@ -123,7 +123,6 @@ pub(crate) fn speed_dev_arg(s: &str) -> Result<f64, String> {
     setting_arg("speed_dev", s)
 }
 
-/// A seed on the command line: at most [`grit_sumo::sumo::MAX_SEED`] (SUMO's limit).
 /// Parses a `--duration` (simulated seconds): finite, positive and at most
 /// [`grit_sumo::scenario::synthetic::MAX_SIM_SECONDS`], checked before any work.
 pub(crate) fn duration_arg(s: &str) -> Result<f64, String> {
@@ -143,6 +142,7 @@ pub(crate) fn recording_id_arg(s: &str) -> Result<u32, String> {
     Ok(v as u32)
 }
 
+/// A seed on the command line: at most [`grit_sumo::sumo::MAX_SEED`] (SUMO's limit).
 pub(crate) fn seed_arg(s: &str) -> Result<u64, String> {
     let v: u64 = s
         .trim()
