@@ -211,6 +211,19 @@ fn grit_reads_scenarios_from_grit_data_dir() {
         "{err}"
     );
     assert!(!out_dir.exists());
+    // A directory with no scenarios at all: `grit scenarios` warns, naming it.
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .arg("scenarios")
+        .env("GRIT_DATA_DIR", &empty)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("warning: no scenarios in") && err.contains("empty"),
+        "{err}"
+    );
 }
 
 #[test]

@@ -59,6 +59,13 @@ pub fn run(a: ScenariosArgs) -> anyhow::Result<()> {
             },
         });
     }
+    if rows.is_empty() {
+        // Most likely GRIT_DATA_DIR points at the wrong directory.
+        eprintln!(
+            "warning: no scenarios in {} (looked for sumo_nets/*/scenario.toml and scenarios/*.toml)",
+            dir.display()
+        );
+    }
     if a.json {
         outln!("{}", serde_json::to_string_pretty(&rows)?)?;
     } else {
