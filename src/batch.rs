@@ -841,10 +841,12 @@ struct Checked {
 }
 
 impl Checked {
-    /// A goal of a SUMO scenario (read from `file`) on none of its net's drivable lanes,
-    /// which every job of the scenario would refuse when it prepares the map
-    /// ([`crate::map::query::check_goals`], what [`crate::map::PreparedMap::new`] checks):
-    /// the message names the scenario file, the net and the goal. The net is loaded once per
+    /// A SUMO scenario (read from `file`) that does not fit its net, which every job of the
+    /// scenario would refuse when it prepares the map
+    /// ([`crate::simulate::check_scenario_on_net`], run by recordings and co-simulations
+    /// alike): a goal on none of the net's drivable lanes (the message names the scenario
+    /// file, the net and the goal), or an arm whose edges or goal do not fit the net (the
+    /// message names the scenario file, the arm and the edge). The net is loaded once per
     /// scenario file and manifest. A net that does not load is the job's business (the job
     /// fails alone with the loader's error); a real site's map is in the dataset copy, read
     /// by the job.

@@ -362,6 +362,9 @@ pub fn check_model(model: &GritModel, scenario: &Scenario, path: &Path) -> Resul
 pub fn prepared_map(scenario: &Scenario) -> Result<PreparedMap, crate::Error> {
     let net = synthetic::net_path(scenario)?;
     let map = load_sumo_net(&net)?;
+    // The checks a recording run makes (arms on the net, goals on exits), so that a scenario
+    // `grit simulate` refuses is not co-simulated either.
+    crate::simulate::check_scenario_on_net(scenario, &map, &net)?;
     Ok(PreparedMap::new(map, &scenario.goals)?)
 }
 

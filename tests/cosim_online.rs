@@ -207,7 +207,7 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     ]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        !o.status.success() && err.contains("seed 8 is in both --seed and --train-seeds"),
+        !o.status.success() && err.contains("seed 8 is both a test seed (--seed"),
         "{err}"
     );
     assert!(!dir.path().join("o").exists());

@@ -837,6 +837,9 @@ fn lane_without_shape_is_an_error_naming_it() {
             assert!(msg.contains(n), "'{n}' not in {msg}");
         }
     }
+    // SUMO's other spellings of a boolean are SUMO's, and accepted.
+    let yes = t_text().replacen("<net ", "<net lefthand=\"Yes\" ", 1);
+    assert!(parse(&yes).unwrap().meta.lefthand);
     // A coordinate beyond any map (it made lane lengths infinite and the SVG unbounded).
     let text = t_text().replace(
         "shape=\"0.00,98.40 92.80,98.40\"",

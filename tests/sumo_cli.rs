@@ -112,6 +112,7 @@ fn sim_run_refuses_times_that_give_no_step() {
         ("10", "0", "step length 0 s"),
         ("inf", "0.04", "end time inf s"),
         ("0", "0.04", "end time 0 s"),
+        ("1e300", "0.04", "at most 10000000 s"),
     ] {
         let out = grit()
             .args(["sim", "run", "--net"])

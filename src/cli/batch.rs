@@ -11,7 +11,7 @@ use std::path::PathBuf;
 /// Jobs run in child processes (one SUMO each); each job's outputs go to `DIR/jobs/<id>/`
 /// with `result.json` written last; a rerun skips finished jobs. Exit status 1 when a job
 /// failed. The manifest format is in the README ("Batch runs on workers, Slurm and Kubernetes")
-/// and the [`grit_sumo::batch`] module docs.
+/// and the grit_sumo::batch module docs.
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct BatchArgs {

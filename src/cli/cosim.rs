@@ -240,8 +240,8 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         // says nothing about recognition.
         if let Some(s) = seeds.iter().find(|s| t.contains(s)) {
             anyhow::bail!(
-                "seed {s} is in both --seed and --train-seeds: the model would be scored on its own \
-                 training data"
+                "seed {s} is both a test seed (--seed, default the scenario's split.test) and in \
+                 --train-seeds: the model would be scored on its own training data"
             );
         }
     }

@@ -4,9 +4,12 @@
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use std::process::ExitCode;
 
+/// The context of a failed write to stdout.
+const STDOUT_CONTEXT: &str = "writing to stdout";
+
 /// A failed write to stdout, said so.
 fn stdout_error(e: std::io::Error) -> anyhow::Error {
-    anyhow::Error::new(e).context("writing to stdout")
+    anyhow::Error::new(e).context(STDOUT_CONTEXT)
 }
 
 /// `println!` that returns the write's result instead of panicking (a closed pipe, as in
@@ -139,7 +142,7 @@ pub(crate) fn duration_arg(s: &str) -> Result<f64, String> {
 /// integer SUMO takes as a seed (real sites' recording ids are small).
 pub(crate) fn recording_id_arg(s: &str) -> Result<u32, String> {
     let v = seed_arg(s)?;
-    Ok(v as u32)
+    u32::try_from(v).map_err(|_| format!("{s} is not a recording id"))
 }
 
 /// A seed on the command line: at most [`grit_sumo::sumo::MAX_SEED`] (SUMO's limit).
@@ -262,12 +265,15 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Whether the error comes from writing to a pipe whose reader has gone.
+/// Whether the error is a write to stdout ([`stdout_error`]) whose reader has gone; a broken
+/// pipe anywhere else (a worker, z3, a FIFO given as an output) stays an error.
 fn is_broken_pipe(e: &anyhow::Error) -> bool {
-    e.chain().any(|c| {
-        c.downcast_ref::<std::io::Error>()
-            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
-    })
+    let mut chain = e.chain();
+    chain.next().is_some_and(|c| c.to_string() == STDOUT_CONTEXT)
+        && chain.any(|c| {
+            c.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+        })
 }
 
 /// The error and its causes, joined by ": ", each cause left out when the message so far

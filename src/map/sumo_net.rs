@@ -140,11 +140,13 @@ impl Reader {
                 ),
             ));
         }
-        let lefthand = match root.attribute("lefthand") {
-            None | Some("false") | Some("0") => false,
-            Some("true") | Some("1") => true,
-            Some(v) => {
-                return Err(self.invalid("net", "lefthand", format!("lefthand '{v}' is not true or false")))
+        // SUMO's booleans: true/false, yes/no, on/off, 1/0, x/- in any case.
+        let lefthand = match root.attribute("lefthand").map(str::to_ascii_lowercase).as_deref() {
+            None | Some("false" | "no" | "off" | "0" | "-") => false,
+            Some("true" | "yes" | "on" | "1" | "x") => true,
+            Some(_) => {
+                let v = root.attribute("lefthand").unwrap_or_default();
+                return Err(self.invalid("net", "lefthand", format!("lefthand '{v}' is not true or false")));
             }
         };
         let mut net_offset = [0.0, 0.0];

@@ -560,8 +560,9 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
                     scenario,
                     format!(
                         "flow {}→{}: {v} veh/h is below the smallest rate a demand file gives \
-                         SUMO ({MIN_FLOW_VEHS_PER_HOUR} veh/h, 5e-7 veh/s); raise the density \
-                         or the share, or set the arm's rate to 0",
+                         SUMO (rates are written in veh/s with 6 decimals: below about 0.0018 \
+                         veh/h they would be 0); raise the density or the share, or set the \
+                         arm's rate to 0",
                         origin.name, d.name
                     ),
                 ));
@@ -609,7 +610,7 @@ pub fn expected_vehicles(
 pub const STEP_LENGTH_RANGE: std::ops::RangeInclusive<f64> = 0.001..=1.0;
 /// The longest `[source.sim] duration` and `gridlock_after` (s), as for a batch job's
 /// `duration`: 10⁷ s is almost four months of simulated time.
-pub const MAX_SIM_SECONDS: f64 = 1e7;
+pub const MAX_SIM_SECONDS: f64 = crate::sumo::MAX_SIM_SECONDS;
 /// The longest `[source.sim] lanechange_duration` (s): a lane change of more than a minute is
 /// no manoeuvre SUMO's lane-change model describes.
 pub const MAX_LANECHANGE_DURATION: f64 = 60.0;
@@ -658,10 +659,6 @@ pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
     }
     Ok(())
 }
-
-/// The smallest positive flow rate (vehicles per hour) a generated demand file can hold: rates
-/// are written in vehicles per second with 6 decimals, and less than 5e-7 veh/s would be 0.
-pub const MIN_FLOW_VEHS_PER_HOUR: f64 = 0.0018;
 
 /// Formats a number for SUMO files: fixed decimals, no trailing noise, deterministic.
 fn num(v: f64) -> String {

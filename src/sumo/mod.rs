@@ -46,6 +46,11 @@ pub const PINNED_SUMO_VERSION: &str = "1.28.0";
 /// are seeds, so the same bound holds for them.
 pub const MAX_SEED: u64 = i32::MAX as u64;
 
+/// The longest run this crate asks SUMO for (simulated seconds): 10⁷ s is almost four months,
+/// far beyond any junction study; `--end`, `--duration` and scenario durations are checked
+/// against it before SUMO starts.
+pub const MAX_SIM_SECONDS: f64 = 1e7;
+
 /// Checks a seed against [`MAX_SEED`]; the message says the limit.
 pub fn check_seed(seed: u64) -> Result<(), SumoError> {
     if seed > MAX_SEED {

@@ -33,8 +33,9 @@ pub struct SimRun {
 
 impl SimRun {
     /// Checks the times before SUMO starts: the step length finite and at least 1 ms (SUMO's
-    /// clock counts milliseconds), the end finite and at least one step after time 0 (a run
-    /// that would take no step is refused, not reported as done). Errors are
+    /// clock counts milliseconds), the end finite, at least one step after time 0 (a run
+    /// that would take no step is refused, not reported as done) and at most
+    /// [`super::MAX_SIM_SECONDS`]. Errors are
     /// [`SumoError::Config`] naming the option.
     pub fn check(&self) -> Result<(), SumoError> {
         let dt = self.step_length.unwrap_or(super::DEFAULT_STEP_LENGTH);
@@ -47,6 +48,13 @@ impl SimRun {
             return Err(SumoError::Config(format!(
                 "end time {} s: must be finite and at least one step ({dt} s), or the run takes no step",
                 self.end
+            )));
+        }
+        if self.end > super::MAX_SIM_SECONDS {
+            return Err(SumoError::Config(format!(
+                "end time {} s: at most {} s",
+                self.end,
+                super::MAX_SIM_SECONDS
             )));
         }
         Ok(())
