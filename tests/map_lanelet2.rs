@@ -590,6 +590,27 @@ fn other_bad_references_and_values() {
         "{msg}"
     );
     assert!(msg.contains("line "), "{msg}");
+    // A way's node reference without `ref`, or not an integer: the message names the way
+    // and the line of the <nd>.
+    let way = text.find("<way id=\"").unwrap() + 9;
+    let way_id = &text[way..way + text[way..].find('"').unwrap()];
+    let nd = text.find("<nd ref=\"").unwrap();
+    let nd_end = nd + text[nd..].find("/>").unwrap() + 2;
+    let nd_line = text[..nd].matches('\n').count() + 1;
+    for (with, want) in [
+        (
+            "<nd/>",
+            format!("way {way_id}: <nd> (line {nd_line}) has no `ref` attribute"),
+        ),
+        (
+            "<nd ref=\"x\"/>",
+            format!("way {way_id}: <nd ref=\"x\"> (line {nd_line}): ref is not an integer"),
+        ),
+    ] {
+        std::fs::write(&p, format!("{}{with}{}", &text[..nd], &text[nd_end..])).unwrap();
+        let msg = load_lanelet2(&p, ORIGIN).unwrap_err().to_string();
+        assert!(msg.contains(&want), "'{want}' not in {msg}");
+    }
     let err = load_lanelet2(&data("multiway.osm"), [91.0, 0.0]).unwrap_err();
     assert!(
         matches!(

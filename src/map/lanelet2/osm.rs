@@ -73,6 +73,30 @@ fn parse_id(path: &Path, element: &'static str, raw: Option<&str>, line: u32) ->
     })
 }
 
+/// The `ref` of a `<nd>` or `<member>` child (`child`) of element `owner`: the error names the
+/// owner, the child, its line and what is wrong with the reference.
+fn parse_ref(
+    path: &Path,
+    element: &'static str,
+    owner: i64,
+    child: &str,
+    raw: Option<&str>,
+    line: u32,
+) -> Result<i64, MapError> {
+    let bad = |message: String| MapError::Invalid {
+        path: path.to_path_buf(),
+        element,
+        id: owner.to_string(),
+        message,
+    };
+    let raw = raw.ok_or_else(|| bad(format!("<{child}> (line {line}) has no `ref` attribute")))?;
+    raw.trim().parse::<i64>().map_err(|_| {
+        bad(format!(
+            "<{child} ref={raw:?}> (line {line}): ref is not an integer"
+        ))
+    })
+}
+
 fn tags_of(node: roxmltree::Node<'_, '_>) -> Tags {
     node.children()
         .filter(|c| c.has_tag_name("tag"))
@@ -184,7 +208,7 @@ pub(crate) fn parse(
                 report.ways += 1;
                 let mut nodes = Vec::new();
                 for nd in el.children().filter(|c| c.has_tag_name("nd")) {
-                    let r = parse_id(path, "way", nd.attribute("ref"), line_of(nd))?;
+                    let r = parse_ref(path, "way", id, "nd", nd.attribute("ref"), line_of(nd))?;
                     nodes.push(r);
                 }
                 raw_ways.push((id, nodes, tags_of(el), line));
@@ -193,7 +217,7 @@ pub(crate) fn parse(
                 report.relations += 1;
                 let mut members = Vec::new();
                 for m in el.children().filter(|c| c.has_tag_name("member")) {
-                    let r = parse_id(path, "relation", m.attribute("ref"), line_of(m))?;
+                    let r = parse_ref(path, "relation", id, "member", m.attribute("ref"), line_of(m))?;
                     let kind = match m.attribute("type") {
                         Some("node") => MemberKind::Node,
                         Some("way") => MemberKind::Way,
