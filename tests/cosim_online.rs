@@ -170,46 +170,22 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     grit_sumo::data::ind::write_recording(dir.path(), &walker).unwrap();
     let tracks = dir.path().join(format!("{:02}_tracks.csv", walker.meta.id));
     let id = track.id.to_string();
-    let cli = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
-            .args(args)
+    let out = dir.path().join("o");
+    // `grit cosim --scenario SCENARIO --seed 8 --out o EXTRA`: refused, with this message.
+    let refused = |extra: &[&str]| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(["cosim", "--scenario", SCENARIO, "--seed", "8", "--out"])
+            .arg(&out)
+            .args(extra)
             .output()
-            .unwrap()
+            .unwrap();
+        assert!(!o.status.success(), "{extra:?} ran");
+        String::from_utf8_lossy(&o.stderr).into_owned()
     };
-    let o = cli(&[
-        "cosim",
-        "--scenario",
-        SCENARIO,
-        "--seed",
-        "8",
-        "--replay",
-        tracks.to_str().unwrap(),
-        "--track-id",
-        &id,
-        "--out",
-        dir.path().join("o").to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        !o.status.success() && err.contains(&format!("track {id} is a pedestrian")),
-        "{err}"
-    );
-    let o = cli(&[
-        "cosim",
-        "--scenario",
-        SCENARIO,
-        "--seed",
-        "8",
-        "--train-seeds",
-        "1,8",
-        "--out",
-        dir.path().join("o").to_str().unwrap(),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        !o.status.success() && err.contains("seed 8 is both a test seed (--seed"),
-        "{err}"
-    );
+    let err = refused(&["--replay", tracks.to_str().unwrap(), "--track-id", &id]);
+    assert!(err.contains(&format!("track {id} is a pedestrian")), "{err}");
+    let err = refused(&["--train-seeds", "1,8"]);
+    assert!(err.contains("seed 8 is both a test seed (--seed"), "{err}");
     assert!(!dir.path().join("o").exists());
     let mut cfg = config(s, 8);
     cfg.duration = 60.0;

@@ -6,18 +6,25 @@ fn data(p: &str) -> std::path::PathBuf {
     grit_sumo::util::repo_dir().join("tests/data/verify").join(p)
 }
 
-#[test]
-fn verify_writes_report_and_replayable_queries() {
-    let out = tempfile::tempdir().unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args(["verify", "--model"])
+/// `grit verify BACKEND_ARGS --model heckstrasse-hand.json --props example.props --out OUT`.
+fn verify_example(backend: &[&str], out: &std::path::Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grit"))
+        .arg("verify")
+        .args(backend)
+        .arg("--model")
         .arg(data("heckstrasse-hand.json"))
         .arg("--props")
         .arg(data("example.props"))
         .arg("--out")
-        .arg(out.path())
+        .arg(out)
         .output()
-        .unwrap();
+        .unwrap()
+}
+
+#[test]
+fn verify_writes_report_and_replayable_queries() {
+    let out = tempfile::tempdir().unwrap();
+    let o = verify_example(&[], out.path());
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
         o.status.success(),
@@ -49,15 +56,7 @@ fn verify_writes_report_and_replayable_queries() {
     assert_eq!(n, 6 + 6 + 3 + 3 + 3 + 1 + 1 + 1 + 2);
     // Same inputs, same bytes.
     let out2 = tempfile::tempdir().unwrap();
-    let o2 = Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args(["verify", "--backend", "native", "--model"])
-        .arg(data("heckstrasse-hand.json"))
-        .arg("--props")
-        .arg(data("example.props"))
-        .arg("--out")
-        .arg(out2.path())
-        .output()
-        .unwrap();
+    let o2 = verify_example(&["--backend", "native"], out2.path());
     assert!(o2.status.success());
     let f = "smt/lane_g1-G1_straight_on-G2_turn_left.smt2";
     assert_eq!(
@@ -268,15 +267,7 @@ fn verify_and_explain_refuse_an_output_name_taken_by_a_directory_before_writing(
     let out = tempfile::tempdir().unwrap();
     let smt = out.path().join("smt");
     std::fs::create_dir_all(smt.join("lane_g1-G1_straight_on-G2_turn_left.smt2")).unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args(["verify", "--backend", "native", "--model"])
-        .arg(data("heckstrasse-hand.json"))
-        .arg("--props")
-        .arg(data("example.props"))
-        .arg("--out")
-        .arg(out.path())
-        .output()
-        .unwrap();
+    let o = verify_example(&["--backend", "native"], out.path());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(err.contains("lane_g1-G1_straight_on-G2_turn_left.smt2"), "{err}");
