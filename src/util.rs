@@ -137,6 +137,24 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_atomic(path, |w| w.write_all(bytes))
 }
 
+/// Removes those of `paths` that exist (a file, or a symbolic link: the link itself), which
+/// an earlier run wrote and this one does not, so that a directory of outputs holds only this
+/// run's files. Returns the paths removed; a directory at one of the paths is left alone.
+pub fn remove_stale_files<P: AsRef<Path>>(paths: &[P]) -> Result<Vec<PathBuf>, IoError> {
+    let mut removed = Vec::new();
+    for p in paths {
+        let p = p.as_ref();
+        match std::fs::symlink_metadata(p) {
+            Ok(m) if !m.is_dir() => {
+                std::fs::remove_file(p).map_err(|e| IoError::new(p, e))?;
+                removed.push(p.to_path_buf());
+            }
+            _ => {}
+        }
+    }
+    Ok(removed)
+}
+
 /// The message of an XML parse error of `text`, with where it is: `(line L, column C)`. A file
 /// that ends inside an element (truncated) is reported at its end; roxmltree gives no
 /// position for that.

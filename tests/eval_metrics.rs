@@ -566,11 +566,27 @@ fn summary_table_and_report_directory() {
     let summary = std::fs::read_to_string(tmp.path().join("summary.txt")).unwrap();
     assert!(summary.starts_with("heckstrasse\n\n"));
     // Without timings no timing files.
-    let tmp = tempfile::tempdir().unwrap();
-    let written = grit_sumo::eval::write_evaluation(tmp.path(), "x", &[a], &[]).unwrap();
+    let tmp2 = tempfile::tempdir().unwrap();
+    let written = grit_sumo::eval::write_evaluation(tmp2.path(), "x", std::slice::from_ref(&a), &[]).unwrap();
     assert_eq!(written.len(), 5);
-    assert_eq!(written, grit_sumo::eval::evaluation_files(tmp.path(), false));
-    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 5);
+    assert_eq!(written, grit_sumo::eval::evaluation_files(tmp2.path(), false));
+    assert_eq!(std::fs::read_dir(tmp2.path()).unwrap().count(), 5);
+    // Into the directory of the run with timings: its timing files are not this run's, and go;
+    // a file of the user's stays.
+    std::fs::write(tmp.path().join("notes.txt"), "mine").unwrap();
+    let written = grit_sumo::eval::write_evaluation(tmp.path(), "x", &[a], &[]).unwrap();
+    let mut left: Vec<String> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    let mut expected: Vec<String> = written
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .chain(["notes.txt".to_string()])
+        .collect();
+    expected.sort();
+    assert_eq!(left, expected);
 }
 
 #[test]

@@ -66,6 +66,103 @@ fn verify_writes_report_and_replayable_queries() {
 }
 
 #[test]
+fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
+    let out = tempfile::tempdir().unwrap();
+    assert!(verify_example(&["--backend", "native"], out.path())
+        .status
+        .success());
+    let smt = out.path().join("smt");
+    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 26);
+    std::fs::write(smt.join("README"), "mine").unwrap();
+    // One family only, into the same directory.
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "verify",
+            "--backend",
+            "native",
+            "--families",
+            "entropy",
+            "--model",
+        ])
+        .arg(data("heckstrasse-hand.json"))
+        .arg("--out")
+        .arg(out.path())
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains("and 3 .smt2 files in"), "{stdout}");
+    assert!(
+        stdout.contains("(removed 23 .smt2 files of an earlier run)"),
+        "{stdout}"
+    );
+    let mut left: Vec<String> = std::fs::read_dir(&smt)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left.len(), 4, "{left:?}");
+    assert!(
+        left.iter().all(|n| n.starts_with("entropy") || n == "README"),
+        "{left:?}"
+    );
+    let rep = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(!rep.contains("lane_g1"), "{rep}");
+}
+
+#[test]
+fn verify_pairs_errors_say_pairs_and_name_the_model() {
+    let run = |pairs: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(["verify", "--backend", "native", "--model"])
+            .arg(data("heckstrasse-hand.json"))
+            .args(["--pairs", pairs])
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "--pairs {pairs} accepted");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let err = run("G9.turn_left:G1.straight_on");
+    assert!(
+        err.contains("--pairs: model ") && err.contains("heckstrasse-hand.json has no tree for G9.turn_left"),
+        "{err}"
+    );
+    assert!(
+        err.contains("(its trees: G0.turn_right, G1.straight_on, G2.turn_left)"),
+        "{err}"
+    );
+    assert!(run("G1.straight_on").contains("--pairs: bad pair 'G1.straight_on' (expected A:B"));
+    assert!(run("Gx.turn_left:G1.straight_on").contains("--pairs: bad goal index in 'Gx.turn_left'"));
+    assert!(run("G1.sideways:G2.turn_left").contains("--pairs: 'G1.sideways': "));
+    assert!(run(",").contains("--pairs: no pair given"));
+    // A valid list still runs.
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "verify",
+            "--backend",
+            "native",
+            "--families",
+            "lane_highest",
+            "--model",
+        ])
+        .arg(data("heckstrasse-hand.json"))
+        .args(["--pairs", " G1.straight_on : G2.turn_left "])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains("lane_highest: verified for"), "{stdout}");
+}
+
+#[test]
 fn verify_errors_are_clear() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.props");

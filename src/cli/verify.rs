@@ -55,7 +55,8 @@ pub struct Args {
     /// Per-query solver timeout in milliseconds.
     #[arg(long, default_value_t = 30000)]
     pub timeout_ms: u64,
-    /// Output directory: `report.md` and every query as `smt/<name>.smt2`.
+    /// Output directory: `report.md` and every query as `smt/<name>.smt2` (other `.smt2`
+    /// files in `smt/`, from an earlier run, are removed).
     #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
 }
@@ -72,31 +73,51 @@ pub fn load_model(path: &Path) -> Result<GritModel> {
     Ok(m)
 }
 
-fn parse_pairs(m: &GritModel, s: &str) -> Result<Vec<(usize, usize)>> {
+/// The `--pairs` list as pairs of tree indices; errors say `--pairs` and, for a tree the
+/// model lacks, name the model file and the trees it has.
+fn parse_pairs(m: &GritModel, model_path: &Path, s: &str) -> Result<Vec<(usize, usize)>> {
     let find = |g: &str| -> Result<usize> {
         let (goal, ty) = g
             .split_once('.')
-            .with_context(|| format!("bad goal '{g}' (expected G1.turn_left)"))?;
+            .with_context(|| format!("--pairs: bad goal '{g}' (expected e.g. G1.turn_left)"))?;
         let goal: usize = goal
-            .trim_start_matches('G')
+            .strip_prefix('G')
+            .unwrap_or(goal)
             .parse()
-            .with_context(|| format!("bad goal index in '{g}'"))?;
-        let ty: grit_sumo::scenario::GoalType = ty.parse().map_err(anyhow::Error::msg)?;
+            .with_context(|| format!("--pairs: bad goal index in '{g}' (expected e.g. G1.turn_left)"))?;
+        let ty: grit_sumo::scenario::GoalType = ty
+            .parse()
+            .map_err(|e: String| anyhow::anyhow!("--pairs: '{g}': {e}"))?;
         m.trees
             .iter()
             .position(|t| t.goal == goal && t.goal_type == ty)
-            .with_context(|| format!("the model has no tree for {g}"))
+            .with_context(|| {
+                let has: Vec<String> = m
+                    .trees
+                    .iter()
+                    .map(|t| format!("G{}.{}", t.goal, t.goal_type))
+                    .collect();
+                format!(
+                    "--pairs: model {} has no tree for {g} (its trees: {})",
+                    model_path.display(),
+                    has.join(", ")
+                )
+            })
     };
-    s.split(',')
+    let pairs: Vec<(usize, usize)> = s
+        .split(',')
         .filter(|p| !p.trim().is_empty())
         .map(|p| {
-            let (a, b) = p
-                .trim()
-                .split_once(':')
-                .with_context(|| format!("bad pair '{p}' (expected A:B)"))?;
-            Ok((find(a)?, find(b)?))
+            let (a, b) = p.trim().split_once(':').with_context(|| {
+                format!("--pairs: bad pair '{p}' (expected A:B, e.g. G0.straight_on:G1.turn_left)")
+            })?;
+            Ok((find(a.trim())?, find(b.trim())?))
         })
-        .collect()
+        .collect::<Result<_>>()?;
+    if pairs.is_empty() {
+        bail!("--pairs: no pair given (expected e.g. G0.straight_on:G1.turn_left)");
+    }
+    Ok(pairs)
 }
 
 /// Builds the propositions selected by the arguments.
@@ -104,7 +125,11 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
     let opts = FamilyOptions {
         domain: a.domain,
         bound: a.bound,
-        pairs: a.pairs.as_deref().map(|s| parse_pairs(m, s)).transpose()?,
+        pairs: a
+            .pairs
+            .as_deref()
+            .map(|s| parse_pairs(m, &a.model, s))
+            .transpose()?,
     };
     let fams: Vec<Family> = match a.families.as_str() {
         "all" => Family::ALL.to_vec(),
@@ -204,14 +229,27 @@ pub fn run(a: Args) -> Result<()> {
         print_verdicts("z3", z)?;
     }
     if let Some(dir) = &a.out {
-        let files = verify::write_smt_files(&m, &props, a.encoding, &dir.join("smt"))?;
+        let smt_dir = dir.join("smt");
+        let files = verify::write_smt_files(&m, &props, a.encoding, &smt_dir)?;
         let rep = verify::report(&m, name, a.domain, main);
         grit_sumo::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
+        // Queries of an earlier run into the same directory are not this report's: removed, so
+        // that `smt/` holds exactly the queries `report.md` lists.
+        let stale: Vec<PathBuf> = std::fs::read_dir(&smt_dir)
+            .with_context(|| format!("listing {}", smt_dir.display()))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "smt2") && !files.contains(p))
+            .collect();
+        let removed = grit_sumo::util::remove_stale_files(&stale)?;
         outln!(
-            "wrote {} and {} .smt2 files in {}",
+            "wrote {} and {} .smt2 files in {}{}",
             dir.join("report.md").display(),
             files.len(),
-            dir.join("smt").display()
+            smt_dir.display(),
+            match removed.len() {
+                0 => String::new(),
+                n => format!(" (removed {n} .smt2 files of an earlier run)"),
+            }
         )?;
     }
     if main

@@ -689,8 +689,8 @@ pub fn evaluation_files(dir: &Path, timing: bool) -> Vec<PathBuf> {
 /// Writes a scenario's evaluation into `dir`: `metrics.csv` ([`write_metrics_csv`]),
 /// `comparison.csv` ([`write_comparison_csv`]), `fraction_observed.{svg,png}`
 /// ([`plot::plot_fraction_observed`]), `summary.txt` ([`summary_table`]) and, when `timings` is
-/// not empty, `timing.csv` and `timing.{svg,png}` ([`plot::plot_timing`]). Returns the paths
-/// written, in that order.
+/// not empty, `timing.csv` and `timing.{svg,png}` ([`plot::plot_timing`]; when it is empty,
+/// those of an earlier run are removed). Returns the paths written, in that order.
 pub fn write_evaluation(
     dir: &Path,
     title: &str,
@@ -724,6 +724,14 @@ pub fn write_evaluation(
     crate::util::write_bytes_atomic(&p, text.as_bytes())?;
     out.push(p);
     debug_assert_eq!(out, evaluation_files(dir, !timings.is_empty()));
+    if timings.is_empty() {
+        // Timing files of an earlier run into `dir` would describe another model or data.
+        let stale: Vec<PathBuf> = evaluation_files(dir, true)
+            .into_iter()
+            .filter(|p| !out.contains(p))
+            .collect();
+        crate::util::remove_stale_files(&stale)?;
+    }
     Ok(out)
 }
 
