@@ -93,6 +93,35 @@ fn sim_run_bad_net_is_a_clean_error() {
 }
 
 #[test]
+fn sumo_refusing_a_route_file_names_it() {
+    // SUMO's message names the vehicle and edge, not the file: ours adds net and routes.
+    let dir = tempfile::tempdir().unwrap();
+    let routes = dir.path().join("unknown-edge.rou.xml");
+    std::fs::write(
+        &routes,
+        r#"<routes><vehicle id="v" depart="0"><route edges="nosuchedge"/></vehicle></routes>"#,
+    )
+    .unwrap();
+    let out = grit()
+        .args(["sim", "run", "--net"])
+        .arg(data("tjunction.net.xml"))
+        .arg("--routes")
+        .arg(&routes)
+        .args(["--end", "10"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("tjunction.net.xml and routes ")
+            && stderr.contains("unknown-edge.rou.xml: ")
+            && stderr.contains("'nosuchedge'"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}
+
+#[test]
 fn help_on_every_subcommand() {
     for args in [
         vec!["--help"],

@@ -411,7 +411,16 @@ impl Simulation {
         config.validate()?;
         Self::start_args(&config.to_args(), config.end, config.step_length).map_err(|e| match e {
             SumoError::Sumo(m) => {
-                SumoError::Sumo(format!("starting with network {}: {m}", config.net.display()))
+                let routes: Vec<String> = config.routes.iter().map(|r| r.display().to_string()).collect();
+                let routes = if routes.is_empty() {
+                    String::new()
+                } else {
+                    format!(" and routes {}", routes.join(", "))
+                };
+                SumoError::Sumo(format!(
+                    "starting with network {}{routes}: {m}",
+                    config.net.display()
+                ))
             }
             other => other,
         })
