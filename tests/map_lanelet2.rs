@@ -658,6 +658,78 @@ fn a_repeated_node_id_is_an_error_or_in_tolerant_mode_a_problem() {
 }
 
 #[test]
+fn a_repeated_way_or_relation_id_or_a_one_way_that_is_no_boolean_is_an_error_or_a_problem() {
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    let way = "<way id='-102'><nd ref='-2'/><nd ref='-3'/><tag k='type' v='virtual'/></way>";
+    let rel = "<relation id='-10'>";
+    // The line of the last occurrence (preceded by its indent, so `lines` counts its own line).
+    let line_of = |t: &str, needle: &str| t[..t.rfind(needle).unwrap()].lines().count();
+    let way_twice = text.replacen(way, &format!("{way}\n  {}", way.replace("-3'", "-4'")), 1);
+    let rel_twice = text.replacen(
+        rel,
+        "<relation id='-10'><tag k='type' v='regulatory_element'/></relation>\n  <relation id='-10'>",
+        1,
+    );
+    let maybe = text.replacen("<tag k='one_way' v='yes'/>", "<tag k='one_way' v='maybe'/>", 1);
+    let override_bad = text.replacen(
+        "<tag k='one_way' v='yes'/>",
+        "<tag k='one_way:vehicle' v='si'/>",
+        1,
+    );
+    let path = Path::new("edited.osm");
+    let strict = Lanelet2Options::default();
+    let tolerant = Lanelet2Options {
+        tolerant: true,
+        ..Default::default()
+    };
+    let cases = [
+        (
+            &way_twice,
+            "way",
+            "-102",
+            format!("duplicate id (line {})", line_of(&way_twice, "<way id='-102'>")),
+            "way -102: duplicate id",
+        ),
+        (
+            &rel_twice,
+            "relation",
+            "-10",
+            format!("duplicate id (line {})", line_of(&rel_twice, rel)),
+            "relation -10: duplicate id",
+        ),
+        (
+            &maybe,
+            "relation",
+            "-10",
+            "tag one_way=\"maybe\" is not a boolean".to_string(),
+            "read as one-way, as Lanelet2 does",
+        ),
+        (
+            &override_bad,
+            "relation",
+            "-10",
+            "tag one_way:vehicle=\"si\" is not a boolean".to_string(),
+            "read as one-way, as Lanelet2 does",
+        ),
+    ];
+    for (t, element, want_id, want, problem) in cases {
+        assert_ne!(t, &text);
+        let err = grit_sumo::map::lanelet2::parse_lanelet2(t, path, ORIGIN, &strict).unwrap_err();
+        assert!(
+            matches!(&err, MapError::Invalid { element: e, id, message, .. }
+                if *e == element && id == want_id && message.contains(&want)),
+            "want {element} {want_id}: {want}; got {err:?}"
+        );
+        let (_, report) = grit_sumo::map::lanelet2::parse_lanelet2(t, path, ORIGIN, &tolerant).unwrap();
+        assert!(
+            report.problems.iter().any(|p| p.contains(problem)),
+            "{problem}: {:?}",
+            report.problems
+        );
+    }
+}
+
+#[test]
 fn tolerant_mode_reports_instead_of_failing() {
     let opts = Lanelet2Options {
         tolerant: true,

@@ -61,8 +61,8 @@
 //!
 //! Bad input is an error naming the file and the element id: malformed XML (with line and
 //! column), a lanelet pointing at a missing way or regulatory element, a way with a missing
-//! node, a node without a valid lat/lon or whose id repeats another's, a lanelet without a
-//! `left` or `right` member, a border with fewer than two distinct points, border ways that
+//! node, a node without a valid lat/lon, a node, way or relation whose id repeats another's,
+//! a lanelet whose `one_way` is not a boolean, a lanelet without a `left` or `right` member, a border with fewer than two distinct points, border ways that
 //! do not connect, a regulatory element pointing at a missing lanelet.
 //! [`Lanelet2Options::tolerant`] instead drops the offending element and lists it in
 //! [`Lanelet2Report::problems`] (what `grit map info` wants).
@@ -811,6 +811,26 @@ impl<'a> Builder<'a> {
             }
             self.report.reversed_ways += reversed_ways;
             bounds.push(bound);
+        }
+        // `one_way` (and its `one_way:<participant>` overrides) must be booleans: Lanelet2 reads
+        // any other value (a typo such as `maybe`) as one-way without a word.
+        for (k, v) in rel
+            .tags
+            .iter()
+            .filter(|(k, _)| *k == "one_way" || k.starts_with("one_way:"))
+        {
+            if rules::as_bool(v).is_none() {
+                let err = MapError::Invalid {
+                    path: self.path.to_path_buf(),
+                    element: "relation",
+                    id: rid.to_string(),
+                    message: format!(
+                        "tag {k}={v:?} is not a boolean (yes/no, true/false or an integer; line {})",
+                        rel.line
+                    ),
+                };
+                self.fail_or_note(err, "read as one-way, as Lanelet2 does")?;
+            }
         }
         let multi_way = sides[0].len() > 1 || sides[1].len() > 1;
         if multi_way {

@@ -236,6 +236,14 @@ pub(crate) fn parse(
                     line,
                 };
                 if osm.relations.insert(id, rel).is_some() {
+                    if !tolerant {
+                        return Err(MapError::Invalid {
+                            path: path.to_path_buf(),
+                            element: "relation",
+                            id: id.to_string(),
+                            message: format!("duplicate id (line {line})"),
+                        });
+                    }
                     report
                         .problems
                         .push(format!("relation {id}: duplicate id, the last one is used"));
@@ -262,6 +270,14 @@ pub(crate) fn parse(
             });
         }
         if osm.ways.insert(id, (Way { nodes, tags }, line)).is_some() {
+            if !tolerant {
+                return Err(MapError::Invalid {
+                    path: path.to_path_buf(),
+                    element: "way",
+                    id: id.to_string(),
+                    message: format!("duplicate id (line {line})"),
+                });
+            }
             report
                 .problems
                 .push(format!("way {id}: duplicate id, the last one is used"));
