@@ -429,7 +429,7 @@ pub fn train(
     }
     dataset::check_rows(scenario, train_rows, "training")?;
     dataset::check_rows(scenario, valid_rows, "validation")?;
-    Ok(tree::grid_search(
+    let grid = tree::grid_search(
         &scenario.name,
         &scenario.goals,
         train_rows,
@@ -438,7 +438,31 @@ pub fn train(
         &opts.ccp_alphas,
         opts.base,
         opts.order,
-    )?)
+    )?;
+    // A configured pair without a training row gets GRIT's constant tree: legitimate, but
+    // in a dataset of the scenario it means the goal (or type) never occurs, which a user
+    // should hear of (a dataset of a few rows, or of another scenario).
+    let empty: Vec<String> = grid
+        .model
+        .trees
+        .iter()
+        .filter(|t| t.tree.nodes.first().is_some_and(|n| n.n_samples == 0))
+        .map(|t| {
+            let name = scenario.goals.get(t.goal).map_or("", |g| g.name.as_str());
+            format!("G{} ({name}) {}", t.goal, t.goal_type)
+        })
+        .collect();
+    if !empty.is_empty() {
+        tracing::warn!(
+            "scenario '{}': no training row for {} of {} (goal, type) pairs: {}; their trees are \
+             GRIT's constant 0.5 and their priors come from alpha alone",
+            scenario.name,
+            empty.len(),
+            grid.model.trees.len(),
+            empty.join(", ")
+        );
+    }
+    Ok(grid)
 }
 
 /// The grid of a search as a text table: α, ccp_alpha, validation accuracy, mean true-goal

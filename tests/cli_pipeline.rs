@@ -557,6 +557,27 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
     assert!(err.contains("grid-dir"), "{err}");
     assert_eq!(std::fs::read_to_string(d.join("keep.json")).unwrap(), "keep");
     let train = |t: &str, v: &str| -> String { fails(d, &train_csv_args(t, v, "m.json")) };
+    // Rows of goal 0 only: the model is trained, with a warning naming the pairs without rows.
+    let only_g0: Vec<_> = synthetic_rows(&tj.goals, 20, 1, 1)
+        .into_iter()
+        .filter(|r| r.possible_goal == 0 && r.true_goal == 0)
+        .collect();
+    assert!(!only_g0.is_empty());
+    grit_sumo::dataset::write_csv(&d.join("g0.csv"), &only_g0).unwrap();
+    let o = grit(d, &train_csv_args("g0.csv", "valid.csv", "g0.json"));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let pairs: usize = tj.goals.iter().map(|g| g.types.len()).sum();
+    let g0 = tj.goals[0].types.len();
+    assert!(
+        stderr.contains(&format!(
+            "scenario 't_junction': no training row for {} of {pairs} (goal, type) pairs: G1 (",
+            pairs - g0
+        )) && !stderr.contains("G0 ("),
+        "{stderr}"
+    );
+    let o = grit(d, &train_csv_args("train.csv", "valid.csv", "full.json"));
+    assert!(o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("no training row"));
     let speed = col("speed");
     let cases: Vec<(usize, usize, &str, &str, &str)> = vec![
         // (line, column, value, line ending, expected message after "FILE:LINE: ")
