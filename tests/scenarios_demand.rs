@@ -261,9 +261,67 @@ fn scenario_files_reject_unknown_source_fields() {
     let text =
         std::fs::read_to_string(grit_sumo::util::repo_dir().join("sumo_nets/t_junction/scenario.toml"))
             .unwrap();
-    let bad = text.replace("[source.demand]\n", "[source.demand]\nsigmaa = 0.3\n");
-    let err = toml::from_str::<Scenario>(&bad).unwrap_err().to_string();
-    assert!(err.contains("sigmaa"), "{err}");
+    // The error points at the key's own line (serde's tagged enum reported the `[source]`
+    // header), in `[source]` and in its sub-tables.
+    // The 1-based line of the needle's first character that is not a newline.
+    let line_of = |t: &str, needle: &str| {
+        let at = t.find(needle).unwrap() + needle.len() - needle.trim_start_matches('\n').len();
+        t[..at].matches('\n').count() + 1
+    };
+    for (from, to, key) in [
+        ("[source.demand]\n", "[source.demand]\nsigmaa = 0.3\n", "sigmaa"),
+        ("\nroutes = ", "\nroutez = ", "routez"),
+        ("[source.plain]\n", "[source.plain]\nnodez = \"x\"\n", "nodez"),
+    ] {
+        let bad = text.replacen(from, to, 1);
+        assert_ne!(bad, text);
+        let err = toml::from_str::<Scenario>(&bad).unwrap_err().to_string();
+        let line = line_of(&bad, &format!("\n{key} ="));
+        assert!(
+            err.contains(&format!("unknown field `{key}`"))
+                && err.contains(&format!("at line {line}, column 1")),
+            "{key} on line {line}: {err}"
+        );
+    }
+    // The same in a real site's `[source]` and its origin.
+    let real =
+        std::fs::read_to_string(grit_sumo::util::repo_dir().join("scenarios/heckstrasse.toml")).unwrap();
+    for (from, to, key, needle) in [
+        ("\nlocation_id = ", "\nlocation = ", "location", "\nlocation ="),
+        ("origin = { lat = ", "origin = { latt = ", "latt", "latt"),
+    ] {
+        let bad = real.replacen(from, to, 1);
+        assert_ne!(bad, real);
+        let err = toml::from_str::<Scenario>(&bad).unwrap_err().to_string();
+        let line = line_of(&bad, needle);
+        assert!(
+            err.contains(&format!("unknown field `{key}`"))
+                && err.contains(&format!("at line {line}, column")),
+            "{key} on line {line}: {err}"
+        );
+    }
+    // `kind` need not be the table's first key (the table is then read buffered).
+    let moved = text.replacen("kind = \"sumo\"\n", "", 1).replacen(
+        "[source.plain]\n",
+        "kind = \"sumo\"\n\n[source.plain]\n",
+        1,
+    );
+    assert_ne!(moved, text);
+    let a: Scenario = toml::from_str(&moved).unwrap();
+    let b: Scenario = toml::from_str(&text).unwrap();
+    assert_eq!(a, b);
+    let err = toml::from_str::<Scenario>(&moved.replacen("\nroutes = ", "\nroutez = ", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("unknown field `routez`"), "{err}");
+    let err = toml::from_str::<Scenario>(&text.replacen("kind = \"sumo\"\n", "", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("missing field `kind`"), "{err}");
+    let err = toml::from_str::<Scenario>(&text.replacen("kind = \"sumo\"", "kind = \"fake\"", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("unknown variant `fake`"), "{err}");
 }
 
 #[test]

@@ -163,14 +163,75 @@ pub struct Split {
     pub test: Vec<u32>,
 }
 
-/// Where a scenario's map and recordings come from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Where a scenario's map and recordings come from: the `[source]` table, whose `kind` key
+/// (`sumo` or `real`) says which.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Source {
     /// A SUMO scenario in `sumo_nets/<name>/`: recordings are simulated, one per seed.
     Sumo(synthetic::SumoSource),
     /// A real inD/rounD site: recordings come from the user's dataset copy (`--data DIR`).
     Real(real::RealSource),
+}
+
+/// The `kind` of a [`Source`].
+#[derive(Deserialize)]
+#[serde(rename_all = "snake_case")]
+enum SourceKind {
+    Sumo,
+    Real,
+}
+
+// By hand rather than serde's internally tagged enum, which buffers the table and so loses
+// the positions of its keys: an unknown key in `[source]` was reported at the table's header.
+// When `kind` is the table's first key (as in every scenario file here) the rest of the
+// table is read straight into the variant, so that errors point at the key; otherwise the
+// table is buffered first, as serde would.
+impl<'de> Deserialize<'de> for Source {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Source;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a source table with a `kind` (sumo or real)")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Source, A::Error> {
+                use serde::de::value::MapAccessDeserializer;
+                use serde::de::Error as _;
+                let first: Option<String> = map.next_key()?;
+                if first.as_deref() == Some("kind") {
+                    let kind: SourceKind = map.next_value()?;
+                    let rest = MapAccessDeserializer::new(map);
+                    return Ok(match kind {
+                        SourceKind::Sumo => Source::Sumo(synthetic::SumoSource::deserialize(rest)?),
+                        SourceKind::Real => Source::Real(real::RealSource::deserialize(rest)?),
+                    });
+                }
+                // `kind` later in the table (or missing): buffered.
+                let mut table = serde_json::Map::new();
+                let mut key = first;
+                while let Some(k) = key {
+                    let v: serde_json::Value = map.next_value()?;
+                    table.insert(k, v);
+                    key = map.next_key()?;
+                }
+                let kind = table
+                    .remove("kind")
+                    .ok_or_else(|| A::Error::missing_field("kind"))?;
+                let kind = SourceKind::deserialize(kind).map_err(A::Error::custom)?;
+                let rest = serde_json::Value::Object(table);
+                Ok(match kind {
+                    SourceKind::Sumo => {
+                        Source::Sumo(synthetic::SumoSource::deserialize(rest).map_err(A::Error::custom)?)
+                    }
+                    SourceKind::Real => {
+                        Source::Real(real::RealSource::deserialize(rest).map_err(A::Error::custom)?)
+                    }
+                })
+            }
+        }
+        d.deserialize_map(V)
+    }
 }
 
 /// A scenario: goals, goal types, split, and the source of map and recordings.

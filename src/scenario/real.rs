@@ -60,6 +60,7 @@ impl DatasetKind {
 
 /// A WGS84 point: the Lanelet2 `UtmProjector` origin of a site's map.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Origin {
     /// Latitude (degrees north).
     pub lat: f64,
@@ -69,6 +70,7 @@ pub struct Origin {
 
 /// A real site of the inD or rounD dataset.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RealSource {
     /// `ind` or `round` (see [`RealSource::kind`]).
     pub dataset: String,
