@@ -479,8 +479,8 @@ pub fn grid_table(g: &GridResult) -> String {
         let _ = writeln!(
             s,
             "{:>8}  {:>10}  {:>9.4}  {:>14.4}  {:>6}{}",
-            p.alpha,
-            p.ccp_alpha,
+            crate::util::short_num(p.alpha),
+            crate::util::short_num(p.ccp_alpha),
             p.accuracy,
             p.true_goal_prob,
             p.n_nodes,
@@ -500,7 +500,12 @@ pub fn write_grid_csv(path: &Path, g: &GridResult) -> Result<(), Error> {
             writeln!(
                 w,
                 "{},{},{},{},{},{}",
-                p.alpha, p.ccp_alpha, p.accuracy, p.true_goal_prob, p.n_nodes, chosen
+                crate::util::short_num(p.alpha),
+                crate::util::short_num(p.ccp_alpha),
+                p.accuracy,
+                p.true_goal_prob,
+                p.n_nodes,
+                chosen
             )?;
         }
         Ok(())

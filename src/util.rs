@@ -247,6 +247,17 @@ pub fn comma_list<T: std::fmt::Display>(items: &[T]) -> String {
     items.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
 }
 
+/// `x` in Rust's shortest round-trip form, with an exponent when plain digits would run long:
+/// `0.5`, `2`, `0.0001`, but `1e-5` and `1e300` (not 300 digits). For values users give
+/// (grid points, settings) echoed in tables, messages and CSV; it parses back to `x`.
+pub fn short_num(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 /// `x` with `decimals` decimals, for tables and figures; a non-zero `x` that would print as
 /// zero there gets two significant digits instead (`0.00027`, not `0.00`), and `-0` prints as
 /// `0`. Below 1e-12 in magnitude it takes an exponent (`1.0e-300`) rather than hundreds of
@@ -265,6 +276,30 @@ pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
         s.trim_start_matches('-').to_string()
     } else {
         s
+    }
+}
+
+#[cfg(test)]
+mod short_num_tests {
+    use super::short_num;
+
+    #[test]
+    fn plain_in_the_middle_exponent_at_the_ends_and_round_trip() {
+        for (x, want) in [
+            (0.0, "0"),
+            (0.5, "0.5"),
+            (2.0, "2"),
+            (0.0001, "0.0001"),
+            (123456789.0, "123456789"),
+            (1e9, "1e9"),
+            (1e-5, "1e-5"),
+            (-2.5e-7, "-2.5e-7"),
+            (1e300, "1e300"),
+            (f64::MAX, "1.7976931348623157e308"),
+        ] {
+            assert_eq!(short_num(x), want);
+            assert_eq!(short_num(x).parse::<f64>().unwrap(), x);
+        }
     }
 }
 

@@ -578,6 +578,16 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
     );
     let o = grit(d, &train_csv_args("train.csv", "valid.csv", "full.json"));
     assert!(o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("no training row"));
+    // Extreme grid points are echoed with an exponent, not as hundreds of digits.
+    let mut args = train_csv_args("train.csv", "valid.csv", "big.json").to_vec();
+    args[8] = "1e300";
+    args[10] = "1e-7";
+    args.extend(["--grid-csv", "grid.csv"]);
+    let stdout = ok(d, &args);
+    assert!(stdout.contains("chosen alpha 1e300 ccp_alpha 1e-7 ("), "{stdout}");
+    assert!(!stdout.contains("00000000"), "{stdout}");
+    let grid = std::fs::read_to_string(d.join("grid.csv")).unwrap();
+    assert!(grid.lines().nth(1).unwrap().starts_with("1e300,1e-7,"), "{grid}");
     let speed = col("speed");
     let cases: Vec<(usize, usize, &str, &str, &str)> = vec![
         // (line, column, value, line ending, expected message after "FILE:LINE: ")

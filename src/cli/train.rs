@@ -114,8 +114,8 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     out!("{}", pipeline::grid_table(&grid))?;
     outln!(
         "chosen alpha {} ccp_alpha {} ({} trees, {} nodes) -> {}",
-        grid.best.alpha,
-        grid.best.ccp_alpha,
+        grit_sumo::util::short_num(grid.best.alpha),
+        grit_sumo::util::short_num(grid.best.ccp_alpha),
         grid.model.trees.len(),
         grid.model.trees.iter().map(|t| t.tree.nodes.len()).sum::<usize>(),
         out.display()

@@ -31,7 +31,8 @@ pub fn default_hyper() -> HyperParams {
 pub fn check_alpha(alpha: f64) -> Result<(), TreeError> {
     if !(alpha.is_finite() && alpha > 0.0) {
         return Err(TreeError::Param(format!(
-            "alpha must be positive and finite, got {alpha}"
+            "alpha must be positive and finite, got {}",
+            crate::util::short_num(alpha)
         )));
     }
     Ok(())
@@ -41,7 +42,8 @@ pub fn check_alpha(alpha: f64) -> Result<(), TreeError> {
 pub fn check_ccp_alpha(ccp_alpha: f64) -> Result<(), TreeError> {
     if !(ccp_alpha.is_finite() && ccp_alpha >= 0.0) {
         return Err(TreeError::Param(format!(
-            "ccp_alpha must be non-negative and finite, got {ccp_alpha}"
+            "ccp_alpha must be non-negative and finite, got {}",
+            crate::util::short_num(ccp_alpha)
         )));
     }
     Ok(())
