@@ -381,6 +381,13 @@ fn junction_with_right_of_way_and_two_way_lanelet() {
     assert_eq!(lanelet_id("-40:inv"), "-40");
     assert_eq!(format!("-40{INVERTED_SUFFIX}"), "-40:inv");
     assert_eq!(lanes_of_lanelet(&map, "-40"), vec![3, 4]);
+    // The two lanes of the two-way lanelet are one strip of road: no conflict between them
+    // (their centrelines coincide, so they "crossed" at an arbitrary point).
+    let (a, b) = (idx(&map, "-40"), idx(&map, "-40:inv"));
+    for (x, y) in [(a, b), (b, a)] {
+        let cs = &map.conflicts[x as usize];
+        assert!(cs.iter().all(|c| c.other != y), "{cs:?}");
+    }
 
     // Drivability: walkways, bus lanes and unknown subtypes are not for vehicles; the
     // two-way walkway gets no inverted lane.

@@ -948,6 +948,19 @@ fn problems_are_found() {
     assert!(has("d", ProblemKind::Dangling));
     assert!(has("e", ProblemKind::Asymmetric));
     assert!(!has("e", ProblemKind::Unreachable));
+    // A lane not for vehicles (a walkway) has no successors by design: not "disconnected",
+    // while the same lane drivable is.
+    let mut walkway = mk("w", &[(0.0, 40.0), (9.0, 40.0)], vec![], vec![]);
+    walkway.drivable = false;
+    let mut with_walkway = lanes.clone();
+    with_walkway.push(walkway.clone());
+    assert!(!check_lanes(&with_walkway).iter().any(|p| p.lane_name == "w"));
+    walkway.drivable = true;
+    with_walkway.pop();
+    with_walkway.push(walkway);
+    assert!(check_lanes(&with_walkway)
+        .iter()
+        .any(|p| p.lane_name == "w" && p.kind == ProblemKind::Disconnected));
     // LaneMap::new refuses the dangling reference, naming the lane.
     let err = LaneMap::new(
         grit_sumo::map::MapSource::SumoNet,

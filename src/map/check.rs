@@ -19,7 +19,8 @@ pub enum ProblemKind {
     /// A relation that is not mirrored: `b` is a successor of `a` but `a` is not a predecessor
     /// of `b`; or `b` is the left neighbour of `a` but `a` is not the right neighbour of `b`.
     Asymmetric,
-    /// A lane with neither successors nor predecessors.
+    /// A drivable lane with neither successors nor predecessors (lanes not for vehicles, such
+    /// as walkways, have none by design and are not reported).
     Disconnected,
     /// A drivable lane that cannot be reached from any entry (a drivable lane without drivable
     /// predecessors) by driving on or by allowed lane changes. Not reported for maps without
@@ -155,7 +156,8 @@ pub fn check_lanes(lanes: &[Lane]) -> Vec<Problem> {
                 );
             }
         }
-        if lane.successors.is_empty() && lane.predecessors.is_empty() {
+        // Only drivable lanes: a walkway or crosswalk has no vehicle successors by design.
+        if lane.drivable && lane.successors.is_empty() && lane.predecessors.is_empty() {
             push(
                 ProblemKind::Disconnected,
                 "no successors and no predecessors".into(),

@@ -5,6 +5,8 @@
 //! - [`ConflictKind::Crossing`]: each point where the two centrelines cross. Touching at a
 //!   point that is an end point of both centrelines (a split or a merge) is not a crossing, and a
 //!   lane never crosses its own successor or predecessor.
+//! - A lane and its own reverse (a two-way lanelet's `:inv` lane: the same centreline point for
+//!   point reversed) have no conflict: they are one lanelet in Lanelet2 and in the reference.
 //! - [`ConflictKind::Overlap`]: the lane areas (polygon of left border + reversed right border)
 //!   intersect with area > [`OVERLAP_MIN_AREA`] (GRIT's > 1 m², `reference-grit.md` §2.1),
 //!   the centrelines do not cross, and the lanes are neither successor/predecessor of each other,
@@ -84,6 +86,9 @@ pub fn compute(lanes: &[Lane]) -> Vec<Vec<Conflict>> {
                 continue;
             }
             let (a, b) = (a.min(b), a.max(b));
+            if is_reverse_of(&lanes[a], &lanes[b]) {
+                continue;
+            }
             pair_conflicts(lanes, &polys, a, b, &mut out);
         }
     }
@@ -118,6 +123,19 @@ pub fn compute(lanes: &[Lane]) -> Vec<Vec<Conflict>> {
         cs.dedup_by(|x, y| x.other == y.other && x.kind == y.kind && (x.point - y.point).norm() < EPS);
     }
     out
+}
+
+/// Whether `b` is `a` driven the other way: the same strip of road (a two-way Lanelet2
+/// lanelet and its `:inv` lane), centreline point for point reversed. Such a pair is one
+/// lanelet in Lanelet2 and in the reference, so it has no conflict (its centrelines "cross"
+/// all along, at arbitrary points).
+fn is_reverse_of(a: &Lane, b: &Lane) -> bool {
+    let (pa, pb) = (&a.centreline.points, &b.centreline.points);
+    pa.len() == pb.len()
+        && pa
+            .iter()
+            .zip(pb.iter().rev())
+            .all(|(p, q)| (*p - *q).norm() < EPS)
 }
 
 fn add(
