@@ -799,11 +799,9 @@ fn check_model_file(
 ) -> Result<(), (String, String)> {
     let p = model_path(model, scenario, dir);
     let at = format!("{key}.model");
-    if !p.is_file() {
-        return Err((
-            at,
-            format!("model file {} {}", p.display(), util::why_not_a_file(&p)),
-        ));
+    if let Some(m) = crate::pipeline::missing_model(scenario, &p, model.is_some()) {
+        // Without a `model` key the job has none to point at: the message names the params.
+        return Err((if model.is_some() { at } else { key.to_string() }, m));
     }
     let eval = kind == JobKind::Eval;
     let id = (canonical(&p), canonical(file), eval);

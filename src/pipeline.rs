@@ -448,8 +448,11 @@ pub fn train(
         .iter()
         .filter(|t| t.tree.nodes.first().is_some_and(|n| n.n_samples == 0))
         .map(|t| {
-            let name = scenario.goals.get(t.goal).map_or("", |g| g.name.as_str());
-            format!("G{} ({name}) {}", t.goal, t.goal_type)
+            let label = format!("G{}", t.goal);
+            match scenario.goals.get(t.goal).map(|g| g.name.as_str()) {
+                Some(name) if name != label => format!("{label} ({name}) {}", t.goal_type),
+                _ => format!("{label} {}", t.goal_type),
+            }
         })
         .collect();
     if !empty.is_empty() {
@@ -568,6 +571,32 @@ pub fn load_model(path: &Path, scenario: &Scenario) -> Result<GritModel, Error> 
 /// ([`crate::embedded::data_dir`]: the repository when run from it).
 pub fn default_model_path(scenario: &Scenario) -> PathBuf {
     crate::embedded::data_path(Path::new("models").join(format!("{}.json", scenario.name)))
+}
+
+/// Why the model at `path` cannot be read, when it is not a file: a given `--model` that does
+/// not exist (or is a directory), or, with `given` false, a scenario without a default model
+/// (models are committed for the SUMO scenarios only), with how to get one. `None` when
+/// `path` is a file.
+pub fn missing_model(scenario: &Scenario, path: &Path, given: bool) -> Option<String> {
+    if path.is_file() {
+        return None;
+    }
+    let why = crate::util::why_not_a_file(path);
+    Some(if given {
+        format!("model file {} {why}", path.display())
+    } else {
+        let data = match scenario.source {
+            crate::scenario::Source::Real(_) => " --data DIR",
+            crate::scenario::Source::Sumo(_) => "",
+        };
+        format!(
+            "scenario '{0}' has no model: its default {1} {why} (models are committed for the \
+             SUMO scenarios only); train one with `grit train --scenario {0}{data} --out M.json` \
+             and pass it as the model (--model M.json)",
+            scenario.name,
+            path.display()
+        )
+    })
 }
 
 /// Converts the posteriors of [`Recogniser::batch`] to the samples [`crate::eval`] takes.

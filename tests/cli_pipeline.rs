@@ -571,11 +571,14 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
     let g0 = tj.goals[0].types.len();
     assert!(
         stderr.contains(&format!(
-            "scenario 't_junction': no training row for {} of {pairs} (goal, type) pairs: G1 (",
-            pairs - g0
-        )) && !stderr.contains("G0 ("),
+            "scenario 't_junction': no training row for {} of {pairs} (goal, type) pairs: G1 {}",
+            pairs - g0,
+            tj.goals[1].types[0]
+        )) && !stderr.contains("G0 "),
         "{stderr}"
     );
+    // Piped stderr: plain text, no colour codes.
+    assert!(!stderr.contains('\u{1b}'), "{stderr:?}");
     let o = grit(d, &train_csv_args("train.csv", "valid.csv", "full.json"));
     assert!(o.status.success() && !String::from_utf8_lossy(&o.stderr).contains("no training row"));
     // Extreme grid points are echoed with an exponent, not as hundreds of digits.

@@ -314,7 +314,10 @@ fn cli_errors_and_report() {
         "--model",
         missing.to_str().unwrap(),
     ]);
-    assert!(!ok && err.contains("not found"), "{err}");
+    assert!(
+        !ok && err.contains(&format!("model file {} does not exist", missing.display())),
+        "{err}"
+    );
     let (ok, err, _) = run(&[
         "cosim",
         "--scenario",

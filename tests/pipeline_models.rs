@@ -90,3 +90,36 @@ fn retraining_t_junction_reproduces_the_committed_model() {
         "models/t_junction.json is stale: retrain with `grit train --scenario t_junction`"
     );
 }
+
+#[test]
+fn a_missing_model_says_whether_it_was_given_and_how_to_get_one() {
+    use grit_sumo::pipeline::missing_model;
+    let tmp = tempfile::tempdir().unwrap();
+    let gone = tmp.path().join("heckstrasse.json");
+    let heck = Scenario::by_name("heckstrasse").unwrap();
+    let tj = Scenario::by_name("t_junction").unwrap();
+    // A default that does not exist: the scenario has no model, and the train command for
+    // a real site takes --data.
+    let m = missing_model(&heck, &gone, false).unwrap();
+    assert!(
+        m.starts_with("scenario 'heckstrasse' has no model: its default "),
+        "{m}"
+    );
+    assert!(
+        m.contains("does not exist")
+            && m.contains("grit train --scenario heckstrasse --data DIR --out M.json"),
+        "{m}"
+    );
+    let m = missing_model(&tj, &gone, false).unwrap();
+    assert!(m.contains("grit train --scenario t_junction --out M.json"), "{m}");
+    // A given file: named as given, as missing or as a directory.
+    assert_eq!(
+        missing_model(&tj, &gone, true).unwrap(),
+        format!("model file {} does not exist", gone.display())
+    );
+    assert!(missing_model(&tj, tmp.path(), true)
+        .unwrap()
+        .contains("is a directory"));
+    // A file: nothing to say.
+    assert_eq!(missing_model(&tj, &default_model_path(&tj), false), None);
+}

@@ -95,23 +95,19 @@ fn bar(len: u64) -> ProgressBar {
     bar
 }
 
-/// The default model path of a scenario: `models/<name>.json` in the data directory (the
-/// repository when run from it; see [`grit_sumo::embedded`]).
-pub fn default_model(scenario: &str) -> PathBuf {
-    grit_sumo::embedded::data_path(std::path::Path::new("models").join(format!("{scenario}.json")))
-}
-
 /// Loads `--model` (or the default) and checks it fits the scenario.
 pub fn load_model(scenario: &Scenario, model: Option<&Path>) -> anyhow::Result<(GritModel, PathBuf)> {
     let path = model
         .map(Path::to_path_buf)
-        .unwrap_or_else(|| default_model(&scenario.name));
-    if !path.is_file() {
+        .unwrap_or_else(|| grit_sumo::pipeline::default_model_path(scenario));
+    if let Some(m) = grit_sumo::pipeline::missing_model(scenario, &path, model.is_some()) {
         anyhow::bail!(
-            "model {} not found: train one with `grit train --scenario {}`, pass --model FILE, \
-             or use --train-seeds",
-            path.display(),
-            scenario.name
+            "{m}{}",
+            if model.is_none() {
+                ", or use --train-seeds"
+            } else {
+                ""
+            }
         );
     }
     let m = grit_sumo::pipeline::load_model(&path, scenario)?;

@@ -44,6 +44,9 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         .model
         .clone()
         .unwrap_or_else(|| pipeline::default_model_path(&scenario));
+    if let Some(m) = pipeline::missing_model(&scenario, &model_path, a.model.is_some()) {
+        anyhow::bail!(m);
+    }
     let model = pipeline::load_model(&model_path, &scenario)?;
     let bars = Bars::new();
     let ids = a.ids.clone().unwrap_or_else(|| a.split.ids(&scenario));

@@ -311,9 +311,14 @@ fn init_tracing(filter: Option<&str>) {
         .map(EnvFilter::new)
         .or_else(from_env)
         .unwrap_or_else(|| EnvFilter::new("warn"));
+    // Colours only on a terminal: logs written to files (Slurm, batch failure tails) and
+    // piped output get plain text; NO_COLOR turns them off on a terminal too.
+    use std::io::IsTerminal;
+    let ansi = std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
     let _ = tracing_subscriber::fmt()
         .with_env_filter(filter)
         .with_writer(std::io::stderr)
+        .with_ansi(ansi)
         .try_init();
 }
 
