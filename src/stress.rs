@@ -182,8 +182,9 @@ pub fn grid(base: &DemandParams, sweeps: &BTreeMap<String, Vec<f64>>) -> Vec<Set
     out
 }
 
-/// The seed of replicate `r` of a setting: the first 31 bits of
-/// SHA-256(`"<scenario>|<setting label>|<r>"`), plus 1 (never 0).
+/// The seed of replicate `r` of a setting: the first 32 bits of
+/// SHA-256(`"<scenario>|<setting label>|<r>"`) masked with `0x7fff_fffe`, plus 1 (odd, never 0,
+/// at most SUMO's maximum).
 pub fn derive_seed(scenario: &str, setting: &Setting, replicate: u32) -> u64 {
     let h = crate::util::sha256_hex(format!("{scenario}|{}|{replicate}", setting.label()).as_bytes());
     let v = u32::from_str_radix(&h[..8], 16).expect("hex digest");
@@ -405,8 +406,8 @@ pub fn report_files(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// Writes the report into `dir`: `stress.csv` (one row per setting: accuracy and normalised
-/// entropy averaged over the fractions and over all samples with SEM, for GRIT and
-/// GRIT-no-DT), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
+/// entropy averaged over the fractions and over all samples with SEM clustered by vehicle,
+/// for GRIT and GRIT-no-DT, and the replicates' seeds, `;`-separated), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
 /// (GRIT's accuracy and entropy against the fraction observed, one curve per setting),
 /// `stress_settings.{svg,png}` (accuracy and entropy over all samples per setting, ±SEM, GRIT
 /// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt`. Returns the paths and the summary text.
@@ -415,19 +416,20 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
     let mut csv = String::from(
         "density,sigma,speed_dev,seeds,vehicles,scored_vehicles,samples,\
          grit_accuracy_avg,grit_norm_entropy_avg,grit_accuracy,grit_accuracy_sem,grit_norm_entropy,grit_norm_entropy_sem,\
-         no_dt_accuracy_avg,no_dt_norm_entropy_avg\n",
+         no_dt_accuracy_avg,no_dt_norm_entropy_avg,seed_list\n",
     );
     let mut pf = String::from("density,sigma,speed_dev,method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem\n");
     let mut txt = format!(
-        "stress: scenario {}, {} seed(s) per setting, {} s each\n\n{:<40} {:>7} {:>16} {:>16} {:>10}\n",
+        "stress: scenario {}, {} seed(s) per setting, {} s each; averages over the 11 \
+         fractions observed (H: normalised entropy)\n\n{:<40} {:>7} {:>16} {:>16} {:>12}\n",
         r.scenario,
         r.seeds_per_setting,
         r.duration,
         "setting",
         "samples",
-        "GRIT acc(avg)",
-        "GRIT H(avg)",
-        "no-DT acc"
+        "GRIT accuracy",
+        "GRIT H",
+        "no-DT acc."
     );
     for s in &r.settings {
         let st = &s.setting;
@@ -445,7 +447,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         let n = s.grit.as_ref().map(|e| e.overall.n).unwrap_or(0);
         let o = s.grit.as_ref().map(|e| e.overall.clone());
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             st.density,
             st.sigma,
             st.speed_dev,
@@ -461,6 +463,11 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             f6(o.as_ref().map(|m| m.norm_entropy.sem).unwrap_or(f64::NAN)),
             f6(avg(&s.no_dt, true)),
             f6(avg(&s.no_dt, false)),
+            s.seeds
+                .iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(";"),
         ));
         if n == 0 {
             txt.push_str(&format!(
@@ -470,7 +477,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             ));
         } else {
             txt.push_str(&format!(
-                "{:<40} {:>7} {:>16.3} {:>16.3} {:>10.3}\n",
+                "{:<40} {:>7} {:>16.3} {:>16.3} {:>12.3}\n",
                 st.label(),
                 n,
                 avg(&s.grit, true),
@@ -478,6 +485,13 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
                 avg(&s.no_dt, true)
             ));
         }
+        // The seeds, so that one replicate can be rerun (`grit cosim --seed S` with the
+        // setting's parameters).
+        txt.push_str(&format!(
+            "{:<40} seeds {}\n",
+            "",
+            crate::util::comma_list(&s.seeds)
+        ));
         for m in [&s.grit, &s.no_dt].into_iter().flatten() {
             for (k, b) in m.bins.iter().enumerate() {
                 pf.push_str(&format!(

@@ -2,8 +2,8 @@
 
 use grit_sumo::eval::plot::{plot_fraction_observed, plot_settings, plot_timing, SettingBars};
 use grit_sumo::eval::{
-    evaluate, mean_sem, timing_stats, write_comparison_csv, write_metrics_csv, write_predictions_csv,
-    write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
+    evaluate, mean_sem, mean_sem_clustered, timing_stats, write_comparison_csv, write_metrics_csv,
+    write_predictions_csv, write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
 };
 use std::path::PathBuf;
 
@@ -69,6 +69,45 @@ fn sem_uses_ddof_one() {
     assert!(close(mean_sem(&[1.0, 2.0, 3.0, 4.0]).sem, 0.6454972243679028));
     assert!(mean_sem(&[3.0]).sem.is_nan());
     assert!(mean_sem(&[]).mean.is_nan());
+}
+
+#[test]
+fn max_and_min_probability_and_the_overall_sem_is_clustered_by_vehicle() {
+    let e = evaluate("GRIT", &samples()).unwrap();
+    // Bin 0: max [0.75, 0.5, 0.5], min [0.25, 0.2, 0.5].
+    assert!(close(e.bins[0].max_prob.mean, 1.75 / 3.0));
+    assert!(close(e.bins[0].min_prob.mean, 0.95 / 3.0));
+    // Three vehicles, three fractions each; accuracy A [1, 1, 1], B [0, 0, 0], C [1, 0, 1].
+    let right = |a: u32, f: f64| s(a, f, 0, &[0, 1], &[0.9, 0.1]);
+    let wrong = |a: u32, f: f64| s(a, f, 1, &[0, 1], &[0.9, 0.1]);
+    let v = vec![
+        right(1, 0.0),
+        right(1, 0.5),
+        right(1, 1.0),
+        wrong(2, 0.0),
+        wrong(2, 0.5),
+        wrong(2, 1.0),
+        right(3, 0.0),
+        wrong(3, 0.5),
+        right(3, 1.0),
+    ];
+    let e = evaluate("GRIT", &v).unwrap();
+    // Mean 5/9; cluster residual sums 4/3, −5/3, 1/3: Σ² = 14/3; SEM = √(3/2 · 14/3) / 9 = √7/9,
+    // where treating the 9 samples as independent would give √(5/162) = 0.1757.
+    assert!(close(e.overall.accuracy.mean, 5.0 / 9.0));
+    assert!(
+        close(e.overall.accuracy.sem, 7f64.sqrt() / 9.0),
+        "{}",
+        e.overall.accuracy.sem
+    );
+    // In a bin each vehicle has one sample: the plain SEM (bin 0.5: [1, 0, 0]).
+    assert!(close(e.bins[5].accuracy.sem, mean_sem(&[1.0, 0.0, 0.0]).sem));
+    // One vehicle: no SEM over all samples.
+    let e = evaluate("GRIT", &v[..3]).unwrap();
+    assert!(e.overall.accuracy.sem.is_nan() && close(e.overall.accuracy.mean, 1.0));
+    // Singleton clusters: exactly `mean_sem`, bit for bit.
+    let vals = [0.3, 0.1, 0.7, 0.25];
+    assert_eq!(mean_sem_clustered(&vals, &[1, 2, 3, 4]), mean_sem(&vals));
 }
 
 #[test]
@@ -245,7 +284,7 @@ fn tables_are_written() {
     assert_eq!(lines.len(), 1 + 2 * 12);
     assert_eq!(
         lines[0],
-        "method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem,entropy,entropy_sem,true_goal_prob,true_goal_prob_sem,cross_entropy,cross_entropy_sem,n_true_prob_zero,prob_floor"
+        "method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem,entropy,entropy_sem,true_goal_prob,true_goal_prob_sem,cross_entropy,cross_entropy_sem,n_true_prob_zero,prob_floor,max_prob,max_prob_sem,min_prob,min_prob_sem"
     );
     assert!(
         lines[1].starts_with("GRIT,0,3,0.6666666666666666,0.3333333333333333"),
@@ -253,7 +292,7 @@ fn tables_are_written() {
         lines[1]
     );
     // An empty bin: NaN written as empty fields.
-    assert_eq!(lines[2], "GRIT,0.1,0,,,,,,,,,,,0,0.000001");
+    assert_eq!(lines[2], "GRIT,0.1,0,,,,,,,,,,,0,0.000001,,,,");
     assert!(lines[12].starts_with("GRIT,all,5,0.4,"), "{}", lines[12]);
     // Uniform posteriors: normalised entropy exactly 1 in every sample.
     assert!(lines[13].starts_with("GRIT-no-DT,0,3,"), "{}", lines[13]);
@@ -522,7 +561,8 @@ fn summary_table_and_report_directory() {
     let t = grit_sumo::eval::summary_table(std::slice::from_ref(&a));
     println!("{t}");
     let lines: Vec<&str> = t.lines().collect();
-    assert_eq!(lines.len(), 2 + 12 + 1);
+    assert_eq!(lines.len(), 2 + 12 + 1 + 1);
+    assert!(lines[15].contains("in the `all` row it is clustered by vehicle"), "{t}");
     assert!(lines[0].contains("GRIT accuracy") && lines[0].contains("GRIT norm. entropy"));
     assert!(
         lines[2].starts_with("     0.0") && lines[2].contains("0.667 ± 0.333"),

@@ -60,6 +60,22 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
         rows[1].starts_with("0.5,") && rows[2].starts_with("1.5,"),
         "{table}"
     );
+    // The seeds of each setting's replicates, as derived, in the table and the summary.
+    let header: Vec<&str> = rows[0].split(',').collect();
+    assert_eq!(header.last(), Some(&"seed_list"));
+    let summary = std::fs::read_to_string(a.join("summary.txt")).unwrap();
+    for (row, density) in [(rows[1], 0.5), (rows[2], 1.5)] {
+        let sc = grit_sumo::scenario::Scenario::by_name("t_junction").unwrap();
+        let demand = &grit_sumo::scenario::synthetic::sumo_source(&sc).unwrap().demand;
+        let setting = grit_sumo::stress::Setting {
+            density,
+            sigma: demand.sigma,
+            speed_dev: demand.speed_dev,
+        };
+        let seed = grit_sumo::stress::derive_seed("t_junction", &setting, 0);
+        assert_eq!(row.split(',').next_back(), Some(&*seed.to_string()), "{row}");
+        assert!(summary.contains(&format!("seeds {seed}\n")), "{summary}");
+    }
     // More traffic, more vehicles.
     let vehicles = |r: &str| r.split(',').nth(4).unwrap().parse::<u64>().unwrap();
     assert!(vehicles(rows[2]) > vehicles(rows[1]), "{table}");

@@ -11,12 +11,18 @@
 //! | entropy | `H` | raw, for reference |
 //! | true-goal probability | `P(true goal)` | 0 when the true goal is not reachable |
 //! | cross-entropy | `−ln max(P(true goal), PROB_FLOOR)` | [`PROB_FLOOR`] = 1e-6; the count of `P(true goal) = 0` is reported |
+//! | max / min probability | `max_g P(g)`, `min_g P(g)` | the reference's "mean max/min probability" |
 //!
 //! Each mean comes with its standard error of the mean, `SEM = s / √n` with the sample standard
 //! deviation `s` (ddof = 1, as pandas `.sem()`); SEM is NaN for n < 2 (written as an empty CSV
-//! field). The GRIT reference's two metric bugs are not copied: its "cross entropy" used the
-//! *maximum* probability instead of the true goal's, and its "normalised entropy" plot showed the
-//! raw entropy (Q9, Q10; reference-grit.md §8.3).
+//! field). In a bin each vehicle has one sample, so that is the SEM of every bin. The `all` row
+//! pools a vehicle's samples at all fractions, which are not independent: its SEM is
+//! clustered by vehicle ([`mean_sem_clustered`]; NaN for fewer than two vehicles), so it does
+//! not shrink by √11 for samples that say nearly the same thing.
+//!
+//! The GRIT reference's two metric bugs are not copied: its "cross entropy" used the *maximum*
+//! probability instead of the true goal's, and its "normalised entropy" plot showed the raw
+//! entropy (Q9, Q10; reference-grit.md §8.3).
 //!
 //! Metrics are computed over the samples sorted by `(episode, agent_id, frame_id)`, so the
 //! results do not depend on the input order.
@@ -210,9 +216,20 @@ pub struct Stat {
     /// Mean (NaN for no values).
     #[serde(deserialize_with = "nan_if_null")]
     pub mean: f64,
-    /// Standard error of the mean, sample standard deviation (ddof = 1) / √n (NaN for n < 2).
+    /// Standard error of the mean: sample standard deviation (ddof = 1) / √n (NaN for n < 2),
+    /// or clustered by vehicle over samples of several fractions ([`mean_sem_clustered`]).
     #[serde(deserialize_with = "nan_if_null")]
     pub sem: f64,
+}
+
+impl Stat {
+    /// No value: mean and SEM NaN.
+    pub fn nan() -> Stat {
+        Stat {
+            mean: f64::NAN,
+            sem: f64::NAN,
+        }
+    }
 }
 
 /// A number, or NaN for `null`.
@@ -240,6 +257,38 @@ pub fn mean_sem(values: &[f64]) -> Stat {
     }
 }
 
+/// Mean and standard error of `values` whose samples come in clusters (`cluster[i]` is the
+/// cluster of `values[i]`; here: the vehicle, whose samples at several fractions observed are
+/// not independent). The mean is the plain mean; the SEM is the cluster-robust one (CR1):
+/// `√(C/(C−1) · Σ_c (Σ_{i∈c} (x_i − x̄))²) / n` over `C` clusters, NaN for `C < 2`. When every
+/// cluster holds one sample this is [`mean_sem`] (`s/√n`, ddof = 1), which is what is
+/// computed then, bit for bit.
+pub fn mean_sem_clustered<K: Ord + Copy>(values: &[f64], cluster: &[K]) -> Stat {
+    assert_eq!(values.len(), cluster.len(), "one cluster per value");
+    let mut sums: std::collections::BTreeMap<K, usize> = std::collections::BTreeMap::new();
+    for &c in cluster {
+        *sums.entry(c).or_default() += 1;
+    }
+    if sums.len() == values.len() {
+        return mean_sem(values);
+    }
+    let n = values.len();
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let c = sums.len();
+    if c < 2 {
+        return Stat { mean, sem: f64::NAN };
+    }
+    let mut resid: std::collections::BTreeMap<K, f64> = std::collections::BTreeMap::new();
+    for (&v, &k) in values.iter().zip(cluster) {
+        *resid.entry(k).or_default() += v - mean;
+    }
+    let ss: f64 = resid.values().map(|r| r * r).sum();
+    Stat {
+        mean,
+        sem: (c as f64 / (c - 1) as f64 * ss).sqrt() / n as f64,
+    }
+}
+
 /// The metrics of a set of samples.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
@@ -257,13 +306,23 @@ pub struct Metrics {
     pub cross_entropy: Stat,
     /// Number of samples with `p_true = 0`.
     pub n_true_prob_zero: usize,
+    /// The largest probability of the posterior (the reference's "mean max probability"; NaN
+    /// when read from a result written before it was computed).
+    #[serde(default = "Stat::nan")]
+    pub max_prob: Stat,
+    /// The smallest probability of the posterior (the reference's "mean min probability").
+    #[serde(default = "Stat::nan")]
+    pub min_prob: Stat,
 }
 
 /// Computes [`Metrics`] over samples (assumed valid; see [`evaluate`]).
 pub fn metrics(samples: &[&SamplePosterior]) -> Metrics {
+    // A vehicle's samples are one cluster ([`mean_sem_clustered`]): in a bin each vehicle has
+    // one sample (the plain SEM), over all bins it has up to 11 correlated ones.
+    let vehicles: Vec<(u32, u32)> = samples.iter().map(|s| (s.episode, s.agent_id)).collect();
     let col = |f: &dyn Fn(&SamplePosterior) -> f64| -> Stat {
         let v: Vec<f64> = samples.iter().map(|s| f(s)).collect();
-        mean_sem(&v)
+        mean_sem_clustered(&v, &vehicles)
     };
     Metrics {
         n: samples.len(),
@@ -273,6 +332,8 @@ pub fn metrics(samples: &[&SamplePosterior]) -> Metrics {
         true_goal_prob: col(&|s| s.true_prob()),
         cross_entropy: col(&|s| s.cross_entropy()),
         n_true_prob_zero: samples.iter().filter(|s| s.true_prob() == 0.0).count(),
+        max_prob: col(&|s| s.probs.iter().copied().fold(f64::NAN, f64::max)),
+        min_prob: col(&|s| s.probs.iter().copied().fold(f64::NAN, f64::min)),
     }
 }
 
@@ -349,7 +410,7 @@ fn num(v: f64) -> String {
 }
 
 /// The long-format metric table columns.
-pub const METRICS_COLUMNS: [&str; 15] = [
+pub const METRICS_COLUMNS: [&str; 19] = [
     "method",
     "fraction_observed",
     "n",
@@ -365,6 +426,10 @@ pub const METRICS_COLUMNS: [&str; 15] = [
     "cross_entropy_sem",
     "n_true_prob_zero",
     "prob_floor",
+    "max_prob",
+    "max_prob_sem",
+    "min_prob",
+    "min_prob_sem",
 ];
 
 fn metrics_fields(m: &Metrics) -> Vec<String> {
@@ -382,6 +447,10 @@ fn metrics_fields(m: &Metrics) -> Vec<String> {
         num(m.cross_entropy.sem),
         m.n_true_prob_zero.to_string(),
         num(PROB_FLOOR),
+        num(m.max_prob.mean),
+        num(m.max_prob.sem),
+        num(m.min_prob.mean),
+        num(m.min_prob.sem),
     ]
 }
 
@@ -603,7 +672,8 @@ pub fn stat_text(s: Stat) -> String {
 
 /// A plain-text table for terminals and notes: one row per fraction observed plus `all`, with
 /// the number of samples `n` in it and per method `accuracy ± SEM` and `normalised entropy ±
-/// SEM` (3 decimals), then the bin-averaged accuracy. Methods in the given order.
+/// SEM` (3 decimals), then the bin-averaged accuracy and a line saying what ± is. Methods in
+/// the given order.
 pub fn summary_table(evals: &[MethodEval]) -> String {
     let cell = stat_text;
     let mut rows: Vec<Vec<String>> = Vec::new();
@@ -659,6 +729,10 @@ pub fn summary_table(evals: &[MethodEval]) -> String {
             out.push('\n');
         }
     }
+    out.push_str(
+        "± is the standard error of the mean; in the `all` row it is clustered by vehicle \
+         (a vehicle's samples at the 11 fractions are not independent)\n",
+    );
     out
 }
 
