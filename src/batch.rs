@@ -1405,7 +1405,7 @@ impl RunSummary {
     pub fn to_text(&self) -> String {
         let mut s =
             format!(
-            "batch{}: {} jobs: {} done, {} skipped, {} failed; {:.2} s wall, {:.2} s in jobs ({} workers)\n",
+            "batch{}: {} jobs: {} done, {} skipped, {} failed; {:.2} s wall, {:.2} s in jobs ({} worker{})\n",
             self.shard.as_ref().map(|s| format!(" shard {s}")).unwrap_or_default(),
             self.jobs,
             self.done,
@@ -1413,7 +1413,8 @@ impl RunSummary {
             self.failed,
             self.wall_s,
             self.job_wall_s,
-            self.workers
+            self.workers,
+            if self.workers == 1 { "" } else { "s" }
         );
         for j in self.per_job.iter().filter(|j| j.status == "failed") {
             s += &format!(
@@ -2024,6 +2025,16 @@ pub struct MergeSummary {
     /// again.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub unreadable: Vec<UnreadableResult>,
+    /// The ids of the failed jobs, in job order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failed_jobs: Vec<String>,
+    /// The ids of the jobs found in no directory, in job order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub missing_jobs: Vec<String>,
+    /// Job directories of the shards that hold neither a result nor a failure record (a run
+    /// killed mid-job, or one still running), in job order, then directory order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub partial: Vec<PathBuf>,
 }
 
 /// A `result.json` that [`merge`] could not use.
@@ -2098,6 +2109,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
             message: "no directories to merge".into(),
         });
     };
+    // One directory named twice (or by two paths) would merge nothing twice: a mistake for
+    // another shard's directory.
+    for (i, d) in dirs.iter().enumerate() {
+        let c = canonical(d);
+        if let Some(e) = dirs[..i].iter().find(|e| canonical(e) == c) {
+            return Err(BatchError::Dir {
+                path: d.clone(),
+                message: format!(
+                    "given twice (also as {}): each shard's directory is merged once",
+                    e.display()
+                ),
+            });
+        }
+    }
     let first_jobs = util::read_to_string(&first.join(JOBS_FILE))?;
     // Every jobs.json must parse before they are compared: a malformed one is reported as
     // such, not as another manifest's.
@@ -2117,9 +2142,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     }
     check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
     let mut unreadable = Vec::new();
+    let mut partial = Vec::new();
     for spec in &jobs {
         let done = dirs.iter().find(|d| finished(d, spec).is_some());
         for d in dirs {
+            let jd = job_dir(d, &spec.id);
+            if jd.is_dir() && !jd.join(RESULT_FILE).exists() && !jd.join(FAILURE_FILE).exists() {
+                partial.push(jd);
+            }
             if let Some((path, message)) = result_problem(d, spec) {
                 unreadable.push(UnreadableResult {
                     path,
@@ -2155,6 +2185,19 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         failed: report.failed,
         missing: report.missing,
         unreadable,
+        failed_jobs: report
+            .jobs
+            .iter()
+            .filter(|j| j.status == "failed")
+            .map(|j| j.id.clone())
+            .collect(),
+        missing_jobs: report
+            .jobs
+            .iter()
+            .filter(|j| j.status == "missing")
+            .map(|j| j.id.clone())
+            .collect(),
+        partial,
     };
     write_json(&out.join(SUMMARY_FILE), &summary)?;
     Ok(summary)

@@ -1099,6 +1099,48 @@ fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
     assert!(err.contains("h-s2") && err.contains("cannot be read"), "{err}");
     let ms = json(&merged.join("summary.json"));
     assert_eq!(ms["unreadable"].as_array().unwrap().len(), 2, "{ms}");
+    // The error names the missing jobs and what to do.
+    assert!(
+        err.contains("2 jobs are missing (h-s1, h-s2): not run, or killed; run `grit batch MANIFEST"),
+        "{err}"
+    );
+    assert_eq!(ms["missing_jobs"], serde_json::json!(["h-s1", "h-s2"]), "{ms}");
+    // A job directory left by a killed run (no result, no failure) is named too.
+    let killed = tmp.path().join("killed");
+    std::fs::create_dir_all(killed.join("jobs").join("h-s3")).unwrap();
+    std::fs::copy(out.join("jobs.json"), killed.join("jobs.json")).unwrap();
+    let o = grit(&[
+        "batch",
+        "merge",
+        killed.to_str().unwrap(),
+        "--out",
+        tmp.path().join("merged-killed").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains(&format!(
+            "warning: {}: neither a result nor a failure",
+            killed.join("jobs").join("h-s3").display()
+        )),
+        "{err}"
+    );
+    assert!(err.contains("3 jobs are missing (h-s1, h-s2, h-s3)"), "{err}");
+    // One directory given twice (here by two spellings) is refused.
+    let o = grit(&[
+        "batch",
+        "merge",
+        out.to_str().unwrap(),
+        &format!("{}/.", out.display()),
+        "--out",
+        tmp.path().join("merged-twice").to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("given twice (also as "),
+        "{err}"
+    );
+    assert!(!tmp.path().join("merged-twice").exists());
     // The rerun runs exactly those two again and restores their files.
     ok(&batch(&m, &out, &["--workers", "1"]));
     let s = json(&out.join("summary.json"));

@@ -562,7 +562,10 @@ fn summary_table_and_report_directory() {
     println!("{t}");
     let lines: Vec<&str> = t.lines().collect();
     assert_eq!(lines.len(), 2 + 12 + 1 + 1);
-    assert!(lines[15].contains("in the `all` row it is clustered by vehicle"), "{t}");
+    assert!(
+        lines[15].contains("in the `all` row it is clustered by vehicle"),
+        "{t}"
+    );
     assert!(lines[0].contains("GRIT accuracy") && lines[0].contains("GRIT norm. entropy"));
     assert!(
         lines[2].starts_with("     0.0") && lines[2].contains("0.667 ± 0.333"),

@@ -75,16 +75,40 @@ pub fn run(a: BatchArgs) -> anyhow::Result<()> {
                     }
                 );
             }
+            for p in &s.partial {
+                eprintln!(
+                    "warning: {}: neither a result nor a failure (a run killed mid-job, or still \
+                     running); counted as missing unless done in another directory",
+                    p.display()
+                );
+            }
             outln!(
-                "merged {} directories into {}: {} done, {} failed, {} missing",
-                s.sources.len(),
+                "merged {} into {}: {} done, {} failed, {} missing",
+                plural(s.sources.len(), "directory", "directories"),
                 m.out.display(),
                 s.done,
                 s.failed,
                 s.missing
             )?;
             if s.failed > 0 || s.missing > 0 {
-                anyhow::bail!("{} jobs failed and {} are missing", s.failed, s.missing);
+                let mut what = Vec::new();
+                if s.failed > 0 {
+                    what.push(format!(
+                        "{} failed ({}; see their failure.json)",
+                        plural(s.failed, "job", "jobs"),
+                        id_list(&s.failed_jobs)
+                    ));
+                }
+                if s.missing > 0 {
+                    what.push(format!(
+                        "{} missing ({}): not run, or killed; run `grit batch MANIFEST --out DIR` \
+                         again with the --shard of the directory that should hold them (it skips \
+                         finished jobs), then merge again",
+                        plural(s.missing, "job is", "jobs are"),
+                        id_list(&s.missing_jobs)
+                    ));
+                }
+                anyhow::bail!("{}", what.join("; "));
             }
             Ok(())
         }
@@ -115,4 +139,19 @@ pub fn run(a: BatchArgs) -> anyhow::Result<()> {
             Ok(())
         }
     }
+}
+
+/// `n` with the singular or plural noun: `1 directory`, `2 directories`.
+fn plural(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// Job ids for a message: all of them up to 10, then how many more.
+fn id_list(ids: &[String]) -> String {
+    const SHOWN: usize = 10;
+    let mut s = ids.iter().take(SHOWN).cloned().collect::<Vec<_>>().join(", ");
+    if ids.len() > SHOWN {
+        s.push_str(&format!(" and {} more", ids.len() - SHOWN));
+    }
+    s
 }

@@ -71,10 +71,11 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
         bar.set_draw_target(ProgressDrawTarget::hidden());
     }
     bar.set_message(format!(
-        "stress {}: {} settings × {} seeds = {n} runs of {duration} s on {workers} workers",
+        "stress {}: {} settings × {} seeds = {n} runs of {duration} s on {workers} worker{}",
         scenario.name,
         settings.len(),
-        a.seeds
+        a.seeds,
+        if workers == 1 { "" } else { "s" }
     ));
     let report = stress::run_stress(&scenario, &model, &settings, a.seeds, duration, a.every, &pool)?;
     bar.finish_and_clear();
