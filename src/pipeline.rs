@@ -412,6 +412,23 @@ impl Default for TrainOptions {
     }
 }
 
+impl TrainOptions {
+    /// The default options with the scenario's own grid where it gives one
+    /// ([`Scenario::training`]: the real sites give the reference's α = 1 and ccp_alpha).
+    pub fn for_scenario(scenario: &Scenario) -> Self {
+        let mut o = TrainOptions::default();
+        if let Some(t) = &scenario.training {
+            if let Some(a) = &t.alphas {
+                o.alphas = a.clone();
+            }
+            if let Some(c) = &t.ccp_alphas {
+                o.ccp_alphas = c.clone();
+            }
+        }
+        o
+    }
+}
+
 /// Trains the scenario's model: grid search over α × ccp_alpha, trained on `train_rows`,
 /// chosen by validation accuracy on `valid_rows` ([`tree::grid_search`]).
 ///

@@ -32,6 +32,7 @@ fn scenario() -> (Scenario, PreparedMap) {
             map_files: vec![],
             origin: Origin { lat: 0.0, lon: 0.0 },
         }),
+        training: None,
         dir: ".".into(),
     };
     (sc, pm)

@@ -17,6 +17,7 @@ fn scenario() -> Scenario {
         goals: goals_with_types(3, &[GoalType::TurnLeft, GoalType::StraightOn]),
         split: Split::default(),
         source: Source::Sumo(src),
+        training: None,
         dir: ".".into(),
     }
 }

@@ -159,6 +159,7 @@ fn real_site_dataset_from_a_users_copy() {
                 lon: ORIGIN[1],
             },
         }),
+        training: None,
         dir: ".".into(),
     };
     scenario.validate().unwrap();

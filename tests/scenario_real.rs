@@ -457,3 +457,57 @@ fn picks_the_dataset_of_the_right_location_when_both_are_present() {
     let h = Scenario::by_name("heckstrasse").unwrap();
     assert_eq!(real(&h).recording_dir(tmp.path()).unwrap(), ind);
 }
+
+#[test]
+fn real_sites_train_with_the_reference_hyper_parameters_and_sumo_scenarios_search_the_grid() {
+    use grit_sumo::pipeline::{TrainOptions, DEFAULT_ALPHAS, DEFAULT_CCP_ALPHAS};
+    // reference-grit.md §3: α = 1 and each site's dt_config ccp_alpha.
+    for (name, ccp) in [
+        ("heckstrasse", 0.002976351441631319),
+        ("bendplatz", 0.0012742749857031336),
+        ("frankenberg", 0.006158482110660267),
+        ("round", 0.001),
+    ] {
+        let o = TrainOptions::for_scenario(&Scenario::by_name(name).unwrap());
+        assert_eq!((o.alphas, o.ccp_alphas), (vec![1.0], vec![ccp]), "{name}");
+    }
+    let o = TrainOptions::for_scenario(&Scenario::by_name("t_junction").unwrap());
+    assert_eq!(
+        (o.alphas, o.ccp_alphas),
+        (DEFAULT_ALPHAS.to_vec(), DEFAULT_CCP_ALPHAS.to_vec())
+    );
+    // Bad values in [training] are refused with the key.
+    let text =
+        std::fs::read_to_string(grit_sumo::util::repo_dir().join("scenarios/heckstrasse.toml")).unwrap();
+    for (from, to, want) in [
+        (
+            "alphas = [1.0]",
+            "alphas = [0.0]",
+            "training.alphas: 0 is not positive and finite",
+        ),
+        ("alphas = [1.0]", "alphas = []", "training.alphas is empty"),
+        (
+            "alphas = [1.0]",
+            "alphas = [1.0, 1.0]",
+            "training.alphas: 1 is listed twice",
+        ),
+        (
+            "ccp_alphas = [0.00",
+            "ccp_alphas = [-1, 0.00",
+            "training.ccp_alphas: -1 is not non-negative",
+        ),
+        (
+            "alphas = [1.0]",
+            "alphas = [1.0]\nmax_depth = 3",
+            "unknown field `max_depth`",
+        ),
+    ] {
+        let bad = text.replacen(from, to, 1);
+        assert_ne!(bad, text);
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("heckstrasse.toml");
+        std::fs::write(&p, bad).unwrap();
+        let err = Scenario::load_validated(&p).unwrap_err().to_string();
+        assert!(err.contains(want), "'{want}' not in {err}");
+    }
+}

@@ -18,10 +18,12 @@ pub struct TrainArgs {
     /// checkout's, over its committed model, or `GRIT_DATA_DIR`).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Laplace α values of the grid, e.g. `0.1,1,2` (each positive, each once).
+    /// Laplace α values of the grid, e.g. `0.1,1,2` (each positive, each once; default: the
+    /// scenario's `[training]`, else 0.1,0.5,1,2).
     #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = alpha_arg, allow_negative_numbers = true)]
     pub alphas: Option<Vec<f64>>,
-    /// ccp_alpha values of the grid, e.g. `0,0.001,0.01` (each non-negative, each once).
+    /// ccp_alpha values of the grid, e.g. `0,0.001,0.01` (each non-negative, each once;
+    /// default: the scenario's `[training]`, else 0,0.0003,0.001,0.003,0.01).
     #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = ccp_alpha_arg, allow_negative_numbers = true)]
     pub ccp_alphas: Option<Vec<f64>>,
     /// Also write the grid as CSV here.
@@ -70,7 +72,7 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
     let mut targets = vec![out.clone()];
     targets.extend(a.grid_csv.clone());
     grit_sumo::util::check_file_targets(&targets)?;
-    let mut opts = TrainOptions::default();
+    let mut opts = TrainOptions::for_scenario(&scenario);
     if let Some(v) = a.alphas {
         opts.alphas = v;
     }

@@ -234,6 +234,19 @@ impl<'de> Deserialize<'de> for Source {
     }
 }
 
+/// A scenario's training grid (`[training]`): each list, when given, replaces the default
+/// grid's values of that hyper-parameter.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Training {
+    /// Laplace α values (each positive and finite, each once).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alphas: Option<Vec<f64>>,
+    /// ccp_alpha values (each non-negative and finite, each once).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ccp_alphas: Option<Vec<f64>>,
+}
+
 /// A scenario: goals, goal types, split, and the source of map and recordings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -252,6 +265,12 @@ pub struct Scenario {
     pub split: Split,
     /// Map and recordings.
     pub source: Source,
+    /// The grid `grit train` searches when no `--alphas` / `--ccp-alphas` are given
+    /// (`[training]`; absent: the default grid). The real sites give the reference's fixed
+    /// values (α = 1 and their `dt_config` ccp_alpha), so that a model trained on them is the
+    /// reference's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub training: Option<Training>,
     /// The directory the scenario file was read from (relative paths resolve against it).
     #[serde(skip)]
     pub dir: PathBuf,
@@ -393,6 +412,26 @@ impl Scenario {
             if let Some(r) = g.radius {
                 if !(r.is_finite() && r > 0.0) {
                     return Err(bad(format!("goal {} radius must be positive, got {r}", g.name)));
+                }
+            }
+        }
+        if let Some(t) = &self.training {
+            let lists = [("alphas", &t.alphas, false), ("ccp_alphas", &t.ccp_alphas, true)];
+            for (key, values, zero_ok) in lists {
+                let Some(v) = values else { continue };
+                if v.is_empty() {
+                    return Err(bad(format!(
+                        "training.{key} is empty (leave it out for the default grid)"
+                    )));
+                }
+                for (i, &x) in v.iter().enumerate() {
+                    if !(x.is_finite() && (x > 0.0 || (zero_ok && x == 0.0))) {
+                        let want = if zero_ok { "non-negative" } else { "positive" };
+                        return Err(bad(format!("training.{key}: {x} is not {want} and finite")));
+                    }
+                    if v[..i].contains(&x) {
+                        return Err(bad(format!("training.{key}: {x} is listed twice")));
+                    }
                 }
             }
         }
