@@ -969,3 +969,33 @@ fn every_one_line_deletion_is_handled() {
         assert!(errors > 0, "{file}: some deletions must break the file");
     }
 }
+
+#[test]
+fn an_origin_far_from_the_map_is_a_problem_with_a_hint() {
+    let path = data("junction.osm");
+    let (_, report) = load_lanelet2_with(&path, ORIGIN, &Lanelet2Options::default()).unwrap();
+    assert!(
+        !report.problems.iter().any(|p| p.contains("from the origin")),
+        "{:?}",
+        report.problems
+    );
+    // The origin with lat and lon swapped: thousands of km away.
+    let swapped = [ORIGIN[1], ORIGIN[0]];
+    let (_, report) = load_lanelet2_with(&path, swapped, &Lanelet2Options::default()).unwrap();
+    let p = report
+        .problems
+        .iter()
+        .find(|p| p.contains("from the origin"))
+        .unwrap_or_else(|| panic!("{:?}", report.problems));
+    assert!(
+        p.contains("km (median) from the origin 8.4, 49") && p.contains("lat,lon in that order"),
+        "{p}"
+    );
+    // 0.3° away (about 33 km): still a problem; 0.1° (11 km): not.
+    let (_, report) =
+        load_lanelet2_with(&path, [ORIGIN[0] + 0.3, ORIGIN[1]], &Lanelet2Options::default()).unwrap();
+    assert!(report.problems.iter().any(|p| p.contains("from the origin")));
+    let (_, report) =
+        load_lanelet2_with(&path, [ORIGIN[0] + 0.1, ORIGIN[1]], &Lanelet2Options::default()).unwrap();
+    assert!(!report.problems.iter().any(|p| p.contains("from the origin")));
+}

@@ -305,6 +305,15 @@ pub fn parse_lanelet2(
         ..Default::default()
     };
     let osm = osm::parse(text, path, &proj, options.tolerant, &mut report)?;
+    if let Some(km) = far_from_origin_km(&osm) {
+        let msg = format!(
+            "the map's nodes lie {km:.0} km (median) from the origin {}, {}: is it the site's \
+             origin, as lat,lon in that order? (the projection distorts lengths far from it)",
+            origin[0], origin[1]
+        );
+        tracing::warn!("{}: {msg}", path.display());
+        report.problems.push(msg);
+    }
     let mut b = Builder {
         path,
         osm: &osm,
@@ -323,6 +332,21 @@ pub fn parse_lanelet2(
     };
     let map = LaneMap::new(MapSource::Lanelet2, meta, lanes)?;
     Ok((map, report))
+}
+
+/// Median distance (m) of a map's nodes from the projection origin beyond which the origin is
+/// taken for a wrong one: a site's map spans a few hundred metres around its origin.
+pub const FAR_FROM_ORIGIN: f64 = 20_000.0;
+
+/// The median distance of the nodes from the origin in km, when beyond [`FAR_FROM_ORIGIN`].
+fn far_from_origin_km(osm: &osm::Osm) -> Option<f64> {
+    let mut d: Vec<f64> = osm.nodes.values().map(|p| p.x.hypot(p.y)).collect();
+    if d.is_empty() {
+        return None;
+    }
+    let mid = d.len() / 2;
+    let (_, m, _) = d.select_nth_unstable_by(mid, f64::total_cmp);
+    (*m > FAR_FROM_ORIGIN).then_some(*m / 1000.0)
 }
 
 /// The lanes built from one lanelet id (one, or two for a two-way lanelet), in `map`.
