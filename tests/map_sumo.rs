@@ -1150,6 +1150,51 @@ fn cli_map_info_and_render() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("exit-north"));
     assert!(text.contains(r#"r="2.50""#));
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+    // A goal off the lanes is drawn, with a warning naming it.
+    let off = tmp.path().join("off.toml");
+    std::fs::write(
+        &off,
+        "name = \"x\"\n[[goals]]\nname = \"nowhere\"\nx = -500.0\ny = 9.0\ntypes = [\"turn_left\"]\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(exe)
+        .args(["map", "render"])
+        .arg(net_path("roundabout"))
+        .arg("--out")
+        .arg(&svg)
+        .arg("--goals")
+        .arg(&off)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("warning: ") && err.contains("goal nowhere at (-500, 9) lies on no drivable lane"),
+        "{err}"
+    );
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("nowhere"));
+    // A Lanelet2 map with a real site's scenario: the origin comes from the scenario file.
+    let osm = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/lanelet2/junction.osm");
+    let site = tmp.path().join("site.toml");
+    std::fs::write(
+        &site,
+        "name = \"x\"\n[[goals]]\nname = \"g\"\nx = 20.0\ny = -1.75\ntypes = [\"turn_left\"]\n\
+         [source]\nkind = \"real\"\norigin = { lat = 49.0, lon = 8.4 }\n",
+    )
+    .unwrap();
+    let out = std::process::Command::new(exe)
+        .args(["map", "render"])
+        .arg(&osm)
+        .arg("--out")
+        .arg(&svg)
+        .arg("--goals")
+        .arg(&site)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(!err.contains("warning"), "{err}");
 
     // Errors: an unknown format, a missing file, a malformed scenario.
     let out = std::process::Command::new(exe)

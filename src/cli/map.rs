@@ -48,7 +48,8 @@ pub struct RenderArgs {
     /// A scenario file (TOML or JSON) whose `goals` are drawn.
     #[arg(long)]
     pub goals: Option<PathBuf>,
-    /// Projection origin for Lanelet2 maps, `LAT,LON` in degrees.
+    /// Projection origin for Lanelet2 maps, `LAT,LON` in degrees (default: the origin of the
+    /// `--goals` scenario file, when it is a real site's).
     #[arg(long, value_parser = parse_origin)]
     pub origin: Option<[f64; 2]>,
 }
@@ -272,16 +273,37 @@ struct GoalsFile {
     #[serde(default)]
     goal_radius: Option<f64>,
     goals: Vec<grit_sumo::scenario::Goal>,
+    #[serde(default)]
+    source: Option<GoalsSource>,
 }
 
-fn read_goals(path: &Path) -> anyhow::Result<Vec<GoalMark>> {
+/// A real site's projection origin, from its `[source]`.
+#[derive(Debug, serde::Deserialize)]
+struct GoalsSource {
+    #[serde(default)]
+    origin: Option<grit_sumo::scenario::real::Origin>,
+}
+
+/// The projection origin a scenario file gives (a real site's `[source] origin`), if any.
+fn scenario_origin(path: &Path) -> anyhow::Result<Option<[f64; 2]>> {
+    Ok(parse_goals_file(path)?
+        .source
+        .and_then(|s| s.origin)
+        .map(|o| [o.lat, o.lon]))
+}
+
+fn parse_goals_file(path: &Path) -> anyhow::Result<GoalsFile> {
     let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let file: GoalsFile = if is_json {
+    Ok(if is_json {
         serde_json::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
     } else {
         toml::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
-    };
+    })
+}
+
+fn read_goals(path: &Path) -> anyhow::Result<Vec<GoalMark>> {
+    let file = parse_goals_file(path)?;
     let default = file
         .goal_radius
         .unwrap_or(grit_sumo::scenario::DEFAULT_GOAL_RADIUS);
@@ -301,11 +323,30 @@ fn read_goals(path: &Path) -> anyhow::Result<Vec<GoalMark>> {
 }
 
 fn render(a: RenderArgs) -> anyhow::Result<()> {
-    let map = load_map(&a.file, a.origin)?;
+    // A real site's scenario file gives the origin its map is projected with.
+    let origin = match (a.origin, &a.goals) {
+        (Some(o), _) => Some(o),
+        (None, Some(g)) => scenario_origin(g)?,
+        (None, None) => None,
+    };
+    let map = load_map(&a.file, origin)?;
     let goals = match &a.goals {
         Some(p) => read_goals(p)?,
         None => Vec::new(),
     };
+    // Goals off the drivable lanes are drawn, and named: no vehicle could reach them.
+    for g in &goals {
+        let goal = grit_sumo::scenario::Goal {
+            name: g.name.clone(),
+            x: g.point.x,
+            y: g.point.y,
+            radius: Some(g.radius),
+            types: vec![grit_sumo::scenario::GoalType::StraightOn],
+        };
+        if let Err(e) = grit_sumo::map::query::goal_lanes(&map, std::slice::from_ref(&goal)) {
+            eprintln!("warning: {e} (drawn all the same; is the map or its origin the scenario's?)");
+        }
+    }
     grit_sumo::map::render::write_svg(&map, &goals, &a.out)?;
     outln!(
         "wrote {} ({} lanes, {} goals)",
