@@ -990,7 +990,8 @@ fn eval_refuses_an_output_name_taken_by_a_directory_before_any_work() {
 
 #[test]
 fn eval_on_recordings_without_samples_says_which_and_why() {
-    // Half a second of traffic: no vehicle reaches a goal, so there is nothing to score.
+    // Five seconds of traffic: vehicles have entered, none has reached a goal, so there is
+    // nothing to score.
     let tmp = tempfile::tempdir().unwrap();
     let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
     let err = fails(
@@ -1004,7 +1005,7 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
             "--recordings",
             "rec",
             "--duration",
-            "0.5",
+            "5",
             "--ids",
             "7",
             "--out",
@@ -1017,6 +1018,12 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
         "{err}"
     );
     assert!(err.contains("--duration"), "{err}");
+    // The vehicles are on the map: the count says so.
+    let counts = err.split("; ").nth(1).unwrap_or("");
+    let (on, of) = counts.split_once(" of ").unwrap_or(("", ""));
+    let of: usize = of.split(' ').next().unwrap_or("").parse().unwrap_or(0);
+    assert!(of > 0 && on.parse() == Ok(of), "{err}");
+    assert!(counts.contains("vehicle tracks start on a lane of the map"), "{err}");
     assert!(!tmp.path().join("ev").join("report.md").exists());
     // `grit dataset` on the same recording: the same refusal, and no CSV written.
     let err = fails(
@@ -1028,7 +1035,7 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
             "--recordings",
             "rec",
             "--duration",
-            "0.5",
+            "5",
             "--ids",
             "7",
             "--out",

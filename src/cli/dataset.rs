@@ -85,19 +85,37 @@ pub fn check_samples(
     rows: &[grit_sumo::dataset::Row],
     ids: &[u32],
     scenario: &grit_sumo::scenario::Scenario,
+    recs: &[grit_sumo::data::Recording],
+    pm: &grit_sumo::map::PreparedMap,
 ) -> anyhow::Result<()> {
-    anyhow::ensure!(
-        !rows.is_empty(),
-        "recordings {} of scenario '{}' give no samples: no vehicle reached a goal after more \
-         than 10 frames with several goals reachable (simulate longer with --duration, or use \
-         other recordings; tracks off the scenario's map reach no goal either)",
-        ids.iter()
-            .map(|i| format!("{i:02}"))
-            .collect::<Vec<_>>()
-            .join(","),
+    if !rows.is_empty() {
+        return Ok(());
+    }
+    let which = ids.iter().map(|i| format!("{i:02}")).collect::<Vec<_>>().join(",");
+    // How many vehicle tracks start on a lane of the map: none means the recordings and the
+    // map do not belong together (another site, or a wrong origin).
+    let targets = grit_sumo::dataset::DEFAULT_TARGETS;
+    let (mut on_map, mut vehicles) = (0usize, 0usize);
+    for t in recs.iter().flat_map(|r| &r.tracks).filter(|t| targets.contains(&t.class)) {
+        if let Some(s) = t.states.first() {
+            vehicles += 1;
+            let p = grit_sumo::map::Point::new(s.x, s.y);
+            on_map += usize::from(!pm.candidate_lanes(&p, s.heading).is_empty());
+        }
+    }
+    let advice = match scenario.source {
+        grit_sumo::scenario::Source::Sumo(_) => "simulate longer with --duration, or use other recordings",
+        grit_sumo::scenario::Source::Real(_) => {
+            "use other recordings, or check that they and the map are this site's (the map's origin \
+             is the scenario file's)"
+        }
+    };
+    anyhow::bail!(
+        "recordings {which} of scenario '{}' give no samples: no vehicle reached a goal after more \
+         than 10 frames with several goals reachable; {on_map} of {vehicles} vehicle tracks start \
+         on a lane of the map ({advice})",
         scenario.name
-    );
-    Ok(())
+    )
 }
 
 /// Runs `grit dataset`.
@@ -119,7 +137,7 @@ pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
     bars.stage("building the dataset", 1);
     let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
     bars.finish();
-    check_samples(&rows, &ids, &scenario)?;
+    check_samples(&rows, &ids, &scenario, &recs, &pm)?;
     grit_sumo::dataset::write_csv(&a.out, &rows).with_context(|| format!("writing {}", a.out.display()))?;
     let trajectories: std::collections::BTreeSet<(u32, u32)> =
         rows.iter().map(|r| (r.episode, r.agent_id)).collect();

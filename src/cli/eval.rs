@@ -60,7 +60,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
     let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
     bars.stage("dataset + evaluation", 1);
     let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
-    super::dataset::check_samples(&rows, &ids, &scenario)?;
+    super::dataset::check_samples(&rows, &ids, &scenario, &recs, &pm)?;
     let mut ev = pipeline::evaluate(&model, &rows)?;
     if !a.no_timing {
         ev.timings = pipeline::time_inference(&pm, &model, &recs, &rows)?;
