@@ -1474,7 +1474,7 @@ pub fn overhead_text(o: &Overhead) -> String {
          ratio (SUMO step + snapshot + GRIT) / (SUMO step + snapshot) {:.4}\n\
          ratio strict (SUMO step + snapshot + GRIT) / SUMO step {:.4}\n\
          wall-clock loop s {:.3}, / (SUMO step + snapshot) {:.4}{}\n\
-         GRIT per vehicle-step {:.2} µs\n",
+         GRIT per vehicle-step {:.2} µs (total GRIT time / vehicle states)\n",
         o.steps,
         o.vehicle_steps,
         o.predictions,
@@ -1511,7 +1511,7 @@ const ONLINE_REPORT_EXTRA: [&str; 4] = [
 ];
 
 /// Writes an online report into `dir`: [`eval::write_evaluation`] of the pooled metrics (with
-/// the GRIT time per vehicle-step as timing), `samples_grit.csv` and `samples_no_dt.csv`
+/// the GRIT time per vehicle of each step as timing, a mean over steps), `samples_grit.csv` and `samples_no_dt.csv`
 /// (every scored sample of each method), `overhead.txt` and `overhead.json`. Returns the paths
 /// written ([`online_report_files`]).
 pub fn write_online_report(
@@ -1526,7 +1526,10 @@ pub fn write_online_report(
         .filter(|v| v.is_finite())
         .collect();
     let timings: Vec<(String, eval::TimingStats)> = eval::timing_stats(&per_vehicle)
-        .map(|t| vec![("GRIT online per vehicle-step".to_string(), t)])
+        // One value per step (that step's GRIT time / its posteriors): a mean over steps,
+        // which weighs a crowded step as a quiet one, unlike overhead.txt's per-vehicle-step
+        // figure (total time / vehicle states).
+        .map(|t| vec![("GRIT online per vehicle, mean over steps".to_string(), t)])
         .unwrap_or_default();
     let mut paths = eval::write_evaluation(dir, title, evals, &timings)?;
     // Every scored sample of each method, as a batch cosim job writes them.

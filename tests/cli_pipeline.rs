@@ -1023,7 +1023,10 @@ fn eval_on_recordings_without_samples_says_which_and_why() {
     let (on, of) = counts.split_once(" of ").unwrap_or(("", ""));
     let of: usize = of.split(' ').next().unwrap_or("").parse().unwrap_or(0);
     assert!(of > 0 && on.parse() == Ok(of), "{err}");
-    assert!(counts.contains("vehicle tracks start on a lane of the map"), "{err}");
+    assert!(
+        counts.contains("vehicle tracks start on a lane of the map"),
+        "{err}"
+    );
     assert!(!tmp.path().join("ev").join("report.md").exists());
     // `grit dataset` on the same recording: the same refusal, and no CSV written.
     let err = fails(

@@ -381,11 +381,29 @@ fn plots_are_written_deterministically() {
     let [svg, png] = plot_timing(&dir.join("timing"), "Inference time per vehicle", &rows).unwrap();
     let svg_text = std::fs::read_to_string(&svg).unwrap();
     assert!(svg_text.contains("GRIT-no-DT") && svg_text.contains("Inference time per vehicle"));
-    // In µs, as the tables: 0.9 µs to 90 µs gets the decades 1 to 100 labelled plainly.
+    // In µs, as the tables, on a linear axis from 0: bar heights are in the ratio of the
+    // means (41.25 µs and 1.525 µs), and each bar carries its mean.
     assert!(svg_text.contains("Inference time per vehicle (µs)"), "{svg_text}");
-    for decade in ["\n1\n", "\n10\n", "\n100\n"] {
-        assert!(svg_text.contains(decade), "no tick {decade}");
-    }
+    assert!(
+        svg_text.contains("\n0\n") && svg_text.contains("\n20\n"),
+        "no ticks 0 and 20"
+    );
+    assert!(
+        svg_text.contains("41.25 µs") && svg_text.contains("1.52 µs"),
+        "{svg_text}"
+    );
+    let height = |fill: &str| {
+        rects(&svg_text, fill)
+            .iter()
+            .map(|r| (attr(r, "width"), attr(r, "height")))
+            .filter(|(w, _)| *w > 30.0)
+            .map(|(_, h)| h)
+            .next()
+            .unwrap()
+    };
+    let ratio = height("#0072B2") / height("#E69F00");
+    // 27 up to the pixel rounding of the short bar (a log axis from 0.1 gives about 2).
+    assert!((20.0..40.0).contains(&ratio), "bar heights {ratio}");
     assert!(
         !svg_text.contains("e-0") && !svg_text.contains("e-1"),
         "ticks in exponent notation"

@@ -91,12 +91,20 @@ pub fn check_samples(
     if !rows.is_empty() {
         return Ok(());
     }
-    let which = ids.iter().map(|i| format!("{i:02}")).collect::<Vec<_>>().join(",");
+    let which = ids
+        .iter()
+        .map(|i| format!("{i:02}"))
+        .collect::<Vec<_>>()
+        .join(",");
     // How many vehicle tracks start on a lane of the map: none means the recordings and the
     // map do not belong together (another site, or a wrong origin).
     let targets = grit_sumo::dataset::DEFAULT_TARGETS;
     let (mut on_map, mut vehicles) = (0usize, 0usize);
-    for t in recs.iter().flat_map(|r| &r.tracks).filter(|t| targets.contains(&t.class)) {
+    for t in recs
+        .iter()
+        .flat_map(|r| &r.tracks)
+        .filter(|t| targets.contains(&t.class))
+    {
         if let Some(s) = t.states.first() {
             vehicles += 1;
             let p = grit_sumo::map::Point::new(s.x, s.y);

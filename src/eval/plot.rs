@@ -317,25 +317,16 @@ fn draw_timing<DB: DrawingBackend>(
         })
         .collect();
     let rows = rows.as_slice();
-    let lo_val = rows
-        .iter()
-        .flat_map(|(_, t)| [t.mean - t.sem.max(0.0), t.p50, t.mean])
-        .filter(|v| *v > 0.0 && v.is_finite())
-        .fold(f64::INFINITY, f64::min);
+    // A linear axis from 0, so that bar lengths compare (a log axis made a bar's length
+    // depend on where the axis starts); each bar carries its mean as text, which keeps a
+    // short bar readable beside a long one.
     let hi_val = rows
         .iter()
-        // The maximum is not drawn: it would only stretch the axis by empty decades.
+        // The maximum is not drawn: it would only stretch the axis.
         .flat_map(|(_, t)| [t.mean + t.sem.max(0.0), t.p99])
         .filter(|v| v.is_finite())
         .fold(0.0f64, f64::max);
-    let (lo, hi) = if lo_val.is_finite() && hi_val > 0.0 {
-        (
-            10f64.powf((lo_val * 0.5).log10().floor()),
-            10f64.powf((hi_val * 1.5).log10().ceil()),
-        )
-    } else {
-        (0.1, 1e3)
-    };
+    let (lo, hi) = (0.0, if hi_val > 0.0 { hi_val * 1.35 } else { 1.0 });
     // Row i occupies x in [i, i + 1] and is drawn around i + 0.5. A plain numeric axis, with
     // the labels placed under the bars by hand: plotters' segmented axis maps a single
     // segment (0..0) onto a bar of negative width.
@@ -345,20 +336,17 @@ fn draw_timing<DB: DrawingBackend>(
         .caption(title, (FONT, fitted_font_size(&root, title, 30.0)))
         .x_label_area_size(60)
         .y_label_area_size(110)
-        .build_cartesian_2d(0.0..n, (lo..hi).log_scale())
+        .build_cartesian_2d(0.0..n, lo..hi)
         .map_err(e2s)?;
     chart
         .configure_mesh()
         .disable_x_mesh()
         .x_labels(0)
+        .y_labels(8)
+        // As many decimals as the tick spacing needs (about hi / 8): 0, 10, 20 or 0.0, 0.5.
         .y_label_formatter(&|y| {
-            // Decades: 0.01, 0.1, 1, 10, 100, ... (no float noise such as 0.30000000000000004).
-            if *y >= 1.0 {
-                format!("{y:.0}")
-            } else {
-                let digits = (-y.log10().floor()).max(0.0) as usize;
-                format!("{y:.digits$}")
-            }
+            let decimals = (-(hi / 8.0).log10()).ceil().max(0.0) as usize;
+            format!("{:.*}", decimals, y.abs())
         })
         .y_desc("Inference time per vehicle (µs)")
         .label_style((FONT, 20))
@@ -382,6 +370,16 @@ fn draw_timing<DB: DrawingBackend>(
         }
         if t.sem.is_finite() && t.mean > 0.0 {
             whisker(&mut chart, x, ((t.mean - t.sem).max(lo), t.mean + t.sem), 12)?;
+        }
+        if t.mean.is_finite() {
+            // The mean, left of the bar's top (the p99 marker sits above its centre).
+            let (px, py) = chart.backend_coord(&(x - 0.36, t.mean));
+            root.draw(&Text::new(
+                format!("{} µs", crate::util::fixed_or_sig(t.mean, 2)),
+                (px, py - 26),
+                (FONT, 20).into_font().color(&BLACK),
+            ))
+            .map_err(e2s)?;
         }
     }
     let p99: Vec<(f64, f64)> = rows
@@ -429,8 +427,8 @@ fn draw_timing<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draws the mean inference time per label (method and/or scenario) as bars on a log scale
-/// with SEM error bars, the median as a cross and the p99 as a triangle, to `<stem>.svg` and
+/// Draws the mean inference time per label (method and/or scenario) as bars on a linear axis
+/// from 0, each with its mean written over it, SEM error bars, the median as a cross and the p99 as a triangle, to `<stem>.svg` and
 /// `<stem>.png`. Returns the two paths.
 pub fn plot_timing(
     stem: &Path,
