@@ -30,8 +30,11 @@
 //!   lane change).
 //! - **Q16** the lanes to cross come from the map's precomputed conflicts, cached per (start
 //!   lane, goal), instead of a scan over all lanelets with polygon intersections; the
-//!   "crossed a line" test uses centreline crossings with lanes having a non-virtual border
-//!   instead of centreline/border intersections; crossing points are the conflict points
+//!   "crossed a line" test uses centreline crossings with lanes having a painted or kerb
+//!   border (a marking other than virtual or unknown) instead of centreline/border
+//!   intersections: SUMO nets carry no markings (all unknown), and a Lanelet2 bound of an
+//!   unrecognised type counts as no line here, where the reference counts every bound not
+//!   typed `virtual`; crossing points are the conflict points
 //!   (centreline intersection, overlap centroid, merge point). See [`crate::map::query`].
 //! - A yield lane only sets the "crossed the line" flag when the route leaves it through its end;
 //!   the reference also sets it for a yield lane the route changes out of (e.g. from a left-turn
