@@ -1107,4 +1107,10 @@ fn refusals_leave_nothing_behind_and_say_what_is_wrong() {
     let out = ok(d, &["map", "info", "empty.osm", "--origin", "49,8.4"]);
     assert!(out.contains("problems:         the map has no lanes"), "{out}");
     assert!(out.contains("total length:   0.0 m"), "{out}");
+    // Lanelet2 has no roundabout marking: not a count of 0; no "()" without elements.
+    assert!(
+        out.contains("roundabout:     n/a (Lanelet2 maps do not mark roundabouts)"),
+        "{out}"
+    );
+    assert!(out.contains("0 regulatory elements, 0 areas"), "{out}");
 }

@@ -16,8 +16,10 @@ pub struct SourceArgs {
     /// Scenario name (`sumo_nets/<name>/scenario.toml` or `scenarios/<name>.toml`).
     #[arg(long)]
     pub scenario: String,
-    /// Real sites: your unpacked inD/rounD copy (recordings in DIR/data/, the Lanelet2 maps
-    /// in DIR/maps/ or DIR/lanelets/).
+    /// Real sites: your unpacked inD/rounD copy (recordings in DIR/data/, DIR/ or
+    /// DIR/*/data/; the Lanelet2 map under the scenario file's names in `.`, `maps/`,
+    /// `maps/lanelets/`, `lanelets/` or `maps/lanelet2/` of DIR, of the recordings' directory
+    /// or of its parent, else found by file name up to 4 levels down).
     #[arg(long)]
     pub data: Option<PathBuf>,
     /// SUMO scenarios: the recordings directory (one recording per seed; seeds missing there

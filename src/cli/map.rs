@@ -159,7 +159,11 @@ fn info_text(map: &LaneMap) -> String {
     let _ = writeln!(s, "lanes:            {}", lanes.len());
     let _ = writeln!(s, "  drivable:       {}", count(&|l| l.drivable));
     let _ = writeln!(s, "  in junctions:   {}", count(&|l| l.in_junction));
-    let _ = writeln!(s, "  roundabout:     {}", count(&|l| l.roundabout));
+    if map.source == grit_sumo::map::MapSource::Lanelet2 {
+        let _ = writeln!(s, "  roundabout:     n/a (Lanelet2 maps do not mark roundabouts)");
+    } else {
+        let _ = writeln!(s, "  roundabout:     {}", count(&|l| l.roundabout));
+    }
     let _ = writeln!(s, "  yielding:       {}", count(&|l| l.yields));
     // `+ 0.0`: an empty sum is −0.0.
     let total: f64 = lanes.iter().map(|l| l.length()).sum::<f64>() + 0.0;

@@ -235,11 +235,15 @@ impl fmt::Display for Lanelet2Report {
             .iter()
             .map(|(k, v)| format!("{k}: {v}"))
             .collect();
+        let regs = if regs.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", regs.join(", "))
+        };
         writeln!(
             f,
-            "  {} regulatory elements ({}), {} areas",
+            "  {} regulatory elements{regs}, {} areas",
             self.regulatory_elements.values().sum::<usize>(),
-            regs.join(", "),
             self.areas
         )?;
         writeln!(
