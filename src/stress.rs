@@ -538,7 +538,11 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
     if !curves.is_empty() {
         let plotted = eval::plot::plot_fraction_observed(
             &dir.join("stress"),
-            &format!("{}: GRIT online under stress", r.scenario),
+            &format!(
+                "{}: GRIT online under stress (shaded: ± SEM; d density scale, σ driver \
+                 imperfection, sd speed deviation)",
+                r.scenario
+            ),
             &curves,
         )?;
         paths.extend(plotted);
@@ -584,8 +588,11 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         let plotted = eval::plot::plot_settings(
             &dir.join("stress_settings"),
             &format!(
-                "{}: GRIT online per setting (all samples, mean ± SEM; {} seed(s) each)",
-                r.scenario, r.seeds_per_setting
+                "{}: GRIT online per setting (all samples, mean ± SEM by vehicle; {} seed{} \
+                 each; d density scale, σ driver imperfection, sd speed deviation)",
+                r.scenario,
+                r.seeds_per_setting,
+                if r.seeds_per_setting == 1 { "" } else { "s" }
             ),
             (METHOD_GRIT, METHOD_NO_DT),
             &bars,

@@ -352,6 +352,8 @@ fn plots_are_written_deterministically() {
         "GRIT-no-DT",
         "Fraction of trajectory observed",
         "<polygon",
+        // The legend says what the bands are.
+        "shaded: ± SEM",
     ] {
         assert!(svg_text.contains(needle), "{needle} missing from the SVG");
     }

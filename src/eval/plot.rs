@@ -210,6 +210,14 @@ fn draw_metric_panel<DB: DrawingBackend>(
             .draw_series(line.iter().map(|&p| Circle::new(p, 5, color.filled())))
             .map_err(e2s)?;
     }
+    // What the bands are: one legend entry, a band of the first colour.
+    if !evals.is_empty() {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(e2s)?
+            .label("shaded: ± SEM")
+            .legend(|(x, y)| Rectangle::new([(x, y - 8), (x + 30, y + 8)], PALETTE[0].mix(0.22).filled()));
+    }
     panel_legend(&mut chart, legend_pos)
 }
 
