@@ -1595,6 +1595,16 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
         .map_err(|e| e2s(&e))?;
     for (g, goal) in scenario.goals.iter().enumerate() {
         let color = PALETTE[g % PALETTE.len()];
+        // A goal the vehicle never had within reach gets no line (a flat 0 would read as a
+        // prediction), only its legend entry saying so.
+        if !r.points.iter().any(|p| p.goals.contains(&g)) {
+            chart
+                .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+                .map_err(|e| e2s(&e))?
+                .label(format!("{} (never reachable)", goal.name))
+                .legend(|(x, y)| EmptyElement::at((x, y)));
+            continue;
+        }
         let series = |no_dt: bool| -> Vec<(f64, f64)> {
             r.points
                 .iter()
@@ -1624,6 +1634,16 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
             .draw_series(DashedLineSeries::new(series(true), 10, 7, color.stroke_width(2)))
             .map_err(|e| e2s(&e))?;
     }
+    // The dashed style's entry.
+    chart
+        .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+        .map_err(|e| e2s(&e))?
+        .label("dashed: GRIT-no-DT")
+        .legend(|(x, y)| {
+            EmptyElement::at((x, y))
+                + PathElement::new(vec![(0, 0), (10, 0)], BLACK.stroke_width(2))
+                + PathElement::new(vec![(17, 0), (27, 0)], BLACK.stroke_width(2))
+        });
     chart
         .configure_series_labels()
         .position(SeriesLabelPosition::MiddleRight)
@@ -1636,8 +1656,8 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
     Ok(())
 }
 
-/// Plots the replayed vehicle's posterior over time (one line per goal; GRIT solid, GRIT-no-DT
-/// dashed) to `<stem>.svg` and `<stem>.png`, atomically; `replayed` names the recorded track
+/// Plots the replayed vehicle's posterior over time (one line per goal it had within reach;
+/// GRIT solid, GRIT-no-DT dashed, both in the legend) to `<stem>.svg` and `<stem>.png`, atomically; `replayed` names the recorded track
 /// in the title (e.g. `track 1 of 03_tracks.csv`). Returns the two paths.
 pub fn plot_replay(
     stem: &Path,

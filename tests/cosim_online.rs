@@ -238,8 +238,22 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     );
     let truth_name = &s.scenario.goals[truth].name;
     assert!(svg.contains(&format!("{truth_name} (true goal)")));
-    // The dashes are separate short lines.
+    // The dashes are separate short lines, and the legend names their style.
     assert!(svg.matches("<polyline").count() > 10 * s.scenario.goals.len());
+    assert!(
+        svg.contains("dashed: GRIT-no-DT"),
+        "no legend entry for the dashes"
+    );
+    // A goal never within reach is not drawn as a line at 0 but named as such.
+    for (g, goal) in s.scenario.goals.iter().enumerate() {
+        let reachable = r.points.iter().any(|p| p.goals.contains(&g));
+        assert_eq!(
+            svg.contains(&format!("{} (never reachable)", goal.name)),
+            !reachable,
+            "{}",
+            goal.name
+        );
+    }
 }
 
 #[test]
