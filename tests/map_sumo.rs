@@ -1137,15 +1137,19 @@ fn cli_map_info_and_render() {
     )
     .unwrap();
     let svg = tmp.path().join("r.svg");
-    let out = std::process::Command::new(exe)
-        .args(["map", "render"])
-        .arg(net_path("roundabout"))
-        .arg("--out")
-        .arg(&svg)
-        .arg("--goals")
-        .arg(&scenario)
-        .output()
-        .unwrap();
+    // `grit map render MAP --out r.svg --goals SCENARIO`.
+    let render = |map: &std::path::Path, goals: &std::path::Path| {
+        std::process::Command::new(exe)
+            .args(["map", "render"])
+            .arg(map)
+            .arg("--out")
+            .arg(&svg)
+            .arg("--goals")
+            .arg(goals)
+            .output()
+            .unwrap()
+    };
+    let out = render(&net_path("roundabout"), &scenario);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("exit-north"));
@@ -1158,15 +1162,7 @@ fn cli_map_info_and_render() {
         "name = \"x\"\n[[goals]]\nname = \"nowhere\"\nx = -500.0\ny = 9.0\ntypes = [\"turn_left\"]\n",
     )
     .unwrap();
-    let out = std::process::Command::new(exe)
-        .args(["map", "render"])
-        .arg(net_path("roundabout"))
-        .arg("--out")
-        .arg(&svg)
-        .arg("--goals")
-        .arg(&off)
-        .output()
-        .unwrap();
+    let out = render(&net_path("roundabout"), &off);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(
@@ -1183,15 +1179,7 @@ fn cli_map_info_and_render() {
          [source]\nkind = \"real\"\norigin = { lat = 49.0, lon = 8.4 }\n",
     )
     .unwrap();
-    let out = std::process::Command::new(exe)
-        .args(["map", "render"])
-        .arg(&osm)
-        .arg("--out")
-        .arg(&svg)
-        .arg("--goals")
-        .arg(&site)
-        .output()
-        .unwrap();
+    let out = render(&osm, &site);
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(!err.contains("warning"), "{err}");
@@ -1213,15 +1201,7 @@ fn cli_map_info_and_render() {
     // The cause is said once (the error's own text already names it).
     assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
     std::fs::write(&scenario, "goals = 3\n").unwrap();
-    let out = std::process::Command::new(exe)
-        .args(["map", "render"])
-        .arg(net_path("roundabout"))
-        .arg("--out")
-        .arg(&svg)
-        .arg("--goals")
-        .arg(&scenario)
-        .output()
-        .unwrap();
+    let out = render(&net_path("roundabout"), &scenario);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("s.toml"));
 }

@@ -65,36 +65,41 @@ fn verify_writes_report_and_replayable_queries() {
     );
 }
 
-#[test]
-fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
-    let out = tempfile::tempdir().unwrap();
-    assert!(verify_example(&["--backend", "native"], out.path())
-        .status
-        .success());
-    let smt = out.path().join("smt");
-    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 26);
-    std::fs::write(smt.join("README"), "mine").unwrap();
-    // One family only, into the same directory.
-    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args([
-            "verify",
-            "--backend",
-            "native",
-            "--families",
-            "entropy",
-            "--model",
-        ])
+/// `grit verify --backend native --model heckstrasse-hand.json ARGS...`.
+fn verify_native(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--backend", "native", "--model"])
         .arg(data("heckstrasse-hand.json"))
-        .arg("--out")
-        .arg(out.path())
+        .args(args)
         .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&o.stdout);
+        .unwrap()
+}
+
+/// The stdout of a run that must succeed (with both streams in the failure message).
+fn succeeded(o: &std::process::Output) -> String {
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
     assert!(
         o.status.success(),
         "{stdout}{}",
         String::from_utf8_lossy(&o.stderr)
     );
+    stdout
+}
+
+#[test]
+fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
+    let out = tempfile::tempdir().unwrap();
+    succeeded(&verify_example(&["--backend", "native"], out.path()));
+    let smt = out.path().join("smt");
+    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 26);
+    std::fs::write(smt.join("README"), "mine").unwrap();
+    // One family only, into the same directory.
+    let stdout = succeeded(&verify_native(&[
+        "--families",
+        "entropy",
+        "--out",
+        out.path().to_str().unwrap(),
+    ]));
     assert!(stdout.contains("and 3 .smt2 files in"), "{stdout}");
     assert!(
         stdout.contains("(removed 23 .smt2 files of an earlier run)"),
@@ -117,12 +122,7 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
 #[test]
 fn verify_pairs_errors_say_pairs_and_name_the_model() {
     let run = |pairs: &str| {
-        let o = Command::new(env!("CARGO_BIN_EXE_grit"))
-            .args(["verify", "--backend", "native", "--model"])
-            .arg(data("heckstrasse-hand.json"))
-            .args(["--pairs", pairs])
-            .output()
-            .unwrap();
+        let o = verify_native(&["--pairs", pairs]);
         assert!(!o.status.success(), "--pairs {pairs} accepted");
         String::from_utf8_lossy(&o.stderr).into_owned()
     };
@@ -140,25 +140,12 @@ fn verify_pairs_errors_say_pairs_and_name_the_model() {
     assert!(run("G1.sideways:G2.turn_left").contains("--pairs: 'G1.sideways': "));
     assert!(run(",").contains("--pairs: no pair given"));
     // A valid list still runs.
-    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args([
-            "verify",
-            "--backend",
-            "native",
-            "--families",
-            "lane_highest",
-            "--model",
-        ])
-        .arg(data("heckstrasse-hand.json"))
-        .args(["--pairs", " G1.straight_on : G2.turn_left "])
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{stdout}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let stdout = succeeded(&verify_native(&[
+        "--families",
+        "lane_highest",
+        "--pairs",
+        " G1.straight_on : G2.turn_left ",
+    ]));
     assert!(stdout.contains("lane_highest: verified for"), "{stdout}");
 }
 
