@@ -5,37 +5,20 @@
 #[path = "support/handmaps.rs"]
 mod handmaps;
 
-use grit_sumo::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
+use grit_sumo::data::{AgentClass, AgentState, Recording, Track};
 use grit_sumo::dataset::{
     build_dataset, build_dataset_with, check_rows, label_track, multi_goal_prefix, read_csv, read_csv_for,
     read_csv_for_from, read_csv_from, sample_indices, write_csv, DatasetError, DatasetOptions, CSV_COLUMNS,
 };
 use grit_sumo::goals::reachable_count;
 use grit_sumo::map::PreparedMap;
-use grit_sumo::scenario::real::{Origin, RealSource};
-use grit_sumo::scenario::{GoalType, Scenario, Source, Split};
+use grit_sumo::scenario::{GoalType, Scenario};
 use handmaps::*;
 
 fn scenario() -> (Scenario, PreparedMap) {
     let (map, goals) = t_junction();
     let pm = PreparedMap::new(map, &goals).unwrap();
-    let sc = Scenario {
-        name: "hand_t".into(),
-        description: String::new(),
-        goal_radius: 1.5,
-        goals,
-        split: Split::default(),
-        source: Source::Real(RealSource {
-            dataset: "ind".into(),
-            location_id: 0,
-            recordings: vec![],
-            map_files: vec![],
-            origin: Origin { lat: 0.0, lon: 0.0 },
-        }),
-        training: None,
-        dir: ".".into(),
-    };
-    (sc, pm)
+    (hand_scenario("hand_t", goals), pm)
 }
 
 /// States along y = −1.6 heading east from x0, dx per frame, starting at frame f0.
@@ -59,34 +42,11 @@ fn east(f0: u32, x0: f64, dx: f64, n: u32, v: f64) -> Vec<AgentState> {
 }
 
 fn track(id: u32, class: AgentClass, states: Vec<AgentState>) -> Track {
-    Track {
-        id,
-        class,
-        width: 1.8,
-        length: 4.5,
-        initial_frame: states[0].frame,
-        states,
-    }
+    hand_track(id, class, states)
 }
 
 fn recording(id: u32, tracks: Vec<Track>) -> Recording {
-    Recording {
-        meta: RecordingMeta {
-            id,
-            location_id: 0,
-            frame_rate: 25.0,
-            speed_limit: 13.9,
-            weekday: "monday".into(),
-            start_time: 8.0,
-            duration: 20.0,
-            lat_location: 0.0,
-            lon_location: 0.0,
-            x_utm_origin: 0.0,
-            y_utm_origin: 0.0,
-            ortho_px_to_meter: 0.1,
-        },
-        tracks,
-    }
+    hand_recording(id, tracks)
 }
 
 fn main_recording() -> Recording {

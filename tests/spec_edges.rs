@@ -9,14 +9,13 @@ mod handmaps;
 #[path = "support/rng.rs"]
 mod rng;
 
-use grit_sumo::data::{AgentClass, AgentState, Recording, RecordingMeta, Track};
+use grit_sumo::data::{AgentClass, AgentState, Recording, Track};
 use grit_sumo::dataset::{build_dataset, label_track, multi_goal_prefix, trajectory_rows, MIN_PREFIX};
 use grit_sumo::features::{FeatureExtractor, FrameAgent, FrameView, DEFAULT_DIST, DEFAULT_SPEED};
 use grit_sumo::goals::reachable_goals;
 use grit_sumo::map::route::shortest_route;
 use grit_sumo::map::{LaneIdx, MapSource, Marking, Neighbour, Point, PreparedMap};
-use grit_sumo::scenario::real::{Origin, RealSource};
-use grit_sumo::scenario::{Goal, GoalType, Scenario, Source, Split};
+use grit_sumo::scenario::{Goal, GoalType, Scenario};
 use handmaps::*;
 use std::f64::consts::PI;
 
@@ -61,22 +60,7 @@ fn goal(name: &str, x: f64, y: f64) -> Goal {
 }
 
 fn scenario_with(goals: Vec<Goal>) -> Scenario {
-    Scenario {
-        name: "spec_edges".into(),
-        description: String::new(),
-        goal_radius: 1.5,
-        goals,
-        split: Split::default(),
-        source: Source::Real(RealSource {
-            dataset: "ind".into(),
-            location_id: 0,
-            recordings: vec![],
-            map_files: vec![],
-            origin: Origin { lat: 0.0, lon: 0.0 },
-        }),
-        training: None,
-        dir: ".".into(),
-    }
+    hand_scenario("spec_edges", goals)
 }
 
 /// The hand-made T-junction (`handmaps::t_junction`) as a scenario and prepared map.
@@ -87,34 +71,11 @@ fn t_scenario() -> (Scenario, PreparedMap) {
 }
 
 fn track(id: u32, states: Vec<AgentState>) -> Track {
-    Track {
-        id,
-        class: AgentClass::Car,
-        width: 1.8,
-        length: 4.5,
-        initial_frame: states[0].frame,
-        states,
-    }
+    hand_track(id, AgentClass::Car, states)
 }
 
 fn recording(tracks: Vec<Track>) -> Recording {
-    Recording {
-        meta: RecordingMeta {
-            id: 3,
-            location_id: 0,
-            frame_rate: 25.0,
-            speed_limit: 13.9,
-            weekday: "monday".into(),
-            start_time: 8.0,
-            duration: 20.0,
-            lat_location: 0.0,
-            lon_location: 0.0,
-            x_utm_origin: 0.0,
-            y_utm_origin: 0.0,
-            ortho_px_to_meter: 0.1,
-        },
-        tracks,
-    }
+    hand_recording(3, tracks)
 }
 
 // Poses on the T-junction. From W_in (eastbound, y = −1.6) G0 (east) and G1 (south) are

@@ -349,3 +349,63 @@ pub fn two_lane_road() -> (LaneMap, Vec<Goal>) {
     ];
     (map, goals)
 }
+
+/// A scenario around hand-built goals, with no files behind it (a real-site source with no
+/// recordings or map files; the map is built by hand).
+pub fn hand_scenario(name: &str, goals: Vec<Goal>) -> grit_sumo::scenario::Scenario {
+    use grit_sumo::scenario::real::{Origin, RealSource};
+    use grit_sumo::scenario::{Scenario, Source, Split};
+    Scenario {
+        name: name.into(),
+        description: String::new(),
+        goal_radius: 1.5,
+        goals,
+        split: Split::default(),
+        source: Source::Real(RealSource {
+            dataset: "ind".into(),
+            location_id: 0,
+            recordings: vec![],
+            map_files: vec![],
+            origin: Origin { lat: 0.0, lon: 0.0 },
+        }),
+        training: None,
+        dir: ".".into(),
+    }
+}
+
+/// A 1.8 m × 4.5 m track of `class` over `states` (consecutive frames).
+pub fn hand_track(
+    id: u32,
+    class: grit_sumo::data::AgentClass,
+    states: Vec<grit_sumo::data::AgentState>,
+) -> grit_sumo::data::Track {
+    grit_sumo::data::Track {
+        id,
+        class,
+        width: 1.8,
+        length: 4.5,
+        initial_frame: states[0].frame,
+        states,
+    }
+}
+
+/// A 20 s recording at 25 Hz with id `id` holding `tracks`.
+pub fn hand_recording(id: u32, tracks: Vec<grit_sumo::data::Track>) -> grit_sumo::data::Recording {
+    grit_sumo::data::Recording {
+        meta: grit_sumo::data::RecordingMeta {
+            id,
+            location_id: 0,
+            frame_rate: 25.0,
+            speed_limit: 13.9,
+            weekday: "monday".into(),
+            start_time: 8.0,
+            duration: 20.0,
+            lat_location: 0.0,
+            lon_location: 0.0,
+            x_utm_origin: 0.0,
+            y_utm_origin: 0.0,
+            ortho_px_to_meter: 0.1,
+        },
+        tracks,
+    }
+}
