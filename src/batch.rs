@@ -800,8 +800,15 @@ fn check_model_file(
     let p = model_path(model, scenario, dir);
     let at = format!("{key}.model");
     if let Some(m) = crate::pipeline::missing_model(scenario, &p, model.is_some()) {
-        // Without a `model` key the job has none to point at: the message names the params.
-        return Err((if model.is_some() { at } else { key.to_string() }, m));
+        // Without a `model` key the job has none to point at: the message names the params
+        // and the key that gives one.
+        return Err(match model {
+            Some(_) => (at, m),
+            None => (
+                key.to_string(),
+                format!("{m}; give one as model = \"M.json\" (relative to the manifest)"),
+            ),
+        });
     }
     let eval = kind == JobKind::Eval;
     let id = (canonical(&p), canonical(file), eval);

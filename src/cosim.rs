@@ -1598,10 +1598,11 @@ fn draw_replay<DB: plotters::prelude::DrawingBackend>(
         // A goal the vehicle never had within reach gets no line (a flat 0 would read as a
         // prediction), only its legend entry saying so.
         if !r.points.iter().any(|p| p.goals.contains(&g)) {
+            let truth = if r.true_goal == Some(g) { ", true goal" } else { "" };
             chart
                 .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
                 .map_err(|e| e2s(&e))?
-                .label(format!("{} (never reachable)", goal.name))
+                .label(format!("{} (never reachable{truth})", goal.name))
                 .legend(|(x, y)| EmptyElement::at((x, y)));
             continue;
         }

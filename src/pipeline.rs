@@ -488,19 +488,31 @@ pub fn train(
 /// The grid of a search as a text table: α, ccp_alpha, validation accuracy, mean true-goal
 /// probability, node count; the chosen point marked with `*`.
 pub fn grid_table(g: &GridResult) -> String {
+    // The α and ccp_alpha columns as wide as their longest value (a reference ccp_alpha such
+    // as 0.0012742749857031336 has 21 characters).
+    let nums: Vec<(String, String)> = g
+        .table
+        .iter()
+        .map(|p| {
+            (
+                crate::util::short_num(p.alpha),
+                crate::util::short_num(p.ccp_alpha),
+            )
+        })
+        .collect();
+    let wa = nums.iter().map(|n| n.0.len()).chain([8]).max().unwrap_or(8);
+    let wc = nums.iter().map(|n| n.1.len()).chain([10]).max().unwrap_or(10);
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{:>8}  {:>10}  {:>9}  {:>14}  {:>6}",
+        "{:>wa$}  {:>wc$}  {:>9}  {:>14}  {:>6}",
         "alpha", "ccp_alpha", "val. acc", "true-goal prob", "nodes"
     );
-    for p in &g.table {
+    for (p, (a, c)) in g.table.iter().zip(&nums) {
         let chosen = p.alpha == g.best.alpha && p.ccp_alpha == g.best.ccp_alpha;
         let _ = writeln!(
             s,
-            "{:>8}  {:>10}  {:>9.4}  {:>14.4}  {:>6}{}",
-            crate::util::short_num(p.alpha),
-            crate::util::short_num(p.ccp_alpha),
+            "{a:>wa$}  {c:>wc$}  {:>9.4}  {:>14.4}  {:>6}{}",
             p.accuracy,
             p.true_goal_prob,
             p.n_nodes,
@@ -590,10 +602,10 @@ pub fn default_model_path(scenario: &Scenario) -> PathBuf {
     crate::embedded::data_path(Path::new("models").join(format!("{}.json", scenario.name)))
 }
 
-/// Why the model at `path` cannot be read, when it is not a file: a given `--model` that does
+/// Why the model at `path` cannot be read, when it is not a file: a given model that does
 /// not exist (or is a directory), or, with `given` false, a scenario without a default model
-/// (models are committed for the SUMO scenarios only), with how to get one. `None` when
-/// `path` is a file.
+/// (`scenario 'NAME' has no model: its default PATH does not exist`; the caller adds how to
+/// give one, which depends on where the model would come from). `None` when `path` is a file.
 pub fn missing_model(scenario: &Scenario, path: &Path, given: bool) -> Option<String> {
     if path.is_file() {
         return None;
@@ -602,18 +614,22 @@ pub fn missing_model(scenario: &Scenario, path: &Path, given: bool) -> Option<St
     Some(if given {
         format!("model file {} {why}", path.display())
     } else {
-        let data = match scenario.source {
-            crate::scenario::Source::Real(_) => " --data DIR",
-            crate::scenario::Source::Sumo(_) => "",
-        };
         format!(
-            "scenario '{0}' has no model: its default {1} {why} (models are committed for the \
-             SUMO scenarios only); train one with `grit train --scenario {0}{data} --out M.json` \
-             and pass it as the model (--model M.json)",
+            "scenario '{}' has no model: its default {} {why}",
             scenario.name,
             path.display()
         )
     })
+}
+
+/// How to train a model for a scenario known by name, for messages: `grit train --scenario
+/// NAME [--data DIR] --out M.json`.
+pub fn train_command(scenario: &Scenario) -> String {
+    let data = match scenario.source {
+        crate::scenario::Source::Real(_) => " --data DIR",
+        crate::scenario::Source::Sumo(_) => "",
+    };
+    format!("grit train --scenario {}{data} --out M.json", scenario.name)
 }
 
 /// Converts the posteriors of [`Recogniser::batch`] to the samples [`crate::eval`] takes.

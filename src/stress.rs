@@ -420,10 +420,11 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
     );
     let mut pf = String::from("density,sigma,speed_dev,method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem\n");
     let mut txt = format!(
-        "stress: scenario {}, {} seed(s) per setting, {} s each; averages over the 11 \
+        "stress: scenario {}, {} seed{} per setting, {} s each; averages over the 11 \
          fractions observed (H: normalised entropy)\n\n{:<40} {:>7} {:>16} {:>16} {:>12}\n",
         r.scenario,
         r.seeds_per_setting,
+        if r.seeds_per_setting == 1 { "" } else { "s" },
         r.duration,
         "setting",
         "samples",

@@ -591,6 +591,25 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
     assert!(!stdout.contains("00000000"), "{stdout}");
     let grid = std::fs::read_to_string(d.join("grid.csv")).unwrap();
     assert!(grid.lines().nth(1).unwrap().starts_with("1e300,1e-7,"), "{grid}");
+    // A long value (a reference ccp_alpha) widens its column: the rows stay aligned.
+    let mut args = train_csv_args("train.csv", "valid.csv", "long.json").to_vec();
+    args[10] = "0,0.0012742749857031336";
+    let stdout = ok(d, &args);
+    let header = stdout.lines().find(|l| l.contains("ccp_alpha")).unwrap();
+    let end = header.find("ccp_alpha").unwrap() + "ccp_alpha".len();
+    for v in ["0.0012742749857031336", "  0  "] {
+        let row = stdout
+            .lines()
+            .find(|l| l.contains(v))
+            .unwrap_or_else(|| panic!("{stdout}"));
+        let v = v.trim();
+        let at = if v == "0" {
+            row.find("  0  ").unwrap() + 3
+        } else {
+            row.find(v).unwrap() + v.len()
+        };
+        assert_eq!(at, end, "misaligned:\n{stdout}");
+    }
     let speed = col("speed");
     let cases: Vec<(usize, usize, &str, &str, &str)> = vec![
         // (line, column, value, line ending, expected message after "FILE:LINE: ")

@@ -248,7 +248,7 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     for (g, goal) in s.scenario.goals.iter().enumerate() {
         let reachable = r.points.iter().any(|p| p.goals.contains(&g));
         assert_eq!(
-            svg.contains(&format!("{} (never reachable)", goal.name)),
+            svg.contains(&format!("{} (never reachable", goal.name)),
             !reachable,
             "{}",
             goal.name

@@ -98,20 +98,23 @@ fn a_missing_model_says_whether_it_was_given_and_how_to_get_one() {
     let gone = tmp.path().join("heckstrasse.json");
     let heck = Scenario::by_name("heckstrasse").unwrap();
     let tj = Scenario::by_name("t_junction").unwrap();
-    // A default that does not exist: the scenario has no model, and the train command for
-    // a real site takes --data.
-    let m = missing_model(&heck, &gone, false).unwrap();
-    assert!(
-        m.starts_with("scenario 'heckstrasse' has no model: its default "),
-        "{m}"
+    // A default that does not exist: the scenario has no model; the train command for a
+    // real site takes --data.
+    assert_eq!(
+        missing_model(&heck, &gone, false).unwrap(),
+        format!(
+            "scenario 'heckstrasse' has no model: its default {} does not exist",
+            gone.display()
+        )
     );
-    assert!(
-        m.contains("does not exist")
-            && m.contains("grit train --scenario heckstrasse --data DIR --out M.json"),
-        "{m}"
+    assert_eq!(
+        grit_sumo::pipeline::train_command(&heck),
+        "grit train --scenario heckstrasse --data DIR --out M.json"
     );
-    let m = missing_model(&tj, &gone, false).unwrap();
-    assert!(m.contains("grit train --scenario t_junction --out M.json"), "{m}");
+    assert_eq!(
+        grit_sumo::pipeline::train_command(&tj),
+        "grit train --scenario t_junction --out M.json"
+    );
     // A given file: named as given, as missing or as a directory.
     assert_eq!(
         missing_model(&tj, &gone, true).unwrap(),

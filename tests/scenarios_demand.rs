@@ -300,6 +300,18 @@ fn scenario_files_reject_unknown_source_fields() {
             "{key} on line {line}: {err}"
         );
     }
+    // JSON scenario files: `kind` first (as serde writes it) or not (a serde_json::Value
+    // sorts its keys), the same scenario; an unknown key is refused there too.
+    let b: Scenario = toml::from_str(&text).unwrap();
+    let json = serde_json::to_string(&b).unwrap();
+    assert!(json.contains("\"source\":{\"kind\":\"sumo\""), "{json}");
+    assert_eq!(serde_json::from_str::<Scenario>(&json).unwrap(), b);
+    let sorted = serde_json::to_string(&serde_json::from_str::<serde_json::Value>(&json).unwrap()).unwrap();
+    assert!(!sorted.contains("\"source\":{\"kind\""), "{sorted}");
+    assert_eq!(serde_json::from_str::<Scenario>(&sorted).unwrap(), b);
+    let bad = json.replacen("\"kind\":\"sumo\",", "\"kind\":\"sumo\",\"routez\":1,", 1);
+    let err = serde_json::from_str::<Scenario>(&bad).unwrap_err().to_string();
+    assert!(err.contains("unknown field `routez`"), "{err}");
     // `kind` need not be the table's first key (the table is then read buffered).
     let moved = text.replacen("kind = \"sumo\"\n", "", 1).replacen(
         "[source.plain]\n",

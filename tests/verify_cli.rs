@@ -93,6 +93,8 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
     let smt = out.path().join("smt");
     assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 26);
     std::fs::write(smt.join("README"), "mine").unwrap();
+    // A query of the user's own, not written by grit verify: it stays.
+    std::fs::write(smt.join("mine.smt2"), "(check-sat)\n").unwrap();
     // One family only, into the same directory.
     let stdout = succeeded(&verify_native(&[
         "--families",
@@ -101,6 +103,7 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
         out.path().to_str().unwrap(),
     ]));
     assert!(stdout.contains("and 3 .smt2 files in"), "{stdout}");
+    assert!(std::fs::read_to_string(smt.join("mine.smt2")).is_ok_and(|t| t == "(check-sat)\n"));
     assert!(
         stdout.contains("(removed 23 .smt2 files of an earlier run)"),
         "{stdout}"
@@ -110,9 +113,10 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
     left.sort();
-    assert_eq!(left.len(), 4, "{left:?}");
+    assert_eq!(left.len(), 5, "{left:?}");
     assert!(
-        left.iter().all(|n| n.starts_with("entropy") || n == "README"),
+        left.iter()
+            .all(|n| n.starts_with("entropy") || n == "README" || n == "mine.smt2"),
         "{left:?}"
     );
     let rep = std::fs::read_to_string(out.path().join("report.md")).unwrap();

@@ -101,15 +101,16 @@ pub fn load_model(scenario: &Scenario, model: Option<&Path>) -> anyhow::Result<(
         .map(Path::to_path_buf)
         .unwrap_or_else(|| grit_sumo::pipeline::default_model_path(scenario));
     if let Some(m) = grit_sumo::pipeline::missing_model(scenario, &path, model.is_some()) {
-        anyhow::bail!(
-            "{m}{}",
-            if model.is_none() {
-                ", or use --train-seeds"
-            } else {
-                ""
-            }
-        );
+        match model {
+            Some(_) => anyhow::bail!(m),
+            None => anyhow::bail!(
+                "{m}; train one with `{}` and pass it with --model M.json, or train in the run \
+                 with --train-seeds",
+                grit_sumo::pipeline::train_command(scenario)
+            ),
+        }
     }
+
     let m = grit_sumo::pipeline::load_model(&path, scenario)?;
     cosim::check_model(&m, scenario, &path)?;
     Ok((m, path))

@@ -45,7 +45,13 @@ pub fn run(a: EvalArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| pipeline::default_model_path(&scenario));
     if let Some(m) = pipeline::missing_model(&scenario, &model_path, a.model.is_some()) {
-        anyhow::bail!(m);
+        match a.model {
+            Some(_) => anyhow::bail!(m),
+            None => anyhow::bail!(
+                "{m}; train one with `{}` and pass it with --model M.json",
+                pipeline::train_command(&scenario)
+            ),
+        }
     }
     let model = pipeline::load_model(&model_path, &scenario)?;
     let bars = Bars::new();

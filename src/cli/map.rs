@@ -328,10 +328,11 @@ fn read_goals(path: &Path) -> anyhow::Result<Vec<GoalMark>> {
 
 fn render(a: RenderArgs) -> anyhow::Result<()> {
     // A real site's scenario file gives the origin its map is projected with.
+    let is_osm = a.file.to_string_lossy().to_ascii_lowercase().ends_with(".osm");
     let origin = match (a.origin, &a.goals) {
         (Some(o), _) => Some(o),
-        (None, Some(g)) => scenario_origin(g)?,
-        (None, None) => None,
+        (None, Some(g)) if is_osm => scenario_origin(g)?,
+        (None, _) => None,
     };
     let map = load_map(&a.file, origin)?;
     let goals = match &a.goals {

@@ -55,8 +55,8 @@ pub struct Args {
     /// Per-query solver timeout in milliseconds.
     #[arg(long, default_value_t = 30000)]
     pub timeout_ms: u64,
-    /// Output directory: `report.md` and every query as `smt/<name>.smt2` (other `.smt2`
-    /// files in `smt/`, from an earlier run, are removed).
+    /// Output directory: `report.md` and every query as `smt/<name>.smt2` (queries an earlier
+    /// run wrote into `smt/` are removed; other files stay).
     #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
 }
@@ -233,22 +233,25 @@ pub fn run(a: Args) -> Result<()> {
         let files = verify::write_smt_files(&m, &props, a.encoding, &smt_dir)?;
         let rep = verify::report(&m, name, a.domain, main);
         grit_sumo::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
-        // Queries of an earlier run into the same directory are not this report's: removed, so
-        // that `smt/` holds exactly the queries `report.md` lists.
+        // Queries an earlier `grit verify` wrote into the same directory are not this report's:
+        // removed, so that `smt/` holds exactly the queries `report.md` lists. Only ours (their
+        // first line is the header `write_smt_files` writes); other .smt2 files stay.
         let stale: Vec<PathBuf> = std::fs::read_dir(&smt_dir)
             .with_context(|| format!("listing {}", smt_dir.display()))?
             .filter_map(|e| e.ok().map(|e| e.path()))
             .filter(|p| p.extension().is_some_and(|x| x == "smt2") && !files.contains(p))
+            .filter(|p| written_by_verify(p))
             .collect();
         let removed = grit_sumo::util::remove_stale_files(&stale)?;
+        let files_text = |n: usize| format!("{n} .smt2 file{}", if n == 1 { "" } else { "s" });
         outln!(
-            "wrote {} and {} .smt2 files in {}{}",
+            "wrote {} and {} in {}{}",
             dir.join("report.md").display(),
-            files.len(),
+            files_text(files.len()),
             smt_dir.display(),
             match removed.len() {
                 0 => String::new(),
-                n => format!(" (removed {n} .smt2 files of an earlier run)"),
+                n => format!(" (removed {} of an earlier run)", files_text(n)),
             }
         )?;
     }
@@ -259,4 +262,15 @@ pub fn run(a: Args) -> Result<()> {
         bail!("a counterexample did not replay through inference (a verifier bug)");
     }
     Ok(())
+}
+
+/// Whether the file at `p` is a query `grit verify` wrote: its first line is the header of
+/// [`verify::write_smt_files`] (`; grit verify: …`).
+fn written_by_verify(p: &Path) -> bool {
+    use std::io::BufRead;
+    let Ok(f) = std::fs::File::open(p) else {
+        return false;
+    };
+    let mut first = String::new();
+    std::io::BufReader::new(f).read_line(&mut first).is_ok() && first.starts_with(verify::SMT_HEADER_START)
 }

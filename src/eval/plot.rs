@@ -5,8 +5,9 @@
 //!   trajectory observed, one line per method with a shaded ±SEM band (paper Fig. "fraction
 //!   observed"). The entropy panel shows the *normalised* entropy (the reference plotted the raw
 //!   entropy under that title, §8.3).
-//! - [`plot_timing`]: mean inference time per vehicle (in µs) on a log scale with SEM error bars (paper
-//!   Fig. "inference time"), plus the p99 as a marker.
+//! - [`plot_timing`]: mean inference time per vehicle (in µs) as bars on a linear axis from 0,
+//!   each with its mean written over it, SEM error bars (paper Fig. "inference time"), the
+//!   median and the p99 as markers.
 //!
 //! - [`plot_settings`]: accuracy and normalised entropy per setting (one bar per setting, ±SEM,
 //!   a second method as a marker), for `grit stress`: where predictions degrade.

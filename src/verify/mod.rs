@@ -439,6 +439,10 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
     s
 }
 
+/// How every script [`write_smt_files`] writes begins (its first line), so that a later run
+/// can tell its own files from others.
+pub const SMT_HEADER_START: &str = "; grit verify: ";
+
 /// Writes every query as a self-contained `.smt2` script `DIR/<name>.smt2` (atomically) and
 /// returns the paths.
 pub fn write_smt_files(
@@ -451,8 +455,11 @@ pub fn write_smt_files(
     for p in props {
         let e = smt::encode(model, &p.query, enc);
         let header = format!(
-            "grit verify: {} ({})\n{}\nunsat = verified, sat = violated (the model is a counterexample)",
-            p.query.name, model.scenario, p.query.description
+            "{}{} ({})\n{}\nunsat = verified, sat = violated (the model is a counterexample)",
+            SMT_HEADER_START.trim_start_matches("; "),
+            p.query.name,
+            model.scenario,
+            p.query.description
         );
         let path = smt_file_path(dir, p);
         crate::util::write_bytes_atomic(&path, e.script(&header).as_bytes())?;
