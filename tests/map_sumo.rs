@@ -1154,6 +1154,11 @@ fn cli_map_info_and_render() {
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.contains("exit-north"));
     assert!(text.contains(r#"r="2.50""#));
+    // A scale bar in metres, of a round length.
+    assert!(text.contains(r#"<g id="scale""#), "no scale bar");
+    assert!(["10 m</text>", "20 m</text>", "50 m</text>"]
+        .iter()
+        .any(|l| text.contains(l)));
     assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
     // A goal off the lanes is drawn, with a warning naming it.
     let off = tmp.path().join("off.toml");

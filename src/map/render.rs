@@ -79,8 +79,16 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
     );
     // Title and legend.
     let n_conf: usize = map.conflicts.iter().map(|c| c.len()).sum::<usize>() / 2;
+    // Lanelet2 maps mark no roundabouts: no count of them.
+    let roundabout = match map.source {
+        super::MapSource::Lanelet2 => String::new(),
+        _ => format!(
+            ", {} roundabout",
+            map.lanes.iter().filter(|l| l.roundabout).count()
+        ),
+    };
     let title = format!(
-        "{} — {} lanes ({} in junctions, {} roundabout), {} conflicts",
+        "{} — {} lanes ({} in junctions{roundabout}), {} conflicts",
         map.meta
             .path
             .file_name()
@@ -88,8 +96,24 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
             .unwrap_or_default(),
         map.lanes.len(),
         map.lanes.iter().filter(|l| l.in_junction).count(),
-        map.lanes.iter().filter(|l| l.roundabout).count(),
         n_conf
+    );
+    // A scale bar at the right of the header: a round length (1, 2 or 5 × 10^k m) near a
+    // fifth of the extent (the drawing's units are metres).
+    let bar = scale_bar_length(extent / 5.0);
+    let (bx1, by) = (w - margin, margin + font * 0.8);
+    let bx0 = bx1 - bar;
+    let _ = writeln!(
+        s,
+        r#"<g id="scale" stroke="black" stroke-width="{sw:.3}"><line x1="{bx0:.2}" y1="{by:.2}" x2="{bx1:.2}" y2="{by:.2}"/><line x1="{bx0:.2}" y1="{t0:.2}" x2="{bx0:.2}" y2="{t1:.2}"/><line x1="{bx1:.2}" y1="{t0:.2}" x2="{bx1:.2}" y2="{t1:.2}"/></g>
+<text x="{tx:.2}" y="{ty:.2}" font-family="sans-serif" font-size="{fs:.2}" fill="black" text-anchor="end">{label} m</text>"#,
+        sw = font * 0.12,
+        t0 = by - font * 0.3,
+        t1 = by + font * 0.3,
+        tx = bx0 - font * 0.4,
+        ty = by + font * 0.35,
+        fs = font,
+        label = crate::util::short_num(bar),
     );
     let _ = writeln!(
         s,
@@ -264,6 +288,19 @@ pub fn render_svg(map: &LaneMap, goals: &[GoalMark]) -> String {
     s
 }
 
+/// The largest length of the form 1, 2 or 5 × 10^k (metres) not above `at_most` (1 m at least).
+fn scale_bar_length(at_most: f64) -> f64 {
+    if !(at_most.is_finite() && at_most > 1.0) {
+        return 1.0;
+    }
+    let decade = 10f64.powf(at_most.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|&l| l <= at_most)
+        .unwrap_or(decade)
+}
+
 /// Renders the map and writes it atomically to `path`.
 pub fn write_svg(map: &LaneMap, goals: &[GoalMark], path: &Path) -> Result<(), MapError> {
     let svg = render_svg(map, goals);
@@ -324,4 +361,21 @@ fn escape(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn scale_bars_are_round_lengths_not_above_the_room() {
+        for (room, want) in [
+            (28.0, 20.0),
+            (10.0, 10.0),
+            (9.9, 5.0),
+            (3.0, 2.0),
+            (1234.0, 1000.0),
+            (0.5, 1.0),
+        ] {
+            assert_eq!(super::scale_bar_length(room), want, "{room}");
+        }
+    }
 }
