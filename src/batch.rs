@@ -2192,22 +2192,22 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         failed: report.failed,
         missing: report.missing,
         unreadable,
-        failed_jobs: report
-            .jobs
-            .iter()
-            .filter(|j| j.status == "failed")
-            .map(|j| j.id.clone())
-            .collect(),
-        missing_jobs: report
-            .jobs
-            .iter()
-            .filter(|j| j.status == "missing")
-            .map(|j| j.id.clone())
-            .collect(),
+        failed_jobs: ids_in_job_order(&report, "failed"),
+        missing_jobs: ids_in_job_order(&report, "missing"),
         partial,
     };
     write_json(&out.join(SUMMARY_FILE), &summary)?;
     Ok(summary)
+}
+
+/// The ids of a report's jobs with `status`, in job order.
+fn ids_in_job_order(report: &Report, status: &str) -> Vec<String> {
+    report
+        .jobs
+        .iter()
+        .filter(|j| j.status == status)
+        .map(|j| j.id.clone())
+        .collect()
 }
 
 /// The ids of a report's jobs with a given status (`done`, `failed`, `missing`).

@@ -13,6 +13,23 @@ fn grit() -> Command {
     Command::new(env!("CARGO_BIN_EXE_grit"))
 }
 
+/// `grit sim run --net NET --routes ROUTES --end 10`, which must fail with exit code 1 and no
+/// panic; its stderr.
+fn sim_run_fails(net: &std::path::Path, routes: &std::path::Path) -> String {
+    let out = grit()
+        .args(["sim", "run", "--net"])
+        .arg(net)
+        .arg("--routes")
+        .arg(routes)
+        .args(["--end", "10"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    stderr
+}
+
 #[test]
 fn version_names_crate_and_sumo() {
     let out = grit().arg("--version").output().unwrap();
@@ -75,21 +92,11 @@ fn sim_run_bad_net_is_a_clean_error() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.net.xml");
     std::fs::write(&bad, "not xml at all").unwrap();
-    let out = grit()
-        .args(["sim", "run", "--net"])
-        .arg(&bad)
-        .arg("--routes")
-        .arg(data("tjunction.rou.xml"))
-        .args(["--end", "10"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stderr = sim_run_fails(&bad, &data("tjunction.rou.xml"));
     assert!(
         stderr.contains("error:") && stderr.contains("bad.net.xml"),
         "{stderr}"
     );
-    assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 #[test]
@@ -102,23 +109,13 @@ fn sumo_refusing_a_route_file_names_it() {
         r#"<routes><vehicle id="v" depart="0"><route edges="nosuchedge"/></vehicle></routes>"#,
     )
     .unwrap();
-    let out = grit()
-        .args(["sim", "run", "--net"])
-        .arg(data("tjunction.net.xml"))
-        .arg("--routes")
-        .arg(&routes)
-        .args(["--end", "10"])
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stderr = sim_run_fails(&data("tjunction.net.xml"), &routes);
     assert!(
         stderr.contains("tjunction.net.xml and routes ")
             && stderr.contains("unknown-edge.rou.xml: ")
             && stderr.contains("'nosuchedge'"),
         "{stderr}"
     );
-    assert!(!stderr.contains("panicked"), "{stderr}");
 }
 
 #[test]

@@ -176,17 +176,7 @@ pub(crate) fn parse(
                 match projected {
                     Ok([x, y]) => {
                         if osm.nodes.insert(id, Point::new(x, y)).is_some() {
-                            if !tolerant {
-                                return Err(MapError::Invalid {
-                                    path: path.to_path_buf(),
-                                    element: "node",
-                                    id: id.to_string(),
-                                    message: format!("duplicate id (line {line})"),
-                                });
-                            }
-                            report
-                                .problems
-                                .push(format!("node {id}: duplicate id, the last one is used"));
+                            duplicate_id(path, "node", id, line, tolerant, report)?;
                         }
                     }
                     Err(message) if tolerant => {
@@ -236,17 +226,7 @@ pub(crate) fn parse(
                     line,
                 };
                 if osm.relations.insert(id, rel).is_some() {
-                    if !tolerant {
-                        return Err(MapError::Invalid {
-                            path: path.to_path_buf(),
-                            element: "relation",
-                            id: id.to_string(),
-                            message: format!("duplicate id (line {line})"),
-                        });
-                    }
-                    report
-                        .problems
-                        .push(format!("relation {id}: duplicate id, the last one is used"));
+                    duplicate_id(path, "relation", id, line, tolerant, report)?;
                 } else {
                     osm.relation_order.push(id);
                 }
@@ -270,18 +250,32 @@ pub(crate) fn parse(
             });
         }
         if osm.ways.insert(id, (Way { nodes, tags }, line)).is_some() {
-            if !tolerant {
-                return Err(MapError::Invalid {
-                    path: path.to_path_buf(),
-                    element: "way",
-                    id: id.to_string(),
-                    message: format!("duplicate id (line {line})"),
-                });
-            }
-            report
-                .problems
-                .push(format!("way {id}: duplicate id, the last one is used"));
+            duplicate_id(path, "way", id, line, tolerant, report)?;
         }
     }
     Ok(osm)
+}
+
+/// A node, way or relation whose id repeats an earlier one's (at `line`): an error, or in
+/// tolerant mode a problem (the last one is used).
+fn duplicate_id(
+    path: &Path,
+    element: &'static str,
+    id: i64,
+    line: u32,
+    tolerant: bool,
+    report: &mut Lanelet2Report,
+) -> Result<(), MapError> {
+    if !tolerant {
+        return Err(MapError::Invalid {
+            path: path.to_path_buf(),
+            element,
+            id: id.to_string(),
+            message: format!("duplicate id (line {line})"),
+        });
+    }
+    report
+        .problems
+        .push(format!("{element} {id}: duplicate id, the last one is used"));
+    Ok(())
 }
