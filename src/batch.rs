@@ -2212,12 +2212,7 @@ fn ids_in_job_order(report: &Report, status: &str) -> Vec<String> {
 
 /// The ids of a report's jobs with a given status (`done`, `failed`, `missing`).
 pub fn ids_with_status(report: &Report, status: &str) -> BTreeSet<String> {
-    report
-        .jobs
-        .iter()
-        .filter(|j| j.status == status)
-        .map(|j| j.id.clone())
-        .collect()
+    ids_in_job_order(report, status).into_iter().collect()
 }
 
 #[cfg(test)]

@@ -22,20 +22,7 @@ const OD: usize = 7;
 const OS: usize = 8;
 
 fn st(x: f64, y: f64, heading: f64, v: f64) -> AgentState {
-    AgentState {
-        frame: 0,
-        x,
-        y,
-        heading,
-        vx: v * heading.cos(),
-        vy: v * heading.sin(),
-        ax: 0.0,
-        ay: 0.0,
-        v_lon: v,
-        v_lat: 0.0,
-        a_lon: 0.0,
-        a_lat: 0.0,
-    }
+    moving_state(0, x, y, heading, v)
 }
 
 fn agent(id: u32, class: AgentClass, s: AgentState) -> FrameAgent {

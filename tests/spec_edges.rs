@@ -24,20 +24,7 @@ const OD: usize = 7;
 const OS: usize = 8;
 
 fn st(frame: u32, x: f64, y: f64, heading: f64, v: f64) -> AgentState {
-    AgentState {
-        frame,
-        x,
-        y,
-        heading,
-        vx: v * heading.cos(),
-        vy: v * heading.sin(),
-        ax: 0.0,
-        ay: 0.0,
-        v_lon: v,
-        v_lat: 0.0,
-        a_lon: 0.0,
-        a_lat: 0.0,
-    }
+    moving_state(frame, x, y, heading, v)
 }
 
 /// Poses `(x, y, heading)` as consecutive frames from `f0`.

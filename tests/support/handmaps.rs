@@ -409,3 +409,22 @@ pub fn hand_recording(id: u32, tracks: Vec<grit_sumo::data::Track>) -> grit_sumo
         tracks,
     }
 }
+
+/// A vehicle state at `frame`: position, heading, speed `v` along the heading, no
+/// acceleration.
+pub fn moving_state(frame: u32, x: f64, y: f64, heading: f64, v: f64) -> grit_sumo::data::AgentState {
+    grit_sumo::data::AgentState {
+        frame,
+        x,
+        y,
+        heading,
+        vx: v * heading.cos(),
+        vy: v * heading.sin(),
+        ax: 0.0,
+        ay: 0.0,
+        v_lon: v,
+        v_lat: 0.0,
+        a_lon: 0.0,
+        a_lat: 0.0,
+    }
+}
