@@ -2234,7 +2234,9 @@ mod tests {
                     frame_id: k,
                     fraction_observed: k as f64 / 10.0,
                     true_goal: if (a as usize) < right { 0 } else { 1 },
+                    true_goal_type: crate::scenario::GoalType::StraightOn,
                     goals: vec![0, 1],
+                    goal_types: vec![crate::scenario::GoalType::StraightOn; 2],
                     probs: vec![0.75, 0.25],
                 })
             })

@@ -79,7 +79,7 @@ use crate::features::{FrameAgent, OnlineFeatures};
 use crate::infer::{Method, Recogniser};
 use crate::map::{load_sumo_net, PreparedMap};
 use crate::scenario::synthetic::{self, DemandParams};
-use crate::scenario::Scenario;
+use crate::scenario::{GoalType, Scenario};
 use crate::simulate::class_of_vclass;
 use crate::sumo::{Simulation, Snapshot};
 use crate::tree::GritModel;
@@ -317,14 +317,15 @@ pub struct CosimRun {
     pub replay: Option<ReplayResult>,
 }
 
-/// Columns of the predictions log: one row per computed (step, vehicle); `goals` and the
-/// probabilities are `;`-separated lists in goal order.
-pub const PREDICTION_COLUMNS: [&str; 8] = [
+/// Columns of the predictions log: one row per computed (step, vehicle); `goals`, their
+/// `goal_types` for the vehicle and the probabilities are `;`-separated lists in goal order.
+pub const PREDICTION_COLUMNS: [&str; 9] = [
     "time",
     "frame",
     "track_id",
     "vehicle",
     "goals",
+    "goal_types",
     "grit",
     "grit_no_dt",
     "grit_predicted",
@@ -432,31 +433,53 @@ struct Posts {
     state: Vec<u32>,
     start: Vec<u32>,
     goals: Vec<usize>,
+    types: Vec<GoalType>,
     grit: Vec<f64>,
     no_dt: Vec<f64>,
+}
+
+/// One stored posterior of a vehicle ([`Posts::get`]).
+struct PostRef<'a> {
+    /// The state it was computed at (index into the vehicle's states).
+    state: u32,
+    goals: &'a [usize],
+    /// The goal type of each of `goals`.
+    types: &'a [GoalType],
+    grit: &'a [f64],
+    no_dt: &'a [f64],
 }
 
 impl Posts {
     fn len(&self) -> usize {
         self.state.len()
     }
-    fn push(&mut self, state: u32, goals: impl Iterator<Item = usize>, grit: &[f64], no_dt: &[f64]) {
+    fn push(
+        &mut self,
+        state: u32,
+        goals: impl Iterator<Item = (usize, GoalType)>,
+        grit: &[f64],
+        no_dt: &[f64],
+    ) {
         self.state.push(state);
         self.start.push(self.goals.len() as u32);
-        self.goals.extend(goals);
+        for (g, t) in goals {
+            self.goals.push(g);
+            self.types.push(t);
+        }
         self.grit.extend_from_slice(grit);
         self.no_dt.extend_from_slice(no_dt);
     }
-    /// (state index, goals, GRIT, GRIT-no-DT) of the `k`-th posterior.
-    fn get(&self, k: usize) -> (u32, &[usize], &[f64], &[f64]) {
+    /// The `k`-th posterior.
+    fn get(&self, k: usize) -> PostRef<'_> {
         let a = self.start[k] as usize;
         let b = self.start.get(k + 1).map_or(self.goals.len(), |&e| e as usize);
-        (
-            self.state[k],
-            &self.goals[a..b],
-            &self.grit[a..b],
-            &self.no_dt[a..b],
-        )
+        PostRef {
+            state: self.state[k],
+            goals: &self.goals[a..b],
+            types: &self.types[a..b],
+            grit: &self.grit[a..b],
+            no_dt: &self.no_dt[a..b],
+        }
     }
 }
 
@@ -489,27 +512,31 @@ fn score(
     if live.posts.len() == 0 {
         return ScoreOutcome::Excluded;
     }
-    match live.posts.get(0) {
-        (0, goals, _, _) if goals.contains(&lab.true_goal) => {}
+    // The true goal's type is its type from the first state, as the dataset's `true_goal_type`.
+    let first = live.posts.get(0);
+    let true_goal_type = match first.goals.iter().position(|&g| g == lab.true_goal) {
+        Some(i) if first.state == 0 => first.types[i],
         _ => return ScoreOutcome::Excluded,
-    }
+    };
     for (k, idx) in sample_indices(prefix).into_iter().enumerate() {
         let pos = live.posts.state.partition_point(|&p| p as usize <= idx);
         if pos == 0 {
             continue;
         }
-        let (_, goals, pg, pn) = live.posts.get(pos - 1);
+        let post = live.posts.get(pos - 1);
         let base = SamplePosterior {
             episode,
             agent_id: live.track_id,
             frame_id: live.states[idx].frame,
             fraction_observed: k as f64 / 10.0,
             true_goal: lab.true_goal,
-            goals: goals.to_vec(),
-            probs: pg.to_vec(),
+            true_goal_type,
+            goals: post.goals.to_vec(),
+            goal_types: post.types.to_vec(),
+            probs: post.grit.to_vec(),
         };
         no_dt.push(SamplePosterior {
-            probs: pn.to_vec(),
+            probs: post.no_dt.to_vec(),
             ..base.clone()
         });
         grit.push(base);
@@ -624,6 +651,7 @@ pub fn run_cosim(
         pg: Vec::new(),
         pn: Vec::new(),
         goals_buf: Vec::new(),
+        types_buf: Vec::new(),
         order: Vec::new(),
         sorted_agents: Vec::new(),
         sorted_syms: Vec::new(),
@@ -847,6 +875,8 @@ struct GritSide<'a> {
     pg: Vec<f64>,
     pn: Vec<f64>,
     goals_buf: Vec<usize>,
+    /// Reused buffer: the goal types of one row of the predictions log.
+    types_buf: Vec<GoalType>,
     order: Vec<usize>,
     sorted_agents: Vec<FrameAgent>,
     sorted_syms: Vec<u32>,
@@ -1064,12 +1094,14 @@ impl GritSide<'_> {
             if let Some(log) = &mut self.log {
                 self.goals_buf.clear();
                 self.goals_buf.extend(gf.iter().map(|g| g.goal.goal));
+                self.types_buf.clear();
+                self.types_buf.extend(gf.iter().map(|g| g.goal.goal_type));
                 log.row(
                     time,
                     frame,
                     l.track_id,
                     names_of(crate::sumo::Sym(self.sorted_syms[ai])),
-                    (&self.goals_buf, &self.pg, &self.pn),
+                    (&self.goals_buf, &self.types_buf, &self.pg, &self.pn),
                 )?;
             }
             if Some(li as u32) == self.replay_track_live {
@@ -1087,8 +1119,12 @@ impl GritSide<'_> {
                     });
                 }
             }
-            l.posts
-                .push(si as u32, gf.iter().map(|g| g.goal.goal), &self.pg, &self.pn);
+            l.posts.push(
+                si as u32,
+                gf.iter().map(|g| (g.goal.goal, g.goal.goal_type)),
+                &self.pg,
+                &self.pn,
+            );
         }
         let tf2 = Instant::now();
         self.out.overhead.inference_s += (tf2 - tf1).as_secs_f64();
@@ -1211,12 +1247,13 @@ impl PredictionLog {
         frame: u32,
         track: u32,
         vehicle: &str,
-        (goals, pg, pn): (&[usize], &[f64], &[f64]),
+        (goals, types, pg, pn): (&[usize], &[GoalType], &[f64], &[f64]),
     ) -> Result<(), crate::Error> {
         let goal_list = goals.iter().map(|g| g.to_string()).collect::<Vec<_>>().join(";");
+        let type_list = types.iter().map(|t| t.as_str()).collect::<Vec<_>>().join(";");
         writeln!(
             self.w,
-            "{time:.2},{frame},{track},{vehicle},{goal_list},{},{},{}",
+            "{time:.2},{frame},{track},{vehicle},{goal_list},{type_list},{},{},{}",
             join_f(pg),
             join_f(pn),
             crate::infer::predicted_goal(goals, pg)
@@ -1332,7 +1369,7 @@ pub fn write_online_vs_offline(
 
 /// Compares online and offline samples key by key ((episode, agent, frame)): returns
 /// (keys only online, keys only offline, common keys whose posteriors differ by more than
-/// 1e-9 or whose goals differ).
+/// 1e-9 or whose goals, goal types or true goal differ).
 pub fn sample_differences(online: &[SamplePosterior], offline: &[SamplePosterior]) -> (usize, usize, usize) {
     use std::collections::BTreeMap;
     let key = |s: &SamplePosterior| (s.episode, s.agent_id, s.frame_id);
@@ -1345,7 +1382,9 @@ pub fn sample_differences(online: &[SamplePosterior], offline: &[SamplePosterior
         .filter_map(|(k, a)| off.get(k).map(|b| (a, b)))
         .filter(|(a, b)| {
             a.goals != b.goals
+                || a.goal_types != b.goal_types
                 || a.true_goal != b.true_goal
+                || a.true_goal_type != b.true_goal_type
                 || a.fraction_observed != b.fraction_observed
                 || a.probs.iter().zip(&b.probs).any(|(x, y)| (x - y).abs() > 1e-9)
         })

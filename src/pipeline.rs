@@ -642,7 +642,9 @@ pub fn to_eval_samples(posts: &[infer::SamplePosterior]) -> Vec<eval::SamplePost
             frame_id: p.frame_id,
             fraction_observed: p.fraction_observed,
             true_goal: p.true_goal,
+            true_goal_type: p.true_goal_type,
             goals: p.posterior.goals.clone(),
+            goal_types: p.posterior.goal_types.clone(),
             probs: p.posterior.probs.clone(),
         })
         .collect()

@@ -134,11 +134,20 @@ fn predictions_log_and_determinism() {
     let lines: Vec<&str> = a.lines().collect();
     assert_eq!(lines[0], cosim::PREDICTION_COLUMNS.join(","));
     assert_eq!(lines.len() as u64 - 1, r1.overhead.predictions / 2);
-    // Each row's GRIT probabilities sum to 1.
+    // Each row's GRIT probabilities sum to 1, and each goal has a goal type.
+    let col = |name: &str| cosim::PREDICTION_COLUMNS.iter().position(|&c| c == name).unwrap();
     for l in &lines[1..] {
         let f: Vec<&str> = l.split(',').collect();
-        let sum: f64 = f[5].split(';').map(|x| x.parse::<f64>().unwrap()).sum();
+        let sum: f64 = f[col("grit")].split(';').map(|x| x.parse::<f64>().unwrap()).sum();
         assert!((sum - 1.0).abs() < 1e-4, "{l}");
+        let types: Vec<&str> = f[col("goal_types")].split(';').collect();
+        assert_eq!(types.len(), f[col("goals")].split(';').count(), "{l}");
+        assert!(
+            types
+                .iter()
+                .all(|t| t.parse::<grit_sumo::scenario::GoalType>().is_ok()),
+            "{l}"
+        );
     }
 }
 

@@ -5,7 +5,13 @@ use grit_sumo::eval::{
     evaluate, mean_sem, mean_sem_clustered, timing_stats, write_comparison_csv, write_metrics_csv,
     write_predictions_csv, write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
 };
+use grit_sumo::scenario::GoalType;
 use std::path::PathBuf;
+
+/// The goal type these tests give goal `g`.
+fn ty(g: usize) -> GoalType {
+    GoalType::ALL[g % GoalType::ALL.len()]
+}
 
 fn s(agent: u32, frac: f64, true_goal: usize, goals: &[usize], probs: &[f64]) -> SamplePosterior {
     SamplePosterior {
@@ -14,7 +20,9 @@ fn s(agent: u32, frac: f64, true_goal: usize, goals: &[usize], probs: &[f64]) ->
         frame_id: (frac * 100.0).round() as u32,
         fraction_observed: frac,
         true_goal,
+        true_goal_type: ty(true_goal),
         goals: goals.to_vec(),
+        goal_types: goals.iter().map(|&g| ty(g)).collect(),
         probs: probs.to_vec(),
     }
 }
@@ -182,11 +190,16 @@ fn malformed_samples_are_errors() {
         &|s| s.probs.pop().map(|_| ()).unwrap_or(()),
         "3 goals but 2 probabilities",
     );
+    check(
+        &|s| s.goal_types.pop().map(|_| ()).unwrap_or(()),
+        "3 goals but 2 goal types",
+    );
     check(&|s| s.goals[2] = 0, "goal 0 listed twice");
     check(&|s| s.fraction_observed = 0.35, "fraction_observed 0.35");
     check(
         &|s| {
             s.goals.clear();
+            s.goal_types.clear();
             s.probs.clear()
         },
         "no reachable goals",
@@ -245,6 +258,8 @@ fn synthetic_methods() -> (Vec<SamplePosterior>, Vec<SamplePosterior>) {
                 frame_id: 100 + 10 * k as u32,
                 fraction_observed: f,
                 true_goal,
+                true_goal_type: ty(true_goal),
+                goal_types: goals.iter().map(|&g| ty(g)).collect(),
                 goals: goals.clone(),
                 probs,
             };
@@ -313,8 +328,23 @@ fn tables_are_written() {
     write_predictions_csv(&p, &samples()).unwrap();
     let text = std::fs::read_to_string(&p).unwrap();
     assert_eq!(
+        text.lines().next().unwrap(),
+        "episode,agent_id,frame_id,fraction_observed,true_goal,true_goal_type,predicted_goal,predicted_goal_type,true_goal_prob,max_prob,min_prob,entropy,norm_entropy,cross_entropy,goals,goal_types,probs"
+    );
+    // Agent 3: a tie between goals 2 and 1 goes to goal 1, whose type is written beside it.
+    assert_eq!(
         text.lines().nth(3).unwrap(),
-        "30,3,0,0,1,1,0.5,0.5,0.5,0.6931471805599453,1,0.6931471805599453,2;1,0.5;0.5"
+        "30,3,0,0,1,turn_left,1,turn_left,0.5,0.5,0.5,0.6931471805599453,1,0.6931471805599453,2;1,turn_right;turn_left,0.5;0.5"
+    );
+    // Agent 5: predicted goal 1 (P = 1), true goal 0.
+    assert_eq!(
+        text.lines()
+            .nth(5)
+            .unwrap()
+            .split(',')
+            .take(8)
+            .collect::<Vec<_>>(),
+        ["30", "5", "50", "0.5", "0", "straight_on", "1", "turn_left"]
     );
 
     let p = tmp.path().join("timing.csv");

@@ -106,7 +106,9 @@ fn rising_accuracy_is_recognised() {
                     frame_id: k,
                     fraction_observed: k as f64 / 10.0,
                     true_goal: 0,
+                    true_goal_type: grit_sumo::scenario::GoalType::StraightOn,
                     goals: vec![0, 1],
+                    goal_types: vec![grit_sumo::scenario::GoalType::StraightOn; 2],
                     probs: if right { vec![0.9, 0.1] } else { vec![0.1, 0.9] },
                 });
             }

@@ -29,6 +29,7 @@
 
 pub mod plot;
 
+use crate::scenario::GoalType;
 use crate::util::{write_atomic, IoError};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -90,8 +91,13 @@ pub struct SamplePosterior {
     pub fraction_observed: f64,
     /// The vehicle's true goal (goal index).
     pub true_goal: usize,
+    /// The type of the true goal for this vehicle (from its first observed state, as the
+    /// dataset's `true_goal_type`).
+    pub true_goal_type: GoalType,
     /// The reachable goals (goal indices), distinct.
     pub goals: Vec<usize>,
+    /// The goal type of each of `goals` for this vehicle at this sample, same order.
+    pub goal_types: Vec<GoalType>,
     /// `P(goal)` for each of `goals`, same order; non-negative, summing to 1.
     pub probs: Vec<f64>,
 }
@@ -108,6 +114,13 @@ impl SamplePosterior {
             };
         }
         best.map(|b| b.0)
+    }
+
+    /// The type of the predicted goal ([`Self::predicted`]); `None` without goals.
+    pub fn predicted_goal_type(&self) -> Option<GoalType> {
+        let g = self.predicted()?;
+        let i = self.goals.iter().position(|&h| h == g)?;
+        self.goal_types.get(i).copied()
     }
 
     /// `P(true goal)`; 0 if the true goal is not among the reachable goals.
@@ -166,6 +179,13 @@ impl SamplePosterior {
                 "{} goals but {} probabilities",
                 self.goals.len(),
                 self.probs.len()
+            )));
+        }
+        if self.goals.len() != self.goal_types.len() {
+            return Err(err(format!(
+                "{} goals but {} goal types",
+                self.goals.len(),
+                self.goal_types.len()
             )));
         }
         for (i, g) in self.goals.iter().enumerate() {
@@ -534,30 +554,32 @@ pub fn write_comparison_csv(path: &Path, evals: &[MethodEval]) -> Result<(), Eva
     Ok(())
 }
 
-/// Writes one method's per-sample predictions, sorted by `(episode, agent_id, frame_id)`:
-/// `episode, agent_id, frame_id, fraction_observed, true_goal, predicted_goal, true_goal_prob,
-/// max_prob, min_prob, entropy, norm_entropy, cross_entropy, goals, probs` (the last two
-/// `;`-separated). Atomic.
+/// The columns of [`write_predictions_csv`]. The reference's output has the same content
+/// under other names (`model_prediction` for `predicted_goal`, `max_probs`, `model_entropy`,
+/// ...); `goals`, `goal_types` and `probs` are `;`-separated lists in the same order.
+pub const PREDICTIONS_HEADER: &str = "episode,agent_id,frame_id,fraction_observed,true_goal,true_goal_type,predicted_goal,predicted_goal_type,true_goal_prob,max_prob,min_prob,entropy,norm_entropy,cross_entropy,goals,goal_types,probs";
+
+/// Writes one method's per-sample predictions, sorted by `(episode, agent_id, frame_id)`, with
+/// the columns of [`PREDICTIONS_HEADER`]. Atomic.
 pub fn write_predictions_csv(path: &Path, samples: &[SamplePosterior]) -> Result<(), EvalError> {
     let mut sorted: Vec<&SamplePosterior> = samples.iter().collect();
     sorted.sort_by_key(|s| (s.episode, s.agent_id, s.frame_id));
     write_atomic(path, |w| {
-        writeln!(
-            w,
-            "episode,agent_id,frame_id,fraction_observed,true_goal,predicted_goal,true_goal_prob,max_prob,min_prob,entropy,norm_entropy,cross_entropy,goals,probs"
-        )?;
+        writeln!(w, "{}", PREDICTIONS_HEADER)?;
         for s in sorted {
             let max = s.probs.iter().copied().fold(f64::NAN, f64::max);
             let min = s.probs.iter().copied().fold(f64::NAN, f64::min);
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 s.episode,
                 s.agent_id,
                 s.frame_id,
                 s.fraction_observed,
                 s.true_goal,
+                s.true_goal_type,
                 s.predicted().map(|g| g.to_string()).unwrap_or_default(),
+                s.predicted_goal_type().map(GoalType::as_str).unwrap_or_default(),
                 num(s.true_prob()),
                 num(max),
                 num(min),
@@ -567,6 +589,11 @@ pub fn write_predictions_csv(path: &Path, samples: &[SamplePosterior]) -> Result
                 s.goals
                     .iter()
                     .map(|g| g.to_string())
+                    .collect::<Vec<_>>()
+                    .join(";"),
+                s.goal_types
+                    .iter()
+                    .map(|t| t.as_str())
                     .collect::<Vec<_>>()
                     .join(";"),
                 s.probs.iter().map(|&p| num(p)).collect::<Vec<_>>().join(";"),
