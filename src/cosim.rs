@@ -141,7 +141,9 @@ pub struct ReplayTrack {
     /// The tracks file it came from (for messages and the report).
     pub source: PathBuf,
     /// The track; `initial_frame` is the step (at the scenario's step length) at which it is
-    /// injected, states are centre poses in the scenario's frame.
+    /// injected, states are centre poses in the scenario's frame. SUMO places the vehicle at
+    /// each pose; GRIT observes it at SUMO's pose with the recording's speeds and
+    /// accelerations.
     pub track: Track,
 }
 
@@ -269,6 +271,11 @@ pub struct ReplayPoint {
     pub y: f64,
     /// Distance between the SUMO pose and the recorded pose (m).
     pub pose_error: f64,
+    /// The speed GRIT observed (m/s): the recording's, as its acceleration (see
+    /// [`ReplayTrack`]).
+    pub speed: f64,
+    /// The longitudinal acceleration GRIT observed (m/s²), the recording's.
+    pub acceleration: f64,
     /// Reachable goals.
     pub goals: Vec<usize>,
     /// GRIT posterior over `goals`.
@@ -970,7 +977,7 @@ impl GritSide<'_> {
                 None => 0.0,
             };
             // The world-frame components are not read online (see `Live::states`).
-            let st = AgentState {
+            let mut st = AgentState {
                 frame,
                 x: v.x,
                 y: v.y,
@@ -984,6 +991,16 @@ impl GritSide<'_> {
                 a_lon: v.accel,
                 a_lat,
             };
+            // The replayed vehicle moves as recorded: SUMO places it, but its speed and
+            // acceleration are the recording's. SUMO's own figures for a vehicle moved by
+            // moveToXY are finite differences of the poses, and on the step it is inserted SUMO
+            // has no previous pose (it reports the insertion speed).
+            if let (Some(rp), true) = (replay_pose, Some(v.id.0) == replay_sym) {
+                st.v_lon = rp.v_lon;
+                st.v_lat = rp.v_lat;
+                st.a_lon = rp.a_lon;
+                st.a_lat = rp.a_lat;
+            }
             if l.states.is_empty() {
                 self.new_ids.push(l.track_id);
             }
@@ -1113,6 +1130,8 @@ impl GritSide<'_> {
                         x: st.x,
                         y: st.y,
                         pose_error: ((st.x - rp.x).powi(2) + (st.y - rp.y).powi(2)).sqrt(),
+                        speed: st.v_lon,
+                        acceleration: st.a_lon,
                         goals: gf.iter().map(|g| g.goal.goal).collect(),
                         grit: self.pg.clone(),
                         no_dt: self.pn.clone(),
@@ -1392,11 +1411,11 @@ pub fn sample_differences(online: &[SamplePosterior], offline: &[SamplePosterior
     (only_on, only_off, differ)
 }
 
-/// Writes the replayed vehicle's posterior over time as CSV: `frame,time,x,y,pose_error,`
-/// then `grit_G<i>` and `no_dt_G<i>` for every goal of the scenario (empty when unreachable).
+/// Writes the replayed vehicle's posterior over time as CSV: `frame,time,x,y,pose_error,
+/// speed,acceleration,` then `grit_G<i>` and `no_dt_G<i>` for every goal of the scenario (empty when unreachable).
 pub fn write_replay_csv(path: &Path, scenario: &Scenario, r: &ReplayResult) -> Result<(), crate::Error> {
     let ng = scenario.goals.len();
-    let mut s = String::from("frame,time,x,y,pose_error");
+    let mut s = String::from("frame,time,x,y,pose_error,speed,acceleration");
     for g in &scenario.goals {
         s.push_str(&format!(",grit_{}", g.name));
     }
@@ -1406,8 +1425,8 @@ pub fn write_replay_csv(path: &Path, scenario: &Scenario, r: &ReplayResult) -> R
     s.push('\n');
     for p in &r.points {
         s.push_str(&format!(
-            "{},{:.2},{:.4},{:.4},{:.6}",
-            p.frame, p.time, p.x, p.y, p.pose_error
+            "{},{:.2},{:.4},{:.4},{:.6},{:.4},{:.4}",
+            p.frame, p.time, p.x, p.y, p.pose_error, p.speed, p.acceleration
         ));
         for probs in [&p.grit, &p.no_dt] {
             for g in 0..ng {

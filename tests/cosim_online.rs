@@ -216,6 +216,14 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
         assert_eq!(pt.frame, st.frame);
         assert!(pt.pose_error < 0.1);
         assert!((pt.grit.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        // GRIT observes the recorded motion, also on the step the vehicle is inserted (where
+        // SUMO reports its insertion speed).
+        assert_eq!(
+            (pt.speed, pt.acceleration),
+            (st.v_lon, st.a_lon),
+            "frame {}",
+            pt.frame
+        );
     }
     // Pipelined, the replay gives the same poses and posteriors.
     cfg.pipeline = true;
