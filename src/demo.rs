@@ -11,9 +11,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// Verifies the paper's four proposition families on the trained model with the native exact
-/// verifier and, when a z3 binary can be found or provisioned, with Z3 too (and checks that the
-/// two agree). Writes `verify/report.md` and every query as `verify/smt/*.smt2`.
+/// Verifies the proposition families (the paper's four and the reference's proposition 8) on
+/// the trained model with the native exact verifier and, when a z3 binary can be found or
+/// provisioned, with Z3 too (and checks that the two agree). Writes `verify/report.md` and every query as `verify/smt/*.smt2`.
 #[derive(Debug, Clone, Copy)]
 pub struct VerifyStep {
     /// Domain constraints used (physical by default: the reference's spurious counterexamples,

@@ -36,6 +36,7 @@ fn verify_writes_report_and_replayable_queries() {
         "lane_highest: verified for 1 of 6",
         "lane_likelihood: verified for 1 of 3",
         "oncoming: verified for 2 of 3",
+        "stopped: verified for ",
         "lane_g2: verified for 1 of 1",
         "lane_g1: verified for 0 of 1",
         "bound_g1: verified for 1 of 1",
@@ -53,7 +54,8 @@ fn verify_writes_report_and_replayable_queries() {
         "{head}"
     );
     let n = std::fs::read_dir(out.path().join("smt")).unwrap().count();
-    assert_eq!(n, 6 + 6 + 3 + 3 + 3 + 1 + 1 + 1 + 2);
+    // lane_highest, lane_bound, entropy, lane_likelihood, oncoming, stopped; the file's four.
+    assert_eq!(n, 6 + 6 + 3 + 3 + 3 + 3 + 1 + 1 + 1 + 2);
     // Same inputs, same bytes.
     let out2 = tempfile::tempdir().unwrap();
     let o2 = verify_example(&["--backend", "native"], out2.path());
@@ -91,7 +93,7 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
     let out = tempfile::tempdir().unwrap();
     succeeded(&verify_example(&["--backend", "native"], out.path()));
     let smt = out.path().join("smt");
-    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 26);
+    assert_eq!(std::fs::read_dir(&smt).unwrap().count(), 29);
     std::fs::write(smt.join("README"), "mine").unwrap();
     // A query of the user's own, not written by grit verify: it stays.
     std::fs::write(smt.join("mine.smt2"), "(check-sat)\n").unwrap();
@@ -105,7 +107,7 @@ fn verify_into_an_earlier_output_directory_keeps_only_this_runs_queries() {
     assert!(stdout.contains("and 3 .smt2 files in"), "{stdout}");
     assert!(std::fs::read_to_string(smt.join("mine.smt2")).is_ok_and(|t| t == "(check-sat)\n"));
     assert!(
-        stdout.contains("(removed 23 .smt2 files of an earlier run)"),
+        stdout.contains("(removed 26 .smt2 files of an earlier run)"),
         "{stdout}"
     );
     let mut left: Vec<String> = std::fs::read_dir(&smt)

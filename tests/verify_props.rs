@@ -150,6 +150,36 @@ fn family4_oncoming_and_domain() {
 }
 
 #[test]
+fn family5_stopped_known_answers() {
+    // The reference's proposition 8: oncoming at 20 m and 10 m/s, L(stopped) ≥ L(moving).
+    // (`split(f, t, above, at_most)`.) A: stopped (speed ≤ 1) 0.8, faster 0.3 → verified.
+    // B: stopped 0.2, above 3 m/s 0.6 → violated. C: the speed matters only with no oncoming
+    // vehicle within 50 m → verified.
+    let a = split(ONC, 50.0, leaf(0.5), split(SPEED, 1.0, leaf(0.3), leaf(0.8)));
+    let b = split(ONC, 50.0, leaf(0.5), split(SPEED, 3.0, leaf(0.6), leaf(0.2)));
+    let c = split(ONC, 50.0, split(SPEED, 1.0, leaf(0.1), leaf(0.9)), leaf(0.5));
+    let m = model(&[
+        (0, StraightOn, 0.4, a),
+        (1, TurnLeft, 0.3, b),
+        (2, TurnRight, 0.3, c),
+    ]);
+    let props = family_queries(&m, Family::Stopped, &FamilyOptions::default()).unwrap();
+    assert_eq!(props.len(), 3);
+    assert_eq!(decide_all(&m, &props), vec![true, false, true]);
+    let native = run(&m, &props[1..2], &mut NativeBackend).unwrap();
+    let Status::Violated(cx) = &native[0].status else {
+        panic!("expected a counterexample")
+    };
+    // Stopped at t0, above 3 m/s at t1, the oncoming vehicle at 20 m, 10 m/s in both.
+    let (t0, t1) = (&cx.columns[0].features, &cx.columns[1].features);
+    assert!(t0[SPEED] < 1.0 && t1[SPEED] > 3.0, "{t0:?} {t1:?}");
+    assert_eq!((t0[ONC], t0[ONC + 1]), (20.0, 10.0));
+    assert_eq!((t1[ONC], t1[ONC + 1]), (20.0, 10.0));
+    let c = counts(&run(&m, &props, &mut NativeBackend).unwrap());
+    assert_eq!(c, vec![("stopped".to_string(), 2, 3)]);
+}
+
+#[test]
 fn family2_entropy_known_answers() {
     // Path length matters for G0 only: a shorter path lowers L0 below 60 m. When G0 is the
     // more probable goal at the far point, it loses probability closer in → violated.
@@ -271,6 +301,24 @@ fn proposition_file_errors_name_file_and_line() {
         .unwrap_err()
         .to_string();
     assert!(e.contains(":2:") && e.contains("no tree for G7"), "{e}");
+    // More bare names than the model has goals: no instance, an error rather than nothing.
+    std::fs::write(&f, "ok: forall A: L[A] > 0\np: forall A, B, C: P[A] > 0.1\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let m = lane_model(true);
+    assert_eq!(
+        grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+            .unwrap()
+            .len(),
+        2
+    );
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[1], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("{}:2:", f.display()))
+            && e.contains("p: no instance: its 3 bound names need 3 distinct goals, and the model has trees for 2 goals"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -497,10 +545,10 @@ fn get_value_asks_for_exactly_the_variables_a_query_mentions() {
             "{}: a variable in two classes",
             p.query.name
         );
-        // The ego's speed is in no tree and only the oncoming family's Ψ bounds it: asked for
-        // only there (under the physical domain it only has to lie within its bounds).
+        // The ego's speed is in no tree and only the oncoming and stopped families' Ψ bound
+        // it: asked for only there (under the physical domain it only has to lie within its bounds).
         assert!(
-            p.group == "oncoming" || !asked.iter().any(|n| n.starts_with("speed_")),
+            p.group == "oncoming" || p.group == "stopped" || !asked.iter().any(|n| n.starts_with("speed_")),
             "{}: {asked:?}",
             p.query.name
         );

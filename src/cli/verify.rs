@@ -27,11 +27,13 @@ pub struct Args {
     /// The model file (`models/<scenario>.json`).
     #[arg(long)]
     pub model: PathBuf,
-    /// A proposition file (syntax: see `grit_sumo::verify::props`).
+    /// A proposition file, one `NAME: forall BINDINGS: FORMULA` per line (syntax: the README's
+    /// Verification section).
     #[arg(long)]
     pub props: Option<PathBuf>,
     /// Proposition families to run: `all`, `none`, or a comma list of lane_highest,
-    /// lane_bound, entropy, lane_likelihood, oncoming.
+    /// lane_bound, entropy, lane_likelihood, oncoming, stopped (see the README's
+    /// Verification section).
     #[arg(long, default_value = "all")]
     pub families: String,
     /// Backend.

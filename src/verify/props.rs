@@ -1,5 +1,5 @@
-//! The paper's four proposition families, instantiated over a model's trees and goal pairs,
-//! and user propositions from a file.
+//! The paper's four proposition families and the reference's fifth, instantiated over a
+//! model's trees and goal pairs, and user propositions from a file.
 //!
 //! Families (appendix of the paper; feature indices as [`FEATURE_NAMES`]):
 //! 1. [`Family::CorrectLaneHighest`]: for an ordered pair (A, B) in a two-goal situation,
@@ -13,6 +13,10 @@
 //! 4. [`Family::Oncoming`], per tree: stopped (`speed@t0 < 1`), no vehicle in front
 //!    (`vehicle_in_front_dist = 100`, `vehicle_in_front_speed = 20`), no oncoming vehicle at t0
 //!    (`oncoming_vehicle_dist = 100`) and one at 20 m at t1, all else equal ⇒ `L@t1 ≥ L@t0`.
+//! 5. [`Family::Stopped`], per tree (the reference's proposition 8, not in the paper): an
+//!    oncoming vehicle at 20 m and 10 m/s, stopped at t0 (`speed < 1`) and moving at t1
+//!    (`speed ≥ 1`), all else equal ⇒ `L@t0 ≥ L@t1`. "Stopped" is the oncoming family's
+//!    `speed < 1`; the reference's notes give no other threshold.
 //!
 //! # Proposition files
 //!
@@ -67,16 +71,19 @@ pub enum Family {
     LaneLikelihood,
     /// (4) stopped, nothing in front: L(oncoming at 20 m) ≥ L(no oncoming).
     Oncoming,
+    /// (5, the reference's proposition 8) oncoming at 20 m and 10 m/s: L(stopped) ≥ L(moving).
+    Stopped,
 }
 
 impl Family {
     /// All families in report order.
-    pub const ALL: [Family; 5] = [
+    pub const ALL: [Family; 6] = [
         Family::CorrectLaneHighest,
         Family::CorrectLaneBound,
         Family::Entropy,
         Family::LaneLikelihood,
         Family::Oncoming,
+        Family::Stopped,
     ];
     /// Short identifier used in file names and reports.
     pub fn id(self) -> &'static str {
@@ -86,6 +93,7 @@ impl Family {
             Family::Entropy => "entropy",
             Family::LaneLikelihood => "lane_likelihood",
             Family::Oncoming => "oncoming",
+            Family::Stopped => "stopped",
         }
     }
 }
@@ -129,6 +137,26 @@ fn icl(q_scene: usize, slot: usize) -> Formula {
         slot,
         feature: IN_CORRECT_LANE,
     }))
+}
+
+// Feature indices ([`FEATURE_NAMES`] order) the per-tree families constrain.
+const SPEED: usize = 2;
+const FRONT_DIST: usize = 5;
+const FRONT_SPEED: usize = 6;
+const ONCOMING_DIST: usize = 7;
+const ONCOMING_SPEED: usize = 8;
+
+/// `feature@scene op c` for the tree in slot 0.
+fn feat_const(scene: usize, feature: usize, op: Cmp, c: f64) -> Formula {
+    Formula::atom(Atom::FeatConst(
+        FVar {
+            scene,
+            slot: 0,
+            feature,
+        },
+        op,
+        c,
+    ))
 }
 
 fn unchanged(slots: usize, except: &[usize]) -> Vec<Formula> {
@@ -290,26 +318,44 @@ pub fn family_queries(
         Family::Oncoming => {
             for t in 0..model.trees.len() {
                 let lt = tree_label(model, t);
-                let fc = |scene, f, op, c| {
-                    Formula::atom(Atom::FeatConst(
-                        FVar {
-                            scene,
-                            slot: 0,
-                            feature: f,
-                        },
-                        op,
-                        c,
-                    ))
-                };
-                let mut prem = unchanged(1, &[7]);
-                prem.push(fc(0, 2, Cmp::Lt, 1.0));
-                prem.push(fc(0, 6, Cmp::Eq, crate::features::DEFAULT_SPEED));
-                prem.push(fc(0, 5, Cmp::Eq, crate::features::DEFAULT_DIST));
-                prem.push(fc(0, 7, Cmp::Eq, crate::features::DEFAULT_DIST));
-                prem.push(fc(1, 7, Cmp::Eq, 20.0));
+                let fc = feat_const;
+                let mut prem = unchanged(1, &[ONCOMING_DIST]);
+                prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
+                prem.push(fc(0, FRONT_SPEED, Cmp::Eq, crate::features::DEFAULT_SPEED));
+                prem.push(fc(0, FRONT_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
+                prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
+                prem.push(fc(1, ONCOMING_DIST, Cmp::Eq, 20.0));
                 let psi = Formula::implies(Formula::And(prem), pr(l(1, 0), Cmp::Ge, l(0, 0)));
                 let desc = format!(
                     "{lt}: stopped (speed < 1), no vehicle in front (100 m, 20 m/s), oncoming at 20 m at t1 instead of none (100 m) at t0, all else equal => L(t1) >= L(t0)"
+                );
+                out.push(Proposition {
+                    family: Some(fam),
+                    group: fam.id().into(),
+                    query: Query::new(
+                        model,
+                        format!("{}-{lt}", fam.id()),
+                        desc,
+                        2,
+                        &[t],
+                        opts.domain,
+                        psi,
+                    )?,
+                });
+            }
+        }
+        Family::Stopped => {
+            for t in 0..model.trees.len() {
+                let lt = tree_label(model, t);
+                let fc = feat_const;
+                let mut prem = unchanged(1, &[SPEED]);
+                prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
+                prem.push(fc(1, SPEED, Cmp::Ge, 1.0));
+                prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, 20.0));
+                prem.push(fc(0, ONCOMING_SPEED, Cmp::Eq, 10.0));
+                let psi = Formula::implies(Formula::And(prem), pr(l(0, 0), Cmp::Ge, l(1, 0)));
+                let desc = format!(
+                    "{lt}: oncoming vehicle at 20 m and 10 m/s, stopped (speed < 1) at t0 and moving (speed >= 1) at t1, all else equal => L(t0) >= L(t1)"
                 );
                 out.push(Proposition {
                     family: Some(fam),
@@ -913,5 +959,36 @@ pub fn instantiate(
         }
         break;
     }
+    if out.is_empty() {
+        // Only bare names leave no instance: more of them than the model has goals.
+        let goals: std::collections::BTreeSet<usize> = model.trees.iter().map(|t| t.goal).collect();
+        return Err(VerifyError::Syntax {
+            path: path.to_path_buf(),
+            line: up.line,
+            message: format!(
+                "{}: no instance: its {} bound names need {} distinct goals, and the model has \
+                 trees for {} goal{}",
+                up.name,
+                up.bindings.len(),
+                up.bindings.len(),
+                goals.len(),
+                if goals.len() == 1 { "" } else { "s" }
+            ),
+        });
+    }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn family_feature_indices_name_their_features() {
+        assert_eq!(FEATURE_NAMES[SPEED], "speed");
+        assert_eq!(FEATURE_NAMES[FRONT_DIST], "vehicle_in_front_dist");
+        assert_eq!(FEATURE_NAMES[FRONT_SPEED], "vehicle_in_front_speed");
+        assert_eq!(FEATURE_NAMES[ONCOMING_DIST], "oncoming_vehicle_dist");
+        assert_eq!(FEATURE_NAMES[ONCOMING_SPEED], "oncoming_vehicle_speed");
+    }
 }
