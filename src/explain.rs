@@ -606,6 +606,19 @@ pub fn explain_prediction(
             message: m,
         };
         check_feature_row(x).map_err(|e| bad(e.to_string()))?;
+        let goals: std::collections::BTreeSet<usize> = model
+            .trees
+            .iter()
+            .map(|t| t.goal)
+            .chain(model.priors.iter().map(|p| p.goal))
+            .collect();
+        if !goals.contains(g) {
+            let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
+            return Err(bad(format!(
+                "the model has no goal G{g} (its goals: {})",
+                list.join(", ")
+            )));
+        }
         if rows[..k].iter().any(|(h, t, _)| h == g && t == ty) {
             return Err(bad("given twice".into()));
         }

@@ -339,15 +339,59 @@ fn explain_refuses_an_in_correct_lane_that_is_not_boolean() {
     let o = explain(&["--features-json", json.to_str().unwrap()]);
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{e}");
+    // Rows are counted from 1: the second row is row 2.
     assert!(
-        e.contains(&format!("{}: row 1: in_correct_lane is 2", json.display())),
+        e.contains(&format!("{}: row 2: in_correct_lane is 2", json.display())),
         "{e}"
     );
     for icl in ["0", "1", "true", "false"] {
         let arg = format!("G1:straight_on:70,{icl},3,-1,0.1,100,20,100,20");
         let o = explain(&["--features", &arg]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // The JSON rows take the same values.
+        std::fs::write(
+            &json,
+            format!(r#"[{{"goal": 1, "goal_type": "straight_on", "features": [70, {icl}, 3, -1, 0.1, 100, 20, 100, 20]}}]"#),
+        )
+        .unwrap();
+        let o = explain(&["--features-json", json.to_str().unwrap()]);
+        assert!(
+            o.status.success(),
+            "{icl}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
     }
+    // A key the rows do not have is refused, not ignored.
+    std::fs::write(
+        &json,
+        r#"[{"goal": 1, "goal_type": "straight_on", "extra": 3, "features": [70, 1, 3, -1, 0.1, 100, 20, 100, 20]}]"#,
+    )
+    .unwrap();
+    let o = explain(&["--features-json", json.to_str().unwrap()]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("unknown field `extra`"), "{e}");
+}
+
+#[test]
+fn explain_refuses_a_goal_the_model_does_not_have() {
+    // Beside a valid row, an unknown goal used to get prior 0 and the default likelihood.
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .args([
+            "--features",
+            "G1:straight_on:70,1,3,-1,0.1,100,20,100,20",
+            "--features",
+            "G9:straight_on:60,1,5,0,0.1,100,20,100,0",
+        ])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("feature row for G9 straight_on: the model has no goal G9 (its goals: G0, G1, G2)"),
+        "{e}"
+    );
 }
 
 /// A directory at one of the names `grit verify --out` / `grit explain --out` writes is refused

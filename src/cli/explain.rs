@@ -20,16 +20,36 @@ pub struct Args {
     /// order; in_correct_lane as 0/1 or true/false). Repeat per goal.
     #[arg(long = "features", value_name = "GOAL:TYPE:F1,...,F9")]
     pub features: Vec<String>,
-    /// The same rows as a JSON file: `[{"goal": 1, "goal_type": "straight_on", "features": [9 numbers]}]`.
+    /// The same rows as a JSON file: `[{"goal": 1, "goal_type": "straight_on", "features": [9
+    /// values]}]` (in_correct_lane as 0/1 or true/false).
     #[arg(long)]
     pub features_json: Option<PathBuf>,
 }
 
 #[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 struct Row {
     goal: usize,
     goal_type: GoalType,
-    features: Vec<f64>,
+    features: Vec<Value>,
+}
+
+/// A feature value of a JSON row: a number, or a Boolean for `in_correct_lane` (as
+/// `--features` takes `true`/`false`).
+#[derive(serde::Deserialize)]
+#[serde(untagged)]
+enum Value {
+    Number(f64),
+    Bool(bool),
+}
+
+impl Value {
+    fn get(&self) -> f64 {
+        match *self {
+            Value::Number(x) => x,
+            Value::Bool(b) => f64::from(u8::from(b)),
+        }
+    }
 }
 
 fn parse_row(s: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
@@ -79,14 +99,17 @@ pub fn run(a: Args) -> Result<()> {
             p.display()
         );
         for (i, r) in js.into_iter().enumerate() {
-            let x: [f64; NUM_FEATURES] = r.features.try_into().map_err(|v: Vec<f64>| {
+            // Rows are numbered from 1, as a reader counts them.
+            let n = i + 1;
+            let vals: Vec<f64> = r.features.iter().map(Value::get).collect();
+            let x: [f64; NUM_FEATURES] = vals.try_into().map_err(|v: Vec<f64>| {
                 anyhow::anyhow!(
-                    "{}: row {i}: {} features, expected {NUM_FEATURES}",
+                    "{}: row {n}: {} features, expected {NUM_FEATURES}",
                     p.display(),
                     v.len()
                 )
             })?;
-            explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("{}: row {i}: {e}", p.display()))?;
+            explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("{}: row {n}: {e}", p.display()))?;
             rows.push((r.goal, r.goal_type, x));
         }
     }
