@@ -410,7 +410,9 @@ pub fn report_files(dir: &Path) -> Vec<PathBuf> {
 /// for GRIT and GRIT-no-DT, and the replicates' seeds, `;`-separated), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
 /// (GRIT's accuracy and entropy against the fraction observed, one curve per setting),
 /// `stress_settings.{svg,png}` (accuracy and entropy over all samples per setting, ±SEM, GRIT
-/// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt`. Returns the paths and the summary text.
+/// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt`; removes
+/// the report files of an earlier run that this one does not write. Returns the paths and the
+/// summary text.
 pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>, String), crate::Error> {
     let mut paths = Vec::new();
     let mut csv = String::from(
@@ -607,6 +609,13 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         paths.iter().all(|p| report_files(dir).contains(p)),
         "{paths:?} not all in REPORT_FILES"
     );
+    // A report file this run did not write (the curves, when no setting has samples) is an
+    // earlier run's: removed, so that the directory does not contradict itself.
+    let stale: Vec<PathBuf> = report_files(dir)
+        .into_iter()
+        .filter(|p| !paths.contains(p))
+        .collect();
+    crate::util::remove_stale_files(&stale)?;
     Ok((paths, txt))
 }
 
@@ -650,6 +659,64 @@ mod tests {
         }
         assert!(parse_sweeps(&["density=1".into(), "density=2".into()]).is_err());
         assert!(parse_sweeps(&[]).is_err());
+    }
+
+    #[test]
+    fn a_report_without_curves_removes_an_earlier_runs_curves() {
+        use crate::scenario::GoalType;
+        let setting = Setting {
+            density: 1.0,
+            sigma: 0.5,
+            speed_dev: 0.1,
+        };
+        // Ten vehicles, one sample per fraction each, half of them right.
+        let samples: Vec<SamplePosterior> = (0..=10u32)
+            .flat_map(|k| {
+                (0..10u32).map(move |a| SamplePosterior {
+                    episode: 1,
+                    agent_id: a,
+                    frame_id: k,
+                    fraction_observed: f64::from(k) / 10.0,
+                    true_goal: usize::from(a >= 5),
+                    true_goal_type: GoalType::StraightOn,
+                    goals: vec![0, 1],
+                    goal_types: vec![GoalType::StraightOn, GoalType::TurnLeft],
+                    probs: vec![0.75, 0.25],
+                })
+            })
+            .collect();
+        let with = SettingResult {
+            setting,
+            seeds: vec![7],
+            vehicles: 10,
+            scored_vehicles: 10,
+            grit: Some(eval::evaluate(METHOD_GRIT, &samples).unwrap()),
+            no_dt: Some(eval::evaluate(METHOD_NO_DT, &samples).unwrap()),
+        };
+        let report = |r: SettingResult| StressReport {
+            scenario: "t".into(),
+            seeds_per_setting: 1,
+            duration: 10.0,
+            settings: vec![r],
+            failures: vec![],
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let (paths, _) = write_stress_report(dir.path(), &report(with.clone())).unwrap();
+        assert_eq!(paths.len(), REPORT_FILES.len());
+        let curves = dir.path().join("stress.svg");
+        assert!(curves.exists());
+        // The same directory, a run with no samples: no curves, and the old ones are gone.
+        let without = SettingResult {
+            scored_vehicles: 0,
+            grit: None,
+            no_dt: None,
+            ..with
+        };
+        let (paths, _) = write_stress_report(dir.path(), &report(without)).unwrap();
+        assert!(!paths.contains(&curves));
+        for f in report_files(dir.path()) {
+            assert_eq!(f.exists(), paths.contains(&f), "{}", f.display());
+        }
     }
 
     #[test]

@@ -409,6 +409,42 @@ fn cli_errors_and_report() {
     let mut expected = cosim::online_report_files(&out, true);
     expected.push(out.join("predictions_seed9.csv"));
     assert_eq!(names_in(&out), names_of(&expected));
+    // Rerun into it without the log: this run's report no longer speaks of those files, so
+    // earlier runs' per-seed files go; a model and the user's own files stay.
+    for f in [
+        "predictions_seed8.csv",
+        "replay_seed8.svg",
+        "online_vs_offline.txt",
+        "model.json",
+        "notes_seed8.csv",
+    ] {
+        std::fs::write(out.join(f), "earlier").unwrap();
+    }
+    let (ok, err, stdout) = run(&[
+        "cosim",
+        "--scenario",
+        SCENARIO,
+        "--model",
+        model.to_str().unwrap(),
+        "--seed",
+        "9",
+        "--duration",
+        "40",
+        "--no-log",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(
+        stdout.contains(
+            "(removed 4 files of an earlier run: online_vs_offline.txt, predictions_seed8.csv, \
+             predictions_seed9.csv, replay_seed8.svg)"
+        ),
+        "{stdout}"
+    );
+    let mut expected = cosim::online_report_files(&out, true);
+    expected.extend([out.join("model.json"), out.join("notes_seed8.csv")]);
+    assert_eq!(names_in(&out), names_of(&expected));
 }
 
 #[test]

@@ -218,6 +218,38 @@ pub fn output_files(a: &CosimArgs, seeds: &[u64]) -> Vec<PathBuf> {
     paths
 }
 
+/// Files in `--out` that an earlier `grit cosim` wrote and this run (`seeds`) does not: per-seed
+/// `predictions_seed<S>.csv` and `replay_seed<S>.{csv,svg,png}` of other seeds (or of this
+/// run's seeds, when it has no log or no replay), and `online_vs_offline.{csv,txt}` without
+/// `--offline`. `model.json` is never one: it may be the model this run was given.
+pub fn stale_outputs(a: &CosimArgs, seeds: &[u64]) -> anyhow::Result<Vec<PathBuf>> {
+    let written = output_files(a, seeds);
+    let ours = |name: &str| {
+        let per_seed = |prefix: &str, exts: &[&str]| {
+            name.strip_prefix(prefix).is_some_and(|rest| {
+                exts.iter().any(|e| {
+                    rest.strip_suffix(e)
+                        .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+                })
+            })
+        };
+        per_seed("predictions_seed", &[".csv"])
+            || per_seed("replay_seed", &[".csv", ".svg", ".png"])
+            || name == "online_vs_offline.csv"
+            || name == "online_vs_offline.txt"
+    };
+    let mut stale = Vec::new();
+    let entries = std::fs::read_dir(&a.out).with_context(|| format!("listing {}", a.out.display()))?;
+    for e in entries {
+        let p = e.with_context(|| format!("listing {}", a.out.display()))?.path();
+        if p.file_name().and_then(|n| n.to_str()).is_some_and(ours) && !written.contains(&p) {
+            stale.push(p);
+        }
+    }
+    stale.sort();
+    Ok(stale)
+}
+
 /// Runs `grit cosim`.
 pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let scenario = Scenario::by_name(&a.scenario)?;
@@ -375,7 +407,25 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         outln!("online vs offline accuracy per fraction observed:\n{txt}")?;
     }
     out!("{ov}")?;
-    outln!("wrote {}", a.out.display())?;
+    // Only now, with this run's outputs in place: an earlier run's per-seed files would
+    // contradict the report.
+    let removed = grit_sumo::util::remove_stale_files(&stale_outputs(&a, &seeds)?)?;
+    let names: Vec<String> = removed
+        .iter()
+        .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+        .collect();
+    outln!(
+        "wrote {}{}",
+        a.out.display(),
+        match names.len() {
+            0 => String::new(),
+            n => format!(
+                " (removed {n} file{} of an earlier run: {})",
+                if n == 1 { "" } else { "s" },
+                names.join(", ")
+            ),
+        }
+    )?;
     Ok(())
 }
 
