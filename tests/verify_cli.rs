@@ -145,14 +145,49 @@ fn verify_pairs_errors_say_pairs_and_name_the_model() {
     assert!(run("Gx.turn_left:G1.straight_on").contains("--pairs: bad goal index in 'Gx.turn_left'"));
     assert!(run("G1.sideways:G2.turn_left").contains("--pairs: 'G1.sideways': "));
     assert!(run(",").contains("--pairs: no pair given"));
-    // A valid list still runs.
+    // A pair is a two-goal situation: two trees of one goal, or one situation twice (in
+    // either order), are refused.
+    let err = run("G1.straight_on:G1.straight_on");
+    assert!(
+        err.contains(
+            "--pairs: G1.straight_on:G1.straight_on: a two-goal situation needs trees of two different goals"
+        ),
+        "{err}"
+    );
+    let err = run("G1.straight_on:G2.turn_left,G2.turn_left:G1.straight_on");
+    assert!(
+        err.contains("--pairs: G2.turn_left:G1.straight_on is given twice"),
+        "{err}"
+    );
+    // A valid list runs as the default does for that pair: both orders for the families about
+    // one goal of the two, once for entropy.
     let stdout = succeeded(&verify_native(&[
         "--families",
-        "lane_highest",
+        "lane_highest,lane_bound,entropy",
         "--pairs",
         " G1.straight_on : G2.turn_left ",
     ]));
-    assert!(stdout.contains("lane_highest: verified for"), "{stdout}");
+    for line in [
+        "lane_highest: verified for 1 of 2",
+        "lane_bound: verified for 2 of 2",
+        "entropy: verified for 1 of 1",
+    ] {
+        assert!(stdout.contains(line), "missing '{line}' in\n{stdout}");
+    }
+    // The same pair in the other order gives the same verdicts.
+    let other = succeeded(&verify_native(&[
+        "--families",
+        "lane_highest,lane_bound,entropy",
+        "--pairs",
+        "G2.turn_left:G1.straight_on",
+    ]));
+    let counts = |o: &str| -> Vec<String> {
+        o.lines()
+            .filter(|l| l.contains(": verified for "))
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(counts(&stdout), counts(&other));
 }
 
 #[test]

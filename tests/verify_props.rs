@@ -106,8 +106,10 @@ fn family1_relaxed_bound() {
             pairs: Some(vec![(0, 1)]),
             ..Default::default()
         };
+        // Both orders of the pair: the bound on P(G0) first, then on P(G1).
         let props = family_queries(&m, Family::CorrectLaneBound, &opts).unwrap();
-        assert_eq!(decide_all(&m, &props), vec![expect], "bound {bound}");
+        assert_eq!(props.len(), 2);
+        assert_eq!(decide_all(&m, &props[..1]), vec![expect], "bound {bound}");
     }
 }
 

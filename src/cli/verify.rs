@@ -50,8 +50,9 @@ pub struct Args {
     /// The bound of the relaxed correct-lane family.
     #[arg(long, default_value_t = 0.2, value_parser = super::probability_arg)]
     pub bound: f64,
-    /// Two-goal situations: comma list of `G1.straight_on:G2.turn_left` (default: every pair
-    /// of trees with distinct goals).
+    /// Two-goal situations: comma list of `G1.straight_on:G2.turn_left`, trees of two
+    /// different goals, each situation once; the order within a pair does not matter (both
+    /// orders are checked, as by default). Default: every pair of trees with distinct goals.
     #[arg(long)]
     pub pairs: Option<String>,
     /// Per-query solver timeout in milliseconds.
@@ -119,6 +120,7 @@ fn parse_pairs(m: &GritModel, model_path: &Path, s: &str) -> Result<Vec<(usize, 
     if pairs.is_empty() {
         bail!("--pairs: no pair given (expected e.g. G0.straight_on:G1.turn_left)");
     }
+    props::check_pairs(m, &pairs).map_err(|e| anyhow::anyhow!("--pairs: {e}"))?;
     Ok(pairs)
 }
 

@@ -105,8 +105,10 @@ pub struct FamilyOptions {
     pub domain: Domain,
     /// Bound of the relaxed family 1 (the paper verified 0.2).
     pub bound: f64,
-    /// Two-goal situations as pairs of tree indices; `None` = every pair of trees with
-    /// distinct goals.
+    /// Two-goal situations as pairs of tree indices, of trees of two distinct goals, each
+    /// situation once ([`check_pairs`]); the order within a pair does not matter: the families
+    /// about one goal of the two (`lane_highest`, `lane_bound`) run both orders, `entropy` runs
+    /// once, as without the option. `None` = every pair of trees with distinct goals.
     pub pairs: Option<Vec<(usize, usize)>>,
 }
 
@@ -184,10 +186,43 @@ fn unchanged(slots: usize, except: &[usize]) -> Vec<Formula> {
     v
 }
 
-/// Two-goal situations: the given pairs, or all ordered pairs of trees with distinct goals.
+/// Checks two-goal situations given as pairs of tree indices ([`FamilyOptions::pairs`]): each
+/// index a tree of `model`, the two trees of distinct goals, and no situation given twice (in
+/// either order). The message names the trees as `G<goal>.<type>`.
+pub fn check_pairs(model: &GritModel, pairs: &[(usize, usize)]) -> Result<(), String> {
+    let n = model.trees.len();
+    let label = |t: usize| format!("G{}.{}", model.trees[t].goal, model.trees[t].goal_type);
+    for (k, &(a, b)) in pairs.iter().enumerate() {
+        if a >= n || b >= n {
+            return Err(format!("pair ({a}, {b}): the model has {n} trees"));
+        }
+        if model.trees[a].goal == model.trees[b].goal {
+            return Err(format!(
+                "{}:{}: a two-goal situation needs trees of two different goals",
+                label(a),
+                label(b)
+            ));
+        }
+        if pairs[..k]
+            .iter()
+            .any(|&(c, d)| (c, d) == (a, b) || (c, d) == (b, a))
+        {
+            return Err(format!(
+                "{}:{} is given twice (the order within a pair does not matter: both orders \
+                 are checked)",
+                label(a),
+                label(b)
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Two-goal situations as ordered pairs: both orders of each given pair, or all ordered pairs
+/// of trees with distinct goals.
 pub fn goal_pairs(model: &GritModel, opts: &FamilyOptions) -> Vec<(usize, usize)> {
     match &opts.pairs {
-        Some(p) => p.clone(),
+        Some(p) => p.iter().flat_map(|&(a, b)| [(a, b), (b, a)]).collect(),
         None => {
             let n = model.trees.len();
             let mut v = Vec::new();
@@ -213,6 +248,9 @@ pub fn family_queries(
     fam: Family,
     opts: &FamilyOptions,
 ) -> Result<Vec<Proposition>, VerifyError> {
+    if let Some(pairs) = &opts.pairs {
+        check_pairs(model, pairs).map_err(VerifyError::Model)?;
+    }
     let mut out = Vec::new();
     let p = |scene, slot| Term::P(Inst { scene, slot });
     let l = |scene, slot| Term::L(Inst { scene, slot });
@@ -248,7 +286,8 @@ pub fn family_queries(
         }
         Family::Entropy => {
             for (a, b) in goal_pairs(model, opts) {
-                if opts.pairs.is_none() && a > b {
+                // Symmetric in the two goals: once per situation.
+                if a > b {
                     continue;
                 }
                 let (la, lb) = (tree_label(model, a), tree_label(model, b));
