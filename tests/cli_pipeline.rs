@@ -940,7 +940,7 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
                 "--features",
                 "G9:straight_on:1,1,1,1,1,1,1,1,1",
             ],
-            "the model has no prior for G9:straight_on (its goals: G0:turn_right",
+            "feature row for G9 straight_on: the model has no goal G9 (its goals: G0, G1, G2)",
         ),
         (vec!["map", "info", d.to_str().unwrap()], "is a directory"),
         (
