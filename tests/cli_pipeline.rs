@@ -1131,5 +1131,15 @@ fn refusals_leave_nothing_behind_and_say_what_is_wrong() {
         out.contains("roundabout:     n/a (Lanelet2 maps do not mark roundabouts)"),
         "{out}"
     );
-    assert!(out.contains("0 regulatory elements, 0 areas"), "{out}");
+    assert!(
+        out.contains("  regulatory:     0; 0 areas\n") && !out.contains("()"),
+        "{out}"
+    );
+    // One block: the loader's facts sit before the problems, and the file is named once.
+    let (facts, problems) = (
+        out.find("Lanelet2:         UTM zone").unwrap(),
+        out.find("problems:").unwrap(),
+    );
+    assert!(facts < problems, "{out}");
+    assert_eq!(out.matches("empty.osm").count(), 1, "{out}");
 }

@@ -483,7 +483,7 @@ fn junction_with_right_of_way_and_two_way_lanelet() {
     assert!(report.chained_borders.is_empty());
     assert!(map.lanes.iter().all(|l| polygon_area(l) < 0.0));
     let printed = report.to_string();
-    assert!(printed.contains("13 lanelets"), "{printed}");
+    assert!(printed.contains("  lanelets:       13 ("), "{printed}");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -998,4 +998,34 @@ fn an_origin_far_from_the_map_is_a_problem_with_a_hint() {
     let (_, report) =
         load_lanelet2_with(&path, [ORIGIN[0] + 0.1, ORIGIN[1]], &Lanelet2Options::default()).unwrap();
     assert!(!report.problems.iter().any(|p| p.contains("from the origin")));
+}
+
+#[test]
+fn map_info_lists_the_loaders_problems_with_the_maps() {
+    let Some(shared) = grit_sumo::util::shared_dir() else {
+        println!("SKIPPED: ../shared is not present (Lanelet2 example map)");
+        return;
+    };
+    let path = shared.join("fixtures/lanelet2/mapping_example.osm");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["map", "info"])
+        .arg(&path)
+        .args(["--origin", "49,8.4"])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{out}{}", String::from_utf8_lossy(&o.stderr));
+    // One problem of the loader (the speed limit without a sign) and six disconnected lanes,
+    // in one list after the loader's facts.
+    let problems = out.find("problems:         7\n").expect("7 problems");
+    assert!(
+        out.find("Lanelet2:         UTM zone 32").unwrap() < problems,
+        "{out}"
+    );
+    let list = &out[problems..];
+    assert!(
+        list.contains("\n  regulatory_element 45390: speed_limit"),
+        "{out}"
+    );
+    assert_eq!(list.matches("\n  disconnected: ").count(), 6, "{out}");
 }

@@ -120,18 +120,16 @@ pub fn load_map(path: &Path, origin: Option<[f64; 2]>) -> anyhow::Result<LaneMap
 
 fn info(a: InfoArgs) -> anyhow::Result<()> {
     let (map, report) = load_map_with_report(&a.file, a.origin)?;
-    out!("{}", info_text(&map))?;
-    if let Some(report) = report {
-        out!("{report}")?;
-    }
+    out!("{}", info_text(&map, report.as_ref()))?;
     if a.lanes {
         out!("{}", lanes_text(&map))?;
     }
     Ok(())
 }
 
-/// The text `grit map info` prints.
-fn info_text(map: &LaneMap) -> String {
+/// The text `grit map info` prints: the lane map's facts, for a Lanelet2 map what its loader
+/// read ([`grit_sumo::map::Lanelet2Report::facts`]), then all problems, the loader's first.
+fn info_text(map: &LaneMap, report: Option<&grit_sumo::map::Lanelet2Report>) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let lanes = &map.lanes;
@@ -199,9 +197,16 @@ fn info_text(map: &LaneMap) -> String {
         "conflicts:        {total_conf} ({})",
         list_or_none(&detail, ", ")
     );
-    let problems = map.problems();
+    if let Some(r) = report {
+        s.push_str(&r.facts());
+    }
+    let mut problems: Vec<String> = report.map_or(vec![], |r| r.problems.clone());
+    problems.extend(map.problems().iter().map(|p| p.to_string()));
     if lanes.is_empty() {
         let _ = writeln!(s, "problems:         the map has no lanes");
+        for p in &problems {
+            let _ = writeln!(s, "  {p}");
+        }
     } else if problems.is_empty() {
         let _ = writeln!(s, "problems:         none");
     } else {

@@ -201,67 +201,74 @@ pub struct Lanelet2Report {
     pub problems: Vec<String>,
 }
 
+impl Lanelet2Report {
+    /// What was read, as aligned `key: value` lines under a `Lanelet2:` heading (as
+    /// `grit map info` prints them), without the problems ([`Self::problems`]).
+    pub fn facts(&self) -> String {
+        let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+        let list = |m: &BTreeMap<String, usize>| -> String {
+            let v: Vec<String> = m
+                .iter()
+                .map(|(k, v)| format!("{}: {v}", if k.is_empty() { "(none)" } else { k }))
+                .collect();
+            if v.is_empty() {
+                String::new()
+            } else {
+                format!(" ({})", v.join(", "))
+            }
+        };
+        let mut s = String::new();
+        s.push_str(&format!("Lanelet2:         UTM zone {}\n", self.utm_zone));
+        s.push_str(&format!(
+            "  elements:       {}, {}, {} ({} skipped)\n",
+            plural(self.nodes, "node", "nodes"),
+            plural(self.ways, "way", "ways"),
+            plural(self.relations, "relation", "relations"),
+            plural(self.deleted_elements, "deleted element", "deleted elements")
+        ));
+        s.push_str(&format!(
+            "  lanelets:       {}{}; {} drivable, {} two-way\n",
+            self.lanelets,
+            list(&self.lanelets_by_subtype),
+            self.drivable_lanelets,
+            self.two_way_lanelets
+        ));
+        s.push_str(&format!(
+            "  regulatory:     {}{}; {}\n",
+            self.regulatory_elements.values().sum::<usize>(),
+            list(&self.regulatory_elements),
+            plural(self.areas, "area", "areas")
+        ));
+        s.push_str(&format!(
+            "  borders:        {} chained ({} reversed), {} aligned, {} empty\n",
+            self.chained_borders.len(),
+            plural(self.reversed_ways, "way", "ways"),
+            self.aligned_borders.len(),
+            self.empty_borders.len()
+        ));
+        s.push_str(&format!(
+            "  bounds lost:    {} Lanelet2's own loader leaves without bounds\n",
+            plural(self.unusable_in_lanelet2.len(), "lanelet", "lanelets")
+        ));
+        s.push_str(&format!(
+            "  unreferenced:   {}; {} with an empty role\n",
+            plural(self.unreferenced_ways.len(), "way", "ways"),
+            plural(self.empty_role_members, "member", "members")
+        ));
+        s
+    }
+}
+
 impl fmt::Display for Lanelet2Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "{}: Lanelet2, origin ({}, {}), UTM zone {}",
+            "{}: origin ({}, {})",
             self.path.display(),
             self.origin[0],
-            self.origin[1],
-            self.utm_zone
+            self.origin[1]
         )?;
-        writeln!(
-            f,
-            "  {} nodes, {} ways, {} relations ({} deleted elements skipped)",
-            self.nodes, self.ways, self.relations, self.deleted_elements
-        )?;
-        let subtypes: Vec<String> = self
-            .lanelets_by_subtype
-            .iter()
-            .map(|(k, v)| format!("{}: {v}", if k.is_empty() { "(none)" } else { k }))
-            .collect();
-        writeln!(
-            f,
-            "  {} lanelets ({}); {} drivable, {} two-way; {} lanes",
-            self.lanelets,
-            subtypes.join(", "),
-            self.drivable_lanelets,
-            self.two_way_lanelets,
-            self.lanes
-        )?;
-        let regs: Vec<String> = self
-            .regulatory_elements
-            .iter()
-            .map(|(k, v)| format!("{k}: {v}"))
-            .collect();
-        let regs = if regs.is_empty() {
-            String::new()
-        } else {
-            format!(" ({})", regs.join(", "))
-        };
-        writeln!(
-            f,
-            "  {} regulatory elements{regs}, {} areas",
-            self.regulatory_elements.values().sum::<usize>(),
-            self.areas
-        )?;
-        writeln!(
-            f,
-            "  {} chained borders ({} ways reversed), {} borders aligned, {} empty borders",
-            self.chained_borders.len(),
-            self.reversed_ways,
-            self.aligned_borders.len(),
-            self.empty_borders.len()
-        )?;
-        writeln!(
-            f,
-            "  {} lanelets Lanelet2 itself leaves without bounds; {} unreferenced ways, {} \
-             members with an empty role",
-            self.unusable_in_lanelet2.len(),
-            self.unreferenced_ways.len(),
-            self.empty_role_members
-        )?;
+        f.write_str(&self.facts())?;
         for p in &self.problems {
             writeln!(f, "  problem: {p}")?;
         }
