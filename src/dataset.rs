@@ -152,6 +152,106 @@ pub enum DatasetError {
     /// The inputs are inconsistent (e.g. a non-finite state value in a recording).
     #[error("{0}")]
     Invalid(String),
+    /// A dataset CSV whose provenance file ([`meta_path`]) says it was built for another
+    /// scenario.
+    #[error("{path} is a dataset of scenario '{built_for}' (says {meta}), not of '{scenario}'")]
+    OtherScenario {
+        /// The CSV.
+        path: PathBuf,
+        /// Its provenance file.
+        meta: PathBuf,
+        /// The scenario it was built for.
+        built_for: String,
+        /// The scenario it is used for.
+        scenario: String,
+    },
+}
+
+/// The provenance of a dataset CSV, written beside it by [`write_csv_for`] as
+/// `<file>.meta.json` ([`meta_path`]): which scenario and recordings it was built from, and
+/// the SHA-256 of the CSV it describes, so that a CSV of one scenario is not used for another
+/// ([`read_csv_for`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetMeta {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The recordings (ids) the rows come from.
+    pub recordings: Vec<u32>,
+    /// Number of rows.
+    pub rows: usize,
+    /// SHA-256 of the CSV's bytes, lower-case hex.
+    pub sha256: String,
+}
+
+/// The provenance file of a dataset CSV: its name with `.meta.json` appended
+/// (`train.csv` → `train.csv.meta.json`).
+pub fn meta_path(csv: &Path) -> PathBuf {
+    let mut name = csv.file_name().unwrap_or_default().to_os_string();
+    name.push(".meta.json");
+    csv.with_file_name(name)
+}
+
+/// Writes rows as CSV ([`write_csv`]) and, beside it, their provenance ([`DatasetMeta`] at
+/// [`meta_path`]); both atomically, the CSV first.
+pub fn write_csv_for(
+    path: &Path,
+    scenario: &Scenario,
+    recordings: &[u32],
+    rows: &[Row],
+) -> Result<(), DatasetError> {
+    let mut bytes = Vec::new();
+    write_csv_to(&mut bytes, rows).map_err(|source| DatasetError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let io = |e: crate::util::IoError| DatasetError::Io {
+        path: e.path,
+        source: e.source,
+    };
+    crate::util::write_bytes_atomic(path, &bytes).map_err(io)?;
+    let meta = DatasetMeta {
+        scenario: scenario.name.clone(),
+        recordings: recordings.to_vec(),
+        rows: rows.len(),
+        sha256: crate::util::sha256_hex(&bytes),
+    };
+    let mut text = serde_json::to_string_pretty(&meta).expect("plain data serialises");
+    text.push('\n');
+    crate::util::write_bytes_atomic(&meta_path(path), text.as_bytes()).map_err(io)
+}
+
+/// The provenance of the dataset CSV at `path` when its provenance file exists and describes
+/// this very file (same SHA-256); `None` without one. A provenance file of other bytes (the
+/// CSV was edited or replaced) is ignored with a warning; one that does not parse is an error
+/// naming it.
+pub fn read_meta(path: &Path) -> Result<Option<DatasetMeta>, DatasetError> {
+    let mp = meta_path(path);
+    let text = match std::fs::read_to_string(&mp) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(source) => return Err(DatasetError::Io { path: mp, source }),
+    };
+    let meta: DatasetMeta = serde_json::from_str(&text).map_err(|e| DatasetError::Csv {
+        path: mp.clone(),
+        line: e.line() as u64,
+        message: format!("not a dataset provenance file: {e}"),
+    })?;
+    let bytes = std::fs::read(path).map_err(|source| DatasetError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if crate::util::sha256_hex(&bytes) != meta.sha256 {
+        tracing::warn!(
+            "{} describes other bytes than {} (edited or replaced since grit dataset wrote it); \
+             its scenario '{}' is not checked",
+            mp.display(),
+            path.display(),
+            meta.scenario
+        );
+        return Ok(None);
+    }
+    Ok(Some(meta))
 }
 
 /// Options of [`build_dataset_with`].
@@ -433,8 +533,20 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, DatasetError> {
 /// the column and its value, see [`check_rows`]): a `possible_goal` or `true_goal` that is not
 /// a goal of the scenario, or a `goal_type` / `true_goal_type` other than the only type a goal
 /// configures. Rows with a computed type their goal does not configure are kept (as in
-/// [`build_dataset`]) and counted in a warning naming the first one's line.
+/// [`build_dataset`]) and counted in a warning naming the first one's line. A CSV with a
+/// provenance file ([`read_meta`]) of another scenario is refused before any row is read
+/// ([`DatasetError::OtherScenario`]).
 pub fn read_csv_for(path: &Path, scenario: &Scenario) -> Result<Vec<Row>, DatasetError> {
+    if let Some(meta) = read_meta(path)? {
+        if meta.scenario != scenario.name {
+            return Err(DatasetError::OtherScenario {
+                path: path.to_path_buf(),
+                meta: meta_path(path),
+                built_for: meta.scenario,
+                scenario: scenario.name.clone(),
+            });
+        }
+    }
     read_csv_for_from(open_csv(path)?, path, scenario)
 }
 

@@ -966,14 +966,18 @@ fn counts(rows: &[Row]) -> (usize, usize, usize) {
 }
 
 /// The files [`run_demo`] writes into `out` whose names are known before it runs, in the order
-/// it writes them: the datasets, the model (`<scenario>.json`), `grid.csv`, `eval/`
+/// it writes them: the datasets (each with its provenance, [`dataset::meta_path`]), the model (`<scenario>.json`), `grid.csv`, `eval/`
 /// ([`eval_dir_files`]), each step's [`DemoStep::output_files`] and `report.md`. Not included:
 /// the recordings simulated into `out/recordings/` and the files named after the trained
 /// model (a step's `verify/smt/*.smt2`, `explain/tree-*`).
 pub fn demo_files(out: &Path, scenario: &str, steps: &[&dyn DemoStep]) -> Vec<PathBuf> {
     let mut paths: Vec<PathBuf> = [Part::Train, Part::Valid, Part::Test]
         .iter()
-        .map(|part| out.join(format!("dataset_{part}.csv")))
+        .flat_map(|part| {
+            let csv = out.join(format!("dataset_{part}.csv"));
+            let meta = dataset::meta_path(&csv);
+            [csv, meta]
+        })
         .collect();
     paths.push(out.join(format!("{scenario}.json")));
     paths.push(out.join("grid.csv"));
@@ -1060,8 +1064,9 @@ pub fn run_demo(
         progress.set(ids.len() as u64);
         progress.finish();
         let p = out.join(format!("dataset_{part}.csv"));
-        dataset::write_csv(&p, &rows)?;
-        files.push(p);
+        dataset::write_csv_for(&p, &scenario, &ids, &rows)?;
+        files.push(p.clone());
+        files.push(dataset::meta_path(&p));
         let (a, b, c) = counts(&rows);
         datasets.push((part, a, b, c));
         if part == Part::Test {

@@ -128,6 +128,53 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
         ],
     );
     assert_ne!(a, std::fs::read(d.join("e.csv")).unwrap());
+    // Beside each CSV its provenance: scenario, recordings, rows and the CSV's SHA-256.
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("a.csv.meta.json")).unwrap()).unwrap();
+    assert_eq!(meta["scenario"], "t_junction");
+    assert_eq!(meta["recordings"], serde_json::json!([1]));
+    assert_eq!(meta["rows"], rows.len());
+    assert_eq!(meta["sha256"], grit_sumo::util::sha256_hex(&a));
+    // Training another scenario on it is refused before any row is read, naming both.
+    let train_on = |csv: &str| {
+        grit(
+            d,
+            &[
+                "train",
+                "--scenario",
+                "roundabout",
+                "--train-csv",
+                csv,
+                "--valid-csv",
+                csv,
+                "--alphas",
+                "1",
+                "--ccp-alphas",
+                "0",
+                "--out",
+                "r.json",
+            ],
+        )
+    };
+    let o = train_on("a.csv");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains(
+                "a.csv is a dataset of scenario 't_junction' (says a.csv.meta.json), not of 'roundabout'"
+            ),
+        "{err}"
+    );
+    assert!(!d.join("r.json").exists());
+    // Edited since: the provenance no longer describes the file, so it is not trusted (a
+    // warning), and the rows are checked as for any CSV (these fit the roundabout's goals).
+    let mut edited = a.clone();
+    edited.extend_from_slice(b"\n");
+    std::fs::write(d.join("a.csv"), &edited).unwrap();
+    let o = train_on("a.csv");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("describes other bytes than a.csv"), "{err}");
 }
 
 #[test]

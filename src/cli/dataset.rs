@@ -76,7 +76,9 @@ pub struct DatasetArgs {
     /// Recording ids (seeds) to use instead of the split part's, e.g. `--ids 3,4`.
     #[arg(long, value_delimiter = ',', num_args = 1.., conflicts_with = "split", value_parser = super::recording_id_arg)]
     pub ids: Option<Vec<u32>>,
-    /// Output CSV file (written atomically).
+    /// Output CSV file (written atomically), with its provenance beside it in
+    /// `<file>.meta.json` (scenario, recordings, SHA-256), which `grit train --train-csv`
+    /// checks.
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -141,6 +143,8 @@ pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
         scenario.name,
         a.split
     );
+    // Both outputs are checked before any recording is read or simulated.
+    grit_sumo::util::check_file_targets(&[a.out.clone(), grit_sumo::dataset::meta_path(&a.out)])?;
     let bars = Bars::new();
     let recs = pipeline::load_recordings(&scenario, &inputs, &ids, &bars)?;
     let pm = pipeline::prepared_map(&scenario, inputs.data.as_deref())?;
@@ -148,7 +152,8 @@ pub fn run(a: DatasetArgs) -> anyhow::Result<()> {
     let rows = pipeline::build_rows(&scenario, &pm, &recs)?;
     bars.finish();
     check_samples(&rows, &ids, &scenario, &recs, &pm)?;
-    grit_sumo::dataset::write_csv(&a.out, &rows).with_context(|| format!("writing {}", a.out.display()))?;
+    grit_sumo::dataset::write_csv_for(&a.out, &scenario, &ids, &rows)
+        .with_context(|| format!("writing {}", a.out.display()))?;
     let trajectories: std::collections::BTreeSet<(u32, u32)> =
         rows.iter().map(|r| (r.episode, r.agent_id)).collect();
     outln!(
