@@ -1,7 +1,7 @@
 //! Batch runs: many independent jobs (simulate / cosim / stress / eval) from one manifest, on
 //! N worker processes, resumable, shardable over machines, with a deterministic report.
 //!
-//! # Manifest (TOML)
+//! # Manifest (TOML, or JSON for a `.json` file)
 //! ```toml
 //! base_seed = 42                 # optional (default 0): feeds every derived seed
 //!
@@ -405,13 +405,18 @@ impl Manifest {
             key,
             message,
         };
-        let raw: RawManifest = toml::from_str(text).map_err(|e| {
-            let key = e
-                .span()
-                .and_then(|s| key_at(text, s.start))
-                .unwrap_or_else(|| "(file)".to_string());
-            err(key, e.message().trim().to_string() + &line_of(text, e.span()))
-        })?;
+        let raw: RawManifest = if is_json(path) {
+            // serde_json's message ends with the line and column.
+            serde_json::from_str(text).map_err(|e| err("(file)".into(), format!("{e} (JSON)")))?
+        } else {
+            toml::from_str(text).map_err(|e| {
+                let key = e
+                    .span()
+                    .and_then(|s| key_at(text, s.start))
+                    .unwrap_or_else(|| "(file)".to_string());
+                err(key, e.message().trim().to_string() + &line_of(text, e.span()))
+            })?
+        };
         if raw.jobs.is_empty() {
             return Err(err("jobs".into(), "the manifest lists no [[jobs]]".into()));
         }
@@ -714,6 +719,11 @@ impl Manifest {
     }
 }
 
+/// Whether a manifest is JSON (its name ends in `.json`, any case); otherwise it is TOML.
+fn is_json(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
 fn manifest_dir(path: &Path) -> PathBuf {
     match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -931,6 +941,16 @@ fn validate_params(
                         "missing: '{}' is a real {} site: give data = \"DIR\", your copy of the dataset (relative to the manifest)",
                         scenario.name,
                         r.kind().map(|k| k.display_name()).unwrap_or(&r.dataset)
+                    ),
+                ));
+            }
+            if let (None, Some(_)) = (scenario.real(), &p.data) {
+                return Err((
+                    format!("{key}.data"),
+                    format!(
+                        "is for real-site scenarios (your inD/rounD copy); SUMO scenario '{}' \
+                         simulates the recording it evaluates (the job's seed)",
+                        scenario.name
                     ),
                 ));
             }
@@ -1189,6 +1209,10 @@ fn scenario_label(req: &WorkerRequest, scenario: &Scenario) -> String {
         None => format!("scenario '{}'", scenario.name),
     }
 }
+
+/// The longest error text a `report.md` row shows ([`clip_middle`]): room for a message that
+/// names two files (a scenario file and its net) and the cause; `failure.json` has it whole.
+const REPORT_ERROR_CHARS: usize = 480;
 
 /// `s` when it has at most `max` characters, else its start and its end around " … ", `max`
 /// characters in all: an error's first line keeps what failed and its cause (the end), however
@@ -1745,7 +1769,7 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
                 }
                 (None, None) => String::new(),
             },
-            (None, Some(e)) => clip_middle(e.lines().next().unwrap_or(""), 160),
+            (None, Some(e)) => clip_middle(e.lines().next().unwrap_or(""), REPORT_ERROR_CHARS),
             _ => "-".into(),
         };
         let _ = writeln!(
@@ -1772,9 +1796,13 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
         .collect();
     stress.sort_by_key(|(_, sp)| sp.index);
     for (j, sp) in stress {
+        // The id without its seed part: `-r<replicate>`, or `-s<seed>` for explicit seeds.
         let name = match sp.replicate {
             Some(_) => sp.id.rsplit_once("-r").map_or(sp.id.as_str(), |x| x.0),
-            None => sp.id.as_str(),
+            None => sp
+                .id
+                .strip_suffix(&format!("-s{}", sp.seed))
+                .unwrap_or(sp.id.as_str()),
         };
         let k = *group_of.entry(name.to_string()).or_insert_with(|| {
             let setting = sp
@@ -2359,6 +2387,72 @@ mod tests {
             "{}",
             settings[1]
         );
+    }
+
+    #[test]
+    fn json_manifests_expand_as_toml_ones() {
+        let toml = "base_seed = 7\n[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\n\
+                    replicates = 2\n[jobs.params]\nsweep = [\"density=1,2\"]\nduration = 5.0\nevery = 5\n\
+                    [[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [3]\n\
+                    [jobs.params]\nduration = 40.0\nper_arm = { west = 300.0 }\n";
+        let json = r#"{"base_seed": 7, "jobs": [
+            {"name": "st", "kind": "stress", "scenario": "t_junction", "replicates": 2,
+             "params": {"sweep": ["density=1,2"], "duration": 5.0, "every": 5}},
+            {"kind": "simulate", "scenario": "t_junction", "seeds": [3],
+             "params": {"duration": 40.0, "per_arm": {"west": 300.0}}}]}"#;
+        let a = parse(toml).unwrap();
+        let b = Manifest::parse(Path::new("m.JSON"), json).unwrap();
+        assert_eq!(a.jobs, b.jobs);
+        assert_eq!(a.base_seed, b.base_seed);
+        // Errors name the file and say where (JSON's line and column).
+        let e = Manifest::parse(Path::new("m.json"), "{\"jobs\": [\n  {\"kind\": \"simulate\",}]}")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("m.json: (file): ") && e.contains("line 2"), "{e}");
+        let e = Manifest::parse(Path::new("m.json"), r#"{"jobs": [], "extra": 1}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `extra`"), "{e}");
+    }
+
+    #[test]
+    fn stress_settings_group_explicit_seeds_too() {
+        let m = parse(
+            "[[jobs]]\nname = \"st\"\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1, 2]\n\
+             [jobs.params]\nsweep = [\"density=10,2\"]\nduration = 5.0\n",
+        )
+        .unwrap();
+        let ids: Vec<&str> = m.jobs.iter().map(|j| j.id.as_str()).collect();
+        assert_eq!(ids, ["st-g00-s1", "st-g00-s2", "st-g01-s1", "st-g01-s2"]);
+        let report = Report {
+            jobs_sha256: String::new(),
+            shard: None,
+            done: 4,
+            failed: 0,
+            missing: 0,
+            jobs: m
+                .jobs
+                .iter()
+                .map(|sp| ReportJob {
+                    id: sp.id.clone(),
+                    index: sp.index,
+                    kind: sp.kind,
+                    scenario: sp.scenario.clone(),
+                    seed: sp.seed,
+                    status: "done".into(),
+                    result: Some(stress_result(4, if sp.seed == 1 { 4 } else { 2 })),
+                    error: None,
+                })
+                .collect(),
+        };
+        let md = report_markdown(&report, &m.jobs);
+        let section = &md[md.find("## Stress settings").unwrap()..];
+        let settings: Vec<&str> = section.lines().filter(|l| l.starts_with("| st-")).collect();
+        assert_eq!(settings.len(), 2, "{md}");
+        for (row, name) in settings.iter().zip(["st-g00", "st-g01"]) {
+            assert!(row.starts_with(&format!("| {name} |")), "{row}");
+            assert!(row.contains("| 2 of 2 | 2 | 0.750 ± 0.250 |"), "{row}");
+        }
     }
 
     #[test]

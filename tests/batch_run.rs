@@ -880,6 +880,14 @@ fn manifest_errors_name_the_file_and_key() {
             "jobs[0].replicates",
             "'heckstrasse' is a real site: give seeds = [..], ids of its recordings (30, 31, 32)",
         ),
+        // `data` is a real site's; a SUMO scenario's eval job would ignore it.
+        (
+            "[[jobs]]\nkind = \"eval\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+             [jobs.params]\ndata = \"fake\"\n"
+                .to_string(),
+            "jobs[0].params.data",
+            "is for real-site scenarios (your inD/rounD copy); SUMO scenario 't_junction' simulates",
+        ),
         // A model of another scenario, refused as each kind's run would.
         (
             format!(

@@ -15,7 +15,7 @@ use std::path::PathBuf;
 #[derive(Debug, Args)]
 #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct BatchArgs {
-    /// The manifest (TOML).
+    /// The manifest: TOML, or JSON when its name ends in `.json`.
     #[arg(required = true)]
     pub manifest: Option<PathBuf>,
     /// Worker processes at once (default: the number of cores).
