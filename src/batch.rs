@@ -350,15 +350,23 @@ pub struct JobSpec {
     pub replicate: Option<u32>,
     /// The kind's parameters, as validated (JSON object).
     pub params: Value,
+    /// SHA-256 of each input file the job reads, by role: `scenario` (its scenario file),
+    /// `net` and `routes` (a SUMO scenario's), `model` (cosim, stress, eval), so that a job
+    /// runs again when one of them changes ([`JobSpec::spec_hash`]). A real site's dataset
+    /// copy (`data`) is not hashed: it is large, and the dataset's recordings do not change.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub inputs: BTreeMap<String, String>,
 }
 
 impl JobSpec {
     /// SHA-256 of the spec without its index and entry (which move when entries are inserted
-    /// before it): a `result.json` with another hash is stale and the job runs again.
+    /// before it), with its input files' hashes: a `result.json` with another hash is stale
+    /// and the job runs again.
     pub fn spec_hash(&self) -> String {
         let v = serde_json::json!({
             "id": self.id, "kind": self.kind, "scenario": self.scenario,
             "scenario_is_file": self.scenario_is_file, "seed": self.seed, "params": self.params,
+            "inputs": self.inputs,
         });
         util::sha256_hex(v.to_string().as_bytes())
     }
@@ -545,6 +553,7 @@ impl Manifest {
                 &mut checked,
             )
             .map_err(|(k, m)| err(k, m))?;
+            let inputs = checked.inputs(kind, &scenario, &file, &params, &dir);
             let name = match &entry.name {
                 Some(n) if !valid_name(n) => {
                     return Err(err(
@@ -647,6 +656,7 @@ impl Manifest {
                     kind,
                     &scenario_name,
                     is_file,
+                    &inputs,
                 )?;
             }
         }
@@ -674,6 +684,7 @@ fn jobs_of_entry(
     kind: JobKind,
     scenario_name: &str,
     is_file: bool,
+    inputs: &BTreeMap<String, String>,
 ) -> Result<(), BatchError> {
     for &(explicit, rep) in seeds {
         let seed = match rep {
@@ -704,6 +715,7 @@ fn jobs_of_entry(
             seed,
             replicate: rep,
             params: params.clone(),
+            inputs: inputs.clone(),
         });
     }
     Ok(())
@@ -853,9 +865,52 @@ struct Checked {
     /// Per (model file, scenario file, `eval` or not): what is wrong with the model, if
     /// anything ([`check_model_file`]).
     models: BTreeMap<(PathBuf, PathBuf, bool), Option<String>>,
+    /// Per input file: its SHA-256 ([`Checked::file_hash`]).
+    hashes: BTreeMap<PathBuf, String>,
 }
 
 impl Checked {
+    /// The SHA-256 of a file, read once per manifest; a file that cannot be read gets a
+    /// marker with the reason instead (its job fails on it, with the loader's message).
+    fn file_hash(&mut self, p: &Path) -> String {
+        self.hashes
+            .entry(canonical(p))
+            .or_insert_with(|| match std::fs::read(p) {
+                Ok(bytes) => util::sha256_hex(&bytes),
+                Err(e) => format!("unreadable: {}", e.kind()),
+            })
+            .clone()
+    }
+
+    /// The input files of a job ([`JobSpec::inputs`]): its scenario file, a SUMO scenario's net
+    /// and routes file, and the model of a kind that reads one (`model` of its validated
+    /// parameters, else the scenario's default).
+    fn inputs(
+        &mut self,
+        kind: JobKind,
+        scenario: &Scenario,
+        file: &Path,
+        params: &Value,
+        dir: &Path,
+    ) -> BTreeMap<String, String> {
+        let mut m = BTreeMap::new();
+        m.insert("scenario".to_string(), self.file_hash(file));
+        if let Ok(net) = synthetic::net_path(scenario) {
+            m.insert("net".to_string(), self.file_hash(&net));
+        }
+        if let Ok(Some(routes)) = synthetic::routes_path(scenario) {
+            m.insert("routes".to_string(), self.file_hash(&routes));
+        }
+        if kind != JobKind::Simulate {
+            let model = params.get("model").and_then(Value::as_str);
+            m.insert(
+                "model".to_string(),
+                self.file_hash(&model_path(model, scenario, dir)),
+            );
+        }
+        m
+    }
+
     /// A SUMO scenario (read from `file`) that does not fit its net, which every job of the
     /// scenario would refuse when it prepares the map
     /// ([`crate::simulate::check_scenario_on_net`], run by recordings and co-simulations

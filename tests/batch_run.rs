@@ -1159,3 +1159,69 @@ fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
     );
     assert_eq!(job_files(&out), clean);
 }
+
+#[test]
+fn a_changed_model_net_or_scenario_file_reruns_the_jobs_that_read_it() {
+    // A simulate job on a copy of the T-junction and an eval job with a copy of its model:
+    // rerun unchanged, both are skipped; after an edit of the model only the eval job runs
+    // again, after an edit of the scenario file both do (the eval job reads it too).
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    std::fs::create_dir(d.join("tj")).unwrap();
+    for f in [
+        "scenario.toml",
+        "t_junction.net.xml",
+        "t_junction.rou.xml",
+        "t_junction.nod.xml",
+        "t_junction.edg.xml",
+    ] {
+        std::fs::copy(src.join(f), d.join("tj").join(f)).unwrap();
+    }
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("models/t_junction.json");
+    std::fs::copy(&model, d.join("m.json")).unwrap();
+    let manifest = d.join("m.toml");
+    std::fs::write(
+        &manifest,
+        "[[jobs]]\nname = \"sim\"\nkind = \"simulate\"\nscenario_file = \"tj/scenario.toml\"\nseeds = [1]\n\
+         [jobs.params]\nduration = 20.0\n\
+         [[jobs]]\nname = \"ev\"\nkind = \"eval\"\nscenario_file = \"tj/scenario.toml\"\nseeds = [1]\n\
+         [jobs.params]\nduration = 60.0\nmodel = \"m.json\"\n",
+    )
+    .unwrap();
+    let out = d.join("out");
+    let run = || {
+        let o = batch(&manifest, &out, &["--workers", "1"]);
+        ok(&o);
+        let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+        stdout
+            .lines()
+            .find(|l| l.starts_with("batch: "))
+            .unwrap_or_else(|| panic!("no summary in {stdout}"))
+            .to_string()
+    };
+    assert!(run().contains("2 done, 0 skipped"));
+    assert!(run().contains("0 done, 2 skipped"));
+    // The model: the same trees with other priors (still a valid model of the scenario).
+    let mut m: Value = json(&d.join("m.json"));
+    for p in m["priors"].as_array_mut().unwrap() {
+        p["prior"] = serde_json::json!(0.25);
+    }
+    std::fs::write(d.join("m.json"), serde_json::to_string(&m).unwrap()).unwrap();
+    assert!(run().contains("1 done, 1 skipped"));
+    // The scenario file: another demand on one arm.
+    let sc = d.join("tj/scenario.toml");
+    let text = std::fs::read_to_string(&sc).unwrap();
+    let edited = text.replacen("vehs_per_hour = 450.0", "vehs_per_hour = 600.0", 1);
+    assert_ne!(text, edited);
+    std::fs::write(&sc, edited).unwrap();
+    assert!(run().contains("2 done, 0 skipped"));
+    // The job list names each job's inputs by role, with their hashes.
+    let jobs = json(&out.join("jobs.json"));
+    let roles =
+        |i: usize| -> Vec<String> { jobs[i]["inputs"].as_object().unwrap().keys().cloned().collect() };
+    assert_eq!(roles(0), ["net", "routes", "scenario"]);
+    assert_eq!(roles(1), ["model", "net", "routes", "scenario"]);
+    let sha = grit_sumo::util::sha256_hex(&std::fs::read(&sc).unwrap());
+    assert_eq!(jobs[0]["inputs"]["scenario"], sha.as_str());
+}
