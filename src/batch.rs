@@ -1350,6 +1350,10 @@ fn run_eval(req: &WorkerRequest) -> Result<Value, String> {
     let pm =
         pipeline::prepared_map(&scenario, inputs.data.as_deref()).map_err(|e| format!("{label}: {e}"))?;
     let rows = pipeline::build_rows(&scenario, &pm, &recs).map_err(|e| e.to_string())?;
+    // As `grit eval`: a recording without samples says why (not "method GRIT: no samples").
+    if let Some(m) = crate::dataset::no_samples_problem(&rows, &[id], &scenario, &recs, &pm) {
+        return Err(m);
+    }
     let ev = pipeline::evaluate(&model, &rows).map_err(|e| e.to_string())?;
     let title = format!("{} (recording {id})", scenario.name);
     pipeline::write_eval_dir(&req.out, &title, &ev).map_err(|e| e.to_string())?;

@@ -304,6 +304,55 @@ pub fn label_track(scenario: &Scenario, states: &[AgentState]) -> Option<Labelle
     })
 }
 
+/// Why the rows of the recordings `ids` are no dataset, when they are empty: no trajectory
+/// gives a sample (which `grit train` and `grit eval` could not use either). The message counts
+/// the vehicle tracks that start on a lane of the map and advises what to do; `None` when there
+/// are rows.
+pub fn no_samples_problem(
+    rows: &[Row],
+    ids: &[u32],
+    scenario: &Scenario,
+    recs: &[Recording],
+    pm: &PreparedMap,
+) -> Option<String> {
+    if !rows.is_empty() {
+        return None;
+    }
+    let which = ids
+        .iter()
+        .map(|i| format!("{i:02}"))
+        .collect::<Vec<_>>()
+        .join(",");
+    // How many vehicle tracks start on a lane of the map: none means the recordings and the
+    // map do not belong together (another site, or a wrong origin).
+    let targets = DEFAULT_TARGETS;
+    let (mut on_map, mut vehicles) = (0usize, 0usize);
+    for t in recs
+        .iter()
+        .flat_map(|r| &r.tracks)
+        .filter(|t| targets.contains(&t.class))
+    {
+        if let Some(s) = t.states.first() {
+            vehicles += 1;
+            let p = crate::map::Point::new(s.x, s.y);
+            on_map += usize::from(!pm.candidate_lanes(&p, s.heading).is_empty());
+        }
+    }
+    let advice = match scenario.source {
+        crate::scenario::Source::Sumo(_) => "simulate longer with --duration, or use other recordings",
+        crate::scenario::Source::Real(_) => {
+            "use other recordings, or check that they and the map are this site's (the map's origin \
+             is the scenario file's)"
+        }
+    };
+    Some(format!(
+        "recordings {which} of scenario '{}' give no samples: no vehicle reached a goal after more \
+         than 10 frames with several goals reachable; {on_map} of {vehicles} vehicle tracks start \
+         on a lane of the map ({advice})",
+        scenario.name
+    ))
+}
+
 /// The multi-goal prefix length: the number of leading states from which more than one goal
 /// is reachable.
 pub fn multi_goal_prefix(pm: &PreparedMap, states: &[AgentState]) -> usize {

@@ -1225,3 +1225,25 @@ fn a_changed_model_net_or_scenario_file_reruns_the_jobs_that_read_it() {
     let sha = grit_sumo::util::sha256_hex(&std::fs::read(&sc).unwrap());
     assert_eq!(jobs[0]["inputs"]["scenario"], sha.as_str());
 }
+
+#[test]
+fn an_eval_job_without_samples_fails_saying_why() {
+    // Five simulated seconds: no vehicle reaches a goal. The job fails as `grit eval` does,
+    // with the count of tracks on the map and the advice, not "method GRIT: no samples".
+    let tmp = tempfile::tempdir().unwrap();
+    let manifest = tmp.path().join("m.toml");
+    std::fs::write(
+        &manifest,
+        "[[jobs]]\nname = \"ev\"\nkind = \"eval\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+         [jobs.params]\nduration = 5.0\n",
+    )
+    .unwrap();
+    let o = batch(&manifest, &tmp.path().join("out"), &["--workers", "1"]);
+    assert!(!o.status.success());
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("FAILED ev-s1: recordings 01 of scenario 't_junction' give no samples")
+            && stdout.contains("vehicle tracks start on a lane of the map (simulate longer"),
+        "{stdout}"
+    );
+}

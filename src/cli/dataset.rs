@@ -83,8 +83,8 @@ pub struct DatasetArgs {
     pub out: PathBuf,
 }
 
-/// Refuses an empty dataset (nothing is written): no trajectory of the recordings `ids` gives a
-/// sample, which `grit train` and `grit eval` could not use either.
+/// Refuses an empty dataset (nothing is written), with why
+/// ([`grit_sumo::dataset::no_samples_problem`]).
 pub fn check_samples(
     rows: &[grit_sumo::dataset::Row],
     ids: &[u32],
@@ -92,42 +92,10 @@ pub fn check_samples(
     recs: &[grit_sumo::data::Recording],
     pm: &grit_sumo::map::PreparedMap,
 ) -> anyhow::Result<()> {
-    if !rows.is_empty() {
-        return Ok(());
+    match grit_sumo::dataset::no_samples_problem(rows, ids, scenario, recs, pm) {
+        Some(m) => anyhow::bail!(m),
+        None => Ok(()),
     }
-    let which = ids
-        .iter()
-        .map(|i| format!("{i:02}"))
-        .collect::<Vec<_>>()
-        .join(",");
-    // How many vehicle tracks start on a lane of the map: none means the recordings and the
-    // map do not belong together (another site, or a wrong origin).
-    let targets = grit_sumo::dataset::DEFAULT_TARGETS;
-    let (mut on_map, mut vehicles) = (0usize, 0usize);
-    for t in recs
-        .iter()
-        .flat_map(|r| &r.tracks)
-        .filter(|t| targets.contains(&t.class))
-    {
-        if let Some(s) = t.states.first() {
-            vehicles += 1;
-            let p = grit_sumo::map::Point::new(s.x, s.y);
-            on_map += usize::from(!pm.candidate_lanes(&p, s.heading).is_empty());
-        }
-    }
-    let advice = match scenario.source {
-        grit_sumo::scenario::Source::Sumo(_) => "simulate longer with --duration, or use other recordings",
-        grit_sumo::scenario::Source::Real(_) => {
-            "use other recordings, or check that they and the map are this site's (the map's origin \
-             is the scenario file's)"
-        }
-    };
-    anyhow::bail!(
-        "recordings {which} of scenario '{}' give no samples: no vehicle reached a goal after more \
-         than 10 frames with several goals reachable; {on_map} of {vehicles} vehicle tracks start \
-         on a lane of the map ({advice})",
-        scenario.name
-    )
 }
 
 /// Runs `grit dataset`.
