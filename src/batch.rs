@@ -143,6 +143,13 @@ pub enum BatchError {
     /// A `--shard` argument is not `i/N` with 0 ≤ i < N.
     #[error("bad shard '{0}': expected i/N with 0 <= i < N (e.g. 0/4)")]
     Shard(String),
+    /// Another `grit batch` is running into the same output directory (it holds
+    /// [`LOCK_FILE`]); two runs would run every job twice and race on the reports.
+    #[error(
+        "{}: another grit batch is running into this directory (it holds {LOCK_FILE}); wait for it, or use another --out",
+        .0.display()
+    )]
+    Busy(PathBuf),
     /// The output directory holds job directories that are not jobs of the manifest being run
     /// or merged: the outputs of another manifest, which the run would mix with its own.
     #[error("{}", foreign_message(dir, foreign, manifest))]
@@ -155,6 +162,28 @@ pub enum BatchError {
         /// The manifest run, or the `jobs.json` of the shards merged.
         manifest: PathBuf,
     },
+}
+
+/// The lock file a running `grit batch` holds in its output directory ([`run_batch`]).
+pub const LOCK_FILE: &str = ".grit-batch.lock";
+
+/// Takes the exclusive lock of a batch output directory (creating `out` and [`LOCK_FILE`]);
+/// held until the returned file is dropped. Another process holding it is
+/// [`BatchError::Busy`].
+fn lock_out_dir(out: &Path) -> Result<std::fs::File, BatchError> {
+    std::fs::create_dir_all(out).map_err(|e| IoError::new(out, e))?;
+    let p = out.join(LOCK_FILE);
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&p)
+        .map_err(|e| IoError::new(&p, e))?;
+    match f.try_lock() {
+        Ok(()) => Ok(f),
+        Err(std::fs::TryLockError::WouldBlock) => Err(BatchError::Busy(out.to_path_buf())),
+        Err(std::fs::TryLockError::Error(e)) => Err(IoError::new(&p, e).into()),
+    }
 }
 
 /// How many foreign job ids a [`BatchError::ForeignJobs`] message names.
@@ -1926,6 +1955,8 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     let t0 = Instant::now();
     let out = &opts.out;
     check_no_foreign_jobs(out, &manifest.jobs, &manifest.path)?;
+    // Held until the run returns: a second run into `out` is refused, not run beside this one.
+    let _lock = lock_out_dir(out)?;
     util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
     let mine = manifest.shard_jobs(opts.shard);
     let mut per_job: Vec<RunJob> = Vec::new();

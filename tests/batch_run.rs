@@ -1247,3 +1247,32 @@ fn an_eval_job_without_samples_fails_saying_why() {
         "{stdout}"
     );
 }
+
+#[test]
+fn a_second_batch_into_a_running_ones_directory_is_refused() {
+    // This test holds the directory's lock, as a running `grit batch` does: a run into it is
+    // refused, writing nothing; once the lock is released the run goes ahead.
+    let tmp = tempfile::tempdir().unwrap();
+    let manifest = tmp.path().join("m.toml");
+    std::fs::write(
+        &manifest,
+        "[[jobs]]\nname = \"s\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+         [jobs.params]\nduration = 5.0\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let lock = std::fs::File::create(out.join(grit_sumo::batch::LOCK_FILE)).unwrap();
+    lock.try_lock().unwrap();
+    let o = batch(&manifest, &out, &["--workers", "1"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("another grit batch is running into this directory"),
+        "{err}"
+    );
+    assert!(!out.join("jobs").exists() && !out.join("jobs.json").exists());
+    drop(lock);
+    ok(&batch(&manifest, &out, &["--workers", "1"]));
+    assert!(out.join("jobs/s-s1/result.json").is_file());
+}
