@@ -169,8 +169,9 @@ pub const LOCK_FILE: &str = ".grit-batch.lock";
 
 /// Takes the exclusive lock of a batch output directory (creating `out` and [`LOCK_FILE`]);
 /// held until the returned file is dropped. Another process holding it is
-/// [`BatchError::Busy`].
-fn lock_out_dir(out: &Path) -> Result<std::fs::File, BatchError> {
+/// [`BatchError::Busy`]. A file system without locks (some network mounts) gives a warning
+/// and no lock, rather than no run.
+fn lock_out_dir(out: &Path) -> Result<Option<std::fs::File>, BatchError> {
     std::fs::create_dir_all(out).map_err(|e| IoError::new(out, e))?;
     let p = out.join(LOCK_FILE);
     let f = std::fs::OpenOptions::new()
@@ -180,9 +181,15 @@ fn lock_out_dir(out: &Path) -> Result<std::fs::File, BatchError> {
         .open(&p)
         .map_err(|e| IoError::new(&p, e))?;
     match f.try_lock() {
-        Ok(()) => Ok(f),
+        Ok(()) => Ok(Some(f)),
         Err(std::fs::TryLockError::WouldBlock) => Err(BatchError::Busy(out.to_path_buf())),
-        Err(std::fs::TryLockError::Error(e)) => Err(IoError::new(&p, e).into()),
+        Err(std::fs::TryLockError::Error(e)) => {
+            tracing::warn!(
+                "{}: cannot be locked ({e}); a second grit batch into this directory would not be noticed",
+                p.display()
+            );
+            Ok(None)
+        }
     }
 }
 
