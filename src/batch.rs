@@ -450,8 +450,7 @@ impl Manifest {
             message,
         };
         let raw: RawManifest = if is_json(path) {
-            // serde_json's message ends with the line and column.
-            serde_json::from_str(text).map_err(|e| err("(file)".into(), format!("{e} (JSON)")))?
+            raw_from_json(text).map_err(|(k, m)| err(k, m))?
         } else {
             toml::from_str(text).map_err(|e| {
                 let key = e
@@ -765,6 +764,51 @@ impl Manifest {
             .filter(|j| shard.is_none_or(|s| j.index % s.count == s.index))
             .collect()
     }
+}
+
+/// A JSON manifest, read entry by entry so that errors name the key as TOML ones do
+/// (`jobs[1]`, `jobs[0].params.duration`); a syntax error names the line and column.
+fn raw_from_json(text: &str) -> Result<RawManifest, (String, String)> {
+    let v: Value = serde_json::from_str(text).map_err(|e| ("(file)".to_string(), format!("{e} (JSON)")))?;
+    let Some(obj) = v.as_object() else {
+        return Err((
+            "(file)".into(),
+            "a JSON manifest is an object: {\"base_seed\": .., \"jobs\": [..]}".into(),
+        ));
+    };
+    if let Some(k) = obj.keys().find(|k| !matches!(k.as_str(), "base_seed" | "jobs")) {
+        return Err((k.clone(), "unknown key (known: base_seed, jobs)".into()));
+    }
+    // JSON's null has no TOML counterpart: the key is better left out.
+    fn find_null(v: &Value, at: String) -> Result<(), (String, String)> {
+        match v {
+            Value::Null => Err((at, "null is not a value here; leave the key out".into())),
+            Value::Array(a) => a
+                .iter()
+                .enumerate()
+                .try_for_each(|(i, x)| find_null(x, format!("{at}[{i}]"))),
+            Value::Object(o) => o.iter().try_for_each(|(k, x)| find_null(x, format!("{at}.{k}"))),
+            _ => Ok(()),
+        }
+    }
+    let base_seed = match obj.get("base_seed") {
+        None => 0,
+        Some(x) => serde_json::from_value(x.clone()).map_err(|e| ("base_seed".to_string(), e.to_string()))?,
+    };
+    let jobs = match obj.get("jobs") {
+        None => Vec::new(),
+        Some(Value::Array(a)) => a
+            .iter()
+            .enumerate()
+            .map(|(i, j)| {
+                find_null(j, format!("jobs[{i}]"))?;
+                serde_json::from_value::<RawEntry>(j.clone())
+                    .map_err(|e| (format!("jobs[{i}]"), e.to_string()))
+            })
+            .collect::<Result<_, _>>()?,
+        Some(_) => return Err(("jobs".into(), "must be a list of job objects".into())),
+    };
+    Ok(RawManifest { base_seed, jobs })
 }
 
 /// Whether a manifest is JSON (its name ends in `.json`, any case); otherwise it is TOML.
@@ -2509,7 +2553,25 @@ mod tests {
         let e = Manifest::parse(Path::new("m.json"), r#"{"jobs": [], "extra": 1}"#)
             .unwrap_err()
             .to_string();
-        assert!(e.contains("unknown field `extra`"), "{e}");
+        assert!(e.starts_with("m.json: extra: unknown key"), "{e}");
+        // Errors in an entry name it, and a null names its key.
+        let e = Manifest::parse(
+            Path::new("m.json"),
+            r#"{"jobs": [{"kind": "simulate", "scenario": "t_junction", "seeds": [1], "parms": {}}]}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("m.json: jobs[0]: unknown field `parms`"), "{e}");
+        let e = Manifest::parse(
+            Path::new("m.json"),
+            r#"{"jobs": [{"kind": "simulate", "scenario": "t_junction", "seeds": [1], "params": {"duration": null}}]}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("m.json: jobs[0].params.duration: null is not a value here"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -987,7 +987,7 @@ fn bad_arguments_are_refused_before_any_work_with_what_is_wrong() {
                 "--features",
                 "G9:straight_on:1,1,1,1,1,1,1,1,1",
             ],
-            "feature row for G9 straight_on: the model has no goal G9 (its goals: G0, G1, G2)",
+            "the model has no goal G9 (its goals: G0, G1, G2)",
         ),
         (vec!["map", "info", d.to_str().unwrap()], "is a directory"),
         (
@@ -1171,7 +1171,10 @@ fn refusals_leave_nothing_behind_and_say_what_is_wrong() {
     )
     .unwrap();
     let out = ok(d, &["map", "info", "empty.osm", "--origin", "49,8.4"]);
-    assert!(out.contains("problems:         the map has no lanes"), "{out}");
+    assert!(
+        out.contains("problems:         1\n  the map has no lanes\n"),
+        "{out}"
+    );
     assert!(out.contains("total length:   0.0 m"), "{out}");
     // Lanelet2 has no roundabout marking: not a count of 0; no "()" without elements.
     assert!(

@@ -36,7 +36,7 @@ fn verify_writes_report_and_replayable_queries() {
         "lane_highest: verified for 1 of 6",
         "lane_likelihood: verified for 1 of 3",
         "oncoming: verified for 2 of 3",
-        "stopped: verified for ",
+        "stopped: verified for 2 of 3",
         "lane_g2: verified for 1 of 1",
         "lane_g1: verified for 0 of 1",
         "bound_g1: verified for 1 of 1",
@@ -424,7 +424,7 @@ fn explain_refuses_a_goal_the_model_does_not_have() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{e}");
     assert!(
-        e.contains("feature row for G9 straight_on: the model has no goal G9 (its goals: G0, G1, G2)"),
+        e.contains("--features 'G9:straight_on:60,1,5,0,0.1,100,20,100,0': the model has no goal G9 (its goals: G0, G1, G2)"),
         "{e}"
     );
 }

@@ -318,7 +318,26 @@ fn proposition_file_errors_name_file_and_line() {
         .to_string();
     assert!(
         e.starts_with(&format!("{}:2:", f.display()))
-            && e.contains("p: no instance: its 3 bound names need 3 distinct goals, and the model has trees for 2 goals"),
+            && e.contains("p: no instance: its 3 bare names need 3 distinct goals, and the model has 2 goals besides the bound ones"),
+        "{e}"
+    );
+    // Two fixed bindings of one goal leave no goal for a bare name to differ from both.
+    let m = model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ]);
+    std::fs::write(
+        &f,
+        "q: forall A = G0.straight_on, B = G0.turn_left, C: P[A] > 0.1\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("q: no instance: A and B are both trees of G0, and the bare names need goals distinct from every bound one"),
         "{e}"
     );
 }

@@ -37,7 +37,7 @@ struct Row {
 /// A feature value of a JSON row: a number, or a Boolean for `in_correct_lane` (as
 /// `--features` takes `true`/`false`).
 #[derive(serde::Deserialize)]
-#[serde(untagged)]
+#[serde(untagged, expecting = "a number, or true/false for in_correct_lane")]
 enum Value {
     Number(f64),
     Bool(bool),
@@ -86,8 +86,11 @@ pub fn run(a: Args) -> Result<()> {
     let m = super::verify::load_model(&a.model)?;
     // The feature rows are read before anything is printed or written.
     let mut rows = Vec::new();
+    // Where each row came from, for messages about its goal.
+    let mut origins: Vec<String> = Vec::new();
     for f in &a.features {
         rows.push(parse_row(f)?);
+        origins.push(format!("--features '{f}'"));
     }
     if let Some(p) = &a.features_json {
         let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
@@ -111,7 +114,27 @@ pub fn run(a: Args) -> Result<()> {
             })?;
             explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("{}: row {n}: {e}", p.display()))?;
             rows.push((r.goal, r.goal_type, x));
+            origins.push(format!("{}: row {n}", p.display()));
         }
+    }
+    // A goal the model does not have, named with the row's origin (the library's check says
+    // which goal, not where it was given).
+    let goals: std::collections::BTreeSet<usize> = m
+        .trees
+        .iter()
+        .map(|t| t.goal)
+        .chain(m.priors.iter().map(|p| p.goal))
+        .collect();
+    if let Some(((g, _, _), at)) = rows
+        .iter()
+        .zip(&origins)
+        .find(|((g, _, _), _)| !goals.contains(g))
+    {
+        let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
+        anyhow::bail!(
+            "{at}: the model has no goal G{g} (its goals: {})",
+            list.join(", ")
+        );
     }
     let ex = if rows.is_empty() {
         None

@@ -203,11 +203,10 @@ fn info_text(map: &LaneMap, report: Option<&grit_sumo::map::Lanelet2Report>) -> 
     let mut problems: Vec<String> = report.map_or(vec![], |r| r.problems.clone());
     problems.extend(map.problems().iter().map(|p| p.to_string()));
     if lanes.is_empty() {
-        let _ = writeln!(s, "problems:         the map has no lanes");
-        for p in &problems {
-            let _ = writeln!(s, "  {p}");
-        }
-    } else if problems.is_empty() {
+        // No lanes is a problem too, and the first.
+        problems.insert(0, "the map has no lanes".into());
+    }
+    if problems.is_empty() {
         let _ = writeln!(s, "problems:         none");
     } else {
         let _ = writeln!(s, "problems:         {}", problems.len());

@@ -999,20 +999,43 @@ pub fn instantiate(
         break;
     }
     if out.is_empty() {
-        // Only bare names leave no instance: more of them than the model has goals.
-        let goals: std::collections::BTreeSet<usize> = model.trees.iter().map(|t| t.goal).collect();
+        // Bare names and fixed bindings together: every goal in an instance distinct. None
+        // exists when two fixed bindings share a goal, or when the bare names outnumber the
+        // goals the fixed ones leave.
+        let fixed: Vec<(&str, usize)> = up
+            .bindings
+            .iter()
+            .filter_map(|b| b.fixed.map(|(g, _)| (b.name.as_str(), g)))
+            .collect();
+        let message = match fixed
+            .iter()
+            .enumerate()
+            .find_map(|(i, a)| fixed[..i].iter().find(|b| b.1 == a.1).map(|b| (b, a)))
+        {
+            Some((a, b)) => format!(
+                "{}: no instance: {} and {} are both trees of G{}, and the bare names need goals \
+                 distinct from every bound one",
+                up.name, a.0, b.0, a.1
+            ),
+            None => {
+                let goals: std::collections::BTreeSet<usize> = model.trees.iter().map(|t| t.goal).collect();
+                let free = goals.len().saturating_sub(fixed.len());
+                let bare = up.bindings.len() - fixed.len();
+                format!(
+                    "{}: no instance: its {bare} bare name{} need{} {bare} distinct goal{}, and \
+                     the model has {free} goal{} besides the bound ones",
+                    up.name,
+                    if bare == 1 { "" } else { "s" },
+                    if bare == 1 { "s" } else { "" },
+                    if bare == 1 { "" } else { "s" },
+                    if free == 1 { "" } else { "s" }
+                )
+            }
+        };
         return Err(VerifyError::Syntax {
             path: path.to_path_buf(),
             line: up.line,
-            message: format!(
-                "{}: no instance: its {} bound names need {} distinct goals, and the model has \
-                 trees for {} goal{}",
-                up.name,
-                up.bindings.len(),
-                up.bindings.len(),
-                goals.len(),
-                if goals.len() == 1 { "" } else { "s" }
-            ),
+            message,
         });
     }
     Ok(out)
