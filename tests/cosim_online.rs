@@ -358,19 +358,25 @@ fn cli_errors_and_report() {
     ]);
     assert!(!ok && err.contains("trained for scenario"), "{err}");
     let out = dir.path().join("rep");
-    let (ok, err, stdout) = run(&[
-        "cosim",
-        "--scenario",
-        SCENARIO,
-        "--model",
-        model.to_str().unwrap(),
-        "--seed",
-        "9",
-        "--duration",
-        "40",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    // `grit cosim` on seed 9 for 40 s into `out`, with `extra` flags.
+    let cosim_into_out = |extra: &[&str]| {
+        let mut args = vec![
+            "cosim",
+            "--scenario",
+            SCENARIO,
+            "--model",
+            model.to_str().unwrap(),
+            "--seed",
+            "9",
+            "--duration",
+            "40",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        run(&args)
+    };
+    let (ok, err, stdout) = cosim_into_out(&[]);
     assert!(ok, "{err}");
     assert!(stdout.contains("ratio"), "{stdout}");
     for f in [
@@ -420,20 +426,7 @@ fn cli_errors_and_report() {
     ] {
         std::fs::write(out.join(f), "earlier").unwrap();
     }
-    let (ok, err, stdout) = run(&[
-        "cosim",
-        "--scenario",
-        SCENARIO,
-        "--model",
-        model.to_str().unwrap(),
-        "--seed",
-        "9",
-        "--duration",
-        "40",
-        "--no-log",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (ok, err, stdout) = cosim_into_out(&["--no-log"]);
     assert!(ok, "{err}");
     assert!(
         stdout.contains(

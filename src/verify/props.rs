@@ -330,72 +330,55 @@ pub fn family_queries(
                 });
             }
         }
-        Family::LaneLikelihood => {
+        Family::LaneLikelihood | Family::Oncoming | Family::Stopped => {
+            // One tree at two time points t0, t1 (scenes 0 and 1), all else equal but what
+            // the family varies.
+            let fc = feat_const;
             for t in 0..model.trees.len() {
                 let lt = tree_label(model, t);
-                let mut prem = unchanged(1, &[IN_CORRECT_LANE]);
-                prem.push(icl(0, 0));
-                prem.push(Formula::not(icl(1, 0)));
-                let psi = Formula::implies(Formula::And(prem), pr(l(0, 0), Cmp::Ge, l(1, 0)));
-                let desc =
-                    format!("{lt}: in correct lane at t0, not at t1, all else equal => L(t0) >= L(t1)");
-                out.push(Proposition {
-                    family: Some(fam),
-                    group: fam.id().into(),
-                    query: Query::new(
-                        model,
-                        format!("{}-{lt}", fam.id()),
-                        desc,
-                        1 + 1,
-                        &[t],
-                        opts.domain,
-                        psi,
-                    )?,
-                });
-            }
-        }
-        Family::Oncoming => {
-            for t in 0..model.trees.len() {
-                let lt = tree_label(model, t);
-                let fc = feat_const;
-                let mut prem = unchanged(1, &[ONCOMING_DIST]);
-                prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
-                prem.push(fc(0, FRONT_SPEED, Cmp::Eq, crate::features::DEFAULT_SPEED));
-                prem.push(fc(0, FRONT_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
-                prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
-                prem.push(fc(1, ONCOMING_DIST, Cmp::Eq, 20.0));
-                let psi = Formula::implies(Formula::And(prem), pr(l(1, 0), Cmp::Ge, l(0, 0)));
-                let desc = format!(
-                    "{lt}: stopped (speed < 1), no vehicle in front (100 m, 20 m/s), oncoming at 20 m at t1 instead of none (100 m) at t0, all else equal => L(t1) >= L(t0)"
-                );
-                out.push(Proposition {
-                    family: Some(fam),
-                    group: fam.id().into(),
-                    query: Query::new(
-                        model,
-                        format!("{}-{lt}", fam.id()),
-                        desc,
-                        2,
-                        &[t],
-                        opts.domain,
-                        psi,
-                    )?,
-                });
-            }
-        }
-        Family::Stopped => {
-            for t in 0..model.trees.len() {
-                let lt = tree_label(model, t);
-                let fc = feat_const;
-                let mut prem = unchanged(1, &[SPEED]);
-                prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
-                prem.push(fc(1, SPEED, Cmp::Ge, 1.0));
-                prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, 20.0));
-                prem.push(fc(0, ONCOMING_SPEED, Cmp::Eq, 10.0));
-                let psi = Formula::implies(Formula::And(prem), pr(l(0, 0), Cmp::Ge, l(1, 0)));
-                let desc = format!(
-                    "{lt}: oncoming vehicle at 20 m and 10 m/s, stopped (speed < 1) at t0 and moving (speed >= 1) at t1, all else equal => L(t0) >= L(t1)"
-                );
+                let (prem, psi, desc) = match fam {
+                    Family::LaneLikelihood => {
+                        let mut prem = unchanged(1, &[IN_CORRECT_LANE]);
+                        prem.push(icl(0, 0));
+                        prem.push(Formula::not(icl(1, 0)));
+                        (
+                            prem,
+                            pr(l(0, 0), Cmp::Ge, l(1, 0)),
+                            format!(
+                                "{lt}: in correct lane at t0, not at t1, all else equal => L(t0) >= L(t1)"
+                            ),
+                        )
+                    }
+                    Family::Oncoming => {
+                        let mut prem = unchanged(1, &[ONCOMING_DIST]);
+                        prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
+                        prem.push(fc(0, FRONT_SPEED, Cmp::Eq, crate::features::DEFAULT_SPEED));
+                        prem.push(fc(0, FRONT_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
+                        prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, crate::features::DEFAULT_DIST));
+                        prem.push(fc(1, ONCOMING_DIST, Cmp::Eq, 20.0));
+                        (
+                            prem,
+                            pr(l(1, 0), Cmp::Ge, l(0, 0)),
+                            format!(
+                                "{lt}: stopped (speed < 1), no vehicle in front (100 m, 20 m/s), oncoming at 20 m at t1 instead of none (100 m) at t0, all else equal => L(t1) >= L(t0)"
+                            ),
+                        )
+                    }
+                    _ => {
+                        let mut prem = unchanged(1, &[SPEED]);
+                        prem.push(fc(0, SPEED, Cmp::Lt, 1.0));
+                        prem.push(fc(1, SPEED, Cmp::Ge, 1.0));
+                        prem.push(fc(0, ONCOMING_DIST, Cmp::Eq, 20.0));
+                        prem.push(fc(0, ONCOMING_SPEED, Cmp::Eq, 10.0));
+                        (
+                            prem,
+                            pr(l(0, 0), Cmp::Ge, l(1, 0)),
+                            format!(
+                                "{lt}: oncoming vehicle at 20 m and 10 m/s, stopped (speed < 1) at t0 and moving (speed >= 1) at t1, all else equal => L(t0) >= L(t1)"
+                            ),
+                        )
+                    }
+                };
                 out.push(Proposition {
                     family: Some(fam),
                     group: fam.id().into(),
@@ -406,7 +389,7 @@ pub fn family_queries(
                         2,
                         &[t],
                         opts.domain,
-                        psi,
+                        Formula::implies(Formula::And(prem), psi),
                     )?,
                 });
             }
