@@ -326,6 +326,34 @@ fn scenario_files_reject_unknown_source_fields() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("unknown field `routez`"), "{err}");
+    // Read buffered, a value keeps its TOML meaning (`nan` is a number, which validation
+    // refuses; buffered as JSON it read as null) and an error names the key it is at.
+    let nan = moved.replacen("kind = \"sumo\"\n", "kind = \"sumo\"\nu_turn_weight = nan\n", 1);
+    let s: Scenario = toml::from_str(&nan).unwrap();
+    let grit_sumo::scenario::Source::Sumo(src) = &s.source else {
+        panic!("a sumo source")
+    };
+    assert!(src.u_turn_weight.is_nan());
+    let (_t, file) = edited_t_junction(|t| {
+        t.replacen("kind = \"sumo\"\n", "", 1).replacen(
+            "[source.plain]\n",
+            "kind = \"sumo\"\nu_turn_weight = nan\n\n[source.plain]\n",
+            1,
+        )
+    });
+    let err = Scenario::load_validated(&file).unwrap_err().to_string();
+    assert!(
+        err.contains("u_turn_weight must be a finite number ≥ 0, got NaN"),
+        "{err}"
+    );
+    let err = toml::from_str::<Scenario>(&nan.replacen("u_turn_weight = nan", "u_turn_weight = \"x\"", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("key `u_turn_weight`: invalid type: string"), "{err}");
+    let err = toml::from_str::<Scenario>(&moved.replacen("\nnodes = ", "\nnodez = ", 1))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("key `plain.nodez`: unknown field `nodez`"), "{err}");
     let err = toml::from_str::<Scenario>(&text.replacen("kind = \"sumo\"\n", "", 1))
         .unwrap_err()
         .to_string();

@@ -186,7 +186,7 @@ enum SourceKind {
 // the positions of its keys: an unknown key in `[source]` was reported at the table's header.
 // When `kind` is the table's first key (as in every scenario file here) the rest of the
 // table is read straight into the variant, so that errors point at the key; otherwise the
-// table is buffered first, as serde would.
+// table is buffered first, as serde would, and its errors name the key instead.
 impl<'de> Deserialize<'de> for Source {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
@@ -207,26 +207,30 @@ impl<'de> Deserialize<'de> for Source {
                         SourceKind::Real => Source::Real(real::RealSource::deserialize(rest)?),
                     });
                 }
-                // `kind` later in the table (or missing): buffered.
-                let mut table = serde_json::Map::new();
+                // `kind` later in the table (or missing): buffered as serde's own values
+                // (TOML's `nan` stays a number, JSON's null an unset option); an error is then
+                // at the table's header and names the key.
+                let mut table = std::collections::BTreeMap::new();
                 let mut key = first;
                 while let Some(k) = key {
-                    let v: serde_json::Value = map.next_value()?;
-                    table.insert(k, v);
+                    let v: serde_value::Value = map.next_value()?;
+                    table.insert(serde_value::Value::String(k), v);
                     key = map.next_key()?;
                 }
                 let kind = table
-                    .remove("kind")
+                    .remove(&serde_value::Value::String("kind".into()))
                     .ok_or_else(|| A::Error::missing_field("kind"))?;
                 let kind = SourceKind::deserialize(kind).map_err(A::Error::custom)?;
-                let rest = serde_json::Value::Object(table);
+                let rest = serde_value::Value::Map(table);
+                let keyed = |e: serde_path_to_error::Error<serde_value::DeserializerError>| {
+                    let path = e.path().to_string();
+                    // serde's wording, as the unbuffered table's errors have it.
+                    let inner: serde::de::value::Error = e.into_inner().into_error();
+                    A::Error::custom(format_args!("key `{path}`: {inner}"))
+                };
                 Ok(match kind {
-                    SourceKind::Sumo => {
-                        Source::Sumo(synthetic::SumoSource::deserialize(rest).map_err(A::Error::custom)?)
-                    }
-                    SourceKind::Real => {
-                        Source::Real(real::RealSource::deserialize(rest).map_err(A::Error::custom)?)
-                    }
+                    SourceKind::Sumo => Source::Sumo(serde_path_to_error::deserialize(rest).map_err(keyed)?),
+                    SourceKind::Real => Source::Real(serde_path_to_error::deserialize(rest).map_err(keyed)?),
                 })
             }
         }
