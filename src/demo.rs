@@ -47,21 +47,31 @@ impl DemoStep for VerifyStep {
         progress.stage("verification", props.len() as u64);
         let native = verify::run(ctx.model, &props, &mut NativeBackend)?;
         // Z3 is optional here: the native verifier is exact; Z3 is a cross-check.
-        let (backend, z3_note) = match z3::Z3Backend::new(Encoding::default(), Duration::from_secs(20)) {
-            Ok(mut b) => {
-                let z = verify::run(ctx.model, &props, &mut b)?;
-                verify::check_agreement(&native, &z)?;
-                (
-                    "z3+native (agree)",
-                    "Z3 and the native verifier agree on every proposition".to_string(),
-                )
-            }
-            Err(e) => ("native", format!("Z3 not available ({e}); native verifier only")),
-        };
+        let (backend, z3_note, native) =
+            match z3::Z3Backend::new(Encoding::default(), Duration::from_secs(20)) {
+                Ok(mut b) => {
+                    let z = verify::run(ctx.model, &props, &mut b)?;
+                    verify::check_agreement(&native, &z)?;
+                    // The native verdicts, and z3's where the native search gave up.
+                    let (merged, both) = verify::merge_verdicts(&native, &z);
+                    let agree = verify::agreement(both, native.len());
+                    let label = format!("z3+native ({agree})");
+                    let note = match both == native.len() {
+                        true => "Z3 and the native verifier agree on every proposition".to_string(),
+                        false => format!("Z3 and the native verifier {agree}"),
+                    };
+                    (label, note, merged)
+                }
+                Err(e) => (
+                    "native".to_string(),
+                    format!("Z3 not available ({e}); native verifier only"),
+                    native,
+                ),
+            };
         progress.finish();
         let dir = ctx.out.join("verify");
         let files = verify::write_smt_files(ctx.model, &props, Encoding::default(), &dir.join("smt"))?;
-        let rep = verify::report(ctx.model, backend, self.domain, &native);
+        let rep = verify::report(ctx.model, &backend, self.domain, &native);
         crate::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
         let counts = verify::counts(&native);
         let mut md = String::new();

@@ -275,6 +275,79 @@ fn user_propositions_with_time_points_and_bare_bindings() {
 }
 
 #[test]
+fn native_search_skips_unread_time_points_and_stops_at_its_budget() {
+    use grit_sumo::verify::native::{decide, decide_with_budget};
+    use grit_sumo::verify::Outcome;
+    let m = lane_model(true);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.props");
+    // The same proposition at t0 and at t15: the time points it does not read cost nothing
+    // (the native search took about 15× longer per time point, and t9 did not end).
+    let reads: String = (0..10).map(|t| format!(" or L[A@t{t}] >= 0")).collect();
+    std::fs::write(
+        &f,
+        format!(
+            "early: forall A: angle_in_lane > 0.1 => L[A] <= 0.5
+             late: forall A: angle_in_lane@t15 > 0.1 => L[A@t15] <= 0.5
+             many: forall A: false{reads}
+"
+        ),
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let inst = |i: usize| grit_sumo::verify::props::instantiate(&m, &f, &ups[i], Domain::Reference).unwrap();
+    let (early, late, many) = (inst(0), inst(1), inst(2));
+    assert_eq!(late[0].query.scenes, 16);
+    let kinds = |ps: &[Proposition]| {
+        ps.iter()
+            .map(|p| match decide_with_budget(&m, &p.query, 64).unwrap() {
+                Outcome::Verified => "verified",
+                Outcome::Violated(_) => "violated",
+                Outcome::Unknown(_) => "unknown",
+            })
+            .collect::<Vec<_>>()
+    };
+    // Decided within 64 nodes, as at t0, and as z3 decides them.
+    assert_eq!(kinds(&late), kinds(&early));
+    assert!(!kinds(&late).contains(&"unknown"), "{:?}", kinds(&late));
+    assert_eq!(decide_all(&m, &late), decide_all(&m, &early));
+    // Ten time points read, and no counterexample: the search goes through all 3¹⁰ leaf
+    // combinations of a tree. With a small budget it is undecided, saying why; with the
+    // default one verified.
+    for p in &many {
+        match decide_with_budget(&m, &p.query, 64).unwrap() {
+            Outcome::Unknown(why) => assert!(why.contains("gave up after 64 tree nodes (10 trees"), "{why}"),
+            other => panic!("{}: {other:?}", p.query.name),
+        }
+        assert!(matches!(decide(&m, &p.query).unwrap(), Outcome::Verified));
+    }
+    // `both` shows z3's verdict where the native one is undecided, and says so.
+    let undecided: Vec<_> = many
+        .iter()
+        .map(|p| grit_sumo::verify::Verdict {
+            group: "many".into(),
+            name: p.query.name.clone(),
+            description: String::new(),
+            multi_scene: true,
+            status: Status::Unknown("budget".into()),
+            micros: 0.0,
+        })
+        .collect();
+    let z = run(&m, &many, &mut z3()).unwrap();
+    check_agreement(&undecided, &z).unwrap();
+    let (merged, both) = grit_sumo::verify::merge_verdicts(&undecided, &z);
+    assert_eq!((merged, both), (z.clone(), 0));
+    assert_eq!(
+        grit_sumo::verify::agreement(both, z.len()),
+        "agree on the 0 both decide"
+    );
+    assert_eq!(
+        grit_sumo::verify::undecided_note(&undecided, "many"),
+        format!(", {} undecided", z.len())
+    );
+}
+
+#[test]
 fn proposition_file_errors_name_file_and_line() {
     let dir = tempfile::tempdir().unwrap();
     let f = dir.path().join("bad.props");

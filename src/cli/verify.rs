@@ -55,7 +55,8 @@ pub struct Args {
     /// orders are checked, as by default). Default: every pair of trees with distinct goals.
     #[arg(long)]
     pub pairs: Option<String>,
-    /// Per-query solver timeout in milliseconds.
+    /// Per-query z3 timeout in milliseconds (the native verifier stops after a fixed number
+    /// of tree nodes instead, the same on every machine).
     #[arg(long, default_value_t = 30000)]
     pub timeout_ms: u64,
     /// Output directory: `report.md` and every query as `smt/<name>.smt2` (queries an earlier
@@ -165,7 +166,7 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
 fn print_verdicts(label: &str, v: &[Verdict]) -> Result<()> {
     outln!("== {label}")?;
     for (g, ok, n) in verify::counts(v) {
-        outln!("{g}: verified for {ok} of {n}")?;
+        outln!("{g}: verified for {ok} of {n}{}", verify::undecided_note(v, &g))?;
     }
     let mut times: Vec<f64> = v.iter().map(|x| x.micros).collect();
     times.sort_by(f64::total_cmp);
@@ -202,12 +203,20 @@ pub fn run(a: Args) -> Result<()> {
     if let (Some(n), Some(z)) = (&native, &z3) {
         verify::check_agreement(n, z)?;
     }
+    // Both: z3's verdicts, and the native one where z3 gave up (and the other way round).
     let (name, main) = match (&z3, &native) {
-        (Some(z), Some(_)) => ("z3+native (agree)", z),
-        (Some(z), None) => ("z3", z),
-        (None, Some(n)) => ("native", n),
+        (Some(z), Some(n)) => {
+            let (merged, both) = verify::merge_verdicts(z, n);
+            (
+                format!("z3+native ({})", verify::agreement(both, z.len())),
+                merged,
+            )
+        }
+        (Some(z), None) => ("z3".to_string(), z.clone()),
+        (None, Some(n)) => ("native".to_string(), n.clone()),
         (None, None) => unreachable!("a backend is always selected"),
     };
+    let main = &main;
     for v in main {
         let st = match &v.status {
             Status::Verified => "verified".to_string(),
@@ -235,7 +244,7 @@ pub fn run(a: Args) -> Result<()> {
     if let Some(dir) = &a.out {
         let smt_dir = dir.join("smt");
         let files = verify::write_smt_files(&m, &props, a.encoding, &smt_dir)?;
-        let rep = verify::report(&m, name, a.domain, main);
+        let rep = verify::report(&m, &name, a.domain, main);
         grit_sumo::util::write_bytes_atomic(&dir.join("report.md"), rep.as_bytes())?;
         // Queries an earlier `grit verify` wrote into the same directory are not this report's:
         // removed, so that `smt/` holds exactly the queries `report.md` lists. Only ours (their

@@ -328,6 +328,56 @@ pub fn check_agreement(a: &[Verdict], b: &[Verdict]) -> Result<(), VerifyError> 
     Ok(())
 }
 
+/// Two backends' verdicts on the same propositions as one list: `a`'s, except where `a` left a
+/// proposition undecided ([`Status::Unknown`]) and `b` decided it; with how many propositions
+/// both decided. Call [`check_agreement`] first.
+pub fn merge_verdicts(a: &[Verdict], b: &[Verdict]) -> (Vec<Verdict>, usize) {
+    let undecided = |v: &Verdict| matches!(v.status, Status::Unknown(_));
+    let both = a
+        .iter()
+        .zip(b)
+        .filter(|(x, y)| !undecided(x) && !undecided(y))
+        .count();
+    let merged = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| {
+            if undecided(x) && !undecided(y) {
+                y.clone()
+            } else {
+                x.clone()
+            }
+        })
+        .collect();
+    (merged, both)
+}
+
+/// How two agreeing backends' run is named in reports: `"agree"` when both decided all
+/// `total` propositions, else `"agree on the N both decide"`.
+pub fn agreement(both: usize, total: usize) -> String {
+    if both == total {
+        "agree".to_string()
+    } else {
+        format!("agree on the {both} both decide")
+    }
+}
+
+/// The number of undecided verdicts ([`Status::Unknown`]) of `group`.
+pub fn undecided(verdicts: &[Verdict], group: &str) -> usize {
+    verdicts
+        .iter()
+        .filter(|v| v.group == group && matches!(v.status, Status::Unknown(_)))
+        .count()
+}
+
+/// `", U undecided"` for a group with U > 0 undecided verdicts, else nothing.
+pub fn undecided_note(verdicts: &[Verdict], group: &str) -> String {
+    match undecided(verdicts, group) {
+        0 => String::new(),
+        u => format!(", {u} undecided"),
+    }
+}
+
 fn kind(s: &Status) -> &'static str {
     match s {
         Status::Verified => "verified",
@@ -393,7 +443,11 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
         }
     }
     for (g, v, n) in counts(verdicts) {
-        let _ = writeln!(s, "- {g}: verified for {v} of {n}");
+        let _ = writeln!(
+            s,
+            "- {g}: verified for {v} of {n}{}",
+            undecided_note(verdicts, &g)
+        );
     }
     // The propositions not verified, by family, so a long report can be searched for them.
     let mut first = true;
@@ -402,7 +456,10 @@ pub fn report(model: &GritModel, backend: &str, domain: Domain, verdicts: &[Verd
             continue;
         }
         if first {
-            s.push_str("\nNot verified (the sections below give each counterexample):\n\n");
+            s.push_str(
+                "\nNot verified (the sections below give each counterexample, or why it is \
+                 undecided):\n\n",
+            );
             first = false;
         }
         let names: Vec<&str> = verdicts

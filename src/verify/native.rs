@@ -41,16 +41,28 @@ impl Backend for NativeBackend {
 /// Decides a query natively: [`Outcome::Verified`] when ¬Ψ has no solution, otherwise a
 /// witness assignment.
 pub fn decide(model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
+    decide_with_budget(model, q, SEARCH_BUDGET)
+}
+
+/// [`decide`] with a search budget of `budget` tree nodes instead of [`SEARCH_BUDGET`]:
+/// [`Outcome::Unknown`] when the search would visit more.
+pub fn decide_with_budget(model: &GritModel, q: &Query, budget: u64) -> Result<Outcome, VerifyError> {
     q.validate(model)?;
     let prep = Prepared::new(model, q);
     let mut ivs = prep.init.clone();
     if ivs.iter().any(|iv| !iv.nonempty()) {
         return Ok(Outcome::Verified);
     }
-    let mut pv = ProbValues::new(q, vec![0.0; prep.insts.len()]);
-    match prep.dfs(0, 0, &mut ivs, &mut pv) {
-        None => Ok(Outcome::Verified),
-        Some(vals) => {
+    let mut pv = ProbValues::new(q, vec![0.0; q.scenes * q.slots.len()]);
+    let mut left = budget;
+    match prep.dfs(0, 0, &mut ivs, &mut pv, &mut left) {
+        Err(OutOfBudget) => Ok(Outcome::Unknown(format!(
+            "the native search gave up after {budget} tree nodes ({} trees searched \
+             together; the z3 backend may decide it)",
+            prep.insts.len()
+        ))),
+        Ok(None) => Ok(Outcome::Verified),
+        Ok(Some(vals)) => {
             let mut a = Assignment::default();
             for (vi, v) in prep.vars.iter().enumerate() {
                 a.values.insert(*v, vals[prep.cls[vi]]);
@@ -59,6 +71,16 @@ pub fn decide(model: &GritModel, q: &Query) -> Result<Outcome, VerifyError> {
         }
     }
 }
+
+/// The most tree nodes one query's search visits before it gives up
+/// ([`Outcome::Unknown`]): a count, not a time, so the outcome is the same on every machine.
+/// The search is exponential in the number of trees it searches together (one per instance
+/// whose likelihood the proposition reads); about 2¹⁶ nodes take a millisecond.
+pub const SEARCH_BUDGET: u64 = 1 << 26;
+
+/// The search reached [`SEARCH_BUDGET`].
+#[derive(Debug)]
+struct OutOfBudget;
 
 /// An interval of the reals (or of {0, 1} when `binary`); also the SMT encoder's bounds on a
 /// variable.
@@ -196,7 +218,11 @@ struct Prepared<'a> {
     cls: Vec<usize>,
     nclasses: usize,
     init: Vec<Iv>,
-    insts: Vec<(&'a Tree, [usize; NUM_FEATURES])>,
+    /// The instances whose likelihood the residual reads (an `L` of the instance or a `P` of
+    /// its scene), each with its index (`scene * slots + slot`), tree and feature classes.
+    /// The others need no search: their leaves' boxes cover feature space, so any values of
+    /// their features are in one of them.
+    insts: Vec<(usize, &'a Tree, [usize; NUM_FEATURES])>,
     residual: NF,
     /// Whether the residual has only `Prob` atoms (and constants).
     prob_only: bool,
@@ -283,18 +309,22 @@ impl<'a> Prepared<'a> {
                 ));
             }
         }
+        let residual = NF::And(residual);
+        let mut read = vec![false; q.scenes * q.slots.len()];
+        mark_read(&residual, q.slots.len(), &mut read);
         let insts = q
             .instances()
             .into_iter()
-            .map(|i: Inst| {
+            .enumerate()
+            .filter(|(k, _)| read[*k])
+            .map(|(k, i): (usize, Inst)| {
                 let mut fc = [0usize; NUM_FEATURES];
                 for (f, c) in fc.iter_mut().enumerate() {
                     *c = cls[vid(&q.var(i.scene, i.slot, f))];
                 }
-                (&model.trees[q.slots[i.slot].tree].tree, fc)
+                (k, &model.trees[q.slots[i.slot].tree].tree, fc)
             })
             .collect();
-        let residual = NF::And(residual);
         Prepared {
             prob_only: is_prob_only(&residual),
             vars,
@@ -306,25 +336,34 @@ impl<'a> Prepared<'a> {
         }
     }
 
-    /// Depth-first search over node `node` of instance `k`.
-    fn dfs(&self, k: usize, node: usize, ivs: &mut Vec<Iv>, pv: &mut ProbValues) -> Option<Vec<f64>> {
+    /// Depth-first search over node `node` of the `k`-th searched instance; each node visited
+    /// takes one of `budget`.
+    fn dfs(
+        &self,
+        k: usize,
+        node: usize,
+        ivs: &mut Vec<Iv>,
+        pv: &mut ProbValues,
+        budget: &mut u64,
+    ) -> Result<Option<Vec<f64>>, OutOfBudget> {
         if k == self.insts.len() {
             if self.prob_only {
                 // Only posterior/likelihood comparisons remain: decide them directly.
-                return if prob_eval(&self.residual, pv) {
+                return Ok(if prob_eval(&self.residual, pv) {
                     solve(ivs, &[], self.nclasses)
                 } else {
                     None
-                };
+                });
             }
             let mut edges = Vec::new();
-            return search(vec![&self.residual], ivs, &mut edges, pv, self.nclasses);
+            return Ok(search(vec![&self.residual], ivs, &mut edges, pv, self.nclasses));
         }
-        let (tree, fc) = &self.insts[k];
+        *budget = budget.checked_sub(1).ok_or(OutOfBudget)?;
+        let (inst, tree, fc) = &self.insts[k];
         match tree.nodes[node].split {
             None => {
-                pv.l[k] = tree.nodes[node].likelihood;
-                self.dfs(k + 1, 0, ivs, pv)
+                pv.l[*inst] = tree.nodes[node].likelihood;
+                self.dfs(k + 1, 0, ivs, pv, budget)
             }
             Some(sp) => {
                 let c = fc[sp.feature];
@@ -336,15 +375,33 @@ impl<'a> Prepared<'a> {
                         ivs[c].lower(sp.threshold, false);
                     }
                     if ivs[c].nonempty() {
-                        if let Some(w) = self.dfs(k, child as usize, ivs, pv) {
-                            return Some(w);
+                        if let Some(w) = self.dfs(k, child as usize, ivs, pv, budget)? {
+                            return Ok(Some(w));
                         }
                     }
                     ivs[c] = saved;
                 }
-                None
+                Ok(None)
             }
         }
+    }
+}
+
+/// Marks in `read` (indexed `scene * slots + slot`) the instances whose likelihood `f` reads:
+/// that of an `L` term, and every instance of a `P` term's scene.
+fn mark_read(f: &NF, slots: usize, read: &mut [bool]) {
+    match f {
+        NF::Prob(a, _, b) => {
+            for t in [a, b] {
+                match t {
+                    Term::L(i) => read[i.scene * slots + i.slot] = true,
+                    Term::P(i) => read[i.scene * slots..(i.scene + 1) * slots].fill(true),
+                    Term::Const(_) => {}
+                }
+            }
+        }
+        NF::And(v) | NF::Or(v) => v.iter().for_each(|x| mark_read(x, slots, read)),
+        NF::Const(_) | NF::Bound(..) | NF::Edge(..) => {}
     }
 }
 
