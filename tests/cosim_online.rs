@@ -195,7 +195,31 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     assert!(err.contains(&format!("track {id} is a pedestrian")), "{err}");
     let err = refused(&["--train-seeds", "1,8"]);
     assert!(err.contains("seed 8 is both a test seed (--seed"), "{err}");
+    // The offline re-simulation has no replayed vehicle: not the same run, so refused.
+    let err = refused(&["--replay", tracks.to_str().unwrap(), "--offline"]);
+    assert!(
+        err.contains("'--replay <REPLAY>' cannot be used with '--offline'"),
+        "{err}"
+    );
     assert!(!dir.path().join("o").exists());
+    // A run that fails after SUMO ran (3 s: no vehicle scored) leaves nothing either: its
+    // predictions log and the --out it created are gone, and an existing --out is unchanged.
+    let err = refused(&["--duration", "3", "--seed", "9"]);
+    assert!(err.contains("no vehicle was scored"), "{err}");
+    assert!(!out.exists(), "{:?}", std::fs::read_dir(&out).map(|d| d.count()));
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("predictions_seed8.csv"), "an earlier run's\n").unwrap();
+    refused(&["--duration", "3"]);
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left, ["predictions_seed8.csv"]);
+    assert_eq!(
+        std::fs::read_to_string(out.join("predictions_seed8.csv")).unwrap(),
+        "an earlier run's\n"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
     let mut cfg = config(s, 8);
     cfg.duration = 60.0;
     cfg.replay = Some(ReplayTrack {

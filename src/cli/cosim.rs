@@ -48,8 +48,9 @@ pub struct CosimArgs {
     #[arg(long, default_value = "out/cosim", value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// Also simulate a recording of each run and evaluate it offline (dataset + batch
-    /// inference), side by side with the online scores (`online_vs_offline.csv`).
-    #[arg(long)]
+    /// inference), side by side with the online scores (`online_vs_offline.csv`). Not with
+    /// `--replay`: the recording run has no replayed vehicle, so its traffic is another run's.
+    #[arg(long, conflicts_with = "replay")]
     pub offline: bool,
     /// Inject a vehicle driven along a recorded track (inD `XX_tracks.csv` in the scenario's
     /// frame, with its `XX_tracksMeta.csv` and `XX_recordingMeta.csv`).
@@ -286,7 +287,66 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     // Every output is checked before the runs and before anything is written (--out is not
     // even created): a refused one leaves --out as it was.
     grit_sumo::util::check_file_targets(&output_files(&a, &seeds))?;
+    let created = !a.out.exists();
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let result = run_into(&a, &scenario, src, &pm, &seeds, replay.as_ref(), given);
+    if result.is_err() && created {
+        // Nothing of a failed run is left (its outputs were staged): nor the directory it made.
+        let _ = std::fs::remove_dir(&a.out);
+    }
+    result
+}
+
+/// Outputs written into a hidden directory inside `--out` and moved into place
+/// ([`Staged::commit`]) only once the whole run has succeeded: a failed run (no vehicle
+/// scored, a SUMO error in a later seed) leaves `--out` as it was.
+struct Staged {
+    dir: tempfile::TempDir,
+    out: PathBuf,
+    names: Vec<String>,
+}
+
+impl Staged {
+    fn new(out: &Path) -> anyhow::Result<Self> {
+        let dir = tempfile::Builder::new()
+            .prefix(".grit-cosim-")
+            .tempdir_in(out)
+            .with_context(|| format!("creating a staging directory in {}", out.display()))?;
+        Ok(Staged {
+            dir,
+            out: out.to_path_buf(),
+            names: Vec::new(),
+        })
+    }
+    /// Where to write the output `name` until [`Self::commit`].
+    fn path(&mut self, name: &str) -> PathBuf {
+        self.names.push(name.to_string());
+        self.dir.path().join(name)
+    }
+    /// Moves every staged output that was written into `--out`.
+    fn commit(self) -> anyhow::Result<()> {
+        for n in &self.names {
+            let from = self.dir.path().join(n);
+            if from.exists() {
+                let to = self.out.join(n);
+                std::fs::rename(&from, &to).with_context(|| format!("moving {} into place", to.display()))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The runs of [`run`], once `--out` exists.
+fn run_into(
+    a: &CosimArgs,
+    scenario: &Scenario,
+    src: &synthetic::SumoSource,
+    pm: &grit_sumo::map::query::PreparedMap,
+    seeds: &[u64],
+    replay: Option<&ReplayTrack>,
+    given: Option<GritModel>,
+) -> anyhow::Result<()> {
+    let mut stage = Staged::new(&a.out)?;
     let duration = a.duration.unwrap_or(src.sim.duration);
     let model = match (&a.train_seeds, given) {
         (_, Some(m)) => m,
@@ -295,8 +355,8 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
                 "training a model on seeds {} ({duration} s each)",
                 grit_sumo::util::comma_list(seeds)
             );
-            let m = cosim::train_on_simulations(&scenario, &pm, seeds, duration)?;
-            m.save(&a.out.join("model.json"))?;
+            let m = cosim::train_on_simulations(scenario, pm, seeds, duration)?;
+            m.save(&stage.path("model.json"))?;
             m
         }
         (None, None) => unreachable!("a model is given or trained"),
@@ -305,25 +365,25 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let mut total = Overhead::default();
     let mut offline_g = Vec::new();
     let mut offline_n = Vec::new();
-    for &seed in &seeds {
-        let mut cfg = CosimConfig::for_scenario(&scenario, seed)?;
+    for &seed in seeds {
+        let mut cfg = CosimConfig::for_scenario(scenario, seed)?;
         cfg.duration = duration;
         cfg.every = a.every;
         cfg.pipeline = a.pipelined();
         cfg.demand.set_settings(a.density, a.sigma, a.speed_dev);
-        synthetic::validate_demand(&scenario, &cfg.demand)?;
+        synthetic::validate_demand(scenario, &cfg.demand)?;
         if let Some(r) = &replay {
             let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;
             if a.duration.is_none() && cfg.duration < need {
                 cfg.duration = need;
             }
-            cfg.replay = Some(r.clone());
+            cfg.replay = Some((*r).clone());
         }
         if !a.no_log {
-            cfg.predictions_csv = Some(a.out.join(format!("predictions_seed{seed}.csv")));
+            cfg.predictions_csv = Some(stage.path(&format!("predictions_seed{seed}.csv")));
         }
         let b = bar(1000);
-        let run = cosim::run_cosim(&scenario, &pm, &model, &cfg, |t, end| {
+        let run = cosim::run_cosim(scenario, pm, &model, &cfg, |t, end| {
             b.set_position(((t / end).clamp(0.0, 1.0) * 1000.0) as u64);
             b.set_message(format!("{} seed {seed} {t:.0}/{end:.0} s", scenario.name));
         })
@@ -339,7 +399,7 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         );
         total.add(&run.overhead);
         if let Some(r) = &run.replay {
-            cosim::write_replay_csv(&a.out.join(format!("replay_seed{seed}.csv")), &scenario, r)?;
+            cosim::write_replay_csv(&stage.path(&format!("replay_seed{seed}.csv")), scenario, r)?;
             let replayed = match &replay {
                 Some(x) => format!(
                     "track {} of {}",
@@ -348,7 +408,14 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
                 ),
                 None => "track".into(),
             };
-            cosim::plot_replay(&a.out.join(format!("replay_seed{seed}")), &scenario, r, &replayed)?;
+            stage.path(&format!("replay_seed{seed}.svg"));
+            stage.path(&format!("replay_seed{seed}.png"));
+            cosim::plot_replay(
+                &stage.dir.path().join(format!("replay_seed{seed}")),
+                scenario,
+                r,
+                &replayed,
+            )?;
             outln!(
                 "replay: track {} → vehicle {} in the run; true goal {}; {} poses, seen {} steps, \
                  max pose error {:.3} m, {} posteriors",
@@ -373,11 +440,11 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
             }
         }
         if a.offline {
-            let mut params = grit_sumo::simulate::SimulateParams::for_scenario(&scenario, seed)?;
+            let mut params = grit_sumo::simulate::SimulateParams::for_scenario(scenario, seed)?;
             params.duration = cfg.duration;
             params.demand = cfg.demand.clone();
-            let (rec, _) = grit_sumo::simulate::simulate_scenario(&scenario, &params, |_, _| {})?;
-            let (g, n) = cosim::offline_samples(&scenario, &pm, &model, &[rec])?;
+            let (rec, _) = grit_sumo::simulate::simulate_scenario(scenario, &params, |_, _| {})?;
+            let (g, n) = cosim::offline_samples(scenario, pm, &model, &[rec])?;
             let (on, off, diff) = cosim::sample_differences(&run.grit, &g);
             eprintln!(
                 "seed {seed} offline: {} samples; only online {on}, only offline {off}, posteriors differ {diff}",
@@ -392,9 +459,12 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
     let title = format!(
         "{} online (cosim), seeds {}",
         scenario.name,
-        grit_sumo::util::comma_list(&seeds)
+        grit_sumo::util::comma_list(seeds)
     );
-    cosim::write_online_report(&a.out, &title, &runs, &evals)?;
+    for f in cosim::online_report_files(Path::new(""), true) {
+        stage.path(&f.to_string_lossy());
+    }
+    cosim::write_online_report(stage.dir.path(), &title, &runs, &evals)?;
     let ov = cosim::overhead_text(&total);
     outln!("{title}\n\n{}", eval::summary_table(&evals))?;
     if a.offline {
@@ -402,14 +472,15 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
             eval::evaluate(cosim::METHOD_GRIT, &offline_g)?,
             eval::evaluate(cosim::METHOD_NO_DT, &offline_n)?,
         ];
-        let txt = cosim::write_online_vs_offline(&a.out.join("online_vs_offline.csv"), &evals, &off)?;
-        grit_sumo::util::write_bytes_atomic(&a.out.join("online_vs_offline.txt"), txt.as_bytes())?;
+        let txt = cosim::write_online_vs_offline(&stage.path("online_vs_offline.csv"), &evals, &off)?;
+        grit_sumo::util::write_bytes_atomic(&stage.path("online_vs_offline.txt"), txt.as_bytes())?;
         outln!("online vs offline accuracy per fraction observed:\n{txt}")?;
     }
     out!("{ov}")?;
+    stage.commit()?;
     // Only now, with this run's outputs in place: an earlier run's per-seed files would
     // contradict the report.
-    let removed = grit_sumo::util::remove_stale_files(&stale_outputs(&a, &seeds)?)?;
+    let removed = grit_sumo::util::remove_stale_files(&stale_outputs(a, seeds)?)?;
     let names: Vec<String> = removed
         .iter()
         .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
