@@ -586,8 +586,8 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>, DatasetError> {
 /// provenance file ([`read_meta`]) of another scenario is refused before any row is read
 /// ([`DatasetError::OtherScenario`]).
 pub fn read_csv_for(path: &Path, scenario: &Scenario) -> Result<Vec<Row>, DatasetError> {
-    if let Some(meta) = read_meta(path)? {
-        if meta.scenario != scenario.name {
+    match read_meta(path)? {
+        Some(meta) if meta.scenario != scenario.name => {
             return Err(DatasetError::OtherScenario {
                 path: path.to_path_buf(),
                 meta: meta_path(path),
@@ -595,6 +595,17 @@ pub fn read_csv_for(path: &Path, scenario: &Scenario) -> Result<Vec<Row>, Datase
                 scenario: scenario.name.clone(),
             });
         }
+        Some(_) => {}
+        // A copied CSV without its provenance file, or one of another tool: only the goal
+        // columns can be checked, and another scenario's rows whose goals fit would pass.
+        None if meta_path(path).exists() => {}
+        None => tracing::warn!(
+            "{} has no provenance file ({}), so its scenario is not checked: only that its goals \
+             and goal types fit scenario '{}'",
+            path.display(),
+            meta_path(path).display(),
+            scenario.name
+        ),
     }
     read_csv_for_from(open_csv(path)?, path, scenario)
 }

@@ -136,7 +136,7 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
     assert_eq!(meta["rows"], rows.len());
     assert_eq!(meta["sha256"], grit_sumo::util::sha256_hex(&a));
     // Training another scenario on it is refused before any row is read, naming both.
-    let train_on = |csv: &str| {
+    let train_on = |csv: &str, valid: &str| {
         grit(
             d,
             &[
@@ -146,7 +146,7 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
                 "--train-csv",
                 csv,
                 "--valid-csv",
-                csv,
+                valid,
                 "--alphas",
                 "1",
                 "--ccp-alphas",
@@ -156,7 +156,9 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
             ],
         )
     };
-    let o = train_on("a.csv");
+    // A copy without its provenance file, as validation data.
+    std::fs::copy(d.join("e.csv"), d.join("v.csv")).unwrap();
+    let o = train_on("a.csv", "v.csv");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success()
@@ -171,10 +173,26 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
     let mut edited = a.clone();
     edited.extend_from_slice(b"\n");
     std::fs::write(d.join("a.csv"), &edited).unwrap();
-    let o = train_on("a.csv");
+    let o = train_on("a.csv", "v.csv");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("describes other bytes than a.csv"), "{err}");
+    // Without a provenance file the scenario is not checked, and the warning says so.
+    assert!(
+        err.contains("v.csv has no provenance file (v.csv.meta.json), so its scenario is not checked"),
+        "{err}"
+    );
+    // The training rows as validation rows (the same file, or a copy) are refused.
+    std::fs::copy(d.join("v.csv"), d.join("w.csv")).unwrap();
+    for (t, v) in [("v.csv", "v.csv"), ("v.csv", "w.csv")] {
+        let o = train_on(t, v);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success()
+                && err.contains(&format!("--train-csv {t} and --valid-csv {v} are the same data")),
+            "{err}"
+        );
+    }
 }
 
 #[test]
@@ -778,7 +796,7 @@ fn train_reports_bad_dataset_csv_values_with_file_and_line() {
                 "--train-csv",
                 t,
                 "--valid-csv",
-                "crlf.csv",
+                "valid.csv",
                 "--alphas",
                 "1",
                 "--ccp-alphas",

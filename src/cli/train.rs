@@ -87,6 +87,16 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
             require_rows(t, &train, "training")?;
             let valid = read_csv_for(v, &scenario)?;
             require_rows(v, &valid, "the grid search's validation")?;
+            // The same rows (one file twice, or a copy) would select on the training data.
+            if train == valid {
+                anyhow::bail!(
+                    "--train-csv {} and --valid-csv {} are the same data: the grid search would \
+                     choose the hyper-parameters on the training rows (give a validation split, \
+                     e.g. `grit dataset --split valid`)",
+                    t.display(),
+                    v.display()
+                );
+            }
             (train, valid)
         }
         _ => {
