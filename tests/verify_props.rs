@@ -360,6 +360,11 @@ fn proposition_file_errors_name_file_and_line() {
         ("x: forall A: P[B] > 0.5\n", 1, "unknown goal name 'B'"),
         ("# c\n\ny: forall A: in_correct_lane[A] > 1\n", 3, "Boolean"),
         ("z: forall G1.sideways: true\n", 1, "unknown goal type"),
+        (
+            "two: forall A = G0.straight_on, B = G0.straight_on: P[A] > 0\n",
+            1,
+            "'A' and 'B' both bind G0.straight_on: a tree is one goal of a scene",
+        ),
         ("w: forall A: (L[A] > 0\n", 1, "expected ')'"),
         ("v: forall A: path_to_goal_length > 1\n", 1, "per goal"),
         ("u: forall A: L[A] > 0 L[A]\n", 1, "unexpected"),

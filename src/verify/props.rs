@@ -863,6 +863,13 @@ fn parse_line(line: &str, lineno: usize) -> Result<UserProp, String> {
         if bindings.iter().any(|x: &Binding| x.name == b.name) {
             return Err(format!("goal name '{}' bound twice", b.name));
         }
+        if let Some(x) = bindings.iter().find(|x| b.fixed.is_some() && x.fixed == b.fixed) {
+            let (g, ty) = b.fixed.expect("checked");
+            return Err(format!(
+                "'{}' and '{}' both bind G{g}.{ty}: a tree is one goal of a scene (bind it once)",
+                x.name, b.name
+            ));
+        }
         bindings.push(b);
         if !p.eat_op(",") {
             break;
