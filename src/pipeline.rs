@@ -233,8 +233,8 @@ fn net_sha(scenario: &Scenario) -> Result<String, Error> {
     Ok(crate::util::sha256_hex(&bytes))
 }
 
-/// Whether recording `id` must be (re-)simulated into `dir`: its files are missing, or its
-/// stamp records other parameters or another net. A recording whose stamp names another
+/// Why recording `id` must be (re-)simulated into `dir`, if it must: its files are missing, or
+/// its stamp records other parameters or another net. A recording whose stamp names another
 /// scenario is refused, not replaced: the directory belongs to that scenario's runs.
 fn needs_simulation(
     dir: &Path,
@@ -242,14 +242,14 @@ fn needs_simulation(
     scenario: &str,
     params: &SimulateParams,
     net: &str,
-) -> Result<bool, Error> {
+) -> Result<Option<&'static str>, Error> {
     let tracks = dir.join(&data::ind::file_names(id)[0]);
     if !tracks.is_file() {
-        return Ok(true);
+        return Ok(Some("it is missing"));
     }
     let stamp = stamp_path(dir, id);
     if !stamp.is_file() {
-        return Ok(false); // the user's own recording
+        return Ok(None); // the user's own recording
     }
     match std::fs::read_to_string(&stamp)
         .ok()
@@ -262,8 +262,12 @@ fn needs_simulation(
             dir.display(),
             s.scenario
         ))),
-        Some(s) => Ok(s.params != *params || s.net_sha256 != net),
-        None => Ok(true),
+        Some(s) if s.net_sha256 != net => Ok(Some("it was simulated on another version of the net")),
+        Some(s) if s.params != *params => Ok(Some(
+            "it was simulated with other parameters (duration, demand or settings)",
+        )),
+        Some(_) => Ok(None),
+        None => Ok(Some("its simulation stamp does not read")),
     }
 }
 
@@ -285,28 +289,37 @@ pub fn ensure_simulated(
         if let Some(d) = sim.duration {
             params.duration = d;
         }
-        if needs_simulation(dir, id, &scenario.name, &params, &net)? {
-            todo.push(params);
+        if let Some(why) = needs_simulation(dir, id, &scenario.name, &params, &net)? {
+            todo.push((params, why));
         }
     }
     if todo.is_empty() {
         return Ok(Vec::new());
     }
-    let total: f64 = todo.iter().map(|p| p.duration).sum();
+    let total: f64 = todo.iter().map(|(p, _)| p.duration).sum();
     progress.stage(
         &format!("simulating {} ({} seeds)", scenario.name, todo.len()),
         total.ceil() as u64,
     );
     let mut done = 0.0;
     let mut out = Vec::new();
-    for params in todo {
+    for (params, why) in todo {
         let (rec, summary) = {
             let _guard = crate::sumo::test_lock();
             progress.message(&format!("seed {}", params.seed));
             simulate_scenario(scenario, &params, |t, _| progress.set((done + t) as u64))?
         };
         done += params.duration;
-        data::write_recording(dir, &rec)?;
+        let id = rec.meta.id;
+        // The directory may be the user's (read-only, say): the error says what was being done.
+        let writing = |e: &dyn std::fmt::Display| {
+            Error::Other(format!(
+                "writing recording {id:02} of scenario '{}' into {} (simulated because {why}): {e}",
+                scenario.name,
+                dir.display()
+            ))
+        };
+        data::write_recording(dir, &rec).map_err(|e| writing(&e))?;
         let stamp = SimulationStamp {
             scenario: scenario.name.clone(),
             net_sha256: net.clone(),
@@ -314,8 +327,7 @@ pub fn ensure_simulated(
             summary: summary.clone(),
         };
         let json = serde_json::to_string_pretty(&stamp).map_err(|e| Error::Other(e.to_string()))? + "\n";
-        let id = rec.meta.id;
-        crate::util::write_bytes_atomic(&stamp_path(dir, id), json.as_bytes())?;
+        crate::util::write_bytes_atomic(&stamp_path(dir, id), json.as_bytes()).map_err(|e| writing(&e))?;
         out.push(summary);
     }
     progress.finish();

@@ -63,6 +63,34 @@ fn cache_simulates_missing_and_stale_seeds_and_keeps_user_recordings() {
 }
 
 #[test]
+fn a_recording_that_cannot_be_written_says_why_it_was_simulated() {
+    let sc = Scenario::by_name("t_junction").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rec");
+    pipeline::load_recordings(&sc, &inputs(&dir, 4.0), &[5], &NoProgress).unwrap();
+    // A name taken by a directory stands for any unwritable recordings directory.
+    let meta = dir.join("05_tracksMeta.csv");
+    std::fs::remove_file(&meta).unwrap();
+    std::fs::create_dir(&meta).unwrap();
+    let err = pipeline::load_recordings(&sc, &inputs(&dir, 6.0), &[5], &NoProgress)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains(&format!(
+            "writing recording 05 of scenario 't_junction' into {} (simulated because it was \
+             simulated with other parameters",
+            dir.display()
+        )) && err.contains("05_tracksMeta.csv"),
+        "{err}"
+    );
+    std::fs::remove_file(dir.join("05_tracks.csv")).unwrap();
+    let err = pipeline::load_recordings(&sc, &inputs(&dir, 6.0), &[5], &NoProgress)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("(simulated because it is missing)"), "{err}");
+}
+
+#[test]
 fn another_scenarios_recording_is_refused_not_replaced() {
     // A recordings directory of t_junction runs given to a roundabout run: the stamped
     // recording is refused with its stamp named, and its files are left as they were.
