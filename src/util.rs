@@ -69,15 +69,52 @@ fn check_dir_target(dir: &Path) -> Result<(), IoError> {
     Ok(())
 }
 
-/// Checks, without writing anything, that [`write_atomic`] (or [`temp_beside`] and
-/// [`persist`]) can put a file at each of `paths`: its directory, if it exists, is a
-/// directory, and the path itself is not a directory (which a rename cannot replace). A
-/// command that checks all its outputs first leaves its output directory as it was when it
-/// refuses one. The error names the path.
+/// Checks that [`write_atomic`] (or [`temp_beside`] and [`persist`]) can put a file at each
+/// of `paths`: its directory, if it exists, is a directory, the path itself is not a directory
+/// (which a rename cannot replace), and a file can be created in the nearest directory that
+/// exists (a probe, removed at once, is all it writes: a read-only file system or directory is
+/// found before any work, not after it). A command that checks all its outputs first leaves its output
+/// directory as it was when it refuses one. The error names the path.
 pub fn check_file_targets<P: AsRef<Path>>(paths: &[P]) -> Result<(), IoError> {
+    let mut probed: Vec<PathBuf> = Vec::new();
     for p in paths {
         let p = p.as_ref();
-        check_dir_target(&dir_of(p))?;
+        let dir = dir_of(p);
+        check_dir_target(&dir)?;
+        let existing = dir
+            .ancestors()
+            .map(|a| {
+                if a.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    a
+                }
+            })
+            .find(|a| a.is_dir())
+            .map(Path::to_path_buf);
+        if let Some(d) = existing.filter(|d| !probed.contains(d)) {
+            // A name of this process's own (no other writer picks it); removed at once.
+            static PROBES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+            let n = PROBES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            let probe = d.join(format!(".tmp-probe-{}-{n}", std::process::id()));
+            match std::fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&probe)
+            {
+                Ok(f) => {
+                    drop(f);
+                    let _ = std::fs::remove_file(&probe);
+                }
+                Err(e) => {
+                    return Err(IoError::new(
+                        p,
+                        std::io::Error::new(e.kind(), format!("cannot write into {}: {e}", d.display())),
+                    ))
+                }
+            }
+            probed.push(d);
+        }
         // Not following a symbolic link: a rename replaces the link, whatever it points to.
         if std::fs::symlink_metadata(p).is_ok_and(|m| m.is_dir()) {
             return Err(IoError::new(
@@ -338,8 +375,22 @@ mod target_tests {
             assert!(e.to_string().contains(what), "{e}");
             assert!(write_bytes_atomic(&target, b"y").is_err());
         }
-        // Nothing was written by the checks.
+        // Nothing was written by the checks (the probes are gone).
         assert!(!d.join("new.csv").exists() && !d.join("sub").exists());
+        let left: Vec<_> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left.len(), 2, "{left:?}");
+        // A directory no file can be created in (procfs refuses even root), found before
+        // any work and named with the OS's reason.
+        #[cfg(target_os = "linux")]
+        {
+            let e = check_file_targets(&[std::path::Path::new("/proc/grit-probe/out.csv")]).unwrap_err();
+            assert_eq!(e.path, std::path::Path::new("/proc/grit-probe/out.csv"));
+            assert!(e.to_string().contains("cannot write into /proc: "), "{e}");
+            assert!(!e.to_string().contains(".tmp-probe"), "{e}");
+        }
         // A symbolic link to a directory is replaced by a rename, not refused.
         #[cfg(unix)]
         {
