@@ -1240,12 +1240,19 @@ fn report_markdown(
         s,
         "\n## Training\n\nGrid search over Laplace α × ccp_alpha, trained on the train seeds, chosen by \
          validation accuracy (`grid.csv`). Chosen: α = {}, ccp_alpha = {}; {} trees, {} nodes \
-         (`{}.json`).\n\n```\n{}```\n",
+         (`{}.json`).{}\n\n```\n{}```\n",
         grid.best.alpha,
         grid.best.ccp_alpha,
         grid.model.trees.len(),
         grid.model.trees.iter().map(|t| t.tree.nodes.len()).sum::<usize>(),
         scenario.name,
+        match grid.on_edge() {
+            e if e.is_empty() => String::new(),
+            e => format!(
+                " On the grid's edge: {}; a wider grid may choose beyond.",
+                e.join(", ")
+            ),
+        },
         grid_table(grid)
     );
     let _ = writeln!(

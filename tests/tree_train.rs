@@ -250,6 +250,17 @@ fn grid_search_chooses_by_validation_accuracy() {
     )
     .unwrap();
     assert_eq!(again, r);
+    // A chosen value at its axis's end is named, one inside is not; a one-value axis never.
+    let mut edge = r.clone();
+    edge.best.alpha = 10.0;
+    edge.best.ccp_alpha = 0.002;
+    assert_eq!(edge.on_edge(), ["alpha 10 is the largest tried"]);
+    edge.best.alpha = 1.0;
+    assert!(edge.on_edge().is_empty());
+    edge.best.ccp_alpha = 0.0;
+    assert_eq!(edge.on_edge(), ["ccp_alpha 0 is the smallest tried"]);
+    edge.table.retain(|p| p.ccp_alpha == 0.0);
+    assert!(edge.on_edge().is_empty());
 }
 
 fn tmp() -> tempfile::TempDir {

@@ -132,5 +132,12 @@ pub fn run(a: TrainArgs) -> anyhow::Result<()> {
         grid.model.trees.iter().map(|t| t.tree.nodes.len()).sum::<usize>(),
         out.display()
     )?;
+    let edge = grid.on_edge();
+    if !edge.is_empty() {
+        outln!(
+            "note: {}: a wider grid (--alphas, --ccp-alphas) may choose beyond",
+            edge.join(", ")
+        )?;
+    }
     Ok(())
 }

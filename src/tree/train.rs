@@ -283,6 +283,41 @@ pub struct GridResult {
     pub model: GritModel,
 }
 
+impl GridResult {
+    /// The chosen values that lie on the edge of their grid axis (an axis of two or more
+    /// values), where a wider grid might choose beyond them: e.g. `"ccp_alpha 0.01 is the
+    /// largest tried"`. Empty when both are inside their axes (or an axis has one value).
+    pub fn on_edge(&self) -> Vec<String> {
+        let axis = |f: fn(&GridPoint) -> f64| {
+            let mut v: Vec<f64> = self.table.iter().map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            v
+        };
+        let mut out = Vec::new();
+        for (name, values, chosen) in [
+            ("alpha", axis(|p| p.alpha), self.best.alpha),
+            ("ccp_alpha", axis(|p| p.ccp_alpha), self.best.ccp_alpha),
+        ] {
+            if values.len() < 2 {
+                continue;
+            }
+            let end = if values.last() == Some(&chosen) {
+                "largest"
+            } else if values.first() == Some(&chosen) {
+                "smallest"
+            } else {
+                continue;
+            };
+            out.push(format!(
+                "{name} {} is the {end} tried",
+                crate::util::short_num(chosen)
+            ));
+        }
+        out
+    }
+}
+
 /// Checks the grid of a [`grid_search`]: at least one α and one ccp_alpha, each valid
 /// ([`check_alpha`], [`check_ccp_alpha`]) and each given once (a repeated value would only
 /// repeat grid points: the same models, scored twice). Errors name the value.
