@@ -62,7 +62,17 @@ pub enum StressError {
     /// More replicates per setting than [`MAX_SEEDS`] ([`check_seeds`]).
     #[error("{0} is more than {MAX_SEEDS} (run fewer replicates per setting, or several stress runs)")]
     TooManySeeds(u32),
-    /// Jobs failed (the others' results are in the report).
+    /// A setting's run would be refused ([`check_settings`]): its demand is invalid or too
+    /// large for the duration. Found before any run.
+    #[error("setting {setting}: {source}")]
+    Setting {
+        /// The setting's label ([`Setting::label`]).
+        setting: String,
+        /// Why the run would be refused ([`crate::simulate::check_params`]).
+        source: Box<crate::Error>,
+    },
+    /// Jobs failed (when some succeeded, the others' results are in the report; when none
+    /// did, [`run_stress`] returns this error and there is no report).
     #[error("{n} of {total} stress jobs failed; first: {first}")]
     Failed {
         /// Failed jobs.
@@ -260,8 +270,11 @@ pub fn handle_job(params: &serde_json::Value) -> Result<serde_json::Value, Strin
 pub struct SettingResult {
     /// The setting.
     pub setting: Setting,
-    /// Seeds run (successful replicates).
+    /// Seeds run (successful replicates), in replicate order.
     pub seeds: Vec<u64>,
+    /// Seeds of the replicates that failed (their errors are in [`StressReport::failures`]),
+    /// in replicate order: with [`Self::seeds`], every seed the setting tried.
+    pub failed_seeds: Vec<u64>,
     /// Vehicles seen over the replicates.
     pub vehicles: u64,
     /// Vehicles scored over the replicates.
@@ -287,8 +300,30 @@ pub struct StressReport {
     pub failures: Vec<(String, u64, String)>,
 }
 
+/// Checks the run of every setting before any runs, as each replicate's run will check it
+/// ([`crate::simulate::check_params`]: a valid demand of at most
+/// [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles in `duration` seconds), as `grit batch`
+/// checks a stress entry's grid. The first setting refused is named ([`StressError::Setting`]).
+pub fn check_settings(scenario: &Scenario, settings: &[Setting], duration: f64) -> Result<(), crate::Error> {
+    for s in settings {
+        let mut params =
+            crate::simulate::SimulateParams::for_scenario(scenario, derive_seed(&scenario.name, s, 0))?;
+        params.duration = duration;
+        s.apply(&mut params.demand);
+        crate::simulate::check_params(scenario, &params).map_err(|e| StressError::Setting {
+            setting: s.label(),
+            source: Box::new(e),
+        })?;
+    }
+    Ok(())
+}
+
 /// Runs the grid on `pool` (workers started with the `grit cosim-worker` subcommand, see
-/// [`WorkerPool::worker_args`]).
+/// [`WorkerPool::worker_args`]). Every setting is checked first ([`check_settings`]): a
+/// refused one fails the call before any run. A replicate that fails does not stop the others:
+/// its seed is kept in [`SettingResult::failed_seeds`] and its error in
+/// [`StressReport::failures`]; when every replicate fails there is nothing to report and the
+/// call fails with [`StressError::Failed`].
 #[allow(clippy::too_many_arguments)]
 pub fn run_stress(
     scenario: &Scenario,
@@ -307,6 +342,7 @@ pub fn run_stress(
     if settings.is_empty() {
         return Err(StressError::Param("no settings".into()).into());
     }
+    check_settings(scenario, settings, duration)?;
     let m = GritModel::load(model)?;
     cosim::check_model(&m, scenario, model)?;
     let model = std::path::absolute(model).map_err(|e| crate::Error::Io {
@@ -331,8 +367,17 @@ pub fn run_stress(
         }
     }
     let results = pool.run(&jobs);
-    type Pooled = (Vec<u64>, u64, u64, Vec<SamplePosterior>, Vec<SamplePosterior>);
-    let mut per: Vec<Pooled> = vec![(Vec::new(), 0, 0, Vec::new(), Vec::new()); settings.len()];
+    let total = results.len();
+    #[derive(Clone, Default)]
+    struct Pooled {
+        seeds: Vec<u64>,
+        failed: Vec<u64>,
+        vehicles: u64,
+        scored: u64,
+        grit: Vec<SamplePosterior>,
+        no_dt: Vec<SamplePosterior>,
+    }
+    let mut per: Vec<Pooled> = vec![Pooled::default(); settings.len()];
     let mut failures = Vec::new();
     for ((si, seed), res) in meta.into_iter().zip(results) {
         match res.and_then(|v| {
@@ -344,17 +389,30 @@ pub fn run_stress(
         }) {
             Ok(r) => {
                 let p = &mut per[si];
-                p.0.push(seed);
-                p.1 += r.vehicles;
-                p.2 += r.scored_vehicles;
-                p.3.extend(r.grit);
-                p.4.extend(r.no_dt);
+                p.seeds.push(seed);
+                p.vehicles += r.vehicles;
+                p.scored += r.scored_vehicles;
+                p.grit.extend(r.grit);
+                p.no_dt.extend(r.no_dt);
             }
-            Err(f) => failures.push((settings[si].label(), seed, f.to_string())),
+            Err(f) => {
+                per[si].failed.push(seed);
+                failures.push((settings[si].label(), seed, f.to_string()));
+            }
         }
     }
+    // Nothing ran: no report, only the error.
+    if failures.len() == total {
+        let (l, seed, e) = &failures[0];
+        return Err(StressError::Failed {
+            n: total,
+            total,
+            first: format!("{l} seed {seed}: {e}"),
+        }
+        .into());
+    }
     let mut out = Vec::new();
-    for (s, (seeds, vehicles, scored, g, n)) in settings.iter().zip(per) {
+    for (s, p) in settings.iter().zip(per) {
         let ev = |m: &str, x: &[SamplePosterior]| -> Result<Option<MethodEval>, crate::Error> {
             if x.is_empty() {
                 return Ok(None);
@@ -363,11 +421,12 @@ pub fn run_stress(
         };
         out.push(SettingResult {
             setting: *s,
-            seeds,
-            vehicles,
-            scored_vehicles: scored,
-            grit: ev(METHOD_GRIT, &g)?,
-            no_dt: ev(METHOD_NO_DT, &n)?,
+            seeds: p.seeds,
+            failed_seeds: p.failed,
+            vehicles: p.vehicles,
+            scored_vehicles: p.scored,
+            grit: ev(METHOD_GRIT, &p.grit)?,
+            no_dt: ev(METHOD_NO_DT, &p.no_dt)?,
         });
     }
     Ok(StressReport {
@@ -377,6 +436,11 @@ pub fn run_stress(
         settings: out,
         failures,
     })
+}
+
+/// Seeds as a `;`-separated CSV field.
+fn semicolon_list(seeds: &[u64]) -> String {
+    seeds.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(";")
 }
 
 fn f6(v: f64) -> String {
@@ -407,10 +471,12 @@ pub fn report_files(dir: &Path) -> Vec<PathBuf> {
 
 /// Writes the report into `dir`: `stress.csv` (one row per setting: accuracy and normalised
 /// entropy averaged over the fractions and over all samples with SEM clustered by vehicle,
-/// for GRIT and GRIT-no-DT, and the replicates' seeds, `;`-separated), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
+/// for GRIT and GRIT-no-DT, the seeds of the replicates that ran (`seed_list`) and of those
+/// that failed (`failed_seed_list`), `;`-separated), `stress_per_fraction.csv` (per setting, method and fraction), `stress.{svg,png}`
 /// (GRIT's accuracy and entropy against the fraction observed, one curve per setting),
 /// `stress_settings.{svg,png}` (accuracy and entropy over all samples per setting, ±SEM, GRIT
-/// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt`; removes
+/// as bars and GRIT-no-DT as diamonds: where predictions degrade) and `summary.txt` (the
+/// table, each setting's seeds, the failed ones marked, and every failure's error); removes
 /// the report files of an earlier run that this one does not write. Returns the paths and the
 /// summary text.
 pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>, String), crate::Error> {
@@ -418,7 +484,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
     let mut csv = String::from(
         "density,sigma,speed_dev,seeds,vehicles,scored_vehicles,samples,\
          grit_accuracy_avg,grit_norm_entropy_avg,grit_accuracy,grit_accuracy_sem,grit_norm_entropy,grit_norm_entropy_sem,\
-         no_dt_accuracy_avg,no_dt_norm_entropy_avg,seed_list\n",
+         no_dt_accuracy_avg,no_dt_norm_entropy_avg,seed_list,failed_seed_list\n",
     );
     let mut pf = String::from("density,sigma,speed_dev,method,fraction_observed,n,accuracy,accuracy_sem,norm_entropy,norm_entropy_sem\n");
     let mut txt = format!(
@@ -450,7 +516,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         let n = s.grit.as_ref().map(|e| e.overall.n).unwrap_or(0);
         let o = s.grit.as_ref().map(|e| e.overall.clone());
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             st.density,
             st.sigma,
             st.speed_dev,
@@ -466,17 +532,19 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             f6(o.as_ref().map(|m| m.norm_entropy.sem).unwrap_or(f64::NAN)),
             f6(avg(&s.no_dt, true)),
             f6(avg(&s.no_dt, false)),
-            s.seeds
-                .iter()
-                .map(|x| x.to_string())
-                .collect::<Vec<_>>()
-                .join(";"),
+            semicolon_list(&s.seeds),
+            semicolon_list(&s.failed_seeds),
         ));
         if n == 0 {
             txt.push_str(&format!(
-                "{:<40} {:>7}   no samples: no vehicle was scored\n",
+                "{:<40} {:>7}   no samples: {}\n",
                 st.label(),
-                n
+                n,
+                if s.seeds.is_empty() {
+                    "every replicate failed"
+                } else {
+                    "no vehicle was scored"
+                }
             ));
         } else {
             txt.push_str(&format!(
@@ -490,8 +558,17 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         }
         // The seeds, so that one replicate can be rerun (`grit cosim --seed S` with the
         // setting's parameters).
+        let failed = if s.failed_seeds.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "{}failed {}",
+                if s.seeds.is_empty() { "" } else { "; " },
+                crate::util::comma_list(&s.failed_seeds)
+            )
+        };
         txt.push_str(&format!(
-            "{:<40} seeds {}\n",
+            "{:<40} seeds {}{failed}\n",
             "",
             crate::util::comma_list(&s.seeds)
         ));
@@ -688,6 +765,7 @@ mod tests {
         let with = SettingResult {
             setting,
             seeds: vec![7],
+            failed_seeds: vec![],
             vehicles: 10,
             scored_vehicles: 10,
             grit: Some(eval::evaluate(METHOD_GRIT, &samples).unwrap()),

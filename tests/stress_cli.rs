@@ -62,7 +62,7 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
     );
     // The seeds of each setting's replicates, as derived, in the table and the summary.
     let header: Vec<&str> = rows[0].split(',').collect();
-    assert_eq!(header.last(), Some(&"seed_list"));
+    assert_eq!(header[header.len() - 2..], ["seed_list", "failed_seed_list"]);
     let summary = std::fs::read_to_string(a.join("summary.txt")).unwrap();
     for (row, density) in [(rows[1], 0.5), (rows[2], 1.5)] {
         let sc = grit_sumo::scenario::Scenario::by_name("t_junction").unwrap();
@@ -73,7 +73,7 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
             speed_dev: demand.speed_dev,
         };
         let seed = grit_sumo::stress::derive_seed("t_junction", &setting, 0);
-        assert_eq!(row.split(',').next_back(), Some(&*seed.to_string()), "{row}");
+        assert!(row.ends_with(&format!(",{seed},")), "{row}");
         assert!(summary.contains(&format!("seeds {seed}\n")), "{summary}");
     }
     // More traffic, more vehicles.
@@ -154,4 +154,141 @@ fn an_output_name_taken_by_a_directory_is_refused_before_any_run() {
         .unwrap();
     assert_eq!(tree(&out), before, "--out changed");
     assert_refused_as_directory(&o, &last);
+}
+
+#[test]
+fn a_setting_whose_run_would_be_refused_stops_stress_before_any_run() {
+    // density 1000 for 1000 s asks for about 305 556 vehicles, more than a run may have: the
+    // setting is named, as `grit batch` names it, no worker starts and nothing is written.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("st");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "stress",
+            "--scenario",
+            "t_junction",
+            "--sweep",
+            "density=1000",
+            "--seeds",
+            "1",
+            "--duration",
+            "1000",
+            "--workers",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("setting density=1000,sigma=0.5,speed_dev=0.1: scenario 't_junction': the demand asks for about 305556 vehicles")
+            && err.contains("limit of 100000 vehicles per run"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("grit worker") && !err.contains("jobs failed"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing is written");
+}
+
+/// A stand-in for `grit cosim-worker` (a shell script): a replicate whose seed is in `fail`
+/// fails with `boom <seed>`, every other one returns `vehicles` vehicles and no samples.
+fn fake_worker(dir: &std::path::Path, fail: &[u64]) -> grit_sumo::sumo::worker::WorkerPool {
+    use std::os::unix::fs::PermissionsExt;
+    let result = grit_sumo::stress::StressJobResult {
+        grit: vec![],
+        no_dt: vec![],
+        vehicles: 4,
+        scored_vehicles: 0,
+        overhead: Default::default(),
+    };
+    let mut script = String::from("#!/bin/sh\njob=$(cat)\ncase \"$job\" in\n");
+    for s in fail {
+        script.push_str(&format!(
+            "  *'\"seed\":{s},'*) echo 'GRIT-WORKER-RESULT {{\"err\":\"boom {s}\"}}'; exit 1;;\n"
+        ));
+    }
+    script.push_str(&format!(
+        "esac\necho 'GRIT-WORKER-RESULT {{\"ok\":{}}}'\n",
+        serde_json::to_string(&result).unwrap()
+    ));
+    let exe = dir.join("fake-worker.sh");
+    std::fs::write(&exe, script).unwrap();
+    std::fs::set_permissions(&exe, std::fs::Permissions::from_mode(0o755)).unwrap();
+    grit_sumo::sumo::worker::WorkerPool::new(exe, 2)
+}
+
+#[test]
+fn failed_replicates_keep_their_seeds_in_the_report_and_all_failed_is_no_report() {
+    use grit_sumo::stress::{self, Setting, StressError};
+    let scenario = Scenario::by_name("t_junction").unwrap();
+    let model = grit_sumo::util::repo_dir().join("models/t_junction.json");
+    let demand = &grit_sumo::scenario::synthetic::sumo_source(&scenario)
+        .unwrap()
+        .demand;
+    let settings: Vec<Setting> = [0.5, 1.5]
+        .map(|density| Setting {
+            density,
+            sigma: demand.sigma,
+            speed_dev: demand.speed_dev,
+        })
+        .to_vec();
+    let seed = |s: usize, r: u32| stress::derive_seed("t_junction", &settings[s], r);
+    let tmp = tempfile::tempdir().unwrap();
+    // Replicate 1 of the second setting fails: its seed is listed as failed, beside the seed
+    // that ran, in the table and the summary, with its error.
+    let pool = fake_worker(tmp.path(), &[seed(1, 1)]);
+    let report = stress::run_stress(&scenario, &model, &settings, 2, 5.0, 1, &pool).unwrap();
+    assert_eq!(report.settings[0].seeds, [seed(0, 0), seed(0, 1)]);
+    assert!(report.settings[0].failed_seeds.is_empty());
+    assert_eq!(report.settings[1].seeds, [seed(1, 0)]);
+    assert_eq!(report.settings[1].failed_seeds, [seed(1, 1)]);
+    assert_eq!(report.settings[1].vehicles, 4);
+    assert_eq!(report.failures.len(), 1);
+    let out = tmp.path().join("out");
+    std::fs::create_dir(&out).unwrap();
+    let (_, summary) = stress::write_stress_report(&out, &report).unwrap();
+    assert!(
+        summary.contains(&format!("seeds {}; failed {}\n", seed(1, 0), seed(1, 1))),
+        "{summary}"
+    );
+    assert!(
+        summary.contains(&format!("seed {}: boom {}", seed(1, 1), seed(1, 1))),
+        "{summary}"
+    );
+    let table = std::fs::read_to_string(out.join("stress.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = table.lines().map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows[0][rows[0].len() - 2..], ["seed_list", "failed_seed_list"]);
+    assert_eq!(
+        rows[2][rows[2].len() - 2..],
+        [seed(1, 0).to_string(), seed(1, 1).to_string()]
+    );
+    assert_eq!(rows[2][3], "1", "replicates that ran: {table}");
+    assert_eq!(
+        rows[1].last().unwrap(),
+        &"",
+        "no failed seed in the first setting: {table}"
+    );
+    // Every replicate fails: nothing to report, the error names the first failure.
+    let all: Vec<u64> = (0..2)
+        .flat_map(|s| (0..2).map(move |r| (s, r)))
+        .map(|(s, r)| seed(s, r))
+        .collect();
+    let pool = fake_worker(tmp.path(), &all);
+    match stress::run_stress(&scenario, &model, &settings, 2, 5.0, 1, &pool) {
+        Err(grit_sumo::Error::Stress(e @ StressError::Failed { n: 4, total: 4, .. })) => {
+            let msg = e.to_string();
+            assert!(
+                msg.contains(&format!(
+                    "density=0.5,sigma=0.5,speed_dev=0.1 seed {}: boom",
+                    seed(0, 0)
+                )),
+                "{msg}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
 }

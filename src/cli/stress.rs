@@ -51,13 +51,11 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
     // Every output is checked before the runs and before anything is written: a refused one
     // leaves --out as it was.
     grit_sumo::util::check_file_targets(&stress::report_files(&a.out))?;
-    for s in &settings {
-        let mut d = (*src.demand).clone();
-        s.apply(&mut d);
-        synthetic::validate_demand(&scenario, &d)?;
-    }
-    let (_, model) = load_model(&scenario, a.model.as_deref())?;
     let duration = a.duration.unwrap_or(src.sim.duration);
+    // Every setting's run is checked before any runs, as `grit batch` checks a stress entry
+    // (`run_stress` checks again; this is before the model is read).
+    stress::check_settings(&scenario, &settings, duration)?;
+    let (_, model) = load_model(&scenario, a.model.as_deref())?;
     let workers = a
         .workers
         .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
@@ -77,8 +75,10 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
         a.seeds,
         if workers == 1 { "" } else { "s" }
     ));
-    let report = stress::run_stress(&scenario, &model, &settings, a.seeds, duration, a.every, &pool)?;
+    // When every run fails there is nothing to report: the error alone, nothing written.
+    let report = stress::run_stress(&scenario, &model, &settings, a.seeds, duration, a.every, &pool);
     bar.finish_and_clear();
+    let report = report?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let (_, txt) = stress::write_stress_report(&a.out, &report)?;
     out!("{txt}")?;
