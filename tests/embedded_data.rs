@@ -295,6 +295,78 @@ fn grit_scenarios_lists_the_data_directory_and_names_a_broken_file() {
 }
 
 #[test]
+fn grit_scenarios_says_a_default_model_is_broken() {
+    // A truncated default model (cosim would refuse it: "not a GRIT model") and one trained
+    // for another scenario: both listed as `broken` with their error, the exit status non-zero;
+    // the good models still `yes`.
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = data_dir_with_a_copy(tmp.path());
+    let models = dir.join("models");
+    let good = std::fs::read(models.join("t_junction.json")).unwrap();
+    std::fs::write(models.join("t_junction.json"), &good[..200]).unwrap();
+    std::fs::write(models.join("t_copy.json"), &good).unwrap();
+    let list = |json: bool| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_grit"));
+        c.arg("scenarios").env("GRIT_DATA_DIR", &dir);
+        if json {
+            c.arg("--json");
+        }
+        c.output().unwrap()
+    };
+    let o = list(false);
+    let text = String::from_utf8_lossy(&o.stdout);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{text}");
+    assert!(!err.contains("panicked"), "{err}");
+    let lines: Vec<&str> = text.lines().collect();
+    let at = |name: &str| {
+        lines
+            .iter()
+            .position(|l| l.starts_with(&format!("{name} ")))
+            .unwrap()
+    };
+    let t = at("t_junction");
+    assert!(lines[t].contains(" broken "), "{text}");
+    assert!(
+        lines[t + 1].contains("model error:")
+            && lines[t + 1].contains("t_junction.json")
+            && lines[t + 1].contains("not a GRIT model"),
+        "{text}"
+    );
+    let c = at("t_copy");
+    assert!(lines[c].contains(" broken "), "{text}");
+    assert!(
+        lines[c + 1].contains("trained for scenario 't_junction', not 't_copy'"),
+        "{text}"
+    );
+    assert!(lines[at("roundabout")].contains(" yes "), "{text}");
+    assert!(!lines[at("roundabout") + 1].contains("model error"), "{text}");
+    assert!(
+        err.contains("2 default model(s) do not load or do not fit their scenario: t_copy, t_junction"),
+        "{err}"
+    );
+    let o = list(true);
+    assert!(!o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let row = |name: &str| {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .find(|r| r["name"] == name)
+            .unwrap()
+            .clone()
+    };
+    let tj = row("t_junction");
+    assert!(tj["model"].as_str().unwrap().ends_with("models/t_junction.json"));
+    assert!(
+        tj["model_error"].as_str().unwrap().contains("not a GRIT model"),
+        "{tj}"
+    );
+    assert!(row("roundabout")["model_error"].is_null());
+    assert!(row("bendplatz")["model_error"].is_null());
+}
+
+#[test]
 fn processes_extracting_at_once_all_end_with_one_complete_copy() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("cache").join("data-race");
