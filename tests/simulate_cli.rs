@@ -310,7 +310,29 @@ fn bad_input_is_a_clear_error() {
     // command that takes them, before any work: a huge density would only queue vehicles.
     // Each is `grit <command> --scenario t_junction --out o <rest>`.
     let stress = ["--sweep", "density=1", "--seeds", "1"];
-    let range_cases: [(&str, Vec<&str>, &str); 9] = [
+    let range_cases: [(&str, Vec<&str>, &str); 13] = [
+        // A negative number is the option's value, refused with its range, not taken for an
+        // option clap does not know (`unexpected argument '-5'`).
+        (
+            "simulate",
+            vec!["--seed", "1", "--duration", "-5"],
+            "-5 s is not in (0, 10000000] simulated seconds",
+        ),
+        (
+            "cosim",
+            vec!["--duration", "-inf"],
+            "-inf s is not in (0, 10000000] simulated seconds",
+        ),
+        (
+            "simulate",
+            vec!["--seed", "1", "--goal-shares", "-1,1,1"],
+            "goal shares must be finite numbers ≥ 0, got -1",
+        ),
+        (
+            "stress",
+            vec!["--sweep", "density=1", "--seeds", "-1"],
+            "\"-1\" is not a positive integer",
+        ),
         (
             "simulate",
             vec!["--seed", "1", "--density", "1e5"],

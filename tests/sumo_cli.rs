@@ -153,3 +153,23 @@ fn sim_run_refuses_times_that_give_no_step() {
         assert!(err.contains(needle), "'{needle}' not in {err}");
     }
 }
+
+#[test]
+fn sumo_arguments_after_a_double_dash_are_passed_as_they_are() {
+    // `-1` after `--` is SUMO's, a separate argument (not joined to the option before it as
+    // `grit`'s own negative option values are): SUMO names both.
+    let out = grit()
+        .args(["sim", "run", "--net"])
+        .arg(data("tjunction.net.xml"))
+        .arg("--routes")
+        .arg(data("tjunction.rou.xml"))
+        .args(["--end", "10", "--", "--no-such-option", "-1"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("On processing option '--no-such-option'") && err.contains("On processing option '-1'"),
+        "{err}"
+    );
+}

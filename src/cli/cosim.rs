@@ -36,13 +36,13 @@ pub struct CosimArgs {
     #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Multiplies every arm's traffic density, 0..1000.
-    #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::density_arg)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
-    #[arg(long, value_parser = super::sigma_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::sigma_arg)]
     pub sigma: Option<f64>,
     /// Standard deviation of the drivers' speed factor, 0..10.
-    #[arg(long, value_parser = super::speed_dev_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::speed_dev_arg)]
     pub speed_dev: Option<f64>,
     /// Report directory.
     #[arg(long, default_value = "out/cosim", value_parser = super::out_dir_arg)]

@@ -221,11 +221,76 @@ pub(crate) fn every_arg(s: &str) -> Result<u32, String> {
     at_least_one(s)
 }
 
+/// Lets every option that takes values (of `cmd` and of all its subcommands) take a negative
+/// number (`--duration -5`, `--alphas 1 -2`), so that the option's value parser says what the
+/// range is instead of clap taking the number for an unknown option. Positional arguments are
+/// left alone (`grit sim run ... -- SUMO_ARGS` passes everything after `--` to SUMO).
+fn allow_negative_values(cmd: clap::Command) -> clap::Command {
+    cmd.mut_args(|a| {
+        if !a.is_positional() && a.get_action().takes_values() {
+            a.allow_negative_numbers(true)
+        } else {
+            a
+        }
+    })
+    .mut_subcommands(allow_negative_values)
+}
+
+/// Whether a command-line token starts like a negative number, which clap's own test (digits
+/// with at most one dot and one exponent) may miss: a minus and a digit (`-5`, a comma list
+/// `-1,2,3`, a shard `-1/2`), a minus, a dot and a digit (`-.5`), or `-inf` / `-nan` (no option
+/// is named so).
+fn looks_negative(token: &str) -> bool {
+    let Some(rest) = token.strip_prefix('-') else {
+        return false;
+    };
+    match rest.as_bytes() {
+        [d, ..] if d.is_ascii_digit() => true,
+        [b'.', d, ..] => d.is_ascii_digit(),
+        _ => {
+            let first = rest.split(',').next().unwrap_or("");
+            !first.is_empty() && !first.starts_with(['+', '-', '.']) && first.parse::<f64>().is_ok()
+        }
+    }
+}
+
+/// Joins `--option TOKEN` into `--option=TOKEN` when TOKEN starts like a negative number
+/// ([`looks_negative`]): clap then reads it as the option's value (a comma list such as
+/// `--goal-shares -1,2,3`, or `--duration -inf`) and the value parser reports its range.
+/// Everything after a `--` is left as it is (SUMO's arguments).
+fn join_negative_values(args: impl IntoIterator<Item = std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let mut out: Vec<std::ffi::OsString> = Vec::new();
+    let mut escaped = false;
+    for a in args {
+        if !escaped {
+            if a == "--" {
+                escaped = true;
+            } else if let (Some(token), Some(prev)) = (a.to_str(), out.last().and_then(|p| p.to_str())) {
+                if prev.len() > 2 && prev.starts_with("--") && !prev.contains('=') && looks_negative(token) {
+                    let joined = format!("{prev}={token}");
+                    *out.last_mut().expect("a previous argument") = joined.into();
+                    continue;
+                }
+            }
+        }
+        out.push(a);
+    }
+    out
+}
+
+/// The command line parser: [`Cli`] with negative numbers accepted as option values
+/// ([`allow_negative_values`]).
+fn command() -> clap::Command {
+    allow_negative_values(Cli::command())
+}
+
 /// Parses arguments, runs the subcommand, and maps errors to a message and exit code 1.
 pub fn main() -> ExitCode {
     // `--version` shows the linked SUMO version too (known only at run time).
     let version: &'static str = Box::leak(sim::version_string().into_boxed_str());
-    let matches = Cli::command().version(version).get_matches();
+    let matches = command()
+        .version(version)
+        .get_matches_from(join_negative_values(std::env::args_os()));
     let cli = match Cli::from_arg_matches(&matches) {
         Ok(c) => c,
         Err(e) => e.exit(),
@@ -325,6 +390,96 @@ fn init_tracing(filter: Option<&str>) {
 #[cfg(test)]
 mod tests {
     use super::error_message;
+
+    /// Every long option that takes values, with the subcommand path leading to it and whether
+    /// it takes several values at once.
+    fn value_options(cmd: &clap::Command, path: &[String], out: &mut Vec<(Vec<String>, String, bool)>) {
+        for a in cmd.get_arguments() {
+            if let (Some(long), true) = (a.get_long(), a.get_action().takes_values()) {
+                let several = a.get_num_args().is_some_and(|r| r.max_values() > 1);
+                out.push((path.to_vec(), long.to_string(), several));
+            }
+        }
+        for sub in cmd.get_subcommands() {
+            let mut p = path.to_vec();
+            p.push(sub.get_name().to_string());
+            value_options(sub, &p, out);
+        }
+    }
+
+    #[test]
+    fn every_option_takes_a_negative_number_as_its_value() {
+        // `--duration -5` (and a list or `-inf`) reaches the option's value parser, which
+        // says the range, or is taken as a value: never "unexpected argument".
+        let mut opts = Vec::new();
+        value_options(&super::command(), &[], &mut opts);
+        assert!(opts.iter().any(|(p, o, _)| p == &["simulate"] && o == "duration"));
+        assert!(opts
+            .iter()
+            .any(|(p, o, several)| p == &["train"] && o == "alphas" && *several));
+        for (path, opt, several) in &opts {
+            let mut values: Vec<Vec<&str>> = ["-5", "-0.5", "-5,1", "-inf", "-.5", "-1/2"]
+                .map(|v| vec![v])
+                .to_vec();
+            if *several {
+                // A later value of the same option (`--alphas 1 -2`).
+                values.push(vec!["1", "-5"]);
+            }
+            for value in values {
+                let args: Vec<std::ffi::OsString> = std::iter::once("grit".to_string())
+                    .chain(path.iter().cloned())
+                    .chain(std::iter::once(format!("--{opt}")))
+                    .chain(value.iter().map(|v| v.to_string()))
+                    .map(Into::into)
+                    .collect();
+                let r = super::command().try_get_matches_from(super::join_negative_values(args.clone()));
+                if let Err(e) = r {
+                    assert!(
+                        !matches!(
+                            e.kind(),
+                            clap::error::ErrorKind::UnknownArgument | clap::error::ErrorKind::NoEquals
+                        ),
+                        "{args:?}: {e}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn negative_values_are_joined_to_their_option_but_not_after_a_double_dash() {
+        let v = |a: &[&str]| -> Vec<String> {
+            super::join_negative_values(a.iter().map(Into::into))
+                .into_iter()
+                .map(|s| s.into_string().unwrap())
+                .collect()
+        };
+        assert_eq!(
+            v(&[
+                "grit",
+                "--goal-shares",
+                "-1,2",
+                "--duration",
+                "-inf",
+                "--x=1",
+                "-2,3"
+            ]),
+            ["grit", "--goal-shares=-1,2", "--duration=-inf", "--x=1", "-2,3"]
+        );
+        // Not numbers, a lone `--`, and everything after `--` stay as they are.
+        assert_eq!(
+            v(&["grit", "--out", "-x", "--", "-5", "--end", "-1,2"]),
+            ["grit", "--out", "-x", "--", "-5", "--end", "-1,2"]
+        );
+        assert_eq!(
+            v(&["grit", "--a", "--5", "--b", "-+5", "--c", "-.x", "--d", "-infx"]),
+            ["grit", "--a", "--5", "--b", "-+5", "--c", "-.x", "--d", "-infx"]
+        );
+        assert_eq!(
+            v(&["grit", "--shard", "-1/2", "--e", "-NaN"]),
+            ["grit", "--shard=-1/2", "--e=-NaN"]
+        );
+    }
 
     #[test]
     fn error_message_says_each_cause_once() {

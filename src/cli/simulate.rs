@@ -29,13 +29,13 @@ pub struct SimulateArgs {
     #[arg(long, value_parser = super::out_dir_arg)]
     pub out: PathBuf,
     /// Multiplies every arm's traffic density (vehicles per hour), 0..1000.
-    #[arg(long, value_parser = super::density_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::density_arg)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
-    #[arg(long, value_parser = super::sigma_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::sigma_arg)]
     pub sigma: Option<f64>,
     /// Standard deviation of the drivers' speed factor, 0..10.
-    #[arg(long, value_parser = super::speed_dev_arg, allow_hyphen_values = true)]
+    #[arg(long, value_parser = super::speed_dev_arg)]
     pub speed_dev: Option<f64>,
     /// Destination weights per goal, in goal order: `a,b,c` (one per goal).
     #[arg(long, value_delimiter = ',', num_args = 1..)]

@@ -20,11 +20,11 @@ pub struct TrainArgs {
     pub out: Option<PathBuf>,
     /// Laplace α values of the grid, e.g. `0.1,1,2` (each positive, each once; default: the
     /// scenario's `[training]`, else 0.1,0.5,1,2).
-    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = alpha_arg, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = alpha_arg)]
     pub alphas: Option<Vec<f64>>,
     /// ccp_alpha values of the grid, e.g. `0,0.001,0.01` (each non-negative, each once;
     /// default: the scenario's `[training]`, else 0,0.0003,0.001,0.003,0.01).
-    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = ccp_alpha_arg, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = ccp_alpha_arg)]
     pub ccp_alphas: Option<Vec<f64>>,
     /// Also write the grid as CSV here.
     #[arg(long)]
