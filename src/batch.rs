@@ -833,30 +833,49 @@ fn line_of(text: &str, span: Option<std::ops::Range<usize>>) -> String {
     }
 }
 
-/// The dotted key of the TOML line containing byte `pos` (table header + key), for errors.
+/// The table name of a TOML header line, `[[NAME]]` (`true`: an array of tables) or `[NAME]`:
+/// the text up to the first `]`, so that a malformed header (`[[jobs]`, where toml reports
+/// its error) still gives its name. `None` for a line that is not a header; `Some((_, None))`
+/// for a header whose name cannot be read (empty, or with a bracket in it).
+fn header_name(line: &str) -> Option<(bool, Option<&str>)> {
+    let (array, rest) = match line.strip_prefix("[[") {
+        Some(r) => (true, r),
+        None => (false, line.strip_prefix('[')?),
+    };
+    let name = rest.split(']').next().unwrap_or("").trim();
+    Some((array, (!name.is_empty() && !name.contains('[')).then_some(name)))
+}
+
+/// The dotted key of the TOML line containing byte `pos` (table header + key), for errors;
+/// `None` where no key can be named (e.g. under a header whose name cannot be read).
 fn key_at(text: &str, pos: usize) -> Option<String> {
     let pos = pos.min(text.len());
-    let mut table = String::new();
+    // `None` under a header whose name cannot be read.
+    let mut table = Some(String::new());
     let mut entries: BTreeMap<String, usize> = BTreeMap::new();
     let mut start = 0;
     for line in text.split_inclusive('\n') {
         let end = start + line.len();
         let t = line.trim();
-        if let Some(h) = t.strip_prefix("[[").and_then(|h| h.split("]]").next()) {
-            let h = h.trim().to_string();
-            let n = entries.entry(h.clone()).and_modify(|n| *n += 1).or_insert(0);
-            table = format!("{h}[{n}]");
-        } else if let Some(h) = t.strip_prefix('[').and_then(|h| h.split(']').next()) {
-            let h = h.trim();
+        match header_name(t) {
+            None => {}
+            Some((_, None)) => table = None,
+            Some((true, Some(h))) => {
+                let n = entries.entry(h.to_string()).and_modify(|n| *n += 1).or_insert(0);
+                table = Some(format!("{h}[{n}]"));
+            }
             // `[jobs.params]` belongs to the last `[[jobs]]`.
-            table = match h.split_once('.') {
-                Some((parent, rest)) if entries.contains_key(parent) => {
-                    format!("{parent}[{}].{rest}", entries[parent])
-                }
-                _ => h.to_string(),
-            };
+            Some((false, Some(h))) => {
+                table = Some(match h.split_once('.') {
+                    Some((parent, rest)) if entries.contains_key(parent) => {
+                        format!("{parent}[{}].{rest}", entries[parent])
+                    }
+                    _ => h.to_string(),
+                })
+            }
         }
         if pos >= start && pos < end.max(start + 1) {
+            let table = table?;
             let k = t.split('=').next().unwrap_or("").trim();
             let is_header = t.starts_with('[');
             return Some(match (table.is_empty(), is_header || k.is_empty()) {
@@ -2527,6 +2546,36 @@ mod tests {
             settings[1].contains("| 2 of 3 | 2 | 0.625 ± 0.375 |"),
             "{}",
             settings[1]
+        );
+    }
+
+    #[test]
+    fn a_malformed_table_header_is_named_by_its_entry_and_line() {
+        // `[[jobs]` (one bracket missing): the entry it would have opened and the line, not a
+        // key made of the brackets (`jobs][0]`).
+        let job = "kind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n";
+        for (text, want) in [
+            (
+                format!("[[jobs]\n{job}"),
+                "m.toml: jobs[0]: unclosed array table, expected `]` (line 1)",
+            ),
+            (
+                format!("[[jobs]]\n{job}[[jobs]\n{job}"),
+                "m.toml: jobs[1]: unclosed array table, expected `]` (line 5)",
+            ),
+            (
+                format!("[[jobs]]\n{job}[jobs.params\nduration = 5.0\n"),
+                "m.toml: jobs[0].params: unclosed table, expected `]` (line 5)",
+            ),
+        ] {
+            let e = parse(&text).unwrap_err().to_string();
+            assert_eq!(e, want, "{text}");
+        }
+        // A header without a readable name: the error is the file's, with its line.
+        let e = parse(&format!("[[]]\n{job}")).unwrap_err().to_string();
+        assert!(
+            e.starts_with("m.toml: (file): ") && e.ends_with("(line 1)"),
+            "{e}"
         );
     }
 
