@@ -342,6 +342,63 @@ fn explain_writes_figures_and_the_sentence() {
 }
 
 #[test]
+fn explain_takes_its_rows_as_the_readme_says() {
+    // The README's usage: `--features` repeated, one row per flag, and `--features-json`
+    // beside them (not instead of them); several rows after one flag are refused.
+    let readme = std::fs::read_to_string(grit_sumo::util::repo_dir().join("README.md")).unwrap();
+    let usage = readme
+        .lines()
+        .find(|l| l.starts_with("| `grit explain "))
+        .expect("the README lists grit explain");
+    assert!(
+        usage.contains("[--features G1:straight_on:f1,...,f9]... [--features-json F]"),
+        "{usage}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("rows.json");
+    std::fs::write(
+        &json,
+        r#"[{"goal": 0, "goal_type": "turn_right", "features": [60, 0, 3, -1, 0.1, 100, 20, 100, 20]}]"#,
+    )
+    .unwrap();
+    let explain = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(["explain", "--model"])
+            .arg(data("heckstrasse-hand.json"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let (g1, g2) = (
+        "G1:straight_on:70,true,3,-1,0.1,100,20,100,20",
+        "G2:turn_left:50,false,3,-1,0.1,100,20,100,20",
+    );
+    let o = explain(&[
+        "--features",
+        g1,
+        "--features",
+        g2,
+        "--features-json",
+        json.to_str().unwrap(),
+    ]);
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table: Vec<&str> = s.lines().skip_while(|l| !l.starts_with("| goal |")).collect();
+    assert!(
+        table[2].starts_with("| G1 straight_on")
+            && table[3].starts_with("| G2 turn_left")
+            && table[4].starts_with("| G0 turn_right"),
+        "{s}"
+    );
+    let o = explain(&["--features", g1, g2]);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && e.contains(&format!("unexpected argument '{g2}'")),
+        "{e}"
+    );
+}
+
+#[test]
 fn explain_refuses_an_in_correct_lane_that_is_not_boolean() {
     // in_correct_lane is 0/1 (or false/true); 2 or 0.5 is refused naming the argument, or the
     // file and row of --features-json; 0, 1, true and false are accepted.

@@ -20,8 +20,9 @@ pub struct Args {
     /// order; in_correct_lane as 0/1 or true/false). Repeat per goal.
     #[arg(long = "features", value_name = "GOAL:TYPE:F1,...,F9")]
     pub features: Vec<String>,
-    /// The same rows as a JSON file: `[{"goal": 1, "goal_type": "straight_on", "features": [9
-    /// values]}]` (in_correct_lane as 0/1 or true/false).
+    /// Rows from a JSON file: `[{"goal": 1, "goal_type": "straight_on", "features": [9
+    /// values]}]` (in_correct_lane as 0/1 or true/false); may be given with `--features`, its
+    /// rows follow theirs.
     #[arg(long)]
     pub features_json: Option<PathBuf>,
 }
