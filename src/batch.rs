@@ -1042,7 +1042,7 @@ impl Checked {
 }
 
 /// The traffic settings of a job against their ranges
-/// ([`crate::scenario::synthetic::setting_range`]).
+/// ([`crate::scenario::synthetic::setting_range`]; a density of 0 is refused too).
 fn check_settings(
     key: &str,
     density: Option<f64>,
@@ -1053,6 +1053,13 @@ fn check_settings(
         if let Some(r) = crate::scenario::synthetic::setting_range(name) {
             check_range(key, name, v, *r.start(), *r.end())?;
         }
+    }
+    // As on the command line and in stress sweeps: no run without traffic.
+    if density == Some(0.0) {
+        return Err((
+            format!("{key}.density"),
+            crate::scenario::ScenarioError::ZeroDensity.to_string(),
+        ));
     }
     Ok(())
 }

@@ -152,7 +152,8 @@ pub struct ReplayTrack {
 pub struct CosimConfig {
     /// SUMO seed (also the episode id of the samples; must fit a `u32`).
     pub seed: u64,
-    /// Simulated seconds.
+    /// Simulated seconds: a whole number of the scenario's steps
+    /// ([`crate::scenario::synthetic::check_whole_steps`]; the run refuses any other).
     pub duration: f64,
     /// The demand (start from the scenario's `[source.demand]`).
     pub demand: DemandParams,
@@ -175,6 +176,16 @@ pub fn pipeline_by_default() -> bool {
 }
 
 impl CosimConfig {
+    /// The SUMO run this configuration makes: its seed, duration and demand, the run
+    /// `grit simulate` records ([`crate::simulate::check_params`] checks it as the run will).
+    pub fn simulate_params(&self) -> crate::simulate::SimulateParams {
+        crate::simulate::SimulateParams {
+            seed: self.seed,
+            duration: self.duration,
+            demand: self.demand.clone(),
+        }
+    }
+
     /// The scenario's defaults for a seed: its demand and duration, every step, no log, GRIT
     /// inline.
     pub fn for_scenario(scenario: &Scenario, seed: u64) -> Result<Self, crate::Error> {
@@ -591,14 +602,7 @@ pub fn run_cosim(
     }
     // The same SUMO run as `grit simulate` (demand, options, frames), so that online scoring
     // sees exactly the states a recording of this run holds.
-    let prepared = crate::simulate::prepare(
-        scenario,
-        &crate::simulate::SimulateParams {
-            seed: cfg.seed,
-            duration: cfg.duration,
-            demand: cfg.demand.clone(),
-        },
-    )?;
+    let prepared = crate::simulate::prepare(scenario, &cfg.simulate_params())?;
     let (args, dt, frames) = (prepared.args.clone(), prepared.step_length, prepared.frames);
     if let Some(r) = &cfg.replay {
         if r.track.states.is_empty() {

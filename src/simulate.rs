@@ -296,7 +296,8 @@ pub(crate) struct Prepared {
 }
 
 /// Checks the parameters of a run as [`simulate_scenario`] does before it writes anything or
-/// starts SUMO: a SUMO scenario, the seed, a positive duration of at most `u32::MAX` frames,
+/// starts SUMO: a SUMO scenario, the seed, a positive duration of at most `u32::MAX` frames that
+/// is a whole number of the scenario's steps ([`synthetic::check_whole_steps`]),
 /// a valid demand ([`synthetic::validate_demand`]) of at most [`MAX_VEHICLES_PER_RUN`]
 /// vehicles ([`check_demand_size`]). Whether the goals lie on the net's lanes is checked when
 /// the run loads its net.
@@ -320,6 +321,9 @@ fn checked(scenario: &Scenario, params: &SimulateParams) -> Result<(f64, u32, De
     if !(params.duration.is_finite() && params.duration > 0.0) {
         return Err(bad(format!("duration must be > 0 s, got {}", params.duration)).into());
     }
+    // The recording's frames are the steps 0 ..= duration / dt: a duration between two steps
+    // would be recorded as what was not simulated.
+    synthetic::check_whole_steps(params.duration, step_length).map_err(|e| bad(e.to_string()))?;
     let frame_rate = 1.0 / step_length;
     let last = (params.duration * frame_rate).round();
     if last > (u32::MAX - 1) as f64 {

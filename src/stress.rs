@@ -146,10 +146,6 @@ pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, Stre
             let v: f64 = val
                 .parse()
                 .map_err(|_| bad(format!("{val:?} is not a number (key {k})")))?;
-            // A density of 0 would be a setting without traffic.
-            if k == "density" && v == 0.0 {
-                return Err(bad("density must be > 0, got 0".into()));
-            }
             crate::scenario::synthetic::check_setting(k, v).map_err(|e| bad(e.to_string()))?;
             let list = out.get_mut(k).expect("key inserted");
             if list.contains(&v) {
@@ -302,7 +298,8 @@ pub struct StressReport {
 
 /// Checks the run of every setting before any runs, as each replicate's run will check it
 /// ([`crate::simulate::check_params`]: a valid demand of at most
-/// [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles in `duration` seconds), as `grit batch`
+/// [`crate::simulate::MAX_VEHICLES_PER_RUN`] vehicles in `duration` seconds, a duration of a
+/// whole number of steps), as `grit batch`
 /// checks a stress entry's grid. The first setting refused is named ([`StressError::Setting`]).
 pub fn check_settings(scenario: &Scenario, settings: &[Setting], duration: f64) -> Result<(), crate::Error> {
     for s in settings {

@@ -798,6 +798,16 @@ fn manifest_errors_name_the_file_and_key() {
             "outside",
         ),
         (
+            format!("{job}[jobs.params]\ndensity = 0.0\n"),
+            "jobs[0].params.density",
+            "density must be > 0, got 0",
+        ),
+        (
+            format!("{job}[jobs.params]\nduration = 10.01\n"),
+            "jobs[0].params",
+            "duration 10.01 s is not a whole number of 0.04 s steps (a recording has one frame per step): use 10 or 10.04 s",
+        ),
+        (
             job.replace("seeds = [1]", "seeds = [1]\nreplicates = 2"),
             "jobs[0].replicates",
             "not both",
@@ -963,6 +973,11 @@ fn scenario_files_are_validated_with_the_manifest() {
             "step_length = 0.04",
             "step_length = 1e9",
             "source.sim.step_length",
+        ),
+        (
+            "duration = 300.0",
+            "duration = 300.01",
+            "source.sim.duration: duration 300.01 s is not a whole number of 0.04 s steps",
         ),
     ];
     for (from, to, what) in cases {

@@ -310,7 +310,30 @@ fn bad_input_is_a_clear_error() {
     // command that takes them, before any work: a huge density would only queue vehicles.
     // Each is `grit <command> --scenario t_junction --out o <rest>`.
     let stress = ["--sweep", "density=1", "--seeds", "1"];
-    let range_cases: [(&str, Vec<&str>, &str); 13] = [
+    let range_cases: [(&str, Vec<&str>, &str); 18] = [
+        // A density of 0 (no traffic) is refused on every command, as a stress sweep refuses
+        // it; a duration between two steps too (a recording has a frame per step).
+        (
+            "simulate",
+            vec!["--seed", "1", "--density", "0"],
+            "density must be > 0, got 0",
+        ),
+        ("cosim", vec!["--density", "0"], "density must be > 0, got 0"),
+        (
+            "simulate",
+            vec!["--seed", "1", "--duration", "10.01"],
+            "duration 10.01 s is not a whole number of 0.04 s steps (a recording has one frame per step): use 10 or 10.04 s",
+        ),
+        (
+            "cosim",
+            vec!["--duration", "0.5"],
+            "duration 0.5 s is not a whole number of 0.04 s steps (a recording has one frame per step): use 0.48 or 0.52 s",
+        ),
+        (
+            "stress",
+            vec!["--sweep", "density=1", "--seeds", "1", "--duration", "10.01"],
+            "setting density=1,sigma=0.5,speed_dev=0.1: scenario 't_junction': duration 10.01 s is not a whole number",
+        ),
         // A negative number is the option's value, refused with its range, not taken for an
         // option clap does not know (`unexpected argument '-5'`).
         (

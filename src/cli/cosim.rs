@@ -32,10 +32,11 @@ pub struct CosimArgs {
     /// Seeds, one run each (default: the scenario's test split).
     #[arg(long, value_delimiter = ',', num_args = 1.., value_parser = super::seed_arg)]
     pub seed: Option<Vec<u64>>,
-    /// Simulated seconds per run (default: the scenario's `[source.sim] duration`).
+    /// Simulated seconds per run (default: the scenario's `[source.sim] duration`), a whole
+    /// number of the scenario's steps (0.04 s at 25 Hz).
     #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
-    /// Multiplies every arm's traffic density, 0..1000.
+    /// Multiplies every arm's traffic density, in (0, 1000].
     #[arg(long, value_parser = super::density_arg)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
@@ -284,6 +285,17 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         Some(_) => None,
         None => Some(load_model(&scenario, a.model.as_deref())?.0),
     };
+    // Every run (and every training run) is checked as it will be before anything runs or is
+    // written: the demand and its size, a duration of whole steps.
+    for &seed in &seeds {
+        let cfg = run_config(&a, &scenario, src, seed, replay.as_ref())?;
+        grit_sumo::simulate::check_params(&scenario, &cfg.simulate_params())?;
+    }
+    for &seed in a.train_seeds.iter().flatten() {
+        let mut p = grit_sumo::simulate::SimulateParams::for_scenario(&scenario, seed)?;
+        p.duration = a.duration.unwrap_or(src.sim.duration);
+        grit_sumo::simulate::check_params(&scenario, &p)?;
+    }
     // Every output is checked before the runs and before anything is written (--out is not
     // even created): a refused one leaves --out as it was.
     grit_sumo::util::check_file_targets(&output_files(&a, &seeds))?;
@@ -295,6 +307,31 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         let _ = std::fs::remove_dir(&a.out);
     }
     result
+}
+
+/// The configuration of the run of `seed`, without its predictions log: the duration
+/// (`--duration`, else the scenario's, lengthened to a replayed track's end), `--every`, the
+/// pipeline, the traffic settings and the replayed track.
+fn run_config(
+    a: &CosimArgs,
+    scenario: &Scenario,
+    src: &synthetic::SumoSource,
+    seed: u64,
+    replay: Option<&ReplayTrack>,
+) -> anyhow::Result<CosimConfig> {
+    let mut cfg = CosimConfig::for_scenario(scenario, seed)?;
+    cfg.duration = a.duration.unwrap_or(src.sim.duration);
+    cfg.every = a.every;
+    cfg.pipeline = a.pipelined();
+    cfg.demand.set_settings(a.density, a.sigma, a.speed_dev);
+    if let Some(r) = replay {
+        let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;
+        if a.duration.is_none() && cfg.duration < need {
+            cfg.duration = need;
+        }
+        cfg.replay = Some(r.clone());
+    }
+    Ok(cfg)
 }
 
 /// Outputs written into a hidden directory inside `--out` and moved into place
@@ -366,19 +403,8 @@ fn run_into(
     let mut offline_g = Vec::new();
     let mut offline_n = Vec::new();
     for &seed in seeds {
-        let mut cfg = CosimConfig::for_scenario(scenario, seed)?;
-        cfg.duration = duration;
-        cfg.every = a.every;
-        cfg.pipeline = a.pipelined();
-        cfg.demand.set_settings(a.density, a.sigma, a.speed_dev);
-        synthetic::validate_demand(scenario, &cfg.demand)?;
-        if let Some(r) = &replay {
-            let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;
-            if a.duration.is_none() && cfg.duration < need {
-                cfg.duration = need;
-            }
-            cfg.replay = Some((*r).clone());
-        }
+        // Checked in `run` before anything was written.
+        let mut cfg = run_config(a, scenario, src, seed, replay)?;
         if !a.no_log {
             cfg.predictions_csv = Some(stage.path(&format!("predictions_seed{seed}.csv")));
         }
@@ -440,10 +466,8 @@ fn run_into(
             }
         }
         if a.offline {
-            let mut params = grit_sumo::simulate::SimulateParams::for_scenario(scenario, seed)?;
-            params.duration = cfg.duration;
-            params.demand = cfg.demand.clone();
-            let (rec, _) = grit_sumo::simulate::simulate_scenario(scenario, &params, |_, _| {})?;
+            let (rec, _) =
+                grit_sumo::simulate::simulate_scenario(scenario, &cfg.simulate_params(), |_, _| {})?;
             let (g, n) = cosim::offline_samples(scenario, pm, &model, &[rec])?;
             let (on, off, diff) = cosim::sample_differences(&run.grit, &g);
             eprintln!(

@@ -22,13 +22,14 @@ pub struct SimulateArgs {
     /// SUMO seed, also the recording id (at most 2147483647).
     #[arg(long, value_parser = super::seed_arg)]
     pub seed: u64,
-    /// Simulated seconds (default: the scenario's `[source.sim] duration`).
+    /// Simulated seconds (default: the scenario's `[source.sim] duration`), a whole number of
+    /// the scenario's steps (0.04 s at 25 Hz).
     #[arg(long, value_parser = super::duration_arg)]
     pub duration: Option<f64>,
     /// Output directory (created if needed).
     #[arg(long, value_parser = super::out_dir_arg)]
     pub out: PathBuf,
-    /// Multiplies every arm's traffic density (vehicles per hour), 0..1000.
+    /// Multiplies every arm's traffic density (vehicles per hour), in (0, 1000].
     #[arg(long, value_parser = super::density_arg)]
     pub density: Option<f64>,
     /// Driver imperfection (Krauss sigma, 0..1).
@@ -83,7 +84,9 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         super::check_distinct("--per-arm: arm", &names, "one rate per arm")?;
         params.demand.set_arm_rates(rates.iter().cloned());
     }
-    synthetic::validate_demand(&scenario, &params.demand)?;
+    // The run is checked as it will be, before anything: the demand and its size, a
+    // duration of whole steps.
+    grit_sumo::simulate::check_params(&scenario, &params)?;
     // Every output is checked before the run and before anything is written: a refused one
     // leaves --out as it was.
     let net = synthetic::net_path(&scenario)?;

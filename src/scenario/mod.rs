@@ -143,6 +143,24 @@ pub enum ScenarioError {
     /// ([`synthetic::check_setting`]).
     #[error("unknown setting {0:?}")]
     UnknownSetting(String),
+    /// A density of 0: a run without traffic ([`synthetic::check_setting`]).
+    #[error("density must be > 0, got 0 (a run without traffic)")]
+    ZeroDensity,
+    /// A duration that is not a whole number of simulation steps
+    /// ([`synthetic::check_whole_steps`]): a recording has one frame per step, so its
+    /// duration would not be what was simulated.
+    #[error(
+        "duration {duration} s is not a whole number of {step_length} s steps (a recording has \
+         one frame per step): use {} or {} s",
+        synthetic::whole_steps_around(*duration, *step_length).0,
+        synthetic::whole_steps_around(*duration, *step_length).1
+    )]
+    NotWholeSteps {
+        /// The duration given (s).
+        duration: f64,
+        /// The step length (s).
+        step_length: f64,
+    },
 }
 
 pub mod real;

@@ -421,7 +421,8 @@ pub fn validate_arms(scenario: &Scenario) -> Result<(), ScenarioError> {
 }
 
 /// Accepted range of the traffic density multiplier (`--density`, a manifest's `density`, a
-/// stress sweep's `density`): beyond it a run only queues vehicles that never fit.
+/// stress sweep's `density`): beyond it a run only queues vehicles that never fit. Its start,
+/// 0, is refused too ([`check_setting`]): a run without traffic.
 pub const DENSITY_RANGE: std::ops::RangeInclusive<f64> = 0.0..=1000.0;
 /// Accepted range of the driver imperfection (Krauss sigma).
 pub const SIGMA_RANGE: std::ops::RangeInclusive<f64> = 0.0..=1.0;
@@ -439,6 +440,8 @@ pub fn setting_range(name: &str) -> Option<std::ops::RangeInclusive<f64>> {
 }
 
 /// Checks a value of a traffic setting against [`setting_range`]: the message says the range.
+/// A density of 0 is refused as well ([`ScenarioError::ZeroDensity`]): a run without traffic
+/// has nothing to record or recognise.
 pub fn check_setting(name: &str, v: f64) -> Result<(), ScenarioError> {
     match setting_range(name) {
         Some(r) if !(v.is_finite() && r.contains(&v)) => Err(ScenarioError::SettingRange {
@@ -447,8 +450,39 @@ pub fn check_setting(name: &str, v: f64) -> Result<(), ScenarioError> {
             min: *r.start(),
             max: *r.end(),
         }),
+        Some(_) if name == "density" && v == 0.0 => Err(ScenarioError::ZeroDensity),
         Some(_) => Ok(()),
         None => Err(ScenarioError::UnknownSetting(name.to_string())),
+    }
+}
+
+/// The number of steps of `step_length` seconds in `duration` seconds, when it is a whole
+/// number (up to rounding errors of the division); `None` otherwise.
+pub fn whole_steps(duration: f64, step_length: f64) -> Option<f64> {
+    let steps = duration / step_length;
+    let n = steps.round();
+    ((steps - n).abs() <= 1e-9_f64.max(steps.abs() * 1e-12)).then_some(n)
+}
+
+/// The whole-step durations just below and above `duration` (s), for messages; each rounded
+/// to 1e-9 s, so that `10.040000000000001` reads `10.04`.
+pub fn whole_steps_around(duration: f64, step_length: f64) -> (f64, f64) {
+    let steps = duration / step_length;
+    let at = |n: f64| (n * step_length * 1e9).round() / 1e9;
+    (at(steps.floor()), at(steps.ceil()))
+}
+
+/// Checks that a run of `duration` seconds is a whole number of steps of `step_length` s
+/// ([`whole_steps`]): a recording has one frame per step, from 0 to `duration`, so any other
+/// duration would be recorded as what was not simulated. The message names the whole-step
+/// durations around it ([`ScenarioError::NotWholeSteps`]).
+pub fn check_whole_steps(duration: f64, step_length: f64) -> Result<(), ScenarioError> {
+    match whole_steps(duration, step_length) {
+        Some(_) => Ok(()),
+        None => Err(ScenarioError::NotWholeSteps {
+            duration,
+            step_length,
+        }),
     }
 }
 
@@ -615,8 +649,8 @@ pub const MAX_SIM_SECONDS: f64 = crate::sumo::MAX_SIM_SECONDS;
 /// no manoeuvre SUMO's lane-change model describes.
 pub const MAX_LANECHANGE_DURATION: f64 = 60.0;
 
-/// Checks a SUMO scenario's `[source.sim]` settings: `duration` in (0, [`MAX_SIM_SECONDS`]],
-/// `step_length` in [`STEP_LENGTH_RANGE`], `lanechange_duration` in
+/// Checks a SUMO scenario's `[source.sim]` settings: `duration` in (0, [`MAX_SIM_SECONDS`]]
+/// and a whole number of steps ([`check_whole_steps`]), `step_length` in [`STEP_LENGTH_RANGE`], `lanechange_duration` in
 /// [0, [`MAX_LANECHANGE_DURATION`]] (0: instantaneous), `gridlock_after` in
 /// (0, [`MAX_SIM_SECONDS`]]. Errors name the key (`source.sim.step_length`, ...).
 pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
@@ -657,7 +691,8 @@ pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
             ));
         }
     }
-    Ok(())
+    check_whole_steps(sim.duration, sim.step_length)
+        .map_err(|e| invalid(scenario, format!("source.sim.duration: {e}")))
 }
 
 /// Formats a number for SUMO files: fixed decimals, no trailing noise, deterministic.
@@ -1224,6 +1259,52 @@ fn parse_attr(path: &Path, node: roxmltree::Node, name: &str) -> Result<f64, Sce
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn whole_steps_despite_rounding_and_not_between_steps() {
+        // Whole numbers of 0.04 s steps, including sums and products that do not come out
+        // exact in binary (0.12 / 0.04 = 2.9999999999999996), and long runs at short steps.
+        for (d, dt, n) in [
+            (0.12, 0.04, 3.0),
+            (300.0, 0.04, 7500.0),
+            (251.0 * 0.04, 0.04, 251.0),
+            (0.04 + 0.04 + 0.04, 0.04, 3.0),
+            (1e7, 0.001, 1e10),
+            (0.3, 0.1, 3.0),
+        ] {
+            assert_eq!(whole_steps(d, dt), Some(n), "{d} / {dt}");
+            assert!(check_whole_steps(d, dt).is_ok());
+        }
+        for (d, dt) in [(10.01, 0.04), (0.5, 0.04), (0.02, 0.04), (1e7 + 0.0005, 0.001)] {
+            assert_eq!(whole_steps(d, dt), None, "{d} / {dt}");
+            assert!(matches!(
+                check_whole_steps(d, dt),
+                Err(ScenarioError::NotWholeSteps { .. })
+            ));
+        }
+        assert_eq!(whole_steps_around(10.01, 0.04), (10.0, 10.04));
+        assert_eq!(whole_steps_around(0.02, 0.04), (0.0, 0.04));
+        assert_eq!(
+            check_whole_steps(10.01, 0.04).unwrap_err().to_string(),
+            "duration 10.01 s is not a whole number of 0.04 s steps (a recording has one frame \
+             per step): use 10 or 10.04 s"
+        );
+    }
+
+    #[test]
+    fn density_zero_is_refused_as_a_run_without_traffic() {
+        assert!(matches!(
+            check_setting("density", 0.0),
+            Err(ScenarioError::ZeroDensity)
+        ));
+        assert!(matches!(
+            check_setting("density", -0.0),
+            Err(ScenarioError::ZeroDensity)
+        ));
+        assert!(check_setting("density", 1e-3).is_ok());
+        // 0 is a value of the other settings.
+        assert!(check_setting("sigma", 0.0).is_ok() && check_setting("speed_dev", 0.0).is_ok());
+    }
 
     #[test]
     fn num_formats_without_noise() {
