@@ -1029,3 +1029,85 @@ fn map_info_lists_the_loaders_problems_with_the_maps() {
     );
     assert_eq!(list.matches("\n  disconnected: ").count(), 6, "{out}");
 }
+
+#[test]
+fn a_lanelet_whose_borders_coincide_is_named_as_degenerate() {
+    // Lanelet -10 with its left border also as its right one (the same way, another way
+    // through the same nodes, or another way through other nodes at the same places): zero
+    // width, named with its line among the loader's problems; the map still loads.
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    let member = "<member type='way' ref='-111' role='right'/>";
+    assert!(text.contains(member));
+    let right = |way: &str| member.replace("-111", way);
+    let extra = "  <node id='-1001' lat='48.99999715495' lon='8.39945315258'/>\n  \
+                 <node id='-1002' lat='48.99999928898' lon='8.39986328814'/>\n  \
+                 <way id='-1101'><nd ref='-1'/><nd ref='-2'/><tag k='type' v='line_thin'/></way>\n  \
+                 <way id='-1102'><nd ref='-1001'/><nd ref='-1002'/><tag k='type' v='line_thin'/></way>\n  \
+                 <relation id='-10'>";
+    let with_ways = text.replacen("  <relation id='-10'>", extra, 1);
+    let cases = [
+        (
+            text.replacen(member, &right("-101"), 1),
+            "lanelet -10 (line 77): degenerate: its left and right borders are the same (way \
+             -101), so it has zero width",
+        ),
+        (
+            with_ways.replacen(member, &right("-1101"), 1),
+            "lanelet -10 (line 81): degenerate: its left border (way -101) and its right border \
+             (way -1101) run through the same nodes, so it has zero width",
+        ),
+        (
+            with_ways.replacen(member, &right("-1102"), 1),
+            "lanelet -10 (line 81): degenerate: zero width (0.000 m): its left and right borders \
+             coincide",
+        ),
+    ];
+    for (osm, want) in cases {
+        let (map, report) = grit_sumo::map::lanelet2::parse_lanelet2(
+            &osm,
+            Path::new("s.osm"),
+            ORIGIN,
+            &Lanelet2Options::default(),
+        )
+        .unwrap();
+        assert!(map.lanes[idx(&map, "-10") as usize].width < 0.01);
+        let found: Vec<&String> = report
+            .problems
+            .iter()
+            .filter(|p| p.contains("degenerate"))
+            .collect();
+        assert_eq!(found.len(), 1, "{:?}", report.problems);
+        assert!(found[0].starts_with(want), "{want}\nnot in {:?}", report.problems);
+    }
+    // The map as it is has none.
+    let (_, report) = grit_sumo::map::lanelet2::parse_lanelet2(
+        &text,
+        Path::new("j.osm"),
+        ORIGIN,
+        &Lanelet2Options::default(),
+    )
+    .unwrap();
+    assert!(
+        !report.problems.iter().any(|p| p.contains("degenerate")),
+        "{:?}",
+        report.problems
+    );
+    // `grit map info` lists it with the map's own problems.
+    let dir = tempfile::tempdir().unwrap();
+    let s = dir.path().join("s.osm");
+    std::fs::write(&s, text.replacen(member, &right("-101"), 1)).unwrap();
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["map", "info"])
+        .arg(&s)
+        .args(["--origin", "49,8.4"])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let list = &out[out.find("problems:         3\n").expect("3 problems")..];
+    assert!(
+        list.contains("\n  lanelet -10 (line 77): degenerate: its left and right borders are the same")
+            && list.contains("\n  disconnected: lane -10:"),
+        "{out}"
+    );
+}

@@ -32,7 +32,10 @@
 //!    always taking the nearest admissible next vertex of either border (details in
 //!    `geom::centreline`); arc length by [`Polyline::new`]; [`Lane::width`] is the outline's
 //!    area divided by the centreline length. The inverted lane of a two-way lanelet takes the
-//!    lanelet's centreline reversed, as Lanelet2's inverted `ConstLanelet` does.
+//!    lanelet's centreline reversed, as Lanelet2's inverted `ConstLanelet` does. A *degenerate*
+//!    lanelet, whose borders are the same nodes or which is narrower than
+//!    [`MIN_LANELET_WIDTH`], is kept (Lanelet2 loads it too) and named in
+//!    [`Lanelet2Report::problems`].
 //! 7. **Successors** as Lanelet2's routing graph (`geometry::follows` + `canPass`): B follows A
 //!    when A's left border ends at the node where B's left border starts and A's right border
 //!    ends where B's right border starts (node ids), both drivable; sorted by lane index.
@@ -381,6 +384,38 @@ struct Lanelet<'a> {
     drivable: bool,
 }
 
+/// A lanelet narrower than this (m) is degenerate (named in [`Lanelet2Report::problems`]): its
+/// borders coincide, within the 1 cm at which border ways are joined.
+pub const MIN_LANELET_WIDTH: f64 = 0.01;
+
+/// Why a lanelet of width `width` (its outline's area over its centreline's length) is
+/// degenerate, if it is: its left and right borders run through the same nodes (in either
+/// direction), or its width is under [`MIN_LANELET_WIDTH`].
+fn degenerate(ll: &Lanelet<'_>, width: f64) -> Option<String> {
+    let ways = |b: &Bound| {
+        b.pieces
+            .iter()
+            .map(|p| p.way.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let reversed: Vec<i64> = ll.right.nodes.iter().rev().copied().collect();
+    if ll.left.nodes == ll.right.nodes || ll.left.nodes == reversed {
+        let (l, r) = (ways(&ll.left), ways(&ll.right));
+        return Some(if l == r {
+            format!("its left and right borders are the same (way {l}), so it has zero width")
+        } else {
+            format!(
+                "its left border (way {l}) and its right border (way {r}) run through the same \
+                 nodes, so it has zero width"
+            )
+        });
+    }
+    // NaN (no length to divide by) is degenerate too.
+    (width.is_nan() || width < MIN_LANELET_WIDTH)
+        .then(|| format!("zero width ({width:.3} m): its left and right borders coincide"))
+}
+
 /// One directed lane before it becomes a [`Lane`].
 struct Directed {
     lanelet: usize,
@@ -609,6 +644,12 @@ impl<'a> Builder<'a> {
             let (mut centre, width) = geom::centreline(&ll.left.points, &ll.right.points, closed_start);
             if d.inverted {
                 centre.reverse();
+            } else if let Some(why) = degenerate(ll, width) {
+                self.report.problems.push(format!(
+                    "lanelet {} (line {}): degenerate: {why}; kept (as Lanelet2 keeps it), but no \
+                     vehicle can be located on it",
+                    ll.id, osm.relations[&ll.id].line
+                ));
             }
             let speed_limit = ll
                 .regelems
