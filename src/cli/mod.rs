@@ -254,11 +254,26 @@ fn looks_negative(token: &str) -> bool {
     }
 }
 
-/// Joins `--option TOKEN` into `--option=TOKEN` when TOKEN starts like a negative number
-/// ([`looks_negative`]): clap then reads it as the option's value (a comma list such as
-/// `--goal-shares -1,2,3`, or `--duration -inf`) and the value parser reports its range.
-/// Everything after a `--` is left as it is (SUMO's arguments).
+/// The long names of the options that take values, in any subcommand of `cmd`.
+fn value_option_names(cmd: &clap::Command, out: &mut std::collections::BTreeSet<String>) {
+    for a in cmd.get_arguments() {
+        if let (Some(long), true) = (a.get_long(), a.get_action().takes_values()) {
+            out.insert(format!("--{long}"));
+        }
+    }
+    for sub in cmd.get_subcommands() {
+        value_option_names(sub, out);
+    }
+}
+
+/// Joins `--option TOKEN` into `--option=TOKEN` when the option takes values and TOKEN starts
+/// like a negative number ([`looks_negative`]): clap then reads it as the option's value (a
+/// comma list such as `--goal-shares -1,2,3`, or `--duration -inf`) and the value parser
+/// reports its range. A flag's next token (a file named `-5.osm` after `--lanes`) and
+/// everything after a `--` are left as they are (SUMO's arguments).
 fn join_negative_values(args: impl IntoIterator<Item = std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let mut takes_values = std::collections::BTreeSet::new();
+    value_option_names(&Cli::command(), &mut takes_values);
     let mut out: Vec<std::ffi::OsString> = Vec::new();
     let mut escaped = false;
     for a in args {
@@ -266,7 +281,7 @@ fn join_negative_values(args: impl IntoIterator<Item = std::ffi::OsString>) -> V
             if a == "--" {
                 escaped = true;
             } else if let (Some(token), Some(prev)) = (a.to_str(), out.last().and_then(|p| p.to_str())) {
-                if prev.len() > 2 && prev.starts_with("--") && !prev.contains('=') && looks_negative(token) {
+                if takes_values.contains(prev) && looks_negative(token) {
                     let joined = format!("{prev}={token}");
                     *out.last_mut().expect("a previous argument") = joined.into();
                     continue;
@@ -476,8 +491,32 @@ mod tests {
             ["grit", "--a", "--5", "--b", "-+5", "--c", "-.x", "--d", "-infx"]
         );
         assert_eq!(
-            v(&["grit", "--shard", "-1/2", "--e", "-NaN"]),
-            ["grit", "--shard=-1/2", "--e=-NaN"]
+            v(&["grit", "--shard", "-1/2", "--duration", "-NaN"]),
+            ["grit", "--shard=-1/2", "--duration=-NaN"]
+        );
+        // A flag's next token is not its value: a file named like a number stays a file.
+        assert_eq!(
+            v(&["grit", "map", "info", "--lanes", "-5.osm"]),
+            ["grit", "map", "info", "--lanes", "-5.osm"]
+        );
+        // No long name is a flag in one subcommand and takes values in another (the join
+        // goes by the name alone).
+        let mut flags = std::collections::BTreeSet::new();
+        fn flag_names(cmd: &clap::Command, out: &mut std::collections::BTreeSet<String>) {
+            for a in cmd.get_arguments() {
+                if let (Some(long), false) = (a.get_long(), a.get_action().takes_values()) {
+                    out.insert(format!("--{long}"));
+                }
+            }
+            cmd.get_subcommands().for_each(|c| flag_names(c, out));
+        }
+        flag_names(&super::command(), &mut flags);
+        let mut values = std::collections::BTreeSet::new();
+        super::value_option_names(&super::command(), &mut values);
+        assert!(
+            flags.is_disjoint(&values),
+            "{:?}",
+            flags.intersection(&values).collect::<Vec<_>>()
         );
     }
 
