@@ -78,7 +78,11 @@ impl DemoStep for VerifyStep {
         let _ = writeln!(md, "Domain: {:?}. {z3_note}.\n", self.domain);
         let _ = writeln!(md, "| proposition family | verified |\n|---|---|");
         for (family, ok, n) in &counts {
-            let _ = writeln!(md, "| {family} | {ok} of {n} |");
+            let _ = writeln!(
+                md,
+                "| {family} | {ok} of {n}{} |",
+                verify::undecided_note(&native, family)
+            );
         }
         if let Some(v) = native.iter().find(|v| matches!(v.status, Status::Violated(_))) {
             if let Status::Violated(c) = &v.status {
@@ -98,11 +102,11 @@ impl DemoStep for VerifyStep {
                 .map(|(f, ok, n)| format!("{f} {ok}/{n}"))
                 .collect::<Vec<_>>()
                 .join(", "),
-            if z3_note.starts_with("Z3 and") {
-                "z3 + native agree"
-            } else {
-                "native"
-            }
+            // "z3+native (agree)" as "z3 + native agree", and so on.
+            backend
+                .replacen('+', " + ", 1)
+                .replace(" (", " ")
+                .replace(')', "")
         );
         Ok(StepReport {
             markdown: md,

@@ -283,6 +283,11 @@ pub fn ensure_simulated(
     progress: &dyn Progress,
 ) -> Result<Vec<SimulateSummary>, Error> {
     let net = net_sha(scenario)?;
+    // Checked even when every recording is cached (one of an older build may have been
+    // simulated at such a duration): what follows takes the duration as simulated.
+    if let Some(d) = sim.duration {
+        synthetic::check_whole_steps(d, synthetic::sumo_source(scenario)?.sim.step_length)?;
+    }
     let mut todo = Vec::new();
     for &id in ids {
         let mut params = SimulateParams::for_scenario(scenario, u64::from(id))?;

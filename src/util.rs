@@ -96,7 +96,11 @@ pub fn check_file_targets<P: AsRef<Path>>(paths: &[P]) -> Result<(), IoError> {
             // A name of this process's own (no other writer picks it); removed at once.
             static PROBES: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
             let n = PROBES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            let probe = d.join(format!(".tmp-probe-{}-{n}", std::process::id()));
+            let nanos = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map(|t| t.subsec_nanos())
+                .unwrap_or(0);
+            let probe = d.join(format!(".tmp-probe-{}-{n}-{nanos}", std::process::id()));
             match std::fs::OpenOptions::new()
                 .write(true)
                 .create_new(true)

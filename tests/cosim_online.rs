@@ -209,6 +209,9 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     assert!(!out.exists(), "{:?}", std::fs::read_dir(&out).map(|d| d.count()));
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("predictions_seed8.csv"), "an earlier run's\n").unwrap();
+    // What a killed run left is swept.
+    std::fs::create_dir_all(out.join(".grit-cosim-killed")).unwrap();
+    std::fs::write(out.join(".grit-cosim-killed/predictions_seed8.csv"), "partial\n").unwrap();
     refused(&["--duration", "3"]);
     let left: Vec<_> = std::fs::read_dir(&out)
         .unwrap()

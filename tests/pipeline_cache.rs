@@ -91,6 +91,34 @@ fn a_recording_that_cannot_be_written_says_why_it_was_simulated() {
 }
 
 #[test]
+fn a_duration_of_no_whole_steps_is_refused_even_when_its_recording_is_cached() {
+    // A recording an older build simulated at 4.01 s (stamped so): asked for again, it is
+    // refused, not used with a duration that is not what was simulated.
+    let sc = Scenario::by_name("t_junction").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rec");
+    pipeline::load_recordings(&sc, &inputs(&dir, 4.0), &[5], &NoProgress).unwrap();
+    let stamp = pipeline::stamp_path(&dir, 5);
+    let mut st: pipeline::SimulationStamp =
+        serde_json::from_str(&std::fs::read_to_string(&stamp).unwrap()).unwrap();
+    st.params.duration = 4.01;
+    std::fs::write(&stamp, serde_json::to_string(&st).unwrap()).unwrap();
+    let err = pipeline::ensure_simulated(
+        &sc,
+        &dir,
+        &[5],
+        &SimOverrides { duration: Some(4.01) },
+        &NoProgress,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("duration 4.01 s is not a whole number of 0.04 s steps"),
+        "{err}"
+    );
+}
+
+#[test]
 fn another_scenarios_recording_is_refused_not_replaced() {
     // A recordings directory of t_junction runs given to a roundabout run: the stamped
     // recording is refused with its stamp named, and its files are left as they were.

@@ -349,11 +349,21 @@ fn scenario_files_reject_unknown_source_fields() {
     let err = toml::from_str::<Scenario>(&nan.replacen("u_turn_weight = nan", "u_turn_weight = \"x\"", 1))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("key `u_turn_weight`: invalid type: string"), "{err}");
+    assert!(
+        err.contains("key `source.u_turn_weight`: invalid type: string"),
+        "{err}"
+    );
     let err = toml::from_str::<Scenario>(&moved.replacen("\nnodes = ", "\nnodez = ", 1))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("key `plain.nodez`: unknown field `nodez`"), "{err}");
+    assert!(
+        err.contains("key `source.plain.nodez`: unknown field `nodez`"),
+        "{err}"
+    );
+    let no_net = moved.replacen("\nnet = \"t_junction.net.xml\"", "", 1);
+    assert_ne!(no_net, moved);
+    let err = toml::from_str::<Scenario>(&no_net).unwrap_err().to_string();
+    assert!(err.contains("key `source`: missing field `net`"), "{err}");
     let err = toml::from_str::<Scenario>(&text.replacen("kind = \"sumo\"\n", "", 1))
         .unwrap_err()
         .to_string();

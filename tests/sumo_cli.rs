@@ -156,20 +156,21 @@ fn sim_run_refuses_times_that_give_no_step() {
 
 #[test]
 fn sumo_arguments_after_a_double_dash_are_passed_as_they_are() {
-    // `-1` after `--` is SUMO's, a separate argument (not joined to the option before it as
-    // `grit`'s own negative option values are): SUMO names both.
+    // `-1,2` after `--` is SUMO's, a separate argument (not joined to the option before it as
+    // `grit`'s own negative option values are, and `--duration` is one of grit's): SUMO names
+    // both (joined, it would name `--duration=-1,2`).
     let out = grit()
         .args(["sim", "run", "--net"])
         .arg(data("tjunction.net.xml"))
         .arg("--routes")
         .arg(data("tjunction.rou.xml"))
-        .args(["--end", "10", "--", "--no-such-option", "-1"])
+        .args(["--end", "10", "--", "--duration", "-1,2"])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
     assert!(
-        err.contains("On processing option '--no-such-option'") && err.contains("On processing option '-1'"),
+        err.contains("On processing option '--duration':") && err.contains("On processing option '-1,2'"),
         "{err}"
     );
 }

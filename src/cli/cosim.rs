@@ -345,6 +345,15 @@ struct Staged {
 
 impl Staged {
     fn new(out: &Path) -> anyhow::Result<Self> {
+        // A run killed before it finished (Ctrl-C) left its staging directory: nothing in it
+        // was ever an output.
+        if let Ok(entries) = std::fs::read_dir(out) {
+            for e in entries.flatten() {
+                if e.file_name().to_string_lossy().starts_with(".grit-cosim-") && e.path().is_dir() {
+                    let _ = std::fs::remove_dir_all(e.path());
+                }
+            }
+        }
         let dir = tempfile::Builder::new()
             .prefix(".grit-cosim-")
             .tempdir_in(out)

@@ -236,22 +236,20 @@ fn allow_negative_values(cmd: clap::Command) -> clap::Command {
     .mut_subcommands(allow_negative_values)
 }
 
-/// Whether a command-line token starts like a negative number, which clap's own test (digits
-/// with at most one dot and one exponent) may miss: a minus and a digit (`-5`, a comma list
-/// `-1,2,3`, a shard `-1/2`), a minus, a dot and a digit (`-.5`), or `-inf` / `-nan` (no option
-/// is named so).
+/// Whether a command-line token is a negative number, or a list whose first item is one,
+/// which clap's own test (digits with at most one dot and one exponent) may miss: `-5`, `-.5`,
+/// `-inf`, `-nan`, a comma list `-1,2,3`, a shard `-1/2`. A token that only starts like one
+/// (a file `-1.rou.xml`) is not.
 fn looks_negative(token: &str) -> bool {
     let Some(rest) = token.strip_prefix('-') else {
         return false;
     };
-    match rest.as_bytes() {
-        [d, ..] if d.is_ascii_digit() => true,
-        [b'.', d, ..] => d.is_ascii_digit(),
-        _ => {
-            let first = rest.split(',').next().unwrap_or("");
-            !first.is_empty() && !first.starts_with(['+', '-', '.']) && first.parse::<f64>().is_ok()
-        }
+    if rest.starts_with(['+', '-']) {
+        return false;
     }
+    // The first item a number: the value parser then names whatever follows that is not.
+    let first = rest.split([',', '/']).next().unwrap_or("");
+    !first.starts_with('+') && first.parse::<f64>().is_ok()
 }
 
 /// The long names of the options that take values, in any subcommand of `cmd`.
@@ -493,6 +491,11 @@ mod tests {
         assert_eq!(
             v(&["grit", "--shard", "-1/2", "--duration", "-NaN"]),
             ["grit", "--shard=-1/2", "--duration=-NaN"]
+        );
+        // A token that only starts like a number stays apart (a multi-value option's files).
+        assert_eq!(
+            v(&["grit", "--routes", "-1.rou.xml", "b.rou.xml", "--alphas", "-1,x"]),
+            ["grit", "--routes", "-1.rou.xml", "b.rou.xml", "--alphas=-1,x"]
         );
         // A flag's next token is not its value: a file named like a number stays a file.
         assert_eq!(

@@ -151,9 +151,8 @@ pub enum ScenarioError {
     /// duration would not be what was simulated.
     #[error(
         "duration {duration} s is not a whole number of {step_length} s steps (a recording has \
-         one frame per step): use {} or {} s",
-        synthetic::whole_steps_around(*duration, *step_length).0,
-        synthetic::whole_steps_around(*duration, *step_length).1
+         one frame per step): use {}",
+        synthetic::whole_steps_hint(*duration, *step_length)
     )]
     NotWholeSteps {
         /// The duration given (s).
@@ -241,7 +240,11 @@ impl<'de> Deserialize<'de> for Source {
                 let kind = SourceKind::deserialize(kind).map_err(A::Error::custom)?;
                 let rest = serde_value::Value::Map(table);
                 let keyed = |e: serde_path_to_error::Error<serde_value::DeserializerError>| {
-                    let path = e.path().to_string();
+                    // Named from the file's top, as validation names keys (`source.sim.…`).
+                    let path = match e.path().to_string() {
+                        p if p == "." => "source".to_string(),
+                        p => format!("source.{p}"),
+                    };
                     // serde's wording, as the unbuffered table's errors have it.
                     let inner: serde::de::value::Error = e.into_inner().into_error();
                     A::Error::custom(format_args!("key `{path}`: {inner}"))

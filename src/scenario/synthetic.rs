@@ -472,6 +472,15 @@ pub fn whole_steps_around(duration: f64, step_length: f64) -> (f64, f64) {
     (at(steps.floor()), at(steps.ceil()))
 }
 
+/// The whole-step durations to suggest for `duration` ([`whole_steps_around`]): `"A or B s"`,
+/// or only `"B s"` when A would be 0 (a run has at least one step).
+pub fn whole_steps_hint(duration: f64, step_length: f64) -> String {
+    match whole_steps_around(duration, step_length) {
+        (lo, hi) if lo > 0.0 => format!("{lo} or {hi} s"),
+        (_, hi) => format!("{hi} s"),
+    }
+}
+
 /// Checks that a run of `duration` seconds is a whole number of steps of `step_length` s
 /// ([`whole_steps`]): a recording has one frame per step, from 0 to `duration`, so any other
 /// duration would be recorded as what was not simulated. The message names the whole-step
@@ -492,6 +501,10 @@ pub fn check_whole_steps(duration: f64, step_length: f64) -> Result<(), Scenario
 pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(), ScenarioError> {
     let src = sumo_source(scenario)?;
     check_finite_nonneg(scenario, "density_scale", params.density_scale)?;
+    // As `--density 0` (check_setting): a run without traffic has nothing to recognise.
+    if params.density_scale == 0.0 {
+        return Err(ScenarioError::ZeroDensity);
+    }
     check_unit(scenario, "sigma", params.sigma)?;
     check_finite_nonneg(scenario, "speed_dev", params.speed_dev)?;
     check_unit(scenario, "truck_share", params.truck_share)?;
@@ -1289,6 +1302,12 @@ mod tests {
             "duration 10.01 s is not a whole number of 0.04 s steps (a recording has one frame \
              per step): use 10 or 10.04 s"
         );
+        // Under one step: 0 is no run, so only the step itself is suggested.
+        assert_eq!(whole_steps_hint(0.02, 0.04), "0.04 s");
+        assert!(check_whole_steps(0.02, 0.04)
+            .unwrap_err()
+            .to_string()
+            .ends_with("use 0.04 s"));
     }
 
     #[test]
@@ -1304,6 +1323,12 @@ mod tests {
         assert!(check_setting("density", 1e-3).is_ok());
         // 0 is a value of the other settings.
         assert!(check_setting("sigma", 0.0).is_ok() && check_setting("speed_dev", 0.0).is_ok());
+        // A scenario's own density_scale (or a library caller's) is refused the same way.
+        let s = crate::scenario::Scenario::by_name("t_junction").unwrap();
+        let mut d = sumo_source(&s).unwrap().demand.as_ref().clone();
+        validate_demand(&s, &d).unwrap();
+        d.density_scale = 0.0;
+        assert!(matches!(validate_demand(&s, &d), Err(ScenarioError::ZeroDensity)));
     }
 
     #[test]
