@@ -649,6 +649,10 @@ impl Manifest {
                 let base =
                     synthetic::sumo_source(&scenario).map_err(|e| err(key("scenario"), e.to_string()))?;
                 let grid = crate::stress::grid(&base.demand, &sweeps);
+                // The duration is every setting's: checked once, not blamed on the first.
+                if let Some(d) = p.duration {
+                    check_duration(&scenario, d, &key("params")).map_err(|(k, m)| err(k, m))?;
+                }
                 for st in &grid {
                     let mut run = SimulateParams::for_scenario(&scenario, 0)
                         .map_err(|e| err(key("params"), e.to_string()))?;
@@ -1203,7 +1207,16 @@ fn validate_params(
 /// ([`crate::simulate::check_params`]: the demand and its size); errors name `key` (the job's
 /// `params`). The seed is checked apart (any valid seed gives the same answer).
 fn check_run(scenario: &Scenario, run: &SimulateParams, key: &str) -> Result<(), (String, String)> {
+    check_duration(scenario, run.duration, key)?;
     crate::simulate::check_params(scenario, run).map_err(|e| (key.to_string(), e.to_string()))
+}
+
+/// A run's duration of a whole number of steps ([`synthetic::check_whole_steps`]), its error
+/// at `<key>.duration`.
+fn check_duration(scenario: &Scenario, duration: f64, key: &str) -> Result<(), (String, String)> {
+    let at = |e: crate::scenario::ScenarioError| (format!("{key}.duration"), e.to_string());
+    let dt = synthetic::sumo_source(scenario).map_err(at)?.sim.step_length;
+    synthetic::check_whole_steps(duration, dt).map_err(at)
 }
 
 /// The parameters of a `simulate` job's run with seed `seed`: the scenario's defaults with the

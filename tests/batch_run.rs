@@ -804,7 +804,7 @@ fn manifest_errors_name_the_file_and_key() {
         ),
         (
             format!("{job}[jobs.params]\nduration = 10.01\n"),
-            "jobs[0].params",
+            "jobs[0].params.duration",
             "duration 10.01 s is not a whole number of 0.04 s steps (a recording has one frame per step): use 10 or 10.04 s",
         ),
         (
@@ -923,6 +923,14 @@ fn manifest_errors_name_the_file_and_key() {
             ),
             "jobs[0].params.model",
             "broken/scenario.toml: not a GRIT model",
+        ),
+        // A stress grid's duration is every setting's: named as the duration, no setting's.
+        (
+            "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+             [jobs.params]\nsweep = [\"density=1,2\"]\nduration = 10.01\n"
+                .to_string(),
+            "jobs[0].params.duration: duration 10.01 s",
+            "is not a whole number of 0.04 s steps",
         ),
     ];
     for (text, key, what) in cases {

@@ -1058,8 +1058,8 @@ fn a_lanelet_whose_borders_coincide_is_named_as_degenerate() {
         ),
         (
             with_ways.replacen(member, &right("-1102"), 1),
-            "lanelet -10 (line 81): degenerate: zero width (0.000 m): its left and right borders \
-             coincide",
+            "lanelet -10 (line 81): degenerate: narrower than 0.01 m (0.0000 m): its left and \
+             right borders coincide",
         ),
     ];
     for (osm, want) in cases {

@@ -332,7 +332,8 @@ fn bad_input_is_a_clear_error() {
         (
             "stress",
             vec!["--sweep", "density=1", "--seeds", "1", "--duration", "10.01"],
-            "setting density=1,sigma=0.5,speed_dev=0.1: scenario 't_junction': duration 10.01 s is not a whole number",
+            // Every setting's duration: not blamed on the first setting.
+            "error: duration 10.01 s is not a whole number",
         ),
         // A negative number is the option's value, refused with its range, not taken for an
         // option clap does not know (`unexpected argument '-5'`).

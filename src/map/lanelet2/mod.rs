@@ -412,8 +412,12 @@ fn degenerate(ll: &Lanelet<'_>, width: f64) -> Option<String> {
         });
     }
     // NaN (no length to divide by) is degenerate too.
-    (width.is_nan() || width < MIN_LANELET_WIDTH)
-        .then(|| format!("zero width ({width:.3} m): its left and right borders coincide"))
+    if width.is_nan() {
+        return Some("no width: its borders have no length to measure it by".to_string());
+    }
+    (width < MIN_LANELET_WIDTH).then(|| {
+        format!("narrower than {MIN_LANELET_WIDTH} m ({width:.4} m): its left and right borders coincide")
+    })
 }
 
 /// One directed lane before it becomes a [`Lane`].
