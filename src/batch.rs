@@ -1215,8 +1215,7 @@ fn check_run(scenario: &Scenario, run: &SimulateParams, key: &str) -> Result<(),
 /// at `<key>.duration`.
 fn check_duration(scenario: &Scenario, duration: f64, key: &str) -> Result<(), (String, String)> {
     let at = |e: crate::scenario::ScenarioError| (format!("{key}.duration"), e.to_string());
-    let dt = synthetic::sumo_source(scenario).map_err(at)?.sim.step_length;
-    synthetic::check_whole_steps(duration, dt).map_err(at)
+    synthetic::check_run_duration(scenario, duration).map_err(at)
 }
 
 /// The parameters of a `simulate` job's run with seed `seed`: the scenario's defaults with the

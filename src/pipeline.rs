@@ -286,7 +286,7 @@ pub fn ensure_simulated(
     // Checked even when every recording is cached (one of an older build may have been
     // simulated at such a duration): what follows takes the duration as simulated.
     if let Some(d) = sim.duration {
-        synthetic::check_whole_steps(d, synthetic::sumo_source(scenario)?.sim.step_length)?;
+        synthetic::check_run_duration(scenario, d)?;
     }
     let mut todo = Vec::new();
     for &id in ids {

@@ -303,8 +303,7 @@ pub struct StressReport {
 /// checks a stress entry's grid. The first setting refused is named ([`StressError::Setting`]).
 pub fn check_settings(scenario: &Scenario, settings: &[Setting], duration: f64) -> Result<(), crate::Error> {
     // The duration is every setting's: its error is not a setting's.
-    let dt = crate::scenario::synthetic::sumo_source(scenario)?.sim.step_length;
-    crate::scenario::synthetic::check_whole_steps(duration, dt)?;
+    crate::scenario::synthetic::check_run_duration(scenario, duration)?;
     for s in settings {
         let mut params =
             crate::simulate::SimulateParams::for_scenario(scenario, derive_seed(&scenario.name, s, 0))?;

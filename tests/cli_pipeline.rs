@@ -137,24 +137,9 @@ fn dataset_of_a_short_simulation_has_the_reference_columns_and_is_deterministic(
     assert_eq!(meta["sha256"], grit_sumo::util::sha256_hex(&a));
     // Training another scenario on it is refused before any row is read, naming both.
     let train_on = |csv: &str, valid: &str| {
-        grit(
-            d,
-            &[
-                "train",
-                "--scenario",
-                "roundabout",
-                "--train-csv",
-                csv,
-                "--valid-csv",
-                valid,
-                "--alphas",
-                "1",
-                "--ccp-alphas",
-                "0",
-                "--out",
-                "r.json",
-            ],
-        )
+        let mut args = train_csv_args(csv, valid, "r.json");
+        args[2] = "roundabout";
+        grit(d, &args)
     };
     // A copy without its provenance file, as validation data.
     std::fs::copy(d.join("e.csv"), d.join("v.csv")).unwrap();

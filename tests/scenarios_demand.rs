@@ -256,6 +256,11 @@ fn bad_parameters_are_typed_errors() {
     }
 }
 
+/// The error of parsing a scenario file's text.
+fn parse_err(text: &str) -> String {
+    toml::from_str::<Scenario>(text).unwrap_err().to_string()
+}
+
 #[test]
 fn scenario_files_reject_unknown_source_fields() {
     let text =
@@ -346,23 +351,19 @@ fn scenario_files_reject_unknown_source_fields() {
         err.contains("u_turn_weight must be a finite number ≥ 0, got NaN"),
         "{err}"
     );
-    let err = toml::from_str::<Scenario>(&nan.replacen("u_turn_weight = nan", "u_turn_weight = \"x\"", 1))
-        .unwrap_err()
-        .to_string();
+    let err = parse_err(&nan.replacen("u_turn_weight = nan", "u_turn_weight = \"x\"", 1));
     assert!(
         err.contains("key `source.u_turn_weight`: invalid type: string"),
         "{err}"
     );
-    let err = toml::from_str::<Scenario>(&moved.replacen("\nnodes = ", "\nnodez = ", 1))
-        .unwrap_err()
-        .to_string();
+    let err = parse_err(&moved.replacen("\nnodes = ", "\nnodez = ", 1));
     assert!(
         err.contains("key `source.plain.nodez`: unknown field `nodez`"),
         "{err}"
     );
     let no_net = moved.replacen("\nnet = \"t_junction.net.xml\"", "", 1);
     assert_ne!(no_net, moved);
-    let err = toml::from_str::<Scenario>(&no_net).unwrap_err().to_string();
+    let err = parse_err(&no_net);
     assert!(err.contains("key `source`: missing field `net`"), "{err}");
     let err = toml::from_str::<Scenario>(&text.replacen("kind = \"sumo\"\n", "", 1))
         .unwrap_err()

@@ -481,6 +481,12 @@ pub fn whole_steps_hint(duration: f64, step_length: f64) -> String {
     }
 }
 
+/// [`check_whole_steps`] with the scenario's step length (`[source.sim] step_length`): a run
+/// of `duration` seconds of a SUMO scenario.
+pub fn check_run_duration(scenario: &Scenario, duration: f64) -> Result<(), ScenarioError> {
+    check_whole_steps(duration, sumo_source(scenario)?.sim.step_length)
+}
+
 /// Checks that a run of `duration` seconds is a whole number of steps of `step_length` s
 /// ([`whole_steps`]): a recording has one frame per step, from 0 to `duration`, so any other
 /// duration would be recorded as what was not simulated. The message names the whole-step
