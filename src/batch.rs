@@ -653,16 +653,9 @@ impl Manifest {
                 if let Some(d) = p.duration {
                     check_duration(&scenario, d, &key("params")).map_err(|(k, m)| err(k, m))?;
                 }
-                for st in &grid {
-                    let mut run = SimulateParams::for_scenario(&scenario, 0)
-                        .map_err(|e| err(key("params"), e.to_string()))?;
-                    st.apply(&mut run.demand);
-                    if let Some(d) = p.duration {
-                        run.duration = d;
-                    }
-                    check_run(&scenario, &run, &key("params"))
-                        .map_err(|(k, m)| err(k, format!("setting {}: {m}", st.label())))?;
-                }
+                // Each setting's run, as `grit stress` checks it: `setting <label>: <why>`.
+                crate::stress::check_settings(&scenario, &grid, p.duration.unwrap_or(base.sim.duration))
+                    .map_err(|e| err(key("params"), e.to_string()))?;
                 grid.into_iter().enumerate().map(Some).collect()
             } else {
                 vec![None]

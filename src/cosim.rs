@@ -1613,7 +1613,7 @@ pub fn write_online_report(
     crate::util::write_bytes_atomic(&p, overhead_text(&total).as_bytes())?;
     paths.push(p);
     let p = dir.join("overhead.json");
-    let json = serde_json::to_string_pretty(&total).map_err(|e| crate::Error::Other(e.to_string()))? + "\n";
+    let json = serde_json::to_string_pretty(&total).expect("plain data serialises") + "\n";
     crate::util::write_bytes_atomic(&p, json.as_bytes())?;
     paths.push(p);
     debug_assert_eq!(paths, online_report_files(dir, !timings.is_empty()));

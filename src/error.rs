@@ -64,9 +64,9 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
-    /// Any other error with a message.
-    #[error("{0}")]
-    Other(String),
+    /// An error of the pipeline's own checks (recordings, split, demo seeds).
+    #[error(transparent)]
+    Pipeline(#[from] crate::pipeline::PipelineError),
 }
 
 /// Result with the crate's [`Error`].

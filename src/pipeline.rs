@@ -71,6 +71,86 @@ pub const GRIT_NO_DT: &str = "GRIT-no-DT";
 /// The default scenario of `grit demo`.
 pub const DEMO_SCENARIO: &str = "t_junction";
 
+/// An error of the pipeline's own checks: where recordings come from, the split, the demo's
+/// seeds, and the consistency of inference timing with the dataset rows. (Errors of the stages
+/// it calls keep their own types.)
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PipelineError {
+    /// A real inD/rounD site was given without the user's copy of the dataset.
+    #[error(
+        "scenario '{scenario}' is a real {dataset} site: pass --data DIR, your unpacked copy of the \
+         dataset (recordings {recordings} as NN_tracks.csv, NN_tracksMeta.csv, NN_recordingMeta.csv \
+         in DIR/data/, and the site's Lanelet2 map, one of {maps})"
+    )]
+    NeedsData {
+        /// The scenario.
+        scenario: String,
+        /// The dataset's name (inD, rounD).
+        dataset: String,
+        /// The site's recording ids, comma-separated.
+        recordings: String,
+        /// The site's map files, comma-separated.
+        maps: String,
+    },
+    /// A recordings directory holds a recording simulated for another scenario.
+    #[error(
+        "{}: recording {id:02} in {} was simulated for scenario '{other}', not '{scenario}'; \
+         give '{scenario}' its own recordings directory (--recordings)",
+        stamp.display(),
+        dir.display()
+    )]
+    OtherScenario {
+        /// The recording's stamp file.
+        stamp: PathBuf,
+        /// The recording id.
+        id: u32,
+        /// The recordings directory.
+        dir: PathBuf,
+        /// The scenario asked for.
+        scenario: String,
+        /// The scenario the recording was simulated for.
+        other: String,
+    },
+    /// A (re-)simulated recording could not be written.
+    #[error(
+        "writing recording {id:02} of scenario '{scenario}' into {} (simulated because {why}): {message}",
+        dir.display()
+    )]
+    WriteRecording {
+        /// The recording id.
+        id: u32,
+        /// The scenario.
+        scenario: String,
+        /// The recordings directory.
+        dir: PathBuf,
+        /// Why it was simulated (missing, other parameters, another net, ...).
+        why: String,
+        /// The underlying error.
+        message: String,
+    },
+    /// A split part with no recording.
+    #[error("scenario '{scenario}' has no {part} recordings in its split")]
+    EmptyPart {
+        /// The scenario.
+        scenario: String,
+        /// The part.
+        part: Part,
+    },
+    /// The demo was asked to run on a real site.
+    #[error("the demo simulates its recordings; '{scenario}' is a real site (use grit train / grit eval with --data)")]
+    DemoRealSite {
+        /// The scenario.
+        scenario: String,
+    },
+    /// The demo's seeds (train, valid, test) are not a usable split.
+    #[error("demo seeds: {0}")]
+    DemoSeeds(String),
+    /// Inference timing found the recordings and the dataset rows inconsistent.
+    #[error("timing: {0}")]
+    Timing(String),
+}
+
 /// A part of a scenario's recording split.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -196,13 +276,27 @@ pub fn prepared_map(scenario: &Scenario, data: Option<&Path>) -> Result<Prepared
 fn require_data<'a>(scenario: &Scenario, data: Option<&'a Path>) -> Result<&'a Path, Error> {
     let r = scenario.real().expect("called for real sites only");
     data.ok_or_else(|| {
-        Error::Other(format!(
-            "scenario '{}' is a real {} site: pass --data DIR, your unpacked copy of the dataset (recordings {} as NN_tracks.csv, NN_tracksMeta.csv, NN_recordingMeta.csv in DIR/data/, and the site's Lanelet2 map, one of {})",
-            scenario.name,
-            r.kind().map(|k| k.display_name()).unwrap_or(&r.dataset),
-            r.recordings.iter().map(|i| format!("{i:02}")).collect::<Vec<_>>().join(", "),
-            r.map_files.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
-        ))
+        PipelineError::NeedsData {
+            scenario: scenario.name.clone(),
+            dataset: r
+                .kind()
+                .map(|k| k.display_name())
+                .unwrap_or(&r.dataset)
+                .to_string(),
+            recordings: r
+                .recordings
+                .iter()
+                .map(|i| format!("{i:02}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+            maps: r
+                .map_files
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", "),
+        }
+        .into()
     })
 }
 
@@ -255,13 +349,14 @@ fn needs_simulation(
         .ok()
         .and_then(|t| serde_json::from_str::<SimulationStamp>(&t).ok())
     {
-        Some(s) if s.scenario != scenario => Err(Error::Other(format!(
-            "{}: recording {id:02} in {} was simulated for scenario '{}', not '{scenario}'; \
-             give '{scenario}' its own recordings directory (--recordings)",
-            stamp.display(),
-            dir.display(),
-            s.scenario
-        ))),
+        Some(s) if s.scenario != scenario => Err(PipelineError::OtherScenario {
+            stamp: stamp.clone(),
+            id,
+            dir: dir.to_path_buf(),
+            scenario: scenario.to_string(),
+            other: s.scenario,
+        }
+        .into()),
         Some(s) if s.net_sha256 != net => Ok(Some("it was simulated on another version of the net")),
         Some(s) if s.params != *params => Ok(Some(
             "it was simulated with other parameters (duration, demand or settings)",
@@ -317,12 +412,15 @@ pub fn ensure_simulated(
         done += params.duration;
         let id = rec.meta.id;
         // The directory may be the user's (read-only, say): the error says what was being done.
-        let writing = |e: &dyn std::fmt::Display| {
-            Error::Other(format!(
-                "writing recording {id:02} of scenario '{}' into {} (simulated because {why}): {e}",
-                scenario.name,
-                dir.display()
-            ))
+        let writing = |e: &dyn std::fmt::Display| -> Error {
+            PipelineError::WriteRecording {
+                id,
+                scenario: scenario.name.clone(),
+                dir: dir.to_path_buf(),
+                why: why.to_string(),
+                message: e.to_string(),
+            }
+            .into()
         };
         data::write_recording(dir, &rec).map_err(|e| writing(&e))?;
         let stamp = SimulationStamp {
@@ -331,7 +429,7 @@ pub fn ensure_simulated(
             params,
             summary: summary.clone(),
         };
-        let json = serde_json::to_string_pretty(&stamp).map_err(|e| Error::Other(e.to_string()))? + "\n";
+        let json = serde_json::to_string_pretty(&stamp).expect("plain data serialises") + "\n";
         crate::util::write_bytes_atomic(&stamp_path(dir, id), json.as_bytes()).map_err(|e| writing(&e))?;
         out.push(summary);
     }
@@ -396,10 +494,11 @@ pub fn dataset_of_part(
 ) -> Result<Vec<Row>, Error> {
     let ids = part.ids(scenario);
     if ids.is_empty() {
-        return Err(Error::Other(format!(
-            "scenario '{}' has no {part} recordings in its split",
-            scenario.name
-        )));
+        return Err(PipelineError::EmptyPart {
+            scenario: scenario.name.clone(),
+            part,
+        }
+        .into());
     }
     let recs = load_recordings(scenario, inputs, &ids, progress)?;
     build_rows(scenario, pm, &recs)
@@ -734,21 +833,19 @@ pub fn time_inference(
     for ((episode, frame), gs) in by_frame {
         let recording = by_id
             .get(&episode)
-            .ok_or_else(|| Error::Other(format!("timing: recording {episode} was not loaded")))?;
+            .ok_or_else(|| PipelineError::Timing(format!("recording {episode} was not loaded")))?;
         let view = FrameView::from_recording(pm, recording, frame);
         for g in gs {
             let r0 = &rows[g[0]];
             let track = recording.track(r0.agent_id).ok_or_else(|| {
-                Error::Other(format!(
-                    "timing: recording {episode} has no track {}",
-                    r0.agent_id
-                ))
+                PipelineError::Timing(format!("recording {episode} has no track {}", r0.agent_id))
             })?;
             let (Some(state), Some(first)) = (track.at(frame), track.states.first()) else {
-                return Err(Error::Other(format!(
-                    "timing: track {} of recording {episode} has no state at frame {frame}",
+                return Err(PipelineError::Timing(format!(
+                    "track {} of recording {episode} has no state at frame {frame}",
                     r0.agent_id
-                )));
+                ))
+                .into());
             };
             let t0 = Instant::now();
             let feats = fx.features_all(track.id, state, first, &view);
@@ -771,10 +868,11 @@ pub fn time_inference(
                             .all(|(a, b)| a.to_bits() == b.to_bits())
                 });
             if !same {
-                return Err(Error::Other(format!(
-                    "timing: recomputed features of episode {episode} agent {} frame {frame} differ from the dataset rows",
+                return Err(PipelineError::Timing(format!(
+                    "recomputed features of episode {episode} agent {} frame {frame} differ from the dataset rows",
                     r0.agent_id
-                )));
+                ))
+                .into());
             }
             full.push(dt);
             let t1 = Instant::now();
@@ -1017,10 +1115,10 @@ pub fn run_demo(
 ) -> Result<DemoReport, Error> {
     let mut scenario = Scenario::by_name(&opts.scenario)?;
     if scenario.real().is_some() {
-        return Err(Error::Other(format!(
-            "the demo simulates its recordings; '{}' is a real site (use grit train / grit eval with --data)",
-            scenario.name
-        )));
+        return Err(PipelineError::DemoRealSite {
+            scenario: scenario.name.clone(),
+        }
+        .into());
     }
     if let Some(v) = &opts.train_seeds {
         scenario.split.train = v.clone();
@@ -1036,13 +1134,13 @@ pub fn run_demo(
         None => synthetic::sumo_source(&scenario)?.sim.duration,
     };
     scenario.validate().map_err(|e| match e {
-        ScenarioError::Invalid { message, .. } => Error::Other(format!("demo seeds: {message}")),
+        ScenarioError::Invalid { message, .. } => Error::from(PipelineError::DemoSeeds(message)),
         other => other.into(),
     })?;
     // The grid is checked before anything is simulated.
     tree::train::check_grid(&opts.train.alphas, &opts.train.ccp_alphas)?;
     if scenario.split.valid.is_empty() {
-        return Err(Error::Other("demo seeds: no validation seed".into()));
+        return Err(PipelineError::DemoSeeds("no validation seed".into()).into());
     }
     let out = &opts.out;
     // The outputs known up front are checked before anything is simulated or written: a

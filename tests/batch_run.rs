@@ -932,6 +932,14 @@ fn manifest_errors_name_the_file_and_key() {
             "jobs[0].params.duration: duration 10.01 s",
             "is not a whole number of 0.04 s steps",
         ),
+        // A setting whose run would be refused is named, as `grit stress` names it.
+        (
+            "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+             [jobs.params]\nsweep = [\"density=1,1000\"]\nduration = 3000.0\n"
+                .to_string(),
+            "jobs[0].params: setting density=1000,sigma=0.5,speed_dev=0.1",
+            "the demand asks for about",
+        ),
     ];
     for (text, key, what) in cases {
         let (err, file) = manifest_error(&text);

@@ -132,9 +132,14 @@ fn another_scenarios_recording_is_refused_not_replaced() {
         std::fs::read(&tracks).unwrap(),
         std::fs::read(pipeline::stamp_path(&dir, 5)).unwrap(),
     );
-    let err = pipeline::load_recordings(&rb, &inputs(&dir, 4.0), &[5], &NoProgress)
-        .unwrap_err()
-        .to_string();
+    let err = pipeline::load_recordings(&rb, &inputs(&dir, 4.0), &[5], &NoProgress).unwrap_err();
+    assert!(
+        matches!(&err, grit_sumo::Error::Pipeline(pipeline::PipelineError::OtherScenario {
+            id: 5, scenario, other, ..
+        }) if scenario == "roundabout" && other == "t_junction"),
+        "{err:?}"
+    );
+    let err = err.to_string();
     assert!(err.contains("05_simulation.json"), "{err}");
     assert!(
         err.contains("'t_junction'") && err.contains("'roundabout'"),
@@ -166,10 +171,53 @@ fn split_parts_and_names() {
 #[test]
 fn a_real_site_needs_its_dataset() {
     let sc = Scenario::by_name("round").unwrap();
-    let e = pipeline::prepared_map(&sc, None).unwrap_err().to_string();
+    let e = pipeline::prepared_map(&sc, None).unwrap_err();
+    assert!(
+        matches!(&e, grit_sumo::Error::Pipeline(pipeline::PipelineError::NeedsData { dataset, .. })
+            if dataset == "rounD"),
+        "{e:?}"
+    );
+    let e = e.to_string();
     assert!(e.contains("--data DIR") && e.contains("rounD"), "{e}");
     let e = pipeline::load_recordings(&sc, &Inputs::default(), &[2], &NoProgress)
         .unwrap_err()
         .to_string();
     assert!(e.contains("--data DIR"), "{e}");
+}
+
+#[test]
+fn the_pipelines_own_checks_are_typed_errors() {
+    use grit_sumo::pipeline::PipelineError;
+    use grit_sumo::Error;
+    let sc = Scenario::by_name("t_junction").unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rec");
+    pipeline::load_recordings(&sc, &inputs(&dir, 4.0), &[5], &NoProgress).unwrap();
+    // A part with no seed.
+    let mut empty = sc.clone();
+    empty.split.test.clear();
+    let pm = pipeline::prepared_map(&empty, None).unwrap();
+    let err =
+        pipeline::dataset_of_part(&empty, &pm, &inputs(&dir, 4.0), Part::Test, &NoProgress).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::Pipeline(PipelineError::EmptyPart { part: Part::Test, .. })
+        ),
+        "{err:?}"
+    );
+    assert_eq!(
+        err.to_string(),
+        "scenario 't_junction' has no test recordings in its split"
+    );
+    // The writer's error keeps its parts.
+    let meta = dir.join("05_tracksMeta.csv");
+    std::fs::remove_file(&meta).unwrap();
+    std::fs::create_dir(&meta).unwrap();
+    let err = pipeline::load_recordings(&sc, &inputs(&dir, 6.0), &[5], &NoProgress).unwrap_err();
+    assert!(
+        matches!(&err, Error::Pipeline(PipelineError::WriteRecording { id: 5, why, .. })
+            if why.starts_with("it was simulated with other parameters")),
+        "{err:?}"
+    );
 }

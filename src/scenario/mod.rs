@@ -111,6 +111,16 @@ pub enum ScenarioError {
         /// What is expected where.
         message: String,
     },
+    /// A recording id that is not one of a real site's recordings.
+    #[error("recording {id:02} is not a recording of this {dataset} site (recordings {recordings})")]
+    NotARecording {
+        /// The id asked for.
+        id: u32,
+        /// The dataset's name (inD, rounD).
+        dataset: String,
+        /// The site's recording ids.
+        recordings: String,
+    },
     /// The data directory with the scenarios and models could not be found or written
     /// ([`crate::embedded::data_dir`]).
     #[error(transparent)]

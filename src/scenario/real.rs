@@ -278,11 +278,12 @@ impl RealSource {
     /// one of the site's recordings and that the recording's `locationId` is the site's.
     pub fn load_recording(&self, data_dir: &Path, id: u32) -> Result<Recording, crate::Error> {
         if !self.recordings.contains(&id) {
-            return Err(crate::Error::Other(format!(
-                "recording {id:02} is not a recording of this {} site (recordings {})",
-                self.dataset_name(),
-                self.ids_text()
-            )));
+            return Err(ScenarioError::NotARecording {
+                id,
+                dataset: self.dataset_name().to_string(),
+                recordings: self.ids_text(),
+            }
+            .into());
         }
         let dir = self.recording_dir(data_dir)?;
         let rec = data::read_recording(&dir, id)?;
