@@ -522,3 +522,54 @@ fn verify_and_explain_refuse_an_output_name_taken_by_a_directory_before_writing(
         "a figure was written"
     );
 }
+
+#[test]
+fn the_physical_domain_admits_a_vehicle_in_front_beyond_100_m() {
+    // crossroad_marked's G0 straight-on tree has a leaf (L 0.936) reached only with a vehicle
+    // in front more than 132.69 m ahead, a distance the feature extractor produces. The
+    // physical domain must find that counterexample, not rule it out.
+    let dir = tempfile::tempdir().unwrap();
+    let props = dir.path().join("far.props");
+    std::fs::write(
+        &props,
+        "far: forall A = G0.straight_on: angle_in_lane[A] <= 0.05 and angle_in_lane[A] > -0.08 \
+         and path_to_goal_length[A] > 91 => L[A] < 0.93\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "verify",
+            "--families",
+            "none",
+            "--backend",
+            "both",
+            "--domain",
+            "physical",
+        ])
+        .arg("--model")
+        .arg(grit_sumo::util::repo_dir().join("models/crossroad_marked.json"))
+        .arg("--props")
+        .arg(&props)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        o.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(stdout.matches("far: verified for 0 of 1").count(), 2, "{stdout}");
+    let rep = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(rep.contains("| vehicle_in_front_dist | [0, ∞) |"), "{rep}");
+    assert!(rep.contains("| oncoming_vehicle_dist | (-∞, 100] |"), "{rep}");
+    let v: f64 = rep
+        .lines()
+        .find(|l| l.starts_with("| vehicle_in_front_dist  |"))
+        .and_then(|l| l.split('|').nth(2))
+        .and_then(|x| x.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no counterexample value in\n{rep}"));
+    assert!(v > 132.69, "{v}");
+}

@@ -192,7 +192,12 @@ impl std::str::FromStr for Domain {
 }
 
 /// Closed bounds `[lo, hi]` per feature under [`Domain::Physical`] (infinite = unbounded;
-/// `in_correct_lane` is Boolean and has none):
+/// `in_correct_lane` is Boolean and has none). The distances' bounds are those of what the
+/// feature extractor produces ([`crate::features`]): a vehicle in front may be more than 100 m
+/// ahead (100 is also the value when there is none), an oncoming vehicle is kept only when
+/// nearer than 100 m to the crossing point and may be any distance past it. The speeds'
+/// and the acceleration's bounds are physical assumptions (no vehicle reverses, none is
+/// faster than 40 m/s or accelerates by more than 10 m/s²):
 ///
 /// | feature | bounds |
 /// |---|---|
@@ -200,9 +205,9 @@ impl std::str::FromStr for Domain {
 /// | speed | [0, 40] m/s |
 /// | acceleration | [−10, 10] m/s² |
 /// | angle_in_lane | [−π, π] rad (π as the f64 `std::f64::consts::PI`) |
-/// | vehicle_in_front_dist | [0, 100] m (100 = none) |
+/// | vehicle_in_front_dist | [0, ∞) m |
 /// | vehicle_in_front_speed | [0, 40] m/s |
-/// | oncoming_vehicle_dist | [−20, 100] m (negative = past the crossing point; 100 = none) |
+/// | oncoming_vehicle_dist | (−∞, 100] m (negative = past the crossing point) |
 /// | oncoming_vehicle_speed | [0, 40] m/s |
 pub fn physical_bounds(feature: usize) -> (f64, f64) {
     use std::f64::consts::PI;
@@ -211,9 +216,9 @@ pub fn physical_bounds(feature: usize) -> (f64, f64) {
         2 => (0.0, 40.0),
         3 => (-10.0, 10.0),
         4 => (-PI, PI),
-        5 => (0.0, 100.0),
+        5 => (0.0, f64::INFINITY),
         6 => (0.0, 40.0),
-        7 => (-20.0, 100.0),
+        7 => (f64::NEG_INFINITY, 100.0),
         8 => (0.0, 40.0),
         _ => (f64::NEG_INFINITY, f64::INFINITY),
     }
