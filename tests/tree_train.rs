@@ -447,3 +447,22 @@ fn grid_search_refuses_repeated_and_invalid_grid_values() {
     grit_sumo::tree::train::check_grid(&[2.0, 0.1, 1.0], &[0.01, 0.0]).unwrap();
     assert_eq!(search(&[2.0, 0.1], &[0.01, 0.0]).unwrap().table.len(), 4);
 }
+
+#[test]
+fn priors_are_smoothed_with_one_whatever_the_trees_alpha() {
+    // The reference's priors are (count + 1) / (N_vehicles + N_pairs); the grid's α is the
+    // trees' Laplace smoothing only.
+    let goals = goals();
+    let train = train_rows();
+    let expected = grit_sumo::tree::likelihood::priors(&goals, &train, 1.0);
+    for alpha in [0.1, 2.0] {
+        let hyper = HyperParams {
+            alpha,
+            ..default_hyper()
+        };
+        let m = train_model("s", &goals, &train, hyper, FeatureOrder::Deterministic).unwrap();
+        assert_eq!(m.priors, expected, "alpha {alpha}");
+    }
+    // And those differ from priors smoothed with 0.1, so the check can fail.
+    assert_ne!(grit_sumo::tree::likelihood::priors(&goals, &train, 0.1), expected);
+}

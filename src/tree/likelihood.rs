@@ -100,6 +100,10 @@ pub fn relikelihood(tree: &mut Tree, alpha: f64) {
     }
 }
 
+/// The additive smoothing of the goal priors: 1, as the reference's data processing fixes it
+/// (reference §7). It is not the trees' Laplace α, which the grid search tunes.
+pub const PRIOR_ALPHA: f64 = 1.0;
+
 /// GRIT's goal priors: over the unique `(episode, agent_id, true_goal, true_goal_type)` of the
 /// training rows (N_vehicles of them), for every configured pair `(g, τ)` (τ in
 /// `goals[g].types`): `(count(g, τ) + α) / (N_vehicles + α · N_pairs)`.

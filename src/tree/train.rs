@@ -223,7 +223,8 @@ fn assemble(
         scenario: scenario.to_string(),
         feature_names: FEATURE_NAMES.iter().map(|s| s.to_string()).collect(),
         hyper,
-        priors: priors(goals, train, hyper.alpha),
+        // The reference smooths the priors with 1 whatever the trees' α (reference §7).
+        priors: priors(goals, train, crate::tree::likelihood::PRIOR_ALPHA),
         trees: fits
             .iter()
             .map(|f| GoalTree {
