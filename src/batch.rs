@@ -193,6 +193,15 @@ fn lock_out_dir(out: &Path) -> Result<Option<std::fs::File>, BatchError> {
     }
 }
 
+/// Whether another process holds the lock of batch directory `dir` ([`lock_out_dir`]); a
+/// directory without a lock file, or one whose lock cannot be tested, is not locked.
+fn is_locked(dir: &Path) -> bool {
+    let Ok(f) = std::fs::File::open(dir.join(LOCK_FILE)) else {
+        return false;
+    };
+    matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock))
+}
+
 /// How many foreign job ids a [`BatchError::ForeignJobs`] message names.
 const FOREIGN_SHOWN: usize = 3;
 
@@ -763,10 +772,102 @@ impl Manifest {
     }
 }
 
+/// The first key of a JSON document given twice in one object, as its path
+/// (`jobs[0].params.duration`) and where the second is (line, column).
+fn check_duplicate_keys(text: &str) -> Result<(), (String, String)> {
+    use serde::de::{DeserializeSeed, Error as _, MapAccess, SeqAccess, Visitor};
+    use std::cell::RefCell;
+    /// Visits every value, recording the path of a key seen twice in `dup`.
+    struct Walk<'a> {
+        at: String,
+        dup: &'a RefCell<Option<String>>,
+    }
+    impl<'de> DeserializeSeed<'de> for Walk<'_> {
+        type Value = ();
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+            d.deserialize_any(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Walk<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a JSON value")
+        }
+        fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_str<E>(self, _: &str) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_unit<E>(self) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+            let mut i = 0;
+            while seq
+                .next_element_seed(Walk {
+                    at: format!("{}[{i}]", self.at),
+                    dup: self.dup,
+                })?
+                .is_some()
+            {
+                i += 1;
+            }
+            Ok(())
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+            let mut seen = std::collections::HashSet::new();
+            while let Some(k) = map.next_key::<String>()? {
+                let at = if self.at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{}.{k}", self.at)
+                };
+                if !seen.insert(k) {
+                    *self.dup.borrow_mut() = Some(at);
+                    return Err(A::Error::custom("duplicate key"));
+                }
+                map.next_value_seed(Walk { at, dup: self.dup })?;
+            }
+            Ok(())
+        }
+    }
+    let dup = RefCell::new(None);
+    let mut de = serde_json::Deserializer::from_str(text);
+    let r = Walk {
+        at: String::new(),
+        dup: &dup,
+    }
+    .deserialize(&mut de);
+    match (r, dup.into_inner()) {
+        (Err(e), Some(at)) => Err((
+            at,
+            format!(
+                "given twice in one object (line {}, column {})",
+                e.line(),
+                e.column()
+            ),
+        )),
+        // Anything else is the parse's to report (it has already succeeded).
+        _ => Ok(()),
+    }
+}
+
 /// A JSON manifest, read entry by entry so that errors name the key as TOML ones do
 /// (`jobs[1]`, `jobs[0].params.duration`); a syntax error names the line and column.
 fn raw_from_json(text: &str) -> Result<RawManifest, (String, String)> {
     let v: Value = serde_json::from_str(text).map_err(|e| ("(file)".to_string(), format!("{e} (JSON)")))?;
+    // serde_json keeps the last of a key given twice; TOML refuses it, and so do we.
+    check_duplicate_keys(text)?;
     let Some(obj) = v.as_object() else {
         return Err((
             "(file)".into(),
@@ -2348,6 +2449,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         }
     }
     check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
+    // A shard still being run would be merged with jobs missing that are only not done yet.
+    for d in dirs {
+        if is_locked(d) {
+            return Err(BatchError::Dir {
+                path: d.clone(),
+                message: format!(
+                    "a grit batch is still running into this directory (it holds {LOCK_FILE}): \
+                     merge it once it has ended"
+                ),
+            });
+        }
+    }
+    // The merge writes into `out` as a run does: not while a run (or a merge) holds it.
+    let _lock = lock_out_dir(out)?;
     let mut unreadable = Vec::new();
     let mut partial = Vec::new();
     for spec in &jobs {
@@ -2633,6 +2748,36 @@ mod tests {
             e.starts_with("m.json: jobs[0].params.duration: null is not a value here"),
             "{e}"
         );
+        // A key given twice is refused, as TOML refuses it, not the last one taken.
+        let twice = |text: &str| {
+            Manifest::parse(Path::new("m.json"), text)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = twice(
+            "{\"jobs\": [{\"kind\": \"simulate\", \"scenario\": \"t_junction\", \"seeds\": [1],\n              \"params\": {\"duration\": 20, \"duration\": 40}}]}",
+        );
+        assert!(
+            e.starts_with("m.json: jobs[0].params.duration: given twice in one object (line 2"),
+            "{e}"
+        );
+        let e = twice(r#"{"base_seed": 1, "base_seed": 2, "jobs": []}"#);
+        assert!(e.starts_with("m.json: base_seed: given twice"), "{e}");
+        let e = twice(
+            r#"{"jobs": [{}, {"kind": "simulate", "scenario": "t_junction", "seeds": [1],
+                "params": {"per_arm": {"west": 100, "west": 5}}}]}"#,
+        );
+        assert!(
+            e.starts_with("m.json: jobs[1].params.per_arm.west: given twice"),
+            "{e}"
+        );
+        // The same key in two objects is no duplicate.
+        Manifest::parse(
+            Path::new("m.json"),
+            r#"{"jobs": [{"kind": "simulate", "scenario": "t_junction", "seeds": [1], "params": {"duration": 20}},
+                         {"kind": "simulate", "scenario": "t_junction", "seeds": [2], "params": {"duration": 20}}]}"#,
+        )
+        .unwrap();
     }
 
     #[test]

@@ -1307,3 +1307,158 @@ fn a_second_batch_into_a_running_ones_directory_is_refused() {
     ok(&batch(&manifest, &out, &["--workers", "1"]));
     assert!(out.join("jobs/s-s1/result.json").is_file());
 }
+
+/// The pids of the processes whose parent is `pid` (from /proc).
+fn children_of(pid: u32) -> Vec<u32> {
+    let mut out = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(p) = e.file_name().to_string_lossy().parse::<u32>() else {
+            continue;
+        };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{p}/stat")) else {
+            continue;
+        };
+        // `pid (comm) state ppid ...`: comm may hold spaces, so read after its last ')'.
+        let rest = &stat[stat.rfind(')').unwrap() + 2..];
+        if rest.split(' ').nth(1).and_then(|x| x.parse::<u32>().ok()) == Some(pid) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// Whether `pid` is a live process (not gone, not a zombie).
+fn alive(pid: u32) -> bool {
+    match std::fs::read_to_string(format!("/proc/{pid}/stat")) {
+        Ok(stat) => !stat[stat.rfind(')').unwrap() + 2..].starts_with('Z'),
+        Err(_) => false,
+    }
+}
+
+#[test]
+fn workers_die_with_a_killed_batch() {
+    // SIGKILL to the batch alone (not its process group): its workers must not run on,
+    // writing into the output directory.
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("m.toml");
+    std::fs::write(
+        &m,
+        "[[jobs]]\nname = \"w\"\nkind = \"cosim\"\nscenario = \"t_junction\"\nreplicates = 2\n[jobs.params]\nduration = 40000.0\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    /// Kills the batch (and so, with the fix, its workers) should an assertion fail first.
+    struct KillOnDrop(std::process::Child);
+    impl Drop for KillOnDrop {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = KillOnDrop(
+        Command::new(GRIT)
+            .args([
+                "batch",
+                m.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+                "--workers",
+                "2",
+            ])
+            .env("CI", "1")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap(),
+    );
+    let t0 = Instant::now();
+    let workers = loop {
+        let w = children_of(child.0.id());
+        if w.len() == 2 {
+            break w;
+        }
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no two workers within 60 s: {w:?}"
+        );
+        assert!(
+            child.0.try_wait().unwrap().is_none(),
+            "the batch ended before it could be killed"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    // Into their jobs: past reading the request, simulating.
+    std::thread::sleep(Duration::from_millis(1500));
+    assert!(workers.iter().all(|&w| alive(w)), "a worker ended early");
+    child.0.kill().unwrap();
+    let _ = child.0.wait();
+    let t1 = Instant::now();
+    while workers.iter().any(|&w| alive(w)) {
+        if t1.elapsed() > Duration::from_secs(10) {
+            // Not left running for the rest of the tests.
+            for w in &workers {
+                let _ = Command::new("kill").args(["-KILL", &w.to_string()]).status();
+            }
+            panic!("workers {workers:?} still ran 10 s after their batch was killed");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // Nothing was finished: no job has a result.
+    for r in 0..2 {
+        assert!(!out
+            .join("jobs")
+            .join(format!("w-r{r:02}"))
+            .join("result.json")
+            .exists());
+    }
+}
+
+#[test]
+fn merge_waits_for_no_run_into_a_shard_or_its_output() {
+    let tmp = tempfile::tempdir().unwrap();
+    let m = tmp.path().join("m.toml");
+    std::fs::write(
+        &m,
+        "[[jobs]]\nname = \"q\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n[jobs.params]\nduration = 4.0\n",
+    )
+    .unwrap();
+    let a = tmp.path().join("a");
+    ok(&batch(&m, &a, &[]));
+    let merged = tmp.path().join("merged");
+    let merge = || {
+        grit(&[
+            "batch",
+            "merge",
+            a.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ])
+    };
+    // This process holds a shard's lock, as a `grit batch` still running into it would.
+    let lock = std::fs::File::open(a.join(".grit-batch.lock")).unwrap();
+    lock.lock().unwrap();
+    let o = merge();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains(&a.display().to_string()) && err.contains("still running"),
+        "{err}"
+    );
+    assert!(!merged.exists(), "nothing is written");
+    drop(lock);
+    // And the output's lock, as a run or another merge into it would.
+    std::fs::create_dir(&merged).unwrap();
+    let lock = std::fs::File::create(merged.join(".grit-batch.lock")).unwrap();
+    lock.lock().unwrap();
+    let o = merge();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("another grit batch is running into this directory"),
+        "{err}"
+    );
+    assert!(!merged.join("report.json").exists());
+    drop(lock);
+    ok(&merge());
+    assert_eq!(json(&merged.join("report.json"))["done"], 1);
+}

@@ -201,6 +201,35 @@ impl WorkerPool {
     }
 }
 
+/// Makes the child die (SIGKILL) when the thread that starts it ends: a `grit batch` or
+/// `grit stress` killed with SIGKILL would otherwise leave its workers running, writing into
+/// the output directory after it is gone. (The starting thread waits for the child, so it ends
+/// before the child only when the whole process dies.) Linux only: elsewhere the children
+/// finish their job as before.
+fn die_with_parent(cmd: &mut Command) {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::process::CommandExt;
+        let parent = std::process::id() as libc::pid_t;
+        // SAFETY: between fork and exec the closure calls only the async-signal-safe
+        // `prctl`, `getppid` and `_exit`, and touches no memory but its copied `parent`.
+        unsafe {
+            cmd.pre_exec(move || {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL, 0, 0, 0) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                // The parent died before the request took effect: nobody waits for this child.
+                if libc::getppid() != parent {
+                    libc::_exit(1);
+                }
+                Ok(())
+            });
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = cmd;
+}
+
 fn tail_lines(text: &str, n: usize) -> String {
     let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
     lines[lines.len().saturating_sub(n)..].join("\n")
@@ -213,11 +242,13 @@ fn run_child(exe: &Path, args: &[String], job: &Job) -> Result<Value, JobFailure
         stderr_tail: tail_lines(stderr, STDERR_TAIL_LINES),
     };
     let input = serde_json::to_vec(job).map_err(|e| fail(format!("serialising the job: {e}"), None, ""))?;
-    let mut child = Command::new(exe)
-        .args(args)
+    let mut cmd = Command::new(exe);
+    cmd.args(args)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
+        .stderr(Stdio::piped());
+    die_with_parent(&mut cmd);
+    let mut child = cmd
         .spawn()
         .map_err(|e| fail(format!("cannot start worker {}: {e}", exe.display()), None, ""))?;
     if let Some(mut stdin) = child.stdin.take() {
