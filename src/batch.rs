@@ -2168,8 +2168,39 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
             .progress_chars("=> "),
         );
     } else {
+        // Not a terminal (a log file, a pipe, CI): a line per finished job instead.
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        eprintln!(
+            "batch: {} jobs to run ({} skipped) on {} worker{}",
+            pending.len(),
+            mine.len() - pending.len(),
+            opts.workers.max(1).min(pending.len().max(1)),
+            if opts.workers.max(1).min(pending.len().max(1)) == 1 {
+                ""
+            } else {
+                "s"
+            }
+        );
     }
+    let finished = AtomicUsize::new(0);
+    let line = |r: &RunJob| {
+        let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
+        match &r.error {
+            None => format!(
+                "[{k}/{}] job {} {} in {:.1} s",
+                pending.len(),
+                r.id,
+                r.status,
+                r.wall_s
+            ),
+            Some(e) => format!(
+                "[{k}/{}] job {} failed: {}",
+                pending.len(),
+                r.id,
+                e.lines().next().unwrap_or("")
+            ),
+        }
+    };
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<RunJob>> = Mutex::new(Vec::new());
     let first_error: Mutex<Option<BatchError>> = Mutex::new(None);
@@ -2183,12 +2214,11 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
                 let spec = pending[i];
                 match run_one(spec, &dir, out, &opts.exe) {
                     Ok(r) => {
-                        if r.status == "failed" {
-                            bar.println(format!(
-                                "job {} failed: {}",
-                                r.id,
-                                r.error.as_deref().unwrap_or("")
-                            ));
+                        let l = line(&r);
+                        if !opts.progress {
+                            eprintln!("{l}");
+                        } else if r.status == "failed" {
+                            bar.println(l);
                         }
                         bar.set_message(r.id.clone());
                         results.lock().unwrap_or_else(|p| p.into_inner()).push(r);
@@ -2219,13 +2249,15 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     let count = |s: &str| per_job.iter().filter(|j| j.status == s).count();
     let summary = RunSummary {
         shard: opts.shard.map(|s| s.to_string()),
-        workers: opts.workers.max(1),
+        // The workers started: no more than the jobs that ran.
+        workers: opts.workers.max(1).min(pending.len().max(1)),
         jobs: mine.len(),
         done: count("done"),
         skipped: count("skipped"),
         failed: count("failed"),
         wall_s: t0.elapsed().as_secs_f64(),
-        job_wall_s: per_job.iter().map(|j| j.wall_s).sum(),
+        // `+ 0.0`: an empty sum of f64 is −0, which would print as "-0.00 s".
+        job_wall_s: per_job.iter().map(|j| j.wall_s).sum::<f64>() + 0.0,
         per_job,
     };
     write_json(&out.join(SUMMARY_FILE), &summary)?;

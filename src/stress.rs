@@ -333,6 +333,36 @@ pub fn run_stress(
     every: u32,
     pool: &WorkerPool,
 ) -> Result<StressReport, crate::Error> {
+    run_stress_with(scenario, model, settings, seeds, duration, every, pool, &|_| {})
+}
+
+/// One finished replicate of [`run_stress_with`], for progress.
+#[derive(Debug, Clone)]
+pub struct ReplicateDone {
+    /// Replicates finished so far, this one included.
+    pub done: usize,
+    /// Replicates in all.
+    pub total: usize,
+    /// The setting's label ([`Setting::label`]).
+    pub setting: String,
+    /// The replicate's seed.
+    pub seed: u64,
+    /// Its error, when it failed.
+    pub error: Option<String>,
+}
+
+/// [`run_stress`], calling `progress` as each replicate finishes (from the pool's threads).
+#[allow(clippy::too_many_arguments)]
+pub fn run_stress_with(
+    scenario: &Scenario,
+    model: &Path,
+    settings: &[Setting],
+    seeds: u32,
+    duration: f64,
+    every: u32,
+    pool: &WorkerPool,
+    progress: &(dyn Fn(ReplicateDone) + Sync),
+) -> Result<StressReport, crate::Error> {
     synthetic::sumo_source(scenario)?;
     check_seeds(seeds).map_err(|e| StressError::Param(format!("--seeds {e}")))?;
     if !(duration.is_finite() && duration > 0.0) {
@@ -365,7 +395,17 @@ pub fn run_stress(
             jobs.push(Job::new(JOB_KIND, &job)?);
         }
     }
-    let results = pool.run(&jobs);
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let results = pool.run_with(&jobs, &|i, r| {
+        let (si, seed) = meta[i];
+        progress(ReplicateDone {
+            done: finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1,
+            total: jobs.len(),
+            setting: settings[si].label(),
+            seed,
+            error: r.as_ref().err().map(|f| f.error.clone()),
+        })
+    });
     let total = results.len();
     #[derive(Clone, Default)]
     struct Pooled {

@@ -733,6 +733,10 @@ fn a_broken_scenario_fails_alone_and_is_retried() {
         .as_str()
         .unwrap()
         .contains("grit worker: running batch.job"));
+    // Nothing in it depends on the output directory: a failed job's record is the same in
+    // every --out and in merged shards.
+    let text = std::fs::read_to_string(out.join("jobs/bad-s1/failure.json")).unwrap();
+    assert!(!text.contains(out.to_str().unwrap()), "{text}");
     assert!(!out.join("jobs/bad-s1/result.json").exists());
     for id in ["good-s1", "good-s2"] {
         assert!(out.join("jobs").join(id).join("result.json").exists());
@@ -1423,7 +1427,15 @@ fn merge_waits_for_no_run_into_a_shard_or_its_output() {
     )
     .unwrap();
     let a = tmp.path().join("a");
-    ok(&batch(&m, &a, &[]));
+    let o = batch(&m, &a, &[]);
+    ok(&o);
+    // Not on a terminal: a line per finished job, for log files (Slurm, CI).
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("batch: 1 jobs to run (0 skipped) on 1 worker\n")
+            && err.contains("[1/1] job q-s1 done in "),
+        "{err}"
+    );
     let merged = tmp.path().join("merged");
     let merge = || {
         grit(&[

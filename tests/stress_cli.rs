@@ -42,12 +42,20 @@ fn tiny_grid_writes_table_and_plot_independent_of_workers() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        String::from_utf8_lossy(&o.stdout).into_owned()
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
     };
     let a = dir.path().join("a");
     let b = dir.path().join("b");
-    let text = run("2", &a);
+    let (text, err) = run("2", &a);
     assert!(text.contains("density=0.5"), "{text}");
+    // Not on a terminal: a line per finished run, for log files.
+    assert!(err.contains("2 runs of 40 s on 2 workers"), "{err}");
+    for k in 1..=2 {
+        assert!(err.contains(&format!("[{k}/2] density=")), "{err}");
+    }
     for f in grit_sumo::stress::REPORT_FILES {
         assert!(a.join(f).is_file(), "{f} missing");
     }

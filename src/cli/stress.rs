@@ -61,22 +61,51 @@ pub fn run(a: StressArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
     let pool = WorkerPool::current_exe(workers)?.worker_args(vec!["cosim-worker".into()]);
     let n = settings.len() * a.seeds as usize;
-    let bar = ProgressBar::new_spinner();
-    if std::io::stderr().is_terminal() && std::env::var_os("CI").is_none() {
-        bar.set_style(ProgressStyle::with_template("{spinner} {msg} ({elapsed})").expect("valid template"));
-        bar.enable_steady_tick(Duration::from_millis(200));
-    } else {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    bar.set_message(format!(
+    let bar = ProgressBar::new(n as u64);
+    // On a terminal a bar; elsewhere (a log file, a pipe, CI) a line per finished run.
+    let tty = std::io::stderr().is_terminal() && std::env::var_os("CI").is_none();
+    let what = format!(
         "stress {}: {} settings × {} seeds = {n} runs of {duration} s on {workers} worker{}",
         scenario.name,
         settings.len(),
         a.seeds,
         if workers == 1 { "" } else { "s" }
-    ));
+    );
+    if tty {
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {msg} {pos}/{len} ({elapsed})").expect("valid template"),
+        );
+        bar.enable_steady_tick(Duration::from_millis(200));
+        bar.set_message(what);
+    } else {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+        eprintln!("{what}");
+    }
+    let progress = |r: stress::ReplicateDone| {
+        let line = match &r.error {
+            None => format!("[{}/{}] {} seed {} done", r.done, r.total, r.setting, r.seed),
+            Some(e) => format!(
+                "[{}/{}] {} seed {} FAILED: {}",
+                r.done,
+                r.total,
+                r.setting,
+                r.seed,
+                e.lines().next().unwrap_or("")
+            ),
+        };
+        if tty {
+            if r.error.is_some() {
+                bar.println(line);
+            }
+            bar.inc(1);
+        } else {
+            eprintln!("{line}");
+        }
+    };
     // When every run fails there is nothing to report: the error alone, nothing written.
-    let report = stress::run_stress(&scenario, &model, &settings, a.seeds, duration, a.every, &pool);
+    let report = stress::run_stress_with(
+        &scenario, &model, &settings, a.seeds, duration, a.every, &pool, &progress,
+    );
     bar.finish_and_clear();
     let report = report?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;

@@ -120,7 +120,10 @@ pub fn serve(handlers: &[(&str, Handler)]) -> i32 {
                 ),
                 Some((kind, h)) => {
                     // Context for the parent's stderr tail should the job crash the process.
-                    eprintln!("grit worker: running {kind} {}", job.params);
+                    // Only the kind: the parameters hold the job's output path, which would make
+                    // a failed job's record differ between output directories (and merged
+                    // shards), and the parent knows which job it sent.
+                    eprintln!("grit worker: running {kind}");
                     match h(&job.params) {
                         Ok(v) => (0, Reply::Ok(v)),
                         Err(e) => (1, Reply::Err(e)),
@@ -170,6 +173,16 @@ impl WorkerPool {
     /// Runs every job; results in job order. Never fails as a whole: each job's outcome is its
     /// own.
     pub fn run(&self, jobs: &[Job]) -> Vec<Result<Value, JobFailure>> {
+        self.run_with(jobs, &|_, _| {})
+    }
+
+    /// [`Self::run`], calling `on_done(i, outcome)` as each job `i` finishes (in the order
+    /// they finish, from the pool's threads): for progress.
+    pub fn run_with(
+        &self,
+        jobs: &[Job],
+        on_done: &(dyn Fn(usize, &Result<Value, JobFailure>) + Sync),
+    ) -> Vec<Result<Value, JobFailure>> {
         let next = AtomicUsize::new(0);
         let results: Mutex<Vec<Option<Result<Value, JobFailure>>>> = Mutex::new(vec![None; jobs.len()]);
         std::thread::scope(|s| {
@@ -180,6 +193,7 @@ impl WorkerPool {
                         break;
                     }
                     let r = run_child(&self.exe, &self.args, &jobs[i]);
+                    on_done(i, &r);
                     results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
                 });
             }
