@@ -156,6 +156,13 @@ pub enum ScenarioError {
     /// A density of 0: a run without traffic ([`synthetic::check_setting`]).
     #[error("density must be > 0, got 0 (a run without traffic)")]
     ZeroDensity,
+    /// Every entry arm's rate is 0 (`per_arm`, or the scenario's own `vehs_per_hour`): a run
+    /// without traffic ([`synthetic::validate_demand`]).
+    #[error("every arm's rate is 0 veh/h ({arms}): a run without traffic; give one arm a rate above 0")]
+    NoTraffic {
+        /// The entry arms, comma-separated.
+        arms: String,
+    },
     /// A duration that is not a whole number of simulation steps
     /// ([`synthetic::check_whole_steps`]): a recording has one frame per step, so its
     /// duration would not be what was simulated.

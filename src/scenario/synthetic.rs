@@ -543,6 +543,24 @@ pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(),
             }
         }
     }
+    // As a density of 0: every entry at 0 veh/h is a run without traffic.
+    let entries: Vec<&Arm> = src.arms.iter().filter(|a| a.entry.is_some()).collect();
+    let rate = |a: &Arm| {
+        params
+            .per_arm
+            .as_ref()
+            .and_then(|m| m.get(&a.name).copied())
+            .unwrap_or(a.vehs_per_hour)
+    };
+    if !entries.is_empty() && entries.iter().all(|a| rate(a) == 0.0) {
+        return Err(ScenarioError::NoTraffic {
+            arms: entries
+                .iter()
+                .map(|a| a.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
     Ok(())
 }
 
@@ -1335,6 +1353,22 @@ mod tests {
         validate_demand(&s, &d).unwrap();
         d.density_scale = 0.0;
         assert!(matches!(validate_demand(&s, &d), Err(ScenarioError::ZeroDensity)));
+        // So is every arm at 0 veh/h; one arm at 0 is a demand.
+        d.density_scale = 1.0;
+        let arms: Vec<String> = sumo_source(&s)
+            .unwrap()
+            .arms
+            .iter()
+            .map(|a| a.name.clone())
+            .collect();
+        let mut rates: BTreeMap<String, f64> = arms.iter().map(|a| (a.clone(), 0.0)).collect();
+        d.per_arm = Some(rates.clone());
+        let e = validate_demand(&s, &d).unwrap_err();
+        assert!(matches!(e, ScenarioError::NoTraffic { .. }), "{e:?}");
+        assert!(e.to_string().contains("a run without traffic"), "{e}");
+        rates.insert(arms[0].clone(), 100.0);
+        d.per_arm = Some(rates);
+        validate_demand(&s, &d).unwrap();
     }
 
     #[test]
