@@ -34,6 +34,25 @@ pub enum ExplainError {
     /// No goals given, or all posteriors zero.
     #[error("{0}")]
     Input(String),
+    /// A row's goal is not one of the model's ([`check_row_pair`]).
+    #[error("the model has no goal G{goal} (its goals: {goals})")]
+    NoGoal {
+        /// Goal index.
+        goal: usize,
+        /// The model's goals (`G0, G1, ...`).
+        goals: String,
+    },
+    /// A row's (goal, goal type) has neither a tree nor a prior in the model: nothing of the
+    /// model is about it ([`check_row_pair`]).
+    #[error("the model has no tree for G{goal} {goal_type} (nor a prior; its (goal, type) pairs: {pairs})")]
+    NoTree {
+        /// Goal index.
+        goal: usize,
+        /// Goal type.
+        goal_type: GoalType,
+        /// The model's (goal, type) pairs (`G0 straight_on, ...`).
+        pairs: String,
+    },
     /// A feature value in a row is NaN or infinite ([`check_feature_row`]).
     #[error("{feature} is {value}")]
     NotFinite {
@@ -582,6 +601,47 @@ pub fn check_feature_row(x: &[f64; NUM_FEATURES]) -> Result<(), ExplainError> {
         return Err(ExplainError::NotBoolean {
             feature: FEATURE_NAMES[IN_CORRECT_LANE],
             value: icl,
+        });
+    }
+    Ok(())
+}
+
+/// Checks that the model knows a row's (goal, goal type): the goal is one of its goals
+/// ([`ExplainError::NoGoal`]), and the pair has a tree or at least a prior
+/// ([`ExplainError::NoTree`]; a pair with a prior and no tree counts likelihood 0.5, as in the
+/// reference, while one with neither could only ever get posterior 0). The messages list what
+/// the model has.
+pub fn check_row_pair(model: &GritModel, goal: usize, goal_type: GoalType) -> Result<(), ExplainError> {
+    let goals: std::collections::BTreeSet<usize> = model
+        .trees
+        .iter()
+        .map(|t| t.goal)
+        .chain(model.priors.iter().map(|p| p.goal))
+        .collect();
+    if !goals.contains(&goal) {
+        let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
+        return Err(ExplainError::NoGoal {
+            goal,
+            goals: list.join(", "),
+        });
+    }
+    if model.tree(goal, goal_type).is_none()
+        && !model
+            .priors
+            .iter()
+            .any(|p| p.goal == goal && p.goal_type == goal_type)
+    {
+        let pairs: std::collections::BTreeSet<(usize, GoalType)> = model
+            .trees
+            .iter()
+            .map(|t| (t.goal, t.goal_type))
+            .chain(model.priors.iter().map(|p| (p.goal, p.goal_type)))
+            .collect();
+        let list: Vec<String> = pairs.iter().map(|(g, t)| format!("G{g} {t}")).collect();
+        return Err(ExplainError::NoTree {
+            goal,
+            goal_type,
+            pairs: list.join(", "),
         });
     }
     Ok(())

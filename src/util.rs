@@ -257,6 +257,30 @@ pub fn read_to_string(path: &Path) -> Result<String, IoError> {
     std::fs::read_to_string(path).map_err(|e| IoError::new(path, e))
 }
 
+/// `text` without a leading UTF-8 byte order mark (U+FEFF), which some editors write at the
+/// start of a text file; it is not part of the content.
+pub fn strip_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
+
+/// `s` for an error message: characters a terminal would not show (control characters, a
+/// byte order mark, zero-width and other format characters) written as Rust escapes
+/// (`\t`, `\u{feff}`); printable characters, quotes and backslashes stay as they are.
+pub fn escape_unprintable(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        let esc = c.escape_debug().to_string();
+        // `escape_debug` also escapes quotes and backslashes; only keep escapes of characters
+        // that would not print.
+        if esc.starts_with("\\u{") || c.is_control() {
+            out.push_str(&esc);
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// Hex SHA-256 of some bytes (used for data hashes in models and manifests).
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;

@@ -481,7 +481,7 @@ fn explain_refuses_a_goal_the_model_does_not_have() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{e}");
     assert!(
-        e.contains("--features 'G9:straight_on:60,1,5,0,0.1,100,20,100,0': the model has no goal G9 (its goals: G0, G1, G2)"),
+        e.contains("--features #2 'G9:straight_on:60,1,5,0,0.1,100,20,100,0': the model has no goal G9 (its goals: G0, G1, G2)"),
         "{e}"
     );
 }
@@ -572,4 +572,236 @@ fn the_physical_domain_admits_a_vehicle_in_front_beyond_100_m() {
         .and_then(|x| x.trim().parse().ok())
         .unwrap_or_else(|| panic!("no counterexample value in\n{rep}"));
     assert!(v > 132.69, "{v}");
+}
+
+#[test]
+fn verify_families_list_the_accepted_names_and_all_stands_alone() {
+    let accepted = "(accepted: lane_highest, lane_bound, entropy, lane_likelihood, oncoming, stopped; or `all` or `none` alone)";
+    let refused = |families: &str| {
+        let o = verify_native(&["--families", families]);
+        let e = String::from_utf8_lossy(&o.stderr).into_owned();
+        assert_eq!(o.status.code(), Some(1), "--families {families}: {e}");
+        e
+    };
+    let e = refused("foo");
+    assert!(
+        e.contains(&format!("--families: unknown family 'foo' {accepted}")),
+        "{e}"
+    );
+    // `all` is every family: inside a list it would repeat them (or contradict `none`).
+    for list in ["all,none", "entropy,all", "none,entropy"] {
+        let e = refused(list);
+        let word = if list.contains("all") { "all" } else { "none" };
+        assert!(
+            e.contains(&format!(
+                "--families {list}: `{word}` stands alone, not in a list {accepted}"
+            )),
+            "{e}"
+        );
+    }
+    let e = refused("entropy,");
+    assert!(
+        e.contains("--families entropy,: an empty name in the list"),
+        "{e}"
+    );
+    // An unprintable character in a name is shown escaped.
+    let e = refused("entropy\u{200b}");
+    assert!(e.contains(r"unknown family 'entropy\u{200b}'"), "{e}");
+    // `all` alone, and a list with spaces, run.
+    let stdout = succeeded(&verify_native(&["--families", " all "]));
+    assert!(stdout.contains("stopped: verified for"), "{stdout}");
+    let stdout = succeeded(&verify_native(&["--families", "entropy, oncoming"]));
+    assert!(
+        stdout.contains("entropy: verified for") && stdout.contains("oncoming: verified for"),
+        "{stdout}"
+    );
+    // The help says so.
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("`all` and `none` stand alone"), "{help}");
+}
+
+#[test]
+fn verify_refuses_a_timeout_of_zero() {
+    // 0 ms raced every z3 query against a timeout already past: verdicts changed run to run.
+    for (ms, needle) in [
+        ("0", "must be at least 1 ms"),
+        ("4294967296", "more than z3's limit of 4294967295 ms"),
+        ("-5", "is not a whole number of milliseconds"),
+    ] {
+        let o = verify_native(&["--timeout-ms", ms]);
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success()
+                && e.contains(&format!("invalid value '{ms}' for '--timeout-ms"))
+                && e.contains(needle),
+            "{ms}: {e}"
+        );
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["verify", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&o.stdout);
+    assert!(help.contains("0 is refused"), "{help}");
+    succeeded(&verify_native(&["--families", "entropy", "--timeout-ms", "1"]));
+}
+
+#[test]
+fn verify_reads_a_proposition_file_with_a_byte_order_mark() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("bom.props");
+    std::fs::write(&f, "\u{feff}bound_g1: forall G1.straight_on: true\n").unwrap();
+    let stdout = succeeded(&verify_native(&[
+        "--families",
+        "none",
+        "--props",
+        f.to_str().unwrap(),
+    ]));
+    assert!(stdout.contains("bound_g1: verified for 1 of 1"), "{stdout}");
+    // So does a model file.
+    let model = dir.path().join("bom.json");
+    let text = std::fs::read_to_string(data("heckstrasse-hand.json")).unwrap();
+    std::fs::write(&model, format!("\u{feff}{text}")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args([
+            "verify",
+            "--backend",
+            "native",
+            "--families",
+            "entropy",
+            "--model",
+        ])
+        .arg(&model)
+        .output()
+        .unwrap();
+    assert!(succeeded(&o).contains("entropy: verified for"));
+}
+
+/// `grit explain --model heckstrasse-hand.json ARGS...`.
+fn explain_hand(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_grit"))
+        .args(["explain", "--model"])
+        .arg(data("heckstrasse-hand.json"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The stderr of a run that must fail with exit code 1.
+fn failed(o: &std::process::Output) -> String {
+    let e = String::from_utf8_lossy(&o.stderr).into_owned();
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{e}{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    e
+}
+
+#[test]
+fn explain_feature_rows_say_what_is_wrong_and_where() {
+    const F: &str = "70,1,3,-1,0.1,100,20,100,20";
+    // A goal that is not G<index>: what is expected, not Rust's parse error.
+    let arg = format!("g1:straight_on:{F}");
+    let e = failed(&explain_hand(&["--features", &arg]));
+    assert!(
+        e.contains(&format!(
+            "--features '{arg}': bad goal 'g1': expected G<index>, e.g. G1"
+        )) && !e.contains("invalid digit"),
+        "{e}"
+    );
+    // A (goal, type) the model has neither a tree nor a prior for (G1 has a straight_on tree
+    // only): said so with the model's pairs, not as an undefined posterior.
+    let arg = format!("G1:turn_left:{F}");
+    let e = failed(&explain_hand(&["--features", &arg]));
+    assert!(
+        e.contains(&format!(
+            "--features '{arg}': the model has no tree for G1 turn_left (nor a prior; its (goal, type) pairs: G0 turn_right, G1 straight_on, G2 turn_left)"
+        )) && !e.contains("posterior is undefined"),
+        "{e}"
+    );
+    // Beside valid rows too (it used to get posterior 0).
+    let e = failed(&explain_hand(&[
+        "--features",
+        &format!("G1:straight_on:{F}"),
+        "--features",
+        &arg,
+    ]));
+    assert!(
+        e.contains(&format!(
+            "--features #2 '{arg}': the model has no tree for G1 turn_left"
+        )),
+        "{e}"
+    );
+    // A (goal, type) given twice: which occurrence, and where the first was.
+    let row = format!("G1:straight_on:{F}");
+    let e = failed(&explain_hand(&[
+        "--features",
+        &row,
+        "--features",
+        &format!("G2:turn_left:{F}"),
+        "--features",
+        &row,
+    ]));
+    assert!(
+        e.contains(&format!(
+            "--features #3 '{row}': G1 straight_on is given twice (also in --features #1 '{row}')"
+        )),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("rows.json");
+    let r = format!(r#"{{"goal": 1, "goal_type": "straight_on", "features": [{F}]}}"#);
+    let l = format!(r#"{{"goal": 2, "goal_type": "turn_left", "features": [{F}]}}"#);
+    std::fs::write(&json, format!("[{r}, {l}, {r}]")).unwrap();
+    let e = failed(&explain_hand(&["--features-json", json.to_str().unwrap()]));
+    assert!(
+        e.contains(&format!(
+            "{0}: row 3: G1 straight_on is given twice (also in {0}: row 1)",
+            json.display()
+        )),
+        "{e}"
+    );
+    // A file row repeating a flag's row names both.
+    std::fs::write(&json, format!("[{r}]")).unwrap();
+    let e = failed(&explain_hand(&[
+        "--features",
+        &row,
+        "--features-json",
+        json.to_str().unwrap(),
+    ]));
+    assert!(
+        e.contains(&format!(
+            "{}: row 1: G1 straight_on is given twice (also in --features '{row}')",
+            json.display()
+        )),
+        "{e}"
+    );
+    // A file row the model has no tree or prior for names the file and row.
+    std::fs::write(
+        &json,
+        format!(r#"[{r}, {{"goal": 1, "goal_type": "turn_left", "features": [{F}]}}]"#),
+    )
+    .unwrap();
+    let e = failed(&explain_hand(&["--features-json", json.to_str().unwrap()]));
+    assert!(
+        e.contains(&format!(
+            "{}: row 2: the model has no tree for G1 turn_left",
+            json.display()
+        )),
+        "{e}"
+    );
+    // A file saved with a byte order mark reads as without it.
+    std::fs::write(&json, format!("\u{feff}[{r}, {l}]")).unwrap();
+    let o = explain_hand(&["--features-json", json.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // An unprintable character in a flag's goal is shown escaped.
+    let arg = format!("G\u{feff}1:straight_on:{F}");
+    let e = failed(&explain_hand(&["--features", &arg]));
+    assert!(e.contains(r"bad goal 'G\u{feff}1'"), "{e}");
 }

@@ -805,3 +805,30 @@ fn ranked_pair_queries_write_features_by_the_rank_of_their_thresholds() {
     assert!(with_ranks > 0, "some query ranks the angle's threshold");
     decide_all(&m, &props);
 }
+
+#[test]
+fn proposition_files_skip_a_byte_order_mark_and_show_unprintable_characters_escaped() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("p.props");
+    // A file an editor saved with a UTF-8 byte order mark reads as without it.
+    std::fs::write(&f, "\u{feff}ok: forall A: L[A] >= 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    assert_eq!(ups.len(), 1);
+    assert_eq!(ups[0].name, "ok");
+    // Elsewhere a byte order mark, a zero-width space or a tab-like control character is an
+    // unexpected character, shown escaped (it would print as nothing).
+    for (text, shown) in [
+        ("ok: forall A: L[A] >= 0 \u{feff}\n", r"'\u{feff}'"),
+        ("ok: forall A: L[A]\u{200b} >= 0\n", r"'\u{200b}'"),
+        ("ok: forall A: L[A] >= 0 \u{7}\n", r"'\u{7}'"),
+        ("ok: forall A: L[A] >= 0 é\n", "'é'"),
+    ] {
+        std::fs::write(&f, text).unwrap();
+        let e = grit_sumo::verify::props::load_props(&f).unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!("{}:1:", f.display()))
+                && e.contains(&format!("unexpected character {shown}")),
+            "{e}"
+        );
+    }
+}

@@ -53,32 +53,43 @@ impl Value {
     }
 }
 
-fn parse_row(s: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
+/// Parses one `--features` value; `flag` names it in errors (`--features 'G1:…'`, with its
+/// occurrence when the flag is given several times).
+fn parse_row(s: &str, flag: &str) -> Result<(usize, GoalType, [f64; NUM_FEATURES])> {
     let mut it = s.splitn(3, ':');
     let (Some(g), Some(t), Some(f)) = (it.next(), it.next(), it.next()) else {
-        bail!("--features '{s}': expected GOAL:TYPE:F1,...,F9");
+        bail!("{flag}: expected GOAL:TYPE:F1,...,F9 (e.g. G1:straight_on:…)");
     };
+    // `G<index>` as everywhere else (`--pairs`, proposition files); a bare index is taken too.
     let goal: usize = g
-        .trim_start_matches('G')
+        .trim()
+        .strip_prefix('G')
+        .unwrap_or(g.trim())
         .parse()
-        .with_context(|| format!("--features '{s}': bad goal '{g}'"))?;
+        .map_err(|_| {
+            anyhow::anyhow!(
+                "{flag}: bad goal '{}': expected G<index>, e.g. G1",
+                grit_sumo::util::escape_unprintable(g)
+            )
+        })?;
     let ty: GoalType = t
+        .trim()
         .parse()
-        .map_err(|e: String| anyhow::anyhow!("--features '{s}': {e}"))?;
+        .map_err(|e: String| anyhow::anyhow!("{flag}: {e}"))?;
     let vals: Vec<f64> = f
         .split(',')
         .map(|v| match v.trim() {
             "true" | "True" => Ok(1.0),
             "false" | "False" => Ok(0.0),
-            x => x
-                .parse::<f64>()
-                .with_context(|| format!("--features '{s}': bad number '{x}'")),
+            x => x.parse::<f64>().map_err(|_| {
+                anyhow::anyhow!("{flag}: bad number '{}'", grit_sumo::util::escape_unprintable(x))
+            }),
         })
         .collect::<Result<_>>()?;
-    let x: [f64; NUM_FEATURES] = vals.try_into().map_err(|v: Vec<f64>| {
-        anyhow::anyhow!("--features '{s}': {} values, expected {NUM_FEATURES}", v.len())
-    })?;
-    explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("--features '{s}': {e}"))?;
+    let x: [f64; NUM_FEATURES] = vals
+        .try_into()
+        .map_err(|v: Vec<f64>| anyhow::anyhow!("{flag}: {} values, expected {NUM_FEATURES}", v.len()))?;
+    explain::check_feature_row(&x).map_err(|e| anyhow::anyhow!("{flag}: {e}"))?;
     Ok((goal, ty, x))
 }
 
@@ -87,16 +98,23 @@ pub fn run(a: Args) -> Result<()> {
     let m = super::verify::load_model(&a.model)?;
     // The feature rows are read before anything is printed or written.
     let mut rows = Vec::new();
-    // Where each row came from, for messages about its goal.
+    // Where each row came from, for messages about its goal: the flag (with its occurrence
+    // when there are several) or the file and row.
     let mut origins: Vec<String> = Vec::new();
-    for f in &a.features {
-        rows.push(parse_row(f)?);
-        origins.push(format!("--features '{f}'"));
+    for (i, f) in a.features.iter().enumerate() {
+        let shown = grit_sumo::util::escape_unprintable(f);
+        let flag = if a.features.len() > 1 {
+            format!("--features #{} '{shown}'", i + 1)
+        } else {
+            format!("--features '{shown}'")
+        };
+        rows.push(parse_row(f, &flag)?);
+        origins.push(flag);
     }
     if let Some(p) = &a.features_json {
         let text = std::fs::read_to_string(p).with_context(|| format!("{}", p.display()))?;
-        let js: Vec<Row> =
-            serde_json::from_str(&text).with_context(|| format!("{}: bad feature rows", p.display()))?;
+        let js: Vec<Row> = serde_json::from_str(grit_sumo::util::strip_bom(&text))
+            .with_context(|| format!("{}: bad feature rows", p.display()))?;
         anyhow::ensure!(
             !js.is_empty(),
             "{}: no feature rows (expected a JSON list of {{goal, goal_type, features}})",
@@ -118,24 +136,17 @@ pub fn run(a: Args) -> Result<()> {
             origins.push(format!("{}: row {n}", p.display()));
         }
     }
-    // A goal the model does not have, named with the row's origin (the library's check says
-    // which goal, not where it was given).
-    let goals: std::collections::BTreeSet<usize> = m
-        .trees
-        .iter()
-        .map(|t| t.goal)
-        .chain(m.priors.iter().map(|p| p.goal))
-        .collect();
-    if let Some(((g, _, _), at)) = rows
-        .iter()
-        .zip(&origins)
-        .find(|((g, _, _), _)| !goals.contains(g))
-    {
-        let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
-        anyhow::bail!(
-            "{at}: the model has no goal G{g} (its goals: {})",
-            list.join(", ")
-        );
+    // Each row's (goal, type) checked with the row's origin (the library's checks say which
+    // goal, not where it was given): a goal or a (goal, type) the model does not have, and a
+    // (goal, type) given twice.
+    for (k, ((g, ty, _), at)) in rows.iter().zip(&origins).enumerate() {
+        explain::check_row_pair(&m, *g, *ty).map_err(|e| anyhow::anyhow!("{at}: {e}"))?;
+        if let Some(first) = rows[..k].iter().position(|(h, t, _)| h == g && t == ty) {
+            bail!(
+                "{at}: G{g} {ty} is given twice (also in {}); give one row per (goal, type)",
+                origins[first]
+            );
+        }
     }
     let ex = if rows.is_empty() {
         None

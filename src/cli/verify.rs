@@ -32,8 +32,9 @@ pub struct Args {
     #[arg(long)]
     pub props: Option<PathBuf>,
     /// Proposition families to run: `all`, `none`, or a comma list of lane_highest,
-    /// lane_bound, entropy, lane_likelihood, oncoming, stopped (see the README's
-    /// Verification section).
+    /// lane_bound, entropy, lane_likelihood, oncoming, stopped, each at most once (see the
+    /// README's Verification section). `all` and `none` stand alone: `all` already names
+    /// every family, so no list contains it.
     #[arg(long, default_value = "all")]
     pub families: String,
     /// Backend.
@@ -55,14 +56,75 @@ pub struct Args {
     /// orders are checked, as by default). Default: every pair of trees with distinct goals.
     #[arg(long)]
     pub pairs: Option<String>,
-    /// Per-query z3 timeout in milliseconds (the native verifier stops after a fixed number
-    /// of tree nodes instead, the same on every machine).
-    #[arg(long, default_value_t = 30000)]
+    /// Per-query z3 timeout in milliseconds, 1 to 4294967295 (z3's limit); there is no
+    /// "no timeout", and 0 is refused. A query z3 does not decide in time is undecided, so
+    /// verdicts near the limit can differ between machines and runs (the native verifier stops
+    /// after a fixed number of tree nodes instead, the same everywhere).
+    #[arg(long, default_value_t = 30000, value_parser = timeout_ms_arg)]
     pub timeout_ms: u64,
     /// Output directory: `report.md` and every query as `smt/<name>.smt2` (queries an earlier
     /// run wrote into `smt/` are removed; other files stay).
     #[arg(long, value_parser = super::out_dir_arg)]
     pub out: Option<PathBuf>,
+}
+
+/// `--timeout-ms`: 1 ..= `u32::MAX` milliseconds (z3's `:timeout` is an unsigned 32-bit
+/// number; with 0, every query would race a timeout that has already passed).
+fn timeout_ms_arg(s: &str) -> Result<u64, String> {
+    let v: u64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a whole number of milliseconds"))?;
+    if v == 0 {
+        return Err("must be at least 1 ms (there is no \"no timeout\"; give e.g. 30000)".into());
+    }
+    if v > u64::from(u32::MAX) {
+        return Err(format!("{v} ms is more than z3's limit of {} ms", u32::MAX));
+    }
+    Ok(v)
+}
+
+/// The `--families` value as families: `all`, `none`, or a comma list of family names (each
+/// once; `all` and `none` only alone). Errors name the flag and list the accepted names.
+fn parse_families(s: &str) -> Result<Vec<Family>> {
+    let known = || {
+        let ids: Vec<&str> = Family::ALL.iter().map(|f| f.id()).collect();
+        format!("{}; or `all` or `none` alone", ids.join(", "))
+    };
+    let fams: Vec<Family> = match s.trim() {
+        "all" => Family::ALL.to_vec(),
+        "none" => vec![],
+        list => list
+            .split(',')
+            .map(|f| {
+                let f = f.trim();
+                if f.is_empty() {
+                    bail!(
+                        "--families {}: an empty name in the list (accepted: {})",
+                        grit_sumo::util::escape_unprintable(s),
+                        known()
+                    );
+                }
+                if f == "all" || f == "none" {
+                    bail!(
+                        "--families {}: `{f}` stands alone, not in a list (accepted: {})",
+                        grit_sumo::util::escape_unprintable(s),
+                        known()
+                    );
+                }
+                Family::ALL.into_iter().find(|x| x.id() == f).with_context(|| {
+                    format!(
+                        "--families: unknown family '{}' (accepted: {})",
+                        grit_sumo::util::escape_unprintable(f),
+                        known()
+                    )
+                })
+            })
+            .collect::<Result<_>>()?,
+    };
+    let ids: Vec<&str> = fams.iter().map(|f| f.id()).collect();
+    super::check_distinct("--families", &ids, "each family runs once")?;
+    Ok(fams)
 }
 
 /// Reads a model file with the checks every command applies ([`GritModel::load`]: schema,
@@ -84,11 +146,10 @@ fn parse_pairs(m: &GritModel, model_path: &Path, s: &str) -> Result<Vec<(usize, 
         let (goal, ty) = g
             .split_once('.')
             .with_context(|| format!("--pairs: bad goal '{g}' (expected e.g. G1.turn_left)"))?;
-        let goal: usize = goal
-            .strip_prefix('G')
-            .unwrap_or(goal)
-            .parse()
-            .with_context(|| format!("--pairs: bad goal index in '{g}' (expected e.g. G1.turn_left)"))?;
+        let goal: usize =
+            goal.strip_prefix('G').unwrap_or(goal).parse().map_err(|_| {
+                anyhow::anyhow!("--pairs: bad goal index in '{g}' (expected e.g. G1.turn_left)")
+            })?;
         let ty: grit_sumo::scenario::GoalType = ty
             .parse()
             .map_err(|e: String| anyhow::anyhow!("--pairs: '{g}': {e}"))?;
@@ -136,21 +197,7 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
             .map(|s| parse_pairs(m, &a.model, s))
             .transpose()?,
     };
-    let fams: Vec<Family> = match a.families.as_str() {
-        "all" => Family::ALL.to_vec(),
-        "none" => vec![],
-        list => list
-            .split(',')
-            .map(|f| {
-                Family::ALL
-                    .into_iter()
-                    .find(|x| x.id() == f.trim())
-                    .with_context(|| format!("unknown family '{f}'"))
-            })
-            .collect::<Result<_>>()?,
-    };
-    let ids: Vec<&str> = fams.iter().map(|f| f.id()).collect();
-    super::check_distinct("--families", &ids, "each family runs once")?;
+    let fams = parse_families(&a.families)?;
     let mut out = Vec::new();
     for f in fams {
         out.extend(verify::family_queries(m, f, &opts)?);

@@ -198,8 +198,8 @@ impl GritModel {
             message,
         };
         let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-        let model: GritModel =
-            serde_json::from_str(&text).map_err(|e| err(format!("not a GRIT model: {e}")))?;
+        let model: GritModel = serde_json::from_str(crate::util::strip_bom(&text))
+            .map_err(|e| err(format!("not a GRIT model: {e}")))?;
         model.validate().map_err(|e| err(e.to_string()))?;
         Ok(model)
     }

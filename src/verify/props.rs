@@ -478,7 +478,12 @@ fn lex(s: &str) -> Result<Vec<Tok>, String> {
                 '=' => "=",
                 '@' => "@",
                 '.' => ".",
-                _ => return Err(format!("unexpected character '{ch}'")),
+                _ => {
+                    return Err(format!(
+                        "unexpected character '{}'",
+                        crate::util::escape_unprintable(&ch.to_string())
+                    ))
+                }
             };
             out.push(Tok::Op(op));
             i += 1;
@@ -897,10 +902,11 @@ fn parse_line(line: &str, lineno: usize) -> Result<UserProp, String> {
     })
 }
 
-/// Parses a proposition file's text (`path` for error messages).
+/// Parses a proposition file's text (`path` for error messages); a leading byte order mark
+/// is skipped.
 pub fn parse_props(path: &Path, text: &str) -> Result<Vec<UserProp>, VerifyError> {
     let mut out: Vec<UserProp> = Vec::new();
-    for (i, raw) in text.lines().enumerate() {
+    for (i, raw) in crate::util::strip_bom(text).lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
