@@ -516,7 +516,8 @@ fn synthetic() -> Recording {
             speed_limit: 13.8888889,
             weekday: "monday".into(),
             start_time: 0.0,
-            duration: 5.0,
+            // Frames 0 ..= 150: the last track ends at frame 77 + 72 = 149.
+            duration: 6.0,
             lat_location: 50.0,
             lon_location: 6.0,
             x_utm_origin: 0.0,
@@ -582,4 +583,83 @@ fn positions_beyond_any_map_and_negative_sizes_are_errors() {
     let d = replace_line("30_tracksMeta.csv", 2, |l| set_field(l, 6, "-4.6"));
     let e = read_recording(d.path(), 30).unwrap_err();
     assert_row_err(e, "30_tracksMeta.csv", 2, &["length -4.6 is negative"]);
+}
+
+#[test]
+fn a_duration_shorter_than_the_tracks_is_an_error() {
+    // The fixture: duration 0.2 s at 25 Hz is frames 0 ..= 5, and its tracks end by frame 4.
+    // 0.04 s is frames 0 ..= 1: tracks 1 and 3 run to frame 4, past the recording's end.
+    let d = replace_line("30_recordingMeta.csv", 2, |l| set_field(l, 6, "0.04000"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(
+        e,
+        "30_recordingMeta.csv",
+        2,
+        &[
+            "column 'duration': 0.04 s at frameRate 25 is frames 0 ..= 1, but track 3 runs to frame 4 (0.16 s; finalFrame on ",
+            "30_tracksMeta.csv:5)",
+        ],
+    );
+    // 0.16 s (frames 0 ..= 4) holds every frame exactly; a negative duration is no duration.
+    let d = replace_line("30_recordingMeta.csv", 2, |l| set_field(l, 6, "0.16000"));
+    read_recording(d.path(), 30).unwrap();
+    let d = replace_line("30_recordingMeta.csv", 2, |l| set_field(l, 6, "-1"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(
+        e,
+        "30_recordingMeta.csv",
+        2,
+        &["column 'duration': must not be negative"],
+    );
+    // The writer refuses what the reader would.
+    let mut rec = synthetic();
+    rec.meta.duration = 2.0;
+    let tmp = tempfile::tempdir().unwrap();
+    let e = write_recording(tmp.path(), &rec).unwrap_err().to_string();
+    assert!(e.contains("past the last frame 50 of duration 2 s"), "{e}");
+    assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
+}
+
+#[test]
+fn a_recording_at_a_frame_rate_five_decimals_do_not_hold_reads_back() {
+    // A step length of 0.03 s writes frameRate 33.33333: over 10⁶ s that product is 3 frames
+    // short of the frames the simulator recorded (round(10⁶ / 0.03) = 33333333), within the
+    // printed precision the reader allows.
+    let mut rec = synthetic();
+    rec.meta.frame_rate = 1.0 / 0.03;
+    rec.meta.duration = 1e6;
+    let last = (rec.meta.frame_rate * rec.meta.duration).round() as u32;
+    assert_eq!(last, 33_333_333);
+    rec.tracks.truncate(1);
+    rec.tracks[0].states.truncate(2);
+    rec.tracks[0].initial_frame = last - 1;
+    for (k, st) in rec.tracks[0].states.iter_mut().enumerate() {
+        st.frame = last - 1 + k as u32;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    write_recording(tmp.path(), &rec).unwrap();
+    let back = read_recording(tmp.path(), rec.meta.id).unwrap();
+    assert_eq!(back.tracks[0].final_frame(), last);
+}
+
+#[test]
+fn headings_outside_0_to_360_degrees_are_errors() {
+    for bad in ["720.00000", "-1.00000", "360.5"] {
+        let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, bad));
+        let e = read_recording(d.path(), 30).unwrap_err();
+        let v: f64 = bad.parse().unwrap();
+        assert_row_err(
+            e,
+            "30_tracks.csv",
+            3,
+            &[&format!(
+                "column 'heading': {v} is outside [0, 360] (inD and rounD headings are degrees in [0, 360))"
+            )],
+        );
+    }
+    // 360.00000 is a heading just below 360 printed with 5 decimals, -0.00000 one just above 0.
+    for ok in ["360.00000", "-0.00000", "0"] {
+        let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, ok));
+        read_recording(d.path(), 30).unwrap_or_else(|e| panic!("{ok}: {e}"));
+    }
 }

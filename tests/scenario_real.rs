@@ -363,6 +363,20 @@ fn missing_dataset_or_map_says_what_is_expected_where() {
         "{msg}"
     );
 
+    // A regular file given as the dataset: said to be no directory, not "not found".
+    let file = fixtures().join("inD-dataset-v1.0/data/30_tracks.csv");
+    for e in [
+        r.recording_dir(&file).unwrap_err(),
+        r.map_path(&file).unwrap_err(),
+    ] {
+        let msg = e.to_string();
+        assert!(matches!(e, ScenarioError::Dataset { .. }));
+        assert!(
+            msg.contains(&format!("{}: not a directory", file.display())) && !msg.contains("not found"),
+            "{msg}"
+        );
+    }
+
     // A directory without the site's recordings (the rounD fixture for an inD site).
     let e = r.recording_dir(&fixtures().join("rounD-dataset")).unwrap_err();
     let msg = e.to_string();

@@ -42,8 +42,8 @@ pub struct InfoArgs {
 pub struct RenderArgs {
     /// A SUMO `.net.xml` or a Lanelet2 `.osm` file.
     pub file: PathBuf,
-    /// The SVG to write.
-    #[arg(long)]
+    /// The SVG to write (a name ending in `.svg`: the drawing is SVG only).
+    #[arg(long, value_parser = svg_out_arg)]
     pub out: PathBuf,
     /// A scenario file (TOML or JSON) whose `goals` are drawn.
     #[arg(long)]
@@ -52,6 +52,20 @@ pub struct RenderArgs {
     /// `--goals` scenario file, when it is a real site's).
     #[arg(long, value_parser = parse_origin)]
     pub origin: Option<[f64; 2]>,
+}
+
+/// `grit map render --out`: a file name ending in `.svg` (any case). The drawing is SVG, and
+/// a `.png` (or any other) name would get SVG bytes under a name that says otherwise.
+fn svg_out_arg(s: &str) -> Result<PathBuf, String> {
+    let p = PathBuf::from(s);
+    match p.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("svg") => Ok(p),
+        Some(e) => Err(format!(
+            "the map is drawn as SVG only: give a name ending in .svg, not .{}",
+            grit_sumo::util::escape_unprintable(e)
+        )),
+        None => Err("the map is drawn as SVG only: give a name ending in .svg".into()),
+    }
 }
 
 /// Runs `grit map ...`.

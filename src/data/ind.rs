@@ -294,6 +294,39 @@ impl Fields<'_> {
     }
 }
 
+/// The recording's last frame, `round(frameRate · duration)` (GRIT's frame array has
+/// [`RecordingMeta::num_frames`] entries), as a float: a `duration` beyond any frame count does
+/// not overflow.
+fn last_frame(meta: &RecordingMeta) -> f64 {
+    (meta.frame_rate * meta.duration).round()
+}
+
+/// The relative precision [`last_frame_read`] allows `frameRate` and `duration` as printed in
+/// a file: 10⁻⁴, twice the rounding of rounD's four decimals (`1028.6400`); inD and our writer
+/// print five.
+const PRINTED_PRECISION: f64 = 1e-4;
+
+/// [`last_frame`] of a recording read from files, whose `frameRate` and `duration` are rounded
+/// decimals: the largest frame their true values could give (`frameRate · duration` is off by at
+/// most [`PRINTED_PRECISION`] · (frameRate + duration) frames). A recording our simulator writes
+/// at a step length whose rate 5 decimals do not hold (0.03 s: 33.33333 Hz) then still reads.
+fn last_frame_read(meta: &RecordingMeta) -> f64 {
+    (meta.frame_rate * meta.duration + PRINTED_PRECISION * (meta.frame_rate + meta.duration)).round()
+}
+
+/// The `heading` of a tracks row in degrees: in [0, 360) in inD and rounD (`data-formats.md`
+/// §1.1); 360 itself is taken too, as a value just below it printed with 5 decimals. Anything
+/// else (a negative heading, 720) is not a heading of the format: an error, not wrapped.
+fn heading_degrees(r: &Fields<'_>, idx: usize) -> Result<f64, DataError> {
+    let v = r.f64(idx, "heading")?;
+    if !(0.0..=360.0).contains(&v) {
+        return Err(r.err(format!(
+            "column 'heading': {v} is outside [0, 360] (inD and rounD headings are degrees in [0, 360))"
+        )));
+    }
+    Ok(v)
+}
+
 /// Iterates the records of a CSV file, calling `f` with field access for each line.
 fn for_each_record(
     file: &mut CsvFile,
@@ -344,6 +377,11 @@ fn for_each_record(
 
 /// Reads `XX_recordingMeta.csv` (one data row).
 pub fn read_recording_meta(path: &Path) -> Result<(RecordingMeta, Option<u32>), DataError> {
+    read_recording_meta_at(path).map(|(meta, num_tracks, _)| (meta, num_tracks))
+}
+
+/// [`read_recording_meta`], with the line of the data row (for later messages about it).
+fn read_recording_meta_at(path: &Path) -> Result<(RecordingMeta, Option<u32>, u64), DataError> {
     let mut file = CsvFile::open(path)?;
     let [c_id, c_loc, c_rate, c_speed, c_week, c_start, c_dur, c_lat, c_lon, c_xo, c_yo, c_px] = file
         .require([
@@ -361,7 +399,7 @@ pub fn read_recording_meta(path: &Path) -> Result<(RecordingMeta, Option<u32>), 
             "orthoPxToMeter",
         ])?;
     let c_num_tracks = file.columns.get("numTracks").copied();
-    let mut out: Option<(RecordingMeta, Option<u32>)> = None;
+    let mut out: Option<(RecordingMeta, Option<u32>, u64)> = None;
     for_each_record(&mut file, |r| {
         if out.is_some() {
             return Err(r.err("more than one data row in a recordingMeta file".into()));
@@ -386,11 +424,17 @@ pub fn read_recording_meta(path: &Path) -> Result<(RecordingMeta, Option<u32>), 
                 meta.frame_rate
             )));
         }
+        if meta.duration < 0.0 {
+            return Err(r.err(format!(
+                "column 'duration': must not be negative, got {} s",
+                meta.duration
+            )));
+        }
         let num_tracks = match c_num_tracks {
             Some(c) => Some(r.u32(c, "numTracks")?),
             None => None,
         };
-        out = Some((meta, num_tracks));
+        out = Some((meta, num_tracks, r.line));
         Ok(())
     })?;
     out.ok_or_else(|| DataError::Row {
@@ -475,7 +519,9 @@ fn read_tracks_meta(path: &Path, recording_id: u32) -> Result<BTreeMap<u32, Trac
 /// `numFrames = finalFrame − initialFrame + 1`; each track's rows have contiguous frames from
 /// `initialFrame` to `finalFrame` (rows per track = `numFrames`); `trackLifetime = frame −
 /// initialFrame`; every `trackId` of the tracks file is in tracksMeta and vice versa;
-/// `recordingId` matches; `numTracks` (when present) matches; all numbers finite.
+/// `recordingId` matches; `numTracks` (when present) matches; every track ends within the
+/// recording's frames `0 ..= round(frameRate · duration)`; headings in [0, 360] degrees; all
+/// numbers finite.
 /// Tracks are returned ordered by id.
 pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
     let [tracks_name, tracks_meta_name, rec_meta_name] = file_names(id);
@@ -483,7 +529,7 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
     let tracks_meta_path = dir.join(tracks_meta_name);
     let tracks_path = dir.join(tracks_name);
 
-    let (meta, num_tracks) = read_recording_meta(&rec_meta_path)?;
+    let (meta, num_tracks, meta_line) = read_recording_meta_at(&rec_meta_path)?;
     if meta.id != id {
         return Err(DataError::Inconsistent {
             path: rec_meta_path,
@@ -502,6 +548,31 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
                 ),
             });
         }
+    }
+
+    // The recording's frames are 0 ..= round(frameRate · duration) (GRIT's frame array,
+    // `RecordingMeta::num_frames`): a track running past them contradicts `duration`.
+    let allowed = last_frame_read(&meta);
+    if let Some((tid, tm)) = tmeta
+        .iter()
+        .filter(|(_, tm)| f64::from(tm.final_frame) > allowed)
+        .max_by_key(|(_, tm)| tm.final_frame)
+    {
+        return Err(DataError::Row {
+            path: rec_meta_path,
+            line: meta_line,
+            message: format!(
+                "column 'duration': {} s at frameRate {} is frames 0 ..= {}, but track {tid} runs to \
+                 frame {} ({:.2} s; finalFrame on {}:{})",
+                meta.duration,
+                meta.frame_rate,
+                last_frame(&meta),
+                tm.final_frame,
+                f64::from(tm.final_frame) / meta.frame_rate,
+                tracks_meta_path.display(),
+                tm.line,
+            ),
+        });
     }
 
     let mut file = CsvFile::open(&tracks_path)?;
@@ -580,7 +651,7 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
             frame,
             x: r.coord(c_x, "xCenter")?,
             y: r.coord(c_y, "yCenter")?,
-            heading: heading_from_degrees(r.f64(c_h, "heading")?),
+            heading: heading_from_degrees(heading_degrees(r, c_h)?),
             vx: r.f64(c_vx, "xVelocity")?,
             vy: r.f64(c_vy, "yVelocity")?,
             ax: r.f64(c_ax, "xAcceleration")?,
@@ -716,6 +787,35 @@ fn check_recording(dir: &Path, rec: &Recording) -> Result<(), DataError> {
             return Err(bad(format!("track {}: non-finite width or length", t.id)));
         }
     }
+    // What the reader checks of the meta: the tracks within 0 ..= round(frameRate · duration).
+    let m = &rec.meta;
+    if !(m.frame_rate.is_finite() && m.frame_rate > 0.0) {
+        return Err(bad(format!(
+            "frameRate {} is not a positive number",
+            m.frame_rate
+        )));
+    }
+    if !(m.duration.is_finite() && m.duration >= 0.0) {
+        return Err(bad(format!(
+            "duration {} s is not a non-negative number",
+            m.duration
+        )));
+    }
+    let last_frame = last_frame(m);
+    if let Some(t) = rec
+        .tracks
+        .iter()
+        .find(|t| f64::from(t.final_frame()) > last_frame)
+    {
+        return Err(bad(format!(
+            "track {} runs to frame {}, past the last frame {last_frame} of duration {} s at \
+             frameRate {}",
+            t.id,
+            t.final_frame(),
+            m.duration,
+            m.frame_rate
+        )));
+    }
     Ok(())
 }
 
@@ -723,7 +823,8 @@ fn check_recording(dir: &Path, rec: &Recording) -> Result<(), DataError> {
 /// in inD columns and units: LF line endings, integers as integers, reals with 5 decimals,
 /// heading in degrees in [0, 360). `numVehicles`/`numVRUs` count pedestrians, bicycles and
 /// motorcycles as VRUs. Each file is written atomically; `dir` is created if needed.
-/// The recording must be consistent (tracks ordered by id, contiguous frames, finite values).
+/// The recording must be consistent (tracks ordered by id, contiguous frames, finite values,
+/// every frame within `0 ..= round(frameRate · duration)`).
 pub fn write_recording(dir: &Path, rec: &Recording) -> Result<(), DataError> {
     check_recording(dir, rec)?;
     let id = rec.meta.id;

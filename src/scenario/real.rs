@@ -132,7 +132,8 @@ impl RealSource {
             return Err(ScenarioError::Dataset {
                 path: data_dir.to_path_buf(),
                 message: format!(
-                    "dataset directory not found: expected an unpacked {} copy with the recordings {} ({RECORDING_LAYOUT})",
+                    "{}: expected an unpacked {} copy with the recordings {} ({RECORDING_LAYOUT})",
+                    not_a_dataset_dir(data_dir),
                     self.dataset_name(),
                     self.ids_text()
                 ),
@@ -203,7 +204,8 @@ impl RealSource {
             return Err(ScenarioError::Dataset {
                 path: data_dir.to_path_buf(),
                 message: format!(
-                    "dataset directory not found: expected an unpacked {} copy with the map {}",
+                    "{}: expected an unpacked {} copy with the map {}",
+                    not_a_dataset_dir(data_dir),
                     self.dataset_name(),
                     self.map_names_text()
                 ),
@@ -302,6 +304,16 @@ impl RealSource {
 }
 
 /// Collects files named `name` up to `depth` directory levels below `dir` (sorted traversal).
+/// Why `data_dir` (not a directory) cannot be the dataset copy, for messages: it is a file
+/// (or other non-directory), or it does not exist.
+fn not_a_dataset_dir(data_dir: &Path) -> String {
+    match std::fs::metadata(data_dir) {
+        Ok(_) => "not a directory (the dataset copy is a directory)".into(),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => "dataset directory not found".into(),
+        Err(e) => format!("dataset directory not readable ({e})"),
+    }
+}
+
 fn find_files_named(dir: &Path, name: &std::ffi::OsStr, depth: usize, out: &mut Vec<PathBuf>) {
     let Ok(rd) = std::fs::read_dir(dir) else {
         return;
