@@ -146,7 +146,7 @@ pub enum BatchError {
     /// Another `grit batch` is running into the same output directory (it holds
     /// [`LOCK_FILE`]); two runs would run every job twice and race on the reports.
     #[error(
-        "{}: another grit batch is running into this directory (it holds {LOCK_FILE}); wait for it, or use another --out",
+        "{}: another grit batch is running into this directory, or merging from or into it (it holds {LOCK_FILE}); wait for it, or use another --out",
         .0.display()
     )]
     Busy(PathBuf),
@@ -193,13 +193,19 @@ fn lock_out_dir(out: &Path) -> Result<Option<std::fs::File>, BatchError> {
     }
 }
 
-/// Whether another process holds the lock of batch directory `dir` ([`lock_out_dir`]); a
-/// directory without a lock file, or one whose lock cannot be tested, is not locked.
-fn is_locked(dir: &Path) -> bool {
+/// A shared hold on the lock of batch directory `dir` ([`lock_out_dir`]), for as long as the
+/// returned file lives: a `grit batch` into `dir` cannot start meanwhile (its exclusive lock is
+/// refused), and one running now makes this `Err(())`. A directory without a lock file, or on a
+/// file system without locks, gives `Ok(None)`.
+fn hold_shared(dir: &Path) -> Result<Option<std::fs::File>, ()> {
     let Ok(f) = std::fs::File::open(dir.join(LOCK_FILE)) else {
-        return false;
+        return Ok(None);
     };
-    matches!(f.try_lock(), Err(std::fs::TryLockError::WouldBlock))
+    match f.try_lock_shared() {
+        Ok(()) => Ok(Some(f)),
+        Err(std::fs::TryLockError::WouldBlock) => Err(()),
+        Err(std::fs::TryLockError::Error(_)) => Ok(None),
+    }
 }
 
 /// How many foreign job ids a [`BatchError::ForeignJobs`] message names.
@@ -772,93 +778,15 @@ impl Manifest {
     }
 }
 
-/// The first key of a JSON document given twice in one object, as its path
-/// (`jobs[0].params.duration`) and where the second is (line, column).
+/// A key given twice in one object of a JSON manifest ([`util::json_duplicate_key`]), as
+/// `(path, message)`.
 fn check_duplicate_keys(text: &str) -> Result<(), (String, String)> {
-    use serde::de::{DeserializeSeed, Error as _, MapAccess, SeqAccess, Visitor};
-    use std::cell::RefCell;
-    /// Visits every value, recording the path of a key seen twice in `dup`.
-    struct Walk<'a> {
-        at: String,
-        dup: &'a RefCell<Option<String>>,
-    }
-    impl<'de> DeserializeSeed<'de> for Walk<'_> {
-        type Value = ();
-        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-            d.deserialize_any(self)
-        }
-    }
-    impl<'de> Visitor<'de> for Walk<'_> {
-        type Value = ();
-        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-            f.write_str("a JSON value")
-        }
-        fn visit_bool<E>(self, _: bool) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_i64<E>(self, _: i64) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_u64<E>(self, _: u64) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_f64<E>(self, _: f64) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_str<E>(self, _: &str) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_unit<E>(self) -> Result<(), E> {
-            Ok(())
-        }
-        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-            let mut i = 0;
-            while seq
-                .next_element_seed(Walk {
-                    at: format!("{}[{i}]", self.at),
-                    dup: self.dup,
-                })?
-                .is_some()
-            {
-                i += 1;
-            }
-            Ok(())
-        }
-        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-            let mut seen = std::collections::HashSet::new();
-            while let Some(k) = map.next_key::<String>()? {
-                let at = if self.at.is_empty() {
-                    k.clone()
-                } else {
-                    format!("{}.{k}", self.at)
-                };
-                if !seen.insert(k) {
-                    *self.dup.borrow_mut() = Some(at);
-                    return Err(A::Error::custom("duplicate key"));
-                }
-                map.next_value_seed(Walk { at, dup: self.dup })?;
-            }
-            Ok(())
-        }
-    }
-    let dup = RefCell::new(None);
-    let mut de = serde_json::Deserializer::from_str(text);
-    let r = Walk {
-        at: String::new(),
-        dup: &dup,
-    }
-    .deserialize(&mut de);
-    match (r, dup.into_inner()) {
-        (Err(e), Some(at)) => Err((
-            at,
-            format!(
-                "given twice in one object (line {}, column {})",
-                e.line(),
-                e.column()
-            ),
+    match util::json_duplicate_key(text) {
+        Some(d) => Err((
+            d.path,
+            format!("given twice in one object (line {}, column {})", d.line, d.column),
         )),
-        // Anything else is the parse's to report (it has already succeeded).
-        _ => Ok(()),
+        None => Ok(()),
     }
 }
 
@@ -1684,7 +1612,7 @@ pub struct RunJob {
 pub struct RunSummary {
     /// The shard run, if any.
     pub shard: Option<String>,
-    /// Worker processes.
+    /// Worker processes started (at most the jobs run; 0 when every job was skipped).
     pub workers: usize,
     /// Jobs of this shard.
     pub jobs: usize,
@@ -2170,16 +2098,13 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     } else {
         // Not a terminal (a log file, a pipe, CI): a line per finished job instead.
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+        let w = opts.workers.max(1).min(pending.len());
         eprintln!(
-            "batch: {} jobs to run ({} skipped) on {} worker{}",
+            "batch: {} job{} to run ({} skipped) on {w} worker{}",
             pending.len(),
+            if pending.len() == 1 { "" } else { "s" },
             mine.len() - pending.len(),
-            opts.workers.max(1).min(pending.len().max(1)),
-            if opts.workers.max(1).min(pending.len().max(1)) == 1 {
-                ""
-            } else {
-                "s"
-            }
+            if w == 1 { "" } else { "s" }
         );
     }
     let finished = AtomicUsize::new(0);
@@ -2249,8 +2174,8 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     let count = |s: &str| per_job.iter().filter(|j| j.status == s).count();
     let summary = RunSummary {
         shard: opts.shard.map(|s| s.to_string()),
-        // The workers started: no more than the jobs that ran.
-        workers: opts.workers.max(1).min(pending.len().max(1)),
+        // The workers started: no more than the jobs that ran (none when every job is skipped).
+        workers: opts.workers.max(1).min(pending.len()),
         jobs: mine.len(),
         done: count("done"),
         skipped: count("skipped"),
@@ -2481,9 +2406,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         }
     }
     check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
-    // A shard still being run would be merged with jobs missing that are only not done yet.
-    for d in dirs {
-        if is_locked(d) {
+    // A shard still being run would be merged with jobs missing that are only not done yet;
+    // the shards are held (shared) until the merge ends, so that no run starts into one.
+    // The output is locked as a run locks it, also when it is one of the shards.
+    let out_c = canonical(out);
+    let mut _held = Vec::new();
+    for d in dirs.iter().filter(|d| canonical(d) != out_c) {
+        let Ok(h) = hold_shared(d) else {
             return Err(BatchError::Dir {
                 path: d.clone(),
                 message: format!(
@@ -2491,7 +2420,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
                      merge it once it has ended"
                 ),
             });
-        }
+        };
+        _held.push(h);
     }
     // The merge writes into `out` as a run does: not while a run (or a merge) holds it.
     let _lock = lock_out_dir(out)?;
@@ -2590,6 +2520,26 @@ mod tests {
             .collect();
         let e = crate::eval::evaluate("GRIT", &samples).unwrap();
         serde_json::json!({ "evals": [e] })
+    }
+
+    #[test]
+    fn a_merges_hold_on_a_shard_keeps_a_run_out_and_a_run_keeps_the_merge_out() {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path().join("shard");
+        // No lock file: nothing to hold, nothing refused.
+        assert!(matches!(hold_shared(&d), Ok(None)));
+        let run = lock_out_dir(&d).unwrap().expect("locks on this file system");
+        assert!(hold_shared(&d).is_err(), "a running batch's directory is refused");
+        drop(run);
+        let held = hold_shared(&d).unwrap().expect("held");
+        assert!(
+            matches!(lock_out_dir(&d), Err(BatchError::Busy(_))),
+            "no run starts meanwhile"
+        );
+        // Two merges may read one shard at once.
+        assert!(hold_shared(&d).unwrap().is_some());
+        drop(held);
+        assert!(lock_out_dir(&d).unwrap().is_some());
     }
 
     #[test]

@@ -114,7 +114,7 @@ pub enum PipelineError {
     },
     /// A (re-)simulated recording could not be written.
     #[error(
-        "writing recording {id:02} of scenario '{scenario}' into {} (simulated because {why}): {message}",
+        "writing recording {id:02} of scenario '{scenario}' into {} (simulated because {why}): {source}",
         dir.display()
     )]
     WriteRecording {
@@ -126,8 +126,9 @@ pub enum PipelineError {
         dir: PathBuf,
         /// Why it was simulated (missing, other parameters, another net, ...).
         why: String,
-        /// The underlying error.
-        message: String,
+        /// The writer's error (the file and the OS's reason).
+        #[source]
+        source: Box<Error>,
     },
     /// A split part with no recording.
     #[error("scenario '{scenario}' has no {part} recordings in its split")]
@@ -327,6 +328,9 @@ fn net_sha(scenario: &Scenario) -> Result<String, Error> {
     Ok(crate::util::sha256_hex(&bytes))
 }
 
+/// Why a recording is simulated when it is not there ([`needs_simulation`]).
+const MISSING: &str = "it is missing";
+
 /// Why recording `id` must be (re-)simulated into `dir`, if it must: its files are missing, or
 /// its stamp records other parameters or another net. A recording whose stamp names another
 /// scenario is refused, not replaced: the directory belongs to that scenario's runs.
@@ -339,7 +343,7 @@ fn needs_simulation(
 ) -> Result<Option<&'static str>, Error> {
     let tracks = dir.join(&data::ind::file_names(id)[0]);
     if !tracks.is_file() {
-        return Ok(Some("it is missing"));
+        return Ok(Some(MISSING));
     }
     let stamp = stamp_path(dir, id);
     if !stamp.is_file() {
@@ -390,6 +394,14 @@ pub fn ensure_simulated(
             params.duration = d;
         }
         if let Some(why) = needs_simulation(dir, id, &scenario.name, &params, &net)? {
+            // Replacing files the user may have meant to keep is said, not done silently.
+            if why != MISSING {
+                tracing::warn!(
+                    "re-simulating recording {id:02} of scenario '{}' in {}: {why}; its files there are replaced",
+                    scenario.name,
+                    dir.display()
+                );
+            }
             todo.push((params, why));
         }
     }
@@ -412,17 +424,17 @@ pub fn ensure_simulated(
         done += params.duration;
         let id = rec.meta.id;
         // The directory may be the user's (read-only, say): the error says what was being done.
-        let writing = |e: &dyn std::fmt::Display| -> Error {
+        let writing = |e: Error| -> Error {
             PipelineError::WriteRecording {
                 id,
                 scenario: scenario.name.clone(),
                 dir: dir.to_path_buf(),
                 why: why.to_string(),
-                message: e.to_string(),
+                source: Box::new(e),
             }
             .into()
         };
-        data::write_recording(dir, &rec).map_err(|e| writing(&e))?;
+        data::write_recording(dir, &rec).map_err(|e| writing(e.into()))?;
         let stamp = SimulationStamp {
             scenario: scenario.name.clone(),
             net_sha256: net.clone(),
@@ -430,7 +442,8 @@ pub fn ensure_simulated(
             summary: summary.clone(),
         };
         let json = serde_json::to_string_pretty(&stamp).expect("plain data serialises") + "\n";
-        crate::util::write_bytes_atomic(&stamp_path(dir, id), json.as_bytes()).map_err(|e| writing(&e))?;
+        crate::util::write_bytes_atomic(&stamp_path(dir, id), json.as_bytes())
+            .map_err(|e| writing(e.into()))?;
         out.push(summary);
     }
     progress.finish();

@@ -344,6 +344,105 @@ pub fn fixed_or_sig(x: f64, decimals: usize) -> String {
     }
 }
 
+/// A key given twice in one object of a JSON document ([`json_duplicate_key`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DuplicateKey {
+    /// Its path from the top, as `jobs[0].params.duration`.
+    pub path: String,
+    /// Line of the second occurrence (1-based).
+    pub line: usize,
+    /// Column just after it (1-based).
+    pub column: usize,
+}
+
+/// The first key of a JSON document given twice in one object. serde_json keeps the last of
+/// them without a word (TOML refuses them): callers whose input a user writes refuse it with
+/// this. `None` also for a document that does not parse (its parse reports that).
+pub fn json_duplicate_key(text: &str) -> Option<DuplicateKey> {
+    use serde::de::{DeserializeSeed, Error as _, MapAccess, SeqAccess, Visitor};
+    use std::cell::RefCell;
+    /// Visits every value, recording the path of a key seen twice in `dup`.
+    struct Walk<'a> {
+        at: String,
+        dup: &'a RefCell<Option<String>>,
+    }
+    impl<'de> DeserializeSeed<'de> for Walk<'_> {
+        type Value = ();
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+            d.deserialize_any(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Walk<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("a JSON value")
+        }
+        fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_str<E>(self, _: &str) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_unit<E>(self) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+            let mut i = 0;
+            while seq
+                .next_element_seed(Walk {
+                    at: format!("{}[{i}]", self.at),
+                    dup: self.dup,
+                })?
+                .is_some()
+            {
+                i += 1;
+            }
+            Ok(())
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+            let mut seen = std::collections::HashSet::new();
+            while let Some(k) = map.next_key::<String>()? {
+                let at = if self.at.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{}.{k}", self.at)
+                };
+                if !seen.insert(k) {
+                    *self.dup.borrow_mut() = Some(at);
+                    return Err(A::Error::custom("duplicate key"));
+                }
+                map.next_value_seed(Walk { at, dup: self.dup })?;
+            }
+            Ok(())
+        }
+    }
+    let dup = RefCell::new(None);
+    let mut de = serde_json::Deserializer::from_str(text);
+    let r = Walk {
+        at: String::new(),
+        dup: &dup,
+    }
+    .deserialize(&mut de);
+    match (r, dup.into_inner()) {
+        (Err(e), Some(path)) => Some(DuplicateKey {
+            path,
+            line: e.line(),
+            column: e.column(),
+        }),
+        // Anything else is the parse's to report.
+        _ => None,
+    }
+}
+
 #[cfg(test)]
 mod short_num_tests {
     use super::short_num;

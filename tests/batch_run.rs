@@ -1432,7 +1432,7 @@ fn merge_waits_for_no_run_into_a_shard_or_its_output() {
     // Not on a terminal: a line per finished job, for log files (Slurm, CI).
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("batch: 1 jobs to run (0 skipped) on 1 worker\n")
+        err.contains("batch: 1 job to run (0 skipped) on 1 worker\n")
             && err.contains("[1/1] job q-s1 done in "),
         "{err}"
     );

@@ -1196,3 +1196,40 @@ fn refusals_leave_nothing_behind_and_say_what_is_wrong() {
     assert!(facts < problems, "{out}");
     assert_eq!(out.matches("empty.osm").count(), 1, "{out}");
 }
+
+#[test]
+fn a_cached_recording_simulated_again_is_said() {
+    let tmp = tempfile::tempdir().unwrap();
+    let d = tmp.path();
+    let args = |duration: &'static str| {
+        let o = grit(
+            d,
+            &[
+                "dataset",
+                "--scenario",
+                "t_junction",
+                "--recordings",
+                "rec",
+                "--duration",
+                duration,
+                "--ids",
+                "2",
+                "--out",
+                "a.csv",
+            ],
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8(o.stderr).unwrap()
+    };
+    // Missing: simulated without a word beyond the progress.
+    assert!(!args("60").contains("re-simulating"));
+    // The same request: cached.
+    assert!(!args("60").contains("re-simulating"));
+    // Another duration: the recording's files are replaced, and that is said.
+    let err = args("64");
+    assert!(
+        err.contains("re-simulating recording 02 of scenario 't_junction' in rec: it was simulated with other parameters")
+            && err.contains("its files there are replaced"),
+        "{err}"
+    );
+}

@@ -643,23 +643,31 @@ fn a_recording_at_a_frame_rate_five_decimals_do_not_hold_reads_back() {
 }
 
 #[test]
-fn headings_outside_0_to_360_degrees_are_errors() {
-    for bad in ["720.00000", "-1.00000", "360.5"] {
-        let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, bad));
-        let e = read_recording(d.path(), 30).unwrap_err();
-        let v: f64 = bad.parse().unwrap();
-        assert_row_err(
-            e,
-            "30_tracks.csv",
-            3,
-            &[&format!(
-                "column 'heading': {v} is outside [0, 360] (inD and rounD headings are degrees in [0, 360))"
-            )],
-        );
+fn headings_outside_0_to_360_degrees_are_wrapped_as_the_reference_does() {
+    let read = |h: &str| {
+        let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, h));
+        read_recording(d.path(), 30).unwrap_or_else(|e| panic!("{h}: {e}"))
+    };
+    let headings = |r: &grit_sumo::data::Recording| -> Vec<f64> {
+        r.tracks
+            .iter()
+            .flat_map(|t| t.states.iter().map(|s| s.heading))
+            .collect()
+    };
+    let close =
+        |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    let other = headings(&read("12.5"));
+    for (odd, same) in [("720.00000", "0"), ("-90.00000", "270.00000"), ("360.5", "0.5")] {
+        let (a, b) = (headings(&read(odd)), headings(&read(same)));
+        assert!(close(&a, &b), "{odd} does not read as {same}");
+        // The row edited is one that is read: another heading there reads differently.
+        assert!(!close(&a, &other), "{odd}");
     }
-    // 360.00000 is a heading just below 360 printed with 5 decimals, -0.00000 one just above 0.
-    for ok in ["360.00000", "-0.00000", "0"] {
-        let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, ok));
-        read_recording(d.path(), 30).unwrap_or_else(|e| panic!("{ok}: {e}"));
-    }
+    // The edited row is read: a heading that is not a number is still an error there.
+    let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 6, "north"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert!(
+        e.to_string().contains("30_tracks.csv") && e.to_string().contains("heading"),
+        "{e}"
+    );
 }

@@ -220,4 +220,7 @@ fn the_pipelines_own_checks_are_typed_errors() {
             if why.starts_with("it was simulated with other parameters")),
         "{err:?}"
     );
+    // The writer's own error is its source, naming the file.
+    let source = std::error::Error::source(&err).expect("a source").to_string();
+    assert!(source.contains("05_tracksMeta.csv"), "{source}");
 }

@@ -220,6 +220,30 @@ fn json_scenarios_load_too() {
     assert_eq!(back.goals, sc.goals);
     assert_eq!(back.source, sc.source);
     assert_eq!(back.dir, tmp.path());
+    // A key given twice is refused, as in TOML, not the last one taken (here inside the
+    // source table, which is read as a map).
+    // (A struct's field twice serde refuses itself; a map's key it would take the last of.)
+    let tj = Scenario::by_name("t_junction").unwrap();
+    let mut v = serde_json::to_value(&tj).unwrap();
+    v["source"]["demand"]["per_arm"] = serde_json::json!({"west": 100.0});
+    let text = serde_json::to_string(&v).unwrap();
+    assert!(text.contains("{\"west\":100.0}"), "{text}");
+    let twice = tmp.path().join("twice.json");
+    std::fs::write(
+        &twice,
+        text.replace("{\"west\":100.0}", "{\"west\":100.0,\"west\":5.0}"),
+    )
+    .unwrap();
+    let e = Scenario::load(&twice).unwrap_err().to_string();
+    assert!(
+        e.contains("twice.json")
+            && e.contains("source.demand.per_arm.west: given twice in one object (line 1"),
+        "{e}"
+    );
+    // Once, it loads.
+    let once = tmp.path().join("once.json");
+    std::fs::write(&once, &text).unwrap();
+    Scenario::load(&once).unwrap();
 }
 
 #[test]

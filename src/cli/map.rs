@@ -318,7 +318,18 @@ fn parse_goals_file(path: &Path) -> anyhow::Result<GoalsFile> {
     let text = std::fs::read_to_string(path).with_context(|| format!("{}", path.display()))?;
     let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     Ok(if is_json {
-        serde_json::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
+        let goals = serde_json::from_str(&text)
+            .with_context(|| format!("{}: not a scenario file", path.display()))?;
+        if let Some(d) = grit_sumo::util::json_duplicate_key(&text) {
+            anyhow::bail!(
+                "{}: {}: given twice in one object (line {}, column {})",
+                path.display(),
+                d.path,
+                d.line,
+                d.column
+            );
+        }
+        goals
     } else {
         toml::from_str(&text).with_context(|| format!("{}: not a scenario file", path.display()))?
     })

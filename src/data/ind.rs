@@ -314,17 +314,12 @@ fn last_frame_read(meta: &RecordingMeta) -> f64 {
     (meta.frame_rate * meta.duration + PRINTED_PRECISION * (meta.frame_rate + meta.duration)).round()
 }
 
-/// The `heading` of a tracks row in degrees: in [0, 360) in inD and rounD (`data-formats.md`
-/// §1.1); 360 itself is taken too, as a value just below it printed with 5 decimals. Anything
-/// else (a negative heading, 720) is not a heading of the format: an error, not wrapped.
+/// The `heading` of a tracks row in degrees. inD and rounD write [0, 360)
+/// (`data-formats.md` §1.1); any other finite value is taken and wrapped when converted
+/// ([`heading_from_degrees`]), as the reference's `deg2rad` + unwrap does: a heading of 720 is
+/// the direction of 0, not an error that would refuse a recording GRIT reads.
 fn heading_degrees(r: &Fields<'_>, idx: usize) -> Result<f64, DataError> {
-    let v = r.f64(idx, "heading")?;
-    if !(0.0..=360.0).contains(&v) {
-        return Err(r.err(format!(
-            "column 'heading': {v} is outside [0, 360] (inD and rounD headings are degrees in [0, 360))"
-        )));
-    }
-    Ok(v)
+    r.f64(idx, "heading")
 }
 
 /// Iterates the records of a CSV file, calling `f` with field access for each line.
@@ -520,8 +515,8 @@ fn read_tracks_meta(path: &Path, recording_id: u32) -> Result<BTreeMap<u32, Trac
 /// `initialFrame` to `finalFrame` (rows per track = `numFrames`); `trackLifetime = frame −
 /// initialFrame`; every `trackId` of the tracks file is in tracksMeta and vice versa;
 /// `recordingId` matches; `numTracks` (when present) matches; every track ends within the
-/// recording's frames `0 ..= round(frameRate · duration)`; headings in [0, 360] degrees; all
-/// numbers finite.
+/// recording's frames `0 ..= round(frameRate · duration)`; all numbers finite (headings
+/// outside [0, 360) degrees are wrapped).
 /// Tracks are returned ordered by id.
 pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
     let [tracks_name, tracks_meta_name, rec_meta_name] = file_names(id);

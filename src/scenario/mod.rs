@@ -365,10 +365,21 @@ impl Scenario {
         })?;
         let is_json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
         let mut sc: Scenario = if is_json {
-            serde_json::from_str(&text).map_err(|e| ScenarioError::Parse {
+            let sc = serde_json::from_str(&text).map_err(|e| ScenarioError::Parse {
                 path: path.to_path_buf(),
                 message: e.to_string(),
-            })?
+            })?;
+            // serde_json would keep the last of a key given twice; TOML refuses it.
+            if let Some(d) = crate::util::json_duplicate_key(&text) {
+                return Err(ScenarioError::Parse {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "{}: given twice in one object (line {}, column {})",
+                        d.path, d.line, d.column
+                    ),
+                });
+            }
+            sc
         } else {
             toml::from_str(&text).map_err(|e| ScenarioError::Parse {
                 path: path.to_path_buf(),

@@ -119,11 +119,15 @@ pub fn serve(handlers: &[(&str, Handler)]) -> i32 {
                     )),
                 ),
                 Some((kind, h)) => {
-                    // Context for the parent's stderr tail should the job crash the process.
-                    // Only the kind: the parameters hold the job's output path, which would make
-                    // a failed job's record differ between output directories (and merged
-                    // shards), and the parent knows which job it sent.
-                    eprintln!("grit worker: running {kind}");
+                    // Context for the parent's stderr tail should the job crash the process:
+                    // the kind and the parameters, less an `out` key (a batch job's output
+                    // directory), which would make a failed job's record differ between output
+                    // directories and merged shards.
+                    let mut shown = job.params.clone();
+                    if let Some(m) = shown.as_object_mut() {
+                        m.remove("out");
+                    }
+                    eprintln!("grit worker: running {kind} {shown}");
                     match h(&job.params) {
                         Ok(v) => (0, Reply::Ok(v)),
                         Err(e) => (1, Reply::Err(e)),

@@ -103,7 +103,8 @@ pub struct Prior {
 /// Hyper-parameters a model was trained with.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct HyperParams {
-    /// Laplace smoothing α of node likelihoods and priors.
+    /// Laplace smoothing α of the node likelihoods (the priors are smoothed with
+    /// [`crate::tree::likelihood::PRIOR_ALPHA`], whatever α is).
     pub alpha: f64,
     /// Minimal cost-complexity pruning parameter (scikit-learn's meaning).
     pub ccp_alpha: f64,
