@@ -480,7 +480,7 @@ impl Manifest {
         }
         let dir = manifest_dir(path);
         let mut jobs = Vec::new();
-        let mut ids: BTreeMap<String, String> = BTreeMap::new();
+        let mut ids: BTreeMap<String, (String, String)> = BTreeMap::new();
         let mut checked = Checked::default();
         for (e, entry) in raw.jobs.iter().enumerate() {
             let key = |k: &str| format!("jobs[{e}].{k}");
@@ -719,7 +719,7 @@ impl Manifest {
 #[allow(clippy::too_many_arguments)]
 fn jobs_of_entry(
     jobs: &mut Vec<JobSpec>,
-    ids: &mut BTreeMap<String, String>,
+    ids: &mut BTreeMap<String, (String, String)>,
     seeds: &[(u64, Option<u32>)],
     name: &str,
     params: &Value,
@@ -746,10 +746,20 @@ fn jobs_of_entry(
             Some(_) => key("replicates"),
             None => key("seeds"),
         };
-        if let Some(prev) = ids.insert(id.clone(), here.clone()) {
+        // Keyed in lower case: ids that differ only in case would share one directory on a
+        // case-insensitive file system (macOS, Windows).
+        if let Some((prev_id, prev)) = ids.insert(id.to_lowercase(), (id.clone(), here.clone())) {
+            let also = if prev_id == id {
+                format!("job id '{id}' is also produced by {prev}")
+            } else {
+                format!(
+                    "job id '{id}' differs only in case from '{prev_id}' of {prev} (they would share \
+                     one directory on a case-insensitive file system)"
+                )
+            };
             return Err(err(
                 here,
-                format!("job id '{id}' is also produced by {prev} (set distinct names, or remove the duplicate seed)"),
+                format!("{also} (set distinct names, or remove the duplicate seed)"),
             ));
         }
         jobs.push(JobSpec {
@@ -1168,7 +1178,9 @@ fn validate_params(
             to_json(serde_json::to_value(&p))
         }
         JobKind::Stress => {
-            let p: StressJobParams = typed_params(table, key)?;
+            // `setting` is the expansion's, not a key to write: not offered among the known.
+            let p: StressJobParams =
+                typed_params(table, key).map_err(|(k, m)| (k, m.replace(", `setting`", "")))?;
             if p.setting.is_some() {
                 return Err((
                     format!("{key}.setting"),
@@ -2388,6 +2400,23 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
             });
         }
     }
+    // Each directory must be a batch's output: a typo or another directory is named as such,
+    // not as a missing jobs.json.
+    for d in dirs {
+        let message = if !d.exists() {
+            "no such directory"
+        } else if !d.is_dir() {
+            "not a directory"
+        } else if !d.join(JOBS_FILE).exists() {
+            "not a grit batch output directory: it has no jobs.json (written by `grit batch MANIFEST --out DIR`)"
+        } else {
+            continue;
+        };
+        return Err(BatchError::Dir {
+            path: d.clone(),
+            message: message.into(),
+        });
+    }
     let first_jobs = util::read_to_string(&first.join(JOBS_FILE))?;
     // Every jobs.json must parse before they are compared: a malformed one is reported as
     // such, not as another manifest's.
@@ -2853,6 +2882,35 @@ mod tests {
             Err(BatchError::Manifest { key, .. }) => key,
             other => panic!("expected a manifest error, got {other:?}"),
         }
+    }
+
+    #[test]
+    fn ids_differing_only_in_case_and_the_stress_keys_offered() {
+        let job = |name: &str| {
+            format!(
+                "[[jobs]]\nname = \"{name}\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n"
+            )
+        };
+        let e = parse(&format!("{}{}", job("x"), job("X")))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("jobs[1].seeds: job id 'X-s1' differs only in case from 'x-s1' of jobs[0].seeds"),
+            "{e}"
+        );
+        parse(&format!("{}{}", job("x"), job("y"))).unwrap();
+        // An unknown stress parameter: the keys a user may write, not the expansion's `setting`.
+        let e = parse(
+            "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+             [jobs.params]\nsweep = [\"density=1\"]\nwarp = 3\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("jobs[0].params.warp: unknown field `warp`, expected one of `model`, `every`, `duration`, `sweep`")
+                && !e.contains("setting"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -1446,6 +1446,26 @@ fn merge_waits_for_no_run_into_a_shard_or_its_output() {
             merged.to_str().unwrap(),
         ])
     };
+    // What is not a batch's output directory is named as such.
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    for (dir, what) in [
+        (tmp.path().join("typo"), "no such directory"),
+        (empty, "not a grit batch output directory: it has no jobs.json"),
+        (m.clone(), "not a directory"),
+    ] {
+        let o = grit(&[
+            "batch",
+            "merge",
+            dir.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success());
+        assert!(err.contains(&format!("{}: {what}", dir.display())), "{err}");
+        assert!(!merged.exists());
+    }
     // This process holds a shard's lock, as a `grit batch` still running into it would.
     let lock = std::fs::File::open(a.join(".grit-batch.lock")).unwrap();
     lock.lock().unwrap();
