@@ -606,18 +606,23 @@ pub fn check_feature_row(x: &[f64; NUM_FEATURES]) -> Result<(), ExplainError> {
     Ok(())
 }
 
+/// The goals a model knows: those of its trees and of its priors.
+fn model_goals(model: &GritModel) -> std::collections::BTreeSet<usize> {
+    model
+        .trees
+        .iter()
+        .map(|t| t.goal)
+        .chain(model.priors.iter().map(|p| p.goal))
+        .collect()
+}
+
 /// Checks that the model knows a row's (goal, goal type): the goal is one of its goals
 /// ([`ExplainError::NoGoal`]), and the pair has a tree or at least a prior
 /// ([`ExplainError::NoTree`]; a pair with a prior and no tree counts likelihood 0.5, as in the
 /// reference, while one with neither could only ever get posterior 0). The messages list what
 /// the model has.
 pub fn check_row_pair(model: &GritModel, goal: usize, goal_type: GoalType) -> Result<(), ExplainError> {
-    let goals: std::collections::BTreeSet<usize> = model
-        .trees
-        .iter()
-        .map(|t| t.goal)
-        .chain(model.priors.iter().map(|p| p.goal))
-        .collect();
+    let goals = model_goals(model);
     if !goals.contains(&goal) {
         let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
         return Err(ExplainError::NoGoal {
@@ -666,12 +671,7 @@ pub fn explain_prediction(
             message: m,
         };
         check_feature_row(x).map_err(|e| bad(e.to_string()))?;
-        let goals: std::collections::BTreeSet<usize> = model
-            .trees
-            .iter()
-            .map(|t| t.goal)
-            .chain(model.priors.iter().map(|p| p.goal))
-            .collect();
+        let goals = model_goals(model);
         if !goals.contains(g) {
             let list: Vec<String> = goals.iter().map(|h| format!("G{h}")).collect();
             return Err(bad(format!(

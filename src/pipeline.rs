@@ -279,23 +279,9 @@ fn require_data<'a>(scenario: &Scenario, data: Option<&'a Path>) -> Result<&'a P
     data.ok_or_else(|| {
         PipelineError::NeedsData {
             scenario: scenario.name.clone(),
-            dataset: r
-                .kind()
-                .map(|k| k.display_name())
-                .unwrap_or(&r.dataset)
-                .to_string(),
-            recordings: r
-                .recordings
-                .iter()
-                .map(|i| format!("{i:02}"))
-                .collect::<Vec<_>>()
-                .join(", "),
-            maps: r
-                .map_files
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", "),
+            dataset: r.dataset_name().to_string(),
+            recordings: r.ids_text(),
+            maps: r.map_names_text(),
         }
         .into()
     })

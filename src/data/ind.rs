@@ -314,14 +314,6 @@ fn last_frame_read(meta: &RecordingMeta) -> f64 {
     (meta.frame_rate * meta.duration + PRINTED_PRECISION * (meta.frame_rate + meta.duration)).round()
 }
 
-/// The `heading` of a tracks row in degrees. inD and rounD write [0, 360)
-/// (`data-formats.md` §1.1); any other finite value is taken and wrapped when converted
-/// ([`heading_from_degrees`]), as the reference's `deg2rad` + unwrap does: a heading of 720 is
-/// the direction of 0, not an error that would refuse a recording GRIT reads.
-fn heading_degrees(r: &Fields<'_>, idx: usize) -> Result<f64, DataError> {
-    r.f64(idx, "heading")
-}
-
 /// Iterates the records of a CSV file, calling `f` with field access for each line.
 fn for_each_record(
     file: &mut CsvFile,
@@ -646,7 +638,9 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
             frame,
             x: r.coord(c_x, "xCenter")?,
             y: r.coord(c_y, "yCenter")?,
-            heading: heading_from_degrees(heading_degrees(r, c_h)?),
+            // inD and rounD write [0, 360); any other finite value is wrapped, as the
+            // reference's `deg2rad` + unwrap does (720 is the direction of 0).
+            heading: heading_from_degrees(r.f64(c_h, "heading")?),
             vx: r.f64(c_vx, "xVelocity")?,
             vy: r.f64(c_vy, "yVelocity")?,
             ax: r.f64(c_ax, "xAcceleration")?,

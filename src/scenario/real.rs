@@ -95,11 +95,13 @@ impl RealSource {
         DatasetKind::parse(&self.dataset)
     }
 
-    fn dataset_name(&self) -> &str {
+    /// The dataset's display name (inD, rounD), or its `dataset` as written.
+    pub(crate) fn dataset_name(&self) -> &str {
         self.kind().map(|k| k.display_name()).unwrap_or(&self.dataset)
     }
 
-    fn ids_text(&self) -> String {
+    /// The site's recording ids, two digits each, comma-separated.
+    pub(crate) fn ids_text(&self) -> String {
         self.recordings
             .iter()
             .map(|r| format!("{r:02}"))
@@ -268,7 +270,8 @@ impl RealSource {
         })
     }
 
-    fn map_names_text(&self) -> String {
+    /// The site's map file names, comma-separated.
+    pub(crate) fn map_names_text(&self) -> String {
         self.map_files
             .iter()
             .map(|p| p.display().to_string())
