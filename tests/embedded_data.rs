@@ -226,18 +226,21 @@ fn grit_reads_scenarios_from_grit_data_dir() {
     );
 }
 
+/// `grit scenarios [--json]` with `GRIT_DATA_DIR=dir`.
+fn scenarios_in(dir: &std::path::Path, json: bool) -> std::process::Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_grit"));
+    c.arg("scenarios").env("GRIT_DATA_DIR", dir);
+    if json {
+        c.arg("--json");
+    }
+    c.output().unwrap()
+}
+
 #[test]
 fn grit_scenarios_lists_the_data_directory_and_names_a_broken_file() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = data_dir_with_a_copy(tmp.path());
-    let list = |json: bool| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_grit"));
-        c.arg("scenarios").env("GRIT_DATA_DIR", &dir);
-        if json {
-            c.arg("--json");
-        }
-        c.output().unwrap()
-    };
+    let list = |json: bool| scenarios_in(&dir, json);
     let o = list(false);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
@@ -305,14 +308,7 @@ fn grit_scenarios_says_a_default_model_is_broken() {
     let good = std::fs::read(models.join("t_junction.json")).unwrap();
     std::fs::write(models.join("t_junction.json"), &good[..200]).unwrap();
     std::fs::write(models.join("t_copy.json"), &good).unwrap();
-    let list = |json: bool| {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_grit"));
-        c.arg("scenarios").env("GRIT_DATA_DIR", &dir);
-        if json {
-            c.arg("--json");
-        }
-        c.output().unwrap()
-    };
+    let list = |json: bool| scenarios_in(&dir, json);
     let o = list(false);
     let text = String::from_utf8_lossy(&o.stdout);
     let err = String::from_utf8_lossy(&o.stderr);

@@ -1343,15 +1343,18 @@ fn cli_map_render_refuses_an_out_that_is_not_svg() {
     // The drawing is SVG only: a `.png` name used to get SVG bytes. Refused before the map is
     // read, and nothing is written.
     let tmp = tempfile::tempdir().unwrap();
-    for name in ["r.png", "r.svg.png", "r", "r.pdf"] {
-        let out_path = tmp.path().join(name);
-        let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+    let render = |out_path: &std::path::Path| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
             .args(["map", "render"])
             .arg(net_path("roundabout"))
             .arg("--out")
-            .arg(&out_path)
+            .arg(out_path)
             .output()
-            .unwrap();
+            .unwrap()
+    };
+    for name in ["r.png", "r.svg.png", "r", "r.pdf"] {
+        let out_path = tmp.path().join(name);
+        let o = render(&out_path);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success(), "{name}: accepted");
         assert!(
@@ -1363,13 +1366,7 @@ fn cli_map_render_refuses_an_out_that_is_not_svg() {
     }
     // Any case of .svg is an SVG name.
     let out_path = tmp.path().join("r.SVG");
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
-        .args(["map", "render"])
-        .arg(net_path("roundabout"))
-        .arg("--out")
-        .arg(&out_path)
-        .output()
-        .unwrap();
+    let o = render(&out_path);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read_to_string(&out_path).unwrap().contains("<svg "));
 }
