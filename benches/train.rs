@@ -5,8 +5,9 @@
 //! statistics.
 
 use grit_sumo::scenario::GoalType;
+use grit_sumo::select::grid_search;
 use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
-use grit_sumo::tree::{default_hyper, grid_search, train_model, FeatureOrder};
+use grit_sumo::tree::{default_hyper, train_model, FeatureOrder};
 use std::time::Instant;
 
 const ALPHAS: [f64; 3] = [0.1, 1.0, 10.0];

@@ -2077,9 +2077,11 @@ pub fn report_markdown(report: &Report, specs: &[JobSpec]) -> String {
 pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, BatchError> {
     let t0 = Instant::now();
     let out = &opts.out;
-    check_no_foreign_jobs(out, &manifest.jobs, &manifest.path)?;
     // Held until the run returns: a second run into `out` is refused, not run beside this one.
+    // Taken before the job directories are looked at, so that a run meeting another one says
+    // so, rather than naming the other run's job directories as foreign.
     let _lock = lock_out_dir(out)?;
+    check_no_foreign_jobs(out, &manifest.jobs, &manifest.path)?;
     util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
     let mine = manifest.shard_jobs(opts.shard);
     let mut per_job: Vec<RunJob> = Vec::new();
@@ -2161,6 +2163,19 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
                         results.lock().unwrap_or_else(|p| p.into_inner()).push(r);
                     }
                     Err(e) => {
+                        // The batch directory failed (not the job): said now, as a finished
+                        // job is, and returned once the other workers are done.
+                        let l = format!(
+                            "[{}/{}] job {}: the batch cannot go on: {e}",
+                            finished.fetch_add(1, Ordering::SeqCst) + 1,
+                            pending.len(),
+                            spec.id
+                        );
+                        if opts.progress {
+                            bar.println(l);
+                        } else {
+                            eprintln!("{l}");
+                        }
                         first_error
                             .lock()
                             .unwrap_or_else(|p| p.into_inner())
@@ -2434,7 +2449,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
             });
         }
     }
-    check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
     // A shard still being run would be merged with jobs missing that are only not done yet;
     // the shards are held (shared) until the merge ends, so that no run starts into one.
     // The output is locked as a run locks it, also when it is one of the shards.
@@ -2454,6 +2468,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
     }
     // The merge writes into `out` as a run does: not while a run (or a merge) holds it.
     let _lock = lock_out_dir(out)?;
+    // Looked at under the lock (as a run does), so a run into `out` meanwhile is said as such.
+    check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
     let mut unreadable = Vec::new();
     let mut partial = Vec::new();
     for spec in &jobs {

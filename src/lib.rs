@@ -19,6 +19,7 @@
 //! | datasets (samples × goals) | [`dataset`] |
 //! | CART decision trees, GRIT likelihoods, priors, models | [`tree`] |
 //! | the Bayesian posterior over goals | [`infer`] |
+//! | the grid search over α × ccp_alpha (trains with `tree`, scores with `infer`) | [`select`] |
 //! | metrics, tables and plots | [`eval`] |
 //! | online recognition in a live simulation (co-simulation) | [`cosim`] |
 //! | stress tests over demand settings | [`stress`] |
@@ -50,6 +51,7 @@ pub mod infer;
 pub mod map;
 pub mod pipeline;
 pub mod scenario;
+pub mod select;
 pub mod simulate;
 pub mod stress;
 pub mod sumo;

@@ -51,8 +51,9 @@ use crate::features::{FeatureExtractor, FrameView};
 use crate::infer::{self, Candidate, Method, Recogniser};
 use crate::map::PreparedMap;
 use crate::scenario::{synthetic, Scenario, ScenarioError, Source};
+use crate::select::GridResult;
 use crate::simulate::{simulate_scenario, SimulateParams, SimulateSummary};
-use crate::tree::{self, FeatureOrder, GridResult, GritModel, HyperParams, TreeError};
+use crate::tree::{self, FeatureOrder, GritModel, HyperParams, TreeError};
 use crate::Error;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -545,7 +546,7 @@ impl TrainOptions {
 }
 
 /// Trains the scenario's model: grid search over α × ccp_alpha, trained on `train_rows`,
-/// chosen by validation accuracy on `valid_rows` ([`tree::grid_search`]).
+/// chosen by validation accuracy on `valid_rows` ([`crate::select::grid_search`]).
 ///
 /// Rows whose goals or goal types are not the scenario's are rejected
 /// ([`dataset::check_rows`]); rows from a dataset CSV are best read with
@@ -561,7 +562,7 @@ pub fn train(
     }
     dataset::check_rows(scenario, train_rows, "training")?;
     dataset::check_rows(scenario, valid_rows, "validation")?;
-    let grid = tree::grid_search(
+    let grid = crate::select::grid_search(
         &scenario.name,
         &scenario.goals,
         train_rows,

@@ -466,6 +466,21 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     // A manifest without some of the directory's jobs is another manifest: refused, unchanged.
     let before = tree(&out);
     let fewer = seeds_manifest(&t.join("fewer.toml"), "a", "1, 2", 3.0);
+    // While another run holds the directory, that is what is said (the lock is taken before
+    // the job directories are looked at), for a run and for a merge into it.
+    {
+        let held = std::fs::File::open(out.join(grit_sumo::batch::LOCK_FILE)).unwrap();
+        held.try_lock().expect("locks on this file system");
+        match run_batch(&fewer, &opts(None)) {
+            Err(BatchError::Busy(d)) => assert_eq!(d, out),
+            other => panic!("expected Busy, got {other:?}"),
+        }
+        match grit_sumo::batch::merge(std::slice::from_ref(&out), &out) {
+            Err(BatchError::Busy(d)) => assert_eq!(d, out),
+            other => panic!("expected Busy, got {other:?}"),
+        }
+    }
+    assert_eq!(tree(&out), before);
     match run_batch(&fewer, &opts(None)) {
         Err(BatchError::ForeignJobs {
             dir,

@@ -4,11 +4,12 @@ use grit_sumo::dataset::Row;
 use grit_sumo::features::FEATURE_NAMES;
 use grit_sumo::infer::{accuracy_and_true_goal_prob, Method};
 use grit_sumo::scenario::{Goal, GoalType};
+use grit_sumo::select::grid_search;
 use grit_sumo::tree::likelihood::node_likelihood;
 use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
 use grit_sumo::tree::train::{fit_pairs, PairFit};
 use grit_sumo::tree::{
-    data_hash, default_hyper, grid_search, train_model, FeatureOrder, GritModel, HyperParams, TreeError,
+    data_hash, default_hyper, train_model, FeatureOrder, GritModel, HyperParams, TreeError,
 };
 
 fn goals() -> Vec<Goal> {
@@ -437,7 +438,7 @@ fn grid_search_refuses_repeated_and_invalid_grid_values() {
     ];
     for (alphas, ccps, want) in cases {
         let e = search(alphas, ccps).expect_err(want);
-        assert!(matches!(e, TreeError::Param(_)), "{e:?}");
+        assert!(matches!(e, grit_sumo::Error::Tree(TreeError::Param(_))), "{e:?}");
         assert!(e.to_string().contains(want), "{alphas:?} × {ccps:?}: {e}");
         // The same check, on its own, gives the same error.
         let direct = grit_sumo::tree::train::check_grid(alphas, ccps).unwrap_err();

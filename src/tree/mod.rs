@@ -1,11 +1,12 @@
 //! CART decision trees with GRIT's needs, GRIT node likelihoods, priors, and model files.
+//! The grid search that chooses the hyper-parameters is [`crate::select`].
 //!
 //! | module | what |
 //! |---|---|
 //! | [`cart`] | CART mirroring scikit-learn 1.9.1 (`TreeParams` builder, `fit`, `CartTree`) |
 //! | [`prune`] | minimal cost-complexity pruning with sklearn's `ccp_alpha` meaning |
 //! | [`likelihood`] | GRIT node likelihoods (Laplace α, class balancing) and priors |
-//! | [`train`] | one tree per (goal, type): `train_model`, `grid_search`, `data_hash` |
+//! | [`train`] | one tree per (goal, type): `train_model`, `fit_pairs`, `model_from_fits`, `data_hash`, hyper-parameter checks |
 //! | [`io`] | `GritModel::save` / `GritModel::load` with validation |
 //! | [`model`] | the plain-data types (`Tree`, `Node`, `GritModel`, ...) |
 //!
@@ -22,7 +23,7 @@ pub mod train;
 
 pub use cart::FeatureOrder;
 pub use model::*;
-pub use train::{data_hash, default_hyper, grid_search, train_model, GridPoint, GridResult};
+pub use train::{data_hash, default_hyper, train_model};
 
 use std::path::PathBuf;
 
