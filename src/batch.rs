@@ -193,6 +193,21 @@ fn lock_out_dir(out: &Path) -> Result<Option<std::fs::File>, BatchError> {
     }
 }
 
+/// Locks `out` ([`lock_out_dir`]) for writing the outputs of `jobs` (from `manifest`), refusing
+/// a directory that holds other jobs' outputs ([`check_no_foreign_jobs`]). A directory whose
+/// lock file exists is locked first (that writes nothing), so that meeting a run in progress
+/// is [`BatchError::Busy`], not its job directories named as foreign; a directory without one
+/// is looked at first, so that another manifest's directory is refused with nothing written.
+/// The jobs are looked at under the lock either way.
+fn lock_for_jobs(out: &Path, jobs: &[JobSpec], manifest: &Path) -> Result<Option<std::fs::File>, BatchError> {
+    if !out.join(LOCK_FILE).exists() {
+        check_no_foreign_jobs(out, jobs, manifest)?;
+    }
+    let lock = lock_out_dir(out)?;
+    check_no_foreign_jobs(out, jobs, manifest)?;
+    Ok(lock)
+}
+
 /// A shared hold on the lock of batch directory `dir` ([`lock_out_dir`]), for as long as the
 /// returned file lives: a `grit batch` into `dir` cannot start meanwhile (its exclusive lock is
 /// refused), and one running now makes this `Err(())`. A directory without a lock file, or on a
@@ -2078,10 +2093,7 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     let t0 = Instant::now();
     let out = &opts.out;
     // Held until the run returns: a second run into `out` is refused, not run beside this one.
-    // Taken before the job directories are looked at, so that a run meeting another one says
-    // so, rather than naming the other run's job directories as foreign.
-    let _lock = lock_out_dir(out)?;
-    check_no_foreign_jobs(out, &manifest.jobs, &manifest.path)?;
+    let _lock = lock_for_jobs(out, &manifest.jobs, &manifest.path)?;
     util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
     let mine = manifest.shard_jobs(opts.shard);
     let mut per_job: Vec<RunJob> = Vec::new();
@@ -2467,9 +2479,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<MergeSummary, BatchError> {
         _held.push(h);
     }
     // The merge writes into `out` as a run does: not while a run (or a merge) holds it.
-    let _lock = lock_out_dir(out)?;
-    // Looked at under the lock (as a run does), so a run into `out` meanwhile is said as such.
-    check_no_foreign_jobs(out, &jobs, &first.join(JOBS_FILE))?;
+    let _lock = lock_for_jobs(out, &jobs, &first.join(JOBS_FILE))?;
     let mut unreadable = Vec::new();
     let mut partial = Vec::new();
     for spec in &jobs {
