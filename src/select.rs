@@ -79,6 +79,10 @@ impl GridResult {
 /// unpruned trees are fitted once (pruning and α do not change the CART fit); grid points
 /// are evaluated in parallel with rayon, deterministically. The grid is checked first
 /// ([`check_grid`]: no empty list, no invalid or repeated value).
+///
+/// Errors: a bad grid, bad hyper-parameters or bad rows are [`crate::Error::Tree`] (as from
+/// [`crate::tree::train_model`]); a validation row the posterior refuses is
+/// [`crate::Error::Infer`], naming the sample.
 #[allow(clippy::too_many_arguments)]
 pub fn grid_search(
     scenario_name: &str,
