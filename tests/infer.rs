@@ -4,7 +4,9 @@
 mod rng;
 
 use grit_sumo::dataset::Row;
-use grit_sumo::infer::{posterior, Candidate, InferError, Method, Recogniser};
+use grit_sumo::infer::{
+    accuracy_and_true_goal_prob, posterior, predicted_goal, Candidate, InferError, Method, Recogniser,
+};
 use grit_sumo::scenario::GoalType;
 use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
 use grit_sumo::tree::{
@@ -336,4 +338,95 @@ fn lazy_and_buffered_posteriors_equal_the_full_posterior() {
         r.plan(&dup, &mut plan),
         Err(InferError::DuplicateGoal { goal: 1, .. })
     ));
+}
+
+#[test]
+fn ties_go_to_the_lowest_goal_index_whatever_the_candidates_order() {
+    // `predicted` is the argmax of the posterior; on a tie, the lowest goal index (reference
+    // §8.2), not the first candidate. All scores 0 → uniform: goals listed 5, 2, 0, 3.
+    let m = model();
+    let c = [
+        cand(5, GoalType::TurnLeft, 0.0),
+        cand(2, GoalType::StraightOn, 0.0),
+        cand(0, GoalType::UTurn, 0.0),
+        cand(3, GoalType::TurnRight, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert!(p.uniform_fallback);
+    assert_eq!(p.predicted(), 0);
+    // The same on bare vectors: a tie between the 2nd and 3rd positions, higher index first.
+    assert_eq!(predicted_goal(&[3, 4, 1], &[0.2, 0.4, 0.4]), 1);
+    assert_eq!(predicted_goal(&[3, 1, 4], &[0.4, 0.4, 0.2]), 1);
+    // No tie: the most probable goal wins even when a lower goal index comes later.
+    assert_eq!(predicted_goal(&[1, 0], &[0.7, 0.3]), 1);
+    assert_eq!(predicted_goal(&[0, 1], &[0.3, 0.7]), 1);
+    assert_eq!(predicted_goal(&[2, 0, 1], &[0.1, 0.3, 0.6]), 1);
+}
+
+#[test]
+fn posterior_entropy_is_minus_sum_p_ln_p_with_0_ln_0_zero() {
+    let m = model();
+    // GRIT-no-DT over G1 turn_left (prior 0.3) and G2 turn_right (0.1): P = 3/4, 1/4.
+    let c = [
+        cand(1, GoalType::TurnLeft, 0.0),
+        cand(2, GoalType::TurnRight, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::NoDt).unwrap();
+    let want = -(0.75f64 * 0.75f64.ln() + 0.25 * 0.25f64.ln());
+    assert!(close(p.entropy(), want), "{} vs {want}", p.entropy());
+    // A goal with probability 0 (no prior) adds nothing: a certain posterior has entropy 0.
+    let c = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(2, GoalType::StraightOn, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert_eq!(p.probs, vec![1.0, 0.0]);
+    assert_eq!(p.entropy(), 0.0);
+    // Uniform over three goals: ln 3.
+    let c = [
+        cand(0, GoalType::UTurn, 0.0),
+        cand(2, GoalType::StraightOn, 0.0),
+        cand(5, GoalType::TurnLeft, 0.0),
+    ];
+    let p = posterior(&m, &c, Method::Grit).unwrap();
+    assert!(close(p.entropy(), 3f64.ln()));
+}
+
+#[test]
+fn validation_metrics_are_means_over_samples() {
+    // Three samples of the hand model over G0 straight_on and G1 turn_left, true goal G0:
+    // angle 0 → P(G0) = 0.48/0.57 (predicted G0), twice (two frames); angle 0.2 →
+    // P(G0) = 0.12/0.39 (predicted G1). Accuracy 2/3, mean P(true goal) the mean of the three.
+    let m = model();
+    let row = |frame: u32, goal: usize, t: GoalType, angle: f64| {
+        let mut features = [0.0; 9];
+        features[ANGLE] = angle;
+        Row {
+            features,
+            goal_type: t,
+            agent_id: 7,
+            possible_goal: goal,
+            true_goal: 0,
+            true_goal_type: GoalType::StraightOn,
+            frame_id: frame,
+            initial_frame_id: 0,
+            fraction_observed: 0.0,
+            episode: 1,
+        }
+    };
+    let mut rows = Vec::new();
+    for (frame, angle) in [(10, 0.0), (20, 0.2), (30, 0.0)] {
+        rows.push(row(frame, 0, GoalType::StraightOn, angle));
+        rows.push(row(frame, 1, GoalType::TurnLeft, angle));
+    }
+    let (acc, ptrue) = accuracy_and_true_goal_prob(&m, &rows, Method::Grit).unwrap();
+    assert!(close(acc, 2.0 / 3.0), "{acc}");
+    let want = (2.0 * 0.48 / 0.57 + 0.12 / 0.39) / 3.0;
+    assert!(close(ptrue, want), "{ptrue} vs {want}");
+    // GRIT-no-DT: P(G0) = 0.6/0.9 at every sample, always predicted.
+    let (acc, ptrue) = accuracy_and_true_goal_prob(&m, &rows, Method::NoDt).unwrap();
+    assert!(close(acc, 1.0) && close(ptrue, 2.0 / 3.0), "{acc} {ptrue}");
+    // No rows: undefined, not 0.
+    let (acc, ptrue) = accuracy_and_true_goal_prob(&m, &[], Method::Grit).unwrap();
+    assert!(acc.is_nan() && ptrue.is_nan());
 }
