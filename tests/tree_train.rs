@@ -467,3 +467,116 @@ fn priors_are_smoothed_with_one_whatever_the_trees_alpha() {
     // And those differ from priors smoothed with 0.1, so the check can fail.
     assert_ne!(grit_sumo::tree::likelihood::priors(&goals, &train, 0.1), expected);
 }
+
+/// `p(n|G) / (p(n|G) + p(n|¬G))` with `p(n|G) = (N_ng+α)/(N_g+α)` and
+/// `p(n|¬G) = (N_n−N_ng+α)/(N−N_g+α)` (reference §7), written out by hand below.
+#[test]
+fn node_likelihood_follows_the_reference_for_any_alpha() {
+    // N = 10, N_g = 2, node N_n = 3, N_ng = 2.
+    // α = 2: p(n|G) = 4/4 = 1, p(n|¬G) = 3/10 → L = 1/1.3 = 10/13.
+    let l = node_likelihood(3, 2, 10, 2, 2.0);
+    assert!((l - 10.0 / 13.0).abs() < 1e-15, "{l}");
+    // α = 0.5: p(n|G) = 2.5/2.5 = 1, p(n|¬G) = 1.5/8.5 = 3/17 → L = 17/20.
+    let l = node_likelihood(3, 2, 10, 2, 0.5);
+    assert!((l - 0.85).abs() < 1e-15, "{l}");
+    // α = 3, a node with no positives: N_n = 4, N_ng = 0 → p(n|G) = 3/5, p(n|¬G) = 7/11
+    // → L = (3/5) / (3/5 + 7/11) = 33/68.
+    let l = node_likelihood(4, 0, 10, 2, 3.0);
+    assert!((l - 33.0 / 68.0).abs() < 1e-15, "{l}");
+}
+
+/// A one-split CART tree on feature 1 of two, threshold 0.5, over four training rows whose
+/// feature 1 is 0.2, 0.5, 0.7, 0.9 (labels F, T, F, F); feature 0 (9, −9, −9, −9) would
+/// route them differently, so a walk reading the wrong column counts other rows.
+fn one_split_cart() -> (grit_sumo::tree::cart::CartTree, Vec<f64>, Vec<bool>) {
+    use grit_sumo::tree::cart::{CartNode, CartSplit, CartTree};
+    let node = |split, n: usize, depth| CartNode {
+        split,
+        n_node_samples: n,
+        weighted_n_node_samples: n as f64,
+        impurity: 0.0,
+        class_weight_sums: [n as f64, 0.0],
+        depth,
+    };
+    let cart = CartTree {
+        nodes: vec![
+            node(
+                Some(CartSplit {
+                    feature: 1,
+                    threshold: 0.5,
+                    left: 1,
+                    right: 2,
+                }),
+                4,
+                0,
+            ),
+            node(None, 2, 1),
+            node(None, 2, 1),
+        ],
+        n_features: 2,
+    };
+    let x = vec![9.0, 0.2, -9.0, 0.5, -9.0, 0.7, -9.0, 0.9];
+    let y = vec![false, true, false, false];
+    (cart, x, y)
+}
+
+#[test]
+fn grit_tree_routes_training_rows_by_x_greater_than_t() {
+    use grit_sumo::tree::likelihood::{grit_tree, relikelihood};
+    // x > t is the true child (sklearn's right); 0.5, on the threshold, goes to the false
+    // child. False child: rows 0.2 (F), 0.5 (T) → N_n = 2, N_ng = 1; true child: 0.7, 0.9
+    // (F, F) → N_n = 2, N_ng = 0; N = 4, N_g = 1.
+    let (cart, x, y) = one_split_cart();
+    let t = grit_tree(&cart, &x, &y, 1.0);
+    let s = t.nodes[0].split.unwrap();
+    assert_eq!(
+        (s.feature, s.threshold, s.true_child, s.false_child),
+        (1, 0.5, 2, 1)
+    );
+    let counts: Vec<(u32, u32)> = t.nodes.iter().map(|n| (n.n_samples, n.n_goal)).collect();
+    assert_eq!(counts, vec![(4, 1), (2, 1), (2, 0)]);
+    // α = 1. False child: p(n|G) = 2/2, p(n|¬G) = 2/4 → L = 1/1.5 = 2/3.
+    // True child: p(n|G) = 1/2, p(n|¬G) = 3/4 → L = 0.5/1.25 = 0.4. Root 0.5 exactly.
+    assert_eq!(t.nodes[0].likelihood, 0.5);
+    assert!((t.nodes[1].likelihood - 2.0 / 3.0).abs() < 1e-15);
+    assert!((t.nodes[2].likelihood - 0.4).abs() < 1e-15);
+    // Recomputed for α = 2 from the stored counts. False child: p(n|G) = 3/3,
+    // p(n|¬G) = 3/5 → L = 5/8; true child: p(n|G) = 2/3, p(n|¬G) = 4/5 → L = 5/11.
+    let mut r = t.clone();
+    relikelihood(&mut r, 2.0);
+    assert_eq!(r.nodes[0].likelihood, 0.5);
+    assert!((r.nodes[1].likelihood - 5.0 / 8.0).abs() < 1e-15);
+    assert!((r.nodes[2].likelihood - 5.0 / 11.0).abs() < 1e-15);
+    assert_eq!(r, grit_tree(&cart, &x, &y, 2.0));
+}
+
+#[test]
+fn priors_count_vehicles_per_episode() {
+    // The same track id in two recordings is two vehicles (reference §7: unique (episode,
+    // agent_id, true_goal, true_goal_type)). G0 [turn_left], G1 [turn_right]; agent 1 of
+    // episodes 1 and 2 → G0, agent 2 of episode 1 → G1: N_vehicles = 3, N_pairs = 2,
+    // π(G0) = (2+1)/5, π(G1) = (1+1)/5.
+    let mut goals = goals_with_types(2, &[GoalType::TurnLeft]);
+    goals[1].types = vec![GoalType::TurnRight];
+    let row = |episode: u32, agent: u32, tg: usize, tt: GoalType| Row {
+        features: [0.0; 9],
+        goal_type: tt,
+        agent_id: agent,
+        possible_goal: tg,
+        true_goal: tg,
+        true_goal_type: tt,
+        frame_id: 0,
+        initial_frame_id: 0,
+        fraction_observed: 0.0,
+        episode,
+    };
+    let rows = vec![
+        row(1, 1, 0, GoalType::TurnLeft),
+        row(2, 1, 0, GoalType::TurnLeft),
+        row(1, 2, 1, GoalType::TurnRight),
+        row(1, 2, 1, GoalType::TurnRight),
+    ];
+    let p = grit_sumo::tree::likelihood::priors(&goals, &rows, 1.0);
+    let v: Vec<f64> = p.iter().map(|p| p.prior).collect();
+    assert_eq!(v, vec![3.0 / 5.0, 2.0 / 5.0]);
+}
