@@ -726,3 +726,30 @@ fn many_settings_get_a_wider_figure_with_labels_apart() {
         assert!(w[1] - w[0] >= 75.0, "labels {} px apart", w[1] - w[0]);
     }
 }
+
+#[test]
+fn clustered_sem_with_two_vehicles() {
+    // Vehicle 1: [1, 0], vehicle 2: [0, 0, 0]. n = 5, mean 0.2; cluster residual sums
+    // 0.8 − 0.2 = 0.6 and 3 · (−0.2) = −0.6, Σ² = 0.72; C = 2: SEM = √(2/1 · 0.72) / 5 = 0.24.
+    let st = mean_sem_clustered(&[1.0, 0.0, 0.0, 0.0, 0.0], &[1, 1, 2, 2, 2]);
+    assert!(close(st.mean, 0.2) && close(st.sem, 0.24), "{st:?}");
+    // The same through `evaluate`: the `all` row's accuracy SEM.
+    let right = |a: u32, f: f64| s(a, f, 0, &[0, 1], &[0.9, 0.1]);
+    let wrong = |a: u32, f: f64| s(a, f, 1, &[0, 1], &[0.9, 0.1]);
+    let v = vec![
+        right(1, 0.0),
+        wrong(1, 0.5),
+        wrong(2, 0.0),
+        wrong(2, 0.5),
+        wrong(2, 1.0),
+    ];
+    let e = evaluate("GRIT", &v).unwrap();
+    assert!(close(e.overall.accuracy.mean, 0.2) && close(e.overall.accuracy.sem, 0.24));
+}
+
+#[test]
+fn zero_durations_are_timings() {
+    // Only negative or non-finite durations are refused; 0 s is a measurement.
+    let t = timing_stats(&[0.0, 0.0, 3.0]).unwrap();
+    assert_eq!((t.n, t.mean, t.p50, t.max), (3, 1.0, 0.0, 3.0));
+}
