@@ -617,3 +617,28 @@ fn online_reachable_goals_equal_the_definition_as_cars_drive_and_drift() {
     // enough (it is rebuilt).
     assert!(changed > 200 && changed * 4 < steps, "{changed} of {steps}");
 }
+
+#[test]
+fn angle_in_lane_is_the_heading_minus_the_lane_heading() {
+    // Reference §2, feature 4: wrap(vehicle heading − lane heading of path[0]), > 0 when the
+    // vehicle is turned counter-clockwise of the lane. The crossroad's north arm comes in
+    // southbound (lane heading −π/2): a car heading −π/2 + 0.1 has angle +0.1, one heading
+    // −π/2 − 0.2 has −0.2, for each of its three goals (all start on N_in).
+    let (map, goals) = crossroad();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    for da in [0.1, -0.2] {
+        let ego = st(-1.6, 30.0, -PI / 2.0 + da, 8.0);
+        let frame = FrameView::new(&pm, [agent(1, AgentClass::Car, ego)]);
+        let all = fx.features_all(1, &ego, &ego, &frame);
+        assert_eq!(all.len(), 3);
+        for g in &all {
+            assert!(
+                close(g.features[ANGLE], da, 1e-9),
+                "goal {}: {} vs {da}",
+                g.goal.goal,
+                g.features[ANGLE]
+            );
+        }
+    }
+}
