@@ -325,6 +325,26 @@ fn rows_per_track_must_equal_num_frames() {
 }
 
 #[test]
+fn a_huge_num_frames_is_an_error_not_an_allocation() {
+    // Track 0 claims 2^32 − 1 frames, which a duration of 10^300 s allows: the reader must
+    // not reserve room for them (hundreds of gigabytes) but say that the rows are missing.
+    let d = edited(|name, text| match name {
+        "30_tracksMeta.csv" => text.replace("30,0,0,3,4,", "30,0,0,4294967294,4294967295,"),
+        "30_recordingMeta.csv" => text.replace(",0.20000,", ",1e300,"),
+        _ => text,
+    });
+    let e = read_recording(d.path(), 30).unwrap_err();
+    match e {
+        DataError::Inconsistent { path, message } => {
+            assert!(path.ends_with("30_tracks.csv"));
+            assert!(message.contains("track 0 has 4 rows"), "{message}");
+            assert!(message.contains("line 2 says numFrames 4294967295"), "{message}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
 fn frames_must_be_contiguous() {
     // Drop the middle row of track 0 (line 3, frame 1).
     let d = delete_line("30_tracks.csv", 3);

@@ -582,6 +582,11 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
             "lonAcceleration",
             "latAcceleration",
         ])?;
+    // The most rows the file can hold (each has every column, a value of at least one byte
+    // and its separator): a track's rows are reserved up to its `numFrames`, but never beyond
+    // that, so a `numFrames` of billions in tracksMeta gets its error below (too few rows)
+    // instead of an allocation of hundreds of gigabytes.
+    let max_rows = file.bytes.len() / (2 * file.names.len()).max(1) + 1;
     let mut states: BTreeMap<u32, Vec<AgentState>> = BTreeMap::new();
     let mut first_line: BTreeMap<u32, u64> = BTreeMap::new();
     // The track of the previous row and its states, kept out of the map for speed (rows are
@@ -612,7 +617,7 @@ pub fn read_recording(dir: &Path, id: u32) -> Result<Recording, DataError> {
                 )));
             }
             first_line.insert(track, r.line);
-            current = Some((track, Vec::with_capacity(tm.num_frames as usize)));
+            current = Some((track, Vec::with_capacity((tm.num_frames as usize).min(max_rows))));
         }
         let v = &mut current.as_mut().expect("set above").1;
         let expected = tm.initial_frame as u64 + v.len() as u64;
