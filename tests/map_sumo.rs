@@ -793,6 +793,30 @@ fn truncated_duplicated_and_empty_nets_are_errors_naming_the_fault() {
 }
 
 #[test]
+fn the_largest_lane_index_has_no_neighbour_above_it() {
+    // Index u32::MAX is a valid u32: the lane above it does not exist (no overflow, and no
+    // wrap-around making lane 0 its neighbour), in right- and left-hand nets.
+    for lefthand in [false, true] {
+        let text = format!(
+            r#"<net version="1.20" lefthand="{lefthand}">
+    <edge id="E" from="A" to="B">
+        <lane id="E_0" index="0" speed="13.89" shape="0.00,0.00 100.00,0.00"/>
+        <lane id="E_9" index="4294967295" speed="13.89" shape="0.00,3.20 100.00,3.20"/>
+    </edge>
+</net>"#
+        );
+        let map = parse(&text).unwrap();
+        for l in &map.lanes {
+            assert!(
+                l.left.is_none() && l.right.is_none(),
+                "lefthand {lefthand}: {}",
+                l.name
+            );
+        }
+    }
+}
+
+#[test]
 fn lane_without_shape_is_an_error_naming_it() {
     let text = t_text().replace(
         r#"<lane id="W2C_0" index="0" speed="13.89" length="92.80" shape="0.00,98.40 92.80,98.40"/>"#,

@@ -322,13 +322,14 @@ impl Reader {
             let slots = &by_edge[edge];
             for (&index, &slot) in slots {
                 let Slot::Kept(me) = slot else { continue };
+                // `index` may be any u32 the file gives: the last one has no lane above it.
                 let left_index = if lefthand {
                     index.checked_sub(1)
                 } else {
-                    Some(index + 1)
+                    index.checked_add(1)
                 };
                 let right_index = if lefthand {
-                    Some(index + 1)
+                    index.checked_add(1)
                 } else {
                     index.checked_sub(1)
                 };
