@@ -881,6 +881,30 @@ fn lane_without_shape_is_an_error_naming_it() {
 }
 
 #[test]
+fn a_lane_width_beyond_any_map_is_an_error_naming_the_lane() {
+    // A finite but huge width put the lane's borders beyond what the conflict polygons can
+    // hold: the overlay library panicked ("CoordinatesOutOfRange") while the map was built.
+    let text = std::fs::read_to_string(net_path("crossroad")).unwrap();
+    let lane = r#"<lane id=":C_15_0" index="0" speed="9.29" length="12.00" width="3.50""#;
+    assert!(text.contains(lane));
+    for w in ["1e308", "100000001"] {
+        let bad = text.replacen(lane, &lane.replace("3.50", w), 1);
+        let err = parse(&bad).unwrap_err();
+        let msg = err.to_string();
+        assert!(matches!(err, MapError::Invalid { .. }), "{msg}");
+        assert!(
+            msg.contains("bad.net.xml")
+                && msg.contains(&format!(
+                    "lane :C_15_0: width {w} m is beyond any map (at most 1e8 m)"
+                )),
+            "{msg}"
+        );
+    }
+    // A width of 10^8 m is absurd but within the bound, and builds.
+    parse(&text.replacen(lane, &lane.replace("3.50", "1e8"), 1)).unwrap();
+}
+
+#[test]
 fn connection_to_missing_lane_is_an_error_naming_it() {
     let text = t_text().replace(
         r#"<connection from="W2C" to="C2E" fromLane="0" toLane="0" via=":C_5_0""#,

@@ -425,6 +425,19 @@ impl Reader {
         if width <= 0.0 {
             return Err(self.invalid("lane", id, format!("width {width} is not positive")));
         }
+        // The borders lie width/2 beside the centreline: a width beyond any map puts them
+        // beyond every coordinate the geometry (conflict polygons) can handle.
+        if width > super::MAX_COORDINATE {
+            return Err(self.invalid(
+                "lane",
+                id,
+                format!(
+                    "width {} m is beyond any map (at most {:e} m)",
+                    ln.attribute("width").unwrap_or_default().trim(),
+                    super::MAX_COORDINATE
+                ),
+            ));
+        }
         let speed_limit = self.opt_f64(ln, "speed", id)?;
         if let Some(v) = speed_limit.filter(|&v| v <= 0.0) {
             return Err(self.invalid("lane", id, format!("speed {v} is not positive")));
