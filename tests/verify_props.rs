@@ -832,3 +832,76 @@ fn proposition_files_skip_a_byte_order_mark_and_show_unprintable_characters_esca
         );
     }
 }
+
+/// A chain of `depth` splits `speed > i` (each split's false side a leaf, its true side the
+/// next split, which the native search tries first), built without the recursive spec (a
+/// deep spec would overflow the test's stack itself).
+fn chain_tree(depth: usize) -> grit_sumo::tree::Tree {
+    use grit_sumo::tree::{Node, Split, Tree};
+    let node = |split, likelihood| Node {
+        split,
+        n_samples: 10,
+        n_goal: 5,
+        weighted: [5.0, 5.0],
+        impurity: 1.0,
+        likelihood,
+    };
+    let mut nodes = Vec::new();
+    for i in 0..depth {
+        let k = nodes.len() as u32;
+        nodes.push(node(
+            Some(Split {
+                feature: SPEED,
+                threshold: i as f64,
+                true_child: k + 2,
+                false_child: k + 1,
+            }),
+            0.5,
+        ));
+        nodes.push(node(None, 0.3));
+    }
+    nodes.push(node(None, 0.6));
+    Tree { nodes }
+}
+
+#[test]
+fn a_query_deeper_than_the_verifiers_handle_is_refused() {
+    // The verifiers walk trees recursively: a hand-made tree 20 000 levels deep overflowed the
+    // stack (an abort, not an error) in the native search and the SMT encoder.
+    let mut m = lane_model(true);
+    m.trees[0].tree = chain_tree(20_000);
+    m.validate().unwrap();
+    match family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()) {
+        Err(e) => {
+            let e = e.to_string();
+            assert!(
+                e.contains("levels deep")
+                    && e.contains("G0 straight_on alone is 20000 deep")
+                    && e.contains("more than the 2000 the verifiers handle"),
+                "{e}"
+            );
+        }
+        Ok(props) => {
+            let _ = run(&m, &props, &mut NativeBackend);
+            panic!("a query over a 20000-deep tree was accepted");
+        }
+    }
+    // A user proposition over the tree: the error names the file's line.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("deep.props");
+    std::fs::write(&f, "\nd: forall A = G0.straight_on: L[A] > 0.1\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("{}:2:", f.display())) && e.contains("20000 levels deep"),
+        "{e}"
+    );
+    // Deep trees within the limit are verified as before, on a test thread's stack: two
+    // scenes of two goals, 2 · (990 + 2) levels.
+    m.trees[0].tree = chain_tree(990);
+    let props = family_queries(&m, Family::Entropy, &FamilyOptions::default()).unwrap();
+    assert!(!props.is_empty());
+    assert_eq!(run(&m, &props, &mut NativeBackend).unwrap().len(), props.len());
+}

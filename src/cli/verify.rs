@@ -200,7 +200,8 @@ fn propositions(m: &GritModel, a: &Args) -> Result<Vec<Proposition>> {
     let fams = parse_families(&a.families)?;
     let mut out = Vec::new();
     for f in fams {
-        out.extend(verify::family_queries(m, f, &opts)?);
+        // The library names the query; the model file is the CLI's to name.
+        out.extend(verify::family_queries(m, f, &opts).with_context(|| a.model.display().to_string())?);
     }
     if let Some(p) = &a.props {
         for up in props::load_props(p)? {

@@ -258,6 +258,31 @@ impl Slot {
     }
 }
 
+/// The most tree levels a query may have, summed over its instances (every scene's every
+/// slot): the verifiers walk the trees recursively (the native search descends through one
+/// instance's tree after the other, the SMT encoder through each tree), so a query deeper
+/// than this is refused instead of overflowing the stack. Trained trees are at most
+/// `max_depth` (7) deep.
+pub const MAX_QUERY_DEPTH: usize = 2000;
+
+/// The depth of a tree whose children come after their parent (edges on the longest path).
+fn tree_depth(tree: &crate::tree::Tree) -> usize {
+    let mut depth = vec![0usize; tree.nodes.len()];
+    let mut best = 0;
+    for (ni, n) in tree.nodes.iter().enumerate() {
+        best = best.max(depth[ni]);
+        if let Some(sp) = n.split {
+            let below = depth[ni] + 1;
+            for c in [sp.true_child, sp.false_child] {
+                if let Some(d) = depth.get_mut(c as usize) {
+                    *d = (*d).max(below);
+                }
+            }
+        }
+    }
+    best
+}
+
 /// A verification query: Ψ over instances of trees.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Query {
@@ -422,6 +447,23 @@ impl Query {
                     ));
                 }
             }
+        }
+        let depths: Vec<usize> = self
+            .slots
+            .iter()
+            .map(|s| tree_depth(&model.trees[s.tree].tree))
+            .collect();
+        let total = depths.iter().sum::<usize>().saturating_mul(self.scenes);
+        if total > MAX_QUERY_DEPTH {
+            let deepest = (0..self.slots.len()).max_by_key(|&i| depths[i]).unwrap_or(0);
+            return err(format!(
+                "its trees are {total} levels deep over its {} scene(s) and {} goal(s) (tree {} \
+                 alone is {} deep), more than the {MAX_QUERY_DEPTH} the verifiers handle",
+                self.scenes,
+                self.slots.len(),
+                self.slots[deepest].label(),
+                depths[deepest]
+            ));
         }
         let mut bad = None;
         visit_atoms(&self.psi, &mut |a| {
