@@ -905,3 +905,68 @@ fn a_query_deeper_than_the_verifiers_handle_is_refused() {
     assert!(!props.is_empty());
     assert_eq!(run(&m, &props, &mut NativeBackend).unwrap().len(), props.len());
 }
+
+#[test]
+fn many_bare_names_are_instantiated_without_enumerating_every_tuple() {
+    // 6 trees of 2 goals and 16 bare names: no instance (16 distinct goals are needed), which
+    // used to be found after going through all 6^16 (3·10^12) assignments of trees.
+    let types = [StraightOn, TurnLeft, TurnRight];
+    let entries: Vec<_> = (0..8)
+        .map(|i| (i % 2, types[i / 2 % 3], 0.125, leaf(0.5)))
+        .collect();
+    let mut seen = std::collections::BTreeSet::new();
+    let entries: Vec<_> = entries.into_iter().filter(|e| seen.insert((e.0, e.1))).collect();
+    let m = model(&entries);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("many.props");
+    std::fs::write(
+        &f,
+        "many: forall V1, V2, V3, V4, V5, V6, V7, V8, V9, V10, V11, V12, V13, V14, V15, V16: P[V1] >= 0\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (m2, f2, up) = (m.clone(), f.clone(), ups[0].clone());
+    std::thread::spawn(move || {
+        let r = grit_sumo::verify::props::instantiate(&m2, &f2, &up, Domain::Reference)
+            .map(|p| p.len())
+            .map_err(|e| e.to_string());
+        let _ = tx.send(r);
+    });
+    let e = rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("instantiation finishes (it enumerated every assignment)")
+        .unwrap_err();
+    assert!(
+        e.contains("no instance: its 16 bare names need 16 distinct goals"),
+        "{e}"
+    );
+    // Instances keep their order: the last name varies fastest, goals distinct.
+    let m = model(&[
+        (0, StraightOn, 0.3, leaf(0.5)),
+        (0, TurnLeft, 0.2, leaf(0.5)),
+        (1, TurnLeft, 0.3, leaf(0.5)),
+        (2, TurnRight, 0.2, leaf(0.5)),
+    ]);
+    std::fs::write(&f, "two: forall A, B: P[A] >= 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let names: Vec<String> = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap()
+        .into_iter()
+        .map(|p| p.query.name)
+        .collect();
+    let expected: Vec<String> = [
+        "0-2", "0-3", "1-2", "1-3", "2-0", "2-1", "2-3", "3-0", "3-1", "3-2",
+    ]
+    .iter()
+    .map(|ab| {
+        let label = |t: &str| {
+            let gt = &m.trees[t.parse::<usize>().unwrap()];
+            format!("G{}_{}", gt.goal, gt.goal_type)
+        };
+        let (a, b) = ab.split_once('-').unwrap();
+        format!("two-{}-{}", label(a), label(b))
+    })
+    .collect();
+    assert_eq!(names, expected);
+}

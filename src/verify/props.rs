@@ -962,37 +962,56 @@ pub fn instantiate(
         }
     }
     let mut out = Vec::new();
-    let mut idx = vec![0usize; choices.len()];
-    'outer: loop {
+    // The assignments in lexicographic order (the last binding varies fastest), each binding
+    // given a tree in turn; unless every binding is fixed, a tree whose goal an earlier binding
+    // already has is skipped with everything after it (the instances have distinct goals), so
+    // the search costs what it finds, not (trees)^(bindings).
+    let all_fixed = up.bindings.iter().all(|b| b.fixed.is_some());
+    let n = choices.len();
+    let goal_at = |k: usize, idx: &[usize]| model.trees[choices[k][idx[k]]].goal;
+    let mut idx = vec![0usize; n];
+    let mut k = 0;
+    loop {
+        if k < n {
+            if idx[k] == choices[k].len() {
+                // Binding k has no tree left: back to the binding before it.
+                if k == 0 {
+                    break;
+                }
+                idx[k] = 0;
+                k -= 1;
+                idx[k] += 1;
+            } else if !all_fixed && (0..k).any(|j| goal_at(j, &idx) == goal_at(k, &idx)) {
+                idx[k] += 1;
+            } else {
+                k += 1;
+            }
+            continue;
+        }
+        // Every binding has a tree: one instance.
         let trees: Vec<usize> = idx.iter().zip(&choices).map(|(i, c)| c[*i]).collect();
-        let goals: Vec<usize> = trees.iter().map(|t| model.trees[*t].goal).collect();
-        let distinct = (0..goals.len()).all(|i| (0..i).all(|j| goals[i] != goals[j]));
-        let all_fixed = up.bindings.iter().all(|b| b.fixed.is_some());
-        if distinct || all_fixed {
-            let labels: Vec<String> = trees.iter().map(|t| tree_label(model, *t)).collect();
-            let name = format!("{}-{}", up.name, labels.join("-"));
-            let desc = format!("{} (line {}) with {}", up.name, up.line, labels.join(", "));
-            let q = Query::new(model, name, desc, up.scenes, &trees, domain, up.formula.clone()).map_err(
-                |e| VerifyError::Syntax {
+        let labels: Vec<String> = trees.iter().map(|t| tree_label(model, *t)).collect();
+        let name = format!("{}-{}", up.name, labels.join("-"));
+        let desc = format!("{} (line {}) with {}", up.name, up.line, labels.join(", "));
+        let q =
+            Query::new(model, name, desc, up.scenes, &trees, domain, up.formula.clone()).map_err(|e| {
+                VerifyError::Syntax {
                     path: path.to_path_buf(),
                     line: up.line,
                     message: e.to_string(),
-                },
-            )?;
-            out.push(Proposition {
-                family: None,
-                group: up.name.clone(),
-                query: q,
-            });
+                }
+            })?;
+        out.push(Proposition {
+            family: None,
+            group: up.name.clone(),
+            query: q,
+        });
+        // The next assignment: the last binding's next tree.
+        if n == 0 {
+            break;
         }
-        for k in (0..idx.len()).rev() {
-            idx[k] += 1;
-            if idx[k] < choices[k].len() {
-                continue 'outer;
-            }
-            idx[k] = 0;
-        }
-        break;
+        k = n - 1;
+        idx[k] += 1;
     }
     if out.is_empty() {
         // Bare names and fixed bindings together: every goal in an instance distinct. None
