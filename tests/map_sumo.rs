@@ -793,6 +793,30 @@ fn truncated_duplicated_and_empty_nets_are_errors_naming_the_fault() {
 }
 
 #[test]
+fn the_largest_lane_index_has_no_neighbour_above_it() {
+    // Index u32::MAX is a valid u32: the lane above it does not exist (no overflow, and no
+    // wrap-around making lane 0 its neighbour), in right- and left-hand nets.
+    for lefthand in [false, true] {
+        let text = format!(
+            r#"<net version="1.20" lefthand="{lefthand}">
+    <edge id="E" from="A" to="B">
+        <lane id="E_0" index="0" speed="13.89" shape="0.00,0.00 100.00,0.00"/>
+        <lane id="E_9" index="4294967295" speed="13.89" shape="0.00,3.20 100.00,3.20"/>
+    </edge>
+</net>"#
+        );
+        let map = parse(&text).unwrap();
+        for l in &map.lanes {
+            assert!(
+                l.left.is_none() && l.right.is_none(),
+                "lefthand {lefthand}: {}",
+                l.name
+            );
+        }
+    }
+}
+
+#[test]
 fn lane_without_shape_is_an_error_naming_it() {
     let text = t_text().replace(
         r#"<lane id="W2C_0" index="0" speed="13.89" length="92.80" shape="0.00,98.40 92.80,98.40"/>"#,
@@ -854,6 +878,30 @@ fn lane_without_shape_is_an_error_naming_it() {
     let text = t_text().replace("shape=\"0.00,98.40 92.80,98.40\"", "shape=\"0.00,98.40\"");
     let msg = parse(&text).unwrap_err().to_string();
     assert!(msg.contains("W2C_0") && msg.contains("at least 2"), "{msg}");
+}
+
+#[test]
+fn a_lane_width_beyond_any_map_is_an_error_naming_the_lane() {
+    // A finite but huge width put the lane's borders beyond what the conflict polygons can
+    // hold: the overlay library panicked ("CoordinatesOutOfRange") while the map was built.
+    let text = std::fs::read_to_string(net_path("crossroad")).unwrap();
+    let lane = r#"<lane id=":C_15_0" index="0" speed="9.29" length="12.00" width="3.50""#;
+    assert!(text.contains(lane));
+    for w in ["1e308", "100000001"] {
+        let bad = text.replacen(lane, &lane.replace("3.50", w), 1);
+        let err = parse(&bad).unwrap_err();
+        let msg = err.to_string();
+        assert!(matches!(err, MapError::Invalid { .. }), "{msg}");
+        assert!(
+            msg.contains("bad.net.xml")
+                && msg.contains(&format!(
+                    "lane :C_15_0: width {w} m is beyond any map (at most 1e8 m)"
+                )),
+            "{msg}"
+        );
+    }
+    // A width of 10^8 m is absurd but within the bound, and builds.
+    parse(&text.replacen(lane, &lane.replace("3.50", "1e8"), 1)).unwrap();
 }
 
 #[test]

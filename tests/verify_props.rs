@@ -832,3 +832,141 @@ fn proposition_files_skip_a_byte_order_mark_and_show_unprintable_characters_esca
         );
     }
 }
+
+/// A chain of `depth` splits `speed > i` (each split's false side a leaf, its true side the
+/// next split, which the native search tries first), built without the recursive spec (a
+/// deep spec would overflow the test's stack itself).
+fn chain_tree(depth: usize) -> grit_sumo::tree::Tree {
+    use grit_sumo::tree::{Node, Split, Tree};
+    let node = |split, likelihood| Node {
+        split,
+        n_samples: 10,
+        n_goal: 5,
+        weighted: [5.0, 5.0],
+        impurity: 1.0,
+        likelihood,
+    };
+    let mut nodes = Vec::new();
+    for i in 0..depth {
+        let k = nodes.len() as u32;
+        nodes.push(node(
+            Some(Split {
+                feature: SPEED,
+                threshold: i as f64,
+                true_child: k + 2,
+                false_child: k + 1,
+            }),
+            0.5,
+        ));
+        nodes.push(node(None, 0.3));
+    }
+    nodes.push(node(None, 0.6));
+    Tree { nodes }
+}
+
+#[test]
+fn a_query_deeper_than_the_verifiers_handle_is_refused() {
+    // The verifiers walk trees recursively: a hand-made tree 20 000 levels deep overflowed the
+    // stack (an abort, not an error) in the native search and the SMT encoder.
+    let mut m = lane_model(true);
+    m.trees[0].tree = chain_tree(20_000);
+    m.validate().unwrap();
+    match family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()) {
+        Err(e) => {
+            let e = e.to_string();
+            assert!(
+                e.contains("levels deep")
+                    && e.contains("G0 straight_on alone is 20000 deep")
+                    && e.contains("more than the 2000 the verifiers handle"),
+                "{e}"
+            );
+        }
+        Ok(props) => {
+            let _ = run(&m, &props, &mut NativeBackend);
+            panic!("a query over a 20000-deep tree was accepted");
+        }
+    }
+    // A user proposition over the tree: the error names the file's line.
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("deep.props");
+    std::fs::write(&f, "\nd: forall A = G0.straight_on: L[A] > 0.1\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with(&format!("{}:2:", f.display())) && e.contains("20000 levels deep"),
+        "{e}"
+    );
+    // Deep trees within the limit are verified as before, on a test thread's stack: two
+    // scenes of two goals, 2 · (990 + 2) levels.
+    m.trees[0].tree = chain_tree(990);
+    let props = family_queries(&m, Family::Entropy, &FamilyOptions::default()).unwrap();
+    assert!(!props.is_empty());
+    assert_eq!(run(&m, &props, &mut NativeBackend).unwrap().len(), props.len());
+}
+
+#[test]
+fn many_bare_names_are_instantiated_without_enumerating_every_tuple() {
+    // 6 trees of 2 goals and 16 bare names: no instance (16 distinct goals are needed), which
+    // used to be found after going through all 6^16 (3·10^12) assignments of trees.
+    let types = [StraightOn, TurnLeft, TurnRight];
+    let entries: Vec<_> = (0..8)
+        .map(|i| (i % 2, types[i / 2 % 3], 0.125, leaf(0.5)))
+        .collect();
+    let mut seen = std::collections::BTreeSet::new();
+    let entries: Vec<_> = entries.into_iter().filter(|e| seen.insert((e.0, e.1))).collect();
+    let m = model(&entries);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("many.props");
+    std::fs::write(
+        &f,
+        "many: forall V1, V2, V3, V4, V5, V6, V7, V8, V9, V10, V11, V12, V13, V14, V15, V16: P[V1] >= 0\n",
+    )
+    .unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let (tx, rx) = std::sync::mpsc::channel();
+    let (m2, f2, up) = (m.clone(), f.clone(), ups[0].clone());
+    std::thread::spawn(move || {
+        let r = grit_sumo::verify::props::instantiate(&m2, &f2, &up, Domain::Reference)
+            .map(|p| p.len())
+            .map_err(|e| e.to_string());
+        let _ = tx.send(r);
+    });
+    let e = rx
+        .recv_timeout(Duration::from_secs(60))
+        .expect("instantiation finishes (it enumerated every assignment)")
+        .unwrap_err();
+    assert!(
+        e.contains("no instance: its 16 bare names need 16 distinct goals"),
+        "{e}"
+    );
+    // Instances keep their order: the last name varies fastest, goals distinct.
+    let m = model(&[
+        (0, StraightOn, 0.3, leaf(0.5)),
+        (0, TurnLeft, 0.2, leaf(0.5)),
+        (1, TurnLeft, 0.3, leaf(0.5)),
+        (2, TurnRight, 0.2, leaf(0.5)),
+    ]);
+    std::fs::write(&f, "two: forall A, B: P[A] >= 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let names: Vec<String> = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap()
+        .into_iter()
+        .map(|p| p.query.name)
+        .collect();
+    let expected: Vec<String> = [
+        "0-2", "0-3", "1-2", "1-3", "2-0", "2-1", "2-3", "3-0", "3-1", "3-2",
+    ]
+    .iter()
+    .map(|ab| {
+        let label = |t: &str| {
+            let gt = &m.trees[t.parse::<usize>().unwrap()];
+            format!("G{}_{}", gt.goal, gt.goal_type)
+        };
+        let (a, b) = ab.split_once('-').unwrap();
+        format!("two-{}-{}", label(a), label(b))
+    })
+    .collect();
+    assert_eq!(names, expected);
+}

@@ -322,13 +322,14 @@ impl Reader {
             let slots = &by_edge[edge];
             for (&index, &slot) in slots {
                 let Slot::Kept(me) = slot else { continue };
+                // `index` may be any u32 the file gives: the last one has no lane above it.
                 let left_index = if lefthand {
                     index.checked_sub(1)
                 } else {
-                    Some(index + 1)
+                    index.checked_add(1)
                 };
                 let right_index = if lefthand {
-                    Some(index + 1)
+                    index.checked_add(1)
                 } else {
                     index.checked_sub(1)
                 };
@@ -423,6 +424,19 @@ impl Reader {
         let width = self.opt_f64(ln, "width", id)?.unwrap_or(DEFAULT_LANE_WIDTH);
         if width <= 0.0 {
             return Err(self.invalid("lane", id, format!("width {width} is not positive")));
+        }
+        // The borders lie width/2 beside the centreline: a width beyond any map puts them
+        // beyond every coordinate the geometry (conflict polygons) can handle.
+        if width > super::MAX_COORDINATE {
+            return Err(self.invalid(
+                "lane",
+                id,
+                format!(
+                    "width {} m is beyond any map (at most {:e} m)",
+                    ln.attribute("width").unwrap_or_default().trim(),
+                    super::MAX_COORDINATE
+                ),
+            ));
         }
         let speed_limit = self.opt_f64(ln, "speed", id)?;
         if let Some(v) = speed_limit.filter(|&v| v <= 0.0) {
