@@ -82,6 +82,10 @@ fn reads_ind_fixture_crlf_fixed_decimals() {
     assert_eq!(rec.tracks[2].at(3).unwrap().y, -29.90384);
     // 25 Hz × 0.2 s → frames 0..=5.
     assert_eq!(rec.meta.num_frames(), 6);
+    // A duration claiming more frames than a u32 counts saturates (no overflow).
+    let mut huge = rec.meta.clone();
+    huge.duration = 1e300;
+    assert_eq!(huge.num_frames(), u32::MAX);
     assert_eq!(rec.track(3).unwrap().class, AgentClass::Bicycle);
     assert!(rec.track(5).is_none());
     assert_eq!(rec.last_frame(), Some(4));

@@ -200,9 +200,10 @@ pub struct Recording {
 
 impl RecordingMeta {
     /// GRIT's frame count: `round(frameRate · duration) + 1` recording-global frames
-    /// (`core/data_processing.py`), i.e. frames `0 ..= round(frameRate · duration)`.
+    /// (`core/data_processing.py`), i.e. frames `0 ..= round(frameRate · duration)`; at most
+    /// `u32::MAX` (a duration the reader accepts can claim more frames than a u32 counts).
     pub fn num_frames(&self) -> u32 {
-        (self.frame_rate * self.duration).round().max(0.0) as u32 + 1
+        ((self.frame_rate * self.duration).round().max(0.0) as u32).saturating_add(1)
     }
 }
 
