@@ -2388,7 +2388,16 @@ fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
         if name.to_string_lossy().starts_with('.') {
             continue;
         }
-        if p.is_dir() {
+        // A link to a directory is not followed: a job's directory holds what grit wrote (no
+        // links), and a link to a directory above it would be copied into itself without end.
+        let link = e.file_type().is_ok_and(|t| t.is_symlink());
+        if p.is_dir() && link {
+            return Err(BatchError::Dir {
+                path: p,
+                message: "a symbolic link to a directory: a job's directory holds the files grit                           wrote, so it is not merged"
+                    .into(),
+            });
+        } else if p.is_dir() {
             copy_dir(&p, &to.join(&name))?;
         } else {
             let bytes = std::fs::read(&p).map_err(|e| IoError::new(&p, e))?;

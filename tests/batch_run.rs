@@ -592,6 +592,37 @@ fn merge_names_a_malformed_jobs_json_and_unusable_result_files() {
     assert_eq!(listed, ["a-s1", "a-s2", "a-s4"]);
 }
 
+#[cfg(unix)]
+#[test]
+fn merge_refuses_a_link_to_a_directory_in_a_job_directory() {
+    // A link to a directory above the job's was followed, copying the directory into itself
+    // until the path grew too long.
+    let tmp = tempfile::tempdir().unwrap();
+    let t = tmp.path();
+    let a = seeds_manifest(&t.join("a.toml"), "a", "1, 2", 2.0);
+    let (s0, s1) = (t.join("s0"), t.join("s1"));
+    fake_finished(&a, &s0, &["a-s1"]);
+    fake_finished(&a, &s1, &["a-s2"]);
+    let link = s0.join("jobs").join("a-s1").join("up");
+    std::os::unix::fs::symlink("..", &link).unwrap();
+    let out = t.join("m");
+    let o = grit(&[
+        "batch",
+        "merge",
+        s0.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(&format!("{}: a symbolic link to a directory", link.display())),
+        "{err}"
+    );
+    assert!(!out.join("jobs").join("a-s1").join("up").exists());
+}
+
 fn mtime(p: &Path) -> SystemTime {
     std::fs::metadata(p).unwrap().modified().unwrap()
 }
