@@ -86,22 +86,6 @@ pub struct TreeStats {
     pub nodes: usize,
 }
 
-/// The depth of a tree (edges on the longest root-to-leaf path).
-pub fn depth(tree: &Tree) -> usize {
-    let mut best = 0;
-    let mut stack = vec![(0usize, 0usize)];
-    while let Some((i, d)) = stack.pop() {
-        match tree.nodes.get(i).and_then(|n| n.split) {
-            Some(s) => {
-                stack.push((s.true_child as usize, d + 1));
-                stack.push((s.false_child as usize, d + 1));
-            }
-            None => best = best.max(d),
-        }
-    }
-    best
-}
-
 /// Statistics of every tree of a model, in model order.
 pub fn tree_stats(model: &GritModel) -> Vec<TreeStats> {
     model
@@ -110,7 +94,7 @@ pub fn tree_stats(model: &GritModel) -> Vec<TreeStats> {
         .map(|t| TreeStats {
             goal: t.goal,
             goal_type: t.goal_type,
-            depth: depth(&t.tree),
+            depth: t.tree.depth(),
             leaves: t.tree.nodes.iter().filter(|n| n.split.is_none()).count(),
             nodes: t.tree.nodes.len(),
         })

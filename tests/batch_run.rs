@@ -35,6 +35,14 @@ fn batch(manifest: &Path, out: &Path, extra: &[&str]) -> Output {
     grit(&args)
 }
 
+/// `grit batch merge DIRS... --out OUT`.
+fn batch_merge(dirs: &[&Path], out: &Path) -> Output {
+    let mut args = vec!["batch", "merge"];
+    args.extend(dirs.iter().map(|d| d.to_str().unwrap()));
+    args.extend(["--out", out.to_str().unwrap()]);
+    grit(&args)
+}
+
 fn ok(o: &Output) {
     assert!(
         o.status.success(),
@@ -229,14 +237,7 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
     );
     assert_eq!(r0["shard"], "0/2");
     let merged = tmp.path().join("merged");
-    ok(&grit(&[
-        "batch",
-        "merge",
-        s0.to_str().unwrap(),
-        s1.to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]));
+    ok(&batch_merge(&[&s0, &s1], &merged));
     assert_eq!(
         String::from_utf8(std::fs::read(merged.join("report.json")).unwrap()).unwrap(),
         String::from_utf8(report.clone()).unwrap(),
@@ -251,13 +252,7 @@ fn one_and_two_workers_and_merged_shards_give_identical_results() {
 
     // A merge of one shard alone reports the other shard's jobs as missing, and fails.
     let partial = tmp.path().join("partial");
-    let o = grit(&[
-        "batch",
-        "merge",
-        s0.to_str().unwrap(),
-        "--out",
-        partial.to_str().unwrap(),
-    ]);
+    let o = batch_merge(&[&s0], &partial);
     assert!(!o.status.success());
     assert_eq!(json(&partial.join("report.json"))["missing"], 3);
 }
@@ -274,14 +269,10 @@ fn merge_refuses_shards_of_different_manifests() {
     std::fs::write(&b, job(2)).unwrap();
     ok(&batch(&a, &tmp.path().join("oa"), &[]));
     ok(&batch(&b, &tmp.path().join("ob"), &[]));
-    let o = grit(&[
-        "batch",
-        "merge",
-        tmp.path().join("oa").to_str().unwrap(),
-        tmp.path().join("ob").to_str().unwrap(),
-        "--out",
-        tmp.path().join("m").to_str().unwrap(),
-    ]);
+    let o = batch_merge(
+        &[&tmp.path().join("oa"), &tmp.path().join("ob")],
+        &tmp.path().join("m"),
+    );
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -380,13 +371,7 @@ fn an_out_dir_of_another_manifest_is_refused_before_anything_is_written() {
     // Merging b's outputs into a's directory is refused the same way.
     let ob = t.join("ob");
     refused(
-        grit(&[
-            "batch",
-            "merge",
-            ob.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-        ]),
+        batch_merge(&[&ob], &out),
         format!(
             "{}: holds the outputs of another manifest (jobs a-s1, a-s2, a-s3 and 2 more are not in \
              {}); use a fresh --out directory",
@@ -406,13 +391,7 @@ fn an_out_dir_of_another_manifest_is_refused_before_anything_is_written() {
     assert!(err.contains("(job a-s5 is not in "), "{err}");
     // Once those directories are removed, the directory is usable (a's old jobs.json aside).
     std::fs::remove_dir_all(out.join("jobs").join("a-s5")).unwrap();
-    ok(&grit(&[
-        "batch",
-        "merge",
-        ob.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]));
+    ok(&batch_merge(&[&ob], &out));
     ok(&batch(&b_path, &out, &[]));
     let s = json(&out.join("summary.json"));
     assert_eq!((s["skipped"].as_u64(), s["done"].as_u64()), (Some(1), Some(0)));
@@ -509,16 +488,7 @@ fn merge_names_a_malformed_jobs_json_and_unusable_result_files() {
     let t = tmp.path();
     let a = seeds_manifest(&t.join("a.toml"), "a", "1, 2, 3, 4", 2.0);
     let (s0, s1) = (t.join("s0"), t.join("s1"));
-    let merge = |out: &str| {
-        grit(&[
-            "batch",
-            "merge",
-            s0.to_str().unwrap(),
-            s1.to_str().unwrap(),
-            "--out",
-            t.join(out).to_str().unwrap(),
-        ])
-    };
+    let merge = |out: &str| batch_merge(&[&s0, &s1], &t.join(out));
     // A malformed jobs.json, in the first shard or another: malformed, with line and column,
     // not "different manifests"; nothing is merged.
     for (bad, text) in [(&s1, "{"), (&s0, "[\n  {\"id\": 1,\n"), (&s1, "")] {
@@ -606,14 +576,7 @@ fn merge_refuses_a_link_to_a_directory_in_a_job_directory() {
     let link = s0.join("jobs").join("a-s1").join("up");
     std::os::unix::fs::symlink("..", &link).unwrap();
     let out = t.join("m");
-    let o = grit(&[
-        "batch",
-        "merge",
-        s0.to_str().unwrap(),
-        s1.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let o = batch_merge(&[&s0, &s1], &out);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
@@ -1172,13 +1135,7 @@ fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
     std::fs::remove_file(tracks("h-s2")).unwrap();
     // merge (before the rerun) uses neither: both are unreadable and missing.
     let merged = tmp.path().join("merged");
-    let o = grit(&[
-        "batch",
-        "merge",
-        out.to_str().unwrap(),
-        "--out",
-        merged.to_str().unwrap(),
-    ]);
+    let o = batch_merge(&[&out], &merged);
     assert!(!o.status.success(), "two jobs are missing");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
@@ -1198,13 +1155,7 @@ fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
     let killed = tmp.path().join("killed");
     std::fs::create_dir_all(killed.join("jobs").join("h-s3")).unwrap();
     std::fs::copy(out.join("jobs.json"), killed.join("jobs.json")).unwrap();
-    let o = grit(&[
-        "batch",
-        "merge",
-        killed.to_str().unwrap(),
-        "--out",
-        tmp.path().join("merged-killed").to_str().unwrap(),
-    ]);
+    let o = batch_merge(&[&killed], &tmp.path().join("merged-killed"));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(
@@ -1216,14 +1167,10 @@ fn a_changed_or_missing_output_file_reruns_its_job_and_merge_says_why() {
     );
     assert!(err.contains("3 jobs are missing (h-s1, h-s2, h-s3)"), "{err}");
     // One directory given twice (here by two spellings) is refused.
-    let o = grit(&[
-        "batch",
-        "merge",
-        out.to_str().unwrap(),
-        &format!("{}/.", out.display()),
-        "--out",
-        tmp.path().join("merged-twice").to_str().unwrap(),
-    ]);
+    let o = batch_merge(
+        &[&out, Path::new(&format!("{}/.", out.display()))],
+        &tmp.path().join("merged-twice"),
+    );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success() && err.contains("given twice (also as "),
@@ -1483,15 +1430,7 @@ fn merge_waits_for_no_run_into_a_shard_or_its_output() {
         "{err}"
     );
     let merged = tmp.path().join("merged");
-    let merge = || {
-        grit(&[
-            "batch",
-            "merge",
-            a.to_str().unwrap(),
-            "--out",
-            merged.to_str().unwrap(),
-        ])
-    };
+    let merge = || batch_merge(&[&a], &merged);
     // What is not a batch's output directory is named as such.
     let empty = tmp.path().join("empty");
     std::fs::create_dir(&empty).unwrap();
@@ -1500,13 +1439,7 @@ fn merge_waits_for_no_run_into_a_shard_or_its_output() {
         (empty, "not a grit batch output directory: it has no jobs.json"),
         (m.clone(), "not a directory"),
     ] {
-        let o = grit(&[
-            "batch",
-            "merge",
-            dir.to_str().unwrap(),
-            "--out",
-            merged.to_str().unwrap(),
-        ]);
+        let o = batch_merge(&[&dir], &merged);
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success());
         assert!(err.contains(&format!("{}: {what}", dir.display())), "{err}");

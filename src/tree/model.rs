@@ -76,6 +76,23 @@ impl Tree {
     pub fn likelihood(&self, x: &[f64]) -> f64 {
         self.nodes[self.leaf(x)].likelihood
     }
+
+    /// The depth of the tree: edges on the longest root-to-leaf path (iterative, so any
+    /// depth a model file holds is measured without recursion).
+    pub fn depth(&self) -> usize {
+        let mut best = 0;
+        let mut stack = vec![(0usize, 0usize)];
+        while let Some((i, d)) = stack.pop() {
+            match self.nodes.get(i).and_then(|n| n.split) {
+                Some(s) => {
+                    stack.push((s.true_child as usize, d + 1));
+                    stack.push((s.false_child as usize, d + 1));
+                }
+                None => best = best.max(d),
+            }
+        }
+        best
+    }
 }
 
 /// The tree of one (goal, goal type) pair.

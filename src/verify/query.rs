@@ -265,24 +265,6 @@ impl Slot {
 /// `max_depth` (7) deep.
 pub const MAX_QUERY_DEPTH: usize = 2000;
 
-/// The depth of a tree whose children come after their parent (edges on the longest path).
-fn tree_depth(tree: &crate::tree::Tree) -> usize {
-    let mut depth = vec![0usize; tree.nodes.len()];
-    let mut best = 0;
-    for (ni, n) in tree.nodes.iter().enumerate() {
-        best = best.max(depth[ni]);
-        if let Some(sp) = n.split {
-            let below = depth[ni] + 1;
-            for c in [sp.true_child, sp.false_child] {
-                if let Some(d) = depth.get_mut(c as usize) {
-                    *d = (*d).max(below);
-                }
-            }
-        }
-    }
-    best
-}
-
 /// A verification query: Ψ over instances of trees.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Query {
@@ -451,7 +433,7 @@ impl Query {
         let depths: Vec<usize> = self
             .slots
             .iter()
-            .map(|s| tree_depth(&model.trees[s.tree].tree))
+            .map(|s| model.trees[s.tree].tree.depth())
             .collect();
         let total = depths.iter().sum::<usize>().saturating_mul(self.scenes);
         if total > MAX_QUERY_DEPTH {
