@@ -53,7 +53,8 @@
 //! Entries expand in file order; an entry with `replicates = R` gives R jobs, one with
 //! `seeds = [..]` one job per seed. The job **index** is the position in that expanded list
 //! (0-based). Job **ids**: `<name>-r<replicate>` (replicate 0-based, two digits at least) or
-//! `<name>-s<seed>` for explicit seeds; ids must be unique.
+//! `<name>-s<seed>` for explicit seeds; ids must be unique. A manifest expands to at most
+//! [`MAX_JOBS`] jobs (checked per entry before its jobs are made).
 //! A **derived seed** is the first 4 bytes (big-endian) of
 //! `SHA-256("grit-batch/v1\n{base_seed}\n{scenario}\n{entry}\n{replicate}")` with the top
 //! bit cleared (0 ..= 2^31 − 1, valid for SUMO and as an inD recording id), where `scenario`
@@ -108,6 +109,10 @@ pub const JOBS_FILE: &str = "jobs.json";
 
 /// The most replicates one manifest entry may ask for (the cap of `grit stress --seeds` too).
 pub const MAX_REPLICATES: u32 = crate::stress::MAX_SEEDS;
+/// The most jobs one manifest may expand to. Checked per entry before its jobs are made, so
+/// a manifest of a few lines cannot ask for millions of job specs (each a copy of its
+/// entry's parameters) and gigabytes of `jobs.json`; more work is several manifests.
+pub const MAX_JOBS: usize = 100_000;
 /// The deterministic report of a batch directory.
 pub const REPORT_FILE: &str = "report.json";
 /// The per-run summary of a batch directory.
@@ -690,6 +695,27 @@ impl Manifest {
             } else {
                 vec![None]
             };
+            // Counted before any of the entry's jobs is made (a stress grid times its seeds).
+            let entry_jobs = settings.len().saturating_mul(seeds.len());
+            if jobs.len().saturating_add(entry_jobs) > MAX_JOBS {
+                return Err(err(
+                    key(if entry.seeds.is_some() {
+                        "seeds"
+                    } else {
+                        "replicates"
+                    }),
+                    format!(
+                        "the manifest expands to more than {MAX_JOBS} jobs here ({} before this \
+                         entry, {entry_jobs} from it{}): split it into several manifests",
+                        jobs.len(),
+                        if settings.len() > 1 {
+                            format!(": {} settings x {} seeds", settings.len(), seeds.len())
+                        } else {
+                            String::new()
+                        }
+                    ),
+                ));
+            }
             for setting in &settings {
                 let (name, params, seed_key) = match setting {
                     Some((g, st)) => {
@@ -2974,6 +3000,33 @@ mod tests {
         assert_eq!(key_of(&base.replace("replicates = 1", "")), "jobs[0].seeds");
         let named = base.replace("replicates = 1", "seeds = [2]\nname = \"a\"");
         assert_eq!(key_of(&format!("{named}{named}")), "jobs[1].seeds");
+    }
+
+    #[test]
+    fn a_manifest_of_more_than_max_jobs_is_refused_before_its_jobs_are_made() {
+        let entry = |name: &str| {
+            format!("[[jobs]]\nname = \"{name}\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = 10000\n")
+        };
+        // Exactly MAX_JOBS: ten entries of 10000 replicates.
+        let at_cap: String = (0..10).map(|i| entry(&format!("e{i}"))).collect();
+        assert_eq!(parse(&at_cap).unwrap().jobs.len(), MAX_JOBS);
+        // One more job, in an eleventh entry: refused there, saying how many came before.
+        let over = format!(
+            "{at_cap}[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n"
+        );
+        let e = parse(&over).unwrap_err().to_string();
+        assert!(
+            e.contains("jobs[10].seeds: the manifest expands to more than 100000 jobs here (100000 before this entry, 1 from it)"),
+            "{e}"
+        );
+        // A stress grid times its replicates counts as a whole: 11 settings x 10000 seeds.
+        let grid = "[[jobs]]\nkind = \"stress\"\nscenario = \"t_junction\"\nreplicates = 10000\n\
+                    [jobs.params]\nsweep = [\"density=0.5,0.6,0.7,0.8,0.9,1,1.1,1.2,1.3,1.4,1.5\"]\n";
+        let e = parse(grid).unwrap_err().to_string();
+        assert!(
+            e.contains("jobs[0].replicates: the manifest expands to more than 100000 jobs here (0 before this entry, 110000 from it: 11 settings x 10000 seeds)"),
+            "{e}"
+        );
     }
 
     #[test]
