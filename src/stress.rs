@@ -38,6 +38,12 @@ pub fn check_seeds(seeds: u32) -> Result<(), StressError> {
     }
 }
 
+/// The most settings a grid may have (the product of the swept keys' numbers of values, see
+/// [`grid`]), as [`MAX_SEEDS`] bounds the replicates of each: [`parse_sweeps`] refuses a larger
+/// grid before it is built (three keys of 1000 values each would be 10⁹ settings, 24 GB of
+/// grid before the first run).
+pub const MAX_SETTINGS: usize = 10_000;
+
 /// The sweepable keys, in grid order.
 pub const SWEEP_KEYS: [&str; 3] = ["density", "sigma", "speed_dev"];
 
@@ -52,6 +58,19 @@ pub enum StressError {
         spec: String,
         /// What is wrong.
         message: String,
+    },
+    /// The sweeps make a grid of more than [`MAX_SETTINGS`] settings ([`parse_sweeps`]).
+    #[error(
+        "--sweep: the grid has {sizes} = {settings} settings, more than {MAX_SETTINGS} (sweep \
+         fewer values, or run several stress tests)"
+    )]
+    TooManySettings {
+        /// The specifications, space-separated (not in the message: thousands of values).
+        spec: String,
+        /// The numbers of values per key, `density 1000 × sigma 1000 × ...`.
+        sizes: String,
+        /// Their product (saturating).
+        settings: usize,
     },
     /// A parameter is out of range.
     #[error("stress: {0}")]
@@ -112,7 +131,8 @@ impl Setting {
     }
 }
 
-/// Parses `--sweep` arguments into values per key (each key at most once overall).
+/// Parses `--sweep` arguments into values per key (each key at most once overall). A grid of
+/// more than [`MAX_SETTINGS`] settings is refused ([`StressError::TooManySettings`]).
 pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, StressError> {
     let mut out: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for spec in specs {
@@ -164,6 +184,18 @@ pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, Stre
         return Err(StressError::Sweep {
             spec: specs.join(" "),
             message: format!("key {k} has no values"),
+        });
+    }
+    let settings = out.values().fold(1usize, |n, v| n.saturating_mul(v.len()));
+    if settings > MAX_SETTINGS {
+        return Err(StressError::TooManySettings {
+            spec: specs.join(" "),
+            sizes: out
+                .iter()
+                .map(|(k, v)| format!("{k} {}", v.len()))
+                .collect::<Vec<_>>()
+                .join(" × "),
+            settings,
         });
     }
     Ok(out)
@@ -775,6 +807,49 @@ mod tests {
         }
         assert!(parse_sweeps(&["density=1".into(), "density=2".into()]).is_err());
         assert!(parse_sweeps(&[]).is_err());
+    }
+
+    /// A sweep of `n` distinct values of `key` in its range.
+    fn values(key: &str, n: usize, max: f64) -> String {
+        let v: Vec<String> = (1..=n).map(|i| (max * i as f64 / n as f64).to_string()).collect();
+        format!("{key}={}", v.join(","))
+    }
+
+    #[test]
+    fn a_grid_of_more_than_max_settings_is_refused_before_it_is_built() {
+        // 100 × 100 settings: the limit, accepted.
+        let ok = [values("density", 100, 2.0), values("sigma", 100, 1.0)];
+        let s = parse_sweeps(&ok).unwrap();
+        assert_eq!(grid(&DemandParams::default(), &s).len(), MAX_SETTINGS);
+        // One value more: refused, naming the sizes (before: accepted, and three keys of 1000
+        // values each made `grid` allocate 10⁹ settings and abort).
+        let over = [values("density", 101, 2.0), values("sigma", 100, 1.0)];
+        let e = parse_sweeps(&over).unwrap_err();
+        assert!(
+            matches!(e, StressError::TooManySettings { settings: 10_100, .. }),
+            "{e:?}"
+        );
+        let m = e.to_string();
+        assert!(
+            m.starts_with("--sweep: the grid has density 101 × sigma 100 = 10100 settings, more than 10000"),
+            "{m}"
+        );
+        let huge = [
+            values("density", 1000, 2.0),
+            values("sigma", 1000, 1.0),
+            values("speed_dev", 1000, 10.0),
+        ];
+        let e = parse_sweeps(&huge).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                StressError::TooManySettings {
+                    settings: 1_000_000_000,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
     }
 
     #[test]
