@@ -8,7 +8,9 @@
 use crate::dataset::Row;
 use crate::infer::{self, Method};
 use crate::scenario::Goal;
-use crate::tree::train::{check_grid, check_hyper, check_rows, data_hash, fit_pairs, model_from_fits};
+use crate::tree::train::{
+    check_grid, check_hyper, check_rows, check_trained, data_hash, fit_pairs, model_from_fits,
+};
 use crate::tree::{FeatureOrder, GritModel, HyperParams, TreeError};
 use rayon::prelude::*;
 
@@ -78,7 +80,8 @@ impl GridResult {
 /// accuracy; ties → higher true-goal probability → fewer nodes → earlier grid point. The
 /// unpruned trees are fitted once (pruning and α do not change the CART fit); grid points
 /// are evaluated in parallel with rayon, deterministically. The grid is checked first
-/// ([`check_grid`]: no empty list, no invalid or repeated value).
+/// ([`check_grid`]: no empty list, no invalid or repeated value), and each grid point's model
+/// is validated before it is scored ([`check_trained`]).
 ///
 /// Errors: a bad grid, bad hyper-parameters or bad rows are [`crate::Error::Tree`] (as from
 /// [`crate::tree::train_model`]); a validation row the posterior refuses is
@@ -118,6 +121,7 @@ pub fn grid_search(
         .par_iter()
         .map(|h| {
             let model = model_from_fits(scenario_name, goals, train, &fits, *h, hash.clone());
+            check_trained(&model)?;
             let (accuracy, true_goal_prob) = infer::accuracy_and_true_goal_prob(&model, valid, Method::Grit)?;
             Ok(GridPoint {
                 alpha: h.alpha,

@@ -450,6 +450,52 @@ fn grid_search_refuses_repeated_and_invalid_grid_values() {
 }
 
 #[test]
+fn an_alpha_too_small_or_too_large_for_floating_point_is_refused_not_saved() {
+    // α = 1e-200 rounds pure leaves' likelihoods to exactly 1, α = 1e308 overflows them to
+    // NaN (a model file holds `null`); both are valid α's to `check_alpha`. The grid search
+    // and `grit train` accepted them and wrote a model that no command could load again.
+    let goals = goals();
+    let (train, valid) = (train_rows(), valid_rows());
+    for (alpha, shown) in [
+        (1e-200, "alpha 1e-200"),
+        (1e308, "alpha 1e308"),
+        (5e-324, "alpha 5e-324"),
+    ] {
+        let e = grid_search(
+            "s",
+            &goals,
+            &train,
+            &valid,
+            &[1.0, alpha],
+            &[0.0],
+            default_hyper(),
+            FeatureOrder::Deterministic,
+        )
+        .expect_err(shown);
+        assert!(matches!(e, grit_sumo::Error::Tree(TreeError::Param(_))), "{e:?}");
+        let m = e.to_string();
+        assert!(m.contains(shown) && m.contains("is not in (0, 1)"), "{m}");
+        let hyper = HyperParams {
+            alpha,
+            ..default_hyper()
+        };
+        let e = train_model("s", &goals, &train, hyper, FeatureOrder::Deterministic).unwrap_err();
+        assert!(e.to_string().contains(shown), "{e}");
+    }
+    // The α's of the default grid and the reference's train as before.
+    for alpha in [0.1, 1.0, 2.0] {
+        let hyper = HyperParams {
+            alpha,
+            ..default_hyper()
+        };
+        train_model("s", &goals, &train, hyper, FeatureOrder::Deterministic)
+            .unwrap()
+            .validate()
+            .unwrap();
+    }
+}
+
+#[test]
 fn priors_are_smoothed_with_one_whatever_the_trees_alpha() {
     // The reference's priors are (count + 1) / (N_vehicles + N_pairs); the grid's α is the
     // trees' Laplace smoothing only.

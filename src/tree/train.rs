@@ -241,9 +241,28 @@ pub fn model_from_fits(
     }
 }
 
+/// Checks a model just trained ([`GritModel::validate`]): an α that is valid ([`check_alpha`])
+/// but too small or too large for floating point on these rows gives likelihoods of exactly
+/// 0 or 1, or NaN (`1e-200`, `1e308`), which a model file cannot hold. Such a model is an
+/// error naming its α and ccp_alpha ([`TreeError::Param`]), so that no grid point of
+/// [`crate::select::grid_search`] scores it and no model file that cannot be loaded again is
+/// written.
+pub fn check_trained(model: &GritModel) -> Result<(), TreeError> {
+    model.validate().map_err(|e| {
+        TreeError::Param(format!(
+            "alpha {} (ccp_alpha {}) gives a model that cannot be used: {e}; the Laplace \
+             smoothing must keep every likelihood strictly between 0 and 1 (choose an alpha \
+             nearer 1)",
+            crate::util::short_num(model.hyper.alpha),
+            crate::util::short_num(model.hyper.ccp_alpha)
+        ))
+    })
+}
+
 /// Trains a GRIT model for `scenario_name` on the training rows: one tree per configured
 /// `(goal, type)` (trees in goal order, then the configured type order), priors per pair,
-/// and the hash of the training rows ([`data_hash`]).
+/// and the hash of the training rows ([`data_hash`]). A model that would not validate (an α
+/// too small or too large for these rows) is an error ([`check_trained`]).
 pub fn train_model(
     scenario_name: &str,
     goals: &[Goal],
@@ -252,14 +271,9 @@ pub fn train_model(
     order: FeatureOrder,
 ) -> Result<GritModel, TreeError> {
     let fits = fit_pairs(goals, train, &hyper, order)?;
-    Ok(model_from_fits(
-        scenario_name,
-        goals,
-        train,
-        &fits,
-        hyper,
-        data_hash(train),
-    ))
+    let model = model_from_fits(scenario_name, goals, train, &fits, hyper, data_hash(train));
+    check_trained(&model)?;
+    Ok(model)
 }
 
 /// Checks the grid of a [`crate::select::grid_search`]: at least one α and one ccp_alpha, each valid
