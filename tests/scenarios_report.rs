@@ -82,6 +82,82 @@ fn malformed_outputs_name_the_file() {
 }
 
 #[test]
+fn counts_and_times_sumo_does_not_write_are_errors_naming_the_line() {
+    // Counts were read as numbers and cast: `-5` vehicles counted as 0, `2.5` as 2, `1e30` as
+    // u64::MAX; a negative waiting time and an arrival that is no number were taken as given
+    // (the vehicle counted as not arrived).
+    let s = t_junction();
+    let dir = tempfile::tempdir().unwrap();
+    let edited = |fixture: &str, from: &str, to: &str| {
+        let text = std::fs::read_to_string(data(fixture)).unwrap();
+        assert!(text.contains(from), "{fixture}: {from}");
+        let p = dir.path().join(fixture);
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+        p
+    };
+    let stats = [
+        (
+            "loaded=\"9\"",
+            "loaded=\"-5\"",
+            "line 5: <vehicles> attribute 'loaded' is not a count (a whole number ≥ 0): '-5'",
+        ),
+        (
+            "waiting=\"3\"",
+            "waiting=\"2.5\"",
+            "line 5: <vehicles> attribute 'waiting' is not a count (a whole number ≥ 0): '2.5'",
+        ),
+        (
+            "collisions=\"2\"",
+            "collisions=\"1e30\"",
+            "line 7: <safety> attribute 'collisions' is not a count (a whole number ≥ 0): '1e30'",
+        ),
+        (
+            "total=\"1\"",
+            "total=\"18446744073709551616\"",
+            "line 6: <teleports> attribute 'total' is not a count",
+        ),
+    ];
+    for (from, to, want) in stats {
+        let p = edited("stats_ok.xml", from, to);
+        let e = RunReport::read(&s, &p, &data("tripinfo_ok.xml"), None).unwrap_err();
+        match e {
+            ScenarioError::Parse { path, message } => {
+                assert_eq!(path, p);
+                assert!(message.contains(want), "{to}: {message}");
+            }
+            other => panic!("{to}: {other:?}"),
+        }
+    }
+    let trips = [
+        (
+            "waitingTime=\"4.00\"",
+            "waitingTime=\"-4.00\"",
+            "line 7: <tripinfo> attribute 'waitingTime' is negative: -4",
+        ),
+        (
+            "arrival=\"20.00\"",
+            "arrival=\"soon\"",
+            "line 7: <tripinfo> attribute 'arrival' is not a number: 'soon'",
+        ),
+    ];
+    for (from, to, want) in trips {
+        let p = edited("tripinfo_ok.xml", from, to);
+        let e = RunReport::read(&s, &data("stats_ok.xml"), &p, None).unwrap_err();
+        match e {
+            ScenarioError::Parse { path, message } => {
+                assert_eq!(path, p);
+                assert!(message.contains(want), "{to}: {message}");
+            }
+            other => panic!("{to}: {other:?}"),
+        }
+    }
+    // The largest count SUMO could write is read as it is.
+    let p = edited("stats_ok.xml", "loaded=\"9\"", "loaded=\"18446744073709551615\"");
+    let r = RunReport::read(&s, &p, &data("tripinfo_ok.xml"), None).unwrap();
+    assert_eq!(r.loaded, u64::MAX);
+}
+
+#[test]
 fn arms_pointing_at_missing_goals_are_rejected() {
     let mut s: Scenario =
         toml::from_str(&std::fs::read_to_string(data("bad_goal_index.toml")).unwrap()).unwrap();

@@ -10,6 +10,7 @@
 //! lane-change outputs back and reports teleports, collisions, gridlock and goals reached.
 
 use super::{Scenario, ScenarioError, Source};
+use crate::util::short_num;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -1171,7 +1172,7 @@ impl RunReport {
                         path: statistics.to_path_buf(),
                         message: format!("no <{tag}> element"),
                     })?;
-            parse_attr(statistics, node, name).map(|v| v as u64)
+            parse_count(statistics, node, name)
         };
         r.loaded = attr("vehicles", "loaded")?;
         r.inserted = attr("vehicles", "inserted")?;
@@ -1207,9 +1208,19 @@ impl RunReport {
         for t in doc.descendants().filter(|n| n.has_tag_name("tripinfo")) {
             let id = t.attribute("id").unwrap_or("?");
             let waiting = parse_attr(tripinfo, t, "waitingTime")?;
+            if waiting < 0.0 {
+                return Err(attr_error(
+                    tripinfo,
+                    t,
+                    format!("attribute 'waitingTime' is negative: {}", short_num(waiting)),
+                ));
+            }
             r.max_waiting = r.max_waiting.max(waiting);
-            let arrival = t.attribute("arrival").unwrap_or("-1");
-            let arrived = arrival.parse::<f64>().map(|v| v >= 0.0).unwrap_or(false);
+            // SUMO writes `arrival="-1"` for a vehicle still running (write-unfinished).
+            let arrived = match t.attribute("arrival") {
+                None => false,
+                Some(_) => parse_attr(tripinfo, t, "arrival")? >= 0.0,
+            };
             if !arrived {
                 continue;
             }
@@ -1267,6 +1278,30 @@ fn parse_xml<'a>(path: &Path, text: &'a str) -> Result<roxmltree::Document<'a>, 
     roxmltree::Document::parse(text).map_err(|e| ScenarioError::Parse {
         path: path.to_path_buf(),
         message: crate::util::xml_error_message(&e, text),
+    })
+}
+
+/// An error about `node` of the file at `path`: `line N: <tag> message`.
+fn attr_error(path: &Path, node: roxmltree::Node, message: String) -> ScenarioError {
+    let pos = node.document().text_pos_at(node.range().start);
+    ScenarioError::Parse {
+        path: path.to_path_buf(),
+        message: format!("line {}: <{}> {message}", pos.row, node.tag_name().name()),
+    }
+}
+
+/// A count attribute (SUMO writes them as whole numbers): a non-negative integer; a negative,
+/// fractional or non-numeric value is an error naming the file, line, element and attribute
+/// (it was read as a number and cast, `-5` counting as 0 and `2.5` as 2).
+fn parse_count(path: &Path, node: roxmltree::Node, name: &str) -> Result<u64, ScenarioError> {
+    parse_attr(path, node, name)?;
+    let v = node.attribute(name).unwrap_or_default();
+    v.trim().parse::<u64>().map_err(|_| {
+        attr_error(
+            path,
+            node,
+            format!("attribute '{name}' is not a count (a whole number ≥ 0): '{v}'"),
+        )
     })
 }
 
