@@ -323,6 +323,19 @@ pub fn short_num(x: f64) -> String {
     }
 }
 
+/// `x` as Rust prints it (shortest round-trip form), unless that is longer than 20
+/// characters: then with an exponent, so that a message echoing a value given as `1e308` or
+/// `1e-300` does not show hundreds of digits (`1000000000` and `0.0005` stay as they are,
+/// unlike [`short_num`]). It parses back to `x`.
+pub fn compact_num(x: f64) -> String {
+    let s = format!("{x}");
+    if s.len() > 20 {
+        format!("{x:e}")
+    } else {
+        s
+    }
+}
+
 /// `x` with `decimals` decimals, for tables and figures; a non-zero `x` that would print as
 /// zero there gets two significant digits instead (`0.00027`, not `0.00`), and `-0` prints as
 /// `0`. Below 1e-12 in magnitude it takes an exponent (`1.0e-300`) rather than hundreds of

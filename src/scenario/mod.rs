@@ -135,10 +135,14 @@ pub enum ScenarioError {
     },
     /// A rate in vehicles per hour is not finite or not in 0 ..=
     /// [`synthetic::MAX_VEHS_PER_HOUR`] ([`synthetic::check_vehs_per_hour`]).
-    #[error("{0} vehicles per hour is outside [0, {max}]", max = synthetic::MAX_VEHS_PER_HOUR)]
+    #[error(
+        "{} vehicles per hour is outside [0, {max}]",
+        crate::util::compact_num(*.0),
+        max = synthetic::MAX_VEHS_PER_HOUR
+    )]
     VehsPerHour(f64),
     /// A traffic setting is not finite or outside its range ([`synthetic::check_setting`]).
-    #[error("{name} {value} is outside [{min}, {max}]")]
+    #[error("{name} {} is outside [{min}, {max}]", crate::util::compact_num(*value))]
     SettingRange {
         /// The setting (`density`, `sigma`, `speed_dev`).
         name: String,
@@ -438,7 +442,7 @@ impl Scenario {
         if !(self.goal_radius.is_finite() && self.goal_radius > 0.0) {
             return Err(bad(format!(
                 "goal_radius must be positive, got {}",
-                self.goal_radius
+                crate::util::compact_num(self.goal_radius)
             )));
         }
         if self.goals.len() < 2 {
@@ -464,7 +468,11 @@ impl Scenario {
             }
             if let Some(r) = g.radius {
                 if !(r.is_finite() && r > 0.0) {
-                    return Err(bad(format!("goal {} radius must be positive, got {r}", g.name)));
+                    return Err(bad(format!(
+                        "goal {} radius must be positive, got {}",
+                        g.name,
+                        crate::util::compact_num(r)
+                    )));
                 }
             }
         }

@@ -10,7 +10,7 @@
 //! lane-change outputs back and reports teleports, collisions, gridlock and goals reached.
 
 use super::{Scenario, ScenarioError, Source};
-use crate::util::short_num;
+use crate::util::compact_num;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -333,7 +333,7 @@ fn check_finite_nonneg(scenario: &Scenario, what: &str, v: f64) -> Result<(), Sc
     } else {
         Err(invalid(
             scenario,
-            format!("{what} must be a finite number ≥ 0, got {v}"),
+            format!("{what} must be a finite number ≥ 0, got {}", compact_num(v)),
         ))
     }
 }
@@ -360,7 +360,10 @@ fn check_rate(scenario: &Scenario, what: &str, v: f64) -> Result<(), ScenarioErr
     } else {
         Err(invalid(
             scenario,
-            format!("{what} must lie in [0, {MAX_VEHS_PER_HOUR}] vehicles per hour, got {v}"),
+            format!(
+                "{what} must lie in [0, {MAX_VEHS_PER_HOUR}] vehicles per hour, got {}",
+                compact_num(v)
+            ),
         ))
     }
 }
@@ -369,7 +372,10 @@ fn check_unit(scenario: &Scenario, what: &str, v: f64) -> Result<(), ScenarioErr
     if v.is_finite() && (0.0..=1.0).contains(&v) {
         Ok(())
     } else {
-        Err(invalid(scenario, format!("{what} must lie in [0, 1], got {v}")))
+        Err(invalid(
+            scenario,
+            format!("{what} must lie in [0, 1], got {}", compact_num(v)),
+        ))
     }
 }
 
@@ -522,7 +528,8 @@ pub fn validate_demand(scenario: &Scenario, params: &DemandParams) -> Result<(),
             scenario,
             format!(
                 "demand end ({}) must be after begin ({})",
-                params.end, params.begin
+                compact_num(params.end),
+                compact_num(params.begin)
             ),
         ));
     }
@@ -631,11 +638,13 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
                 return Err(invalid(
                     scenario,
                     format!(
-                        "flow {}→{}: {v} veh/h is below the smallest rate a demand file gives \
+                        "flow {}→{}: {} veh/h is below the smallest rate a demand file gives \
                          SUMO (rates are written in veh/s with 6 decimals: below about 0.0018 \
                          veh/h they would be 0); raise the density or the share, or set the \
                          arm's rate to 0",
-                        origin.name, d.name
+                        origin.name,
+                        d.name,
+                        compact_num(v)
                     ),
                 ));
             }
@@ -643,9 +652,11 @@ pub fn od_flows(scenario: &Scenario, params: &DemandParams) -> Result<Vec<OdFlow
                 return Err(invalid(
                     scenario,
                     format!(
-                        "flow {}→{}: {v} veh/h exceeds one vehicle per second, \
+                        "flow {}→{}: {} veh/h exceeds one vehicle per second, \
                          the most a binomial flow can insert",
-                        origin.name, d.name
+                        origin.name,
+                        d.name,
+                        compact_num(v)
                     ),
                 ));
             }
@@ -725,7 +736,7 @@ pub fn validate_sim(scenario: &Scenario) -> Result<(), ScenarioError> {
         if !ok {
             return Err(invalid(
                 scenario,
-                format!("source.sim.{key} must lie in {range} s, got {v}"),
+                format!("source.sim.{key} must lie in {range} s, got {}", compact_num(v)),
             ));
         }
     }
@@ -1212,7 +1223,7 @@ impl RunReport {
                 return Err(attr_error(
                     tripinfo,
                     t,
-                    format!("attribute 'waitingTime' is negative: {}", short_num(waiting)),
+                    format!("attribute 'waitingTime' is negative: {}", compact_num(waiting)),
                 ));
             }
             r.max_waiting = r.max_waiting.max(waiting);
@@ -1404,6 +1415,47 @@ mod tests {
         rates.insert(arms[0].clone(), 100.0);
         d.per_arm = Some(rates);
         validate_demand(&s, &d).unwrap();
+    }
+
+    #[test]
+    fn extreme_values_are_shown_short_in_messages() {
+        // A setting of 1e308 (`--density 1e308`, `--sweep density=1e308`) was shown with all
+        // 309 of its digits, and a rate of 1e-30 veh/h with 30 zeros.
+        let e = check_setting("density", 1e308).unwrap_err().to_string();
+        assert_eq!(e, "density 1e308 is outside [0, 1000]");
+        let e = check_setting("sigma", -1e-300).unwrap_err().to_string();
+        assert_eq!(e, "sigma -1e-300 is outside [0, 1]");
+        assert_eq!(
+            check_vehs_per_hour(1e300).unwrap_err().to_string(),
+            "1e300 vehicles per hour is outside [0, 100000]"
+        );
+        let s = crate::scenario::Scenario::by_name("t_junction").unwrap();
+        let d = sumo_source(&s).unwrap().demand.as_ref().clone();
+        let arm = sumo_source(&s).unwrap().arms[0].name.clone();
+        let with = |f: &dyn Fn(&mut DemandParams)| {
+            let mut d = d.clone();
+            f(&mut d);
+            validate_demand(&s, &d).unwrap_err().to_string()
+        };
+        let e = with(&|d| d.per_arm = Some([(arm.clone(), 1e300)].into()));
+        assert!(e.ends_with("got 1e300"), "{e}");
+        let e = with(&|d| d.truck_share = 1e308);
+        assert!(e.ends_with("got 1e308"), "{e}");
+        let e = with(&|d| d.end = -1e300);
+        assert!(e.contains("demand end (-1e300) must be after begin (0)"), "{e}");
+        let mut tiny = d.clone();
+        tiny.per_arm = Some([(arm.clone(), 1e-30)].into());
+        let e = od_flows(&s, &tiny).unwrap_err().to_string();
+        assert!(e.contains(": 6.2500000000000005e-31 veh/h is below"), "{e}");
+        // Ordinary values read as before.
+        assert_eq!(
+            check_setting("density", 1500.0).unwrap_err().to_string(),
+            "density 1500 is outside [0, 1000]"
+        );
+        assert_eq!(
+            check_setting("density", 1e9).unwrap_err().to_string(),
+            "density 1000000000 is outside [0, 1000]"
+        );
     }
 
     #[test]
