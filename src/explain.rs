@@ -274,6 +274,51 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// The contour of a subtree in [`layout`]: per level below its root, the (min, max) column
+/// of its nodes relative to the root. Stored deepest level first, so that a parent adds its
+/// own level at the end, and relative to `shift`, so that moving the whole subtree sideways
+/// is one addition.
+#[derive(Debug, Default)]
+struct Contour {
+    /// (min, max) − `shift` per level, the deepest first (the root's level is the last).
+    rev: Vec<(f64, f64)>,
+    /// What every stored value is relative to.
+    shift: f64,
+}
+
+impl Contour {
+    /// A single node: one level, at column 0.
+    fn leaf() -> Self {
+        Contour {
+            rev: vec![(0.0, 0.0)],
+            shift: 0.0,
+        }
+    }
+
+    /// Levels of the subtree (the root's included).
+    fn levels(&self) -> usize {
+        self.rev.len()
+    }
+
+    /// (min, max) of level `d` below the root (0: the root).
+    fn at(&self, d: usize) -> (f64, f64) {
+        let (lo, hi) = self.rev[self.rev.len() - 1 - d];
+        (lo + self.shift, hi + self.shift)
+    }
+
+    /// Widens level `d` to include (lo, hi).
+    fn merge(&mut self, d: usize, (lo, hi): (f64, f64)) {
+        let (a, b) = self.at(d);
+        let k = self.rev.len() - 1 - d;
+        self.rev[k] = (a.min(lo) - self.shift, b.max(hi) - self.shift);
+    }
+
+    /// Adds a new root level at column 0 above the current root (which is then level 1).
+    fn push_top(&mut self) {
+        self.rev.push((-self.shift, -self.shift));
+    }
+}
+
 /// Node positions of a tidy layout (after Reingold and Tilford): every internal node centred
 /// over its two children, the true branch on the left, and each right subtree pushed as close
 /// to its left sibling as their contours allow, at least one column apart on every level they
@@ -282,41 +327,41 @@ fn esc(s: &str) -> String {
 /// node, the leftmost node at column 0.
 pub fn layout(tree: &Tree) -> Vec<(f64, usize)> {
     let n = tree.nodes.len();
-    // Per node: its x relative to its parent, and its subtree's (min, max) x per level below
-    // it, relative to the node itself.
+    // Per node: its x relative to its parent, and its subtree's contour: (min, max) x per
+    // level below it, relative to the node itself.
     let mut rel = vec![0.0f64; n];
-    let mut contour: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    let mut contour: Vec<Contour> = (0..n).map(|_| Contour::default()).collect();
     let mut level = vec![0usize; n];
     // Iterative post-order.
     let mut stack = vec![(0usize, false)];
     while let Some((i, done)) = stack.pop() {
         match tree.nodes[i].split {
-            None => contour[i] = vec![(0.0, 0.0)],
+            None => contour[i] = Contour::leaf(),
             Some(s) if done => {
                 let (l, r) = (s.true_child as usize, s.false_child as usize);
                 let (lc, rc) = (std::mem::take(&mut contour[l]), std::mem::take(&mut contour[r]));
-                let sep = lc
-                    .iter()
-                    .zip(&rc)
-                    .map(|(a, b)| a.1 - b.0 + 1.0)
+                let shared = lc.levels().min(rc.levels());
+                let sep = (0..shared)
+                    .map(|d| lc.at(d).1 - rc.at(d).0 + 1.0)
                     .fold(1.0, f64::max);
                 rel[l] = -sep / 2.0;
                 rel[r] = sep / 2.0;
-                let mut c = vec![(0.0, 0.0)];
-                for d in 0..lc.len().max(rc.len()) {
-                    let sides = [
-                        lc.get(d).map(|x| (x.0 - sep / 2.0, x.1 - sep / 2.0)),
-                        rc.get(d).map(|x| (x.0 + sep / 2.0, x.1 + sep / 2.0)),
-                    ];
-                    let lo = sides.iter().flatten().map(|x| x.0).fold(f64::INFINITY, f64::min);
-                    let hi = sides
-                        .iter()
-                        .flatten()
-                        .map(|x| x.1)
-                        .fold(f64::NEG_INFINITY, f64::max);
-                    c.push((lo, hi));
+                // The deeper side's contour becomes the node's (shifted, not copied), the other
+                // side's levels merged into it: each merge costs the shallower side's depth,
+                // so a deep, thin tree is laid out in linear time (copying the deeper side
+                // made a chain of n splits cost n² / 2).
+                let (mut deep, deep_off, shallow, shallow_off) = if lc.levels() >= rc.levels() {
+                    (lc, -sep / 2.0, rc, sep / 2.0)
+                } else {
+                    (rc, sep / 2.0, lc, -sep / 2.0)
+                };
+                deep.shift += deep_off;
+                for d in 0..shallow.levels() {
+                    let (lo, hi) = shallow.at(d);
+                    deep.merge(d, (lo + shallow_off, hi + shallow_off));
                 }
-                contour[i] = c;
+                deep.push_top();
+                contour[i] = deep;
             }
             Some(s) => {
                 level[s.true_child as usize] = level[i] + 1;

@@ -217,3 +217,141 @@ fn dot_and_svg_figures() {
     let width = pos.iter().map(|p| p.0).fold(0.0, f64::max);
     assert!(width <= 4.5 + 1e-9, "comb of 9 leaves drawn {width} columns wide");
 }
+
+/// [`layout`] as it was before its contours were shifted instead of copied (each split
+/// copied its deeper child's whole contour: quadratic in the depth), kept as the reference
+/// the faster one must equal.
+fn copying_layout(tree: &grit_sumo::tree::Tree) -> Vec<(f64, usize)> {
+    let n = tree.nodes.len();
+    let mut rel = vec![0.0f64; n];
+    let mut contour: Vec<Vec<(f64, f64)>> = vec![Vec::new(); n];
+    let mut level = vec![0usize; n];
+    let mut stack = vec![(0usize, false)];
+    while let Some((i, done)) = stack.pop() {
+        match tree.nodes[i].split {
+            None => contour[i] = vec![(0.0, 0.0)],
+            Some(s) if done => {
+                let (l, r) = (s.true_child as usize, s.false_child as usize);
+                let (lc, rc) = (std::mem::take(&mut contour[l]), std::mem::take(&mut contour[r]));
+                let sep = lc
+                    .iter()
+                    .zip(&rc)
+                    .map(|(a, b)| a.1 - b.0 + 1.0)
+                    .fold(1.0, f64::max);
+                rel[l] = -sep / 2.0;
+                rel[r] = sep / 2.0;
+                let mut c = vec![(0.0, 0.0)];
+                for d in 0..lc.len().max(rc.len()) {
+                    let sides = [
+                        lc.get(d).map(|x| (x.0 - sep / 2.0, x.1 - sep / 2.0)),
+                        rc.get(d).map(|x| (x.0 + sep / 2.0, x.1 + sep / 2.0)),
+                    ];
+                    let lo = sides.iter().flatten().map(|x| x.0).fold(f64::INFINITY, f64::min);
+                    let hi = sides
+                        .iter()
+                        .flatten()
+                        .map(|x| x.1)
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    c.push((lo, hi));
+                }
+                contour[i] = c;
+            }
+            Some(s) => {
+                level[s.true_child as usize] = level[i] + 1;
+                level[s.false_child as usize] = level[i] + 1;
+                stack.push((i, true));
+                stack.push((s.false_child as usize, false));
+                stack.push((s.true_child as usize, false));
+            }
+        }
+    }
+    let mut x = vec![0.0f64; n];
+    let mut stack = vec![0usize];
+    while let Some(i) = stack.pop() {
+        if let Some(s) = tree.nodes[i].split {
+            for c in [s.true_child as usize, s.false_child as usize] {
+                x[c] = x[i] + rel[c];
+                stack.push(c);
+            }
+        }
+    }
+    let min = x.iter().copied().fold(f64::INFINITY, f64::min);
+    x.iter().zip(&level).map(|(&v, &d)| (v - min, d)).collect()
+}
+
+/// A comb of `k` splits: each split's leaf on the true side and the next split on the false
+/// side (`deep_true`: the other way round); `k + 1` leaves, `k` levels deep.
+fn comb(k: usize, deep_true: bool) -> grit_sumo::tree::Tree {
+    use grit_sumo::tree::{Node, Split, Tree};
+    let leaf = || Node {
+        split: None,
+        n_samples: 1,
+        n_goal: 0,
+        weighted: [1.0, 0.0],
+        impurity: 0.0,
+        likelihood: 0.5,
+    };
+    let mut nodes = Vec::with_capacity(2 * k + 1);
+    for d in 0..k {
+        let (leaf_i, next) = ((2 * d + 1) as u32, (2 * d + 2) as u32);
+        let (true_child, false_child) = if deep_true { (next, leaf_i) } else { (leaf_i, next) };
+        nodes.push(Node {
+            split: Some(Split {
+                feature: 2,
+                threshold: d as f64,
+                true_child,
+                false_child,
+            }),
+            ..leaf()
+        });
+        nodes.push(leaf());
+    }
+    nodes.push(leaf());
+    Tree { nodes }
+}
+
+#[test]
+fn layout_equals_the_copying_layout_on_trained_hand_made_and_random_trees() {
+    let dir = grit_sumo::util::repo_dir().join("models");
+    let mut trees = Vec::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "json") {
+            trees.extend(GritModel::load(&p).unwrap().trees.into_iter().map(|t| t.tree));
+        }
+    }
+    assert!(trees.len() >= 10, "{} trees in {}", trees.len(), dir.display());
+    trees.extend(hand().trees.into_iter().map(|t| t.tree));
+    for seed in 0..40 {
+        trees.extend(
+            support::random_model(seed, 2, 10, 0.3)
+                .trees
+                .into_iter()
+                .map(|t| t.tree),
+        );
+    }
+    trees.extend([comb(300, false), comb(300, true)]);
+    for (i, t) in trees.iter().enumerate() {
+        assert_eq!(layout(t), copying_layout(t), "tree {i} ({} nodes)", t.nodes.len());
+    }
+}
+
+#[test]
+fn a_deep_tree_is_laid_out_in_linear_time() {
+    // 30 000 levels (a hand-made model file of about 9 MB): laid out in milliseconds; the
+    // copying layout took depth² / 2 steps, over a minute here (and 20 s in a release build
+    // of `grit explain --out` for 100 000 levels).
+    for deep_true in [false, true] {
+        let k = 30_000;
+        let t = comb(k, deep_true);
+        let t0 = std::time::Instant::now();
+        let pos = layout(&t);
+        let secs = t0.elapsed().as_secs_f64();
+        assert!(secs < 10.0, "deep_true {deep_true}: {secs:.1} s for {k} levels");
+        // Each split is centred over its children, drifting half a column per level.
+        assert_eq!(pos.len(), 2 * k + 1);
+        assert_eq!(pos[2 * k].1, k);
+        let width = pos.iter().map(|p| p.0).fold(0.0, f64::max);
+        assert_eq!(width, (k + 1) as f64 / 2.0, "deep_true {deep_true}");
+    }
+}
