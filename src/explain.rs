@@ -736,6 +736,27 @@ pub fn explain_prediction(
             .filter(|e| e.prior == 0.0)
             .map(|e| format!("G{}:{}", e.goal, e.goal_type))
             .collect();
+        if unknown.is_empty() {
+            // Every row has a prior: prior × likelihood underflowed to 0 for each (a model with
+            // priors or likelihoods near 1e-300), which is no missing prior.
+            let rows: Vec<String> = out
+                .iter()
+                .map(|e| {
+                    format!(
+                        "G{}:{} {} × {}",
+                        e.goal,
+                        e.goal_type,
+                        crate::util::short_num(e.prior),
+                        crate::util::short_num(e.likelihood)
+                    )
+                })
+                .collect();
+            return Err(ExplainError::Input(format!(
+                "the posterior is undefined: Σ prior·likelihood = {z}: every row's prior × \
+                 likelihood is 0 in floating point (too small: {})",
+                rows.join(", ")
+            )));
+        }
         let known: Vec<String> = model
             .priors
             .iter()

@@ -355,3 +355,39 @@ fn a_deep_tree_is_laid_out_in_linear_time() {
         assert_eq!(width, (k + 1) as f64 / 2.0, "deep_true {deep_true}");
     }
 }
+
+#[test]
+fn a_posterior_that_underflows_is_not_blamed_on_a_missing_prior() {
+    // Priors of 1e-300 (valid: in [0, 1], positive sum) times likelihoods of 1e-30 are 0 in
+    // floating point. The message said "the model has no prior for  (its goals: ...)",
+    // naming no goal, when every row has one.
+    let mut m = hand();
+    for p in &mut m.priors {
+        p.prior = 1e-300;
+    }
+    m.validate().unwrap();
+    let rows = [
+        (0, TurnRight, row(60.0, 0.0, 3.0, 0.1)),
+        (1, StraightOn, row(70.0, 1.0, 3.0, 0.1)),
+    ];
+    for nd in m.trees.iter_mut().flat_map(|t| t.tree.nodes.iter_mut()) {
+        if nd.split.is_none() {
+            nd.likelihood = 1e-30;
+        }
+    }
+    m.validate().unwrap();
+    let e = explain_prediction(&m, &rows).unwrap_err().to_string();
+    assert!(
+        e.contains("every row's prior × likelihood is 0 in floating point")
+            && e.contains("G0:turn_right 1e-300 × 1e-30, G1:straight_on 1e-300 × 1e-30"),
+        "{e}"
+    );
+    assert!(!e.contains("has no prior"), "{e}");
+    // A row without a prior is still named as before.
+    let mut m = hand();
+    m.priors.retain(|p| p.goal != 1);
+    let e = explain_prediction(&m, &[(1, StraightOn, row(70.0, 1.0, 3.0, 0.1))])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("the model has no prior for G1:straight_on"), "{e}");
+}

@@ -970,3 +970,37 @@ fn many_bare_names_are_instantiated_without_enumerating_every_tuple() {
     .collect();
     assert_eq!(names, expected);
 }
+
+#[test]
+fn counterexample_probabilities_are_shown_when_prior_times_likelihood_underflows() {
+    // Priors of 1e-300 (valid: in [0, 1], positive sum) times likelihoods of at most 0.95
+    // are still positive, but times 1e-30 they are 0 in f64: the counterexample table showed
+    // "goal probability NaN" (0 / 0) for a posterior that is exactly 0.25 / (0.25 + 0.4).
+    let mut m = lane_model(true);
+    let props = family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()).unwrap();
+    let native = run(&m, &props[..1], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!()
+    };
+    let (p0, p1) = (c.columns[0].probability, c.columns[1].probability);
+    for p in &mut m.priors {
+        p.prior = 1e-300;
+    }
+    for nd in m.trees.iter_mut().flat_map(|t| t.tree.nodes.iter_mut()) {
+        nd.likelihood *= 1e-30;
+    }
+    m.validate().unwrap();
+    // The queries carry the priors: made again from the edited model.
+    let props = family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()).unwrap();
+    let native = run(&m, &props[..1], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!("{:?}", native[0].status)
+    };
+    let (q0, q1) = (c.columns[0].probability, c.columns[1].probability);
+    assert!(q0.is_finite() && q1.is_finite(), "{q0} {q1}");
+    assert!(
+        (q0 - p0).abs() < 1e-12 && (q1 - p1).abs() < 1e-12,
+        "{q0} {q1} vs {p0} {p1}"
+    );
+    assert!(!c.table(false).contains("NaN"), "{}", c.table(false));
+}

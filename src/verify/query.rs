@@ -568,11 +568,22 @@ impl ProbValues {
         }
     }
 
-    /// The posterior of an instance in `f64` (for display).
+    /// The posterior of an instance in `f64` (for display). When every prior × likelihood
+    /// of the scene is 0 in `f64` (priors or likelihoods near 1e-300, which a model file may
+    /// hold) the quotient would be 0 / 0 = NaN: it is then the exact posterior rounded to
+    /// `f64` (NaN only when the exact denominator is 0 too: every prior 0).
     pub fn p_f64(&self, i: Inst) -> f64 {
         let base = i.scene * self.nslots;
         let s: f64 = (0..self.nslots).map(|k| self.l[base + k] * self.priors[k]).sum();
-        self.l[base + i.slot] * self.priors[i.slot] / s
+        let p = self.l[base + i.slot] * self.priors[i.slot] / s;
+        if !p.is_nan() {
+            return p;
+        }
+        let (n, d) = self.frac(&Term::P(i));
+        if d.is_zero() {
+            return f64::NAN;
+        }
+        super::exact::ratio_to_f64(&(n / d))
     }
 
     /// A term as an exact fraction (numerator, denominator > 0).
