@@ -589,3 +589,56 @@ fn cosim_runs_grit_on_its_own_thread_by_default_with_the_inline_results() {
         assert_eq!(a, std::fs::read(inline.join(f)).unwrap(), "{f} differs");
     }
 }
+
+#[test]
+fn a_replayed_track_too_late_for_a_run_is_refused_naming_the_track() {
+    // Without --duration, a run lasts until the replayed track's last frame. A track at frame
+    // 5·10⁷ (2·10⁶ s) asked for more vehicles than a run may have, and one at 3·10⁸ for more
+    // seconds than a run may last; the error said only "the demand asks for about 611111
+    // vehicles in 2000000.16 s …: lower … the duration", though no --duration was given.
+    let fixture = grit_sumo::util::repo_dir().join("tests/data/ind/inD-dataset-v1.0/data");
+    let base = grit_sumo::data::read_recording(&fixture, 30).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    for (shift, want) in [
+        (50_000_000u32, "more than the limit of 100000 vehicles per run"),
+        (300_000_000, "more than the 10000000 s a run may last"),
+    ] {
+        let mut rec = base.clone();
+        let t = &mut rec.tracks[0];
+        assert_eq!(t.class, grit_sumo::data::AgentClass::Car);
+        t.initial_frame += shift;
+        for s in &mut t.states {
+            s.frame += shift;
+        }
+        let last = t.final_frame();
+        rec.meta.duration = f64::from(last) / rec.meta.frame_rate + 1.0;
+        let sub = dir.path().join(shift.to_string());
+        std::fs::create_dir(&sub).unwrap();
+        grit_sumo::data::ind::write_recording(&sub, &rec).unwrap();
+        let tracks = sub.join("30_tracks.csv");
+        let out = sub.join("o");
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args([
+                "cosim",
+                "--scenario",
+                SCENARIO,
+                "--seed",
+                "8",
+                "--no-log",
+                "--replay",
+            ])
+            .arg(&tracks)
+            .args(["--track-id", "0", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "ran: {err}");
+        let named = format!(
+            "{}: track 0 ends at frame {last}, so the run (without --duration) lasts",
+            tracks.display()
+        );
+        assert!(err.contains(&named) && err.contains(want), "{err}");
+        assert!(!out.exists());
+    }
+}

@@ -328,6 +328,22 @@ fn run_config(
         let need = (r.track.final_frame() as f64 + 1.0) * src.sim.step_length;
         if a.duration.is_none() && cfg.duration < need {
             cfg.duration = need;
+            // The replayed track, not --duration, sets this run's length: a run refused for
+            // it (too long, too many vehicles) is the track's to explain.
+            let why = || {
+                format!(
+                    "{}: track {} ends at frame {}, so the run (without --duration) lasts {} s",
+                    r.source.display(),
+                    r.track.id,
+                    r.track.final_frame(),
+                    grit_sumo::util::short_num(need)
+                )
+            };
+            let max = synthetic::MAX_SIM_SECONDS;
+            if need > max {
+                anyhow::bail!("{}, more than the {max} s a run may last", why());
+            }
+            grit_sumo::simulate::check_params(scenario, &cfg.simulate_params()).with_context(why)?;
         }
         cfg.replay = Some(r.clone());
     }
