@@ -377,6 +377,19 @@ fn invalid_model_files_are_refused_with_the_file_named() {
                     .retain(|p| (&p["goal"], &p["goal_type"]) != (&g, &t));
             }),
         ),
+        // Hyper-parameters no training takes (they were accepted).
+        (
+            "hyper: invalid hyper-parameter: ccp_alpha must be non-negative and finite, got -1",
+            Box::new(|v| v["hyper"]["ccp_alpha"] = (-1.0).into()),
+        ),
+        (
+            "hyper: invalid hyper-parameter: max_depth must be at least 1",
+            Box::new(|v| v["hyper"]["max_depth"] = 0.into()),
+        ),
+        (
+            "hyper: invalid hyper-parameter: min_samples_leaf must be at least 1",
+            Box::new(|v| v["hyper"]["min_samples_leaf"] = 0.into()),
+        ),
         (
             "priors sum to 0",
             Box::new(|v| {

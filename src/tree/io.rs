@@ -16,8 +16,9 @@ impl GritModel {
     /// [`FEATURE_NAMES`], every tree a proper tree (child indices in range and after their
     /// parent, each node but the root with exactly one parent), feature indices in range,
     /// finite thresholds, likelihoods in (0, 1), priors in [0, 1] with a positive sum, at least
-    /// one tree, α > 0, at most one tree and one prior per (goal, type), a prior for every tree's
-    /// (goal, type), goal indices below [`MAX_GOALS`].
+    /// one tree, α > 0 and the other hyper-parameters as training takes them (ccp_alpha ≥ 0
+    /// and finite, max_depth and min_samples_leaf ≥ 1), at most one tree and one prior per
+    /// (goal, type), a prior for every tree's (goal, type), goal indices below [`MAX_GOALS`].
     ///
     /// A (goal, type) without a tree is allowed (its likelihood is 0.5, as in the reference;
     /// training gives every configured pair a tree, but a hand-made model may leave out a goal
@@ -46,6 +47,9 @@ impl GritModel {
         if !(self.hyper.alpha.is_finite() && self.hyper.alpha > 0.0) {
             return Err(bad(format!("alpha {} is not positive", self.hyper.alpha)));
         }
+        // The other hyper-parameters as training takes them ([`super::train::check_hyper`]; a
+        // trained model cannot have others).
+        super::train::check_hyper(&self.hyper).map_err(|e| bad(format!("hyper: {e}")))?;
         let mut seen = std::collections::BTreeSet::new();
         for p in &self.priors {
             if !(0.0..=1.0).contains(&p.prior) {
