@@ -731,6 +731,9 @@ fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, 
             format!("unexpected header {got:?}; expected {CSV_COLUMNS:?}"),
         ));
     }
+    // A value in a message: a NUL, a byte order mark or another character that does not
+    // print is shown escaped (`\0`, `\u{feff}`), else `'\u{feff}1.5'` reads `'1.5'`.
+    let shown = crate::util::escape_unprintable;
     let mut rows = Vec::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| err(line_of(&mut CsvLineCounter::new(), e.position()), e.to_string()))?;
@@ -738,10 +741,12 @@ fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, 
         let field = |i: usize| rec.get(i).unwrap_or("");
         let num = |i: usize| -> Result<f64, DatasetError> {
             let s = field(i);
-            let v: f64 = s
-                .trim()
-                .parse()
-                .map_err(|_| err(line, format!("column {}: not a number: '{s}'", CSV_COLUMNS[i])))?;
+            let v: f64 = s.trim().parse().map_err(|_| {
+                err(
+                    line,
+                    format!("column {}: not a number: '{}'", CSV_COLUMNS[i], shown(s)),
+                )
+            })?;
             if v.is_nan() {
                 return Err(err(line, format!("column {}: NaN", CSV_COLUMNS[i])));
             }
@@ -752,15 +757,18 @@ fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, 
         };
         let int = |i: usize| -> Result<u64, DatasetError> {
             let s = field(i);
-            s.trim()
-                .parse()
-                .map_err(|_| err(line, format!("column {}: not an integer: '{s}'", CSV_COLUMNS[i])))
+            s.trim().parse().map_err(|_| {
+                err(
+                    line,
+                    format!("column {}: not an integer: '{}'", CSV_COLUMNS[i], shown(s)),
+                )
+            })
         };
         let gt = |i: usize| -> Result<crate::scenario::GoalType, DatasetError> {
             field(i)
                 .trim()
                 .parse()
-                .map_err(|e: String| err(line, format!("column {}: {e}", CSV_COLUMNS[i])))
+                .map_err(|e: String| err(line, format!("column {}: {}", CSV_COLUMNS[i], shown(&e))))
         };
         let mut features = [0.0; crate::features::NUM_FEATURES];
         for (i, f) in features.iter_mut().enumerate() {
@@ -771,7 +779,7 @@ fn read_rows(mut r: impl std::io::Read, path: &Path) -> Result<Vec<(u64, Row)>, 
                     s => {
                         return Err(err(
                             line,
-                            format!("column {}: not a boolean: '{s}'", FEATURE_NAMES[i]),
+                            format!("column {}: not a boolean: '{}'", FEATURE_NAMES[i], shown(s)),
                         ))
                     }
                 }

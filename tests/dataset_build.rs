@@ -222,6 +222,37 @@ fn csv_round_trip_and_bytes_stable() {
 }
 
 #[test]
+fn values_that_do_not_print_are_shown_escaped() {
+    // A NUL or a byte order mark in a field made "not a number: '1.5'" of a value that reads
+    // as a number: the character was in the message as it was, invisible.
+    let p = std::path::Path::new("bad.csv");
+    let header = CSV_COLUMNS.join(",");
+    let good = "1.5,True,3,0.1,0.01,100,20,100,20,straight_on,4,0,0,straight_on,10,5,0,7";
+    let cases = [
+        (
+            good.replacen("1.5", "\u{feff}1.5", 1),
+            "column path_to_goal_length: not a number: '\\u{feff}1.5'",
+        ),
+        (
+            good.replacen("True", "\0True", 1),
+            "column in_correct_lane: not a boolean: '\\0True'",
+        ),
+        (
+            good.replacen(",4,", ",4\u{7}x,", 1),
+            "column agent_id: not an integer: '4\\u{7}x'",
+        ),
+        (
+            good.replacen("straight_on", "straight_on\u{200b}", 1),
+            "column goal_type: unknown goal type 'straight_on\\u{200b}'",
+        ),
+    ];
+    for (row, want) in cases {
+        let e = read_csv_from(format!("{header}\n{row}\n").as_bytes(), p).unwrap_err();
+        assert!(e.to_string().contains(want), "{want}: {e}");
+    }
+}
+
+#[test]
 fn bad_csv_names_file_and_line() {
     let p = std::path::Path::new("bad.csv");
     let e = read_csv_from("a,b\n1,2\n".as_bytes(), p).unwrap_err();
