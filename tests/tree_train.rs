@@ -377,6 +377,19 @@ fn invalid_model_files_are_refused_with_the_file_named() {
                     .retain(|p| (&p["goal"], &p["goal_type"]) != (&g, &t));
             }),
         ),
+        // Hyper-parameters no training takes (they were accepted).
+        (
+            "hyper: invalid hyper-parameter: ccp_alpha must be non-negative and finite, got -1",
+            Box::new(|v| v["hyper"]["ccp_alpha"] = (-1.0).into()),
+        ),
+        (
+            "hyper: invalid hyper-parameter: max_depth must be at least 1",
+            Box::new(|v| v["hyper"]["max_depth"] = 0.into()),
+        ),
+        (
+            "hyper: invalid hyper-parameter: min_samples_leaf must be at least 1",
+            Box::new(|v| v["hyper"]["min_samples_leaf"] = 0.into()),
+        ),
         (
             "priors sum to 0",
             Box::new(|v| {
@@ -447,6 +460,52 @@ fn grid_search_refuses_repeated_and_invalid_grid_values() {
     // Distinct valid values pass, in any order.
     grit_sumo::tree::train::check_grid(&[2.0, 0.1, 1.0], &[0.01, 0.0]).unwrap();
     assert_eq!(search(&[2.0, 0.1], &[0.01, 0.0]).unwrap().table.len(), 4);
+}
+
+#[test]
+fn an_alpha_too_small_or_too_large_for_floating_point_is_refused_not_saved() {
+    // α = 1e-200 rounds pure leaves' likelihoods to exactly 1, α = 1e308 overflows them to
+    // NaN (a model file holds `null`); both are valid α's to `check_alpha`. The grid search
+    // and `grit train` accepted them and wrote a model that no command could load again.
+    let goals = goals();
+    let (train, valid) = (train_rows(), valid_rows());
+    for (alpha, shown) in [
+        (1e-200, "alpha 1e-200"),
+        (1e308, "alpha 1e308"),
+        (5e-324, "alpha 5e-324"),
+    ] {
+        let e = grid_search(
+            "s",
+            &goals,
+            &train,
+            &valid,
+            &[1.0, alpha],
+            &[0.0],
+            default_hyper(),
+            FeatureOrder::Deterministic,
+        )
+        .expect_err(shown);
+        assert!(matches!(e, grit_sumo::Error::Tree(TreeError::Param(_))), "{e:?}");
+        let m = e.to_string();
+        assert!(m.contains(shown) && m.contains("is not in (0, 1)"), "{m}");
+        let hyper = HyperParams {
+            alpha,
+            ..default_hyper()
+        };
+        let e = train_model("s", &goals, &train, hyper, FeatureOrder::Deterministic).unwrap_err();
+        assert!(e.to_string().contains(shown), "{e}");
+    }
+    // The α's of the default grid and the reference's train as before.
+    for alpha in [0.1, 1.0, 2.0] {
+        let hyper = HyperParams {
+            alpha,
+            ..default_hyper()
+        };
+        train_model("s", &goals, &train, hyper, FeatureOrder::Deterministic)
+            .unwrap()
+            .validate()
+            .unwrap();
+    }
 }
 
 #[test]
