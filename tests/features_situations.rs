@@ -642,3 +642,90 @@ fn angle_in_lane_is_the_heading_minus_the_lane_heading() {
         }
     }
 }
+
+#[test]
+fn lazy_online_features_fill_each_interaction_pair_on_demand() {
+    // Online recognition (cosim) asks only for the ego features (0–4) each step and fills the
+    // vehicle-in-front (5, 6) or oncoming (7, 8) pair when a tree walk reaches a split on it;
+    // vehicles with fewer than `n` reachable goals get NaN features. Filled values equal the
+    // eager features, and the pairs are derived by hand on the T-junction:
+    // - car 1 on W_in at x = −30 (arc 20) heading east, car 2 on W_in at x = −20 (arc 30),
+    //   v_lon 7: car 2 is 30 − 20 = 10 m in front of car 1 on both of its routes;
+    // - car 3 on the left-turn lane E_in1 at x = 20 turning left (G1 south) crosses W_in → J_WE
+    //   at x = xc: the crossing point lies 44 + (xc + 6) along W_in, car 2 at arc 30 is
+    //   44 + xc + 6 − 30 before it (car 1, at arc 20, is farther), so oncoming = that, v 7;
+    // - car 5 on E_out at x = 20 heading east can only reach G0 (east): one goal.
+    use grit_sumo::features::{OnlineFeatures, OnlineStep};
+    let pm = tj();
+    let agents = [
+        agent(1, AgentClass::Car, st(-30.0, -1.6, 0.0, 10.0)),
+        agent(2, AgentClass::Car, st(-20.0, -1.6, 0.0, 7.0)),
+        agent(3, AgentClass::Car, st(20.0, 1.6, PI, 3.0)),
+        agent(5, AgentClass::Car, st(20.0, -1.6, 0.0, 9.0)),
+    ];
+    let targets = |a: &FrameAgent| a.id != 2;
+    let mut eager = OnlineFeatures::new(&pm);
+    let mut want = OnlineStep::default();
+    eager.step_into(&agents, targets, &mut want);
+    let mut lazy = OnlineFeatures::new(&pm)
+        .with_min_goals_for_features(2)
+        .with_lazy_interactions(true);
+    let mut out = OnlineStep::default();
+    lazy.step_into(&agents, targets, &mut out);
+    let ids: Vec<u32> = out.vehicles.iter().map(|v| v.0).collect();
+    assert_eq!(ids, vec![1, 3, 5]);
+    assert_eq!(out.computed, vec![true, true, false]);
+    // Car 5: its one goal is listed, features not computed.
+    assert_eq!(out.goals_of(2).len(), 1);
+    assert_eq!(out.goals_of(2)[0].goal.goal, 0);
+    assert!(out.goals_of(2)[0].features.iter().all(|f| f.is_nan()));
+    assert_eq!(out.goals.len(), want.goals.len());
+    for j in 0..out.goals.len() {
+        if !out.computed[out.owner[j] as usize] {
+            continue;
+        }
+        let (g, w) = (&out.goals[j], &want.goals[j]);
+        assert_eq!(g.goal, w.goal);
+        assert_eq!(&g.features[..5], &w.features[..5], "goal {j}");
+        assert!(
+            g.features[5..].iter().all(|f| f.is_nan()),
+            "goal {j}: {:?}",
+            g.features
+        );
+    }
+    let od = 44.0 + crossing_x() + 6.0 - 30.0;
+    for j in 0..out.goals.len() {
+        if !out.computed[out.owner[j] as usize] {
+            continue;
+        }
+        let vehicle = out.vehicles[out.owner[j] as usize].0;
+        let goal = out.goals[j].goal.goal;
+        // The front pair first: the oncoming pair stays NaN until asked for.
+        let fd = lazy.fill(&mut out, j, 5);
+        assert_eq!(fd.to_bits(), want.goals[j].features[5].to_bits());
+        assert_eq!(out.goals[j].features[6], want.goals[j].features[6]);
+        assert!(out.goals[j].features[7].is_nan() && out.goals[j].features[8].is_nan());
+        let os = lazy.fill(&mut out, j, 8);
+        assert_eq!(os, want.goals[j].features[8]);
+        assert_eq!(out.goals[j].features, want.goals[j].features);
+        // Asking again returns the stored value.
+        assert_eq!(lazy.fill(&mut out, j, 6), want.goals[j].features[6]);
+        match (vehicle, goal) {
+            (1, _) => {
+                assert!(close(fd, 10.0, 1e-9), "car 1 goal {goal}: {fd}");
+                assert_eq!(out.goals[j].features[6], 7.0);
+                assert_eq!(os, DEFAULT_SPEED);
+            }
+            (3, 1) => {
+                assert!(
+                    close(out.goals[j].features[7], od, 0.01),
+                    "{:?}",
+                    out.goals[j].features
+                );
+                assert_eq!(os, 7.0);
+                assert_eq!(fd, DEFAULT_DIST);
+            }
+            _ => {}
+        }
+    }
+}
