@@ -729,3 +729,13 @@ fn lazy_online_features_fill_each_interaction_pair_on_demand() {
         }
     }
 }
+
+#[test]
+fn in_correct_lane_is_the_only_binary_feature() {
+    // Reference §2: feature 1, `in_correct_lane`, is binary (a BinaryDecision in the trees);
+    // the other eight are scalars split on `x > t`.
+    use grit_sumo::features::{is_binary, FEATURE_NAMES, IN_CORRECT_LANE};
+    let binary: Vec<usize> = (0..FEATURE_NAMES.len()).filter(|&i| is_binary(i)).collect();
+    assert_eq!(binary, vec![IN_CORRECT_LANE]);
+    assert_eq!(FEATURE_NAMES[IN_CORRECT_LANE], "in_correct_lane");
+}
