@@ -457,3 +457,73 @@ fn online_features_keep_each_first_state_whatever_order_ids_arrive_in() {
     online.step(&[at(4, f1)], |_| true);
     assert_eq!(online.first_state(4).unwrap().frame, f1);
 }
+
+#[test]
+fn provenance_is_written_beside_the_csv_and_refuses_another_scenario() {
+    use grit_sumo::dataset::{meta_path, read_meta, write_csv_for, DatasetMeta};
+    use sha2::Digest;
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("train.csv");
+    let mp = dir.path().join("train.csv.meta.json");
+    assert_eq!(meta_path(&p), mp);
+    // No provenance file yet: none, and the rows are read (and checked) as for any CSV.
+    write_csv(&p, &rows).unwrap();
+    assert_eq!(read_meta(&p).unwrap(), None);
+    assert_eq!(read_csv_for(&p, &sc).unwrap(), rows);
+    write_csv_for(&p, &sc, &[7, 8], &rows).unwrap();
+    let bytes = std::fs::read(&p).unwrap();
+    // The CSV is the one `write_csv` writes; the provenance names its SHA-256 (hex of the
+    // digest computed here).
+    let plain = dir.path().join("plain.csv");
+    write_csv(&plain, &rows).unwrap();
+    assert_eq!(bytes, std::fs::read(&plain).unwrap());
+    let sha: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let want = DatasetMeta {
+        scenario: "hand_t".into(),
+        recordings: vec![7, 8],
+        rows: rows.len(),
+        sha256: sha,
+    };
+    let on_disk: DatasetMeta = serde_json::from_str(&std::fs::read_to_string(&mp).unwrap()).unwrap();
+    assert_eq!(on_disk, want);
+    assert_eq!(read_meta(&p).unwrap(), Some(want));
+    assert_eq!(read_csv_for(&p, &sc).unwrap(), rows);
+    // Used for another scenario (same goals, so every row would fit): refused by name.
+    let mut other = sc.clone();
+    other.name = "other".into();
+    match read_csv_for(&p, &other).unwrap_err() {
+        DatasetError::OtherScenario {
+            path,
+            meta,
+            built_for,
+            scenario,
+        } => {
+            assert_eq!((path, meta), (p.clone(), mp.clone()));
+            assert_eq!((built_for.as_str(), scenario.as_str()), ("hand_t", "other"));
+        }
+        e => panic!("not refused as another scenario's: {e}"),
+    }
+    // Edited since: the provenance describes other bytes and is not trusted; the rows fit.
+    let mut edited = bytes.clone();
+    edited.extend_from_slice(b"\n");
+    std::fs::write(&p, &edited).unwrap();
+    assert_eq!(read_meta(&p).unwrap(), None);
+    assert_eq!(read_csv_for(&p, &other).unwrap(), rows);
+    // A provenance file that does not parse, or cannot be read, is an error naming it.
+    std::fs::write(&mp, "{\"scenario\": 3}").unwrap();
+    let e = read_meta(&p).unwrap_err();
+    assert!(matches!(e, DatasetError::Csv { .. }), "{e:?}");
+    assert!(e.to_string().starts_with(&format!("{}:1:", mp.display())), "{e}");
+    std::fs::remove_file(&mp).unwrap();
+    std::fs::create_dir(&mp).unwrap();
+    let e = read_meta(&p).unwrap_err();
+    match &e {
+        DatasetError::Io { path, .. } => assert_eq!(path, &mp),
+        other => panic!("not an I/O error: {other:?}"),
+    }
+}
