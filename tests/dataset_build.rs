@@ -527,3 +527,88 @@ fn provenance_is_written_beside_the_csv_and_refuses_another_scenario() {
         other => panic!("not an I/O error: {other:?}"),
     }
 }
+
+/// The warnings logged while `f` runs on this thread, as text.
+fn warnings_of<T>(f: impl FnOnce() -> T) -> (T, String) {
+    use std::sync::{Arc, Mutex};
+    #[derive(Clone, Default)]
+    struct Buf(Arc<Mutex<Vec<u8>>>);
+    impl std::io::Write for Buf {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let buf = Buf::default();
+    let w = buf.clone();
+    let sub = tracing_subscriber::fmt()
+        .with_max_level(tracing::Level::WARN)
+        .with_ansi(false)
+        .with_writer(move || w.clone())
+        .finish();
+    let out = tracing::subscriber::with_default(sub, f);
+    let text = String::from_utf8(buf.0.lock().unwrap().clone()).unwrap();
+    (out, text)
+}
+
+#[test]
+fn reading_for_a_scenario_warns_of_unconfigured_goal_types_and_missing_provenance() {
+    // hand_t: G0 straight_on/turn_right, G1 turn_left/turn_right, G2 straight_on/turn_left.
+    // Line 2 is configured throughout; line 3 has possible goal 2 as a u_turn (its pair
+    // unconfigured, the true pair configured), line 4 a true goal type u_turn (the other way
+    // round). Both are kept (Q13) and counted in one warning naming the first line.
+    let (sc, _) = scenario();
+    let header = CSV_COLUMNS.join(",");
+    let f = "1.5,True,3,0.1,0.01,100,20,100,20";
+    let good = format!("{f},straight_on,4,0,0,straight_on,10,5,0,7");
+    let possible = format!("{f},u_turn,4,2,0,straight_on,10,5,0,7");
+    let true_type = format!("{f},straight_on,4,0,0,u_turn,10,5,0,7");
+    let name = std::path::Path::new("w.csv");
+    let read = |lines: &[&str]| {
+        let text = format!("{header}\n{}\n", lines.join("\n"));
+        warnings_of(|| read_csv_for_from(text.as_bytes(), name, &sc).unwrap().len())
+    };
+    let (n, log) = read(&[&good, &good]);
+    assert_eq!(n, 2);
+    assert!(!log.contains("does not configure"), "{log}");
+    let (n, log) = read(&[&good, &possible]);
+    assert_eq!(n, 2);
+    assert!(
+        log.contains("w.csv: line 3 has a goal type that scenario 'hand_t' does not configure"),
+        "{log}"
+    );
+    let (_, log) = read(&[&good, &true_type, &good]);
+    assert!(log.contains("w.csv: line 3 has a goal type"), "{log}");
+    let (n, log) = read(&[&good, &possible, &true_type]);
+    assert_eq!(n, 3);
+    assert!(
+        log.contains("w.csv: 2 rows (the first on line 3) have a goal type that scenario 'hand_t'"),
+        "{log}"
+    );
+    // From a file: without a provenance file the warning says the scenario is not checked;
+    // with a stale one (the CSV edited since), that it describes other bytes, and not that
+    // there is none.
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("d.csv");
+    write_csv(&p, &rows).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(log.contains("has no provenance file"), "{log}");
+    assert!(log.contains("d.csv.meta.json"), "{log}");
+    grit_sumo::dataset::write_csv_for(&p, &sc, &[7], &rows).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(!log.contains("provenance") && !log.contains("describes"), "{log}");
+    let mut edited = std::fs::read(&p).unwrap();
+    edited.extend_from_slice(b"\n");
+    std::fs::write(&p, &edited).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(log.contains("describes other bytes than"), "{log}");
+    assert!(!log.contains("has no provenance file"), "{log}");
+}
