@@ -612,3 +612,50 @@ fn reading_for_a_scenario_warns_of_unconfigured_goal_types_and_missing_provenanc
     assert!(log.contains("describes other bytes than"), "{log}");
     assert!(!log.contains("has no provenance file"), "{log}");
 }
+
+#[test]
+fn no_samples_problem_says_which_recordings_and_counts_vehicles_on_the_map() {
+    use grit_sumo::dataset::no_samples_problem;
+    let (sc, pm) = scenario();
+    // Recording 7: a car that starts on W_in but stops after 20 frames (reaches no goal), a
+    // truck/bus starting 100 m off every lane, a bicycle on W_in (not a target class).
+    // Recording 12: a van on S_in heading north that reaches no goal either. So no rows, and
+    // 2 of the 3 target tracks start on a lane of the map.
+    let mut off_map = east(0, 200.0, 0.5, 20, 5.0);
+    for s in &mut off_map {
+        s.y = 100.0;
+    }
+    let north: Vec<AgentState> = east(0, 0.0, 0.0, 20, 3.0)
+        .into_iter()
+        .enumerate()
+        .map(|(k, mut s)| {
+            (s.x, s.y, s.heading) = (1.6, -40.0 + 0.2 * k as f64, std::f64::consts::FRAC_PI_2);
+            s
+        })
+        .collect();
+    let recs = vec![
+        recording(
+            7,
+            vec![
+                track(1, AgentClass::Car, east(0, -45.0, 0.5, 20, 12.5)),
+                track(2, AgentClass::TruckBus, off_map),
+                track(3, AgentClass::Bicycle, east(0, -40.0, 0.5, 20, 4.0)),
+            ],
+        ),
+        recording(12, vec![track(4, AgentClass::Van, north)]),
+    ];
+    let rows = build_dataset(&sc, &pm, &recs).unwrap();
+    assert!(rows.is_empty());
+    let msg = no_samples_problem(&rows, &[7, 12], &sc, &recs, &pm).unwrap();
+    assert!(
+        msg.starts_with(
+            "recordings 07,12 of scenario 'hand_t' give no samples: no vehicle reached a goal after \
+             more than 10 frames with several goals reachable; 2 of 3 vehicle tracks start on a lane \
+             of the map (use other recordings"
+        ),
+        "{msg}"
+    );
+    // With rows there is no problem.
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    assert!(no_samples_problem(&rows, &[7], &sc, &[main_recording()], &pm).is_none());
+}
