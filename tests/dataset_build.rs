@@ -659,3 +659,40 @@ fn no_samples_problem_says_which_recordings_and_counts_vehicles_on_the_map() {
     let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
     assert!(no_samples_problem(&rows, &[7], &sc, &[main_recording()], &pm).is_none());
 }
+
+#[test]
+fn a_goal_index_beyond_the_scenario_names_how_many_goals_it_has() {
+    // The message says which goal indices exist: none, only 0, or 0 to n − 1.
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let mut row = rows[0].clone();
+    row.possible_goal = 1;
+    row.true_goal = 0;
+    let mut one = sc.clone();
+    one.name = "one".into();
+    one.goals.truncate(1);
+    let e = check_rows(&one, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("column possible_goal: 1 is not a goal of scenario 'one' (its only goal is 0)"),
+        "{e}"
+    );
+    let mut none = sc.clone();
+    none.name = "none".into();
+    none.goals.clear();
+    let e = check_rows(&none, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("column possible_goal: 1 is not a goal of scenario 'none' (it has no goals)"),
+        "{e}"
+    );
+    // In the three-goal scenario goal 1 exists; goal 3 does not.
+    check_rows(&sc, std::slice::from_ref(&row), "test").unwrap();
+    row.possible_goal = 3;
+    let e = check_rows(&sc, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(e.ends_with("(its goals are 0 to 2)"), "{e}");
+}
