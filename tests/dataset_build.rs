@@ -488,3 +488,242 @@ fn online_features_keep_each_first_state_whatever_order_ids_arrive_in() {
     online.step(&[at(4, f1)], |_| true);
     assert_eq!(online.first_state(4).unwrap().frame, f1);
 }
+
+#[test]
+fn provenance_is_written_beside_the_csv_and_refuses_another_scenario() {
+    use grit_sumo::dataset::{meta_path, read_meta, write_csv_for, DatasetMeta};
+    use sha2::Digest;
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("train.csv");
+    let mp = dir.path().join("train.csv.meta.json");
+    assert_eq!(meta_path(&p), mp);
+    // No provenance file yet: none, and the rows are read (and checked) as for any CSV.
+    write_csv(&p, &rows).unwrap();
+    assert_eq!(read_meta(&p).unwrap(), None);
+    assert_eq!(read_csv_for(&p, &sc).unwrap(), rows);
+    write_csv_for(&p, &sc, &[7, 8], &rows).unwrap();
+    let bytes = std::fs::read(&p).unwrap();
+    // The CSV is the one `write_csv` writes; the provenance names its SHA-256 (hex of the
+    // digest computed here).
+    let plain = dir.path().join("plain.csv");
+    write_csv(&plain, &rows).unwrap();
+    assert_eq!(bytes, std::fs::read(&plain).unwrap());
+    let sha: String = sha2::Sha256::digest(&bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    let want = DatasetMeta {
+        scenario: "hand_t".into(),
+        recordings: vec![7, 8],
+        rows: rows.len(),
+        sha256: sha,
+    };
+    let on_disk: DatasetMeta = serde_json::from_str(&std::fs::read_to_string(&mp).unwrap()).unwrap();
+    assert_eq!(on_disk, want);
+    assert_eq!(read_meta(&p).unwrap(), Some(want));
+    assert_eq!(read_csv_for(&p, &sc).unwrap(), rows);
+    // Used for another scenario (same goals, so every row would fit): refused by name.
+    let mut other = sc.clone();
+    other.name = "other".into();
+    match read_csv_for(&p, &other).unwrap_err() {
+        DatasetError::OtherScenario {
+            path,
+            meta,
+            built_for,
+            scenario,
+        } => {
+            assert_eq!((path, meta), (p.clone(), mp.clone()));
+            assert_eq!((built_for.as_str(), scenario.as_str()), ("hand_t", "other"));
+        }
+        e => panic!("not refused as another scenario's: {e}"),
+    }
+    // Edited since: the provenance describes other bytes and is not trusted; the rows fit.
+    let mut edited = bytes.clone();
+    edited.extend_from_slice(b"\n");
+    std::fs::write(&p, &edited).unwrap();
+    assert_eq!(read_meta(&p).unwrap(), None);
+    assert_eq!(read_csv_for(&p, &other).unwrap(), rows);
+    // A provenance file that does not parse, or cannot be read, is an error naming it.
+    std::fs::write(&mp, "{\"scenario\": 3}").unwrap();
+    let e = read_meta(&p).unwrap_err();
+    assert!(matches!(e, DatasetError::Csv { .. }), "{e:?}");
+    assert!(e.to_string().starts_with(&format!("{}:1:", mp.display())), "{e}");
+    std::fs::remove_file(&mp).unwrap();
+    std::fs::create_dir(&mp).unwrap();
+    let e = read_meta(&p).unwrap_err();
+    match &e {
+        DatasetError::Io { path, .. } => assert_eq!(path, &mp),
+        other => panic!("not an I/O error: {other:?}"),
+    }
+}
+
+/// The warnings logged while `f` runs on this thread, as text.
+fn warnings_of<T>(f: impl FnOnce() -> T) -> (T, String) {
+    use std::sync::{Arc, Mutex};
+    #[derive(Clone, Default)]
+    struct Buf(Arc<Mutex<Vec<u8>>>);
+    impl std::io::Write for Buf {
+        fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+            self.0.lock().unwrap().extend_from_slice(b);
+            Ok(b.len())
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let buf = Buf::default();
+    let w = buf.clone();
+    let sub = tracing_subscriber::fmt()
+        .with_max_level(tracing::Level::WARN)
+        .with_ansi(false)
+        .with_writer(move || w.clone())
+        .finish();
+    let out = tracing::subscriber::with_default(sub, f);
+    let text = String::from_utf8(buf.0.lock().unwrap().clone()).unwrap();
+    (out, text)
+}
+
+#[test]
+fn reading_for_a_scenario_warns_of_unconfigured_goal_types_and_missing_provenance() {
+    // hand_t: G0 straight_on/turn_right, G1 turn_left/turn_right, G2 straight_on/turn_left.
+    // Line 2 is configured throughout; line 3 has possible goal 2 as a u_turn (its pair
+    // unconfigured, the true pair configured), line 4 a true goal type u_turn (the other way
+    // round). Both are kept (Q13) and counted in one warning naming the first line.
+    let (sc, _) = scenario();
+    let header = CSV_COLUMNS.join(",");
+    let f = "1.5,True,3,0.1,0.01,100,20,100,20";
+    let good = format!("{f},straight_on,4,0,0,straight_on,10,5,0,7");
+    let possible = format!("{f},u_turn,4,2,0,straight_on,10,5,0,7");
+    let true_type = format!("{f},straight_on,4,0,0,u_turn,10,5,0,7");
+    let name = std::path::Path::new("w.csv");
+    let read = |lines: &[&str]| {
+        let text = format!("{header}\n{}\n", lines.join("\n"));
+        warnings_of(|| read_csv_for_from(text.as_bytes(), name, &sc).unwrap().len())
+    };
+    let (n, log) = read(&[&good, &good]);
+    assert_eq!(n, 2);
+    assert!(!log.contains("does not configure"), "{log}");
+    let (n, log) = read(&[&good, &possible]);
+    assert_eq!(n, 2);
+    assert!(
+        log.contains("w.csv: line 3 has a goal type that scenario 'hand_t' does not configure"),
+        "{log}"
+    );
+    let (_, log) = read(&[&good, &true_type, &good]);
+    assert!(log.contains("w.csv: line 3 has a goal type"), "{log}");
+    let (n, log) = read(&[&good, &possible, &true_type]);
+    assert_eq!(n, 3);
+    assert!(
+        log.contains("w.csv: 2 rows (the first on line 3) have a goal type that scenario 'hand_t'"),
+        "{log}"
+    );
+    // From a file: without a provenance file the warning says the scenario is not checked;
+    // with a stale one (the CSV edited since), that it describes other bytes, and not that
+    // there is none.
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("d.csv");
+    write_csv(&p, &rows).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(log.contains("has no provenance file"), "{log}");
+    assert!(log.contains("d.csv.meta.json"), "{log}");
+    grit_sumo::dataset::write_csv_for(&p, &sc, &[7], &rows).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(!log.contains("provenance") && !log.contains("describes"), "{log}");
+    let mut edited = std::fs::read(&p).unwrap();
+    edited.extend_from_slice(b"\n");
+    std::fs::write(&p, &edited).unwrap();
+    let (r, log) = warnings_of(|| read_csv_for(&p, &sc));
+    assert_eq!(r.unwrap(), rows);
+    assert!(log.contains("describes other bytes than"), "{log}");
+    assert!(!log.contains("has no provenance file"), "{log}");
+}
+
+#[test]
+fn no_samples_problem_says_which_recordings_and_counts_vehicles_on_the_map() {
+    use grit_sumo::dataset::no_samples_problem;
+    let (sc, pm) = scenario();
+    // Recording 7: a car that starts on W_in but stops after 20 frames (reaches no goal), a
+    // truck/bus starting 100 m off every lane, a bicycle on W_in (not a target class).
+    // Recording 12: a van on S_in heading north that reaches no goal either. So no rows, and
+    // 2 of the 3 target tracks start on a lane of the map.
+    let mut off_map = east(0, 200.0, 0.5, 20, 5.0);
+    for s in &mut off_map {
+        s.y = 100.0;
+    }
+    let north: Vec<AgentState> = east(0, 0.0, 0.0, 20, 3.0)
+        .into_iter()
+        .enumerate()
+        .map(|(k, mut s)| {
+            (s.x, s.y, s.heading) = (1.6, -40.0 + 0.2 * k as f64, std::f64::consts::FRAC_PI_2);
+            s
+        })
+        .collect();
+    let recs = vec![
+        recording(
+            7,
+            vec![
+                track(1, AgentClass::Car, east(0, -45.0, 0.5, 20, 12.5)),
+                track(2, AgentClass::TruckBus, off_map),
+                track(3, AgentClass::Bicycle, east(0, -40.0, 0.5, 20, 4.0)),
+            ],
+        ),
+        recording(12, vec![track(4, AgentClass::Van, north)]),
+    ];
+    let rows = build_dataset(&sc, &pm, &recs).unwrap();
+    assert!(rows.is_empty());
+    let msg = no_samples_problem(&rows, &[7, 12], &sc, &recs, &pm).unwrap();
+    assert!(
+        msg.starts_with(
+            "recordings 07,12 of scenario 'hand_t' give no samples: no vehicle reached a goal after \
+             more than 10 frames with several goals reachable; 2 of 3 vehicle tracks start on a lane \
+             of the map (use other recordings"
+        ),
+        "{msg}"
+    );
+    // With rows there is no problem.
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    assert!(no_samples_problem(&rows, &[7], &sc, &[main_recording()], &pm).is_none());
+}
+
+#[test]
+fn a_goal_index_beyond_the_scenario_names_how_many_goals_it_has() {
+    // The message says which goal indices exist: none, only 0, or 0 to n − 1.
+    let (sc, pm) = scenario();
+    let rows = build_dataset(&sc, &pm, &[main_recording()]).unwrap();
+    let mut row = rows[0].clone();
+    row.possible_goal = 1;
+    row.true_goal = 0;
+    let mut one = sc.clone();
+    one.name = "one".into();
+    one.goals.truncate(1);
+    let e = check_rows(&one, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("column possible_goal: 1 is not a goal of scenario 'one' (its only goal is 0)"),
+        "{e}"
+    );
+    let mut none = sc.clone();
+    none.name = "none".into();
+    none.goals.clear();
+    let e = check_rows(&none, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with("column possible_goal: 1 is not a goal of scenario 'none' (it has no goals)"),
+        "{e}"
+    );
+    // In the three-goal scenario goal 1 exists; goal 3 does not.
+    check_rows(&sc, std::slice::from_ref(&row), "test").unwrap();
+    row.possible_goal = 3;
+    let e = check_rows(&sc, std::slice::from_ref(&row), "test")
+        .unwrap_err()
+        .to_string();
+    assert!(e.ends_with("(its goals are 0 to 2)"), "{e}");
+}
