@@ -391,6 +391,25 @@ fn num_tracks_and_recording_id_are_checked() {
 }
 
 #[test]
+fn values_that_do_not_print_are_shown_escaped() {
+    // A byte order mark before a number, a NUL inside a class: the message shows them.
+    let d = replace_line("30_tracks.csv", 5, |l| set_field(l, 6, "\u{feff}12.5"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(
+        e,
+        "30_tracks.csv",
+        5,
+        &["cannot parse '\\u{feff}12.5' as a number"],
+    );
+    let d = replace_line("30_tracksMeta.csv", 3, |l| set_field(l, 2, "1\u{200b}"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracksMeta.csv", 3, &["'1\\u{200b}' as a number"]);
+    let d = replace_line("30_tracksMeta.csv", 4, |l| set_field(l, 7, "car\0"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracksMeta.csv", 4, &["unknown class 'car\\0'"]);
+}
+
+#[test]
 fn unknown_class_is_an_error() {
     let d = replace_line("30_tracksMeta.csv", 4, |l| set_field(l, 7, "tram"));
     let e = read_recording(d.path(), 30).unwrap_err();

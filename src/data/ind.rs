@@ -13,7 +13,7 @@
 //! [0, 360)), atomically, so that synthetic recordings go through the same reader as real ones.
 
 use super::{AgentClass, AgentState, DataError, Recording, RecordingMeta, Track};
-use crate::util::{write_atomic, CsvLineCounter};
+use crate::util::{escape_unprintable, write_atomic, CsvLineCounter};
 use std::collections::BTreeMap;
 use std::f64::consts::{PI, TAU};
 use std::path::{Path, PathBuf};
@@ -259,11 +259,17 @@ impl Fields<'_> {
     /// A finite f64.
     fn f64(&self, idx: usize, name: &str) -> Result<f64, DataError> {
         let s = self.text(idx, name)?;
-        let v: f64 = s
-            .parse()
-            .map_err(|_| self.err(format!("column '{name}': cannot parse '{s}' as a number")))?;
+        let v: f64 = s.parse().map_err(|_| {
+            self.err(format!(
+                "column '{name}': cannot parse '{}' as a number",
+                escape_unprintable(s)
+            ))
+        })?;
         if !v.is_finite() {
-            return Err(self.err(format!("column '{name}': non-finite value '{s}'")));
+            return Err(self.err(format!(
+                "column '{name}': non-finite value '{}'",
+                escape_unprintable(s)
+            )));
         }
         Ok(v)
     }
@@ -288,7 +294,10 @@ impl Fields<'_> {
         }
         let v = self.f64(idx, name)?;
         if v < 0.0 || v > u32::MAX as f64 || v.fract() != 0.0 {
-            return Err(self.err(format!("column '{name}': '{s}' is not a non-negative integer")));
+            return Err(self.err(format!(
+                "column '{name}': '{}' is not a non-negative integer",
+                escape_unprintable(s)
+            )));
         }
         Ok(v as u32)
     }
@@ -478,7 +487,8 @@ fn read_tracks_meta(path: &Path, recording_id: u32) -> Result<BTreeMap<u32, Trac
         let class_s = r.text(c_class, "class")?;
         let class = AgentClass::parse(class_s).ok_or_else(|| {
             r.err(format!(
-                "track {id}: unknown class '{class_s}' (expected car, truck_bus, van, truck, bus, trailer, motorcycle, bicycle or pedestrian)"
+                "track {id}: unknown class '{}' (expected car, truck_bus, van, truck, bus, trailer, motorcycle, bicycle or pedestrian)",
+                escape_unprintable(class_s)
             ))
         })?;
         if let Some(prev) = out.get(&id) {
