@@ -185,34 +185,8 @@ fn dot_and_svg_figures() {
     }
     // An unbalanced tree (each false branch splits again) drifts half a column per level
     // instead of taking a column per leaf: 4.5 columns for 9 leaves, not 8.
-    let comb = {
-        use grit_sumo::tree::{Node, Split, Tree};
-        let t_leaf = || Node {
-            split: None,
-            n_samples: 1,
-            n_goal: 0,
-            weighted: [1.0, 0.0],
-            impurity: 0.0,
-            likelihood: 0.5,
-        };
-        let k = 8;
-        let mut nodes = Vec::new();
-        for d in 0..k {
-            nodes.push(Node {
-                split: Some(Split {
-                    feature: 2,
-                    threshold: d as f64,
-                    true_child: (2 * d + 1) as u32,
-                    false_child: (2 * d + 2) as u32,
-                }),
-                ..t_leaf()
-            });
-            nodes.push(t_leaf());
-        }
-        // Node 2d splits at depth d, 2d + 1 is its (true) leaf; the last node is a leaf.
-        nodes.push(t_leaf());
-        Tree { nodes }
-    };
+    // Node 2d splits at depth d, 2d + 1 is its (true) leaf; the last node is a leaf.
+    let comb = comb(8, false);
     let pos = layout(&comb);
     let width = pos.iter().map(|p| p.0).fold(0.0, f64::max);
     assert!(width <= 4.5 + 1e-9, "comb of 9 leaves drawn {width} columns wide");

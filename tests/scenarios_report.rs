@@ -95,6 +95,14 @@ fn counts_and_times_sumo_does_not_write_are_errors_naming_the_line() {
         std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
         p
     };
+    // A parse error of the edited file `p` whose message contains `want`.
+    let assert_parse_err = |e: ScenarioError, p: &std::path::Path, to: &str, want: &str| match e {
+        ScenarioError::Parse { path, message } => {
+            assert_eq!(path, p);
+            assert!(message.contains(want), "{to}: {message}");
+        }
+        other => panic!("{to}: {other:?}"),
+    };
     let stats = [
         (
             "loaded=\"9\"",
@@ -120,13 +128,7 @@ fn counts_and_times_sumo_does_not_write_are_errors_naming_the_line() {
     for (from, to, want) in stats {
         let p = edited("stats_ok.xml", from, to);
         let e = RunReport::read(&s, &p, &data("tripinfo_ok.xml"), None).unwrap_err();
-        match e {
-            ScenarioError::Parse { path, message } => {
-                assert_eq!(path, p);
-                assert!(message.contains(want), "{to}: {message}");
-            }
-            other => panic!("{to}: {other:?}"),
-        }
+        assert_parse_err(e, &p, to, want);
     }
     let trips = [
         (
@@ -143,13 +145,7 @@ fn counts_and_times_sumo_does_not_write_are_errors_naming_the_line() {
     for (from, to, want) in trips {
         let p = edited("tripinfo_ok.xml", from, to);
         let e = RunReport::read(&s, &data("stats_ok.xml"), &p, None).unwrap_err();
-        match e {
-            ScenarioError::Parse { path, message } => {
-                assert_eq!(path, p);
-                assert!(message.contains(want), "{to}: {message}");
-            }
-            other => panic!("{to}: {other:?}"),
-        }
+        assert_parse_err(e, &p, to, want);
     }
     // The largest count SUMO could write is read as it is.
     let p = edited("stats_ok.xml", "loaded=\"9\"", "loaded=\"18446744073709551615\"");
