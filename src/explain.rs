@@ -728,7 +728,13 @@ pub fn explain_prediction(
             posterior: 0.0,
         });
     }
-    let z: f64 = out.iter().map(|e| e.likelihood * e.prior).sum();
+    let mut scores: Vec<f64> = out.iter().map(|e| e.likelihood * e.prior).collect();
+    let mut z: f64 = scores.iter().sum();
+    if z < f64::MIN_POSITIVE {
+        // Products too small for f64 (priors or likelihoods near 1e-300) are rescaled, as
+        // inference does; a row without a prior stays 0.
+        z = crate::infer::rescale(&mut scores, |i| (out[i].likelihood, out[i].prior));
+    }
     if z <= 0.0 || !z.is_finite() {
         // Say which rows have no prior: a (goal, type) the model never saw counts 0.
         let unknown: Vec<String> = out
@@ -736,27 +742,6 @@ pub fn explain_prediction(
             .filter(|e| e.prior == 0.0)
             .map(|e| format!("G{}:{}", e.goal, e.goal_type))
             .collect();
-        if unknown.is_empty() {
-            // Every row has a prior: prior × likelihood underflowed to 0 for each (a model with
-            // priors or likelihoods near 1e-300), which is no missing prior.
-            let rows: Vec<String> = out
-                .iter()
-                .map(|e| {
-                    format!(
-                        "G{}:{} {} × {}",
-                        e.goal,
-                        e.goal_type,
-                        crate::util::short_num(e.prior),
-                        crate::util::short_num(e.likelihood)
-                    )
-                })
-                .collect();
-            return Err(ExplainError::Input(format!(
-                "the posterior is undefined: Σ prior·likelihood = {z}: every row's prior × \
-                 likelihood is 0 in floating point (too small: {})",
-                rows.join(", ")
-            )));
-        }
         let known: Vec<String> = model
             .priors
             .iter()
@@ -764,14 +749,14 @@ pub fn explain_prediction(
             .map(|p| format!("G{}:{}", p.goal, p.goal_type))
             .collect();
         return Err(ExplainError::Input(format!(
-            "the posterior is undefined: Σ prior·likelihood = {z}; the model has no prior for {} \
+            "the posterior is undefined: Σ prior·likelihood = 0; the model has no prior for {} \
              (its goals: {})",
             unknown.join(", "),
             known.join(", ")
         )));
     }
-    for e in &mut out {
-        e.posterior = e.likelihood * e.prior / z;
+    for (e, s) in out.iter_mut().zip(&scores) {
+        e.posterior = s / z;
     }
     Ok(out)
 }

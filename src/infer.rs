@@ -16,6 +16,11 @@
 //!   goals: the priors renormalised over the reachable goals.
 //! - When every score is 0 (all priors 0), the posterior falls back to uniform over the
 //!   reachable goals and [`Posterior::uniform_fallback`] is set.
+//! - When the scores are positive but too small for `f64` (a hand-made model with priors or
+//!   likelihoods near 1e-300, whose products are 0 or subnormal), they are recomputed as
+//!   `exp(ln π + ln L − max)`: the posterior does not change when every score is scaled by one
+//!   factor. A trained model never takes this path (its priors are smoothed counts and its
+//!   likelihoods are bounded away from 0), so its probabilities are the plain quotients.
 //!
 //! The batch path ([`Recogniser::batch`]) groups dataset rows into samples by
 //! `(episode, agent_id, frame_id)`, in that sorted order.
@@ -102,7 +107,8 @@ pub struct Posterior {
     pub likelihoods: Vec<f64>,
     /// Priors used (0 for an unconfigured pair).
     pub priors: Vec<f64>,
-    /// True when all scores were 0 and the uniform distribution was used instead.
+    /// True when every score was 0 (each reachable goal's prior 0) and the uniform
+    /// distribution was used instead.
     pub uniform_fallback: bool,
 }
 
@@ -286,6 +292,21 @@ impl<'m> Recogniser<'m> {
         let total = self.accumulate(cands, method, &|| "sample".to_string(), |_, _, _, score| {
             probs.push(score)
         })?;
+        let total = if total < f64::MIN_POSITIVE {
+            rescale(probs, |i| {
+                let c = &cands[i];
+                let (root, prior) = self.lookup(c.goal, c.goal_type);
+                let l = match (method, root) {
+                    (Method::Grit, Some(root)) => self
+                        .walk(root, |f| c.features[f])
+                        .expect("every feature was checked finite by accumulate"),
+                    _ => 0.5,
+                };
+                (l, prior)
+            })
+        } else {
+            total
+        };
         normalise(probs, total);
         Ok(())
     }
@@ -341,23 +362,31 @@ impl<'m> Recogniser<'m> {
                 context: "sample".to_string(),
             });
         }
+        let mut likelihood = |j: usize, g: &PlannedGoal| match (method, g.root) {
+            (Method::Grit, Some(root)) => {
+                self.walk(root, |f| feature(j, f))
+                    .map_err(|(f, value)| InferError::NonFinite {
+                        context: "sample".to_string(),
+                        goal: g.goal,
+                        feature: FEATURE_NAMES[f],
+                        value,
+                    })
+            }
+            _ => Ok(0.5),
+        };
         let mut total = 0.0;
         for (j, g) in plan.iter().enumerate() {
-            let l = match (method, g.root) {
-                (Method::Grit, Some(root)) => {
-                    self.walk(root, |f| feature(j, f))
-                        .map_err(|(f, value)| InferError::NonFinite {
-                            context: "sample".to_string(),
-                            goal: g.goal,
-                            feature: FEATURE_NAMES[f],
-                            value,
-                        })?
-                }
-                _ => 0.5,
-            };
-            let score = l * g.prior;
+            let score = likelihood(j, g)? * g.prior;
             total += score;
             probs.push(score);
+        }
+        if total < f64::MIN_POSITIVE {
+            // Rare (see the module docs): the likelihoods again, to rescale the scores.
+            let mut factors = Vec::with_capacity(plan.len());
+            for (j, g) in plan.iter().enumerate() {
+                factors.push((likelihood(j, g)?, g.prior));
+            }
+            total = rescale(probs, |i| factors[i]);
         }
         normalise(probs, total);
         Ok(())
@@ -427,6 +456,12 @@ impl<'m> Recogniser<'m> {
             post.priors.push(prior);
             post.probs.push(score);
         })?;
+        let total = if total < f64::MIN_POSITIVE {
+            let (ls, ps) = (&post.likelihoods, &post.priors);
+            rescale(&mut post.probs, |i| (ls[i], ps[i]))
+        } else {
+            total
+        };
         post.uniform_fallback = normalise(&mut post.probs, total);
         Ok(post)
     }
@@ -491,6 +526,31 @@ pub fn predicted_goal(goals: &[usize], probs: &[f64]) -> usize {
         }
     }
     goals[best]
+}
+
+/// Scores `probs[i] = L·π` whose total is 0 or subnormal, with `factors(i) = (L, π)`: sets
+/// `probs[i] = exp(ln L + ln π − m)`, `m` the largest of the logarithms, so that the largest
+/// score is 1 and the quotients of [`normalise`] are those of the exact products. Scores with
+/// a zero factor stay 0. Returns the new total (0 when every score has a zero factor).
+pub(crate) fn rescale(probs: &mut [f64], factors: impl Fn(usize) -> (f64, f64)) -> f64 {
+    let logs = |i: usize| {
+        let (l, p) = factors(i);
+        if l > 0.0 && p > 0.0 {
+            l.ln() + p.ln()
+        } else {
+            f64::NEG_INFINITY
+        }
+    };
+    let m = (0..probs.len()).map(logs).fold(f64::NEG_INFINITY, f64::max);
+    if m == f64::NEG_INFINITY {
+        return 0.0;
+    }
+    let mut total = 0.0;
+    for (i, p) in probs.iter_mut().enumerate() {
+        *p = (logs(i) - m).exp();
+        total += *p;
+    }
+    total
 }
 
 /// Divides the scores by their total; a zero total gives the uniform distribution (returns

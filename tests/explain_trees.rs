@@ -4,6 +4,7 @@
 mod support;
 
 use grit_sumo::explain::*;
+use grit_sumo::infer::{posterior, Candidate, Method};
 use grit_sumo::scenario::GoalType::{StraightOn, TurnLeft, TurnRight};
 use grit_sumo::tree::GritModel;
 
@@ -331,13 +332,14 @@ fn a_deep_tree_is_laid_out_in_linear_time() {
 }
 
 #[test]
-fn a_posterior_that_underflows_is_not_blamed_on_a_missing_prior() {
+fn a_posterior_whose_products_underflow_is_explained_exactly() {
     // Priors of 1e-300 (valid: in [0, 1], positive sum) times likelihoods of 1e-30 are 0 in
-    // floating point. The message said "the model has no prior for  (its goals: ...)",
-    // naming no goal, when every row has one.
+    // floating point. The explanation said "the model has no prior for  (its goals: ...)",
+    // naming no goal, then refused the posterior; Bayes' rule does not depend on the scale of
+    // the scores, so it is the posterior of the unscaled ones, as inference computes it.
     let mut m = hand();
     for p in &mut m.priors {
-        p.prior = 1e-300;
+        p.prior = if p.goal == 0 { 3e-300 } else { 1e-300 };
     }
     m.validate().unwrap();
     let rows = [
@@ -350,13 +352,24 @@ fn a_posterior_that_underflows_is_not_blamed_on_a_missing_prior() {
         }
     }
     m.validate().unwrap();
-    let e = explain_prediction(&m, &rows).unwrap_err().to_string();
+    let ex = explain_prediction(&m, &rows).unwrap();
+    assert_eq!(ex[0].likelihood * ex[0].prior, 0.0, "meant to underflow");
+    let post: Vec<f64> = ex.iter().map(|e| e.posterior).collect();
     assert!(
-        e.contains("every row's prior × likelihood is 0 in floating point")
-            && e.contains("G0:turn_right 1e-300 × 1e-30, G1:straight_on 1e-300 × 1e-30"),
-        "{e}"
+        (post[0] - 0.75).abs() < 1e-12 && (post[1] - 0.25).abs() < 1e-12,
+        "{post:?}"
     );
-    assert!(!e.contains("has no prior"), "{e}");
+    // The same numbers as inference.
+    let cands: Vec<Candidate> = rows
+        .iter()
+        .map(|&(goal, goal_type, features)| Candidate {
+            goal,
+            goal_type,
+            features,
+        })
+        .collect();
+    let p = posterior(&m, &cands, Method::Grit).unwrap();
+    assert_eq!(p.probs, post);
     // A row without a prior is still named as before.
     let mut m = hand();
     m.priors.retain(|p| p.goal != 1);

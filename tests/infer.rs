@@ -177,6 +177,83 @@ fn all_zero_scores_fall_back_to_uniform_and_flag_it() {
 }
 
 #[test]
+fn scores_too_small_for_f64_give_the_exact_posterior_on_every_path() {
+    // Priors scaled by 1e-320 (valid: in [0, 1], positive sum) are subnormal, with a few bits
+    // of precision, and their products with likelihoods of 0.8 or 0.3 more so; times 1e-30
+    // they are 0. The posterior was imprecise (by about 1e-3), then uniform (flagged as if no
+    // goal had a prior). Bayes' rule does not change when every prior is scaled by one factor,
+    // so it must be the posterior of priors 0.6, 0.3, 0.1.
+    let mut m = model();
+    for p in &mut m.priors {
+        p.prior *= 1e-320;
+    }
+    // The hand model's G2 straight_on tree has no prior; a prior of 0 makes the model valid.
+    m.priors.push(Prior {
+        goal: 2,
+        goal_type: GoalType::StraightOn,
+        prior: 0.0,
+    });
+    m.validate().unwrap();
+    let r = Recogniser::new(&m);
+    let c = [
+        cand(0, GoalType::StraightOn, 0.0),
+        cand(1, GoalType::TurnLeft, 0.0),
+        cand(2, GoalType::TurnRight, 0.0),
+        cand(3, GoalType::UTurn, 0.0),
+    ];
+    let gt: Vec<(usize, GoalType)> = c.iter().map(|c| (c.goal, c.goal_type)).collect();
+    // The stored priors are not 0.6e-320 … exactly (subnormals have few bits); scaled by
+    // 2^1000, exactly, they are normal numbers whose products are the exact scores:
+    // π·0.8, π·0.3, π·0.5 (no tree), 0 (no prior).
+    let scaled: Vec<f64> = m.priors[..3].iter().map(|p| p.prior * 2f64.powi(1000)).collect();
+    assert!(
+        (scaled[0] / scaled[2] - 6.0).abs() > 1e-6,
+        "meant to be imprecise subnormals"
+    );
+    let s = [scaled[0] * 0.8, scaled[1] * 0.3, scaled[2] * 0.5];
+    let z: f64 = s.iter().sum();
+    let want = [s[0] / z, s[1] / z, s[2] / z, 0.0];
+    let z: f64 = scaled.iter().sum();
+    let nodt = [scaled[0] / z, scaled[1] / z, scaled[2] / z, 0.0];
+    for (method, want) in [(Method::Grit, want), (Method::NoDt, nodt)] {
+        let p = r.posterior(&c, method).unwrap();
+        assert!(!p.uniform_fallback, "{method:?}");
+        let mut buf = Vec::new();
+        r.probs_into(&c, method, &mut buf).unwrap();
+        let mut lazy = Vec::new();
+        r.probs_lazy(&gt, method, |j, f| c[j].features[f], &mut lazy)
+            .unwrap();
+        for probs in [&p.probs, &buf, &lazy] {
+            for (q, w) in probs.iter().zip(want) {
+                assert!((q - w).abs() < 1e-12, "{method:?}: {probs:?} vs {want:?}");
+            }
+        }
+        assert_eq!(p.predicted(), 0);
+    }
+    // Likelihoods of 1e-30 on top: every product is 0 in f64, the posterior the same.
+    for t in &mut m.trees {
+        for nd in &mut t.tree.nodes {
+            nd.likelihood *= 1e-30;
+        }
+    }
+    m.validate().unwrap();
+    let r = Recogniser::new(&m);
+    let c2 = &c[..2];
+    let p = r.posterior(c2, Method::Grit).unwrap();
+    assert!(!p.uniform_fallback);
+    let z = s[0] + s[1];
+    assert!(
+        close(p.probs[0], s[0] / z) && close(p.probs[1], s[1] / z),
+        "{:?}",
+        p.probs
+    );
+    // Only when no goal has a prior is the posterior uniform.
+    let p = r.posterior(&c[3..], Method::Grit).unwrap();
+    assert!(p.uniform_fallback);
+    assert_eq!(p.probs, vec![1.0]);
+}
+
+#[test]
 fn no_dt_renormalises_priors_over_reachable_goals() {
     let m = model();
     let c = [
