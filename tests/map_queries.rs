@@ -626,3 +626,64 @@ fn several_goals_test_with_a_witness_lane_equals_the_count() {
     assert!(answers.iter().all(|&a| a > 500), "{answers:?}");
     assert!(by_witness > 1000, "{by_witness}");
 }
+
+/// A straight lane: name, start and end point.
+type StraightLane<'a> = (&'a str, (f64, f64), (f64, f64));
+
+/// A hand map of straight lanes linked by `(from, to)` lane indices.
+fn chain_map(lanes: &[StraightLane], links: &[(usize, usize)]) -> grit_sumo::map::LaneMap {
+    let mut ls: Vec<_> = lanes
+        .iter()
+        .map(|&(name, a, b)| lane(name, straight(a, b, 2), W))
+        .collect();
+    for &(f, t) in links {
+        ls[f].successors.push(t as u32);
+    }
+    finish(MapSource::SumoNet, ls)
+}
+
+#[test]
+fn dijkstra_settles_lanes_in_cost_order() {
+    // S (10 m) → P (10 m) → T (10 m) → U (10 m), and a detour S → Q (100 m) → T. Q is listed
+    // after P, so a heap that does not pop the cheapest lane first settles Q, then T at cost
+    // 55 + 55 = 110 and U from that. By hand: P = (10+10)/2 = 10, Q = (10+100)/2 = 55,
+    // T = 10 + 10 = 20 (via P), U = 20 + 10 = 30.
+    let map = chain_map(
+        &[
+            ("S", (0.0, 0.0), (10.0, 0.0)),
+            ("P", (10.0, 0.0), (20.0, 0.0)),
+            ("Q", (10.0, 8.0), (110.0, 8.0)),
+            ("T", (20.0, 0.0), (30.0, 0.0)),
+            ("U", (30.0, 0.0), (40.0, 0.0)),
+        ],
+        &[(0, 1), (0, 2), (1, 3), (2, 3), (3, 4)],
+    );
+    let r = shortest_route(&map, 0, 4).unwrap();
+    assert_eq!(r.lanes, vec![0, 1, 3, 4]);
+    assert_eq!(r.transitions, vec![Transition::Successor; 3]);
+    assert!(close(r.cost, 30.0, 1e-12), "{}", r.cost);
+    assert!(close(r.length2d, 40.0, 1e-12), "{}", r.length2d);
+    let sp = grit_sumo::map::route::shortest_paths(&map, 0);
+    for (l, want) in [(0, 0.0), (1, 10.0), (2, 55.0), (3, 20.0), (4, 30.0)] {
+        assert!(close(sp.cost[l], want, 1e-12), "lane {l}: {}", sp.cost[l]);
+    }
+}
+
+#[test]
+fn equal_cost_routes_keep_the_lane_popped_first() {
+    // S → X → T and S → Y → T, X and Y both 10 m: T costs 20 either way. S lists Y (index 2)
+    // before X (index 1); the heap pops equal costs in increasing lane index, so X reaches T
+    // first and keeps it (a later equal cost does not replace the predecessor).
+    let map = chain_map(
+        &[
+            ("S", (0.0, 0.0), (10.0, 0.0)),
+            ("X", (10.0, 0.0), (20.0, 0.0)),
+            ("Y", (10.0, 6.0), (20.0, 6.0)),
+            ("T", (20.0, 0.0), (30.0, 0.0)),
+        ],
+        &[(0, 2), (0, 1), (1, 3), (2, 3)],
+    );
+    let r = shortest_route(&map, 0, 3).unwrap();
+    assert_eq!(r.lanes, vec![0, 1, 3]);
+    assert!(close(r.cost, 20.0, 1e-12), "{}", r.cost);
+}
