@@ -687,3 +687,45 @@ fn equal_cost_routes_keep_the_lane_popped_first() {
     assert_eq!(r.lanes, vec![0, 1, 3]);
     assert!(close(r.cost, 20.0, 1e-12), "{}", r.cost);
 }
+
+#[test]
+fn routes_from_or_to_an_unknown_lane_are_none() {
+    let (map, _) = two_lane_road();
+    let n = map.lanes.len() as u32;
+    assert!(shortest_route(&map, n, 0).is_none());
+    assert!(shortest_route(&map, 0, n).is_none());
+    assert!(shortest_route(&map, n + 7, n).is_none());
+    assert!(
+        shortest_route(&map, 0, 1).is_none(),
+        "A0 → A1 crosses a solid line"
+    );
+}
+
+#[test]
+fn lateral_neighbours_are_found_from_either_lane() {
+    // Neighbour relations recorded on one lane only (a map `problems()` calls asymmetric, but
+    // accepts): L0's left is L1 (L1 has no right), L2's right is L3 (L3 has no left). Each
+    // pair is a lateral neighbour in both argument orders; other pairs are not.
+    let mut ls = vec![
+        lane("L0", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("L1", straight((0.0, 3.2), (20.0, 3.2), 2), W),
+        lane("L2", straight((0.0, 20.0), (20.0, 20.0), 2), W),
+        lane("L3", straight((0.0, 16.8), (20.0, 16.8), 2), W),
+    ];
+    let nb = |lane| {
+        Some(grit_sumo::map::Neighbour {
+            lane,
+            change_allowed: true,
+        })
+    };
+    ls[0].left = nb(1);
+    ls[2].right = nb(3);
+    let map = finish(MapSource::SumoNet, ls);
+    use grit_sumo::map::route::is_lateral_neighbour;
+    for (a, b) in [(0, 1), (1, 0), (2, 3), (3, 2)] {
+        assert!(is_lateral_neighbour(&map, a, b), "{a} {b}");
+    }
+    for (a, b) in [(0, 2), (2, 0), (1, 3), (3, 1), (0, 3), (1, 2), (0, 0)] {
+        assert!(!is_lateral_neighbour(&map, a, b), "{a} {b}");
+    }
+}
