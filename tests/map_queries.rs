@@ -729,3 +729,91 @@ fn lateral_neighbours_are_found_from_either_lane() {
         assert!(!is_lateral_neighbour(&map, a, b), "{a} {b}");
     }
 }
+
+/// Two parallel 20 m lanes along +x, 3.2 m wide, centrelines at y = 0 and y = 2: their areas
+/// overlap in the strip 0.4 ≤ y ≤ 1.6 (24 m², centroid (10, 1)). Conflicts from
+/// [`LaneMap::new`] (the hand-map helper `finish` replaces them). Two-point centrelines and
+/// borders: the smallest lanes that have an area polygon.
+fn overlapping_pair(a_left: bool, b_right: bool) -> grit_sumo::map::LaneMap {
+    let mut ls = vec![
+        lane("A", straight((0.0, 0.0), (20.0, 0.0), 1), W),
+        lane("B", straight((0.0, 2.0), (20.0, 2.0), 1), W),
+    ];
+    let nb = |lane| {
+        Some(grit_sumo::map::Neighbour {
+            lane,
+            change_allowed: false,
+        })
+    };
+    if a_left {
+        ls[0].left = nb(1);
+    }
+    if b_right {
+        ls[1].right = nb(0);
+    }
+    grit_sumo::map::LaneMap::new(MapSource::SumoNet, Default::default(), ls).unwrap()
+}
+
+#[test]
+fn overlapping_lanes_conflict_unless_either_names_the_other_a_neighbour() {
+    use grit_sumo::map::ConflictKind;
+    let map = overlapping_pair(false, false);
+    for (me, other) in [(0usize, 1u32), (1, 0)] {
+        let cs = &map.conflicts[me];
+        assert_eq!(cs.len(), 1, "lane {me}: {cs:?}");
+        let c = &cs[0];
+        assert_eq!((c.other, c.kind), (other, ConflictKind::Overlap));
+        assert!(
+            close(c.point.x, 10.0, 1e-9) && close(c.point.y, 1.0, 1e-9),
+            "{:?}",
+            c.point
+        );
+        assert!(
+            close(c.s_self, 10.0, 1e-9) && close(c.s_other, 10.0, 1e-9),
+            "{c:?}"
+        );
+    }
+    // Lateral neighbours share a border: no overlap, whichever lane records the relation.
+    for (a_left, b_right) in [(true, false), (false, true), (true, true)] {
+        let map = overlapping_pair(a_left, b_right);
+        assert!(
+            map.conflicts.iter().all(|c| c.is_empty()),
+            "{a_left} {b_right}: {:?}",
+            map.conflicts
+        );
+    }
+}
+
+#[test]
+fn a_lane_starting_on_another_centreline_crosses_it_there() {
+    // "stub" starts at (5, 0), in the middle of "main" (0, 0) → (10, 0), and runs north: the
+    // touch is an end point of one centreline only, so it is a crossing, at arc 5 on main and
+    // 0 on stub. Both index orders (each lane's start is then the start of a segment of the
+    // first or of the second centreline compared).
+    use grit_sumo::map::ConflictKind;
+    for stub_first in [false, true] {
+        let main = lane("main", straight((0.0, 0.0), (10.0, 0.0), 2), W);
+        let stub = lane("stub", straight((5.0, 0.0), (5.0, 10.0), 2), W);
+        let (ls, m, s) = if stub_first {
+            (vec![stub, main], 1usize, 0usize)
+        } else {
+            (vec![main, stub], 0, 1)
+        };
+        let map = grit_sumo::map::LaneMap::new(MapSource::SumoNet, Default::default(), ls).unwrap();
+        for (me, other, s_self, s_other) in [(m, s, 5.0, 0.0), (s, m, 0.0, 5.0)] {
+            let cs = &map.conflicts[me];
+            assert_eq!(cs.len(), 1, "stub first {stub_first}, lane {me}: {cs:?}");
+            let c = &cs[0];
+            assert_eq!((c.other as usize, c.kind), (other, ConflictKind::Crossing));
+            assert!(
+                close(c.point.x, 5.0, 1e-12) && close(c.point.y, 0.0, 1e-12),
+                "{:?}",
+                c.point
+            );
+            assert!(
+                close(c.s_self, s_self, 1e-12) && close(c.s_other, s_other, 1e-12),
+                "{c:?}"
+            );
+        }
+    }
+}
