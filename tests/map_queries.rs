@@ -817,3 +817,69 @@ fn a_lane_starting_on_another_centreline_crosses_it_there() {
         }
     }
 }
+
+#[test]
+fn lateral_sign_on_lanes_away_from_the_origin() {
+    // A1 runs east at y = 3.2, E_in0 west at y = 4.8: left is north on A1, south on E_in0.
+    let (map, _) = two_lane_road();
+    let a1 = &map.lanes[idx(&map, "A1") as usize].centreline;
+    let p = project(a1, &Point::new(30.0, 3.0));
+    assert!(close(p.s, 30.0, 1e-12) && close(p.lateral, -0.2, 1e-12), "{p:?}");
+    let p = project(a1, &Point::new(30.0, 4.0));
+    assert!(close(p.lateral, 0.8, 1e-12), "{p:?}");
+    let (map, _) = t_junction();
+    let e0 = &map.lanes[idx(&map, "E_in0") as usize].centreline;
+    // E_in0 starts at x = 50: arc 20 at x = 30.
+    let p = project(e0, &Point::new(30.0, 5.0));
+    assert!(close(p.s, 20.0, 1e-12) && close(p.lateral, -0.2, 1e-12), "{p:?}");
+    let p = project(e0, &Point::new(30.0, 3.8));
+    assert!(close(p.lateral, 1.0, 1e-12), "{p:?}");
+}
+
+#[test]
+fn a_point_abeam_the_first_vertex_is_not_before_the_lane() {
+    // Exactly abeam A0's start (arc 0) is on the lane, not before it; a hair before is.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let p = Point::new(0.0, 1.0);
+    let pr = pm.project(a0, &p);
+    assert!(close(pr.s, 0.0, 0.0) && close(pr.lateral, 1.0, 1e-12), "{pr:?}");
+    assert!(!pr.beyond_ends, "{pr:?}");
+    assert!(pm.contains(a0, &p));
+    assert_eq!(pm.lane_distance(a0, &p, &pr), 0.0);
+    let q = Point::new(-1e-9, 1.0);
+    let pr = pm.project(a0, &q);
+    assert!(pr.beyond_ends && pr.s < 0.0, "{pr:?}");
+    assert!(!pm.contains(a0, &q));
+}
+
+#[test]
+fn lanelet2_lane_distance_is_the_distance_to_the_polygon() {
+    // A Lanelet2 lane with two-point borders at y = ±1.5, x 0 → 20: from outside, the distance
+    // to the nearest border segment or end cap (not to a vertex).
+    let mut l = lane("L", straight((0.0, 0.0), (20.0, 0.0), 1), 3.0);
+    l.left_border = vec![Point::new(0.0, 1.5), Point::new(20.0, 1.5)];
+    l.right_border = vec![Point::new(0.0, -1.5), Point::new(20.0, -1.5)];
+    let map = finish(MapSource::Lanelet2, vec![l]);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 15.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    for (x, y, want) in [
+        (10.0, 4.0, 2.5),  // beside the left border
+        (8.0, -2.0, 0.5),  // beside the right border
+        (-2.0, 0.5, 2.0),  // before the start cap
+        (23.0, -1.0, 3.0), // past the end cap
+        (10.0, 1.0, 0.0),  // inside
+        (23.0, 5.5, 5.0),  // beyond the corner (20, 1.5): a 3-4-5 triangle
+    ] {
+        let p = Point::new(x, y);
+        let d = pm.lane_distance(0, &p, &pm.project(0, &p));
+        assert!(close(d, want, 1e-12), "({x}, {y}): {d}");
+    }
+}
