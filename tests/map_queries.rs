@@ -883,3 +883,74 @@ fn lanelet2_lane_distance_is_the_distance_to_the_polygon() {
         assert!(close(d, want, 1e-12), "({x}, {y}): {d}");
     }
 }
+
+#[test]
+fn a_lane_with_an_axis_parallel_segment_is_a_candidate_for_headings_along_it() {
+    // "bend": 20 m east, then 20 m at 30° (to (20 + 10√3, 10)); and the same turned by 90°
+    // (20 m north, then 20 m at 120°). On the first segment the lane heading is 0 (π/2), so a
+    // heading of −0.7 rad from it (inside π/4, but 1.22 rad off the second segment) makes the
+    // lane a candidate.
+    let r3 = 3f64.sqrt();
+    let turn = |(x, y): (f64, f64), quarter: bool| if quarter { (-y, x) } else { (x, y) };
+    for quarter in [false, true] {
+        let base = if quarter { PI / 2.0 } else { 0.0 };
+        let pts = [(0.0, 0.0), (20.0, 0.0), (20.0 + 10.0 * r3, 10.0)]
+            .map(|q| {
+                let (x, y) = turn(q, quarter);
+                Point::new(x, y)
+            })
+            .to_vec();
+        let map = finish(MapSource::SumoNet, vec![lane("bend", pts, W)]);
+        let (gx, gy) = turn((30.0, 10.0 / r3), quarter);
+        let goals = vec![grit_sumo::scenario::Goal {
+            name: "G".into(),
+            x: gx,
+            y: gy,
+            radius: None,
+            types: vec![GoalType::StraightOn],
+        }];
+        let pm = PreparedMap::new(map, &goals).unwrap();
+        let (px, py) = turn((10.0, 0.5), quarter);
+        let p = Point::new(px, py);
+        for dh in [-0.7, 0.7, 0.0] {
+            let c = pm.candidate_lanes(&p, base + dh);
+            assert_eq!(c.len(), 1, "quarter {quarter}, heading {dh}: {c:?}");
+            assert!(close(c[0].angle, dh, 1e-12) && c[0].distance == 0.0, "{c:?}");
+            assert!(close(c[0].projection.s, 10.0, 1e-12), "{c:?}");
+        }
+        assert!(pm.candidate_lanes(&p, base - 0.8).is_empty());
+    }
+}
+
+#[test]
+fn lanes_to_cross_keep_counting_after_a_yield_lane_with_one_successor() {
+    // In → Y1 (yields) → Y2 → Out (goal), and X (from Xin, 20 m) crossing Y2 at (25, 0), 10 m
+    // along X. Y2 has a single predecessor, so the crossed state set at Y1 holds there: X is a
+    // lane to cross at 10 m, and Xin is watched at 10 + 20 = 30 m.
+    let mut ls = vec![
+        lane("In", straight((0.0, 0.0), (10.0, 0.0), 2), W),
+        lane("Y1", straight((10.0, 0.0), (20.0, 0.0), 2), W),
+        lane("Y2", straight((20.0, 0.0), (30.0, 0.0), 2), W),
+        lane("Out", straight((30.0, 0.0), (40.0, 0.0), 2), W),
+        lane("X", straight((25.0, -10.0), (25.0, 10.0), 2), W),
+        lane("Xin", straight((25.0, -30.0), (25.0, -10.0), 2), W),
+    ];
+    for (f, t) in [(0, 1), (1, 2), (2, 3), (5, 4)] {
+        ls[f].successors.push(t);
+    }
+    ls[1].yields = true;
+    let map = finish(MapSource::SumoNet, ls);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 35.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(0, 0).unwrap();
+    assert_eq!(gr.route.lanes, vec![0, 1, 2, 3]);
+    let got = |v: &[grit_sumo::map::OncomingLane]| v.iter().map(|w| (w.lane, w.offset)).collect::<Vec<_>>();
+    assert_eq!(got(&gr.crossings), vec![(4, 10.0)]);
+    assert_eq!(got(&gr.oncoming), vec![(4, 10.0), (5, 30.0)]);
+}
