@@ -954,3 +954,61 @@ fn lanes_to_cross_keep_counting_after_a_yield_lane_with_one_successor() {
     assert_eq!(got(&gr.crossings), vec![(4, 10.0)]);
     assert_eq!(got(&gr.oncoming), vec![(4, 10.0), (5, 30.0)]);
 }
+
+#[test]
+fn project_if_contained_gives_the_projection_with_the_lane_heading() {
+    // A0 runs east (heading 0) at y = 0, E_in0 west (heading π) at y = 4.8; both 3.2 m wide.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let pr = pm.project_if_contained(a0, &Point::new(30.0, 1.0)).unwrap();
+    assert!(
+        close(pr.s, 30.0, 1e-12) && close(pr.lateral, 1.0, 1e-12),
+        "{pr:?}"
+    );
+    assert!(close(pr.heading, 0.0, 1e-12) && !pr.beyond_ends, "{pr:?}");
+    assert!(pm.project_if_contained(a0, &Point::new(30.0, 2.0)).is_none());
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let e0 = idx(&pm.map, "E_in0");
+    let pr = pm.project_if_contained(e0, &Point::new(30.0, 5.0)).unwrap();
+    assert!(
+        close(pr.s, 20.0, 1e-12) && close(pr.lateral, -0.2, 1e-12),
+        "{pr:?}"
+    );
+    assert!(close(pr.heading.abs(), PI, 1e-12), "{pr:?}");
+}
+
+#[test]
+fn seeded_dist_along_route_looks_at_the_next_lane_at_negative_coordinates() {
+    // K runs east from (−50, 0) to (−5, 0), then J north-west from (−5, 0) to (−25, 20). The
+    // point (−4.5, 1) lies past K's end, √1.25 = 1.118 m from it (within K's half width), but
+    // 30 / √800 = 1.061 m from J, 0.5 / √2 m along it: dist_along = 45 + √2 / 4 whichever
+    // lane the search starts from.
+    let mut ls = vec![
+        lane("K", straight((-50.0, 0.0), (-5.0, 0.0), 4), W),
+        lane("J", straight((-5.0, 0.0), (-25.0, 20.0), 4), W),
+    ];
+    ls[0].successors.push(1);
+    let map = finish(MapSource::SumoNet, ls);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: -15.0,
+        y: 10.0,
+        radius: None,
+        types: vec![GoalType::TurnLeft],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(0, 0).unwrap();
+    assert_eq!(gr.route.lanes, vec![0, 1]);
+    assert_eq!(gr.lane_offsets, vec![0.0, 45.0]);
+    let p = Point::new(-4.5, 1.0);
+    let want = 45.0 + 2f64.sqrt() / 4.0;
+    assert!(close(pm.dist_along_route(gr, &p), want, 1e-12));
+    for seed in [None, Some(0), Some(1)] {
+        let d = pm.dist_along_route_seeded(gr, &p, seed, |l| {
+            grit_sumo::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, &p)
+        });
+        assert!(close(d, want, 1e-12), "seed {seed:?}: {d}");
+    }
+}
