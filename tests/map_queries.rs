@@ -626,3 +626,389 @@ fn several_goals_test_with_a_witness_lane_equals_the_count() {
     assert!(answers.iter().all(|&a| a > 500), "{answers:?}");
     assert!(by_witness > 1000, "{by_witness}");
 }
+
+/// A straight lane: name, start and end point.
+type StraightLane<'a> = (&'a str, (f64, f64), (f64, f64));
+
+/// A hand map of straight lanes linked by `(from, to)` lane indices.
+fn chain_map(lanes: &[StraightLane], links: &[(usize, usize)]) -> grit_sumo::map::LaneMap {
+    let mut ls: Vec<_> = lanes
+        .iter()
+        .map(|&(name, a, b)| lane(name, straight(a, b, 2), W))
+        .collect();
+    for &(f, t) in links {
+        ls[f].successors.push(t as u32);
+    }
+    finish(MapSource::SumoNet, ls)
+}
+
+#[test]
+fn dijkstra_settles_lanes_in_cost_order() {
+    // S (10 m) → P (10 m) → T (10 m) → U (10 m), and a detour S → Q (100 m) → T. Q is listed
+    // after P, so a heap that does not pop the cheapest lane first settles Q, then T at cost
+    // 55 + 55 = 110 and U from that. By hand: P = (10+10)/2 = 10, Q = (10+100)/2 = 55,
+    // T = 10 + 10 = 20 (via P), U = 20 + 10 = 30.
+    let map = chain_map(
+        &[
+            ("S", (0.0, 0.0), (10.0, 0.0)),
+            ("P", (10.0, 0.0), (20.0, 0.0)),
+            ("Q", (10.0, 8.0), (110.0, 8.0)),
+            ("T", (20.0, 0.0), (30.0, 0.0)),
+            ("U", (30.0, 0.0), (40.0, 0.0)),
+        ],
+        &[(0, 1), (0, 2), (1, 3), (2, 3), (3, 4)],
+    );
+    let r = shortest_route(&map, 0, 4).unwrap();
+    assert_eq!(r.lanes, vec![0, 1, 3, 4]);
+    assert_eq!(r.transitions, vec![Transition::Successor; 3]);
+    assert!(close(r.cost, 30.0, 1e-12), "{}", r.cost);
+    assert!(close(r.length2d, 40.0, 1e-12), "{}", r.length2d);
+    let sp = grit_sumo::map::route::shortest_paths(&map, 0);
+    for (l, want) in [(0, 0.0), (1, 10.0), (2, 55.0), (3, 20.0), (4, 30.0)] {
+        assert!(close(sp.cost[l], want, 1e-12), "lane {l}: {}", sp.cost[l]);
+    }
+}
+
+#[test]
+fn equal_cost_routes_keep_the_lane_popped_first() {
+    // S → X → T and S → Y → T, X and Y both 10 m: T costs 20 either way. S lists Y (index 2)
+    // before X (index 1); the heap pops equal costs in increasing lane index, so X reaches T
+    // first and keeps it (a later equal cost does not replace the predecessor).
+    let map = chain_map(
+        &[
+            ("S", (0.0, 0.0), (10.0, 0.0)),
+            ("X", (10.0, 0.0), (20.0, 0.0)),
+            ("Y", (10.0, 6.0), (20.0, 6.0)),
+            ("T", (20.0, 0.0), (30.0, 0.0)),
+        ],
+        &[(0, 2), (0, 1), (1, 3), (2, 3)],
+    );
+    let r = shortest_route(&map, 0, 3).unwrap();
+    assert_eq!(r.lanes, vec![0, 1, 3]);
+    assert!(close(r.cost, 20.0, 1e-12), "{}", r.cost);
+}
+
+#[test]
+fn routes_from_or_to_an_unknown_lane_are_none() {
+    let (map, _) = two_lane_road();
+    let n = map.lanes.len() as u32;
+    assert!(shortest_route(&map, n, 0).is_none());
+    assert!(shortest_route(&map, 0, n).is_none());
+    assert!(shortest_route(&map, n + 7, n).is_none());
+    assert!(
+        shortest_route(&map, 0, 1).is_none(),
+        "A0 → A1 crosses a solid line"
+    );
+}
+
+#[test]
+fn lateral_neighbours_are_found_from_either_lane() {
+    // Neighbour relations recorded on one lane only (a map `problems()` calls asymmetric, but
+    // accepts): L0's left is L1 (L1 has no right), L2's right is L3 (L3 has no left). Each
+    // pair is a lateral neighbour in both argument orders; other pairs are not.
+    let mut ls = vec![
+        lane("L0", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("L1", straight((0.0, 3.2), (20.0, 3.2), 2), W),
+        lane("L2", straight((0.0, 20.0), (20.0, 20.0), 2), W),
+        lane("L3", straight((0.0, 16.8), (20.0, 16.8), 2), W),
+    ];
+    let nb = |lane| {
+        Some(grit_sumo::map::Neighbour {
+            lane,
+            change_allowed: true,
+        })
+    };
+    ls[0].left = nb(1);
+    ls[2].right = nb(3);
+    let map = finish(MapSource::SumoNet, ls);
+    use grit_sumo::map::route::is_lateral_neighbour;
+    for (a, b) in [(0, 1), (1, 0), (2, 3), (3, 2)] {
+        assert!(is_lateral_neighbour(&map, a, b), "{a} {b}");
+    }
+    for (a, b) in [(0, 2), (2, 0), (1, 3), (3, 1), (0, 3), (1, 2), (0, 0)] {
+        assert!(!is_lateral_neighbour(&map, a, b), "{a} {b}");
+    }
+}
+
+/// Two parallel 20 m lanes along +x, 3.2 m wide, centrelines at y = 0 and y = 2: their areas
+/// overlap in the strip 0.4 ≤ y ≤ 1.6 (24 m², centroid (10, 1)). Conflicts from
+/// [`LaneMap::new`] (the hand-map helper `finish` replaces them). Two-point centrelines and
+/// borders: the smallest lanes that have an area polygon.
+fn overlapping_pair(a_left: bool, b_right: bool) -> grit_sumo::map::LaneMap {
+    let mut ls = vec![
+        lane("A", straight((0.0, 0.0), (20.0, 0.0), 1), W),
+        lane("B", straight((0.0, 2.0), (20.0, 2.0), 1), W),
+    ];
+    let nb = |lane| {
+        Some(grit_sumo::map::Neighbour {
+            lane,
+            change_allowed: false,
+        })
+    };
+    if a_left {
+        ls[0].left = nb(1);
+    }
+    if b_right {
+        ls[1].right = nb(0);
+    }
+    grit_sumo::map::LaneMap::new(MapSource::SumoNet, Default::default(), ls).unwrap()
+}
+
+#[test]
+fn overlapping_lanes_conflict_unless_either_names_the_other_a_neighbour() {
+    use grit_sumo::map::ConflictKind;
+    let map = overlapping_pair(false, false);
+    for (me, other) in [(0usize, 1u32), (1, 0)] {
+        let cs = &map.conflicts[me];
+        assert_eq!(cs.len(), 1, "lane {me}: {cs:?}");
+        let c = &cs[0];
+        assert_eq!((c.other, c.kind), (other, ConflictKind::Overlap));
+        assert!(
+            close(c.point.x, 10.0, 1e-9) && close(c.point.y, 1.0, 1e-9),
+            "{:?}",
+            c.point
+        );
+        assert!(
+            close(c.s_self, 10.0, 1e-9) && close(c.s_other, 10.0, 1e-9),
+            "{c:?}"
+        );
+    }
+    // Lateral neighbours share a border: no overlap, whichever lane records the relation.
+    for (a_left, b_right) in [(true, false), (false, true), (true, true)] {
+        let map = overlapping_pair(a_left, b_right);
+        assert!(
+            map.conflicts.iter().all(|c| c.is_empty()),
+            "{a_left} {b_right}: {:?}",
+            map.conflicts
+        );
+    }
+}
+
+#[test]
+fn a_lane_starting_on_another_centreline_crosses_it_there() {
+    // "stub" starts at (5, 0), in the middle of "main" (0, 0) → (10, 0), and runs north: the
+    // touch is an end point of one centreline only, so it is a crossing, at arc 5 on main and
+    // 0 on stub. Both index orders (each lane's start is then the start of a segment of the
+    // first or of the second centreline compared).
+    use grit_sumo::map::ConflictKind;
+    for stub_first in [false, true] {
+        let main = lane("main", straight((0.0, 0.0), (10.0, 0.0), 2), W);
+        let stub = lane("stub", straight((5.0, 0.0), (5.0, 10.0), 2), W);
+        let (ls, m, s) = if stub_first {
+            (vec![stub, main], 1usize, 0usize)
+        } else {
+            (vec![main, stub], 0, 1)
+        };
+        let map = grit_sumo::map::LaneMap::new(MapSource::SumoNet, Default::default(), ls).unwrap();
+        for (me, other, s_self, s_other) in [(m, s, 5.0, 0.0), (s, m, 0.0, 5.0)] {
+            let cs = &map.conflicts[me];
+            assert_eq!(cs.len(), 1, "stub first {stub_first}, lane {me}: {cs:?}");
+            let c = &cs[0];
+            assert_eq!((c.other as usize, c.kind), (other, ConflictKind::Crossing));
+            assert!(
+                close(c.point.x, 5.0, 1e-12) && close(c.point.y, 0.0, 1e-12),
+                "{:?}",
+                c.point
+            );
+            assert!(
+                close(c.s_self, s_self, 1e-12) && close(c.s_other, s_other, 1e-12),
+                "{c:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn lateral_sign_on_lanes_away_from_the_origin() {
+    // A1 runs east at y = 3.2, E_in0 west at y = 4.8: left is north on A1, south on E_in0.
+    let (map, _) = two_lane_road();
+    let a1 = &map.lanes[idx(&map, "A1") as usize].centreline;
+    let p = project(a1, &Point::new(30.0, 3.0));
+    assert!(close(p.s, 30.0, 1e-12) && close(p.lateral, -0.2, 1e-12), "{p:?}");
+    let p = project(a1, &Point::new(30.0, 4.0));
+    assert!(close(p.lateral, 0.8, 1e-12), "{p:?}");
+    let (map, _) = t_junction();
+    let e0 = &map.lanes[idx(&map, "E_in0") as usize].centreline;
+    // E_in0 starts at x = 50: arc 20 at x = 30.
+    let p = project(e0, &Point::new(30.0, 5.0));
+    assert!(close(p.s, 20.0, 1e-12) && close(p.lateral, -0.2, 1e-12), "{p:?}");
+    let p = project(e0, &Point::new(30.0, 3.8));
+    assert!(close(p.lateral, 1.0, 1e-12), "{p:?}");
+}
+
+#[test]
+fn a_point_abeam_the_first_vertex_is_not_before_the_lane() {
+    // Exactly abeam A0's start (arc 0) is on the lane, not before it; a hair before is.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let p = Point::new(0.0, 1.0);
+    let pr = pm.project(a0, &p);
+    assert!(close(pr.s, 0.0, 0.0) && close(pr.lateral, 1.0, 1e-12), "{pr:?}");
+    assert!(!pr.beyond_ends, "{pr:?}");
+    assert!(pm.contains(a0, &p));
+    assert_eq!(pm.lane_distance(a0, &p, &pr), 0.0);
+    let q = Point::new(-1e-9, 1.0);
+    let pr = pm.project(a0, &q);
+    assert!(pr.beyond_ends && pr.s < 0.0, "{pr:?}");
+    assert!(!pm.contains(a0, &q));
+}
+
+#[test]
+fn lanelet2_lane_distance_is_the_distance_to_the_polygon() {
+    // A Lanelet2 lane with two-point borders at y = ±1.5, x 0 → 20: from outside, the distance
+    // to the nearest border segment or end cap (not to a vertex).
+    let mut l = lane("L", straight((0.0, 0.0), (20.0, 0.0), 1), 3.0);
+    l.left_border = vec![Point::new(0.0, 1.5), Point::new(20.0, 1.5)];
+    l.right_border = vec![Point::new(0.0, -1.5), Point::new(20.0, -1.5)];
+    let map = finish(MapSource::Lanelet2, vec![l]);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 15.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    for (x, y, want) in [
+        (10.0, 4.0, 2.5),  // beside the left border
+        (8.0, -2.0, 0.5),  // beside the right border
+        (-2.0, 0.5, 2.0),  // before the start cap
+        (23.0, -1.0, 3.0), // past the end cap
+        (10.0, 1.0, 0.0),  // inside
+        (23.0, 5.5, 5.0),  // beyond the corner (20, 1.5): a 3-4-5 triangle
+    ] {
+        let p = Point::new(x, y);
+        let d = pm.lane_distance(0, &p, &pm.project(0, &p));
+        assert!(close(d, want, 1e-12), "({x}, {y}): {d}");
+    }
+}
+
+#[test]
+fn a_lane_with_an_axis_parallel_segment_is_a_candidate_for_headings_along_it() {
+    // "bend": 20 m east, then 20 m at 30° (to (20 + 10√3, 10)); and the same turned by 90°
+    // (20 m north, then 20 m at 120°). On the first segment the lane heading is 0 (π/2), so a
+    // heading of −0.7 rad from it (inside π/4, but 1.22 rad off the second segment) makes the
+    // lane a candidate.
+    let r3 = 3f64.sqrt();
+    let turn = |(x, y): (f64, f64), quarter: bool| if quarter { (-y, x) } else { (x, y) };
+    for quarter in [false, true] {
+        let base = if quarter { PI / 2.0 } else { 0.0 };
+        let pts = [(0.0, 0.0), (20.0, 0.0), (20.0 + 10.0 * r3, 10.0)]
+            .map(|q| {
+                let (x, y) = turn(q, quarter);
+                Point::new(x, y)
+            })
+            .to_vec();
+        let map = finish(MapSource::SumoNet, vec![lane("bend", pts, W)]);
+        let (gx, gy) = turn((30.0, 10.0 / r3), quarter);
+        let goals = vec![grit_sumo::scenario::Goal {
+            name: "G".into(),
+            x: gx,
+            y: gy,
+            radius: None,
+            types: vec![GoalType::StraightOn],
+        }];
+        let pm = PreparedMap::new(map, &goals).unwrap();
+        let (px, py) = turn((10.0, 0.5), quarter);
+        let p = Point::new(px, py);
+        for dh in [-0.7, 0.7, 0.0] {
+            let c = pm.candidate_lanes(&p, base + dh);
+            assert_eq!(c.len(), 1, "quarter {quarter}, heading {dh}: {c:?}");
+            assert!(close(c[0].angle, dh, 1e-12) && c[0].distance == 0.0, "{c:?}");
+            assert!(close(c[0].projection.s, 10.0, 1e-12), "{c:?}");
+        }
+        assert!(pm.candidate_lanes(&p, base - 0.8).is_empty());
+    }
+}
+
+#[test]
+fn lanes_to_cross_keep_counting_after_a_yield_lane_with_one_successor() {
+    // In → Y1 (yields) → Y2 → Out (goal), and X (from Xin, 20 m) crossing Y2 at (25, 0), 10 m
+    // along X. Y2 has a single predecessor, so the crossed state set at Y1 holds there: X is a
+    // lane to cross at 10 m, and Xin is watched at 10 + 20 = 30 m.
+    let mut ls = vec![
+        lane("In", straight((0.0, 0.0), (10.0, 0.0), 2), W),
+        lane("Y1", straight((10.0, 0.0), (20.0, 0.0), 2), W),
+        lane("Y2", straight((20.0, 0.0), (30.0, 0.0), 2), W),
+        lane("Out", straight((30.0, 0.0), (40.0, 0.0), 2), W),
+        lane("X", straight((25.0, -10.0), (25.0, 10.0), 2), W),
+        lane("Xin", straight((25.0, -30.0), (25.0, -10.0), 2), W),
+    ];
+    for (f, t) in [(0, 1), (1, 2), (2, 3), (5, 4)] {
+        ls[f].successors.push(t);
+    }
+    ls[1].yields = true;
+    let map = finish(MapSource::SumoNet, ls);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 35.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(0, 0).unwrap();
+    assert_eq!(gr.route.lanes, vec![0, 1, 2, 3]);
+    let got = |v: &[grit_sumo::map::OncomingLane]| v.iter().map(|w| (w.lane, w.offset)).collect::<Vec<_>>();
+    assert_eq!(got(&gr.crossings), vec![(4, 10.0)]);
+    assert_eq!(got(&gr.oncoming), vec![(4, 10.0), (5, 30.0)]);
+}
+
+#[test]
+fn project_if_contained_gives_the_projection_with_the_lane_heading() {
+    // A0 runs east (heading 0) at y = 0, E_in0 west (heading π) at y = 4.8; both 3.2 m wide.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let pr = pm.project_if_contained(a0, &Point::new(30.0, 1.0)).unwrap();
+    assert!(
+        close(pr.s, 30.0, 1e-12) && close(pr.lateral, 1.0, 1e-12),
+        "{pr:?}"
+    );
+    assert!(close(pr.heading, 0.0, 1e-12) && !pr.beyond_ends, "{pr:?}");
+    assert!(pm.project_if_contained(a0, &Point::new(30.0, 2.0)).is_none());
+    let (map, goals) = t_junction();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let e0 = idx(&pm.map, "E_in0");
+    let pr = pm.project_if_contained(e0, &Point::new(30.0, 5.0)).unwrap();
+    assert!(
+        close(pr.s, 20.0, 1e-12) && close(pr.lateral, -0.2, 1e-12),
+        "{pr:?}"
+    );
+    assert!(close(pr.heading.abs(), PI, 1e-12), "{pr:?}");
+}
+
+#[test]
+fn seeded_dist_along_route_looks_at_the_next_lane_at_negative_coordinates() {
+    // K runs east from (−50, 0) to (−5, 0), then J north-west from (−5, 0) to (−25, 20). The
+    // point (−4.5, 1) lies past K's end, √1.25 = 1.118 m from it (within K's half width), but
+    // 30 / √800 = 1.061 m from J, 0.5 / √2 m along it: dist_along = 45 + √2 / 4 whichever
+    // lane the search starts from.
+    let mut ls = vec![
+        lane("K", straight((-50.0, 0.0), (-5.0, 0.0), 4), W),
+        lane("J", straight((-5.0, 0.0), (-25.0, 20.0), 4), W),
+    ];
+    ls[0].successors.push(1);
+    let map = finish(MapSource::SumoNet, ls);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: -15.0,
+        y: 10.0,
+        radius: None,
+        types: vec![GoalType::TurnLeft],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let gr = pm.route(0, 0).unwrap();
+    assert_eq!(gr.route.lanes, vec![0, 1]);
+    assert_eq!(gr.lane_offsets, vec![0.0, 45.0]);
+    let p = Point::new(-4.5, 1.0);
+    let want = 45.0 + 2f64.sqrt() / 4.0;
+    assert!(close(pm.dist_along_route(gr, &p), want, 1e-12));
+    for seed in [None, Some(0), Some(1)] {
+        let d = pm.dist_along_route_seeded(gr, &p, seed, |l| {
+            grit_sumo::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, &p)
+        });
+        assert!(close(d, want, 1e-12), "seed {seed:?}: {d}");
+    }
+}
