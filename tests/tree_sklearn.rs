@@ -384,3 +384,67 @@ fn grit_likelihoods_from_sklearn_arrays_match_ours() {
         }
     }
 }
+
+/// `(feature, threshold, left, right)` of each node, `None` for leaves.
+fn splits(t: &cart::CartTree) -> Vec<Option<(usize, f64, usize, usize)>> {
+    t.nodes
+        .iter()
+        .map(|n| n.split.map(|s| (s.feature, s.threshold, s.left, s.right)))
+        .collect()
+}
+
+/// No class weighting, Gini, no depth limit (sklearn's defaults).
+fn unit_weights() -> TreeParams {
+    TreeParams::new()
+        .criterion(Criterion::Gini)
+        .class_weight(ClassWeight::None)
+        .max_depth(None)
+}
+
+#[test]
+fn a_split_without_improvement_is_taken_as_sklearn_takes_it() {
+    // XOR on two binary features: every root split leaves both children 50/50 (improvement
+    // exactly 0), and sklearn still splits (`is_leaf = improvement + EPSILON <
+    // min_impurity_decrease`, 0 by default), so depth 2 fits XOR exactly.
+    // Rows (x0, x1) → y: (0,0) F, (0,1) T, (1,0) T, (1,1) F.
+    let x = [0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0];
+    let y = [false, true, true, false];
+    for (c, root_impurity) in [(Criterion::Entropy, 1.0), (Criterion::Gini, 0.5)] {
+        let p = unit_weights().criterion(c).check().unwrap();
+        let t = cart::fit(&x, 2, &y, None, &p).unwrap();
+        // The root's two candidate splits tie; the lowest feature index wins. Below it,
+        // feature 0 is constant and feature 1 separates the classes.
+        assert_eq!(
+            splits(&t),
+            vec![
+                Some((0, 0.5, 1, 4)),
+                Some((1, 0.5, 2, 3)),
+                None,
+                None,
+                Some((1, 0.5, 5, 6)),
+                None,
+                None
+            ],
+            "{c:?}"
+        );
+        let sums: Vec<[f64; 2]> = t.nodes.iter().map(|n| n.class_weight_sums).collect();
+        assert_eq!(
+            sums,
+            vec![
+                [2.0, 2.0],
+                [1.0, 1.0],
+                [1.0, 0.0],
+                [0.0, 1.0],
+                [1.0, 1.0],
+                [0.0, 1.0],
+                [1.0, 0.0]
+            ]
+        );
+        // The children of the root are as impure as the root (50/50).
+        for k in [0, 1, 4] {
+            assert_eq!(t.nodes[k].impurity, root_impurity, "{c:?} node {k}");
+        }
+        assert_eq!(t.depth(), 2);
+        assert_eq!(t.n_leaves(), 4);
+    }
+}
