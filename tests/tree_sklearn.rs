@@ -448,3 +448,20 @@ fn a_split_without_improvement_is_taken_as_sklearn_takes_it() {
         assert_eq!(t.n_leaves(), 4);
     }
 }
+
+#[test]
+fn a_split_whose_improvement_rounds_below_zero_is_taken() {
+    // One feature: at x = 0 one sample of each class, at x = 1 four of each (unit weights).
+    // The only split leaves both children 50/50, an improvement of exactly 0 that f64
+    // computes as (10/10)·(1 − 0.8·1 − 0.2·1) = 0.19999999999999996 − 0.2 ≈ −5.6e−17
+    // (entropy), or 0.5 − 0.4 − 0.1 ≈ −2.8e−17 (Gini). sklearn's leaf rule
+    // `improvement + EPSILON < min_impurity_decrease` (0) absorbs that: the root is split.
+    let x = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let y = [false, true, false, false, false, false, true, true, true, true];
+    for c in [Criterion::Entropy, Criterion::Gini] {
+        let t = cart::fit(&x, 1, &y, None, &unit_weights().criterion(c).check().unwrap()).unwrap();
+        assert_eq!(splits(&t), vec![Some((0, 0.5, 1, 2)), None, None], "{c:?}");
+        let n: Vec<usize> = t.nodes.iter().map(|n| n.n_node_samples).collect();
+        assert_eq!(n, vec![10, 2, 8], "{c:?}");
+    }
+}
