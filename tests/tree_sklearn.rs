@@ -465,3 +465,52 @@ fn a_split_whose_improvement_rounds_below_zero_is_taken() {
         assert_eq!(n, vec![10, 2, 8], "{c:?}");
     }
 }
+
+#[test]
+fn min_samples_split_keeps_smaller_impure_nodes_leaves() {
+    // One feature 0..4 with labels F T F F T, Gini, unit weights. Root proxies
+    // −(W_L·G_L + W_R·G_R) by split position: after 1: −(0 + 4·1/2) = −2; after 2, 3: −7/3;
+    // after 4: −(4·3/8 + 0) = −3/2, the best: threshold 3.5, left child F T F F (4 samples,
+    // Gini 3/8). That child's best split is after its 2nd value (−(2·1/2 + 0) = −1 against
+    // −4/3), threshold 1.5, giving F T (2 samples) and F F.
+    let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+    let y = [false, true, false, false, true];
+    let fit = |mss: usize| {
+        cart::fit(
+            &x,
+            1,
+            &y,
+            None,
+            &unit_weights().min_samples_split(mss).check().unwrap(),
+        )
+        .unwrap()
+    };
+    // min_samples_split 2 (sklearn's default): split down to pure leaves.
+    assert_eq!(
+        splits(&fit(2)),
+        vec![
+            Some((0, 3.5, 1, 6)),
+            Some((0, 1.5, 2, 5)),
+            Some((0, 0.5, 3, 4)),
+            None,
+            None,
+            None,
+            None
+        ]
+    );
+    // 3 or 4: the 2-sample node stays a leaf.
+    for mss in [3, 4] {
+        assert_eq!(
+            splits(&fit(mss)),
+            vec![Some((0, 3.5, 1, 4)), Some((0, 1.5, 2, 3)), None, None, None],
+            "min_samples_split {mss}"
+        );
+    }
+    // 5: the 4-sample node too, impure as it is.
+    let t = fit(5);
+    assert_eq!(splits(&t), vec![Some((0, 3.5, 1, 2)), None, None]);
+    assert_eq!(t.nodes[1].n_node_samples, 4);
+    assert_eq!(t.nodes[1].impurity, 0.375);
+    // 6: more than the root has; the root is a leaf.
+    assert_eq!(splits(&fit(6)), vec![None]);
+}
