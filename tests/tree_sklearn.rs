@@ -514,3 +514,39 @@ fn min_samples_split_keeps_smaller_impure_nodes_leaves() {
     // 6: more than the root has; the root is a leaf.
     assert_eq!(splits(&fit(6)), vec![None]);
 }
+
+#[test]
+fn bad_weights_and_shapes_are_errors() {
+    use grit_sumo::tree::TreeError;
+    let p = unit_weights().check().unwrap();
+    let (x, y) = ([0.0, 1.0], [false, true]);
+    let data_err = |r: Result<cart::CartTree, TreeError>| matches!(r, Err(TreeError::Data(_)));
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[0.0, 0.0]), &p)),
+        "no positive weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, -1.0]), &p)),
+        "negative weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, f64::NAN]), &p)),
+        "NaN weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, f64::INFINITY]), &p)),
+        "infinite weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0]), &p)),
+        "one weight for two samples"
+    );
+    assert!(data_err(cart::fit(&x, 0, &y, None, &p)), "no features");
+    assert!(data_err(cart::fit(&[], 1, &[], None, &p)), "no samples");
+    assert!(
+        data_err(cart::fit(&[0.0, f64::INFINITY], 1, &y, None, &p)),
+        "infinite value"
+    );
+    // A weight of 0 beside a positive one is fine, and so is the largest f32.
+    assert!(cart::fit(&[0.0, f32::MAX as f64], 1, &y, Some(&[0.0, 1.0]), &p).is_ok());
+}
