@@ -550,3 +550,25 @@ fn bad_weights_and_shapes_are_errors() {
     // A weight of 0 beside a positive one is fine, and so is the largest f32.
     assert!(cart::fit(&[0.0, f32::MAX as f64], 1, &y, Some(&[0.0, 1.0]), &p).is_ok());
 }
+
+#[test]
+fn pruning_parameters_outside_the_reals_are_refused() {
+    for a in [f64::INFINITY, f64::NAN, -0.5] {
+        assert!(TreeParams::new().ccp_alpha(a).check().is_err(), "ccp_alpha {a}");
+    }
+    for a in [0.0, 0.25, f64::MAX] {
+        let v = TreeParams::new().ccp_alpha(a).check().unwrap();
+        assert_eq!(v.ccp_alpha(), a);
+    }
+    let v = TreeParams::new()
+        .min_samples_leaf(1)
+        .min_samples_split(2)
+        .max_depth(Some(1))
+        .check()
+        .unwrap();
+    assert_eq!(
+        (v.min_samples_leaf(), v.min_samples_split(), v.max_depth()),
+        (1, 2, Some(1))
+    );
+    assert!(TreeParams::new().max_depth(None).check().is_ok());
+}
