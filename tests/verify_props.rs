@@ -1004,3 +1004,38 @@ fn counterexample_probabilities_are_shown_when_prior_times_likelihood_underflows
     );
     assert!(!c.table(false).contains("NaN"), "{}", c.table(false));
 }
+
+/// Instantiates the propositions of `text` (one per line) on `m` in the reference domain.
+fn user_props(m: &GritModel, text: &str) -> Vec<Proposition> {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("u.props");
+    std::fs::write(&f, text).unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(m, &f, u, Domain::Reference).unwrap());
+    }
+    props
+}
+
+#[test]
+fn a_strict_bound_stays_strict_when_a_weak_one_at_the_same_value_follows() {
+    // ¬Ψ bounds the speed below by 1 twice, strictly and not (speed = 1 is speed ≥ 1 and
+    // speed ≤ 1): whichever comes first, the strict bound holds, so with speed ≤ 1 no speed
+    // fits (verified, as z3 says). Non-strict bounds on both sides leave exactly 1.
+    let m = model(&[(0, StraightOn, 1.0, leaf(0.5))]);
+    let props = user_props(
+        &m,
+        "gt_eq: forall A: speed > 1 => speed != 1\n\
+         gt_ge_le: forall A: speed > 1 and speed >= 1 => speed > 1 or speed < 1\n\
+         ge_gt_le: forall A: speed >= 1 and speed > 1 => speed > 1 or speed < 1\n\
+         ge_le: forall A: speed >= 1 and speed <= 1 => speed != 1\n",
+    );
+    assert_eq!(props.len(), 4);
+    assert_eq!(decide_all(&m, &props), vec![true, true, true, false]);
+    let native = run(&m, &props[3..], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!("{:?}", native[0].status)
+    };
+    assert_eq!(c.columns[0].features[SPEED], 1.0);
+}
