@@ -1039,3 +1039,40 @@ fn a_strict_bound_stays_strict_when_a_weak_one_at_the_same_value_follows() {
     };
     assert_eq!(c.columns[0].features[SPEED], 1.0);
 }
+
+#[test]
+fn counterexamples_inside_open_intervals() {
+    // ¬Ψ bounds the speed to an interval with a strict end; the native witness lies inside:
+    // not 0 when 0 is the excluded end, the midpoint of a bounded interval that neither 0
+    // nor lo + 1 lies in, hi − 1 below a strict upper bound, lo + 1 above a strict lower
+    // one; the float next to the end when the interval holds no other (1 < x ≤ next float
+    // above 1), or when hi − 1 rounds to hi (x < −1e17).
+    let m = model(&[(0, StraightOn, 1.0, leaf(0.5))]);
+    let props = user_props(
+        &m,
+        "neg: forall A: speed < 0 => speed <= -1\n\
+         below: forall A: speed < 0 => false\n\
+         above: forall A: speed > 0 => false\n\
+         narrow: forall A: speed > 2 => speed >= 2.5\n\
+         tiny: forall A: speed > 1 => speed > 1.0000000000000002\n\
+         huge: forall A: speed < -100000000000000000 => false\n",
+    );
+    assert_eq!(props.len(), 6);
+    // z3 agrees on the first four (the last two have ends one float apart or beyond 2^53).
+    assert_eq!(decide_all(&m, &props[..4]), vec![false; 4]);
+    let native = run(&m, &props, &mut NativeBackend).unwrap();
+    let speeds: Vec<f64> = native
+        .iter()
+        .map(|v| match &v.status {
+            Status::Violated(c) => {
+                assert!(c.replay_ok, "{}", v.name);
+                c.columns[0].features[SPEED]
+            }
+            other => panic!("{}: {other:?}", v.name),
+        })
+        .collect();
+    assert_eq!(
+        speeds,
+        vec![-0.5, -1.0, 1.0, 2.25, 1f64.next_up(), (-1e17f64).next_down()]
+    );
+}
