@@ -1076,3 +1076,24 @@ fn counterexamples_inside_open_intervals() {
         vec![-0.5, -1.0, 1.0, 2.25, 1f64.next_up(), (-1e17f64).next_down()]
     );
 }
+
+#[test]
+fn the_likelihood_of_a_later_goal_and_time_point_is_its_own() {
+    // L[B] and L[B@t1] are instances (scene 0, slot 1) and (scene 1, slot 1) of a two-slot
+    // query. G0's leaves are 0.25, 0.875 and 0.1, G1's 0.75, 0.4 and 0.05: L > 0.06 fails for
+    // B = G1 only.
+    let m = lane_model(true);
+    let props = user_props(
+        &m,
+        "now: forall A, B: L[B] > 0.06\n\
+         later: forall A, B: L[B@t1] > 0.06\n",
+    );
+    let names: Vec<&str> = props.iter().map(|p| p.query.name.as_str()).collect();
+    assert_eq!(props.len(), 4, "{names:?}");
+    // (A, B) = (G0, G1), then (G1, G0).
+    assert_eq!(
+        decide_all(&m, &props),
+        vec![false, true, false, true],
+        "{names:?}"
+    );
+}
