@@ -1097,3 +1097,29 @@ fn the_likelihood_of_a_later_goal_and_time_point_is_its_own() {
         "{names:?}"
     );
 }
+
+#[test]
+fn native_search_for_a_posterior_covers_only_its_time_point() {
+    // Family 1 at t15 (P over the two goals at t15): the search takes the two trees of t15,
+    // as at t0, so it is decided within 64 nodes and as at t0 (violated for G0 against G1,
+    // verified the other way round).
+    use grit_sumo::verify::native::decide_with_budget;
+    use grit_sumo::verify::Outcome;
+    let m = lane_model(true);
+    let props = user_props(
+        &m,
+        "early: forall A, B: in_correct_lane[A] and not in_correct_lane[B] => P[A] > P[B]\n\
+         late: forall A, B: in_correct_lane[A@t15] and not in_correct_lane[B@t15] => P[A@t15] > P[B@t15]\n",
+    );
+    assert_eq!(props.len(), 4);
+    assert_eq!(props[2].query.scenes, 16);
+    let kinds: Vec<&str> = props
+        .iter()
+        .map(|p| match decide_with_budget(&m, &p.query, 64).unwrap() {
+            Outcome::Verified => "verified",
+            Outcome::Violated(_) => "violated",
+            Outcome::Unknown(_) => "unknown",
+        })
+        .collect();
+    assert_eq!(kinds, vec!["violated", "verified", "violated", "verified"]);
+}
