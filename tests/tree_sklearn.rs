@@ -384,3 +384,191 @@ fn grit_likelihoods_from_sklearn_arrays_match_ours() {
         }
     }
 }
+
+/// `(feature, threshold, left, right)` of each node, `None` for leaves.
+fn splits(t: &cart::CartTree) -> Vec<Option<(usize, f64, usize, usize)>> {
+    t.nodes
+        .iter()
+        .map(|n| n.split.map(|s| (s.feature, s.threshold, s.left, s.right)))
+        .collect()
+}
+
+/// No class weighting, Gini, no depth limit (sklearn's defaults).
+fn unit_weights() -> TreeParams {
+    TreeParams::new()
+        .criterion(Criterion::Gini)
+        .class_weight(ClassWeight::None)
+        .max_depth(None)
+}
+
+#[test]
+fn a_split_without_improvement_is_taken_as_sklearn_takes_it() {
+    // XOR on two binary features: every root split leaves both children 50/50 (improvement
+    // exactly 0), and sklearn still splits (`is_leaf = improvement + EPSILON <
+    // min_impurity_decrease`, 0 by default), so depth 2 fits XOR exactly.
+    // Rows (x0, x1) → y: (0,0) F, (0,1) T, (1,0) T, (1,1) F.
+    let x = [0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 1.0];
+    let y = [false, true, true, false];
+    for (c, root_impurity) in [(Criterion::Entropy, 1.0), (Criterion::Gini, 0.5)] {
+        let p = unit_weights().criterion(c).check().unwrap();
+        let t = cart::fit(&x, 2, &y, None, &p).unwrap();
+        // The root's two candidate splits tie; the lowest feature index wins. Below it,
+        // feature 0 is constant and feature 1 separates the classes.
+        assert_eq!(
+            splits(&t),
+            vec![
+                Some((0, 0.5, 1, 4)),
+                Some((1, 0.5, 2, 3)),
+                None,
+                None,
+                Some((1, 0.5, 5, 6)),
+                None,
+                None
+            ],
+            "{c:?}"
+        );
+        let sums: Vec<[f64; 2]> = t.nodes.iter().map(|n| n.class_weight_sums).collect();
+        assert_eq!(
+            sums,
+            vec![
+                [2.0, 2.0],
+                [1.0, 1.0],
+                [1.0, 0.0],
+                [0.0, 1.0],
+                [1.0, 1.0],
+                [0.0, 1.0],
+                [1.0, 0.0]
+            ]
+        );
+        // The children of the root are as impure as the root (50/50).
+        for k in [0, 1, 4] {
+            assert_eq!(t.nodes[k].impurity, root_impurity, "{c:?} node {k}");
+        }
+        assert_eq!(t.depth(), 2);
+        assert_eq!(t.n_leaves(), 4);
+    }
+}
+
+#[test]
+fn a_split_whose_improvement_rounds_below_zero_is_taken() {
+    // One feature: at x = 0 one sample of each class, at x = 1 four of each (unit weights).
+    // The only split leaves both children 50/50, an improvement of exactly 0 that f64
+    // computes as (10/10)·(1 − 0.8·1 − 0.2·1) = 0.19999999999999996 − 0.2 ≈ −5.6e−17
+    // (entropy), or 0.5 − 0.4 − 0.1 ≈ −2.8e−17 (Gini). sklearn's leaf rule
+    // `improvement + EPSILON < min_impurity_decrease` (0) absorbs that: the root is split.
+    let x = [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0];
+    let y = [false, true, false, false, false, false, true, true, true, true];
+    for c in [Criterion::Entropy, Criterion::Gini] {
+        let t = cart::fit(&x, 1, &y, None, &unit_weights().criterion(c).check().unwrap()).unwrap();
+        assert_eq!(splits(&t), vec![Some((0, 0.5, 1, 2)), None, None], "{c:?}");
+        let n: Vec<usize> = t.nodes.iter().map(|n| n.n_node_samples).collect();
+        assert_eq!(n, vec![10, 2, 8], "{c:?}");
+    }
+}
+
+#[test]
+fn min_samples_split_keeps_smaller_impure_nodes_leaves() {
+    // One feature 0..4 with labels F T F F T, Gini, unit weights. Root proxies
+    // −(W_L·G_L + W_R·G_R) by split position: after 1: −(0 + 4·1/2) = −2; after 2, 3: −7/3;
+    // after 4: −(4·3/8 + 0) = −3/2, the best: threshold 3.5, left child F T F F (4 samples,
+    // Gini 3/8). That child's best split is after its 2nd value (−(2·1/2 + 0) = −1 against
+    // −4/3), threshold 1.5, giving F T (2 samples) and F F.
+    let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+    let y = [false, true, false, false, true];
+    let fit = |mss: usize| {
+        cart::fit(
+            &x,
+            1,
+            &y,
+            None,
+            &unit_weights().min_samples_split(mss).check().unwrap(),
+        )
+        .unwrap()
+    };
+    // min_samples_split 2 (sklearn's default): split down to pure leaves.
+    assert_eq!(
+        splits(&fit(2)),
+        vec![
+            Some((0, 3.5, 1, 6)),
+            Some((0, 1.5, 2, 5)),
+            Some((0, 0.5, 3, 4)),
+            None,
+            None,
+            None,
+            None
+        ]
+    );
+    // 3 or 4: the 2-sample node stays a leaf.
+    for mss in [3, 4] {
+        assert_eq!(
+            splits(&fit(mss)),
+            vec![Some((0, 3.5, 1, 4)), Some((0, 1.5, 2, 3)), None, None, None],
+            "min_samples_split {mss}"
+        );
+    }
+    // 5: the 4-sample node too, impure as it is.
+    let t = fit(5);
+    assert_eq!(splits(&t), vec![Some((0, 3.5, 1, 2)), None, None]);
+    assert_eq!(t.nodes[1].n_node_samples, 4);
+    assert_eq!(t.nodes[1].impurity, 0.375);
+    // 6: more than the root has; the root is a leaf.
+    assert_eq!(splits(&fit(6)), vec![None]);
+}
+
+#[test]
+fn bad_weights_and_shapes_are_errors() {
+    use grit_sumo::tree::TreeError;
+    let p = unit_weights().check().unwrap();
+    let (x, y) = ([0.0, 1.0], [false, true]);
+    let data_err = |r: Result<cart::CartTree, TreeError>| matches!(r, Err(TreeError::Data(_)));
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[0.0, 0.0]), &p)),
+        "no positive weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, -1.0]), &p)),
+        "negative weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, f64::NAN]), &p)),
+        "NaN weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0, f64::INFINITY]), &p)),
+        "infinite weight"
+    );
+    assert!(
+        data_err(cart::fit(&x, 1, &y, Some(&[1.0]), &p)),
+        "one weight for two samples"
+    );
+    assert!(data_err(cart::fit(&x, 0, &y, None, &p)), "no features");
+    assert!(data_err(cart::fit(&[], 1, &[], None, &p)), "no samples");
+    assert!(
+        data_err(cart::fit(&[0.0, f64::INFINITY], 1, &y, None, &p)),
+        "infinite value"
+    );
+    // A weight of 0 beside a positive one is fine, and so is the largest f32.
+    assert!(cart::fit(&[0.0, f32::MAX as f64], 1, &y, Some(&[0.0, 1.0]), &p).is_ok());
+}
+
+#[test]
+fn pruning_parameters_outside_the_reals_are_refused() {
+    for a in [f64::INFINITY, f64::NAN, -0.5] {
+        assert!(TreeParams::new().ccp_alpha(a).check().is_err(), "ccp_alpha {a}");
+    }
+    for a in [0.0, 0.25, f64::MAX] {
+        let v = TreeParams::new().ccp_alpha(a).check().unwrap();
+        assert_eq!(v.ccp_alpha(), a);
+    }
+    let v = TreeParams::new()
+        .min_samples_leaf(1)
+        .min_samples_split(2)
+        .max_depth(Some(1))
+        .check()
+        .unwrap();
+    assert_eq!(
+        (v.min_samples_leaf(), v.min_samples_split(), v.max_depth()),
+        (1, 2, Some(1))
+    );
+    assert!(TreeParams::new().max_depth(None).check().is_ok());
+}

@@ -1004,3 +1004,122 @@ fn counterexample_probabilities_are_shown_when_prior_times_likelihood_underflows
     );
     assert!(!c.table(false).contains("NaN"), "{}", c.table(false));
 }
+
+/// Instantiates the propositions of `text` (one per line) on `m` in the reference domain.
+fn user_props(m: &GritModel, text: &str) -> Vec<Proposition> {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("u.props");
+    std::fs::write(&f, text).unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(m, &f, u, Domain::Reference).unwrap());
+    }
+    props
+}
+
+#[test]
+fn a_strict_bound_stays_strict_when_a_weak_one_at_the_same_value_follows() {
+    // ¬Ψ bounds the speed below by 1 twice, strictly and not (speed = 1 is speed ≥ 1 and
+    // speed ≤ 1): whichever comes first, the strict bound holds, so with speed ≤ 1 no speed
+    // fits (verified, as z3 says). Non-strict bounds on both sides leave exactly 1.
+    let m = model(&[(0, StraightOn, 1.0, leaf(0.5))]);
+    let props = user_props(
+        &m,
+        "gt_eq: forall A: speed > 1 => speed != 1\n\
+         gt_ge_le: forall A: speed > 1 and speed >= 1 => speed > 1 or speed < 1\n\
+         ge_gt_le: forall A: speed >= 1 and speed > 1 => speed > 1 or speed < 1\n\
+         ge_le: forall A: speed >= 1 and speed <= 1 => speed != 1\n",
+    );
+    assert_eq!(props.len(), 4);
+    assert_eq!(decide_all(&m, &props), vec![true, true, true, false]);
+    let native = run(&m, &props[3..], &mut NativeBackend).unwrap();
+    let Status::Violated(c) = &native[0].status else {
+        panic!("{:?}", native[0].status)
+    };
+    assert_eq!(c.columns[0].features[SPEED], 1.0);
+}
+
+#[test]
+fn counterexamples_inside_open_intervals() {
+    // ¬Ψ bounds the speed to an interval with a strict end; the native witness lies inside:
+    // not 0 when 0 is the excluded end, the midpoint of a bounded interval that neither 0
+    // nor lo + 1 lies in, hi − 1 below a strict upper bound, lo + 1 above a strict lower
+    // one; the float next to the end when the interval holds no other (1 < x ≤ next float
+    // above 1), or when hi − 1 rounds to hi (x < −1e17).
+    let m = model(&[(0, StraightOn, 1.0, leaf(0.5))]);
+    let props = user_props(
+        &m,
+        "neg: forall A: speed < 0 => speed <= -1\n\
+         below: forall A: speed < 0 => false\n\
+         above: forall A: speed > 0 => false\n\
+         narrow: forall A: speed > 2 => speed >= 2.5\n\
+         tiny: forall A: speed > 1 => speed > 1.0000000000000002\n\
+         huge: forall A: speed < -100000000000000000 => false\n",
+    );
+    assert_eq!(props.len(), 6);
+    // z3 agrees on the first four (the last two have ends one float apart or beyond 2^53).
+    assert_eq!(decide_all(&m, &props[..4]), vec![false; 4]);
+    let native = run(&m, &props, &mut NativeBackend).unwrap();
+    let speeds: Vec<f64> = native
+        .iter()
+        .map(|v| match &v.status {
+            Status::Violated(c) => {
+                assert!(c.replay_ok, "{}", v.name);
+                c.columns[0].features[SPEED]
+            }
+            other => panic!("{}: {other:?}", v.name),
+        })
+        .collect();
+    assert_eq!(
+        speeds,
+        vec![-0.5, -1.0, 1.0, 2.25, 1f64.next_up(), (-1e17f64).next_down()]
+    );
+}
+
+#[test]
+fn the_likelihood_of_a_later_goal_and_time_point_is_its_own() {
+    // L[B] and L[B@t1] are instances (scene 0, slot 1) and (scene 1, slot 1) of a two-slot
+    // query. G0's leaves are 0.25, 0.875 and 0.1, G1's 0.75, 0.4 and 0.05: L > 0.06 fails for
+    // B = G1 only.
+    let m = lane_model(true);
+    let props = user_props(
+        &m,
+        "now: forall A, B: L[B] > 0.06\n\
+         later: forall A, B: L[B@t1] > 0.06\n",
+    );
+    let names: Vec<&str> = props.iter().map(|p| p.query.name.as_str()).collect();
+    assert_eq!(props.len(), 4, "{names:?}");
+    // (A, B) = (G0, G1), then (G1, G0).
+    assert_eq!(
+        decide_all(&m, &props),
+        vec![false, true, false, true],
+        "{names:?}"
+    );
+}
+
+#[test]
+fn native_search_for_a_posterior_covers_only_its_time_point() {
+    // Family 1 at t15 (P over the two goals at t15): the search takes the two trees of t15,
+    // as at t0, so it is decided within 64 nodes and as at t0 (violated for G0 against G1,
+    // verified the other way round).
+    use grit_sumo::verify::native::decide_with_budget;
+    use grit_sumo::verify::Outcome;
+    let m = lane_model(true);
+    let props = user_props(
+        &m,
+        "early: forall A, B: in_correct_lane[A] and not in_correct_lane[B] => P[A] > P[B]\n\
+         late: forall A, B: in_correct_lane[A@t15] and not in_correct_lane[B@t15] => P[A@t15] > P[B@t15]\n",
+    );
+    assert_eq!(props.len(), 4);
+    assert_eq!(props[2].query.scenes, 16);
+    let kinds: Vec<&str> = props
+        .iter()
+        .map(|p| match decide_with_budget(&m, &p.query, 64).unwrap() {
+            Outcome::Verified => "verified",
+            Outcome::Violated(_) => "violated",
+            Outcome::Unknown(_) => "unknown",
+        })
+        .collect();
+    assert_eq!(kinds, vec!["violated", "verified", "violated", "verified"]);
+}
