@@ -423,6 +423,16 @@ mod rng;
 /// Random traffic on the lanes of an embedded scenario map: `n` cars on random drivable
 /// lanes, some exact copies of another car's pose (equal distances) with another speed.
 fn random_frame(pm: &PreparedMap, n: usize, next: &mut impl FnMut() -> f64) -> Vec<FrameAgent> {
+    random_frame_spread(pm, n, next, 1.0)
+}
+
+/// [`random_frame`] with lateral offsets up to `spread` half widths from the centreline.
+fn random_frame_spread(
+    pm: &PreparedMap,
+    n: usize,
+    next: &mut impl FnMut() -> f64,
+    spread: f64,
+) -> Vec<FrameAgent> {
     use grit_sumo::map::query::{heading_at, point_at};
     let lanes: Vec<usize> = (0..pm.map.lanes.len())
         .filter(|&l| pm.map.lanes[l].drivable)
@@ -441,7 +451,7 @@ fn random_frame(pm: &PreparedMap, n: usize, next: &mut impl FnMut() -> f64) -> V
         let s = next() * len;
         let p = point_at(&l.centreline, s);
         let h = heading_at(&l.centreline, s);
-        let off = (next() - 0.5) * l.width;
+        let off = (next() - 0.5) * l.width * spread;
         // Mostly along the lane, sometimes across or against it.
         let dh = if next() < 0.8 {
             (next() - 0.5) * 0.6
@@ -536,6 +546,66 @@ fn vehicle_in_front_and_oncoming_equal_their_definitions_in_random_traffic() {
     // Both outcomes occur often: a vehicle in front found, and none.
     assert!(compared.iter().all(|&c| c > 200), "{compared:?}");
     assert!(oncoming_found > 200, "{oncoming_found}");
+}
+
+#[test]
+fn vehicle_in_front_equals_its_definition_on_lanelet2_polygon_lanes() {
+    // Lanelet2 lanes contain the points of their polygons, farther from the centreline than
+    // half the (mean) width where a lanelet widens, and behind its first centreline vertex
+    // where the start is oblique: the search's early stop must not assume otherwise. Random
+    // traffic up to 1.6 half widths out on the junction fixture; goals at the ends of the
+    // lanes without successors.
+    use grit_sumo::map::lanelet2::load_lanelet2;
+    use grit_sumo::map::query::point_at;
+    let bits = |(d, v): (f64, f64)| (d.to_bits(), v.to_bits());
+    let path = grit_sumo::util::repo_dir().join("tests/data/lanelet2/junction.osm");
+    let map = load_lanelet2(&path, [49.0, 8.4]).unwrap();
+    let goals: Vec<grit_sumo::scenario::Goal> = map
+        .lanes
+        .iter()
+        .filter(|l| l.drivable && l.successors.is_empty())
+        .enumerate()
+        .map(|(i, l)| {
+            let c = &l.centreline;
+            let p = point_at(c, (c.arc.last().unwrap() - 1.0).max(0.0));
+            grit_sumo::scenario::Goal {
+                name: format!("G{i}"),
+                x: p.x,
+                y: p.y,
+                radius: None,
+                types: vec![
+                    GoalType::StraightOn,
+                    GoalType::TurnLeft,
+                    GoalType::TurnRight,
+                    GoalType::UTurn,
+                ],
+            }
+        })
+        .collect();
+    assert!(goals.len() >= 2, "{}", goals.len());
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    let mut next = rng::uniform(0x1a9e_1e72_f00d_0001u64);
+    let mut compared = [0usize; 2];
+    for round in 0..300 {
+        let n = 2 + (round % 10) * 3;
+        let agents = random_frame_spread(&pm, n, &mut next, 1.6);
+        let frame = FrameView::new(&pm, agents.iter().copied());
+        for ego in &agents {
+            let es = ego.state;
+            let p = grit_sumo::map::Point::new(es.x, es.y);
+            for g in grit_sumo::goals::reachable_goals(&pm, &es, &es) {
+                let gr = pm.route(g.start_lane, g.goal).unwrap();
+                let copy = gr.clone();
+                let got = fx.vehicle_in_front(ego.id, &p, gr, &frame);
+                let want = fx.vehicle_in_front(ego.id, &p, &copy, &frame);
+                let what = format!("round {round} ego {} goal {}", ego.id, g.goal);
+                assert_eq!(bits(got), bits(want), "{what}");
+                compared[(got.0 != DEFAULT_DIST) as usize] += 1;
+            }
+        }
+    }
+    assert!(compared.iter().all(|&c| c > 100), "{compared:?}");
 }
 
 #[test]
