@@ -293,17 +293,7 @@ impl<'m> Recogniser<'m> {
             probs.push(score)
         })?;
         let total = if total < f64::MIN_POSITIVE {
-            rescale(probs, |i| {
-                let c = &cands[i];
-                let (root, prior) = self.lookup(c.goal, c.goal_type);
-                let l = match (method, root) {
-                    (Method::Grit, Some(root)) => self
-                        .walk(root, |f| c.features[f])
-                        .expect("every feature was checked finite by accumulate"),
-                    _ => 0.5,
-                };
-                (l, prior)
-            })
+            rescale(probs, |i| self.factors(&cands[i], method))
         } else {
             total
         };
@@ -420,18 +410,25 @@ impl<'m> Recogniser<'m> {
                     value: c.features[f],
                 });
             }
-            let (root, prior) = self.lookup(c.goal, c.goal_type);
-            let l = match (method, root) {
-                (Method::Grit, Some(root)) => self
-                    .walk(root, |f| c.features[f])
-                    .expect("every feature was checked finite above"),
-                _ => 0.5,
-            };
+            let (l, prior) = self.factors(c, method);
             let score = l * prior;
             total += score;
             each(c, l, prior, score);
         }
         Ok(total)
+    }
+
+    /// `(likelihood, prior)` of a candidate whose features are finite (checked by
+    /// [`Self::accumulate`]).
+    fn factors(&self, c: &Candidate, method: Method) -> (f64, f64) {
+        let (root, prior) = self.lookup(c.goal, c.goal_type);
+        let l = match (method, root) {
+            (Method::Grit, Some(root)) => self
+                .walk(root, |f| c.features[f])
+                .expect("the caller checked every feature finite"),
+            _ => 0.5,
+        };
+        (l, prior)
     }
 
     fn posterior_ctx(
