@@ -18,6 +18,7 @@ use crate::scenario::synthetic::{self, DemandParams};
 use crate::scenario::Scenario;
 use crate::sumo::worker::{Job, WorkerPool};
 use crate::tree::GritModel;
+use crate::util::short_num;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -115,11 +116,15 @@ pub struct Setting {
 }
 
 impl Setting {
-    /// `density=…,sigma=…,speed_dev=…` (shortest number form), used in tables and seeds.
+    /// `density=…,sigma=…,speed_dev=…` (each value in [`crate::util::short_num`]'s shortest
+    /// round-trip form, with an exponent below 1e-4: `sigma=1e-300`, not 300 digits), used in
+    /// tables, plots and seeds.
     pub fn label(&self) -> String {
         format!(
             "density={},sigma={},speed_dev={}",
-            self.density, self.sigma, self.speed_dev
+            short_num(self.density),
+            short_num(self.sigma),
+            short_num(self.speed_dev)
         )
     }
 
@@ -169,7 +174,7 @@ pub fn parse_sweeps(specs: &[String]) -> Result<BTreeMap<String, Vec<f64>>, Stre
             crate::scenario::synthetic::check_setting(k, v).map_err(|e| bad(e.to_string()))?;
             let list = out.get_mut(k).expect("key inserted");
             if list.contains(&v) {
-                return Err(bad(format!("{k}={v} listed twice")));
+                return Err(bad(format!("{k}={} listed twice", short_num(v))));
             }
             list.push(v);
         }
@@ -588,9 +593,9 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
         let o = s.grit.as_ref().map(|e| e.overall.clone());
         csv.push_str(&format!(
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            st.density,
-            st.sigma,
-            st.speed_dev,
+            short_num(st.density),
+            short_num(st.sigma),
+            short_num(st.speed_dev),
             s.seeds.len(),
             s.vehicles,
             s.scored_vehicles,
@@ -647,9 +652,9 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
             for (k, b) in m.bins.iter().enumerate() {
                 pf.push_str(&format!(
                     "{},{},{},{},{:.1},{},{},{},{},{}\n",
-                    st.density,
-                    st.sigma,
-                    st.speed_dev,
+                    short_num(st.density),
+                    short_num(st.sigma),
+                    short_num(st.speed_dev),
                     m.method,
                     eval::bin_fraction(k),
                     b.n,
@@ -720,7 +725,7 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
                 .iter()
                 .zip(varies)
                 .filter(|(_, v)| *v)
-                .map(|((k, x), _)| format!("{k}={x}"))
+                .map(|((k, x), _)| format!("{k}={}", short_num(*x)))
                 .collect::<Vec<_>>()
                 .join("\n");
             let nan = eval::mean_sem(&[]);
@@ -770,6 +775,29 @@ pub fn write_stress_report(dir: &Path, r: &StressReport) -> Result<(Vec<PathBuf>
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Labels (and so the seeds derived from them) write each value in its shortest form, with
+    /// an exponent for tiny values instead of hundreds of digits; the seeds of ordinary settings
+    /// are those of plain `{}` formatting (SHA-256 computed independently).
+    #[test]
+    fn labels_are_short_and_seeds_follow_them() {
+        let plain = Setting {
+            density: 1.0,
+            sigma: 0.5,
+            speed_dev: 0.1,
+        };
+        assert_eq!(plain.label(), "density=1,sigma=0.5,speed_dev=0.1");
+        assert_eq!(derive_seed("t_junction", &plain, 0), 2021357959);
+        let tiny = Setting {
+            density: 1e-5,
+            sigma: 1e-300,
+            speed_dev: 0.0,
+        };
+        assert_eq!(tiny.label(), "density=1e-5,sigma=1e-300,speed_dev=0");
+        assert_eq!(derive_seed("roundabout", &tiny, 2), 1132700949);
+        let e = parse_sweeps(&["sigma=1e-300,0.5,1e-300".into()]).unwrap_err();
+        assert!(e.to_string().contains("sigma=1e-300 listed twice"), "{e}");
+    }
 
     #[test]
     fn sweep_syntax_single_and_repeated() {
