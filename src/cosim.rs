@@ -70,7 +70,8 @@
 //! injected: at its first frame the vehicle is added, and before every step until its last
 //! frame it is placed at the recorded pose with `moveToXY` (free placement), while SUMO's
 //! traffic reacts to it. Its goal is predicted like any other vehicle's; its whole posterior
-//! history is returned ([`ReplayResult`]).
+//! history is returned ([`ReplayResult`]). [`ReplayTrack::starting_at`] injects it at another
+//! step (`grit cosim --replay-at`).
 
 use crate::data::{AgentClass, AgentState, Recording, Track};
 use crate::dataset::{self, label_track, multi_goal_prefix, sample_indices, MIN_PREFIX};
@@ -145,6 +146,25 @@ pub struct ReplayTrack {
     /// each pose; GRIT observes it at SUMO's pose with the recording's speeds and
     /// accelerations.
     pub track: Track,
+}
+
+impl ReplayTrack {
+    /// The same track injected at step `frame` instead of its recorded first frame: every
+    /// state moves by the same number of frames (`grit cosim --replay-at`). `None` when its
+    /// last frame would not fit a `u32`.
+    pub fn starting_at(&self, frame: u32) -> Option<ReplayTrack> {
+        let mut track = self.track.clone();
+        let last = frame.checked_add(u32::try_from(track.states.len().checked_sub(1)?).ok()?)?;
+        track.initial_frame = frame;
+        for (k, st) in track.states.iter_mut().enumerate() {
+            st.frame = frame + k as u32;
+        }
+        debug_assert_eq!(track.final_frame(), last);
+        Some(ReplayTrack {
+            source: self.source.clone(),
+            track,
+        })
+    }
 }
 
 /// Settings of one co-simulation run.

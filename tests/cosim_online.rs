@@ -257,6 +257,28 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     let piped = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
     assert_eq!(piped.replay.as_ref(), Some(&r));
     assert_eq!(piped.grit, run.grit);
+    // Injected later (`--replay-at`), the same poses are driven 100 steps later, one step
+    // apart as recorded.
+    let later = ReplayTrack {
+        source: "memory".into(),
+        track: track.clone(),
+    }
+    .starting_at(track.initial_frame + 100)
+    .unwrap();
+    assert_eq!(later.track.final_frame(), track.final_frame() + 100);
+    let mut cfg_later = cfg.clone();
+    cfg_later.pipeline = false;
+    cfg_later.replay = Some(later);
+    let moved = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg_later, |_, _| {}).unwrap();
+    let m = moved.replay.expect("replay result");
+    assert_eq!((m.poses, m.observed), (r.poses, r.poses));
+    assert!(m.max_pose_error < 0.1, "max pose error {}", m.max_pose_error);
+    assert_eq!(m.true_goal, Some(truth));
+    assert_eq!(m.points[0].frame, r.points[0].frame + 100);
+    for (pt, st) in m.points.iter().zip(track.states.iter()) {
+        assert_eq!(pt.frame, st.frame + 100);
+        assert_eq!((pt.speed, pt.acceleration), (st.v_lon, st.a_lon));
+    }
     // The replayed vehicle is scored like any other (it has a track id in the run).
     assert!(run.grit.iter().any(|x| x.agent_id == r.track_id) || r.points.len() < 11);
     // Its CSV has one row per posterior.
@@ -641,4 +663,43 @@ fn a_replayed_track_too_late_for_a_run_is_refused_naming_the_track() {
         assert!(err.contains(&named) && err.contains(want), "{err}");
         assert!(!out.exists());
     }
+    // `--replay-at` moves the recorded track: to 2·10⁶ s it is refused as the track shifted
+    // there was (frame 5·10⁷ at 25 Hz), naming its moved last frame; a time between steps,
+    // or a negative one, is refused naming the option.
+    std::fs::create_dir(dir.path().join("base")).unwrap();
+    grit_sumo::data::ind::write_recording(&dir.path().join("base"), &base).unwrap();
+    let tracks = dir.path().join("base/30_tracks.csv");
+    let out = dir.path().join("o");
+    let run = |at: &str| {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_grit"))
+            .args(["cosim", "--scenario", SCENARIO, "--seed", "8", "--no-log"])
+            .arg("--replay")
+            .arg(&tracks)
+            .args(["--track-id", "0", "--replay-at", at, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(!o.status.success(), "--replay-at {at} ran");
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    let last = 50_000_000 + base.tracks[0].states.len() - 1;
+    let err = run("2000000");
+    assert!(
+        err.contains(&format!("track 0 ends at frame {last}, so the run"))
+            && err.contains("more than the limit of 100000 vehicles per run"),
+        "{err}"
+    );
+    let err = run("10.01");
+    assert!(
+        err.contains(
+            "--replay-at 10.01: not a whole number of the scenario's 0.04 s steps (use 10 or 10.04)"
+        ),
+        "{err}"
+    );
+    let err = run("-1");
+    assert!(
+        err.contains("-1 s is not in [0, 10000000] simulated seconds"),
+        "{err}"
+    );
+    assert!(!out.exists());
 }

@@ -60,6 +60,10 @@ pub struct CosimArgs {
     /// The track to replay (default: the first car track that reaches a goal).
     #[arg(long, requires = "replay")]
     pub track_id: Option<u32>,
+    /// Inject the replayed track at this simulated time (s, a whole number of the scenario's
+    /// steps) instead of at its recorded first frame: its poses keep their spacing, shifted.
+    #[arg(long, requires = "replay", value_parser = super::replay_at_arg)]
+    pub replay_at: Option<f64>,
     /// Do not write the per-step predictions log.
     #[arg(long)]
     pub no_log: bool,
@@ -195,6 +199,30 @@ fn read_replay(
     })
 }
 
+/// `--replay-at T`: the track moved to start at step T / dt (a whole number of steps).
+fn replay_at(r: ReplayTrack, t: f64, dt: f64) -> anyhow::Result<ReplayTrack> {
+    let steps = synthetic::whole_steps(t, dt).with_context(|| {
+        let (lo, hi) = synthetic::whole_steps_around(t, dt);
+        format!(
+            "--replay-at {}: not a whole number of the scenario's {} s steps (use {lo} or {hi})",
+            grit_sumo::util::short_num(t),
+            grit_sumo::util::short_num(dt),
+        )
+    })?;
+    let moved = u32::try_from(steps as u64)
+        .ok()
+        .and_then(|f| r.starting_at(f))
+        .with_context(|| {
+            format!(
+                "--replay-at {}: track {} of {} would end past the last frame a run can have",
+                grit_sumo::util::short_num(t),
+                r.track.id,
+                r.source.display()
+            )
+        })?;
+    Ok(moved)
+}
+
 /// The files `grit cosim` may write into `--out` for `seeds`, in the order it writes them:
 /// `model.json` (with `--train-seeds`), per seed `predictions_seed<seed>.csv` (without
 /// `--no-log`) and `replay_seed<seed>.{csv,svg,png}` (with `--replay`), the online report
@@ -277,7 +305,13 @@ pub fn run(a: CosimArgs) -> anyhow::Result<()> {
         }
     }
     let replay = match &a.replay {
-        Some(p) => Some(read_replay(p, a.track_id, &scenario, src.sim.step_length)?),
+        Some(p) => {
+            let r = read_replay(p, a.track_id, &scenario, src.sim.step_length)?;
+            Some(match a.replay_at {
+                Some(t) => replay_at(r, t, src.sim.step_length)?,
+                None => r,
+            })
+        }
         None => None,
     };
     // A model given is checked before anything is written (no empty output directory left).

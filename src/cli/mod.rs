@@ -138,6 +138,18 @@ pub(crate) fn duration_arg(s: &str) -> Result<f64, String> {
     }
 }
 
+/// Parses `--replay-at` (simulated seconds): finite, at least 0 and at most
+/// [`grit_sumo::scenario::synthetic::MAX_SIM_SECONDS`].
+pub(crate) fn replay_at_arg(s: &str) -> Result<f64, String> {
+    let v = number(s)?;
+    let max = grit_sumo::scenario::synthetic::MAX_SIM_SECONDS;
+    if v.is_finite() && (0.0..=max).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{s} s is not in [0, {max}] simulated seconds"))
+    }
+}
+
 /// Parses one recording id / seed of a list (`--ids`, `--train-seeds`, ...): a non-negative
 /// integer SUMO takes as a seed (real sites' recording ids are small).
 pub(crate) fn recording_id_arg(s: &str) -> Result<u32, String> {
