@@ -714,3 +714,211 @@ fn headings_outside_0_to_360_degrees_are_wrapped_as_the_reference_does() {
         "{e}"
     );
 }
+
+/// Writes recording 07 to a temporary directory: `rate` Hz for `duration` s, and one car with
+/// a single row, at `frame` (inD headers, without the optional columns).
+fn one_row_recording(rate: &str, duration: &str, frame: u32) -> tempfile::TempDir {
+    let tmp = tempfile::tempdir().unwrap();
+    let write = |name: &str, text: String| std::fs::write(tmp.path().join(name), text).unwrap();
+    write(
+        "07_recordingMeta.csv",
+        format!(
+            "recordingId,locationId,frameRate,speedLimit,weekday,startTime,duration,latLocation,lonLocation,xUtmOrigin,yUtmOrigin,orthoPxToMeter\n\
+             7,1,{rate},13.9,monday,8,{duration},50.7,6.1,0,0,0.01\n"
+        ),
+    );
+    write(
+        "07_tracksMeta.csv",
+        format!(
+            "recordingId,trackId,initialFrame,finalFrame,numFrames,width,length,class\n\
+             7,0,{frame},{frame},1,1.8,4.5,car\n"
+        ),
+    );
+    write(
+        "07_tracks.csv",
+        format!(
+            "recordingId,trackId,frame,trackLifetime,xCenter,yCenter,heading,xVelocity,yVelocity,xAcceleration,yAcceleration,lonVelocity,latVelocity,lonAcceleration,latAcceleration\n\
+             7,0,{frame},0,1.5,-2.5,90,0,1,0,0,1,0,0,0\n"
+        ),
+    );
+    tmp
+}
+
+/// A recording of duration 0 is frame 0 alone, and a track of one frame has
+/// `finalFrame = initialFrame`: both are valid.
+#[test]
+fn a_zero_duration_and_a_one_frame_track_are_valid() {
+    let d = one_row_recording("25", "0", 0);
+    let rec = read_recording(d.path(), 7).unwrap();
+    assert_eq!(rec.meta.duration, 0.0);
+    assert_eq!(rec.meta.num_frames(), 1);
+    assert_eq!(rec.tracks.len(), 1);
+    let t = &rec.tracks[0];
+    assert_eq!((t.initial_frame, t.final_frame(), t.states.len()), (0, 0, 1));
+    assert_eq!((t.states[0].x, t.states[0].y), (1.5, -2.5));
+    // Frame 1 is past the recording's only frame.
+    let d = one_row_recording("25", "0", 1);
+    let e = read_recording(d.path(), 7).unwrap_err();
+    assert_row_err(
+        e,
+        "07_recordingMeta.csv",
+        2,
+        &["column 'duration'", "frames 0 ..= 0"],
+    );
+}
+
+/// The frames a recording read from files may hold: up to round(frameRate · duration +
+/// 10⁻⁴ · (frameRate + duration)), the printing tolerance the reader documents.
+#[test]
+fn the_last_frame_allowed_is_the_documented_printing_tolerance() {
+    // 33.33333 Hz × 10⁶ s = 33333330 frames, + 10⁻⁴ · 1000033.33333 ≈ 100.0033: 33333430.
+    let d = one_row_recording("33.33333", "1000000", 33_333_430);
+    let rec = read_recording(d.path(), 7).unwrap();
+    assert_eq!(rec.tracks[0].final_frame(), 33_333_430);
+    let d = one_row_recording("33.33333", "1000000", 33_333_431);
+    let e = read_recording(d.path(), 7).unwrap_err();
+    assert_row_err(
+        e,
+        "07_recordingMeta.csv",
+        2,
+        &["column 'duration'", "runs to frame 33333431"],
+    );
+}
+
+/// An integer column holds a u32: 2³² − 1 in inD's fixed format reads, 2³² and −1 do not.
+#[test]
+fn integers_up_to_u32_max_in_either_format() {
+    let d = replace_line("30_recordingMeta.csv", 2, |l| set_field(l, 1, "4294967295.00000"));
+    assert_eq!(read_recording(d.path(), 30).unwrap().meta.location_id, u32::MAX);
+    for v in ["4294967296", "4294967296.00000", "-1", "-1.00000"] {
+        let d = replace_line("30_recordingMeta.csv", 2, |l| set_field(l, 1, v));
+        let e = read_recording(d.path(), 30).unwrap_err();
+        assert_row_err(
+            e,
+            "30_recordingMeta.csv",
+            2,
+            &["locationId", "not a non-negative integer"],
+        );
+    }
+}
+
+/// Only a blank line is skipped: a row with one field, or with an empty first field, is an
+/// error on its line.
+#[test]
+fn rows_with_one_field_or_an_empty_first_field_are_errors() {
+    let d = replace_line("30_tracks.csv", 3, |l| set_field(l, 0, ""));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracks.csv", 3, &["column 'recordingId': empty value"]);
+    let d = replace_line("30_tracks.csv", 3, |_| "30".to_string());
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracks.csv", 3, &["row has 1 fields, header has 17"]);
+}
+
+/// GRIT's parked rule is a first-to-last displacement *below* 1 m, measured as a distance:
+/// exactly 1 m is not parked, nor is 0.8 m along each axis (1.13 m).
+#[test]
+fn parked_is_a_displacement_below_one_metre() {
+    let track = |dx: f64, dy: f64| {
+        let state = |frame: u32, x: f64, y: f64| AgentState {
+            frame,
+            x,
+            y,
+            heading: 0.0,
+            vx: 0.0,
+            vy: 0.0,
+            ax: 0.0,
+            ay: 0.0,
+            v_lon: 0.0,
+            v_lat: 0.0,
+            a_lon: 0.0,
+            a_lat: 0.0,
+        };
+        Track {
+            id: 0,
+            class: AgentClass::Car,
+            width: 1.8,
+            length: 4.5,
+            initial_frame: 0,
+            states: vec![
+                state(0, 10.0, -3.0),
+                state(1, 14.0, 2.0),
+                state(2, 10.0 + dx, -3.0 + dy),
+            ],
+        }
+    };
+    assert!(!track(1.0, 0.0).is_parked());
+    assert!(!track(0.8, 0.8).is_parked());
+    // Only the first and last states count: the middle one is 6.4 m away.
+    assert!(track(0.75, 0.0).is_parked());
+    assert!(track(0.5, -0.5).is_parked());
+}
+
+/// Positions are allowed up to ±10⁸ m inclusive (`MAX_COORDINATE`), not beyond.
+#[test]
+fn positions_of_exactly_the_largest_coordinate_are_accepted() {
+    let d = replace_line("30_tracks.csv", 5, |l| {
+        set_field(&set_field(l, 4, "100000000"), 5, "-1e8")
+    });
+    let rec = read_recording(d.path(), 30).unwrap();
+    // Line 5 is track 0's frame 3.
+    assert_eq!(
+        (rec.tracks[0].states[3].x, rec.tracks[0].states[3].y),
+        (1e8, -1e8)
+    );
+    let d = replace_line("30_tracks.csv", 5, |l| set_field(l, 5, "-100000000.001"));
+    let e = read_recording(d.path(), 30).unwrap_err();
+    assert_row_err(e, "30_tracks.csv", 5, &["column 'yCenter'", "beyond any map"]);
+}
+
+/// An empty file, or one whose first line is blank, has no header: said so on line 1.
+#[test]
+fn an_empty_file_is_an_error_on_line_1() {
+    for empty in ["", "\r\n"] {
+        let d = edited(|name, text| {
+            if name == "30_tracksMeta.csv" {
+                empty.to_string()
+            } else {
+                text
+            }
+        });
+        let e = read_recording(d.path(), 30).unwrap_err();
+        assert_row_err(e, "30_tracksMeta.csv", 1, &["empty file: expected a header line"]);
+    }
+}
+
+/// A leading unnamed column (the index pandas' `to_csv` writes) is an extra column like any
+/// other: the recording reads as without it.
+#[test]
+fn a_leading_unnamed_index_column_is_ignored() {
+    let d = edited(|_, text| {
+        text.split_inclusive('\n')
+            .enumerate()
+            .map(|(i, l)| {
+                if i == 0 {
+                    format!(",{l}")
+                } else {
+                    format!("{},{l}", i - 1)
+                }
+            })
+            .collect()
+    });
+    let a = read_recording(d.path(), 30).unwrap();
+    assert_eq!(a, read_recording(&ind_dir(), 30).unwrap());
+}
+
+/// A recording id in a file name is digits only: `+6_tracks.csv` (which `u32`'s parser would
+/// read as 6) and `_tracks.csv` are not recordings.
+#[test]
+fn only_digit_prefixes_name_recordings() {
+    let tmp = tempfile::tempdir().unwrap();
+    for name in [
+        "+6_tracks.csv",
+        "_tracks.csv",
+        "07_tracks.csv",
+        "x8_tracks.csv",
+        "09_tracksMeta.csv",
+    ] {
+        std::fs::write(tmp.path().join(name), "").unwrap();
+    }
+    assert_eq!(list_recordings(tmp.path()).unwrap(), vec![7]);
+}
