@@ -1111,3 +1111,107 @@ fn a_lanelet_whose_borders_coincide_is_named_as_degenerate() {
         "{out}"
     );
 }
+
+/// A node, way or relation without an `id`, or with one that is no integer, is an error
+/// naming the element's kind and line; the text may begin with a blank line (line 1).
+#[test]
+fn elements_without_a_valid_id_are_named_by_kind_and_line() {
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    // Without the XML declaration (which must come first), behind a blank line: every element
+    // stays on its line.
+    let text = format!("\n{}", &text[text.find('\n').unwrap() + 1..]);
+    let path = Path::new("ids.osm");
+    let line_of = |needle: &str| text[..text.find(needle).unwrap()].matches('\n').count() + 1;
+    for (start, element) in [
+        ("<node id='-2' ", "node"),
+        ("<way id='-102'>", "way"),
+        ("<relation id='-10'>", "relation"),
+    ] {
+        let line = line_of(start);
+        let without = start.replace(
+            &start[start.find(" id=").unwrap()..start.rfind('\'').unwrap() + 1],
+            "",
+        );
+        let not_int = start.replace(start.split('\'').nth(1).unwrap(), "x1");
+        for (edited, id, message) in [
+            (
+                without,
+                format!("(line {line})"),
+                "has no `id` attribute".to_string(),
+            ),
+            (
+                not_int,
+                "x1".to_string(),
+                format!("id is not an integer (line {line})"),
+            ),
+        ] {
+            let t = text.replacen(start, &edited, 1);
+            assert_ne!(t, text);
+            let err = parse_lanelet2(&t, path, ORIGIN, &Lanelet2Options::default()).unwrap_err();
+            match &err {
+                MapError::Invalid {
+                    element: e,
+                    id: i,
+                    message: m,
+                    ..
+                } => assert_eq!(
+                    (*e, i.as_str(), m.as_str()),
+                    (element, id.as_str(), message.as_str())
+                ),
+                other => panic!("{start} → {edited}: {other:?}"),
+            }
+        }
+    }
+    // The text itself loads: the blank line is no fault.
+    parse_lanelet2(&text, path, ORIGIN, &Lanelet2Options::default()).unwrap();
+}
+
+/// The report counts the `<node>`, `<way>` and `<relation>` elements that are not deleted,
+/// and names the file, the origin and the origin's UTM zone (8.4° E is in zone 32: 6° zones
+/// from 180° W).
+#[test]
+fn the_report_counts_the_elements_read() {
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    let (_, report) = parse_lanelet2(
+        &text,
+        Path::new("junction.osm"),
+        ORIGIN,
+        &Lanelet2Options::default(),
+    )
+    .unwrap();
+    // The file has 37 <node>s, one of them action='delete', 25 <way>s and 15 <relation>s.
+    assert_eq!(
+        (
+            report.nodes,
+            report.ways,
+            report.relations,
+            report.deleted_elements
+        ),
+        (36, 25, 15, 1)
+    );
+    assert_eq!(report.utm_zone, 32);
+    assert_eq!(
+        (report.path.as_path(), report.origin),
+        (Path::new("junction.osm"), ORIGIN)
+    );
+}
+
+/// The far-origin hint gives the median distance in km: an origin 0.3° of latitude north of
+/// the map (0.3 · 111.2 km ≈ 33.4 km along the meridian at 49° N) says 33 km.
+#[test]
+fn the_far_origin_hint_gives_the_distance_in_km() {
+    let (_, report) = load_lanelet2_with(
+        &data("junction.osm"),
+        [ORIGIN[0] + 0.3, ORIGIN[1]],
+        &Lanelet2Options::default(),
+    )
+    .unwrap();
+    assert!(
+        report
+            .problems
+            .iter()
+            .any(|p| p.contains("lie 33 km (median) from the origin 49.3, 8.4")),
+        "{:?}",
+        report.problems
+    );
+}
