@@ -1418,3 +1418,25 @@ fn cli_map_render_refuses_an_out_that_is_not_svg() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read_to_string(&out_path).unwrap().contains("<svg "));
 }
+
+/// A lane shape that turns back on itself (two opposite segments) gets finite borders: at the
+/// turn the border is half a width to the side of the first segment (3.2 m default width:
+/// y 98.4 ± 1.6).
+#[test]
+fn a_shape_that_turns_back_has_finite_borders() {
+    let text = t_text().replace(
+        "shape=\"0.00,98.40 92.80,98.40\"",
+        "shape=\"0.00,98.40 92.80,98.40 46.40,98.40\"",
+    );
+    assert_ne!(text, t_text());
+    let map = parse(&text).unwrap();
+    let l = lane(&map, "W2C_0");
+    for p in l.left_border.iter().chain(&l.right_border) {
+        assert!(p.x.is_finite() && p.y.is_finite(), "{:?}", l.left_border);
+    }
+    let near = |b: &[grit_sumo::map::Point], x: f64, y: f64| {
+        b.iter().any(|p| (p.x - x).abs() < 1e-9 && (p.y - y).abs() < 1e-9)
+    };
+    assert!(near(&l.left_border, 92.8, 100.0), "{:?}", l.left_border);
+    assert!(near(&l.right_border, 92.8, 96.8), "{:?}", l.right_border);
+}
