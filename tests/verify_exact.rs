@@ -111,3 +111,145 @@ fn smt2_files_replay_with_z3() {
         }
     }
 }
+
+/// Parses one S-expression that must be well formed.
+fn sx(text: &str) -> Sexp {
+    parse(text).unwrap()
+}
+
+fn atom(s: &str) -> Sexp {
+    Sexp::Atom(s.into())
+}
+
+#[test]
+fn sexpr_reader_token_edges() {
+    // Pins the reader's lexical cases one by one (mutation testing found each unchecked):
+    // empty lists, atoms ending the text, comments at the end without a newline, strings
+    // with doubled quotes and the empty string, quoted symbols, and the errors for each
+    // unclosed form (errors, not panics).
+    assert_eq!(sx("()"), Sexp::List(vec![]));
+    assert_eq!(
+        sx("(a (b) ())"),
+        Sexp::List(vec![atom("a"), Sexp::List(vec![atom("b")]), Sexp::List(vec![])])
+    );
+    // Atoms stop at parentheses, quotes, comments and whitespace.
+    assert_eq!(
+        parse_all("ab(cd)ef;gh\nij\t\"k\"").unwrap(),
+        vec![
+            atom("ab"),
+            Sexp::List(vec![atom("cd")]),
+            atom("ef"),
+            atom("ij"),
+            atom("\"k\"")
+        ]
+    );
+    assert_eq!(parse_all("x ; to the end").unwrap(), vec![atom("x")]);
+    assert_eq!(parse_all("; only a comment").unwrap(), vec![]);
+    assert_eq!(parse_all("  \n ").unwrap(), vec![]);
+    // Strings keep their quotes; a doubled quote is one quote inside the string.
+    assert_eq!(sx("\"\""), atom("\"\""));
+    assert_eq!(sx("\"ab\""), atom("\"ab\""));
+    assert_eq!(
+        parse_all("\"a\"\"b\" c").unwrap(),
+        vec![atom("\"a\"\"b\""), atom("c")]
+    );
+    assert_eq!(parse_all("\"\" \"\"").unwrap(), vec![atom("\"\""), atom("\"\"")]);
+    assert_eq!(
+        sx("(error \"x (y)\")"),
+        Sexp::List(vec![atom("error"), atom("\"x (y)\"")])
+    );
+    // A quoted symbol loses its bars and may hold anything but a bar.
+    assert_eq!(sx("|ab|"), atom("ab"));
+    assert_eq!(
+        parse_all("|a (b) \"c| d").unwrap(),
+        vec![atom("a (b) \"c"), atom("d")]
+    );
+    assert_eq!(sx("||"), atom(""));
+    // Exactly one expression for `parse`.
+    assert!(parse("a b").is_err());
+    assert!(parse("").is_err());
+    assert!(parse("; nothing").is_err());
+    assert_eq!(sx(" a "), atom("a"));
+    // Unclosed forms: errors that say what is unclosed.
+    for (text, needle) in [
+        ("(a", "unclosed '('"),
+        ("(", "unclosed '('"),
+        ("\"ab", "unclosed string"),
+        ("\"", "unclosed string"),
+        ("\"a\"\"", "unclosed string"),
+        ("|ab", "unclosed |symbol|"),
+        ("|", "unclosed |symbol|"),
+        (")", "unexpected ')'"),
+        ("a)", "unexpected ')'"),
+    ] {
+        let e = parse_all(text).unwrap_err().to_string();
+        assert!(e.contains(needle), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn sexpr_values_operators_and_signs() {
+    use grit_sumo::verify::sexpr::{decimal, to_f64};
+    use num_rational::BigRational;
+    let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+    let r = |t: &str| to_rational(&sx(t));
+    // Pins each operator of `to_rational` with values no other operator gives.
+    assert_eq!(r("(- 3.0)").unwrap(), q(-3, 1));
+    assert_eq!(r("(- 5.0 3.0)").unwrap(), q(2, 1));
+    assert_eq!(r("(- 10.0 3.0 2.0)").unwrap(), q(5, 1));
+    assert_eq!(r("(+ 1.0 2.0)").unwrap(), q(3, 1));
+    assert_eq!(r("(+ 1.5 2.0 0.25)").unwrap(), q(15, 4));
+    assert_eq!(r("(* 2.0 5.0)").unwrap(), q(10, 1));
+    assert_eq!(r("(* 2.0 5.0 0.5)").unwrap(), q(5, 1));
+    assert_eq!(r("(/ 7.0 2.0)").unwrap(), q(7, 2));
+    assert_eq!(r("(/ (- 7.0) (+ 1.0 1.0))").unwrap(), q(-7, 2));
+    // Not values: no operands for `-`, a division by zero or with other than two operands,
+    // an unknown operator, a list not headed by an operator.
+    for t in [
+        "(-)",
+        "(/ 1.0 0.0)",
+        "(/ 6.0)",
+        "(/ 8.0 2.0 2.0)",
+        "(% 7.0 2.0)",
+        "((- 1.0) 2.0)",
+        "()",
+        "true",
+    ] {
+        assert!(r(t).is_err(), "{t}");
+    }
+    // Decimals: digits, optionally a point and more digits; no sign, no exponent, no
+    // separators (a sign is written `(- x)` in solver syntax).
+    assert_eq!(decimal("3"), Some(q(3, 1)));
+    assert_eq!(decimal("0.125"), Some(q(1, 8)));
+    assert_eq!(decimal("12.50"), Some(q(25, 2)));
+    for s in [
+        "", ".5", "-3", "+3", "-3.5", "3.-5", "3.+5", "1e3", "1_0", "3.x", "x.5", "3.5.1",
+    ] {
+        assert_eq!(decimal(s), None, "{s:?}");
+    }
+    // `to_f64`: the nearest f64 of the same value, whichever form the value takes.
+    let f = |t: &str| to_f64(&sx(t)).unwrap();
+    assert_eq!(f("5.0"), 5.0);
+    assert_eq!(f("(- 3.0)"), -3.0);
+    assert_eq!(f("(- 0.0)").to_bits(), 0.0f64.to_bits());
+    assert_eq!(f("(+ 5.0)"), 5.0);
+    assert_eq!(f("(* 2.0 3.0)"), 6.0);
+    assert_eq!(f("(- 5.0 3.0)"), 2.0);
+    assert_eq!(f("(/ 1.0 4.0)"), 0.25);
+    for t in ["+5.0", "(/ 1.0 0.0)", "(/ (- 1.0) 0.0)", "abc.0"] {
+        assert!(to_f64(&sx(t)).is_err(), "{t}");
+    }
+    // A numerator above 2^53 over a small denominator: (2^53 + 1) / 3 is the integer
+    // 3002399751580331 (below 2^53, so exactly an f64); rounding the numerator first (to
+    // 2^53) would give 2^53 / 3 rounded, 3002399751580330.5.
+    assert_eq!(f("(/ 9007199254740993.0 3.0)"), 3002399751580331.0);
+    // A denominator above 2^53: (2^53 − 1) / (2^53 + 1) = 1 − 2^-52 + about 2^-105, nearest
+    // f64 1 − 2^-52; rounding the denominator first (to 2^53) would give 1 − 2^-53.
+    assert_eq!(f("(/ 9007199254740991.0 9007199254740993.0)"), 1.0 - f64::EPSILON);
+    // Booleans are exactly `true` and `false`.
+    assert!(to_bool(&atom("true")).unwrap());
+    assert!(!to_bool(&atom("false")).unwrap());
+    for t in ["True", "0", "1", "\"true\"", "(true)"] {
+        assert!(to_bool(&sx(t)).is_err(), "{t}");
+    }
+}
