@@ -1123,3 +1123,83 @@ fn native_search_for_a_posterior_covers_only_its_time_point() {
         .collect();
     assert_eq!(kinds, vec!["violated", "verified", "violated", "verified"]);
 }
+
+#[test]
+fn two_goal_situations_must_name_two_goals_of_the_model_once() {
+    // Pins `check_pairs` (mutation testing: every check could be removed unnoticed): an
+    // index past the model's trees on either side, two trees of one goal, and a situation
+    // given twice in either order are errors naming the trees; distinct situations sharing a
+    // tree are fine (each run in both orders).
+    let m = model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ]);
+    let with = |pairs: Vec<(usize, usize)>| {
+        let opts = FamilyOptions {
+            pairs: Some(pairs),
+            ..Default::default()
+        };
+        family_queries(&m, Family::CorrectLaneHighest, &opts)
+            .map(|p| p.len())
+            .map_err(|e| e.to_string())
+    };
+    assert_eq!(with(vec![(0, 2), (2, 1)]), Ok(4));
+    for (pairs, needle) in [
+        (vec![(0, 3)], "pair (0, 3): the model has 3 trees"),
+        (vec![(3, 0)], "pair (3, 0): the model has 3 trees"),
+        (
+            vec![(0, 2), (1, 0)],
+            "G0.turn_left:G0.straight_on: a two-goal situation needs trees of two different goals",
+        ),
+        (
+            vec![(0, 2), (0, 2)],
+            "G0.straight_on:G1.turn_right is given twice",
+        ),
+        (
+            vec![(0, 2), (1, 2), (2, 0)],
+            "G1.turn_right:G0.straight_on is given twice",
+        ),
+    ] {
+        let e = with(pairs.clone()).unwrap_err();
+        assert!(e.contains(needle), "{pairs:?}: {e}");
+    }
+}
+
+#[test]
+fn fixed_bindings_may_name_two_trees_of_one_goal() {
+    // Pins that the distinct-goal rule is for bare names only (mutation testing: applying
+    // it to fixed bindings too went unnoticed). G0's two trees, priors 0.4 and 0.3, leaves
+    // 0.5: P[A] = 0.2 / 0.35 = 4/7 = 0.5714...
+    let m = model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ]);
+    let props = user_props(
+        &m,
+        "s: forall A = G0.straight_on, B = G0.turn_left: P[A] > 0.5714 and P[A] < 0.5715\n",
+    );
+    let names: Vec<&str> = props.iter().map(|p| p.query.name.as_str()).collect();
+    assert_eq!(names, vec!["s-G0_straight_on-G0_turn_left"]);
+    assert_eq!(decide_all(&m, &props), vec![true]);
+}
+
+#[test]
+fn no_instance_message_counts_bare_names_besides_fixed_ones() {
+    // Pins the count of bare names in the "no instance" error (mutation testing: fixed plus
+    // bare, or all bindings, went unnoticed): one fixed binding of the lane model's two
+    // goals leaves 1 goal for 2 bare names.
+    let m = lane_model(true);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("n.props");
+    std::fs::write(&f, "p: forall A = G0.straight_on, B, C: P[A] > 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("p: no instance: its 2 bare names need 2 distinct goals, and the model has 1 goal besides the bound ones"),
+        "{e}"
+    );
+}
