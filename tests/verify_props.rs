@@ -1167,6 +1167,157 @@ fn two_goal_situations_must_name_two_goals_of_the_model_once() {
 }
 
 #[test]
+fn numbers_in_every_written_form_have_their_value() {
+    // Pins the lexer's number forms (mutation testing: a leading point, a sign before a
+    // point, an `E` exponent and a signed exponent were never read): with one split
+    // `speed > v` (0.75 above, 0.25 at or below), `speed > s => L = 0.75` holds iff s ≥ v
+    // and `speed <= s => L = 0.25` iff s ≤ v, so both are verified iff s reads as v. Written
+    // with and without spaces around the number.
+    for (s, v) in [
+        (".5", 0.5),
+        ("-.5", -0.5),
+        ("-5", -5.0),
+        ("0.25", 0.25),
+        ("1e-3", 1e-3),
+        ("1E+2", 100.0),
+        ("2.5E-1", 0.25),
+        ("-1.5e1", -15.0),
+    ] {
+        let m = model(&[(0, StraightOn, 1.0, split(SPEED, v, leaf(0.75), leaf(0.25)))]);
+        let props = user_props(
+            &m,
+            &format!(
+                "hi: forall A: speed > {s} => L[A] = 0.75\n\
+                 lo: forall A: speed <= {s} => L[A] = 0.25\n\
+                 tight: forall A: speed>{s}=>L[A]=0.75\n"
+            ),
+        );
+        assert_eq!(decide_all(&m, &props), vec![true, true, true], "{s}");
+    }
+}
+
+/// The error message of a one-line proposition file.
+fn prop_error(text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("e.props");
+    std::fs::write(&f, text).unwrap();
+    grit_sumo::verify::props::load_props(&f).unwrap_err().to_string()
+}
+
+#[test]
+fn proposition_errors_show_the_token_found() {
+    // Pins the "found ..." part of parse errors (mutation testing: it could be blank).
+    for (text, needle) in [
+        ("w: forall A: (L[A] > 0\n", "expected ')', found end of line"),
+        ("w: forall A L[A] > 0\n", "expected ':', found 'L'"),
+        ("w: exists A: true\n", "expected 'forall', found 'exists'"),
+        ("w: forall A: L[A] > 0 )\n", "unexpected ')' after the formula"),
+        (
+            "w: forall A: true and 2\n",
+            "expected a comparison or in_correct_lane[...] at '2'",
+        ),
+        ("w: forall A: L[A] > or\n", "unknown feature or term 'or'"),
+        ("w: forall A: L[A] > ,\n", "expected a term, found ','"),
+    ] {
+        let e = prop_error(text);
+        assert!(e.contains(needle), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn time_points_are_t0_to_t15() {
+    // Pins the time-point bound (mutation testing: t16 was accepted as well).
+    for text in [
+        "x: forall A: L[A@t16] > 0\n",
+        "x: forall A: speed@t16 > 0\n",
+        "x: forall A: unchanged(t0, t16) => true\n",
+    ] {
+        let e = prop_error(text);
+        assert!(
+            e.contains("bad time point 't16' (expected t0 ... t15)"),
+            "{text:?}: {e}"
+        );
+    }
+    let m = lane_model(true);
+    let props = user_props(&m, "x: forall A: speed@t15 > 1 or speed@t15 <= 1\n");
+    assert_eq!(props[0].query.scenes, 16);
+}
+
+#[test]
+fn nesting_counts_levels_inside_each_other_not_side_by_side() {
+    // Pins that leaving a parenthesis, a `not` or the right side of `=>` gives its level
+    // back (mutation testing: never decreasing the depth went unnoticed): 300 groups side
+    // by side nest 2 levels deep and are parsed; each is true, so the whole is verified.
+    let n = 300;
+    let m = lane_model(true);
+    let side_by_side = [
+        vec!["(L[A] >= 0)"; n].join(" and "),
+        vec!["not L[A] < 0"; n].join(" and "),
+        vec!["(true => L[A] >= 0)"; n].join(" and "),
+    ];
+    let text: String = side_by_side
+        .iter()
+        .enumerate()
+        .map(|(i, f)| format!("s{i}: forall A = G0.straight_on: {f}\n"))
+        .collect();
+    let props = user_props(&m, &text);
+    assert_eq!(props.len(), 3);
+    let native = run(&m, &props, &mut NativeBackend).unwrap();
+    assert!(native.iter().all(|v| v.status == Status::Verified), "{native:?}");
+}
+
+#[test]
+fn comparisons_need_the_right_kinds_of_terms() {
+    // Pins the parser's refusals (mutation testing: each could be dropped unnoticed): a
+    // feature other than in_correct_lane is no Boolean atom; two numbers are no comparison;
+    // in_correct_lane compares only with = or != and only with in_correct_lane.
+    for (text, needle) in [
+        (
+            "x: forall A: speed\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: path_to_goal_length[A] and true\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: not speed@t1 => true\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: 1 < 2\n",
+            "a comparison needs a feature, L or P term",
+        ),
+        (
+            "x: forall A: in_correct_lane[A] = speed\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: speed != in_correct_lane[A]\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: in_correct_lane[A] < in_correct_lane[A@t1]\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: speed > L[A]\n",
+            "features compare only with features and numbers",
+        ),
+    ] {
+        let e = prop_error(text);
+        assert!(e.contains(needle), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn a_name_defined_twice_is_an_error_at_its_second_line() {
+    // Pins the line of the "defined twice" error (mutation testing: it could be off by one).
+    let e = prop_error("a: forall A: true\n\nb: forall A: true\na: forall A: false\n");
+    assert!(e.contains(":4: proposition 'a' defined twice"), "{e}");
+}
+
+#[test]
 fn fixed_bindings_may_name_two_trees_of_one_goal() {
     // Pins that the distinct-goal rule is for bare names only (mutation testing: applying
     // it to fixed bindings too went unnoticed). G0's two trees, priors 0.4 and 0.3, leaves
@@ -1202,4 +1353,15 @@ fn no_instance_message_counts_bare_names_besides_fixed_ones() {
         e.contains("p: no instance: its 2 bare names need 2 distinct goals, and the model has 1 goal besides the bound ones"),
         "{e}"
     );
+}
+
+#[test]
+fn a_sign_after_a_number_is_not_part_of_it() {
+    // Pins that only an exponent takes a sign (mutation testing: a `+` or `-` after any
+    // digit was read into the number, which then failed as a whole): `1+2` is the number 1
+    // and an unexpected `+`, `2-1` the numbers 2 and -1 (two terms in a row).
+    let e = prop_error("x: forall A: speed > 1+2\n");
+    assert!(e.contains("unexpected character '+'"), "{e}");
+    let e = prop_error("x: forall A: speed > 2-1\n");
+    assert!(e.contains("unexpected '-1' after the formula"), "{e}");
 }
