@@ -1365,3 +1365,20 @@ fn a_sign_after_a_number_is_not_part_of_it() {
     let e = prop_error("x: forall A: speed > 2-1\n");
     assert!(e.contains("unexpected '-1' after the formula"), "{e}");
 }
+
+#[test]
+fn the_physical_domain_bounds_the_acceleration() {
+    // Pins the acceleration bounds of the physical domain, [−10, 10] m/s² (mutation testing:
+    // dropping them went unnoticed). L = 0.2 above 15 m/s² and at most −15 m/s², 0.8 in
+    // between: `L >= 0.5` holds physically and fails in the reference domain.
+    let t = split(3, 15.0, leaf(0.2), split(3, -15.0, leaf(0.8), leaf(0.2)));
+    let m = model(&[(0, StraightOn, 1.0, t)]);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("acc.props");
+    std::fs::write(&f, "acc: forall A: L[A] >= 0.5\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    for (domain, holds) in [(Domain::Reference, false), (Domain::Physical, true)] {
+        let props = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], domain).unwrap();
+        assert_eq!(decide_all(&m, &props), vec![holds], "{domain:?}");
+    }
+}
