@@ -378,3 +378,204 @@ fn a_posterior_whose_products_underflow_is_explained_exactly() {
         .to_string();
     assert!(e.contains("the model has no prior for G1:straight_on"), "{e}");
 }
+
+/// A one-tree model (goal 0, straight_on, prior 1).
+fn one_tree(spec: support::Spec) -> GritModel {
+    support::model(&[(0, StraightOn, 1.0, spec)])
+}
+
+/// A feature row with `f` at `v`, every other feature 0.
+fn only(f: usize, v: f64) -> [f64; 9] {
+    let mut x = [0.0; 9];
+    x[f] = v;
+    x
+}
+
+#[test]
+fn every_feature_has_its_own_phrase_for_both_branches() {
+    // Pins the phrase of each feature (mutation testing: deleting any feature's phrases, so
+    // that it read as another feature's, went unnoticed): one split `f > 10` per feature,
+    // taken both ways; each phrase names its feature's quantity and the threshold, shows the
+    // observed value, and no two phrases are the same.
+    use support::{leaf, split};
+    let words = [
+        "path to the goal",
+        "",
+        "speed",
+        "acceleration",
+        "angle in the lane",
+        "vehicle in front",
+        "vehicle in front",
+        "oncoming vehicle",
+        "oncoming vehicle",
+    ];
+    let mut seen = std::collections::BTreeSet::new();
+    for f in (0..9).filter(|&f| f != 1) {
+        let m = one_tree(split(f, 10.0, leaf(0.8), leaf(0.2)));
+        for (v, went, shown) in [(12.0, true, "12.00"), (8.0, false, "8.00")] {
+            let ex = explain_prediction(&m, &[(0, StraightOn, only(f, v))]).unwrap();
+            let st = &ex[0].steps[0];
+            assert_eq!(st.went_true, went, "feature {f}");
+            assert!(
+                st.phrase.contains(words[f]) && st.phrase.contains("10.00"),
+                "feature {f}: {}",
+                st.phrase
+            );
+            assert_eq!(st.observed.as_deref(), Some(shown), "feature {f}");
+            assert!(
+                seen.insert(st.phrase.clone()),
+                "feature {f}: phrase repeated: {}",
+                st.phrase
+            );
+        }
+    }
+    // in_correct_lane with a threshold in [0, 1) is the Boolean test; with any other
+    // threshold (a hand-made tree) the comparison it is, in the rule and the phrase.
+    for (t, icl, rule, phrase) in [
+        (0.5, 1.0, "in_correct_lane", "the vehicle is in the correct lane"),
+        (
+            0.5,
+            0.0,
+            "in_correct_lane",
+            "the vehicle is not in the correct lane",
+        ),
+        (0.0, 1.0, "in_correct_lane", "the vehicle is in the correct lane"),
+        (1.5, 1.0, "in_correct_lane > 1.50", "in_correct_lane <= 1.50"),
+        (-0.5, 0.0, "in_correct_lane > -0.50", "in_correct_lane > -0.50"),
+    ] {
+        let m = one_tree(split(1, t, leaf(0.8), leaf(0.2)));
+        let ex = explain_prediction(&m, &[(0, StraightOn, only(1, icl))]).unwrap();
+        assert_eq!(ex[0].steps[0].phrase, phrase, "threshold {t}, in lane {icl}");
+        assert_eq!(ex[0].steps[0].observed, None);
+        assert!(
+            tree_dot(&m.trees[0]).contains(&format!("\\n{rule}\"")),
+            "threshold {t}"
+        );
+    }
+}
+
+#[test]
+fn sentences_join_the_steps_that_change_the_likelihood() {
+    // Pins how the sentence is put together (mutation testing: the joins and the steps of
+    // weight 1 were unchecked). Leaves and inner nodes by hand: B = (0.9 + 0.3) / 2 = 0.6,
+    // A = (0.6 + 0.2) / 2 = 0.4, root (0.4 + 0.1) / 2 = 0.25; all true: weights 1.6, 1.5, 1.5.
+    use support::{leaf, split};
+    let three = one_tree(split(
+        0,
+        10.0,
+        split(2, 5.0, split(4, 0.1, leaf(0.9), leaf(0.3)), leaf(0.2)),
+        leaf(0.1),
+    ));
+    let x = [12.0, 0.0, 6.0, 0.0, 0.2, 0.0, 0.0, 0.0, 0.0];
+    let ex = explain_prediction(&three, &[(0, StraightOn, x)]).unwrap();
+    let s = &ex[0].steps;
+    let w: Vec<String> = s.iter().map(|s| format!("{:.2}", s.weight)).collect();
+    assert_eq!(w, ["1.60", "1.50", "1.50"]);
+    assert_eq!(
+        ex[0].sentence,
+        format!(
+            "G0 straight_on has likelihood 0.900 because {}, {} and {}",
+            s[0].clause(),
+            s[1].clause(),
+            s[2].clause()
+        )
+    );
+    assert_eq!(
+        s[0].clause(),
+        "its path to the goal is longer than 10.00 m (here 12.00, ×1.60)"
+    );
+    // Two steps, the first of weight 1 (both children 0.5): only the second is given.
+    let one = one_tree(split(0, 10.0, split(2, 5.0, leaf(0.9), leaf(0.1)), leaf(0.5)));
+    let ex = explain_prediction(&one, &[(0, StraightOn, x)]).unwrap();
+    assert_eq!(
+        ex[0].sentence,
+        "G0 straight_on has likelihood 0.900 because its speed is above 5.00 m/s (here 6.00, ×1.80)"
+    );
+    // Two changing steps: "A and B".
+    let two = one_tree(split(0, 10.0, split(2, 5.0, leaf(0.9), leaf(0.3)), leaf(0.2)));
+    let ex = explain_prediction(&two, &[(0, StraightOn, x)]).unwrap();
+    let s = &ex[0].steps;
+    assert_eq!(
+        ex[0].sentence,
+        format!(
+            "G0 straight_on has likelihood 0.900 because {} and {}",
+            s[0].clause(),
+            s[1].clause()
+        )
+    );
+    // No step changes the likelihood; no step at all.
+    let flat = one_tree(split(2, 5.0, leaf(0.5), leaf(0.5)));
+    let ex = explain_prediction(&flat, &[(0, StraightOn, x)]).unwrap();
+    assert_eq!(
+        ex[0].sentence,
+        "G0 straight_on has likelihood 0.500 (no decision on its path changes the likelihood)"
+    );
+    let single = one_tree(leaf(0.25));
+    let ex = explain_prediction(&single, &[(0, StraightOn, x)]).unwrap();
+    assert_eq!(
+        ex[0].sentence,
+        "G0 straight_on has likelihood 0.250 (a single leaf: the tree has no decisions)"
+    );
+}
+
+#[test]
+fn edges_out_of_a_zero_likelihood_node_weigh_one() {
+    // Pins the 0-parent case of the edge weight (child / parent is undefined there: 1).
+    use support::{leaf, split};
+    let m = one_tree(split(2, 5.0, leaf(0.0), leaf(0.0)));
+    let dot = tree_dot(&m.trees[0]);
+    assert!(dot.contains("n0 -> n1 [label=\"T ×1.00\""), "{dot}");
+    assert!(dot.contains("n0 -> n2 [label=\"F ×1.00\""), "{dot}");
+    assert!(!dot.contains("NaN") && !dot.contains("inf"), "{dot}");
+}
+
+#[test]
+fn leaf_colours_run_from_red_through_white_to_green() {
+    // Pins the leaf colour scale of the figures (mutation testing: its arithmetic was
+    // unchecked): white at 0.5, linear to green #87d787 at 1 and to red #eb9191 at 0, so
+    // halfway is (255 + 135) / 2 = 195 = c3 and (255 + 215) / 2 = 235 = eb at 0.75, and
+    // (255 + 235) / 2 = 245 = f5, (255 + 145) / 2 = 200 = c8 at 0.25.
+    for (l, fill) in [
+        (1.0, "#87d787"),
+        (0.75, "#c3ebc3"),
+        (0.5, "#ffffff"),
+        (0.25, "#f5c8c8"),
+        (0.0, "#eb9191"),
+    ] {
+        let dot = tree_dot(&one_tree(support::leaf(l)).trees[0]);
+        assert!(dot.contains(&format!("fillcolor=\"{fill}\"")), "{l}: {dot}");
+    }
+}
+
+#[test]
+fn rows_must_name_a_goal_and_a_tree_or_prior_of_the_model() {
+    // Pins `check_row_pair` and the goal check of `explain_prediction` (mutation testing:
+    // only the command line used them). The hand model has trees and priors for G0
+    // turn_right, G1 straight_on and G2 turn_left.
+    let m = hand();
+    assert!(check_row_pair(&m, 1, StraightOn).is_ok());
+    let e = check_row_pair(&m, 5, StraightOn).unwrap_err().to_string();
+    assert_eq!(e, "the model has no goal G5 (its goals: G0, G1, G2)");
+    let e = check_row_pair(&m, 1, TurnLeft).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "the model has no tree for G1 turn_left (nor a prior; its (goal, type) pairs: G0 turn_right, G1 straight_on, G2 turn_left)"
+    );
+    // A prior without a tree is about the pair: fine.
+    let mut m2 = m.clone();
+    m2.trees.retain(|t| t.goal != 0);
+    assert!(check_row_pair(&m2, 0, TurnRight).is_ok());
+    // And a tree without a prior.
+    let mut m3 = m.clone();
+    m3.priors.retain(|p| p.goal != 0);
+    assert!(check_row_pair(&m3, 0, TurnRight).is_ok());
+    let e = explain_prediction(&m, &[(5, StraightOn, row(1.0, 1.0, 0.0, 0.0))])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("the model has no goal G5 (its goals: G0, G1, G2)"),
+        "{e}"
+    );
+    // No trees: average depth 0, not NaN.
+    assert_eq!(average_depth(&[]), 0.0);
+}
