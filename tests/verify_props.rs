@@ -1123,3 +1123,262 @@ fn native_search_for_a_posterior_covers_only_its_time_point() {
         .collect();
     assert_eq!(kinds, vec!["violated", "verified", "violated", "verified"]);
 }
+
+#[test]
+fn two_goal_situations_must_name_two_goals_of_the_model_once() {
+    // Pins `check_pairs` (mutation testing: every check could be removed unnoticed): an
+    // index past the model's trees on either side, two trees of one goal, and a situation
+    // given twice in either order are errors naming the trees; distinct situations sharing a
+    // tree are fine (each run in both orders).
+    let m = model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ]);
+    let with = |pairs: Vec<(usize, usize)>| {
+        let opts = FamilyOptions {
+            pairs: Some(pairs),
+            ..Default::default()
+        };
+        family_queries(&m, Family::CorrectLaneHighest, &opts)
+            .map(|p| p.len())
+            .map_err(|e| e.to_string())
+    };
+    assert_eq!(with(vec![(0, 2), (2, 1)]), Ok(4));
+    for (pairs, needle) in [
+        (vec![(0, 3)], "pair (0, 3): the model has 3 trees"),
+        (vec![(3, 0)], "pair (3, 0): the model has 3 trees"),
+        (
+            vec![(0, 2), (1, 0)],
+            "G0.turn_left:G0.straight_on: a two-goal situation needs trees of two different goals",
+        ),
+        (
+            vec![(0, 2), (0, 2)],
+            "G0.straight_on:G1.turn_right is given twice",
+        ),
+        (
+            vec![(0, 2), (1, 2), (2, 0)],
+            "G1.turn_right:G0.straight_on is given twice",
+        ),
+    ] {
+        let e = with(pairs.clone()).unwrap_err();
+        assert!(e.contains(needle), "{pairs:?}: {e}");
+    }
+}
+
+#[test]
+fn numbers_in_every_written_form_have_their_value() {
+    // Pins the lexer's number forms (mutation testing: a leading point, a sign before a
+    // point, an `E` exponent and a signed exponent were never read): with one split
+    // `speed > v` (0.75 above, 0.25 at or below), `speed > s => L = 0.75` holds iff s ≥ v
+    // and `speed <= s => L = 0.25` iff s ≤ v, so both are verified iff s reads as v. Written
+    // with and without spaces around the number.
+    for (s, v) in [
+        (".5", 0.5),
+        ("-.5", -0.5),
+        ("-5", -5.0),
+        ("0.25", 0.25),
+        ("1e-3", 1e-3),
+        ("1E+2", 100.0),
+        ("2.5E-1", 0.25),
+        ("-1.5e1", -15.0),
+    ] {
+        let m = model(&[(0, StraightOn, 1.0, split(SPEED, v, leaf(0.75), leaf(0.25)))]);
+        let props = user_props(
+            &m,
+            &format!(
+                "hi: forall A: speed > {s} => L[A] = 0.75\n\
+                 lo: forall A: speed <= {s} => L[A] = 0.25\n\
+                 tight: forall A: speed>{s}=>L[A]=0.75\n"
+            ),
+        );
+        assert_eq!(decide_all(&m, &props), vec![true, true, true], "{s}");
+    }
+}
+
+/// The error message of a one-line proposition file.
+fn prop_error(text: &str) -> String {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("e.props");
+    std::fs::write(&f, text).unwrap();
+    grit_sumo::verify::props::load_props(&f).unwrap_err().to_string()
+}
+
+#[test]
+fn proposition_errors_show_the_token_found() {
+    // Pins the "found ..." part of parse errors (mutation testing: it could be blank).
+    for (text, needle) in [
+        ("w: forall A: (L[A] > 0\n", "expected ')', found end of line"),
+        ("w: forall A L[A] > 0\n", "expected ':', found 'L'"),
+        ("w: exists A: true\n", "expected 'forall', found 'exists'"),
+        ("w: forall A: L[A] > 0 )\n", "unexpected ')' after the formula"),
+        (
+            "w: forall A: true and 2\n",
+            "expected a comparison or in_correct_lane[...] at '2'",
+        ),
+        ("w: forall A: L[A] > or\n", "unknown feature or term 'or'"),
+        ("w: forall A: L[A] > ,\n", "expected a term, found ','"),
+    ] {
+        let e = prop_error(text);
+        assert!(e.contains(needle), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn time_points_are_t0_to_t15() {
+    // Pins the time-point bound (mutation testing: t16 was accepted as well).
+    for text in [
+        "x: forall A: L[A@t16] > 0\n",
+        "x: forall A: speed@t16 > 0\n",
+        "x: forall A: unchanged(t0, t16) => true\n",
+    ] {
+        let e = prop_error(text);
+        assert!(
+            e.contains("bad time point 't16' (expected t0 ... t15)"),
+            "{text:?}: {e}"
+        );
+    }
+    let m = lane_model(true);
+    let props = user_props(&m, "x: forall A: speed@t15 > 1 or speed@t15 <= 1\n");
+    assert_eq!(props[0].query.scenes, 16);
+}
+
+#[test]
+fn nesting_counts_levels_inside_each_other_not_side_by_side() {
+    // Pins that leaving a parenthesis, a `not` or the right side of `=>` gives its level
+    // back (mutation testing: never decreasing the depth went unnoticed): 300 groups side
+    // by side nest 2 levels deep and are parsed; each is true, so the whole is verified.
+    let n = 300;
+    let m = lane_model(true);
+    let side_by_side = [
+        vec!["(L[A] >= 0)"; n].join(" and "),
+        vec!["not L[A] < 0"; n].join(" and "),
+        vec!["(true => L[A] >= 0)"; n].join(" and "),
+    ];
+    let text: String = side_by_side
+        .iter()
+        .enumerate()
+        .map(|(i, f)| format!("s{i}: forall A = G0.straight_on: {f}\n"))
+        .collect();
+    let props = user_props(&m, &text);
+    assert_eq!(props.len(), 3);
+    let native = run(&m, &props, &mut NativeBackend).unwrap();
+    assert!(native.iter().all(|v| v.status == Status::Verified), "{native:?}");
+}
+
+#[test]
+fn comparisons_need_the_right_kinds_of_terms() {
+    // Pins the parser's refusals (mutation testing: each could be dropped unnoticed): a
+    // feature other than in_correct_lane is no Boolean atom; two numbers are no comparison;
+    // in_correct_lane compares only with = or != and only with in_correct_lane.
+    for (text, needle) in [
+        (
+            "x: forall A: speed\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: path_to_goal_length[A] and true\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: not speed@t1 => true\n",
+            "expected a comparison or in_correct_lane[...]",
+        ),
+        (
+            "x: forall A: 1 < 2\n",
+            "a comparison needs a feature, L or P term",
+        ),
+        (
+            "x: forall A: in_correct_lane[A] = speed\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: speed != in_correct_lane[A]\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: in_correct_lane[A] < in_correct_lane[A@t1]\n",
+            "in_correct_lane compares only with = or != to in_correct_lane",
+        ),
+        (
+            "x: forall A: speed > L[A]\n",
+            "features compare only with features and numbers",
+        ),
+    ] {
+        let e = prop_error(text);
+        assert!(e.contains(needle), "{text:?}: {e}");
+    }
+}
+
+#[test]
+fn a_name_defined_twice_is_an_error_at_its_second_line() {
+    // Pins the line of the "defined twice" error (mutation testing: it could be off by one).
+    let e = prop_error("a: forall A: true\n\nb: forall A: true\na: forall A: false\n");
+    assert!(e.contains(":4: proposition 'a' defined twice"), "{e}");
+}
+
+#[test]
+fn fixed_bindings_may_name_two_trees_of_one_goal() {
+    // Pins that the distinct-goal rule is for bare names only (mutation testing: applying
+    // it to fixed bindings too went unnoticed). G0's two trees, priors 0.4 and 0.3, leaves
+    // 0.5: P[A] = 0.2 / 0.35 = 4/7 = 0.5714...
+    let m = model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ]);
+    let props = user_props(
+        &m,
+        "s: forall A = G0.straight_on, B = G0.turn_left: P[A] > 0.5714 and P[A] < 0.5715\n",
+    );
+    let names: Vec<&str> = props.iter().map(|p| p.query.name.as_str()).collect();
+    assert_eq!(names, vec!["s-G0_straight_on-G0_turn_left"]);
+    assert_eq!(decide_all(&m, &props), vec![true]);
+}
+
+#[test]
+fn no_instance_message_counts_bare_names_besides_fixed_ones() {
+    // Pins the count of bare names in the "no instance" error (mutation testing: fixed plus
+    // bare, or all bindings, went unnoticed): one fixed binding of the lane model's two
+    // goals leaves 1 goal for 2 bare names.
+    let m = lane_model(true);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("n.props");
+    std::fs::write(&f, "p: forall A = G0.straight_on, B, C: P[A] > 0\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let e = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], Domain::Reference)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("p: no instance: its 2 bare names need 2 distinct goals, and the model has 1 goal besides the bound ones"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_sign_after_a_number_is_not_part_of_it() {
+    // Pins that only an exponent takes a sign (mutation testing: a `+` or `-` after any
+    // digit was read into the number, which then failed as a whole): `1+2` is the number 1
+    // and an unexpected `+`, `2-1` the numbers 2 and -1 (two terms in a row).
+    let e = prop_error("x: forall A: speed > 1+2\n");
+    assert!(e.contains("unexpected character '+'"), "{e}");
+    let e = prop_error("x: forall A: speed > 2-1\n");
+    assert!(e.contains("unexpected '-1' after the formula"), "{e}");
+}
+
+#[test]
+fn the_physical_domain_bounds_the_acceleration() {
+    // Pins the acceleration bounds of the physical domain, [−10, 10] m/s² (mutation testing:
+    // dropping them went unnoticed). L = 0.2 above 15 m/s² and at most −15 m/s², 0.8 in
+    // between: `L >= 0.5` holds physically and fails in the reference domain.
+    let t = split(3, 15.0, leaf(0.2), split(3, -15.0, leaf(0.8), leaf(0.2)));
+    let m = model(&[(0, StraightOn, 1.0, t)]);
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("acc.props");
+    std::fs::write(&f, "acc: forall A: L[A] >= 0.5\n").unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    for (domain, holds) in [(Domain::Reference, false), (Domain::Physical, true)] {
+        let props = grit_sumo::verify::props::instantiate(&m, &f, &ups[0], domain).unwrap();
+        assert_eq!(decide_all(&m, &props), vec![holds], "{domain:?}");
+    }
+}
