@@ -1382,3 +1382,24 @@ fn the_physical_domain_bounds_the_acceleration() {
         assert_eq!(decide_all(&m, &props), vec![holds], "{domain:?}");
     }
 }
+
+#[test]
+fn a_posterior_that_rounds_onto_a_bound_is_compared_exactly() {
+    // Equal priors and likelihoods 0.1 and 0.2: the f64 0.2 is exactly twice the f64 0.1, so
+    // P(G0) is exactly 1/3, above the f64 nearest 1/3 (0.333…331483). Evaluated in f64 the
+    // posterior is that same f64, so only the exact comparison the native verifier falls
+    // back to for close values gets both verdicts right (z3 agrees).
+    let m = model(&[(0, StraightOn, 0.5, leaf(0.1)), (1, TurnLeft, 0.5, leaf(0.2))]);
+    let l0 = 0.1_f64 * 0.5;
+    assert_eq!(
+        l0 / (l0 + 0.2 * 0.5),
+        1.0 / 3.0,
+        "the f64 posterior is on the bound"
+    );
+    let props = user_props(
+        &m,
+        "above: forall G0.straight_on, G1.turn_left: speed >= 0 => P[G0] > 0.3333333333333333\n\
+         at_most: forall G0.straight_on, G1.turn_left: speed >= 0 => P[G0] <= 0.3333333333333333\n",
+    );
+    assert_eq!(decide_all(&m, &props), vec![true, false]);
+}
