@@ -1215,3 +1215,96 @@ fn the_far_origin_hint_gives_the_distance_in_km() {
         report.problems
     );
 }
+
+/// A Lanelet2 map in local metres (east, north from [`ORIGIN`], converted with the local
+/// degree lengths): `nodes` (id, x, y), `ways` (id, node ids, `line_thin` solid) and one-way
+/// road lanelets (id, left way, right way).
+fn metric_osm(nodes: &[(i64, f64, f64)], ways: &[(i64, &[i64])], lanelets: &[(i64, i64, i64)]) -> String {
+    let lat_m = 111_229.0;
+    let lon_m = 111_229.0 * ORIGIN[0].to_radians().cos();
+    let mut t = String::from("<?xml version='1.0' encoding='UTF-8'?>\n<osm version='0.6'>\n");
+    for &(id, x, y) in nodes {
+        t += &format!(
+            "  <node id='{id}' lat='{:.11}' lon='{:.11}'/>\n",
+            ORIGIN[0] + y / lat_m,
+            ORIGIN[1] + x / lon_m
+        );
+    }
+    for (id, nds) in ways {
+        t += &format!("  <way id='{id}'>");
+        for n in *nds {
+            t += &format!("<nd ref='{n}'/>");
+        }
+        t += "<tag k='type' v='line_thin'/><tag k='subtype' v='solid'/></way>\n";
+    }
+    for &(id, left, right) in lanelets {
+        t += &format!(
+            "  <relation id='{id}'><member type='way' ref='{left}' role='left'/>\
+             <member type='way' ref='{right}' role='right'/><tag k='type' v='lanelet'/>\
+             <tag k='subtype' v='road'/><tag k='location' v='urban'/><tag k='one_way' v='yes'/></relation>\n"
+        );
+    }
+    t + "</osm>\n"
+}
+
+/// Without virtual lines or a right-of-way element, a lanelet is in the junction when it
+/// starts at a split *and* ends at a merge: the two branches after a split are not, until
+/// they merge again.
+#[test]
+fn a_lanelet_is_in_the_junction_when_it_starts_at_a_split_and_ends_at_a_merge() {
+    // -1 runs east (x 0..20, y 0..3.5) and splits into -2 (straight on to x 40) and -3
+    // (bending south of it to x 40 again); with -4 (x 40..60) both end at a merge.
+    let nodes = [
+        (-11, 0.0, 0.0),
+        (-12, 20.0, 0.0),
+        (-13, 40.0, 0.0),
+        (-14, 60.0, 0.0),
+        (-21, 0.0, 3.5),
+        (-22, 20.0, 3.5),
+        (-23, 40.0, 3.5),
+        (-24, 60.0, 3.5),
+        (-31, 30.0, -8.0),
+        (-32, 30.0, -4.5),
+    ];
+    let ways: [(i64, &[i64]); 8] = [
+        (-101, &[-21, -22]),
+        (-102, &[-11, -12]),
+        (-103, &[-22, -23]),
+        (-104, &[-12, -13]),
+        (-105, &[-22, -32, -23]),
+        (-106, &[-12, -31, -13]),
+        (-107, &[-23, -24]),
+        (-108, &[-13, -14]),
+    ];
+    let branches = [(-1, -101, -102), (-2, -103, -104), (-3, -105, -106)];
+    let load = |lanelets: &[(i64, i64, i64)]| {
+        let text = metric_osm(&nodes, &ways, lanelets);
+        parse_lanelet2(&text, Path::new("split.osm"), ORIGIN, &Lanelet2Options::default())
+            .unwrap()
+            .0
+    };
+    let in_junction = |map: &LaneMap| -> Vec<(String, bool)> {
+        let mut v: Vec<(String, bool)> = map
+            .lanes
+            .iter()
+            .map(|l| (l.name.clone(), l.in_junction))
+            .collect();
+        v.sort();
+        v
+    };
+    let split = load(&branches);
+    assert_eq!(
+        names(&split, &split.lanes[idx(&split, "-1") as usize].successors),
+        ["-2", "-3"]
+    );
+    assert_eq!(
+        in_junction(&split),
+        [("-1", false), ("-2", false), ("-3", false)].map(|(n, j)| (n.to_string(), j))
+    );
+    let merged = load(&[branches[0], branches[1], branches[2], (-4, -107, -108)]);
+    assert_eq!(merged.lanes[idx(&merged, "-4") as usize].predecessors.len(), 2);
+    assert_eq!(
+        in_junction(&merged),
+        [("-1", false), ("-2", true), ("-3", true), ("-4", false)].map(|(n, j)| (n.to_string(), j))
+    );
+}
