@@ -809,3 +809,46 @@ fn in_correct_lane_is_the_only_binary_feature() {
     assert_eq!(binary, vec![IN_CORRECT_LANE]);
     assert_eq!(FEATURE_NAMES[IN_CORRECT_LANE], "in_correct_lane");
 }
+
+#[test]
+fn an_ego_state_away_from_its_pose_in_the_view_is_taken_as_given() {
+    // The view answers for an agent from what it computed while building only when the ego
+    // state asked about is the agent's pose there, both coordinates: an ego (same id) moved
+    // along one axis alone gets the reachable goals of where it is now, as the direct search
+    // gives them, not those of its pose in the view.
+    let mut next = rng::uniform(0x0a9e_17a7_0000_0001u64);
+    let mut differ = 0usize;
+    for name in ["t_junction", "crossroad_marked"] {
+        let sc = grit_sumo::scenario::Scenario::by_name(name).unwrap();
+        let pm = grit_sumo::cosim::prepared_map(&sc).unwrap();
+        let fx = FeatureExtractor::new(&pm);
+        for _ in 0..20 {
+            let agents = random_frame(&pm, 12, &mut next);
+            let mut view = FrameView::default();
+            view.rebuild_with(&pm, agents.iter().copied(), |_| true);
+            let first = agents[0].state;
+            for ego in &agents {
+                let at_view = grit_sumo::goals::reachable_goals(&pm, &ego.state, &first);
+                for axis in 0..2 {
+                    let mut moved = ego.state;
+                    let d = 2.0 + 4.0 * next();
+                    if axis == 0 {
+                        moved.x += d;
+                    } else {
+                        moved.y += d;
+                    }
+                    let want = grit_sumo::goals::reachable_goals(&pm, &moved, &first);
+                    differ += (want != at_view) as usize;
+                    assert_eq!(
+                        fx.reachable_in_frame(ego.id, &moved, &first, &view),
+                        want,
+                        "{name} ego {} moved {d} m along axis {axis}",
+                        ego.id
+                    );
+                }
+            }
+        }
+    }
+    // The moves changed the answer often enough for the test to tell.
+    assert!(differ > 50, "{differ}");
+}
