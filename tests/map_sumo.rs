@@ -1440,3 +1440,128 @@ fn a_shape_that_turns_back_has_finite_borders() {
     assert!(near(&l.left_border, 92.8, 100.0), "{:?}", l.left_border);
     assert!(near(&l.right_border, 92.8, 96.8), "{:?}", l.right_border);
 }
+
+/// A tiny net: a normal edge A into junction J, the internal lane `:J_0_0`, and a normal
+/// edge B out of J; `extra` goes before `</net>`.
+fn tiny_net(extra: &str) -> String {
+    format!(
+        r#"<net version="1.20">
+    <edge id=":J_0" function="internal">
+        <lane id=":J_0_0" index="0" speed="13.89" shape="10.00,0.00 12.00,0.00"/>
+    </edge>
+    <edge id="A" from="P" to="J">
+        <param key="origin" value="hand-written"/>
+        <lane id="A_0" index="0" speed="13.89" shape="0.00,0.00 10.00,0.00">
+            <param key="note" value="a lane parameter"/>
+        </lane>
+    </edge>
+    <edge id="B" from="J" to="Q">
+        <lane id="B_0" index="0" speed="13.89" shape="12.00,0.00 22.00,0.00"/>
+    </edge>
+{extra}
+</net>"#
+    )
+}
+
+/// A connection whose via lane has no internal connection of its own (no `<connection
+/// from=":J_0">` at all) still leads through the internal lane to its target: A_0 → :J_0_0
+/// → B_0. (The test above drops only the second hop of a two-hop chain, whose first hop's
+/// internal connection still names the target.)
+#[test]
+fn a_via_lane_without_an_internal_connection_leads_to_the_target() {
+    let map = parse(&tiny_net(
+        r#"    <connection from="A" to="B" fromLane="0" toLane="0" via=":J_0_0" dir="s" state="M"/>"#,
+    ))
+    .unwrap();
+    assert_eq!(names(&map, &lane(&map, "A_0").successors), set(&[":J_0_0"]));
+    assert_eq!(names(&map, &lane(&map, ":J_0_0").successors), set(&["B_0"]));
+    assert!(lane(&map, "B_0").successors.is_empty());
+    assert!(map.problems().is_empty(), "{:?}", map.problems());
+}
+
+/// Elements of an `<edge>` other than `<lane>` (a `<param>`, as netconvert writes for edge
+/// parameters) are not lanes: edge A has its one lane, and the net loads.
+#[test]
+fn an_edge_param_is_not_a_lane() {
+    let map = parse(&tiny_net("")).unwrap();
+    assert_eq!(map.lanes.len(), 3);
+    assert_eq!(
+        map.lanes
+            .iter()
+            .filter(|l| l.edge.as_deref() == Some("A"))
+            .count(),
+        1
+    );
+}
+
+/// `width` and `speed` must be finite numbers: NaN and infinity are refused with the
+/// attribute named (a NaN width passes both the "positive" and the "beyond any map" test,
+/// an infinite speed the "positive" one).
+#[test]
+fn a_nan_width_or_an_infinite_speed_is_an_error() {
+    let lane = r#"<lane id="W2C_0" index="0" speed="13.89""#;
+    assert!(t_text().contains(lane));
+    for (bad, needle) in [
+        (
+            lane.replace("speed=\"13.89\"", "speed=\"13.89\" width=\"nan\""),
+            "width 'nan' is not a number",
+        ),
+        (lane.replace("13.89", "inf"), "speed 'inf' is not a number"),
+        (lane.replace("13.89", "-inf"), "speed '-inf' is not a number"),
+    ] {
+        let text = t_text().replacen(lane, &bad, 1);
+        let msg = parse(&text).unwrap_err().to_string();
+        assert!(msg.contains("W2C_0") && msg.contains(needle), "{msg}");
+    }
+}
+
+/// A net of one edge E with one lane of the given shape and width.
+fn one_lane(shape: &str, width: f64) -> String {
+    format!(
+        r#"<net version="1.20">
+    <edge id="E" from="P" to="Q">
+        <lane id="E_0" index="0" speed="13.89" width="{width}" shape="{shape}"/>
+    </edge>
+</net>"#
+    )
+}
+
+/// Borders at a corner are mitred: a lane turning left by 90° at (10, 0), width 2, has its
+/// left (inner) border turn at (9, 1), where the offset lines y = 1 and x = 9 meet, and its
+/// right (outer) border at (11, −1); the ends are offset straight sideways.
+#[test]
+fn borders_are_mitred_at_a_corner() {
+    let map = parse(&one_lane("0,0 10,0 10,10", 2.0)).unwrap();
+    let l = lane(&map, "E_0");
+    let expect = |b: &[Point], want: [(f64, f64); 3]| {
+        assert_eq!(b.len(), 3, "{b:?}");
+        for (p, w) in b.iter().zip(want) {
+            assert!((p - Point::new(w.0, w.1)).norm() < 1e-9, "{b:?}");
+        }
+    };
+    expect(&l.left_border, [(0.0, 1.0), (9.0, 1.0), (9.0, 10.0)]);
+    expect(&l.right_border, [(0.0, -1.0), (11.0, -1.0), (11.0, 10.0)]);
+}
+
+/// At a corner sharper than about 141° the mitre is cut to 3 half widths: shape (0,0) →
+/// (10,0) → (2,6) turns back by 143° (second direction (−4, 3)/5, left normals (0, 1) and
+/// (−3, −4)/5, bisector ∝ (−3, 1)); the uncut mitre would be 1/cos(half angle) = √10 ≈ 3.16
+/// half widths long. Width 2: the borders turn at (10, 0) ± 3·(−3, 1)/√10.
+#[test]
+fn a_sharp_corner_has_its_mitre_cut_to_three_half_widths() {
+    let map = parse(&one_lane("0,0 10,0 2,6", 2.0)).unwrap();
+    let l = lane(&map, "E_0");
+    let r = 10f64.sqrt();
+    let off = nalgebra::Vector2::new(-9.0 / r, 3.0 / r);
+    let corner = Point::new(10.0, 0.0);
+    assert!(
+        (l.left_border[1] - (corner + off)).norm() < 1e-9,
+        "{:?}",
+        l.left_border
+    );
+    assert!(
+        (l.right_border[1] - (corner - off)).norm() < 1e-9,
+        "{:?}",
+        l.right_border
+    );
+}
