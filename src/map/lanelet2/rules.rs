@@ -322,4 +322,183 @@ mod tests {
             "unknown location"
         );
     }
+
+    /// Lanelet2's `asBool`: yes/true and no/false, integers as non-zero = true, surrounding
+    /// blanks ignored, anything else not a boolean.
+    #[test]
+    fn booleans_follow_lanelet2s_as_bool() {
+        for (v, b) in [
+            ("yes", Some(true)),
+            ("true", Some(true)),
+            (" no ", Some(false)),
+            ("false", Some(false)),
+            ("1", Some(true)),
+            ("-2", Some(true)),
+            ("0", Some(false)),
+            ("maybe", None),
+            ("", None),
+        ] {
+            assert_eq!(as_bool(v), b, "{v:?}");
+        }
+    }
+
+    /// The subtype table itself: known passable, known impassable, and unknown (`None`)
+    /// subtypes are three different answers.
+    #[test]
+    fn the_subtype_table_tells_impassable_from_unknown() {
+        for s in ["", "road", "highway", "play_street", "exit"] {
+            assert_eq!(subtype_passable(s), Some(true), "{s}");
+        }
+        for s in [
+            "bicycle_lane",
+            "walkway",
+            "crosswalk",
+            "stairs",
+            "shared_walkway",
+            "emergency_lane",
+        ] {
+            assert_eq!(subtype_passable(s), Some(false), "{s}");
+        }
+        for s in ["bus_lane", "rail", "Road"] {
+            assert_eq!(subtype_passable(s), None, "{s}");
+        }
+    }
+
+    /// Hard-coded `lane_change:left` / `lane_change:right` on a solid line: left=yes alone →
+    /// to the left only; with right=yes too → both; left=no → none, whatever right says;
+    /// right alone → right or none. Inverting the way swaps the sides.
+    #[test]
+    fn hard_coded_lane_change_tags() {
+        let solid = |extra: &[(&str, &str)]| {
+            let mut t = tags(&[("type", "line_thin"), ("subtype", "solid")]);
+            t.extend(tags(extra));
+            t
+        };
+        let lc = |t: &Tags, inv: bool| lane_change(t, inv, false);
+        assert_eq!(
+            lc(&solid(&[("lane_change:left", "yes")]), false),
+            LaneChange::LEFT
+        );
+        assert_eq!(
+            lc(&solid(&[("lane_change:left", "yes")]), true),
+            LaneChange::RIGHT
+        );
+        assert_eq!(
+            lc(
+                &solid(&[("lane_change:left", "yes"), ("lane_change:right", "yes")]),
+                false
+            ),
+            LaneChange::BOTH
+        );
+        assert_eq!(
+            lc(
+                &solid(&[("lane_change:left", "no"), ("lane_change:right", "yes")]),
+                false
+            ),
+            LaneChange::NONE
+        );
+        assert_eq!(
+            lc(&solid(&[("lane_change:right", "yes")]), false),
+            LaneChange::RIGHT
+        );
+        assert_eq!(
+            lc(&solid(&[("lane_change:right", "no")]), false),
+            LaneChange::NONE
+        );
+        let dashed = tags(&[
+            ("type", "line_thin"),
+            ("subtype", "dashed"),
+            ("lane_change", "no"),
+        ]);
+        assert_eq!(lc(&dashed, false), LaneChange::NONE);
+    }
+
+    /// `dashed_solid` is crossable by the lanelet on its left side only, i.e. the lanelet
+    /// whose right bound it is (the mirror of `solid_dashed`), also on `line_thick`; the
+    /// marking follows; an unknown line subtype is not crossable.
+    #[test]
+    fn dashed_solid_is_crossable_to_the_right() {
+        let ds = tags(&[("type", "line_thin"), ("subtype", "dashed_solid")]);
+        assert_eq!(lane_change(&ds, false, true), LaneChange::RIGHT);
+        assert_eq!(lane_change(&ds, true, true), LaneChange::LEFT);
+        assert_eq!(marking(&ds, false, false), Marking::Dashed);
+        assert_eq!(marking(&ds, true, false), Marking::Solid);
+        assert_eq!(marking(&ds, false, true), Marking::Solid);
+        assert_eq!(marking(&ds, true, true), Marking::Dashed);
+        let thick = tags(&[("type", "line_thick"), ("subtype", "dashed")]);
+        assert_eq!(lane_change(&thick, false, false), LaneChange::BOTH);
+        let odd = tags(&[("type", "line_thin"), ("subtype", "zigzag")]);
+        assert_eq!(lane_change(&odd, false, true), LaneChange::NONE);
+        // A hard-coded tag does not change what the paint looks like.
+        let mut sd_no = tags(&[("type", "line_thin"), ("subtype", "solid_dashed")]);
+        sd_no.insert("lane_change".into(), "no".into());
+        assert_eq!(marking(&sd_no, true, false), Marking::Dashed);
+    }
+
+    /// Velocities: km/h by default and with `km/h`/`kmh`, `mph` (0.44704 m/s), `m/s`/`mps`;
+    /// decimals and a leading sign are part of the number; negative values and unknown units
+    /// are not velocities.
+    #[test]
+    fn velocity_units_signs_and_decimals() {
+        let close = |v: Option<f64>, x: f64| v.is_some_and(|v| (v - x).abs() < 1e-9);
+        assert!(close(parse_velocity("36 km/h"), 10.0));
+        assert!(close(parse_velocity("36kmh"), 10.0));
+        assert!(close(parse_velocity("+36"), 10.0));
+        assert!(close(parse_velocity("12.5 m/s"), 12.5));
+        assert!(close(parse_velocity("2mps"), 2.0));
+        assert!(close(parse_velocity("10 mph"), 4.4704));
+        assert!(close(parse_velocity("0"), 0.0));
+        assert_eq!(parse_velocity("-36"), None);
+        assert_eq!(parse_velocity("-0.5 m/s"), None);
+        assert_eq!(parse_velocity("36 knots"), None);
+        assert_eq!(parse_velocity(""), None);
+    }
+
+    /// German sign subtypes: de274 is 30 km/h, de310 (town entry) 50 km/h, de274-NN is NN
+    /// km/h; other subtypes are read as velocities.
+    #[test]
+    fn german_speed_signs() {
+        let close = |v: Option<f64>, kmh: f64| v.is_some_and(|v| (v - kmh / 3.6).abs() < 1e-9);
+        assert!(close(sign_velocity("de274"), 30.0));
+        assert!(close(sign_velocity("de310"), 50.0));
+        assert!(close(sign_velocity("de274-120"), 120.0));
+        assert!(close(sign_velocity("60"), 60.0));
+        assert_eq!(sign_velocity("de274-fast"), None);
+        assert_eq!(sign_velocity("de999"), None);
+    }
+
+    /// Default speed limits: a `speed_limit:vehicle` tag before `speed_limit`, then by
+    /// location and subtype with the defaults urban and road: urban road / exit 50 km/h,
+    /// non-urban road 100, highway 130, play street 7; a tag that is no velocity falls back
+    /// to the defaults.
+    #[test]
+    fn default_speed_limits_follow_the_german_rules() {
+        let kmh = |kv: &[(&str, &str)]| default_speed_limit(&tags(kv)).map(|v| v * 3.6);
+        let close = |v: Option<f64>, x: f64| v.is_some_and(|v| (v - x).abs() < 1e-9);
+        assert!(close(kmh(&[]), 50.0));
+        assert!(close(kmh(&[("subtype", "exit")]), 50.0));
+        assert!(close(kmh(&[("location", "urban"), ("subtype", "road")]), 50.0));
+        assert!(close(kmh(&[("location", "nonurban")]), 100.0));
+        assert!(close(kmh(&[("subtype", "highway")]), 130.0));
+        assert!(close(
+            kmh(&[("location", "nonurban"), ("subtype", "highway")]),
+            130.0
+        ));
+        assert!(close(kmh(&[("subtype", "play_street")]), 7.0));
+        assert!(close(
+            kmh(&[("location", "nonurban"), ("subtype", "play_street")]),
+            7.0
+        ));
+        assert_eq!(kmh(&[("location", "nonurban"), ("subtype", "exit")]), None);
+        assert_eq!(kmh(&[("subtype", "walkway")]), None);
+        assert!(close(kmh(&[("speed_limit", "30")]), 30.0));
+        assert!(close(
+            kmh(&[("speed_limit", "30"), ("speed_limit:vehicle", "20")]),
+            20.0
+        ));
+        assert!(close(
+            kmh(&[("speed_limit", "fast"), ("location", "nonurban")]),
+            100.0
+        ));
+    }
 }
