@@ -452,6 +452,49 @@ mod tests {
         assert_eq!(right2.nodes, vec![4, 5, 6]);
     }
 
+    fn bound(v: &[(f64, f64)]) -> Bound {
+        Bound {
+            nodes: (1..=v.len() as i64).collect(),
+            points: pts(v),
+            pieces: vec![],
+        }
+    }
+
+    /// Lanelet2's degenerate cases: nothing is aligned when a border is empty or both have
+    /// at most one point, but one single-point border does not stop the other from being
+    /// reversed, and a single-point border is never reported reversed itself.
+    #[test]
+    fn align_handles_empty_and_single_point_borders_like_lanelet2() {
+        let west = bound(&[(10.0, 3.0), (0.0, 3.0)]);
+        let east_low = bound(&[(0.0, 0.0), (10.0, 0.0)]);
+        for (l, r) in [
+            (bound(&[]), east_low.clone()),
+            (west.clone(), bound(&[])),
+            (bound(&[(5.0, 3.0)]), bound(&[(5.0, 0.0)])),
+        ] {
+            let (mut l2, mut r2) = (l.clone(), r.clone());
+            assert_eq!(align(&mut l2, &mut r2), (false, false), "{l:?} {r:?}");
+            assert_eq!((l2, r2), (l, r));
+        }
+        // A two-point left border running west above a single right point: the point is on
+        // the border's left, so the border is reversed; the point stays as it is.
+        let (mut l, mut r) = (west.clone(), bound(&[(5.0, 0.0)]));
+        assert_eq!(align(&mut l, &mut r), (true, false));
+        assert_eq!(l.points, pts(&[(0.0, 3.0), (10.0, 3.0)]));
+        // A single left point below a two-point right border running east: the point is on
+        // the border's right, so the right border is reversed.
+        let (mut l, mut r) = (bound(&[(5.0, -3.0)]), east_low.clone());
+        assert_eq!(align(&mut l, &mut r), (false, true));
+        assert_eq!(r.points, pts(&[(10.0, 0.0), (0.0, 0.0)]));
+        // A single left point above it is on its left: nothing changes.
+        let (mut l, mut r) = (bound(&[(5.0, 3.0)]), east_low.clone());
+        assert_eq!(align(&mut l, &mut r), (false, false));
+        // A single right point on the left border's line (distance 0, so on neither side):
+        // the left border is reversed, the single point is not.
+        let (mut l, mut r) = (bound(&[(0.0, 1.0), (10.0, 1.0)]), bound(&[(5.0, 1.0)]));
+        assert_eq!(align(&mut l, &mut r), (true, false));
+    }
+
     #[test]
     fn centreline_pairs_vertices_like_lanelet2() {
         // Parallel borders, vertices at different places: the walk pairs each new vertex with
@@ -495,5 +538,41 @@ mod tests {
             (p(0.0, 0.0), p(1.0, 0.0)),
             (p(2.0, 0.0), p(3.0, 0.0))
         ));
+    }
+
+    /// A proper crossing is found whichever way round each segment is given (all four
+    /// orientation cases), and segments whose lines cross outside one of them do not meet.
+    #[test]
+    fn segment_crossings_in_every_orientation() {
+        let p = |x, y| Point::new(x, y);
+        let a = (p(0.0, 0.0), p(2.0, 2.0));
+        let b = (p(0.0, 2.0), p(2.0, 0.0));
+        let rev = |s: (Point, Point)| (s.1, s.0);
+        for (s, t) in [(a, b), (rev(a), b), (a, rev(b)), (rev(a), rev(b))] {
+            assert!(segments_intersect(s, t), "{s:?} {t:?}");
+            assert!(segments_intersect(t, s), "{t:?} {s:?}");
+        }
+        // b's line crosses a's segment at (1, 1), but b stops short of it.
+        let short = (p(0.0, 2.0), p(0.9, 1.1));
+        for (s, t) in [(a, short), (rev(a), short), (a, rev(short))] {
+            assert!(!segments_intersect(s, t), "{s:?} {t:?}");
+            assert!(!segments_intersect(t, s), "{t:?} {s:?}");
+        }
+    }
+
+    /// A T touch counts whichever end does the touching: an end of either segment lying on
+    /// the other, with no other end on a line.
+    #[test]
+    fn segment_touch_at_any_one_end() {
+        let p = |x, y| Point::new(x, y);
+        let base = (p(0.0, 0.0), p(2.0, 0.0));
+        let stem = (p(1.0, 1.0), p(1.0, 0.0));
+        let rev = |s: (Point, Point)| (s.1, s.0);
+        for (s, t) in [(base, stem), (base, rev(stem)), (stem, base), (rev(stem), base)] {
+            assert!(segments_intersect(s, t), "{s:?} {t:?}");
+        }
+        let lifted = (p(1.0, 1.0), p(1.0, 0.1));
+        assert!(!segments_intersect(base, lifted));
+        assert!(!segments_intersect(lifted, base));
     }
 }
