@@ -1403,3 +1403,356 @@ fn a_posterior_that_rounds_onto_a_bound_is_compared_exactly() {
     );
     assert_eq!(decide_all(&m, &props), vec![true, false]);
 }
+
+/// Instantiates the propositions of `text` (one per line) on `m` in `domain`.
+fn user_props_in(m: &GritModel, text: &str, domain: Domain) -> Vec<Proposition> {
+    let dir = tempfile::tempdir().unwrap();
+    let f = dir.path().join("u.props");
+    std::fs::write(&f, text).unwrap();
+    let ups = grit_sumo::verify::props::load_props(&f).unwrap();
+    let mut props = Vec::new();
+    for u in &ups {
+        props.extend(grit_sumo::verify::props::instantiate(m, &f, u, domain).unwrap());
+    }
+    props
+}
+
+/// The texts of the tree terms an encoded query defines at the base level.
+fn tree_terms(e: &grit_sumo::verify::smt::SmtQuery) -> Vec<&str> {
+    e.prelude
+        .iter()
+        .filter(|(k, _)| k.starts_with("Lterm_"))
+        .map(|(_, t)| t.as_str())
+        .collect()
+}
+
+#[test]
+fn top_level_facts_fix_values_and_specialise_the_trees() {
+    // ¬Ψ's top-level conjuncts are facts of every model: an `in_correct_lane` literal (either
+    // sign) and `speed = 2` fix their classes' values (in `fixed`, not asked for), and the
+    // tree is written for them. The tree: in lane → (speed > 3 ? 0.25 : 0.75), not in lane →
+    // (angle > 0.05 ? 0.5 : 0.125). In lane at speed 2 it is 0.75 whatever else holds; not in
+    // lane with the angle at most 0.05, 0.125: both terms are constants, and both
+    // propositions hold (0.75 > 0.5, 0.125 > 0.1).
+    use grit_sumo::verify::smt::encode;
+    let t = split(
+        ICL,
+        0.5,
+        split(SPEED, 3.0, leaf(0.25), leaf(0.75)),
+        split(ANGLE, 0.05, leaf(0.5), leaf(0.125)),
+    );
+    let m = model(&[(0, StraightOn, 1.0, t)]);
+    let props = user_props(
+        &m,
+        "pos: forall A: in_correct_lane[A] and speed = 2 => L[A] > 0.5\n\
+         neg: forall A: not in_correct_lane[A] and angle_in_lane <= 0.05 => L[A] > 0.1\n",
+    );
+    assert_eq!(props.len(), 2);
+    let q = |i: usize| &props[i].query;
+    let icl = q(0).var(0, 0, ICL);
+    let speed = q(0).var(0, 0, SPEED);
+    let angle = q(1).var(0, 0, ANGLE);
+    for (i, (enc, fixed, asked, value)) in [
+        (
+            encode(&m, q(0), Encoding::Ranked),
+            vec![(vec![icl], 1.0), (vec![speed], 2.0)],
+            vec![],
+            "(/ 3.0 4.0)",
+        ),
+        (
+            encode(&m, q(1), Encoding::Ranked),
+            vec![(vec![icl], 0.0)],
+            vec![vec![angle]],
+            "(/ 1.0 8.0)",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let mut got = enc.fixed.clone();
+        got.sort_by(|a, b| a.0.cmp(&b.0));
+        assert_eq!(got, fixed, "{}", props[i].query.name);
+        let members: Vec<_> = enc.values.iter().map(|(_, m)| m.clone()).collect();
+        assert_eq!(members, asked, "{}", props[i].query.name);
+        let terms = tree_terms(&enc);
+        assert_eq!(terms.len(), 1, "{terms:?}");
+        assert!(
+            !terms[0].contains("(ite") && terms[0].contains(value),
+            "{}: {}",
+            props[i].query.name,
+            terms[0]
+        );
+    }
+    assert_eq!(decide_all(&m, &props), vec![true, true]);
+}
+
+#[test]
+fn physical_bounds_specialise_the_trees() {
+    // Under the physical domain the speed is at least 0, so the split `speed > −5` always
+    // takes its true side: the tree is the constant 0.625 and L > 0.3 holds; the speed is
+    // then constrained by nothing: not asked for (it takes a value within its bounds), and no
+    // bound is asserted. In the reference domain the split stays and speed ≤ −5 gives 0.125:
+    // violated.
+    use grit_sumo::verify::smt::encode;
+    let m = model(&[(0, StraightOn, 1.0, split(SPEED, -5.0, leaf(0.625), leaf(0.125)))]);
+    let text = "low: forall A: L[A] > 0.3\n";
+    let phys = user_props_in(&m, text, Domain::Physical);
+    let reference = user_props_in(&m, text, Domain::Reference);
+    let e = encode(&m, &phys[0].query, Encoding::Ranked);
+    let terms = tree_terms(&e);
+    assert_eq!(terms.len(), 1, "{terms:?}");
+    assert!(
+        !terms[0].contains("(ite") && terms[0].contains("(/ 5.0 8.0)"),
+        "{}",
+        terms[0]
+    );
+    assert!(e.values.is_empty(), "{:?}", e.values);
+    assert!(
+        !e.body.contains("(assert (>= ") && !e.body.contains("(assert (<= "),
+        "{}",
+        e.body
+    );
+    let speed = phys[0].query.var(0, 0, SPEED);
+    let (_, x) = e
+        .fixed
+        .iter()
+        .find(|(m, _)| m.contains(&speed))
+        .expect("speed has a value");
+    assert!((0.0..=40.0).contains(x), "{x}");
+    let e = encode(&m, &reference[0].query, Encoding::Ranked);
+    assert!(tree_terms(&e)[0].contains("(ite"), "{:?}", tree_terms(&e));
+    assert_eq!(decide_all(&m, &phys), vec![true]);
+    assert_eq!(decide_all(&m, &reference), vec![false]);
+}
+
+#[test]
+fn an_equality_written_either_way_round_names_its_class_alike() {
+    // `speed = speed@t1` and `speed@t1 = speed` make one class of the two speeds; which way
+    // round it is written changes neither the tree terms (over the class's name) nor what is
+    // asked for, so queries stating it either way share their base-level definitions. With the
+    // speeds equal the two time points' likelihoods are equal: L ≥ L@t1 holds.
+    use grit_sumo::verify::smt::encode;
+    let m = model(&[(0, StraightOn, 1.0, split(SPEED, 3.0, leaf(0.25), leaf(0.75)))]);
+    let props = user_props(
+        &m,
+        "ab: forall A: speed = speed@t1 => L[A] >= L[A@t1]\n\
+         ba: forall A: speed@t1 = speed => L[A] >= L[A@t1]\n",
+    );
+    let (a, b) = (
+        encode(&m, &props[0].query, Encoding::Ranked),
+        encode(&m, &props[1].query, Encoding::Ranked),
+    );
+    assert_eq!(a.prelude, b.prelude);
+    assert_eq!(a.values, b.values);
+    assert_eq!(tree_terms(&a).len(), 1, "one term for both time points");
+    assert_eq!(decide_all(&m, &props), vec![true, true]);
+}
+
+#[test]
+fn an_in_correct_lane_split_at_any_threshold_compares_its_value_as_0_or_1() {
+    // `in_correct_lane > t` for the Boolean as 0/1: always true for t < 0, the Boolean itself
+    // for 0 ≤ t < 1, never for t ≥ 1. At t = 0 the false side (0.1) is reached when not in
+    // lane: L > 0.5 is violated; at t = −0.5 only 0.9 is reached, at t = 1 only 0.1.
+    let at = |t: f64| model(&[(0, StraightOn, 1.0, split(ICL, t, leaf(0.9), leaf(0.1)))]);
+    for (t, expect) in [
+        (0.0, [false, false]),
+        (0.5, [false, false]),
+        (-0.5, [true, false]),
+        (1.0, [false, true]),
+    ] {
+        let m = at(t);
+        let props = user_props(&m, "hi: forall A: L[A] > 0.5\nlo: forall A: L[A] < 0.5\n");
+        assert_eq!(decide_all(&m, &props), expect.to_vec(), "threshold {t}");
+    }
+}
+
+#[test]
+fn a_posterior_bound_in_a_two_goal_scene_is_decided_on_ranks() {
+    // `P[X] ⋈ c` in a two-goal scene is `(1 − c) π_X L_X ⋈ c π_Y L_Y`: the ranked encoding
+    // compares ranks, with the constant on either side and for either goal of the pair. In
+    // G1's lane L(G1) = 0.75 and L(G0) ∈ {0.25, 0.875, 0.1} (equal priors), so the least
+    // P(G1) is 0.75 / 1.625 ≈ 0.46: at least 0.4, not at least 0.5. In G0's lane L(G0) ∈
+    // {0.25, 0.875} and L(G1) ∈ {0.75, 0.4, 0.05}: P(G0) = 0.25 / 1.0 = 0.25 at least.
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let props = user_props(
+        &m,
+        "b04: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[B] => P[B] >= 0.4\n\
+         b05: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[B] => P[B] >= 0.5\n\
+         c04: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[B] => 0.4 <= P[B]\n\
+         c05: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[B] => 0.5 <= P[B]\n\
+         a025: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[A] => 0.25 <= P[A]\n\
+         a03: forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[A] => P[A] > 0.25\n",
+    );
+    assert_eq!(props.len(), 6);
+    for p in &props {
+        let e = encode(&m, &p.query, Encoding::Ranked);
+        assert_eq!(e.ranks.len(), 1, "{}: one comparison on ranks", p.query.name);
+        assert!(
+            !e.body.contains("(/ "),
+            "{}: no fraction in\n{}",
+            p.query.name,
+            e.body
+        );
+    }
+    assert_eq!(
+        decide_all(&m, &props),
+        vec![true, false, true, false, true, false]
+    );
+}
+
+#[test]
+fn a_posterior_bound_among_three_goals_is_not_a_two_term_comparison() {
+    // With three goals `P[A] ⋈ c` involves the third goal's term (`c · S` has three terms):
+    // not decided on ranks. Priors 0.25, 0.25, 0.5; in A's lane every likelihood is 0.5, so
+    // P(A) = 0.125 / 0.5 = 0.25: at least 0.2, not at least 0.4 (which A against B alone,
+    // 0.6 · 0.125 ≥ 0.4 · 0.125, would have).
+    use grit_sumo::verify::smt::encode;
+    let m = model(&[
+        (0, StraightOn, 0.25, split(ICL, 0.5, leaf(0.5), leaf(0.25))),
+        (1, TurnLeft, 0.25, leaf(0.5)),
+        (2, TurnRight, 0.5, leaf(0.5)),
+    ]);
+    let b = "forall A = G0.straight_on, B = G1.turn_left, C = G2.turn_right: in_correct_lane[A] =>";
+    let props = user_props(
+        &m,
+        &format!("p04: {b} P[A] >= 0.4\nc04: {b} 0.4 <= P[A]\np02: {b} P[A] >= 0.2\nc02: {b} 0.2 <= P[A]\n"),
+    );
+    assert_eq!(props.len(), 4);
+    for p in &props {
+        let e = encode(&m, &p.query, Encoding::Ranked);
+        assert!(e.ranks.is_empty(), "{}", p.query.name);
+    }
+    assert_eq!(decide_all(&m, &props), vec![false, false, true, true]);
+}
+
+#[test]
+fn a_comparison_of_two_features_keeps_exact_thresholds_unless_one_class() {
+    // Written by rank, each feature class has its own map of the reals: `speed` and
+    // `vehicle_in_front_speed` compared with each other keep their exact values. G0's tree
+    // splits on the speed at 10, G1's on the front vehicle's speed at 2 (equal priors):
+    // P(G0) < P(G1) needs speed ≤ 10 and front speed > 2, which speed > front speed allows
+    // (5 > 3): violated. (Compared by rank, 10 and 2 would both be rank 1, and speed ≤ 10
+    // with front speed > 2 would contradict speed > front speed.) Two time points of the
+    // speed made one class by a top-level equality share one map: still written by rank.
+    use grit_sumo::verify::smt::encode;
+    const FRONT_SPEED: usize = 6;
+    let m = model(&[
+        (0, StraightOn, 0.5, split(SPEED, 10.0, leaf(0.9), leaf(0.1))),
+        (1, TurnLeft, 0.5, split(FRONT_SPEED, 2.0, leaf(0.9), leaf(0.1))),
+    ]);
+    let props = user_props(
+        &m,
+        "cross: forall A = G0.straight_on, B = G1.turn_left: speed > vehicle_in_front_speed => P[A] >= P[B]\n\
+         same: forall A = G0.straight_on, B = G1.turn_left: speed = speed@t1 => P[A] >= P[B]\n",
+    );
+    assert_eq!(props.len(), 2);
+    let cross = encode(&m, &props[0].query, Encoding::Ranked);
+    assert_eq!(cross.ranks.len(), 1);
+    assert!(cross.feature_ranks.is_empty(), "{:?}", cross.feature_ranks);
+    let same = encode(&m, &props[1].query, Encoding::Ranked);
+    let ranked: Vec<&str> = same.feature_ranks.iter().map(|(n, _)| n.as_str()).collect();
+    assert_eq!(ranked, vec!["speed_t0", "vehicle_in_front_speed_t0"]);
+    assert_eq!(decide_all(&m, &props), vec![false, false]);
+}
+
+#[test]
+fn ranked_terms_write_the_ranks_the_script_describes() {
+    // G0 in its lane and G1 not (equal priors 0.5): G0's reachable leaves 0.25 (angle above
+    // 0.05) and 0.875 scale to 1/8 and 7/16, G1's 0.4 and 0.05 to 0.2 and 0.025. Sorted
+    // together: 0.025 (b), 1/8 (a), 0.2 (b), 7/16 (a), ranks 0 to 3; the angle's one
+    // threshold is rank 1. The terms written and the script's comments say the same.
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let props = family_queries(&m, Family::CorrectLaneHighest, &FamilyOptions::default()).unwrap();
+    let e = encode(&m, &props[0].query, Encoding::Ranked);
+    assert!(
+        e.body
+            .contains("(assert (= R0a_t0_G0_straight_on (ite (> angle_in_lane_t0 1.0) 1.0 3.0)))")
+            && e.body
+                .contains("(assert (= R0b_t0_G1_turn_left (ite (> angle_in_lane_t0 1.0) 2.0 0.0)))"),
+        "{}",
+        e.body
+    );
+    let script = e.script("test");
+    let ranks: Vec<&str> = script
+        .lines()
+        .filter_map(|l| l.strip_prefix(";   rank "))
+        .collect();
+    assert_eq!(ranks.len(), 4, "{script}");
+    assert!(ranks[0].starts_with("0 (b): "), "{script}");
+    assert_eq!(ranks[1], "1 (a): (/ 1.0 8.0)");
+    assert!(ranks[2].starts_with("2 (b): "), "{script}");
+    assert_eq!(ranks[3], "3 (a): (/ 7.0 16.0)");
+    assert_eq!(decide_all(&m, &props[..1]), vec![false]);
+}
+
+#[test]
+fn the_nonlinear_encoding_divides_by_the_sum() {
+    // The reference's form: P = prob / S for each goal of the scene, and ¬Ψ compares the
+    // posteriors themselves (QF_NRA); the linear encoding cross-multiplies instead.
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let props = family_queries(&m, Family::CorrectLaneBound, &FamilyOptions::default()).unwrap();
+    let e = encode(&m, &props[0].query, Encoding::Nonlinear);
+    assert_eq!(e.logic, "QF_NRA");
+    for g in ["G0_straight_on", "G1_turn_left"] {
+        let def = format!("(define-fun P_t0_{g} () Real (/ prob_t0_{g} S_t0))");
+        assert!(e.body.contains(&def), "{def} in\n{}", e.body);
+    }
+    assert!(e.body.contains("(>= P_t0_G0_straight_on "), "{}", e.body);
+    let l = encode(&m, &props[0].query, Encoding::Linear);
+    assert_eq!(l.logic, "QF_LRA");
+    assert!(!l.body.contains("P_t0_"), "{}", l.body);
+}
+
+#[test]
+fn each_ranked_comparison_has_its_own_ranks() {
+    // Two comparisons of posteriors in one proposition, each decided on its own ranks. G0 in
+    // its lane, G1 not (equal priors): L(G0) ∈ {0.25, 0.875}, L(G1) ∈ {0.4, 0.05} (0.25 with
+    // 0.4 at an angle above 0.05, else 0.875 with 0.05). There P(G1) > P(G0), so the first
+    // disjunct fails, and P(G0) is 0.25 / 0.65 ≈ 0.385 at least: at least 0.3 (holds), not
+    // always at least 0.8 (violated).
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let b = "forall A = G0.straight_on, B = G1.turn_left: in_correct_lane[A] and not in_correct_lane[B] =>";
+    let props = user_props(
+        &m,
+        &format!("p03: {b} P[B] < P[A] or P[A] >= 0.3\np08: {b} P[B] < P[A] or P[A] >= 0.8\n"),
+    );
+    for p in &props {
+        let e = encode(&m, &p.query, Encoding::Ranked);
+        assert_eq!(e.ranks.len(), 2, "{}", p.query.name);
+    }
+    assert_eq!(decide_all(&m, &props), vec![true, false]);
+}
+
+#[test]
+fn tree_values_are_variables_in_linear_posterior_queries_and_macros_otherwise() {
+    // A linear comparison of posteriors names each tree's value with a variable asserted equal
+    // to its term; a comparison of likelihoods (and the nonlinear encoding) substitutes the
+    // term (`L_…` is a macro for it).
+    use grit_sumo::verify::smt::encode;
+    let m = lane_model(true);
+    let bound = family_queries(&m, Family::CorrectLaneBound, &FamilyOptions::default()).unwrap();
+    let lane = family_queries(&m, Family::LaneLikelihood, &FamilyOptions::default()).unwrap();
+    let l = "L_t0_G0_straight_on";
+    for (q, enc, var) in [
+        (&bound[0].query, Encoding::Linear, true),
+        (&bound[0].query, Encoding::Nonlinear, false),
+        (&lane[0].query, Encoding::Linear, false),
+    ] {
+        let e = encode(&m, q, enc);
+        let declared = e
+            .body
+            .contains(&format!("(declare-fun {l} () Real)\n(assert (= {l} Lterm_"));
+        let defined = e.body.contains(&format!("(define-fun {l} () Real Lterm_"));
+        assert_eq!(
+            (declared, defined),
+            (var, !var),
+            "{} {enc:?}:\n{}",
+            q.name,
+            e.body
+        );
+    }
+}

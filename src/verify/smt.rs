@@ -1645,6 +1645,29 @@ mod tests {
         assert_eq!(dyadic_mul(&third, &third), BigRational::new(1.into(), 9.into()));
     }
 
+    /// Products come out reduced (numerator and denominator, as [`RankTable::describe`]
+    /// prints them), the dyadic ones by shifting and any other by the usual product: 3/8 ·
+    /// 2/3 = 1/4, 1/3 · 3 = 1, 1/3 · 3/5 = 1/5, 3/4 · 2 = 3/2, 5/16 · 4/5 = 1/4, −3/2 · 2 = −3.
+    #[test]
+    fn products_are_reduced_fractions() {
+        let q = |n: i64, d: i64| BigRational::new(n.into(), d.into());
+        for (a, b, n, d) in [
+            (q(3, 8), q(2, 3), 1, 4),
+            (q(1, 3), q(3, 1), 1, 1),
+            (q(1, 3), q(3, 5), 1, 5),
+            (q(3, 4), q(2, 1), 3, 2),
+            (q(5, 16), q(4, 5), 1, 4),
+            (q(-3, 2), q(2, 1), -3, 1),
+        ] {
+            let p = dyadic_mul(&a, &b);
+            assert_eq!(
+                (p.numer().clone(), p.denom().clone()),
+                (n.into(), d.into()),
+                "{a} · {b}"
+            );
+        }
+    }
+
     #[test]
     fn ranks_preserve_every_comparison_and_merge_one_sided_runs() {
         let one = |p: f64| Coef {
@@ -1668,6 +1691,12 @@ mod tests {
             factor: Factor::OneMinus(0.2),
         };
         check_ranks(&[0.1, 0.125], &[0.3, 0.24, 0.3 * 0.8], [c, one(1.0)]);
+        // 3 · 0.1 rounds to the f64 0.30000000000000004, which is above it exactly: equal in
+        // f64, decided exactly, two ranks.
+        assert_eq!(
+            check_ranks(&[0.1], &[0.300_000_000_000_000_04], [one(3.0), one(1.0)]),
+            2
+        );
     }
 
     proptest::proptest! {
