@@ -1756,3 +1756,35 @@ fn tree_values_are_variables_in_linear_posterior_queries_and_macros_otherwise() 
         );
     }
 }
+
+#[test]
+fn empty_conjunctions_and_disjunctions_are_written_true_and_false() {
+    // Ψ built through the library may hold an empty `and` (true) or `or` (false), and a
+    // proposition file an empty conjunction (`unchanged` with every feature excepted):
+    // SMT-LIB has no empty `and`/`or` (z3 rejects `(and )`), so they are written `true` and
+    // `false`. The tree: speed > 3 → 0.25, else 0.75; with nothing tying t0 to t1,
+    // L ≥ L@t1 fails (speed 4 at t0, 0 at t1).
+    use grit_sumo::verify::query::Formula;
+    let m = model(&[(0, StraightOn, 1.0, split(SPEED, 3.0, leaf(0.25), leaf(0.75)))]);
+    let prop = |name: &str, psi: Formula| Proposition {
+        family: None,
+        group: name.into(),
+        query: grit_sumo::verify::Query::new(&m, name, name, 1, &[0], Domain::Reference, psi).unwrap(),
+    };
+    let mut props = vec![
+        prop("and", Formula::And(vec![])),
+        prop("or", Formula::Or(vec![])),
+        prop("not_and", Formula::not(Formula::And(vec![]))),
+        prop(
+            "or_implies",
+            Formula::implies(Formula::Or(vec![]), Formula::False),
+        ),
+    ];
+    props.extend(user_props(
+        &m,
+        "every: forall A: unchanged(t0, t1, except path_to_goal_length in_correct_lane speed \
+         acceleration angle_in_lane vehicle_in_front_dist vehicle_in_front_speed \
+         oncoming_vehicle_dist oncoming_vehicle_speed) => L[A] >= L[A@t1]\n",
+    ));
+    assert_eq!(decide_all(&m, &props), vec![true, false, false, true, false]);
+}
