@@ -400,11 +400,7 @@ fn proposition_file_errors_name_file_and_line() {
         "{e}"
     );
     // Two fixed bindings of one goal leave no goal for a bare name to differ from both.
-    let m = model(&[
-        (0, StraightOn, 0.4, leaf(0.5)),
-        (0, TurnLeft, 0.3, leaf(0.5)),
-        (1, TurnRight, 0.3, leaf(0.5)),
-    ]);
+    let m = two_trees_of_g0();
     std::fs::write(
         &f,
         "q: forall A = G0.straight_on, B = G0.turn_left, C: P[A] > 0.1\n",
@@ -1124,17 +1120,23 @@ fn native_search_for_a_posterior_covers_only_its_time_point() {
     assert_eq!(kinds, vec!["violated", "verified", "violated", "verified"]);
 }
 
+/// Two trees of G0 (straight on, prior 0.4; turn left, 0.3) and one of G1 (turn right, 0.3),
+/// every leaf 0.5.
+fn two_trees_of_g0() -> GritModel {
+    model(&[
+        (0, StraightOn, 0.4, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.3, leaf(0.5)),
+    ])
+}
+
 #[test]
 fn two_goal_situations_must_name_two_goals_of_the_model_once() {
     // Pins `check_pairs` (mutation testing: every check could be removed unnoticed): an
     // index past the model's trees on either side, two trees of one goal, and a situation
     // given twice in either order are errors naming the trees; distinct situations sharing a
     // tree are fine (each run in both orders).
-    let m = model(&[
-        (0, StraightOn, 0.4, leaf(0.5)),
-        (0, TurnLeft, 0.3, leaf(0.5)),
-        (1, TurnRight, 0.3, leaf(0.5)),
-    ]);
+    let m = two_trees_of_g0();
     let with = |pairs: Vec<(usize, usize)>| {
         let opts = FamilyOptions {
             pairs: Some(pairs),
@@ -1322,11 +1324,7 @@ fn fixed_bindings_may_name_two_trees_of_one_goal() {
     // Pins that the distinct-goal rule is for bare names only (mutation testing: applying
     // it to fixed bindings too went unnoticed). G0's two trees, priors 0.4 and 0.3, leaves
     // 0.5: P[A] = 0.2 / 0.35 = 4/7 = 0.5714...
-    let m = model(&[
-        (0, StraightOn, 0.4, leaf(0.5)),
-        (0, TurnLeft, 0.3, leaf(0.5)),
-        (1, TurnRight, 0.3, leaf(0.5)),
-    ]);
+    let m = two_trees_of_g0();
     let props = user_props(
         &m,
         "s: forall A = G0.straight_on, B = G0.turn_left: P[A] > 0.5714 and P[A] < 0.5715\n",

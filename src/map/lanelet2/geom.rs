@@ -540,20 +540,27 @@ mod tests {
         ));
     }
 
+    fn pt(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    /// The segment the other way round.
+    fn rev(s: (Point, Point)) -> (Point, Point) {
+        (s.1, s.0)
+    }
+
     /// A proper crossing is found whichever way round each segment is given (all four
     /// orientation cases), and segments whose lines cross outside one of them do not meet.
     #[test]
     fn segment_crossings_in_every_orientation() {
-        let p = |x, y| Point::new(x, y);
-        let a = (p(0.0, 0.0), p(2.0, 2.0));
-        let b = (p(0.0, 2.0), p(2.0, 0.0));
-        let rev = |s: (Point, Point)| (s.1, s.0);
+        let a = (pt(0.0, 0.0), pt(2.0, 2.0));
+        let b = (pt(0.0, 2.0), pt(2.0, 0.0));
         for (s, t) in [(a, b), (rev(a), b), (a, rev(b)), (rev(a), rev(b))] {
             assert!(segments_intersect(s, t), "{s:?} {t:?}");
             assert!(segments_intersect(t, s), "{t:?} {s:?}");
         }
         // b's line crosses a's segment at (1, 1), but b stops short of it.
-        let short = (p(0.0, 2.0), p(0.9, 1.1));
+        let short = (pt(0.0, 2.0), pt(0.9, 1.1));
         for (s, t) in [(a, short), (rev(a), short), (a, rev(short))] {
             assert!(!segments_intersect(s, t), "{s:?} {t:?}");
             assert!(!segments_intersect(t, s), "{t:?} {s:?}");
@@ -564,14 +571,12 @@ mod tests {
     /// the other, with no other end on a line.
     #[test]
     fn segment_touch_at_any_one_end() {
-        let p = |x, y| Point::new(x, y);
-        let base = (p(0.0, 0.0), p(2.0, 0.0));
-        let stem = (p(1.0, 1.0), p(1.0, 0.0));
-        let rev = |s: (Point, Point)| (s.1, s.0);
+        let base = (pt(0.0, 0.0), pt(2.0, 0.0));
+        let stem = (pt(1.0, 1.0), pt(1.0, 0.0));
         for (s, t) in [(base, stem), (base, rev(stem)), (stem, base), (rev(stem), base)] {
             assert!(segments_intersect(s, t), "{s:?} {t:?}");
         }
-        let lifted = (p(1.0, 1.0), p(1.0, 0.1));
+        let lifted = (pt(1.0, 1.0), pt(1.0, 0.1));
         assert!(!segments_intersect(base, lifted));
         assert!(!segments_intersect(lifted, base));
     }

@@ -375,36 +375,24 @@ mod tests {
             t
         };
         let lc = |t: &Tags, inv: bool| lane_change(t, inv, false);
-        assert_eq!(
-            lc(&solid(&[("lane_change:left", "yes")]), false),
-            LaneChange::LEFT
-        );
-        assert_eq!(
-            lc(&solid(&[("lane_change:left", "yes")]), true),
-            LaneChange::RIGHT
-        );
-        assert_eq!(
-            lc(
-                &solid(&[("lane_change:left", "yes"), ("lane_change:right", "yes")]),
-                false
+        for (extra, inverted, want) in [
+            (&[("lane_change:left", "yes")][..], false, LaneChange::LEFT),
+            (&[("lane_change:left", "yes")][..], true, LaneChange::RIGHT),
+            (
+                &[("lane_change:left", "yes"), ("lane_change:right", "yes")][..],
+                false,
+                LaneChange::BOTH,
             ),
-            LaneChange::BOTH
-        );
-        assert_eq!(
-            lc(
-                &solid(&[("lane_change:left", "no"), ("lane_change:right", "yes")]),
-                false
+            (
+                &[("lane_change:left", "no"), ("lane_change:right", "yes")][..],
+                false,
+                LaneChange::NONE,
             ),
-            LaneChange::NONE
-        );
-        assert_eq!(
-            lc(&solid(&[("lane_change:right", "yes")]), false),
-            LaneChange::RIGHT
-        );
-        assert_eq!(
-            lc(&solid(&[("lane_change:right", "no")]), false),
-            LaneChange::NONE
-        );
+            (&[("lane_change:right", "yes")][..], false, LaneChange::RIGHT),
+            (&[("lane_change:right", "no")][..], false, LaneChange::NONE),
+        ] {
+            assert_eq!(lc(&solid(extra), inverted), want, "{extra:?} inverted {inverted}");
+        }
         let dashed = tags(&[
             ("type", "line_thin"),
             ("subtype", "dashed"),
