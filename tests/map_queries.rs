@@ -335,6 +335,15 @@ fn lanelet2_containment_uses_the_polygon() {
     let pm = PreparedMap::new(map, &goals).unwrap();
     assert!(pm.contains(0, &Point::new(19.0, 3.5)));
     assert!(!pm.contains(0, &Point::new(1.0, 3.5)));
+    // So does the projection: (19, 3.5) is 3.5 m from the centreline's box, beyond width/2.
+    let pr = pm.project_if_contained(0, &Point::new(19.0, 3.5)).expect("inside the polygon");
+    assert!(close(pr.s, 19.0, 1e-12) && close(pr.lateral, 3.5, 1e-12), "{pr:?}");
+    assert!(pm.project_if_contained(0, &Point::new(1.0, 3.5)).is_none());
+    // A candidate 42.5 / √406.25 = 2.11 m from the left border, (0, 1.5) → (20, 4), though
+    // 6 m from the centreline's box (more than 3 m plus width/2).
+    let c = pm.candidate_lanes(&Point::new(19.0, 6.0), 0.0);
+    assert_eq!(c.len(), 1, "{c:?}");
+    assert!(close(c[0].distance, 42.5 / 406.25f64.sqrt(), 1e-12), "{c:?}");
     // The same lane from a SUMO net: within width/2 only.
     let map = finish(MapSource::SumoNet, vec![l]);
     let e = PreparedMap::new(map, &goals);
@@ -855,6 +864,77 @@ fn a_point_abeam_the_first_vertex_is_not_before_the_lane() {
 }
 
 #[test]
+fn sumo_lane_distance_is_the_distance_to_the_lane_rectangle() {
+    // SUMO lanes along x from 0 to 20: 3.2 m wide at y = 0 and 0.8 m wide at y = 10. Beside
+    // the lane, |lateral| minus the half width; before the start or past the end, the
+    // distance to the end rectangle (overshoot along the end segment, lateral excess).
+    let lanes = vec![
+        lane("wide", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("narrow", straight((0.0, 10.0), (20.0, 10.0), 2), 0.8),
+    ];
+    let map = finish(MapSource::SumoNet, lanes);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 15.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    for (lane, x, y, want) in [
+        (0, 10.0, 1.0, 0.0),   // inside
+        (0, 10.0, -1.6, 0.0),  // on the edge
+        (0, 10.0, 4.1, 2.5),   // beside, left
+        (0, 10.0, -2.1, 0.5),  // beside, right
+        (0, -2.0, 0.5, 2.0),   // before the start, within the width
+        (0, 23.0, 5.6, 5.0),   // past the end and beside: a 3-4-5 triangle
+        (1, 10.0, 10.3, 0.0),  // inside the narrow lane
+        (1, 10.0, 10.5, 0.1),  // beside it: 0.5 − 0.4
+        (1, 10.0, 9.0, 0.6),   // and on the right: 1.0 − 0.4
+        (1, -3.0, 14.4, 5.0),  // before its start and beside: 3-4-5 again
+    ] {
+        let p = Point::new(x, y);
+        let d = pm.lane_distance(lane, &p, &pm.project(lane, &p));
+        assert!(close(d, want, 1e-12), "lane {lane} at ({x}, {y}): {d}");
+    }
+}
+
+#[test]
+fn a_pose_with_a_non_finite_part_has_no_candidate_lanes() {
+    // (30, 0) heading east is on A0 (and within 3 m of A1). With x, y or the heading NaN or
+    // infinite, there is no candidate, no reachable goal, and not several.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let (x, y, h) = (30.0, 0.0, 0.0);
+    assert_eq!(pm.candidate_lanes(&Point::new(x, y), h).len(), 2);
+    assert_eq!(pm.reachable_count(&Point::new(x, y), h), 2);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for (x, y, h) in [(bad, y, h), (x, bad, h), (x, y, bad)] {
+            let p = Point::new(x, y);
+            assert!(pm.candidate_lanes(&p, h).is_empty(), "({x}, {y}) heading {h}");
+            assert_eq!(pm.reachable_count(&p, h), 0, "({x}, {y}) heading {h}");
+            let mut witness = Some(idx(&pm.map, "A0"));
+            assert!(!pm.several_goals_reachable(&p, h, &mut witness));
+            assert_eq!(witness, None);
+        }
+    }
+}
+
+#[test]
+fn candidate_radius_is_strict_at_the_box_prune_margin() {
+    // Below A0 (y = 0, half width 1.6), heading east: 2.9999995 m from the lane at y =
+    // −4.5999995 (a candidate, though its centreline box is more than 3 + 1.6 − 10⁻⁶ m away),
+    // 3.0000005 m at y = −4.6000005 (not). A1 (y = 3.2) is farther.
+    let (map, goals) = two_lane_road();
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let a0 = idx(&pm.map, "A0");
+    let c = pm.candidate_lanes(&Point::new(30.0, -4.5999995), 0.0);
+    assert_eq!(c.iter().map(|c| c.lane).collect::<Vec<_>>(), vec![a0]);
+    assert!(close(c[0].distance, 2.9999995, 1e-12), "{c:?}");
+    assert!(pm.candidate_lanes(&Point::new(30.0, -4.6000005), 0.0).is_empty());
+}
+
+#[test]
 fn lanelet2_lane_distance_is_the_distance_to_the_polygon() {
     // A Lanelet2 lane with two-point borders at y = ±1.5, x 0 → 20: from outside, the distance
     // to the nearest border segment or end cap (not to a vertex).
@@ -968,6 +1048,15 @@ fn project_if_contained_gives_the_projection_with_the_lane_heading() {
     );
     assert!(close(pr.heading, 0.0, 1e-12) && !pr.beyond_ends, "{pr:?}");
     assert!(pm.project_if_contained(a0, &Point::new(30.0, 2.0)).is_none());
+    // On the shared edge of A0 (y = 0) and A1 (y = 3.2): |lateral| = W/2 = 1.6 exactly, which
+    // both contain (≤), 1.6 m from both centrelines' boxes (the box prune keeps it).
+    let edge = Point::new(30.0, 1.6);
+    for (name, lateral) in [("A0", 1.6), ("A1", -1.6)] {
+        let l = idx(&pm.map, name);
+        assert!(pm.contains(l, &edge), "{name}");
+        let pr = pm.project_if_contained(l, &edge).unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(pr.lateral, lateral, "{name}");
+    }
     let (map, goals) = t_junction();
     let pm = PreparedMap::new(map, &goals).unwrap();
     let e0 = idx(&pm.map, "E_in0");
