@@ -1675,6 +1675,226 @@ mod tests {
         assert!(checked > 500, "{checked}");
     }
 
+    fn points(v: &[(f64, f64)]) -> Vec<Point> {
+        v.iter().map(|&(x, y)| Point::new(x, y)).collect()
+    }
+
+    fn line(v: &[(f64, f64)]) -> Polyline {
+        Polyline::new(points(v))
+    }
+
+    #[test]
+    fn projection_onto_a_z_shaped_polyline() {
+        // (0,0) → (10,0) → (10,10) → (20,10): arc lengths 0, 10, 20, 30.
+        let pl = line(&[(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (20.0, 10.0)]);
+        let cases = [
+            // Inside the first and the last segment: not beyond.
+            ((5.0, 1.0), (5.0, 1.0, false, 0)),
+            ((15.0, 9.0), (25.0, -1.0, false, 2)),
+            // Before the start (3-4-5 from the first vertex), past the end (3-4-5 from the last).
+            ((-3.0, -4.0), (-3.0, -5.0, true, 0)),
+            ((23.0, 14.0), (33.0, 5.0, true, 2)),
+            // Exactly abeam the first and the last vertex: on the lane.
+            ((0.0, 3.0), (0.0, 3.0, false, 0)),
+            ((20.0, 7.0), (30.0, -3.0, false, 2)),
+            // Outside the first corner, 5 m from it: past the first segment's end, but only the
+            // polyline's ends are beyond; equally near the second segment, the first wins.
+            ((13.0, -4.0), (10.0, -5.0, false, 0)),
+        ];
+        for ((x, y), want) in cases {
+            let got = project_polyline_seg(&pl, &Point::new(x, y));
+            assert!(
+                (got.0 - want.0).abs() < 1e-12
+                    && (got.1 - want.1).abs() < 1e-12
+                    && (got.2, got.3) == (want.2, want.3),
+                "({x}, {y}): {got:?}, want {want:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn projection_ties_go_to_the_first_segment() {
+        // A U turn: (5, 2) is 2 m from the first and the last segment (arc 5 and 19).
+        let pl = line(&[(0.0, 0.0), (10.0, 0.0), (10.0, 4.0), (0.0, 4.0)]);
+        assert_eq!(
+            project_polyline_seg(&pl, &Point::new(5.0, 2.0)),
+            (5.0, 2.0, false, 0)
+        );
+    }
+
+    #[test]
+    fn projection_lateral_sign_on_diagonal_segments() {
+        // 3-4-5 segments in the third quadrant's directions, points 2 m to the side of arc 2.5.
+        let right = line(&[(3.0, -7.0), (0.0, -11.0)]);
+        let (s, lateral, beyond) = project_polyline(&right, &Point::new(-0.1, -7.8));
+        assert!(
+            (s - 2.5).abs() < 1e-12 && (lateral + 2.0).abs() < 1e-12 && !beyond,
+            "{s} {lateral}"
+        );
+        let left = line(&[(-5.0, 2.0), (-9.0, -1.0)]);
+        let (s, lateral, beyond) = project_polyline(&left, &Point::new(-5.8, -1.1));
+        assert!(
+            (s - 2.5).abs() < 1e-12 && (lateral - 2.0).abs() < 1e-12 && !beyond,
+            "{s} {lateral}"
+        );
+    }
+
+    #[test]
+    fn projection_onto_coinciding_vertices_is_the_distance_to_them() {
+        let pl = line(&[(1.0, 1.0), (1.0, 1.0)]);
+        let (s, lateral, _, seg) = project_polyline_seg(&pl, &Point::new(4.0, 5.0));
+        assert_eq!((s, lateral, seg), (0.0, 5.0, 0));
+    }
+
+    #[test]
+    fn segment_distance_before_beside_and_past_a_segment() {
+        // (1,1) → (4,5) has length 5, direction (0.6, 0.8), left normal (−0.8, 0.6).
+        let (a, b) = (Point::new(1.0, 1.0), Point::new(4.0, 5.0));
+        let cases = [
+            ((0.9, 4.2), 2.0),   // arc 2.5, 2 m to the left
+            ((4.1, 1.8), 2.0),   // arc 2.5, 2 m to the right
+            ((-0.8, -1.4), 3.0), // 3 m before a
+            ((2.6, 9.8), 5.0),   // 3 m past b, 4 m to the left: 5 m from b
+        ];
+        for ((x, y), want) in cases {
+            let d = seg_dist(&a, &b, &Point::new(x, y));
+            assert!((d - want).abs() < 1e-12, "({x}, {y}): {d}");
+        }
+        // A zero-length segment: the distance to its point.
+        assert!((seg_dist(&a, &a, &b) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn box_distances() {
+        let (lo, hi) = ([0.0, 0.0, 1.0, 1.0], [4.0, 5.0, 6.0, 7.0]);
+        // 3 apart in x, 4 in y, in either order.
+        assert_eq!(box_distance(&lo, &hi), 5.0);
+        assert_eq!(box_distance(&hi, &lo), 5.0);
+        // Overlapping in y: the x gap only; overlapping in both: 0.
+        assert_eq!(box_distance(&[-2.0, -1.0, 2.0, 2.0], &[5.0, 1.0, 6.0, 3.0]), 3.0);
+        assert_eq!(box_distance(&[5.0, 1.0, 6.0, 3.0], &[-2.0, -1.0, 2.0, 2.0]), 3.0);
+        assert_eq!(box_distance(&[0.0, 0.0, 2.0, 2.0], &[1.0, 1.0, 3.0, 3.0]), 0.0);
+    }
+
+    #[test]
+    fn points_at_arc_lengths_by_hand() {
+        // (1,1) → (4,5) (length 5), a repeated vertex, → (4,9) (length 4), a repeated last
+        // vertex: arc lengths 0, 5, 5, 9, 9.
+        let pl = line(&[(1.0, 1.0), (4.0, 5.0), (4.0, 5.0), (4.0, 9.0), (4.0, 9.0)]);
+        let cases = [
+            (-1.0, (1.0, 1.0)),
+            (0.0, (1.0, 1.0)),
+            (2.5, (2.5, 3.0)),
+            (5.0, (4.0, 5.0)),
+            (7.0, (4.0, 7.0)),
+            (9.0, (4.0, 9.0)),
+            (12.0, (4.0, 9.0)),
+        ];
+        for (s, (x, y)) in cases {
+            assert_eq!(point_at(&pl, s), Point::new(x, y), "s {s}");
+            for guess in 0..6 {
+                assert_eq!(
+                    point_at_from(&pl, s, guess),
+                    Point::new(x, y),
+                    "s {s} guess {guess}"
+                );
+            }
+        }
+        let two = line(&[(0.0, 0.0), (3.0, 4.0)]);
+        assert_eq!(point_at(&two, 2.5), Point::new(1.5, 2.0));
+        assert_eq!(point_at(&line(&[(2.0, 3.0)]), 1.0), Point::new(2.0, 3.0));
+        assert_eq!(point_at(&line(&[]), 1.0), Point::origin());
+    }
+
+    #[test]
+    fn heading_chords_forward_and_backward_at_the_end() {
+        // Along (2,3) → (5,7): the chord is HEADING_EPS · (0.6, 0.8) anywhere.
+        let pl = line(&[(2.0, 3.0), (5.0, 7.0)]);
+        for s in [0.0, 2.5, 5.0] {
+            let (dx, dy) = heading_chord(&pl, s);
+            assert!(
+                (dx - 0.6e-4).abs() < 1e-12 && (dy - 0.8e-4).abs() < 1e-12,
+                "s {s}: {dx} {dy}"
+            );
+        }
+        // East for 1 m, then north for exactly HEADING_EPS: at s = 1 the forward chord just
+        // fits (north); at s = 0.5 it is the east one.
+        let pl = line(&[(0.0, 0.0), (1.0, 0.0), (1.0, HEADING_EPS)]);
+        assert_eq!(pl.arc[2], 1.0 + HEADING_EPS);
+        assert_eq!(heading_at(&pl, 1.0), std::f64::consts::FRAC_PI_2);
+        assert_eq!(heading_at(&pl, 0.5), 0.0);
+        assert!((heading_at(&pl, pl.arc[2]) - std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_heading_exactly_a_quarter_turn_off_is_not_within_it() {
+        // East lane; heading π/4 (wrapped difference exactly FRAC_PI_4, decided by the formula
+        // since the chord test is too close to call): the bound is strict.
+        let pl = line(&[(0.0, 0.0), (10.0, 0.0)]);
+        assert!(!within_quarter_turn(&pl, 5.0, FRAC_PI_4, FRAC_PI_4.sin_cos()));
+        assert!(within_quarter_turn(&pl, 5.0, 0.78, 0.78f64.sin_cos()));
+    }
+
+    #[test]
+    fn polygon_containment_on_a_triangle_and_a_trapezoid() {
+        // Left border (0,0) → (4,0), right border the single point (2,3): three vertices.
+        let (l, r) = (points(&[(0.0, 0.0), (4.0, 0.0)]), points(&[(2.0, 3.0)]));
+        // The edge (4,0)–(2,3) is x = 4 − 2y/3: x = 3.933 at y = 0.1, 3 at y = 1.5.
+        for (x, y, inside) in [(2.0, 1.0, true), (3.75, 0.1, true), (3.5, 1.5, false)] {
+            assert_eq!(point_in_polygon(&l, &r, &Point::new(x, y)), inside, "({x}, {y})");
+        }
+        // No edge parallel to an axis. Left border (0,2) → (4,3) → (10,2.5): y = 2.896 at
+        // x = 5.25; right border (1,−2) → (9,−1); the end edges cross y = 0 at x = 0.5 and 9.286.
+        let (l, r) = (
+            points(&[(0.0, 2.0), (4.0, 3.0), (10.0, 2.5)]),
+            points(&[(1.0, -2.0), (9.0, -1.0)]),
+        );
+        for (x, y, inside) in [
+            (5.25, 2.6, true),
+            (5.25, 2.95, false),
+            (9.2, 0.0, true),
+            (9.8, 0.0, false),
+            (0.7, 0.0, true),
+            (0.3, 0.0, false),
+        ] {
+            assert_eq!(point_in_polygon(&l, &r, &Point::new(x, y)), inside, "({x}, {y})");
+        }
+    }
+
+    #[test]
+    fn a_point_on_a_shared_border_is_in_exactly_one_lane() {
+        // The half-open rule: a border point belongs to the polygon above it / to its right.
+        let inside = |l: &[(f64, f64)], r: &[(f64, f64)], x: f64, y: f64| {
+            point_in_polygon(&points(l), &points(r), &Point::new(x, y))
+        };
+        // Eastbound lanes y ∈ [0, 4] and y ∈ [−4, 0]: (5, 0) is in the upper one only.
+        assert!(inside(
+            &[(0.0, 4.0), (10.0, 4.0)],
+            &[(0.0, 0.0), (10.0, 0.0)],
+            5.0,
+            0.0
+        ));
+        assert!(!inside(
+            &[(0.0, 0.0), (10.0, 0.0)],
+            &[(0.0, -4.0), (10.0, -4.0)],
+            5.0,
+            0.0
+        ));
+        // Northbound lanes x ∈ [−4, 0] and x ∈ [0, 4]: (0, 5) is in the right one only.
+        assert!(!inside(
+            &[(-4.0, 0.0), (-4.0, 10.0)],
+            &[(0.0, 0.0), (0.0, 10.0)],
+            0.0,
+            5.0
+        ));
+        assert!(inside(
+            &[(0.0, 0.0), (0.0, 10.0)],
+            &[(4.0, 0.0), (4.0, 10.0)],
+            0.0,
+            5.0
+        ));
+    }
+
     proptest! {
         #[test]
         fn wrap_angle_equals_the_library_formula(a in -20.0f64..20.0) {
