@@ -608,6 +608,96 @@ fn vehicle_in_front_equals_its_definition_on_lanelet2_polygon_lanes() {
     assert!(compared.iter().all(|&c| c > 100), "{compared:?}");
 }
 
+/// A U-turn: `L0` (y = 0, x 0 → 20), `L1` (y = 0, 20 → 40), `L2` (x = 40, y 0 → 2.4) and
+/// `L3` back west (y = 2.4, 40 → −20), W wide and linked in that order, so that `L3` overlaps
+/// the start of `L0`; goal G0 at (−15, 2.4) on `L3`. `edit` may change the lanes first.
+fn u_turn(source: grit_sumo::map::MapSource, edit: impl FnOnce(&mut [grit_sumo::map::Lane])) -> PreparedMap {
+    let mut lanes = vec![
+        lane("L0", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("L1", straight((20.0, 0.0), (40.0, 0.0), 2), W),
+        lane("L2", straight((40.0, 0.0), (40.0, 2.4), 1), W),
+        lane("L3", straight((40.0, 2.4), (-20.0, 2.4), 6), W),
+    ];
+    for (f, t) in [("L0", "L1"), ("L1", "L2"), ("L2", "L3")] {
+        link(&mut lanes, f, t);
+    }
+    edit(&mut lanes);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G0".into(),
+        x: -15.0,
+        y: 2.4,
+        radius: None,
+        types: vec![GoalType::UTurn],
+    }];
+    PreparedMap::new(finish(source, lanes), &goals).unwrap()
+}
+
+/// `vehicle_in_front` for agent 1 at its frame position on the route from `L0` to G0, after
+/// checking that the search over the frame's lanes equals the scan over the route's (a copy).
+fn front_on_u_turn(pm: &PreparedMap, agents: &[FrameAgent]) -> (f64, f64) {
+    let fx = FeatureExtractor::new(pm);
+    let frame = FrameView::new(pm, agents.iter().copied());
+    let gr = pm.route(idx(&pm.map, "L0"), 0).expect("a route from L0 to G0");
+    let e = agents[0].state;
+    let p = grit_sumo::map::Point::new(e.x, e.y);
+    let got = fx.vehicle_in_front(agents[0].id, &p, gr, &frame);
+    let want = fx.vehicle_in_front(agents[0].id, &p, &gr.clone(), &frame);
+    assert_eq!(
+        (got.0.to_bits(), got.1.to_bits()),
+        (want.0.to_bits(), want.1.to_bits())
+    );
+    got
+}
+
+#[test]
+fn the_vehicle_in_front_may_sit_behind_the_route_start_on_a_u_turn() {
+    // Cars on L3 (the route's last lane, 1.4 m from their centre) just before the start of L0
+    // are nearer L0's first vertex: their distance along the route is their (negative) arc on
+    // L0, down to −W/2 = −1.6, though L3 is route position 3 (offset 42.4). The search, in
+    // route-position order, must not stop before them: not once a car is found earlier on the
+    // route (car 2 on L0, 11.5 m ahead) when it meets car 3 on L2 only (past L1's end and
+    // before L3's start; L2's own rivals start at offset 20, but the bound at a position is the
+    // least over the positions after it), and not at car 5
+    // once car 4 (1.3 m) is found, the bound being −1.6 and not −0.5 / W.
+    // Ego at (−1.5, 0): 1.5 m before L0, 2.4 m from L3: its distance along the route is −1.5.
+    let pm = u_turn(grit_sumo::map::MapSource::SumoNet, |_| {});
+    let agents = [
+        agent(1, AgentClass::Car, st(-1.5, 0.0, 0.0, 10.0)),
+        agent(2, AgentClass::Car, st(10.0, 0.0, 0.0, 5.0)),
+        agent(3, AgentClass::Car, st(40.5, 1.5, PI / 2.0, 6.0)),
+        agent(4, AgentClass::Car, st(-0.2, 1.0, PI, 7.0)),
+        agent(5, AgentClass::Car, st(-0.3, 1.0, PI, 8.0)),
+    ];
+    let (d, v) = front_on_u_turn(&pm, &agents);
+    assert!(close(d, 1.2, 1e-9) && v == 8.0, "({d}, {v})");
+    // Without car 5, car 4; without cars 4 and 5, car 2.
+    let (d, v) = front_on_u_turn(&pm, &agents[..4]);
+    assert!(close(d, 1.3, 1e-9) && v == 7.0, "({d}, {v})");
+    let (d, v) = front_on_u_turn(&pm, &agents[..3]);
+    assert!(close(d, 11.5, 1e-9) && v == 5.0, "({d}, {v})");
+}
+
+#[test]
+fn lanelet2_polygon_lanes_give_the_vehicle_in_front_search_no_bound() {
+    // The U-turn as Lanelet2 lanes, L3's polygon 4 m wide (y 0.4 to 4.4) though its mean width
+    // says 1 m: cars 4 and 5 inside it at y = 0.5, 1.9 m from its centreline, are 0.78 and
+    // 0.94 m from L0's first vertex, at arcs −0.6 and −0.8 on L0, lower than any bound from
+    // L3's width. Car 5, 0.7 m ahead of the ego, is the one in front.
+    let pm = u_turn(grit_sumo::map::MapSource::Lanelet2, |lanes| {
+        let l3 = &mut lanes[3];
+        l3.width = 1.0;
+        l3.left_border.iter_mut().for_each(|p| p.y = 0.4);
+        l3.right_border.iter_mut().for_each(|p| p.y = 4.4);
+    });
+    let agents = [
+        agent(1, AgentClass::Car, st(-1.5, 0.0, 0.0, 10.0)),
+        agent(4, AgentClass::Car, st(-0.6, 0.5, PI, 7.0)),
+        agent(5, AgentClass::Car, st(-0.8, 0.5, PI, 8.0)),
+    ];
+    let (d, v) = front_on_u_turn(&pm, &agents);
+    assert!(close(d, 0.7, 1e-9) && v == 8.0, "({d}, {v})");
+}
+
 #[test]
 fn online_reachable_goals_equal_the_definition_as_cars_drive_and_drift() {
     // Cars drive along lanes (continuing on a successor at a lane's end), drifting sideways

@@ -336,8 +336,13 @@ fn lanelet2_containment_uses_the_polygon() {
     assert!(pm.contains(0, &Point::new(19.0, 3.5)));
     assert!(!pm.contains(0, &Point::new(1.0, 3.5)));
     // So does the projection: (19, 3.5) is 3.5 m from the centreline's box, beyond width/2.
-    let pr = pm.project_if_contained(0, &Point::new(19.0, 3.5)).expect("inside the polygon");
-    assert!(close(pr.s, 19.0, 1e-12) && close(pr.lateral, 3.5, 1e-12), "{pr:?}");
+    let pr = pm
+        .project_if_contained(0, &Point::new(19.0, 3.5))
+        .expect("inside the polygon");
+    assert!(
+        close(pr.s, 19.0, 1e-12) && close(pr.lateral, 3.5, 1e-12),
+        "{pr:?}"
+    );
     assert!(pm.project_if_contained(0, &Point::new(1.0, 3.5)).is_none());
     // A candidate 42.5 / √406.25 = 2.11 m from the left border, (0, 1.5) → (20, 4), though
     // 6 m from the centreline's box (more than 3 m plus width/2).
@@ -636,6 +641,52 @@ fn several_goals_test_with_a_witness_lane_equals_the_count() {
     assert!(by_witness > 1000, "{by_witness}");
 }
 
+#[test]
+fn reachable_goals_are_counted_right_with_63_64_and_65_goals() {
+    // A chain of n 10 m lanes along y = 0, a goal in the middle of each: from a point 4 m into
+    // lane k heading east (more than the candidate radius from the other lanes), the goals of
+    // lanes k.. have routes (n − k of them). 64 goals fill the goal bit masks exactly; 65
+    // take the count without them. The fast count, the several-goals test and the count from
+    // the candidate lanes agree.
+    for n in [63usize, 64, 65] {
+        let mut lanes: Vec<_> = (0..n)
+            .map(|k| {
+                let x = 10.0 * k as f64;
+                lane(&format!("L{k}"), straight((x, 0.0), (x + 10.0, 0.0), 1), W)
+            })
+            .collect();
+        for k in 1..n {
+            link(&mut lanes, &format!("L{}", k - 1), &format!("L{k}"));
+        }
+        let goals: Vec<_> = (0..n)
+            .map(|k| grit_sumo::scenario::Goal {
+                name: format!("G{k}"),
+                x: 10.0 * k as f64 + 5.0,
+                y: 0.0,
+                radius: None,
+                types: vec![GoalType::StraightOn],
+            })
+            .collect();
+        let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
+        assert_eq!(pm.num_goals(), n);
+        for k in [0, 1, n / 2, n - 2, n - 1] {
+            let p = Point::new(10.0 * k as f64 + 4.0, 0.5);
+            let cands = pm.candidate_lanes(&p, 0.0);
+            let from_cands = (0..n)
+                .filter(|&g| cands.iter().any(|c| pm.route(c.lane, g).is_some()))
+                .count();
+            assert_eq!(from_cands, n - k, "{n} goals, lane {k}");
+            assert_eq!(pm.reachable_count(&p, 0.0), n - k, "{n} goals, lane {k}");
+            let mut witness = None;
+            assert_eq!(
+                pm.several_goals_reachable(&p, 0.0, &mut witness),
+                n - k > 1,
+                "{n} goals, lane {k}"
+            );
+        }
+    }
+}
+
 /// A straight lane: name, start and end point.
 type StraightLane<'a> = (&'a str, (f64, f64), (f64, f64));
 
@@ -865,11 +916,12 @@ fn a_point_abeam_the_first_vertex_is_not_before_the_lane() {
 
 #[test]
 fn sumo_lane_distance_is_the_distance_to_the_lane_rectangle() {
-    // SUMO lanes along x from 0 to 20: 3.2 m wide at y = 0 and 0.8 m wide at y = 10. Beside
-    // the lane, |lateral| minus the half width; before the start or past the end, the
-    // distance to the end rectangle (overshoot along the end segment, lateral excess).
+    // SUMO lanes along x from 0 to 20: 3.2 m wide at y = 0 (two points) and 0.8 m wide at
+    // y = 10 (three). Beside the lane, |lateral| minus the half width; before the start or
+    // past the end, the distance to the end rectangle (overshoot along the end segment,
+    // lateral excess).
     let lanes = vec![
-        lane("wide", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("wide", straight((0.0, 0.0), (20.0, 0.0), 1), W),
         lane("narrow", straight((0.0, 10.0), (20.0, 10.0), 2), 0.8),
     ];
     let map = finish(MapSource::SumoNet, lanes);
@@ -882,16 +934,16 @@ fn sumo_lane_distance_is_the_distance_to_the_lane_rectangle() {
     }];
     let pm = PreparedMap::new(map, &goals).unwrap();
     for (lane, x, y, want) in [
-        (0, 10.0, 1.0, 0.0),   // inside
-        (0, 10.0, -1.6, 0.0),  // on the edge
-        (0, 10.0, 4.1, 2.5),   // beside, left
-        (0, 10.0, -2.1, 0.5),  // beside, right
-        (0, -2.0, 0.5, 2.0),   // before the start, within the width
-        (0, 23.0, 5.6, 5.0),   // past the end and beside: a 3-4-5 triangle
-        (1, 10.0, 10.3, 0.0),  // inside the narrow lane
-        (1, 10.0, 10.5, 0.1),  // beside it: 0.5 − 0.4
-        (1, 10.0, 9.0, 0.6),   // and on the right: 1.0 − 0.4
-        (1, -3.0, 14.4, 5.0),  // before its start and beside: 3-4-5 again
+        (0, 10.0, 1.0, 0.0),  // inside
+        (0, 10.0, -1.6, 0.0), // on the edge
+        (0, 10.0, 4.1, 2.5),  // beside, left
+        (0, 10.0, -2.1, 0.5), // beside, right
+        (0, -2.0, 0.5, 2.0),  // before the start, within the width
+        (0, 23.0, 5.6, 5.0),  // past the end and beside: a 3-4-5 triangle
+        (1, 10.0, 10.3, 0.0), // inside the narrow lane
+        (1, 10.0, 10.5, 0.1), // beside it: 0.5 − 0.4
+        (1, 10.0, 9.0, 0.6),  // and on the right: 1.0 − 0.4
+        (1, -3.0, 14.4, 5.0), // before its start and beside: 3-4-5 again
     ] {
         let p = Point::new(x, y);
         let d = pm.lane_distance(lane, &p, &pm.project(lane, &p));
@@ -1054,7 +1106,9 @@ fn project_if_contained_gives_the_projection_with_the_lane_heading() {
     for (name, lateral) in [("A0", 1.6), ("A1", -1.6)] {
         let l = idx(&pm.map, name);
         assert!(pm.contains(l, &edge), "{name}");
-        let pr = pm.project_if_contained(l, &edge).unwrap_or_else(|| panic!("{name}"));
+        let pr = pm
+            .project_if_contained(l, &edge)
+            .unwrap_or_else(|| panic!("{name}"));
         assert_eq!(pr.lateral, lateral, "{name}");
     }
     let (map, goals) = t_junction();

@@ -475,11 +475,11 @@ fn box_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
 /// w/2`. Lanelet2 polygon lanes contain points farther out, so they get no bound.
 fn front_lower_bounds(map: &LaneMap, lanes: &[LaneIdx], offsets: &[f64], rivals: &[Vec<u32>]) -> Vec<f64> {
     let n = lanes.len();
+    debug_assert_eq!(rivals.len(), n, "one rival list per route position");
     let mut lb: Vec<f64> = (0..n)
         .map(|k| {
             let l = &map.lanes[lanes[k] as usize];
-            let polygon = has_polygon(map, l);
-            if polygon || rivals.len() != n || !l.width.is_finite() {
+            if has_polygon(map, l) || !l.width.is_finite() {
                 return f64::NEG_INFINITY;
             }
             let min_offset = rivals[k]

@@ -160,7 +160,8 @@ pub fn finish(source: MapSource, lanes: Vec<Lane>) -> LaneMap {
     map
 }
 
-fn link(lanes: &mut [Lane], from: &str, to: &str) {
+/// Makes lane `to` a successor of lane `from` (by name).
+pub fn link(lanes: &mut [Lane], from: &str, to: &str) {
     let t = lanes.iter().position(|l| l.name == to).unwrap() as u32;
     let f = lanes.iter().position(|l| l.name == from).unwrap();
     lanes[f].successors.push(t);
