@@ -464,7 +464,8 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
     // Every route of the roundabout and the marked crossroad (curved ring lanes, junction
     // lanes, lane changes), points on and beside every route lane and at its ends: the
     // bounding-box pruning and every seed (with its rival lists) give the brute-force value
-    // bit for bit.
+    // bit for bit, and so does every seed on a shortened copy of a route (whose rival lists
+    // no longer fit it: they are not used).
     let mut next = rng::uniform(0x2545_f491_4f6c_dd1du64);
     let mut checked = 0usize;
     for name in ["roundabout", "crossroad_marked"] {
@@ -488,19 +489,34 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
                             want.to_bits(),
                             "{name} lane {lane} goal {g}"
                         );
-                        for seed in 0..gr.route.lanes.len() {
-                            let got = pm.dist_along_route_seeded(gr, &p, Some(seed), |l| {
-                                grit_sumo::map::query::project_polyline(
-                                    &pm.map.lanes[l as usize].centreline,
-                                    &p,
-                                )
-                            });
+                        let proj = |l: u32| {
+                            grit_sumo::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, &p)
+                        };
+                        // Seeds past the route's end are ignored.
+                        let n = gr.route.lanes.len();
+                        for seed in (0..=n).chain([usize::MAX]) {
+                            let got = pm.dist_along_route_seeded(gr, &p, Some(seed), proj);
                             assert_eq!(
                                 got.to_bits(),
                                 want.to_bits(),
                                 "{name} lane {lane} goal {g} seed {seed}"
                             );
                             checked += 1;
+                        }
+                        // A copy without its last lane no longer fits its rival lists: every
+                        // seed gives the brute-force value over the lanes left.
+                        if n >= 2 && checked % 4 == 0 {
+                            let mut short = gr.clone();
+                            short.route.lanes.pop();
+                            let want = dist_along_brute(&pm, &short, &p);
+                            for seed in 0..n {
+                                let got = pm.dist_along_route_seeded(&short, &p, Some(seed), proj);
+                                assert_eq!(
+                                    got.to_bits(),
+                                    want.to_bits(),
+                                    "{name} lane {lane} goal {g} seed {seed}, shortened"
+                                );
+                            }
                         }
                     }
                 }
@@ -599,6 +615,34 @@ fn candidate_lanes_reachable_count_and_start_candidates_equal_their_definitions(
     }
     // The sample covers poses with no, one and several reachable goals.
     assert!(counts.iter().all(|&c| c > 20), "{counts:?}");
+}
+
+#[test]
+fn lanes_containing_equals_the_containment_test_on_every_drivable_lane() {
+    // Points on, beside and past every lane of the embedded scenario maps (junction lanes
+    // overlap): the lanes found through the index are the drivable lanes that contain the
+    // point, in lane order; the sample has points in no lane, in one and in several.
+    let mut next = rng::uniform(0x6a09_e667_f3bc_c908u64);
+    let mut sizes = [0usize; 3];
+    for (name, pm) in scenario_maps() {
+        for lane in &pm.map.lanes {
+            let c = &lane.centreline;
+            let len = *c.arc.last().unwrap();
+            for _ in 0..4 {
+                let s = (next() * 1.2 - 0.1) * len;
+                let base = point_at(c, s);
+                let h = heading_at(c, s.clamp(0.0, len));
+                let off = (next() - 0.5) * 2.0 * lane.width;
+                let p = Point::new(base.x - off * h.sin(), base.y + off * h.cos());
+                let want: Vec<u32> = (0..pm.map.lanes.len() as u32)
+                    .filter(|&l| pm.map.lanes[l as usize].drivable && pm.contains(l, &p))
+                    .collect();
+                assert_eq!(pm.lanes_containing(&p), want, "{name} at {p:?}");
+                sizes[want.len().min(2)] += 1;
+            }
+        }
+    }
+    assert!(sizes.iter().all(|&c| c > 50), "{sizes:?}");
 }
 
 #[test]
