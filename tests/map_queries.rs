@@ -646,6 +646,73 @@ fn lanes_containing_equals_the_containment_test_on_every_drivable_lane() {
 }
 
 #[test]
+fn candidates_end_strictly_at_the_radius_and_narrow_lanes_are_not_pruned_early() {
+    // A 3 m wide lane at y = 0 and a 0.8 m wide one at y = 20, both east from x = 0 to 100,
+    // with goals on them. From y = −4.5 the wide lane is exactly 4.5 − 1.5 = 3 m away, the
+    // candidate radius: not a candidate (strictly nearer only); from y = −4.4, 2.9 m: one.
+    // From y = 17.1 the narrow lane is 2.9 − 0.4 = 2.5 m away: a candidate, though its
+    // centreline's box is 2.9 m away (the box test allows the radius plus half the width).
+    let lanes = vec![
+        lane("wide", straight((0.0, 0.0), (100.0, 0.0), 2), 3.0),
+        lane("narrow", straight((0.0, 20.0), (100.0, 20.0), 2), 0.8),
+    ];
+    let goal = |name: &str, y: f64| grit_sumo::scenario::Goal {
+        name: name.into(),
+        x: 90.0,
+        y,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    };
+    let pm = PreparedMap::new(
+        finish(MapSource::SumoNet, lanes),
+        &[goal("G0", 0.0), goal("G1", 20.0)],
+    )
+    .unwrap();
+    for (y, want) in [(-4.5, None), (-4.4, Some((0, 2.9))), (17.1, Some((1, 2.5)))] {
+        let p = Point::new(50.0, y);
+        let c = pm.candidate_lanes(&p, 0.0);
+        match want {
+            None => assert!(c.is_empty(), "y {y}: {c:?}"),
+            Some((lane, d)) => {
+                assert_eq!(c.len(), 1, "y {y}: {c:?}");
+                assert!(
+                    c[0].lane == lane && close(c[0].distance, d, 1e-12),
+                    "y {y}: {c:?}"
+                );
+            }
+        }
+        assert_eq!(pm.reachable_count(&p, 0.0), want.is_some() as usize, "y {y}");
+    }
+}
+
+#[test]
+fn a_goal_in_two_lanes_with_equally_long_routes_takes_the_first_lane() {
+    // S (x 0 → 20) forks into X (to (40, 5)) and Y (to (40, −5)), equally long; the goal at
+    // (21, 0) lies in both, just past the fork. The routes S → X and S → Y are equally long:
+    // the first goal lane (X, by lane order) is kept.
+    let mut lanes = vec![
+        lane("S", straight((0.0, 0.0), (20.0, 0.0), 2), W),
+        lane("X", straight((20.0, 0.0), (40.0, 5.0), 2), W),
+        lane("Y", straight((20.0, 0.0), (40.0, -5.0), 2), W),
+    ];
+    link(&mut lanes, "S", "X");
+    link(&mut lanes, "S", "Y");
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G0".into(),
+        x: 21.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
+    let (s, x) = (idx(&pm.map, "S"), idx(&pm.map, "X"));
+    let p = Point::new(21.0, 0.0);
+    assert!(pm.contains(x, &p) && pm.contains(idx(&pm.map, "Y"), &p));
+    let gr = pm.route(s, 0).expect("a route from S");
+    assert_eq!(gr.route.lanes, vec![s, x]);
+}
+
+#[test]
 fn several_goals_test_with_a_witness_lane_equals_the_count() {
     // Vehicles driving along the lanes of every embedded scenario map (consecutive poses, so
     // the witness lane of one step is tried at the next), with drifting headings, jumps, and

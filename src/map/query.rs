@@ -1895,6 +1895,71 @@ mod tests {
         ));
     }
 
+    /// A map of eastbound straight SUMO lanes `(name, y, width)` from x = 0 to 100, with a goal
+    /// at (90, y) of the first.
+    fn eastbound(lanes: &[(&str, f64, f64)]) -> PreparedMap {
+        use crate::map::{Lane, LaneMap, MapMeta, Marking};
+        let lanes = lanes
+            .iter()
+            .map(|&(name, y, width)| Lane {
+                name: name.into(),
+                edge: None,
+                centreline: line(&[(0.0, y), (100.0, y)]),
+                left_border: points(&[(0.0, y + width / 2.0), (100.0, y + width / 2.0)]),
+                right_border: points(&[(0.0, y - width / 2.0), (100.0, y - width / 2.0)]),
+                width,
+                speed_limit: None,
+                successors: Vec::new(),
+                predecessors: Vec::new(),
+                left: None,
+                right: None,
+                in_junction: false,
+                roundabout: false,
+                yields: false,
+                drivable: true,
+                left_marking: Marking::Unknown,
+                right_marking: Marking::Unknown,
+            })
+            .collect::<Vec<_>>();
+        let goal = crate::scenario::Goal {
+            name: "G0".into(),
+            x: 90.0,
+            y: lanes[0].centreline.points[0].y,
+            radius: None,
+            types: vec![crate::scenario::GoalType::StraightOn],
+        };
+        let map = LaneMap::new(MapSource::SumoNet, MapMeta::default(), lanes).unwrap();
+        PreparedMap::new(map, &[goal]).unwrap()
+    }
+
+    #[test]
+    fn scan_near_finds_start_candidates_only_when_asked_for_a_finite_pose() {
+        // (50, 1) heading east is inside lane A, a start candidate when asked for; lane B
+        // (y = 3.6), 1 m away, has no route to G0 and is neither projected nor a candidate.
+        // Not asked for, or with a NaN or infinite heading, A is projected the same and is no
+        // candidate.
+        let pm = eastbound(&[("A", 0.0, 3.2), ("B", 3.6, 3.2)]);
+        let p = Point::new(50.0, 1.0);
+        let scan = |heading: f64, want: bool| {
+            let (mut near, mut cands) = (Vec::new(), Vec::new());
+            pm.scan_near(&p, heading, want, &mut near, &mut cands);
+            (
+                near.iter().map(|n| (n.lane, n.contained)).collect::<Vec<_>>(),
+                cands,
+            )
+        };
+        let (near, cands) = scan(0.0, true);
+        assert_eq!(near, vec![(0, true)]);
+        let lanes: Vec<LaneIdx> = cands.iter().map(|c| c.lane).collect();
+        assert_eq!(lanes, vec![0]);
+        assert_eq!(cands[0].distance, 0.0);
+        for (heading, want) in [(0.0, false), (f64::NAN, true), (f64::INFINITY, true)] {
+            let (n, cands) = scan(heading, want);
+            assert_eq!(n, near, "heading {heading}, asked {want}");
+            assert!(cands.is_empty(), "heading {heading}, asked {want}: {cands:?}");
+        }
+    }
+
     proptest! {
         #[test]
         fn wrap_angle_equals_the_library_formula(a in -20.0f64..20.0) {
