@@ -713,6 +713,46 @@ fn a_goal_in_two_lanes_with_equally_long_routes_takes_the_first_lane() {
 }
 
 #[test]
+fn seeded_dist_along_route_keeps_a_neighbour_exactly_one_width_away_as_a_rival() {
+    // K (y = 0, x 0 → 50) and its left neighbour N (y = 3.2, x 10 → 60), lane change
+    // allowed; the route from K to G0 on N changes lanes (both offsets 0). On their shared
+    // edge at x = 30 both are 1.6 m away: the tie goes to K, the first in route order, so the
+    // distance along the route is K's arc 30, not N's 20, also when the search starts from N
+    // (K's box is exactly one lane width from N's).
+    let mut lanes = vec![
+        lane("K", straight((0.0, 0.0), (50.0, 0.0), 1), W),
+        lane("N", straight((10.0, 3.2), (60.0, 3.2), 1), W),
+    ];
+    lanes[0].left = Some(grit_sumo::map::Neighbour {
+        lane: 1,
+        change_allowed: true,
+    });
+    lanes[1].right = Some(grit_sumo::map::Neighbour {
+        lane: 0,
+        change_allowed: true,
+    });
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G0".into(),
+        x: 55.0,
+        y: 3.2,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
+    let gr = pm.route(0, 0).expect("a route from K");
+    assert_eq!(gr.route.lanes, vec![0, 1]);
+    assert_eq!(gr.lane_offsets, vec![0.0, 0.0]);
+    let p = Point::new(30.0, 1.6);
+    assert_eq!(pm.dist_along_route(gr, &p), 30.0);
+    for seed in [None, Some(0), Some(1)] {
+        let d = pm.dist_along_route_seeded(gr, &p, seed, |l| {
+            grit_sumo::map::query::project_polyline(&pm.map.lanes[l as usize].centreline, &p)
+        });
+        assert_eq!(d, 30.0, "seed {seed:?}");
+    }
+}
+
+#[test]
 fn several_goals_test_with_a_witness_lane_equals_the_count() {
     // Vehicles driving along the lanes of every embedded scenario map (consecutive poses, so
     // the witness lane of one step is tried at the next), with drifting headings, jumps, and

@@ -1958,6 +1958,15 @@ mod tests {
             assert_eq!(n, near, "heading {heading}, asked {want}");
             assert!(cands.is_empty(), "heading {heading}, asked {want}: {cands:?}");
         }
+        // (50, −4.1) is 2.5 m from A, though 4.1 m from its centreline's box (within the
+        // radius plus half the width): a candidate.
+        let (mut near, mut cands) = (Vec::new(), Vec::new());
+        pm.scan_near(&Point::new(50.0, -4.1), 0.0, true, &mut near, &mut cands);
+        assert_eq!(cands.len(), 1, "{cands:?}");
+        assert!(
+            cands[0].lane == 0 && (cands[0].distance - 2.5).abs() < 1e-12,
+            "{cands:?}"
+        );
     }
 
     proptest! {
