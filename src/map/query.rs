@@ -1895,13 +1895,24 @@ mod tests {
         ));
     }
 
-    /// A map of eastbound straight SUMO lanes `(name, y, width)` from x = 0 to 100, with a goal
-    /// at (90, y) of the first.
-    fn eastbound(lanes: &[(&str, f64, f64)]) -> PreparedMap {
+    /// A map of eastbound straight SUMO lanes `(name, y, width, with a goal)` from x = 0 to
+    /// 100; a lane with a goal has it at (90, y).
+    fn eastbound(lanes: &[(&str, f64, f64, bool)]) -> PreparedMap {
         use crate::map::{Lane, LaneMap, MapMeta, Marking};
+        let goals: Vec<crate::scenario::Goal> = lanes
+            .iter()
+            .filter(|l| l.3)
+            .map(|&(name, y, _, _)| crate::scenario::Goal {
+                name: format!("G{name}"),
+                x: 90.0,
+                y,
+                radius: None,
+                types: vec![crate::scenario::GoalType::StraightOn],
+            })
+            .collect();
         let lanes = lanes
             .iter()
-            .map(|&(name, y, width)| Lane {
+            .map(|&(name, y, width, _)| Lane {
                 name: name.into(),
                 edge: None,
                 centreline: line(&[(0.0, y), (100.0, y)]),
@@ -1921,24 +1932,17 @@ mod tests {
                 right_marking: Marking::Unknown,
             })
             .collect::<Vec<_>>();
-        let goal = crate::scenario::Goal {
-            name: "G0".into(),
-            x: 90.0,
-            y: lanes[0].centreline.points[0].y,
-            radius: None,
-            types: vec![crate::scenario::GoalType::StraightOn],
-        };
         let map = LaneMap::new(MapSource::SumoNet, MapMeta::default(), lanes).unwrap();
-        PreparedMap::new(map, &[goal]).unwrap()
+        PreparedMap::new(map, &goals).unwrap()
     }
 
     #[test]
     fn scan_near_finds_start_candidates_only_when_asked_for_a_finite_pose() {
         // (50, 1) heading east is inside lane A, a start candidate when asked for; lane B
-        // (y = 3.6), 1 m away, has no route to G0 and is neither projected nor a candidate.
+        // (y = 3.6), 1 m away, has no route to a goal and is neither projected nor a candidate.
         // Not asked for, or with a NaN or infinite heading, A is projected the same and is no
         // candidate.
-        let pm = eastbound(&[("A", 0.0, 3.2), ("B", 3.6, 3.2)]);
+        let pm = eastbound(&[("A", 0.0, 3.2, true), ("B", 3.6, 3.2, false)]);
         let p = Point::new(50.0, 1.0);
         let scan = |heading: f64, want: bool| {
             let (mut near, mut cands) = (Vec::new(), Vec::new());
@@ -1967,6 +1971,31 @@ mod tests {
             cands[0].lane == 0 && (cands[0].distance - 2.5).abs() < 1e-12,
             "{cands:?}"
         );
+    }
+
+    #[test]
+    fn scan_near_candidates_end_strictly_at_the_radius() {
+        // A 3 m wide lane at y = 0 and a 0.8 m wide one at y = 20, with goals. Heading east:
+        // from y = −4.5 the wide lane is exactly the radius, 3 m, away (out); from −4.4999995,
+        // 2.9999995 m (in, though its box is farther than 4.5 − 10⁻⁶ m); from y = 17.1 the
+        // narrow lane is 2.5 m away (in, its box 2.9 m away).
+        let pm = eastbound(&[("W", 0.0, 3.0, true), ("N", 20.0, 0.8, true)]);
+        for (y, want) in [
+            (-4.5, None),
+            (-4.4999995, Some((0, 2.9999995))),
+            (17.1, Some((1, 2.5))),
+        ] {
+            let (mut near, mut cands) = (Vec::new(), Vec::new());
+            pm.scan_near(&Point::new(50.0, y), 0.0, true, &mut near, &mut cands);
+            let got: Vec<LaneIdx> = cands.iter().map(|c| c.lane).collect();
+            match want {
+                None => assert!(got.is_empty(), "y {y}: {cands:?}"),
+                Some((lane, d)) => {
+                    assert_eq!(got, vec![lane], "y {y}");
+                    assert!((cands[0].distance - d).abs() < 1e-12, "y {y}: {cands:?}");
+                }
+            }
+        }
     }
 
     proptest! {
