@@ -1974,7 +1974,7 @@ mod tests {
     }
 
     #[test]
-    fn scan_near_candidates_end_strictly_at_the_radius() {
+    fn scan_near_candidates_end_strictly_at_the_radius_and_the_quarter_turn() {
         // A 3 m wide lane at y = 0 and a 0.8 m wide one at y = 20, with goals. Heading east:
         // from y = −4.5 the wide lane is exactly the radius, 3 m, away (out); from −4.4999995,
         // 2.9999995 m (in, though its box is farther than 4.5 − 10⁻⁶ m); from y = 17.1 the
@@ -1995,6 +1995,14 @@ mod tests {
                     assert!((cands[0].distance - d).abs() < 1e-12, "y {y}: {cands:?}");
                 }
             }
+        }
+        // Inside the wide lane with a heading exactly a quarter turn off its heading 0: out
+        // (strictly less only); a little less: in.
+        for (heading, n) in [(FRAC_PI_4, 0), (-FRAC_PI_4, 0), (FRAC_PI_4 - 1e-9, 1)] {
+            let (mut near, mut cands) = (Vec::new(), Vec::new());
+            pm.scan_near(&Point::new(50.0, 0.5), heading, true, &mut near, &mut cands);
+            assert_eq!(cands.len(), n, "heading {heading}: {cands:?}");
+            assert_eq!(pm.candidate_lanes(&Point::new(50.0, 0.5), heading).len(), n);
         }
     }
 
