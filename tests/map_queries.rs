@@ -1239,6 +1239,82 @@ fn lanes_to_cross_keep_counting_after_a_yield_lane_with_one_successor() {
 }
 
 #[test]
+fn lanes_to_cross_and_watched_lanes_by_hand_at_a_fork_and_a_merge() {
+    // A → J (yields) → M → E (goal), M a merge (its predecessors J and Q); A also forks into
+    // J2 → C. Crossing J: X (30, 20) → (24, 14) → (24, −20), at arc 6√2 + 14; Y (30, 20) →
+    // (30, −20), at arc 20 (both after Z, 20 m long); Q, merging with J into M, at its end
+    // (20); P, a non-drivable lane, and C, which follows A, also cross J and are not lanes
+    // to cross. W crosses M, where the merge ends the crossed part of the route (W has no
+    // painted line), so it is not one either. Z is watched 20 m before the nearer of X and Y.
+    let mut ls = vec![
+        lane("A", straight((0.0, 0.0), (20.0, 0.0), 1), W),
+        lane("J", straight((20.0, 0.0), (40.0, 0.0), 2), W),
+        lane("M", straight((40.0, 0.0), (60.0, 0.0), 2), W),
+        lane("E", straight((60.0, 0.0), (100.0, 0.0), 2), W),
+        lane("Q", straight((40.0, -20.0), (40.0, 0.0), 2), W),
+        lane("Z", straight((30.0, 40.0), (30.0, 20.0), 2), W),
+        lane(
+            "X",
+            vec![
+                Point::new(30.0, 20.0),
+                Point::new(24.0, 14.0),
+                Point::new(24.0, -20.0),
+            ],
+            W,
+        ),
+        lane("Y", straight((30.0, 20.0), (30.0, -20.0), 4), W),
+        lane("W", straight((50.0, 20.0), (50.0, -20.0), 4), W),
+        lane("P", straight((36.0, 10.0), (36.0, -10.0), 2), W),
+        lane("J2", straight((20.0, 0.0), (40.0, 10.0), 2), W),
+        lane("C", straight((40.0, 10.0), (30.0, -10.0), 2), W),
+    ];
+    ls[9].drivable = false;
+    ls[1].yields = true;
+    for (f, t) in [
+        ("A", "J"),
+        ("J", "M"),
+        ("M", "E"),
+        ("Q", "M"),
+        ("Z", "X"),
+        ("Z", "Y"),
+        ("A", "J2"),
+        ("J2", "C"),
+    ] {
+        link(&mut ls, f, t);
+    }
+    let map = finish(MapSource::SumoNet, ls);
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G".into(),
+        x: 90.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(map, &goals).unwrap();
+    let l = |name: &str| idx(&pm.map, name);
+    assert_eq!(pm.map.lanes[l("M") as usize].predecessors, vec![l("J"), l("Q")]);
+    let mut following = vec![l("A"), l("J"), l("M"), l("E"), l("J2"), l("C")];
+    following.sort_unstable();
+    assert_eq!(pm.following(l("A")), following);
+    let gr = pm.route(l("A"), 0).unwrap();
+    assert_eq!(gr.route.lanes, vec![l("A"), l("J"), l("M"), l("E")]);
+    let got = |v: &[grit_sumo::map::OncomingLane]| v.iter().map(|w| (w.lane, w.offset)).collect::<Vec<_>>();
+    let x_arc = 6.0 * 2f64.sqrt() + 14.0;
+    let want = vec![(l("Q"), 20.0), (l("X"), x_arc), (l("Y"), 20.0)];
+    let crossings = got(&gr.crossings);
+    assert_eq!(crossings.len(), want.len(), "{crossings:?}");
+    for (g, w) in crossings.iter().zip(&want) {
+        assert!(g.0 == w.0 && close(g.1, w.1, 1e-9), "{crossings:?}");
+    }
+    let want = vec![(l("Q"), 20.0), (l("Z"), 40.0), (l("X"), x_arc), (l("Y"), 20.0)];
+    let watched = got(&gr.oncoming);
+    assert_eq!(watched.len(), want.len(), "{watched:?}");
+    for (g, w) in watched.iter().zip(&want) {
+        assert!(g.0 == w.0 && close(g.1, w.1, 1e-9), "{watched:?}");
+    }
+}
+
+#[test]
 fn project_if_contained_gives_the_projection_with_the_lane_heading() {
     // A0 runs east (heading 0) at y = 0, E_in0 west (heading π) at y = 4.8; both 3.2 m wide.
     let (map, goals) = two_lane_road();
