@@ -678,6 +678,25 @@ fn the_vehicle_in_front_may_sit_behind_the_route_start_on_a_u_turn() {
 }
 
 #[test]
+fn the_vehicle_in_front_bound_is_lowered_by_its_margin_not_raised() {
+    // The U-turn with L3 at y = 1.6, half over L0: car 5 at (−1.5995, 0), on L3's edge, is
+    // 1.5995 m from L0's first vertex, nearer than L3: its distance along the route is
+    // −1.5995, within a millimetre of the bound −W/2 of a car in L3. Car 4 at (−1.5992, 0)
+    // is found first; the ego at (−1.6, −0.5) has distance −1.6: car 5, 0.5 mm ahead, is in
+    // front (car 4 is 0.8 mm ahead).
+    let pm = u_turn(grit_sumo::map::MapSource::SumoNet, |lanes| {
+        lanes[3].centreline = grit_sumo::map::Polyline::new(straight((40.0, 1.6), (-20.0, 1.6), 6));
+    });
+    let agents = [
+        agent(1, AgentClass::Car, st(-1.6, -0.5, 0.0, 10.0)),
+        agent(4, AgentClass::Car, st(-1.5992, 0.0, PI, 7.0)),
+        agent(5, AgentClass::Car, st(-1.5995, 0.0, PI, 8.0)),
+    ];
+    let (d, v) = front_on_u_turn(&pm, &agents);
+    assert!(close(d, 0.0005, 1e-9) && v == 8.0, "({d}, {v})");
+}
+
+#[test]
 fn lanelet2_polygon_lanes_give_the_vehicle_in_front_search_no_bound() {
     // The U-turn as Lanelet2 lanes, L3's polygon 4 m wide (y 0.4 to 4.4) though its mean width
     // says 1 m: cars 4 and 5 inside it at y = 0.5, 1.9 m from its centreline, are 0.78 and
