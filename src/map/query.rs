@@ -1962,6 +1962,13 @@ mod tests {
             assert_eq!(n, near, "heading {heading}, asked {want}");
             assert!(cands.is_empty(), "heading {heading}, asked {want}: {cands:?}");
         }
+        // On A's edge, (50, 1.6), 1.6 m from its centreline's box: contained.
+        let (mut near, mut cands) = (Vec::new(), Vec::new());
+        pm.scan_near(&Point::new(50.0, 1.6), 0.0, false, &mut near, &mut cands);
+        assert_eq!(
+            near.iter().map(|n| (n.lane, n.contained)).collect::<Vec<_>>(),
+            vec![(0, true)]
+        );
         // (50, −4.1) is 2.5 m from A, though 4.1 m from its centreline's box (within the
         // radius plus half the width): a candidate.
         let (mut near, mut cands) = (Vec::new(), Vec::new());
