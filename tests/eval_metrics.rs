@@ -44,6 +44,15 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 #[test]
+fn a_stat_reads_numbers_and_null_as_nan() {
+    let st: grit_sumo::eval::Stat = serde_json::from_str(r#"{"mean": 0.25, "sem": null}"#).unwrap();
+    assert_eq!(st.mean, 0.25);
+    assert!(st.sem.is_nan());
+    let st: grit_sumo::eval::Stat = serde_json::from_str(r#"{"mean": -2.5, "sem": 0.125}"#).unwrap();
+    assert_eq!((st.mean, st.sem), (-2.5, 0.125));
+}
+
+#[test]
 fn per_sample_values() {
     let v = samples();
     // Ties go to the lowest goal index, not the first listed: listed in either order, and
@@ -51,7 +60,10 @@ fn per_sample_values() {
     assert_eq!(v[2].predicted(), Some(1));
     assert_eq!(v[1].predicted(), Some(1));
     assert_eq!(s(6, 0.0, 1, &[1, 2], &[0.5, 0.5]).predicted(), Some(1));
-    assert_eq!(s(7, 0.0, 1, &[0, 3, 1, 2], &[0.1, 0.3, 0.3, 0.3]).predicted(), Some(1));
+    assert_eq!(
+        s(7, 0.0, 1, &[0, 3, 1, 2], &[0.1, 0.3, 0.3, 0.3]).predicted(),
+        Some(1)
+    );
     // H(0.75, 0.25) = 0.75·ln(4/3) + 0.25·ln 4 = 0.5623351446188083; / ln 2 = 0.8112781244591328.
     assert!(close(v[0].entropy(), 0.5623351446188083));
     assert!(close(v[0].norm_entropy(), 0.8112781244591328));

@@ -697,6 +697,42 @@ fn the_vehicle_in_front_bound_is_lowered_by_its_margin_not_raised() {
 }
 
 #[test]
+fn the_vehicle_in_front_is_found_on_lanes_past_the_first_64() {
+    // A chain of 70 lanes, 10 m each along y = 0, the goal on the last: the search over the
+    // frame's occupied lanes goes by 64-lane words. Ego on lane 62 at x = 625, cars on lane 66
+    // (x = 665) and, listed after it, lane 65 (x = 655): the one on lane 65 is 30 m ahead.
+    let mut lanes: Vec<_> = (0..70)
+        .map(|k| {
+            let x = 10.0 * k as f64;
+            lane(&format!("L{k}"), straight((x, 0.0), (x + 10.0, 0.0), 1), W)
+        })
+        .collect();
+    for k in 1..70 {
+        link(&mut lanes, &format!("L{}", k - 1), &format!("L{k}"));
+    }
+    let goals = vec![grit_sumo::scenario::Goal {
+        name: "G0".into(),
+        x: 695.0,
+        y: 0.0,
+        radius: None,
+        types: vec![GoalType::StraightOn],
+    }];
+    let pm = PreparedMap::new(finish(grit_sumo::map::MapSource::SumoNet, lanes), &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    let agents = [
+        agent(1, AgentClass::Car, st(625.0, 0.0, 0.0, 10.0)),
+        agent(2, AgentClass::Car, st(665.0, 0.0, 0.0, 5.0)),
+        agent(3, AgentClass::Car, st(655.0, 0.0, 0.0, 7.0)),
+    ];
+    let frame = FrameView::new(&pm, agents);
+    let gr = pm.route(62, 0).expect("a route from lane 62");
+    let p = grit_sumo::map::Point::new(625.0, 0.0);
+    let (d, v) = fx.vehicle_in_front(1, &p, gr, &frame);
+    assert!(close(d, 30.0, 1e-9) && v == 7.0, "({d}, {v})");
+    assert_eq!(fx.vehicle_in_front(1, &p, &gr.clone(), &frame), (d, v));
+}
+
+#[test]
 fn lanelet2_polygon_lanes_give_the_vehicle_in_front_search_no_bound() {
     // The U-turn as Lanelet2 lanes, L3's polygon 4 m wide (y 0.4 to 4.4) though its mean width
     // says 1 m: cars 4 and 5 inside it at y = 0.5, 1.9 m from its centreline, are 0.78 and
