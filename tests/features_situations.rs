@@ -697,10 +697,13 @@ fn the_vehicle_in_front_bound_is_lowered_by_its_margin_not_raised() {
 }
 
 #[test]
-fn the_vehicle_in_front_is_found_on_lanes_past_the_first_64() {
-    // A chain of 70 lanes, 10 m each along y = 0, the goal on the last: the search over the
-    // frame's occupied lanes goes by 64-lane words. Ego on lane 62 at x = 625, cars on lane 66
-    // (x = 665) and, listed after it, lane 65 (x = 655): the one on lane 65 is 30 m ahead.
+fn the_vehicle_in_front_and_oncoming_are_found_on_lanes_past_the_first_64() {
+    // A chain of 70 lanes, 10 m each along y = 0, the goal on the last, and lanes 70 (X) and
+    // 71 (Y) crossing lanes 66 and 67 northwards at x = 665 and 675, 20 m along; lane 65
+    // yields. The searches over the frame's occupied lanes go by 64-lane words. Ego on lane 62
+    // at x = 625, cars on lane 66 (x = 665) and, listed after it, lane 65 (x = 655): the one
+    // on lane 65 is 30 m ahead. A car on Y at (675, −10) heading north is 20 − 10 = 10 m
+    // before the crossing point (X is watched too, and empty).
     let mut lanes: Vec<_> = (0..70)
         .map(|k| {
             let x = 10.0 * k as f64;
@@ -710,6 +713,9 @@ fn the_vehicle_in_front_is_found_on_lanes_past_the_first_64() {
     for k in 1..70 {
         link(&mut lanes, &format!("L{}", k - 1), &format!("L{k}"));
     }
+    lanes.push(lane("X", straight((665.0, -20.0), (665.0, 20.0), 2), W));
+    lanes.push(lane("Y", straight((675.0, -20.0), (675.0, 20.0), 2), W));
+    lanes[65].yields = true;
     let goals = vec![grit_sumo::scenario::Goal {
         name: "G0".into(),
         x: 695.0,
@@ -723,6 +729,7 @@ fn the_vehicle_in_front_is_found_on_lanes_past_the_first_64() {
         agent(1, AgentClass::Car, st(625.0, 0.0, 0.0, 10.0)),
         agent(2, AgentClass::Car, st(665.0, 0.0, 0.0, 5.0)),
         agent(3, AgentClass::Car, st(655.0, 0.0, 0.0, 7.0)),
+        agent(4, AgentClass::Car, st(675.0, -10.0, PI / 2.0, 6.0)),
     ];
     let frame = FrameView::new(&pm, agents);
     let gr = pm.route(62, 0).expect("a route from lane 62");
@@ -730,6 +737,13 @@ fn the_vehicle_in_front_is_found_on_lanes_past_the_first_64() {
     let (d, v) = fx.vehicle_in_front(1, &p, gr, &frame);
     assert!(close(d, 30.0, 1e-9) && v == 7.0, "({d}, {v})");
     assert_eq!(fx.vehicle_in_front(1, &p, &gr.clone(), &frame), (d, v));
+    assert_eq!(
+        gr.oncoming.iter().map(|w| (w.lane, w.offset)).collect::<Vec<_>>(),
+        vec![(70, 20.0), (71, 20.0)]
+    );
+    let (d, v) = fx.oncoming(1, gr, &frame);
+    assert!(close(d, 10.0, 1e-9) && v == 6.0, "({d}, {v})");
+    assert_eq!(fx.oncoming(1, &gr.clone(), &frame), (d, v));
 }
 
 #[test]
