@@ -505,7 +505,7 @@ fn dist_along_route_pruned_and_seeded_equal_brute_force() {
                         }
                         // A copy without its last lane no longer fits its rival lists: every
                         // seed gives the brute-force value over the lanes left.
-                        if n >= 2 && checked % 4 == 0 {
+                        if n >= 2 && checked.is_multiple_of(4) {
                             let mut short = gr.clone();
                             short.route.lanes.pop();
                             let want = dist_along_brute(&pm, &short, &p);
