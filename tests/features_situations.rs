@@ -622,13 +622,7 @@ fn u_turn(source: grit_sumo::map::MapSource, edit: impl FnOnce(&mut [grit_sumo::
         link(&mut lanes, f, t);
     }
     edit(&mut lanes);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G0".into(),
-        x: -15.0,
-        y: 2.4,
-        radius: None,
-        types: vec![GoalType::UTurn],
-    }];
+    let goals = vec![goal("G0", -15.0, 2.4, &[GoalType::UTurn])];
     PreparedMap::new(finish(source, lanes), &goals).unwrap()
 }
 
@@ -716,13 +710,7 @@ fn the_vehicle_in_front_and_oncoming_are_found_on_lanes_past_the_first_64() {
     lanes.push(lane("X", straight((665.0, -20.0), (665.0, 20.0), 2), W));
     lanes.push(lane("Y", straight((675.0, -20.0), (675.0, 20.0), 2), W));
     lanes[65].yields = true;
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G0".into(),
-        x: 695.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G0", 695.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(finish(grit_sumo::map::MapSource::SumoNet, lanes), &goals).unwrap();
     let fx = FeatureExtractor::new(&pm);
     let agents = [

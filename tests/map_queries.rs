@@ -325,13 +325,7 @@ fn lanelet2_containment_uses_the_polygon() {
     l.left_border = vec![Point::new(0.0, 1.5), Point::new(20.0, 4.0)];
     l.right_border = vec![Point::new(0.0, -1.5), Point::new(20.0, -4.0)];
     let map = finish(MapSource::Lanelet2, vec![l.clone()]);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: 19.0,
-        y: 3.5,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G", 19.0, 3.5, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     assert!(pm.contains(0, &Point::new(19.0, 3.5)));
     assert!(!pm.contains(0, &Point::new(1.0, 3.5)));
@@ -697,13 +691,7 @@ fn a_goal_in_two_lanes_with_equally_long_routes_takes_the_first_lane() {
     ];
     link(&mut lanes, "S", "X");
     link(&mut lanes, "S", "Y");
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G0".into(),
-        x: 21.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G0", 21.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
     let (s, x) = (idx(&pm.map, "S"), idx(&pm.map, "X"));
     let p = Point::new(21.0, 0.0);
@@ -731,13 +719,7 @@ fn seeded_dist_along_route_keeps_a_neighbour_exactly_one_width_away_as_a_rival()
         lane: 0,
         change_allowed: true,
     });
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G0".into(),
-        x: 55.0,
-        y: 3.2,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G0", 55.0, 3.2, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
     let gr = pm.route(0, 0).expect("a route from K");
     assert_eq!(gr.route.lanes, vec![0, 1]);
@@ -810,12 +792,13 @@ fn reachable_goals_are_counted_right_with_63_64_and_65_goals() {
             link(&mut lanes, &format!("L{}", k - 1), &format!("L{k}"));
         }
         let goals: Vec<_> = (0..n)
-            .map(|k| grit_sumo::scenario::Goal {
-                name: format!("G{k}"),
-                x: 10.0 * k as f64 + 5.0,
-                y: 0.0,
-                radius: None,
-                types: vec![GoalType::StraightOn],
+            .map(|k| {
+                goal(
+                    &format!("G{k}"),
+                    10.0 * k as f64 + 5.0,
+                    0.0,
+                    &[GoalType::StraightOn],
+                )
             })
             .collect();
         let pm = PreparedMap::new(finish(MapSource::SumoNet, lanes), &goals).unwrap();
@@ -1076,13 +1059,7 @@ fn sumo_lane_distance_is_the_distance_to_the_lane_rectangle() {
         lane("narrow", straight((0.0, 10.0), (20.0, 10.0), 2), 0.8),
     ];
     let map = finish(MapSource::SumoNet, lanes);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: 15.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G", 15.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     for (lane, x, y, want) in [
         (0, 10.0, 1.0, 0.0),  // inside
@@ -1145,13 +1122,7 @@ fn lanelet2_lane_distance_is_the_distance_to_the_polygon() {
     l.left_border = vec![Point::new(0.0, 1.5), Point::new(20.0, 1.5)];
     l.right_border = vec![Point::new(0.0, -1.5), Point::new(20.0, -1.5)];
     let map = finish(MapSource::Lanelet2, vec![l]);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: 15.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G", 15.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     for (x, y, want) in [
         (10.0, 4.0, 2.5),  // beside the left border
@@ -1185,13 +1156,7 @@ fn a_lane_with_an_axis_parallel_segment_is_a_candidate_for_headings_along_it() {
             .to_vec();
         let map = finish(MapSource::SumoNet, vec![lane("bend", pts, W)]);
         let (gx, gy) = turn((30.0, 10.0 / r3), quarter);
-        let goals = vec![grit_sumo::scenario::Goal {
-            name: "G".into(),
-            x: gx,
-            y: gy,
-            radius: None,
-            types: vec![GoalType::StraightOn],
-        }];
+        let goals = vec![goal("G", gx, gy, &[GoalType::StraightOn])];
         let pm = PreparedMap::new(map, &goals).unwrap();
         let (px, py) = turn((10.0, 0.5), quarter);
         let p = Point::new(px, py);
@@ -1223,13 +1188,7 @@ fn lanes_to_cross_keep_counting_after_a_yield_lane_with_one_successor() {
     }
     ls[1].yields = true;
     let map = finish(MapSource::SumoNet, ls);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: 35.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G", 35.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     let gr = pm.route(0, 0).unwrap();
     assert_eq!(gr.route.lanes, vec![0, 1, 2, 3]);
@@ -1283,13 +1242,7 @@ fn lanes_to_cross_and_watched_lanes_by_hand_at_a_fork_and_a_merge() {
         link(&mut ls, f, t);
     }
     let map = finish(MapSource::SumoNet, ls);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: 90.0,
-        y: 0.0,
-        radius: None,
-        types: vec![GoalType::StraightOn],
-    }];
+    let goals = vec![goal("G", 90.0, 0.0, &[GoalType::StraightOn])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     let l = |name: &str| idx(&pm.map, name);
     assert_eq!(pm.map.lanes[l("M") as usize].predecessors, vec![l("J"), l("Q")]);
@@ -1361,13 +1314,7 @@ fn seeded_dist_along_route_looks_at_the_next_lane_at_negative_coordinates() {
     ];
     ls[0].successors.push(1);
     let map = finish(MapSource::SumoNet, ls);
-    let goals = vec![grit_sumo::scenario::Goal {
-        name: "G".into(),
-        x: -15.0,
-        y: 10.0,
-        radius: None,
-        types: vec![GoalType::TurnLeft],
-    }];
+    let goals = vec![goal("G", -15.0, 10.0, &[GoalType::TurnLeft])];
     let pm = PreparedMap::new(map, &goals).unwrap();
     let gr = pm.route(0, 0).unwrap();
     assert_eq!(gr.route.lanes, vec![0, 1]);

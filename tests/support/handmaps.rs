@@ -167,7 +167,8 @@ pub fn link(lanes: &mut [Lane], from: &str, to: &str) {
     lanes[f].successors.push(t);
 }
 
-fn goal(name: &str, x: f64, y: f64, types: &[GoalType]) -> Goal {
+/// A goal at (x, y) with the given goal types and the scenario's default radius.
+pub fn goal(name: &str, x: f64, y: f64, types: &[GoalType]) -> Goal {
     Goal {
         name: name.into(),
         x,
