@@ -285,16 +285,13 @@ pub fn mean_sem(values: &[f64]) -> Stat {
 /// computed then, bit for bit.
 pub fn mean_sem_clustered<K: Ord + Copy>(values: &[f64], cluster: &[K]) -> Stat {
     assert_eq!(values.len(), cluster.len(), "one cluster per value");
-    let mut sums: std::collections::BTreeMap<K, usize> = std::collections::BTreeMap::new();
-    for &c in cluster {
-        *sums.entry(c).or_default() += 1;
-    }
-    if sums.len() == values.len() {
+    let clusters: std::collections::BTreeSet<K> = cluster.iter().copied().collect();
+    if clusters.len() == values.len() {
         return mean_sem(values);
     }
     let n = values.len();
     let mean = values.iter().sum::<f64>() / n as f64;
-    let c = sums.len();
+    let c = clusters.len();
     if c < 2 {
         return Stat { mean, sem: f64::NAN };
     }
