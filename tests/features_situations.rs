@@ -735,6 +735,34 @@ fn the_vehicle_in_front_and_oncoming_are_found_on_lanes_past_the_first_64() {
 }
 
 #[test]
+fn a_car_exactly_the_minimum_gap_ahead_is_not_in_front() {
+    // One 16 m lane east from the origin (arc lengths exact in binary), the goal at x = 12:
+    // cars at x = 0, at x = 10⁻⁴ = FRONT_MIN_GAP and at x = 2. Seen from the first, the
+    // second is not in front (strictly more than the gap only): the third is, 2 m ahead.
+    use grit_sumo::features::FRONT_MIN_GAP;
+    let lanes = vec![lane("L", straight((0.0, 0.0), (16.0, 0.0), 1), W)];
+    let goals = vec![goal("G0", 12.0, 0.0, &[GoalType::StraightOn])];
+    let pm = PreparedMap::new(finish(grit_sumo::map::MapSource::SumoNet, lanes), &goals).unwrap();
+    let fx = FeatureExtractor::new(&pm);
+    let gr = pm.route(0, 0).unwrap();
+    let p = grit_sumo::map::Point::new(0.0, 0.0);
+    let q = grit_sumo::map::Point::new(FRONT_MIN_GAP, 0.0);
+    assert_eq!(
+        pm.dist_along_route(gr, &q) - pm.dist_along_route(gr, &p),
+        FRONT_MIN_GAP
+    );
+    let agents = [
+        agent(1, AgentClass::Car, st(p.x, p.y, 0.0, 10.0)),
+        agent(2, AgentClass::Car, st(q.x, q.y, 0.0, 5.0)),
+        agent(3, AgentClass::Car, st(2.0, 0.0, 0.0, 7.0)),
+    ];
+    let frame = FrameView::new(&pm, agents);
+    for r in [gr, &gr.clone()] {
+        assert_eq!(fx.vehicle_in_front(1, &p, r, &frame), (2.0, 7.0));
+    }
+}
+
+#[test]
 fn lanelet2_polygon_lanes_give_the_vehicle_in_front_search_no_bound() {
     // The U-turn as Lanelet2 lanes, L3's polygon 4 m wide (y 0.4 to 4.4) though its mean width
     // says 1 m: cars 4 and 5 inside it at y = 0.5, 1.9 m from its centreline, are 0.78 and
