@@ -337,6 +337,11 @@ fn tables_are_written() {
     assert_eq!(header[2], "GRIT_accuracy");
     assert_eq!(header[11], "GRIT-no-DT_accuracy");
     assert_eq!(text.lines().count(), 13);
+    // Per-bin rows hold the bin's metrics (bin 0: 3 samples; bin 0.1: none), the last the
+    // overall ones.
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(rows[1].starts_with("0,3,0.6666666666666666,"), "{}", rows[1]);
+    assert!(rows[2].starts_with("0.1,0,,"), "{}", rows[2]);
     assert!(text.lines().last().unwrap().starts_with("all,5,0.4,"));
 
     let p = tmp.path().join("predictions.csv");
