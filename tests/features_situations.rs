@@ -732,6 +732,11 @@ fn the_vehicle_in_front_and_oncoming_are_found_on_lanes_past_the_first_64() {
     let (d, v) = fx.oncoming(1, gr, &frame);
     assert!(close(d, 10.0, 1e-9) && v == 6.0, "({d}, {v})");
     assert_eq!(fx.oncoming(1, &gr.clone(), &frame), (d, v));
+    // A copy whose watched lanes were changed afterwards is searched by its list: watching X
+    // only (empty), no oncoming car.
+    let mut only_x = gr.clone();
+    only_x.oncoming.retain(|w| w.lane == 70);
+    assert_eq!(fx.oncoming(1, &only_x, &frame), (DEFAULT_DIST, DEFAULT_SPEED));
 }
 
 #[test]
