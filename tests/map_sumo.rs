@@ -959,23 +959,13 @@ fn problems_are_found() {
     // Hand-built lanes: an isolated two-lane cycle (unreachable, no exit), a zero-length lane,
     // a dangling successor and a one-sided neighbour relation.
     let mk = |name: &str, pts: &[(f64, f64)], succ: Vec<LaneIdx>, pred: Vec<LaneIdx>| Lane {
-        name: name.into(),
-        edge: None,
-        centreline: Polyline::new(pts.iter().map(|&(x, y)| Point::new(x, y)).collect()),
-        left_border: Vec::new(),
-        right_border: Vec::new(),
-        width: 3.0,
-        speed_limit: None,
         successors: succ,
         predecessors: pred,
-        left: None,
-        right: None,
-        in_junction: false,
-        roundabout: false,
-        yields: false,
-        drivable: true,
-        left_marking: Marking::Unknown,
-        right_marking: Marking::Unknown,
+        ..Lane::new(
+            name,
+            Polyline::new(pts.iter().map(|&(x, y)| Point::new(x, y)).collect()),
+            3.0,
+        )
     };
     let mut lanes = vec![
         mk("a", &[(0.0, 0.0), (10.0, 0.0)], vec![1], vec![1]),

@@ -82,6 +82,34 @@ pub struct Lane {
     pub right_marking: Marking,
 }
 
+impl Lane {
+    /// A drivable lane with a centreline and a width and nothing else: no edge, borders,
+    /// speed limit, topology or neighbours, not in a junction or roundabout, not yielding,
+    /// unknown markings. For hand-built maps (tests, examples); set the other fields with
+    /// struct update syntax.
+    pub fn new(name: &str, centreline: Polyline, width: f64) -> Lane {
+        Lane {
+            name: name.into(),
+            edge: None,
+            centreline,
+            left_border: Vec::new(),
+            right_border: Vec::new(),
+            width,
+            speed_limit: None,
+            successors: Vec::new(),
+            predecessors: Vec::new(),
+            left: None,
+            right: None,
+            in_junction: false,
+            roundabout: false,
+            yields: false,
+            drivable: true,
+            left_marking: Marking::Unknown,
+            right_marking: Marking::Unknown,
+        }
+    }
+}
+
 /// The kind of line a lane border is (decides lane-change permission and GRIT's crossing test).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]

@@ -1898,7 +1898,7 @@ mod tests {
     /// A map of eastbound straight SUMO lanes `(name, y, width, with a goal)` from x = 0 to
     /// 100; a lane with a goal has it at (90, y).
     fn eastbound(lanes: &[(&str, f64, f64, bool)]) -> PreparedMap {
-        use crate::map::{Lane, LaneMap, MapMeta, Marking};
+        use crate::map::{Lane, LaneMap, MapMeta};
         let goals: Vec<crate::scenario::Goal> = lanes
             .iter()
             .filter(|l| l.3)
@@ -1913,23 +1913,9 @@ mod tests {
         let lanes = lanes
             .iter()
             .map(|&(name, y, width, _)| Lane {
-                name: name.into(),
-                edge: None,
-                centreline: line(&[(0.0, y), (100.0, y)]),
                 left_border: points(&[(0.0, y + width / 2.0), (100.0, y + width / 2.0)]),
                 right_border: points(&[(0.0, y - width / 2.0), (100.0, y - width / 2.0)]),
-                width,
-                speed_limit: None,
-                successors: Vec::new(),
-                predecessors: Vec::new(),
-                left: None,
-                right: None,
-                in_junction: false,
-                roundabout: false,
-                yields: false,
-                drivable: true,
-                left_marking: Marking::Unknown,
-                right_marking: Marking::Unknown,
+                ..Lane::new(name, line(&[(0.0, y), (100.0, y)]), width)
             })
             .collect::<Vec<_>>();
         let map = LaneMap::new(MapSource::SumoNet, MapMeta::default(), lanes).unwrap();

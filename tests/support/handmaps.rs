@@ -59,23 +59,10 @@ pub fn lane(name: &str, pts: Vec<Point>, width: f64) -> Lane {
         right.push(pts[i] - nrm * (width / 2.0));
     }
     Lane {
-        name: name.to_string(),
-        edge: None,
-        centreline: Polyline::new(pts),
         left_border: left,
         right_border: right,
-        width,
         speed_limit: Some(13.9),
-        successors: Vec::new(),
-        predecessors: Vec::new(),
-        left: None,
-        right: None,
-        in_junction: false,
-        roundabout: false,
-        yields: false,
-        drivable: true,
-        left_marking: Marking::Unknown,
-        right_marking: Marking::Unknown,
+        ..Lane::new(name, Polyline::new(pts), width)
     }
 }
 
