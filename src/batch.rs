@@ -75,7 +75,11 @@
 //!   results or errors, no timings; identical for any number of workers and for merged shards;
 //! - `report.md`: the same for people ([`report_markdown`]): one row per job with its
 //!   parameters and headline result, and per stress setting the mean over its replicates;
-//! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings.
+//! - `summary.json`: this run ([`RunSummary`]): counts, which jobs ran or were skipped, timings;
+//! - `.scratch/` ([`SCRATCH_DIR`]), while the batch runs: its workers' temporary files (their
+//!   `TMPDIR`, e.g. a simulation's demand file), removed as each worker ends and at the end of
+//!   the run. A batch killed with its workers leaves it; the next run into the directory
+//!   removes it before it starts any job.
 //!
 //! A rerun skips jobs whose `result.json` matches their spec and whose output files still have
 //! the SHA-256 it lists; any other job directory (none, a changed spec, a file changed or
@@ -168,6 +172,10 @@ pub enum BatchError {
         manifest: PathBuf,
     },
 }
+
+/// The directory of a batch output directory where its workers' temporary files go (see the
+/// module docs); hidden, so it is not a job's output, and never merged.
+pub const SCRATCH_DIR: &str = ".scratch";
 
 /// The lock file a running `grit batch` holds in its output directory ([`run_batch`]).
 pub const LOCK_FILE: &str = ".grit-batch.lock";
@@ -2121,6 +2129,12 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
     // Held until the run returns: a second run into `out` is refused, not run beside this one.
     let _lock = lock_for_jobs(out, &manifest.jobs, &manifest.path)?;
     util::write_bytes_atomic(&out.join(JOBS_FILE), jobs_json(&manifest.jobs)?.as_bytes())?;
+    // What the workers of a killed run into `out` left (no run uses it now: we hold the lock).
+    let scratch = out.join(SCRATCH_DIR);
+    match std::fs::remove_dir_all(&scratch) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(IoError::new(&scratch, e).into()),
+        _ => {}
+    }
     let mine = manifest.shard_jobs(opts.shard);
     let mut per_job: Vec<RunJob> = Vec::new();
     let mut pending: Vec<&JobSpec> = Vec::new();
@@ -2225,6 +2239,8 @@ pub fn run_batch(manifest: &Manifest, opts: &RunOptions) -> Result<RunSummary, B
         }
     });
     bar.finish_and_clear();
+    // Empty by now unless a worker's files could not be removed; not an error of the run.
+    let _ = std::fs::remove_dir_all(&scratch);
     if let Some(e) = first_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
         return Err(e);
     }
@@ -2276,7 +2292,10 @@ fn run_one(spec: &JobSpec, manifest_dir: &Path, out: &Path, exe: &Path) -> Resul
             message: e.to_string(),
         })?,
     };
-    let pool = WorkerPool::new(exe, 1).worker_args(vec!["batch".into(), "worker".into()]);
+    let pool = WorkerPool::new(exe, 1)
+        .worker_args(vec!["batch".into(), "worker".into()])
+        // Absolute: the workers' TMPDIR, given to SUMO in file names.
+        .scratch_dir(std::path::absolute(out.join(SCRATCH_DIR)).unwrap_or_else(|_| out.join(SCRATCH_DIR)));
     let outcome = pool.run(std::slice::from_ref(&job)).pop().unwrap_or_else(|| {
         Err(JobFailure {
             error: "job was not run".into(),

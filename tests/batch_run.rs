@@ -602,6 +602,9 @@ fn killed_batch_resumes_with_only_the_missing_jobs() {
     )
     .unwrap();
     let out = tmp.path().join("out");
+    // The system's temporary directory, as the batch sees it.
+    let sys_tmp = tmp.path().join("sys-tmp");
+    std::fs::create_dir(&sys_tmp).unwrap();
     let mut child = Command::new(GRIT)
         .args([
             "batch",
@@ -612,6 +615,7 @@ fn killed_batch_resumes_with_only_the_missing_jobs() {
             "1",
         ])
         .env("CI", "1")
+        .env("TMPDIR", &sys_tmp)
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .process_group(0)
@@ -652,6 +656,10 @@ fn killed_batch_resumes_with_only_the_missing_jobs() {
         !out.join("summary.json").exists(),
         "the killed run must not have written its summary"
     );
+    // The killed workers' temporary files are in the output directory's scratch directory
+    // (which the next run sweeps), not in the system's temporary directory.
+    assert!(out.join(".scratch").is_dir());
+    assert_eq!(dir_names(&sys_tmp), Vec::<String>::new());
 
     std::thread::sleep(Duration::from_millis(50));
     ok(&batch(&m, &out, &["--workers", "2"]));
@@ -672,6 +680,10 @@ fn killed_batch_resumes_with_only_the_missing_jobs() {
         assert_eq!(mtime(&result(id)), *t, "{id} was rewritten");
     }
     assert_eq!(json(&out.join("report.json"))["done"], 6);
+    assert!(
+        !out.join(".scratch").exists(),
+        "the rerun leaves no scratch directory"
+    );
 
     // A third run does nothing.
     ok(&batch(&m, &out, &[]));
@@ -1344,6 +1356,8 @@ fn workers_die_with_a_killed_batch() {
     )
     .unwrap();
     let out = tmp.path().join("out");
+    let sys_tmp = tmp.path().join("sys-tmp");
+    std::fs::create_dir(&sys_tmp).unwrap();
     /// Kills the batch (and so, with the fix, its workers) should an assertion fail first.
     struct KillOnDrop(std::process::Child);
     impl Drop for KillOnDrop {
@@ -1363,6 +1377,7 @@ fn workers_die_with_a_killed_batch() {
                 "2",
             ])
             .env("CI", "1")
+            .env("TMPDIR", &sys_tmp)
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null())
             .spawn()
@@ -1408,6 +1423,20 @@ fn workers_die_with_a_killed_batch() {
             .join("result.json")
             .exists());
     }
+    // What the killed workers wrote (their demand files) is in the output directory's scratch
+    // directory, for the next run to sweep, not in the system's temporary directory.
+    assert!(out.join(".scratch").is_dir());
+    assert_eq!(dir_names(&sys_tmp), Vec::<String>::new());
+}
+
+/// The names in directory `d`, sorted.
+fn dir_names(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
 }
 
 #[test]

@@ -10,6 +10,15 @@
 //!
 //! The child side is [`serve`], given the handlers for the kinds it knows
 //! ([`builtin_handlers`] has `sim.run`; callers add their own).
+//!
+//! # Temporary files
+//! Each child runs with `TMPDIR` set to a scratch directory of its own (what it writes there,
+//! e.g. a simulation's demand file, goes with it), which the pool removes when the child ends,
+//! however it ends: a child killed with SIGKILL cannot remove its own temporary files. The
+//! scratch directories live in a directory of the pool's, removed when [`WorkerPool::run_with`]
+//! returns, under the system's temporary directory or under [`WorkerPool::scratch_dir`] (`grit
+//! batch` uses a hidden directory of its output directory, which a later run into it sweeps:
+//! so not even a batch killed with its workers leaves files behind for good).
 
 use super::run::{run_simulation, SimRun};
 use serde::{Deserialize, Serialize};
@@ -149,6 +158,7 @@ pub struct WorkerPool {
     exe: PathBuf,
     args: Vec<String>,
     workers: usize,
+    scratch: Option<PathBuf>,
 }
 
 impl WorkerPool {
@@ -158,6 +168,7 @@ impl WorkerPool {
             exe: exe.into(),
             args: vec!["worker".into()],
             workers: workers.max(1),
+            scratch: None,
         }
     }
 
@@ -174,6 +185,13 @@ impl WorkerPool {
         self
     }
 
+    /// Puts the children's scratch directories (their `TMPDIR`, see the module docs) under
+    /// `dir` (created when missing) instead of the system's temporary directory.
+    pub fn scratch_dir(mut self, dir: impl Into<PathBuf>) -> Self {
+        self.scratch = Some(dir.into());
+        self
+    }
+
     /// Runs every job; results in job order. Never fails as a whole: each job's outcome is its
     /// own.
     pub fn run(&self, jobs: &[Job]) -> Vec<Result<Value, JobFailure>> {
@@ -187,6 +205,25 @@ impl WorkerPool {
         jobs: &[Job],
         on_done: &(dyn Fn(usize, &Result<Value, JobFailure>) + Sync),
     ) -> Vec<Result<Value, JobFailure>> {
+        let scratch = match self.scratch_root() {
+            Ok(d) => d,
+            Err(error) => {
+                let fail = JobFailure {
+                    error,
+                    exit_code: None,
+                    stderr_tail: String::new(),
+                };
+                return jobs
+                    .iter()
+                    .enumerate()
+                    .map(|(i, _)| {
+                        let r = Err(fail.clone());
+                        on_done(i, &r);
+                        r
+                    })
+                    .collect();
+            }
+        };
         let next = AtomicUsize::new(0);
         let results: Mutex<Vec<Option<Result<Value, JobFailure>>>> = Mutex::new(vec![None; jobs.len()]);
         std::thread::scope(|s| {
@@ -196,7 +233,17 @@ impl WorkerPool {
                     if i >= jobs.len() {
                         break;
                     }
-                    let r = run_child(&self.exe, &self.args, &jobs[i]);
+                    let tmp = scratch.path().join(format!("job-{i}"));
+                    let r = match std::fs::create_dir(&tmp) {
+                        Ok(()) => run_child(&self.exe, &self.args, &jobs[i], &tmp),
+                        Err(e) => Err(JobFailure {
+                            error: format!("scratch directory {}: {e}", tmp.display()),
+                            exit_code: None,
+                            stderr_tail: String::new(),
+                        }),
+                    };
+                    // Whatever the child left, however it ended.
+                    let _ = std::fs::remove_dir_all(&tmp);
                     on_done(i, &r);
                     results.lock().unwrap_or_else(|p| p.into_inner())[i] = Some(r);
                 });
@@ -216,6 +263,22 @@ impl WorkerPool {
                 })
             })
             .collect()
+    }
+}
+
+impl WorkerPool {
+    /// The directory of this run's scratch directories (removed when dropped).
+    fn scratch_root(&self) -> Result<tempfile::TempDir, String> {
+        let mut b = tempfile::Builder::new();
+        b.prefix("grit-workers-");
+        match &self.scratch {
+            None => b.tempdir(),
+            Some(d) => std::fs::create_dir_all(d).and_then(|()| b.tempdir_in(d)),
+        }
+        .map_err(|e| {
+            let parent = self.scratch.clone().unwrap_or_else(std::env::temp_dir);
+            format!("scratch directory in {}: {e}", parent.display())
+        })
     }
 }
 
@@ -253,7 +316,7 @@ fn tail_lines(text: &str, n: usize) -> String {
     lines[lines.len().saturating_sub(n)..].join("\n")
 }
 
-fn run_child(exe: &Path, args: &[String], job: &Job) -> Result<Value, JobFailure> {
+fn run_child(exe: &Path, args: &[String], job: &Job, tmp: &Path) -> Result<Value, JobFailure> {
     let fail = |error: String, code: Option<i32>, stderr: &str| JobFailure {
         error,
         exit_code: code,
@@ -262,6 +325,7 @@ fn run_child(exe: &Path, args: &[String], job: &Job) -> Result<Value, JobFailure
     let input = serde_json::to_vec(job).map_err(|e| fail(format!("serialising the job: {e}"), None, ""))?;
     let mut cmd = Command::new(exe);
     cmd.args(args)
+        .env("TMPDIR", tmp)
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
@@ -310,4 +374,84 @@ fn describe_status(status: &std::process::ExitStatus) -> String {
         }
     }
     status.to_string()
+}
+
+#[cfg(all(test, unix))]
+mod tests {
+    use super::*;
+
+    /// A job run by `/bin/sh -c SCRIPT` (the job's JSON on its stdin is not read).
+    fn sh(script: &str, workers: usize) -> WorkerPool {
+        WorkerPool::new("/bin/sh", workers).worker_args(vec!["-c".into(), script.into()])
+    }
+
+    fn job() -> Job {
+        Job::new("test", serde_json::json!({})).unwrap()
+    }
+
+    #[test]
+    fn a_child_killed_with_sigkill_leaves_no_temporary_files() {
+        let outside = tempfile::tempdir().unwrap();
+        let scratch = outside.path().join("scratch");
+        let where_ = outside.path().join("where");
+        // The child records its TMPDIR, writes a file there, and kills itself: it can remove
+        // nothing.
+        let script = format!(
+            "printf %s \"$TMPDIR\" > '{}'; echo left > \"$TMPDIR/left\"; kill -KILL $$",
+            where_.display()
+        );
+        // Looked at as the job is reported done, while the pool (and its directory) lives on.
+        let seen = Mutex::new(None);
+        let r = sh(&script, 1).scratch_dir(&scratch).run_with(&[job()], &|_, _| {
+            let tmp = PathBuf::from(std::fs::read_to_string(&where_).unwrap());
+            *seen.lock().unwrap() = Some((tmp.exists(), tmp));
+        });
+        let f = r[0].as_ref().expect_err("killed");
+        assert!(f.error.contains("without a result"), "{}", f.error);
+        let (exists, tmp) = seen.into_inner().unwrap().expect("reported");
+        assert!(
+            tmp.starts_with(&scratch),
+            "TMPDIR {} not under {}",
+            tmp.display(),
+            scratch.display()
+        );
+        assert!(!exists, "{} left behind", tmp.display());
+        // Nothing at all is left in the scratch directory once the run is over.
+        let left: Vec<_> = std::fs::read_dir(&scratch).unwrap().collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
+
+    #[test]
+    fn every_child_has_its_own_scratch_directory() {
+        let outside = tempfile::tempdir().unwrap();
+        let log = outside.path().join("log");
+        let script = format!("printf '%s\\n' \"$TMPDIR\" >> '{}'", log.display());
+        let r = sh(&script, 2)
+            .scratch_dir(outside.path().join("s"))
+            .run(&[job(), job(), job()]);
+        assert_eq!(r.len(), 3);
+        let dirs: std::collections::BTreeSet<String> = std::fs::read_to_string(&log)
+            .unwrap()
+            .lines()
+            .map(String::from)
+            .collect();
+        assert_eq!(dirs.len(), 3, "{dirs:?}");
+    }
+
+    #[test]
+    fn an_unusable_scratch_directory_fails_every_job_with_its_path() {
+        let outside = tempfile::tempdir().unwrap();
+        let file = outside.path().join("a-file");
+        std::fs::write(&file, "").unwrap();
+        let done = Mutex::new(Vec::new());
+        let r = sh("exit 0", 1)
+            .scratch_dir(&file)
+            .run_with(&[job(), job()], &|i, _| done.lock().unwrap().push(i));
+        assert_eq!(r.len(), 2);
+        for x in &r {
+            let e = &x.as_ref().expect_err("no scratch").error;
+            assert!(e.contains("scratch directory") && e.contains("a-file"), "{e}");
+        }
+        assert_eq!(*done.lock().unwrap(), vec![0, 1]);
+    }
 }
