@@ -580,4 +580,128 @@ mod tests {
         assert!(!segments_intersect(base, lifted));
         assert!(!segments_intersect(lifted, base));
     }
+
+    fn positions(v: &[(i64, (f64, f64))]) -> HashMap<i64, Point> {
+        v.iter().map(|&(i, (x, y))| (i, Point::new(x, y))).collect()
+    }
+
+    /// Two ways that meet at different nodes in the same place (1 mm apart, within
+    /// `JOIN_TOLERANCE`) join there: one joint, no gap; 1 cm apart is a gap.
+    #[test]
+    fn chain_joins_distinct_nodes_within_the_tolerance() {
+        let pos = positions(&[
+            (1, (-5.0, 0.0)),
+            (2, (0.0, 0.0)),
+            (3, (0.001, 0.0)),
+            (4, (10.0, 0.0)),
+            (5, (JOIN_TOLERANCE, 0.0)),
+        ]);
+        let c = chain(&[(10, &[1, 2][..]), (11, &[3, 4][..])], &pos);
+        assert!(c.gaps.is_empty(), "{:?}", c.gaps);
+        assert_eq!(
+            c.bound.nodes,
+            vec![1, 2, 4],
+            "the joint is kept once, as the first way's node"
+        );
+        assert_eq!(c.reversed_ways, 0);
+        assert_eq!((c.bound.pieces[1].start, c.bound.pieces[1].end), (1, 2));
+        // The second way given the other way round is reversed to join.
+        let c = chain(&[(10, &[1, 2][..]), (11, &[4, 3][..])], &pos);
+        assert!(c.gaps.is_empty());
+        assert_eq!((c.bound.nodes.clone(), c.reversed_ways), (vec![1, 2, 4], 1));
+        // Exactly the tolerance apart is not joined: a gap of that distance.
+        let c = chain(&[(10, &[1, 2][..]), (11, &[5, 4][..])], &pos);
+        assert_eq!(
+            c.gaps,
+            vec![Gap {
+                after: 10,
+                next: 11,
+                distance: JOIN_TOLERANCE
+            }]
+        );
+        assert_eq!(c.bound.nodes, vec![1, 2, 5, 4]);
+    }
+
+    /// Ways that do not connect are joined in the orientation whose end is nearer, reported
+    /// as a gap with that distance; at equal distances the way keeps its node order.
+    #[test]
+    fn chain_joins_a_gap_in_the_nearer_orientation() {
+        let pos = positions(&[
+            (1, (0.0, 0.0)),
+            (2, (10.0, 0.0)),
+            (3, (11.0, 0.0)),
+            (4, (20.0, 0.0)),
+            (5, (11.0, 1.0)),
+            (6, (11.0, -1.0)),
+        ]);
+        // Next way's first node nearer: kept as it is.
+        let c = chain(&[(10, &[1, 2][..]), (11, &[3, 4][..])], &pos);
+        assert_eq!((c.bound.nodes.clone(), c.reversed_ways), (vec![1, 2, 3, 4], 0));
+        assert_eq!(c.gaps.len(), 1);
+        assert!((c.gaps[0].distance - 1.0).abs() < 1e-12);
+        assert!(!c.bound.pieces[1].reversed);
+        // Its last node nearer: reversed.
+        let c = chain(&[(10, &[1, 2][..]), (11, &[4, 3][..])], &pos);
+        assert_eq!((c.bound.nodes.clone(), c.reversed_ways), (vec![1, 2, 3, 4], 1));
+        assert!((c.gaps[0].distance - 1.0).abs() < 1e-12);
+        assert!(c.bound.pieces[1].reversed);
+        // Both ends √2 away: node order kept.
+        let c = chain(&[(10, &[1, 2][..]), (11, &[5, 6][..])], &pos);
+        assert_eq!((c.bound.nodes.clone(), c.reversed_ways), (vec![1, 2, 5, 6], 0));
+        assert_eq!(c.gaps[0].distance, 2f64.sqrt());
+        let c = chain(&[(10, &[1, 2][..]), (11, &[6, 5][..])], &pos);
+        assert_eq!((c.bound.nodes.clone(), c.reversed_ways), (vec![1, 2, 6, 5], 0));
+    }
+
+    /// A closed border of two ways (as around a roundabout's island): the first way's end
+    /// meets the second's start and its start the second's end. Nothing is reversed.
+    #[test]
+    fn chain_keeps_a_ring_of_two_ways_in_order() {
+        let pos = positions(&[(1, (0.0, 0.0)), (2, (10.0, 0.0)), (3, (5.0, 5.0))]);
+        let c = chain(&[(10, &[1, 2][..]), (11, &[2, 3, 1][..])], &pos);
+        assert_eq!(c.bound.nodes, vec![1, 2, 3, 1]);
+        assert_eq!(c.reversed_ways, 0);
+        assert!(c.gaps.is_empty());
+        assert_eq!(
+            c.bound
+                .pieces
+                .iter()
+                .map(|p| (p.start, p.end, p.reversed))
+                .collect::<Vec<_>>(),
+            vec![(0, 1, false), (1, 3, false)]
+        );
+    }
+
+    /// Past the tip of a polyline that turns back on itself, the nearest point is the tip
+    /// vertex for both segments; Lanelet2's correction puts a point outside the turn on the
+    /// right, on either side of the first segment's line.
+    #[test]
+    fn signed_distance_past_a_sharp_turn_is_on_the_outside() {
+        // Right, then sharply back up-left: a left turn.
+        let line = pts(&[(0.0, 0.0), (10.0, 0.0), (5.0, 1.0)]);
+        let d = 5f64.sqrt();
+        // Left of the first segment's line, right of the second's: corrected to the right.
+        assert_eq!(signed_distance(&line, Point::new(12.0, 1.0)), -d);
+        // Right of the first, left of the second: the first segment decides (right).
+        assert_eq!(signed_distance(&line, Point::new(12.0, -1.0)), -d);
+        // Inside the turn, nearest the second segment: left.
+        assert!(signed_distance(&line, Point::new(7.0, 0.2)) > 0.0);
+        // The mirror image (a right turn): the outside is on the left.
+        let line = pts(&[(0.0, 0.0), (10.0, 0.0), (5.0, -1.0)]);
+        assert_eq!(signed_distance(&line, Point::new(12.0, -1.0)), d);
+        assert_eq!(signed_distance(&line, Point::new(12.0, 1.0)), d);
+        // Before the first vertex there is no correction: the first segment decides.
+        assert_eq!(signed_distance(&line, Point::new(-2.0, 1.0)), d);
+        assert_eq!(signed_distance(&line, Point::new(-2.0, -1.0)), -d);
+    }
+
+    /// A line that doubles back exactly (its third point on the first segment's line): the
+    /// turn counts as a right turn (a cross product of 0 is not "left"), so past the tip, on
+    /// either side, is its outside: the left.
+    #[test]
+    fn signed_distance_past_a_spike_is_outside_a_right_turn() {
+        let line = pts(&[(0.0, 0.0), (10.0, 0.0), (5.0, 0.0)]);
+        assert_eq!(signed_distance(&line, Point::new(12.0, 1.0)), 5f64.sqrt());
+        assert_eq!(signed_distance(&line, Point::new(12.0, -1.0)), 5f64.sqrt());
+    }
 }
