@@ -704,4 +704,43 @@ mod tests {
         assert_eq!(signed_distance(&line, Point::new(12.0, 1.0)), 5f64.sqrt());
         assert_eq!(signed_distance(&line, Point::new(12.0, -1.0)), 5f64.sqrt());
     }
+
+    /// The width is the outline's area over the centreline's length, not the mean of the end
+    /// widths: a trapezoid 4 m wide at its start and 2 m at its end.
+    #[test]
+    fn centreline_width_is_the_area_over_the_length() {
+        let left = pts(&[(0.0, 4.0), (10.0, 2.0)]);
+        let right = pts(&[(0.0, 0.0), (10.0, 0.0)]);
+        let (c, w) = centreline(&left, &right, false);
+        let length: f64 = c.windows(2).map(|p| (p[1] - p[0]).norm()).sum();
+        // Area (4 + 2) / 2 · 10 = 30.
+        assert!((w - 30.0 / length).abs() < 1e-12, "{w} {length}");
+        assert!((w - 3.0).abs() > 0.01, "{w}: the mean end width");
+    }
+
+    /// A centreline of no length (the borders are one segment, each the other reversed): the
+    /// width is the mean distance of the two end pairs (the area would divide 0 by 0).
+    #[test]
+    fn centreline_of_no_length_has_the_mean_end_width() {
+        let left = pts(&[(1.0, 0.0), (11.0, 0.0)]);
+        let right = pts(&[(11.0, 0.0), (1.0, 0.0)]);
+        let (c, w) = centreline(&left, &right, false);
+        assert_eq!(c, pts(&[(6.0, 0.0), (6.0, 0.0)]));
+        assert_eq!(w, 10.0);
+    }
+
+    /// When the walk stops with one border at its end and the other not, the midpoint of the
+    /// two end points is still appended.
+    #[test]
+    fn centreline_ends_at_the_end_midpoint_when_the_walk_stops_short() {
+        let left = pts(&[(7.0, 7.0), (4.0, 5.0), (2.0, 4.0)]);
+        let right = pts(&[(3.0, 3.0), (6.0, 1.0), (1.0, 0.0)]);
+        let (c, _) = centreline(&left, &right, false);
+        assert_eq!(c[0], Point::new(5.0, 5.0));
+        let n = c.len();
+        // The walk's last pairing: the left border's end (2, 4) with the right's middle (6, 1).
+        assert_eq!(c[n - 2], Point::new(4.0, 2.5));
+        // Then the end points' midpoint, (2, 4) with (1, 0).
+        assert_eq!(c[n - 1], Point::new(1.5, 2.0));
+    }
 }
