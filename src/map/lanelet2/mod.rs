@@ -977,3 +977,69 @@ impl<'a> Builder<'a> {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Point;
+
+    fn osm_with(points: &[(f64, f64)]) -> osm::Osm {
+        let mut o = osm::Osm::default();
+        for (i, &(x, y)) in points.iter().enumerate() {
+            o.nodes.insert(i as i64 + 1, Point::new(x, y));
+        }
+        o
+    }
+
+    /// The median node distance decides, and only beyond the limit: exactly 20 km is not far.
+    #[test]
+    fn far_from_origin_is_strictly_beyond_the_limit_by_the_median() {
+        assert_eq!(far_from_origin_km(&osm_with(&[])), None);
+        assert_eq!(far_from_origin_km(&osm_with(&[(FAR_FROM_ORIGIN, 0.0)])), None);
+        assert_eq!(
+            far_from_origin_km(&osm_with(&[(0.0, FAR_FROM_ORIGIN + 500.0)])),
+            Some(20.5)
+        );
+        // Two of three nodes near the origin: the median is near, whatever the third.
+        let near = osm_with(&[(1.0, 0.0), (0.0, 2.0), (1e6, 0.0)]);
+        assert_eq!(far_from_origin_km(&near), None);
+        let far = osm_with(&[(1.0, 0.0), (3e4, 4e4), (1e6, 0.0)]);
+        assert_eq!(far_from_origin_km(&far), Some(50.0));
+    }
+
+    fn border(nodes: &[i64], y: f64) -> Bound {
+        Bound {
+            nodes: nodes.to_vec(),
+            points: nodes.iter().map(|&n| Point::new(n as f64, y)).collect(),
+            pieces: vec![],
+        }
+    }
+
+    /// Narrower than 1 cm is degenerate; exactly 1 cm is not; no width (NaN) is; borders
+    /// through the same nodes are, whatever the width.
+    #[test]
+    fn degenerate_lanelets_by_width_and_by_shared_nodes() {
+        let tags = osm::Tags::new();
+        let ll = |left: Bound, right: Bound| Lanelet {
+            id: 7,
+            tags: &tags,
+            left,
+            right,
+            regelems: vec![],
+            drivable: true,
+        };
+        let apart = ll(border(&[1, 2], 3.0), border(&[3, 4], 0.0));
+        assert_eq!(degenerate(&apart, 3.0), None);
+        assert_eq!(degenerate(&apart, MIN_LANELET_WIDTH), None);
+        let why = degenerate(&apart, MIN_LANELET_WIDTH * 0.99).expect("narrow");
+        assert!(why.contains("narrower than 0.01 m"), "{why}");
+        let why = degenerate(&apart, f64::NAN).expect("no width");
+        assert!(why.contains("no width"), "{why}");
+        let same = ll(border(&[1, 2], 0.0), border(&[1, 2], 0.0));
+        assert!(degenerate(&same, 3.0).expect("same nodes").contains("zero width"));
+        let reversed = ll(border(&[1, 2], 0.0), border(&[2, 1], 0.0));
+        assert!(degenerate(&reversed, 3.0)
+            .expect("reversed nodes")
+            .contains("zero width"));
+    }
+}
