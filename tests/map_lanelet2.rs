@@ -796,6 +796,10 @@ fn lanelet2_example_map() {
     assert_eq!(report.lanelets_by_subtype["road"], 337);
     assert_eq!(report.lanelets_by_subtype["highway"], 8);
     assert_eq!(report.lanelets_by_subtype["bicycle_lane"], 14);
+    // The other relations, counted the same way: 76 multipolygons (areas) and 9 regulatory
+    // elements.
+    assert_eq!(report.areas, 76);
+    assert_eq!(report.regulatory_elements.values().sum::<usize>(), 9);
     assert_eq!(report.nodes, 2258);
     assert_eq!(report.deleted_elements, 1, "way 44218 has action='delete'");
     // Drivable for Germany/vehicle: road lanelets without participant overrides (337 − 17 that
