@@ -1312,3 +1312,29 @@ fn a_lanelet_is_in_the_junction_when_it_starts_at_a_split_and_ends_at_a_merge() 
         [("-1", false), ("-2", true), ("-3", true), ("-4", false)].map(|(n, j)| (n.to_string(), j))
     );
 }
+
+/// A speed-limit element reads its sign from the ways it `refers` to, and only from those: the
+/// same sign way as its `ref_line` gives no limit (the lanelet keeps its default, and the
+/// element is named as unreadable).
+#[test]
+fn a_speed_limit_reads_only_the_ways_it_refers_to() {
+    let text = std::fs::read_to_string(data("junction.osm")).unwrap();
+    let refers = "<member type='way' ref='-171' role='refers'/>";
+    assert_eq!(text.matches(refers).count(), 1);
+    let load =
+        |t: &str| parse_lanelet2(t, Path::new("junction.osm"), ORIGIN, &Lanelet2Options::default()).unwrap();
+    let speed = |map: &LaneMap| map.lanes[idx(map, "-30") as usize].speed_limit.unwrap();
+    let (map, report) = load(&text);
+    assert!((speed(&map) - 30.0 / 3.6).abs() < 1e-9);
+    assert!(!report.problems.iter().any(|p| p.contains("speed_limit")));
+    let (map, report) = load(&text.replace(refers, "<member type='way' ref='-171' role='ref_line'/>"));
+    assert!((speed(&map) - 50.0 / 3.6).abs() < 1e-9, "the urban default");
+    assert!(
+        report
+            .problems
+            .iter()
+            .any(|p| p.contains("regulatory_element -201: speed_limit without a readable traffic sign")),
+        "{:?}",
+        report.problems
+    );
+}
