@@ -1338,3 +1338,162 @@ fn a_speed_limit_reads_only_the_ways_it_refers_to() {
         report.problems
     );
 }
+
+/// [`metric_osm`] with way `way` tagged `type=ty`, `subtype=sub` instead of a thin solid line.
+fn retag(text: &str, way: i64, ty: &str, sub: &str) -> String {
+    let start = format!("  <way id='{way}'>");
+    let solid = "<tag k='type' v='line_thin'/><tag k='subtype' v='solid'/>";
+    let new = format!("<tag k='type' v='{ty}'/><tag k='subtype' v='{sub}'/>");
+    let out: Vec<String> = text
+        .lines()
+        .map(|l| {
+            if l.starts_with(&start) {
+                l.replace(solid, &new)
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert_ne!(out.join("\n"), text.trim_end(), "way {way} not found");
+    out.join("\n") + "\n"
+}
+
+/// A border of several ways has the marking that covers most of its length (summed over its
+/// ways), and a lanelet with more than one way on either side is one Lanelet2's loader cannot
+/// use.
+#[test]
+fn a_multi_way_border_has_the_marking_of_most_of_its_length() {
+    // Four separate lanelets along x, 3.5 m wide, each at its own y (0, 20, 40, 60).
+    let mut nodes = Vec::new();
+    let mut ways: Vec<(i64, Vec<i64>)> = Vec::new();
+    // Lanelet k: the left border's way lengths and the right border's.
+    let plans: [(&[f64], &[f64]); 4] = [
+        (&[1.5, 2.5, 1.5], &[5.5]),
+        (&[1.0, 3.0], &[3.0, 1.0]),
+        (&[4.0], &[4.0]),
+        (&[4.0], &[1.0, 3.0]),
+    ];
+    let mut lanelets = Vec::new();
+    for (k, (left, right)) in plans.iter().enumerate() {
+        let y0 = 20.0 * k as f64;
+        let mut border = |pieces: &[f64], y: f64, base: i64| -> Vec<i64> {
+            let mut x = 0.0;
+            let mut ids = vec![base];
+            nodes.push((base, x, y));
+            for (i, len) in pieces.iter().enumerate() {
+                x += len;
+                let id = base + 1 + i as i64;
+                nodes.push((id, x, y));
+                ids.push(id);
+            }
+            let mut way_ids = Vec::new();
+            for i in 0..pieces.len() {
+                let w = base * 10 + i as i64;
+                ways.push((w, vec![ids[i], ids[i + 1]]));
+                way_ids.push(w);
+            }
+            way_ids
+        };
+        let l = border(left, y0 + 3.5, -(1000 + 100 * k as i64));
+        let r = border(right, y0, -(1050 + 100 * k as i64));
+        lanelets.push((l, r));
+    }
+    // Solid and dashed alternate along every border, starting with solid.
+    let way_refs: Vec<(i64, &[i64])> = ways.iter().map(|(w, n)| (*w, &n[..])).collect();
+    let mut rels = String::new();
+    for (k, (l, r)) in lanelets.iter().enumerate() {
+        let id = -(k as i64 + 1);
+        rels += &format!("  <relation id='{id}'>");
+        for w in l {
+            rels += &format!("<member type='way' ref='{w}' role='left'/>");
+        }
+        for w in r {
+            rels += &format!("<member type='way' ref='{w}' role='right'/>");
+        }
+        rels += "<tag k='type' v='lanelet'/><tag k='subtype' v='road'/><tag k='location' v='urban'/>\
+                 <tag k='one_way' v='yes'/></relation>\n";
+    }
+    let mut text = metric_osm(&nodes, &way_refs, &[]).replace("</osm>\n", &(rels + "</osm>\n"));
+    for (l, r) in &lanelets {
+        for side in [l, r] {
+            for (i, w) in side.iter().enumerate() {
+                if i % 2 == 1 {
+                    text = retag(&text, *w, "line_thin", "dashed");
+                }
+            }
+        }
+    }
+    let (map, report) = parse_lanelet2(
+        &text,
+        Path::new("markings.osm"),
+        ORIGIN,
+        &Lanelet2Options::default(),
+    )
+    .unwrap();
+    let marks = |n: &str| {
+        let l = &map.lanes[idx(&map, n) as usize];
+        (l.left_marking, l.right_marking)
+    };
+    // Left: solid 1.5 + 1.5 = 3 m against dashed 2.5 m: solid (by the sum: neither solid way
+    // alone is longer than the dashed one). Right: one solid way.
+    assert_eq!(marks("-1"), (Marking::Solid, Marking::Solid));
+    // Left: solid 1 m then dashed 3 m: dashed, though solid comes first. Right: solid 3 m then
+    // dashed 1 m: solid, though dashed comes last.
+    assert_eq!(marks("-2"), (Marking::Dashed, Marking::Solid));
+    // One solid way a side.
+    assert_eq!(marks("-3"), (Marking::Solid, Marking::Solid));
+    // Right: solid 1 m then dashed 3 m.
+    assert_eq!(marks("-4"), (Marking::Solid, Marking::Dashed));
+    // More than one way on the left only (-1), on both sides (-2), on the right only (-4).
+    assert_eq!(report.unusable_in_lanelet2, ["-1", "-2", "-4"]);
+}
+
+/// A lanelet between two virtual lines is in the junction, even with no right-of-way element
+/// and no split or merge around it; one virtual line is not enough.
+#[test]
+fn a_lanelet_between_virtual_lines_is_in_the_junction() {
+    // -1, -2, -3 in a row along x (10 m each); -2's borders are virtual, and -3's left one.
+    let nodes = [
+        (-11, 0.0, 0.0),
+        (-12, 10.0, 0.0),
+        (-13, 20.0, 0.0),
+        (-14, 30.0, 0.0),
+        (-21, 0.0, 3.5),
+        (-22, 10.0, 3.5),
+        (-23, 20.0, 3.5),
+        (-24, 30.0, 3.5),
+    ];
+    let ways: [(i64, &[i64]); 6] = [
+        (-101, &[-21, -22]),
+        (-102, &[-11, -12]),
+        (-103, &[-22, -23]),
+        (-104, &[-12, -13]),
+        (-105, &[-23, -24]),
+        (-106, &[-13, -14]),
+    ];
+    let text = metric_osm(
+        &nodes,
+        &ways,
+        &[(-1, -101, -102), (-2, -103, -104), (-3, -105, -106)],
+    );
+    let text = retag(&text, -103, "virtual", "");
+    let text = retag(&text, -104, "virtual", "");
+    let text = retag(&text, -105, "virtual", "");
+    let (map, _) = parse_lanelet2(
+        &text,
+        Path::new("virtual.osm"),
+        ORIGIN,
+        &Lanelet2Options::default(),
+    )
+    .unwrap();
+    let lane = |n: &str| &map.lanes[idx(&map, n) as usize];
+    assert_eq!(names(&map, &lane("-2").successors), ["-3"]);
+    assert!(map.meta.right_of_way.is_empty());
+    assert_eq!(
+        (lane("-2").left_marking, lane("-2").right_marking),
+        (Marking::Virtual, Marking::Virtual)
+    );
+    assert!(lane("-2").in_junction);
+    assert_eq!(lane("-3").left_marking, Marking::Virtual);
+    assert!(!lane("-1").in_junction && !lane("-3").in_junction);
+}
