@@ -1699,6 +1699,32 @@ mod tests {
         );
     }
 
+    /// Values far above 1 under a coefficient that is itself rounded (`c · prior`): the f64
+    /// products of the values within a few ulps of each other can be out of order, so they
+    /// are decided exactly (the closeness test is relative to the values' size).
+    #[test]
+    fn near_ties_above_one_are_decided_exactly() {
+        for (prior, c, a) in [
+            (927.4560972271988, 0.17177640283119866, 0.7993982425584825),
+            (163.27129569869035, 0.9918957032283972, 1.3493499135625497),
+            (600.9314295281038, 0.8846651792252109, 1.4235340622278352),
+        ] {
+            let ca = Coef {
+                prior,
+                factor: Factor::C(c),
+            };
+            let cb = Coef {
+                prior: 1.0,
+                factor: Factor::One,
+            };
+            // The seven f64 values around a's scaled value, on b's side.
+            let mid = (a * ca.approx()).to_bits();
+            let ys: Vec<f64> = (mid - 3..=mid + 3).map(f64::from_bits).collect();
+            assert!(ys[0] > 100.0);
+            check_ranks(&[a], &ys, [ca, cb]);
+        }
+    }
+
     proptest::proptest! {
         #[test]
         fn ranks_preserve_every_comparison(
