@@ -4,6 +4,9 @@
 //!
 //! Every SUMO run happens in `grit` child processes, so these tests need no in-process mutex.
 
+#[path = "support/outdir.rs"]
+mod outdir;
+
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -659,7 +662,7 @@ fn killed_batch_resumes_with_only_the_missing_jobs() {
     // The killed workers' temporary files are in the output directory's scratch directory
     // (which the next run sweeps), not in the system's temporary directory.
     assert!(out.join(".scratch").is_dir());
-    assert_eq!(dir_names(&sys_tmp), Vec::<String>::new());
+    assert_eq!(outdir::names_in(&sys_tmp), Vec::<String>::new());
 
     std::thread::sleep(Duration::from_millis(50));
     ok(&batch(&m, &out, &["--workers", "2"]));
@@ -1426,17 +1429,7 @@ fn workers_die_with_a_killed_batch() {
     // What the killed workers wrote (their demand files) is in the output directory's scratch
     // directory, for the next run to sweep, not in the system's temporary directory.
     assert!(out.join(".scratch").is_dir());
-    assert_eq!(dir_names(&sys_tmp), Vec::<String>::new());
-}
-
-/// The names in directory `d`, sorted.
-fn dir_names(d: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(d)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
+    assert_eq!(outdir::names_in(&sys_tmp), Vec::<String>::new());
 }
 
 #[test]
