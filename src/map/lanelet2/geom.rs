@@ -743,4 +743,81 @@ mod tests {
         // Then the end points' midpoint, (2, 4) with (1, 0).
         assert_eq!(c[n - 1], Point::new(1.5, 2.0));
     }
+
+    /// A reversed border's pieces cover the same nodes, counted from the other end, in the
+    /// other order and with their direction flipped.
+    #[test]
+    fn a_reversed_bound_keeps_each_ways_nodes() {
+        let b = Bound {
+            nodes: vec![1, 2, 3, 4, 5],
+            points: pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (4.0, 0.0)]),
+            pieces: vec![
+                Piece {
+                    way: 10,
+                    reversed: false,
+                    start: 0,
+                    end: 1,
+                },
+                Piece {
+                    way: 11,
+                    reversed: true,
+                    start: 1,
+                    end: 4,
+                },
+            ],
+        };
+        let r = b.reversed();
+        assert_eq!(r.nodes, vec![5, 4, 3, 2, 1]);
+        assert_eq!(r.points[0], Point::new(4.0, 0.0));
+        assert_eq!(
+            r.pieces,
+            vec![
+                Piece {
+                    way: 11,
+                    reversed: false,
+                    start: 0,
+                    end: 3,
+                },
+                Piece {
+                    way: 10,
+                    reversed: true,
+                    start: 3,
+                    end: 4,
+                },
+            ]
+        );
+        for (p, q) in b.pieces.iter().zip(r.pieces.iter().rev()) {
+            assert_eq!(b.piece_length(p), r.piece_length(q));
+        }
+        assert_eq!(r.reversed(), b);
+    }
+
+    /// A node repeating the last one is not appended: the same id anywhere, or another id
+    /// within 1e-9 m (exactly 1e-9 m away is appended).
+    #[test]
+    fn push_skips_a_repeated_node_by_id_or_by_place() {
+        let mut b = Bound::default();
+        b.push(1, Point::new(0.0, 0.0));
+        b.push(1, Point::new(5.0, 0.0));
+        assert_eq!(b.nodes, vec![1], "the same id, elsewhere");
+        b.push(2, Point::new(1e-10, 0.0));
+        assert_eq!(b.nodes, vec![1], "another id, 1e-10 m away");
+        b.push(3, Point::new(1e-9, 0.0));
+        assert_eq!(b.nodes, vec![1, 3], "another id, 1e-9 m away");
+        assert_eq!(b.points, pts(&[(0.0, 0.0), (1e-9, 0.0)]));
+    }
+
+    /// Lanelet2's middle point: the vertex `len / 2` of more than two points, else the
+    /// midpoint of the two.
+    #[test]
+    fn middle_point_is_the_middle_vertex_or_the_midpoint() {
+        assert_eq!(
+            middle_point(&pts(&[(0.0, 0.0), (4.0, 2.0)])),
+            Point::new(2.0, 1.0)
+        );
+        let line = pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 0.0), (4.0, 0.0)]);
+        assert_eq!(middle_point(&line[..3]), Point::new(1.0, 0.0));
+        assert_eq!(middle_point(&line[..4]), Point::new(2.0, 0.0));
+        assert_eq!(middle_point(&line), Point::new(2.0, 0.0));
+    }
 }
