@@ -820,4 +820,28 @@ mod tests {
         assert_eq!(middle_point(&line[..4]), Point::new(2.0, 0.0));
         assert_eq!(middle_point(&line), Point::new(2.0, 0.0));
     }
+
+    /// A slanted entry (the right border starts 1 m further on): the first centreline segment
+    /// starts on the entry line, at the start points' midpoint, and ends inside the lanelet,
+    /// so the entry line does not block it. The left pairing wins the tie of half-distances
+    /// (√13 / 2 both) at the first step; the right border's end then pairs with the left's.
+    #[test]
+    fn centreline_from_a_slanted_entry() {
+        let left = pts(&[(0.0, 3.0), (3.0, 3.0)]);
+        let right = pts(&[(1.0, 0.0), (2.0, 0.0), (3.0, 0.0)]);
+        let (c, _) = centreline(&left, &right, false);
+        assert_eq!(c, pts(&[(0.5, 1.5), (2.0, 1.5), (3.0, 1.5)]));
+    }
+
+    /// A slanted exit (from the left border's end (6, 5) to the right's (3, 0)): after the
+    /// right border has reached its end, pairing it with the left vertex (5, 3) would put the
+    /// midpoint (4, 1.5) beyond the exit line (which crosses y = 1.5 at x = 3.9), so the walk
+    /// stops (the pairing with (6, 5) crosses the left border) and the end midpoint follows.
+    #[test]
+    fn centreline_never_leaves_through_the_exit_line() {
+        let left = pts(&[(2.0, 3.0), (5.0, 3.0), (6.0, 5.0)]);
+        let right = pts(&[(2.0, 0.0), (3.0, 0.0)]);
+        let (c, _) = centreline(&left, &right, false);
+        assert_eq!(c, pts(&[(2.0, 1.5), (2.5, 1.5), (4.5, 2.5)]));
+    }
 }
