@@ -1786,3 +1786,25 @@ fn empty_conjunctions_and_disjunctions_are_written_true_and_false() {
     ));
     assert_eq!(decide_all(&m, &props), vec![true, false, false, true, false]);
 }
+
+/// Two-goal situations are ordered pairs of trees of distinct goals: two trees of one goal
+/// (two goal types) never make a pair, nor does a tree with itself; given pairs come in both
+/// orders.
+#[test]
+fn goal_pairs_are_trees_of_distinct_goals_in_both_orders() {
+    use grit_sumo::verify::props::goal_pairs;
+    let m = model(&[
+        (0, StraightOn, 0.3, leaf(0.5)),
+        (0, TurnLeft, 0.3, leaf(0.5)),
+        (1, TurnRight, 0.4, leaf(0.5)),
+    ]);
+    assert_eq!(
+        goal_pairs(&m, &FamilyOptions::default()),
+        vec![(0, 2), (1, 2), (2, 0), (2, 1)]
+    );
+    let opts = FamilyOptions {
+        pairs: Some(vec![(2, 0)]),
+        ..Default::default()
+    };
+    assert_eq!(goal_pairs(&m, &opts), vec![(2, 0), (0, 2)]);
+}
