@@ -1786,6 +1786,61 @@ mod tests {
         assert_eq!((v[4], v[5]), (200.0, -3.0));
         // Values whose nearest floats already keep every comparison stay as they are.
         assert_eq!(embed_exact(&pts, &[q(3, 4), q(10, 1)]), vec![0.75, 10.0]);
+        // Two values a hair apart, alone between two points: one nearest float (1.0) for
+        // both, so they are spread evenly between the points instead.
+        let v = embed_exact(&pts, &[q(1, 1) + &tiny, q(1, 1)]);
+        let at = |i: f64| pts[0] + (pts[1] - pts[0]) * (i / 3.0);
+        assert_eq!(v, vec![at(2.0), at(1.0)], "{v:?}");
+    }
+
+    #[test]
+    fn strictly_inside_asks_for_increasing_values_strictly_between_the_ends() {
+        assert!(strictly_inside(&[0.25, 0.5], 0.0, 1.0));
+        assert!(!strictly_inside(&[0.5, 0.5], 0.0, 1.0));
+        assert!(!strictly_inside(&[0.5, 0.25], 0.0, 1.0));
+        assert!(!strictly_inside(&[0.0, 0.5], 0.0, 1.0));
+        assert!(!strictly_inside(&[0.5, 1.0], 0.0, 1.0));
+        assert!(!strictly_inside(&[], 0.0, 1.0));
+    }
+
+    #[test]
+    fn spread_open_spreads_evenly_else_takes_adjacent_floats_from_a_finite_end() {
+        use super::super::native::{next_down, next_up};
+        // Finite ends: evenly spread.
+        assert_eq!(spread_open(0.0, 1.0, 3), Some(vec![0.25, 0.5, 0.75]));
+        assert_eq!(spread_open(-2.0, 2.0, 1), Some(vec![0.0]));
+        assert_eq!(spread_open(1.0, 7.0, 2), Some(vec![3.0, 5.0]));
+        // One or both ends infinite: unit steps from the finite end, or from 0.
+        assert_eq!(spread_open(f64::NEG_INFINITY, 5.0, 2), Some(vec![3.0, 4.0]));
+        assert_eq!(spread_open(1.0, f64::INFINITY, 2), Some(vec![2.0, 3.0]));
+        assert_eq!(
+            spread_open(f64::NEG_INFINITY, f64::INFINITY, 2),
+            Some(vec![1.0, 2.0])
+        );
+        // Where the even values are not strictly inside (unit steps vanish next to 1e300, the
+        // width overflows), adjacent floats from the finite end, in increasing order.
+        let h = 1e300;
+        assert_eq!(
+            spread_open(f64::NEG_INFINITY, h, 2),
+            Some(vec![next_down(next_down(h)), next_down(h)])
+        );
+        assert_eq!(
+            spread_open(h, f64::INFINITY, 2),
+            Some(vec![next_up(h), next_up(next_up(h))])
+        );
+        let lo = -f64::MAX;
+        assert_eq!(
+            spread_open(lo, f64::MAX, 2),
+            Some(vec![next_up(lo), next_up(next_up(lo))])
+        );
+        // An interval holding fewer floats than asked for.
+        let hi = next_up(next_up(next_up(1.0)));
+        assert_eq!(
+            spread_open(1.0, hi, 2),
+            Some(vec![next_up(1.0), next_up(next_up(1.0))])
+        );
+        assert_eq!(spread_open(1.0, hi, 3), None);
+        assert_eq!(spread_open(1.0, next_up(1.0), 1), None);
     }
 
     proptest::proptest! {
