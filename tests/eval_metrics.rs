@@ -637,6 +637,15 @@ fn summary_table_and_report_directory() {
         "{t}"
     );
     assert!(lines[0].contains("GRIT accuracy") && lines[0].contains("GRIT norm. entropy"));
+    // The rule under the header is exactly as wide as the columns with their two-space gaps
+    // (mutation testing: its length's arithmetic was unchecked); no row is wider, and the
+    // columns are right-aligned on its end.
+    let width = lines[0].chars().count();
+    assert_eq!(lines[1], "-".repeat(width), "{t}");
+    for l in &lines[2..15] {
+        assert!(l.chars().count() <= width, "{l}");
+    }
+    assert_eq!(lines[13].chars().count(), width, "{t}");
     assert!(
         lines[2].starts_with("     0.0") && lines[2].contains("0.667 ± 0.333"),
         "{t}"

@@ -579,3 +579,205 @@ fn rows_must_name_a_goal_and_a_tree_or_prior_of_the_model() {
     // No trees: average depth 0, not NaN.
     assert_eq!(average_depth(&[]), 0.0);
 }
+
+/// The numbers of an SVG attribute.
+fn attr(n: roxmltree::Node, name: &str) -> f64 {
+    n.attribute(name)
+        .unwrap_or_else(|| panic!("no {name} on {n:?}"))
+        .parse()
+        .unwrap()
+}
+
+/// Checks a tree's SVG figure against its layout: the canvas holds every level and column
+/// (at least 420 wide), each node's box is centred on its column and level (190 × 110 cells
+/// inside a 30 margin, 60 down for the title), its two texts are centred in it, each edge
+/// runs from the bottom of its parent's box to the top of its child's, with its label a
+/// little past half way along it, and every rule's text fits its box, at 12 pt when it can.
+fn check_svg_geometry(gt: &grit_sumo::tree::GoalTree) {
+    let svg = tree_svg(gt);
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let root = doc.root_element();
+    let pos = layout(&gt.tree);
+    let cols = pos.iter().map(|p| p.0).fold(0.0, f64::max) + 1.0;
+    let levels = pos.iter().map(|p| p.1).max().unwrap() + 1;
+    let (w, h) = (attr(root, "width"), attr(root, "height"));
+    assert_eq!(w, (cols * 190.0 + 60.0).max(420.0).round(), "{cols} columns");
+    assert_eq!(
+        h,
+        60.0 + (levels - 1) as f64 * 110.0 + 40.0 + 30.0,
+        "{levels} levels"
+    );
+    assert_eq!(root.attribute("viewBox"), Some(format!("0 0 {w} {h}").as_str()));
+    let title = root.children().find(|n| n.has_tag_name("text")).unwrap();
+    assert_eq!(
+        title.text(),
+        Some(format!("Tree for G{} {}", gt.goal, gt.goal_type).as_str())
+    );
+    let kids: Vec<roxmltree::Node> = root.children().filter(|n| n.is_element()).collect();
+    let boxes: Vec<roxmltree::Node> = kids
+        .iter()
+        .copied()
+        .filter(|n| n.has_tag_name("rect") && n.attribute("stroke") == Some("#344054"))
+        .collect();
+    assert_eq!(boxes.len(), gt.tree.nodes.len());
+    // Coordinates are written to 0.1, so a centre (x + width / 2) is off by up to 0.1.
+    let near = |a: f64, b: f64| (a - b).abs() <= 0.11;
+    // Centre x and top y of node i's box, from the layout.
+    let cx = |i: usize| 30.0 + pos[i].0 * 190.0 + 95.0;
+    let top = |i: usize| 60.0 + pos[i].1 as f64 * 110.0;
+    for (i, b) in boxes.iter().enumerate() {
+        let (x, y, bw) = (attr(*b, "x"), attr(*b, "y"), attr(*b, "width"));
+        assert_eq!(attr(*b, "height"), 40.0);
+        assert!(
+            near(x + bw / 2.0, cx(i)) && near(y, top(i)),
+            "node {i}: {x} {y} {bw}"
+        );
+        assert!(
+            x >= 0.0 && x + bw <= w && y + 40.0 <= h,
+            "node {i} leaves the canvas"
+        );
+        assert!((70.0..=182.0).contains(&bw), "node {i}: box {bw} wide");
+        // Its likelihood and its rule follow it, centred, 16 and 32 below its top.
+        let k = kids.iter().position(|n| n == b).unwrap();
+        let (lt, rt) = (kids[k + 1], kids[k + 2]);
+        assert!(near(attr(lt, "x"), cx(i)) && near(attr(lt, "y"), y + 16.0));
+        assert!(near(attr(rt, "x"), cx(i)) && near(attr(rt, "y"), y + 32.0));
+        let rule = rt.text().unwrap();
+        let fs = attr(rt, "font-size");
+        let text_w = |fs: f64| rule.chars().count() as f64 * 0.55 * fs;
+        assert!(
+            text_w(fs) <= bw,
+            "node {i}: '{rule}' at {fs} pt in a box {bw} wide"
+        );
+        assert_eq!(
+            fs == 12.0,
+            text_w(12.0) + 14.0 <= 182.0,
+            "node {i}: '{rule}' at {fs} pt"
+        );
+    }
+    // Edges in node order, true child first; each line followed by its label's box and text.
+    let lines: Vec<usize> = (0..kids.len())
+        .filter(|&k| kids[k].has_tag_name("line"))
+        .collect();
+    let edges: Vec<(usize, usize)> = gt
+        .tree
+        .nodes
+        .iter()
+        .enumerate()
+        .filter_map(|(i, n)| n.split.map(|s| (i, s)))
+        .flat_map(|(i, s)| [(i, s.true_child as usize), (i, s.false_child as usize)])
+        .collect();
+    assert_eq!(lines.len(), edges.len());
+    for (&k, &(p, c)) in lines.iter().zip(&edges) {
+        let l = kids[k];
+        let (x1, y1, x2, y2) = (attr(l, "x1"), attr(l, "y1"), attr(l, "x2"), attr(l, "y2"));
+        assert!(
+            near(x1, cx(p)) && near(y1, top(p) + 40.0),
+            "edge {p}->{c} starts at {x1} {y1}"
+        );
+        assert!(
+            near(x2, cx(c)) && near(y2, top(c)),
+            "edge {p}->{c} ends at {x2} {y2}"
+        );
+        let (lr, lt) = (kids[k + 1], kids[k + 2]);
+        let (mx, my) = (attr(lt, "x"), attr(lt, "y"));
+        assert!(near(mx, x1 + 0.55 * (x2 - x1)) && near(my, y1 + 0.55 * (y2 - y1)));
+        let lw = attr(lr, "width");
+        assert!(near(attr(lr, "x") + lw / 2.0, mx) && near(attr(lr, "y"), my - 12.0));
+        assert_eq!(lw, lt.text().unwrap().chars().count() as f64 * 7.0 + 6.0);
+    }
+}
+
+#[test]
+fn svg_boxes_and_edges_are_drawn_where_the_layout_puts_them() {
+    // Pins the SVG's geometry (mutation testing: its canvas size, cell arithmetic and edge
+    // ends were unchecked; only the counts of elements and some texts were).
+    use support::{leaf, split};
+    let m = hand();
+    for gt in &m.trees {
+        check_svg_geometry(gt);
+    }
+    for seed in [11, 12] {
+        check_svg_geometry(&support::random_model(seed, 1, 7, 0.2).trees[0]);
+    }
+    // One leaf: the canvas keeps its minimum width. A long rule is set smaller.
+    check_svg_geometry(&one_tree(leaf(0.7)).trees[0]);
+    let long = one_tree(split(
+        7,
+        12345.678,
+        leaf(0.9),
+        split(2, 5.5, leaf(0.2), leaf(0.6)),
+    ));
+    check_svg_geometry(&long.trees[0]);
+    let svg = tree_svg(&long.trees[0]);
+    assert!(
+        svg.contains(
+            "font-size=\"10\" text-anchor=\"middle\" fill=\"#344054\">oncoming_vehicle_dist &gt; 12345.68<"
+        ),
+        "{svg}"
+    );
+    assert!(
+        svg.contains("font-size=\"12\" text-anchor=\"middle\" fill=\"#344054\">speed &gt; 5.50<"),
+        "{svg}"
+    );
+}
+
+#[test]
+fn dot_figures_are_named_and_titled_by_their_tree() {
+    let m = hand();
+    for gt in &m.trees {
+        let name = format!("G{} {}", gt.goal, gt.goal_type);
+        let dot = tree_dot(gt);
+        assert!(dot.starts_with(&format!("digraph \"{name}\" {{\n")), "{dot}");
+        assert!(
+            dot.contains(&format!("label=\"Tree for {name}\"; labelloc=t;")),
+            "{dot}"
+        );
+    }
+}
+
+#[test]
+fn a_value_on_the_threshold_takes_the_false_branch_and_reads_as_equal() {
+    // Pins path_steps' `x > t` (as the trees walk: a value on the threshold is not above it)
+    // and threshold_and_value's two fallbacks (mutation testing: `>` → `>=` and the
+    // `value == threshold` test survived). Root (0.9 + 0.3) / 2 = 0.6, so F weighs 0.5.
+    use support::{leaf, split};
+    let m = one_tree(split(2, 5.5, leaf(0.9), leaf(0.3)));
+    let ex = explain_prediction(&m, &[(0, StraightOn, only(2, 5.5))]).unwrap();
+    let st = &ex[0].steps[0];
+    assert!(!st.went_true);
+    assert_eq!(ex[0].likelihood, 0.3);
+    assert_eq!(st.likelihood, m.trees[0].tree.likelihood(&only(2, 5.5)));
+    // Exactly on it: both at two decimals, the threshold's own precision.
+    assert_eq!(st.clause(), "its speed is at most 5.50 m/s (here 5.50, ×0.50)");
+    // Above it by less than six decimals show: both written in full, so they differ.
+    let ex = explain_prediction(&m, &[(0, StraightOn, only(2, 5.500_000_1))]).unwrap();
+    let st = &ex[0].steps[0];
+    assert!(st.went_true);
+    assert_eq!(st.clause(), "its speed is above 5.5 m/s (here 5.5000001, ×1.50)");
+}
+
+#[test]
+fn an_undefined_posterior_names_the_rows_without_a_prior_and_the_goals_with_one() {
+    // Pins the message of a posterior with Σ prior · likelihood = 0 (mutation testing: its
+    // list of the model's goals, those of positive prior, was unchecked).
+    use support::leaf;
+    let m = support::model(&[
+        (0, StraightOn, 1.0, leaf(0.7)),
+        (1, TurnLeft, 0.0, leaf(0.6)),
+        (2, TurnRight, 0.0, leaf(0.4)),
+    ]);
+    let e = explain_prediction(&m, &[(1, TurnLeft, only(0, 1.0)), (2, TurnRight, only(0, 1.0))])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.ends_with(
+            "the posterior is undefined: Σ prior·likelihood = 0; the model has no prior for \
+             G1:turn_left, G2:turn_right (its goals: G0:straight_on)"
+        ),
+        "{e}"
+    );
+    // With the goal of positive prior among the rows, it is defined.
+    let ex = explain_prediction(&m, &[(1, TurnLeft, only(0, 1.0)), (0, StraightOn, only(0, 1.0))]).unwrap();
+    assert_eq!((ex[0].posterior, ex[1].posterior), (0.0, 1.0));
+}
