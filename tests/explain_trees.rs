@@ -643,6 +643,13 @@ fn check_svg_geometry(gt: &grit_sumo::tree::GoalTree) {
         assert!(near(attr(lt, "x"), cx(i)) && near(attr(lt, "y"), y + 16.0));
         assert!(near(attr(rt, "x"), cx(i)) && near(attr(rt, "y"), y + 32.0));
         let rule = rt.text().unwrap();
+        // As wide as its rule at 12 pt (counted as at least 8 characters) with 7 on each
+        // side, within [70, 182].
+        let want = (rule.chars().count().max(8) as f64 * 6.6 + 14.0).clamp(70.0, 182.0);
+        assert!(
+            near(bw, want),
+            "node {i}: '{rule}' in a box {bw} wide, not {want}"
+        );
         let fs = attr(rt, "font-size");
         let text_w = |fs: f64| rule.chars().count() as f64 * 0.55 * fs;
         assert!(
