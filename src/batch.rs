@@ -2439,7 +2439,7 @@ fn copy_dir(from: &Path, to: &Path) -> Result<(), BatchError> {
         if p.is_dir() && link {
             return Err(BatchError::Dir {
                 path: p,
-                message: "a symbolic link to a directory: a job's directory holds the files grit                           wrote, so it is not merged"
+                message: "a symbolic link to a directory: a job's directory holds the files grit wrote, so it is not merged"
                     .into(),
             });
         } else if p.is_dir() {
@@ -2596,11 +2596,6 @@ fn ids_in_job_order(report: &Report, status: &str) -> Vec<String> {
         .collect()
 }
 
-/// The ids of a report's jobs with a given status (`done`, `failed`, `missing`).
-pub fn ids_with_status(report: &Report, status: &str) -> BTreeSet<String> {
-    ids_in_job_order(report, status).into_iter().collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -2753,13 +2748,21 @@ mod tests {
         let section = &md[md.find("## Stress settings").unwrap()..];
         let settings: Vec<&str> = section.lines().filter(|l| l.starts_with("| st-g0")).collect();
         assert_eq!(settings.len(), 2, "{md}");
-        assert!(settings[0].contains("| density=10,sigma="), "{}", settings[0]);
+        assert!(
+            settings[0].starts_with("| st-g00 | t_junction | density=10,sigma="),
+            "{}",
+            settings[0]
+        );
         assert!(
             settings[0].contains("| 3 of 3 | 2 | 0.750 ± 0.250 |"),
             "{}",
             settings[0]
         );
-        assert!(settings[1].contains("| density=2,sigma="), "{}", settings[1]);
+        assert!(
+            settings[1].starts_with("| st-g01 | t_junction | density=2,sigma="),
+            "{}",
+            settings[1]
+        );
         assert!(
             settings[1].contains("| 2 of 3 | 2 | 0.625 ± 0.375 |"),
             "{}",
@@ -2789,6 +2792,14 @@ mod tests {
             let e = parse(&text).unwrap_err().to_string();
             assert_eq!(e, want, "{text}");
         }
+        // A dotted header whose parent is no array of tables is named as written.
+        let e = parse(&format!("[[jobs]]\n{job}[extra.thing]\nx = 1\n"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "m.toml: extra.thing: unknown field `extra`, expected `base_seed` or `jobs` (line 5)"
+        );
         // A header without a readable name: the error is the file's, with its line.
         let e = parse(&format!("[[]]\n{job}")).unwrap_err().to_string();
         assert!(
@@ -2837,6 +2848,17 @@ mod tests {
         .to_string();
         assert!(
             e.starts_with("m.json: jobs[0].params.duration: null is not a value here"),
+            "{e}"
+        );
+        // A null inside a list is named by its index.
+        let e = Manifest::parse(
+            Path::new("m.json"),
+            r#"{"jobs": [{"kind": "simulate", "scenario": "t_junction", "seeds": [1, null]}]}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.starts_with("m.json: jobs[0].seeds[1]: null is not a value here"),
             "{e}"
         );
         // A key given twice is refused, as TOML refuses it, not the last one taken.
@@ -3019,6 +3041,248 @@ mod tests {
         assert_eq!(key_of(&base.replace("replicates = 1", "")), "jobs[0].seeds");
         let named = base.replace("replicates = 1", "seeds = [2]\nname = \"a\"");
         assert_eq!(key_of(&format!("{named}{named}")), "jobs[1].seeds");
+    }
+
+    #[test]
+    fn an_eval_jobs_data_must_be_a_directory() {
+        // A model of the site (one tree and its prior: this checks the manifest, not a run).
+        let tmp = tempfile::tempdir().unwrap();
+        let model = tmp.path().join("heckstrasse.json");
+        let mut v: Value =
+            serde_json::from_str(&std::fs::read_to_string("models/t_junction.json").unwrap()).unwrap();
+        v["scenario"] = "heckstrasse".into();
+        let site = Scenario::by_name("heckstrasse").unwrap();
+        let mut tree = v["trees"][0].clone();
+        tree["goal"] = 0.into();
+        tree["goal_type"] = serde_json::to_value(site.goals[0].types[0]).unwrap();
+        v["trees"] = Value::Array(vec![tree]);
+        v["priors"] = serde_json::json!([{
+            "goal": 0, "goal_type": site.goals[0].types[0], "prior": 1.0
+        }]);
+        std::fs::write(&model, v.to_string()).unwrap();
+        let entry = |data: &str| {
+            format!(
+                "[[jobs]]\nkind = \"eval\"\nscenario = \"heckstrasse\"\nseeds = [31]\n\
+                 [jobs.params]\nmodel = {:?}\ndata = {data:?}\n",
+                model.to_str().unwrap()
+            )
+        };
+        let e = parse(&entry("no/such/dir")).unwrap_err().to_string();
+        assert_eq!(e, "m.toml: jobs[0].params.data: ./no/such/dir is not a directory");
+        // A file is not a directory either; a directory is taken.
+        let e = parse(&entry("Cargo.toml")).unwrap_err().to_string();
+        assert_eq!(e, "m.toml: jobs[0].params.data: ./Cargo.toml is not a directory");
+        let m = parse(&entry("src")).unwrap();
+        assert_eq!(m.jobs.len(), 1);
+    }
+
+    #[test]
+    fn a_jobs_files_are_hashed_without_hidden_files_or_the_batchs_own() {
+        let tmp = tempfile::tempdir().unwrap();
+        let d = tmp.path();
+        for name in [
+            ".partial.tmp",
+            RESULT_FILE,
+            FAILURE_FILE,
+            TIMING_FILE,
+            "a.csv",
+            "b.json",
+        ] {
+            std::fs::write(d.join(name), name).unwrap();
+        }
+        std::fs::create_dir(d.join("plots")).unwrap();
+        let h = file_hashes(d).unwrap();
+        assert_eq!(h.keys().collect::<Vec<_>>(), ["a.csv", "b.json"]);
+        assert_eq!(h["a.csv"], util::sha256_hex(b"a.csv"));
+    }
+
+    #[test]
+    fn a_failure_counts_only_for_the_spec_it_was_recorded_for() {
+        let job = |duration: u32| {
+            format!(
+                "[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n\
+                 [jobs.params]\nduration = {duration}.0\n"
+            )
+        };
+        let (a, b) = (parse(&job(20)).unwrap(), parse(&job(40)).unwrap());
+        let (a, b) = (&a.jobs[0], &b.jobs[0]);
+        assert_eq!(a.id, b.id);
+        assert_ne!(a.spec_hash(), b.spec_hash());
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path();
+        std::fs::create_dir_all(job_dir(out, &a.id)).unwrap();
+        let record = JobFailureRecord {
+            id: a.id.clone(),
+            spec_hash: a.spec_hash(),
+            error: "boom".into(),
+            exit_code: Some(1),
+            stderr_tail: String::new(),
+        };
+        write_json(&job_dir(out, &a.id).join(FAILURE_FILE), &record).unwrap();
+        assert_eq!(failure(out, a).map(|r| r.error), Some("boom".to_string()));
+        // The same id with other parameters (the manifest was edited): not its failure.
+        assert!(failure(out, b).is_none());
+        // Nor a record of another id left in its directory.
+        let other = JobFailureRecord {
+            id: "y-s1".into(),
+            ..record
+        };
+        write_json(&job_dir(out, &a.id).join(FAILURE_FILE), &other).unwrap();
+        assert!(failure(out, a).is_none());
+    }
+
+    #[test]
+    fn foreign_job_directories_are_listed_and_an_unreadable_jobs_dir_is_an_error() {
+        let m =
+            parse("[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n")
+                .unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path();
+        // No jobs directory yet: nothing foreign.
+        assert!(foreign_job_dirs(out, &m.jobs).unwrap().is_empty());
+        std::fs::create_dir_all(out.join("jobs/x-s1")).unwrap();
+        std::fs::create_dir_all(out.join("jobs/z-s2")).unwrap();
+        std::fs::create_dir_all(out.join("jobs/a-s9")).unwrap();
+        std::fs::create_dir_all(out.join("jobs/.tmp-x")).unwrap();
+        std::fs::write(out.join("jobs/notes.txt"), "").unwrap();
+        assert_eq!(foreign_job_dirs(out, &m.jobs).unwrap(), ["a-s9", "z-s2"]);
+        // `jobs` a file: an error naming it, not "nothing foreign".
+        let tmp2 = tempfile::tempdir().unwrap();
+        std::fs::write(tmp2.path().join("jobs"), "").unwrap();
+        let e = foreign_job_dirs(tmp2.path(), &m.jobs).unwrap_err().to_string();
+        assert!(e.contains(&tmp2.path().join("jobs").display().to_string()), "{e}");
+    }
+
+    #[test]
+    fn a_result_of_another_job_or_spec_is_named_as_such() {
+        let m =
+            parse("[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n")
+                .unwrap();
+        let spec = &m.jobs[0];
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path();
+        assert!(result_problem(out, spec).is_none(), "no result, no problem");
+        std::fs::create_dir_all(job_dir(out, &spec.id)).unwrap();
+        let p = job_dir(out, &spec.id).join(RESULT_FILE);
+        let write = |id: &str, hash: String| {
+            let r = JobResult {
+                id: id.into(),
+                spec_hash: hash,
+                result: serde_json::json!({ "summary": { "tracks": 1 } }),
+            };
+            write_json(&p, &r).unwrap();
+        };
+        write(&spec.id, spec.spec_hash());
+        assert!(finished(out, spec).is_some());
+        assert!(result_problem(out, spec).is_none());
+        write(&spec.id, "0".repeat(64));
+        assert!(finished(out, spec).is_none());
+        assert_eq!(
+            result_problem(out, spec),
+            Some((
+                p.clone(),
+                "is the result of another spec of the job (a stale spec hash)".into()
+            ))
+        );
+        write("y-s1", spec.spec_hash());
+        assert_eq!(
+            result_problem(out, spec),
+            Some((p.clone(), "is the result of job 'y-s1', not 'x-s1'".into()))
+        );
+    }
+
+    #[test]
+    fn a_job_directory_is_copied_with_its_subdirectories_and_its_result_last() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (from, to) = (tmp.path().join("from"), tmp.path().join("to"));
+        std::fs::create_dir_all(from.join("plots")).unwrap();
+        std::fs::write(from.join("plots/p.svg"), "<svg/>").unwrap();
+        std::fs::write(from.join("a.csv"), "a").unwrap();
+        std::fs::write(from.join(".hidden"), "h").unwrap();
+        std::fs::write(tmp.path().join("elsewhere.txt"), "e").unwrap();
+        std::os::unix::fs::symlink(tmp.path().join("elsewhere.txt"), from.join("linked.txt")).unwrap();
+        std::fs::write(from.join(RESULT_FILE), "{}").unwrap();
+        copy_dir(&from, &to).unwrap();
+        assert_eq!(std::fs::read_to_string(to.join("plots/p.svg")).unwrap(), "<svg/>");
+        assert_eq!(std::fs::read_to_string(to.join("a.csv")).unwrap(), "a");
+        // A link to a file is copied as the file it points at.
+        let linked = to.join("linked.txt");
+        assert!(!linked.symlink_metadata().unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(linked).unwrap(), "e");
+        assert!(!to.join(".hidden").exists());
+        assert_eq!(std::fs::read_to_string(to.join(RESULT_FILE)).unwrap(), "{}");
+        // A file that cannot be read ("zz", after "result.json" by name) stops the copy before
+        // result.json: a half-copied job directory is not a finished job.
+        let to2 = tmp.path().join("to2");
+        std::os::unix::fs::symlink(tmp.path().join("gone"), from.join("zz")).unwrap();
+        let e = copy_dir(&from, &to2).unwrap_err().to_string();
+        assert!(e.contains(&from.join("zz").display().to_string()), "{e}");
+        assert!(to2.join("a.csv").exists() && !to2.join(RESULT_FILE).exists());
+        // A link to a directory is refused, in one sentence.
+        std::fs::remove_file(from.join("zz")).unwrap();
+        std::os::unix::fs::symlink(&from, from.join("plots/up")).unwrap();
+        let e = copy_dir(&from, &tmp.path().join("to3")).unwrap_err().to_string();
+        assert!(
+            e.ends_with("up: a symbolic link to a directory: a job's directory holds the files grit wrote, so it is not merged"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn replicates_are_refused_above_the_cap_with_the_cap_named() {
+        let entry =
+            |r: u32| format!("[[jobs]]\nkind = \"simulate\"\nscenario = \"t_junction\"\nreplicates = {r}\n");
+        assert_eq!(
+            parse(&entry(MAX_REPLICATES)).unwrap().jobs.len(),
+            MAX_REPLICATES as usize
+        );
+        let e = parse(&entry(MAX_REPLICATES + 1)).unwrap_err().to_string();
+        assert!(
+            e.contains(
+                "jobs[0].replicates: 10001 is more than 10000 (split the entry, or use several manifests)"
+            ),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn job_names_are_checked_for_length_a_leading_dot_and_their_characters() {
+        let named = |name: &str| {
+            format!(
+                "[[jobs]]\nname = \"{name}\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n"
+            )
+        };
+        let long = "n".repeat(101);
+        for bad in [
+            "",
+            long.as_str(),
+            ".hidden",
+            "..",
+            "a/b",
+            "a b",
+            "caf\u{e9}",
+            "x:y",
+        ] {
+            let e = parse(&named(bad)).unwrap_err();
+            let text = e.to_string();
+            match e {
+                BatchError::Manifest { key, .. } => assert_eq!(key, "jobs[0].name", "{bad:?}: {text}"),
+                other => panic!("{bad:?}: expected a manifest error, got {other:?}"),
+            }
+            assert!(
+                text.contains(&format!(
+                    "'{bad}' is not a valid job name (letters, digits, '_', '-', '.'; not starting with '.')"
+                )),
+                "{bad:?}: {text}"
+            );
+        }
+        // At the limits: 100 characters, and every allowed character, a dot anywhere but first.
+        let longest = "n".repeat(100);
+        for good in [longest.as_str(), "a.b-c_D9", "x.", "0"] {
+            let m = parse(&named(good)).unwrap_or_else(|e| panic!("{good:?}: {e}"));
+            assert_eq!(m.jobs.len(), 1, "{good:?}");
+            assert!(m.jobs[0].id.starts_with(good), "{good:?}: {}", m.jobs[0].id);
+        }
     }
 
     #[test]

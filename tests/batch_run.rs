@@ -428,6 +428,38 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     // Resume: everything is finished.
     let s = run_batch(&a, &opts(None)).unwrap();
     assert_eq!((s.skipped, s.done, s.failed), (4, 0, 0));
+    // No job ran: no time in jobs, a positive zero that prints as "0.00 s", not "-0.00 s",
+    // also for a shard without jobs (an empty sum).
+    assert!(
+        s.job_wall_s == 0.0 && s.job_wall_s.is_sign_positive(),
+        "{}",
+        s.job_wall_s
+    );
+    assert!(
+        s.to_text().contains(" wall, 0.00 s in jobs (0 workers)"),
+        "{}",
+        s.to_text()
+    );
+    let s = run_batch(&a, &opts(Some("4/5"))).unwrap();
+    assert!(s.jobs == 0 && s.per_job.is_empty(), "{s:?}");
+    assert!(
+        s.job_wall_s == 0.0 && s.job_wall_s.is_sign_positive(),
+        "{}",
+        s.job_wall_s
+    );
+    assert!(
+        s.to_text().contains(" wall, 0.00 s in jobs (0 workers)"),
+        "{}",
+        s.to_text()
+    );
+    // A file where a killed run's scratch directory would be: named, and nothing runs.
+    std::fs::write(out.join(grit_sumo::batch::SCRATCH_DIR), "").unwrap();
+    let e = run_batch(&a, &opts(None)).unwrap_err().to_string();
+    assert!(
+        e.contains(&out.join(grit_sumo::batch::SCRATCH_DIR).display().to_string()),
+        "{e}"
+    );
+    std::fs::remove_file(out.join(grit_sumo::batch::SCRATCH_DIR)).unwrap();
     // A shard of the same manifest (its jobs.json lists every job).
     let s = run_batch(&a, &opts(Some("1/2"))).unwrap();
     assert_eq!(ids(&s, "skipped"), ["a-s2", "a-s4"]);
@@ -436,6 +468,13 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     let s = run_batch(&grown, &opts(None)).unwrap();
     assert_eq!(ids(&s, "failed"), ["a-s5"]);
     assert_eq!(s.skipped, 4);
+    // The time in jobs is the failed job's own (the skipped ones took none).
+    let per_job: f64 = s.per_job.iter().map(|j| j.wall_s).sum();
+    assert!(
+        s.job_wall_s > 0.0 && s.job_wall_s == per_job,
+        "{} vs {per_job}",
+        s.job_wall_s
+    );
     // The same ids with other parameters: every job runs again.
     let changed = seeds_manifest(&t.join("changed.toml"), "a", "1, 2, 3, 4, 5", 3.0);
     let s = run_batch(&changed, &opts(None)).unwrap();
@@ -481,8 +520,13 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     let (s0, s1) = (t.join("s0"), t.join("s1"));
     fake_finished(&a, &s0, &["a-s1", "a-s3"]);
     fake_finished(&a, &s1, &["a-s2", "a-s4"]);
+    // A job directory with neither a result nor a failure (a run killed mid-job) is partial;
+    // finished job directories and absent ones are not.
+    std::fs::create_dir_all(s1.join("jobs/a-s1")).unwrap();
+    std::fs::write(s1.join("jobs/a-s1/tracks.csv"), "half").unwrap();
     let m = grit_sumo::batch::merge(&[s0.clone(), s1.clone()], &s0).unwrap();
     assert_eq!((m.done, m.missing), (4, 0));
+    assert_eq!(m.partial, [s1.join("jobs/a-s1")]);
 }
 
 #[test]
@@ -1041,6 +1085,34 @@ fn scenario_files_are_validated_with_the_manifest() {
             assert!(err.contains(want), "{to}: '{want}' not in: {err}");
         }
     }
+}
+
+#[test]
+fn a_default_job_name_keeps_the_scenario_files_name_with_its_dashes() {
+    // Job ids default to `j<entry>-<kind>-<scenario>`: a scenario name's '-' and '_' stay.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    let text = std::fs::read_to_string(src.join("scenario.toml"))
+        .unwrap()
+        .replace(
+            "net = \"t_junction.net.xml\"",
+            &format!("net = {:?}", src.join("t_junction.net.xml").to_str().unwrap()),
+        )
+        .replacen("name = \"t_junction\"", "name = \"t-junction_2\"", 1);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("scenario.toml");
+    std::fs::write(&file, text).unwrap();
+    let m = dir.path().join("m.toml");
+    std::fs::write(
+        &m,
+        format!(
+            "[[jobs]]\nkind = \"simulate\"\nscenario_file = {:?}\nseeds = [1]\n",
+            file.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let manifest = grit_sumo::batch::Manifest::load(&m).unwrap();
+    let ids: Vec<&str> = manifest.jobs.iter().map(|j| j.id.as_str()).collect();
+    assert_eq!(ids, ["j0-simulate-t-junction_2-s1"]);
 }
 
 #[test]
