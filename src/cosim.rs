@@ -1766,6 +1766,107 @@ mod tests {
     use crate::scenario::GoalType;
 
     #[test]
+    fn overhead_ratios_and_sums() {
+        let o = Overhead {
+            steps: 10,
+            vehicle_steps: 40,
+            predictions: 80,
+            sumo_step_s: 2.0,
+            snapshot_s: 0.5,
+            grit_s: 0.25,
+            features_s: 0.125,
+            inference_s: 0.0625,
+            scoring_s: 0.03125,
+            wall_s: 3.0,
+            pipelined: false,
+        };
+        // SUMO = step + snapshot = 2.5: (2.5 + 0.25) / 2.5; the loop's 3 s / 2.5; strict
+        // (2.5 + 0.25) / 2.
+        assert_eq!(o.ratio(), 1.1);
+        assert_eq!(o.ratio_wall(), 1.2);
+        assert_eq!(o.ratio_strict(), 1.375);
+        let mut sum = o;
+        sum.add(&Overhead {
+            steps: 1,
+            vehicle_steps: 2,
+            predictions: 3,
+            sumo_step_s: 4.0,
+            snapshot_s: 5.0,
+            grit_s: 6.0,
+            features_s: 7.0,
+            inference_s: 8.0,
+            scoring_s: 9.0,
+            wall_s: 10.0,
+            pipelined: true,
+        });
+        assert_eq!(
+            sum,
+            Overhead {
+                steps: 11,
+                vehicle_steps: 42,
+                predictions: 83,
+                sumo_step_s: 6.0,
+                snapshot_s: 5.5,
+                grit_s: 6.25,
+                features_s: 7.125,
+                inference_s: 8.0625,
+                scoring_s: 9.03125,
+                wall_s: 13.0,
+                pipelined: true,
+            }
+        );
+        // Pipelined once is pipelined in the sum, whichever run it was.
+        let mut other = Overhead::default();
+        other.add(&sum);
+        other.add(&o);
+        assert!(other.pipelined);
+    }
+
+    #[test]
+    fn a_replay_moved_to_another_start_keeps_its_states_one_frame_apart() {
+        let state = |frame: u32, x: f64| crate::data::AgentState {
+            frame,
+            x,
+            y: 0.0,
+            heading: 0.0,
+            vx: 1.0,
+            vy: 0.0,
+            ax: 0.0,
+            ay: 0.0,
+            v_lon: 1.0,
+            v_lat: 0.0,
+            a_lon: 0.0,
+            a_lat: 0.0,
+        };
+        let r = ReplayTrack {
+            source: PathBuf::from("t.csv"),
+            track: crate::data::Track {
+                id: 7,
+                class: crate::data::AgentClass::Car,
+                width: 1.8,
+                length: 4.5,
+                initial_frame: 3,
+                states: vec![state(3, 0.0), state(4, 0.04), state(5, 0.08)],
+            },
+        };
+        let m = r.starting_at(100).unwrap();
+        assert_eq!(m.track.initial_frame, 100);
+        assert_eq!(
+            m.track.states.iter().map(|s| s.frame).collect::<Vec<_>>(),
+            [100, 101, 102]
+        );
+        assert_eq!(
+            m.track.states.iter().map(|s| s.x).collect::<Vec<_>>(),
+            [0.0, 0.04, 0.08]
+        );
+        assert_eq!((m.source.as_path(), m.track.id), (Path::new("t.csv"), 7));
+        assert_eq!(r.starting_at(0).unwrap().track.final_frame(), 2);
+        // The last frame must fit a u32.
+        assert!(r.starting_at(u32::MAX - 2).is_some());
+        assert!(r.starting_at(u32::MAX - 1).is_none());
+    }
+
+    #[test]
     fn pairs_memo_follows_the_pairs() {
         // Through changing pairs (fewer goals, other types, back again, a repeated list), the
         // memo's plan and GRIT-no-DT posterior are those computed afresh for the pairs it holds.

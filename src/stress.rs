@@ -921,10 +921,39 @@ mod tests {
             failures: vec![],
         };
         let dir = tempfile::tempdir().unwrap();
-        let (paths, _) = write_stress_report(dir.path(), &report(with.clone())).unwrap();
+        let (paths, summary) = write_stress_report(dir.path(), &report(with.clone())).unwrap();
+        // The summary's row: samples, GRIT's accuracy and entropy, GRIT-no-DT's accuracy.
+        let row = |summary: &str| -> Vec<String> {
+            let line = summary.lines().find(|l| l.starts_with(&setting.label())).unwrap();
+            line.split_whitespace().map(String::from).collect()
+        };
+        assert_eq!(
+            row(&summary),
+            [setting.label().as_str(), "110", "0.500", "0.811", "0.500"]
+        );
         assert_eq!(paths.len(), REPORT_FILES.len());
         let curves = dir.path().join("stress.svg");
         assert!(curves.exists());
+        // The table's figures: half the vehicles right at every fraction, each posterior
+        // (0.75, 0.25), whose normalised entropy is 0.811278; the accuracy's SEM over the ten
+        // vehicles is sqrt(0.25 * 10 / 9) / sqrt(10) = 1/6, the entropy's 0.
+        let table = std::fs::read_to_string(dir.path().join("stress.csv")).unwrap();
+        assert_eq!(
+            table.lines().nth(1),
+            Some("1,0.5,0.1,1,10,10,110,0.500000,0.811278,0.500000,0.166667,0.811278,0.000000,0.500000,0.811278,7,"),
+            "{table}"
+        );
+        let pf = std::fs::read_to_string(dir.path().join("stress_per_fraction.csv")).unwrap();
+        let rows: Vec<&str> = pf.lines().collect();
+        assert_eq!(rows.len(), 1 + 2 * 11, "{pf}");
+        assert_eq!(
+            rows[1],
+            "1,0.5,0.1,GRIT,0.0,10,0.500000,0.166667,0.811278,0.000000"
+        );
+        assert_eq!(
+            rows[22],
+            "1,0.5,0.1,GRIT-no-DT,1.0,10,0.500000,0.166667,0.811278,0.000000"
+        );
         // The same directory, a run with no samples: no curves, and the old ones are gone.
         let without = SettingResult {
             scored_vehicles: 0,
@@ -932,7 +961,12 @@ mod tests {
             no_dt: None,
             ..with
         };
-        let (paths, _) = write_stress_report(dir.path(), &report(without)).unwrap();
+        let (paths, summary) = write_stress_report(dir.path(), &report(without)).unwrap();
+        assert_eq!(
+            row(&summary)[1..].join(" "),
+            "0 no samples: no vehicle was scored",
+            "{summary}"
+        );
         assert!(!paths.contains(&curves));
         for f in report_files(dir.path()) {
             assert_eq!(f.exists(), paths.contains(&f), "{}", f.display());

@@ -203,14 +203,15 @@ fn a_setting_whose_run_would_be_refused_stops_stress_before_any_run() {
 }
 
 /// A stand-in for `grit cosim-worker` (a shell script): a replicate whose seed is in `fail`
-/// fails with `boom <seed>`, every other one returns `vehicles` vehicles and no samples.
+/// fails with `boom <seed>`, every other one returns 4 vehicles, 3 of them scored, and no
+/// samples.
 fn fake_worker(dir: &std::path::Path, fail: &[u64]) -> grit_sumo::sumo::worker::WorkerPool {
     use std::os::unix::fs::PermissionsExt;
     let result = grit_sumo::stress::StressJobResult {
         grit: vec![],
         no_dt: vec![],
         vehicles: 4,
-        scored_vehicles: 0,
+        scored_vehicles: 3,
         overhead: Default::default(),
     };
     let mut script = String::from("#!/bin/sh\njob=$(cat)\ncase \"$job\" in\n");
@@ -255,6 +256,32 @@ fn failed_replicates_keep_their_seeds_in_the_report_and_all_failed_is_no_report(
     assert_eq!(report.settings[1].seeds, [seed(1, 0)]);
     assert_eq!(report.settings[1].failed_seeds, [seed(1, 1)]);
     assert_eq!(report.settings[1].vehicles, 4);
+    // Vehicles are summed over a setting's replicates that ran.
+    assert_eq!(report.settings[0].vehicles, 8);
+    assert_eq!(
+        (
+            report.settings[0].scored_vehicles,
+            report.settings[1].scored_vehicles
+        ),
+        (6, 3)
+    );
+    // A duration that is no positive number of seconds is refused before any replicate runs.
+    for (d, shown) in [
+        (0.0, "0"),
+        (-5.0, "-5"),
+        (f64::INFINITY, "inf"),
+        (f64::NAN, "NaN"),
+    ] {
+        match stress::run_stress(&scenario, &model, &settings, 2, d, 1, &pool) {
+            Err(grit_sumo::Error::Stress(e @ StressError::Param(_))) => {
+                assert_eq!(
+                    e.to_string(),
+                    format!("stress: duration must be > 0 s, got {shown}")
+                )
+            }
+            other => panic!("duration {d}: {other:?}"),
+        }
+    }
     assert_eq!(report.failures.len(), 1);
     let out = tmp.path().join("out");
     std::fs::create_dir(&out).unwrap();

@@ -141,7 +141,8 @@ pub struct Track {
 impl Track {
     /// Last frame.
     pub fn final_frame(&self) -> u32 {
-        self.initial_frame + self.states.len() as u32 - 1
+        // The count less one first: a track ending at frame u32::MAX does not overflow.
+        self.initial_frame + (self.states.len() as u32 - 1)
     }
 
     /// The state at a recording-global frame, if the track exists then.
