@@ -126,6 +126,18 @@ fn predictions_log_and_determinism() {
         (r3.vehicles, r3.scored_vehicles, r3.no_goal),
         (r1.vehicles, r1.scored_vehicles, r1.no_goal)
     );
+    // GRIT's time is measured in its parts: features, inference and scoring, each taking
+    // some time, together no more than the whole.
+    let o = &r1.overhead;
+    assert!(
+        o.features_s > 0.0 && o.inference_s > 0.0 && o.scoring_s > 0.0,
+        "{o:?}"
+    );
+    assert!(o.features_s + o.inference_s + o.scoring_s <= o.grit_s, "{o:?}");
+    assert!(
+        o.sumo_step_s > 0.0 && o.snapshot_s > 0.0 && o.wall_s > 0.0,
+        "{o:?}"
+    );
     assert_eq!(r3.overhead.predictions, r1.overhead.predictions);
     assert_eq!(r3.overhead.steps, r1.overhead.steps);
     assert!(r3.overhead.pipelined && !r1.overhead.pipelined);
@@ -136,10 +148,30 @@ fn predictions_log_and_determinism() {
     assert_eq!(lines.len() as u64 - 1, r1.overhead.predictions / 2);
     // Each row's GRIT probabilities sum to 1, and each goal has a goal type.
     let col = |name: &str| cosim::PREDICTION_COLUMNS.iter().position(|&c| c == name).unwrap();
+    let dt = grit_sumo::scenario::synthetic::sumo_source(&s.scenario)
+        .unwrap()
+        .sim
+        .step_length;
     for l in &lines[1..] {
         let f: Vec<&str> = l.split(',').collect();
-        let sum: f64 = f[col("grit")].split(';').map(|x| x.parse::<f64>().unwrap()).sum();
+        // The simulated time of the row's step.
+        let frame: u32 = f[col("frame")].parse().unwrap();
+        assert_eq!(f[col("time")], format!("{:.2}", f64::from(frame) * dt), "{l}");
+        let probs =
+            |c: &str| -> Vec<f64> { f[col(c)].split(';').map(|x| x.parse::<f64>().unwrap()).collect() };
+        let sum: f64 = probs("grit").iter().sum();
         assert!((sum - 1.0).abs() < 1e-4, "{l}");
+        let sum: f64 = probs("grit_no_dt").iter().sum();
+        assert!((sum - 1.0).abs() < 1e-4, "{l}");
+        // The predicted goal is one of the most probable under GRIT.
+        let goals: Vec<&str> = f[col("goals")].split(';').collect();
+        let g = probs("grit");
+        let best = g.iter().cloned().fold(f64::MIN, f64::max);
+        let at = goals
+            .iter()
+            .position(|&x| x == f[col("grit_predicted")])
+            .expect("a listed goal");
+        assert!(g[at] >= best - 1e-6, "{l}");
         let types: Vec<&str> = f[col("goal_types")].split(';').collect();
         assert_eq!(types.len(), f[col("goals")].split(';').count(), "{l}");
         assert!(
@@ -239,9 +271,22 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     assert!(r.max_pose_error < 0.1, "max pose error {}", r.max_pose_error);
     assert_eq!(r.true_goal, Some(truth));
     assert!(r.points.len() > 10);
+    // A posterior at every replayed step: the largest pose error is the largest of theirs.
+    assert_eq!(r.points.len(), r.observed);
+    let largest = r.points.iter().map(|p| p.pose_error).fold(0.0, f64::max);
+    assert_eq!(r.max_pose_error, largest);
     for (pt, st) in r.points.iter().zip(track.states.iter()) {
         assert_eq!(pt.frame, st.frame);
         assert!(pt.pose_error < 0.1);
+        // The distance between where SUMO put the vehicle and the recorded pose, to a few
+        // ulps (SUMO places it within about 1e-14 m here).
+        let d = (pt.x - st.x).hypot(pt.y - st.y);
+        assert!(
+            (pt.pose_error - d).abs() <= 4.0 * f64::EPSILON * d,
+            "frame {}: {} vs {d}",
+            pt.frame,
+            pt.pose_error
+        );
         assert!((pt.grit.iter().sum::<f64>() - 1.0).abs() < 1e-9);
         // GRIT observes the recorded motion, also on the step the vehicle is inserted (where
         // SUMO reports its insertion speed).
