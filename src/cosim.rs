@@ -1765,6 +1765,95 @@ mod tests {
     use super::*;
     use crate::scenario::GoalType;
 
+    fn sample(agent: u32, frame: u32, right: bool) -> SamplePosterior {
+        SamplePosterior {
+            episode: 1,
+            agent_id: agent,
+            frame_id: frame,
+            fraction_observed: f64::from(frame) / 10.0,
+            true_goal: if right { 0 } else { 1 },
+            true_goal_type: GoalType::StraightOn,
+            goals: vec![0, 1],
+            goal_types: vec![GoalType::StraightOn, GoalType::TurnLeft],
+            probs: vec![0.75, 0.25],
+        }
+    }
+
+    #[test]
+    fn sample_differences_counts_keys_on_one_side_and_each_kind_of_difference() {
+        let base: Vec<SamplePosterior> = (0..8).map(|a| sample(a, 3, true)).collect();
+        assert_eq!(sample_differences(&base, &base), (0, 0, 0));
+        // Keys only online (agents 8, 9), only offline (agent 0 dropped online).
+        let mut on = base[1..].to_vec();
+        on.extend([sample(8, 3, true), sample(9, 3, true)]);
+        assert_eq!(sample_differences(&on, &base), (2, 1, 0));
+        assert_eq!(sample_differences(&base, &on), (1, 2, 0));
+        // The same keys, each sample differing in one way; 1e-10 in a probability is no
+        // difference, 1e-8 is.
+        let mut d = base.clone();
+        d[0].goals = vec![0, 2];
+        d[1].goal_types[1] = GoalType::TurnRight;
+        d[2].true_goal = 1;
+        d[3].true_goal_type = GoalType::TurnLeft;
+        d[4].fraction_observed = 0.4;
+        d[5].probs = vec![0.75 + 1e-8, 0.25 - 1e-8];
+        d[6].probs = vec![0.75 + 1e-10, 0.25 - 1e-10];
+        assert_eq!(sample_differences(&d, &base), (0, 0, 6));
+        assert_eq!(sample_differences(&base, &d), (0, 0, 6));
+        // Exactly 1e-9 apart is still the same.
+        let (mut x, mut y) = (base[..1].to_vec(), base[..1].to_vec());
+        x[0].probs = vec![1e-9, 1.0];
+        y[0].probs = vec![0.0, 1.0];
+        assert_eq!(sample_differences(&x, &y), (0, 0, 0));
+        // Keys are (episode, agent, frame): another episode or frame is another sample.
+        let mut e = base.clone();
+        e[0].episode = 2;
+        e[1].frame_id = 4;
+        assert_eq!(sample_differences(&e, &base), (2, 2, 0));
+    }
+
+    #[test]
+    fn online_vs_offline_table_gives_both_and_their_difference() {
+        // Online: all ten vehicles right at every fraction; offline: half of them.
+        let samples = |right: u32| -> Vec<SamplePosterior> {
+            (0..=10u32)
+                .flat_map(|k| (0..10u32).map(move |a| sample(a, k, a < right)))
+                .collect()
+        };
+        let on = [eval::evaluate(METHOD_GRIT, &samples(10)).unwrap()];
+        let off = [eval::evaluate(METHOD_GRIT, &samples(5)).unwrap()];
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("online_vs_offline.csv");
+        let txt = write_online_vs_offline(&p, &on, &off).unwrap();
+        let csv = std::fs::read_to_string(&p).unwrap();
+        let rows: Vec<&str> = csv.lines().collect();
+        assert_eq!(rows.len(), 1 + 11, "{csv}");
+        assert_eq!(
+            rows[1],
+            "GRIT,0.0,10,1.000000,0.000000,10,0.500000,0.166667,0.500000"
+        );
+        assert_eq!(
+            rows[11],
+            "GRIT,1.0,10,1.000000,0.000000,10,0.500000,0.166667,0.500000"
+        );
+        let lines: Vec<&str> = txt.lines().collect();
+        assert_eq!(lines.len(), 1 + 11, "{txt}");
+        let cells: Vec<&str> = lines[6].split_whitespace().collect();
+        assert_eq!(
+            cells,
+            ["GRIT", "0.5", "10", "1.000", "±", "0.000", "10", "0.500", "±", "0.167", "0.5000"]
+        );
+        // The other way round, the difference is negative.
+        let txt = write_online_vs_offline(&p, &off, &on).unwrap();
+        assert!(txt.lines().nth(1).unwrap().ends_with(" -0.5000"), "{txt}");
+        assert!(std::fs::read_to_string(&p)
+            .unwrap()
+            .lines()
+            .nth(1)
+            .unwrap()
+            .ends_with(",-0.500000"));
+    }
+
     #[test]
     fn overhead_ratios_and_sums() {
         let o = Overhead {

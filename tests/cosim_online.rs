@@ -126,6 +126,20 @@ fn predictions_log_and_determinism() {
         (r3.vehicles, r3.scored_vehicles, r3.no_goal),
         (r1.vehicles, r1.scored_vehicles, r1.no_goal)
     );
+    // One GRIT time per vehicle for each step with a posterior (none for the steps without).
+    let per = &r1.grit_per_vehicle_s;
+    assert!(!per.is_empty() && per.len() as u64 <= r1.overhead.steps);
+    assert!(per.iter().all(|&t| t.is_finite() && t > 0.0), "{per:?}");
+    // Each is a step's GRIT time shared among its vehicles: together no more than GRIT's time.
+    assert!(per.iter().sum::<f64>() <= r1.overhead.grit_s, "{per:?}");
+    // Vehicles still driving when the run ends reached no goal: counted as such.
+    assert!(
+        r1.no_goal > 0 && r1.scored_vehicles > 0,
+        "{} {}",
+        r1.no_goal,
+        r1.scored_vehicles
+    );
+    assert!(r1.scored_vehicles + r1.no_goal <= r1.vehicles);
     // GRIT's time is measured in its parts: features, inference and scoring, each taking
     // some time, together no more than the whole.
     let o = &r1.overhead;
@@ -330,10 +344,25 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("replay.csv");
     cosim::write_replay_csv(&path, &s.scenario, &r).unwrap();
-    assert_eq!(
-        std::fs::read_to_string(&path).unwrap().lines().count(),
-        r.points.len() + 1
-    );
+    let csv = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(csv.lines().count(), r.points.len() + 1);
+    // A column per goal and method: the posterior of a reachable goal, empty otherwise.
+    let ng = s.scenario.goals.len();
+    for (line, pt) in csv.lines().skip(1).zip(&r.points) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), 7 + 2 * ng, "{line}");
+        assert_eq!(cells[0], pt.frame.to_string());
+        for g in 0..ng {
+            let (grit, no_dt) = (cells[7 + g], cells[7 + ng + g]);
+            match pt.goals.iter().position(|&x| x == g) {
+                Some(i) => {
+                    assert_eq!(grit, format!("{:.6}", pt.grit[i]), "{line}");
+                    assert_eq!(no_dt, format!("{:.6}", pt.no_dt[i]), "{line}");
+                }
+                None => assert_eq!((grit, no_dt), ("", ""), "{line}"),
+            }
+        }
+    }
     // Its plot names the recorded track and the true goal, and has one solid line per goal
     // plus GRIT-no-DT's dashes.
     let [svg, png] =
