@@ -430,28 +430,19 @@ fn the_same_manifest_its_shards_and_a_grown_or_changed_manifest_still_run() {
     assert_eq!((s.skipped, s.done, s.failed), (4, 0, 0));
     // No job ran: no time in jobs, a positive zero that prints as "0.00 s", not "-0.00 s",
     // also for a shard without jobs (an empty sum).
-    assert!(
-        s.job_wall_s == 0.0 && s.job_wall_s.is_sign_positive(),
-        "{}",
-        s.job_wall_s
-    );
-    assert!(
-        s.to_text().contains(" wall, 0.00 s in jobs (0 workers)"),
-        "{}",
-        s.to_text()
-    );
+    let no_time_in_jobs = |s: &grit_sumo::batch::RunSummary| {
+        assert!(
+            s.job_wall_s == 0.0 && s.job_wall_s.is_sign_positive(),
+            "{}",
+            s.job_wall_s
+        );
+        let text = s.to_text();
+        assert!(text.contains(" wall, 0.00 s in jobs (0 workers)"), "{text}");
+    };
+    no_time_in_jobs(&s);
     let s = run_batch(&a, &opts(Some("4/5"))).unwrap();
     assert!(s.jobs == 0 && s.per_job.is_empty(), "{s:?}");
-    assert!(
-        s.job_wall_s == 0.0 && s.job_wall_s.is_sign_positive(),
-        "{}",
-        s.job_wall_s
-    );
-    assert!(
-        s.to_text().contains(" wall, 0.00 s in jobs (0 workers)"),
-        "{}",
-        s.to_text()
-    );
+    no_time_in_jobs(&s);
     // A file where a killed run's scratch directory would be: named, and nothing runs.
     std::fs::write(out.join(grit_sumo::batch::SCRATCH_DIR), "").unwrap();
     let e = run_batch(&a, &opts(None)).unwrap_err().to_string();
