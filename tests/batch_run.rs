@@ -1030,18 +1030,24 @@ fn the_ci_manifest_is_valid() {
     assert_eq!(ids.len(), m.jobs.len());
 }
 
+/// The t_junction scenario file's text with its net named by absolute path, to be written
+/// anywhere.
+fn t_junction_scenario_text() -> String {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
+    std::fs::read_to_string(src.join("scenario.toml"))
+        .unwrap()
+        .replace(
+            "net = \"t_junction.net.xml\"",
+            &format!("net = {:?}", src.join("t_junction.net.xml").to_str().unwrap()),
+        )
+}
+
 #[test]
 fn scenario_files_are_validated_with_the_manifest() {
     // A scenario file's name becomes part of file names, and its [source.sim] settings drive
     // every run: both are checked when the manifest is, naming the manifest, the job's key
     // and the scenario file with its key.
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
-    let text = std::fs::read_to_string(src.join("scenario.toml"))
-        .unwrap()
-        .replace(
-            "net = \"t_junction.net.xml\"",
-            &format!("net = {:?}", src.join("t_junction.net.xml").to_str().unwrap()),
-        );
+    let text = t_junction_scenario_text();
     let cases = [
         (
             "name = \"t_junction\"",
@@ -1081,14 +1087,7 @@ fn scenario_files_are_validated_with_the_manifest() {
 #[test]
 fn a_default_job_name_keeps_the_scenario_files_name_with_its_dashes() {
     // Job ids default to `j<entry>-<kind>-<scenario>`: a scenario name's '-' and '_' stay.
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
-    let text = std::fs::read_to_string(src.join("scenario.toml"))
-        .unwrap()
-        .replace(
-            "net = \"t_junction.net.xml\"",
-            &format!("net = {:?}", src.join("t_junction.net.xml").to_str().unwrap()),
-        )
-        .replacen("name = \"t_junction\"", "name = \"t-junction_2\"", 1);
+    let text = t_junction_scenario_text().replacen("name = \"t_junction\"", "name = \"t-junction_2\"", 1);
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("scenario.toml");
     std::fs::write(&file, text).unwrap();
@@ -1112,14 +1111,8 @@ fn a_goal_off_the_map_is_refused_with_the_manifest_naming_the_scenario_file_and_
     // fail preparing the map, so the manifest is refused, naming the entry, the scenario file,
     // the net and the goal, whatever the kind (each entry's scenario is checked, its net
     // loaded once).
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction");
-    let net = src.join("t_junction.net.xml");
-    let text = std::fs::read_to_string(src.join("scenario.toml"))
-        .unwrap()
-        .replace(
-            "net = \"t_junction.net.xml\"",
-            &format!("net = {:?}", net.to_str().unwrap()),
-        );
+    let net = Path::new(env!("CARGO_MANIFEST_DIR")).join("sumo_nets/t_junction/t_junction.net.xml");
+    let text = t_junction_scenario_text();
     let off = text.replacen("x = 150.0\n", "x = 15000.0\n", 1);
     assert_ne!(off, text);
     let dir = tempfile::tempdir().unwrap();
