@@ -107,9 +107,11 @@ fn predictions_log_and_determinism() {
     let _g = test_lock();
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = config(s, 9);
-    cfg.duration = 40.0;
+    // Not a whole number of seconds: the last step is not one of the once-a-second progress calls.
+    cfg.duration = 40.2;
     cfg.predictions_csv = Some(dir.path().join("a.csv"));
-    let r1 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    let mut calls1 = Vec::new();
+    let r1 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |t, d| calls1.push((t, d))).unwrap();
     cfg.predictions_csv = Some(dir.path().join("b.csv"));
     let r2 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
     assert_eq!(r1.grit, r2.grit);
@@ -119,7 +121,25 @@ fn predictions_log_and_determinism() {
     // GRIT on its own thread (pipelined): the same samples, counts and log, byte for byte.
     cfg.pipeline = true;
     cfg.predictions_csv = Some(dir.path().join("c.csv"));
-    let r3 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |_, _| {}).unwrap();
+    let mut calls3 = Vec::new();
+    let r3 = cosim::run_cosim(&s.scenario, &s.pm, &s.model, &cfg, |t, d| calls3.push((t, d))).unwrap();
+    // Progress about once per simulated second, from the first step to the last, inline or
+    // pipelined alike.
+    let dt = grit_sumo::scenario::synthetic::sumo_source(&s.scenario)
+        .unwrap()
+        .sim
+        .step_length;
+    assert_eq!(calls3, calls1);
+    assert_eq!(calls1.first(), Some(&(0.0, 40.2)));
+    assert_eq!(calls1.last(), Some(&((r1.overhead.steps - 1) as f64 * dt, 40.2)));
+    assert!(
+        calls1
+            .windows(2)
+            .all(|w| w[1].0 > w[0].0 && w[1].0 - w[0].0 <= 1.0 + 1e-9),
+        "{calls1:?}"
+    );
+    // Each SUMO step's vehicles are counted: a posterior is computed for some of them.
+    assert!(r1.overhead.vehicle_steps >= r1.overhead.predictions / 2 && r1.overhead.vehicle_steps > 0);
     assert_eq!(r3.grit, r1.grit);
     assert_eq!(r3.no_dt, r1.no_dt);
     assert_eq!(
@@ -162,10 +182,6 @@ fn predictions_log_and_determinism() {
     assert_eq!(lines.len() as u64 - 1, r1.overhead.predictions / 2);
     // Each row's GRIT probabilities sum to 1, and each goal has a goal type.
     let col = |name: &str| cosim::PREDICTION_COLUMNS.iter().position(|&c| c == name).unwrap();
-    let dt = grit_sumo::scenario::synthetic::sumo_source(&s.scenario)
-        .unwrap()
-        .sim
-        .step_length;
     for l in &lines[1..] {
         let f: Vec<&str> = l.split(',').collect();
         // The simulated time of the row's step.
@@ -384,11 +400,36 @@ fn replayed_vehicle_follows_the_recording_and_is_predicted() {
         svg.contains("dashed: GRIT-no-DT"),
         "no legend entry for the dashes"
     );
+    // Each goal within reach has a line of its own palette colour.
+    let palette: Vec<String> = grit_sumo::eval::plot::PALETTE
+        .iter()
+        .map(|c| format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2))
+        .collect();
+    let colours: std::collections::BTreeSet<String> = svg
+        .split("<polyline")
+        .skip(1)
+        .filter_map(|p| p.split("stroke=\"").nth(1)?.split('"').next())
+        .map(str::to_uppercase)
+        .filter(|c| palette.contains(c))
+        .collect();
+    let drawn = (0..s.scenario.goals.len())
+        .filter(|g| r.points.iter().any(|p| p.goals.contains(g)))
+        .count();
+    assert_eq!(colours.len(), drawn.min(palette.len()), "{colours:?}");
+    assert!(drawn >= 2);
     // A goal never within reach is not drawn as a line at 0 but named as such.
     for (g, goal) in s.scenario.goals.iter().enumerate() {
         let reachable = r.points.iter().any(|p| p.goals.contains(&g));
         assert_eq!(
             svg.contains(&format!("{} (never reachable", goal.name)),
+            !reachable,
+            "{}",
+            goal.name
+        );
+        // Only the true goal's entry says so.
+        let truth = if r.true_goal == Some(g) { ", true goal" } else { "" };
+        assert_eq!(
+            svg.contains(&format!("{} (never reachable{truth})", goal.name)),
             !reachable,
             "{}",
             goal.name
