@@ -2604,6 +2604,10 @@ mod tests {
         Manifest::parse(Path::new("m.toml"), text)
     }
 
+    /// One simulate job, id `x-s1`.
+    const JOB_X: &str =
+        "[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n";
+
     /// A stress job's result with `vehicles` scored vehicles, the first `right` of them
     /// predicted right in every bin.
     fn stress_result(vehicles: u32, right: usize) -> Value {
@@ -3133,9 +3137,7 @@ mod tests {
 
     #[test]
     fn foreign_job_directories_are_listed_and_an_unreadable_jobs_dir_is_an_error() {
-        let m =
-            parse("[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n")
-                .unwrap();
+        let m = parse(JOB_X).unwrap();
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path();
         // No jobs directory yet: nothing foreign.
@@ -3155,9 +3157,7 @@ mod tests {
 
     #[test]
     fn a_result_of_another_job_or_spec_is_named_as_such() {
-        let m =
-            parse("[[jobs]]\nname = \"x\"\nkind = \"simulate\"\nscenario = \"t_junction\"\nseeds = [1]\n")
-                .unwrap();
+        let m = parse(JOB_X).unwrap();
         let spec = &m.jobs[0];
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path();
