@@ -2,25 +2,12 @@
 //!
 //! # The projection
 //!
-//! Transverse Mercator on the WGS84 ellipsoid (a = 6 378 137 m, 1/f = 298.257 223 563) with the
-//! UTM parameters (scale k0 = 0.9996 on the central meridian −183° + 6°·zone, false easting
-//! 500 000 m, false northing 0 m in the north and 10 000 000 m in the south), evaluated with
-//! Krüger's series in the third flattening n = f / (2 − f), carried to order n⁶ as given by
-//! C. F. F. Karney, "Transverse Mercator with an accuracy of a few nanometers", J. Geodesy 85
-//! (2011), eqs. (7)–(11) and (35)–(36). This is the series GeographicLib's `TransverseMercator`
-//! (used by Lanelet2's `UtmProjector`) evaluates, accurate to about 5 nm within 3 900 km of the
-//! central meridian. Forward:
-//!
-//! 1. conformal latitude: τ = tan φ, σ = sinh(e · atanh(e τ / √(1+τ²))),
-//!    τ' = τ √(1+σ²) − σ √(1+τ²);
-//! 2. Gauss–Schreiber: ξ' = atan2(τ', cos λ), η' = asinh(sin λ / √(τ'² + cos² λ));
-//! 3. Krüger: ξ = ξ' + Σⱼ αⱼ sin 2jξ' cosh 2jη', η = η' + Σⱼ αⱼ cos 2jξ' sinh 2jη';
-//! 4. x = k0 A η + 500 000, y = k0 A ξ (+ 10 000 000 south), with the rectifying radius
-//!    A = a / (1+n) · (1 + n²/4 + n⁴/64 + n⁶/256).
-//!
-//! The inverse runs the βⱼ series backwards and solves step 1 for τ by Newton's method
-//! (Karney eqs. (19)–(21)). The test `tests/map_lanelet2.rs` checks both directions against
-//! pyproj (`EPSG:326zz` / `EPSG:327zz`) on committed reference values to well below 1 mm.
+//! The transverse Mercator itself comes from the [`proj4rs`] crate (`+proj=utm +zone=Z
+//! [+south] +ellps=WGS84`), a pure-Rust port of PROJ whose UTM is the extended transverse
+//! Mercator of Poder and Engsager, the algorithm PROJ (and so pyproj) uses. Nothing of the
+//! projection is written here: this module only picks the zone, checks the domain and keeps
+//! Lanelet2's semantics. The test `tests/map_lanelet2.rs` checks both directions against pyproj
+//! (`EPSG:326zz` / `EPSG:327zz`) on committed reference values to well below 1 mm.
 //!
 //! # Lanelet2 semantics
 //!
@@ -30,16 +17,7 @@
 //! projected *in that zone* even if it lies in a neighbouring one, and the result is
 //! `UTM(point) − UTM(origin)`, east and north in metres.
 
-/// WGS84 semi-major axis, metres.
-pub const WGS84_A: f64 = 6_378_137.0;
-/// WGS84 flattening.
-pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
-/// UTM central scale factor.
-pub const UTM_K0: f64 = 0.9996;
-/// UTM false easting, metres.
-pub const UTM_FALSE_EASTING: f64 = 500_000.0;
-/// UTM false northing in the southern hemisphere, metres.
-pub const UTM_FALSE_NORTHING_SOUTH: f64 = 10_000_000.0;
+use std::sync::OnceLock;
 
 /// An error from the projection: a coordinate outside the domain UTM is defined on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -67,73 +45,50 @@ pub enum UtmError {
         /// Northing, metres.
         y: f64,
     },
+    /// The projection library refused a point (or the zone's definition).
+    #[error("UTM zone {zone}{}: {message}", if *north { "N" } else { "S" })]
+    Projection {
+        /// The zone.
+        zone: u8,
+        /// Northern hemisphere.
+        north: bool,
+        /// The library's message.
+        message: String,
+    },
 }
 
-/// Series constants for WGS84, computed once.
-struct Series {
-    /// k0 · A.
-    k0a: f64,
-    /// First eccentricity e.
-    e: f64,
-    /// e² .
-    e2: f64,
-    /// Forward coefficients α₁..α₆.
-    alpha: [f64; 6],
-    /// Inverse coefficients β₁..β₆.
-    beta: [f64; 6],
+/// One zone and hemisphere: the UTM projection and the geographic frame it maps from.
+struct Zone {
+    utm: proj4rs::Proj,
+    geo: proj4rs::Proj,
 }
 
-fn series() -> &'static Series {
-    static S: std::sync::OnceLock<Series> = std::sync::OnceLock::new();
-    S.get_or_init(|| {
-        let f = WGS84_F;
-        let n = f / (2.0 - f);
-        let n2 = n * n;
-        let n3 = n2 * n;
-        let n4 = n3 * n;
-        let n5 = n4 * n;
-        let n6 = n5 * n;
-        let a_rect = WGS84_A / (1.0 + n) * (1.0 + n2 / 4.0 + n4 / 64.0 + n6 / 256.0);
-        // Karney (2011), eq. (35).
-        let alpha = [
-            n / 2.0 - 2.0 * n2 / 3.0 + 5.0 * n3 / 16.0 + 41.0 * n4 / 180.0 - 127.0 * n5 / 288.0
-                + 7891.0 * n6 / 37800.0,
-            13.0 * n2 / 48.0 - 3.0 * n3 / 5.0 + 557.0 * n4 / 1440.0 + 281.0 * n5 / 630.0
-                - 1_983_433.0 * n6 / 1_935_360.0,
-            61.0 * n3 / 240.0 - 103.0 * n4 / 140.0 + 15061.0 * n5 / 26880.0 + 167_603.0 * n6 / 181_440.0,
-            49561.0 * n4 / 161_280.0 - 179.0 * n5 / 168.0 + 6_601_661.0 * n6 / 7_257_600.0,
-            34729.0 * n5 / 80640.0 - 3_418_889.0 * n6 / 1_995_840.0,
-            212_378_941.0 * n6 / 319_334_400.0,
-        ];
-        // Karney (2011), eq. (36).
-        let beta = [
-            n / 2.0 - 2.0 * n2 / 3.0 + 37.0 * n3 / 96.0 - n4 / 360.0 - 81.0 * n5 / 512.0
-                + 96199.0 * n6 / 604_800.0,
-            n2 / 48.0 + n3 / 15.0 - 437.0 * n4 / 1440.0 + 46.0 * n5 / 105.0 - 1_118_711.0 * n6 / 3_870_720.0,
-            17.0 * n3 / 480.0 - 37.0 * n4 / 840.0 - 209.0 * n5 / 4480.0 + 5569.0 * n6 / 90720.0,
-            4397.0 * n4 / 161_280.0 - 11.0 * n5 / 504.0 - 830_251.0 * n6 / 7_257_600.0,
-            4583.0 * n5 / 161_280.0 - 108_847.0 * n6 / 3_991_680.0,
-            20_648_693.0 * n6 / 638_668_800.0,
-        ];
-        let e2 = f * (2.0 - f);
-        Series {
-            k0a: UTM_K0 * a_rect,
-            e: e2.sqrt(),
-            e2,
-            alpha,
-            beta,
-        }
+/// The zones built so far, indexed by `2 · (zone − 1) + south`; each is built once.
+static ZONES: [OnceLock<Result<Zone, String>>; 120] = [const { OnceLock::new() }; 120];
+
+fn zone(zone: u8, north: bool) -> Result<&'static Zone, UtmError> {
+    if !(1..=60).contains(&zone) {
+        return Err(UtmError::BadZone(zone));
+    }
+    let slot = &ZONES[2 * usize::from(zone - 1) + usize::from(!north)];
+    let built = slot.get_or_init(|| {
+        let south = if north { "" } else { " +south" };
+        let utm =
+            proj4rs::Proj::from_proj_string(&format!("+proj=utm +zone={zone}{south} +ellps=WGS84 +units=m"))
+                .map_err(|e| e.to_string())?;
+        let geo = proj4rs::Proj::from_proj_string("+proj=longlat +ellps=WGS84").map_err(|e| e.to_string())?;
+        Ok(Zone { utm, geo })
+    });
+    built.as_ref().map_err(|message| UtmError::Projection {
+        zone,
+        north,
+        message: message.clone(),
     })
-}
-
-/// Central meridian of a UTM zone, degrees.
-pub fn central_meridian(zone: u8) -> f64 {
-    -183.0 + 6.0 * f64::from(zone)
 }
 
 /// The standard UTM zone of a point (6° zones, with the Norway exception 32V and the Svalbard
 /// zones 31X/33X/35X/37X), as GeographicLib's `UTMUPS::StandardZone` gives it for UTM
-/// latitudes.
+/// latitudes (Lanelet2's `UtmProjector` takes its zone from there).
 pub fn standard_zone(lat: f64, lon: f64) -> Result<u8, UtmError> {
     if !lat.is_finite()
         || !lon.is_finite()
@@ -167,12 +122,9 @@ pub fn standard_zone(lat: f64, lon: f64) -> Result<u8, UtmError> {
 
 /// Forward UTM projection of (lat, lon) in degrees in the given `zone` and hemisphere
 /// (`north` selects the false northing), returning (easting, northing) in metres. The point may
-/// lie outside the zone (Lanelet2 projects a whole map in its origin's zone); accuracy stays
-/// at the nanometre level within about 35° of longitude from the central meridian.
-pub fn forward(lat: f64, lon: f64, zone: u8, north: bool) -> Result<(f64, f64), UtmError> {
-    if !(1..=60).contains(&zone) {
-        return Err(UtmError::BadZone(zone));
-    }
+/// lie outside the zone: Lanelet2 projects a whole map in its origin's zone.
+pub fn forward(lat: f64, lon: f64, zone_number: u8, north: bool) -> Result<(f64, f64), UtmError> {
+    let z = zone(zone_number, north)?;
     if !lat.is_finite()
         || !lon.is_finite()
         || !(-80.0..=84.0).contains(&lat)
@@ -180,70 +132,33 @@ pub fn forward(lat: f64, lon: f64, zone: u8, north: bool) -> Result<(f64, f64), 
     {
         return Err(UtmError::OutOfDomain { lat, lon });
     }
-    let s = series();
-    let mut dlon = (lon - central_meridian(zone)).rem_euclid(360.0);
-    if dlon > 180.0 {
-        dlon -= 360.0;
-    }
-    let phi = lat.to_radians();
-    let lam = dlon.to_radians();
-    let tau = phi.tan();
-    let sigma = (s.e * (s.e * tau / tau.hypot(1.0)).atanh()).sinh();
-    let taup = tau * sigma.hypot(1.0) - sigma * tau.hypot(1.0);
-    let (sl, cl) = lam.sin_cos();
-    let xip = taup.atan2(cl);
-    let etap = (sl / taup.hypot(cl)).asinh();
-    let mut xi = xip;
-    let mut eta = etap;
-    for (j, a) in s.alpha.iter().enumerate() {
-        let k = 2.0 * (j as f64 + 1.0);
-        xi += a * (k * xip).sin() * (k * etap).cosh();
-        eta += a * (k * xip).cos() * (k * etap).sinh();
-    }
-    let x = s.k0a * eta + UTM_FALSE_EASTING;
-    let y = s.k0a * xi + if north { 0.0 } else { UTM_FALSE_NORTHING_SOUTH };
-    Ok((x, y))
+    let mut p = (lon.to_radians(), lat.to_radians(), 0.0);
+    proj4rs::transform::transform(&z.geo, &z.utm, &mut p).map_err(|e| UtmError::Projection {
+        zone: zone_number,
+        north,
+        message: format!("latitude {lat} / longitude {lon}: {e}"),
+    })?;
+    Ok((p.0, p.1))
 }
 
 /// Inverse UTM projection: (easting, northing) in metres in `zone`/hemisphere → (lat, lon) in
 /// degrees, longitude in [−180°, 180°).
-pub fn inverse(x: f64, y: f64, zone: u8, north: bool) -> Result<(f64, f64), UtmError> {
-    if !(1..=60).contains(&zone) {
-        return Err(UtmError::BadZone(zone));
-    }
+pub fn inverse(x: f64, y: f64, zone_number: u8, north: bool) -> Result<(f64, f64), UtmError> {
+    let z = zone(zone_number, north)?;
     if !x.is_finite() || !y.is_finite() {
         return Err(UtmError::NotFinite { x, y });
     }
-    let s = series();
-    let xi = (y - if north { 0.0 } else { UTM_FALSE_NORTHING_SOUTH }) / s.k0a;
-    let eta = (x - UTM_FALSE_EASTING) / s.k0a;
-    let mut xip = xi;
-    let mut etap = eta;
-    for (j, b) in s.beta.iter().enumerate() {
-        let k = 2.0 * (j as f64 + 1.0);
-        xip -= b * (k * xi).sin() * (k * eta).cosh();
-        etap -= b * (k * xi).cos() * (k * eta).sinh();
+    let mut p = (x, y, 0.0);
+    proj4rs::transform::transform(&z.utm, &z.geo, &mut p).map_err(|e| UtmError::Projection {
+        zone: zone_number,
+        north,
+        message: format!("easting {x} / northing {y}: {e}"),
+    })?;
+    let (lon, lat) = (p.0.to_degrees(), p.1.to_degrees());
+    if !lat.is_finite() || !lon.is_finite() {
+        return Err(UtmError::NotFinite { x, y });
     }
-    let (sxip, cxip) = xip.sin_cos();
-    let shetap = etap.sinh();
-    let taup = sxip / shetap.hypot(cxip);
-    let lam = shetap.atan2(cxip);
-    // Newton iteration for tau from tau' (Karney eqs. 19-21).
-    let mut tau = taup / (1.0 - s.e2);
-    for _ in 0..8 {
-        let sigma = (s.e * (s.e * tau / tau.hypot(1.0)).atanh()).sinh();
-        let taupi = tau * sigma.hypot(1.0) - sigma * tau.hypot(1.0);
-        let dtau = (taup - taupi) / taupi.hypot(1.0) * (1.0 + (1.0 - s.e2) * tau * tau)
-            / ((1.0 - s.e2) * tau.hypot(1.0));
-        tau += dtau;
-        if dtau.abs() < 1e-15 * tau.abs().max(1.0) {
-            break;
-        }
-    }
-    let lat = tau.atan().to_degrees();
-    let mut lon = central_meridian(zone) + lam.to_degrees();
-    lon = (lon + 180.0).rem_euclid(360.0) - 180.0;
-    Ok((lat, lon))
+    Ok((lat, (lon + 180.0).rem_euclid(360.0) - 180.0))
 }
 
 /// Lanelet2's `UtmProjector` with an origin: local (x, y) = UTM(point) − UTM(origin), both in
@@ -323,5 +238,50 @@ mod tests {
         assert!(standard_zone(85.0, 0.0).is_err());
         assert!(standard_zone(f64::NAN, 0.0).is_err());
         assert!(forward(10.0, 10.0, 0, true).is_err());
+    }
+
+    #[test]
+    fn points_the_projection_cannot_take_are_errors_naming_zone_and_point() {
+        // 90° of longitude from zone 32's central meridian (9°E): on the projection's edge.
+        let e = forward(0.0, 99.0, 32, true).unwrap_err();
+        let text = e.to_string();
+        assert!(
+            matches!(
+                e,
+                UtmError::Projection {
+                    zone: 32,
+                    north: true,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(
+            text.starts_with("UTM zone 32N: latitude 0 / longitude 99: "),
+            "{text}"
+        );
+        let e = inverse(1e9, 1e9, 33, false).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("UTM zone 33S: easting 1000000000 / northing 1000000000: "),
+            "{e}"
+        );
+        assert!(matches!(
+            inverse(f64::NAN, 0.0, 32, true),
+            Err(UtmError::NotFinite { .. })
+        ));
+        assert_eq!(inverse(0.0, 0.0, 61, true), Err(UtmError::BadZone(61)));
+    }
+
+    #[test]
+    fn hemispheres_differ_by_the_false_northing_only() {
+        let (xn, yn) = forward(-1.0, 9.5, 32, true).unwrap();
+        let (xs, ys) = forward(-1.0, 9.5, 32, false).unwrap();
+        assert!((xn - xs).abs() < 1e-9, "{xn} {xs}");
+        assert!((ys - yn - 10_000_000.0).abs() < 1e-6, "{yn} {ys}");
+        // Longitudes come back in [-180, 180).
+        let (x, y) = forward(10.0, 179.5, 60, true).unwrap();
+        let (_, lon) = inverse(x + 200_000.0, y, 60, true).unwrap();
+        assert!((-179.0..-178.5).contains(&lon), "{lon}");
     }
 }
