@@ -6,39 +6,9 @@
 use crate::dataset::Row;
 use crate::features::{DEFAULT_DIST, DEFAULT_SPEED};
 use crate::scenario::{Goal, GoalType};
-
-/// A small deterministic PRNG (SplitMix64).
-#[derive(Debug, Clone)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// Seeds the generator.
-    pub fn new(seed: u64) -> Self {
-        SplitMix64(seed)
-    }
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform integer in [0, n).
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.uniform() * n as f64) as usize % n.max(1)
-    }
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u1 = self.uniform().max(1e-300);
-        let u2 = self.uniform();
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-    }
-}
+use rand::{RngExt, SeedableRng};
+use rand_distr::StandardNormal;
+use rand_xoshiro::SplitMix64;
 
 fn round(v: f64, digits: i32) -> f64 {
     let m = 10f64.powi(digits);
@@ -50,7 +20,7 @@ fn round(v: f64, digits: i32) -> f64 {
 /// them at fraction 0). Goal types come from each goal's configured list (chosen per vehicle
 /// entry arm). Same arguments → same rows.
 pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64) -> Vec<Row> {
-    let mut rng = SplitMix64::new(seed ^ ((episode as u64) << 32));
+    let mut rng = SplitMix64::seed_from_u64(seed ^ ((episode as u64) << 32));
     let ng = goals.len();
     let mut rows = Vec::new();
     if ng < 2 {
@@ -58,8 +28,8 @@ pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64
     }
     for v in 0..n_vehicles {
         let agent_id = v as u32 + 1;
-        let entry = rng.below(4);
-        let true_goal = (entry + 1 + rng.below(ng - 1)) % ng;
+        let entry = rng.random_range(0..4);
+        let true_goal = (entry + 1 + rng.random_range(0..ng - 1)) % ng;
         let type_of = |g: usize| {
             let ts = &goals[g].types;
             if ts.is_empty() {
@@ -71,10 +41,10 @@ pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64
         let true_type = type_of(true_goal);
         let initial_frame = 100 * agent_id;
         let turning = !matches!(true_type, GoalType::StraightOn);
-        let base_speed = if turning { 5.0 } else { 9.0 } + rng.normal();
+        let base_speed = if turning { 5.0 } else { 9.0 } + rng.sample::<f64, _>(StandardNormal);
         // Goals reachable at the start: the true goal plus every other goal with prob 0.8.
         let mut reach: Vec<usize> = (0..ng)
-            .filter(|&g| g == true_goal || rng.uniform() < 0.8)
+            .filter(|&g| g == true_goal || rng.random::<f64>() < 0.8)
             .collect();
         if reach.len() < 2 {
             reach.push((true_goal + 1) % ng);
@@ -93,19 +63,25 @@ pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64
                 (base_speed * (1.0 - 0.5 * frac * turning as u8 as f64)).max(0.0),
                 3,
             );
-            let acc = round(rng.normal() * 0.8 - if turning { 0.3 * frac } else { 0.0 }, 3);
-            let front = rng.uniform() < 0.35;
-            let onc = rng.uniform() < 0.3;
+            let acc = round(
+                rng.sample::<f64, _>(StandardNormal) * 0.8 - if turning { 0.3 * frac } else { 0.0 },
+                3,
+            );
+            let front = rng.random::<f64>() < 0.35;
+            let onc = rng.random::<f64>() < 0.3;
             for &g in &reachable {
                 let is_true = g == true_goal;
                 let len0 = 40.0 + 12.0 * g as f64;
-                let path = round((len0 * (1.0 - 0.8 * frac) + 3.0 * rng.normal()).max(0.0), 3);
+                let path = round(
+                    (len0 * (1.0 - 0.8 * frac) + 3.0 * rng.sample::<f64, _>(StandardNormal)).max(0.0),
+                    3,
+                );
                 let p_lane = if is_true {
                     0.55 + 0.4 * frac
                 } else {
                     0.5 - 0.3 * frac
                 };
-                let in_lane = if rng.uniform() < p_lane { 1.0 } else { 0.0 };
+                let in_lane = if rng.random::<f64>() < p_lane { 1.0 } else { 0.0 };
                 let side = match type_of(g) {
                     GoalType::TurnLeft => 1.0,
                     GoalType::TurnRight => -1.0,
@@ -116,21 +92,21 @@ pub fn synthetic_rows(goals: &[Goal], n_vehicles: usize, episode: u32, seed: u64
                         0.15 * side * frac
                     } else {
                         -0.05 * side * frac
-                    } + 0.05 * rng.normal(),
+                    } + 0.05 * rng.sample::<f64, _>(StandardNormal),
                     4,
                 );
                 let (fd, fv) = if front {
                     (
-                        round(5.0 + 40.0 * rng.uniform(), 2),
-                        round(speed * rng.uniform(), 2),
+                        round(5.0 + 40.0 * rng.random::<f64>(), 2),
+                        round(speed * rng.random::<f64>(), 2),
                     )
                 } else {
                     (DEFAULT_DIST, DEFAULT_SPEED)
                 };
                 let (od, ov) = if onc && side > 0.0 {
                     (
-                        round(-10.0 + 80.0 * rng.uniform(), 2),
-                        round(12.0 * rng.uniform(), 2),
+                        round(-10.0 + 80.0 * rng.random::<f64>(), 2),
+                        round(12.0 * rng.random::<f64>(), 2),
                     )
                 } else {
                     (DEFAULT_DIST, DEFAULT_SPEED)

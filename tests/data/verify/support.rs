@@ -98,26 +98,9 @@ pub fn model(entries: &[(usize, GoalType, f64, Spec)]) -> GritModel {
     }
 }
 
-/// A small deterministic generator (SplitMix64).
-pub struct Rng(pub u64);
-impl Rng {
-    /// Next 64 bits.
-    pub fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E3779B97F4A7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58476D1CE4E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D049BB133111EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform index below n.
-    pub fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
+use rand::{RngExt, SeedableRng};
+/// The deterministic generator of the random trees: SplitMix64, seeded with the test's seed.
+pub use rand_xoshiro::SplitMix64 as Rng;
 
 /// A plausible threshold for a feature (GRIT-like ranges; icl 0.5; some shared values
 /// such as 0, 1, 20 and 100 so the families' constants fall on boundaries).
@@ -125,8 +108,8 @@ pub fn threshold(r: &mut Rng, f: usize) -> f64 {
     if f == 1 {
         return 0.5;
     }
-    if r.below(6) == 0 {
-        return [0.0, 1.0, 20.0, 100.0, 0.5, -0.5][r.below(6)];
+    if r.random_range(0..6) == 0 {
+        return [0.0, 1.0, 20.0, 100.0, 0.5, -0.5][r.random_range(0..6)];
     }
     let (lo, hi) = match f {
         0 => (0.0, 100.0),
@@ -138,15 +121,15 @@ pub fn threshold(r: &mut Rng, f: usize) -> f64 {
         7 => (-20.0, 100.0),
         _ => (0.0, 20.0),
     };
-    lo + (hi - lo) * r.unit()
+    lo + (hi - lo) * r.random::<f64>()
 }
 
 /// A random tree of at most `depth` levels.
 pub fn random_spec(r: &mut Rng, depth: usize, leaf_prob: f64) -> Spec {
-    if depth == 0 || (depth < 7 && r.unit() < leaf_prob) {
-        return leaf(0.02 + 0.96 * r.unit());
+    if depth == 0 || (depth < 7 && r.random::<f64>() < leaf_prob) {
+        return leaf(0.02 + 0.96 * r.random::<f64>());
     }
-    let f = r.below(9);
+    let f = r.random_range(0..9);
     let t = threshold(r, f);
     split(
         f,
@@ -158,7 +141,7 @@ pub fn random_spec(r: &mut Rng, depth: usize, leaf_prob: f64) -> Spec {
 
 /// A random model: `n` trees over goals 0.. with types cycling, priors normalised.
 pub fn random_model(seed: u64, n: usize, depth: usize, leaf_prob: f64) -> GritModel {
-    let mut r = Rng(seed);
+    let mut r = Rng::seed_from_u64(seed);
     let types = GoalType::ALL;
     let mut entries = Vec::new();
     for i in 0..n {
@@ -166,7 +149,7 @@ pub fn random_model(seed: u64, n: usize, depth: usize, leaf_prob: f64) -> GritMo
         let t = types[i % 3];
         entries.push((g, t, 0.0, random_spec(&mut r, depth, leaf_prob)));
     }
-    let w: Vec<f64> = (0..n).map(|_| 0.2 + r.unit()).collect();
+    let w: Vec<f64> = (0..n).map(|_| 0.2 + r.random::<f64>()).collect();
     let s: f64 = w.iter().sum();
     for (e, wi) in entries.iter_mut().zip(w) {
         e.2 = wi / s;
