@@ -21,7 +21,7 @@
 //! - **locationId**: real inD/rounD sites use ids below 100; synthetic ones use
 //!   [`synthetic_location_id`]: 101 `t_junction`, 102 `crossroad_marked`, 103
 //!   `crossroad_unmarked`, 104 `roundabout` (the paper's Heckstrasse, Bendplatz, Frankenberg,
-//!   Neuweiler order), any other SUMO scenario `1000 + FNV-1a(name) mod 9000`.
+//!   Neuweiler order), any other SUMO scenario `1000 + FNV-1a₆₄(name) mod 9000`.
 //! - **frames**: frame `k` is SUMO's state at `k · stepLength` (the snapshot after step `k + 1`),
 //!   for `k = 0 ..= round(duration · frameRate)`, the frame count GRIT derives from
 //!   `duration` ([`crate::data::RecordingMeta::num_frames`]). `frameRate` = 1 / step length (25).
@@ -258,13 +258,12 @@ pub fn synthetic_location_id(name: &str) -> u32 {
         "crossroad_unmarked" => 103,
         "roundabout" => 104,
         other => {
-            // FNV-1a, 32 bit: stable across platforms and releases.
-            let mut h: u32 = 0x811c_9dc5;
-            for b in other.bytes() {
-                h ^= b as u32;
-                h = h.wrapping_mul(0x0100_0193);
-            }
-            1000 + h % 9000
+            // FNV-1a (64 bit) of the name's bytes: stable across platforms and releases, unlike
+            // std's randomly keyed hasher.
+            use std::hash::Hasher;
+            let mut h = fnv::FnvHasher::default();
+            h.write(other.as_bytes());
+            1000 + (h.finish() % 9000) as u32
         }
     }
 }
@@ -728,6 +727,16 @@ mod tests {
         assert_eq!(a, synthetic_location_id("my_junction"));
         assert!((1000..10000).contains(&a));
         assert_ne!(a, synthetic_location_id("my_junction2"));
+        // FNV-1a₆₄ of the bytes, pinned: 0xcbf29ce484222325 is the hash of no bytes, and
+        // "a" hashes to 0xaf63dc4c8601ec8c (the FNV reference values).
+        assert_eq!(
+            synthetic_location_id(""),
+            1000 + (0xcbf2_9ce4_8422_2325u64 % 9000) as u32
+        );
+        assert_eq!(
+            synthetic_location_id("a"),
+            1000 + (0xaf63_dc4c_8601_ec8cu64 % 9000) as u32
+        );
     }
 
     #[test]

@@ -6,6 +6,7 @@ use grit_sumo::eval::{
     write_predictions_csv, write_timing_csv, EvalError, SamplePosterior, PROB_FLOOR,
 };
 use grit_sumo::scenario::GoalType;
+use rand::{RngExt, SeedableRng};
 use std::path::PathBuf;
 
 /// The goal type these tests give goal `g`.
@@ -241,21 +242,9 @@ fn timing_statistics() {
     assert!(timing_stats(&[1.0, -1.0]).is_none());
 }
 
-/// A deterministic pseudo-random stream in [0, 1).
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 /// Posteriors of a recogniser that sharpens with the fraction observed, and of a prior-only one.
 fn synthetic_methods() -> (Vec<SamplePosterior>, Vec<SamplePosterior>) {
-    let mut rng = Lcg(7);
+    let mut rng = rand_xoshiro::SplitMix64::seed_from_u64(7);
     let (mut grit, mut prior) = (Vec::new(), Vec::new());
     for agent in 0..80u32 {
         let n_goals = 2 + (agent % 3) as usize;
@@ -263,8 +252,8 @@ fn synthetic_methods() -> (Vec<SamplePosterior>, Vec<SamplePosterior>) {
         for k in 0..=10usize {
             let f = k as f64 / 10.0;
             let goals: Vec<usize> = (0..n_goals).collect();
-            let mut w: Vec<f64> = (0..n_goals).map(|_| 0.2 + rng.next()).collect();
-            w[true_goal] += 3.0 * f * f + 0.4 * rng.next();
+            let mut w: Vec<f64> = (0..n_goals).map(|_| 0.2 + rng.random::<f64>()).collect();
+            w[true_goal] += 3.0 * f * f + 0.4 * rng.random::<f64>();
             let sum: f64 = w.iter().sum();
             let probs: Vec<f64> = w.iter().map(|x| x / sum).collect();
             let base = SamplePosterior {
