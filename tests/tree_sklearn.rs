@@ -326,6 +326,51 @@ fn pruning_path_matches_sklearn() {
 }
 
 #[test]
+fn pruning_ties_go_to_the_lowest_node_index_as_numpy_argmin() {
+    use grit_sumo::tree::cart::{CartNode, CartSplit, CartTree};
+    use grit_sumo::tree::prune::{prune, pruned_leaves, pruning_path};
+    // Root 0 over branches A = 1 (leaves 2, 3) and B = 4 (leaves 5, 6); weights 8, 4 and 2,
+    // pure leaves. R(A) = R(B) = 4 · 0.25 / 8 = 1/8, so A and B have effective alpha 1/8, and
+    // R(root) = 0.375 gives the root (0.375 − 0) / 3 = 1/8 too: a three-way tie, in dyadic
+    // numbers so it is exact. sklearn's argmin takes the root, the first index: one step.
+    // Taking the last (B, then A, then the root) would give three.
+    let node = |split: Option<(usize, usize)>, w: f64, impurity: f64| CartNode {
+        split: split.map(|(left, right)| CartSplit {
+            feature: 0,
+            threshold: 0.5,
+            left,
+            right,
+        }),
+        n_node_samples: w as usize,
+        weighted_n_node_samples: w,
+        impurity,
+        class_weight_sums: [w / 2.0, w / 2.0],
+        depth: 0,
+    };
+    let tree = CartTree {
+        nodes: vec![
+            node(Some((1, 4)), 8.0, 0.375),
+            node(Some((2, 3)), 4.0, 0.25),
+            node(None, 2.0, 0.0),
+            node(None, 2.0, 0.0),
+            node(Some((5, 6)), 4.0, 0.25),
+            node(None, 2.0, 0.0),
+            node(None, 2.0, 0.0),
+        ],
+        n_features: 1,
+    };
+    assert_eq!(pruning_path(&tree), vec![0.125]);
+    let (leaves, alphas) = pruned_leaves(&tree, 0.125);
+    assert_eq!(alphas, vec![0.125]);
+    assert_eq!(leaves, vec![true, false, false, false, false, false, false]);
+    assert_eq!(prune(&tree, 0.125).nodes.len(), 1);
+    // Just below the tie nothing is pruned.
+    let below = 0.125f64.next_down();
+    assert_eq!(pruned_leaves(&tree, below).1, Vec::<f64>::new());
+    assert_eq!(prune(&tree, below), tree);
+}
+
+#[test]
 fn grit_likelihoods_from_sklearn_arrays_match_ours() {
     // GRIT's conversion of an sklearn tree (reference `Node.from_sklearn`): split `x > t`, true
     // child = `children_right`; node values recomputed by routing the training rows in f64.

@@ -9,7 +9,7 @@ use grit_sumo::tree::likelihood::node_likelihood;
 use grit_sumo::tree::synth::{goals_with_types, synthetic_rows};
 use grit_sumo::tree::train::{fit_pairs, PairFit};
 use grit_sumo::tree::{
-    data_hash, default_hyper, train_model, FeatureOrder, GritModel, HyperParams, TreeError,
+    data_hash, default_hyper, train_model, FeatureOrder, GritModel, HyperParams, Tree, TreeError,
 };
 
 fn goals() -> Vec<Goal> {
@@ -350,6 +350,10 @@ fn invalid_model_files_are_refused_with_the_file_named() {
             Box::new(|v| v["trees"][0]["tree"]["nodes"][1]["likelihood"] = 1.0.into()),
         ),
         (
+            "node 1: likelihood 0 is not in (0, 1)",
+            Box::new(|v| v["trees"][0]["tree"]["nodes"][1]["likelihood"] = 0.0.into()),
+        ),
+        (
             "feature index",
             Box::new(|v| v["trees"][0]["tree"]["nodes"][0]["split"]["feature"] = 9.into()),
         ),
@@ -379,6 +383,14 @@ fn invalid_model_files_are_refused_with_the_file_named() {
         ),
         // Hyper-parameters no training takes (they were accepted).
         (
+            "hyper: invalid hyper-parameter: alpha must be positive and finite, got 0",
+            Box::new(|v| v["hyper"]["alpha"] = 0.0.into()),
+        ),
+        (
+            "hyper: invalid hyper-parameter: alpha must be positive and finite, got -2",
+            Box::new(|v| v["hyper"]["alpha"] = (-2.0).into()),
+        ),
+        (
             "hyper: invalid hyper-parameter: ccp_alpha must be non-negative and finite, got -1",
             Box::new(|v| v["hyper"]["ccp_alpha"] = (-1.0).into()),
         ),
@@ -406,6 +418,18 @@ fn invalid_model_files_are_refused_with_the_file_named() {
         assert!(msg.contains(&p.display().to_string()), "{msg}");
         assert!(msg.contains(expect), "expected '{expect}' in: {msg}");
     }
+    // A pure node (every sample of it of the goal) is valid; one goal sample more is not.
+    let n = m.trees[0].tree.nodes[1].n_samples;
+    let (_d, p) = write_edited(&m, |v| v["trees"][0]["tree"]["nodes"][1]["n_goal"] = n.into());
+    assert_eq!(GritModel::load(&p).unwrap().trees[0].tree.nodes[1].n_goal, n);
+    let (_d, p) = write_edited(&m, |v| {
+        v["trees"][0]["tree"]["nodes"][1]["n_goal"] = (n + 1).into()
+    });
+    let msg = GritModel::load(&p).unwrap_err().to_string();
+    assert!(
+        msg.contains(&format!("node 1: n_goal {} > n_samples {n}", n + 1)),
+        "{msg}"
+    );
     let missing = tmp().path().join("absent.json");
     let e = GritModel::load(&missing).unwrap_err();
     assert!(e.to_string().contains("absent.json"));
@@ -607,6 +631,78 @@ fn grit_tree_routes_training_rows_by_x_greater_than_t() {
     assert!((r.nodes[1].likelihood - 5.0 / 8.0).abs() < 1e-15);
     assert!((r.nodes[2].likelihood - 5.0 / 11.0).abs() < 1e-15);
     assert_eq!(r, grit_tree(&cart, &x, &y, 2.0));
+    // Inference routes as training did: on the threshold to the false child, above it to the
+    // true one, and one split is depth 1.
+    let mut at = [0.0; 9];
+    at[1] = 0.5;
+    assert_eq!((t.leaf(&at), t.likelihood(&at)), (1, t.nodes[1].likelihood));
+    at[1] = 0.5f64.next_up();
+    assert_eq!((t.leaf(&at), t.likelihood(&at)), (2, t.nodes[2].likelihood));
+    assert_eq!(t.depth(), 1);
+}
+
+#[test]
+fn a_ccp_alpha_of_zero_prunes_nothing_not_even_a_split_without_gain() {
+    // one_split_cart's impurities are all 0, so its split has effective alpha 0: minimal
+    // cost-complexity pruning at 0 would remove it, but ccp_alpha = 0 means no pruning, as in
+    // sklearn. Any positive ccp_alpha prunes it.
+    let (cart, x, y) = one_split_cart();
+    let fit = PairFit {
+        goal: 0,
+        goal_type: GoalType::TurnLeft,
+        x,
+        y,
+        cart: Some(cart),
+    };
+    assert_eq!(fit.grit_tree(0.0, 1.0).nodes.len(), 3);
+    assert_eq!(fit.grit_tree(1e-12, 1.0).nodes.len(), 1);
+    // Without a CART tree (empty or one-sided data) the tree is the constant 0.5 with the
+    // pair's counts.
+    let constant = PairFit { cart: None, ..fit }.grit_tree(0.0, 1.0);
+    assert_eq!(constant, Tree::constant(0.5, 4, 1));
+}
+
+#[test]
+fn depth_counts_the_edges_of_the_longest_root_to_leaf_path() {
+    use grit_sumo::tree::{Node, Split};
+    let split = |feature, true_child, false_child| Node {
+        split: Some(Split {
+            feature,
+            threshold: 0.0,
+            true_child,
+            false_child,
+        }),
+        ..Tree::constant(0.5, 4, 2).nodes[0].clone()
+    };
+    let leaf = || Tree::constant(0.5, 1, 1).nodes[0].clone();
+    assert_eq!(Tree::constant(0.5, 1, 0).depth(), 0);
+    // 0 → (1 leaf, 2 → (3 → (4, 5), 6)): the longest path 0-2-3-4 has three edges, on the
+    // false side of the root and the true side of node 2.
+    let t = Tree {
+        nodes: vec![
+            split(0, 1, 2),
+            leaf(),
+            split(1, 3, 6),
+            split(2, 4, 5),
+            leaf(),
+            leaf(),
+            leaf(),
+        ],
+    };
+    assert_eq!(t.depth(), 3);
+    // The same tree mirrored: the deep branch on the root's true side.
+    let m = Tree {
+        nodes: vec![
+            split(0, 2, 1),
+            leaf(),
+            split(1, 6, 3),
+            split(2, 5, 4),
+            leaf(),
+            leaf(),
+            leaf(),
+        ],
+    };
+    assert_eq!(m.depth(), 3);
 }
 
 #[test]
@@ -638,4 +734,14 @@ fn priors_count_vehicles_per_episode() {
     let p = grit_sumo::tree::likelihood::priors(&goals, &rows, 1.0);
     let v: Vec<f64> = p.iter().map(|p| p.prior).collect();
     assert_eq!(v, vec![3.0 / 5.0, 2.0 / 5.0]);
+    // A model's prior lookup: by goal and type together, 0 for a pair not configured.
+    let m = GritModel {
+        priors: p,
+        ..train_model("s", &goals, &rows, default_hyper(), FeatureOrder::Deterministic).unwrap()
+    };
+    assert_eq!(m.prior(0, GoalType::TurnLeft), 3.0 / 5.0);
+    assert_eq!(m.prior(1, GoalType::TurnRight), 2.0 / 5.0);
+    assert_eq!(m.prior(0, GoalType::TurnRight), 0.0);
+    assert_eq!(m.prior(1, GoalType::TurnLeft), 0.0);
+    assert_eq!(m.prior(2, GoalType::TurnLeft), 0.0);
 }

@@ -44,10 +44,7 @@ impl GritModel {
                 self.feature_names, FEATURE_NAMES
             )));
         }
-        if !(self.hyper.alpha.is_finite() && self.hyper.alpha > 0.0) {
-            return Err(bad(format!("alpha {} is not positive", self.hyper.alpha)));
-        }
-        // The other hyper-parameters as training takes them ([`super::train::check_hyper`]; a
+        // The hyper-parameters as training takes them ([`super::train::check_hyper`]; a
         // trained model cannot have others).
         super::train::check_hyper(&self.hyper).map_err(|e| bad(format!("hyper: {e}")))?;
         let mut seen = std::collections::BTreeSet::new();
