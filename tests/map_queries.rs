@@ -401,8 +401,9 @@ fn index_of_a_huge_map_keeps_its_cell_count_bounded() {
     ];
     let map = finish(MapSource::SumoNet, lanes);
     let index = LaneIndex::new(&map, 3.0, DEFAULT_CELL);
+    // About MAX_CELLS cells: larger cells than asked for, but not fewer cells than needed.
     assert!(
-        index.num_cells() <= MAX_CELLS + MAX_CELLS / 50,
+        (MAX_CELLS / 2..=MAX_CELLS + MAX_CELLS / 50).contains(&index.num_cells()),
         "{}",
         index.num_cells()
     );
@@ -413,6 +414,45 @@ fn index_of_a_huge_map_keeps_its_cell_count_bounded() {
         );
     }
     assert!(index.lanes_near(&Point::new(20_000.0, 20_000.0)).is_empty());
+    // A coordinate that is not a number finds nothing, whichever it is. NaN would truncate
+    // to the grid's first column or row, where (0, 0) finds the near lane.
+    assert!(index.lanes_near(&Point::new(0.0, 0.0)).contains(&0));
+    for p in [
+        Point::new(f64::NAN, 0.0),
+        Point::new(0.0, f64::NAN),
+        Point::new(f64::NAN, f64::NAN),
+        Point::new(f64::NEG_INFINITY, 0.0),
+        Point::new(0.0, f64::INFINITY),
+    ] {
+        assert!(index.lanes_near(&p).is_empty(), "{p:?}");
+    }
+    // The grid starts the query radius plus half the lane width before the near lane's
+    // outline: on that edge a point is in the first cell, and just before it (in x or in y)
+    // outside.
+    let near = &map.lanes[0];
+    let outline = || {
+        near.centreline
+            .points
+            .iter()
+            .chain(&near.left_border)
+            .chain(&near.right_border)
+    };
+    let pad = 3.0 + 0.5 * W;
+    let edge_x = outline().map(|p| p.x).fold(f64::INFINITY, f64::min) - pad;
+    let edge_y = outline().map(|p| p.y).fold(f64::INFINITY, f64::min) - pad;
+    assert!(index.lanes_near(&Point::new(edge_x, 0.0)).contains(&0));
+    assert!(index.lanes_near(&Point::new(0.0, edge_y)).contains(&0));
+    for p in [
+        Point::new(edge_x.next_down(), 0.0),
+        Point::new(0.0, edge_y.next_down()),
+        Point::new(-1e6, 0.0),
+        Point::new(0.0, -1e6),
+        // Past the far side in one coordinate only.
+        Point::new(1e6, 40_000.0),
+        Point::new(40_000.0, 1e6),
+    ] {
+        assert!(index.lanes_near(&p).is_empty(), "{p:?}");
+    }
 }
 
 #[test]

@@ -999,6 +999,26 @@ fn problems_are_found() {
     assert!(check_lanes(&with_walkway)
         .iter()
         .any(|p| p.lane_name == "w" && p.kind == ProblemKind::Disconnected));
+    // The first index past the end dangles too (and reachability does not follow it).
+    let mut past_end = lanes.clone();
+    past_end[3].successors = vec![5];
+    let problems = check_lanes(&past_end);
+    assert!(
+        problems.iter().any(|p| p.lane_name == "d"
+            && p.kind == ProblemKind::Dangling
+            && p.message == "successor index 5 is not a lane"),
+        "{problems:?}"
+    );
+    // A centreline of exactly ZERO_LENGTH (1 mm) is long enough; just under it is not.
+    let length = |len: f64| {
+        let l = mk("s", &[(0.0, 30.0), (len, 30.0)], vec![], vec![]);
+        assert_eq!(l.length(), len);
+        check_lanes(&[l])
+            .iter()
+            .any(|p| p.kind == ProblemKind::ZeroLength)
+    };
+    assert!(!length(grit_sumo::map::check::ZERO_LENGTH));
+    assert!(length(grit_sumo::map::check::ZERO_LENGTH.next_down()));
     // LaneMap::new refuses the dangling reference, naming the lane.
     let err = LaneMap::new(
         grit_sumo::map::MapSource::SumoNet,

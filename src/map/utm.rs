@@ -90,11 +90,8 @@ fn zone(zone: u8, north: bool) -> Result<&'static Zone, UtmError> {
 /// zones 31X/33X/35X/37X), as GeographicLib's `UTMUPS::StandardZone` gives it for UTM
 /// latitudes (Lanelet2's `UtmProjector` takes its zone from there).
 pub fn standard_zone(lat: f64, lon: f64) -> Result<u8, UtmError> {
-    if !lat.is_finite()
-        || !lon.is_finite()
-        || !(-80.0..=84.0).contains(&lat)
-        || !(-180.0..=180.0).contains(&lon)
-    {
+    // NaN and the infinities are in neither range.
+    if !(-80.0..=84.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
         return Err(UtmError::OutOfDomain { lat, lon });
     }
     // Longitude reduced to [-180, 180).
@@ -125,11 +122,8 @@ pub fn standard_zone(lat: f64, lon: f64) -> Result<u8, UtmError> {
 /// lie outside the zone: Lanelet2 projects a whole map in its origin's zone.
 pub fn forward(lat: f64, lon: f64, zone_number: u8, north: bool) -> Result<(f64, f64), UtmError> {
     let z = zone(zone_number, north)?;
-    if !lat.is_finite()
-        || !lon.is_finite()
-        || !(-80.0..=84.0).contains(&lat)
-        || !(-180.0..=180.0).contains(&lon)
-    {
+    // NaN and the infinities are in neither range.
+    if !(-80.0..=84.0).contains(&lat) || !(-180.0..=180.0).contains(&lon) {
         return Err(UtmError::OutOfDomain { lat, lon });
     }
     let mut p = (lon.to_radians(), lat.to_radians(), 0.0);
@@ -215,6 +209,23 @@ mod tests {
     }
 
     #[test]
+    fn every_zone_and_hemisphere_has_its_own_projection() {
+        // In one process, so the cache is shared: each (zone, hemisphere) puts its central
+        // meridian at the false easting and the equator at its false northing.
+        for zone in 1..=60u8 {
+            let meridian = -183.0 + 6.0 * f64::from(zone);
+            for north in [false, true] {
+                let (x, y) = forward(0.0, meridian, zone, north).unwrap();
+                let false_northing = if north { 0.0 } else { 10_000_000.0 };
+                assert!(
+                    (x - 500_000.0).abs() < 1e-6 && (y - false_northing).abs() < 1e-6,
+                    "zone {zone} north {north}: ({x}, {y})"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn round_trip_is_tight() {
         for &(lat, lon) in &[(50.78, 6.07), (-33.9, 151.2), (70.0, 20.0), (0.5, 2.0)] {
             let z = standard_zone(lat, lon).unwrap();
@@ -235,8 +246,23 @@ mod tests {
         assert_eq!(standard_zone(78.0, 15.0).unwrap(), 33); // Svalbard
         assert_eq!(standard_zone(0.0, -180.0).unwrap(), 1);
         assert_eq!(standard_zone(0.0, 179.9).unwrap(), 60);
+        // 180° is −180°, as GeographicLib reduces it: zone 1, not 61 or 60.
+        assert_eq!(standard_zone(0.0, 180.0).unwrap(), 1);
         assert!(standard_zone(85.0, 0.0).is_err());
         assert!(standard_zone(f64::NAN, 0.0).is_err());
+        assert!(standard_zone(0.0, f64::INFINITY).is_err());
+        assert!(standard_zone(-80.0, 180.0).is_ok() && standard_zone(-80.1, 0.0).is_err());
+        for (lat, lon) in [
+            (f64::NAN, 9.0),
+            (50.0, f64::NAN),
+            (f64::INFINITY, 9.0),
+            (50.0, 180.5),
+        ] {
+            assert!(
+                matches!(forward(lat, lon, 32, true), Err(UtmError::OutOfDomain { .. })),
+                "{lat} {lon}"
+            );
+        }
         assert!(forward(10.0, 10.0, 0, true).is_err());
     }
 
