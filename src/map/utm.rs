@@ -244,6 +244,29 @@ mod tests {
         assert_eq!(standard_zone(60.0, 5.0).unwrap(), 32); // Norway
         assert_eq!(standard_zone(60.0, 2.0).unwrap(), 31);
         assert_eq!(standard_zone(78.0, 15.0).unwrap(), 33); // Svalbard
+                                                            // Svalbard's zone edges at 9°, 21°, 33° and 42° east, each on its eastern side.
+        for (lon, zone) in [
+            (0.0, 31),
+            (8.999, 31),
+            (9.0, 33),
+            (20.999, 33),
+            (21.0, 35),
+            (32.999, 35),
+            (33.0, 37),
+            (41.999, 37),
+            (42.0, 38),
+        ] {
+            assert_eq!(standard_zone(78.0, lon).unwrap(), zone, "78°N {lon}°E");
+        }
+        // Band X starts at 72°N, band V (Norway) covers 56..64°N from 3°E.
+        assert_eq!(standard_zone(71.999, 15.0).unwrap(), 33);
+        assert_eq!(standard_zone(72.0, 10.0).unwrap(), 33);
+        assert_eq!(standard_zone(71.999, 10.0).unwrap(), 32);
+        assert_eq!(standard_zone(56.0, 3.0).unwrap(), 32);
+        assert_eq!(standard_zone(56.0, 2.999).unwrap(), 31);
+        assert_eq!(standard_zone(55.999, 3.0).unwrap(), 31);
+        assert_eq!(standard_zone(63.999, 3.0).unwrap(), 32);
+        assert_eq!(standard_zone(64.0, 3.0).unwrap(), 31);
         assert_eq!(standard_zone(0.0, -180.0).unwrap(), 1);
         assert_eq!(standard_zone(0.0, 179.9).unwrap(), 60);
         // 180° is −180°, as GeographicLib reduces it: zone 1, not 61 or 60.
