@@ -745,3 +745,62 @@ fn priors_count_vehicles_per_episode() {
     assert_eq!(m.prior(1, GoalType::TurnLeft), 0.0);
     assert_eq!(m.prior(2, GoalType::TurnLeft), 0.0);
 }
+
+#[test]
+fn the_synthetic_generator_keeps_its_documented_shape() {
+    let goals = goals();
+    let rows = synthetic_rows(&goals, 30, 4, 21);
+    assert_eq!(rows, synthetic_rows(&goals, 30, 4, 21));
+    assert_ne!(rows, synthetic_rows(&goals, 30, 4, 22));
+    assert_ne!(rows, synthetic_rows(&goals, 30, 5, 21));
+    assert!(synthetic_rows(&goals[..1], 30, 4, 21).is_empty());
+    let mut agents: Vec<u32> = rows.iter().map(|r| r.agent_id).collect();
+    agents.dedup();
+    assert_eq!(agents, (1..=30).collect::<Vec<u32>>());
+    for a in 1..=30u32 {
+        let mine: Vec<&Row> = rows.iter().filter(|r| r.agent_id == a).collect();
+        let mut fracs: Vec<f64> = mine.iter().map(|r| r.fraction_observed).collect();
+        fracs.dedup();
+        let want: Vec<f64> = (0..=10).map(|k| k as f64 / 10.0).collect();
+        assert_eq!(fracs, want, "vehicle {a}");
+        let at0: Vec<&&Row> = mine.iter().filter(|r| r.fraction_observed == 0.0).collect();
+        assert!(at0.len() >= 2, "vehicle {a}: {} goals at fraction 0", at0.len());
+        let t = mine[0].true_goal;
+        assert!(at0.iter().any(|r| r.possible_goal == t), "vehicle {a}");
+        for r in &mine {
+            assert_eq!((r.true_goal, r.episode), (t, 4));
+            assert_eq!(r.initial_frame_id, 100 * a);
+            assert!(goals[r.possible_goal].types.contains(&r.goal_type), "{r:?}");
+            assert!(goals[t].types.contains(&r.true_goal_type), "{r:?}");
+            assert!(r.features[1] == 0.0 || r.features[1] == 1.0, "{r:?}");
+            assert!(r.features.iter().all(|v| v.is_finite()), "{r:?}");
+            assert!(r.features[0] >= 0.0 && r.features[2] >= 0.0, "{r:?}");
+        }
+        // The true goal's row is there at every sample.
+        for f in &want {
+            assert!(mine
+                .iter()
+                .any(|r| r.fraction_observed == *f && r.possible_goal == t));
+        }
+    }
+    // Late in the trajectory some wrong goals drop out.
+    assert!((1..=30u32).any(|a| {
+        let n = |f: f64| {
+            rows.iter()
+                .filter(|r| r.agent_id == a && r.fraction_observed == f)
+                .count()
+        };
+        n(1.0) < n(0.0)
+    }));
+    // Both sides of the front-vehicle and oncoming defaults occur.
+    assert!(rows
+        .iter()
+        .any(|r| r.features[5] == 100.0 && r.features[6] == 20.0));
+    assert!(rows.iter().any(|r| r.features[5] != 100.0));
+    assert!(rows
+        .iter()
+        .any(|r| r.goal_type == GoalType::TurnLeft && r.features[7] != 100.0));
+    assert!(rows
+        .iter()
+        .all(|r| r.goal_type == GoalType::TurnLeft || r.features[7] == 100.0));
+}
