@@ -328,6 +328,18 @@ fn same_seed_same_trajectories_different_seed_different() {
         };
         let s = run_simulation(&r, |_, _| {}).unwrap();
         assert!(s.vehicle_states > 0);
+        // 120 s of 0.04 s steps from time 0; the rate is steps over wall time.
+        assert_eq!(s.steps, 3000);
+        assert!((s.simulated_s - 120.0).abs() < 1e-9, "{}", s.simulated_s);
+        assert!(
+            (s.steps_per_s * s.wall_s.max(1e-9) - 3000.0).abs() < 1e-6,
+            "{} steps/s over {} s",
+            s.steps_per_s,
+            s.wall_s
+        );
+        let text = std::fs::read_to_string(&out).unwrap();
+        assert_eq!(s.vehicle_states as usize, text.lines().count() - 1);
+        assert!(s.inserted >= s.arrived && s.arrived > 0, "{s:?}");
         std::fs::read(out).unwrap()
     };
     let a = run(5, "a.csv");
@@ -336,4 +348,33 @@ fn same_seed_same_trajectories_different_seed_different() {
     assert!(a.len() > 10_000);
     assert!(a == b, "same seed must give byte-identical trajectories");
     assert!(a != c, "a different seed must give different trajectories");
+}
+
+#[test]
+fn a_run_s_times_are_checked_before_sumo_starts() {
+    let run = |end: f64, step_length: Option<f64>| SimRun {
+        net: data("tjunction.net.xml"),
+        routes: vec![],
+        seed: 1,
+        end,
+        step_length,
+        trajectories: None,
+        extra_args: vec![],
+    };
+    assert!(run(grit_sumo::sumo::MAX_SIM_SECONDS, None).check().is_ok());
+    assert!(run(0.04, None).check().is_ok());
+    assert!(run(0.001, Some(0.001)).check().is_ok());
+    for (end, dt) in [
+        (grit_sumo::sumo::MAX_SIM_SECONDS + 1.0, None),
+        (f64::INFINITY, None),
+        (f64::NAN, None),
+        (0.039, None),
+        (1.0, Some(0.0009)),
+        (1.0, Some(f64::NAN)),
+    ] {
+        match run(end, dt).check() {
+            Err(SumoError::Config(m)) => assert!(m.contains(" s"), "{m}"),
+            other => panic!("end {end} step {dt:?}: {other:?}"),
+        }
+    }
 }

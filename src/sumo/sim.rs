@@ -858,5 +858,98 @@ mod tests {
             Err(SumoError::Config(m)) => assert!(m.contains("/nonexistent/x.net.xml"), "{m}"),
             other => panic!("{other:?}"),
         }
+        // Times: the step length positive and finite, begin finite, end finite and after begin.
+        let net = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/sumo/tjunction.net.xml");
+        let ok = SimConfig::new(net).begin(2.0).end(2.04);
+        assert!(ok.validate().is_ok());
+        for bad in [
+            SimConfig::new(net).end(f64::INFINITY),
+            SimConfig::new(net).end(f64::NAN),
+            SimConfig::new(net).begin(2.0).end(2.0),
+            SimConfig::new(net).begin(f64::NEG_INFINITY),
+            SimConfig::new(net).step_length(0.0),
+            SimConfig::new(net).step_length(f64::INFINITY),
+        ] {
+            assert!(matches!(bad.validate(), Err(SumoError::Config(_))), "{bad:?}");
+        }
+    }
+
+    fn raw() -> ffi::GritVehicleRaw {
+        ffi::GritVehicleRaw {
+            id: 1,
+            lane: 2,
+            edge: 3,
+            vtype: 4,
+            vclass: 5,
+            lane_index: 1,
+            x: 10.0,
+            y: 20.0,
+            angle: 90.0,
+            speed: 5.0,
+            accel: 0.5,
+            lat_speed: 0.0,
+            lane_pos: 12.0,
+            lat_pos: -0.25,
+            length: 4.0,
+            width: 1.8,
+        }
+    }
+
+    #[test]
+    fn raw_states_become_centre_positions_and_sumo_s_invalid_value_none() {
+        // Heading east, 4 m long: the centre is 2 m behind the front bumper.
+        let v = VehicleState::from_raw(&raw()).unwrap();
+        assert!((v.x - 8.0).abs() < 1e-12 && (v.y - 20.0).abs() < 1e-12, "{v:?}");
+        assert_eq!((v.front_x, v.front_y), (10.0, 20.0));
+        assert_eq!(
+            (v.lane, v.lane_index, v.edge),
+            (Some(Sym(2)), Some(1), Some(Sym(3)))
+        );
+        assert_eq!((v.lane_pos, v.lat_offset), (Some(12.0), Some(-0.25)));
+        // SUMO's INVALID_DOUBLE_VALUE is −2^30 (−1073741824): such a position drops the vehicle,
+        // such a lane position is None; +2^30 is a valid (if far) value.
+        assert_eq!(INVALID, -1_073_741_824.0);
+        for (x, y) in [
+            (INVALID, 0.0),
+            (0.0, INVALID),
+            (f64::NAN, 0.0),
+            (0.0, f64::INFINITY),
+        ] {
+            assert!(VehicleState::from_raw(&ffi::GritVehicleRaw { x, y, ..raw() }).is_none());
+        }
+        let far = VehicleState::from_raw(&ffi::GritVehicleRaw {
+            x: 1_073_741_824.0,
+            lane_pos: INVALID,
+            lat_pos: f64::NAN,
+            ..raw()
+        })
+        .unwrap();
+        assert_eq!((far.lane_pos, far.lat_offset), (None, None));
+        assert_eq!(
+            VehicleState::from_raw(&ffi::GritVehicleRaw {
+                lane_pos: -INVALID,
+                ..raw()
+            })
+            .unwrap()
+            .lane_pos,
+            Some(-INVALID)
+        );
+        // Off any lane (moveToXY free placement): no lane fields.
+        let off = VehicleState::from_raw(&ffi::GritVehicleRaw {
+            lane: 0,
+            edge: 0,
+            ..raw()
+        })
+        .unwrap();
+        assert_eq!(
+            (off.lane, off.lane_index, off.lane_pos, off.lat_offset, off.edge),
+            (None, None, None, None, None)
+        );
+        let no_index = VehicleState::from_raw(&ffi::GritVehicleRaw {
+            lane_index: -1_073_741_824,
+            ..raw()
+        })
+        .unwrap();
+        assert_eq!(no_index.lane_index, None);
     }
 }
