@@ -29,6 +29,7 @@ fn start_step_close_and_restart() {
     let _g = test_lock();
     let mut sim = Simulation::start(&tjunction().end(40.0)).expect("start");
     assert!(Simulation::is_running());
+    assert_eq!(sim.end_time(), Some(40.0));
     assert_eq!(sim.time().unwrap(), 0.0);
     assert!((sim.delta_t().unwrap() - 0.04).abs() < 1e-12);
     let mut steps = 0;
@@ -45,6 +46,7 @@ fn start_step_close_and_restart() {
     assert!(!Simulation::is_running());
     // A second simulation after close starts from scratch.
     let mut sim = Simulation::start(&tjunction()).expect("restart");
+    assert_eq!(sim.end_time(), None);
     assert_eq!(sim.time().unwrap(), 0.0);
     sim.step().unwrap();
     assert!((sim.time().unwrap() - 0.04).abs() < 1e-9);
@@ -377,4 +379,33 @@ fn a_run_s_times_are_checked_before_sumo_starts() {
             other => panic!("end {end} step {dt:?}: {other:?}"),
         }
     }
+}
+
+#[test]
+fn without_an_end_time_a_run_ends_when_no_vehicle_is_left() {
+    let _g = test_lock();
+    let dir = tempfile::tempdir().unwrap();
+    let routes = dir.path().join("one.rou.xml");
+    std::fs::write(
+        &routes,
+        r#"<routes><route id="r" edges="W2C C2E"/><vehicle id="v" route="r" depart="2" departSpeed="max"/></routes>"#,
+    )
+    .unwrap();
+    let mut sim = Simulation::start(&SimConfig::new(data("tjunction.net.xml")).route_file(&routes)).unwrap();
+    assert_eq!(sim.end_time(), None);
+    // Waiting to be inserted counts: the run has not ended before the departure.
+    assert_eq!(sim.min_expected().unwrap(), 1);
+    assert!(!sim.reached_end().unwrap());
+    let (mut steps, mut seen) = (0u32, false);
+    while !sim.reached_end().unwrap() {
+        sim.step().unwrap();
+        steps += 1;
+        seen |= sim.vehicle_count().unwrap() == 1;
+        assert!(steps < 10_000, "the vehicle never left");
+    }
+    assert!(seen);
+    assert_eq!(sim.min_expected().unwrap(), 0);
+    assert_eq!(sim.counters().unwrap().arrived, 1);
+    // It departed at 2 s and drove two edges: the run ended well after its departure.
+    assert!(sim.time().unwrap() > 5.0, "{}", sim.time().unwrap());
 }
