@@ -409,3 +409,54 @@ fn without_an_end_time_a_run_ends_when_no_vehicle_is_left() {
     // It departed at 2 s and drove two edges: the run ended well after its departure.
     assert!(sim.time().unwrap() > 5.0, "{}", sim.time().unwrap());
 }
+
+#[test]
+fn departures_arrivals_and_teleports_are_listed_by_step() {
+    let _g = test_lock();
+    let dir = tempfile::tempdir().unwrap();
+    let routes = dir.path().join("stuck.rou.xml");
+    // "a" stops for 100 s on the single-lane W2C; "b" behind it waits and, with teleporting
+    // after 3 s of waiting, jumps ahead; "c" drives the other way. (SUMO wants vehicles sorted
+    // by departure.)
+    std::fs::write(
+        &routes,
+        r#"<routes><route id="we" edges="W2C C2E"/><route id="ew" edges="E2C C2W"/>
+<vehicle id="a" route="we" depart="0"><stop lane="W2C_0" endPos="60" duration="100"/></vehicle>
+<vehicle id="c" route="ew" depart="1" departSpeed="max"/>
+<vehicle id="b" route="we" depart="2"/></routes>"#,
+    )
+    .unwrap();
+    let config = SimConfig::new(data("tjunction.net.xml"))
+        .route_file(&routes)
+        .end(60.0)
+        .teleporting(true)
+        .args(["--time-to-teleport", "3"]);
+    let mut sim = Simulation::start(&config).unwrap();
+    let mut snap = Snapshot::default();
+    let (mut departed, mut arrived, mut teleported) = (Vec::new(), Vec::new(), Vec::new());
+    while !sim.reached_end().unwrap() {
+        sim.step().unwrap();
+        let t = sim.time().unwrap();
+        departed.extend(sim.departed_ids().unwrap().into_iter().map(|v| (v, t)));
+        arrived.extend(sim.arrived_ids().unwrap());
+        teleported.extend(sim.teleported_ids().unwrap());
+        sim.snapshot(&mut snap).unwrap();
+        let mut running = sim.vehicle_ids().unwrap();
+        let mut in_snap: Vec<String> = snap.vehicles.iter().map(|v| sim.name(v.id).to_string()).collect();
+        running.sort();
+        in_snap.sort();
+        assert_eq!(running, in_snap, "at {t}");
+        assert_eq!(snap.invalid, 0);
+    }
+    let names: Vec<&str> = departed.iter().map(|(v, _)| v.as_str()).collect();
+    assert_eq!(names, ["a", "c", "b"], "{departed:?}");
+    assert!(departed[1].1 > 1.0 && departed[1].1 < 1.1, "{departed:?}");
+    assert_eq!(teleported, ["b"]);
+    // "c" crossed and "b" was teleported past "a"; "a" is still stopped.
+    assert!(
+        arrived.contains(&"c".to_string()) && !arrived.contains(&"a".to_string()),
+        "{arrived:?}"
+    );
+    let c = sim.counters().unwrap();
+    assert_eq!((c.departed, c.arrived, c.teleports), (3, arrived.len() as u64, 1));
+}
