@@ -310,6 +310,22 @@ fn injected_vehicle_follows_poses() {
         Err(SumoError::Sumo(m)) => assert!(m.contains("nobody"), "{m}"),
         other => panic!("expected a SUMO error, got {other:?}"),
     }
+    // A pose that is not finite never reaches SUMO, whichever part it is.
+    for (x, y, h) in [
+        (f64::NAN, 148.4, 0.0),
+        (60.0, f64::INFINITY, 0.0),
+        (60.0, 148.4, f64::NAN),
+    ] {
+        match sim.move_to_pose("ego", x, y, h) {
+            Err(SumoError::Config(m)) => assert!(m.contains("ego") && m.contains("not finite"), "{m}"),
+            other => panic!("({x}, {y}, {h}): {other:?}"),
+        }
+    }
+    // An empty route is refused before SUMO sees it.
+    assert!(matches!(
+        sim.add_external_vehicle("ego2", &[], None),
+        Err(SumoError::Config(_))
+    ));
     eprintln!("injected vehicle: worst position error {worst:.2e} m");
 }
 
