@@ -476,3 +476,32 @@ fn departures_arrivals_and_teleports_are_listed_by_step() {
     let c = sim.counters().unwrap();
     assert_eq!((c.departed, c.arrived, c.teleports), (3, arrived.len() as u64, 1));
 }
+
+#[test]
+fn the_cpp_benchmark_loop_reads_what_the_rust_snapshot_reads() {
+    let _g = test_lock();
+    let steps = 500;
+    let mut sim = Simulation::start(&tjunction()).unwrap();
+    let (cpp_sum, cpp_n) = sim.bench_cpp_loop(steps).unwrap();
+    assert!((sim.time().unwrap() - 0.04 * steps as f64).abs() < 1e-9);
+    sim.close().unwrap();
+    // The same seed, stepped from Rust: the same vehicle states and the same checksum (centre
+    // position, heading, speed, acceleration, lateral speed and lane position summed).
+    let mut sim = Simulation::start(&tjunction()).unwrap();
+    let mut snap = Snapshot::default();
+    let (mut sum, mut n) = (0.0, 0u64);
+    for _ in 0..steps {
+        sim.step().unwrap();
+        sim.snapshot(&mut snap).unwrap();
+        for v in &snap.vehicles {
+            sum += v.x + v.y + v.heading + v.speed + v.accel + v.lat_speed + v.lane_pos.unwrap();
+        }
+        n += snap.vehicles.len() as u64;
+    }
+    assert!(n > 100, "{n} vehicle states");
+    assert_eq!(cpp_n, n);
+    assert!(
+        (cpp_sum - sum).abs() <= 1e-9 * sum.abs(),
+        "C++ {cpp_sum} vs Rust {sum}"
+    );
+}
