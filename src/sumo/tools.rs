@@ -12,7 +12,12 @@ use std::process::Command;
 /// The SUMO installation directory (`sumo/` with `bin/`): `SUMO_HOME` if set, else the one
 /// found at build time.
 pub fn sumo_home() -> Result<PathBuf, SumoError> {
-    if let Some(h) = std::env::var_os("SUMO_HOME").filter(|v| !v.is_empty()) {
+    home_from(std::env::var_os("SUMO_HOME"))
+}
+
+/// [`sumo_home`] given the value of `SUMO_HOME` (an empty value counts as unset).
+fn home_from(var: Option<std::ffi::OsString>) -> Result<PathBuf, SumoError> {
+    if let Some(h) = var.filter(|v| !v.is_empty()) {
         return Ok(PathBuf::from(h));
     }
     let built = env!("GRIT_SUMO_HOME");
@@ -142,6 +147,28 @@ pub fn check_net_up_to_date(config: &Path, net: &Path) -> Result<(), SumoError> 
                     committed: x.unwrap_or("<end of file>").to_string(),
                     generated: y.unwrap_or("<end of file>").to_string(),
                 })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sumo_home_is_the_variable_when_set_and_not_empty() {
+        assert_eq!(
+            home_from(Some("/opt/sumo".into())).unwrap(),
+            PathBuf::from("/opt/sumo")
+        );
+        // Empty or unset: the installation found at build time (or a message saying so).
+        let built = env!("GRIT_SUMO_HOME");
+        for var in [None, Some(std::ffi::OsString::new())] {
+            match home_from(var) {
+                Ok(p) => assert_eq!(p, PathBuf::from(built)),
+                Err(SumoError::Config(m)) => assert!(built.is_empty() && m.contains("SUMO_HOME"), "{m}"),
+                Err(e) => panic!("{e}"),
             }
         }
     }
