@@ -756,5 +756,32 @@ mod tests {
         assert!((segment_distance((0.0, 1.0), (-5.0, 0.0), (5.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((segment_distance((7.0, 0.0), (-5.0, 0.0), (5.0, 0.0)) - 2.0).abs() < 1e-12);
         assert_eq!(segment_distance((1.0, 1.0), (1.0, 1.0), (1.0, 1.0)), 0.0);
+        // A zero-length segment is its point.
+        assert!((segment_distance((4.0, 5.0), (1.0, 1.0), (1.0, 1.0)) - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn segment_distance_is_the_nearest_point_of_the_segment() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand_xoshiro::SplitMix64::seed_from_u64(5);
+        let mut r = || rng.random_range(-20.0..20.0);
+        for _ in 0..300 {
+            let (p, a, b) = ((r(), r()), (r(), r()), (r(), r()));
+            let n = 20_000;
+            let sampled = (0..=n)
+                .map(|k| {
+                    let s = k as f64 / n as f64;
+                    let (x, y) = (a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1));
+                    ((p.0 - x).powi(2) + (p.1 - y).powi(2)).sqrt()
+                })
+                .fold(f64::INFINITY, f64::min);
+            let d = segment_distance(p, a, b);
+            // The sampled minimum is at most half a sample step (≤ 57/20000/2 m) above the true one.
+            assert!(
+                d <= sampled + 1e-9 && sampled - d < 2e-3,
+                "{p:?} {a:?} {b:?}: {d} vs {sampled}"
+            );
+            assert!((segment_distance(p, b, a) - d).abs() < 1e-9);
+        }
     }
 }
