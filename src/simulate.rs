@@ -752,6 +752,17 @@ mod tests {
     fn rotation_and_segments() {
         let (x, y) = rotate(2.0, 1.0, std::f64::consts::FRAC_PI_2);
         assert!((x + 1.0).abs() < 1e-12 && (y - 2.0).abs() < 1e-12);
+        // Any angle: the length kept, the direction turned by the heading.
+        for h in [0.3, 2.0, -1.2, 3.1] {
+            let (x, y) = rotate(3.0, -1.5, h);
+            assert!((x.hypot(y) - 3.0f64.hypot(-1.5)).abs() < 1e-12);
+            let turned = y.atan2(x) - (-1.5f64).atan2(3.0);
+            assert!(
+                (turned - h).rem_euclid(std::f64::consts::TAU) < 1e-12
+                    || (turned - h).rem_euclid(std::f64::consts::TAU) > std::f64::consts::TAU - 1e-12,
+                "{h}: {turned}"
+            );
+        }
         // A segment passing 1 m from the point although both ends are 5 m away.
         assert!((segment_distance((0.0, 1.0), (-5.0, 0.0), (5.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((segment_distance((7.0, 0.0), (-5.0, 0.0), (5.0, 0.0)) - 2.0).abs() < 1e-12);
