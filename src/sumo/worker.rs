@@ -454,4 +454,19 @@ mod tests {
         }
         assert_eq!(*done.lock().unwrap(), vec![0, 1]);
     }
+
+    #[test]
+    fn a_failure_shows_its_error_then_the_indented_stderr_tail() {
+        let mut f = JobFailure {
+            error: "worker exited with status 3".into(),
+            exit_code: Some(3),
+            stderr_tail: "first\nsecond".into(),
+        };
+        assert_eq!(
+            f.to_string(),
+            "worker exited with status 3\n  stderr:\n    first\n    second"
+        );
+        f.stderr_tail.clear();
+        assert_eq!(f.to_string(), "worker exited with status 3");
+    }
 }
