@@ -469,4 +469,20 @@ mod tests {
         f.stderr_tail.clear();
         assert_eq!(f.to_string(), "worker exited with status 3");
     }
+
+    #[test]
+    fn the_last_result_line_and_the_exit_status_decide_a_job() {
+        let run = |script: &str| sh(script, 1).run_with(&[job()], &|_, _| {}).remove(0);
+        // Other output is ignored and the last result line counts.
+        let ok = run(r#"echo noise; echo 'GRIT-WORKER-RESULT {"ok":1}'; echo 'GRIT-WORKER-RESULT {"ok":2}'"#);
+        assert_eq!(ok.unwrap(), serde_json::json!(2));
+        // Success on stdout but a failing exit status is a failure.
+        let f = run(r#"echo 'GRIT-WORKER-RESULT {"ok":1}'; echo oops >&2; exit 3"#).unwrap_err();
+        assert!(f.error.contains("reported success but exited"), "{}", f.error);
+        assert_eq!((f.exit_code, f.stderr_tail.as_str()), (Some(3), "oops"));
+        let f = run(r#"echo 'GRIT-WORKER-RESULT {"err":"no such goal"}'; exit 1"#).unwrap_err();
+        assert_eq!((f.error.as_str(), f.exit_code), ("no such goal", Some(1)));
+        let f = run("echo 'GRIT-WORKER-RESULT {'").unwrap_err();
+        assert!(f.error.starts_with("malformed worker reply: "), "{}", f.error);
+    }
 }
