@@ -309,6 +309,21 @@ pub struct Snapshot {
     raw: Vec<ffi::GritVehicleRaw>,
 }
 
+impl Snapshot {
+    /// Refills `vehicles` from the first `count` raw states, counting those SUMO reported
+    /// without a valid position in `invalid`.
+    fn fill_from_raw(&mut self, count: usize) {
+        self.vehicles.clear();
+        self.invalid = 0;
+        for r in &self.raw[..count] {
+            match VehicleState::from_raw(r) {
+                Some(v) => self.vehicles.push(v),
+                None => self.invalid += 1,
+            }
+        }
+    }
+}
+
 fn opt(v: f64) -> Option<f64> {
     (v != INVALID && v.is_finite()).then_some(v)
 }
@@ -611,14 +626,7 @@ impl Simulation {
         self.sync_strings()?;
         // SUMO keeps time in whole milliseconds.
         snap.time = ((self.time()? - self.delta_t) * 1000.0).round() / 1000.0;
-        snap.vehicles.clear();
-        snap.invalid = 0;
-        for r in &snap.raw[..count] {
-            match VehicleState::from_raw(r) {
-                Some(v) => snap.vehicles.push(v),
-                None => snap.invalid += 1,
-            }
-        }
+        snap.fill_from_raw(count);
         Ok(())
     }
 
@@ -893,6 +901,28 @@ mod tests {
             length: 4.0,
             width: 1.8,
         }
+    }
+
+    #[test]
+    fn a_snapshot_counts_vehicles_without_a_valid_position_and_keeps_the_rest() {
+        let mut snap = Snapshot {
+            raw: vec![
+                raw(),
+                ffi::GritVehicleRaw { x: INVALID, ..raw() },
+                ffi::GritVehicleRaw { y: INVALID, ..raw() },
+                ffi::GritVehicleRaw { id: 9, ..raw() },
+                ffi::GritVehicleRaw { id: 10, ..raw() },
+            ],
+            ..Snapshot::default()
+        };
+        for _ in 0..2 {
+            // Only the first `count` states are read; a refill starts afresh.
+            snap.fill_from_raw(4);
+            let ids: Vec<u32> = snap.vehicles.iter().map(|v| v.id.0).collect();
+            assert_eq!((ids, snap.invalid), (vec![1, 9], 2));
+        }
+        snap.fill_from_raw(1);
+        assert_eq!((snap.vehicles.len(), snap.invalid), (1, 0));
     }
 
     #[test]
