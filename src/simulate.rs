@@ -772,6 +772,93 @@ mod tests {
     }
 
     #[test]
+    fn the_speed_limit_is_the_fastest_ordinary_lane_s_or_50_km_h() {
+        let net = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/sumo_nets/t_junction/t_junction.net.xml"
+        );
+        let mut map = crate::map::load_sumo_net(std::path::Path::new(net)).unwrap();
+        let fastest = map
+            .lanes
+            .iter()
+            .filter(|l| l.drivable && !l.in_junction)
+            .filter_map(|l| l.speed_limit)
+            .fold(0.0, f64::max);
+        assert!(fastest > 0.0);
+        assert_eq!(speed_limit(&map), fastest);
+        // Junction lanes and lanes without a usable limit do not count.
+        for l in map.lanes.iter_mut() {
+            if l.in_junction {
+                l.speed_limit = Some(99.0);
+            } else if l.speed_limit == Some(fastest) {
+                l.speed_limit = Some(f64::INFINITY);
+            }
+        }
+        assert!(speed_limit(&map) < fastest, "{}", speed_limit(&map));
+        for l in map.lanes.iter_mut() {
+            l.speed_limit = if l.in_junction { Some(99.0) } else { None };
+        }
+        assert!(
+            (speed_limit(&map) - 13.8889).abs() < 1e-4,
+            "{}",
+            speed_limit(&map)
+        );
+    }
+
+    #[test]
+    fn the_summary_text_says_vehicle_for_one_and_vehicles_otherwise() {
+        let goal = |name: &str, vehicles: u64, share: f64| GoalReached {
+            goal: 0,
+            name: name.into(),
+            vehicles,
+            share,
+        };
+        let s = SimulateSummary {
+            scenario: "t".into(),
+            seed: 3,
+            recording_id: 7,
+            duration: 60.0,
+            frames: 1501,
+            steps: 1500,
+            inserted: 3,
+            arrived: 2,
+            teleports: 0,
+            gridlock: false,
+            gridlock_after: 300.0,
+            longest_standstill: 4.25,
+            longest_standstill_vehicle: Some("f.0".into()),
+            tracks: 3,
+            states: 900,
+            goals: vec![goal("G0", 1, 0.5), goal("G1", 0, 0.0), goal("G2", 1, 0.5)],
+            no_goal: 1,
+            wall_s: 0.5,
+            sim_per_wall: 120.0,
+        };
+        let text = s.to_text();
+        assert!(
+            text.starts_with("scenario t seed 3 (recording 07): 60.0 s simulated, 1501 frames, 3 tracks\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("\ngoals      2 vehicles reached a goal, 1 none\n"),
+            "{text}"
+        );
+        assert!(text.contains("\n  G0        1 vehicle    50.0 %\n"), "{text}");
+        assert!(text.contains("\n  G1        0 vehicles    0.0 %\n"), "{text}");
+        assert!(
+            text.contains("longest standstill 4.2 s by f.0, threshold 300 s"),
+            "{text}"
+        );
+        let one = SimulateSummary {
+            goals: vec![goal("G0", 1, 1.0)],
+            ..s
+        };
+        assert!(one
+            .to_text()
+            .contains("\ngoals      1 vehicle reached a goal, 1 none\n"));
+    }
+
+    #[test]
     fn segment_distance_is_the_nearest_point_of_the_segment() {
         use rand::{RngExt, SeedableRng};
         let mut rng = rand_xoshiro::SplitMix64::seed_from_u64(5);
