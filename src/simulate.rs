@@ -745,6 +745,12 @@ mod tests {
         assert_eq!(class_of_vclass("truck"), Some(AgentClass::TruckBus));
         assert_eq!(class_of_vclass("bus"), Some(AgentClass::TruckBus));
         assert_eq!(class_of_vclass("bicycle"), Some(AgentClass::Bicycle));
+        assert_eq!(class_of_vclass("motorcycle"), Some(AgentClass::Motorcycle));
+        assert_eq!(class_of_vclass("moped"), Some(AgentClass::Motorcycle));
+        assert_eq!(class_of_vclass("scooter"), Some(AgentClass::Bicycle));
+        assert_eq!(class_of_vclass("pedestrian"), Some(AgentClass::Pedestrian));
+        assert_eq!(class_of_vclass("taxi"), Some(AgentClass::Car));
+        assert_eq!(class_of_vclass("coach"), Some(AgentClass::TruckBus));
         assert_eq!(class_of_vclass("rail"), None);
     }
 

@@ -315,3 +315,52 @@ fn a_goal_off_the_map_is_refused_before_sumo_runs() {
         "{msg}"
     );
 }
+
+#[test]
+fn a_run_s_duration_is_checked_before_anything_is_written() {
+    use grit_sumo::simulate::check_params;
+    let sc = scenario("t_junction");
+    let with = |duration: f64| {
+        let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
+        p.duration = duration;
+        check_params(&sc, &p).map_err(|e| e.to_string())
+    };
+    assert_eq!(with(60.0), Ok(()));
+    assert_eq!(with(0.04), Ok(()));
+    for d in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+        let e = with(d).unwrap_err();
+        assert!(e.contains("duration must be > 0 s"), "{d}: {e}");
+    }
+    let e = with(0.05).unwrap_err();
+    assert!(e.contains("0.05") && e.contains("0.04"), "{e}");
+    // Frames are counted in u32: frame u32::MAX − 1 is the last one a run may have (and so
+    // long a run then fails on the vehicle limit, not on its length); one step more is too long.
+    let longest = (u32::MAX - 1) as f64 * 0.04;
+    let e = with(longest).unwrap_err();
+    assert!(!e.contains("too long") && e.contains("vehicles per run"), "{e}");
+    let e = with(longest + 0.04).unwrap_err();
+    assert!(e.contains("is too long"), "{e}");
+    // Flows ask for vehicles per hour: a day of the default traffic is fine, sixty days are not.
+    assert_eq!(with(86_400.0), Ok(()));
+    let e = with(60.0 * 86_400.0).unwrap_err();
+    assert!(
+        e.contains("more than the limit of 100000 vehicles per run"),
+        "{e}"
+    );
+    // A scenario whose step length is not positive cannot be run.
+    for bad in ["0.0", "-0.04"] {
+        let (_dir, file) = t_junction_copy_with("step_length = 0.04", &format!("step_length = {bad}"));
+        let e = match Scenario::load(&file) {
+            Err(e) => e.to_string(),
+            Ok(sc) => {
+                let mut p = SimulateParams::for_scenario(&sc, 1).unwrap();
+                p.duration = 1.0;
+                check_params(&sc, &p).unwrap_err().to_string()
+            }
+        };
+        assert!(
+            e.contains("step length") || e.contains("step_length"),
+            "{bad}: {e}"
+        );
+    }
+}
