@@ -364,3 +364,19 @@ fn a_run_s_duration_is_checked_before_anything_is_written() {
         );
     }
 }
+
+#[test]
+fn progress_comes_once_a_simulated_second_and_at_the_last_frame() {
+    let sc = scenario("t_junction");
+    let mut p = SimulateParams::for_scenario(&sc, 2).unwrap();
+    // 55 steps: frames 0..=55, the last one off the once-a-second calls.
+    p.duration = 2.2;
+    let calls = std::sync::Mutex::new(Vec::new());
+    let _guard = grit_sumo::sumo::test_lock();
+    let (rec, _) = simulate_scenario(&sc, &p, |t, d| calls.lock().unwrap().push((t, d))).unwrap();
+    let calls = calls.into_inner().unwrap();
+    let times: Vec<f64> = calls.iter().map(|c| (c.0 * 100.0).round() / 100.0).collect();
+    assert_eq!(times, [0.0, 1.0, 2.0, 2.2], "{calls:?}");
+    assert!(calls.iter().all(|c| c.1 == 2.2));
+    assert_eq!(rec.meta.duration, 2.2);
+}
