@@ -19,6 +19,13 @@ fn tjunction() -> SimConfig {
         .seed(42)
 }
 
+/// Writes `xml` as a route file in `dir`.
+fn route_file(dir: &tempfile::TempDir, xml: &str) -> PathBuf {
+    let p = dir.path().join("test.rou.xml");
+    std::fs::write(&p, xml).unwrap();
+    p
+}
+
 fn angle_diff(a: f64, b: f64) -> f64 {
     let d = (a - b).rem_euclid(std::f64::consts::TAU);
     d.min(std::f64::consts::TAU - d)
@@ -401,12 +408,10 @@ fn a_run_s_times_are_checked_before_sumo_starts() {
 fn without_an_end_time_a_run_ends_when_no_vehicle_is_left() {
     let _g = test_lock();
     let dir = tempfile::tempdir().unwrap();
-    let routes = dir.path().join("one.rou.xml");
-    std::fs::write(
-        &routes,
+    let routes = route_file(
+        &dir,
         r#"<routes><route id="r" edges="W2C C2E"/><vehicle id="v" route="r" depart="2" departSpeed="max"/></routes>"#,
-    )
-    .unwrap();
+    );
     let mut sim = Simulation::start(&SimConfig::new(data("tjunction.net.xml")).route_file(&routes)).unwrap();
     assert_eq!(sim.end_time(), None);
     // Waiting to be inserted counts: the run has not ended before the departure.
@@ -430,18 +435,16 @@ fn without_an_end_time_a_run_ends_when_no_vehicle_is_left() {
 fn departures_arrivals_and_teleports_are_listed_by_step() {
     let _g = test_lock();
     let dir = tempfile::tempdir().unwrap();
-    let routes = dir.path().join("stuck.rou.xml");
     // "a" stops for 100 s on the single-lane W2C; "b" behind it waits and, with teleporting
     // after 3 s of waiting, jumps ahead; "c" drives the other way. (SUMO wants vehicles sorted
     // by departure.)
-    std::fs::write(
-        &routes,
+    let routes = route_file(
+        &dir,
         r#"<routes><route id="we" edges="W2C C2E"/><route id="ew" edges="E2C C2W"/>
 <vehicle id="a" route="we" depart="0"><stop lane="W2C_0" endPos="60" duration="100"/></vehicle>
 <vehicle id="c" route="ew" depart="1" departSpeed="max"/>
 <vehicle id="b" route="we" depart="2"/></routes>"#,
-    )
-    .unwrap();
+    );
     let config = SimConfig::new(data("tjunction.net.xml"))
         .route_file(&routes)
         .end(60.0)
